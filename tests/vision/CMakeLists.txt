@@ -46,3 +46,12 @@ if(TARGET softservo AND TARGET softservo_sim AND TARGET softservo_features AND T
   add_dependencies(vision_loop softservo softservo_sim softservo_features softservo_estimators
     softservo_controllers softservo_trackers softservo_cameras)
 endif()
+
+# Click-to-pick initial points (`run --pick`) with a scripted window, through
+# the host's pipeline and the simulator.
+if(TARGET softservo_framework AND TARGET softservo_sim)
+  softservo_add_test(vision_pick SOURCES test_pick.cpp LIBRARIES softservo_framework LABELS vision integration
+    TIMEOUT 300)
+  add_dependencies(vision_pick softservo_sim softservo_features softservo_estimators softservo_controllers
+    softservo_trackers softservo_cameras)
+endif()

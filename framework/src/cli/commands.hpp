@@ -25,6 +25,7 @@ struct RunCommandOptions {
   std::string video;
   std::string record;
   bool display = false;
+  bool pick = false;  // click the tracker's initial points on the first frame
   bool snapshot = false;
   bool quiet = false;
 };

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--record", run.record, "save every frame the pipeline saw into DIR (replay with `video`)");
   run_cmd->add_flag("--snapshot", run.snapshot, "write PNGs of the first and last frames into the output directory");
   run_cmd->add_flag("--display", run.display, "show the camera view in a window");
+  run_cmd->add_flag("--pick", run.pick, "click the tracker's initial points on the first camera frame before the run");
   run_cmd->add_flag("--quiet", run.quiet, "print only the result line");
 
   std::string validate_config;

@@ -1,6 +1,7 @@
 // `softservo run CONFIG`: build the pipeline, run it, write the outputs.
 #include "cli/commands.hpp"
 #include "cli/load.hpp"
+#include "cli/pick_initial_points.hpp"
 #include "observe/observers.hpp"
 #include "run/loop.hpp"
 
@@ -8,6 +9,7 @@
 #include <csignal>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 namespace softservo::host {
 
@@ -28,6 +30,24 @@ int run_command(const CommonOptions& common, const RunCommandOptions& opt) {
   try {
     loaded = load_pipeline(common, opt.config, opt.overrides);
     pipeline = Pipeline::build(loaded.config, *loaded.registry);
+    if (opt.pick) {
+      std::optional<std::string> picked;
+      {
+        HighGuiPickWindow window;
+        picked = pick_initial_points(loaded.config, pipeline, window);
+      }
+      if (!picked) {
+        std::cerr << "error: --pick cancelled; nothing was commanded\n";
+        return kExitUsage;
+      }
+      // A fresh pipeline with the picked points, as if they were in the file.
+      std::cout << "picked: --set '" << *picked << "'\n";
+      auto overrides = opt.overrides;
+      overrides.push_back(*picked);
+      pipeline = Pipeline{};
+      loaded = load_pipeline(common, opt.config, overrides);
+      pipeline = Pipeline::build(loaded.config, *loaded.registry);
+    }
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitUsage;

@@ -1,0 +1,27 @@
+// `softservo run --pick`: the initial tracker points, clicked on the first
+// camera frame before anything is commanded (observe/point_picker.hpp).
+#pragma once
+
+#include "config/pipeline_config.hpp"
+#include "observe/point_picker.hpp"
+#include "run/pipeline.hpp"
+
+#include <optional>
+#include <string>
+
+namespace softservo::host {
+
+// How many points the user must pick: the tracker's own count (its `count`
+// or `initial`), else one more than the largest point index a feature uses.
+int points_to_pick(const Pipeline& p);
+
+// Starts the world and the camera of `p` (never a robot), shows the first
+// frame in `window` and returns the override that makes the clicked points
+// the tracker's `initial` ("tracker.initial=[[u, v], ...]"), or nothing when
+// the user cancelled. `p` is spent afterwards: the caller rebuilds the
+// pipeline with the override, so the run starts exactly as a config with
+// those points would. Throws Error when the pipeline has no camera or its
+// tracker takes no `initial` points.
+std::optional<std::string> pick_initial_points(const PipelineConfig& cfg, Pipeline& p, PickWindow& window);
+
+}  // namespace softservo::host
