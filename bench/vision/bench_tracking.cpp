@@ -1,9 +1,10 @@
 // Tracking cost per frame at 640×480 for k = 1, 5, 20 points: the
-// `lucas_kanade` tracker (as configured by default, and with its checks
-// off) next to one bare cv::calcOpticalFlowPyrLK call on the same frames
-// with the same window, levels and criteria; and the `markers` tracker.
-// The overhead ratio printed is tracker time / bare time − 1. Printed,
-// never asserted.
+// `lucas_kanade` tracker (by default, and with its checks off one by one)
+// next to bare cv::calcOpticalFlowPyrLK calls on the same frames with the
+// same window, levels and criteria — one call, and the forward + backward
+// pair of OpenCV's own forward-backward check — and the `markers` tracker.
+// Each plugin configuration is compared with the bare code doing the same
+// LK work. Printed, never asserted.
 #include "lucas_kanade.hpp"
 #include "markers.hpp"
 
@@ -69,24 +70,42 @@ double per_frame_us(int frames, F&& step) {
 
 int main() {
   const int frames = 200, reps = 3;
-  std::printf("tracking cost per frame, 640x480 grey, window 21, 3 levels, %d frames (best of %d)\n", frames, reps);
-  std::printf("%4s %12s %12s %8s %14s %8s %12s\n", "k", "bare LK us", "plugin us", "ratio", "plugin-min us",
-              "ratio", "markers us");
+  std::printf("tracking cost per frame, 640x480 grey, window 21, 3 levels, %d frames (best of %d), us\n", frames, reps);
+  std::printf("%4s %8s %8s | %8s %8s %8s %8s | %12s %12s %10s | %8s\n", "k", "bare", "bare+FB", "plugin", "no-FB",
+              "FB-only", "min", "plugin/b+FB", "no-FB/bare", "min/bare", "markers");
+  const std::vector<std::pair<const char*, std::map<std::string, Value>>> variants = {
+      {"plugin", {}},  // the default configuration
+      {"no-FB", {{"fb_threshold", 0.0}}},
+      // The forward-backward check alone: what a hand-written loop with
+      // OpenCV's lk_track sample's check does.
+      {"FB-only", {{"refine", std::string("none")}, {"min_similarity", -1.0}, {"reseed", false}}},
+      {"min", {{"fb_threshold", 0.0}, {"refine", std::string("none")}, {"min_similarity", -1.0}, {"reseed", false}}},
+  };
   for (int k : {1, 5, 20}) {
     std::vector<cv::Point2f> init;
     const auto imgs = footage(k, frames, init);
     Rows initial;
     for (const auto& p : init) initial.push_back({p.x, p.y});
 
-    double bare = 1e300, plugin = 1e300, minimal = 1e300, markers = 1e300;
+    double bare = 1e300, bare_fb = 1e300, markers = 1e300;
+    std::vector<double> plugin(variants.size(), 1e300);
+    const cv::TermCriteria crit(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
     for (int r = 0; r < reps; ++r) {
       // Bare: what a hand-written loop would do, one call per frame.
-      std::vector<cv::Point2f> prev = init, next;
-      std::vector<uchar> status;
-      std::vector<float> err;
-      const cv::TermCriteria crit(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
+      std::vector<cv::Point2f> prev = init, next, back;
+      std::vector<uchar> status, back_status;
+      std::vector<float> err, back_err;
       bare = std::min(bare, per_frame_us(frames, [&](int n) {
         cv::calcOpticalFlowPyrLK(imgs[n - 1], imgs[n], prev, next, status, err, cv::Size(21, 21), 3, crit);
+        std::swap(prev, next);
+      }));
+      // Bare with OpenCV's own forward-backward check (samples/python/lk_track.py):
+      // track forward, track the result back, keep points that return within 0.5 px.
+      prev = init;
+      bare_fb = std::min(bare_fb, per_frame_us(frames, [&](int n) {
+        cv::calcOpticalFlowPyrLK(imgs[n - 1], imgs[n], prev, next, status, err, cv::Size(21, 21), 3, crit);
+        cv::calcOpticalFlowPyrLK(imgs[n], imgs[n - 1], next, back, back_status, back_err, cv::Size(21, 21), 3, crit);
+        for (std::size_t j = 0; j < next.size(); ++j) status[j] = status[j] && cv::norm(back[j] - prev[j]) < 0.5;
         std::swap(prev, next);
       }));
 
@@ -101,30 +120,26 @@ int main() {
           tr.track(&g, ctx, s);
         });
       };
-      {
-        trackers::LucasKanadeTracker tr(context_for(trackers::LucasKanadeTracker::params(), {{"initial", initial}}));
-        plugin = std::min(plugin, run_tracker(tr));
-      }
-      {
-        // Same LK, every check and refinement off: the plugin's own cost.
-        trackers::LucasKanadeTracker tr(context_for(trackers::LucasKanadeTracker::params(),
-                                                    {{"initial", initial},
-                                                     {"fb_threshold", 0.0},
-                                                     {"refine", std::string("none")},
-                                                     {"min_similarity", -1.0},
-                                                     {"reseed", false}}));
-        minimal = std::min(minimal, run_tracker(tr));
+      for (std::size_t v = 0; v < variants.size(); ++v) {
+        auto over = variants[v].second;
+        over["initial"] = initial;
+        trackers::LucasKanadeTracker tr(context_for(trackers::LucasKanadeTracker::params(), over));
+        plugin[v] = std::min(plugin[v], run_tracker(tr));
       }
       {
         trackers::MarkerTracker tr(context_for(trackers::MarkerTracker::params(), {{"initial", initial}}));
         markers = std::min(markers, run_tracker(tr));
       }
     }
-    std::printf("%4d %12.1f %12.1f %8.3f %14.1f %8.3f %12.1f\n", k, bare, plugin, plugin / bare, minimal,
-                minimal / bare, markers);
+    std::printf("%4d %8.1f %8.1f | %8.1f %8.1f %8.1f %8.1f | %12.3f %12.3f %10.3f | %8.1f\n", k, bare, bare_fb,
+                plugin[0], plugin[1], plugin[2], plugin[3], plugin[0] / bare_fb, plugin[1] / bare, plugin[3] / bare,
+                markers);
   }
-  std::printf("ratio = plugin / bare. 'plugin' is the default configuration (forward-backward check = a second\n"
-              "LK pass, centroid refinement, appearance check); 'plugin-min' turns those off. The plugin builds each\n"
-              "frame's pyramid once and reuses it as the next frame's previous one; the bare call builds both.\n");
+  std::printf(
+      "bare = one cv::calcOpticalFlowPyrLK call per frame on the images; bare+FB = forward and backward calls, as\n"
+      "OpenCV's lk_track sample checks its tracks. plugin = lucas_kanade as configured by default (forward-backward\n"
+      "check, centroid refinement, appearance check); no-FB = fb_threshold 0; FB-only = the check without refinement\n"
+      "or appearance; min = everything off. The plugin builds each frame's pyramid once and reuses it as the next\n"
+      "frame's previous one; the bare calls build both on every call.\n");
   return 0;
 }

@@ -82,7 +82,8 @@ HighGuiPickWindow::HighGuiPickWindow(std::string title) : title_(std::move(title
   if (!std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY"))
     throw Error("--pick needs a graphical session (DISPLAY is not set); give the tracker `initial = [[u, v], ...]` "
                 "or let it find the markers in the first frame");
-  cv::namedWindow(title_, cv::WINDOW_AUTOSIZE);
+  // GUI_NORMAL: no toolbar, and no context menu stealing the right click (Qt).
+  cv::namedWindow(title_, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);
   cv::setMouseCallback(title_, on_pick_mouse, &pending_);
 }
 
