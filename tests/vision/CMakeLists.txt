@@ -55,3 +55,14 @@ if(TARGET softservo_framework AND TARGET softservo_sim)
   add_dependencies(vision_pick softservo_sim softservo_features softservo_estimators softservo_controllers
     softservo_trackers softservo_cameras)
 endif()
+
+# The real --pick window under a virtual X server, clicked by xdotool (the
+# packages xvfb, xauth and xdotool; scripts/install-deps.sh installs them).
+find_program(XVFB_RUN xvfb-run)
+find_program(XDOTOOL xdotool)
+if(TARGET softservo AND TARGET softservo_sim AND XVFB_RUN AND XDOTOOL)
+  add_test(NAME vision_pick_window
+    COMMAND ${XVFB_RUN} -a ${CMAKE_CURRENT_SOURCE_DIR}/pick_window_test.sh $<TARGET_FILE:softservo>
+            ${PROJECT_SOURCE_DIR}/configs/sim_point_2dof_vision.toml ${PROJECT_BINARY_DIR}/test-runs/pick-window)
+  set_tests_properties(vision_pick_window PROPERTIES TIMEOUT 240 LABELS "vision;integration")
+endif()
