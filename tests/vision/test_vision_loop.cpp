@@ -25,6 +25,7 @@ std::string slurp(const fs::path& p) {
 TEST_CASE("configs/sim_point_2dof_vision.toml converges through real vision") {
   const fs::path out = fs::path(SOFTSERVO_BINARY_DIR) / "test-output" / "vision_loop";
   fs::remove_all(out);
+  fs::create_directories(out.parent_path());  // the console goes next to it, before the host makes `out`
   const std::string cmd = std::string(SOFTSERVO_BINARY_DIR) + "/bin/softservo run " + SOFTSERVO_SOURCE_DIR +
                           "/configs/sim_point_2dof_vision.toml --out " + out.string() + " > " +
                           (out.string() + ".txt") + " 2>&1";

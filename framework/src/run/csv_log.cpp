@@ -2,6 +2,7 @@
 
 #include "softservo/error.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <cstring>
 
@@ -27,9 +28,19 @@ void CsvLog::open(const std::string& path, const std::vector<std::string>& colum
 void CsvLog::push(double v) {
   if (!file_ || pushed_ >= columns_) return;
   if (pushed_) line_[used_++] = ',';
-  const int n = std::isfinite(v) ? std::snprintf(line_.data() + used_, 25, "%.10g", v)
-                                 : std::snprintf(line_.data() + used_, 25, "%s", std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf"));
-  used_ += static_cast<std::size_t>(n > 0 ? n : 0);
+  char* at = line_.data() + used_;
+  if (std::isfinite(v)) {
+    // The text of printf's %.10g, without snprintf's cost: the log is
+    // written in the control thread every cycle (bench_host_cycle: 15.0 ->
+    // 8.1 us per cycle with log.csv on; the per-row flush is ~3.5 us of it).
+    const auto r = std::to_chars(at, at + 25, v, std::chars_format::general, 10);
+    used_ += static_cast<std::size_t>(r.ptr - at);
+  } else {
+    const char* text = std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
+    const std::size_t n = std::strlen(text);
+    std::memcpy(at, text, n);
+    used_ += n;
+  }
   ++pushed_;
 }
 
