@@ -3,7 +3,7 @@
 // robust passivity law (eq. 17, with its SVD inverse of Â). The plant is a
 // fixed random linear map so every cycle does real work (Â keeps changing).
 // Prints median and 99th-percentile nanoseconds per stage; asserts nothing.
-#include "controllers/robust_passivity_controller.hpp"
+#include "controllers/passivity_controllers.hpp"
 #include "estimators/broyden_estimator.hpp"
 #include "features/angle_feature.hpp"
 #include "features/curvature_feature.hpp"

@@ -8,8 +8,6 @@ add_library(controllers_impl STATIC
   saturated_potential.cpp
   passivity_params.cpp
   passivity_law.cpp
-  passivity_controller.cpp
-  robust_passivity_controller.cpp
   static_law.cpp
   ibvs_controller.cpp
   lattice_model.cpp

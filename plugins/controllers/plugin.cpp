@@ -1,8 +1,7 @@
 // The controllers plugin library: the paper's velocity laws and baselines.
 #include "controllers/hirai_wada_controller.hpp"
 #include "controllers/ibvs_controller.hpp"
-#include "controllers/passivity_controller.hpp"
-#include "controllers/robust_passivity_controller.hpp"
+#include "controllers/passivity_controllers.hpp"
 
 #include <softservo/plugin.hpp>
 

@@ -7,7 +7,7 @@
 #include "controllers/hirai_wada_controller.hpp"
 #include "controllers/ibvs_controller.hpp"
 #include "controllers/lattice_model.hpp"
-#include "controllers/robust_passivity_controller.hpp"
+#include "controllers/passivity_controllers.hpp"
 #include "estimators/broyden_estimator.hpp"
 #include "method_context.hpp"
 

@@ -3,8 +3,7 @@
 // allocate: every heap allocation is counted while they run in steady state.
 #include "controllers/hirai_wada_controller.hpp"
 #include "controllers/ibvs_controller.hpp"
-#include "controllers/passivity_controller.hpp"
-#include "controllers/robust_passivity_controller.hpp"
+#include "controllers/passivity_controllers.hpp"
 #include "estimators/broyden_estimator.hpp"
 #include "estimators/fixed_estimator.hpp"
 #include "estimators/least_squares_estimator.hpp"

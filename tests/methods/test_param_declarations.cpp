@@ -4,8 +4,7 @@
 // constructs from its defaults alone when it has no required parameter.
 #include "controllers/hirai_wada_controller.hpp"
 #include "controllers/ibvs_controller.hpp"
-#include "controllers/passivity_controller.hpp"
-#include "controllers/robust_passivity_controller.hpp"
+#include "controllers/passivity_controllers.hpp"
 #include "estimators/broyden_estimator.hpp"
 #include "estimators/fixed_estimator.hpp"
 #include "estimators/least_squares_estimator.hpp"

@@ -3,8 +3,7 @@
 // bounded under a bounded disturbance d (16) and returns when d stops
 // (Proposition 1, ISS). Plus the shared pieces: the potential (29) and its
 // energy, the velocity limit, the robust inverse.
-#include "controllers/passivity_controller.hpp"
-#include "controllers/robust_passivity_controller.hpp"
+#include "controllers/passivity_controllers.hpp"
 #include "controllers/saturated_potential.hpp"
 #include "linear_plant.hpp"
 #include "method_context.hpp"
