@@ -10,6 +10,14 @@ target_include_directories(softservo_sdk PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(softservo_sdk PUBLIC Eigen3::Eigen opencv_core)
 target_compile_options(softservo_sdk PRIVATE -Wall -Wextra)
+# A sanitized SDK needs sanitized plugins: they share its sanitizer runtime,
+# and AddressSanitizer changes Eigen's heap ABI (the host refuses a plugin
+# whose Eigen allocates differently). Out-of-tree plugins get the flags from
+# the installed softservo::sdk target.
+if(SOFTSERVO_SANITIZE)
+  target_compile_options(softservo_sdk INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(softservo_sdk INTERFACE -fsanitize=address,undefined)
+endif()
 set_target_properties(softservo_sdk PROPERTIES OUTPUT_NAME softservo-sdk
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 

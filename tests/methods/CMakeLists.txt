@@ -13,5 +13,9 @@ if(TARGET softservo_framework AND TARGET softservo_testworld)
     LIBRARIES softservo_framework estimators_impl TIMEOUT 120)
   add_dependencies(methods_identify softservo_features softservo_estimators softservo_controllers softservo_testworld)
 endif()
-softservo_add_test(methods_no_allocation SOURCES test_no_allocation.cpp
-  LIBRARIES features_impl estimators_impl controllers_impl TIMEOUT 60)
+# It counts allocations by interposing malloc itself, which AddressSanitizer
+# owns in a sanitized build: there the count is the normal build's job.
+if(NOT SOFTSERVO_SANITIZE)
+  softservo_add_test(methods_no_allocation SOURCES test_no_allocation.cpp
+    LIBRARIES features_impl estimators_impl controllers_impl TIMEOUT 60)
+endif()

@@ -47,6 +47,7 @@ TEST_CASE("each broken library is refused with its own one-line reason, and the 
   };
   const Case cases[] = {
       {"wrong_abi_plugin", "ABI mismatch: plugin has ABI major 99 (SDK 99.0.0), host has ABI major 1"},
+      {"wrong_eigen_heap_plugin", "Eigen heap mismatch: plugin allocates Eigen storage "},
       {"not_a_plugin", "not a softservo plugin (no 'softservo_abi' descriptor section)"},
       {"throwing_list_plugin", "listing its components threw: cannot describe myself"},
       {"missing_symbol_plugin", "cannot load: "},

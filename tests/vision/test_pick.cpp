@@ -125,22 +125,22 @@ TEST_CASE("--pick: clicked points become the tracker's initial points and the vi
   script.push_back(key(PickEvent::Kind::Accept));
   ScriptedWindow window(script);
 
-  std::string override_text;
-  {
-    const auto cfg = host::ConfigDocument::load(config, {}).resolve(registry);
-    auto p = host::Pipeline::build(cfg, registry);
-    CHECK(host::points_to_pick(p) == 5);
-    const auto picked = host::pick_initial_points(cfg, p, window);
-    REQUIRE(picked);
-    override_text = *picked;
-  }
+  // As `run --pick` does it: pick on one pipeline, then replace it by one
+  // built with the override (replacing must free the robots before the
+  // world they use: the sanitizer build checks that).
+  auto cfg = host::ConfigDocument::load(config, {}).resolve(registry);
+  auto p = host::Pipeline::build(cfg, registry);
+  CHECK(host::points_to_pick(p) == 5);
+  const auto picked = host::pick_initial_points(cfg, p, window);
+  REQUIRE(picked);
+  const std::string override_text = *picked;
   INFO(override_text);
   CHECK(override_text.rfind("tracker.initial=[[", 0) == 0);
 
   // The rebuilt pipeline: the tracker starts on the dots (its refinement
   // snaps the sloppy clicks to their centroids), and the task converges.
-  const auto cfg = host::ConfigDocument::load(config, {override_text}).resolve(registry);
-  auto p = host::Pipeline::build(cfg, registry);
+  cfg = host::ConfigDocument::load(config, {override_text}).resolve(registry);
+  p = host::Pipeline::build(cfg, registry);
   host::RunOptions opt;
   opt.out_dir = std::string(SOFTSERVO_BINARY_DIR) + "/test-runs/vision-pick";
   std::filesystem::remove_all(opt.out_dir);

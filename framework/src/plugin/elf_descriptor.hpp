@@ -17,4 +17,7 @@ std::variant<PluginDescriptor, std::string> read_descriptor(const std::string& p
 // one-line reason that names both versions.
 std::string check_descriptor(const PluginDescriptor& d);
 
+// "16-byte aligned via malloc", for a SOFTSERVO_EIGEN_HEAP_ABI value.
+std::string describe_eigen_heap(std::uint32_t abi);
+
 }  // namespace softservo::host

@@ -156,7 +156,8 @@ const RegisteredComponent& Registry::get(std::string_view name, std::optional<Ki
   throw PluginError(msg);
 }
 
-std::shared_ptr<Component> Registry::create(const RegisteredComponent& c, const Context& ctx) const {
+std::shared_ptr<Component> Registry::create(const RegisteredComponent& c, const Context& ctx,
+                                            std::shared_ptr<const void> keep_alive) const {
   std::unique_ptr<Component> obj;
   try {
     obj = c.info.make(ctx);
@@ -168,12 +169,14 @@ std::shared_ptr<Component> Registry::create(const RegisteredComponent& c, const 
     throw PluginError(c.info.name + " (" + c.library_path + "): construction threw an unknown exception");
   }
   if (!obj) throw PluginError(c.info.name + " (" + c.library_path + "): factory returned nothing");
-  // Members are destroyed in reverse order: the object before its library.
+  // Members are destroyed in reverse order: the object, then what it uses,
+  // then its library.
   struct Holder {
     std::shared_ptr<LoadedLibrary> library;
+    std::shared_ptr<const void> keep_alive;
     std::unique_ptr<Component> object;
   };
-  auto holder = std::make_shared<Holder>(Holder{c.library, std::move(obj)});
+  auto holder = std::make_shared<Holder>(Holder{c.library, std::move(keep_alive), std::move(obj)});
   return std::shared_ptr<Component>(holder, holder->object.get());
 }
 

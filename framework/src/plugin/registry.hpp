@@ -60,14 +60,19 @@ class Registry {
   // of another kind, and names load failures that might explain it.
   const RegisteredComponent& get(std::string_view name, std::optional<Kind> kind = std::nullopt) const;
 
-  // Makes an instance. The returned object keeps its library loaded. A
-  // factory that throws is reported as PluginError naming the component and
-  // the library (ConfigError passes through untouched, for file:line:col).
-  std::shared_ptr<Component> create(const RegisteredComponent& c, const Context& ctx) const;
+  // Makes an instance. The returned object keeps its library loaded, and
+  // `keep_alive` (the pipeline's world, which ctx.world points into) until
+  // the object itself is gone: a component may use its world up to and in
+  // its destructor, however long someone holds it. A factory that throws is
+  // reported as PluginError naming the component and the library
+  // (ConfigError passes through untouched, for file:line:col).
+  std::shared_ptr<Component> create(const RegisteredComponent& c, const Context& ctx,
+                                    std::shared_ptr<const void> keep_alive = nullptr) const;
 
   template <class T>
-  std::shared_ptr<T> create_as(const RegisteredComponent& c, const Context& ctx) const {
-    auto obj = create(c, ctx);
+  std::shared_ptr<T> create_as(const RegisteredComponent& c, const Context& ctx,
+                               std::shared_ptr<const void> keep_alive = nullptr) const {
+    auto obj = create(c, ctx, std::move(keep_alive));
     auto typed = std::dynamic_pointer_cast<T>(obj);
     if (!typed) throw PluginError(c.info.name + ": factory made an object of the wrong kind");
     return typed;

@@ -19,10 +19,13 @@ Context context_for(const PipelineConfig& cfg, const ComponentConfig& c, World* 
 }
 
 // Makes the component, turning a ConfigError into file:line:col of its key.
+// A component given the world keeps it alive (sim components use it until
+// they are destroyed, and a caller may hold a robot longer than the pipeline).
 template <class T>
-std::shared_ptr<T> make(const Registry& registry, const ComponentConfig& c, const Context& ctx) {
+std::shared_ptr<T> make(const Registry& registry, const ComponentConfig& c, const Context& ctx,
+                        const std::shared_ptr<World>& world = nullptr) {
   try {
-    return registry.create_as<T>(*c.component, ctx);
+    return registry.create_as<T>(*c.component, ctx, world);
   } catch (const ConfigError& e) {
     throw LocatedError(c.locate(e.key()), "[" + c.table + "] (" + c.plugin + ") " + e.key() + ": " + e.what());
   }
@@ -34,15 +37,15 @@ Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry) {
   Pipeline p;
   if (cfg.world) p.world = make<World>(registry, *cfg.world, context_for(cfg, *cfg.world, nullptr, 0));
   World* w = p.world.get();
-  if (cfg.camera) p.camera = make<Camera>(registry, *cfg.camera, context_for(cfg, *cfg.camera, w, 0));
-  p.tracker = make<Tracker>(registry, cfg.tracker, context_for(cfg, cfg.tracker, w, 0));
+  if (cfg.camera) p.camera = make<Camera>(registry, *cfg.camera, context_for(cfg, *cfg.camera, w, 0), p.world);
+  p.tracker = make<Tracker>(registry, cfg.tracker, context_for(cfg, cfg.tracker, w, 0), p.world);
 
   for (const auto& f : cfg.features) {
     Context ctx = context_for(cfg, f, w, 0);
     ctx.feature_points = static_cast<int>(f.points.size());
     FeatureSlot slot;
     slot.table = f.table;
-    slot.feature = make<Feature>(registry, f, ctx);
+    slot.feature = make<Feature>(registry, f, ctx, p.world);
     slot.points = f.points;
     slot.offset = p.m;
     slot.dim = slot.feature->dimension();
@@ -69,14 +72,14 @@ Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry) {
                            std::to_string(p.m) + " coordinates (give 1 or " + std::to_string(p.m) + ")");
   p.tolerance = tol.size() == 1 ? Vector(Vector::Constant(p.m, tol[0])) : Vector(Eigen::Map<const Vector>(tol.data(), p.m));
 
-  p.estimator = make<Estimator>(registry, cfg.estimator, context_for(cfg, cfg.estimator, w, p.m));
-  p.controller = make<Controller>(registry, cfg.controller, context_for(cfg, cfg.controller, w, p.m));
+  p.estimator = make<Estimator>(registry, cfg.estimator, context_for(cfg, cfg.estimator, w, p.m), p.world);
+  p.controller = make<Controller>(registry, cfg.controller, context_for(cfg, cfg.controller, w, p.m), p.world);
 
   int dofs = 0;
   for (const auto& r : cfg.robots) {
     RobotSlot slot;
     slot.table = r.table;
-    slot.robot = make<Robot>(registry, r, context_for(cfg, r, w, p.m));
+    slot.robot = make<Robot>(registry, r, context_for(cfg, r, w, p.m), p.world);
     slot.offset = dofs;
     slot.dof = slot.robot->dof();
     dofs += slot.dof;

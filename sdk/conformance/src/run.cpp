@@ -63,7 +63,11 @@ void check_descriptor(const PluginDescriptor& d, const std::string& library, con
     problems.push_back("compiler " + compiler + " (this SDK: " SOFTSERVO_COMPILER_ID ")");
   if (d.eigen_version != SOFTSERVO_EIGEN_VERSION_NUMBER)
     problems.push_back(fmt::format("Eigen {} (this SDK: {})", d.eigen_version, SOFTSERVO_EIGEN_VERSION_NUMBER));
-  const std::string expected = "every field filled, ABI/compiler/Eigen equal to this SDK's";
+  if (d.eigen_heap != 0 && d.eigen_heap != SOFTSERVO_EIGEN_HEAP_ABI)
+    problems.push_back(fmt::format("Eigen heap ABI {:#x} (this SDK: {:#x}: alignment in the low byte, 0x100 = via "
+                                   "malloc; build with the SDK's -m options and sanitizers)",
+                                   d.eigen_heap, SOFTSERVO_EIGEN_HEAP_ABI));
+  const std::string expected = "every field filled, ABI/compiler/Eigen (version and heap) equal to this SDK's";
   const std::string who = library;
   if (problems.empty())
     sink(Result{who, "descriptor", Outcome::Pass,

@@ -38,7 +38,8 @@ struct Context {
   std::string base_dir;        // directory of the pipeline file (for relative paths)
   double period = 0.004;       // control period δt, s
   std::uint64_t seed = 1;      // task seed; derive per-component streams from it
-  World* world = nullptr;      // the [world] of this pipeline, or nullptr
+  World* world = nullptr;      // the [world] of this pipeline, or nullptr; the host keeps it
+                               // alive as long as this component exists (destructor included)
   // Features only: how many points the `points` key selects.
   int feature_points = 0;
   // Feature / estimator / controller: m, the task dimension.

@@ -81,7 +81,7 @@ using ComponentList = std::vector<ComponentInfo>;
       softservo_plugin_descriptor = {"SOFTSERVO-PLUG1",        SOFTSERVO_ABI_MAJOR,                \
                                      SOFTSERVO_API_MINOR,      SOFTSERVO_SDK_VERSION,              \
                                      SOFTSERVO_COMPILER_ID,    SOFTSERVO_EIGEN_VERSION_NUMBER,     \
-                                     0u,                       #LIBRARY_NAME};                     \
+                                     SOFTSERVO_EIGEN_HEAP_ABI, #LIBRARY_NAME};                     \
   extern "C" __attribute__((visibility("default"))) const ::softservo::ComponentList*              \
   softservo_plugin_components() {                                                                  \
     static const ::softservo::ComponentList list{__VA_ARGS__};                                     \

@@ -11,6 +11,11 @@
 //     fields in descriptors that older plugins leave zero).
 //   * Compiler id and Eigen version must be equal: Eigen types cross the
 //     interface by reference and std::string / std::vector cross it by value.
+//   * Eigen's heap ABI must be equal (when the plugin records it): a
+//     PointSet a tracker resizes is freed by the host, so both must allocate
+//     Eigen storage the same way. It differs between, e.g., a plugin built
+//     with -mavx (32-byte alignment, Eigen's own aligned allocator) and a
+//     plain host (16 bytes, malloc), or a sanitizer build and a plain one.
 #pragma once
 
 #include <cstdint>
@@ -29,6 +34,14 @@
 #else
 #define SOFTSERVO_COMPILER_ID "unknown"
 #endif
+
+// How the including translation unit's Eigen (include <Eigen/Core> first)
+// allocates heap storage: the alignment it needs (bits 0-7), whether malloc
+// already gives it (bit 8; else Eigen's own aligned allocator, whose blocks
+// only its own free can release), and bit 16 so that a recorded value is
+// never 0.
+#define SOFTSERVO_EIGEN_HEAP_ABI \
+  (static_cast<unsigned>(EIGEN_MAX_ALIGN_BYTES) | (EIGEN_MALLOC_ALREADY_ALIGNED ? 1u << 8 : 0u) | (1u << 16))
 
 namespace softservo {
 
@@ -50,7 +63,7 @@ struct PluginDescriptor {
   char sdk_version[16];      // SOFTSERVO_SDK_VERSION at build time
   char compiler[32];         // SOFTSERVO_COMPILER_ID at build time
   std::uint32_t eigen_version;  // EIGEN_WORLD*10000 + MAJOR*100 + MINOR
-  std::uint32_t reserved;
+  std::uint32_t eigen_heap;     // SOFTSERVO_EIGEN_HEAP_ABI at build time; 0 = not recorded
   char library[48];          // the library's own name, e.g. "softservo_features"
 };
 static_assert(sizeof(PluginDescriptor) == 128, "descriptor layout is part of the ABI");
