@@ -71,8 +71,8 @@ double per_frame_us(int frames, F&& step) {
 int main() {
   const int frames = 200, reps = 3;
   std::printf("tracking cost per frame, 640x480 grey, window 21, 3 levels, %d frames (best of %d), us\n", frames, reps);
-  std::printf("%4s %8s %8s | %8s %8s %8s %8s | %12s %12s %10s | %8s\n", "k", "bare", "bare+FB", "plugin", "no-FB",
-              "FB-only", "min", "plugin/b+FB", "no-FB/bare", "min/bare", "markers");
+  std::printf("%4s %8s %8s | %8s %8s %8s %8s | %11s %11s %10s %8s | %8s\n", "k", "bare", "bare+FB", "plugin",
+              "no-FB", "FB-only", "min", "plugin/bare", "plugin/b+FB", "no-FB/bare", "min/bare", "markers");
   const std::vector<std::pair<const char*, std::map<std::string, Value>>> variants = {
       {"plugin", {}},  // the default configuration
       {"no-FB", {{"fb_threshold", 0.0}}},
@@ -131,9 +131,9 @@ int main() {
         markers = std::min(markers, run_tracker(tr));
       }
     }
-    std::printf("%4d %8.1f %8.1f | %8.1f %8.1f %8.1f %8.1f | %12.3f %12.3f %10.3f | %8.1f\n", k, bare, bare_fb,
-                plugin[0], plugin[1], plugin[2], plugin[3], plugin[0] / bare_fb, plugin[1] / bare, plugin[3] / bare,
-                markers);
+    std::printf("%4d %8.1f %8.1f | %8.1f %8.1f %8.1f %8.1f | %11.3f %11.3f %10.3f %8.3f | %8.1f\n", k, bare, bare_fb,
+                plugin[0], plugin[1], plugin[2], plugin[3], plugin[0] / bare, plugin[0] / bare_fb, plugin[1] / bare,
+                plugin[3] / bare, markers);
   }
   std::printf(
       "bare = one cv::calcOpticalFlowPyrLK call per frame on the images; bare+FB = forward and backward calls, as\n"
