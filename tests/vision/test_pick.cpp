@@ -3,20 +3,17 @@
 // through the host — first frame of sim.camera, clicks a few pixels off the
 // dots, the pipeline rebuilt with `tracker.initial`, and the vision task
 // converging from those points.
+#include "../faults/run_support.hpp"
 #include "cli/pick_initial_points.hpp"
-#include "config/document.hpp"
-#include "plugin/registry.hpp"
-#include "run/loop.hpp"
 
 #include <doctest/doctest.h>
 
 #include <deque>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 using namespace softservo;
 using host::PickEvent;
+using softservo::testing::read_text;
 
 namespace {
 
@@ -44,13 +41,6 @@ class ScriptedWindow final : public host::PickWindow {
 
 PickEvent click(double u, double v) { return {PickEvent::Kind::Click, {u, v}}; }
 PickEvent key(PickEvent::Kind k) { return {k, {}}; }
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 }  // namespace
 
@@ -100,8 +90,8 @@ TEST_CASE("pick_points accepts only when every point is placed; cancelling gives
 
 TEST_CASE("--pick: clicked points become the tracker's initial points and the vision task converges") {
   const std::string config = std::string(SOFTSERVO_SOURCE_DIR) + "/configs/sim_point_2dof_vision.toml";
-  host::Registry registry;
-  registry.add_directory(SOFTSERVO_PLUGIN_DIR);
+  const auto reg = softservo::testing::registry();
+  const host::Registry& registry = *reg;
 
   // Where the dots are in the first frame: what the tracker finds by itself.
   std::vector<cv::Point2d> dots;
@@ -161,8 +151,8 @@ TEST_CASE("--pick: clicked points become the tracker's initial points and the vi
 }
 
 TEST_CASE("--pick refuses a pipeline without a camera, and a tracker that takes no initial points") {
-  host::Registry registry;
-  registry.add_directory(SOFTSERVO_PLUGIN_DIR);
+  const auto reg = softservo::testing::registry();
+  const host::Registry& registry = *reg;
   ScriptedWindow window({});
   auto refusal = [&](const std::string& file) {
     const auto cfg = host::ConfigDocument::load(std::string(SOFTSERVO_SOURCE_DIR) + "/configs/" + file, {})
