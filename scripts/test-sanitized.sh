@@ -19,4 +19,6 @@ cmake --build "$build" -j "$jobs"
 # make every finding fatal.
 export ASAN_OPTIONS="${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:fast_unwind_on_malloc=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+# Leaks inside system GUI libraries (the --pick window test) are theirs.
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan.supp:print_suppressions=0}"
 ctest --test-dir "$build" --output-on-failure -j "$jobs" -LE long
