@@ -67,12 +67,11 @@ void RecordObserver::on_cycle(const View& v) {
 
 #include <opencv2/highgui.hpp>
 
-#include <cstdlib>
 
 namespace softservo::host {
 
 DisplayObserver::DisplayObserver(const PipelineConfig& cfg) : overlay_(cfg) {
-  if (!std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY"))
+  if (!has_graphical_session())
     throw Error("--display needs a graphical session (DISPLAY is not set); use --video FILE or --snapshot instead");
   cv::namedWindow("softservo", cv::WINDOW_AUTOSIZE);
 }

@@ -3,7 +3,21 @@
 #include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
 
+#include <cstdlib>
+
 namespace softservo::host {
+
+void frame_to_bgr(const cv::Mat& frame, cv::Mat& out) {
+  if (frame.channels() == 1) cv::cvtColor(frame, out, cv::COLOR_GRAY2BGR);
+  else frame.copyTo(out);
+}
+
+void put_caption(cv::Mat& img, const std::string& text, double scale) {
+  cv::putText(img, text, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
+  cv::putText(img, text, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+}
+
+bool has_graphical_session() { return std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY"); }
 
 Overlay::Overlay(const PipelineConfig& cfg) {
   for (const auto& f : cfg.features)
@@ -13,8 +27,7 @@ Overlay::Overlay(const PipelineConfig& cfg) {
 
 void Overlay::draw(const CycleObserver::View& v, cv::Mat& out) const {
   if (v.frame && !v.frame->image.empty()) {
-    if (v.frame->image.channels() == 1) cv::cvtColor(v.frame->image, out, cv::COLOR_GRAY2BGR);
-    else v.frame->image.copyTo(out);
+    frame_to_bgr(v.frame->image, out);
   } else {
     out.create(canvas_, CV_8UC3);
     out.setTo(cv::Scalar(255, 255, 255));
@@ -39,8 +52,7 @@ void Overlay::draw(const CycleObserver::View& v, cv::Mat& out) const {
   std::string err;
   for (Eigen::Index i = 0; i < v.error.size() && i < 6; ++i) err += fmt::format("{}{:.2f}", i ? " " : "", v.error(i));
   const std::string text = fmt::format("t = {:.2f} s   error = [{}]", v.t, err);
-  cv::putText(out, text, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
-  cv::putText(out, text, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  put_caption(out, text, 0.55);
 }
 
 }  // namespace softservo::host

@@ -9,7 +9,17 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include <string>
+
 namespace softservo::host {
+
+// Drawing pieces the overlay and the --pick window share.
+// The frame as BGR into `out` (grey frames converted).
+void frame_to_bgr(const cv::Mat& frame, cv::Mat& out);
+// One line of white text outlined in black at the top left, readable on any image.
+void put_caption(cv::Mat& img, const std::string& text, double scale);
+// True when a window can be opened (DISPLAY or WAYLAND_DISPLAY is set).
+bool has_graphical_session();
 
 class Overlay {
  public:

@@ -1,12 +1,13 @@
 #include "observe/point_picker.hpp"
 
+#include "observe/overlay.hpp"
+
 #include "softservo/error.hpp"
 
 #include <fmt/format.h>
 #include <opencv2/highgui.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include <cstdlib>
 
 namespace softservo::host {
 
@@ -26,8 +27,7 @@ std::string PointPicker::instruction() const {
 }
 
 void PointPicker::draw(const cv::Mat& frame, cv::Mat& out) const {
-  if (frame.channels() == 1) cv::cvtColor(frame, out, cv::COLOR_GRAY2BGR);
-  else frame.copyTo(out);
+  frame_to_bgr(frame, out);
   const cv::Scalar green(40, 180, 40);
   for (std::size_t i = 0; i < points_.size(); ++i) {
     cv::drawMarker(out, points_[i], green, cv::MARKER_CROSS, 14, 1, cv::LINE_AA);
@@ -35,9 +35,7 @@ void PointPicker::draw(const cv::Mat& frame, cv::Mat& out) const {
     cv::putText(out, std::to_string(i), points_[i] + cv::Point2d(9, -9), cv::FONT_HERSHEY_SIMPLEX, 0.5, green, 1,
                 cv::LINE_AA);
   }
-  const std::string text = instruction();
-  cv::putText(out, text, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
-  cv::putText(out, text, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  put_caption(out, instruction(), 0.5);
 }
 
 std::optional<std::vector<cv::Point2d>> pick_points(const cv::Mat& frame, int k, PickWindow& window) {
@@ -79,7 +77,7 @@ extern "C" void on_pick_mouse(int event, int x, int y, int, void* user) {
 }  // namespace
 
 HighGuiPickWindow::HighGuiPickWindow(std::string title) : title_(std::move(title)) {
-  if (!std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY"))
+  if (!has_graphical_session())
     throw Error("--pick needs a graphical session (DISPLAY is not set); give the tracker `initial = [[u, v], ...]` "
                 "or let it find the markers in the first frame");
   // GUI_NORMAL: no toolbar, and no context menu stealing the right click (Qt).

@@ -33,7 +33,6 @@ struct PickEvent {
 class PointPicker {
  public:
   explicit PointPicker(int k) : k_(k) {}
-  int wanted() const { return k_; }
   const std::vector<cv::Point2d>& points() const { return points_; }
   bool complete() const { return static_cast<int>(points_.size()) == k_; }
 
