@@ -67,7 +67,6 @@ void RecordObserver::on_cycle(const View& v) {
 
 #include <opencv2/highgui.hpp>
 
-
 namespace softservo::host {
 
 DisplayObserver::DisplayObserver(const PipelineConfig& cfg) : overlay_(cfg) {
