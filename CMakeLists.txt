@@ -12,6 +12,8 @@ endif()
 
 option(SOFTSERVO_BUILD_TESTS "Build the doctest suite" ON)
 option(SOFTSERVO_BUILD_BENCH "Build the benchmarks" ON)
+option(SOFTSERVO_BUILD_LONG_TESTS
+  "Build the long tests (label long): the paper's experiments and the whole-task sim/vision runs" ON)
 option(SOFTSERVO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 find_program(CCACHE_PROGRAM ccache)

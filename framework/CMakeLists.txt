@@ -5,7 +5,7 @@ list(FILTER framework_sources EXCLUDE REGEX ".*/cli/main\\.cpp$")
 add_library(softservo_framework STATIC ${framework_sources})
 target_include_directories(softservo_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(softservo_framework PUBLIC softservo::sdk
-  PRIVATE estimators_impl softservo_conformance tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11 Boost::headers
+  PRIVATE softservo_conformance tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11 Boost::headers
   ${CMAKE_DL_LIBS} Threads::Threads opencv_imgcodecs opencv_imgproc opencv_videoio opencv_highgui)
 target_compile_options(softservo_framework PRIVATE -Wall -Wextra)
 target_compile_definitions(softservo_framework PRIVATE

@@ -1,8 +1,18 @@
 #!/usr/bin/env bash
-# Builds the whole tree with AddressSanitizer + UndefinedBehaviorSanitizer
-# (SOFTSERVO_SANITIZE=ON) in its own build directory and runs the test suite
-# once. Any sanitizer report fails the run (UBSan does not recover; ASan
-# aborts on the first error). Tests labelled `long` are skipped.
+# Builds what handles untrusted input and memory — the SDK, the host, every
+# plugin, and the unit, method, sim, vision, fault, fuzz and conformance tests
+# — with AddressSanitizer + UndefinedBehaviorSanitizer (SOFTSERVO_SANITIZE=ON)
+# in its own build directory, and runs those tests once. Any sanitizer report
+# fails the run (UBSan does not recover; ASan aborts on the first error).
+#
+# Lean on purpose (CI runs it after the normal suite, on 2 cores):
+#   * the long runs of whole tasks — the paper's experiments and the whole-task
+#     sim/vision runs (label `long`) — are neither built nor run
+#     (SOFTSERVO_BUILD_LONG_TESTS=OFF); the normal build runs them;
+#   * no benchmarks (SOFTSERVO_BUILD_BENCH=OFF);
+#   * -O1 -g1: ASan's recommended optimisation, and line tables only (stack
+#     traces keep function, file and line) — far less to compile and link
+#     than -O2 -g.
 #
 #   scripts/test-sanitized.sh [BUILD_DIR]     (default: build-asan)
 #   JOBS=2 scripts/test-sanitized.sh          (parallel build/test jobs)
@@ -11,8 +21,9 @@ cd "$(dirname "$0")/.."
 build="${1:-build-asan}"
 jobs="${JOBS:-2}"
 
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSOFTSERVO_SANITIZE=ON \
-  -DSOFTSERVO_BUILD_BENCH=OFF >/dev/null
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+  -DSOFTSERVO_SANITIZE=ON -DSOFTSERVO_BUILD_BENCH=OFF -DSOFTSERVO_BUILD_LONG_TESTS=OFF >/dev/null
 cmake --build "$build" -j "$jobs"
 
 # The host dlopen()s plugins; keep their symbols for readable reports, and

@@ -1,11 +1,27 @@
 # doctest suites, registered with ctest. Each subfolder adds its executables
 # with softservo_add_test().
 #
-# softservo_add_test(NAME SOURCES src... [LIBRARIES lib...] [LABELS l...] [TIMEOUT s])
+# softservo_add_test(NAME SOURCES src... [LIBRARIES lib...] [LABELS l...] [TIMEOUT s] [LONG])
+#
+# LONG marks a run of a whole task (minutes under a sanitizer, not seconds):
+# it gets the label `long`, and is neither built nor registered when
+# SOFTSERVO_BUILD_LONG_TESTS is OFF (the sanitized run, scripts/test-sanitized.sh).
+
+# doctest's main() once, not once per test program (it is the slowest
+# translation unit of the suite).
+add_library(softservo_doctest_main STATIC doctest_main.cpp)
+target_link_libraries(softservo_doctest_main PUBLIC doctest::doctest)
+
 function(softservo_add_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBRARIES;LABELS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/doctest_main.cpp)
-  target_link_libraries(${name} PRIVATE doctest::doctest ${ARG_LIBRARIES})
+  cmake_parse_arguments(ARG "LONG" "TIMEOUT" "SOURCES;LIBRARIES;LABELS" ${ARGN})
+  if(ARG_LONG)
+    if(NOT SOFTSERVO_BUILD_LONG_TESTS)
+      return()
+    endif()
+    list(APPEND ARG_LABELS long)
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE softservo_doctest_main ${ARG_LIBRARIES})
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   target_compile_definitions(${name} PRIVATE
     SOFTSERVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -22,7 +38,11 @@ function(softservo_add_test name)
   endif()
 endfunction()
 
-foreach(area plugins unit methods sim vision integration realtime faults conformance experiments)
+set(areas plugins unit architecture methods sim vision integration realtime faults conformance)
+if(SOFTSERVO_BUILD_LONG_TESTS)
+  list(APPEND areas experiments)  # every test there is a long run
+endif()
+foreach(area IN LISTS areas)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -1,5 +1,5 @@
 // Declarations of the parameters of the passivity-based laws (their names,
-// defaults and meanings are a contract: DESIGN.md §4).
+// defaults and meanings are a contract: docs/architecture.md §4).
 #pragma once
 
 #include <softservo/params.hpp>

@@ -1,6 +1,7 @@
 # Jacobian estimators (the paper's Section III-A and Appendix): one class per
-# file in estimators_impl (linked directly by the tests and by the host's
-# `identify` command), exported by one plugin library.
+# file in estimators_impl (linked directly by the tests, never by the host:
+# `softservo identify` reaches least_squares through softservo::Identifiable),
+# exported by one plugin library.
 add_library(estimators_impl STATIC
   matrix_param.cpp
   broyden_update.cpp

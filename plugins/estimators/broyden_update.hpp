@@ -2,7 +2,7 @@
 //
 //   Â(t) = Â(t−δt) + Γ (δη − Â(t−δt) δx) δxᵀ / (δxᵀ δx),   δx ≠ 0
 //
-// with the two guards of DESIGN.md §8: no update when ‖δx‖ < min_step (the
+// with the two guards of docs/architecture.md §7: no update when ‖δx‖ < min_step (the
 // quotient is then dominated by noise), and the correction's Frobenius norm
 // bounded by max_correction · ‖Â‖_F (the "buckling" case: a small δx with a
 // large δη would otherwise throw Â far off in one step).

@@ -1,47 +1,41 @@
-// The estimator `softservo identify` puts in the pipeline in place of
-// least_squares: it keeps the loop in its exploration phase for the whole run,
-// commanding the testing deformations (IdentificationMotion), and records
-// every fresh (x, η) pair the loop observes. After the run, data() feeds
-// fit_least_squares(). Not exported as a plugin: it only makes sense inside
-// `identify`, which reuses the host's loop (clock, safety, world, tracking)
-// unchanged.
+// The testing-deformation run of `least_squares` under `softservo identify`
+// (identifiable.hpp): while it exists, the estimator keeps the loop in its
+// exploration phase for the whole run, commanding IdentificationMotion, and
+// records every fresh (x, η) pair the loop observes. After the run, data()
+// feeds fit_least_squares().
 //
-// Storage for duration/period + margin samples is allocated up front; a
-// longer run stops recording (samples() tells how many were kept).
+// Storage for duration/period + margin samples is allocated up front, so
+// recording never allocates in the loop; a longer run stops recording
+// (samples() tells how many were kept).
 #pragma once
 
 #include "estimators/identification_motion.hpp"
-#include "estimators/least_squares_estimator.hpp"
 #include "estimators/least_squares_fit.hpp"
 
 #include <softservo/estimator.hpp>
 
 namespace softservo::estimators {
 
-class IdentificationRecorder final : public Estimator {
+class IdentificationRecorder {
  public:
-  IdentificationRecorder(const IdentifySettings& settings, int m, double period);
+  // amplitude: m entries; the run lasts duration_s at the given period.
+  IdentificationRecorder(const Vector& amplitude, double frequency_hz, double duration_s, double period);
 
-  void reset(VectorCRef eta0, VectorCRef x0) override;
-  void update(const EstimatorInput& in) override;
-  const Matrix& jacobian() const override { return A_; }
-  bool exploring(VectorRef u) override;
+  // The start is the first sample (when finite); restarts the motion.
+  void start(VectorCRef eta0, VectorCRef x0);
+  // [loop] One cycle's observation; non-finite samples are skipped.
+  void record(const EstimatorInput& in);
+  // [loop] The testing-deformation velocity at the last recorded time.
+  void velocity(VectorRef u) const;
 
   int samples() const { return count_; }
   IdentificationData data() const;  // allocates: after the run
 
  private:
   IdentificationMotion motion_;
-  Matrix A_;      // never used for control (exploring() is always true); identity for the logs
   Matrix xs_, etas_;
   int count_ = 0;
   double t0_ = -1.0, t_ = 0.0;
 };
-
-// The parameters to build a pipeline for `identify` with: least_squares's
-// own, minus `file` (not written yet) and with zero inline `parameters`, so
-// the host can construct and check the pipeline before the recorder replaces
-// the estimator. Throws ConfigError on bad `degrees`.
-Params identification_build_params(const Params& least_squares_params);
 
 }  // namespace softservo::estimators

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 namespace softservo::estimators {
 
@@ -69,10 +70,17 @@ std::vector<ParamSpec> LeastSquaresEstimator::params() {
   };
 }
 
-LeastSquaresEstimator::LeastSquaresEstimator(const Context& ctx) {
+LeastSquaresEstimator::LeastSquaresEstimator(const Context& ctx)
+    : regressor_(read_regressor(ctx.params, ctx.task_dim)),
+      identify_(identify_settings(ctx.params, ctx.task_dim)),
+      period_(ctx.period) {
   const auto& p = ctx.params;
   const int m = ctx.task_dim;
-  regressor_ = read_regressor(p, m);
+  A_ = Matrix::Zero(m, m);
+  if (ctx.identifying) {  // b̂ is what the run will produce: `file` may not exist yet
+    b_ = Vector::Zero(regressor_.parameter_count());
+    return;
+  }
   const bool has_file = p.has("file"), has_inline = p.has("parameters");
   if (has_file == has_inline)
     throw ConfigError(has_file ? "parameters" : "file",
@@ -98,14 +106,44 @@ LeastSquaresEstimator::LeastSquaresEstimator(const Context& ctx) {
     b_ = file.parameters;
   }
   if (!b_.allFinite()) throw ConfigError("parameters", "parameters must be finite");
-  A_ = Matrix::Zero(m, m);
   regressor_.jacobian(Vector::Zero(m), b_, A_);
 }
 
-void LeastSquaresEstimator::reset(VectorCRef /*eta0*/, VectorCRef x0) { regressor_.jacobian(x0, b_, A_); }
+void LeastSquaresEstimator::reset(VectorCRef eta0, VectorCRef x0) {
+  if (recorder_) {
+    recorder_->start(eta0, x0);
+    A_.setIdentity();
+    return;
+  }
+  regressor_.jacobian(x0, b_, A_);
+}
 
 void LeastSquaresEstimator::update(const EstimatorInput& in) {
-  if (in.x.allFinite()) regressor_.jacobian(in.x, b_, A_);
+  if (recorder_) recorder_->record(in);
+  else if (in.x.allFinite()) regressor_.jacobian(in.x, b_, A_);
+}
+
+bool LeastSquaresEstimator::exploring(VectorRef u) {
+  if (!recorder_) return false;
+  recorder_->velocity(u);
+  return true;
+}
+
+double LeastSquaresEstimator::begin_identification() {
+  recorder_.emplace(identify_.amplitude, identify_.frequency_hz, identify_.duration_s, period_);
+  A_.setIdentity();
+  return identify_.duration_s;
+}
+
+std::string LeastSquaresEstimator::finish_identification(const std::string& path) {
+  if (!recorder_) throw Error("least_squares: finish_identification() without begin_identification()");
+  const FitResult fit = fit_least_squares(identify_.regressor, recorder_->data(), identify_.fit);
+  write_parameter_file(path, identify_.regressor, fit);
+  std::ostringstream line;
+  line << "identified " << fit.b.size() << " parameters from " << fit.samples << " samples ("
+       << (fit.regularised ? "W'W singular: Tikhonov-regularised" : "full rank") << ", condition " << fit.condition
+       << ", residual rms " << fit.residual_rms << ") -> " << path;
+  return line.str();
 }
 
 }  // namespace softservo::estimators

@@ -6,27 +6,34 @@
 //
 // b̂ comes from `file` (written by `softservo identify CONFIG --out FILE`,
 // relative paths resolved against the pipeline file's directory) or inline
-// from `parameters`. The identify_* keys and `regularisation` configure that
-// identification run: a Lissajous motion of amplitude identify_amplitude
-// around the start for identify_duration seconds (identification_motion.hpp),
-// then fit_least_squares() with Tikhonov when W⃗ᵀW⃗ is singular
-// (least_squares_fit.hpp).
+// from `parameters`. The identification is this component's own
+// (softservo::Identifiable): built with Context::identifying it needs neither,
+// and after begin_identification() it commands a Lissajous motion of
+// amplitude identify_amplitude around the start for identify_duration seconds
+// (identification_motion.hpp) while recording (identification_recorder.hpp);
+// finish_identification() runs fit_least_squares() with Tikhonov when W⃗ᵀW⃗
+// is singular (least_squares_fit.hpp, `regularisation`) and writes the
+// parameter file (parameter_file.hpp).
 //
 // No online learning: the model is as good as the dataset was rich
 // (the paper's LS curve in Fig. 8).
 #pragma once
 
+#include "estimators/identification_recorder.hpp"
 #include "estimators/least_squares_fit.hpp"
 #include "estimators/polynomial_regressor.hpp"
 
 #include <softservo/estimator.hpp>
+#include <softservo/identifiable.hpp>
 #include <softservo/params.hpp>
 
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace softservo::estimators {
 
-// What `softservo identify` needs from the [estimator] table.
+// The identification settings of the [estimator] table.
 struct IdentifySettings {
   PolynomialRegressor regressor;
   Vector amplitude;        // x units, m entries
@@ -38,7 +45,7 @@ struct IdentifySettings {
 // Throws ConfigError naming the key.
 IdentifySettings identify_settings(const Params& params, int m);
 
-class LeastSquaresEstimator final : public Estimator {
+class LeastSquaresEstimator final : public Estimator, public Identifiable {
  public:
   explicit LeastSquaresEstimator(const Context& ctx);
   static std::vector<ParamSpec> params();
@@ -46,13 +53,21 @@ class LeastSquaresEstimator final : public Estimator {
   void reset(VectorCRef eta0, VectorCRef x0) override;
   void update(const EstimatorInput& in) override;
   const Matrix& jacobian() const override { return A_; }
+  // True only during identification: the testing deformations.
+  bool exploring(VectorRef u) override;
+
+  double begin_identification() override;
+  std::string finish_identification(const std::string& path) override;
 
   const Vector& parameters() const { return b_; }
 
  private:
   PolynomialRegressor regressor_;
-  Vector b_;
-  Matrix A_;
+  IdentifySettings identify_;
+  double period_;
+  Vector b_;   // zero while identifying without a model yet
+  Matrix A_;   // identity while identifying: never used for control, only logged
+  std::optional<IdentificationRecorder> recorder_;  // engaged by begin_identification()
 };
 
 }  // namespace softservo::estimators

@@ -5,6 +5,7 @@
 #include "softservo/estimator.hpp"
 #include "softservo/fault_target.hpp"
 #include "softservo/feature.hpp"
+#include "softservo/identifiable.hpp"
 #include "softservo/robot.hpp"
 #include "softservo/tracker.hpp"
 #include "softservo/world.hpp"
@@ -22,6 +23,7 @@ Controller::~Controller() = default;
 Robot::~Robot() = default;
 World::~World() = default;
 FaultTarget::~FaultTarget() = default;
+Identifiable::~Identifiable() = default;
 
 double Robot::max_velocity() const { return std::numeric_limits<double>::infinity(); }
 

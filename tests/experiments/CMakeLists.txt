@@ -1,10 +1,11 @@
 # The paper's experiments (Section V) in simulation, one ctest entry per
 # pipeline in configs/paper (each runs `softservo run` once, in virtual time,
 # and checks its outputs), plus the comparisons across runs, which reuse the
-# runs' outputs through ctest fixtures. Label: experiments.
+# runs' outputs through ctest fixtures. Labels: experiments, long (built only
+# with SOFTSERVO_BUILD_LONG_TESTS).
 #   ctest -L experiments -j2
-add_executable(experiments_check experiments_check.cpp ${PROJECT_SOURCE_DIR}/tests/doctest_main.cpp)
-target_link_libraries(experiments_check PRIVATE doctest::doctest softservo_framework)
+add_executable(experiments_check experiments_check.cpp)
+target_link_libraries(experiments_check PRIVATE softservo_doctest_main softservo_framework)
 target_compile_options(experiments_check PRIVATE -Wall -Wextra)
 target_compile_definitions(experiments_check PRIVATE
   SOFTSERVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -18,7 +19,7 @@ function(experiment_test name)
   cmake_parse_arguments(ARG "" "" "SETUP;REQUIRES" ${ARGN})
   add_test(NAME experiments.${name} COMMAND experiments_check --test-case=${name} --no-breaks
            WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
-  set_tests_properties(experiments.${name} PROPERTIES LABELS experiments TIMEOUT 240)
+  set_tests_properties(experiments.${name} PROPERTIES LABELS "experiments;long" TIMEOUT 240)
   if(ARG_SETUP)
     set_tests_properties(experiments.${name} PROPERTIES FIXTURES_SETUP "${ARG_SETUP}")
   endif()

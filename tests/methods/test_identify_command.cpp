@@ -1,14 +1,18 @@
 // `softservo identify` end to end on the linear test world (s = s0 + B x, a
 // mock robot): the testing deformations run through the host's own loop, and
 // the fitted eq.-(5) parameters are the world's s0 and B; a pipeline whose
-// estimator is not least_squares is refused as a usage error.
+// estimator offers no identification (softservo::Identifiable) is refused as
+// a usage error naming it.
 #include "cli/commands.hpp"
 #include "estimators/parameter_file.hpp"
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <sstream>
 
 using namespace softservo;
 
@@ -76,13 +80,25 @@ TEST_CASE("identify fits the linear world's s0 and B through the host loop") {
   for (int k : {2, 3, 5, 8, 10, 11}) CHECK(std::fabs(b(k)) < 1e-9);  // no curvature in a linear world
 }
 
-TEST_CASE("identify refuses a pipeline whose estimator is not least_squares") {
+TEST_CASE("identify refuses a pipeline whose estimator cannot be identified, naming it") {
   std::string text = kPipeline;
   const std::string from = "plugin = \"least_squares\"\ndegrees = [[3, 2], [2, 3]]\nfile = \"b.toml\"\nidentify_amplitude = 10.0\nidentify_duration = 20.0";
   text.replace(text.find(from), from.size(), "plugin = \"broyden\"");
   const auto config = write_pipeline("broyden.toml", text);
+  const auto out = config.parent_path() / "x.toml";
+  std::filesystem::remove(out);
   host::CommonOptions common;
   common.plugin_paths = {SOFTSERVO_PLUGIN_DIR};
-  CHECK(host::identify_command(common, config.string(), {}, (config.parent_path() / "x.toml").string()) ==
-        host::kExitUsage);
+  std::ostringstream err;
+  auto* saved = std::cerr.rdbuf(err.rdbuf());
+  const int code = host::identify_command(common, config.string(), {}, out.string());
+  std::cerr.rdbuf(saved);
+  CHECK(code == host::kExitUsage);
+  const std::string message = err.str();
+  INFO(message);
+  CHECK(message.rfind("error: " + config.string() + ":", 0) == 0);  // one error line at the table
+  CHECK(message.find("\"broyden\"") != std::string::npos);
+  CHECK(message.find("softservo::Identifiable") != std::string::npos);
+  CHECK(std::count(message.begin(), message.end(), '\n') == 1);
+  CHECK_FALSE(std::filesystem::exists(out));
 }

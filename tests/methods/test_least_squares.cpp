@@ -1,6 +1,7 @@
 // least_squares (eqs. 5–8): recovers eq. (30)'s b exactly from noise-free
 // data, survives a singular regressor through Tikhonov, Â = ∂(W b̂)/∂x, and
-// the identify file round trip.
+// the identify file round trip, and the estimator's own identification
+// (softservo::Identifiable) on eq. (30).
 #include "estimators/identification_motion.hpp"
 #include "estimators/least_squares_estimator.hpp"
 #include "estimators/least_squares_fit.hpp"
@@ -12,6 +13,8 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <string>
+#include <algorithm>
 
 using namespace softservo;
 using namespace softservo::estimators;
@@ -154,6 +157,50 @@ TEST_CASE("least_squares estimator: Â = ∂(W b̂)/∂x at the current x, from 
                                                          {{"degrees", degrees}, {"parameters", Doubles{1, 2}}}, 2)),
                     ConfigError);
   }
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("least_squares identifies itself: built to be identified it needs no b̂, commands the testing motion, "
+          "records and writes a file it then loads") {
+  const Vector b = eq30_b();
+  const Rows degrees{{3, 2}, {2, 3}};
+  const auto dir = std::filesystem::temp_directory_path() / "softservo_methods_ls_identify";
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "identified.toml";
+  std::filesystem::remove(file);
+  auto ctx = method_context(LeastSquaresEstimator::params(),
+                            {{"degrees", degrees}, {"file", std::string("identified.toml")},
+                             {"identify_amplitude", Doubles{0.5}}, {"identify_duration", 20.0}}, 2);
+  ctx.base_dir = dir.string();
+  CHECK_THROWS_AS(LeastSquaresEstimator{ctx}, ConfigError);  // to run, the file must exist
+  ctx.identifying = true;
+  LeastSquaresEstimator est(ctx);
+  Identifiable& identifiable = est;
+  Vector u = Vector::Zero(2);
+  CHECK_FALSE(est.exploring(u));  // not before begin_identification()
+  CHECK(identifiable.begin_identification() == doctest::Approx(20.0));
+
+  // the loop: x integrates the commanded velocity, η = eq. (30) at x
+  const double dt = ctx.period;
+  Vector x = Vector::Zero(2), x_prev = x;
+  est.reset(eq30(b, x), x);
+  CHECK(est.jacobian().isIdentity());
+  double box = 0.0;
+  for (int k = 1; k <= 5000; ++k) {
+    REQUIRE(est.exploring(u));
+    x_prev = x;
+    x += dt * u;
+    box = std::max(box, x.cwiseAbs().maxCoeff());
+    est.update(EstimatorInput{k * dt, dt, eq30(b, x), x, eq30(b, x) - eq30(b, x_prev), x - x_prev});
+  }
+  CHECK(box > 0.4);    // the motion visits the box ...
+  CHECK(box < 0.501);  // ... and stays in it
+  const std::string line = identifiable.finish_identification(file.string());
+  CHECK(line.find("identified 12 parameters from 5001 samples (full rank") == 0);
+  ctx.identifying = false;
+  LeastSquaresEstimator loaded(ctx);
+  CHECK((loaded.parameters() - b).cwiseAbs().maxCoeff() < 1e-6 * b.cwiseAbs().maxCoeff());
+  CHECK_THROWS_AS(identifiable.finish_identification((dir / "no" / "such" / "dir.toml").string()), Error);
   std::filesystem::remove_all(dir);
 }
 

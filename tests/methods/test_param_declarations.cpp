@@ -69,7 +69,7 @@ TEST_CASE("every parameter has a doc, a valid default, and bounds or a set") {
   }
 }
 
-TEST_CASE("the contract names and defaults of DESIGN.md §4") {
+TEST_CASE("the contract names and defaults of docs/architecture.md §4") {
   const auto broyden = estimators::BroydenEstimator::params();
   REQUIRE(find(broyden, "gain"));
   CHECK(std::get<double>(*find(broyden, "gain")->default_value()) == 0.01);

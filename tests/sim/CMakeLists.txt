@@ -3,10 +3,12 @@ softservo_add_test(test_sim_mechanics SOURCES test_mechanics.cpp LIBRARIES sim_i
 softservo_add_test(test_sim_kinematics SOURCES test_kinematics.cpp LIBRARIES sim_impl LABELS sim)
 softservo_add_test(test_sim_camera SOURCES test_camera.cpp LIBRARIES sim_impl opencv_imgcodecs opencv_calib3d LABELS sim)
 softservo_add_test(test_sim_components SOURCES test_components.cpp LIBRARIES sim_impl LABELS sim)
-# The default task through the host program (needs build/bin/softservo and the plugins).
+# The default task through the host program (needs build/bin/softservo and
+# the plugins): four whole simulated runs, a long test.
 if(TARGET softservo)
   softservo_add_test(test_sim_task SOURCES test_sim_task.cpp
-    LIBRARIES sim_impl nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus LABELS sim integration TIMEOUT 900)
+    LIBRARIES sim_impl nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus LABELS sim integration TIMEOUT 900
+    LONG)
 endif()
 # Interposes malloc: not with the sanitizers, which own the allocator.
 if(NOT SOFTSERVO_SANITIZE)

@@ -1,4 +1,4 @@
-// The loader's two rules (DESIGN.md §3): the descriptor is checked before any
+// The loader's two rules (docs/architecture.md §3): the descriptor is checked before any
 // plugin code runs, and nothing a plugin does at load time takes the host down.
 #include "plugin/elf_descriptor.hpp"
 #include "plugin/registry.hpp"

@@ -39,10 +39,11 @@ softservo_add_test(vision_plugins
   LABELS vision)
 add_dependencies(vision_plugins softservo_trackers softservo_cameras)
 
-# The whole vision loop through the host, once the host and the sim exist.
+# The whole vision loop through the host, once the host and the sim exist: a
+# long test (a whole rendered-and-tracked task).
 if(TARGET softservo AND TARGET softservo_sim AND TARGET softservo_features AND TARGET softservo_estimators
-   AND TARGET softservo_controllers)
-  softservo_add_test(vision_loop SOURCES test_vision_loop.cpp LABELS vision integration TIMEOUT 600)
+   AND TARGET softservo_controllers AND SOFTSERVO_BUILD_LONG_TESTS)
+  softservo_add_test(vision_loop SOURCES test_vision_loop.cpp LABELS vision integration TIMEOUT 600 LONG)
   add_dependencies(vision_loop softservo softservo_sim softservo_features softservo_estimators
     softservo_controllers softservo_trackers softservo_cameras)
 endif()

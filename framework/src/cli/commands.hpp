@@ -1,4 +1,4 @@
-// The subcommands of `softservo` (DESIGN.md §5). Each returns the process
+// The subcommands of `softservo` (docs/architecture.md §5). Each returns the process
 // exit code: 0 success (run: converged), 1 ran but did not converge or
 // stopped on a fault, 2 bad usage / bad config / plugin load failure.
 #pragma once
@@ -40,8 +40,10 @@ int conformance_command(const CommonOptions& common, const std::string& target, 
 // Writes a ready-to-build plugin skeleton of `kind` into `dir` (new_plugin_command.cpp).
 int new_plugin_command(const std::string& kind, const std::string& name, const std::string& dir);
 int report_command(const std::vector<std::string>& runs, const std::string& out);
-// The testing deformations of the offline least-squares method, then the fit,
-// written to out_file (identify_command.cpp); exit 1 when the motion stopped early.
+// The offline identification of an [estimator] that implements
+// softservo::Identifiable: its testing deformations through the loop, then
+// its fit, written to out_file (identify_command.cpp). Exit 2 when the
+// estimator offers no identification, 1 when the motion stopped early.
 int identify_command(const CommonOptions& common, const std::string& config,
                      const std::vector<std::string>& overrides, const std::string& out_file);
 

@@ -1,30 +1,21 @@
-// `softservo identify CONFIG --out FILE`: the offline identification of the
-// least-squares method (the paper's Section III-A-1, eqs. 5–8).
+// `softservo identify CONFIG --out FILE`: the offline identification a
+// component offers through softservo::Identifiable (the least-squares method
+// of the paper's Section III-A-1, eqs. 5–8, is one).
 //
-// It runs the pipeline's own loop (same clock, safety layer, world, camera,
-// tracker and features as `run`), but with the [estimator] — which must be
-// `least_squares` — replaced by an IdentificationRecorder: the loop stays in
-// its exploration phase, commanding the testing deformations (a Lissajous
-// motion of identify_amplitude around the start, for identify_duration
-// seconds), while every fresh (x, η) pair is recorded. Then b̂ is fitted by
-// fit_least_squares() (SVD, Tikhonov when W⃗ᵀW⃗ is singular) and written to
-// FILE, which `least_squares` loads through its `file` key.
-//
-// The host declares it in commands.hpp, adds the subcommand in main.cpp and
-// links softservo_framework to estimators_impl; the guard below keeps a tree
-// without that link compiling (the file is then empty).
-#if __has_include("estimators/identification_recorder.hpp")
-
+// The host knows nothing of the method: it builds the pipeline as `run` does
+// but with the [estimator] told it is being identified (Context::identifying,
+// so the model file it will write need not exist), asks that estimator for
+// the interface, and runs its own loop (same clock, safety layer, world,
+// camera, tracker and features as `run`) for the duration the component asks
+// for, while the component commands its testing deformations and records.
+// A run that ends early (fault, safety stop) writes nothing and exits 1.
 #include "cli/commands.hpp"
 #include "cli/load.hpp"
-#include "estimators/identification_recorder.hpp"
-#include "estimators/least_squares_estimator.hpp"
-#include "estimators/least_squares_fit.hpp"
-#include "estimators/parameter_file.hpp"
 #include "run/loop.hpp"
 
+#include "softservo/identifiable.hpp"
+
 #include <iostream>
-#include <memory>
 
 namespace softservo::host {
 
@@ -32,27 +23,29 @@ int identify_command(const CommonOptions& common, const std::string& config,
                      const std::vector<std::string>& overrides, const std::string& out_file) {
   LoadedPipeline loaded;
   Pipeline pipeline;
-  estimators::IdentifySettings settings;
+  Identifiable* identifiable = nullptr;
   try {
     loaded = load_pipeline(common, config, overrides);
     auto& cfg = loaded.config;
-    if (cfg.estimator.plugin != "least_squares") {
-      std::cerr << "error: " << config << ": identify needs [estimator] plugin = \"least_squares\" (it reads "
-                << "degrees and identify_* from it), got \"" << cfg.estimator.plugin << "\"\n";
+    pipeline = Pipeline::build(cfg, *loaded.registry, BuildPurpose::Identify);
+    identifiable = dynamic_cast<Identifiable*>(pipeline.estimator.get());
+    if (!identifiable) {
+      std::cerr << "error: " << cfg.estimator.where.str() << ": [estimator] \"" << cfg.estimator.plugin
+                << "\" cannot be identified offline (it does not implement softservo::Identifiable); "
+                << "`identify` needs an estimator that does, such as least_squares\n";
       return kExitUsage;
     }
-    const Params declared = cfg.estimator.params;
-    // b̂ does not exist yet: build the pipeline with zero inline parameters
-    cfg.estimator.params = estimators::identification_build_params(declared);
-    pipeline = Pipeline::build(cfg, *loaded.registry);
-    settings = estimators::identify_settings(declared, pipeline.m);
-    pipeline.estimator = std::make_shared<estimators::IdentificationRecorder>(settings, pipeline.m, cfg.task.period);
-    cfg.task.duration = settings.duration_s;
+    const double duration = identifiable->begin_identification();
+    if (!(duration > 0.0)) {
+      std::cerr << "error: [estimator] \"" << cfg.estimator.plugin
+                << "\" asked for an identification run of " << duration << " s\n";
+      return kExitUsage;
+    }
+    cfg.task.duration = duration;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitUsage;
   }
-  auto* recorder = static_cast<estimators::IdentificationRecorder*>(pipeline.estimator.get());
 
   RunOptions ro;  // no run outputs: the product is FILE
   ro.quiet = true;
@@ -68,12 +61,7 @@ int identify_command(const CommonOptions& common, const std::string& config,
     return kExitNotConverged;
   }
   try {
-    const estimators::FitResult fit =
-        estimators::fit_least_squares(settings.regressor, recorder->data(), settings.fit);
-    estimators::write_parameter_file(out_file, settings.regressor, fit);
-    std::cout << "identified " << fit.b.size() << " parameters from " << fit.samples << " samples ("
-              << (fit.regularised ? "W'W singular: Tikhonov-regularised" : "full rank") << ", condition "
-              << fit.condition << ", residual rms " << fit.residual_rms << ") -> " << out_file << "\n";
+    std::cout << identifiable->finish_identification(out_file) << "\n";
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitNotConverged;
@@ -82,5 +70,3 @@ int identify_command(const CommonOptions& common, const std::string& config,
 }
 
 }  // namespace softservo::host
-
-#endif

@@ -62,9 +62,10 @@ int main(int argc, char** argv) {
 
   std::string identify_config, identify_out;
   std::vector<std::string> identify_overrides;
-  auto* identify_cmd = app.add_subcommand("identify", "identify the least-squares model of a pipeline's [estimator] "
-                                                      "from testing deformations (eqs. 5-8)");
-  identify_cmd->add_option("config", identify_config, "pipeline file with [estimator] plugin = \"least_squares\"")
+  auto* identify_cmd = app.add_subcommand("identify", "identify the model of a pipeline's [estimator] offline from "
+                                                      "testing deformations (e.g. least_squares, eqs. 5-8)");
+  identify_cmd->add_option("config", identify_config,
+                           "pipeline file whose [estimator] can be identified (e.g. plugin = \"least_squares\")")
       ->required();
   identify_cmd->add_option("--out", identify_out, "parameter file to write (the estimator's `file`)")->required();
   identify_cmd->add_option("--set", identify_overrides, "override KEY=VALUE (repeatable)");

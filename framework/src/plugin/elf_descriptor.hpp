@@ -1,5 +1,5 @@
 // Reads a plugin's ABI descriptor straight from the library file, without
-// loading it: DESIGN.md §3 rule 1 (no plugin code runs before the check).
+// loading it: docs/architecture.md §3, rule 1 (no plugin code runs before the check).
 #pragma once
 
 #include "softservo/version.hpp"

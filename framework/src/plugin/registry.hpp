@@ -1,5 +1,5 @@
 // The registry of every component the host can make, gathered from plugin
-// libraries found on the search path (DESIGN.md §3).
+// libraries found on the search path (docs/architecture.md §3).
 #pragma once
 
 #include "softservo/component.hpp"

@@ -1,6 +1,6 @@
-// The control loop of DESIGN.md §1, in virtual or wall-clock time, with the
+// The control cycle of docs/architecture.md §1, in virtual or wall-clock time, with the
 // stop rules (converged / timeout / fault / interrupted) and the run outputs
-// of §6 (config.toml, log.csv, summary.json).
+// of §6 there (config.toml, log.csv, summary.json).
 #pragma once
 
 #include "config/pipeline_config.hpp"

@@ -33,7 +33,7 @@ std::shared_ptr<T> make(const Registry& registry, const ComponentConfig& c, cons
 
 }  // namespace
 
-Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry) {
+Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry, BuildPurpose purpose) {
   Pipeline p;
   if (cfg.world) p.world = make<World>(registry, *cfg.world, context_for(cfg, *cfg.world, nullptr, 0));
   World* w = p.world.get();
@@ -72,7 +72,9 @@ Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry) {
                            std::to_string(p.m) + " coordinates (give 1 or " + std::to_string(p.m) + ")");
   p.tolerance = tol.size() == 1 ? Vector(Vector::Constant(p.m, tol[0])) : Vector(Eigen::Map<const Vector>(tol.data(), p.m));
 
-  p.estimator = make<Estimator>(registry, cfg.estimator, context_for(cfg, cfg.estimator, w, p.m), p.world);
+  Context estimator_ctx = context_for(cfg, cfg.estimator, w, p.m);
+  estimator_ctx.identifying = purpose == BuildPurpose::Identify;
+  p.estimator = make<Estimator>(registry, cfg.estimator, estimator_ctx, p.world);
   p.controller = make<Controller>(registry, cfg.controller, context_for(cfg, cfg.controller, w, p.m), p.world);
 
   int dofs = 0;

@@ -37,6 +37,10 @@ struct RobotSlot {
   int dof = 0;
 };
 
+// What a pipeline is built for: a run, or `softservo identify`, which builds
+// the [estimator] with Context::identifying (softservo/identifiable.hpp).
+enum class BuildPurpose { Run, Identify };
+
 struct Pipeline {
   int m = 0;                  // task dimension
   std::shared_ptr<World> world;
@@ -53,7 +57,8 @@ struct Pipeline {
   // feature blocks' dimensions sum to m, the robots' DOFs sum to m, every
   // target has its block's size, the tolerance has 1 or m entries. Errors
   // are LocatedError at the offending key, or PluginError.
-  static Pipeline build(const PipelineConfig& cfg, const Registry& registry);
+  static Pipeline build(const PipelineConfig& cfg, const Registry& registry,
+                        BuildPurpose purpose = BuildPurpose::Run);
 
   // After the tracker's init(): every feature's point index is < k.
   void check_points(const PipelineConfig& cfg, int k) const;

@@ -1,4 +1,4 @@
-// What a run ended with: the content of summary.json (DESIGN.md §6).
+// What a run ended with: the content of summary.json (docs/architecture.md §6).
 #pragma once
 
 #include "softservo/types.hpp"

@@ -1,4 +1,4 @@
-// The safety layer between the control law and the robots (DESIGN.md §1):
+// The safety layer between the control law and the robots (the guard stage, docs/architecture.md §1):
 // every signal is checked for finiteness, every command is limited before any
 // robot sees it, and a tripped guard is a fault that stops the run.
 //

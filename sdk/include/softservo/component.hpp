@@ -44,6 +44,9 @@ struct Context {
   int feature_points = 0;
   // Feature / estimator / controller: m, the task dimension.
   int task_dim = 0;
+  // [estimator] only: built for `softservo identify` (identifiable.hpp), so
+  // the parameters that identification produces may be missing.
+  bool identifying = false;
 };
 
 // Base of every component. Not copyable: components own resources.

@@ -1,5 +1,5 @@
 // softservo/linalg.hpp — numerics every control law needs: a robust inverse
-// of Â (never a raw inverse, DESIGN.md §8) and the saturation of eq. (29).
+// of Â (never a raw inverse: docs/architecture.md §7) and the saturation of eq. (29).
 #pragma once
 
 #include "softservo/params.hpp"

@@ -11,7 +11,8 @@
 //
 // The macro emits two things:
 //   * a plain-data descriptor in its own ELF section, read by the host from
-//     the file *before* the library is loaded (DESIGN.md §3, rule 1);
+//     the file *before* the library is loaded (rule 1 of the plugin rules,
+//     docs/architecture.md §3);
 //   * softservo_plugin_components(), which the host calls once after the
 //     checks pass, inside a try/catch (rule 2). The component list is built
 //     lazily inside it, so no code of the plugin runs at dlopen() time.

@@ -1,0 +1,53 @@
+# The host depends on the SDK alone: no framework source includes a plugin
+# header, and neither the host library nor the host program links, directly
+# or through another target, a library defined under plugins/. A plugin is
+# something the host loads, never something it is built from.
+#
+# The link closure is only known here, at configure time; it is written to a
+# file the test reads, so a new link shows up as soon as CMake re-runs.
+set(plugins_dir ${PROJECT_SOURCE_DIR}/plugins)
+
+# Every in-tree target T reaches (T included), as "name;source_dir" pairs.
+function(softservo_link_closure out)
+  set(todo ${ARGN})
+  set(seen "")
+  set(result "")
+  while(todo)
+    list(POP_FRONT todo item)
+    string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" item "${item}")
+    if(NOT TARGET "${item}" OR item IN_LIST seen)
+      continue()
+    endif()
+    list(APPEND seen "${item}")
+    get_target_property(aliased "${item}" ALIASED_TARGET)
+    if(aliased)
+      list(APPEND todo "${aliased}")
+      continue()
+    endif()
+    get_target_property(imported "${item}" IMPORTED)
+    if(imported)
+      continue()
+    endif()
+    get_target_property(dir "${item}" SOURCE_DIR)
+    list(APPEND result "${item}=${dir}")
+    foreach(property LINK_LIBRARIES INTERFACE_LINK_LIBRARIES)
+      get_target_property(libs "${item}" ${property})
+      if(libs)
+        list(APPEND todo ${libs})
+      endif()
+    endforeach()
+  endwhile()
+  set(${out} "${result}" PARENT_SCOPE)
+endfunction()
+
+softservo_link_closure(host_closure softservo_framework softservo)
+list(JOIN host_closure "\n" host_closure_text)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/host_link_closure.txt "${host_closure_text}\n")
+
+add_test(NAME host_depends_on_sdk_only
+  COMMAND ${CMAKE_COMMAND}
+          -DFRAMEWORK_DIR=${PROJECT_SOURCE_DIR}/framework
+          -DPLUGINS_DIR=${plugins_dir}
+          -DLINK_CLOSURE=${CMAKE_CURRENT_BINARY_DIR}/host_link_closure.txt
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/host_depends_on_sdk_only.cmake)
+set_tests_properties(host_depends_on_sdk_only PROPERTIES LABELS unit TIMEOUT 60)
