@@ -194,7 +194,7 @@ TEST_CASE("least_squares identifies itself: built to be identified it needs no b
     est.update(EstimatorInput{k * dt, dt, eq30(b, x), x, eq30(b, x) - eq30(b, x_prev), x - x_prev});
   }
   CHECK(box > 0.4);    // the motion visits the box ...
-  CHECK(box < 0.501);  // ... and stays in it
+  CHECK(box < 0.505);  // ... and stays in it (forward Euler drifts by up to a·ω·δt = 0.002)
   const std::string line = identifiable.finish_identification(file.string());
   CHECK(line.find("identified 12 parameters from 5001 samples (full rank") == 0);
   ctx.identifying = false;
