@@ -8,6 +8,8 @@
 
 using namespace softservo;
 using namespace softservo::testing;
+using softservo::host::FaultCause;
+using softservo::host::StopKind;
 
 namespace {
 
@@ -61,8 +63,8 @@ TEST_CASE("hidden marker for good: a fault stop once max_invalid_time has passed
   auto o = run_config(kLinear, "[[faults]]\ntype = \"hide_marker\"\nat = 0.5\ncycles = -1\n",
                       {"safety.max_invalid_time=0.3"}, "faults-hide-forever");
   CHECK_FALSE(o.result.converged);
-  CHECK(o.result.stop_reason.rfind("fault: points invalid", 0) == 0);
-  CHECK(o.result.stop_reason.find("(points 0)") != std::string::npos);
+  CHECK(o.result.stop.cause == FaultCause::PointsInvalid);
+  CHECK(o.result.stop.message.find("(points 0)") != std::string::npos);
   CHECK(o.result.time_s == doctest::Approx(0.5 + 0.3).epsilon(0.02));
   check_common(o);
 }
@@ -93,11 +95,12 @@ TEST_CASE("a NaN in any signal stops the run; no non-finite command reaches a ro
     auto o = run_config(kLinear, std::string("[[faults]]\ntype = \"nan\"\nat = 0.5\nsignal = \"") + signal + "\"\n", {},
                         std::string("faults-nan-") + signal);
     CHECK_FALSE(o.result.converged);
-    CHECK(o.result.stop_reason.rfind(std::string("fault: non-finite ") + signal + ",", 0) == 0);
+    CHECK(o.result.stop.cause == FaultCause::NonFinite);
+    CHECK(o.result.stop.message.rfind(std::string("non-finite ") + signal + ",", 0) == 0);
     CHECK(o.result.time_s == doctest::Approx(0.5));
     check_common(o);
     nlohmann::json summary = nlohmann::json::parse(std::ifstream(o.dir + "/summary.json"));
-    CHECK(summary["stop_reason"] == o.result.stop_reason);
+    CHECK(summary["stop_reason"] == o.result.stop.text());
   }
 }
 
@@ -134,7 +137,8 @@ TEST_CASE("acceleration limit: the command ramps, |Δu| <= a·δt over the whole
 TEST_CASE("task-space box: a command that would leave it stops the run before it is sent") {
   auto o = run_config(kLinear, "", {"safety.box_min=-1.0", "safety.box_max=1.0"}, "safety-box");
   CHECK_FALSE(o.result.converged);
-  CHECK(o.result.stop_reason.rfind("fault: task-space box, x", 0) == 0);
+  CHECK(o.result.stop.cause == FaultCause::Box);
+  CHECK(o.result.stop.message.rfind("task-space box, x", 0) == 0);
   check_common(o);
   const Log log = read_log(o.dir);
   for (const char* c : {"x0", "x1"})

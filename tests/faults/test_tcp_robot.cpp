@@ -19,6 +19,8 @@
 
 using namespace softservo;
 using namespace softservo::testing;
+using softservo::host::FaultCause;
+using softservo::host::StopKind;
 namespace rp = softservo::robot_protocol;
 
 extern char** environ;
@@ -197,13 +199,13 @@ TEST_CASE("robot server killed mid-run: the run stops within 2 periods with a cl
                       host::Clock::Wall);
   CHECK_FALSE(o.result.converged);
   // EOF or a reset, depending on whether the server had unread input when it died.
-  const bool closed = o.result.stop_reason.rfind("fault: robots[0] refused the command: link down: the server closed the connection", 0) == 0;
-  const bool reset = o.result.stop_reason.rfind("fault: robots[0] refused the command: link down: the server reset the connection", 0) == 0;
+  const bool closed = o.result.stop.cause == FaultCause::RobotRefused && o.result.stop.message.rfind("robots[0] refused the command: link down: the server closed the connection", 0) == 0;
+  const bool reset = o.result.stop.cause == FaultCause::RobotRefused && o.result.stop.message.rfind("robots[0] refused the command: link down: the server reset the connection", 0) == 0;
   CHECK((closed || reset));
   const double dt = o.cfg.task.period;
   CHECK(o.result.time_s >= 0.3 - 1e-9);
   CHECK(o.result.time_s <= 0.3 + 2 * dt + 1e-9);
-  MESSAGE("stop " << (o.result.time_s - 0.3) / dt << " periods after the kill; reason: " << o.result.stop_reason);
+  MESSAGE("stop " << (o.result.time_s - 0.3) / dt << " periods after the kill; reason: " << o.result.stop.text());
   const LogCheck c = check_log(o, 2);
   CHECK(c.complete);
   CHECK(c.all_finite_u);

@@ -12,6 +12,8 @@
 
 using namespace softservo;
 using namespace softservo::testing;
+using softservo::host::FaultCause;
+using softservo::host::StopKind;
 
 // The linear task with a larger saturation r and a smaller damping C (p
 // settles at r/C): it converges in about 4 s instead of 13.5 s.
@@ -82,7 +84,7 @@ TEST_CASE("real-time requests that are not permitted are warnings, never failure
   // the run must go on regardless.
   auto o = run_config("configs/linear_point_2dof.toml", "[realtime]\npriority = 10\ncpu = 1023\nlock_memory = false\n",
                       {"task.duration=0.5"}, "realtime-refused", host::Clock::Wall);
-  CHECK(o.result.stop_reason == "timeout");
+  CHECK(o.result.stop.is(StopKind::Timeout));
   CHECK(o.result.cycles == 126);
 }
 

@@ -50,7 +50,7 @@ TEST_CASE("the default linear task converges and writes the run outputs") {
   std::filesystem::remove_all(dir);
   auto r = run_linear({}, dir);
   CHECK(r.result.converged);
-  CHECK(r.result.stop_reason == "converged");
+  CHECK(r.result.stop.is(StopKind::Converged));
   CHECK(r.result.final_error.cwiseAbs().maxCoeff() < 1.0);
 
   std::ifstream log(dir + "/log.csv");
@@ -91,7 +91,7 @@ TEST_CASE("virtual time is deterministic") {
 TEST_CASE("an unreachable duration ends in timeout, exit state not converged") {
   auto r = run_linear({"task.duration=1.0"});
   CHECK_FALSE(r.result.converged);
-  CHECK(r.result.stop_reason == "timeout");
+  CHECK(r.result.stop.is(StopKind::Timeout));
   CHECK(r.result.time_s == doctest::Approx(1.0));
 }
 

@@ -63,8 +63,8 @@ int identify_command(const CommonOptions& common, const std::string& config,
     std::cerr << "error: " << e.what() << "\n";
     return kExitUsage;
   }
-  if (result.stop_reason != "timeout") {  // the testing motion ends by running its full duration
-    std::cerr << "error: testing deformations stopped early: " << result.stop_reason << "\n";
+  if (!result.stop.is(StopKind::Timeout)) {  // the testing motion ends by running its full duration
+    std::cerr << "error: testing deformations stopped early: " << result.stop.text() << "\n";
     return kExitNotConverged;
   }
   try {

@@ -129,4 +129,16 @@ void FaultInjector::apply_to_jacobian(MatrixRef A) const {
   if (nan_now_ && std::strcmp(nan_now_, "A") == 0 && A.size() > 0) A(0, 0) = std::nan("");
 }
 
+void FaultInjector::at(Probe probe, CycleSignals& sig) const {
+  switch (probe) {
+    case Probe::Measured:
+      apply("x", sig.x);
+      if (sig.fresh) apply_to_points(sig.s);
+      return;
+    case Probe::Featured: apply("eta", sig.eta); return;
+    case Probe::Estimated: apply_to_jacobian(sig.A); return;
+    case Probe::Controlled: apply("u", sig.out.u); return;
+  }
+}
+
 }  // namespace softservo::host

@@ -16,6 +16,7 @@
 #pragma once
 
 #include "config/pipeline_config.hpp"
+#include "run/cycle_signals.hpp"
 #include "run/pipeline.hpp"
 #include "softservo/fault_target.hpp"
 
@@ -24,6 +25,14 @@
 #include <vector>
 
 namespace softservo::host {
+
+// The named points of the cycle where faults are written into its signals.
+enum class Probe {
+  Measured,    // after the measure stage: x, and s when it is fresh
+  Featured,    // after the features: η
+  Estimated,   // after the estimator: Â
+  Controlled,  // after the control law: u
+};
 
 class FaultInjector {
  public:
@@ -39,16 +48,19 @@ class FaultInjector {
 
   // [loop] This cycle gets no new measurement.
   bool frame_dropped() const { return drop_now_; }
-  // [loop] After the tracker: hides points, rolls the image, NaN into s.
-  void apply_to_points(PointSet& s) const;
-  // [loop] NaN into a vector signal ("x", "eta", "u") or Â, when armed this cycle.
-  void apply(const char* signal, VectorRef v) const;
-  void apply_to_jacobian(MatrixRef A) const;
+  // [loop] Writes what is armed this cycle into the signals of `probe`.
+  void at(Probe probe, CycleSignals& sig) const;
 
   // What happened so far, for the log line at the end.
   int fired() const { return fired_; }
 
  private:
+  // After the tracker: hides points, rolls the image, NaN into s.
+  void apply_to_points(PointSet& s) const;
+  // NaN into a vector signal ("x", "eta", "u") or Â, when armed this cycle.
+  void apply(const char* signal, VectorRef v) const;
+  void apply_to_jacobian(MatrixRef A) const;
+
   struct Active {
     FaultSpec spec;
     FaultTarget* target = nullptr;  // component that makes it, or nullptr (the host)

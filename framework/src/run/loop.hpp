@@ -1,6 +1,7 @@
-// The control loop of DESIGN.md §1, in virtual or wall-clock time, with the
-// stop rules (converged / timeout / fault / interrupted) and the run outputs
-// of §6 (config.toml, log.csv, summary.json).
+// The control loop, in virtual or wall-clock time: set-up, then one
+// ControlCycle (run/control_cycle.hpp) per period until a stop (converged /
+// timeout / fault / interrupted), then the robots brought to rest and the run
+// outputs completed (config.toml, log.csv, summary.json; docs/user-guide.md).
 #pragma once
 
 #include "config/pipeline_config.hpp"
@@ -40,7 +41,7 @@ class CycleObserver {
 struct RunOptions {
   std::string out_dir;              // empty: no files
   Clock clock = Clock::Virtual;
-  // Set (e.g. by a signal handler) to stop with stop_reason = "interrupted".
+  // Set (e.g. by a signal handler) to stop with StopKind::Interrupted.
   const std::atomic<bool>* interrupt = nullptr;
   bool quiet = false;
   std::vector<CycleObserver*> observers;  // not owned

@@ -22,7 +22,7 @@ void write_summary(const std::string& path, const RunResult& r) {
   nlohmann::json j;
   j["task"] = r.task;
   j["converged"] = r.converged;
-  j["stop_reason"] = r.stop_reason;
+  j["stop_reason"] = r.stop.text();
   j["time_s"] = number(r.time_s);
   j["converge_time_s"] = r.converge_time_s ? number(*r.converge_time_s) : nlohmann::json(nullptr);
   j["final_error"] = nlohmann::json::array();
@@ -48,7 +48,7 @@ std::string describe(const RunResult& r) {
   for (Eigen::Index i = 0; i < r.final_error.size(); ++i) err += fmt::format("{}{:.3g}", i ? ", " : "", r.final_error(i));
   err += "]";
   return fmt::format("{}: {} after {:.3f} s ({} cycles, {:.2f} s wall, {:.0f}x real time); final error {} (norm {:.3g}){}",
-                     r.task, r.stop_reason, r.time_s, r.cycles, r.wall_time_s,
+                     r.task, r.stop.text(), r.time_s, r.cycles, r.wall_time_s,
                      r.wall_time_s > 0 ? r.time_s / r.wall_time_s : 0.0, err, r.final_error_norm,
                      r.converge_time_s ? fmt::format("; reached tolerance at {:.3f} s", *r.converge_time_s) : "");
 }

@@ -1,6 +1,7 @@
-// What a run ended with: the content of summary.json (DESIGN.md §6).
+// What a run ended with: the content of summary.json (docs/architecture.md, run outputs).
 #pragma once
 
+#include "run/stop.hpp"
 #include "softservo/types.hpp"
 
 #include <optional>
@@ -14,9 +15,8 @@ struct TimingStats {
 
 struct RunResult {
   std::string task;
-  bool converged = false;
-  // "converged" | "timeout" | "fault: <which>, <values>" | "interrupted"
-  std::string stop_reason;
+  bool converged = false;                   // stop.kind == StopKind::Converged
+  Stop stop;                                // why it ended; summary.json's stop_reason is stop.text()
   double time_s = 0.0;                      // loop time at the stop
   std::optional<double> converge_time_s;    // when Δη entered the tolerance band for good
   Vector final_error;                       // Δη at the stop

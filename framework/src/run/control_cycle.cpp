@@ -1,0 +1,200 @@
+#include "run/control_cycle.hpp"
+
+#include "softservo/error.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace softservo::host {
+
+ControlCycle::ControlCycle(Pipeline& p, const PipelineConfig& cfg, CycleSignals& sig, MeasurementSource& source,
+                           const std::atomic<bool>* interrupt)
+    : p_(p), cfg_(cfg), sig_(sig), source_(source), interrupt_(interrupt), dt_(cfg.task.period),
+      u_explore_(Vector::Zero(p.m)), zero_(Vector::Zero(p.m)) {
+  const int k = sig.s.size();
+  safety_.configure(cfg.safety, p.m, p.robots, dt_);
+  faults_.configure(cfg.faults, p, k);
+  if (cfg.filter.enabled) {
+    point_filter_.emplace(dt_, cfg.filter.cutoff_hz);
+    point_filter_->reset(k);
+  }
+}
+
+void ControlCycle::prepare() {
+  if (!eval_features()) throw Error("a point a feature uses is not valid in the first frame");
+  if (!sig_.eta.allFinite()) throw Error("a feature returned a non-finite value on the first frame");
+  p_.estimator->reset(sig_.eta, sig_.x);
+  p_.controller->reset(p_.m);
+  sig_.err = sig_.eta - p_.target;
+  eta_prev_ = sig_.eta;
+  x_meas_prev_ = sig_.x_meas;
+}
+
+void ControlCycle::fault(FaultCause cause, std::string message) {
+  if (running()) sig_.stop = Stop::fault(cause, std::move(message));
+}
+
+void ControlCycle::run_stages(long n) {
+  begin(n);
+  measure();
+  features();
+  estimate();
+  control();
+  guard();
+  judge();
+  command();
+}
+
+// Clock and fault schedule: what goes wrong on purpose this cycle is armed.
+void ControlCycle::begin(long n) {
+  sig_.n = n;
+  sig_.t = static_cast<double>(n) * dt_;
+  sig_.phase = Phase::Control;
+  sig_.limited = false;
+  sig_.out.u.setZero();
+  sig_.fresh = n == 0;  // the first measurement is the set-up's
+  std::string why;
+  if (!faults_.begin_cycle(sig_.t, why)) fault(FaultCause::Injection, why);
+}
+
+// x from the robots, then the newest points; both checked before anything
+// uses them.
+void ControlCycle::measure() {
+  if (!running()) return;
+  if (sig_.n > 0) {
+    for (auto& rb : p_.robots) rb.robot->read(sig_.x.segment(rb.offset, rb.dof));
+    const Measured got =
+        source_.measure(sig_.t, sig_.x, faults_.frame_dropped(), MeasurementView{sig_.s, sig_.x_meas, sig_.t_meas});
+    if (got == Measured::Failed) return fault(FaultCause::Camera, "camera stream ended or failed");
+    sig_.fresh = got == Measured::New;
+  }
+  faults_.at(Probe::Measured, sig_);
+  if (sig_.fresh && point_filter_) point_filter_->apply(sig_.s);
+  Status st;
+  if (!(st = safety_.check_finite("x", sig_.x))) return fault(FaultCause::NonFinite, st.message());
+  if (!(st = safety_.check_position(sig_.x))) return fault(FaultCause::Box, st.message());
+  if (!(st = safety_.check_points(sig_.s))) return fault(FaultCause::NonFinite, st.message());
+}
+
+// η from the points each feature uses; false when one of them is invalid.
+bool ControlCycle::eval_features() {
+  for (auto& f : p_.features) {
+    for (std::size_t j = 0; j < f.points.size(); ++j) {
+      const int idx = f.points[j];
+      if (!sig_.s.valid[static_cast<std::size_t>(idx)]) return false;
+      f.s_local.segment<2>(2 * static_cast<long>(j)) = sig_.s.uv.segment<2>(2 * idx);
+    }
+    f.feature->eval(f.s_local, sig_.eta.segment(f.offset, f.dim), f.jac);
+  }
+  return true;
+}
+
+void ControlCycle::features() {
+  if (!running()) return;
+  sig_.valid = eval_features();
+  if (!sig_.valid) {
+    sig_.invalid_time += dt_;
+    return;
+  }
+  faults_.at(Probe::Featured, sig_);
+  if (Status st = safety_.check_finite("eta", sig_.eta); !st) return fault(FaultCause::NonFinite, st.message());
+  sig_.err = sig_.eta - p_.target;
+  sig_.invalid_time = 0.0;
+}
+
+// δη and δx between the last two fresh, valid measurements update Â.
+void ControlCycle::estimate() {
+  if (!running()) return;
+  if (sig_.valid && sig_.fresh && sig_.n > 0) {
+    sig_.deta = sig_.eta - eta_prev_;
+    sig_.dx = sig_.x_meas - x_meas_prev_;
+    const double span = std::max(sig_.t_meas - t_meas_prev_, dt_);
+    sig_.etadot = sig_.deta / span;
+    sig_.xdot = sig_.dx / span;
+    p_.estimator->update(EstimatorInput{sig_.t, span, sig_.eta, sig_.x_meas, sig_.deta, sig_.dx});
+    eta_prev_ = sig_.eta;
+    x_meas_prev_ = sig_.x_meas;
+    t_meas_prev_ = sig_.t_meas;
+  } else if (sig_.n > 0) {
+    sig_.deta.setZero();
+    sig_.dx.setZero();
+  }
+  sig_.A = p_.estimator->jacobian();
+  faults_.at(Probe::Estimated, sig_);
+  sig_.z.noalias() = sig_.A * sig_.xdot;
+  const Status st = safety_.check_jacobian(sig_.A);
+  sig_.condition = safety_.last_condition();
+  if (!st) fault(sig_.A.allFinite() ? FaultCause::Jacobian : FaultCause::NonFinite, st.message());
+}
+
+// u: hold while points are invalid, the estimator's exploration while it
+// initialises, else the control law.
+void ControlCycle::control() {
+  if (!running()) return;
+  if (!sig_.valid) {
+    sig_.phase = Phase::Hold;
+    if (sig_.invalid_time > cfg_.safety.max_invalid_time) {
+      std::string lost;
+      for (int i = 0; i < sig_.s.size(); ++i)
+        if (!sig_.s.valid[static_cast<std::size_t>(i)]) lost += (lost.empty() ? "" : " ") + std::to_string(i);
+      fault(FaultCause::PointsInvalid, fmt::format("points invalid, {:.3f} s > max_invalid_time {:.3f} s (points {})",
+                                                   sig_.invalid_time, cfg_.safety.max_invalid_time, lost));
+    }
+  } else if (p_.estimator->exploring(u_explore_)) {
+    sig_.phase = Phase::Explore;
+    sig_.out.u = u_explore_;
+    init_time_ = sig_.t + dt_;
+  } else {
+    p_.controller->update(ControlInput{sig_.t, dt_, sig_.err, sig_.eta, sig_.x, sig_.A}, sig_.out);
+  }
+}
+
+// The safety layer: limits u, or stops the run.
+void ControlCycle::guard() {
+  if (!running()) return;
+  faults_.at(Probe::Controlled, sig_);
+  Status st;
+  if (!(st = safety_.check_finite("u", sig_.out.u))) return fault(FaultCause::NonFinite, st.message());
+  if (!(st = safety_.limit_command(sig_.out.u, sig_.x, sig_.limited))) fault(FaultCause::Box, st.message());
+}
+
+// Converged, out of time, or interrupted.
+void ControlCycle::judge() {
+  if (!running()) return;
+  if (sig_.phase == Phase::Control) {
+    if ((sig_.err.array().abs() < p_.tolerance.array()).all()) {
+      if (!entered_) entered_ = sig_.t;
+      settled_ += dt_;
+      if (settled_ >= cfg_.task.settle - 1e-12) sig_.stop.kind = StopKind::Converged;
+    } else {
+      settled_ = 0.0;
+      entered_.reset();
+    }
+  }
+  if (running() && sig_.t + 1e-12 >= cfg_.task.duration) sig_.stop.kind = StopKind::Timeout;
+  if (running() && interrupt_ && interrupt_->load()) sig_.stop.kind = StopKind::Interrupted;
+}
+
+// Only a command that passed every guard reaches a robot.
+void ControlCycle::command() {
+  if (running()) {
+    for (auto& rb : p_.robots) {
+      const Status st = rb.robot->command(sig_.out.u.segment(rb.offset, rb.dof), dt_);
+      if (!st) {
+        fault(FaultCause::RobotRefused, rb.table + " refused the command: " + st.message());
+        break;
+      }
+    }
+  }
+  sig_.u_sent = running() ? sig_.out.u : zero_;
+  safety_.sent(sig_.u_sent);
+}
+
+void ControlCycle::advance() {
+  if (!p_.world) return;
+  if (const Status st = p_.world->advance(sig_.t, dt_); !st) fault(FaultCause::World, "world: " + st.message());
+}
+
+}  // namespace softservo::host

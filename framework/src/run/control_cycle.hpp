@@ -1,0 +1,87 @@
+// One control cycle as the user guide's table (docs/user-guide.md §1):
+//
+//   measure → features → estimate → control → guard → judge → command → record → advance
+//
+// Each stage is a member function that reads and writes the cycle's signals
+// (run/cycle_signals.hpp). A stage that trips a guard or meets a failure
+// sets `signals.stop`; the stages after it see the stop and do nothing, so
+// no command leaves the host on a cycle that stopped, while `record` still
+// logs the cycle. Faults are injected at the named probe points between the
+// stages (run/fault_injector.hpp).
+//
+// Everything a stage needs is allocated in the constructor: no stage
+// allocates or throws on the normal path (messages are formatted only when a
+// fault stops the run).
+#pragma once
+
+#include "config/pipeline_config.hpp"
+#include "run/cycle_signals.hpp"
+#include "run/fault_injector.hpp"
+#include "run/measurement_source.hpp"
+#include "run/pipeline.hpp"
+#include "run/point_filter.hpp"
+#include "run/safety.hpp"
+
+#include <atomic>
+#include <optional>
+
+namespace softservo::host {
+
+class ControlCycle {
+ public:
+  // Configures the safety layer, the fault schedule and the point filter.
+  // `sig` holds the set-up's first measurement (x, s). Throws Error when a
+  // fault cannot be made in this pipeline.
+  ControlCycle(Pipeline& p, const PipelineConfig& cfg, CycleSignals& sig, MeasurementSource& source,
+               const std::atomic<bool>* interrupt);
+
+  // Set-up, before the first cycle: η and Δη of the first measurement, then
+  // the estimator and the controller reset with it. Throws Error when a
+  // used point is invalid or η is not finite (nothing commanded yet).
+  void prepare();
+
+  // [loop] Cycle n at loop time t = n·δt: the stages in order, up to and
+  // including the command. Returns with sig.stop set when the run ends.
+  void run_stages(long n);
+  // [loop] Moves the simulated world (if any) on by one period.
+  void advance();
+
+  // The faults armed so far, the time the initialisation phase ended and
+  // the time Δη entered the tolerance band for good.
+  const FaultInjector& faults() const { return faults_; }
+  double init_time() const { return init_time_; }
+  std::optional<double> converge_time() const { return entered_; }
+
+ private:
+  void begin(long n);
+  void measure();
+  void features();
+  void estimate();
+  void control();
+  void guard();
+  void judge();
+  void command();
+
+  bool eval_features();
+  void fault(FaultCause cause, std::string message);
+  bool running() const { return !sig_.stop.stopped(); }
+
+  Pipeline& p_;
+  const PipelineConfig& cfg_;
+  CycleSignals& sig_;
+  MeasurementSource& source_;
+  const std::atomic<bool>* interrupt_;
+  const double dt_;
+  SafetyLayer safety_;
+  FaultInjector faults_;
+  std::optional<run::PointFilter> point_filter_;
+
+  // The last pair the estimator saw: δη and δx always span the same two instants.
+  Vector eta_prev_, x_meas_prev_;
+  double t_meas_prev_ = 0.0;
+  Vector u_explore_, zero_;
+  double settled_ = 0.0, init_time_ = 0.0;
+  std::optional<double> entered_;
+};
+
+}  // namespace softservo::host

@@ -1,0 +1,49 @@
+// Why a run ended: a kind (what the caller branches on) plus, for a fault,
+// its cause and a human-readable message. summary.json's `stop_reason` text
+// ("converged", "timeout", "interrupted", "fault: <message>") is generated
+// from it; no code compares that text.
+#pragma once
+
+#include <string>
+
+namespace softservo::host {
+
+enum class StopKind {
+  None,         // still running
+  Converged,    // every |Δη_i| stayed within tolerance for `settle` s
+  Timeout,      // `duration` of loop time passed
+  Interrupted,  // SIGINT / SIGTERM (RunOptions::interrupt)
+  Fault,        // a guard tripped or a component failed: robots stopped
+};
+
+// Which guard or component a fault stop came from.
+enum class FaultCause {
+  None,
+  Injection,      // a [[faults]] entry could not be made by its component
+  Camera,         // the camera stream ended or failed
+  NonFinite,      // NaN or Inf in x, s, η, Â or u
+  Box,            // x or x + u·δt outside the task-space box
+  PointsInvalid,  // used points invalid for longer than max_invalid_time
+  Jacobian,       // Â ill-conditioned beyond max_condition
+  RobotRefused,   // a robot refused a command
+  World,          // the simulated world could not advance
+};
+
+struct Stop {
+  StopKind kind = StopKind::None;
+  FaultCause cause = FaultCause::None;
+  std::string message;  // faults: "<guard>, <values>"; empty otherwise
+  std::string note;     // appended after the reason, e.g. a robot that did not confirm stop()
+
+  static Stop fault(FaultCause cause, std::string message) {
+    return Stop{StopKind::Fault, cause, std::move(message), {}};
+  }
+  bool stopped() const { return kind != StopKind::None; }
+  bool is(StopKind k) const { return kind == k; }
+  // The stop_reason of summary.json and the result line.
+  std::string text() const;
+};
+
+const char* to_string(StopKind k);
+
+}  // namespace softservo::host
