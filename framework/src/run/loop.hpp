@@ -1,6 +1,8 @@
-// The control cycle of docs/architecture.md §1, in virtual or wall-clock time, with the
-// stop rules (converged / timeout / fault / interrupted) and the run outputs
-// of §6 there (config.toml, log.csv, summary.json).
+// The control loop, in virtual or wall-clock time: set-up, then one
+// ControlCycle (run/control_cycle.hpp) per period until a stop (converged /
+// timeout / fault / interrupted), then the robots brought to rest and the run
+// outputs completed (config.toml, log.csv, summary.json). The stages are
+// docs/architecture.md §1, the outputs §6 there.
 #pragma once
 
 #include "config/pipeline_config.hpp"
@@ -40,7 +42,7 @@ class CycleObserver {
 struct RunOptions {
   std::string out_dir;              // empty: no files
   Clock clock = Clock::Virtual;
-  // Set (e.g. by a signal handler) to stop with stop_reason = "interrupted".
+  // Set (e.g. by a signal handler) to stop with StopKind::Interrupted.
   const std::atomic<bool>* interrupt = nullptr;
   bool quiet = false;
   std::vector<CycleObserver*> observers;  // not owned
