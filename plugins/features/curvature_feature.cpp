@@ -12,7 +12,7 @@ std::vector<ParamSpec> CurvatureFeature::params() {
           .doc("false: ξ = sin of the angle at s2 in [0, 1] as eqs. (26)-(27); true: signed "
                "ς/(‖s1−s2‖‖s2−s3‖) in [-1, 1], smooth through flatness and telling the bending side"),
       ParamSpec::number("collinear_tolerance").def(1e-9).range(0.0, 0.1)
-          .doc("|ξ| below this counts as collinear: ξ = 0 is returned and the result is flagged "
+          .doc("|ξ| at or below this counts as collinear: ξ = 0 is returned and the result is flagged "
                "degenerate"),
   };
 }
@@ -34,7 +34,9 @@ FeatureStatus CurvatureFeature::eval(VectorCRef s, VectorRef eta, MatrixRef jac)
 
   const double varsigma = u1 * (v2 - v3) + u2 * (v3 - v1) + u3 * (v1 - v2);
   const double xi_signed = varsigma / (a * c);
-  const bool collinear = std::fabs(xi_signed) < collinear_tolerance_;
+  // At or below: exact collinearity (ς = 0) is flagged even with tolerance
+  // 0, where the unsigned ξ has its kink.
+  const bool collinear = std::fabs(xi_signed) <= collinear_tolerance_;
   const double sigma = (signed_ || collinear || varsigma >= 0.0) ? 1.0 : -1.0;
   const double xi = sigma * xi_signed;  // the one-sided value when collinear
 

@@ -20,7 +20,9 @@ class MockRobot final : public Robot {
   double max_velocity() const override { return max_velocity_; }
 
   std::vector<std::string> log_columns() const override;
-  void log_values(VectorRef out) const override { out(0) = static_cast<double>(commands_); }
+  // No extra columns (log_columns() is empty), so nothing to write: writing
+  // out(0) here overran the host's zero-length buffer.
+  void log_values(VectorRef) const override {}
 
  private:
   Vector x_;

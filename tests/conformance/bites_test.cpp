@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -22,6 +23,7 @@ using softservo::testing::run_command;
 struct Outcome {
   int exit_code = -1;
   std::set<std::string> failed;  // "component check"
+  std::set<std::string> passes;  // "component check"
   int passed = 0;
   std::string output;
 };
@@ -39,16 +41,38 @@ Outcome conformance(const std::string& plugin) {
     std::string verdict, component, check;
     words >> verdict >> component >> check;
     if (verdict == "FAIL") o.failed.insert(component + " " + check);
-    if (verdict == "PASS") ++o.passed;
+    if (verdict == "PASS") {
+      ++o.passed;
+      o.passes.insert(component + " " + check);
+    }
   }
   return o;
 }
 
-void expect_fails_only(const std::string& plugin, const std::set<std::string>& expected) {
+// The FAIL lines of a run, whole.
+std::vector<std::string> fail_lines(const Outcome& o) {
+  std::vector<std::string> out;
+  std::istringstream in(o.output);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("FAIL", 0) == 0) out.push_back(line);
+  return out;
+}
+
+bool has_summary(const Outcome& o) {
+  return o.output.find(" passed, ") != std::string::npos && o.output.find(" failed, ") != std::string::npos;
+}
+
+// Fails on exactly `expected`; `says` must appear in the output (the FAIL
+// line saying what happened).
+Outcome expect_fails_only(const std::string& plugin, const std::set<std::string>& expected,
+                          const std::vector<std::string>& says = {}) {
   const Outcome o = conformance(plugin);
   INFO(plugin << " output:\n" << o.output);
   CHECK(o.exit_code == 1);
   CHECK(o.failed == expected);
+  CHECK(has_summary(o));
+  for (const auto& text : says) CHECK_MESSAGE(o.output.find(text) != std::string::npos, "missing: " << text);
+  return o;
 }
 
 }  // namespace
@@ -88,6 +112,93 @@ TEST_CASE("a descriptor with a missing field fails on descriptor, and nothing is
 
 TEST_CASE("incomplete metadata fails on metadata and parameters only") {
   expect_fails_only("incomplete_metadata_plugin", {"broken_metadata metadata", "broken_metadata parameters"});
+}
+
+// The defects a first kit missed (issue 15): each caught by its own check.
+
+TEST_CASE("a Jacobian right only at the smallest n fails on jacobian only") {
+  expect_fails_only("wrong_jacobian_n3_plugin", {"broken_centroid_n jacobian"}, {"worst at n = 8"});
+}
+
+TEST_CASE("a Jacobian wrong only for a non-default choice fails on jacobian only") {
+  expect_fails_only("wrong_jacobian_param_plugin", {"broken_mode jacobian"}, {"worst at n = 2, mode = \"sum\""});
+}
+
+TEST_CASE("NaN on an isotropic point set fails on finite only") {
+  expect_fails_only("nan_isotropic_plugin", {"broken_principal_axis finite"},
+                    {"isotropic (regular 4-gon) at n = 4, defaults: η[0] = nan"});
+}
+
+TEST_CASE("a kink left unflagged at coincident points fails on degenerate only") {
+  expect_fails_only("unflagged_kink_plugin", {"broken_kink degenerate"}, {"has a kink there"});
+}
+
+TEST_CASE("an allocation inside eval fails on no-alloc only") {
+  expect_fails_only("allocating_feature_plugin", {"broken_allocating no-alloc"}, {"allocations ("});
+}
+
+TEST_CASE("an estimator poisoned for good by one NaN fails on recovers only") {
+  expect_fails_only("poisoned_estimator_plugin", {"broken_poisoned recovers"}, {"never converged again"});
+}
+
+TEST_CASE("an exploring() that never ends fails on exploring-ends only") {
+  expect_fails_only("endless_exploring_plugin", {"broken_endless exploring-ends"}, {"still true after 60 s"});
+}
+
+TEST_CASE("exceptions and aborts in eval are FAIL lines of the checks that met them; the rest still run") {
+  // Both throw / abort only at coincident points: the checks that feed those
+  // fail, naming the exception or the signal; the others pass.
+  const std::set<std::string> met{"finite", "degenerate", "no-alloc"};
+  std::set<std::string> expected;
+  for (const char* c : {"broken_throwing", "broken_aborting"})
+    for (const auto& check : met) expected.insert(std::string(c) + " " + check);
+  const Outcome o = expect_fails_only("throwing_feature_plugin", expected);
+  int threw = 0, aborted = 0;
+  for (const auto& line : fail_lines(o)) {
+    INFO(line);
+    const bool throwing = line.find("broken_throwing") != std::string::npos;
+    CHECK(line.find(throwing ? "plugin code threw std::runtime_error: coincident points"
+                             : "plugin code crashed: killed by signal SIGABRT") != std::string::npos);
+    (throwing ? threw : aborted)++;
+  }
+  CHECK(threw == 3);
+  CHECK(aborted == 3);
+  for (const char* passing : {"dimension", "jacobian", "deterministic", "leaks"})
+    CHECK(o.passes.count(std::string("broken_throwing ") + passing) == 1);
+  CHECK(o.output.find("conformance: ") != std::string::npos);
+}
+
+TEST_CASE("--list prints every check with what it proves") {
+  const auto r = run_command(host_binary() + " conformance --list");
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  for (const char* check : {"jacobian", "degenerate", "no-alloc", "recovers", "exploring-ends", "bounded-noise"})
+    CHECK(r.output.find(check) != std::string::npos);
+}
+
+TEST_CASE("--set and --points check the author's own configuration") {
+  const std::string lib = std::string(SOFTSERVO_TEST_PLUGIN_DIR) + "/wrong_jacobian_param_plugin.so";
+  // The default choice alone passes; the broken one alone fails.
+  const auto good = run_command(host_binary() + " conformance " + lib + " --set mode=difference");
+  INFO(good.output);
+  CHECK(good.exit_code == 0);
+  CHECK(good.output.find("the --set values") != std::string::npos);
+  const auto bad = run_command(host_binary() + " conformance " + lib + " --set mode=sum");
+  CHECK(bad.exit_code == 1);
+  // --points: the centroid is right at n = 2 and wrong at n = 3.
+  const std::string centroid = std::string(SOFTSERVO_TEST_PLUGIN_DIR) + "/wrong_jacobian_n3_plugin.so";
+  CHECK(run_command(host_binary() + " conformance " + centroid + " --points 2").exit_code == 0);
+  const auto three = run_command(host_binary() + " conformance " + centroid + " --points 3");
+  CHECK(three.exit_code == 1);
+  CHECK(three.output.find("worst at n = 3") != std::string::npos);
+  // A bad --set is one error line, exit 2.
+  const auto typo = run_command(host_binary() + " conformance " + lib + " --set mdoe=sum");
+  CHECK(typo.exit_code == 2);
+  CHECK(typo.output.find("error: --set mdoe=sum: no component under test declares 'mdoe'; did you mean 'mode'?") !=
+        std::string::npos);
+  const auto range = run_command(host_binary() + " conformance " + lib + " --set mode=product");
+  CHECK(range.exit_code == 2);
+  CHECK(range.output.find("error: --set mode=product:") != std::string::npos);
 }
 
 TEST_CASE("a missing target is a usage error, not a conformance result") {

@@ -24,7 +24,9 @@ step "install into a fresh prefix"
 for f in bin/softservo include/softservo/plugin.hpp lib/libsoftservo-sdk.so \
          lib/cmake/softservo/softservoConfig.cmake lib/cmake/softservo/softservoConfigVersion.cmake \
          lib/cmake/softservo/softservoTargets.cmake lib/cmake/softservo/softservoPlugin.cmake \
-         lib/softservo/plugins/softservo_testworld.so; do
+         lib/softservo/plugins/softservo_testworld.so share/doc/softservo/plugin-guide.md \
+         share/doc/softservo/user-guide.md share/doc/softservo/README.md \
+         share/softservo/examples/polygon_area/CMakeLists.txt share/softservo/examples/polygon_area/polygon_area.cpp; do
   [ -e "$P/$f" ] || fail "$f not installed"
 done
 # RPATHs: the host and every plugin resolve the SDK inside the prefix.
@@ -35,8 +37,8 @@ done
 "$P/bin/softservo" plugins >"$WORK/plugins.txt" || { cat "$WORK/plugins.txt"; fail "installed host cannot list its plugins"; }
 grep -q '^robot  *mock' "$WORK/plugins.txt" || fail "installed host does not find the installed plugins"
 
-step "build the example against the prefix only"
-"$CMAKE" -S "$SRC/sdk/examples/polygon_area" -B "$WORK/example" -G "$GEN" -DCMAKE_PREFIX_PATH="$P" \
+step "build the installed example against the prefix only"
+"$CMAKE" -S "$P/share/softservo/examples/polygon_area" -B "$WORK/example" -G "$GEN" -DCMAKE_PREFIX_PATH="$P" \
   -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF >"$WORK/configure.log" || { cat "$WORK/configure.log"; fail "configure example"; }
 "$CMAKE" --build "$WORK/example" >"$WORK/build.log" || { cat "$WORK/build.log"; fail "build example"; }
 
@@ -46,7 +48,7 @@ step "conformance of the example"
 grep -q 'conformance.polygon_area .*Passed' "$WORK/ctest.log" || { cat "$WORK/ctest.log"; fail "softservo_add_conformance_test did not run"; }
 
 step "the example in a pipeline"
-"$P/bin/softservo" --plugin-path "$WORK/example" run "$SRC/sdk/examples/polygon_area/pipeline.toml" \
+"$P/bin/softservo" --plugin-path "$WORK/example" run "$P/share/softservo/examples/polygon_area/pipeline.toml" \
   --out "$WORK/run" --quiet || fail "the polygon_area pipeline did not converge"
 grep -q '"converged": *true' "$WORK/run/summary.json" || fail "summary.json does not say converged"
 cat "$WORK/run/summary.json" | head -c 400; echo

@@ -25,7 +25,14 @@ softservo_add_test_plugin(diverging_estimator_plugin diverging_estimator_plugin.
 softservo_add_test_plugin(unlimited_controller_plugin unlimited_controller_plugin.cpp)
 softservo_add_test_plugin(unstoppable_robot_plugin unstoppable_robot_plugin.cpp)
 softservo_add_test_plugin(incomplete_metadata_plugin incomplete_metadata_plugin.cpp)
+# The defects a first conformance kit missed (issue 15), one each.
+set(conformance_bites wrong_jacobian_n3_plugin wrong_jacobian_param_plugin nan_isotropic_plugin
+  unflagged_kink_plugin allocating_feature_plugin poisoned_estimator_plugin endless_exploring_plugin
+  throwing_feature_plugin)
+foreach(bite IN LISTS conformance_bites)
+  softservo_add_test_plugin(${bite} ${bite}.cpp)
+endforeach()
 add_custom_target(conformance_test_plugins DEPENDS wrong_jacobian_plugin diverging_estimator_plugin
-  unlimited_controller_plugin unstoppable_robot_plugin incomplete_metadata_plugin)
+  unlimited_controller_plugin unstoppable_robot_plugin incomplete_metadata_plugin ${conformance_bites})
 add_custom_target(test_plugins DEPENDS good_plugin wrong_abi_plugin wrong_eigen_heap_plugin not_a_plugin throwing_factory_plugin
   throwing_list_plugin missing_symbol_plugin incomplete_descriptor_plugin)

@@ -11,7 +11,8 @@ using namespace softservo;
 
 class DivergingEstimator final : public Estimator {
  public:
-  explicit DivergingEstimator(const Context& ctx) : A_(Matrix::Identity(ctx.task_dim, ctx.task_dim)) {
+  explicit DivergingEstimator(const Context& ctx)
+      : A_(Matrix::Identity(ctx.task_dim, ctx.task_dim)), innovation_(Vector::Zero(ctx.task_dim)) {
     if (ctx.task_dim < 1) throw ConfigError("", "needs the task dimension");
   }
   void reset(VectorCRef, VectorCRef) override { A_.setIdentity(); }
@@ -19,7 +20,11 @@ class DivergingEstimator final : public Estimator {
     if (!in.deta.allFinite() || !in.dx.allFinite()) return;
     const double n2 = in.dx.squaredNorm();
     if (!(n2 > 1e-18) || !std::isfinite(n2) || !std::isfinite(in.deta.norm() / std::sqrt(n2))) return;
-    A_.noalias() -= 0.05 * (in.deta - A_ * in.dx) * in.dx.transpose() / n2;  // the bug: −= instead of +=
+    // No heap temporaries ([loop]): innovation = δη − Â δx, scaled in place.
+    innovation_ = in.deta;
+    innovation_.noalias() -= A_ * in.dx;
+    innovation_ *= 0.05 / n2;
+    A_.noalias() -= innovation_ * in.dx.transpose();  // the bug: −= instead of +=
     A_ = A_.cwiseMax(-1e3).cwiseMin(1e3);
     if (!A_.allFinite()) A_.setIdentity();
   }
@@ -27,6 +32,7 @@ class DivergingEstimator final : public Estimator {
 
  private:
   Matrix A_;
+  Vector innovation_;
 };
 
 }  // namespace

@@ -1,13 +1,18 @@
 # The wall-clock loop (issue 8): timing statistics, the triple buffer, and the
-# no-allocation-in-the-cycle proof (its own binary: it replaces operator new).
+# no-allocation-in-the-cycle proof (its own binary: it interposes malloc).
 softservo_add_test(realtime_tests
   SOURCES test_realtime.cpp
   LIBRARIES softservo_framework nlohmann_json::nlohmann_json
   LABELS realtime TIMEOUT 120)
 add_dependencies(realtime_tests softservo_testworld softservo_features softservo_estimators softservo_controllers)
 
-softservo_add_test(realtime_alloc_tests
-  SOURCES test_allocations.cpp
-  LIBRARIES softservo_framework
-  LABELS realtime TIMEOUT 120)
-add_dependencies(realtime_alloc_tests softservo_testworld softservo_features softservo_estimators softservo_controllers)
+# The counter interposes malloc, which AddressSanitizer owns in a sanitized
+# build: there the count is the normal build's job.
+if(NOT SOFTSERVO_SANITIZE)
+  softservo_add_test(realtime_alloc_tests
+    SOURCES test_allocations.cpp
+    LIBRARIES softservo_framework softservo_alloc_counter
+    LABELS realtime TIMEOUT 120)
+  add_dependencies(realtime_alloc_tests softservo_testworld softservo_features softservo_estimators
+    softservo_controllers)
+endif()

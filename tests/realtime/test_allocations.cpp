@@ -1,50 +1,23 @@
 // No heap allocation in the control cycle once running: this test binary
-// replaces the global operator new/delete with counting versions and counts
-// every allocation (on every thread) between two cycles of a steady-state
-// linear-world run — with logging on, in virtual time and in wall-clock time
-// with the acquisition thread.
-// GCC sees the malloc in operator new and the free in operator delete and
-// calls them mismatched; they are the pair this file defines.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
+// links the conformance kit's allocation counter, which interposes the C
+// allocator itself (malloc, calloc, realloc, free, posix_memalign,
+// aligned_alloc — Eigen and OpenCV allocate there, not through operator new)
+// and counts every call on every thread between two cycles of a
+// steady-state linear-world run — with logging on, in virtual time and in
+// wall-clock time with the acquisition thread.
 #include "../faults/run_support.hpp"
+
+#include <softservo/conformance/allocation_counter.hpp>
 
 #include <doctest/doctest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n ? n : 1);
-}
-void* operator new(std::size_t n, std::align_val_t a) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t al = static_cast<std::size_t>(a);
-  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+#include <Eigen/Core>
 
 using namespace softservo;
 using namespace softservo::testing;
+using softservo::conformance::AllocationCount;
+using softservo::conformance::start_counting_allocations;
+using softservo::conformance::stop_counting_allocations;
 
 namespace {
 
@@ -56,11 +29,10 @@ class Window final : public host::CycleObserver {
   void on_cycle(const View&) override {
     ++n_;
     if (n_ == from_) {
-      g_allocations.store(0);
-      g_counting.store(true);
+      start_counting_allocations();
     } else if (n_ == to_) {
-      g_counting.store(false);
-      counted_ = g_allocations.load();
+      const AllocationCount c = stop_counting_allocations();
+      counted_ = c.total();
       done_ = true;
     }
   }
@@ -75,12 +47,24 @@ class Window final : public host::CycleObserver {
 }  // namespace
 
 TEST_CASE("the counter sees allocations (so a zero below means something)") {
-  g_allocations.store(0);
-  g_counting.store(true);
+  // operator new and an Eigen temporary, which allocates with malloc.
+  start_counting_allocations();
   auto* v = new std::vector<double>(100);
-  g_counting.store(false);
   delete v;
-  CHECK(g_allocations.load() >= 2);
+  const AllocationCount by_new = stop_counting_allocations();
+  CHECK(by_new.allocations >= 2);
+  CHECK(by_new.frees >= 2);
+  static volatile int size = 32;
+  const Eigen::VectorXd a = Eigen::VectorXd::Ones(size), b = Eigen::VectorXd::Ones(size);
+  start_counting_allocations();
+  {
+    Eigen::VectorXd c = a + b;
+    asm volatile("" : : "g"(c.data()) : "memory");
+  }
+  const AllocationCount by_eigen = stop_counting_allocations();
+  CHECK(by_eigen.allocations == 1);
+  CHECK(by_eigen.frees == 1);
+  CHECK(softservo::conformance::allocation_counter_works());
 }
 
 TEST_CASE("virtual clock: no allocation in 1,000 steady-state cycles (logging on)") {

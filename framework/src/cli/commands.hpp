@@ -35,8 +35,15 @@ int validate_command(const CommonOptions& common, const std::string& config,
                      const std::vector<std::string>& overrides);
 int plugins_command(const CommonOptions& common);
 int inspect_command(const CommonOptions& common, const std::string& name);
+struct ConformanceCommandOptions {
+  std::string target;                  // library file or component name
+  std::uint64_t seed = 1;              // --seed
+  std::vector<std::string> overrides;  // --set KEY=VALUE: check with these parameter values
+  int points = 0;                      // --points N: features only at n = N
+  bool list = false;                   // --list: print the checks and what each proves
+};
 // Exit 1 on any failed check (conformance_command.cpp).
-int conformance_command(const CommonOptions& common, const std::string& target, std::uint64_t seed);
+int conformance_command(const CommonOptions& common, const ConformanceCommandOptions& opt);
 // Writes a ready-to-build plugin skeleton of `kind` into `dir` (new_plugin_command.cpp).
 int new_plugin_command(const std::string& kind, const std::string& name, const std::string& dir);
 int report_command(const std::vector<std::string>& runs, const std::string& out);

@@ -1,16 +1,21 @@
 // `softservo conformance LIB_OR_NAME`: runs the conformance kit
 // (sdk/conformance) on every component a plugin library exports, or on one
-// component found by name on the plugin search path. One line per check;
-// exit 0 when nothing failed, 1 on any FAIL, 2 when the target is not found.
+// component found by name on the plugin search path. One line per check and
+// always the summary line; exit 0 when nothing failed, 1 on any FAIL, 2 when
+// the target is not found or a --set is bad. `--list` prints the checks.
 #include "cli/commands.hpp"
 #include "cli/load.hpp"
+#include "config/toml_convert.hpp"
 #include "plugin/elf_descriptor.hpp"
+#include "util/suggest.hpp"
 
 #include <softservo/conformance/conformance.hpp>
 
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <iostream>
 
 namespace softservo::host {
@@ -21,17 +26,75 @@ bool looks_like_file(const std::string& target) {
   return target.find('/') != std::string::npos || target.ends_with(".so") || std::filesystem::exists(target);
 }
 
+namespace cf = softservo::conformance;
+
+int list_checks() {
+  std::cout << fmt::format("{:<10} {:<20} {}\n", "kind", "check", "passing it proves");
+  for (const auto& c : cf::list_checks()) std::cout << fmt::format("{:<10} {:<20} {}\n", c.kinds, c.name, c.proves);
+  std::cout << "Every check runs in its own process: an exception, abort or crash in plugin code is a FAIL of that "
+               "check, and the others still run.\n";
+  return kExitOk;
+}
+
+// The --set values as typed values, each checked against the declaration of
+// every component under test that declares its key. Throws Error with the
+// one-line reason.
+std::map<std::string, Value> parse_overrides(const std::vector<std::string>& overrides,
+                                             const std::vector<const RegisteredComponent*>& subjects) {
+  std::map<std::string, Value> out;
+  for (const auto& text : overrides) {
+    const auto eq = text.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw Error("--set " + text + ": expected KEY=VALUE, e.g. --set mode=norm");
+    const std::string key = text.substr(0, eq), value_text = text.substr(eq + 1);
+    std::vector<const ParamSpec*> specs;
+    std::vector<std::string> declared;
+    for (const auto* c : subjects)
+      for (const auto& p : c->info.params) {
+        declared.push_back(p.name());
+        if (p.name() == key) specs.push_back(&p);
+      }
+    if (specs.empty())
+      throw Error("--set " + text + ": no component under test declares '" + key + "'" +
+                  did_you_mean(key, declared));
+    // A TOML value; a bare word that is not one is a string (as for `run --set`).
+    toml::table doc;
+    try {
+      doc = toml::parse("v = " + value_text);
+    } catch (const toml::parse_error&) {
+      doc = toml::table{{"v", value_text}};
+    }
+    const toml::node& node = *doc.get("v");
+    std::optional<Value> value;
+    for (const ParamSpec* spec : specs) {
+      auto v = node_to_value(node, *spec);
+      if (!v) throw Error("--set " + text + ": " + type_error(*spec, node));
+      if (auto why = spec->check(*v); !why.empty()) throw Error("--set " + text + ": " + why);
+      if (!value) value = std::move(v);
+    }
+    out[key] = *value;
+  }
+  return out;
+}
+
 }  // namespace
 
-int conformance_command(const CommonOptions& common, const std::string& target, std::uint64_t seed) {
-  namespace cf = softservo::conformance;
+int conformance_command(const CommonOptions& common, const ConformanceCommandOptions& options) {
+  if (options.list) return list_checks();
+  const std::string& target = options.target;
+  if (target.empty()) {
+    std::cerr << "error: conformance needs a plugin library file or a component name (or --list to see the "
+                 "checks)\n";
+    return kExitUsage;
+  }
   cf::Tally tally;
   const cf::Sink print = [&](const cf::Result& r) {
     tally.add(r);
     std::cout << cf::format(r) << std::endl;
   };
   cf::Options opt;
-  opt.seed = seed;
+  opt.seed = options.seed;
+  opt.points = options.points;
 
   Registry registry;
   std::vector<const RegisteredComponent*> subjects;
@@ -78,6 +141,12 @@ int conformance_command(const CommonOptions& common, const std::string& target, 
     if (const auto* again = registry.find(target)) subjects.push_back(again);
   }
 
+  try {
+    opt.overrides = parse_overrides(options.overrides, subjects);
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitUsage;
+  }
   for (const auto* c : subjects) cf::check_component(c->info, opt, print);
 
   std::cout << fmt::format("conformance: {} passed, {} failed, {} skipped — {}\n", tally.pass, tally.fail,

@@ -40,11 +40,15 @@ int main(int argc, char** argv) {
   auto* inspect_cmd = app.add_subcommand("inspect", "describe one component and all its parameters");
   inspect_cmd->add_option("name", inspect_name, "component name (or task, safety, plugins, realtime, faults)")->required();
 
-  std::string conformance_target;
+  ConformanceCommandOptions conformance;
   auto* conformance_cmd = app.add_subcommand("conformance", "run the conformance checks on a plugin library");
-  conformance_cmd->add_option("target", conformance_target, "library file or component name")->required();
-  std::uint64_t conformance_seed = 1;
-  conformance_cmd->add_option("--seed", conformance_seed, "seed of every random draw of the checks");
+  conformance_cmd->add_option("target", conformance.target, "library file or component name (not with --list)");
+  conformance_cmd->add_option("--seed", conformance.seed, "seed of every random draw of the checks");
+  conformance_cmd->add_option("--set", conformance.overrides,
+                              "check with parameter KEY=VALUE instead of the drawn sets (TOML value; repeatable)");
+  conformance_cmd->add_option("--points", conformance.points, "check features only at this many points")
+      ->check(CLI::Range(1, 1000));
+  conformance_cmd->add_flag("--list", conformance.list, "print every check and what it proves, then exit");
 
   std::string new_plugin_kind, new_plugin_name, new_plugin_dir;
   auto* new_plugin_cmd = app.add_subcommand("new-plugin", "write a ready-to-build plugin skeleton");
@@ -87,7 +91,7 @@ int main(int argc, char** argv) {
     if (*inspect_cmd) return inspect_command(common, inspect_name);
     if (*report_cmd) return report_command(report_runs, report_out);
     if (*identify_cmd) return identify_command(common, identify_config, identify_overrides, identify_out);
-    if (*conformance_cmd) return conformance_command(common, conformance_target, conformance_seed);
+    if (*conformance_cmd) return conformance_command(common, conformance);
     if (*new_plugin_cmd) return new_plugin_command(new_plugin_kind, new_plugin_name, new_plugin_dir);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";

@@ -8,7 +8,7 @@ const char* kFeature = R"SKEL(// @NAME@ — a deformation feature: one block of 
 // As written: the centroid of the n selected points (2 values, px). Replace
 // eval() with your feature; keep ∂η/∂s exact (conformance compares it with
 // finite differences) and flag inputs where it is not defined.
-#include <softservo/plugin.hpp>
+#include <softservo/plugin.hpp>  // describe, SOFTSERVO_PLUGIN, the kind interfaces, ParamSpec, ConfigError
 
 namespace {
 
@@ -54,10 +54,10 @@ const char* kEstimator = R"SKEL(// @NAME@ — a Jacobian estimator: Â ≈ ∂η
 // As written: the plain Broyden rule Â ← Â + Γ (δη − Â δx) δxᵀ / (δxᵀ δx),
 // skipped when ‖δx‖ is too small to carry information or the input is not
 // finite, each correction bounded so noise cannot blow Â up.
-#include <softservo/plugin.hpp>
+#include <softservo/plugin.hpp>  // describe, SOFTSERVO_PLUGIN, the kind interfaces, ParamSpec, ConfigError
 
-#include <algorithm>
-#include <cmath>
+#include <algorithm>  // std::min, std::max
+#include <cmath>      // std::sqrt, std::isfinite
 
 namespace {
 
@@ -69,6 +69,7 @@ class @CLASS@ final : public Estimator {
       : m_(ctx.task_dim), gain_(ctx.params.get_double("gain")), min_step_(ctx.params.get_double("min_step")) {
     if (m_ < 1) throw ConfigError("gain", "@NAME@ needs the task dimension m");
     A_ = Matrix::Identity(m_, m_);
+    innovation_ = Vector::Zero(m_);  // scratch for update(): [loop] calls must not allocate
   }
   static std::vector<ParamSpec> params() {
     return {ParamSpec::number("gain").def(0.05).range_open_closed(0.0, 1.0).doc("Broyden gain Γ"),
@@ -83,12 +84,17 @@ class @CLASS@ final : public Estimator {
     if (!in.deta.allFinite() || !in.dx.allFinite()) return;
     const double n2 = in.dx.squaredNorm();
     if (!(n2 > min_step_ * min_step_) || !std::isfinite(n2)) return;
+    // innovation = δη − Â δx, without a heap temporary (a product inside a
+    // larger expression would allocate one).
+    innovation_ = in.deta;
+    innovation_.noalias() -= A_ * in.dx;
     // Bound the correction to 10 % of ‖Â‖ (and an absolute floor).
-    const double scale = (in.deta - A_ * in.dx).norm() / std::sqrt(n2);
+    const double scale = innovation_.norm() / std::sqrt(n2);
     if (!std::isfinite(scale)) return;
     const double cap = 0.1 * std::max(A_.norm(), 1.0);
     const double k = gain_ * std::min(1.0, cap / std::max(gain_ * scale, 1e-300));
-    A_.noalias() += k * (in.deta - A_ * in.dx) * in.dx.transpose() / n2;
+    innovation_ *= k / n2;
+    A_.noalias() += innovation_ * in.dx.transpose();
   }
 
   const Matrix& jacobian() const override { return A_; }
@@ -97,6 +103,7 @@ class @CLASS@ final : public Estimator {
   int m_;
   double gain_, min_step_;
   Matrix A_;
+  Vector innovation_;
 };
 
 }  // namespace
@@ -108,8 +115,8 @@ SOFTSERVO_PLUGIN(@NAME@, softservo::describe<@CLASS@>("@NAME@", "0.1.0", "Broyde
 const char* kController = R"SKEL(// @NAME@ — a velocity control law u(Δη, Â).
 // As written: u = −λ Â⁻¹ Δη, inverted robustly (RobustSolver damps
 // near-singular Â), scaled down to honour `max_velocity`.
-#include <softservo/linalg.hpp>
-#include <softservo/plugin.hpp>
+#include <softservo/linalg.hpp>  // RobustSolver, per_coordinate (not included by plugin.hpp)
+#include <softservo/plugin.hpp>  // describe, SOFTSERVO_PLUGIN, the kind interfaces, ParamSpec, ConfigError
 
 namespace {
 
@@ -159,7 +166,7 @@ const char* kRobot = R"SKEL(// @NAME@ — a robot driver: x (dof() coordinates) 
 // As written: a simulated robot whose x integrates the accepted command.
 // Replace start/read/command/stop with calls to your hardware; keep the
 // refusals (non-finite or too fast: fault, robot held at rest).
-#include <softservo/plugin.hpp>
+#include <softservo/plugin.hpp>  // describe, SOFTSERVO_PLUGIN, the kind interfaces, ParamSpec, ConfigError
 
 namespace {
 
@@ -202,9 +209,9 @@ SOFTSERVO_PLUGIN(@NAME@, softservo::describe<@CLASS@>("@NAME@", "0.1.0", "simula
 const char* kCamera = R"SKEL(// @NAME@ — a camera: frames with capture times.
 // As written: a synthetic moving pattern at `fps`. Replace start() and
 // grab() with your device; throw Error from start() when it is absent.
-#include <softservo/plugin.hpp>
+#include <softservo/plugin.hpp>  // describe, SOFTSERVO_PLUGIN, the kind interfaces, ParamSpec, ConfigError
 
-#include <cmath>
+#include <cmath>  // std::isfinite, std::sqrt, ...
 
 namespace {
 
@@ -257,9 +264,9 @@ const char* kTracker = R"SKEL(// @NAME@ — a tracker: k image points with a val
 // pixels in a window around its last position (dark dots on a lighter
 // surface). A point whose window leaves the image, or that finds no dark
 // pixel, is marked invalid — never clamped or guessed.
-#include <softservo/plugin.hpp>
+#include <softservo/plugin.hpp>  // describe, SOFTSERVO_PLUGIN, the kind interfaces, ParamSpec, ConfigError
 
-#include <cmath>
+#include <cmath>  // std::isfinite, std::sqrt, ...
 
 namespace {
 
@@ -377,8 +384,10 @@ it is; edit `@NAME@.cpp` into your own component.
     softservo --plugin-path build inspect @NAME@
     ctest --test-dir build --output-on-failure   # softservo conformance build/@NAME@.so
 
-See the plugin guide (docs/plugin-guide.md in the softservo sources) for the
-contract of each kind and what every conformance check measures.
+See the plugin guide (P/share/doc/softservo/plugin-guide.md in the
+softservo prefix P, docs/plugin-guide.md in its sources) for the contract of
+each kind, which header holds which helper, and what every conformance check
+measures; P/share/softservo/examples/polygon_area/ is a complete example.
 )SKEL";
 }
 

@@ -3,13 +3,17 @@
 // skipped with the reason — never counted as a pass.
 #include "kit.hpp"
 
+#include "softservo/conformance/allocation_counter.hpp"
+
 #include <opencv2/core.hpp>
 
 namespace softservo::conformance::detail {
 
-void check_camera(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
+namespace {
+
+void check_frames(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
   std::string error;
-  auto ctx = make_context(info, default_params(info, 0), 0, 0, opt.seed);
+  auto ctx = make_context(info, configured_params(info, 0, opt), 0, 0, opt.seed);
   auto cam = make_as<Camera>(info, ctx, error);
   if (!cam) {
     r.skip("frames", "skipped: source absent (" + error + ")");
@@ -58,6 +62,42 @@ void check_camera(const ComponentInfo& info, const Shape&, const Options& opt, R
             time_problem.empty() ? fmt::format("{} distinct frames with increasing index and time", distinct)
                                  : time_problem,
             "at least 2 frames; time strictly increasing with the index");
+}
+
+void check_no_alloc(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
+  if (!allocation_counter_ready(r, "no-alloc")) return;
+  std::string error;
+  auto cam = make_as<Camera>(info, make_context(info, configured_params(info, 0, opt), 0, 0, opt.seed), error);
+  if (!cam) return r.skip("no-alloc", "skipped: source absent (" + error + ")");
+  try {
+    cam->start();
+  } catch (const std::exception& e) {
+    return r.skip("no-alloc", std::string("skipped: device or source absent (") + e.what() + ")");
+  }
+  // The rule holds once the frame size is stable: two grabs first.
+  Frame f;
+  Vector log_buffer(static_cast<Eigen::Index>(cam->log_columns().size()));
+  for (int k = 0; k < 2; ++k) cam->grab(k * 0.05, f);
+  cam->log_values(log_buffer);
+  int grabs = 0;
+  const AllocationCount n = count_allocations([&] {
+    for (int k = 2; k < 30; ++k, ++grabs) {
+      if (!cam->grab(k * 0.05, f)) break;
+      cam->log_values(log_buffer);
+    }
+  });
+  report_allocations(r, "no-alloc", fmt::format("{} grab and log_values calls after the first two", grabs),
+                     n.allocations, n.frees, n.bytes);
+}
+
+}  // namespace
+
+std::vector<Check> camera_checks() {
+  return {
+      {"frames", "frames are 8-bit grey or BGR images of the declared size", check_frames},
+      {"no-alloc", "grab and log_values make no heap call (malloc level) once the frame size is stable",
+       check_no_alloc},
+  };
 }
 
 }  // namespace softservo::conformance::detail

@@ -12,7 +12,9 @@
 
 namespace softservo::conformance::detail {
 
-void check_metadata(const ComponentInfo& info, Reporter& r) {
+namespace {
+
+void check_metadata(const ComponentInfo& info, const Shape&, const Options&, Reporter& r) {
   std::vector<std::string> missing;
   static const std::regex name_re("[a-z][a-z0-9_.-]*");
   static const std::regex semver_re("[0-9]+\\.[0-9]+\\.[0-9]+([-+][0-9A-Za-z.-]+)?");
@@ -33,7 +35,7 @@ void check_metadata(const ComponentInfo& info, Reporter& r) {
   }
 }
 
-void check_parameters(const ComponentInfo& info, Reporter& r) {
+void check_parameters(const ComponentInfo& info, const Shape&, const Options&, Reporter& r) {
   const std::string expected =
       "each parameter: a name, a description, a default or required/optional, and a range or set "
       "for every scalar number (arrays: a range or a size)";
@@ -71,7 +73,7 @@ void check_parameters(const ComponentInfo& info, Reporter& r) {
   }
 }
 
-void check_defaults(const ComponentInfo& info, Reporter& r) {
+void check_defaults(const ComponentInfo& info, const Shape&, const Options&, Reporter& r) {
   std::vector<std::string> bad;
   int defaulted = 0, required = 0;
   for (const auto& p : info.params) {
@@ -91,7 +93,7 @@ void check_defaults(const ComponentInfo& info, Reporter& r) {
   }
 }
 
-void check_bad_values(const ComponentInfo& info, Reporter& r) {
+void check_bad_values(const ComponentInfo& info, const Shape&, const Options&, Reporter& r) {
   const std::string expected = "each bad value refused with a message naming what is allowed";
   if (info.params.empty()) {
     r.skip("bad-values", "not applicable: no parameters");
@@ -116,20 +118,16 @@ void check_bad_values(const ComponentInfo& info, Reporter& r) {
   }
 }
 
-namespace {
-
 // Heap bytes in use (arena chunks plus mmap-ed blocks), from glibc.
 std::size_t heap_in_use() {
   const struct mallinfo2 mi = mallinfo2();
   return mi.uordblks + mi.hblkhd;
 }
 
-}  // namespace
-
 void check_leaks(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
   const auto make = [&] {
-    auto ctx = make_context(info, default_params(info, shape.task_dim), shape.task_dim, shape.feature_points,
-                            opt.seed);
+    auto ctx = make_context(info, configured_params(info, shape.task_dim, opt), shape.task_dim,
+                            shape.feature_points, opt.seed);
     std::unique_ptr<Component> obj = info.make(ctx);
   };
   try {
@@ -152,6 +150,22 @@ void check_leaks(const ComponentInfo& info, const Shape& shape, const Options& o
     r.fail("leaks", std::string("construction threw during the leak check: ") + e.what(),
            "constructs repeatedly with the same config");
   }
+}
+
+}  // namespace
+
+std::vector<Check> declaration_checks() {
+  return {
+      {"metadata", "kind, name, semantic version and a one-line description are filled in", check_metadata},
+      {"parameters", "every parameter is declared completely (description, default or presence, range or set)",
+       check_parameters},
+      {"defaults", "every default passes its own declaration", check_defaults},
+      {"bad-values", "a value outside each declaration is refused with a message", check_bad_values},
+  };
+}
+
+std::vector<Check> lifecycle_checks() {
+  return {{"leaks", "constructing and destroying the component leaks no heap memory", check_leaks}};
 }
 
 }  // namespace softservo::conformance::detail

@@ -1,6 +1,7 @@
 #include "kit.hpp"
 
 #include "synthetic_images.hpp"
+#include "softservo/conformance/allocation_counter.hpp"
 
 #include <Eigen/QR>
 
@@ -118,6 +119,124 @@ Params default_params(const ComponentInfo& info, int m, std::vector<std::string>
   return p;
 }
 
+Params configured_params(const ComponentInfo& info, int m, const Options& opt,
+                         std::vector<std::string>* synthesized) {
+  Params p = default_params(info, m, synthesized);
+  for (const auto& [key, value] : opt.overrides)
+    if (find_param(info, key)) p.set(key, value);
+  return p;
+}
+
+namespace {
+
+// A declaration's numeric bounds, read back from its describe_range() text
+// ("[0, 1]", "(0, 1]", ">= 0", "> 0", "<= 5", "< 5"); ±inf where absent.
+struct Bounds {
+  double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+  bool lo_inclusive = true, hi_inclusive = true;
+};
+
+Bounds bounds_of(const ParamSpec& spec) {
+  Bounds b;
+  if (!spec.has_bounds() || !spec.allowed().empty()) return b;
+  const std::string t = spec.describe_range();
+  try {
+    if (t.rfind(">= ", 0) == 0) b.lo = std::stod(t.substr(3));
+    else if (t.rfind("> ", 0) == 0) b.lo = std::stod(t.substr(2)), b.lo_inclusive = false;
+    else if (t.rfind("<= ", 0) == 0) b.hi = std::stod(t.substr(3));
+    else if (t.rfind("< ", 0) == 0) b.hi = std::stod(t.substr(2)), b.hi_inclusive = false;
+    else if (t.size() > 4 && (t.front() == '[' || t.front() == '(')) {
+      const auto comma = t.find(", ");
+      b.lo = std::stod(t.substr(1, comma - 1));
+      b.hi = std::stod(t.substr(comma + 2, t.size() - comma - 3));
+      b.lo_inclusive = t.front() == '[';
+      b.hi_inclusive = t.back() == ']';
+    }
+  } catch (const std::exception&) {
+    return Bounds{};  // an unreadable text: no range points, the default only
+  }
+  return b;
+}
+
+// The ends and middle of a numeric declaration, inside its bounds (each
+// candidate is checked against the declaration again before use).
+std::vector<double> range_points(const ParamSpec& spec, double def) {
+  const Bounds bounds = bounds_of(spec);
+  const double lo = bounds.lo, hi = bounds.hi;
+  const auto inside = [](double end, bool inclusive, double toward) {
+    if (inclusive) return end;
+    return end + (toward - end) * 1e-6 + (toward > end ? 1e-12 : -1e-12);
+  };
+  std::vector<double> out;
+  if (std::isfinite(lo) && std::isfinite(hi)) {
+    out = {inside(lo, bounds.lo_inclusive, hi), 0.5 * (lo + hi), inside(hi, bounds.hi_inclusive, lo)};
+  } else if (std::isfinite(lo)) {
+    const double far = lo + 100.0 * std::max(1.0, std::abs(def - lo));
+    out = {inside(lo, bounds.lo_inclusive, far), 0.5 * (lo + far), far};
+  } else if (std::isfinite(hi)) {
+    const double far = hi - 100.0 * std::max(1.0, std::abs(hi - def));
+    out = {far, 0.5 * (hi + far), inside(hi, bounds.hi_inclusive, far)};
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<ParamSet> parameter_sets(const ComponentInfo& info, int m, const Options& opt) {
+  std::vector<ParamSet> sets{{"defaults", configured_params(info, m, opt)}};
+  if (has_overrides(info, opt)) {
+    sets.front().label = "the --set values";
+    return sets;
+  }
+  const Params base = sets.front().params;  // a copy: sets grows below
+  auto add = [&](const ParamSpec& spec, const Value& v) {
+    if (!spec.check(v).empty()) return;
+    if (base.has(spec.name()) && base.values().at(spec.name()) == v) return;
+    Params p = base;
+    p.set(spec.name(), v);
+    const bool numeric = spec.type() != ParamType::Bool && spec.type() != ParamType::String;
+    sets.push_back({spec.name() + " = " + softservo::to_string(v), std::move(p), numeric});
+  };
+  for (const auto& spec : info.params) {
+    if (!base.has(spec.name())) continue;  // optional and absent: the component's own default path
+    const Value& current = base.values().at(spec.name());
+    switch (spec.type()) {
+      case ParamType::Bool: add(spec, !std::get<bool>(current)); break;
+      case ParamType::String:
+        for (const auto& choice : spec.allowed()) add(spec, choice);
+        break;
+      case ParamType::Int:
+        for (double x : range_points(spec, double(std::get<std::int64_t>(current))))
+          add(spec, std::int64_t(std::llround(x)));
+        break;
+      case ParamType::Double:
+        for (double x : range_points(spec, std::get<double>(current))) add(spec, x);
+        break;
+      case ParamType::Doubles: {
+        const auto& d = std::get<Doubles>(current);
+        if (d.empty()) break;
+        for (double x : range_points(spec, d.front())) add(spec, Doubles(d.size(), x));
+        break;
+      }
+      case ParamType::Ints: {
+        const auto& d = std::get<Ints>(current);
+        if (d.empty()) break;
+        for (double x : range_points(spec, double(d.front()))) add(spec, Ints(d.size(), std::llround(x)));
+        break;
+      }
+      case ParamType::Strings:
+      case ParamType::Matrix: break;  // free-form: the default only
+    }
+  }
+  return sets;
+}
+
+bool has_overrides(const ComponentInfo& info, const Options& opt) {
+  for (const auto& entry : opt.overrides)
+    if (find_param(info, entry.first)) return true;
+  return false;
+}
+
 Context make_context(const ComponentInfo& info, Params params, int task_dim, int feature_points,
                      std::uint64_t seed) {
   Context ctx;
@@ -150,12 +269,14 @@ std::vector<Shape> shapes_to_try(Kind kind) {
   }
 }
 
-Construction find_shape(const ComponentInfo& info, std::uint64_t seed) {
+Construction find_shape(const ComponentInfo& info, const Options& opt) {
   Construction out;
-  for (const Shape& s : shapes_to_try(info.kind)) {
+  std::vector<Shape> shapes = shapes_to_try(info.kind);
+  if (info.kind == Kind::Feature && opt.points > 0) shapes = {Shape{0, opt.points}};
+  for (const Shape& s : shapes) {
     std::string error;
     try {
-      auto ctx = make_context(info, default_params(info, s.task_dim), s.task_dim, s.feature_points, seed);
+      auto ctx = make_context(info, configured_params(info, s.task_dim, opt), s.task_dim, s.feature_points, opt.seed);
       std::unique_ptr<Component> obj = info.make(ctx);
       if (obj) {
         out.shape = s;
@@ -193,6 +314,35 @@ Matrix random_plant(int m, double lo, double hi, std::mt19937_64& rng) {
   Vector sigma(m);
   for (int i = 0; i < m; ++i) sigma(i) = u(rng);
   return random_orthogonal(m, rng) * sigma.asDiagonal() * random_orthogonal(m, rng).transpose();
+}
+
+std::vector<Check> kind_checks(Kind kind) {
+  switch (kind) {
+    case Kind::Feature: return feature_checks();
+    case Kind::Estimator: return estimator_checks();
+    case Kind::Controller: return controller_checks();
+    case Kind::Tracker: return tracker_checks();
+    case Kind::Camera: return camera_checks();
+    case Kind::Robot: return robot_checks();
+    case Kind::World: return {};  // a world is exercised through the sim components that share it
+  }
+  return {};
+}
+
+bool allocation_counter_ready(Reporter& r, const std::string& check) {
+  if (allocation_counter_works()) return true;
+  r.skip(check, std::string("cannot count here: ") + allocation_counter_unavailable_reason());
+  return false;
+}
+
+void report_allocations(Reporter& r, const std::string& check, const std::string& calls, long allocations,
+                        long frees, std::size_t bytes) {
+  const bool ok = allocations == 0 && frees == 0;
+  r.verdict(ok, check,
+            ok ? fmt::format("no heap call in {}", calls)
+               : fmt::format("{} allocations ({} B) and {} frees in {}", allocations, bytes, frees, calls),
+            "no malloc/calloc/realloc/free/aligned allocation in [loop] calls (counted at the C allocator, after "
+            "one warm-up call)");
 }
 
 std::string num(double x) {

@@ -55,6 +55,24 @@ std::pair<Value, std::string> bad_value(const ParamSpec& spec);
 // Every declared parameter with a value: defaults, and sample_value() for
 // required ones. `synthesized` receives the names of the latter.
 Params default_params(const ComponentInfo& info, int m, std::vector<std::string>* synthesized = nullptr);
+// default_params() with the author's overrides (Options::overrides) for the
+// keys this component declares.
+Params configured_params(const ComponentInfo& info, int m, const Options& opt,
+                         std::vector<std::string>* synthesized = nullptr);
+// Parameter sets drawn from the declarations: the configured defaults, then
+// one set per alternative value of one parameter — every other choice of a
+// choice (text one_of) parameter, the other value of a bool, and the ends and
+// middle of each numeric range (a half-open range: its end and a far value).
+// Only the configured defaults when the author gave --set values. `label`
+// says what differs from the defaults ("mode = \"norm\"").
+struct ParamSet {
+  std::string label;
+  Params params;
+  bool numeric = false;  // varies a number (range end or middle), not a choice
+};
+std::vector<ParamSet> parameter_sets(const ComponentInfo& info, int m, const Options& opt);
+// True when the author set a key this component declares.
+bool has_overrides(const ComponentInfo& info, const Options& opt);
 
 Context make_context(const ComponentInfo& info, Params params, int task_dim, int feature_points,
                      std::uint64_t seed);
@@ -97,7 +115,7 @@ struct Construction {
   std::optional<Shape> shape;
   std::string error;
 };
-Construction find_shape(const ComponentInfo& info, std::uint64_t seed);
+Construction find_shape(const ComponentInfo& info, const Options& opt);
 
 // Components that need a [world]: declared, or said so by their error.
 bool needs_world(const ComponentInfo& info, const std::string& construction_error);
@@ -109,19 +127,36 @@ Matrix random_plant(int m, double lo, double hi, std::mt19937_64& rng);
 
 std::string num(double x);  // compact: 3 significant digits, 1.2e-05 style for small
 
-// The per-kind checks (one file each).
-void check_feature(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r);
-void check_estimator(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r);
-void check_controller(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r);
-void check_tracker(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r);
-void check_camera(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r);
-void check_robot(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r);
+// One check: its id, what passing it proves (for --list), and its body.
+// Each runs in its own child process (isolate.hpp); `shape` is where the
+// component constructed. A body may emit more than one result only under its
+// own name.
+using CheckFn = void (*)(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r);
+struct Check {
+  const char* name;
+  const char* proves;
+  CheckFn run;
+};
 
-// The checks every kind shares.
-void check_metadata(const ComponentInfo& info, Reporter& r);
-void check_parameters(const ComponentInfo& info, Reporter& r);
-void check_defaults(const ComponentInfo& info, Reporter& r);
-void check_bad_values(const ComponentInfo& info, Reporter& r);
-void check_leaks(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r);
+// The per-kind checks (one file each), in the order they run.
+std::vector<Check> feature_checks();
+std::vector<Check> estimator_checks();
+std::vector<Check> controller_checks();
+std::vector<Check> tracker_checks();
+std::vector<Check> camera_checks();
+std::vector<Check> robot_checks();
+std::vector<Check> kind_checks(Kind kind);
+
+// The checks every kind shares: before construction (declarations only)...
+std::vector<Check> declaration_checks();
+// ...and after it (leaks, log_values without allocation).
+std::vector<Check> lifecycle_checks();
+
+// The no-allocation verdict of a `[loop]` call: SKIP when this process
+// cannot count (sanitized build), else PASS on zero heap calls.
+void report_allocations(Reporter& r, const std::string& check, const std::string& calls,
+                        long allocations, long frees, std::size_t bytes);
+// False (and a SKIP for `check`) when the counter cannot see allocations here.
+bool allocation_counter_ready(Reporter& r, const std::string& check);
 
 }  // namespace softservo::conformance::detail

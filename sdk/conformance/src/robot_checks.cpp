@@ -2,6 +2,8 @@
 // NaN / Inf commands refused with the robot held still.
 #include "kit.hpp"
 
+#include "softservo/conformance/allocation_counter.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -26,30 +28,30 @@ std::unique_ptr<Robot> started(const ComponentInfo& info, const Params& p, const
   return robot;
 }
 
-}  // namespace
-
-void check_robot(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
+void check_dof(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
   std::string error;
-  const Params defaults = default_params(info, 0);
+  const Params defaults = configured_params(info, 0, opt);
   auto robot = started(info, defaults, opt, error);
-  if (!robot) {
-    r.skip("dof", "skipped: device absent (" + error + ")");
-    return;
-  }
+  if (!robot) return r.skip("dof", "skipped: device absent (" + error + ")");
   const int n = robot->dof();
   Vector x(std::max(n, 1));
-  {
-    bool ok = n > 0;
-    if (ok) {
-      x.setConstant(std::numeric_limits<double>::quiet_NaN());
-      robot->read(x);
-      ok = x.allFinite() && robot->dof() == n;
-    }
-    r.verdict(ok, "dof", fmt::format("dof() = {}; read() gave {}", n, x.allFinite() ? "finite x" : "non-finite x"),
-              "dof() ≥ 1, constant, read() fills dof() finite values");
-    if (n <= 0) return;
+  bool ok = n > 0;
+  if (ok) {
+    x.setConstant(std::numeric_limits<double>::quiet_NaN());
+    robot->read(x);
+    ok = x.allFinite() && robot->dof() == n;
   }
+  r.verdict(ok, "dof", fmt::format("dof() = {}; read() gave {}", n, x.allFinite() ? "finite x" : "non-finite x"),
+            "dof() ≥ 1, constant, read() fills dof() finite values");
+}
 
+void check_velocity_limit(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
+  std::string error;
+  const Params defaults = configured_params(info, 0, opt);
+  auto robot = started(info, defaults, opt, error);
+  if (!robot) return r.skip("velocity-limit", "skipped: device absent (" + error + ")");
+  const int n = robot->dof();
+  if (n <= 0) return r.skip("velocity-limit", "not applicable: dof() = " + std::to_string(n) + " (see dof)");
   // Velocity limit: with a declared max_velocity parameter, set it; commands
   // above it must be refused or executed no faster than the limit.
   {
@@ -90,6 +92,14 @@ void check_robot(const ComponentInfo& info, const Shape&, const Options& opt, Re
     }
   }
 
+}
+
+void check_stop(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
+  std::string error;
+  auto robot = started(info, configured_params(info, 0, opt), opt, error);
+  if (!robot) return r.skip("stop", "skipped: device absent (" + error + ")");
+  const int n = robot->dof();
+  if (n <= 0) return r.skip("stop", "not applicable: dof() = " + std::to_string(n) + " (see dof)");
   // stop(): after motion, the robot is at rest — x does not change while
   // time passes, nor on a zero command.
   {
@@ -116,6 +126,14 @@ void check_robot(const ComponentInfo& info, const Shape&, const Options& opt, Re
     (void)s0;
   }
 
+}
+
+void check_non_finite(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
+  std::string error;
+  auto robot = started(info, configured_params(info, 0, opt), opt, error);
+  if (!robot) return r.skip("non-finite", "skipped: device absent (" + error + ")");
+  const int n = robot->dof();
+  if (n <= 0) return r.skip("non-finite", "not applicable: dof() = " + std::to_string(n) + " (see dof)");
   // Non-finite commands: refused, and the robot does not move.
   {
     const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
@@ -139,6 +157,47 @@ void check_robot(const ComponentInfo& info, const Shape&, const Options& opt, Re
                           after ? "ok" : "fault"),
               "refused (fault), x unchanged, stop() still ok");
   }
+}
+
+void check_no_alloc(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
+  if (!allocation_counter_ready(r, "no-alloc")) return;
+  std::string error;
+  auto robot = started(info, configured_params(info, 0, opt), opt, error);
+  if (!robot) return r.skip("no-alloc", "skipped: device absent (" + error + ")");
+  const int n = robot->dof();
+  if (n <= 0) return r.skip("no-alloc", "not applicable: dof() = " + std::to_string(n) + " (see dof)");
+  // The ok path only: a refusal carries a message (Status::fault allocates).
+  const double speed = std::isfinite(robot->max_velocity()) ? 0.25 * robot->max_velocity() : 0.01;
+  Vector x(n), u = Vector::Constant(n, speed), back = -u;
+  Vector log_buffer(static_cast<Eigen::Index>(robot->log_columns().size()));
+  robot->read(x);
+  (void)robot->command(u, kDt);  // warm-up
+  robot->log_values(log_buffer);
+  int refused = 0;
+  const AllocationCount count = count_allocations([&] {
+    for (int k = 0; k < 100; ++k) {
+      robot->read(x);
+      if (!robot->command(k % 2 ? back : u, kDt)) ++refused;
+      robot->log_values(log_buffer);
+    }
+  });
+  robot->stop();
+  if (refused > 0)
+    return r.skip("no-alloc", fmt::format("not measured: {} of 100 commands at {} were refused", refused, num(speed)));
+  report_allocations(r, "no-alloc", "100 cycles of read, command and log_values", count.allocations, count.frees,
+                     count.bytes);
+}
+
+}  // namespace
+
+std::vector<Check> robot_checks() {
+  return {
+      {"dof", "dof() is positive and constant, read() fills finite coordinates", check_dof},
+      {"velocity-limit", "max_velocity() is reported and never exceeded", check_velocity_limit},
+      {"stop", "stop() brings the robot to rest, repeatably", check_stop},
+      {"non-finite", "NaN / Inf commands are refused and the robot does not move", check_non_finite},
+      {"no-alloc", "read, command (ok path) and log_values make no heap call (malloc level)", check_no_alloc},
+  };
 }
 
 }  // namespace softservo::conformance::detail

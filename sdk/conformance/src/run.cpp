@@ -1,10 +1,14 @@
 // Entry points of the kit: the library descriptor check and the per-component
-// sequence (common checks, construction, then the checks of the kind).
+// sequence (declaration checks, construction, lifecycle checks, then the
+// checks of the kind), each check in its own child process.
+#include "isolate.hpp"
 #include "kit.hpp"
 
 #include <Eigen/Core>
 
+#include <cstdio>
 #include <cstring>
+#include <optional>
 
 namespace softservo::conformance {
 
@@ -81,15 +85,15 @@ void check_descriptor(const PluginDescriptor& d, const std::string& library, con
   }
 }
 
-void check_component(const ComponentInfo& info, const Options& opt, const Sink& sink) {
-  using namespace detail;
-  Reporter r(info, sink);
-  check_metadata(info, r);
-  check_parameters(info, r);
-  check_defaults(info, r);
-  check_bad_values(info, r);
+namespace {
 
-  const Construction built = find_shape(info, opt.seed);
+using namespace detail;
+
+// Construction from the defaults (and the author's overrides) at the first
+// shape that works; tells the parent that shape, which the remaining checks
+// then use.
+void construct_check(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
+  const Construction built = find_shape(info, opt);
   if (!built.shape) {
     if (needs_world(info, built.error)) {
       r.skip("construct", "needs a [world]: run it in a pipeline with one (" +
@@ -107,7 +111,10 @@ void check_component(const ComponentInfo& info, const Options& opt, const Sink& 
       r.skip("construct", "skipped: source absent (" + built.error + "); the camera checks need a working source");
       return;
     }
-    r.fail("construct", "the default config does not construct: " + built.error,
+    r.fail("construct",
+           (opt.points > 0 && info.kind == Kind::Feature ? fmt::format("at --points {}: ", opt.points)
+                                                          : std::string("the default config does not construct: ")) +
+               built.error,
            "constructs from its defaults (required keys given a valid sample value)");
     return;
   }
@@ -118,24 +125,42 @@ void check_component(const ComponentInfo& info, const Options& opt, const Sink& 
   }
   const Shape shape = *built.shape;
   std::vector<std::string> synthesized;
-  default_params(info, shape.task_dim, &synthesized);
-  std::string with = "the defaults";
+  configured_params(info, shape.task_dim, opt, &synthesized);
+  std::string with = has_overrides(info, opt) ? "the defaults with the --set values" : "the defaults";
   if (!synthesized.empty()) {
     with += " and sample values for";
     for (auto& s : synthesized) with += " " + s;
   }
   r.pass("construct", "constructs from " + with + " at " + shape.describe(), "constructs from its defaults");
-  check_leaks(info, shape, opt, r);
+  send_note(fmt::format("shape {} {}", shape.task_dim, shape.feature_points));
+}
 
-  switch (info.kind) {
-    case Kind::Feature: check_feature(info, shape, opt, r); break;
-    case Kind::Estimator: check_estimator(info, shape, opt, r); break;
-    case Kind::Controller: check_controller(info, shape, opt, r); break;
-    case Kind::Tracker: check_tracker(info, shape, opt, r); break;
-    case Kind::Camera: check_camera(info, shape, opt, r); break;
-    case Kind::Robot: check_robot(info, shape, opt, r); break;
-    case Kind::World: break;  // a world is exercised through the sim components that share it
+const Check kConstruct{"construct", "the component constructs from its declared defaults (required keys sampled)",
+                       construct_check};
+
+}  // namespace
+
+void check_component(const ComponentInfo& info, const Options& opt, const Sink& sink) {
+  for (const Check& c : declaration_checks()) run_isolated(info, c, Shape{}, opt, sink);
+  const IsolatedRun built = run_isolated(info, kConstruct, Shape{}, opt, sink);
+  std::optional<Shape> shape;
+  for (const auto& note : built.notes) {
+    Shape s;
+    if (std::sscanf(note.c_str(), "shape %d %d", &s.task_dim, &s.feature_points) == 2) shape = s;
   }
+  if (!shape) return;  // construct failed or was skipped, with its reason
+  for (const Check& c : lifecycle_checks()) run_isolated(info, c, *shape, opt, sink);
+  for (const Check& c : kind_checks(info.kind)) run_isolated(info, c, *shape, opt, sink);
+}
+
+std::vector<CheckDescription> list_checks() {
+  std::vector<CheckDescription> out;
+  for (const Check& c : declaration_checks()) out.push_back({"all", c.name, c.proves});
+  out.push_back({"all", kConstruct.name, kConstruct.proves});
+  for (const Check& c : lifecycle_checks()) out.push_back({"all", c.name, c.proves});
+  for (Kind k : {Kind::Feature, Kind::Estimator, Kind::Controller, Kind::Tracker, Kind::Camera, Kind::Robot})
+    for (const Check& c : kind_checks(k)) out.push_back({softservo::to_string(k), c.name, c.proves});
+  return out;
 }
 
 }  // namespace softservo::conformance

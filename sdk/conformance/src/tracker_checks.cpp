@@ -4,6 +4,8 @@
 #include "kit.hpp"
 #include "synthetic_images.hpp"
 
+#include "softservo/conformance/allocation_counter.hpp"
+
 #include <cmath>
 
 namespace softservo::conformance::detail {
@@ -29,12 +31,12 @@ struct TrackRun {
 };
 
 // default_params() already gives `initial` / `count` the scene's dots.
-Params tracker_params(const ComponentInfo& info) { return default_params(info, 0); }
+Params tracker_params(const ComponentInfo& info, const Options& opt) { return configured_params(info, 0, opt); }
 
 TrackRun run_sequence(const ComponentInfo& info, const Options& opt, const std::vector<Motion>& motions) {
   TrackRun out;
   std::string error;
-  auto ctx = make_context(info, tracker_params(info), 0, 0, opt.seed);
+  auto ctx = make_context(info, tracker_params(info, opt), 0, 0, opt.seed);
   auto tracker = make_as<Tracker>(info, ctx, error);
   if (!tracker) {
     out.failure = "does not construct: " + error;
@@ -124,25 +126,30 @@ void report_accuracy(Reporter& r, const std::string& check, const std::string& w
             expected);
 }
 
-}  // namespace
+const char* const kReadsX = "not applicable: the tracker computes s from x, not from images (trait reads-x)";
 
-void check_tracker(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
-  if (has_trait(info, "reads-x")) {
-    const std::string why = "not applicable: the tracker computes s from x, not from images (trait reads-x)";
-    r.skip("translation", why);
-    r.skip("rotation", why);
-    r.skip("leaves-image", why);
-    return;
-  }
-  std::vector<Motion> translation, rotation, exit_right;
-  for (int k = 0; k <= 40; ++k) {
-    translation.push_back({{0.37 * k, 0.23 * k}, 0.0});
-    rotation.push_back({{0.0, 0.0}, k * 0.4 * M_PI / 180.0});
-    exit_right.push_back({{3.0 * k, 0.0}, 0.0});
-  }
-  report_accuracy(r, "translation", "0.37, 0.23 px/frame for 40 frames", run_sequence(info, opt, translation));
+std::vector<Motion> translation() {
+  std::vector<Motion> out;
+  for (int k = 0; k <= 40; ++k) out.push_back({{0.37 * k, 0.23 * k}, 0.0});
+  return out;
+}
+
+void check_translation(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
+  if (has_trait(info, "reads-x")) return r.skip("translation", kReadsX);
+  report_accuracy(r, "translation", "0.37, 0.23 px/frame for 40 frames", run_sequence(info, opt, translation()));
+}
+
+void check_rotation(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
+  if (has_trait(info, "reads-x")) return r.skip("rotation", kReadsX);
+  std::vector<Motion> rotation;
+  for (int k = 0; k <= 40; ++k) rotation.push_back({{0.0, 0.0}, k * 0.4 * M_PI / 180.0});
   report_accuracy(r, "rotation", "0.4°/frame about the centre for 40 frames", run_sequence(info, opt, rotation));
+}
 
+void check_leaves_image(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
+  if (has_trait(info, "reads-x")) return r.skip("leaves-image", kReadsX);
+  std::vector<Motion> exit_right;
+  for (int k = 0; k <= 40; ++k) exit_right.push_back({{3.0 * k, 0.0}, 0.0});
   const TrackRun run = run_sequence(info, opt, exit_right);
   const std::string expected = "a point whose true position is outside the image is invalid";
   if (!run.failure.empty()) r.fail("leaves-image", run.failure, expected);
@@ -154,6 +161,69 @@ void check_tracker(const ComponentInfo& info, const Shape&, const Options& opt, 
                           run.valid_outside, run.outside,
                           run.valid_outside ? " (up to " + num(run.worst_outside_error) + " px off)" : ""),
               expected);
+}
+
+void check_no_alloc(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
+  if (!allocation_counter_ready(r, "no-alloc")) return;
+  std::string error;
+  auto tracker = make_as<Tracker>(info, make_context(info, tracker_params(info, opt), 0, 0, opt.seed), error);
+  if (!tracker) return r.fail("no-alloc", "does not construct any more: " + error, "constructs");
+  const bool images = !has_trait(info, "reads-x");
+  const TexturedScene scene(kW, kH, kDots);
+  const auto motions = translation();
+  Frame frame;
+  scene.render(motions.front().t, motions.front().angle, frame.image);
+  // A tracker that reads x wants as many coordinates as its mapping has:
+  // the first size its init accepts.
+  Vector x = Vector::Zero(2);
+  PointSet s;
+  for (int m = 1; !images && m <= 8; ++m) {
+    try {
+      x = Vector::Zero(m);
+      tracker->init(nullptr, TrackContext{0.0, x}, s);
+      break;
+    } catch (const std::exception&) {
+      if (m == 8) throw;
+    }
+  }
+  if (images) tracker->init(&frame, TrackContext{0.0, x}, s);
+  Vector log_buffer(static_cast<Eigen::Index>(tracker->log_columns().size()));
+  long allocations = 0, frees = 0;
+  std::size_t bytes = 0;
+  int calls = 0;
+  for (std::size_t k = 1; k < motions.size(); ++k) {
+    scene.render(motions[k].t, motions[k].angle, frame.image);  // not counted: the camera's work
+    frame.t = k * 0.04;
+    frame.index = static_cast<std::int64_t>(k);
+    const TrackContext ctx{frame.t, x};
+    if (k == 1) {  // warm-up
+      tracker->track(images ? &frame : nullptr, ctx, s);
+      tracker->log_values(log_buffer);
+      continue;
+    }
+    const AllocationCount n = count_allocations([&] {
+      tracker->track(images ? &frame : nullptr, ctx, s);
+      tracker->log_values(log_buffer);
+    });
+    allocations += n.allocations;
+    frees += n.frees;
+    bytes += n.bytes;
+    ++calls;
+  }
+  report_allocations(r, "no-alloc", fmt::format("{} track and log_values calls (a translating scene)", calls),
+                     allocations, frees, bytes);
+}
+
+}  // namespace
+
+std::vector<Check> tracker_checks() {
+  return {
+      {"translation", "points follow a translating textured scene within 1 px (RMS 0.5 px)", check_translation},
+      {"rotation", "points follow a rotating textured scene within 1 px (RMS 0.5 px)", check_rotation},
+      {"leaves-image", "a point that leaves the image is reported invalid, never clamped or guessed",
+       check_leaves_image},
+      {"no-alloc", "track and log_values make no heap call (malloc level) once running", check_no_alloc},
+  };
 }
 
 }  // namespace softservo::conformance::detail

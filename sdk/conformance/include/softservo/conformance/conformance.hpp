@@ -7,6 +7,10 @@
 // A SKIP always carries its reason ("needs a [world]", "device absent",
 // "not applicable: ..."); it is never a silent pass.
 //
+// Every check runs in a forked child process: an exception, abort, crash or
+// hang in plugin code becomes a FAIL line naming the check and the exception
+// or signal, and the remaining checks still run.
+//
 // The kit knows nothing of how a component was loaded: it is handed the
 // ComponentInfo a library exported (and the library's ABI descriptor) and
 // drives the component only through its public interface.
@@ -27,6 +31,7 @@
 #include "softservo/version.hpp"
 
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -52,7 +57,25 @@ using Sink = std::function<void(const Result&)>;
 
 struct Options {
   std::uint64_t seed = 1;  // every random draw of the kit derives from it
+  // Parameter values given by the author (`conformance --set K=V`), already
+  // checked against the declaration. A component that declares K is checked
+  // with these values only, instead of the parameter sets the kit draws
+  // from the declarations.
+  std::map<std::string, Value> overrides;
+  // Features: check only at this many points (`--points N`); 0 = the kit's
+  // choice (the smallest n accepted, the smallest + 1, 5 and 8).
+  int points = 0;
+  // Seconds a single check may run before it is stopped and failed.
+  int check_timeout = 300;
 };
+
+// One check of the kit, for `softservo conformance --list`.
+struct CheckDescription {
+  std::string kinds;   // "all", or the kind it applies to, e.g. "feature"
+  std::string name;    // the id in result lines
+  std::string proves;  // one line: what passing it proves
+};
+std::vector<CheckDescription> list_checks();
 
 // Checks the library-level descriptor: every field filled, versions equal
 // to the SDK the kit was built with. `library` names the file in messages.

@@ -1,0 +1,123 @@
+// The interposed C allocator behind allocation_counter.hpp. Linking this
+// object into an executable replaces malloc & co. for the whole process
+// (plugins loaded later included): each call is counted while counting is
+// on, then forwarded to glibc's own implementation (__libc_*).
+#include "softservo/conformance/allocation_counter.hpp"
+
+#include <Eigen/Core>
+
+#include <atomic>
+#include <cerrno>
+
+namespace softservo::conformance {
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+std::atomic<long> g_frees{0};
+std::atomic<std::size_t> g_bytes{0};
+}  // namespace
+
+#ifndef SOFTSERVO_NO_MALLOC_INTERPOSE
+namespace {
+inline void note_allocation(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) {
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
+    g_bytes.fetch_add(n, std::memory_order_relaxed);
+  }
+}
+inline void note_free(void* p) {
+  if (p && g_counting.load(std::memory_order_relaxed)) g_frees.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+#endif
+
+void start_counting_allocations() {
+  g_allocations.store(0);
+  g_frees.store(0);
+  g_bytes.store(0);
+  g_counting.store(true);
+}
+
+AllocationCount stop_counting_allocations() {
+  g_counting.store(false);
+  return AllocationCount{g_allocations.load(), g_frees.load(), g_bytes.load()};
+}
+
+bool allocation_counter_works() {
+  // Sizes the optimiser cannot see, and data it must keep: the allocation of
+  // the temporary c cannot be elided.
+  static volatile int size = 16;
+  Eigen::VectorXd a = Eigen::VectorXd::Ones(size), b = Eigen::VectorXd::Ones(size);
+  start_counting_allocations();
+  {
+    Eigen::VectorXd c = a + b;
+    asm volatile("" : : "g"(c.data()) : "memory");
+  }
+  const AllocationCount n = stop_counting_allocations();
+  return n.allocations >= 1 && n.frees >= 1;
+}
+
+const char* allocation_counter_unavailable_reason() {
+#ifdef SOFTSERVO_NO_MALLOC_INTERPOSE
+  return "this build cannot interpose malloc (sanitized: AddressSanitizer owns the allocator); the normal build "
+         "counts allocations";
+#else
+  return "the interposed malloc did not see an Eigen temporary (VectorXd c = a + b): the allocator is not "
+         "interposed in this process";
+#endif
+}
+
+}  // namespace softservo::conformance
+
+#ifndef SOFTSERVO_NO_MALLOC_INTERPOSE
+using softservo::conformance::note_allocation;
+using softservo::conformance::note_free;
+
+// glibc's own allocator, under the names it exports for exactly this use.
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void __libc_free(void*);
+void* __libc_memalign(std::size_t, std::size_t);
+void* __libc_valloc(std::size_t);
+
+void* malloc(std::size_t n) {
+  note_allocation(n);
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  note_allocation(n * size);
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t n) {
+  note_allocation(n);
+  return __libc_realloc(p, n);
+}
+void free(void* p) {
+  note_free(p);
+  __libc_free(p);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t n) {
+  note_allocation(n);
+  if (alignment % sizeof(void*) != 0 || (alignment & (alignment - 1)) != 0) return EINVAL;
+  void* p = __libc_memalign(alignment, n);
+  if (!p) return ENOMEM;
+  *out = p;
+  return 0;
+}
+void* aligned_alloc(std::size_t alignment, std::size_t n) {
+  note_allocation(n);
+  return __libc_memalign(alignment, n);
+}
+void* memalign(std::size_t alignment, std::size_t n) {
+  note_allocation(n);
+  return __libc_memalign(alignment, n);
+}
+void* valloc(std::size_t n) {
+  note_allocation(n);
+  return __libc_valloc(n);
+}
+}
+#endif

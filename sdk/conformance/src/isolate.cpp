@@ -1,0 +1,173 @@
+#include "isolate.hpp"
+
+#include <cxxabi.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <memory>
+#include <typeinfo>
+
+namespace softservo::conformance::detail {
+
+namespace {
+
+// The child's end of the result pipe (-1 in the parent).
+int g_pipe = -1;
+// Where notes go when a check runs in this process (no child).
+IsolatedRun* g_local = nullptr;
+
+// Records on the pipe: a type byte (P, F, S = outcome; N = note), fields
+// separated by US, the record ended by RS. Check texts never contain either.
+constexpr char kField = '\x1f', kRecord = '\x1e';
+
+void write_all(int fd, const std::string& s) {
+  std::size_t done = 0;
+  while (done < s.size()) {
+    const ssize_t n = ::write(fd, s.data() + done, s.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return;
+    done += static_cast<std::size_t>(n);
+  }
+}
+
+std::string record(char type, std::initializer_list<std::string> fields) {
+  std::string out(1, type);
+  for (const auto& f : fields) {
+    out += kField;
+    out += f;
+  }
+  out += kRecord;
+  return out;
+}
+
+char outcome_code(Outcome o) { return o == Outcome::Pass ? 'P' : o == Outcome::Fail ? 'F' : 'S'; }
+
+std::string demangled(const char* name) {
+  int status = 0;
+  std::unique_ptr<char, void (*)(void*)> d(abi::__cxa_demangle(name, nullptr, nullptr, &status), std::free);
+  return status == 0 && d ? std::string(d.get()) : std::string(name);
+}
+
+const char* const kNoThrow = "no exception escapes plugin code ([loop] calls must not throw)";
+
+// The body of the check with exceptions turned into a FAIL of the check.
+void run_guarded(const ComponentInfo& info, const Check& check, const Shape& shape, const Options& opt,
+                 Reporter& r) {
+  try {
+    check.run(info, shape, opt, r);
+  } catch (const std::exception& e) {
+    r.fail(check.name, "plugin code threw " + demangled(typeid(e).name()) + ": " + e.what(), kNoThrow);
+  } catch (...) {
+    r.fail(check.name, "plugin code threw an exception not derived from std::exception", kNoThrow);
+  }
+}
+
+std::string signal_text(int sig) {
+  const char* abbrev = sigabbrev_np(sig);
+  const char* desc = strsignal(sig);
+  return fmt::format("SIG{} ({})", abbrev ? abbrev : std::to_string(sig).c_str(), desc ? desc : "unknown");
+}
+
+}  // namespace
+
+void send_note(const std::string& text) {
+  if (g_pipe >= 0) write_all(g_pipe, record('N', {text}));
+  else if (g_local) g_local->notes.push_back(text);
+}
+
+IsolatedRun run_isolated(const ComponentInfo& info, const Check& check, const Shape& shape, const Options& opt,
+                         const Sink& sink) {
+  IsolatedRun out;
+  const Sink forward = [&](const Result& r) {
+    out.results.push_back(r);
+    sink(r);
+  };
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);
+  // SOFTSERVO_CONFORMANCE_NO_FORK=1 runs the checks in this process, for a
+  // debugger (a crash then ends the run).
+  const char* no_fork = std::getenv("SOFTSERVO_CONFORMANCE_NO_FORK");
+  int fds[2];
+  const pid_t pid = (no_fork && *no_fork && *no_fork != '0') ? -1 : ::pipe2(fds, O_CLOEXEC) == 0 ? ::fork() : -1;
+  if (pid < 0) {
+    // No child wanted or to be had: run here, still catching exceptions.
+    Reporter r(info, forward);
+    g_local = &out;
+    run_guarded(info, check, shape, opt, r);
+    g_local = nullptr;
+    return out;
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    g_pipe = fds[1];
+    ::signal(SIGALRM, SIG_DFL);
+    ::alarm(static_cast<unsigned>(opt.check_timeout));
+    const Sink to_parent = [](const Result& r) {
+      write_all(g_pipe, record(outcome_code(r.outcome), {r.check, r.measured, r.expected}));
+    };
+    Reporter r(info, to_parent);
+    run_guarded(info, check, shape, opt, r);
+    ::_exit(0);  // no atexit handlers, no second flush of the parent's buffers
+  }
+  ::close(fds[1]);
+  std::string buffer;
+  char chunk[4096];
+  for (;;) {
+    const ssize_t n = ::read(fds[0], chunk, sizeof chunk);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    buffer.append(chunk, static_cast<std::size_t>(n));
+    for (std::size_t end; (end = buffer.find(kRecord)) != std::string::npos; buffer.erase(0, end + 1)) {
+      const std::string rec = buffer.substr(0, end);
+      std::vector<std::string> fields;
+      for (std::size_t at = 1; at < rec.size() && rec[at] == kField;) {
+        const std::size_t next = rec.find(kField, at + 1);
+        const std::size_t stop = next == std::string::npos ? rec.size() : next;
+        fields.push_back(rec.substr(at + 1, stop - at - 1));
+        at = stop;
+      }
+      if (!rec.empty() && rec[0] == 'N' && !fields.empty()) out.notes.push_back(fields[0]);
+      else if (fields.size() == 3) {
+        const Outcome o = rec[0] == 'P' ? Outcome::Pass : rec[0] == 'F' ? Outcome::Fail : Outcome::Skip;
+        forward(Result{info.name, fields[0], o, fields[1], fields[2]});
+      }
+    }
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  const std::string after =
+      out.results.empty() ? std::string() : fmt::format(" (after {} results of this check)", out.results.size());
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    if (sig == SIGALRM)
+      forward(Result{info.name, check.name, Outcome::Fail,
+                     fmt::format("did not finish within {} s: plugin code hangs or is far too slow{}",
+                                 opt.check_timeout, after),
+                     "every call returns"});
+    else
+      forward(Result{info.name, check.name, Outcome::Fail,
+                     "plugin code crashed: killed by signal " + signal_text(sig) + after,
+                     "plugin code neither crashes nor aborts"});
+  } else if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
+    forward(Result{info.name, check.name, Outcome::Fail,
+                   fmt::format("the process exited with status {} inside plugin code{}", WEXITSTATUS(status), after),
+                   "plugin code does not end the process"});
+  } else if (out.results.empty()) {
+    forward(Result{info.name, check.name, Outcome::Fail,
+                   "the check reported nothing (plugin code ended the process with status 0?)",
+                   "one result per check"});
+  }
+  return out;
+}
+
+}  // namespace softservo::conformance::detail
