@@ -23,8 +23,7 @@ class UnstoppableRobot final : public Robot {
     x = x_;
   }
   Status command(VectorCRef u, double dt) override {
-    Vector x(2);
-    read(x);
+    read(scratch_);  // a member: [loop] calls must not allocate
     // A refused command holds the robot at rest, as the contract asks.
     if (!u.allFinite()) return v_.setZero(), Status::fault("non-finite command refused");
     if (u.cwiseAbs().maxCoeff() > 0.2) return v_.setZero(), Status::fault("command above 0.2 refused");
@@ -36,7 +35,7 @@ class UnstoppableRobot final : public Robot {
   double max_velocity() const override { return 0.2; }
 
  private:
-  Vector x_, v_;
+  Vector x_, v_, scratch_ = Vector::Zero(2);
   Clock::time_point last_;
 };
 

@@ -277,6 +277,13 @@ void check_recovers(const ComponentInfo& info, const Shape& shape, const Options
   const Poison poisons[] = {{"NaN δη", 5, false, nan},  {"Inf δη", 5, false, inf},  {"NaN δx", 5, true, nan},
                             {"Inf δx", 5, true, inf},   {"spike δη +100", 5, false, 100.0},
                             {"spike δx +1", 5, true, 1.0}};
+  if (!su.is_static) {
+    // Recovery means converging again: an estimator that does not converge
+    // on clean input is the converges check's finding, not this one's.
+    auto clean = fresh(info, su.m, opt);
+    if (drive(*clean, su.plants.front(), 40.0, 0.0, rng).time_to_tolerance < 0)
+      return r.skip("recovers", "not measured: the estimator does not converge on clean input (see converges)");
+  }
   std::string failed;
   double worst = 0.0;
   int runs = 0;
