@@ -25,6 +25,9 @@ Vector per_coordinate(const std::vector<double>& v, int m, double fill) {
 
 struct SafetyLayer::Svd {
   Eigen::JacobiSVD<Matrix> svd;
+  // JacobiSVD::compute takes a const Matrix&: handed a Ref it would build a
+  // temporary Matrix on the heap every cycle. Â is copied here instead.
+  Matrix input;
 };
 
 SafetyLayer::SafetyLayer() : svd_(std::make_unique<Svd>()) {}
@@ -49,6 +52,7 @@ void SafetyLayer::configure(const SafetySettings& s, int m, const std::vector<Ro
   dt_ = dt;
   max_condition_ = s.max_condition;
   svd_->svd = Eigen::JacobiSVD<Matrix>(m, m);
+  svd_->input = Matrix::Zero(m, m);
 }
 
 Status SafetyLayer::check_finite(const char* name, VectorCRef v) const {
@@ -118,7 +122,8 @@ Status SafetyLayer::check_jacobian(MatrixCRef A) {
     for (Eigen::Index i = 0; i < A.rows(); ++i) values += (i ? ", " : "") + format_vector(A.row(i).transpose());
     return Status::fault("non-finite A, A = [" + values + "]");
   }
-  svd_->svd.compute(A);
+  svd_->input = A;
+  svd_->svd.compute(svd_->input);
   const auto& s = svd_->svd.singularValues();
   const double smin = s(s.size() - 1);
   last_condition_ = smin > 0 ? s(0) / smin : std::numeric_limits<double>::infinity();

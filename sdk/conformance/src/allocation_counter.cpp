@@ -19,15 +19,26 @@ std::atomic<std::size_t> g_bytes{0};
 }  // namespace
 
 #ifndef SOFTSERVO_NO_MALLOC_INTERPOSE
+}  // namespace softservo::conformance
+
+// Called for every counted heap call: `break softservo_allocation_seen` in a
+// debugger shows who allocated.
+extern "C" __attribute__((noinline)) void softservo_allocation_seen() { asm volatile(""); }
+
+namespace softservo::conformance {
 namespace {
 inline void note_allocation(std::size_t n) {
   if (g_counting.load(std::memory_order_relaxed)) {
+    softservo_allocation_seen();
     g_allocations.fetch_add(1, std::memory_order_relaxed);
     g_bytes.fetch_add(n, std::memory_order_relaxed);
   }
 }
 inline void note_free(void* p) {
-  if (p && g_counting.load(std::memory_order_relaxed)) g_frees.fetch_add(1, std::memory_order_relaxed);
+  if (p && g_counting.load(std::memory_order_relaxed)) {
+    softservo_allocation_seen();
+    g_frees.fetch_add(1, std::memory_order_relaxed);
+  }
 }
 }  // namespace
 #endif
