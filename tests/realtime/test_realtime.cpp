@@ -68,6 +68,12 @@ TEST_CASE("wall clock at 250 Hz: converges, reports compute time, jitter, deadli
     for (const char* stat : {"median", "p99", "max"}) CHECK(s[key][stat].is_number());
   CHECK(s["deadline_misses"].is_number_integer());
   CHECK(s["overruns"].is_number_integer());
+  // The realtime settings as granted: the timer slack of 1 ns is always permitted.
+  CHECK(s["realtime"]["timer_slack_ns"] == 1);
+  CHECK(s["realtime"]["spin_us"] == 0);
+  CHECK(s["realtime"]["priority"] == 0);
+  CHECK(s["realtime"]["cpu"] == -1);
+  CHECK(s["realtime"]["acquisition_thread"].is_boolean());
   MESSAGE("250 Hz, " << r.cycles << " cycles: compute median " << r.cycle_time_us.median << " us, p99 "
                      << r.cycle_time_us.p99 << " us; jitter median " << r.jitter_us.median << " us, p99 "
                      << r.jitter_us.p99 << " us, max " << r.jitter_us.max << " us; deadline misses "
@@ -90,4 +96,37 @@ TEST_CASE("wall clock with the acquisition thread off runs the tracker in the co
   auto o = run_config("configs/linear_point_2dof.toml", "[realtime]\nacquisition_thread = false\n",
                       kFast, "realtime-inline", host::Clock::Wall);
   CHECK(o.result.converged);
+}
+
+TEST_CASE("[realtime] spin_us: the spin tail never wakes a cycle early, and it is reported") {
+  // 250 Hz with a 500 us spin tail: each cycle starts at or after its
+  // deadline (the busy-wait ends on the clock), so the loop converges as
+  // without it; the summary says what was applied.
+  auto o = run_config("configs/linear_point_2dof.toml", "[realtime]\nspin_us = 500\n", kFast, "realtime-spin",
+                      host::Clock::Wall);
+  CHECK(o.result.converged);
+  CHECK(o.result.realtime.spin_us == 500);
+  nlohmann::json s = nlohmann::json::parse(std::ifstream(o.dir + "/summary.json"));
+  CHECK(s["realtime"]["spin_us"] == 500);
+  CHECK(s["realtime"]["timer_slack_ns"] == 1);
+  // Virtual time applies none of it.
+  auto v = run_config("configs/linear_point_2dof.toml", "[realtime]\nspin_us = 500\n", {"task.duration=0.1"},
+                      "realtime-spin-virtual");
+  nlohmann::json sv = nlohmann::json::parse(std::ifstream(v.dir + "/summary.json"));
+  CHECK(sv["realtime"]["timer_slack_ns"].is_null());
+}
+
+TEST_CASE("[realtime] spin_us as long as the period is a located config error with a suggestion") {
+  auto reg = registry();
+  const std::string path = source_path("configs/linear_point_2dof.toml");
+  try {
+    host::ConfigDocument::parse(read_text(path) + "\n[realtime]\nspin_us = 4000\n", path, {}).resolve(*reg);
+    FAIL("accepted spin_us = the period");
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    CHECK(what.rfind(path + ":", 0) == 0);  // file:line:col first
+    CHECK(what.find("spin_us") != std::string::npos);
+    CHECK(what.find("not shorter than the period 4000 us") != std::string::npos);
+    CHECK(what.find("spin_us = 400") != std::string::npos);
+  }
 }

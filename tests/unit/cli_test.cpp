@@ -75,35 +75,38 @@ TEST_CASE("validate: a misspelt key exits 2 with line, column and the right spel
   CHECK(run_command(host_binary() + " validate " + source_path("configs/linear_point_2dof.toml")).exit_code == 0);
 }
 
-TEST_CASE("SIGINT leaves a parseable log and an 'interrupted' summary") {
-  const std::string out = std::string(SOFTSERVO_BINARY_DIR) + "/test-runs/cli-interrupted";
-  std::filesystem::remove_all(out);
-  const pid_t pid = fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    // A long run in wall-clock time, so it is surely still running when signalled.
-    execl(host_binary().c_str(), "softservo", "run", source_path("configs/linear_point_2dof.toml").c_str(), "--quiet",
-          "--clock", "wall", "--set", "task.duration=60", "--out", out.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
+TEST_CASE("SIGINT and SIGTERM leave a complete log (batched writes flushed) and an 'interrupted' summary") {
+  for (const int sig : {SIGINT, SIGTERM}) {
+    CAPTURE(sig);
+    const std::string out = std::string(SOFTSERVO_BINARY_DIR) + "/test-runs/cli-interrupted-" + std::to_string(sig);
+    std::filesystem::remove_all(out);
+    const pid_t pid = fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) {
+      // A long run in wall-clock time, so it is surely still running when signalled.
+      execl(host_binary().c_str(), "softservo", "run", source_path("configs/linear_point_2dof.toml").c_str(), "--quiet",
+            "--clock", "wall", "--set", "task.duration=60", "--out", out.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    // Signal once the run is under way (its log has rows), however loaded the machine is.
+    for (int i = 0; i < 600; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      const std::string so_far = read_file(out + "/log.csv");
+      if (std::count(so_far.begin(), so_far.end(), '\n') > 20) break;
+    }
+    kill(pid, sig);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 1);
+    auto summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+    CHECK(summary["stop_reason"] == "interrupted");
+    CHECK(summary["converged"] == false);
+    const std::string log = read_file(out + "/log.csv");
+    REQUIRE(!log.empty());
+    CHECK(log.back() == '\n');
+    const long rows = std::count(log.begin(), log.end(), '\n') - 1;
+    CHECK(rows == summary["cycles"].get<long>());
+    CHECK(rows > 10);
   }
-  // Signal once the run is under way (its log has rows), however loaded the machine is.
-  for (int i = 0; i < 600; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    const std::string so_far = read_file(out + "/log.csv");
-    if (std::count(so_far.begin(), so_far.end(), '\n') > 20) break;
-  }
-  kill(pid, SIGINT);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  REQUIRE(WIFEXITED(status));
-  CHECK(WEXITSTATUS(status) == 1);
-  auto summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
-  CHECK(summary["stop_reason"] == "interrupted");
-  CHECK(summary["converged"] == false);
-  const std::string log = read_file(out + "/log.csv");
-  REQUIRE(!log.empty());
-  CHECK(log.back() == '\n');
-  const long rows = std::count(log.begin(), log.end(), '\n') - 1;
-  CHECK(rows == summary["cycles"].get<long>());
-  CHECK(rows > 10);
 }

@@ -71,7 +71,14 @@ int run_command(const CommonOptions& common, const RunCommandOptions& opt) {
     return kExitUsage;
   }
   std::cout << describe(result) << "\n";
-  if (!opt.quiet) std::cout << "outputs: " << ro.out_dir << "/{config.toml,log.csv,summary.json}\n";
+  if (!opt.quiet) {
+    // Every file the run wrote into its directory (--video and --record name their own paths).
+    std::string files = "config.toml,log.csv,summary.json";
+    if (opt.snapshot) files += ",first.png,last.png";
+    std::cout << "outputs: " << ro.out_dir << "/{" << files << "}\n";
+    if (!opt.video.empty()) std::cout << "video: " << opt.video << "\n";
+    if (!opt.record.empty()) std::cout << "recording: " << opt.record << "\n";
+  }
   return result.converged ? kExitOk : kExitNotConverged;
 }
 

@@ -5,6 +5,7 @@
 #include "plugin/registry.hpp"
 #include "util/suggest.hpp"
 
+#include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -267,6 +268,15 @@ PipelineConfig ConfigDocument::resolve(const Registry& registry) {
   }
   cfg.safety = safety_settings(host_table("safety", safety_params()));
   cfg.realtime = realtime_settings(host_table("realtime", realtime_params()));
+  // A spin tail as long as the period would busy-wait through every cycle.
+  if (static_cast<double>(cfg.realtime.spin_us) * 1e-6 >= cfg.task.period) {
+    const toml::node* n = root["realtime"]["spin_us"].node();
+    throw LocatedError(n ? loc_of(*n, file) : loc_of(*root["realtime"].node(), file),
+                       fmt::format("[realtime] spin_us: {} us is not shorter than the period {:g} us; use at most a "
+                                   "fraction of it, e.g. spin_us = {}",
+                                   cfg.realtime.spin_us, cfg.task.period * 1e6,
+                                   static_cast<long>(std::max(1.0, cfg.task.period * 1e6 / 10))));
+  }
   {
     Params f = host_table("filter", filter_params());
     cfg.filter.enabled = f.get_bool("enabled");

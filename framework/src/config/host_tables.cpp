@@ -60,6 +60,12 @@ const std::vector<ParamSpec>& realtime_params() {
           .doc("wall clock: mlockall() so the loop never waits for a page fault; a warning if not permitted"),
       ParamSpec::boolean("acquisition_thread").def(true)
           .doc("wall clock: camera and tracker run on their own thread; the loop takes the newest points without waiting"),
+      ParamSpec::integer("timer_slack_ns").def(std::int64_t{1}).range(0, 1'000'000).unit("ns")
+          .doc("wall clock: timer slack of the control thread, how late the kernel may wake it (0 = the thread's default, "
+               "50 us on Linux)"),
+      ParamSpec::integer("spin_us").def(std::int64_t{0}).range(0, 1'000'000).unit("us")
+          .doc("wall clock: sleep until spin_us before each cycle's deadline, then busy-wait; costs spin_us of CPU per "
+               "period"),
   };
   return specs;
 }
@@ -106,6 +112,8 @@ RealtimeSettings realtime_settings(const Params& p) {
   r.cpu = static_cast<int>(p.get_int("cpu"));
   r.lock_memory = p.get_bool("lock_memory");
   r.acquisition_thread = p.get_bool("acquisition_thread");
+  r.timer_slack_ns = static_cast<long>(p.get_int("timer_slack_ns"));
+  r.spin_us = static_cast<long>(p.get_int("spin_us"));
   return r;
 }
 

@@ -59,6 +59,8 @@ struct RealtimeSettings {
   int cpu = -1;              // CPU the control thread is pinned to, -1 = any
   bool lock_memory = false;  // mlockall(MCL_CURRENT | MCL_FUTURE)
   bool acquisition_thread = true;  // wall clock: camera + tracker on their own thread
+  long timer_slack_ns = 1;   // timer slack of the control thread (prctl), 0 = leave the thread's default
+  long spin_us = 0;          // busy-wait the last spin_us before each deadline (realtime/deadline_sleep.hpp)
 };
 
 // [filter] — the optional low-pass filter on the tracked points s

@@ -1,5 +1,7 @@
 #include "observe/overlay.hpp"
 
+#include "util/unit_format.hpp"
+
 #include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
 
@@ -49,9 +51,12 @@ void Overlay::draw(const CycleObserver::View& v, cv::Mat& out) const {
       cv::drawMarker(out, p, red, cv::MARKER_TILTED_CROSS, 12, 2);
     }
   }
-  std::string err;
-  for (Eigen::Index i = 0; i < v.error.size() && i < 6; ++i) err += fmt::format("{}{:.2f}", i ? " " : "", v.error(i));
-  const std::string text = fmt::format("t = {:.2f} s   error = [{}]", v.t, err);
+  // Each coordinate at its unit's precision (an angle error of 0.003 rad is not "0.00").
+  std::vector<double> err(v.error.data(), v.error.data() + v.error.size());
+  std::vector<std::string> units;
+  for (const auto& f : v.pipeline.features)
+    for (int j = 0; j < f.dim; ++j) units.push_back(f.feature->unit());
+  const std::string text = fmt::format("t = {:.2f} s   error = {}", v.t, format_grouped(err, units, 6));
   put_caption(out, text, 0.55);
 }
 

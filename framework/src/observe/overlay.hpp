@@ -1,7 +1,7 @@
 // Draws what the controller sees over a frame: tracked points (valid ones as
 // green rings with their index, invalid ones as red crosses), the target of
 // every `point` feature (red +), the line from each point to its target, and
-// the time and error as text.
+// the time and the error as text, each coordinate at its unit's precision.
 #pragma once
 
 #include "config/pipeline_config.hpp"

@@ -1,5 +1,7 @@
 #include "realtime/realtime.hpp"
 
+#include "realtime/timer_slack.hpp"
+
 #include <fmt/format.h>
 
 #include <pthread.h>
@@ -30,6 +32,15 @@ Applied apply_to_this_thread(const host::RealtimeSettings& s) {
     if (err == 0) a.pinned = true;
     else a.warnings.push_back(fmt::format("warning: could not pin the control thread to CPU {} ({})", s.cpu, std::strerror(err)));
   }
+  a.previous_slack_ns = timer_slack_ns();
+  a.timer_slack_ns = a.previous_slack_ns;
+  if (s.timer_slack_ns > 0) {
+    const long now = set_timer_slack_ns(s.timer_slack_ns);
+    if (now == s.timer_slack_ns) a.timer_slack_ns = now;
+    else
+      a.warnings.push_back(fmt::format("warning: timer slack {} ns not applied (still {} ns); wake-ups may be late by that much",
+                                       s.timer_slack_ns, a.timer_slack_ns));
+  }
   if (s.lock_memory) {
     if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) a.locked = true;
     else a.warnings.push_back(fmt::format("warning: mlockall failed ({}); pages may fault in the loop", std::strerror(errno)));
@@ -39,6 +50,7 @@ Applied apply_to_this_thread(const host::RealtimeSettings& s) {
 
 void release(const Applied& a) {
   if (a.locked) munlockall();
+  if (a.previous_slack_ns > 0 && a.timer_slack_ns != a.previous_slack_ns) set_timer_slack_ns(a.previous_slack_ns);
 }
 
 void prefault_stack(std::size_t bytes) {

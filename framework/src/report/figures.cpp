@@ -5,10 +5,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 namespace softservo::host {
 
@@ -18,9 +20,10 @@ constexpr std::size_t kMaxPoints = 4000;  // per curve: plenty for a PNG
 
 std::size_t stride_of(std::size_t rows) { return std::max<std::size_t>(1, rows / kMaxPoints); }
 
-// Writes the given columns (t first) to a whitespace-separated file.
+// Writes the given columns (t first) to a whitespace-separated file, each
+// divided by its `scale` (1 when absent) and made absolute on request.
 void write_columns(const RunData& r, const std::vector<std::string>& cols, const std::string& path,
-                   bool absolute = false) {
+                   bool absolute = false, const std::vector<double>& scale = {}) {
   std::ofstream out(path);
   if (!out) throw Error("cannot write " + path);
   const std::size_t n = r.rows(), step = stride_of(n);
@@ -28,7 +31,8 @@ void write_columns(const RunData& r, const std::vector<std::string>& cols, const
   for (const auto& c : cols) data.push_back(&r.col(c));
   for (std::size_t t = 0; t < n; t += step) {
     for (std::size_t i = 0; i < data.size(); ++i) {
-      const double v = (*data[i])[t];
+      double v = (*data[i])[t];
+      if (i < scale.size() && scale[i] != 0.0) v /= scale[i];
       out << (i ? " " : "") << (absolute && i > 0 ? std::abs(v) : v);
     }
     out << "\n";
@@ -66,18 +70,68 @@ std::string quote(const std::string& s) {
   return out;
 }
 
+std::string header(int w, int h, const std::string& png) {
+  return fmt::format(fmt::runtime(kHeader), fmt::arg("w", w), fmt::arg("h", h), fmt::arg("out", quote(png)));
+}
+
+// A stack of `m` panels sharing the time axis, `h` px high in all: fixed
+// margins so every panel's plot area lines up whatever its tic labels, and a
+// band under the title for the one legend of the figure (inside a panel it
+// would cover the data or the "control starts" label).
+struct PanelStack {
+  int m, w, h;
+  static constexpr int kPanel = 210, kTop = 62, kBottom = 50, kGap = 34;
+  explicit PanelStack(int panels) : m(panels), w(820), h(kTop + kBottom + panels * kPanel + (panels - 1) * kGap) {}
+  std::string begin(const std::string& title) const {
+    return fmt::format(
+        "set multiplot layout {},1 title '{}' noenhanced margins screen 0.12, screen 0.97, screen {:.4f}, screen {:.4f} "
+        "spacing screen 0, screen {:.4f}\n",
+        m, quote(title), static_cast<double>(kBottom) / h, 1.0 - static_cast<double>(kTop) / h,
+        static_cast<double>(kGap) / h);
+  }
+  // The legend in the band under the title (used by the first panel's plot).
+  std::string key() const {
+    return fmt::format("set key at screen 0.5, screen {:.4f} center center horizontal samplen 2 spacing 1 width 1\n",
+                       1.0 - 42.0 / h);
+  }
+};
+
 // A dashed vertical line where the estimator's initialisation hands over to
-// the control law (none when the run had no initialisation phase).
+// the control law (none when the run had no initialisation phase); its
+// label sits at the top of the panel, where no legend is.
 std::string handover_marker(const RunData& r) {
   const RunMetrics m = compute_metrics(r);
   if (m.init_end < 0) return "unset arrow\nunset label\n";
   return fmt::format(
       "set arrow 1 from {0}, graph 0 to {0}, graph 1 nohead dt 2 lw 1.5 lc rgb '#555555' front\n"
-      "set label 1 'control starts' at {0}, graph 0.92 offset 0.5,0 font ',9' tc rgb '#555555' front\n",
+      "set label 1 'control starts' at {0}, graph 0.93 offset 0.5,0 font ',9' tc rgb '#555555' front\n",
       m.init_end);
 }
 
+// One equal-aspect (Δμ, Δν) plot of `group` (runs of one task, or all runs).
+std::string trajectory_plot(const std::vector<const RunData*>& group, const std::string& out_dir, bool legend,
+                            bool label_by_dir) {
+  std::string plots;
+  for (const RunData* r : group) {
+    const std::string dat = out_dir + "/" + file_stem(r->name) + "_err.dat";
+    write_columns(*r, {"t", "err0", "err1"}, dat);
+    const std::string title = label_by_dir ? std::filesystem::path(r->dir).filename().string() : r->name;
+    plots += fmt::format("'{}' using 2:3 with lines lw 2 {} noenhanced, ", quote(dat),
+                         legend ? "title '" + quote(title) + "'" : std::string("notitle"));
+    plots += fmt::format("'{}' every ::0::0 using 2:3 with points pt 7 ps 1.2 lc rgb 'black' notitle, ", quote(dat));
+  }
+  return "plot " + plots + "'+' using (0):(0) every ::0::0 with points pt 6 ps 2.5 lw 2 lc rgb 'red' " +
+         (legend ? "title 'target'" : "notitle") + "\n";
+}
+
 }  // namespace
+
+bool image_plane(const RunData& r) {
+  if (r.count("err") < 2) return false;
+  // (Δη₁, Δη₂) is an image-plane error when both are in px (unknown units:
+  // assume so, as before units were recorded).
+  return r.eta_units.size() < 2 || (r.eta_units[0] == "px" && r.eta_units[1] == "px");
+}
 
 std::string file_stem(const std::string& name) {
   std::string s;
@@ -87,27 +141,47 @@ std::string file_stem(const std::string& name) {
 
 std::string plot_error_trajectories(const std::vector<RunData>& runs, const std::string& out_dir,
                                     const std::string& file) {
-  std::string plots;
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const auto& r = runs[i];
+  // Group the image-plane runs by task, in order of first appearance.
+  std::vector<std::pair<std::string, std::vector<const RunData*>>> groups;
+  std::size_t total = 0;
+  for (const auto& r : runs) {
     if (!image_plane(r)) continue;
-    const std::string dat = out_dir + "/" + file_stem(r.name) + "_err.dat";
-    write_columns(r, {"t", "err0", "err1"}, dat);
-    plots += fmt::format("{}'{}' using 2:3 with lines lw 2 title '{}' noenhanced, ", plots.empty() ? "" : "",
-                         quote(dat), quote(r.name));
-    plots += fmt::format("'{}' every ::0::0 using 2:3 with points pt 7 ps 1.2 lc rgb 'black' notitle, ", quote(dat));
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == r.task; });
+    if (it == groups.end()) groups.push_back({r.task, {&r}});
+    else it->second.push_back(&r);
+    ++total;
   }
-  if (plots.empty()) throw Error("no run has two error coordinates to draw an image-plane trajectory");
+  if (groups.empty()) throw Error("no run has two px error coordinates to draw an image-plane trajectory");
   const std::string png = out_dir + "/" + file;
-  std::string script = fmt::format(fmt::runtime(kHeader), fmt::arg("w", 800), fmt::arg("h", 700),
-                                   fmt::arg("out", quote(png)));
-  script +=
-      "set title 'Image-plane error trajectory (start: black dot, target: origin)'\n"
-      "set xlabel 'Δμ (px)'\nset ylabel 'Δν (px)'\nset size ratio -1\nset key outside bottom center horizontal\n"
-      "set bmargin 6\n"
-      "set xzeroaxis lt -1\nset yzeroaxis lt -1\n"
-      "plot " +
-      plots + "'+' using (0):(0) every ::0::0 with points pt 6 ps 2.5 lw 2 lc rgb 'red' title 'target'\n";
+  std::string script;
+  const std::string axes = "set xlabel 'Δμ (px)'\nset ylabel 'Δν (px)'\nset size ratio -1\n"
+                           "set xzeroaxis lt -1\nset yzeroaxis lt -1\n";
+  if (total <= kRunsPerPanel) {
+    std::vector<const RunData*> all;
+    for (const auto& g : groups) all.insert(all.end(), g.second.begin(), g.second.end());
+    // The legend in columns under the plot, away from the curves and the target.
+    script = header(800, 700 + 20 * static_cast<int>((all.size() + 2) / 3), png);
+    script += "set title 'Image-plane error trajectory (start: black dot, target: red circle at the origin)'\n" + axes +
+              "set key outside bottom center horizontal maxcols 3 noenhanced\n";
+    script += trajectory_plot(all, out_dir, true, false);
+  } else {
+    // One small panel per task: a legend of many runs would be illegible.
+    const int n = static_cast<int>(groups.size());
+    const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+    const int rows = (n + cols - 1) / cols;
+    script = header(360 * cols, 360 * rows + 40, png);
+    script += fmt::format(
+        "set multiplot layout {},{} title 'Image-plane error trajectories, one panel per task (start: black dot, "
+        "target: red circle)'\n",
+        rows, cols);
+    script += axes + "set key top left font ',8' noenhanced\n";
+    for (const auto& [task, group] : groups) {
+      script += fmt::format("set title '{}' noenhanced font ',10'\n", quote(task));
+      // Runs of one task: named by their directory, in a legend only when there are few.
+      script += trajectory_plot(group, out_dir, group.size() > 1 && group.size() <= kRunsPerPanel, true);
+    }
+    script += "unset multiplot\n";
+  }
   run_gnuplot(script, out_dir + "/" + file_stem(std::filesystem::path(file).stem().string()) + ".gp");
   return file;
 }
@@ -121,18 +195,57 @@ std::string plot_error_magnitudes(const RunData& r, const std::string& out_dir) 
   for (int i = 0; i < m; ++i) cols.push_back("err" + std::to_string(i));
   write_columns(r, cols, dat, true);
   const std::string file = stem + "_errors.png";
-  std::string script = fmt::format(fmt::runtime(kHeader), fmt::arg("w", 800), fmt::arg("h", 220 * m + 60),
-                                   fmt::arg("out", quote(out_dir + "/" + file)));
-  script += fmt::format("set multiplot layout {},1 title '{}: magnitude of the error coordinates' noenhanced\n", m,
-                        quote(r.name));
+  const PanelStack stack(m);
+  std::string script = header(stack.w, stack.h, out_dir + "/" + file);
+  script += stack.begin(r.name + ": magnitude of the error coordinates");
   script += handover_marker(r);
   for (int i = 0; i < m; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    script += i == 0 ? stack.key() : "unset key\n";
     script += fmt::format("set ylabel '|{}|'\n", quote(r.error_label(i)));
     script += i + 1 == m ? "set xlabel 'time (s)'\n" : "unset xlabel\n";
-    script += fmt::format("plot '{}' using 1:{} with lines lw 2 lc rgb '#1f77b4' notitle\n", quote(dat), i + 2);
+    script += fmt::format("plot '{}' using 1:{} with lines lw 2 lc rgb '#1f77b4' {}", quote(dat), i + 2,
+                          i == 0 ? "title '|Δη_i|'" : "notitle");
+    if (k < r.tolerance.size())
+      script += fmt::format(", {} with lines dt 3 lw 1.5 lc rgb '#2ca02c' {}", r.tolerance[k],
+                            i == 0 ? "title 'tolerance'" : "notitle");
+    script += "\n";
   }
   script += "unset multiplot\n";
   run_gnuplot(script, out_dir + "/" + stem + "_errors.gp");
+  return file;
+}
+
+std::string plot_normalised_errors(const RunData& r, const std::string& out_dir) {
+  const int m = r.count("err");
+  if (m == 0) throw Error(r.dir + ": no error columns");
+  const std::string stem = file_stem(r.name);
+  const std::string dat = out_dir + "/" + stem + "_norm_err.dat";
+  std::vector<std::string> cols{"t"};
+  std::vector<double> scale{1.0};
+  for (int i = 0; i < m; ++i) {
+    cols.push_back("err" + std::to_string(i));
+    const double e0 = std::abs(r.col(cols.back()).front());
+    scale.push_back(e0 > 0 ? e0 : 1.0);  // a coordinate that starts on target is shown unscaled
+  }
+  write_columns(r, cols, dat, false, scale);
+  const std::string file = stem + "_normalised.png";
+  std::string script = header(820, 480 + 18 * ((m + 1) / 2), out_dir + "/" + file);
+  script += fmt::format("set title '{}: every error coordinate over its initial magnitude' noenhanced\n",
+                        quote(r.name));
+  script += "set xlabel 'time (s)'\nset ylabel 'Δη_i(t) / |Δη_i(0)|'\nset yzeroaxis\nset xzeroaxis lt -1\n";
+  script += "set key outside bottom center horizontal maxcols 2\n";
+  script += handover_marker(r);
+  std::string plots;
+  for (int i = 0; i < m; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const std::string unit = k < r.eta_units.size() ? r.eta_units[k] : "";
+    plots += fmt::format("{}'{}' using 1:{} with lines lw 2 title '{}, |Δη_{{{}}}(0)| = {:.3g}{}'", i ? ", " : "",
+                         quote(dat), i + 2, quote(r.error_label(i)), i + 1, scale[k + 1],
+                         unit.empty() ? "" : " " + quote(unit));
+  }
+  script += "plot " + plots + "\n";
+  run_gnuplot(script, out_dir + "/" + stem + "_normalised.gp");
   return file;
 }
 
@@ -168,23 +281,22 @@ std::string plot_flow(const RunData& r, const std::string& out_dir) {
     }
   }
   const std::string file = stem + "_flow.png";
-  std::string script = fmt::format(fmt::runtime(kHeader), fmt::arg("w", 800), fmt::arg("h", 220 * m + 80),
-                                   fmt::arg("out", quote(out_dir + "/" + file)));
-  script += fmt::format(
-      "set multiplot layout {},1 title '{}: measured flow dη/dt and estimated flow z = Â dx/dt (eq. 31), {:g} s "
-      "means' noenhanced\n",
-      m, quote(r.name), kFlowWindow);
+  const PanelStack stack(m);
+  std::string script = header(stack.w, stack.h, out_dir + "/" + file);
+  script += stack.begin(fmt::format("{}: measured flow dη/dt and estimated flow z = Â dx/dt (eq. 31), {:g} s means",
+                                    r.name, kFlowWindow));
   script += handover_marker(r);
   for (int i = 0; i < m; ++i) {
-    const std::string unit =
-        static_cast<std::size_t>(i) < r.eta_units.size() ? r.eta_units[static_cast<std::size_t>(i)] : "η unit";
-    script += fmt::format("set ylabel 'dη_{{{}}}/dt ({}/s)'\n", i + 1, quote(unit));
+    script += i == 0 ? stack.key() : "unset key\n";
+    // A dimensionless η has a flow in 1/s.
+    const std::string unit = r.eta_unit(i);
+    script += fmt::format("set ylabel 'dη_{{{}}}/dt ({}/s)'\n", i + 1, quote(unit == "dimensionless" ? "1" : unit));
     script += i + 1 == m ? "set xlabel 'time (s)'\n" : "unset xlabel\n";
-    script += "set key top left opaque box\n";
     script += fmt::format(
-        "plot '{0}' using 1:{1} with lines lw 1.5 lc rgb '#888888' title 'measured dη/dt', "
-        "'{0}' using 1:{2} with lines lw 2 lc rgb '#d62728' title 'estimated z'\n",
-        quote(dat), 2 + 2 * i, 3 + 2 * i);
+        "plot '{0}' using 1:{1} with lines lw 1.5 lc rgb '#888888' {3}, "
+        "'{0}' using 1:{2} with lines lw 2 lc rgb '#d62728' {4}\n",
+        quote(dat), 2 + 2 * i, 3 + 2 * i, i == 0 ? "title 'measured dη/dt'" : "notitle",
+        i == 0 ? "title 'estimated z'" : "notitle");
   }
   script += "unset multiplot\n";
   run_gnuplot(script, out_dir + "/" + stem + "_flow.gp");

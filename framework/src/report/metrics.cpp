@@ -38,13 +38,28 @@ RunMetrics compute_metrics(const RunData& r) {
   const int dof = r.count("x");
   const bool has_phase = r.has("phase");
   const auto phase = [&](std::size_t t) { return has_phase ? r.col("phase")[t] : 1.0; };
+  m.axis_path.assign(static_cast<std::size_t>(dof), 0.0);
+  m.axis_peak_speed.assign(static_cast<std::size_t>(dof), 0.0);
+  m.axis_peak_u.assign(static_cast<std::size_t>(dof), 0.0);
   for (std::size_t t = 0; t < n; ++t) {
     double step = 0.0, speed = 0.0;
     for (int i = 0; i < dof; ++i) {
+      const auto a = static_cast<std::size_t>(i);
       const auto& x = r.col("x" + std::to_string(i));
-      if (t > 0) step += std::pow(x[t] - x[t - 1], 2);
-      if (r.has("xdot" + std::to_string(i))) speed += std::pow(r.col("xdot" + std::to_string(i))[t], 2);
-      if (r.has("u" + std::to_string(i))) m.peak_u = std::max(m.peak_u, std::abs(r.col("u" + std::to_string(i))[t]));
+      if (t > 0) {
+        step += std::pow(x[t] - x[t - 1], 2);
+        m.axis_path[a] += std::abs(x[t] - x[t - 1]);
+      }
+      if (r.has("xdot" + std::to_string(i))) {
+        const double v = r.col("xdot" + std::to_string(i))[t];
+        speed += v * v;
+        m.axis_peak_speed[a] = std::max(m.axis_peak_speed[a], std::abs(v));
+      }
+      if (r.has("u" + std::to_string(i))) {
+        const double u = std::abs(r.col("u" + std::to_string(i))[t]);
+        m.peak_u = std::max(m.peak_u, u);
+        m.axis_peak_u[a] = std::max(m.axis_peak_u[a], u);
+      }
     }
     m.task_path += std::sqrt(step);
     m.peak_speed = std::max(m.peak_speed, std::sqrt(speed));

@@ -15,9 +15,13 @@ struct RunMetrics {
   double image_path = 0.0;           // px: Σ_t Σ_j ‖s_j(t+1) − s_j(t)‖ over the valid points used
   double error_path = 0.0;           // Σ_t ‖Δη_{0,1}(t+1) − Δη_{0,1}(t)‖ over the control phase: the curve of Figs. 8/10
   double error_chord = 0.0;          // ‖Δη_{0,1}(end) − Δη_{0,1}(control start)‖: straight-line distance
-  double task_path = 0.0;            // x units: Σ_t ‖x(t+1) − x(t)‖
-  double peak_speed = 0.0;           // max_t ‖ẋ‖
+  double task_path = 0.0;            // x units: Σ_t ‖x(t+1) − x(t)‖ (meaningful when every x_i has one unit)
+  double peak_speed = 0.0;           // max_t ‖ẋ‖ (likewise)
   double peak_u = 0.0;               // max_t max_i |u_i|
+  // Per x coordinate, for robots whose axes have different units (m, rad):
+  std::vector<double> axis_path;     // Σ_t |x_i(t+1) − x_i(t)|
+  std::vector<double> axis_peak_speed;  // max_t |ẋ_i|
+  std::vector<double> axis_peak_u;      // max_t |u_i|
   // Fig. 9's claim as a number: RMS ‖z̄ − η̄̇‖ / RMS ‖η̄̇‖ over the control
   // phase, where z̄ and η̄̇ are the means of the estimated flow z = Â ẋ and of
   // the measured flow η̇ over consecutive windows of kFlowWindow seconds

@@ -2,6 +2,7 @@
 
 #include "report/figures.hpp"
 #include "report/metrics.hpp"
+#include "util/unit_format.hpp"
 
 #include <fmt/format.h>
 
@@ -10,8 +11,6 @@
 #include <fstream>
 
 namespace softservo::host {
-
-bool image_plane(const RunData& r);
 
 namespace {
 
@@ -31,17 +30,34 @@ std::string table(const RunData& r, const RunMetrics& m) {
   if (m.init_time > 0)
     s += fmt::format("| estimator initialisation (phase 0) | {} s, ‖Δη‖ {} → {} |\n", number(m.init_time),
                      number(m.initial_error), number(m.error_at_init_end));
-  std::string units;
-  for (std::size_t i = 0; i < r.eta_units.size(); ++i) units += (i ? ", " : "") + r.eta_units[i];
-  s += fmt::format("| final error Δη | [{}]{} |\n", err, units.empty() ? "" : " (" + units + ")");
+  if (r.units_known()) s += fmt::format("| final error Δη | {} |\n", format_grouped(m.final_error, r.eta_units, 64));
+  else s += fmt::format("| final error Δη | [{}] |\n", err);
   s += fmt::format("| path length in the image (all tracked points) | {} px |\n", number(m.image_path));
   if (m.error_path > 0 && image_plane(r))
     s += fmt::format("| error-plane path (Δη₁, Δη₂) / straight line, control phase | {} / {} (ratio {}) |\n",
                      number(m.error_path), number(m.error_chord),
                      number(m.error_chord > 0 ? m.error_path / m.error_chord : 0.0));
-  s += fmt::format("| path length in task space | {} |\n", number(m.task_path));
-  s += fmt::format("| peak speed ‖ẋ‖ | {} /s |\n", number(m.peak_speed));
-  s += fmt::format("| peak |u_i| | {} /s |\n", number(m.peak_u));
+  // In the robots' axis units: one norm when every axis has the same unit,
+  // else one value per axis (a norm over m and rad means nothing).
+  const int dof = r.count("x");
+  bool one_unit = true;
+  for (int i = 1; i < dof; ++i) one_unit = one_unit && r.x_unit(i) == r.x_unit(0);
+  if (one_unit || dof == 0) {
+    const std::string u = r.x_unit(0);
+    s += fmt::format("| path length in task space | {} {} |\n", number(m.task_path), u);
+    s += fmt::format("| peak speed ‖ẋ‖ | {} {}/s |\n", number(m.peak_speed), u);
+    s += fmt::format("| peak \\|u_i\\| | {} {}/s |\n", number(m.peak_u), u);
+  } else {
+    auto per_axis = [&](const std::vector<double>& v, const char* per) {
+      std::string out;
+      for (int i = 0; i < dof; ++i)
+        out += fmt::format("{}{} {}{}", i ? ", " : "", number(v[static_cast<std::size_t>(i)]), r.x_unit(i), per);
+      return out;
+    };
+    s += fmt::format("| path length per axis Σ\\|Δx_i\\| | {} |\n", per_axis(m.axis_path, ""));
+    s += fmt::format("| peak speed per axis \\|ẋ_i\\| | {} |\n", per_axis(m.axis_peak_speed, "/s"));
+    s += fmt::format("| peak \\|u_i\\| per axis | {} |\n", per_axis(m.axis_peak_u, "/s"));
+  }
   if (m.flow_nrmse >= 0)
     s += fmt::format("| flow error RMS‖z − η̇‖ / RMS‖η̇‖ (control phase, {:g} s means) | {} |\n", kFlowWindow,
                      number(m.flow_nrmse));
@@ -49,13 +65,6 @@ std::string table(const RunData& r, const RunMetrics& m) {
 }
 
 }  // namespace
-
-bool image_plane(const RunData& r) {
-  if (r.count("err") < 2) return false;
-  // (Δη₁, Δη₂) is an image-plane error when both come from a point feature
-  // (unknown feature kinds: assume so, as before units were read).
-  return r.eta_kinds.size() < 2 || (r.eta_kinds[0] == "point" && r.eta_kinds[1] == "point");
-}
 
 std::string write_report(const std::vector<std::string>& run_dirs, const std::string& out_dir) {
   std::filesystem::create_directories(out_dir);
@@ -89,6 +98,9 @@ std::string write_report(const std::vector<std::string>& run_dirs, const std::st
     const RunMetrics m = compute_metrics(r);
     md += "## " + r.name + "\n\n`" + r.dir + "`\n\n" + table(r, m) + "\n";
     md += "![errors](" + plot_error_magnitudes(r, out_dir) + ")\n\n";
+    // Not an image point: all coordinates on one axis, normalised (their units differ).
+    if (!image_plane(r) || r.count("err") > 2)
+      md += "![normalised errors](" + plot_normalised_errors(r, out_dir) + ")\n\n";
     // Only where Â was estimated (a constant Â has no flow to compare).
     if (r.count("z") > 0 && m.flow_nrmse >= 0) md += "![flow](" + plot_flow(r, out_dir) + ")\n\n";
   }

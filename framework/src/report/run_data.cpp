@@ -1,6 +1,7 @@
 #include "report/run_data.hpp"
 
 #include "softservo/error.hpp"
+#include "util/unit_format.hpp"
 
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
@@ -23,21 +24,54 @@ int RunData::count(const std::string& prefix) const {
   return n;
 }
 
+std::string RunData::eta_unit(int i, const std::string& fallback) const {
+  const auto k = static_cast<std::size_t>(i);
+  return k < eta_units.size() ? unit_text(eta_units[k]) : fallback;
+}
+
+std::string RunData::x_unit(int i, const std::string& fallback) const {
+  const auto k = static_cast<std::size_t>(i);
+  return k < x_units.size() && !x_units[k].empty() ? x_units[k] : fallback;
+}
+
 std::string RunData::error_label(int i) const {
   std::string l = "Δη_{" + std::to_string(i + 1) + "}";
   if (static_cast<std::size_t>(i) < eta_kinds.size() && !eta_kinds[static_cast<std::size_t>(i)].empty())
     l += " " + eta_kinds[static_cast<std::size_t>(i)];
-  if (static_cast<std::size_t>(i) < eta_units.size() && !eta_units[static_cast<std::size_t>(i)].empty())
-    l += " (" + eta_units[static_cast<std::size_t>(i)] + ")";
+  if (static_cast<std::size_t>(i) < eta_units.size()) l += " (" + eta_unit(i) + ")";
   return l;
 }
 
 namespace {
 
-// The in-tree features' dimensions and units (plugins/features).
-void read_feature_units(const std::string& dir, RunData& r) {
+// From the run's config.toml: the task tolerance, and for runs whose
+// summary.json predates the recorded units, the in-tree features' and
+// robots' units (plugins/features, plugins/sim).
+void read_config(const std::string& dir, RunData& r, bool need_units) {
+  toml::table cfg;
   try {
-    const toml::table cfg = toml::parse_file(dir + "/config.toml");
+    cfg = toml::parse_file(dir + "/config.toml");
+  } catch (const std::exception&) {
+    return;
+  }
+  if (const auto* tol = cfg["task"]["tolerance"].as_array())
+    for (const auto& v : *tol)
+      if (auto d = v.value<double>()) r.tolerance.push_back(*d);
+  if (!need_units) return;
+  if (const auto* robots = cfg["robots"].as_array())
+    for (const auto& node : *robots) {
+      const auto* t = node.as_table();
+      if (!t) break;
+      const std::string plugin = (*t)["plugin"].value_or(std::string());
+      const auto* axes = (*t)["axes"].as_array();
+      const std::size_t dof = plugin == "sim.arm" ? (axes ? axes->size() : 2) : plugin == "sim.rotary" ? 1 : 0;
+      if (dof == 0) {  // unknown dimension: no labels rather than wrong ones
+        r.x_units.clear();
+        break;
+      }
+      for (std::size_t i = 0; i < dof; ++i) r.x_units.push_back(plugin == "sim.arm" ? "m" : "rad");
+    }
+  try {
     const auto* features = cfg["features"].as_array();
     if (!features) return;
     for (const auto& node : *features) {
@@ -52,7 +86,7 @@ void read_feature_units(const std::string& dir, RunData& r) {
       } else if (plugin == "angle") {
         unit = "rad";
       } else if (plugin == "curvature") {
-        unit = "1";
+        unit = "";
       } else if (plugin == "distance") {
         unit = "px";
         if ((*t)["axis"].value_or(std::string("u")) == "both") dim = 2;
@@ -79,6 +113,7 @@ RunData load_run(const std::string& dir) {
   r.dir = dir;
   r.name = std::filesystem::path(dir).filename().string();
   if (r.name.empty()) r.name = std::filesystem::path(dir).parent_path().filename().string();
+  r.task = r.name;
   const std::string log_path = dir + "/log.csv";
   std::ifstream log(log_path);
   if (!log) throw Error("cannot read " + log_path + " (is " + dir + " a run directory?)");
@@ -95,6 +130,9 @@ RunData load_run(const std::string& dir) {
   while (std::getline(log, line)) {
     ++lineno;
     if (line.empty()) continue;
+    // A last line without its newline was cut short (the run was killed
+    // mid-write, run/csv_log.hpp): the rows before it are the log.
+    if (log.eof()) break;
     std::size_t start = 0, i = 0;
     for (; i < cols.size(); ++i) {
       const std::size_t comma = line.find(',', start);
@@ -124,17 +162,29 @@ RunData load_run(const std::string& dir) {
       r.stop_reason = j.value("stop_reason", "");
       if (j.contains("converge_time_s") && j["converge_time_s"].is_number()) r.converge_time = j["converge_time_s"];
       if (j.contains("time_s") && j["time_s"].is_number()) r.time = j["time_s"];
-      if (j.contains("task") && j["task"].is_string()) r.name = j["task"];
+      if (j.contains("task") && j["task"].is_string()) r.name = r.task = j["task"];
       if (j.contains("wall_time_s") && j["wall_time_s"].is_number()) r.wall_time = j["wall_time_s"];
+      // The units the run's own components declared (run/units.hpp).
+      auto strings = [&](const char* key, std::vector<std::string>& out) {
+        if (!j.contains(key) || !j[key].is_array()) return;
+        for (const auto& v : j[key]) out.push_back(v.is_string() ? v.get<std::string>() : std::string());
+      };
+      strings("eta_features", r.eta_kinds);
+      strings("eta_units", r.eta_units);
+      strings("x_units", r.x_units);
     } catch (const std::exception& e) {
       throw Error(dir + "/summary.json: " + e.what());
     }
   }
-  read_feature_units(dir, r);
-  if (static_cast<int>(r.eta_units.size()) != r.count("err")) {
+  read_config(dir, r, r.eta_units.empty());
+  if (static_cast<int>(r.eta_units.size()) != r.count("err") ||
+      (!r.eta_kinds.empty() && r.eta_kinds.size() != r.eta_units.size())) {
     r.eta_kinds.clear();
     r.eta_units.clear();
   }
+  if (static_cast<int>(r.x_units.size()) != r.count("x")) r.x_units.clear();
+  if (r.tolerance.size() == 1) r.tolerance.assign(static_cast<std::size_t>(r.count("err")), r.tolerance.front());
+  if (static_cast<int>(r.tolerance.size()) != r.count("err")) r.tolerance.clear();
   return r;
 }
 

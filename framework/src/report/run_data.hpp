@@ -10,7 +10,8 @@ namespace softservo::host {
 
 struct RunData {
   std::string dir;
-  std::string name;                    // the task name (or the directory's name)
+  std::string name;                    // the task name (or the directory's name); a report may add the directory
+  std::string task;                    // the task name as the run recorded it
   std::vector<std::string> columns;    // in file order
   std::map<std::string, std::vector<double>> data;  // column -> values, one per cycle
   std::string summary_json;            // raw text
@@ -20,17 +21,27 @@ struct RunData {
   double time = 0.0;
   double wall_time = -1.0;             // s, from summary.json (< 0: unknown)
   // Per η coordinate: the feature kind it comes from ("point", "angle", ...)
-  // and its unit ("px", "rad", "1"), from the run's config.toml; empty when
-  // the config is missing or the feature is not an in-tree one.
+  // and its unit ("px", "rad", "" = dimensionless), from summary.json
+  // (Feature::unit()); for runs older than that, guessed from config.toml
+  // for the in-tree features. Empty when unknown.
   std::vector<std::string> eta_kinds, eta_units;
+  bool units_known() const { return !eta_units.empty(); }
+  // Per x coordinate: the robot's axis unit ("m", "rad"; "" unknown).
+  std::vector<std::string> x_units;
+  // Per η coordinate: the task tolerance (from config.toml; empty: unknown).
+  std::vector<double> tolerance;
 
   bool has(const std::string& c) const { return data.count(c) != 0; }
   const std::vector<double>& col(const std::string& c) const;  // throws Error naming the column
   std::size_t rows() const { return data.empty() ? 0 : data.begin()->second.size(); }
   // How many columns named prefix0, prefix1, ... there are (e.g. "err" -> m).
   int count(const std::string& prefix) const;
-  // "Δη_2 (px)"-style label of coordinate i (1-based in the text).
+  // "Δη_{2} point (px)"-style label of coordinate i (1-based in the text).
   std::string error_label(int i) const;
+  // The unit of η_i / x_i as a label shows it ("px", "rad", "dimensionless"),
+  // `fallback` when unknown.
+  std::string eta_unit(int i, const std::string& fallback = "η units") const;
+  std::string x_unit(int i, const std::string& fallback = "x units") const;
 };
 
 // Throws Error with the file and line on a malformed log.

@@ -1,5 +1,6 @@
 #include "run/loop.hpp"
 
+#include "realtime/deadline_sleep.hpp"
 #include "realtime/realtime.hpp"
 #include "run/acquisition.hpp"
 #include "run/point_filter.hpp"
@@ -94,22 +95,6 @@ struct ExtraColumns {
   }
 };
 
-void sleep_until(const timespec& deadline) {
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) == EINTR) {
-  }
-}
-
-timespec add_ns(timespec t, long ns) {
-  t.tv_nsec += ns;
-  while (t.tv_nsec >= 1000000000L) {
-    t.tv_nsec -= 1000000000L;
-    ++t.tv_sec;
-  }
-  return t;
-}
-
-double seconds(const timespec& t) { return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec); }
-
 }  // namespace
 
 RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions& opt) {
@@ -119,6 +104,7 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
   RunResult r;
   r.task = cfg.task.name;
   r.clock = wall ? "wall" : "virtual";
+  r.units = run_units(cfg, p);
   const auto wall_start = SteadyClock::now();
 
   // ---- set-up: may throw (nothing has been commanded yet) ----
@@ -224,7 +210,10 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
     realtime = rt::apply_to_this_thread(cfg.realtime);
     for (const auto& w : realtime.warnings) std::cerr << w << "\n";
     rt::prefault_stack();
+    r.realtime = RealtimeApplied{realtime.fifo ? cfg.realtime.priority : 0, realtime.pinned ? cfg.realtime.cpu : -1,
+                                 realtime.locked, realtime.timer_slack_ns, cfg.realtime.spin_us, acquisition != nullptr};
   }
+  const long spin_ns = wall ? cfg.realtime.spin_us * 1000L : 0;
 
   auto view = [&](double tt, VectorCRef u) {
     return CycleObserver::View{tt, frame_ptr, s, eta, err, p.target, u, p};
@@ -250,13 +239,13 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
   for (;; ++n) {
     t = static_cast<double>(n) * dt;
     if (wall) {
-      sleep_until(next);
+      rt::sleep_until(next, spin_ns);
       timespec now{};
       clock_gettime(CLOCK_MONOTONIC, &now);
-      const double late = seconds(now) - seconds(next);
+      const double late = rt::seconds(now) - rt::seconds(next);
       jitter_us.push_back(static_cast<float>(std::abs(late) * 1e6));
       if (late > dt) ++r.deadline_misses;
-      next = add_ns(next, period_ns);
+      next = rt::add_ns(next, period_ns);
     }
     const auto c0 = SteadyClock::now();
     Phase phase = kControl;
@@ -433,6 +422,7 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
   if (acquisition) acquisition->stop();
   rt::release(realtime);
   log.close();
+  if (!log.ok()) std::cerr << "warning: " << log.write_error() << "; log.csv is incomplete\n";
   for (auto* o : opt.observers) o->on_finish(view(t, zero));
   r.stop_reason = stop;
   r.converged = stop == "converged";

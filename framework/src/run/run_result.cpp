@@ -38,6 +38,16 @@ void write_summary(const std::string& path, const RunResult& r) {
   j["init_time_s"] = number(r.init_time_s);
   j["clock"] = r.clock;
   j["robots_stopped"] = r.robots_stopped;
+  j["eta_features"] = r.units.eta_features;
+  j["eta_units"] = r.units.eta_units;
+  j["x_units"] = r.units.x_units;
+  const RealtimeApplied& rt = r.realtime;
+  j["realtime"] = {{"priority", rt.priority},
+                   {"cpu", rt.cpu},
+                   {"memory_locked", rt.memory_locked},
+                   {"timer_slack_ns", rt.timer_slack_ns >= 0 ? nlohmann::json(rt.timer_slack_ns) : nlohmann::json(nullptr)},
+                   {"spin_us", rt.spin_us},
+                   {"acquisition_thread", rt.acquisition_thread}};
   std::ofstream out(path);
   if (!out) throw Error("cannot write " + path);
   out << j.dump(2) << "\n";

@@ -1,6 +1,7 @@
 // What a run ended with: the content of summary.json (DESIGN.md §6).
 #pragma once
 
+#include "run/units.hpp"
 #include "softservo/types.hpp"
 
 #include <optional>
@@ -10,6 +11,17 @@ namespace softservo::host {
 
 struct TimingStats {
   double median = 0.0, p99 = 0.0, max = 0.0;  // microseconds
+};
+
+// The [realtime] requests as they were granted (wall clock; a virtual-clock
+// run applies none of them).
+struct RealtimeApplied {
+  int priority = 0;                 // SCHED_FIFO priority in effect, 0 = normal scheduling
+  int cpu = -1;                     // CPU the control thread was pinned to, -1 = none
+  bool memory_locked = false;       // mlockall succeeded
+  long timer_slack_ns = -1;         // the control thread's timer slack during the loop, -1 = not set (virtual clock)
+  long spin_us = 0;                 // spin tail before each deadline
+  bool acquisition_thread = false;  // camera + tracker ran on their own thread
 };
 
 struct RunResult {
@@ -31,6 +43,8 @@ struct RunResult {
   double init_time_s = 0.0;                 // time spent in the estimator's initialisation phase
   std::string clock = "virtual";
   bool robots_stopped = true;               // every robot confirmed stop()
+  RealtimeApplied realtime;
+  RunUnits units;                           // of η and x, for reports
 };
 
 // Writes summary.json. Throws Error if it cannot.
