@@ -111,12 +111,13 @@ TEST_CASE("SIGKILL loses at most kBufferRows rows of log.csv, and what is left r
       {"kill-wall-1khz", host::Clock::Wall, {"task.period=0.001", "task.duration=60", "task.tolerance=1e-12"}, 700},
   };
   for (const auto& c : cases) {
-    CAPTURE(c.name);
+    const std::string name = c.name;
+    CAPTURE(name);
     const std::string dir = run_and_kill(c.name, c.clock, c.overrides, c.kill_at);
     const std::string text = read_text(dir + "/log.csv");
     const long finished = c.kill_at - 1;  // rows 0 .. kill_at-2 were handed to the log
     const long lines = std::count(text.begin(), text.end(), '\n') - 1;  // whole rows after the header
-    MESSAGE(c.name << ": " << lines << " of " << finished << " rows in the file after SIGKILL (bound: "
+    MESSAGE(name << ": " << lines << " of " << finished << " rows in the file after SIGKILL (bound: "
                    << host::CsvLog::kBufferRows << " lost)");
     CHECK(lines <= finished);
     CHECK(lines >= finished - static_cast<long>(host::CsvLog::kBufferRows));

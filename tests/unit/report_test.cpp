@@ -84,7 +84,7 @@ points = [[300.0, 200.0], [350.0, 200.0]]
 B      = [[0.0], [0.0], [0.0], [10.0]]
 [[features]]
 plugin  = "angle"
-points  = [0, 1]
+points  = [1, 0]            # the line from point 1 to point 0: 0 rad at the start
 variant = "atan2"
 target  = [0.2]
 [[robots]]
@@ -127,7 +127,7 @@ points = [[300.0, 200.0], [350.0, 200.0]]
 B      = [[2.0, 0.3, 0.0], [-0.4, 1.5, 0.0], [2.0, 0.3, 0.0], [-0.4, 1.5, 10.0]]
 [[features]]
 plugin  = "angle"
-points  = [0, 1]
+points  = [1, 0]            # the line from point 1 to point 0: 0 rad at the start
 variant = "atan2"
 target  = [0.2]
 [[features]]

@@ -35,8 +35,9 @@ Applied apply_to_this_thread(const host::RealtimeSettings& s) {
   a.previous_slack_ns = timer_slack_ns();
   a.timer_slack_ns = a.previous_slack_ns;
   if (s.timer_slack_ns > 0) {
+    // A thread of a real-time policy reads 0: the kernel gives it no slack at all.
     const long now = set_timer_slack_ns(s.timer_slack_ns);
-    if (now == s.timer_slack_ns) a.timer_slack_ns = now;
+    if (now >= 0 && now <= s.timer_slack_ns) a.timer_slack_ns = now;
     else
       a.warnings.push_back(fmt::format("warning: timer slack {} ns not applied (still {} ns); wake-ups may be late by that much",
                                        s.timer_slack_ns, a.timer_slack_ns));

@@ -80,7 +80,7 @@ std::string header(int w, int h, const std::string& png) {
 // would cover the data or the "control starts" label).
 struct PanelStack {
   int m, w, h;
-  static constexpr int kPanel = 210, kTop = 62, kBottom = 50, kGap = 34;
+  static constexpr int kPanel = 200, kTop = 62, kBottom = 50, kGap = 52;  // px; a gap holds the tic labels
   explicit PanelStack(int panels) : m(panels), w(820), h(kTop + kBottom + panels * kPanel + (panels - 1) * kGap) {}
   std::string begin(const std::string& title) const {
     return fmt::format(
@@ -174,7 +174,7 @@ std::string plot_error_trajectories(const std::vector<RunData>& runs, const std:
         "set multiplot layout {},{} title 'Image-plane error trajectories, one panel per task (start: black dot, "
         "target: red circle)'\n",
         rows, cols);
-    script += axes + "set key top left font ',8' noenhanced\n";
+    script += axes + "set key top left font ',8' noenhanced\nset tics font ',8'\nset xtics rotate by -45\n";
     for (const auto& [task, group] : groups) {
       script += fmt::format("set title '{}' noenhanced font ',10'\n", quote(task));
       // Runs of one task: named by their directory, in a legend only when there are few.
@@ -199,6 +199,7 @@ std::string plot_error_magnitudes(const RunData& r, const std::string& out_dir) 
   std::string script = header(stack.w, stack.h, out_dir + "/" + file);
   script += stack.begin(r.name + ": magnitude of the error coordinates");
   script += handover_marker(r);
+  script += "set yrange [0:*]\n";  // magnitudes: from zero, so the tolerance line is never the bottom axis
   for (int i = 0; i < m; ++i) {
     const auto k = static_cast<std::size_t>(i);
     script += i == 0 ? stack.key() : "unset key\n";
