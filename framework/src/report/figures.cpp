@@ -85,7 +85,7 @@ struct PanelStack {
   std::string begin(const std::string& title) const {
     return fmt::format(
         "set multiplot layout {},1 title '{}' noenhanced margins screen 0.12, screen 0.97, screen {:.4f}, screen {:.4f} "
-        "spacing screen 0, screen {:.4f}\n",
+        "spacing screen 0, screen {:.4f}\nset autoscale xfix\n",
         m, quote(title), static_cast<double>(kBottom) / h, 1.0 - static_cast<double>(kTop) / h,
         static_cast<double>(kGap) / h);
   }
@@ -114,10 +114,16 @@ std::string trajectory_plot(const std::vector<const RunData*>& group, const std:
   std::string plots;
   for (const RunData* r : group) {
     const std::string dat = out_dir + "/" + file_stem(r->name) + "_err.dat";
-    write_columns(*r, {"t", "err0", "err1"}, dat);
+    const bool phased = r->has("phase");
+    write_columns(*r, phased ? std::vector<std::string>{"t", "err0", "err1", "phase"} : std::vector<std::string>{"t", "err0", "err1"}, dat);
     const std::string title = label_by_dir ? std::filesystem::path(r->dir).filename().string() : r->name;
-    plots += fmt::format("'{}' using 2:3 with lines lw 2 {} noenhanced, ", quote(dat),
-                         legend ? "title '" + quote(title) + "'" : std::string("notitle"));
+    // The estimator's initialisation motion (phase 0) thin and grey: it is
+    // not the control law's path, which is the coloured curve.
+    if (phased)
+      plots += fmt::format("'{}' using 2:($4 == 0 ? $3 : NaN) with lines lw 1 lc rgb '#aaaaaa' {}, ", quote(dat),
+                           legend && r == group.front() ? "title 'estimator initialisation'" : "notitle");
+    plots += fmt::format("'{}' using 2:({}$3) with lines lw 2 {} noenhanced, ", quote(dat),
+                         phased ? "$4 == 0 ? NaN : " : "", legend ? "title '" + quote(title) + "'" : std::string("notitle"));
     plots += fmt::format("'{}' every ::0::0 using 2:3 with points pt 7 ps 1.2 lc rgb 'black' notitle, ", quote(dat));
   }
   return "plot " + plots + "'+' using (0):(0) every ::0::0 with points pt 6 ps 2.5 lw 2 lc rgb 'red' " +
@@ -154,8 +160,10 @@ std::string plot_error_trajectories(const std::vector<RunData>& runs, const std:
   if (groups.empty()) throw Error("no run has two px error coordinates to draw an image-plane trajectory");
   const std::string png = out_dir + "/" + file;
   std::string script;
+  // A margin round the data so the target circle at the origin is never cut by the border.
   const std::string axes = "set xlabel 'Δμ (px)'\nset ylabel 'Δν (px)'\nset size ratio -1\n"
-                           "set xzeroaxis lt -1\nset yzeroaxis lt -1\n";
+                           "set xzeroaxis lt -1\nset yzeroaxis lt -1\n"
+                           "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n";
   if (total <= kRunsPerPanel) {
     std::vector<const RunData*> all;
     for (const auto& g : groups) all.insert(all.end(), g.second.begin(), g.second.end());
@@ -234,7 +242,7 @@ std::string plot_normalised_errors(const RunData& r, const std::string& out_dir)
   std::string script = header(820, 480 + 18 * ((m + 1) / 2), out_dir + "/" + file);
   script += fmt::format("set title '{}: every error coordinate over its initial magnitude' noenhanced\n",
                         quote(r.name));
-  script += "set xlabel 'time (s)'\nset ylabel 'Δη_i(t) / |Δη_i(0)|'\nset yzeroaxis\nset xzeroaxis lt -1\n";
+  script += "set xlabel 'time (s)'\nset ylabel 'Δη_i(t) / |Δη_i(0)|'\nset xzeroaxis lt -1\nset autoscale xfix\n";
   script += "set key outside bottom center horizontal maxcols 2\n";
   script += handover_marker(r);
   std::string plots;

@@ -30,7 +30,7 @@ std::string table(const RunData& r, const RunMetrics& m) {
   if (m.init_time > 0)
     s += fmt::format("| estimator initialisation (phase 0) | {} s, ‖Δη‖ {} → {} |\n", number(m.init_time),
                      number(m.initial_error), number(m.error_at_init_end));
-  if (r.units_known()) s += fmt::format("| final error Δη | {} |\n", format_grouped(m.final_error, r.eta_units, 64));
+  if (r.units_known()) s += fmt::format("| final error Δη | {} |\n", format_grouped(m.final_error, r.eta_units, 64, true));
   else s += fmt::format("| final error Δη | [{}] |\n", err);
   s += fmt::format("| path length in the image (all tracked points) | {} px |\n", number(m.image_path));
   if (m.error_path > 0 && image_plane(r))

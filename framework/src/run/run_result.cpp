@@ -1,6 +1,7 @@
 #include "run/run_result.hpp"
 
 #include "softservo/error.hpp"
+#include "util/unit_format.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -54,9 +55,9 @@ void write_summary(const std::string& path, const RunResult& r) {
 }
 
 std::string describe(const RunResult& r) {
-  std::string err = "[";
-  for (Eigen::Index i = 0; i < r.final_error.size(); ++i) err += fmt::format("{}{:.3g}", i ? ", " : "", r.final_error(i));
-  err += "]";
+  // Each coordinate at its unit's precision, grouped by unit ("[-0.55 0.69] px  [-0.0003] rad").
+  const std::vector<double> e(r.final_error.data(), r.final_error.data() + r.final_error.size());
+  const std::string err = format_grouped(e, r.units.eta_units, 64);
   return fmt::format("{}: {} after {:.3f} s ({} cycles, {:.2f} s wall, {:.0f}x real time); final error {} (norm {:.3g}){}",
                      r.task, r.stop_reason, r.time_s, r.cycles, r.wall_time_s,
                      r.wall_time_s > 0 ? r.time_s / r.wall_time_s : 0.0, err, r.final_error_norm,

@@ -27,7 +27,7 @@ std::string format_in_unit(double v, const std::string& unit) {
 std::string unit_text(const std::string& unit) { return unit.empty() ? "dimensionless" : unit; }
 
 std::string format_grouped(const std::vector<double>& values, const std::vector<std::string>& units,
-                           std::size_t max_values) {
+                           std::size_t max_values, bool name_dimensionless) {
   std::string out;
   std::size_t i = 0;
   while (i < values.size() && i < max_values) {
@@ -38,7 +38,7 @@ std::string format_grouped(const std::vector<double>& values, const std::vector<
     for (; j < values.size() && j < max_values && (j < units.size() ? units[j] : std::string("?")) == unit; ++j)
       group += (j > i ? " " : "") + (known ? format_in_unit(values[j], unit) : fmt::format("{:.4g}", values[j]));
     out += (out.empty() ? "" : "  ") + ("[" + group + "]");
-    if (known && !unit.empty()) out += " " + unit;
+    if (known && (!unit.empty() || name_dimensionless)) out += " " + unit_text(unit);
     i = j;
   }
   if (values.size() > max_values) out += " ...";  // ASCII: the overlay's Hershey font has no "…"

@@ -24,7 +24,9 @@ std::string unit_text(const std::string& unit);
 // "[-1.23 4.56] px  [-0.0031] rad". `units` may be shorter than `values`
 // (the rest are printed with 4 significant digits, no unit); at most
 // `max_values` values are shown, then "...".
+// `name_dimensionless`: write "dimensionless" after a group of unit "" (a
+// table has the room; the overlay's one line has not).
 std::string format_grouped(const std::vector<double>& values, const std::vector<std::string>& units,
-                           std::size_t max_values = 8);
+                           std::size_t max_values = 8, bool name_dimensionless = false);
 
 }  // namespace softservo::host
