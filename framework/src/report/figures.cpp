@@ -104,7 +104,8 @@ std::string handover_marker(const RunData& r) {
   if (m.init_end < 0) return "unset arrow\nunset label\n";
   return fmt::format(
       "set arrow 1 from {0}, graph 0 to {0}, graph 1 nohead dt 2 lw 1.5 lc rgb '#555555' front\n"
-      "set label 1 'control starts' at {0}, graph 0.93 offset 0.5,0 font ',9' tc rgb '#555555' front\n",
+      "set style textbox opaque noborder\n"  // the label stays readable over a noisy curve
+      "set label 1 'control starts' at {0}, graph 0.93 offset 0.5,0 font ',9' tc rgb '#555555' boxed front\n",
       m.init_end);
 }
 
