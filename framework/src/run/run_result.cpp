@@ -23,7 +23,7 @@ void write_summary(const std::string& path, const RunResult& r) {
   nlohmann::json j;
   j["task"] = r.task;
   j["converged"] = r.converged;
-  j["stop_reason"] = r.stop_reason;
+  j["stop_reason"] = r.stop.text();
   j["time_s"] = number(r.time_s);
   j["converge_time_s"] = r.converge_time_s ? number(*r.converge_time_s) : nlohmann::json(nullptr);
   j["final_error"] = nlohmann::json::array();
@@ -59,7 +59,7 @@ std::string describe(const RunResult& r) {
   const std::vector<double> e(r.final_error.data(), r.final_error.data() + r.final_error.size());
   const std::string err = format_grouped(e, r.units.eta_units, 64);
   return fmt::format("{}: {} after {:.3f} s ({} cycles, {:.2f} s wall, {:.0f}x real time); final error {} (norm {:.3g}){}",
-                     r.task, r.stop_reason, r.time_s, r.cycles, r.wall_time_s,
+                     r.task, r.stop.text(), r.time_s, r.cycles, r.wall_time_s,
                      r.wall_time_s > 0 ? r.time_s / r.wall_time_s : 0.0, err, r.final_error_norm,
                      r.converge_time_s ? fmt::format("; reached tolerance at {:.3f} s", *r.converge_time_s) : "");
 }
