@@ -1,27 +1,13 @@
 #include "run/cycle_pacer.hpp"
 
-#include <cerrno>
+#include "realtime/deadline_sleep.hpp"
+
 #include <cmath>
 
 namespace softservo::host {
 
-namespace {
-
-timespec add_ns(timespec t, long ns) {
-  t.tv_nsec += ns;
-  while (t.tv_nsec >= 1000000000L) {
-    t.tv_nsec -= 1000000000L;
-    ++t.tv_sec;
-  }
-  return t;
-}
-
-double seconds(const timespec& t) { return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec); }
-
-}  // namespace
-
-CyclePacer::CyclePacer(bool wall, double period_s, long cycles)
-    : wall_(wall), period_s_(period_s), period_ns_(static_cast<long>(std::llround(period_s * 1e9))) {
+CyclePacer::CyclePacer(bool wall, double period_s, long cycles, long spin_ns)
+    : wall_(wall), period_s_(period_s), period_ns_(static_cast<long>(std::llround(period_s * 1e9))), spin_ns_(spin_ns) {
   if (!wall_) return;
   jitter_us_.reserve(static_cast<std::size_t>(cycles));
   clock_gettime(CLOCK_MONOTONIC, &next_);
@@ -29,14 +15,13 @@ CyclePacer::CyclePacer(bool wall, double period_s, long cycles)
 
 void CyclePacer::wait() {
   if (!wall_) return;
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next_, nullptr) == EINTR) {
-  }
+  rt::sleep_until(next_, spin_ns_);
   timespec now{};
   clock_gettime(CLOCK_MONOTONIC, &now);
-  const double late = seconds(now) - seconds(next_);
+  const double late = rt::seconds(now) - rt::seconds(next_);
   jitter_us_.push_back(static_cast<float>(std::abs(late) * 1e6));
   if (late > period_s_) ++misses_;
-  next_ = add_ns(next_, period_ns_);
+  next_ = rt::add_ns(next_, period_ns_);
 }
 
 }  // namespace softservo::host

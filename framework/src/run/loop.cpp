@@ -111,6 +111,7 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
   RunResult r;
   r.task = cfg.task.name;
   r.clock = wall ? "wall" : "virtual";
+  r.units = run_units(cfg, p);
   const auto wall_start = SteadyClock::now();
 
   // ---- set-up: may throw (nothing has been commanded yet) ----
@@ -138,6 +139,8 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
     realtime = rt::apply_to_this_thread(cfg.realtime);
     for (const auto& w : realtime.warnings) std::cerr << w << "\n";
     rt::prefault_stack();
+    r.realtime = RealtimeApplied{realtime.fifo ? cfg.realtime.priority : 0, realtime.pinned ? cfg.realtime.cpu : -1,
+                                 realtime.locked, realtime.timer_slack_ns, cfg.realtime.spin_us, source->own_thread()};
   }
   const Vector zero = Vector::Zero(p.m);
   auto view = [&](VectorCRef u) {
@@ -147,7 +150,7 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
   source->start();
 
   // ---- the loop: nothing below throws or allocates on the normal path ----
-  CyclePacer pacer(wall, cfg.task.period, max_cycles);
+  CyclePacer pacer(wall, cfg.task.period, max_cycles, wall ? cfg.realtime.spin_us * 1000L : 0);
   for (long n = 0;; ++n) {
     pacer.wait();
     const auto c0 = SteadyClock::now();
@@ -167,6 +170,7 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
   source->stop();
   rt::release(realtime);
   log.close();
+  if (!log.ok()) std::cerr << "warning: " << log.write_error() << "; log.csv is incomplete\n";
   for (auto* o : opt.observers) o->on_finish(view(zero));
   r.wall_time_s = std::chrono::duration<double>(SteadyClock::now() - wall_start).count();
   r.cycle_time_us = stats_of(cycle_us);

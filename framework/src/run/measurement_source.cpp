@@ -53,6 +53,7 @@ class ThreadedSource final : public MeasurementSource {
     return Measured::New;
   }
   const Frame* frame() const override { return nullptr; }
+  bool own_thread() const override { return true; }
 
  private:
   Acquisition acquisition_;

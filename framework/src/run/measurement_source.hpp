@@ -34,6 +34,8 @@ class MeasurementSource {
   virtual Measured measure(double t, VectorCRef x, bool drop, MeasurementView out) = 0;
   // The frame the observers may read this cycle (nullptr: none in this thread).
   virtual const Frame* frame() const = 0;
+  // True when camera and tracker run on a thread of their own (for summary.json).
+  virtual bool own_thread() const { return false; }
 };
 
 // Camera and tracker in the control thread. `frame` holds the first frame,
