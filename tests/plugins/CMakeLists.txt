@@ -25,6 +25,8 @@ softservo_add_test_plugin(diverging_estimator_plugin diverging_estimator_plugin.
 softservo_add_test_plugin(unlimited_controller_plugin unlimited_controller_plugin.cpp)
 softservo_add_test_plugin(unstoppable_robot_plugin unstoppable_robot_plugin.cpp)
 softservo_add_test_plugin(incomplete_metadata_plugin incomplete_metadata_plugin.cpp)
+# Kills, aborts or hangs its process mid-run (tests/sweep: failures a study records).
+softservo_add_test_plugin(dying_robot_plugin dying_robot_plugin.cpp)
 add_custom_target(conformance_test_plugins DEPENDS wrong_jacobian_plugin diverging_estimator_plugin
   unlimited_controller_plugin unstoppable_robot_plugin incomplete_metadata_plugin)
 add_custom_target(test_plugins DEPENDS good_plugin wrong_abi_plugin wrong_eigen_heap_plugin not_a_plugin throwing_factory_plugin

@@ -31,6 +31,19 @@ struct RunCommandOptions {
 };
 
 int run_command(const CommonOptions& common, const RunCommandOptions& opt);
+
+struct SweepCommandOptions {
+  std::string study;    // the study file (TOML)
+  std::string out_dir;  // DIR: results.csv, summary.md, figures, cases/<id>/
+  int jobs = 1;         // cases run at once
+  std::string shard;    // "I/N": run every N-th case from the I-th; empty: all
+  bool dry_run = false; // check every case and list the commands, run nothing
+};
+// Exit 0 when every case of the study (shard) has a result, crashed or not;
+// 1 when interrupted; 2 on a bad study file or a case that fails its check.
+int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt);
+// Joins the results.csv of shards into out_dir (results, summary, figures).
+int sweep_merge_command(const std::vector<std::string>& dirs, const std::string& out_dir);
 int validate_command(const CommonOptions& common, const std::string& config,
                      const std::vector<std::string>& overrides);
 int plugins_command(const CommonOptions& common);

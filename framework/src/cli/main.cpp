@@ -3,7 +3,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <iostream>
+#include <thread>
 
 int main(int argc, char** argv) {
   using namespace softservo::host;
@@ -27,6 +29,21 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--display", run.display, "show the camera view in a window");
   run_cmd->add_flag("--pick", run.pick, "click the tracker's initial points on the first camera frame before the run");
   run_cmd->add_flag("--quiet", run.quiet, "print only the result line");
+
+  SweepCommandOptions sweep;
+  sweep.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  auto* sweep_cmd = app.add_subcommand("sweep", "run a study: a pipeline over a grid of overrides, each case "
+                                                "in its own process (docs/studies.md)");
+  sweep_cmd->add_option("study", sweep.study, "study file (TOML)");
+  sweep_cmd->add_option("--out", sweep.out_dir, "output directory: results.csv, summary.md, figures, cases/");
+  sweep_cmd->add_option("--jobs,-j", sweep.jobs, "cases run at once (default: the number of cores)");
+  sweep_cmd->add_option("--shard", sweep.shard, "I/N: run only the I-th of N deterministic slices");
+  sweep_cmd->add_flag("--dry-run", sweep.dry_run, "check every case and print its command; run nothing");
+  std::vector<std::string> merge_dirs;
+  std::string merge_out;
+  auto* merge_cmd = sweep_cmd->add_subcommand("merge", "join the results of shards of one study");
+  merge_cmd->add_option("dirs", merge_dirs, "the shards' output directories")->required();
+  merge_cmd->add_option("--out", merge_out, "output directory")->required();
 
   std::string validate_config;
   std::vector<std::string> validate_overrides;
@@ -82,6 +99,14 @@ int main(int argc, char** argv) {
 
   try {
     if (*run_cmd) return run_command(common, run);
+    if (*merge_cmd) return sweep_merge_command(merge_dirs, merge_out);
+    if (*sweep_cmd) {
+      if (sweep.study.empty() || sweep.out_dir.empty()) {
+        std::cerr << "error: sweep needs a study file and --out DIR: softservo sweep STUDY.toml --out DIR\n";
+        return kExitUsage;
+      }
+      return sweep_command(common, sweep);
+    }
     if (*validate_cmd) return validate_command(common, validate_config, validate_overrides);
     if (*plugins_cmd) return plugins_command(common);
     if (*inspect_cmd) return inspect_command(common, inspect_name);

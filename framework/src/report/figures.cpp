@@ -1,12 +1,12 @@
 #include "report/figures.hpp"
 
+#include "report/gnuplot.hpp"
 #include "report/metrics.hpp"
 #include "softservo/error.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -33,37 +33,6 @@ void write_columns(const RunData& r, const std::vector<std::string>& cols, const
     }
     out << "\n";
   }
-}
-
-void run_gnuplot(const std::string& script, const std::string& script_path) {
-  {
-    std::ofstream out(script_path);
-    if (!out) throw Error("cannot write " + script_path);
-    out << script;
-  }
-  const std::string cmd = "gnuplot '" + script_path + "' 2>&1";
-  std::FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) throw Error("cannot run gnuplot");
-  std::string output;
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, pipe)) output += buf;
-  const int status = pclose(pipe);
-  if (status != 0) {
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
-      throw Error("gnuplot is not installed (apt-get install gnuplot-nox)");
-    throw Error("gnuplot failed on " + script_path + ": " + output.substr(0, 300));
-  }
-}
-
-const char* kHeader =
-    "set terminal pngcairo size {w},{h} enhanced font 'DejaVu Sans,11'\n"
-    "set output '{out}'\n"
-    "set grid lc rgb '#dddddd'\n";
-
-std::string quote(const std::string& s) {
-  std::string out;
-  for (char c : s) out += (c == '\'' ? std::string("''") : std::string(1, c));
-  return out;
 }
 
 // A dashed vertical line where the estimator's initialisation hands over to
@@ -94,13 +63,12 @@ std::string plot_error_trajectories(const std::vector<RunData>& runs, const std:
     const std::string dat = out_dir + "/" + file_stem(r.name) + "_err.dat";
     write_columns(r, {"t", "err0", "err1"}, dat);
     plots += fmt::format("{}'{}' using 2:3 with lines lw 2 title '{}' noenhanced, ", plots.empty() ? "" : "",
-                         quote(dat), quote(r.name));
-    plots += fmt::format("'{}' every ::0::0 using 2:3 with points pt 7 ps 1.2 lc rgb 'black' notitle, ", quote(dat));
+                         gnuplot_quote(dat), gnuplot_quote(r.name));
+    plots += fmt::format("'{}' every ::0::0 using 2:3 with points pt 7 ps 1.2 lc rgb 'black' notitle, ", gnuplot_quote(dat));
   }
   if (plots.empty()) throw Error("no run has two error coordinates to draw an image-plane trajectory");
   const std::string png = out_dir + "/" + file;
-  std::string script = fmt::format(fmt::runtime(kHeader), fmt::arg("w", 800), fmt::arg("h", 700),
-                                   fmt::arg("out", quote(png)));
+  std::string script = png_header(800, 700, png);
   script +=
       "set title 'Image-plane error trajectory (start: black dot, target: origin)'\n"
       "set xlabel 'Δμ (px)'\nset ylabel 'Δν (px)'\nset size ratio -1\nset key outside bottom center horizontal\n"
@@ -121,15 +89,14 @@ std::string plot_error_magnitudes(const RunData& r, const std::string& out_dir) 
   for (int i = 0; i < m; ++i) cols.push_back("err" + std::to_string(i));
   write_columns(r, cols, dat, true);
   const std::string file = stem + "_errors.png";
-  std::string script = fmt::format(fmt::runtime(kHeader), fmt::arg("w", 800), fmt::arg("h", 220 * m + 60),
-                                   fmt::arg("out", quote(out_dir + "/" + file)));
+  std::string script = png_header(800, 220 * m + 60, out_dir + "/" + file);
   script += fmt::format("set multiplot layout {},1 title '{}: magnitude of the error coordinates' noenhanced\n", m,
-                        quote(r.name));
+                        gnuplot_quote(r.name));
   script += handover_marker(r);
   for (int i = 0; i < m; ++i) {
-    script += fmt::format("set ylabel '|{}|'\n", quote(r.error_label(i)));
+    script += fmt::format("set ylabel '|{}|'\n", gnuplot_quote(r.error_label(i)));
     script += i + 1 == m ? "set xlabel 'time (s)'\n" : "unset xlabel\n";
-    script += fmt::format("plot '{}' using 1:{} with lines lw 2 lc rgb '#1f77b4' notitle\n", quote(dat), i + 2);
+    script += fmt::format("plot '{}' using 1:{} with lines lw 2 lc rgb '#1f77b4' notitle\n", gnuplot_quote(dat), i + 2);
   }
   script += "unset multiplot\n";
   run_gnuplot(script, out_dir + "/" + stem + "_errors.gp");
@@ -168,23 +135,22 @@ std::string plot_flow(const RunData& r, const std::string& out_dir) {
     }
   }
   const std::string file = stem + "_flow.png";
-  std::string script = fmt::format(fmt::runtime(kHeader), fmt::arg("w", 800), fmt::arg("h", 220 * m + 80),
-                                   fmt::arg("out", quote(out_dir + "/" + file)));
+  std::string script = png_header(800, 220 * m + 80, out_dir + "/" + file);
   script += fmt::format(
       "set multiplot layout {},1 title '{}: measured flow dη/dt and estimated flow z = Â dx/dt (eq. 31), {:g} s "
       "means' noenhanced\n",
-      m, quote(r.name), kFlowWindow);
+      m, gnuplot_quote(r.name), kFlowWindow);
   script += handover_marker(r);
   for (int i = 0; i < m; ++i) {
     const std::string unit =
         static_cast<std::size_t>(i) < r.eta_units.size() ? r.eta_units[static_cast<std::size_t>(i)] : "η unit";
-    script += fmt::format("set ylabel 'dη_{{{}}}/dt ({}/s)'\n", i + 1, quote(unit));
+    script += fmt::format("set ylabel 'dη_{{{}}}/dt ({}/s)'\n", i + 1, gnuplot_quote(unit));
     script += i + 1 == m ? "set xlabel 'time (s)'\n" : "unset xlabel\n";
     script += "set key top left opaque box\n";
     script += fmt::format(
         "plot '{0}' using 1:{1} with lines lw 1.5 lc rgb '#888888' title 'measured dη/dt', "
         "'{0}' using 1:{2} with lines lw 2 lc rgb '#d62728' title 'estimated z'\n",
-        quote(dat), 2 + 2 * i, 3 + 2 * i);
+        gnuplot_quote(dat), 2 + 2 * i, 3 + 2 * i);
   }
   script += "unset multiplot\n";
   run_gnuplot(script, out_dir + "/" + stem + "_flow.gp");

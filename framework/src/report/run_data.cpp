@@ -74,6 +74,30 @@ void read_feature_units(const std::string& dir, RunData& r) {
 
 }  // namespace
 
+RunSummary load_summary(const std::string& dir) {
+  const std::string path = dir + "/summary.json";
+  std::ifstream in(path);
+  if (!in) throw Error("cannot read " + path);
+  RunSummary r;
+  try {
+    const auto j = nlohmann::json::parse(in);
+    auto num = [&](const char* key, double& out) {
+      if (j.contains(key) && j[key].is_number()) out = j[key];
+    };
+    r.converged = j.value("converged", false);
+    r.stop_reason = j.value("stop_reason", "");
+    if (j.contains("task") && j["task"].is_string()) r.task = j["task"];
+    num("converge_time_s", r.converge_time);
+    num("time_s", r.time);
+    num("wall_time_s", r.wall_time);
+    num("init_time_s", r.init_time);
+    num("final_error_norm", r.final_error_norm);
+  } catch (const std::exception& e) {
+    throw Error(path + ": " + e.what());
+  }
+  return r;
+}
+
 RunData load_run(const std::string& dir) {
   RunData r;
   r.dir = dir;
@@ -113,22 +137,20 @@ RunData load_run(const std::string& dir) {
     if (i != cols.size())
       throw Error(log_path + ":" + std::to_string(lineno) + ": expected " + std::to_string(cols.size()) + " values");
   }
-  std::ifstream sj(dir + "/summary.json");
-  if (sj) {
+  if (std::filesystem::exists(dir + "/summary.json")) {
+    const RunSummary sum = load_summary(dir);
+    if (!sum.task.empty()) r.name = sum.task;
+    r.converged = sum.converged;
+    r.stop_reason = sum.stop_reason;
+    r.converge_time = sum.converge_time;
+    r.time = sum.time;
+    r.wall_time = sum.wall_time;
+    r.init_time = sum.init_time;
+    r.final_error_norm = sum.final_error_norm;
+    std::ifstream sj(dir + "/summary.json");
     std::stringstream ss;
     ss << sj.rdbuf();
     r.summary_json = ss.str();
-    try {
-      auto j = nlohmann::json::parse(r.summary_json);
-      r.converged = j.value("converged", false);
-      r.stop_reason = j.value("stop_reason", "");
-      if (j.contains("converge_time_s") && j["converge_time_s"].is_number()) r.converge_time = j["converge_time_s"];
-      if (j.contains("time_s") && j["time_s"].is_number()) r.time = j["time_s"];
-      if (j.contains("task") && j["task"].is_string()) r.name = j["task"];
-      if (j.contains("wall_time_s") && j["wall_time_s"].is_number()) r.wall_time = j["wall_time_s"];
-    } catch (const std::exception& e) {
-      throw Error(dir + "/summary.json: " + e.what());
-    }
   }
   read_feature_units(dir, r);
   if (static_cast<int>(r.eta_units.size()) != r.count("err")) {

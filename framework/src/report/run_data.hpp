@@ -8,6 +8,20 @@
 
 namespace softservo::host {
 
+// summary.json of a finished run.
+struct RunSummary {
+  std::string task;
+  bool converged = false;
+  std::string stop_reason;
+  double converge_time = -1.0;         // s, < 0: none
+  double time = 0.0;                   // s, loop time at the stop
+  double wall_time = -1.0;             // s (< 0: unknown)
+  double init_time = -1.0;             // s the estimator's initialisation took (< 0: unknown)
+  double final_error_norm = -1.0;      // ‖Δη‖ at the stop (< 0: unknown)
+};
+// Throws Error when dir/summary.json is missing or malformed.
+RunSummary load_summary(const std::string& dir);
+
 struct RunData {
   std::string dir;
   std::string name;                    // the task name (or the directory's name)
@@ -19,6 +33,8 @@ struct RunData {
   double converge_time = -1.0;         // < 0: none
   double time = 0.0;
   double wall_time = -1.0;             // s, from summary.json (< 0: unknown)
+  double init_time = -1.0;             // s, from summary.json (< 0: unknown)
+  double final_error_norm = -1.0;      // from summary.json (< 0: unknown)
   // Per η coordinate: the feature kind it comes from ("point", "angle", ...)
   // and its unit ("px", "rad", "1"), from the run's config.toml; empty when
   // the config is missing or the feature is not an in-tree one.

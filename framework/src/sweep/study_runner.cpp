@@ -1,0 +1,202 @@
+#include "sweep/study_runner.hpp"
+
+#include "report/run_data.hpp"
+#include "softservo/error.hpp"
+#include "sweep/child_process.hpp"
+#include "sweep/progress_bar.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <thread>
+
+namespace softservo::host {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// What is known of one run once it is over (this time or an earlier one).
+struct RunRecord {
+  std::string failure;          // empty: the run produced its outputs
+  double wall_time_s = 0.0;
+  std::optional<RunSummary> summary;
+};
+
+std::string case_dir(const SweepOptions& opt, const PlannedRun& r) { return opt.out_dir + "/cases/" + r.id; }
+
+// The first "error: ..." line a failed child printed, for the failure reason.
+std::string first_error_line(const std::string& output_file) {
+  std::ifstream in(output_file);
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("error: ", 0) == 0) return line.substr(7);
+  return {};
+}
+
+// A finished earlier run of the same resolved pipeline: reused as it is.
+std::optional<RunRecord> resumable(const SweepOptions& opt, const PlannedRun& r) {
+  const std::string dir = case_dir(opt, r);
+  std::ifstream in(dir + "/case.json");
+  if (!in) return std::nullopt;
+  try {
+    const auto j = nlohmann::json::parse(in);
+    if (j.value("config_hash", "") != r.config_hash || !j.value("failure", "").empty()) return std::nullopt;
+    RunRecord rec;
+    rec.wall_time_s = j.value("wall_time_s", 0.0);
+    rec.summary = load_summary(dir);
+    return rec;
+  } catch (const std::exception&) {
+    return std::nullopt;  // unreadable record or outputs: run it again
+  }
+}
+
+RunRecord finish(const SweepOptions& opt, const PlannedRun& r, const ChildOutcome& o) {
+  const std::string dir = case_dir(opt, r);
+  RunRecord rec;
+  rec.wall_time_s = o.wall_time_s;
+  rec.failure = o.failure();
+  if (rec.failure.empty()) {
+    try {
+      rec.summary = load_summary(dir);
+    } catch (const std::exception& e) {
+      rec.failure = "exit code " + std::to_string(o.exit_code) + " without a readable summary.json";
+    }
+  } else if (o.exit_code >= 0 && !o.timed_out) {
+    if (auto why = first_error_line(dir + "/output.txt"); !why.empty()) rec.failure += ": " + why;
+  }
+  nlohmann::json j{{"id", r.id},
+                   {"config_hash", r.config_hash},
+                   {"command", r.command()},
+                   {"exit_code", o.exit_code},
+                   {"signal", o.signal},
+                   {"timed_out", o.timed_out},
+                   {"failure", rec.failure},
+                   {"wall_time_s", o.wall_time_s}};
+  std::ofstream(dir + "/case.json") << j.dump(2) << "\n";
+  return rec;
+}
+
+}  // namespace
+
+ResultsTable run_study(const Study& study, const StudyPlan& plan, const SweepOptions& opt, SweepTally& tally) {
+  // Cases first, then the twins; one record per run.
+  std::vector<const PlannedRun*> runs;
+  for (const auto& c : plan.cases) runs.push_back(&c.run);
+  for (const auto& t : plan.twins) runs.push_back(&t);
+  std::vector<std::optional<RunRecord>> records(runs.size());
+  const std::size_t n_cases = plan.cases.size();
+  tally.cases = static_cast<int>(n_cases);
+  tally.twins = static_cast<int>(plan.twins.size());
+
+  fs::create_directories(opt.out_dir + "/cases");
+  std::deque<std::size_t> queue;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (auto rec = resumable(opt, *runs[i])) records[i] = std::move(rec);
+    else queue.push_back(i);
+  }
+  tally.skipped = static_cast<int>(std::count_if(records.begin(), records.begin() + static_cast<long>(n_cases),
+                                                 [](const auto& r) { return r.has_value(); }));
+
+  ProgressBar bar(static_cast<int>(runs.size()), opt.progress);
+  int done = static_cast<int>(runs.size() - queue.size()), converged = 0, failed = 0, ran = 0;
+  auto count = [&](const RunRecord& r) {
+    if (!r.failure.empty()) ++failed;
+    else if (r.summary && r.summary->converged) ++converged;
+  };
+  for (const auto& r : records)
+    if (r) count(*r);
+  bar.update(done, converged, failed, ran);
+
+  struct Running {
+    std::size_t run;
+    ChildProcess child;
+  };
+  std::vector<Running> running;
+  const auto stop_requested = [&] { return opt.interrupt && opt.interrupt->load(); };
+  while ((!queue.empty() && !stop_requested()) || !running.empty()) {
+    while (!stop_requested() && !queue.empty() && static_cast<int>(running.size()) < std::max(1, opt.jobs)) {
+      const std::size_t i = queue.front();
+      queue.pop_front();
+      const std::string dir = case_dir(opt, *runs[i]);
+      fs::remove_all(dir);  // no stale outputs of an earlier configuration
+      fs::create_directories(dir);
+      running.push_back({i, ChildProcess(runs[i]->argv, dir + "/output.txt", runs[i]->timeout_s)});
+    }
+    if (stop_requested()) {
+      tally.interrupted = true;
+      running.clear();  // each ChildProcess kills its process group
+      break;
+    }
+    bool any = false;
+    for (auto it = running.begin(); it != running.end();) {
+      if (!it->child.poll()) {
+        ++it;
+        continue;
+      }
+      records[it->run] = finish(opt, *runs[it->run], it->child.outcome());
+      count(*records[it->run]);
+      ++done;
+      ++ran;
+      if (it->run < n_cases) ++tally.ran;
+      else ++tally.twins_ran;
+      it = running.erase(it);
+      any = true;
+    }
+    if (any) bar.update(done, converged, failed, ran);
+    else std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  bar.finish();
+
+  ResultsTable table;
+  table.keys = study.columns;
+  for (std::size_t i = 0; i < n_cases; ++i) {
+    if (!records[i]) continue;  // interrupted before it ran
+    const auto& pc = plan.cases[i];
+    const StudyCase& c = *pc.study_case;
+    const RunRecord& rec = *records[i];
+    ResultRow row;
+    row.index = c.index;
+    row.id = c.id;
+    row.group = study.groups[c.group].name;
+    row.seed = c.seed ? std::to_string(*c.seed) : "";
+    for (const auto& key : study.columns) {
+      std::string v;
+      for (const auto& o : c.varied)
+        if (o.key == key) v = o.value;
+      row.values.push_back(v);
+    }
+    row.command = pc.run.command();
+    row.wall_time_s = rec.wall_time_s;
+    row.failure = rec.failure;
+    if (rec.summary) {
+      const auto& s = *rec.summary;
+      row.converged = s.converged;
+      row.stop_reason = s.stop_reason;
+      if (s.converge_time >= 0) row.converge_time_s = s.converge_time;
+      if (s.init_time >= 0) row.init_time_s = s.init_time;
+      if (s.final_error_norm >= 0) row.final_error_norm = s.final_error_norm;
+    } else {
+      row.stop_reason = "failed";
+    }
+    if (pc.twin >= 0) {
+      const auto& twin = records[n_cases + static_cast<std::size_t>(pc.twin)];
+      if (twin && twin->summary && twin->summary->converge_time > 0) {
+        row.oracle_converge_time_s = twin->summary->converge_time;
+        if (row.converge_time_s) row.time_ratio = *row.converge_time_s / *row.oracle_converge_time_s;
+      }
+    }
+    table.rows.push_back(std::move(row));
+  }
+  for (const auto& r : table.rows) {
+    if (!r.failure.empty()) ++tally.failed;
+    else if (r.converged) ++tally.converged;
+  }
+  return table;
+}
+
+}  // namespace softservo::host
