@@ -82,7 +82,7 @@ TEST_CASE("study file errors name file:line:col") {
   CHECK(error_of(write_study("e2", "[[groups]]\n" + pl + "axis = { \"tracker.roll_deg\" = [0.0] }\n"))
             .find("study.toml:3:1: unknown key 'axis' in [[groups]] #1; did you mean 'axes'?") != std::string::npos);
   CHECK(error_of(write_study("e3", "[[groups]]\n" + pl + "axes = { \"tracker.roll_deg\" = [] }\n"))
-            .find("study.toml:3:10: [[groups]] #1 axis 'tracker.roll_deg' must be a non-empty list") !=
+            .find("study.toml:3:31: [[groups]] #1 axis 'tracker.roll_deg' must be a non-empty list") !=
         std::string::npos);
   CHECK(error_of(write_study("e4", "[[groups]]\npipeline = \"nowhere.toml\"\n"))
             .find("study.toml:2:12: [[groups]] #1 pipeline 'nowhere.toml': no such file") != std::string::npos);

@@ -265,19 +265,20 @@ TEST_CASE("an invalid study exits 2 with file:line:col before any case runs") {
     auto r = run_command(sweep(study, out));
     INFO(r.output);
     CHECK(r.exit_code == 2);
-    CHECK(r.output.find("error: " + study + ":" + expected) != std::string::npos);
+    CHECK(r.output.rfind("error: " + study + ":", 0) == 0);  // the first line, at the study file
+    CHECK(r.output.find(expected) != std::string::npos);
     CHECK_FALSE(fs::exists(out + "/cases"));
   };
   const std::string head = "[[groups]]\nname = \"lin\"\npipeline = \"" + linear_pipeline() + "\"\n";
   // The last value of an axis is out of the estimator's range: refused at that value, before the 3 good ones run.
   refused("bad-value", head + "[groups.axes]\n\"estimator.gain\" = [0.01, 0.02, 0.05, 7.0]\n",
-          "6:42: case lin-");
+          ":5:39: case lin-");
   refused("bad-value", head + "[groups.axes]\n\"estimator.gain\" = [0.01, 0.02, 0.05, 7.0]\n",
           "must be in (0.0, 1.0], got 7.0");
-  refused("bad-key", head + "[[groups.cases]]\n\"estimator.gian\" = 0.1\n", "6:18: case lin-");
+  refused("bad-key", head + "[[groups.cases]]\n\"estimator.gian\" = 0.1\n", ":5:20: case lin-");
   refused("bad-key", head + "[[groups.cases]]\n\"estimator.gian\" = 0.1\n", "did you mean 'gain'?");
-  refused("bad-plugin", head + "[[groups.cases]]\n\"estimator.plugin\" = \"broydn\"\n", "6:");
-  refused("bad-study-key", "[study]\nseed = [1]\n" + head, "2:1: unknown key 'seed' in [study]; did you mean 'seeds'?");
+  refused("bad-plugin", head + "[[groups.cases]]\n\"estimator.plugin\" = \"broydn\"\n", ":5:22: case lin-");
+  refused("bad-study-key", "[study]\nseed = [1]\n" + head, ":2:1: unknown key 'seed' in [study]; did you mean 'seeds'?");
   auto shard = run_command(sweep(write_study("shard", head), out, "--shard 4/3"));
   CHECK(shard.exit_code == 2);
   CHECK(shard.output.find("error: --shard 4/3") != std::string::npos);

@@ -59,6 +59,7 @@ std::string plot_axis(const AxisStats& a, const std::string& out_dir) {
                        g == 0 ? ":xtic(1)" : "", gnuplot_quote(a.groups[g]));
     return s + "\n";
   };
+  script += "set lmargin 12\n";
   script += panel(0, "converged (%)", "[0:105]");
   script += "set xlabel '" + gnuplot_quote(a.key) + "' noenhanced\n";
   script += panel(1, "median converge time (s)", "[0:*]");
