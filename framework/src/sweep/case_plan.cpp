@@ -45,7 +45,7 @@ class Planner {
       PipelineConfig cfg = doc.resolve(registry);
       Pipeline p = Pipeline::build(cfg, registry);
       if (const int k = p.tracker->point_count(); k >= 0) p.check_points(cfg, k);
-      run.config_hash = hex64(fnv1a64(cfg.resolved_toml));
+      run.config_hash = hex64(stable_hash(cfg.resolved_toml));
     } catch (const LocatedError& e) {
       // An override's error names "--set KEY=VALUE": point at that value in the study.
       for (const auto& o : overrides)

@@ -1,4 +1,4 @@
-// A stable 64-bit hash of text (FNV-1a), written as 16 hex digits: the
+// A stable 64-bit hash of text (FNV-1a, finalised), written as 16 hex digits: the
 // "resolved config hash" a study compares to decide whether a case's outputs
 // are still those of its configuration. Not cryptographic; it only has to
 // change when the text changes and be the same on every machine and build.
@@ -17,6 +17,15 @@ inline std::uint64_t fnv1a64(std::string_view text) {
     h *= 0x100000001b3ull;
   }
   return h;
+}
+
+// FNV-1a followed by the splitmix64 finaliser, so that texts differing in
+// their last character (seed=1, seed=2) differ in every digit.
+inline std::uint64_t stable_hash(std::string_view text) {
+  std::uint64_t z = fnv1a64(text);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
 }
 
 inline std::string hex64(std::uint64_t h) {

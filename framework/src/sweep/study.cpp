@@ -242,7 +242,7 @@ Study load_study(const std::string& path) {
         std::string identity;
         for (const auto& o : c.varied) identity += o.text() + "\n";
         if (seed) identity += "seed=" + std::to_string(*seed) + "\n";
-        c.id = g.name + "-" + hex64(fnv1a64(identity)).substr(0, 8);
+        c.id = g.name + "-" + hex64(stable_hash(identity)).substr(0, 8);
         if (!ids.insert(c.id).second)
           throw LocatedError(c.where, "case " + c.id + " of group '" + g.name +
                                           "' is listed twice (the same values and seed)");
