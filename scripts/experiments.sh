@@ -10,7 +10,12 @@
 #    once more with a model identified over a narrow box (±5, ±4 mm);
 # 3. makes the figures and tables with `softservo report`, one report per
 #    figure of the paper, into docs/figures/<figure>/ (PNGs and report.md);
-# 4. writes docs/experiments.md: the narrative below, then each report.
+# 4. with SOFTSERVO_ROBUSTNESS=1 (long: a few hundred simulated cases), runs
+#    the robustness study configs/studies/robustness.toml with `softservo
+#    sweep` into runs/robustness (resumable: an interrupted run continues) and
+#    copies its summary and figures into docs/figures/robustness/;
+# 5. writes docs/experiments.md: the narrative below, then each report, then
+#    the robustness study's summary when docs/figures/robustness/ has one.
 # Needs a build of softservo and the plugins, and gnuplot.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -58,6 +63,18 @@ report fig11b fig11b
 report fig15a fig15a
 report fig15b fig15b
 
+if [[ ${SOFTSERVO_ROBUSTNESS:-0} == 1 ]]; then
+  echo "== robustness study (configs/studies/robustness.toml)"
+  "$exe" sweep configs/studies/robustness.toml --out runs/robustness
+  rm -rf docs/figures/robustness
+  mkdir -p docs/figures/robustness
+  cp runs/robustness/*.png docs/figures/robustness/
+  # images relative to docs/, headings one level down, commands relative to the repository
+  sed -e "s#](\([^)]*\.png\))#](figures/robustness/\1)#" -e 's/^## /#### /' \
+    -e 's/^# Study: .*/### Generated tables and figures/' -e "s#$PWD/##g" \
+    runs/robustness/summary.md > docs/figures/robustness/summary.md
+fi
+
 echo "== docs/experiments.md"
 section() { cat "docs/figures/$1/report.md"; }
 {
@@ -69,6 +86,11 @@ section() { cat "docs/figures/$1/report.md"; }
     echo
     section "$fig"
   done
+  if [[ -f docs/figures/robustness/summary.md ]]; then
+    sed -n '/^<!-- narrative: robustness -->$/,/^<!-- end -->$/p' docs/experiments.in.md | sed '1d;$d'
+    echo
+    cat docs/figures/robustness/summary.md
+  fi
   sed -n '/^<!-- narrative: outro -->$/,/^<!-- end -->$/p' docs/experiments.in.md | sed '1d;$d'
 } > docs/experiments.md
 echo "wrote docs/experiments.md"

@@ -8,6 +8,7 @@ packages=(
   doctest-dev libcli11-dev nlohmann-json3-dev
   gnuplot-nox
   xvfb xauth xdotool  # a virtual X server and clicks, for the test of the --pick window
+  slurm-wlm munge     # a single-node Slurm on 127.0.0.1, for the test of a study as a job array
 )
 missing=()
 for p in "${packages[@]}"; do
