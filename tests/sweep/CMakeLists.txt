@@ -1,13 +1,29 @@
 # `softservo sweep`: study files, child processes, resume, shards and merge.
 # The big studies use configs/linear_point_2dof.toml (well under a second a run).
-softservo_add_test(sweep_tests
-  SOURCES test_study_file.cpp test_sweep.cpp
-  LIBRARIES softservo_framework
-  LABELS sweep
-  TIMEOUT 600)
-target_compile_definitions(sweep_tests PRIVATE SOFTSERVO_TEST_PLUGIN_DIR="${SOFTSERVO_TEST_PLUGIN_DIR}")
+#
+# One executable, one ctest entry per group of test cases, so that each has
+# its own timeout and they run in parallel: the study-running cases start
+# dozens of `softservo run` processes (about a second of CPU each).
+add_executable(sweep_tests test_study_file.cpp test_sweep.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../doctest_main.cpp)
+target_link_libraries(sweep_tests PRIVATE doctest::doctest softservo_framework)
+target_compile_options(sweep_tests PRIVATE -Wall -Wextra)
+target_compile_definitions(sweep_tests PRIVATE
+  SOFTSERVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SOFTSERVO_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  SOFTSERVO_PLUGIN_DIR="${SOFTSERVO_PLUGIN_OUTPUT_DIR}"
+  SOFTSERVO_TEST_PLUGIN_DIR="${SOFTSERVO_TEST_PLUGIN_DIR}")
+set_target_properties(sweep_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin/tests)
 add_dependencies(sweep_tests softservo softservo_testworld softservo_features softservo_estimators softservo_controllers
   dying_robot_plugin)
+foreach(part IN ITEMS "files|a group*,shards partition*,study file errors*,results.csv keeps*"
+                      "fifty|a 50-case study*" "shards|shards 1/3*" "failures|a case killed*"
+                      "oracle|an oracle twin*" "invalid|an invalid study*")
+  string(REPLACE "|" ";" part "${part}")
+  list(GET part 0 name)
+  list(GET part 1 filter)
+  add_test(NAME sweep_${name} COMMAND sweep_tests "--test-case=${filter}" WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  set_tests_properties(sweep_${name} PROPERTIES TIMEOUT 1200 LABELS sweep)
+endforeach()
 
 # The study as a Slurm job array with a dependent merge job, under a
 # single-node Slurm the script starts on 127.0.0.1 and stops (skipped when

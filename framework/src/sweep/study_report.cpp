@@ -40,6 +40,7 @@ std::string write_study_report(const ResultsTable& t, const std::string& title, 
   md += "\nOne row per case is in `results.csv`; each case's run outputs are in `cases/<id>/`.\n";
 
   for (const auto& a : axis_stats(t)) {
+    if (a.values.empty()) continue;  // a key no case of this table (shard) varies
     md += fmt::format("\n## `{}`\n\n", a.key);
     md += "| value | group | cases | converged | rate | median converge time | median time / oracle |\n";
     md += "|---|---|---|---|---|---|---|\n";

@@ -111,6 +111,7 @@ ResultsTable run_study(const Study& study, const StudyPlan& plan, const SweepOpt
   for (const auto& r : records)
     if (r) count(*r);
   bar.update(done, converged, failed, ran);
+  auto last_draw = std::chrono::steady_clock::now();
 
   struct Running {
     std::size_t run;
@@ -147,8 +148,12 @@ ResultsTable run_study(const Study& study, const StudyPlan& plan, const SweepOpt
       it = running.erase(it);
       any = true;
     }
-    if (any) bar.update(done, converged, failed, ran);
-    else std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    // Redrawn on every finished run, and each second for the ETA.
+    if (any || std::chrono::steady_clock::now() - last_draw > std::chrono::seconds(1)) {
+      bar.update(done, converged, failed, ran);
+      last_draw = std::chrono::steady_clock::now();
+    }
+    if (!any) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   bar.finish();
 
