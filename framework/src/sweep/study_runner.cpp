@@ -156,6 +156,9 @@ ResultsTable run_study(const Study& study, const StudyPlan& plan, const SweepOpt
     if (!any) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   bar.finish();
+  // Interrupted with runs not done (also before the first started).
+  if (stop_requested() && std::any_of(records.begin(), records.end(), [](const auto& r) { return !r.has_value(); }))
+    tally.interrupted = true;
 
   ResultsTable table;
   table.keys = study.columns;
