@@ -40,7 +40,7 @@ endfunction()
 
 set(areas plugins unit architecture methods sim vision integration realtime faults conformance)
 if(SOFTSERVO_BUILD_LONG_TESTS)
-  list(APPEND areas experiments)  # every test there is a long run
+  list(APPEND areas experiments sweep)  # every test there runs whole tasks
 endif()
 foreach(area IN LISTS areas)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)

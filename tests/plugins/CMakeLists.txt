@@ -32,6 +32,8 @@ set(conformance_bites wrong_jacobian_n3_plugin wrong_jacobian_param_plugin nan_i
 foreach(bite IN LISTS conformance_bites)
   softservo_add_test_plugin(${bite} ${bite}.cpp)
 endforeach()
+# Kills, aborts or hangs its process mid-run (tests/sweep: failures a study records).
+softservo_add_test_plugin(dying_robot_plugin dying_robot_plugin.cpp)
 add_custom_target(conformance_test_plugins DEPENDS wrong_jacobian_plugin diverging_estimator_plugin
   unlimited_controller_plugin unstoppable_robot_plugin incomplete_metadata_plugin ${conformance_bites})
 add_custom_target(test_plugins DEPENDS good_plugin wrong_abi_plugin wrong_eigen_heap_plugin not_a_plugin throwing_factory_plugin

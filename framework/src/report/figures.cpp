@@ -1,5 +1,7 @@
 #include "report/figures.hpp"
 
+#include "report/gnuplot.hpp"
+
 #include "report/metrics.hpp"
 #include "softservo/error.hpp"
 
@@ -39,41 +41,6 @@ void write_columns(const RunData& r, const std::vector<std::string>& cols, const
   }
 }
 
-void run_gnuplot(const std::string& script, const std::string& script_path) {
-  {
-    std::ofstream out(script_path);
-    if (!out) throw Error("cannot write " + script_path);
-    out << script;
-  }
-  const std::string cmd = "gnuplot '" + script_path + "' 2>&1";
-  std::FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) throw Error("cannot run gnuplot");
-  std::string output;
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, pipe)) output += buf;
-  const int status = pclose(pipe);
-  if (status != 0) {
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
-      throw Error("gnuplot is not installed (apt-get install gnuplot-nox)");
-    throw Error("gnuplot failed on " + script_path + ": " + output.substr(0, 300));
-  }
-}
-
-const char* kHeader =
-    "set terminal pngcairo size {w},{h} enhanced font 'DejaVu Sans,11'\n"
-    "set output '{out}'\n"
-    "set grid lc rgb '#dddddd'\n";
-
-std::string quote(const std::string& s) {
-  std::string out;
-  for (char c : s) out += (c == '\'' ? std::string("''") : std::string(1, c));
-  return out;
-}
-
-std::string header(int w, int h, const std::string& png) {
-  return fmt::format(fmt::runtime(kHeader), fmt::arg("w", w), fmt::arg("h", h), fmt::arg("out", quote(png)));
-}
-
 // A stack of `m` panels sharing the time axis, `h` px high in all: fixed
 // margins so every panel's plot area lines up whatever its tic labels, and a
 // band under the title for the one legend of the figure (inside a panel it
@@ -86,7 +53,7 @@ struct PanelStack {
     return fmt::format(
         "set multiplot layout {},1 title '{}' noenhanced margins screen 0.12, screen 0.97, screen {:.4f}, screen {:.4f} "
         "spacing screen 0, screen {:.4f}\nset autoscale xfix\n",
-        m, quote(title), static_cast<double>(kBottom) / h, 1.0 - static_cast<double>(kTop) / h,
+        m, gnuplot_quote(title), static_cast<double>(kBottom) / h, 1.0 - static_cast<double>(kTop) / h,
         static_cast<double>(kGap) / h);
   }
   // The legend in the band under the title (used by the first panel's plot).
@@ -121,11 +88,11 @@ std::string trajectory_plot(const std::vector<const RunData*>& group, const std:
     // The estimator's initialisation motion (phase 0) thin and grey: it is
     // not the control law's path, which is the coloured curve.
     if (phased)
-      plots += fmt::format("'{}' using 2:($4 == 0 ? $3 : NaN) with lines lw 1 lc rgb '#aaaaaa' {}, ", quote(dat),
+      plots += fmt::format("'{}' using 2:($4 == 0 ? $3 : NaN) with lines lw 1 lc rgb '#aaaaaa' {}, ", gnuplot_quote(dat),
                            legend && r == group.front() ? "title 'estimator initialisation'" : "notitle");
-    plots += fmt::format("'{}' using 2:({}$3) with lines lw 2 {} noenhanced, ", quote(dat),
-                         phased ? "$4 == 0 ? NaN : " : "", legend ? "title '" + quote(title) + "'" : std::string("notitle"));
-    plots += fmt::format("'{}' every ::0::0 using 2:3 with points pt 7 ps 1.2 lc rgb 'black' notitle, ", quote(dat));
+    plots += fmt::format("'{}' using 2:({}$3) with lines lw 2 {} noenhanced, ", gnuplot_quote(dat),
+                         phased ? "$4 == 0 ? NaN : " : "", legend ? "title '" + gnuplot_quote(title) + "'" : std::string("notitle"));
+    plots += fmt::format("'{}' every ::0::0 using 2:3 with points pt 7 ps 1.2 lc rgb 'black' notitle, ", gnuplot_quote(dat));
   }
   return "plot " + plots + "'+' using (0):(0) every ::0::0 with points pt 6 ps 2.5 lw 2 lc rgb 'red' " +
          (legend ? "title 'target'" : "notitle") + "\n";
@@ -169,7 +136,7 @@ std::string plot_error_trajectories(const std::vector<RunData>& runs, const std:
     std::vector<const RunData*> all;
     for (const auto& g : groups) all.insert(all.end(), g.second.begin(), g.second.end());
     // The legend in columns under the plot, away from the curves and the target.
-    script = header(800, 700 + 20 * static_cast<int>((all.size() + 2) / 3), png);
+    script = png_header(800, 700 + 20 * static_cast<int>((all.size() + 2) / 3), png);
     script += "set title 'Image-plane error trajectory (start: black dot, target: red circle at the origin)'\n" + axes +
               "set key outside bottom center horizontal maxcols 3 noenhanced\n";
     script += trajectory_plot(all, out_dir, true, false);
@@ -178,14 +145,14 @@ std::string plot_error_trajectories(const std::vector<RunData>& runs, const std:
     const int n = static_cast<int>(groups.size());
     const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
     const int rows = (n + cols - 1) / cols;
-    script = header(360 * cols, 360 * rows + 40, png);
+    script = png_header(360 * cols, 360 * rows + 40, png);
     script += fmt::format(
         "set multiplot layout {},{} title 'Image-plane error trajectories, one panel per task (start: black dot, "
         "target: red circle)'\n",
         rows, cols);
     script += axes + "set key top left font ',8' noenhanced\nset tics font ',8'\nset xtics rotate by -45\n";
     for (const auto& [task, group] : groups) {
-      script += fmt::format("set title '{}' noenhanced font ',10'\n", quote(task));
+      script += fmt::format("set title '{}' noenhanced font ',10'\n", gnuplot_quote(task));
       // Runs of one task: named by their directory, in a legend only when there are few.
       script += trajectory_plot(group, out_dir, group.size() > 1 && group.size() <= kRunsPerPanel, true);
     }
@@ -205,16 +172,16 @@ std::string plot_error_magnitudes(const RunData& r, const std::string& out_dir) 
   write_columns(r, cols, dat, true);
   const std::string file = stem + "_errors.png";
   const PanelStack stack(m);
-  std::string script = header(stack.w, stack.h, out_dir + "/" + file);
+  std::string script = png_header(stack.w, stack.h, out_dir + "/" + file);
   script += stack.begin(r.name + ": magnitude of the error coordinates");
   script += handover_marker(r);
   script += "set yrange [0:*]\n";  // magnitudes: from zero, so the tolerance line is never the bottom axis
   for (int i = 0; i < m; ++i) {
     const auto k = static_cast<std::size_t>(i);
     script += i == 0 ? stack.key() : "unset key\n";
-    script += fmt::format("set ylabel '|{}|'\n", quote(r.error_label(i)));
+    script += fmt::format("set ylabel '|{}|'\n", gnuplot_quote(r.error_label(i)));
     script += i + 1 == m ? "set xlabel 'time (s)'\n" : "unset xlabel\n";
-    script += fmt::format("plot '{}' using 1:{} with lines lw 2 lc rgb '#1f77b4' {}", quote(dat), i + 2,
+    script += fmt::format("plot '{}' using 1:{} with lines lw 2 lc rgb '#1f77b4' {}", gnuplot_quote(dat), i + 2,
                           i == 0 ? "title '|Δη_i|'" : "notitle");
     if (k < r.tolerance.size())
       script += fmt::format(", {} with lines dt 3 lw 1.5 lc rgb '#2ca02c' {}", r.tolerance[k],
@@ -240,9 +207,9 @@ std::string plot_normalised_errors(const RunData& r, const std::string& out_dir)
   }
   write_columns(r, cols, dat, false, scale);
   const std::string file = stem + "_normalised.png";
-  std::string script = header(820, 480 + 18 * ((m + 1) / 2), out_dir + "/" + file);
+  std::string script = png_header(820, 480 + 18 * ((m + 1) / 2), out_dir + "/" + file);
   script += fmt::format("set title '{}: every error coordinate over its initial magnitude' noenhanced\n",
-                        quote(r.name));
+                        gnuplot_quote(r.name));
   script += "set xlabel 'time (s)'\nset ylabel 'Δη_i(t) / |Δη_i(0)|'\nset xzeroaxis lt -1\nset autoscale xfix\n";
   script += "set key outside bottom center horizontal maxcols 2\n";
   script += handover_marker(r);
@@ -251,8 +218,8 @@ std::string plot_normalised_errors(const RunData& r, const std::string& out_dir)
     const auto k = static_cast<std::size_t>(i);
     const std::string unit = k < r.eta_units.size() ? r.eta_units[k] : "";
     plots += fmt::format("{}'{}' using 1:{} with lines lw 2 title '{}, |Δη_{{{}}}(0)| = {:.3g}{}'", i ? ", " : "",
-                         quote(dat), i + 2, quote(r.error_label(i)), i + 1, scale[k + 1],
-                         unit.empty() ? "" : " " + quote(unit));
+                         gnuplot_quote(dat), i + 2, gnuplot_quote(r.error_label(i)), i + 1, scale[k + 1],
+                         unit.empty() ? "" : " " + gnuplot_quote(unit));
   }
   script += "plot " + plots + "\n";
   run_gnuplot(script, out_dir + "/" + stem + "_normalised.gp");
@@ -292,7 +259,7 @@ std::string plot_flow(const RunData& r, const std::string& out_dir) {
   }
   const std::string file = stem + "_flow.png";
   const PanelStack stack(m);
-  std::string script = header(stack.w, stack.h, out_dir + "/" + file);
+  std::string script = png_header(stack.w, stack.h, out_dir + "/" + file);
   script += stack.begin(fmt::format("{}: measured flow dη/dt and estimated flow z = Â dx/dt (eq. 31), {:g} s means",
                                     r.name, kFlowWindow));
   script += handover_marker(r);
@@ -300,12 +267,12 @@ std::string plot_flow(const RunData& r, const std::string& out_dir) {
     script += i == 0 ? stack.key() : "unset key\n";
     // A dimensionless η has a flow in 1/s.
     const std::string unit = r.eta_unit(i);
-    script += fmt::format("set ylabel 'dη_{{{}}}/dt ({}/s)'\n", i + 1, quote(unit == "dimensionless" ? "1" : unit));
+    script += fmt::format("set ylabel 'dη_{{{}}}/dt ({}/s)'\n", i + 1, gnuplot_quote(unit == "dimensionless" ? "1" : unit));
     script += i + 1 == m ? "set xlabel 'time (s)'\n" : "unset xlabel\n";
     script += fmt::format(
         "plot '{0}' using 1:{1} with lines lw 1.5 lc rgb '#888888' {3}, "
         "'{0}' using 1:{2} with lines lw 2 lc rgb '#d62728' {4}\n",
-        quote(dat), 2 + 2 * i, 3 + 2 * i, i == 0 ? "title 'measured dη/dt'" : "notitle",
+        gnuplot_quote(dat), 2 + 2 * i, 3 + 2 * i, i == 0 ? "title 'measured dη/dt'" : "notitle",
         i == 0 ? "title 'estimated z'" : "notitle");
   }
   script += "unset multiplot\n";
