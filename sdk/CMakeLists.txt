@@ -3,7 +3,10 @@
 add_library(softservo_sdk SHARED
   src/interfaces.cpp
   src/params.cpp
-  src/linalg.cpp)
+  src/linalg.cpp
+  src/robust_solver.cpp
+  src/pivoted_lu.cpp
+  src/norm_bounds.cpp)
 add_library(softservo::sdk ALIAS softservo_sdk)
 target_include_directories(softservo_sdk PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -10,8 +10,8 @@ ParamSpec max_velocity_param() {
 
 ParamSpec max_condition_param() {
   return ParamSpec::number("max_condition").def(1e4).at_least(1.0)
-      .doc("Â is inverted by SVD; singular values below σ_max/max_condition are damped (Tikhonov) "
-           "instead of inverted, and the cycle is logged as near-singular");
+      .doc("singular values of Â below σ_max/max_condition are damped (Tikhonov) instead of "
+           "inverted, and the cycle is logged as near-singular");
 }
 
 

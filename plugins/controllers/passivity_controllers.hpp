@@ -44,6 +44,8 @@ class PassivityBasedController final : public Controller {
   void reset(int m) override { law_.reset(m); }
   void update(const ControlInput& in, ControlOutput& out) override { law_.update(in, out); }
 
+  PassivityLaw& law() { return law_; }
+
  private:
   PassivityLaw law_;
 };

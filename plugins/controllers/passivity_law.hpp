@@ -18,8 +18,8 @@
 //   H⁺ − H ≤ −δt·(min C − slope·δt/2)·‖p⁺‖² − ½‖p⁺ − p‖²,
 // so H never increases whenever slope·δt < 2·min C (paper: 0.012 < 10).
 //
-// Â⁻¹ is never a raw inverse: RobustSolver (SVD, damped below
-// σ_max/max_condition). The velocity limit scales u uniformly by κ and scales
+// Â⁻¹ is never a raw inverse: RobustSolver (LU where Â is provably well
+// conditioned, else SVD damped below σ_max/max_condition). The velocity limit scales u uniformly by κ and scales
 // p by the same κ (anti-windup: p never stores a velocity the robot was not
 // allowed to execute; this only removes energy).
 #pragma once
@@ -52,6 +52,8 @@ class PassivityLaw {
 
   const PassivityGains& gains() const { return gains_; }
   double last_condition() const { return solver_.last_condition(); }
+  // The solver of Â⁻¹, e.g. to force its SVD path (bench_methods_cycle).
+  RobustSolver& solver() { return solver_; }
 
  private:
   void resize(int m);

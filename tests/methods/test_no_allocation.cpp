@@ -141,12 +141,23 @@ TEST_CASE("the allocation counter sees allocations (so the checks above can fail
         }) >= 50);
 }
 
-TEST_CASE("the SDK's RobustSolver::solve does not allocate (every law relies on it)") {
-  for (int m : {2, 6}) {
+TEST_CASE("the SDK's RobustSolver::solve does not allocate, on either path (every law relies on it)") {
+  for (int m : {2, 3, 4, 6, 8}) {
     CAPTURE(m);
     RobustSolver solver(m);
-    const Matrix A = Matrix::Identity(m, m) + 0.1 * Matrix::Ones(m, m);
     Vector y = Vector::Ones(m), u(m);
-    CHECK(allocations([&](int) { solver.solve(A, y, u); }) == 0);
+    const Matrix well = Matrix::Identity(m, m) + 0.1 * Matrix::Ones(m, m);
+    Matrix singular = well;
+    singular.col(0) = singular.col(1);
+    double condition = 0.0;
+    // the LU path, then the condition it left to compute on demand
+    CHECK(allocations([&](int) {
+            solver.solve(well, y, u);
+            condition += solver.last_condition();
+          }) == 0);
+    CHECK(solver.last_path() == RobustSolver::Path::lu);
+    CHECK(condition > 0.0);
+    CHECK(allocations([&](int) { solver.solve(singular, y, u); }) == 0);
+    CHECK(solver.last_path() == RobustSolver::Path::svd);
   }
 }

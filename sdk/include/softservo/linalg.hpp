@@ -1,5 +1,5 @@
 // softservo/linalg.hpp — numerics every control law needs: a robust inverse
-// of Â (never a raw inverse, DESIGN.md §8) and the saturation of eq. (29).
+// of Â (never a raw inverse) and the saturation of eq. (29).
 #pragma once
 
 #include "softservo/params.hpp"
@@ -9,15 +9,33 @@
 
 namespace softservo {
 
-// Solves Â u = y for square Â by SVD. Singular values below
+// Solves Â u = y for square Â. Singular values below
 // σ_max / max_condition are damped (Tikhonov: σ / (σ² + λ²) with
 // λ = σ_max / max_condition) instead of inverted, so a near-singular Â
 // gives a bounded u. A non-finite or zero Â gives u = 0.
+//
+// How, and why it is cheap: most cycles see a well-conditioned Â, where no
+// singular value is damped and the SVD solution is just Â⁻¹ y. So solve()
+// first factors Â by LU with partial pivoting and computes a proven upper
+// bound of cond₂(Â) from Â and its inverse; when that bound is below
+// max_condition (and 1e6) by a margin of 1e-4, u comes from the LU (a few
+// hundred flops at m = 4). Everywhere else — near singular, or not provably
+// clear of it — it falls back to the damped SVD. The fast path is taken only
+// where the SVD would not have damped, so the return value is the same as
+// with the SVD alone, and u agrees with it to rounding (order
+// cond₂(Â) · 1e-16, relative).
 //
 // Construct (and resize) outside the loop: solve() reuses its buffers and
 // does not allocate.
 class RobustSolver {
  public:
+  // automatic: LU where provably well conditioned, else SVD (the default).
+  // svd: always the SVD — the reference the fast path is measured and
+  // tested against (bench_methods_cycle prints both).
+  enum class Method { automatic, svd };
+  // How the last solve() went: none (Â or y not finite: u = 0), lu, svd.
+  enum class Path { none, lu, svd };
+
   explicit RobustSolver(int m = 1, double max_condition = 1e4);
   ~RobustSolver();
   RobustSolver(RobustSolver&&) noexcept;
@@ -26,19 +44,30 @@ class RobustSolver {
   void resize(int m);
   void set_max_condition(double k) { max_condition_ = k; }
   double max_condition() const { return max_condition_; }
+  void set_method(Method method) { method_ = method; }
+  Method method() const { return method_; }
 
   // [loop] Returns true when damping was applied (Â near singular, or not
   // finite). u must have Â's size.
   bool solve(MatrixCRef A, VectorCRef y, VectorRef u);
+  Path last_path() const { return last_path_; }
 
   // Condition number σ_max / σ_min of the last solved Â (inf if singular).
-  double last_condition() const { return last_condition_; }
+  // After an LU solve it is computed here, on first call, by an SVD of that
+  // Â (no allocation): the fast path itself never needs it.
+  double last_condition() const;
 
  private:
+  bool try_solve_by_lu(VectorCRef y, VectorRef u);  // true: solved, not damped
+  bool solve_by_svd(VectorCRef y, VectorRef u);      // returns solve()'s value
+  void set_condition(double condition, Path path);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
   double max_condition_;
-  double last_condition_ = 1.0;
+  Method method_ = Method::automatic;
+  Path last_path_ = Path::none;
+  mutable double last_condition_ = 1.0;  // NaN: not computed yet (LU path)
 };
 
 // Element-wise sat(slope · e) clipped to [−r_i, r_i] (eq. 29). `limit` has one
