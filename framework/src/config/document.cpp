@@ -176,6 +176,36 @@ std::string table_name(const TopLevelTable& t, std::size_t i) {
   return t.array ? std::string(t.name) + "[" + std::to_string(i) + "]" : std::string(t.name);
 }
 
+// Every top-level entry is a known table of the right shape (table or array
+// of tables), and every required one is there; an absent [task] is added
+// empty (all its keys have defaults).
+void check_top_level_tables(toml::table& root, const std::string& file) {
+  std::vector<std::string> known;
+  for (const auto& t : top_level_tables()) known.push_back(t.name);
+  for (auto&& [k, v] : root) {
+    const std::string key(k.str());
+    const TopLevelTable* t = nullptr;
+    for (const auto& tt : top_level_tables())
+      if (key == tt.name) t = &tt;
+    const SourceLoc where = loc_of(v, file);
+    if (!t) throw LocatedError(where, "unknown table '" + key + "'" + did_you_mean(key, known));
+    if (t->array && !v.is_array_of_tables())
+      throw LocatedError(where, "'" + key + "' must be an array of tables: write [[" + key + "]]");
+    if (!t->array && !v.is_table())
+      throw LocatedError(where, "'" + key + "' must be a table: write [" + key + "]");
+  }
+  for (const auto& t : top_level_tables()) {
+    if (t.required && !root.contains(t.name)) {
+      if (std::string(t.name) == "task") {
+        root.insert("task", toml::table{});
+        continue;
+      }
+      throw LocatedError(SourceLoc{file, 0, 0}, std::string("missing table [") + (t.array ? "[" : "") + t.name +
+                                                    (t.array ? "]" : "") + "]");
+    }
+  }
+}
+
 }  // namespace
 
 ConfigDocument ConfigDocument::parse(const std::string& text, const std::string& name,
@@ -222,32 +252,7 @@ PipelineConfig ConfigDocument::resolve(const Registry& registry) {
   cfg.base_dir = std::filesystem::path(file).parent_path().string();
   if (cfg.base_dir.empty()) cfg.base_dir = ".";
   TableResolver resolver(file);
-
-  std::vector<std::string> known;
-  for (const auto& t : top_level_tables()) known.push_back(t.name);
-  for (auto&& [k, v] : root) {
-    const std::string key(k.str());
-    const TopLevelTable* t = nullptr;
-    for (const auto& tt : top_level_tables())
-      if (key == tt.name) t = &tt;
-    const SourceLoc where = loc_of(v, file);
-    if (!t) throw LocatedError(where, "unknown table '" + key + "'" + did_you_mean(key, known));
-    if (t->array && !v.is_array_of_tables())
-      throw LocatedError(where, "'" + key + "' must be an array of tables: write [[" + key + "]]");
-    if (!t->array && !v.is_table())
-      throw LocatedError(where, "'" + key + "' must be a table: write [" + key + "]");
-  }
-  for (const auto& t : top_level_tables()) {
-    if (t.required && !root.contains(t.name)) {
-      // [task] may be omitted entirely: every key has a default.
-      if (std::string(t.name) == "task") {
-        root.insert("task", toml::table{});
-        continue;
-      }
-      throw LocatedError(SourceLoc{file, 0, 0}, std::string("missing table [") + (t.array ? "[" : "") + t.name +
-                                                    (t.array ? "]" : "") + "]");
-    }
-  }
+  check_top_level_tables(root, file);
 
   auto host_table = [&](const char* name, const std::vector<ParamSpec>& specs) {
     if (!root.contains(name)) root.insert(name, toml::table{});
