@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libopencv-dev libboost-dev libtomlplusplus-dev libfmt-dev
   doctest-dev libcli11-dev nlohmann-json3-dev
   gnuplot-nox
+  clang-tidy  # scripts/check-function-length.sh (the ctest function_length)
   xvfb xauth xdotool  # a virtual X server and clicks, for the test of the --pick window
 )
 missing=()
