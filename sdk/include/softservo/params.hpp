@@ -102,6 +102,15 @@ class ParamSpec {
     scalar_ok_ = true;
     return *this;
   }
+  // Doubles only: one entry per task coordinate, or a single one for all of
+  // them (implies scalar_ok). The host checks the count (1 or m) once the
+  // features have fixed m, before any component is made, and reports a wrong
+  // count at the key's file:line:col. An empty array is never accepted.
+  ParamSpec& per_coordinate() {
+    scalar_ok_ = true;
+    per_coordinate_ = true;
+    return *this;
+  }
   ParamSpec& unit(std::string u) {
     unit_ = std::move(u);
     return *this;
@@ -122,6 +131,7 @@ class ParamSpec {
   const std::string& doc() const { return doc_; }
   int size() const { return size_; }
   bool scalar_ok() const { return scalar_ok_; }
+  bool per_coordinate() const { return per_coordinate_; }
   bool has_bounds() const { return lo_ != -kInf || hi_ != kInf; }
 
   // "[0, 1]", "(0, 1]", ">= 0", "one of: a, b", or "any".
@@ -144,6 +154,7 @@ class ParamSpec {
   Strings allowed_;
   int size_ = -1;
   bool scalar_ok_ = false;
+  bool per_coordinate_ = false;
   std::string unit_;
   std::string doc_;
 };
@@ -167,6 +178,11 @@ class Params {
   const Ints& get_ints(const std::string& name) const { return get<Ints>(name); }
   const Strings& get_strings(const std::string& name) const { return get<Strings>(name); }
   const Rows& get_matrix(const std::string& name) const { return get<Rows>(name); }
+
+  // All values at once, into a settings struct S that declares them with a
+  // SettingsSpec (softservo/settings.hpp): S::spec().read(*this).
+  template <class S>
+  S as() const;
 
   void set(const std::string& name, Value v) { values_[name] = std::move(v); }
   const std::map<std::string, Value>& values() const { return values_; }
