@@ -122,12 +122,12 @@ int main() {
       };
       for (std::size_t v = 0; v < variants.size(); ++v) {
         auto over = variants[v].second;
-        over["initial"] = initial;
+        over["initial_points"] = initial;
         trackers::LucasKanadeTracker tr(context_for(trackers::LucasKanadeTracker::params(), over));
         plugin[v] = std::min(plugin[v], run_tracker(tr));
       }
       {
-        trackers::MarkerTracker tr(context_for(trackers::MarkerTracker::params(), {{"initial", initial}}));
+        trackers::MarkerTracker tr(context_for(trackers::MarkerTracker::params(), {{"initial_points", initial}}));
         markers = std::min(markers, run_tracker(tr));
       }
     }

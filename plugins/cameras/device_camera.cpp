@@ -1,5 +1,7 @@
 #include "device_camera.hpp"
 
+#include <softservo/settings.hpp>
+
 #include "softservo/error.hpp"
 
 #include <cctype>
@@ -17,24 +19,43 @@ int device_index(const std::string& device) {
   return std::stoi(digits);
 }
 
-std::vector<ParamSpec> DeviceCamera::params() {
-  return {
-      ParamSpec::text("device").def("/dev/video0").doc("V4L2 device: /dev/videoN or the index N"),
-      ParamSpec::integer("width").def(640).range(0, 10000).unit("px").doc("requested width; 0 = the driver's"),
-      ParamSpec::integer("height").def(480).range(0, 10000).unit("px").doc("requested height; 0 = the driver's"),
-      ParamSpec::number("fps").def(30.0).at_least(0).unit("Hz").doc("requested frame rate; 0 = the driver's"),
-      ParamSpec::number("timeout").def(1.0).above(0).unit("s").doc(
-          "no new frame for this long ends the run (camera unplugged or stalled); also the wait for the "
-          "first frame at start()"),
-  };
-}
+namespace {
 
-DeviceCamera::DeviceCamera(const Context& ctx)
-    : device_(ctx.params.get_string("device")),
-      req_width_(static_cast<int>(ctx.params.get_int("width"))),
-      req_height_(static_cast<int>(ctx.params.get_int("height"))),
-      req_fps_(ctx.params.get_double("fps")),
-      timeout_(ctx.params.get_double("timeout")) {
+struct DeviceSettings {
+  std::string device;
+  int width;
+  int height;
+  double fps;
+  double timeout;
+
+  static const SettingsSpec<DeviceSettings>& spec() {
+    using S = DeviceSettings;
+    static const auto spec = [] {
+      SettingsSpec<S> s;
+      s.field("device", &S::device).def("/dev/video0").doc("V4L2 device: /dev/videoN or the index N");
+      s.field("width", &S::width).def(640).range(0, 10000).unit("px").doc("requested width; 0 = the driver's");
+      s.field("height", &S::height).def(480).range(0, 10000).unit("px").doc("requested height; 0 = the driver's");
+      s.field("fps", &S::fps).def(30.0).at_least(0).unit("Hz").doc("requested frame rate; 0 = the driver's");
+      s.field("timeout", &S::timeout).def(1.0).above(0).unit("s").doc(
+            "no new frame for this long ends the run (camera unplugged or stalled); also the wait for the "
+            "first frame at start()");
+      return s;
+    }();
+    return spec;
+  }
+};
+
+}  // namespace
+
+std::vector<ParamSpec> DeviceCamera::params() { return DeviceSettings::spec().params(); }
+
+DeviceCamera::DeviceCamera(const Context& ctx) {
+  const auto conf = ctx.params.as<DeviceSettings>();
+  device_ = conf.device;
+  req_width_ = conf.width;
+  req_height_ = conf.height;
+  req_fps_ = conf.fps;
+  timeout_ = conf.timeout;
   if (device_index(device_) < 0 && !std::filesystem::path(device_).is_absolute())
     throw ConfigError("device", "device must be /dev/videoN or an index N, got '" + device_ + "'");
 }

@@ -1,5 +1,7 @@
 #include "video_camera.hpp"
 
+#include <softservo/settings.hpp>
+
 #include "softservo/error.hpp"
 
 #include <opencv2/imgcodecs.hpp>
@@ -16,23 +18,43 @@ namespace fs = std::filesystem;
 
 namespace softservo::cameras {
 
-std::vector<ParamSpec> VideoCamera::params() {
-  return {
-      ParamSpec::text("path").required().doc(
-          "video file, image folder, printf pattern (frames/%06d.png) or a `run --record` folder; "
-          "relative to the pipeline file"),
-      ParamSpec::number("fps").def(0.0).at_least(0).unit("Hz").doc(
-          "frame rate of the source; 0 = the video file's own (30 for image sequences); recordings use "
-          "their timestamps"),
-      ParamSpec::boolean("loop").def(false).doc("start over at the end instead of ending the run"),
-      ParamSpec::boolean("preload").def(false).doc(
-          "decode every frame at start() so grab() does no file I/O or decoding (costs memory)"),
-  };
-}
+namespace {
 
-VideoCamera::VideoCamera(const Context& ctx)
-    : fps_(ctx.params.get_double("fps")), loop_(ctx.params.get_bool("loop")), preload_(ctx.params.get_bool("preload")) {
-  path_ = ctx.params.get_string("path");
+struct VideoSettings {
+  std::string path;
+  double fps;
+  bool loop;
+  bool preload;
+
+  static const SettingsSpec<VideoSettings>& spec() {
+    using S = VideoSettings;
+    static const auto spec = [] {
+      SettingsSpec<S> s;
+      s.field("path", &S::path).required().doc(
+            "video file, image folder, printf pattern (frames/%06d.png) or a `run --record` folder; "
+            "relative to the pipeline file");
+      s.field("fps", &S::fps).def(0.0).at_least(0).unit("Hz").doc(
+            "frame rate of the source; 0 = the video file's own (30 for image sequences); recordings use "
+            "their timestamps");
+      s.field("loop", &S::loop).def(false).doc("start over at the end instead of ending the run");
+      s.field("preload", &S::preload).def(false).doc(
+            "decode every frame at start() so grab() does no file I/O or decoding (costs memory)");
+      return s;
+    }();
+    return spec;
+  }
+};
+
+}  // namespace
+
+std::vector<ParamSpec> VideoCamera::params() { return VideoSettings::spec().params(); }
+
+VideoCamera::VideoCamera(const Context& ctx) {
+  const auto conf = ctx.params.as<VideoSettings>();
+  fps_ = conf.fps;
+  loop_ = conf.loop;
+  preload_ = conf.preload;
+  path_ = conf.path;
   if (fs::path(path_).is_relative() && !ctx.base_dir.empty()) path_ = (fs::path(ctx.base_dir) / path_).string();
 }
 

@@ -3,23 +3,40 @@
 #include "controllers/law_params.hpp"
 #include "controllers/static_law.hpp"
 
+#include <algorithm>
+
 namespace softservo::controllers {
 
-std::vector<ParamSpec> IbvsController::params() {
-  return {
-      ParamSpec::number("gain").def(1.0).above(0.0).unit("1/s")
-          .doc("λ of u = −λ Â⁻¹ Δη: the exponential decay rate of Δη with an exact Â (keep λ·δt << 1)"),
-      max_velocity_param(),
-      max_condition_param(),
-  };
-}
+namespace {
 
-IbvsController::IbvsController(const Context& ctx)
-    : gain_(ctx.params.get_double("gain")),
-      limit_(per_coordinate(ctx.params, "max_velocity", ctx.task_dim)),
-      solver_(ctx.task_dim, ctx.params.get_double("max_condition")),
-      effort_(Vector::Zero(ctx.task_dim)) {
-  if (ctx.task_dim <= 0) throw ConfigError("gain", "ibvs needs the task dimension m > 0");
+struct IbvsSettings {
+  double gain;
+  LawLimits limits;
+  static const SettingsSpec<IbvsSettings>& spec() {
+    using S = IbvsSettings;
+    static const auto spec = [] {
+      SettingsSpec<S> s;
+      s.field("gain", &S::gain).def(1.0).above(0.0).unit("1/s")
+          .doc("λ of u = −λ Â⁻¹ Δη: the exponential decay rate of Δη with an exact Â (keep λ·δt << 1)");
+      s.include(&S::limits, LawLimits::spec());
+      return s;
+    }();
+    return spec;
+  }
+};
+
+}  // namespace
+
+std::vector<ParamSpec> IbvsController::params() { return IbvsSettings::spec().params(); }
+
+IbvsController::IbvsController(const Context& ctx) {
+  const auto s = ctx.params.as<IbvsSettings>();
+  const int m = ctx.task_dim;
+  gain_ = s.gain;
+  limit_ = VelocityLimit(s.limits.max_velocity.expand(std::max(m, 0), "max_velocity"));
+  if (m <= 0) throw ConfigError("gain", "ibvs needs the task dimension m > 0");
+  solver_ = RobustSolver(m, s.limits.max_condition);
+  effort_ = Vector::Zero(m);
 }
 
 void IbvsController::reset(int m) {

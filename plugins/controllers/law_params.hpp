@@ -3,15 +3,16 @@
 #pragma once
 
 #include <softservo/linalg.hpp>
-#include <softservo/params.hpp>
+#include <softservo/settings.hpp>
 #include <softservo/types.hpp>
-
-#include <string>
 
 namespace softservo::controllers {
 
-ParamSpec max_velocity_param();   // `max_velocity`: per-coordinate |u_i| limit, 0 = none
-ParamSpec max_condition_param();  // `max_condition`: RobustSolver's condition threshold
-
+// The limits every law has: a law's settings include() them last.
+struct LawLimits {
+  PerCoordinate max_velocity;  // |u_i| limit, one for all or one per coordinate; 0 = none
+  double max_condition = 1e4;  // RobustSolver's condition threshold
+  static const SettingsSpec<LawLimits>& spec();
+};
 
 }  // namespace softservo::controllers

@@ -39,7 +39,7 @@ class PassivityBasedController final : public Controller {
  public:
   explicit PassivityBasedController(const Context& ctx)
       : law_(read_passivity_gains(ctx.params, ctx.task_dim, Robust), ctx.task_dim) {}
-  static std::vector<ParamSpec> params() { return passivity_params(Robust); }
+  static std::vector<ParamSpec> params() { return PassivitySettings::spec(Robust).params(); }
 
   void reset(int m) override { law_.reset(m); }
   void update(const ControlInput& in, ControlOutput& out) override { law_.update(in, out); }

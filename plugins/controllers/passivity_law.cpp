@@ -1,19 +1,20 @@
 #include "controllers/passivity_law.hpp"
 
-#include "controllers/law_params.hpp"
+#include "controllers/passivity_params.hpp"
 #include "controllers/robust_inverse.hpp"
 
 namespace softservo::controllers {
 
 PassivityGains read_passivity_gains(const Params& p, int m, bool with_iss_gain) {
   if (m <= 0) throw ConfigError("damping", "the control law needs the task dimension m > 0");
+  const auto s = PassivitySettings::spec(with_iss_gain).read(p);
   PassivityGains g;
-  g.damping = per_coordinate(p, "damping", m);
-  g.iss_gain = with_iss_gain ? p.get_double("iss_gain") : 0.0;
-  g.slope = p.get_double("slope");
-  g.limit = per_coordinate(p, "limit", m);
-  g.max_velocity = per_coordinate(p, "max_velocity", m);
-  g.max_condition = p.get_double("max_condition");
+  g.damping = s.damping.expand(m, "damping");
+  g.iss_gain = s.iss_gain;
+  g.slope = s.slope;
+  g.limit = s.limit.expand(m, "limit");
+  g.max_velocity = s.limits.max_velocity.expand(m, "max_velocity");
+  g.max_condition = s.limits.max_condition;
   return g;
 }
 

@@ -1,15 +1,21 @@
-// Declarations of the parameters of the passivity-based laws (their names,
-// defaults and meanings are a contract: DESIGN.md §4).
+// The parameters of the passivity-based laws, declared once: their names,
+// defaults and meanings are documented in docs/methods.md.
 #pragma once
 
-#include <softservo/params.hpp>
+#include "controllers/law_params.hpp"
 
-#include <vector>
+#include <softservo/settings.hpp>
 
 namespace softservo::controllers {
 
-// damping, slope, limit, max_velocity, max_condition, and iss_gain when
-// `with_iss_gain`.
-std::vector<ParamSpec> passivity_params(bool with_iss_gain);
+struct PassivitySettings {
+  PerCoordinate damping;  // C of eq. (11)
+  double iss_gain = 0;    // c of eq. (17); declared only by the robust law (0 = the plain law)
+  double slope = 3.0;     // of sat(slope·Δη), eq. (29)
+  PerCoordinate limit;    // r of eq. (29)
+  LawLimits limits;       // max_velocity, max_condition
+  // damping, [iss_gain when with_iss_gain], slope, limit, max_velocity, max_condition.
+  static const SettingsSpec<PassivitySettings>& spec(bool with_iss_gain);
+};
 
 }  // namespace softservo::controllers

@@ -3,6 +3,7 @@
 #include "estimators/matrix_param.hpp"
 
 #include <softservo/linalg.hpp>
+#include <softservo/settings.hpp>
 
 #include <cmath>
 #include <random>
@@ -16,63 +17,86 @@ namespace {
 // components with the same seed do not draw the same numbers.
 std::uint64_t stream_seed(std::uint64_t seed) { return seed * 0x9E3779B97F4A7C15ull + 0xB7D0'1DE5ull; }
 
+struct BroydenOptions {
+  double gain;
+  std::string initial;
+  std::optional<Rows> matrix;
+  double init_scale;
+  double filter_cutoff;
+  double min_step;
+  double max_correction;
+  std::string explore;
+  PerCoordinate v_slow;
+  double explore_frequency;
+  double small_error;
+  double explore_hold;
+  double explore_timeout;
+  PerCoordinate test_step;
+  static const SettingsSpec<BroydenOptions>& spec();
+};
+
 }  // namespace
 
-std::vector<ParamSpec> BroydenEstimator::params() {
-  return {
-      ParamSpec::number("gain").def(0.01).range_open_closed(0.0, 1.0)
+const SettingsSpec<BroydenOptions>& BroydenOptions::spec() {
+  using S = BroydenOptions;
+  static const auto spec = [] {
+    SettingsSpec<S> s;
+    s.field("gain", &S::gain).def(0.01).range_open_closed(0.0, 1.0)
           .doc("Broyden gain Γ of eq. (9): 1 = follow each observation fully, small = smooth, "
-               "noise-rejecting estimate (the paper uses 0.01)"),
-      ParamSpec::text("initial").def("identity").one_of({"identity", "given", "random"})
+               "noise-rejecting estimate (the paper uses 0.01)");
+    s.field("initial", &S::initial).def("identity").one_of({"identity", "given", "random"})
           .doc("initial matrix Â(0): init_scale·I, the `matrix` parameter (a priori knowledge, B2), "
-               "or uniform random entries in [-init_scale, init_scale] from the task seed (B1)"),
-      ParamSpec::matrix("matrix").optional().unit("η unit / x unit")
-          .doc("Â(0) when initial = \"given\": m rows of m numbers, row-major"),
-      ParamSpec::number("init_scale").def(1.0).above(0.0).unit("η unit / x unit")
-          .doc("scale of the identity or random initial matrix"),
-      ParamSpec::number("filter_cutoff").def(10.0).at_least(0.0).unit("Hz")
+               "or uniform random entries in [-init_scale, init_scale] from the task seed (B1)");
+    s.field("matrix", &S::matrix).unit("η unit / x unit")
+          .doc("Â(0) when initial = \"given\": m rows of m numbers, row-major");
+    s.field("init_scale", &S::init_scale).def(1.0).above(0.0).unit("η unit / x unit")
+          .doc("scale of the identity or random initial matrix");
+    s.field("filter_cutoff", &S::filter_cutoff).def(10.0).at_least(0.0).unit("Hz")
           .doc("cut-off of the first-order low-pass filter applied to both δη and δx (same filter, "
-               "so they stay in phase); 0 disables filtering"),
-      ParamSpec::number("min_step").def(1e-9).at_least(0.0).unit("x unit")
-          .doc("no update while the filtered ‖δx‖ is below this (the quotient of eq. 9 is then noise)"),
-      ParamSpec::number("max_correction").def(0.1).above(0.0)
+               "so they stay in phase); 0 disables filtering");
+    s.field("min_step", &S::min_step).def(1e-9).at_least(0.0).unit("x unit")
+          .doc("no update while the filtered ‖δx‖ is below this (the quotient of eq. 9 is then noise)");
+    s.field("max_correction", &S::max_correction).def(0.1).above(0.0)
           .doc("bound on one update's correction, as a fraction of ‖Â‖_F (guards the small-δx / "
-               "large-δη case)"),
-      ParamSpec::text("explore").def("none").one_of({"none", "slow_motion", "test_motions"})
+               "large-δη case)");
+    s.field("explore", &S::explore).def("none").one_of({"none", "slow_motion", "test_motions"})
           .doc("initialisation phase (Appendix): none; slow_motion = command v_slow while updating "
                "until the flow error is small (B1); test_motions = small ± moves along each axis, "
-               "Â from central differences (B2)"),
-      ParamSpec::numbers("v_slow").def(Doubles{0.002}).scalar_ok().unit("x unit/s")
+               "Â from central differences (B2)");
+    s.field("v_slow", &S::v_slow).def(Doubles{0.002}).unit("x unit/s")
           .doc("slow exploration velocity v_slow, one value or one per coordinate; also the speed "
-               "of the test motions"),
-      ParamSpec::number("explore_frequency").def(0.2).at_least(0.0).unit("Hz")
+               "of the test motions");
+    s.field("explore_frequency", &S::explore_frequency).def(0.2).at_least(0.0).unit("Hz")
           .doc("slow_motion: coordinate i follows v_slow_i·cos(2π f (1 + i/2) t), which excites "
-               "every direction and stays near the start; 0 = the paper's constant v_slow"),
-      ParamSpec::number("small_error").def(1.0).above(0.0).unit("η unit/s")
-          .doc("slow_motion ends when the flow error ‖z − η̇‖ (z = Â ẋ, eq. 31) stays below this"),
-      ParamSpec::number("explore_hold").def(1.0).at_least(0.0).unit("s")
-          .doc("slow_motion: how long the flow error must stay below small_error"),
-      ParamSpec::number("explore_timeout").def(30.0).above(0.0).unit("s")
-          .doc("the initialisation phase hands over to the control law after this, converged or not"),
-      ParamSpec::numbers("test_step").def(Doubles{0.002}).scalar_ok().above(0.0).unit("x unit")
-          .doc("test_motions: amplitude of the ± move along each axis, one value or one per coordinate"),
-  };
+               "every direction and stays near the start; 0 = the paper's constant v_slow");
+    s.field("small_error", &S::small_error).def(1.0).above(0.0).unit("η unit/s")
+          .doc("slow_motion ends when the flow error ‖z − η̇‖ (z = Â ẋ, eq. 31) stays below this");
+    s.field("explore_hold", &S::explore_hold).def(1.0).at_least(0.0).unit("s")
+          .doc("slow_motion: how long the flow error must stay below small_error");
+    s.field("explore_timeout", &S::explore_timeout).def(30.0).above(0.0).unit("s")
+          .doc("the initialisation phase hands over to the control law after this, converged or not");
+    s.field("test_step", &S::test_step).def(Doubles{0.002}).above(0.0).unit("x unit")
+          .doc("test_motions: amplitude of the ± move along each axis, one value or one per coordinate");
+    return s;
+  }();
+  return spec;
 }
+
+std::vector<ParamSpec> BroydenEstimator::params() { return BroydenOptions::spec().params(); }
 
 BroydenEstimator::BroydenEstimator(const Context& ctx) : m_(ctx.task_dim), period_(ctx.period) {
   if (m_ <= 0) throw ConfigError("gain", "broyden needs the task dimension m > 0");
-  const auto& p = ctx.params;
-  settings_.gain = p.get_double("gain");
-  settings_.min_step = p.get_double("min_step");
-  settings_.max_correction = p.get_double("max_correction");
-  cutoff_hz_ = p.get_double("filter_cutoff");
+  const auto c = ctx.params.as<BroydenOptions>();
+  settings_.gain = c.gain;
+  settings_.min_step = c.min_step;
+  settings_.max_correction = c.max_correction;
+  cutoff_hz_ = c.filter_cutoff;
 
-  const auto& initial = p.get_string("initial");
-  const double scale = p.get_double("init_scale");
-  if (initial == "given") {
-    if (!p.has("matrix")) throw ConfigError("matrix", "initial = \"given\" needs `matrix` (m rows of m numbers)");
-    A0_ = matrix_from_rows(p.get_matrix("matrix"), m_, m_, "matrix");
-  } else if (initial == "random") {
+  const double scale = c.init_scale;
+  if (c.initial == "given") {
+    if (!c.matrix) throw ConfigError("matrix", "initial = \"given\" needs `matrix` (m rows of m numbers)");
+    A0_ = matrix_from_rows(*c.matrix, m_, m_, "matrix");
+  } else if (c.initial == "random") {
     std::mt19937_64 rng(stream_seed(ctx.seed));
     std::uniform_real_distribution<double> uniform(-scale, scale);
     A0_.resize(m_, m_);
@@ -82,16 +106,15 @@ BroydenEstimator::BroydenEstimator(const Context& ctx) : m_(ctx.task_dim), perio
     A0_ = scale * Matrix::Identity(m_, m_);
   }
 
-  const auto& explore = p.get_string("explore");
-  explore_ = explore == "slow_motion" ? Explore::SlowMotion
-             : explore == "test_motions" ? Explore::TestMotions
-                                         : Explore::None;
-  v_slow_ = per_coordinate(p, "v_slow", m_);
-  test_step_ = per_coordinate(p, "test_step", m_);
-  explore_frequency_ = p.get_double("explore_frequency");
-  small_error_ = p.get_double("small_error");
-  explore_hold_ = p.get_double("explore_hold");
-  explore_timeout_ = p.get_double("explore_timeout");
+  explore_ = c.explore == "slow_motion" ? Explore::SlowMotion
+             : c.explore == "test_motions" ? Explore::TestMotions
+                                           : Explore::None;
+  v_slow_ = c.v_slow.expand(m_, "v_slow");
+  test_step_ = c.test_step.expand(m_, "test_step");
+  explore_frequency_ = c.explore_frequency;
+  small_error_ = c.small_error;
+  explore_hold_ = c.explore_hold;
+  explore_timeout_ = c.explore_timeout;
   if (explore_ == Explore::TestMotions)
     for (int j = 0; j < m_; ++j)
       if (v_slow_(j) == 0.0 || test_step_(j) == 0.0)

@@ -2,6 +2,8 @@
 
 #include "estimators/parameter_file.hpp"
 
+#include <softservo/settings.hpp>
+
 #include <cmath>
 #include <filesystem>
 
@@ -9,8 +11,18 @@ namespace softservo::estimators {
 
 namespace {
 
-PolynomialRegressor read_regressor(const Params& p, int m) {
-  const Rows& rows = p.get_matrix("degrees");
+struct LeastSquaresSettings {
+  Rows degrees;
+  std::optional<std::string> file;
+  std::optional<Doubles> parameters;
+  PerCoordinate identify_amplitude;
+  double identify_frequency;
+  double identify_duration;
+  double regularisation;
+  static const SettingsSpec<LeastSquaresSettings>& spec();
+};
+
+PolynomialRegressor read_regressor(const Rows& rows, int m) {
   std::vector<std::vector<int>> degrees;
   for (const auto& row : rows) {
     std::vector<int> r;
@@ -34,58 +46,62 @@ PolynomialRegressor read_regressor(const Params& p, int m) {
 }  // namespace
 
 IdentifySettings identify_settings(const Params& p, int m) {
+  const auto c = p.as<LeastSquaresSettings>();
   IdentifySettings s;
-  s.regressor = read_regressor(p, m);
-  const Doubles a = p.get_doubles("identify_amplitude");
-  if (a.size() == 1) s.amplitude = Vector::Constant(m, a[0]);
-  else if (static_cast<int>(a.size()) == m) s.amplitude = Eigen::Map<const Vector>(a.data(), m);
-  else throw ConfigError("identify_amplitude", "identify_amplitude must have 1 or m entries");
-  s.frequency_hz = p.get_double("identify_frequency");
-  s.duration_s = p.get_double("identify_duration");
-  s.fit.regularisation = p.get_double("regularisation");
+  s.regressor = read_regressor(c.degrees, m);
+  s.amplitude = c.identify_amplitude.expand(m, "identify_amplitude");
+  s.frequency_hz = c.identify_frequency;
+  s.duration_s = c.identify_duration;
+  s.fit.regularisation = c.regularisation;
   return s;
 }
 
-std::vector<ParamSpec> LeastSquaresEstimator::params() {
-  return {
-      ParamSpec::matrix("degrees").required().range(0, 12)
+const SettingsSpec<LeastSquaresSettings>& LeastSquaresSettings::spec() {
+  using S = LeastSquaresSettings;
+  static const auto spec = [] {
+    SettingsSpec<S> s;
+    s.field("degrees", &S::degrees).required().range(0, 12)
           .doc("regressor W(x) of eq. (5): row i, column j = highest power of x_j in the polynomial "
-               "of η_i (each row also has a constant); eq. (30) is [[3, 2], [2, 3]]"),
-      ParamSpec::text("file").optional()
-          .doc("b̂ written by `softservo identify CONFIG --out FILE` (relative to the pipeline file)"),
-      ParamSpec::numbers("parameters").optional().range(-1e15, 1e15)
+               "of η_i (each row also has a constant); eq. (30) is [[3, 2], [2, 3]]");
+    s.field("file", &S::file)
+          .doc("b̂ written by `softservo identify CONFIG --out FILE` (relative to the pipeline file)");
+    s.field("parameters", &S::parameters).range(-1e15, 1e15)
           .doc("b̂ inline instead of `file`, in the regressor's order (η_0's constant, then its "
-               "powers of x_0, x_1, ..., then η_1's ...)"),
-      ParamSpec::numbers("identify_amplitude").def(Doubles{0.005}).scalar_ok().above(0.0).unit("x unit")
+               "powers of x_0, x_1, ..., then η_1's ...)");
+    s.field("identify_amplitude", &S::identify_amplitude).def(Doubles{0.005}).above(0.0).unit("x unit")
           .doc("identify: half-width of the testing-deformation box around the start, one value or "
-               "one per coordinate"),
-      ParamSpec::number("identify_frequency").def(0.1).above(0.0).unit("Hz")
+               "one per coordinate");
+    s.field("identify_frequency", &S::identify_frequency).def(0.1).above(0.0).unit("Hz")
           .doc("identify: base frequency of the Lissajous testing motion (coordinate i at "
-               "f·(1 + 0.618·i))"),
-      ParamSpec::number("identify_duration").def(40.0).above(0.0).unit("s")
-          .doc("identify: how long the testing deformations run (sample count = duration / period)"),
-      ParamSpec::number("regularisation").def(1e-6).above(0.0)
-          .doc("identify: Tikhonov λ/σ_max used when W⃗ᵀW⃗ is singular (eq. 8 cannot be inverted)"),
-  };
+               "f·(1 + 0.618·i))");
+    s.field("identify_duration", &S::identify_duration).def(40.0).above(0.0).unit("s")
+          .doc("identify: how long the testing deformations run (sample count = duration / period)");
+    s.field("regularisation", &S::regularisation).def(1e-6).above(0.0)
+          .doc("identify: Tikhonov λ/σ_max used when W⃗ᵀW⃗ is singular (eq. 8 cannot be inverted)");
+    return s;
+  }();
+  return spec;
 }
 
+std::vector<ParamSpec> LeastSquaresEstimator::params() { return LeastSquaresSettings::spec().params(); }
+
 LeastSquaresEstimator::LeastSquaresEstimator(const Context& ctx) {
-  const auto& p = ctx.params;
+  const auto c = ctx.params.as<LeastSquaresSettings>();
   const int m = ctx.task_dim;
-  regressor_ = read_regressor(p, m);
-  const bool has_file = p.has("file"), has_inline = p.has("parameters");
+  regressor_ = read_regressor(c.degrees, m);
+  const bool has_file = c.file.has_value(), has_inline = c.parameters.has_value();
   if (has_file == has_inline)
     throw ConfigError(has_file ? "parameters" : "file",
                       "least_squares needs b̂ from exactly one of `file` (see `softservo identify`) or "
                       "`parameters`");
   if (has_inline) {
-    const Doubles b = p.get_doubles("parameters");
+    const Doubles& b = *c.parameters;
     if (static_cast<int>(b.size()) != regressor_.parameter_count())
       throw ConfigError("parameters", "parameters has " + std::to_string(b.size()) + " values, the degrees need " +
                                           std::to_string(regressor_.parameter_count()));
     b_ = Eigen::Map<const Vector>(b.data(), static_cast<Eigen::Index>(b.size()));
   } else {
-    std::filesystem::path path = p.get_string("file");
+    std::filesystem::path path = *c.file;
     if (path.is_relative() && !ctx.base_dir.empty()) path = std::filesystem::path(ctx.base_dir) / path;
     ParameterFile file;
     try {

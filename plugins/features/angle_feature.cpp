@@ -1,5 +1,7 @@
 #include "features/angle_feature.hpp"
 
+#include <softservo/settings.hpp>
+
 #include "features/feature_checks.hpp"
 
 #include <cmath>
@@ -11,21 +13,37 @@ namespace {
 constexpr double kKinkRad = 1e-9;
 }  // namespace
 
-std::vector<ParamSpec> AngleFeature::params() {
-  return {
-      ParamSpec::text("variant").def("arccos").one_of({"arccos", "atan2"})
-          .doc("arccos: θ = arccos(l·i) in [0, π] as eq. (24), kinked (Jacobian sign flip) where "
-               "the line crosses i; atan2: signed θ in (-π, π], smooth through i, wraps only at ±π "
-               "— choose it when the line may pass through the reference direction"),
-      ParamSpec::numbers("reference").def(Doubles{1.0, 0.0}).size(2)
-          .doc("reference vector i (u, v) of eq. (24); normalised, must be non-zero"),
-  };
-}
+namespace {
+
+struct AngleSettings {
+  std::string variant;
+  Doubles reference;
+
+  static const SettingsSpec<AngleSettings>& spec() {
+    using S = AngleSettings;
+    static const auto spec = [] {
+      SettingsSpec<S> s;
+      s.field("variant", &S::variant).def("arccos").one_of({"arccos", "atan2"})
+            .doc("arccos: θ = arccos(l·i) in [0, π] as eq. (24), kinked (Jacobian sign flip) where "
+                 "the line crosses i; atan2: signed θ in (-π, π], smooth through i, wraps only at ±π "
+                 "— choose it when the line may pass through the reference direction");
+      s.field("reference", &S::reference).def(Doubles{1.0, 0.0}).size(2)
+            .doc("reference vector i (u, v) of eq. (24); normalised, must be non-zero");
+      return s;
+    }();
+    return spec;
+  }
+};
+
+}  // namespace
+
+std::vector<ParamSpec> AngleFeature::params() { return AngleSettings::spec().params(); }
 
 AngleFeature::AngleFeature(const Context& ctx) {
+  const auto conf = ctx.params.as<AngleSettings>();
   require_points(ctx, 2, "angle");
-  signed_ = ctx.params.get_string("variant") == "atan2";
-  const Doubles ref = ctx.params.get_doubles("reference");
+  signed_ = conf.variant == "atan2";
+  const Doubles ref = conf.reference;
   if (ref.size() != 2) throw ConfigError("reference", "reference must have 2 elements (u, v)");
   const double norm = std::hypot(ref[0], ref[1]);
   if (!(norm > 0.0) || !std::isfinite(norm))

@@ -1,26 +1,44 @@
 #include "features/curvature_feature.hpp"
 
+#include <softservo/settings.hpp>
+
 #include "features/feature_checks.hpp"
 
 #include <cmath>
 
 namespace softservo::features {
 
-std::vector<ParamSpec> CurvatureFeature::params() {
-  return {
-      ParamSpec::boolean("signed").def(false)
-          .doc("false: ξ = sin of the angle at s2 in [0, 1] as eqs. (26)-(27); true: signed "
-               "ς/(‖s1−s2‖‖s2−s3‖) in [-1, 1], smooth through flatness and telling the bending side"),
-      ParamSpec::number("collinear_tolerance").def(1e-9).range(0.0, 0.1)
-          .doc("|ξ| below this counts as collinear: ξ = 0 is returned and the result is flagged "
-               "degenerate"),
-  };
-}
+namespace {
+
+struct CurvatureSettings {
+  bool signed_result;
+  double collinear_tolerance;
+
+  static const SettingsSpec<CurvatureSettings>& spec() {
+    using S = CurvatureSettings;
+    static const auto spec = [] {
+      SettingsSpec<S> s;
+      s.field("signed", &S::signed_result).def(false)
+            .doc("false: ξ = sin of the angle at s2 in [0, 1] as eqs. (26)-(27); true: signed "
+                 "ς/(‖s1−s2‖‖s2−s3‖) in [-1, 1], smooth through flatness and telling the bending side");
+      s.field("collinear_tolerance", &S::collinear_tolerance).def(1e-9).range(0.0, 0.1)
+            .doc("|ξ| below this counts as collinear: ξ = 0 is returned and the result is flagged "
+                 "degenerate");
+      return s;
+    }();
+    return spec;
+  }
+};
+
+}  // namespace
+
+std::vector<ParamSpec> CurvatureFeature::params() { return CurvatureSettings::spec().params(); }
 
 CurvatureFeature::CurvatureFeature(const Context& ctx) {
+  const auto conf = ctx.params.as<CurvatureSettings>();
   require_points(ctx, 3, "curvature");
-  signed_ = ctx.params.get_bool("signed");
-  collinear_tolerance_ = ctx.params.get_double("collinear_tolerance");
+  signed_ = conf.signed_result;
+  collinear_tolerance_ = conf.collinear_tolerance;
 }
 
 FeatureStatus CurvatureFeature::eval(VectorCRef s, VectorRef eta, MatrixRef jac) const {

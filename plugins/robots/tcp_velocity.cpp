@@ -1,5 +1,7 @@
 #include "tcp_velocity.hpp"
 
+#include <softservo/settings.hpp>
+
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
@@ -23,52 +25,76 @@ namespace softservo::robots {
 namespace rp = robot_protocol;
 namespace fs = std::filesystem;
 
-std::vector<ParamSpec> TcpVelocityRobot::params() {
-  return {
-      ParamSpec::text("host").def("127.0.0.1")
-          .doc("IPv4 address of the robot server; loopback unless another address is given explicitly"),
-      ParamSpec::integer("port").def(std::int64_t{rp::kDefaultPort}).range(0, 65535)
-          .doc("TCP port of the robot server (ignored with spawn = true: the spawned server picks a free one)"),
-      ParamSpec::integer("dof").def(std::int64_t{2}).range(1, 32).doc("task coordinates of the robot (checked against the server)"),
-      ParamSpec::boolean("spawn").def(false)
-          .doc("start a softservo-robot-server on 127.0.0.1 for this run, and stop it afterwards"),
-      ParamSpec::text("server_path").def("")
-          .doc("spawn: the server program (default: softservo-robot-server beside the host program, then PATH)"),
-      ParamSpec::numbers("server_args").def(Doubles{}).at_least(0.0).doc("spawn: --max-velocity, --max-acceleration, --limit of the spawned server (0 = none), in that order"),
-      ParamSpec::number("connect_timeout").def(2.0).range_open_closed(0.0, 60.0).unit("s")
-          .doc("longest wait for the connection and the handshake (per attempt)"),
-      ParamSpec::number("read_timeout").def(0.05).range_open_closed(0.0, 10.0).unit("s")
-          .doc("a link that sends no STATE for this long is down (fault)"),
-      ParamSpec::integer("connect_attempts").def(std::int64_t{3}).range(1, 100)
-          .doc("connection attempts at start(); during a run a lost link is a fault, never reconnected"),
-      ParamSpec::number("retry_interval").def(0.2).range(0.0, 10.0).unit("s").doc("pause between connection attempts"),
-      ParamSpec::integer("watchdog_periods").def(std::int64_t{5}).range(1, 1000)
-          .doc("no command for this many periods: the driver sends STOP (the server applies the same rule)"),
-      ParamSpec::number("max_velocity").def(std::numeric_limits<double>::infinity()).above(0.0).unit("x units/s")
-          .doc("largest |u_i| sent; larger commands are refused (the server's own limit also applies)"),
-  };
-}
+namespace {
 
-TcpVelocityRobot::TcpVelocityRobot(const Context& ctx)
-    : host_(ctx.params.get_string("host")),
-      port_(static_cast<int>(ctx.params.get_int("port"))),
-      dof_(static_cast<int>(ctx.params.get_int("dof"))),
-      spawn_(ctx.params.get_bool("spawn")),
-      server_path_(ctx.params.get_string("server_path")),
-      base_dir_(ctx.base_dir),
-      period_(ctx.period),
-      connect_timeout_(ctx.params.get_double("connect_timeout")),
-      read_timeout_(ctx.params.get_double("read_timeout")),
-      retry_interval_(ctx.params.get_double("retry_interval")),
-      connect_attempts_(static_cast<int>(ctx.params.get_int("connect_attempts"))),
-      watchdog_periods_(static_cast<int>(ctx.params.get_int("watchdog_periods"))),
-      max_velocity_(ctx.params.get_double("max_velocity")),
-      x_(Vector::Zero(dof_)) {
+struct TcpVelocitySettings {
+  std::string host;
+  int port;
+  int dof;
+  bool spawn;
+  std::string server_path;
+  Doubles server_args;
+  double connect_timeout;
+  double read_timeout;
+  int connect_attempts;
+  double retry_interval;
+  int watchdog_periods;
+  double max_velocity;
+
+  static const SettingsSpec<TcpVelocitySettings>& spec() {
+    using S = TcpVelocitySettings;
+    static const auto spec = [] {
+      SettingsSpec<S> s;
+      s.field("host", &S::host).def("127.0.0.1")
+            .doc("IPv4 address of the robot server; loopback unless another address is given explicitly");
+      s.field("port", &S::port).def(std::int64_t{rp::kDefaultPort}).range(0, 65535)
+            .doc("TCP port of the robot server (ignored with spawn = true: the spawned server picks a free one)");
+      s.field("dof", &S::dof).def(std::int64_t{2}).range(1, 32).doc("task coordinates of the robot (checked against the server)");
+      s.field("spawn", &S::spawn).def(false)
+            .doc("start a softservo-robot-server on 127.0.0.1 for this run, and stop it afterwards");
+      s.field("server_path", &S::server_path).def("")
+            .doc("spawn: the server program (default: softservo-robot-server beside the host program, then PATH)");
+      s.field("server_args", &S::server_args).def(Doubles{}).at_least(0.0).doc("spawn: --max-velocity, --max-acceleration, --limit of the spawned server (0 = none), in that order");
+      s.field("connect_timeout", &S::connect_timeout).def(2.0).range_open_closed(0.0, 60.0).unit("s")
+            .doc("longest wait for the connection and the handshake (per attempt)");
+      s.field("read_timeout", &S::read_timeout).def(0.05).range_open_closed(0.0, 10.0).unit("s")
+            .doc("a link that sends no STATE for this long is down (fault)");
+      s.field("connect_attempts", &S::connect_attempts).def(std::int64_t{3}).range(1, 100)
+            .doc("connection attempts at start(); during a run a lost link is a fault, never reconnected");
+      s.field("retry_interval", &S::retry_interval).def(0.2).range(0.0, 10.0).unit("s").doc("pause between connection attempts");
+      s.field("watchdog_periods", &S::watchdog_periods).def(std::int64_t{5}).range(1, 1000)
+            .doc("no command for this many periods: the driver sends STOP (the server applies the same rule)");
+      s.field("max_velocity", &S::max_velocity).def(std::numeric_limits<double>::infinity()).above(0.0).unit("x units/s")
+            .doc("largest |u_i| sent; larger commands are refused (the server's own limit also applies)");
+      return s;
+    }();
+    return spec;
+  }
+};
+
+}  // namespace
+
+std::vector<ParamSpec> TcpVelocityRobot::params() { return TcpVelocitySettings::spec().params(); }
+
+TcpVelocityRobot::TcpVelocityRobot(const Context& ctx) : base_dir_(ctx.base_dir), period_(ctx.period) {
+  const auto conf = ctx.params.as<TcpVelocitySettings>();
+  host_ = conf.host;
+  port_ = conf.port;
+  dof_ = conf.dof;
+  spawn_ = conf.spawn;
+  server_path_ = conf.server_path;
+  connect_timeout_ = conf.connect_timeout;
+  read_timeout_ = conf.read_timeout;
+  retry_interval_ = conf.retry_interval;
+  connect_attempts_ = conf.connect_attempts;
+  watchdog_periods_ = conf.watchdog_periods;
+  max_velocity_ = conf.max_velocity;
+  x_ = Vector::Zero(dof_);
   in_addr a{};
   if (inet_pton(AF_INET, host_.c_str(), &a) != 1) throw ConfigError("host", "must be an IPv4 address, got '" + host_ + "'");
   if (spawn_) host_ = "127.0.0.1";  // a spawned server is always local
   if (!spawn_ && port_ == 0) throw ConfigError("port", "port 0 only makes sense with spawn = true");
-  const Doubles args = ctx.params.get_doubles("server_args");
+  const Doubles args = conf.server_args;
   if (args.size() > 3) throw ConfigError("server_args", "at most 3 values: max velocity, max acceleration, limit");
   server_args_ = args;
 }

@@ -1,6 +1,6 @@
 // initial_points.hpp — where a tracker's k points come from at init().
 //
-// Either the pipeline gives them (`initial = [[u, v], ...]`, pixels), or they
+// Either the pipeline gives them (`initial_points = [[u, v], ...]`, pixels), or they
 // are the dots found in the first frame, sorted in a documented order so that
 // index i means the same marker every run:
 //   "rows"    — top to bottom, then left to right: dots whose v differ by at
@@ -11,10 +11,11 @@
 
 #include "blob_detector.hpp"
 
-#include "softservo/params.hpp"
+#include "softservo/settings.hpp"
 
 #include <opencv2/core.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,23 +25,38 @@ namespace softservo::trackers {
 // on another).
 void sort_points(std::vector<cv::Point2d>& pts, const std::string& order, double row_tolerance);
 
-// The ParamSpecs every vision tracker shares: initial, count, order,
-// row_tolerance and the dot detector's (polarity, threshold, color,
-// color_tolerance, min_area, max_area).
-std::vector<ParamSpec> initial_point_params();
-std::vector<ParamSpec> blob_params();
+// The settings every vision tracker shares: where its points come from
+// (initial_points, count, order, row_tolerance) ...
+struct InitialPointSettings {
+  std::optional<Rows> initial_points;  // [[u, v], ...] px; absent = found in the first frame
+  std::optional<int> count;
+  std::string order;
+  double row_tolerance = 20.0;
+  static const SettingsSpec<InitialPointSettings>& spec();
+};
 
-BlobOptions blob_options_from(const Params& p);
+// ... and what its dots look like (the detector's options).
+struct BlobSettings {
+  std::string polarity;
+  int threshold = 70;
+  Doubles color;
+  double color_tolerance = 60.0;
+  int min_area = 5;
+  int max_area = 2000;
+  static const SettingsSpec<BlobSettings>& spec();
+  BlobOptions options() const;  // throws ConfigError on max_area < min_area
+};
 
-// k as the config fixes it before any frame: the rows of `initial`, else
-// `count`, else -1 (the first frame decides).
-int expected_point_count(const Params& p);
+// k as the config fixes it before any frame: the rows of `initial_points`,
+// else `count`, else -1 (the first frame decides).
+int expected_point_count(const InitialPointSettings& s);
 
-// The initial points: `initial` when given (k = its row count, checked
-// against `count` when that is given too), else the dots the detector finds
-// in `image`, sorted by `order`; throws Error "found 3 markers, expected 5"
-// when `count` is given and differs, or when none is found.
-std::vector<cv::Point2d> initial_points(const Params& p, const cv::Mat& image, BlobDetector& detector,
-                                        const std::string& who);
+// The initial points: `initial_points` when given (k = its row count,
+// checked against `count` when that is given too), else the dots the
+// detector finds in `image`, sorted by `order`; throws Error "found 3
+// markers, expected 5" when `count` is given and differs, or when none is
+// found.
+std::vector<cv::Point2d> initial_points(const InitialPointSettings& s, const BlobSettings& blobs, const cv::Mat& image,
+                                        BlobDetector& detector, const std::string& who);
 
 }  // namespace softservo::trackers

@@ -12,77 +12,80 @@
 
 namespace softservo::trackers {
 
-std::vector<ParamSpec> LucasKanadeTracker::params() {
-  std::vector<ParamSpec> p = {
-      ParamSpec::integer("window").def(21).range(3, 101).unit("px").doc(
-          "side of the LK search window at each pyramid level (odd)"),
-      ParamSpec::integer("levels").def(3).range(0, 8).doc("pyramid levels above the full image (0 = no pyramid)"),
-      ParamSpec::integer("max_iterations").def(30).range(1, 1000).doc("LK iterations per level at most"),
-      ParamSpec::number("epsilon").def(0.01).above(0).unit("px").doc(
-          "LK stops iterating when the update is smaller than this"),
-      ParamSpec::number("min_eigenvalue").def(1e-4).at_least(0).doc(
+const SettingsSpec<LucasKanadeSettings>& LucasKanadeSettings::spec() {
+  using S = LucasKanadeSettings;
+  static const auto spec = [] {
+    SettingsSpec<S> s;
+    s.field("window", &S::window).def(21).range(3, 101).unit("px").doc(
+          "side of the LK search window at each pyramid level (odd)");
+    s.field("levels", &S::levels).def(3).range(0, 8).doc("pyramid levels above the full image (0 = no pyramid)");
+    s.field("max_iterations", &S::max_iterations).def(30).range(1, 1000).doc("LK iterations per level at most");
+    s.field("epsilon", &S::epsilon).def(0.01).above(0).unit("px").doc(
+          "LK stops iterating when the update is smaller than this");
+    s.field("min_eigenvalue", &S::min_eigenvalue).def(1e-4).at_least(0).doc(
           "a point whose window's spatial-gradient matrix has a smaller minimum eigenvalue (normalised by "
-          "the window area, as OpenCV does) is untrackable: invalid"),
-      ParamSpec::number("max_error").def(30.0).at_least(0).unit("grey level").doc(
-          "largest mean absolute difference between the windows in consecutive frames; 0 disables"),
-      ParamSpec::number("fb_threshold").def(0.5).at_least(0).unit("px").doc(
+          "the window area, as OpenCV does) is untrackable: invalid");
+    s.field("max_error", &S::max_error).def(30.0).at_least(0).unit("grey level").doc(
+          "largest mean absolute difference between the windows in consecutive frames; 0 disables");
+    s.field("fb_threshold", &S::fb_threshold).def(0.5).at_least(0).unit("px").doc(
           "forward-backward check: tracked back to the previous frame, a point must land within this of "
-          "where it started; 0 disables (and halves the LK cost)"),
-      ParamSpec::text("refine").def("centroid").one_of({"none", "corner", "centroid"}).doc(
+          "where it started; 0 disables (and halves the LK cost)");
+    s.field("refine", &S::refine).def("centroid").one_of({"none", "corner", "centroid"}).doc(
           "sub-pixel refinement of the LK result: corner = cv::cornerSubPix (for corner-like features: "
           "on round dots it is unstable), centroid = the weighted centroid of the dot under the point "
           "(for marker dots; a point with no dot under it keeps LK's answer); both remove the slow drift "
-          "of frame-to-frame LK"),
-      ParamSpec::boolean("refine_every_frame").def(true).doc(
-          "refine every tracked point each frame; false = the initial points only"),
-      ParamSpec::integer("subpix_window").def(8).range(1, 50).unit("px").doc(
+          "of frame-to-frame LK");
+    s.field("refine_every_frame", &S::refine_every_frame).def(true).doc(
+          "refine every tracked point each frame; false = the initial points only");
+    s.field("subpix_window", &S::subpix_window).def(8).range(1, 50).unit("px").doc(
           "half-side of the refinement window (cornerSubPix's window, or the area searched for the dot); "
-          "make it at least the dot radius + 2"),
-      ParamSpec::integer("template_size").def(15).range(5, 101).unit("px").doc(
-          "side of the patch kept at init for the appearance check"),
-      ParamSpec::number("min_similarity").def(0.8).range(-1, 1).doc(
+          "make it at least the dot radius + 2");
+    s.field("template_size", &S::template_size).def(15).range(5, 101).unit("px").doc(
+          "side of the patch kept at init for the appearance check");
+    s.field("min_similarity", &S::min_similarity).def(0.8).range(-1, 1).doc(
           "normalised cross-correlation of a point's patch with its reference patch below which the point is "
-          "invalid (occluded, lost); -1 disables"),
-      ParamSpec::number("template_update").def(0.2).range(0, 1).doc(
+          "invalid (occluded, lost); -1 disables");
+    s.field("template_update", &S::template_update).def(0.2).range(0, 1).doc(
           "each frame a point passes, its reference patch moves this fraction towards the current patch, so "
           "slow changes of appearance (foreshortening, shading) pass and abrupt ones (occlusion) do not; "
-          "0 = keep the init patch"),
-      ParamSpec::integer("border").def(8).range(0, 1000).unit("px").doc(
+          "0 = keep the init patch");
+    s.field("border", &S::border).def(8).range(0, 1000).unit("px").doc(
           "a point closer than this to the image edge is invalid (never clamped); at least template_size/2 "
-          "is checked"),
-      ParamSpec::boolean("reseed").def(true).doc(
-          "look for a lost point's dot near its last good position each frame and resume from it"),
-      ParamSpec::number("reseed_radius").def(25.0).above(0).unit("px").doc(
-          "how far from its last good position a lost point's dot may be found"),
-  };
-  for (auto& q : initial_point_params()) p.push_back(std::move(q));
-  for (auto& q : blob_params()) p.push_back(std::move(q));
-  return p;
+          "is checked");
+    s.field("reseed", &S::reseed).def(true).doc(
+          "look for a lost point's dot near its last good position each frame and resume from it");
+    s.field("reseed_radius", &S::reseed_radius).def(25.0).above(0).unit("px").doc(
+          "how far from its last good position a lost point's dot may be found");
+    s.include(&S::points, InitialPointSettings::spec());
+    s.include(&S::blobs, BlobSettings::spec());
+    return s;
+  }();
+  return spec;
 }
 
-LucasKanadeTracker::LucasKanadeTracker(const Context& ctx) : params_(ctx.params), who_(ctx.instance.empty() ? "lucas_kanade" : ctx.instance) {
-  const Params& p = ctx.params;
-  expected_k_ = expected_point_count(p);
-  const int w = static_cast<int>(p.get_int("window"));
-  if (w % 2 == 0) throw ConfigError("window", "window must be odd, got " + std::to_string(w));
-  win_ = cv::Size(w, w);
-  levels_ = static_cast<int>(p.get_int("levels"));
-  criteria_ = cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
-                               static_cast<int>(p.get_int("max_iterations")), p.get_double("epsilon"));
-  min_eig_ = p.get_double("min_eigenvalue");
-  max_error_ = p.get_double("max_error");
-  fb_threshold_ = p.get_double("fb_threshold");
-  const std::string& r = p.get_string("refine");
-  refine_ = r == "none" ? Refine::None : r == "corner" ? Refine::Corner : Refine::Centroid;
-  refine_every_frame_ = p.get_bool("refine_every_frame");
-  subpix_half_ = static_cast<int>(p.get_int("subpix_window"));
-  template_size_ = static_cast<int>(p.get_int("template_size")) | 1;
-  min_similarity_ = p.get_double("min_similarity");
-  template_update_ = p.get_double("template_update");
-  border_ = std::max(static_cast<int>(p.get_int("border")), template_size_ / 2 + 1);
-  reseed_ = p.get_bool("reseed");
-  reseed_radius_ = p.get_double("reseed_radius");
-  BlobOptions bo = blob_options_from(p);
+std::vector<ParamSpec> LucasKanadeTracker::params() { return LucasKanadeSettings::spec().params(); }
+
+LucasKanadeTracker::LucasKanadeTracker(const Context& ctx)
+    : settings_(ctx.params.as<LucasKanadeSettings>()), who_(ctx.instance.empty() ? "lucas_kanade" : ctx.instance) {
+  const auto& c = settings_;
+  expected_k_ = expected_point_count(c.points);
+  if (c.window % 2 == 0) throw ConfigError("window", "window must be odd, got " + std::to_string(c.window));
+  win_ = cv::Size(c.window, c.window);
+  levels_ = c.levels;
+  criteria_ = cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, c.max_iterations, c.epsilon);
+  min_eig_ = c.min_eigenvalue;
+  max_error_ = c.max_error;
+  fb_threshold_ = c.fb_threshold;
+  refine_ = c.refine == "none" ? Refine::None : c.refine == "corner" ? Refine::Corner : Refine::Centroid;
+  refine_every_frame_ = c.refine_every_frame;
+  subpix_half_ = c.subpix_window;
+  template_size_ = c.template_size | 1;
+  min_similarity_ = c.min_similarity;
+  template_update_ = c.template_update;
+  border_ = std::max(c.border, template_size_ / 2 + 1);
+  reseed_ = c.reseed;
+  reseed_radius_ = c.reseed_radius;
+  BlobOptions bo = c.blobs.options();
   bo.border = border_;
   detector_ = BlobDetector(bo);
 }
@@ -174,7 +177,7 @@ void LucasKanadeTracker::init(const Frame* first, const TrackContext&, PointSet&
   const cv::Mat& grey = grey_of(*first);
   width_ = grey.cols;
   height_ = grey.rows;
-  const auto init_pts = initial_points(params_, first->image, detector_, who_);
+  const auto init_pts = initial_points(settings_.points, settings_.blobs, first->image, detector_, who_);
   const int k = static_cast<int>(init_pts.size());
   pts_.resize(k);
   for (int i = 0; i < k; ++i) pts_[i] = cv::Point2f(static_cast<float>(init_pts[i].x), static_cast<float>(init_pts[i].y));

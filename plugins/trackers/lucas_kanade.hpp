@@ -28,6 +28,7 @@
 #pragma once
 
 #include "blob_detector.hpp"
+#include "initial_points.hpp"
 
 #include "softservo/tracker.hpp"
 
@@ -37,6 +38,29 @@
 
 namespace softservo::trackers {
 
+// Its parameters, declared once (see `softservo inspect lucas_kanade`).
+struct LucasKanadeSettings {
+  int window;
+  int levels;
+  int max_iterations;
+  double epsilon;
+  double min_eigenvalue;
+  double max_error;
+  double fb_threshold;
+  std::string refine;
+  bool refine_every_frame;
+  int subpix_window;
+  int template_size;
+  double min_similarity;
+  double template_update;
+  int border;
+  bool reseed;
+  double reseed_radius;
+  InitialPointSettings points;
+  BlobSettings blobs;
+  static const SettingsSpec<LucasKanadeSettings>& spec();
+};
+
 class LucasKanadeTracker : public Tracker {
  public:
   explicit LucasKanadeTracker(const Context& ctx);
@@ -44,7 +68,7 @@ class LucasKanadeTracker : public Tracker {
 
   void init(const Frame* first, const TrackContext& ctx, PointSet& s) override;
   void track(const Frame* frame, const TrackContext& ctx, PointSet& s) override;
-  // Before init(): the count the config fixes (`initial` rows, or `count`),
+  // Before init(): the count the config fixes (`initial_points` rows, or `count`),
   // or -1 when only the first frame will tell (the host then checks the
   // feature indices after init).
   int point_count() const override { return initialised_ ? static_cast<int>(pts_.size()) : expected_k_; }
@@ -60,7 +84,7 @@ class LucasKanadeTracker : public Tracker {
   bool reseed(const cv::Mat& grey, int i);
   void publish(PointSet& s) const;
 
-  Params params_;
+  LucasKanadeSettings settings_;
   bool initialised_ = false;
   int expected_k_ = -1;
   std::string who_;

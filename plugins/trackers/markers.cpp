@@ -9,37 +9,42 @@
 
 namespace softservo::trackers {
 
-std::vector<ParamSpec> MarkerTracker::params() {
-  std::vector<ParamSpec> p = {
-      ParamSpec::number("gate").def(12.0).above(0).unit("px").doc(
-          "a dot farther than this from a point's predicted position is not that point's"),
-      ParamSpec::number("gate_growth").def(3.0).at_least(0).unit("px/frame").doc(
-          "the gate widens by this for each frame a point is unseen (its prediction gets less certain)"),
-      ParamSpec::number("max_gate").def(40.0).above(0).unit("px").doc("the gate never exceeds this"),
-      ParamSpec::integer("max_extrapolate").def(5).range(0, 1000).unit("frames").doc(
-          "constant-velocity prediction of an unseen point runs for at most this many frames, then holds"),
-      ParamSpec::number("search_margin").def(10.0).at_least(0).unit("px").doc(
+const SettingsSpec<MarkerSettings>& MarkerSettings::spec() {
+  using S = MarkerSettings;
+  static const auto spec = [] {
+    SettingsSpec<S> s;
+    s.field("gate", &S::gate).def(12.0).above(0).unit("px").doc(
+          "a dot farther than this from a point's predicted position is not that point's");
+    s.field("gate_growth", &S::gate_growth).def(3.0).at_least(0).unit("px/frame").doc(
+          "the gate widens by this for each frame a point is unseen (its prediction gets less certain)");
+    s.field("max_gate", &S::max_gate).def(40.0).above(0).unit("px").doc("the gate never exceeds this");
+    s.field("max_extrapolate", &S::max_extrapolate).def(5).range(0, 1000).unit("frames").doc(
+          "constant-velocity prediction of an unseen point runs for at most this many frames, then holds");
+    s.field("search_margin", &S::search_margin).def(10.0).at_least(0).unit("px").doc(
           "dots are looked for only within gate + this of each prediction (the margin holds the whole dot: "
-          "make it at least the dot diameter); the work per frame is bounded by k windows, not the image"),
-      ParamSpec::integer("max_blobs").def(256).range(1, 100000).doc(
-          "at most this many dots are considered per frame (bounds the per-frame work)"),
-  };
-  for (auto& q : initial_point_params()) p.push_back(std::move(q));
-  for (auto& q : blob_params()) p.push_back(std::move(q));
-  return p;
+          "make it at least the dot diameter); the work per frame is bounded by k windows, not the image");
+    s.field("max_blobs", &S::max_blobs).def(256).range(1, 100000).doc(
+          "at most this many dots are considered per frame (bounds the per-frame work)");
+    s.include(&S::points, InitialPointSettings::spec());
+    s.include(&S::blobs, BlobSettings::spec());
+    return s;
+  }();
+  return spec;
 }
 
+std::vector<ParamSpec> MarkerTracker::params() { return MarkerSettings::spec().params(); }
+
 MarkerTracker::MarkerTracker(const Context& ctx)
-    : params_(ctx.params), who_(ctx.instance.empty() ? "markers" : ctx.instance) {
-  const Params& p = ctx.params;
-  expected_k_ = expected_point_count(p);
-  gate_ = p.get_double("gate");
-  gate_growth_ = p.get_double("gate_growth");
-  max_gate_ = std::max(gate_, p.get_double("max_gate"));
-  max_extrapolate_ = static_cast<int>(p.get_int("max_extrapolate"));
-  max_blobs_ = static_cast<int>(p.get_int("max_blobs"));
-  search_margin_ = p.get_double("search_margin");
-  detector_ = BlobDetector(blob_options_from(p));
+    : settings_(ctx.params.as<MarkerSettings>()), who_(ctx.instance.empty() ? "markers" : ctx.instance) {
+  const auto& c = settings_;
+  expected_k_ = expected_point_count(c.points);
+  gate_ = c.gate;
+  gate_growth_ = c.gate_growth;
+  max_gate_ = std::max(gate_, c.max_gate);
+  max_extrapolate_ = c.max_extrapolate;
+  max_blobs_ = c.max_blobs;
+  search_margin_ = c.search_margin;
+  detector_ = BlobDetector(c.blobs.options());
 }
 
 void MarkerTracker::init(const Frame* first, const TrackContext& ctx, PointSet& s) {
@@ -47,7 +52,7 @@ void MarkerTracker::init(const Frame* first, const TrackContext& ctx, PointSet& 
   const cv::Mat& img = first->image;
   if (detector_.options().polarity == BlobOptions::Polarity::Color && img.channels() != 3)
     throw Error(who_ + ": polarity = color needs a colour camera, the first frame is grey");
-  const auto pts = initial_points(params_, img, detector_, who_);
+  const auto pts = initial_points(settings_.points, settings_.blobs, img, detector_, who_);
   const int k = static_cast<int>(pts.size());
   detector_.reserve(img.cols, img.rows, max_blobs_);
   blobs_.reserve(max_blobs_);

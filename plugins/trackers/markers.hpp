@@ -15,6 +15,7 @@
 
 #include "assignment.hpp"
 #include "blob_detector.hpp"
+#include "initial_points.hpp"
 
 #include "softservo/tracker.hpp"
 
@@ -24,6 +25,19 @@
 
 namespace softservo::trackers {
 
+// Its parameters, declared once (see `softservo inspect markers`).
+struct MarkerSettings {
+  double gate;
+  double gate_growth;
+  double max_gate;
+  int max_extrapolate;
+  double search_margin;
+  int max_blobs;
+  InitialPointSettings points;
+  BlobSettings blobs;
+  static const SettingsSpec<MarkerSettings>& spec();
+};
+
 class MarkerTracker : public Tracker {
  public:
   explicit MarkerTracker(const Context& ctx);
@@ -31,7 +45,7 @@ class MarkerTracker : public Tracker {
 
   void init(const Frame* first, const TrackContext& ctx, PointSet& s) override;
   void track(const Frame* frame, const TrackContext& ctx, PointSet& s) override;
-  // Before init(): the count the config fixes (`initial` rows, or `count`),
+  // Before init(): the count the config fixes (`initial_points` rows, or `count`),
   // or -1 when only the first frame will tell (the host then checks the
   // feature indices after init).
   int point_count() const override { return initialised_ ? static_cast<int>(tracks_.size()) : expected_k_; }
@@ -46,7 +60,7 @@ class MarkerTracker : public Tracker {
   };
   void publish(PointSet& s) const;
 
-  Params params_;
+  MarkerSettings settings_;
   bool initialised_ = false;
   int expected_k_ = -1;
   std::string who_;

@@ -123,7 +123,8 @@ std::string ParamSpec::check(const Value& v) const {
       if (auto* d = std::get_if<Doubles>(&v)) xs = *d;
       else if (auto* i = std::get_if<Ints>(&v)) xs.assign(i->begin(), i->end());
       else return type_error();
-      if (per_coordinate_ && xs.empty()) return "must have 1 value (for all coordinates) or one per coordinate, got none";
+      // One for all or one each: an empty array is neither (and would lift a limit).
+      if (scalar_ok_ && xs.empty()) return "must have 1 value (for all coordinates) or one per coordinate, got none";
       if (!(scalar_ok_ && xs.size() == 1))
         if (auto e = size_error(xs.size()); !e.empty()) return e;
       for (double x : xs)

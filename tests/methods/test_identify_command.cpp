@@ -24,7 +24,7 @@ seed = 1
 
 [tracker]
 plugin = "linear"
-points = [[300.0, 200.0]]
+initial_points = [[300.0, 200.0]]
 B = [[2.0, 0.3], [-0.4, 1.5]]
 
 [[features]]
@@ -45,7 +45,7 @@ plugin = "robust_passivity"
 [[robots]]
 plugin = "mock"
 dof = 2
-initial = [0.0, 0.0]
+initial_x = [0.0, 0.0]
 )";
 
 std::filesystem::path write_pipeline(const std::string& name, const std::string& text) {

@@ -37,8 +37,8 @@ timeout 120 tail --pid=$pid -f /dev/null || { echo "the run did not end"; exit 1
 wait $pid || rc=$?
 cat "$out/picked.txt"
 [ "$rc" -eq 0 ] || { echo "run --pick exited $rc"; exit 1; }
-grep -q "picked: --set 'tracker.initial=" "$out/picked.txt"
-grep -q '^initial = \[' "$out/picked/config.toml"
+grep -q "picked: --set 'tracker.initial_points=" "$out/picked.txt"
+grep -q '^initial_points = \[' "$out/picked/config.toml"
 read -r -a got <<< "$(first_points "$out/picked")"
 for j in $(seq 0 9); do
   awk -v a="${got[j]}" -v b="${dots[j]}" -v j="$j" \

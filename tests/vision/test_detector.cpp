@@ -120,7 +120,7 @@ TEST_CASE("trackers: initial points from the config, counts checked, readable er
   const TrackContext ctx{0.0, x};
 
   SUBCASE("markers snaps config points to their dots") {
-    MarkerTracker tr(context_for(MarkerTracker::params(), {{"initial", Rows{{221.0, 150.0}, {101.0, 81.0}}}}));
+    MarkerTracker tr(context_for(MarkerTracker::params(), {{"initial_points", Rows{{221.0, 150.0}, {101.0, 81.0}}}}));
     tr.init(&f, ctx, s);
     REQUIRE(s.size() == 2);
     CHECK(s.all_valid());

@@ -1,7 +1,7 @@
 // Click-to-pick initial points (`softservo run --pick`), driven by a
 // scripted window instead of a person: the picking rules, and the whole path
 // through the host — first frame of sim.camera, clicks a few pixels off the
-// dots, the pipeline rebuilt with `tracker.initial`, and the vision task
+// dots, the pipeline rebuilt with `tracker.initial_points`, and the vision task
 // converging from those points.
 #include "../faults/run_support.hpp"
 #include "cli/pick_initial_points.hpp"
@@ -84,7 +84,7 @@ TEST_CASE("pick_points accepts only when every point is placed; cancelling gives
     CHECK_FALSE(host::pick_points(frame, 2, w));
   }
   SUBCASE("the override names the tracker's initial points") {
-    CHECK(host::initial_points_override({{1, 2}, {3.456, 4}}) == "tracker.initial=[[1.00, 2.00], [3.46, 4.00]]");
+    CHECK(host::initial_points_override({{1, 2}, {3.456, 4}}) == "tracker.initial_points=[[1.00, 2.00], [3.46, 4.00]]");
   }
 }
 
@@ -125,7 +125,7 @@ TEST_CASE("--pick: clicked points become the tracker's initial points and the vi
   REQUIRE(picked);
   const std::string override_text = *picked;
   INFO(override_text);
-  CHECK(override_text.rfind("tracker.initial=[[", 0) == 0);
+  CHECK(override_text.rfind("tracker.initial_points=[[", 0) == 0);
 
   // The rebuilt pipeline: the tracker starts on the dots (its refinement
   // snaps the sloppy clicks to their centroids), and the task converges.
@@ -147,7 +147,7 @@ TEST_CASE("--pick: clicked points become the tracker's initial points and the vi
   CHECK(result.converged);
   REQUIRE(first.pts.size() == dots.size());
   for (std::size_t i = 0; i < dots.size(); ++i) CHECK(cv::norm(first.pts[i] - dots[i]) < 0.3);
-  CHECK(read_text(opt.out_dir + "/config.toml").find("initial") != std::string::npos);
+  CHECK(read_text(opt.out_dir + "/config.toml").find("initial_points") != std::string::npos);
 }
 
 TEST_CASE("--pick refuses a pipeline without a camera, and a tracker that takes no initial points") {
@@ -166,6 +166,6 @@ TEST_CASE("--pick refuses a pipeline without a camera, and a tracker that takes 
     return std::string("no error");
   };
   CHECK(refusal("linear_point_2dof.toml").find("needs a [camera]") != std::string::npos);
-  CHECK(refusal("sim_point_2dof.toml").find("sim.truth takes no `initial` points") != std::string::npos);
+  CHECK(refusal("sim_point_2dof.toml").find("sim.truth takes no `initial_points`") != std::string::npos);
   CHECK(window.shown == 0);
 }

@@ -91,7 +91,7 @@ TEST_CASE("lucas_kanade is sub-pixel accurate on translated and rotated textures
   SUBCASE("texture points (no dots), translation, no refinement") {
     Rows initial = {{100.0, 100.0}, {250.5, 300.25}, {400.0, 200.0}, {520.0, 380.0}, {300.0, 80.0}};
     trackers::LucasKanadeTracker tr(context_for(trackers::LucasKanadeTracker::params(),
-                                                {{"initial", initial}, {"refine", std::string("none")}}));
+                                                {{"initial_points", initial}, {"refine", std::string("none")}}));
     const double e = warp_error(tr, translation(1.73, 2.41), 1);
     MESSAGE("LK texture, translation: max error ", e, " px");
     CHECK(e < 0.1);
@@ -99,7 +99,7 @@ TEST_CASE("lucas_kanade is sub-pixel accurate on translated and rotated textures
   SUBCASE("texture points, rotation 3 degrees, no refinement") {
     Rows initial = {{100.0, 100.0}, {250.5, 300.25}, {400.0, 200.0}, {520.0, 380.0}, {300.0, 80.0}};
     trackers::LucasKanadeTracker tr(context_for(trackers::LucasKanadeTracker::params(),
-                                                {{"initial", initial}, {"refine", std::string("none")}}));
+                                                {{"initial_points", initial}, {"refine", std::string("none")}}));
     const double e = warp_error(tr, rotation(3.0), 3);
     MESSAGE("LK texture, rotation: max error ", e, " px");
     CHECK(e < 0.1);

@@ -18,6 +18,7 @@ void print_params(const std::vector<ParamSpec>& params) {
     return;
   }
   for (const auto& p : params) {
+    if (p.is_alias()) continue;  // a former name: accepted with a warning, not documented
     std::string def;
     switch (p.presence()) {
       case ParamSpec::Presence::Defaulted: def = to_string(*p.default_value()); break;

@@ -14,11 +14,13 @@ std::unique_ptr<Registry> load_registry(const CommonOptions& common, const std::
 }
 
 LoadedPipeline load_pipeline(const CommonOptions& common, const std::string& path,
-                             const std::vector<std::string>& overrides) {
+                             const std::vector<std::string>& overrides, bool print_warnings) {
   ConfigDocument doc = ConfigDocument::load(path, overrides);
   LoadedPipeline out;
   out.registry = load_registry(common, doc.plugin_paths(), false);
   out.config = doc.resolve(*out.registry);
+  if (print_warnings)
+    for (const auto& w : out.config.warnings) std::cerr << w << "\n";
   return out;
 }
 

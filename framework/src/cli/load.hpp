@@ -21,8 +21,10 @@ struct LoadedPipeline {
   PipelineConfig config;
 };
 // Parses, applies overrides, loads plugins (with the config's [plugins]
-// paths) and resolves. Throws LocatedError / PluginError.
+// paths) and resolves; prints the config's warnings (deprecated key names)
+// to stderr unless told not to (a second load of the same file). Throws
+// LocatedError / PluginError.
 LoadedPipeline load_pipeline(const CommonOptions& common, const std::string& path,
-                             const std::vector<std::string>& overrides);
+                             const std::vector<std::string>& overrides, bool print_warnings = true);
 
 }  // namespace softservo::host

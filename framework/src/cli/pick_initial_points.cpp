@@ -19,8 +19,8 @@ int points_to_pick(const Pipeline& p) {
 std::optional<std::string> pick_initial_points(const PipelineConfig& cfg, Pipeline& p, PickWindow& window) {
   if (!p.camera) throw Error("--pick needs a [camera]: there is no image to click on");
   const auto& specs = cfg.tracker.component->info.params;
-  if (std::none_of(specs.begin(), specs.end(), [](const ParamSpec& s) { return s.name() == "initial"; }))
-    throw Error("--pick: the tracker " + cfg.tracker.plugin + " takes no `initial` points");
+  if (std::none_of(specs.begin(), specs.end(), [](const ParamSpec& s) { return s.name() == "initial_points"; }))
+    throw Error("--pick: the tracker " + cfg.tracker.plugin + " takes no `initial_points`");
   const int k = points_to_pick(p);
   p.camera->start();
   if (p.world) p.world->start();

@@ -17,7 +17,7 @@ int points_to_pick(const Pipeline& p);
 
 // Starts the world and the camera of `p` (never a robot), shows the first
 // frame in `window` and returns the override that makes the clicked points
-// the tracker's `initial` ("tracker.initial=[[u, v], ...]"), or nothing when
+// the tracker's `initial_points` ("tracker.initial_points=[[u, v], ...]"), or nothing when
 // the user cancelled. `p` is spent afterwards: the caller rebuilds the
 // pipeline with the override, so the run starts exactly as a config with
 // those points would. Throws Error when the pipeline has no camera or its

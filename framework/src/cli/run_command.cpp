@@ -45,7 +45,7 @@ int run_command(const CommonOptions& common, const RunCommandOptions& opt) {
       auto overrides = opt.overrides;
       overrides.push_back(*picked);
       pipeline = Pipeline{};
-      loaded = load_pipeline(common, opt.config, overrides);
+      loaded = load_pipeline(common, opt.config, overrides, /*print_warnings=*/false);
       pipeline = Pipeline::build(loaded.config, *loaded.registry);
     }
   } catch (const std::exception& e) {

@@ -115,10 +115,26 @@ SourceLoc loc_of(const toml::node& n, const std::string& fallback_file) {
                    static_cast<int>(src.begin.column)};
 }
 
+const ParamSpec* find_spec(const std::vector<ParamSpec>& specs, const std::string& key) {
+  for (const auto& s : specs)
+    if (s.name() == key) return &s;
+  return nullptr;
+}
+
+// Whether some declared name lies under the sub-table `key` ("object" for
+// "object.size").
+bool is_declared_prefix(const std::vector<ParamSpec>& specs, const std::string& key) {
+  const std::string prefix = key + ".";
+  for (const auto& s : specs)
+    if (s.name().compare(0, prefix.size(), prefix) == 0) return true;
+  return false;
+}
+
 // Validation of one table against a list of ParamSpec (component or host).
 class TableResolver {
  public:
-  TableResolver(std::string file) : file_(std::move(file)) {}
+  TableResolver(std::string file, std::vector<std::string>& warnings)
+      : file_(std::move(file)), warnings_(warnings) {}
 
   // Fills `params` and `locations` from `table`; inserts defaults into
   // `table` so the resolved document is complete. `reserved` keys are
@@ -126,25 +142,42 @@ class TableResolver {
   void resolve(toml::table& table, const std::vector<ParamSpec>& specs, const std::vector<std::string>& reserved,
                const std::string& what, Params& params, std::map<std::string, SourceLoc>& locations) {
     std::vector<std::string> names = reserved;
-    for (const auto& s : specs) names.push_back(s.name());
-    walk(table, "", [&](const std::string& key, const toml::key& name, toml::node& node) {
-      if (std::find(reserved.begin(), reserved.end(), key) != reserved.end()) return;
-      const ParamSpec* spec = find(specs, key);
+    for (const auto& s : specs)
+      if (!s.is_alias()) names.push_back(s.name());
+    auto unknown = [&](const std::string& key, const toml::key& name, const SourceLoc& where) {
+      const auto& src = name.source();
+      const SourceLoc at{src.path ? *src.path : file_, static_cast<int>(src.begin.line),
+                         static_cast<int>(src.begin.column)};
+      return LocatedError(at.line > 0 ? at : where, "unknown key '" + key + "' in " + what + did_you_mean(key, names));
+    };
+    auto on_table = [&](const std::string& key, const toml::key& name, toml::node& node) {
+      // A table where a value is declared ({} or [key] for a number, an
+      // array, ...) is a type error, never "absent, take the default"; a
+      // table under no declared name is an unknown key, even when empty.
+      if (std::find(reserved.begin(), reserved.end(), key) != reserved.end()) return false;
       const SourceLoc where = loc_of(node, file_);
-      if (!spec) {
-        const auto& src = name.source();
-        const SourceLoc at{src.path ? *src.path : file_, static_cast<int>(src.begin.line),
-                           static_cast<int>(src.begin.column)};
-        throw LocatedError(at.line > 0 ? at : where, "unknown key '" + key + "' in " + what + did_you_mean(key, names));
-      }
+      const ParamSpec* spec = find_spec(specs, key);
+      if (spec && spec->is_alias()) spec = find_spec(specs, spec->alias_of());
+      if (spec) throw LocatedError(where, what + " " + key + ": " + type_error(*spec, node));
+      if (!is_declared_prefix(specs, key)) throw unknown(key, name, where);
+      return true;
+    };
+    auto on_value = [&](const std::string& key, const toml::key& name, toml::node& node) {
+      if (std::find(reserved.begin(), reserved.end(), key) != reserved.end()) return;
+      const ParamSpec* spec = find_spec(specs, key);
+      const SourceLoc where = loc_of(node, file_);
+      if (!spec) throw unknown(key, name, where);
+      if (spec->is_alias()) throw LocatedError(where, what + " " + key + ": an alias of an undeclared key");
       auto value = node_to_value(node, *spec);
       if (!value) throw LocatedError(where, what + " " + key + ": " + type_error(*spec, node));
       if (auto why = spec->check(*value); !why.empty()) throw LocatedError(where, what + " " + key + ": " + why);
       params.set(key, std::move(*value));
       locations[key] = where;
-    });
+    };
+    rename_deprecated(table, specs, what);
+    walk(table, "", on_table, on_value);
     for (const auto& spec : specs) {
-      if (params.has(spec.name())) continue;
+      if (spec.is_alias() || params.has(spec.name())) continue;
       if (spec.presence() == ParamSpec::Presence::Required)
         throw LocatedError(loc_of(table, file_), what + ": missing required key '" + spec.name() + "' (" +
                                                      spec.doc() + ")");
@@ -156,20 +189,54 @@ class TableResolver {
   }
 
  private:
-  template <class F>
-  void walk(toml::table& table, const std::string& prefix, F&& f) {
+  template <class T, class V>
+  void walk(toml::table& table, const std::string& prefix, T&& on_table, V&& on_value) {
     for (auto&& [k, v] : table) {
       const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-      if (auto* sub = v.as_table()) walk(*sub, key, f);
-      else f(key, k, v);
+      if (auto* sub = v.as_table()) {
+        if (on_table(key, k, v)) walk(*sub, key, on_table, on_value);
+      } else {
+        on_value(key, k, v);
+      }
     }
   }
-  static const ParamSpec* find(const std::vector<ParamSpec>& specs, const std::string& key) {
-    for (const auto& s : specs)
-      if (s.name() == key) return &s;
-    return nullptr;
+  // Moves each value given under a deprecated name to its current name, with
+  // one warning. Both given: an error, unless one comes from --set (an
+  // override replaces what the file says, whichever name either uses).
+  void rename_deprecated(toml::table& table, const std::vector<ParamSpec>& specs, const std::string& what) {
+    for (const auto& alias : specs) {
+      if (!alias.is_alias()) continue;
+      const std::string& current = alias.alias_of();
+      const std::size_t dot = alias.name().rfind('.');
+      toml::table* parent = dot == std::string::npos ? &table : table.at_path(alias.name().substr(0, dot)).as_table();
+      if (!parent) continue;
+      const std::string leaf = dot == std::string::npos ? alias.name() : alias.name().substr(dot + 1);
+      toml::node* old_node = parent->get(leaf);
+      if (!old_node) continue;
+      const SourceLoc where = loc_of(*old_node, file_);
+      warnings_.push_back("warning: " + where.str() + ": " + what + " '" + alias.name() + "' is deprecated; it is now '" +
+                          current + "'");
+      if (const toml::node* now = table.at_path(current).node()) {
+        const bool old_is_override = where.file.rfind("--set ", 0) == 0;
+        const bool now_is_override = loc_of(*now, file_).file.rfind("--set ", 0) == 0;
+        if (old_is_override == now_is_override)
+          throw LocatedError(where, what + " " + alias.name() + " is the deprecated name of " + current +
+                                        "; give only " + current);
+        if (now_is_override) {
+          parent->erase(leaf);
+          continue;
+        }
+      }
+      const std::size_t cdot = current.rfind('.');
+      if (cdot != std::string::npos && !table.at_path(current.substr(0, cdot)).as_table())
+        throw LocatedError(where, what + " " + alias.name() + ": rename it to " + current);
+      toml::table& target = cdot == std::string::npos ? table : *table.at_path(current.substr(0, cdot)).as_table();
+      old_node->visit([&](auto&& v) { target.insert_or_assign(current.substr(cdot + 1), v); });
+      parent->erase(leaf);
+    }
   }
   std::string file_;
+  std::vector<std::string>& warnings_;
 };
 
 std::string table_name(const TopLevelTable& t, std::size_t i) {
@@ -221,7 +288,14 @@ PipelineConfig ConfigDocument::resolve(const Registry& registry) {
   cfg.path = file;
   cfg.base_dir = std::filesystem::path(file).parent_path().string();
   if (cfg.base_dir.empty()) cfg.base_dir = ".";
-  TableResolver resolver(file);
+  TableResolver resolver(file, cfg.warnings);
+  // Validates one table and records it (declarations, values, locations).
+  auto resolve_table = [&](toml::table& table, const std::vector<ParamSpec>& specs,
+                           const std::vector<std::string>& reserved, const std::string& what, Params& params,
+                           std::map<std::string, SourceLoc>& locations) {
+    resolver.resolve(table, specs, reserved, what, params, locations);
+    cfg.tables.push_back(ResolvedTable{what, specs, params, locations, loc_of(table, file)});
+  };
 
   std::vector<std::string> known;
   for (const auto& t : top_level_tables()) known.push_back(t.name);
@@ -249,41 +323,37 @@ PipelineConfig ConfigDocument::resolve(const Registry& registry) {
     }
   }
 
-  auto host_table = [&](const char* name, const std::vector<ParamSpec>& specs) {
+  // A value that passed its declaration but does not fit its member (an
+  // index beyond int) is located at its key.
+  auto located = [](const std::map<std::string, SourceLoc>& locs, const SourceLoc& table_loc, auto&& read) {
+    try {
+      return read();
+    } catch (const ConfigError& e) {
+      auto it = locs.find(e.key());
+      throw LocatedError(it == locs.end() ? table_loc : it->second, e.what());
+    }
+  };
+  auto host_table = [&](const char* name, const std::vector<ParamSpec>& specs, auto&& read) {
     if (!root.contains(name)) root.insert(name, toml::table{});
     Params p;
     std::map<std::string, SourceLoc> locs;
-    resolver.resolve(*root[name].as_table(), specs, {}, std::string("[") + name + "]", p, locs);
-    return p;
+    resolve_table(*root[name].as_table(), specs, {}, std::string("[") + name + "]", p, locs);
+    return located(locs, loc_of(*root[name].as_table(), file), [&] { return read(p); });
   };
-  {
-    Params p = host_table("task", task_params());
-    cfg.task.name = p.get_string("name");
-    cfg.task.period = p.get_double("period");
-    cfg.task.duration = p.get_double("duration");
-    cfg.task.tolerance = p.get_doubles("tolerance");
-    cfg.task.settle = p.get_double("settle");
-    cfg.task.seed = static_cast<std::uint64_t>(p.get_int("seed"));
-  }
-  cfg.safety = safety_settings(host_table("safety", safety_params()));
-  cfg.realtime = realtime_settings(host_table("realtime", realtime_params()));
-  {
-    Params f = host_table("filter", filter_params());
-    cfg.filter.enabled = f.get_bool("enabled");
-    cfg.filter.cutoff_hz = f.get_double("cutoff_hz");
-  }
+  cfg.task = host_table("task", task_params(), task_settings);
+  cfg.safety = host_table("safety", safety_params(), safety_settings);
+  cfg.realtime = host_table("realtime", realtime_params(), realtime_settings);
+  cfg.filter = host_table("filter", filter_params(), filter_settings);
   if (auto* faults = root["faults"].as_array())
     for (std::size_t i = 0; i < faults->size(); ++i) {
       auto& t = *faults->get(i)->as_table();
       Params p;
       std::map<std::string, SourceLoc> locs;
-      resolver.resolve(t, fault_params(), {}, "[faults[" + std::to_string(i) + "]]", p, locs);
-      cfg.faults.push_back(fault_spec(p, loc_of(t, file)));
+      resolve_table(t, fault_params(), {}, "[faults[" + std::to_string(i) + "]]", p, locs);
+      cfg.faults.push_back(located(locs, loc_of(t, file), [&] { return fault_spec(p, loc_of(t, file)); }));
     }
-  {
-    host_table("plugins", plugins_params());
-    cfg.plugin_paths = plugin_paths();
-  }
+  host_table("plugins", plugins_params(), [](const Params&) { return 0; });
+  cfg.plugin_paths = plugin_paths();
 
   auto component = [&](toml::table& table, const std::string& name, Kind kind,
                        const std::vector<ParamSpec>& host_specs) {
@@ -303,7 +373,7 @@ PipelineConfig ConfigDocument::resolve(const Registry& registry) {
     }
     std::vector<ParamSpec> specs = c.component->info.params;
     specs.insert(specs.end(), host_specs.begin(), host_specs.end());
-    resolver.resolve(table, specs, {"plugin"}, "[" + name + "] (" + c.plugin + ")", c.params, c.key_locations);
+    resolve_table(table, specs, {"plugin"}, "[" + name + "] (" + c.plugin + ")", c.params, c.key_locations);
     return c;
   };
   auto single = [&](const char* name, Kind kind) {
@@ -321,8 +391,9 @@ PipelineConfig ConfigDocument::resolve(const Registry& registry) {
     FeatureConfig f;
     static_cast<ComponentConfig&>(f) = component(t, table_name({"features", true, true}, i), Kind::Feature,
                                                  feature_host_params());
-    for (auto p : f.params.get_ints("points")) f.points.push_back(static_cast<int>(p));
-    f.target = f.params.get_doubles("target");
+    auto host = located(f.key_locations, f.where, [&] { return feature_host_settings(f.params); });
+    f.points = std::move(host.points);
+    f.target = std::move(host.target);
     cfg.features.push_back(std::move(f));
   }
   auto& robot_tables = *root["robots"].as_array();

@@ -1,147 +1,159 @@
 #include "config/host_tables.hpp"
 
 #include "softservo/error.hpp"
+#include "softservo/settings.hpp"
 
-#include <algorithm>
 
 namespace softservo::host {
 
-const std::vector<ParamSpec>& task_params() {
-  static const std::vector<ParamSpec> specs{
-      ParamSpec::text("name").def("task").doc("name of the task, copied to the summary"),
-      ParamSpec::number("period").def(0.004).range_open_closed(0.0, 1.0).unit("s")
-          .doc("control period δt (the paper: 4 ms)"),
-      ParamSpec::number("duration").def(120.0).above(0.0).unit("s")
-          .doc("give up (stop_reason = \"timeout\") after this much loop time"),
-      ParamSpec::numbers("tolerance").def(Doubles{1.0}).scalar_ok().above(0.0).unit("feature units")
-          .doc("per η coordinate (or one for all): |Δη_i| below it counts as reached"),
-      ParamSpec::number("settle").def(0.5).at_least(0.0).unit("s")
-          .doc("every |Δη_i| must stay below its tolerance this long to count as converged"),
-      ParamSpec::integer("seed").def(std::int64_t{1}).at_least(0)
-          .doc("seed of every random stream (noise, random Â(0)); same seed, same run"),
-  };
-  return specs;
-}
-
-const std::vector<ParamSpec>& safety_params() {
-  static const std::vector<ParamSpec> specs{
-      ParamSpec::numbers("max_velocity").optional().scalar_ok().above(0.0).unit("x units/s")
-          .doc("per task coordinate (or one for all): |u_i| is clipped to it, direction kept"),
-      ParamSpec::number("max_invalid_time").def(1.0).at_least(0.0).unit("s")
-          .doc("the robots are held while a used point is invalid; after this long the run stops"),
-      ParamSpec::number("max_condition").def(1e8).above(1.0)
-          .doc("a condition number of Â above this stops the run (fault)"),
-      ParamSpec::numbers("max_acceleration").optional().scalar_ok().above(0.0).unit("x units/s²")
-          .doc("per task coordinate (or one for all): the change of u per period is limited to it × δt"),
-      ParamSpec::numbers("box_min").optional().scalar_ok().unit("x units")
-          .doc("task-space box, lower corner: a command that would take x below it within one period is a fault"),
-      ParamSpec::numbers("box_max").optional().scalar_ok().unit("x units")
-          .doc("task-space box, upper corner: a command that would take x above it within one period is a fault"),
-  };
-  return specs;
-}
-
-const std::vector<ParamSpec>& filter_params() {
-  static const std::vector<ParamSpec> specs{
-      ParamSpec::boolean("enabled").def(false).doc("low-pass filter the tracked points s before the features"),
-      ParamSpec::number("cutoff_hz").def(0.0).at_least(0.0).unit("Hz")
-          .doc("first-order cut-off; 0 = ln2/(2π δt), exactly one period of lag (27.6 Hz at 4 ms)"),
-  };
-  return specs;
-}
-
-const std::vector<ParamSpec>& realtime_params() {
-  static const std::vector<ParamSpec> specs{
-      ParamSpec::integer("priority").def(std::int64_t{0}).range(0, 99)
-          .doc("wall clock: SCHED_FIFO priority of the control thread (0 = normal scheduling); a warning if not permitted"),
-      ParamSpec::integer("cpu").def(std::int64_t{-1}).range(-1, 1023)
-          .doc("wall clock: pin the control thread to this CPU (-1 = any); a warning if not permitted"),
-      ParamSpec::boolean("lock_memory").def(false)
-          .doc("wall clock: mlockall() so the loop never waits for a page fault; a warning if not permitted"),
-      ParamSpec::boolean("acquisition_thread").def(true)
-          .doc("wall clock: camera and tracker run on their own thread; the loop takes the newest points without waiting"),
-  };
-  return specs;
-}
-
-const std::vector<ParamSpec>& fault_params() {
-  static const std::vector<ParamSpec> specs{
-      ParamSpec::text("type").required()
-          .one_of({"hide_marker", "drop_frames", "camera_roll", "nan", "stiffness", "kill_robot_server"})
-          .doc("what goes wrong (see docs/realtime-and-safety.md)"),
-      ParamSpec::number("at").def(1.0).at_least(0.0).unit("s").doc("loop time at which it happens"),
-      ParamSpec::integer("cycles").def(std::int64_t{1}).at_least(-1)
-          .doc("hide_marker, drop_frames: for how many control cycles (-1 = to the end of the run)"),
-      ParamSpec::integers("points").def(Ints{0}).at_least(0).doc("hide_marker: the tracked points to hide"),
-      ParamSpec::number("value").def(0.0).range(-1e6, 1e6)
-          .doc("camera_roll: step of the roll in degrees; stiffness: factor on the Young modulus"),
-      ParamSpec::numbers("center").optional().size(2).unit("px")
-          .doc("camera_roll: the pixel the image turns about (default: the camera's image centre)"),
-      ParamSpec::text("signal").def("u").one_of({"x", "s", "eta", "A", "u"})
-          .doc("nan: the signal a NaN is written into, once"),
-      ParamSpec::integer("robot").def(std::int64_t{0}).at_least(0)
-          .doc("kill_robot_server: index into [[robots]] of the robot whose server dies"),
-  };
-  return specs;
-}
-
 namespace {
-Doubles optional_doubles(const Params& p, const char* name) { return p.has(name) ? p.get_doubles(name) : Doubles{}; }
+
+// Each host table is a settings struct of pipeline_config.hpp, declared once.
+const SettingsSpec<TaskSettings>& task_spec() {
+  using S = TaskSettings;
+  static const auto spec = [] {
+    SettingsSpec<S> s;
+    s.field("name", &S::name).def("task").doc("name of the task, copied to the summary");
+    s.field("period", &S::period).def(0.004).range_open_closed(0.0, 1.0).unit("s")
+        .doc("control period δt (the paper: 4 ms)");
+    s.field("duration", &S::duration).def(120.0).above(0.0).unit("s")
+        .doc("give up (stop_reason = \"timeout\") after this much loop time");
+    s.field("tolerance", &S::tolerance).def(Doubles{1.0}).per_coordinate().above(0.0).unit("feature units")
+        .doc("per η coordinate (or one for all): |Δη_i| below it counts as reached");
+    s.field("settle", &S::settle).def(0.5).at_least(0.0).unit("s")
+        .doc("every |Δη_i| must stay below its tolerance this long to count as converged");
+    s.field("seed", &S::seed).def(std::int64_t{1}).at_least(0)
+        .doc("seed of every random stream (noise, random Â(0)); same seed, same run");
+    return s;
+  }();
+  return spec;
+}
+
+// Absent limits stay empty vectors: "none".
+const SettingsSpec<SafetySettings>& safety_spec() {
+  using S = SafetySettings;
+  static const auto spec = [] {
+    SettingsSpec<S> s;
+    s.field("max_velocity", &S::max_velocity).optional().per_coordinate().above(0.0).unit("x units/s")
+        .doc("per task coordinate (or one for all): |u_i| is clipped to it, direction kept");
+    s.field("max_invalid_time", &S::max_invalid_time).def(1.0).at_least(0.0).unit("s")
+        .doc("the robots are held while a used point is invalid; after this long the run stops");
+    s.field("max_condition", &S::max_condition).def(1e8).above(1.0)
+        .doc("a condition number of Â above this stops the run (fault)");
+    s.field("max_acceleration", &S::max_acceleration).optional().per_coordinate().above(0.0).unit("x units/s²")
+        .doc("per task coordinate (or one for all): the change of u per period is limited to it × δt");
+    s.field("box_min", &S::box_min).optional().per_coordinate().unit("x units")
+        .doc("task-space box, lower corner: a command that would take x below it within one period is a fault");
+    s.field("box_max", &S::box_max).optional().per_coordinate().unit("x units")
+        .doc("task-space box, upper corner: a command that would take x above it within one period is a fault");
+    return s;
+  }();
+  return spec;
+}
+
+const SettingsSpec<FilterSettings>& filter_spec() {
+  using S = FilterSettings;
+  static const auto spec = [] {
+    SettingsSpec<S> s;
+    s.field("enabled", &S::enabled).def(false).doc("low-pass filter the tracked points s before the features");
+    s.field("cutoff_hz", &S::cutoff_hz).def(0.0).at_least(0.0).unit("Hz")
+        .doc("first-order cut-off; 0 = ln2/(2π δt), exactly one period of lag (27.6 Hz at 4 ms)");
+    return s;
+  }();
+  return spec;
+}
+
+const SettingsSpec<RealtimeSettings>& realtime_spec() {
+  using S = RealtimeSettings;
+  static const auto spec = [] {
+    SettingsSpec<S> s;
+    s.field("priority", &S::priority).def(std::int64_t{0}).range(0, 99)
+        .doc("wall clock: SCHED_FIFO priority of the control thread (0 = normal scheduling); a warning if not permitted");
+    s.field("cpu", &S::cpu).def(std::int64_t{-1}).range(-1, 1023)
+        .doc("wall clock: pin the control thread to this CPU (-1 = any); a warning if not permitted");
+    s.field("lock_memory", &S::lock_memory).def(false)
+        .doc("wall clock: mlockall() so the loop never waits for a page fault; a warning if not permitted");
+    s.field("acquisition_thread", &S::acquisition_thread).def(true)
+        .doc("wall clock: camera and tracker run on their own thread; the loop takes the newest points without waiting");
+    return s;
+  }();
+  return spec;
+}
+
+const SettingsSpec<FaultSpec>& fault_settings_spec() {
+  using S = FaultSpec;
+  static const auto spec = [] {
+    SettingsSpec<S> s;
+    s.field("type", &S::type).required()
+        .one_of({"hide_marker", "drop_frames", "camera_roll", "nan", "stiffness", "kill_robot_server"})
+        .doc("what goes wrong (see docs/realtime-and-safety.md)");
+    s.field("at", &S::at).def(1.0).at_least(0.0).unit("s").doc("loop time at which it happens");
+    s.field("cycles", &S::cycles).def(std::int64_t{1}).at_least(-1)
+        .doc("hide_marker, drop_frames: for how many control cycles (-1 = to the end of the run)");
+    s.field("points", &S::points).def(Ints{0}).at_least(0).doc("hide_marker: the tracked points to hide");
+    s.field("value", &S::value).def(0.0).range(-1e6, 1e6)
+        .doc("camera_roll: step of the roll in degrees; stiffness: factor on the Young modulus");
+    s.field("center", &S::center).optional().size(2).unit("px")
+        .doc("camera_roll: the pixel the image turns about (default: the camera's image centre)");
+    s.field("signal", &S::signal).def("u").one_of({"x", "s", "eta", "A", "u"})
+        .doc("nan: the signal a NaN is written into, once");
+    s.field("robot", &S::robot).def(std::int64_t{0}).at_least(0)
+        .doc("kill_robot_server: index into [[robots]] of the robot whose server dies");
+    return s;
+  }();
+  return spec;
+}
+
+struct PluginsSettings {
+  Strings paths;
+};
+
+const SettingsSpec<PluginsSettings>& plugins_spec() {
+  static const auto spec = [] {
+    SettingsSpec<PluginsSettings> s;
+    s.field("paths", &PluginsSettings::paths).def(Strings{})
+        .doc("extra plugin directories, searched after --plugin-path and SOFTSERVO_PLUGIN_PATH");
+    return s;
+  }();
+  return spec;
+}
+
+const SettingsSpec<FeatureHostSettings>& feature_host_spec() {
+  using S = FeatureHostSettings;
+  static const auto spec = [] {
+    SettingsSpec<S> s;
+    s.field("points", &S::points).required().at_least(0)
+        .doc("indices of the tracked points this feature uses, in its order");
+    s.field("target", &S::target).required().doc("η* for this block, one value per coordinate");
+    return s;
+  }();
+  return spec;
+}
+
 }  // namespace
 
-SafetySettings safety_settings(const Params& p) {
-  SafetySettings s;
-  s.max_velocity = optional_doubles(p, "max_velocity");
-  s.max_invalid_time = p.get_double("max_invalid_time");
-  s.max_condition = p.get_double("max_condition");
-  s.max_acceleration = optional_doubles(p, "max_acceleration");
-  s.box_min = optional_doubles(p, "box_min");
-  s.box_max = optional_doubles(p, "box_max");
-  return s;
-}
+const std::vector<ParamSpec>& task_params() { return task_spec().params(); }
+const std::vector<ParamSpec>& safety_params() { return safety_spec().params(); }
+const std::vector<ParamSpec>& filter_params() { return filter_spec().params(); }
+const std::vector<ParamSpec>& realtime_params() { return realtime_spec().params(); }
+const std::vector<ParamSpec>& fault_params() { return fault_settings_spec().params(); }
+const std::vector<ParamSpec>& plugins_params() { return plugins_spec().params(); }
+const std::vector<ParamSpec>& feature_host_params() { return feature_host_spec().params(); }
 
-RealtimeSettings realtime_settings(const Params& p) {
-  RealtimeSettings r;
-  r.priority = static_cast<int>(p.get_int("priority"));
-  r.cpu = static_cast<int>(p.get_int("cpu"));
-  r.lock_memory = p.get_bool("lock_memory");
-  r.acquisition_thread = p.get_bool("acquisition_thread");
-  return r;
-}
+TaskSettings task_settings(const Params& p) { return task_spec().read(p); }
+SafetySettings safety_settings(const Params& p) { return safety_spec().read(p); }
+FilterSettings filter_settings(const Params& p) { return filter_spec().read(p); }
+RealtimeSettings realtime_settings(const Params& p) { return realtime_spec().read(p); }
+FeatureHostSettings feature_host_settings(const Params& p) { return feature_host_spec().read(p); }
 
 FaultSpec fault_spec(const Params& p, const SourceLoc& where) {
-  FaultSpec f;
-  f.type = p.get_string("type");
-  f.at = p.get_double("at");
-  f.cycles = static_cast<int>(p.get_int("cycles"));
-  for (auto i : p.get_ints("points")) f.points.push_back(static_cast<int>(std::min<std::int64_t>(i, 1 << 30)));
-  f.value = p.get_double("value");
-  f.center = optional_doubles(p, "center");
-  f.signal = p.get_string("signal");
-  f.robot = static_cast<int>(std::min<std::int64_t>(p.get_int("robot"), 1 << 30));
+  FaultSpec f = fault_settings_spec().read(p);
   f.where = where;
   if (f.type == "stiffness" && !(f.value > 0.0))
     throw LocatedError(where, "[[faults]] stiffness needs value = the factor on the Young modulus (> 0), e.g. 2.0");
   if (f.cycles == 0 && (f.type == "hide_marker" || f.type == "drop_frames"))
     throw LocatedError(where, "[[faults]] " + f.type + " needs cycles >= 1 (or -1 for the rest of the run)");
   return f;
-}
-
-const std::vector<ParamSpec>& plugins_params() {
-  static const std::vector<ParamSpec> specs{
-      ParamSpec::texts("paths").def(Strings{})
-          .doc("extra plugin directories, searched after --plugin-path and SOFTSERVO_PLUGIN_PATH"),
-  };
-  return specs;
-}
-
-const std::vector<ParamSpec>& feature_host_params() {
-  static const std::vector<ParamSpec> specs{
-      ParamSpec::integers("points").required().at_least(0)
-          .doc("indices of the tracked points this feature uses, in its order"),
-      ParamSpec::numbers("target").required().doc("η* for this block, one value per coordinate"),
-  };
-  return specs;
 }
 
 const std::vector<TopLevelTable>& top_level_tables() {

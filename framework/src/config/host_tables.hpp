@@ -19,14 +19,19 @@ const std::vector<ParamSpec>& filter_params();
 // One [[faults]] element.
 const std::vector<ParamSpec>& fault_params();
 
-// The resolved values of those tables as plain settings. fault_spec() also
-// checks what the declarations cannot (a stiffness factor must be > 0) and
-// throws LocatedError at `where`.
+// The resolved values of those tables as plain settings (each table is
+// declared once, bound to the members of its struct). They throw
+// ConfigError naming the key on a value that does not fit its member (an
+// index beyond int). fault_spec() also checks what the declarations cannot
+// (a stiffness factor must be > 0) and throws LocatedError at `where`.
+TaskSettings task_settings(const Params& p);
 SafetySettings safety_settings(const Params& p);
+FilterSettings filter_settings(const Params& p);
 RealtimeSettings realtime_settings(const Params& p);
 FaultSpec fault_spec(const Params& p, const SourceLoc& where);
 // Keys every [[features]] table has besides its plugin's: points, target.
 const std::vector<ParamSpec>& feature_host_params();
+FeatureHostSettings feature_host_settings(const Params& p);
 
 // The top-level tables a pipeline file may have, and whether each is an
 // array of tables.

@@ -29,6 +29,27 @@ struct ComponentConfig {
   }
 };
 
+// One table as the resolver validated it (host table or component): its
+// declarations, its values and where each value is written. The checks that
+// need m (config/per_coordinate_check.hpp) run over these.
+struct ResolvedTable {
+  std::string what;  // as messages name it: "[safety]", "[controller] (passivity)"
+  std::vector<ParamSpec> specs;
+  Params params;
+  std::map<std::string, SourceLoc> key_locations;
+  SourceLoc where;  // the table itself
+  SourceLoc locate(const std::string& key) const {
+    auto it = key_locations.find(key);
+    return it == key_locations.end() ? where : it->second;
+  }
+};
+
+// The host's keys of a [[features]] table.
+struct FeatureHostSettings {
+  std::vector<int> points;     // indices into s
+  std::vector<double> target;  // η* block
+};
+
 struct FeatureConfig : ComponentConfig {
   std::vector<int> points;  // indices into s (host key `points`)
   std::vector<double> target;  // η* block (host key `target`)
@@ -98,6 +119,10 @@ struct PipelineConfig {
   ComponentConfig controller;
   std::vector<ComponentConfig> robots;
   std::string resolved_toml;  // the whole pipeline, overrides applied, defaults filled
+  std::vector<ResolvedTable> tables;  // every table validated, in file order of the kinds
+  // One "warning: file:line:col: ..." line each (e.g. a deprecated key name);
+  // the command prints them once.
+  std::vector<std::string> warnings;
 };
 
 }  // namespace softservo::host

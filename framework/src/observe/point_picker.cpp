@@ -65,7 +65,7 @@ std::optional<std::vector<cv::Point2d>> pick_points(const cv::Mat& frame, int k,
 std::string initial_points_override(const std::vector<cv::Point2d>& points) {
   std::string rows;
   for (const auto& p : points) rows += fmt::format("{}[{:.2f}, {:.2f}]", rows.empty() ? "" : ", ", p.x, p.y);
-  return "tracker.initial=[" + rows + "]";
+  return "tracker.initial_points=[" + rows + "]";
 }
 
 namespace {

@@ -78,7 +78,7 @@ class HighGuiPickWindow final : public PickWindow {
 std::optional<std::vector<cv::Point2d>> pick_points(const cv::Mat& frame, int k, PickWindow& window);
 
 // The `--set` override that gives a tracker these initial points:
-// "tracker.initial=[[u0, v0], [u1, v1], ...]" (pixels, 0.01 px).
+// "tracker.initial_points=[[u0, v0], [u1, v1], ...]" (pixels, 0.01 px).
 std::string initial_points_override(const std::vector<cv::Point2d>& points);
 
 }  // namespace softservo::host

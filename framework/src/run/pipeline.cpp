@@ -1,5 +1,6 @@
 #include "run/pipeline.hpp"
 
+#include "config/per_coordinate_check.hpp"
 #include "plugin/registry.hpp"
 
 namespace softservo::host {
@@ -65,11 +66,8 @@ Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry) {
   for (std::size_t i = 0; i < cfg.features.size(); ++i)
     for (int j = 0; j < p.features[i].dim; ++j) p.target(p.features[i].offset + j) = cfg.features[i].target[j];
 
+  check_per_coordinate(cfg, p.m);
   const auto& tol = cfg.task.tolerance;
-  if (tol.size() != 1 && static_cast<int>(tol.size()) != p.m)
-    throw LocatedError(SourceLoc{cfg.path, 0, 0},
-                       "[task] tolerance has " + std::to_string(tol.size()) + " values; the features give m = " +
-                           std::to_string(p.m) + " coordinates (give 1 or " + std::to_string(p.m) + ")");
   p.tolerance = tol.size() == 1 ? Vector(Vector::Constant(p.m, tol[0])) : Vector(Eigen::Map<const Vector>(tol.data(), p.m));
 
   p.estimator = make<Estimator>(registry, cfg.estimator, context_for(cfg, cfg.estimator, w, p.m), p.world);
@@ -94,10 +92,6 @@ Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry) {
                                                      "] but the features give m = " + std::to_string(p.m) + " [" +
                                                      fdetail + "]; the deformation Jacobian must be square");
   }
-  if (!cfg.safety.max_velocity.empty() && cfg.safety.max_velocity.size() != 1 &&
-      static_cast<int>(cfg.safety.max_velocity.size()) != p.m)
-    throw LocatedError(SourceLoc{cfg.path, 0, 0}, "[safety] max_velocity needs 1 or m = " + std::to_string(p.m) +
-                                                      " values");
   return p;
 }
 

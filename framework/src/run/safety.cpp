@@ -14,12 +14,14 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // One value per coordinate from "one for all or one each" settings; `fill`
-// when the setting is absent.
-Vector per_coordinate(const std::vector<double>& v, int m, double fill) {
-  Vector out = Vector::Constant(m, fill);
-  if (!v.empty())
-    for (int i = 0; i < m; ++i) out(i) = v.size() == 1 ? v[0] : v[static_cast<std::size_t>(std::min<int>(i, static_cast<int>(v.size()) - 1))];
-  return out;
+// when the setting is absent. The host has checked the count against m
+// (config/per_coordinate_check.hpp); any other count is refused, never padded.
+Vector per_coordinate(const char* key, const std::vector<double>& v, int m, double fill) {
+  if (v.empty()) return Vector::Constant(m, fill);
+  if (v.size() == 1) return Vector::Constant(m, v[0]);
+  if (static_cast<int>(v.size()) != m)
+    throw Error(fmt::format("[safety] {} has {} values; needs 1 or m = {}", key, v.size(), m));
+  return Eigen::Map<const Vector>(v.data(), m);
 }
 }  // namespace
 
@@ -37,14 +39,14 @@ std::string format_vector(VectorCRef v) {
 }
 
 void SafetyLayer::configure(const SafetySettings& s, int m, const std::vector<RobotSlot>& robots, double dt) {
-  vmax_ = per_coordinate(s.max_velocity, m, kInf);
+  vmax_ = per_coordinate("max_velocity", s.max_velocity, m, kInf);
   for (const auto& r : robots) {
     const double rv = r.robot->max_velocity();
     for (int j = 0; j < r.dof; ++j) vmax_(r.offset + j) = std::min(vmax_(r.offset + j), rv);
   }
-  amax_ = per_coordinate(s.max_acceleration, m, kInf);
-  box_min_ = per_coordinate(s.box_min, m, -kInf);
-  box_max_ = per_coordinate(s.box_max, m, kInf);
+  amax_ = per_coordinate("max_acceleration", s.max_acceleration, m, kInf);
+  box_min_ = per_coordinate("box_min", s.box_min, m, -kInf);
+  box_max_ = per_coordinate("box_max", s.box_max, m, kInf);
   last_u_ = Vector::Zero(m);
   dt_ = dt;
   max_condition_ = s.max_condition;

@@ -9,19 +9,33 @@ const char* kFeature = R"SKEL(// @NAME@ — a deformation feature: one block of 
 // eval() with your feature; keep ∂η/∂s exact (conformance compares it with
 // finite differences) and flag inputs where it is not defined.
 #include <softservo/plugin.hpp>
+#include <softservo/settings.hpp>
 
 namespace {
 
 using namespace softservo;
 
+// The parameters, declared once: each name is bound to the member it is
+// read into, and the member's type fixes the parameter's type.
+struct Settings {
+  double scale = 1.0;
+
+  static const SettingsSpec<Settings>& spec() {
+    static const auto spec = [] {
+      SettingsSpec<Settings> s;
+      s.field("scale", &Settings::scale).def(1.0).above(0.0).doc("multiplies the centroid (example parameter)");
+      return s;
+    }();
+    return spec;
+  }
+};
+
 class @CLASS@ final : public Feature {
  public:
-  explicit @CLASS@(const Context& ctx) : n_(ctx.feature_points), scale_(ctx.params.get_double("scale")) {
+  explicit @CLASS@(const Context& ctx) : n_(ctx.feature_points), scale_(ctx.params.as<Settings>().scale) {
     if (n_ < 1) throw ConfigError("points", "@NAME@ needs at least 1 point");
   }
-  static std::vector<ParamSpec> params() {
-    return {ParamSpec::number("scale").def(1.0).above(0.0).doc("multiplies the centroid (example parameter)")};
-  }
+  static std::vector<ParamSpec> params() { return Settings::spec().params(); }
 
   int dimension() const override { return 2; }
   std::string unit() const override { return "px"; }
@@ -55,6 +69,7 @@ const char* kEstimator = R"SKEL(// @NAME@ — a Jacobian estimator: Â ≈ ∂η
 // skipped when ‖δx‖ is too small to carry information or the input is not
 // finite, each correction bounded so noise cannot blow Â up.
 #include <softservo/plugin.hpp>
+#include <softservo/settings.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -63,18 +78,32 @@ namespace {
 
 using namespace softservo;
 
+// The parameters, declared once: each name is bound to the member it is
+// read into, and the member's type fixes the parameter's type.
+struct Settings {
+  double gain = 0.05;
+  double min_step = 1e-9;
+
+  static const SettingsSpec<Settings>& spec() {
+    static const auto spec = [] {
+      SettingsSpec<Settings> s;
+      s.field("gain", &Settings::gain).def(0.05).range_open_closed(0.0, 1.0).doc("Broyden gain Γ");
+      s.field("min_step", &Settings::min_step).def(1e-9).at_least(0.0).unit("x unit")
+          .doc("no update while ‖δx‖ is below this");
+      return s;
+    }();
+    return spec;
+  }
+};
+
 class @CLASS@ final : public Estimator {
  public:
-  explicit @CLASS@(const Context& ctx)
-      : m_(ctx.task_dim), gain_(ctx.params.get_double("gain")), min_step_(ctx.params.get_double("min_step")) {
+  explicit @CLASS@(const Context& ctx) : @CLASS@(ctx, ctx.params.as<Settings>()) {}
+  @CLASS@(const Context& ctx, const Settings& s) : m_(ctx.task_dim), gain_(s.gain), min_step_(s.min_step) {
     if (m_ < 1) throw ConfigError("gain", "@NAME@ needs the task dimension m");
     A_ = Matrix::Identity(m_, m_);
   }
-  static std::vector<ParamSpec> params() {
-    return {ParamSpec::number("gain").def(0.05).range_open_closed(0.0, 1.0).doc("Broyden gain Γ"),
-            ParamSpec::number("min_step").def(1e-9).at_least(0.0).unit("x unit")
-                .doc("no update while ‖δx‖ is below this")};
-  }
+  static std::vector<ParamSpec> params() { return Settings::spec().params(); }
 
   void reset(VectorCRef /*eta0*/, VectorCRef /*x0*/) override { A_ = Matrix::Identity(m_, m_); }
 
@@ -110,22 +139,36 @@ const char* kController = R"SKEL(// @NAME@ — a velocity control law u(Δη, Â
 // near-singular Â), scaled down to honour `max_velocity`.
 #include <softservo/linalg.hpp>
 #include <softservo/plugin.hpp>
+#include <softservo/settings.hpp>
 
 namespace {
 
 using namespace softservo;
 
+// The parameters, declared once: each name is bound to the member it is
+// read into, and the member's type fixes the parameter's type.
+struct Settings {
+  double gain = 1.0;
+  double max_velocity = 0.0;
+
+  static const SettingsSpec<Settings>& spec() {
+    static const auto spec = [] {
+      SettingsSpec<Settings> s;
+      s.field("gain", &Settings::gain).def(1.0).above(0.0).unit("1/s").doc("λ: convergence rate of Δη");
+      s.field("max_velocity", &Settings::max_velocity).def(0.0).at_least(0.0).unit("x unit/s")
+          .doc("largest |u_i|; u is scaled down uniformly above it (0 = none)");
+      return s;
+    }();
+    return spec;
+  }
+};
+
 class @CLASS@ final : public Controller {
  public:
-  explicit @CLASS@(const Context& ctx)
-      : gain_(ctx.params.get_double("gain")),
-        max_velocity_(ctx.params.get_double("max_velocity")),
-        solver_(std::max(ctx.task_dim, 1)) {}
-  static std::vector<ParamSpec> params() {
-    return {ParamSpec::number("gain").def(1.0).above(0.0).unit("1/s").doc("λ: convergence rate of Δη"),
-            ParamSpec::number("max_velocity").def(0.0).at_least(0.0).unit("x unit/s")
-                .doc("largest |u_i|; u is scaled down uniformly above it (0 = none)")};
-  }
+  explicit @CLASS@(const Context& ctx) : @CLASS@(ctx, ctx.params.as<Settings>()) {}
+  @CLASS@(const Context& ctx, const Settings& s)
+      : gain_(s.gain), max_velocity_(s.max_velocity), solver_(std::max(ctx.task_dim, 1)) {}
+  static std::vector<ParamSpec> params() { return Settings::spec().params(); }
 
   void reset(int m) override {
     solver_.resize(m);
@@ -160,20 +203,35 @@ const char* kRobot = R"SKEL(// @NAME@ — a robot driver: x (dof() coordinates) 
 // Replace start/read/command/stop with calls to your hardware; keep the
 // refusals (non-finite or too fast: fault, robot held at rest).
 #include <softservo/plugin.hpp>
+#include <softservo/settings.hpp>
 
 namespace {
 
 using namespace softservo;
 
+// The parameters, declared once: each name is bound to the member it is
+// read into, and the member's type fixes the parameter's type.
+struct Settings {
+  int dof = 2;
+  double max_velocity = 0.1;
+
+  static const SettingsSpec<Settings>& spec() {
+    static const auto spec = [] {
+      SettingsSpec<Settings> s;
+      s.field("dof", &Settings::dof).def(2).range(1, 6).doc("number of task coordinates");
+      s.field("max_velocity", &Settings::max_velocity).def(0.1).above(0.0).unit("m/s")
+          .doc("largest |u_i| accepted; faster commands are refused");
+      return s;
+    }();
+    return spec;
+  }
+};
+
 class @CLASS@ final : public Robot {
  public:
-  explicit @CLASS@(const Context& ctx)
-      : x_(Vector::Zero(ctx.params.get_int("dof"))), max_velocity_(ctx.params.get_double("max_velocity")) {}
-  static std::vector<ParamSpec> params() {
-    return {ParamSpec::integer("dof").def(2).range(1, 6).doc("number of task coordinates"),
-            ParamSpec::number("max_velocity").def(0.1).above(0.0).unit("m/s")
-                .doc("largest |u_i| accepted; faster commands are refused")};
-  }
+  explicit @CLASS@(const Context& ctx) : @CLASS@(ctx.params.as<Settings>()) {}
+  explicit @CLASS@(const Settings& s) : x_(Vector::Zero(s.dof)), max_velocity_(s.max_velocity) {}
+  static std::vector<ParamSpec> params() { return Settings::spec().params(); }
 
   int dof() const override { return static_cast<int>(x_.size()); }
   void start() override {}
@@ -203,6 +261,7 @@ const char* kCamera = R"SKEL(// @NAME@ — a camera: frames with capture times.
 // As written: a synthetic moving pattern at `fps`. Replace start() and
 // grab() with your device; throw Error from start() when it is absent.
 #include <softservo/plugin.hpp>
+#include <softservo/settings.hpp>
 
 #include <cmath>
 
@@ -210,17 +269,30 @@ namespace {
 
 using namespace softservo;
 
+// The parameters, declared once: each name is bound to the member it is
+// read into, and the member's type fixes the parameter's type.
+struct Settings {
+  int width = 320;
+  int height = 240;
+  double fps = 30.0;
+
+  static const SettingsSpec<Settings>& spec() {
+    static const auto spec = [] {
+      SettingsSpec<Settings> s;
+      s.field("width", &Settings::width).def(320).range(16, 8192).unit("px").doc("frame width");
+      s.field("height", &Settings::height).def(240).range(16, 8192).unit("px").doc("frame height");
+      s.field("fps", &Settings::fps).def(30.0).above(0.0).unit("Hz").doc("frame rate");
+      return s;
+    }();
+    return spec;
+  }
+};
+
 class @CLASS@ final : public Camera {
  public:
-  explicit @CLASS@(const Context& ctx)
-      : w_(static_cast<int>(ctx.params.get_int("width"))),
-        h_(static_cast<int>(ctx.params.get_int("height"))),
-        fps_(ctx.params.get_double("fps")) {}
-  static std::vector<ParamSpec> params() {
-    return {ParamSpec::integer("width").def(320).range(16, 8192).unit("px").doc("frame width"),
-            ParamSpec::integer("height").def(240).range(16, 8192).unit("px").doc("frame height"),
-            ParamSpec::number("fps").def(30.0).above(0.0).unit("Hz").doc("frame rate")};
-  }
+  explicit @CLASS@(const Context& ctx) : @CLASS@(ctx.params.as<Settings>()) {}
+  explicit @CLASS@(const Settings& s) : w_(s.width), h_(s.height), fps_(s.fps) {}
+  static std::vector<ParamSpec> params() { return Settings::spec().params(); }
 
   void start() override { image_.create(h_, w_, CV_8UC1); }
 
@@ -258,6 +330,7 @@ const char* kTracker = R"SKEL(// @NAME@ — a tracker: k image points with a val
 // surface). A point whose window leaves the image, or that finds no dark
 // pixel, is marked invalid — never clamped or guessed.
 #include <softservo/plugin.hpp>
+#include <softservo/settings.hpp>
 
 #include <cmath>
 
@@ -265,21 +338,34 @@ namespace {
 
 using namespace softservo;
 
+// The parameters, declared once: each name is bound to the member it is
+// read into, and the member's type fixes the parameter's type.
+struct Settings {
+  Rows initial_points;
+  int radius = 8;
+  int threshold = 100;
+
+  static const SettingsSpec<Settings>& spec() {
+    static const auto spec = [] {
+      SettingsSpec<Settings> s;
+      s.field("initial_points", &Settings::initial_points).required().unit("px").doc("starting points [[u, v], ...]");
+      s.field("radius", &Settings::radius).def(8).range(2, 100).unit("px").doc("search window half-size");
+      s.field("threshold", &Settings::threshold).def(100).range(0, 255).unit("grey level")
+          .doc("pixels darker than this belong to a dot");
+      return s;
+    }();
+    return spec;
+  }
+};
+
 class @CLASS@ final : public Tracker {
  public:
-  explicit @CLASS@(const Context& ctx)
-      : initial_(ctx.params.get_matrix("initial")),
-        radius_(static_cast<int>(ctx.params.get_int("radius"))),
-        threshold_(static_cast<int>(ctx.params.get_int("threshold"))) {
+  explicit @CLASS@(const Context& ctx) : @CLASS@(ctx.params.as<Settings>()) {}
+  explicit @CLASS@(const Settings& s) : initial_(s.initial_points), radius_(s.radius), threshold_(s.threshold) {
     for (const auto& row : initial_)
-      if (row.size() != 2) throw ConfigError("initial", "each initial point is [u, v]");
+      if (row.size() != 2) throw ConfigError("initial_points", "each initial point is [u, v]");
   }
-  static std::vector<ParamSpec> params() {
-    return {ParamSpec::matrix("initial").required().unit("px").doc("starting points [[u, v], ...]"),
-            ParamSpec::integer("radius").def(8).range(2, 100).unit("px").doc("search window half-size"),
-            ParamSpec::integer("threshold").def(100).range(0, 255).unit("grey level")
-                .doc("pixels darker than this belong to a dot")};
-  }
+  static std::vector<ParamSpec> params() { return Settings::spec().params(); }
 
   int point_count() const override { return static_cast<int>(initial_.size()); }
 

@@ -2,6 +2,7 @@
 #include "sim/components.hpp"
 
 #include <softservo/error.hpp>
+#include <softservo/settings.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -9,7 +10,9 @@
 namespace sim {
 
 using softservo::ConfigError;
+using softservo::Doubles;
 using softservo::ParamSpec;
+using softservo::SettingsSpec;
 using softservo::Status;
 
 namespace {
@@ -21,16 +24,14 @@ softservo::Doubles to_doubles(const Vector6d& v, double scale) {
   return d;
 }
 
-Vector6d vec6(const softservo::Params& p, const std::string& key, double scale) {
-  const auto v = p.get_doubles(key);
+Vector6d vec6(const softservo::Doubles& v, const std::string& key, double scale) {
   if (v.size() != 6) throw ConfigError(key, key + " must have 6 elements");
   Vector6d out;
   for (int i = 0; i < 6; ++i) out[i] = v[i] * scale;
   return out;
 }
 
-Eigen::Vector3d vec3(const softservo::Params& p, const std::string& key) {
-  const auto v = p.get_doubles(key);
+Eigen::Vector3d vec3(const softservo::Doubles& v, const std::string& key) {
   if (v.size() != 3) throw ConfigError(key, key + " must have 3 elements");
   return {v[0], v[1], v[2]};
 }
@@ -40,59 +41,89 @@ bool finite(softservo::VectorCRef u) { return u.allFinite(); }
 
 // ---------------------------------------------------------------- sim.arm
 
-std::vector<ParamSpec> SimArm::params() {
-  const ArmGeometry g = ArmGeometry::tx60();
-  return {
-      ParamSpec::texts("axes").def(softservo::Strings{"x", "y"}).one_of({"x", "y", "z"})
+namespace {
+
+struct ArmSettings {
+  softservo::Strings axes;
+  int grasp;
+  Doubles base;
+  double base_yaw_deg;
+  double tool_offset;
+  Doubles home;
+  Doubles q_seed_deg;
+  Doubles joint_min_deg;
+  Doubles joint_max_deg;
+  Doubles joint_speed_deg;
+  double ik_damping;
+  double singular_threshold;
+  double hold_gain;
+  double max_speed;
+  bool log;
+
+  static const SettingsSpec<ArmSettings>& spec() {
+    using S = ArmSettings;
+    static const auto spec = [] {
+      const ArmGeometry g = ArmGeometry::tx60();
+      SettingsSpec<S> s;
+      s.field("axes", &S::axes).def(softservo::Strings{"x", "y"}).one_of({"x", "y", "z"})
           .doc("tool-point axes (world frame) exposed as x, in this order; the others and the tool orientation "
-               "are held"),
-      ParamSpec::integer("grasp").def(std::int64_t{0}).range(-1, 63)
-          .doc("index into world.object.grasps of the region this arm holds (-1: none)"),
-      ParamSpec::numbers("base").def(softservo::Doubles{0, 0, 0}).size(3).unit("m").doc("base position in the world"),
-      ParamSpec::number("base_yaw_deg").def(0.0).range(-180, 180).unit("deg").doc("base rotation about world z"),
-      ParamSpec::number("tool_offset").def(g.tool_offset).range(0, 1).unit("m")
-          .doc("tool point (gripper centre) distance from the flange along its z axis"),
-      ParamSpec::numbers("home").def(softservo::Doubles{0.40, 0.0, 0.35}).size(3).unit("m")
-          .doc("initial tool position when grasp = -1 (tool pointing down)"),
-      ParamSpec::numbers("q_seed_deg").def(softservo::Doubles{0, 20, 110, 0, 50, 0}).size(6).unit("deg")
-          .doc("seed of the inverse kinematics that finds the initial joint angles"),
-      ParamSpec::numbers("joint_min_deg").def(to_doubles(g.q_min, 1 / kDeg)).size(6).unit("deg")
-          .doc("lower joint limits (TX-60)"),
-      ParamSpec::numbers("joint_max_deg").def(to_doubles(g.q_max, 1 / kDeg)).size(6).unit("deg")
-          .doc("upper joint limits (TX-60)"),
-      ParamSpec::numbers("joint_speed_deg").def(to_doubles(g.qd_max, 1 / kDeg)).size(6).above(0).unit("deg/s")
-          .doc("joint speed limits (TX-60); faster joint rates are scaled down together"),
-      ParamSpec::number("damping").def(0.02).at_least(0).doc("largest damping λ of the pseudo-inverse"),
-      ParamSpec::number("singular_threshold").def(0.04).above(0)
-          .doc("smallest singular value of J below which damping starts"),
-      ParamSpec::number("hold_gain").def(10.0).range(0, 200).unit("1/s")
-          .doc("feedback gain that holds the pose (held axes, orientation) and removes integration drift"),
-      ParamSpec::number("max_speed").def(0.25).above(0).unit("m/s").doc("largest accepted |u_i|"),
-      ParamSpec::boolean("log").def(false).doc("add per-cycle log columns: joint angles (rad), smallest singular value"),
-  };
-}
+               "are held");
+      s.field("grasp", &S::grasp).def(std::int64_t{0}).range(-1, 63)
+          .doc("index into world.object.grasps of the region this arm holds (-1: none)");
+      s.field("base", &S::base).def(Doubles{0, 0, 0}).size(3).unit("m").doc("base position in the world");
+      s.field("base_yaw_deg", &S::base_yaw_deg).def(0.0).range(-180, 180).unit("deg").doc("base rotation about world z");
+      s.field("tool_offset", &S::tool_offset).def(g.tool_offset).range(0, 1).unit("m")
+          .doc("tool point (gripper centre) distance from the flange along its z axis");
+      s.field("home", &S::home).def(Doubles{0.40, 0.0, 0.35}).size(3).unit("m")
+          .doc("initial tool position when grasp = -1 (tool pointing down)");
+      s.field("q_seed_deg", &S::q_seed_deg).def(Doubles{0, 20, 110, 0, 50, 0}).size(6).unit("deg")
+          .doc("seed of the inverse kinematics that finds the initial joint angles");
+      s.field("joint_min_deg", &S::joint_min_deg).def(to_doubles(g.q_min, 1 / kDeg)).size(6).unit("deg")
+          .doc("lower joint limits (TX-60)");
+      s.field("joint_max_deg", &S::joint_max_deg).def(to_doubles(g.q_max, 1 / kDeg)).size(6).unit("deg")
+          .doc("upper joint limits (TX-60)");
+      s.field("joint_speed_deg", &S::joint_speed_deg).def(to_doubles(g.qd_max, 1 / kDeg)).size(6).above(0).unit("deg/s")
+          .doc("joint speed limits (TX-60); faster joint rates are scaled down together");
+      s.field("ik_damping", &S::ik_damping).def(0.02).at_least(0).doc("largest damping λ of the pseudo-inverse");
+      s.field("singular_threshold", &S::singular_threshold).def(0.04).above(0)
+          .doc("smallest singular value of J below which damping starts");
+      s.field("hold_gain", &S::hold_gain).def(10.0).range(0, 200).unit("1/s")
+          .doc("feedback gain that holds the pose (held axes, orientation) and removes integration drift");
+      s.field("max_speed", &S::max_speed).def(0.25).above(0).unit("m/s").doc("largest accepted |u_i|");
+      s.field("log", &S::log).def(false).doc("add per-cycle log columns: joint angles (rad), smallest singular value");
+      // Its old name; `damping` is a control law's C everywhere else.
+      s.alias("damping", "ik_damping");
+      return s;
+    }();
+    return spec;
+  }
+};
+
+}  // namespace
+
+std::vector<ParamSpec> SimArm::params() { return ArmSettings::spec().params(); }
 
 SimArm::SimArm(const softservo::Context& ctx) : world_(world_of(ctx, "sim.arm")) {
-  const auto& p = ctx.params;
-  for (const auto& a : p.get_strings("axes")) axes_.push_back(a[0] - 'x');
+  const auto conf = ctx.params.as<ArmSettings>();
+  for (const auto& a : conf.axes) axes_.push_back(a[0] - 'x');
   if (axes_.empty()) throw ConfigError("axes", "sim.arm: axes must name at least one of x, y, z");
   for (std::size_t i = 0; i < axes_.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (axes_[i] == axes_[j]) throw ConfigError("axes", "sim.arm: axes must not repeat");
-  grasp_ = static_cast<int>(p.get_int("grasp"));
+  grasp_ = conf.grasp;
   ArmGeometry g = ArmGeometry::tx60();
-  g.base = Eigen::Translation3d(vec3(p, "base")) * Eigen::AngleAxisd(p.get_double("base_yaw_deg") * kDeg,
-                                                                      Eigen::Vector3d::UnitZ());
-  g.tool_offset = p.get_double("tool_offset");
-  g.q_min = vec6(p, "joint_min_deg", kDeg);
-  g.q_max = vec6(p, "joint_max_deg", kDeg);
-  g.qd_max = vec6(p, "joint_speed_deg", kDeg);
+  g.base = Eigen::Translation3d(vec3(conf.base, "base")) * Eigen::AngleAxisd(conf.base_yaw_deg * kDeg,
+                                                                             Eigen::Vector3d::UnitZ());
+  g.tool_offset = conf.tool_offset;
+  g.q_min = vec6(conf.joint_min_deg, "joint_min_deg", kDeg);
+  g.q_max = vec6(conf.joint_max_deg, "joint_max_deg", kDeg);
+  g.qd_max = vec6(conf.joint_speed_deg, "joint_speed_deg", kDeg);
   kin_ = ArmKinematics(g);
-  max_speed_ = p.get_double("max_speed");
-  damping_ = p.get_double("damping");
-  singular_eps_ = p.get_double("singular_threshold");
-  hold_gain_ = p.get_double("hold_gain");
-  log_ = p.get_bool("log");
+  max_speed_ = conf.max_speed;
+  damping_ = conf.ik_damping;
+  singular_eps_ = conf.singular_threshold;
+  hold_gain_ = conf.hold_gain;
+  log_ = conf.log;
 
   auto& body = world_.body();
   if (grasp_ >= body.grasp_count())
@@ -101,9 +132,9 @@ SimArm::SimArm(const softservo::Context& ctx) : world_(world_of(ctx, "sim.arm"))
   // Initial pose: tool at the grasp centre, pointing down, x along world x.
   Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
   target.linear() << 1, 0, 0, 0, -1, 0, 0, 0, -1;
-  target.translation() = grasp_ >= 0 ? body.grasp_center(grasp_) : vec3(p, "home");
+  target.translation() = grasp_ >= 0 ? body.grasp_center(grasp_) : vec3(conf.home, "home");
   if (grasp_ >= 0) shaft_from_ = body.grasp_box(grasp_).max().z() + 0.006 - body.grasp_center(grasp_).z();
-  const Vector6d seed = vec6(p, "q_seed_deg", kDeg);
+  const Vector6d seed = vec6(conf.q_seed_deg, "q_seed_deg", kDeg);
   if (!kin_.inverse(target, seed, q_)) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "sim.arm: cannot reach the initial tool position (%.3f, %.3f, %.3f) m within the "
@@ -205,44 +236,68 @@ void SimArm::add_gripper_boxes(std::vector<SolidBox>& out) const {
 
 // ---------------------------------------------------------------- sim.rotary
 
-std::vector<ParamSpec> SimRotary::params() {
-  return {
-      ParamSpec::integer("grasp").def(std::int64_t{1}).range(-1, 63)
-          .doc("index into world.object.grasps of the region the stage holds (-1: none)"),
-      ParamSpec::numbers("axis").def(softservo::Doubles{1, 0, 0}).size(3).doc("rotation axis (world), any length"),
-      ParamSpec::numbers("center").optional().size(3).unit("m")
-          .doc("a point on the axis (default: the centre of the held region)"),
-      ParamSpec::number("angle0_deg").def(0.0).range(-360, 360).unit("deg").doc("stage angle at start"),
-      ParamSpec::number("min_deg").def(-90.0).range(-360, 360).unit("deg").doc("lower angle limit"),
-      ParamSpec::number("max_deg").def(90.0).range(-360, 360).unit("deg").doc("upper angle limit"),
-      ParamSpec::number("max_velocity").def(1.0).above(0).unit("rad/s")
-          .doc("speed limit; faster commands are clipped to it"),
-  };
-}
+namespace {
+
+struct RotarySettings {
+  int grasp;
+  Doubles rotation_axis;
+  std::optional<Doubles> axis_point;
+  double angle0_deg;
+  double min_deg;
+  double max_deg;
+  double max_velocity;
+
+  static const SettingsSpec<RotarySettings>& spec() {
+    using S = RotarySettings;
+    static const auto spec = [] {
+      SettingsSpec<S> s;
+      s.field("grasp", &S::grasp).def(std::int64_t{1}).range(-1, 63)
+          .doc("index into world.object.grasps of the region the stage holds (-1: none)");
+      s.field("rotation_axis", &S::rotation_axis).def(Doubles{1, 0, 0}).size(3).doc("rotation axis (world), any length");
+      s.field("axis_point", &S::axis_point).size(3).unit("m")
+          .doc("a point on the axis (default: the centre of the held region)");
+      s.field("angle0_deg", &S::angle0_deg).def(0.0).range(-360, 360).unit("deg").doc("stage angle at start");
+      s.field("min_deg", &S::min_deg).def(-90.0).range(-360, 360).unit("deg").doc("lower angle limit");
+      s.field("max_deg", &S::max_deg).def(90.0).range(-360, 360).unit("deg").doc("upper angle limit");
+      s.field("max_velocity", &S::max_velocity).def(1.0).above(0).unit("rad/s")
+          .doc("speed limit; faster commands are clipped to it");
+      // Their old names: `axis` is an image coordinate of the distance
+      // feature, `center` a pixel (the camera roll's pivot).
+      s.alias("axis", "rotation_axis");
+      s.alias("center", "axis_point");
+      return s;
+    }();
+    return spec;
+  }
+};
+
+}  // namespace
+
+std::vector<ParamSpec> SimRotary::params() { return RotarySettings::spec().params(); }
 
 SimRotary::SimRotary(const softservo::Context& ctx) : world_(world_of(ctx, "sim.rotary")) {
-  const auto& p = ctx.params;
-  grasp_ = static_cast<int>(p.get_int("grasp"));
+  const auto conf = ctx.params.as<RotarySettings>();
+  grasp_ = conf.grasp;
   auto& body = world_.body();
   if (grasp_ >= body.grasp_count())
     throw ConfigError("grasp", "sim.rotary: grasp " + std::to_string(grasp_) +
                                    " does not exist (world.object.grasps has " + std::to_string(body.grasp_count()) +
                                    "; a two-robot setup needs grasps = [\"x-\", \"x+\"] and clamped = \"none\")");
-  axis_ = vec3(p, "axis");
-  if (axis_.norm() < 1e-12) throw ConfigError("axis", "sim.rotary: axis must not be zero");
+  axis_ = vec3(conf.rotation_axis, "rotation_axis");
+  if (axis_.norm() < 1e-12) throw ConfigError("rotation_axis", "sim.rotary: rotation_axis must not be zero");
   axis_.normalize();
-  center_ = p.has("center") ? vec3(p, "center")
+  center_ = conf.axis_point ? vec3(*conf.axis_point, "axis_point")
                             : (grasp_ >= 0 ? body.grasp_center(grasp_) : body.config().origin + body.config().size / 2);
   outward_ = Eigen::Vector3d::Zero();
   if (grasp_ >= 0) {
     const Face f = body.config().grasps[grasp_];
     outward_[face_axis(f)] = face_is_max(f) ? 1 : -1;
   }
-  theta0_ = theta_ = p.get_double("angle0_deg") * kDeg;
-  min_ = p.get_double("min_deg") * kDeg;
-  max_ = p.get_double("max_deg") * kDeg;
+  theta0_ = theta_ = conf.angle0_deg * kDeg;
+  min_ = conf.min_deg * kDeg;
+  max_ = conf.max_deg * kDeg;
   if (!(min_ <= theta_ && theta_ <= max_)) throw ConfigError("angle0_deg", "sim.rotary: angle0_deg is outside [min_deg, max_deg]");
-  max_rate_ = p.get_double("max_velocity");
+  max_rate_ = conf.max_velocity;
   world_.attach(this);
 }
 
@@ -309,14 +364,47 @@ bool SimCamera::grab(double t, softservo::Frame& out) {
 
 // ---------------------------------------------------------------- sim.truth
 
-std::vector<ParamSpec> SimTruth::params() {
-  return {ParamSpec::number("extra_noise_px").def(0.0).range(0, 50).unit("px")
-              .doc("Gaussian noise added on top of world.camera.noise_px")};
-}
+namespace {
+
+struct TruthSettings {
+  double extra_noise_px;
+  static const SettingsSpec<TruthSettings>& spec() {
+    static const auto spec = [] {
+      SettingsSpec<TruthSettings> s;
+      s.field("extra_noise_px", &TruthSettings::extra_noise_px).def(0.0).range(0, 50).unit("px")
+          .doc("Gaussian noise added on top of world.camera.noise_px");
+      return s;
+    }();
+    return spec;
+  }
+};
+
+struct OracleSettings {
+  std::vector<int> points;
+  double step;
+  int every;
+  static const SettingsSpec<OracleSettings>& spec() {
+    using S = OracleSettings;
+    static const auto spec = [] {
+      SettingsSpec<S> s;
+      s.field("points", &S::points).required().at_least(0)
+          .doc("marker indices whose image positions are η (point features), in η order: m = 2 × count");
+      s.field("step", &S::step).def(1e-4).range_open_closed(0, 0.01)
+          .doc("central finite-difference step in each robot coordinate (m or rad)");
+      s.field("every", &S::every).def(std::int64_t{1}).range(1, 100000).doc("recompute the Jacobian every N cycles");
+      return s;
+    }();
+    return spec;
+  }
+};
+
+}  // namespace
+
+std::vector<ParamSpec> SimTruth::params() { return TruthSettings::spec().params(); }
 
 SimTruth::SimTruth(const softservo::Context& ctx)
     : world_(world_of(ctx, "sim.truth")), rng_(ctx.seed * 0x2545F4914F6CDD1Dull + 0x7275746873ull) {
-  const double a = world_.camera().config().noise_px, b = ctx.params.get_double("extra_noise_px");
+  const double a = world_.camera().config().noise_px, b = ctx.params.as<TruthSettings>().extra_noise_px;
   noise_ = std::sqrt(a * a + b * b);
 }
 
@@ -334,26 +422,19 @@ void SimTruth::track(const softservo::Frame*, const softservo::TrackContext&, so
 
 // ---------------------------------------------------------------- sim.oracle
 
-std::vector<ParamSpec> SimOracle::params() {
-  return {
-      ParamSpec::integers("points").required().at_least(0)
-          .doc("marker indices whose image positions are η (point features), in η order: m = 2 × count"),
-      ParamSpec::number("step").def(1e-4).range_open_closed(0, 0.01)
-          .doc("central finite-difference step in each robot coordinate (m or rad)"),
-      ParamSpec::integer("every").def(std::int64_t{1}).range(1, 100000).doc("recompute the Jacobian every N cycles"),
-  };
-}
+std::vector<ParamSpec> SimOracle::params() { return OracleSettings::spec().params(); }
 
 SimOracle::SimOracle(const softservo::Context& ctx)
     : world_(world_of(ctx, "sim.oracle")), task_dim_(ctx.task_dim) {
-  for (auto i : ctx.params.get_ints("points")) {
+  const auto conf = ctx.params.as<OracleSettings>();
+  for (int i : conf.points) {
     if (i < 0 || i >= world_.marker_count())
       throw ConfigError("points", "sim.oracle: marker " + std::to_string(i) + " does not exist (the world has " +
                                       std::to_string(world_.marker_count()) + ")");
-    points_.push_back(static_cast<int>(i));
+    points_.push_back(i);
   }
-  step_ = ctx.params.get_double("step");
-  every_ = static_cast<int>(ctx.params.get_int("every"));
+  step_ = conf.step;
+  every_ = conf.every;
   const int m = 2 * static_cast<int>(points_.size());
   if (task_dim_ > 0 && task_dim_ != m)
     throw ConfigError("points", "sim.oracle: " + std::to_string(points_.size()) + " points give 2×" +

@@ -2,6 +2,7 @@
 #include "sim/world.hpp"
 
 #include <softservo/error.hpp>
+#include <softservo/settings.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -18,138 +19,184 @@ GraspDriver::~GraspDriver() = default;
 namespace {
 const softservo::Strings kFaces{"x-", "x+", "y-", "y+", "z-", "z+"};
 
-Eigen::Vector3d vec3(const softservo::Params& p, const std::string& key) {
-  const auto v = p.get_doubles(key);
+Eigen::Vector3d vec3(const softservo::Doubles& v, const std::string& key) {
   if (v.size() != 3) throw ConfigError(key, key + " must have 3 elements");
   return {v[0], v[1], v[2]};
 }
 }  // namespace
 
-std::vector<ParamSpec> ElasticWorld::params() {
-  const BodyConfig b;
-  const CameraConfig c;
-  const RenderOptions r;
-  softservo::Rows markers;
-  for (const auto& m : default_markers()) markers.push_back({m.a, m.b});
-  return {
-      ParamSpec::numbers("object.size").def(softservo::Doubles{b.size.x(), b.size.y(), b.size.z()}).size(3)
-          .bounds(0, false, 10, true).unit("m").doc("block dimensions along x, y, z (a cleaning sponge by default)"),
-      ParamSpec::numbers("object.origin").def(softservo::Doubles{b.origin.x(), b.origin.y(), b.origin.z()}).size(3)
-          .unit("m").doc("world position of the block's minimum corner at rest"),
-      ParamSpec::integers("object.cells").def(softservo::Ints{b.cells[0], b.cells[1], b.cells[2]}).size(3)
-          .range(1, 200).doc("mesh resolution: hexahedral cells along x, y, z (each split into 6 tetrahedra)"),
-      ParamSpec::number("object.young_modulus").def(b.young_modulus).above(0).unit("Pa")
-          .doc("Young's modulus E of the neo-Hookean material"),
-      ParamSpec::number("object.poisson_ratio").def(b.poisson_ratio).bounds(0, true, 0.49, true)
-          .doc("Poisson's ratio ν of the material"),
-      ParamSpec::number("object.density").def(b.density).at_least(0).unit("kg/m^3")
-          .doc("mass density (loads the body with its weight under `gravity`)"),
-      ParamSpec::text("object.clamped").def("x+").one_of({"none", "x-", "x+", "y-", "y+", "z-", "z+"})
-          .doc("face held fixed (resting against a fixture), or none"),
-      ParamSpec::number("object.clamp_depth").def(b.clamp_depth).at_least(0).unit("m")
-          .doc("nodes within this distance of the clamped face are clamped too"),
-      ParamSpec::texts("object.grasps").def(softservo::Strings{"x-"}).one_of(kFaces)
-          .doc("faces grasped by end effectors, one region per entry; robots name theirs by index"),
-      ParamSpec::number("object.grasp_depth").def(b.grasp_depth).at_least(0).unit("m")
-          .doc("nodes within this distance of a grasped face move rigidly with the gripper"),
-      ParamSpec::text("object.marker_face").def("z+").one_of(kFaces)
-          .doc("face the markers are painted on"),
-      ParamSpec::matrix("object.markers").def(markers).range(0, 1)
-          .doc("marker positions on marker_face, rows [a, b] as fractions of the face (x faces: y,z; y faces: "
-               "x,z; z faces: x,y)"),
-      ParamSpec::number("object.marker_radius").def(r.marker_radius).bounds(0, false, 0.05, true).unit("m")
-          .doc("radius of the dark marker dots"),
-      ParamSpec::number("object.texture_ppm").def(r.texture_ppm).range(200, 20000).unit("1/m")
-          .doc("texels per metre of the procedural sponge texture"),
-      ParamSpec::numbers("gravity").def(softservo::Doubles{b.gravity.x(), b.gravity.y(), b.gravity.z()}).size(3)
-          .unit("m/s^2").doc("gravitational acceleration"),
-      ParamSpec::number("solver.tolerance").def(b.solver.tolerance).bounds(0, false, 1e-2, true)
-          .doc("Newton stops when max |residual| <= tolerance * E * h^2 (h: smallest cell edge)"),
-      ParamSpec::integer("solver.max_iterations").def(std::int64_t{b.solver.max_iterations}).range(1, 1000)
-          .doc("Newton iterations per step before the step is a fault"),
-      ParamSpec::text("solver.tangent").def("adaptive").one_of({"adaptive", "always"})
-          .doc("adaptive: reuse the factorised tangent while it converges fast (modified Newton); always: "
-               "refactorise every iteration (plain Newton)"),
-      ParamSpec::integer("camera.width").def(std::int64_t{c.width}).range(16, 8192).unit("px").doc("image width"),
-      ParamSpec::integer("camera.height").def(std::int64_t{c.height}).range(16, 8192).unit("px").doc("image height"),
-      ParamSpec::number("camera.fx").def(c.fx).above(0).unit("px").doc("focal length along u"),
-      ParamSpec::number("camera.fy").def(c.fy).above(0).unit("px").doc("focal length along v"),
-      ParamSpec::number("camera.cx").def(c.cx).range(-1e4, 1e4).unit("px").doc("principal point u"),
-      ParamSpec::number("camera.cy").def(c.cy).range(-1e4, 1e4).unit("px").doc("principal point v"),
-      ParamSpec::numbers("camera.distortion").def(softservo::Doubles{0, 0, 0, 0, 0}).size(5).range(-10, 10)
-          .doc("OpenCV distortion [k1, k2, p1, p2, k3]"),
-      ParamSpec::numbers("camera.position").def(softservo::Doubles{c.position.x(), c.position.y(), c.position.z()})
-          .size(3).unit("m").doc("camera centre in the world"),
-      ParamSpec::numbers("camera.look_at").def(softservo::Doubles{c.look_at.x(), c.look_at.y(), c.look_at.z()})
-          .size(3).unit("m").doc("point on the optical axis"),
-      ParamSpec::numbers("camera.up").def(softservo::Doubles{c.up.x(), c.up.y(), c.up.z()}).size(3)
-          .doc("world direction that appears up in the image (before roll)"),
-      ParamSpec::number("camera.roll_deg").def(c.roll_deg).range(-180, 180).unit("deg")
-          .doc("rotation of the camera about its optical axis"),
-      ParamSpec::number("camera.noise_px").def(c.noise_px).range(0, 20).unit("px")
-          .doc("sigma of Gaussian noise on image positions (sim.truth points, rendered vertices)"),
-      ParamSpec::number("camera.intensity_noise").def(c.intensity_noise).range(0, 50).unit("grey levels")
-          .doc("sigma of Gaussian sensor noise added to rendered images"),
-      ParamSpec::number("camera.fps").def(c.fps).bounds(0, false, 10000, true).unit("Hz")
-          .doc("frame rate of sim.camera; between frames the last one is held"),
-      ParamSpec::boolean("camera.color").def(false).doc("render BGR (a yellow sponge) instead of grey"),
-      ParamSpec::boolean("log").def(false)
-          .doc("add per-cycle log columns: Newton iterations, residual, displacement summary, grasp forces"),
-  };
-}
-
 namespace {
-WorldConfig config_from(const softservo::Params& p) {
+
+// The parameters of sim.elastic, declared once; the dotted names are the
+// sub-tables [world.object], [world.solver] and [world.camera].
+struct ElasticSettings {
+  softservo::Doubles object_size;
+  softservo::Doubles object_origin;
+  softservo::Ints object_cells;
+  double object_young_modulus;
+  double object_poisson_ratio;
+  double object_density;
+  std::string object_clamped;
+  double object_clamp_depth;
+  softservo::Strings object_grasps;
+  double object_grasp_depth;
+  std::string object_marker_face;
+  softservo::Rows object_markers;
+  double object_marker_radius;
+  double object_texture_ppm;
+  softservo::Doubles gravity;
+  double solver_tolerance;
+  int solver_max_iterations;
+  std::string solver_tangent;
+  int camera_width;
+  int camera_height;
+  double camera_fx;
+  double camera_fy;
+  double camera_cx;
+  double camera_cy;
+  softservo::Doubles camera_distortion;
+  softservo::Doubles camera_position;
+  softservo::Doubles camera_look_at;
+  softservo::Doubles camera_up;
+  double camera_roll_deg;
+  double camera_noise_px;
+  double camera_intensity_noise;
+  double camera_fps;
+  bool camera_color;
+  bool log;
+
+  static const softservo::SettingsSpec<ElasticSettings>& spec() {
+    using S = ElasticSettings;
+    static const auto spec = [] {
+      const BodyConfig b;
+      const CameraConfig c;
+      const RenderOptions r;
+      softservo::Rows markers;
+      for (const auto& m : default_markers()) markers.push_back({m.a, m.b});
+      softservo::SettingsSpec<S> s;
+      s.field("object.size", &S::object_size).def(softservo::Doubles{b.size.x(), b.size.y(), b.size.z()}).size(3)
+            .bounds(0, false, 10, true).unit("m").doc("block dimensions along x, y, z (a cleaning sponge by default)");
+      s.field("object.origin", &S::object_origin).def(softservo::Doubles{b.origin.x(), b.origin.y(), b.origin.z()}).size(3)
+            .unit("m").doc("world position of the block's minimum corner at rest");
+      s.field("object.cells", &S::object_cells).def(softservo::Ints{b.cells[0], b.cells[1], b.cells[2]}).size(3)
+            .range(1, 200).doc("mesh resolution: hexahedral cells along x, y, z (each split into 6 tetrahedra)");
+      s.field("object.young_modulus", &S::object_young_modulus).def(b.young_modulus).above(0).unit("Pa")
+            .doc("Young's modulus E of the neo-Hookean material");
+      s.field("object.poisson_ratio", &S::object_poisson_ratio).def(b.poisson_ratio).bounds(0, true, 0.49, true)
+            .doc("Poisson's ratio ν of the material");
+      s.field("object.density", &S::object_density).def(b.density).at_least(0).unit("kg/m^3")
+            .doc("mass density (loads the body with its weight under `gravity`)");
+      s.field("object.clamped", &S::object_clamped).def("x+").one_of({"none", "x-", "x+", "y-", "y+", "z-", "z+"})
+            .doc("face held fixed (resting against a fixture), or none");
+      s.field("object.clamp_depth", &S::object_clamp_depth).def(b.clamp_depth).at_least(0).unit("m")
+            .doc("nodes within this distance of the clamped face are clamped too");
+      s.field("object.grasps", &S::object_grasps).def(softservo::Strings{"x-"}).one_of(kFaces)
+            .doc("faces grasped by end effectors, one region per entry; robots name theirs by index");
+      s.field("object.grasp_depth", &S::object_grasp_depth).def(b.grasp_depth).at_least(0).unit("m")
+            .doc("nodes within this distance of a grasped face move rigidly with the gripper");
+      s.field("object.marker_face", &S::object_marker_face).def("z+").one_of(kFaces)
+            .doc("face the markers are painted on");
+      s.field("object.markers", &S::object_markers).def(markers).range(0, 1)
+            .doc("marker positions on marker_face, rows [a, b] as fractions of the face (x faces: y,z; y faces: "
+                 "x,z; z faces: x,y)");
+      s.field("object.marker_radius", &S::object_marker_radius).def(r.marker_radius).bounds(0, false, 0.05, true).unit("m")
+            .doc("radius of the dark marker dots");
+      s.field("object.texture_ppm", &S::object_texture_ppm).def(r.texture_ppm).range(200, 20000).unit("1/m")
+            .doc("texels per metre of the procedural sponge texture");
+      s.field("gravity", &S::gravity).def(softservo::Doubles{b.gravity.x(), b.gravity.y(), b.gravity.z()}).size(3)
+            .unit("m/s^2").doc("gravitational acceleration");
+      s.field("solver.tolerance", &S::solver_tolerance).def(b.solver.tolerance).bounds(0, false, 1e-2, true)
+            .doc("Newton stops when max |residual| <= tolerance * E * h^2 (h: smallest cell edge)");
+      s.field("solver.max_iterations", &S::solver_max_iterations).def(std::int64_t{b.solver.max_iterations}).range(1, 1000)
+            .doc("Newton iterations per step before the step is a fault");
+      s.field("solver.tangent", &S::solver_tangent).def("adaptive").one_of({"adaptive", "always"})
+            .doc("adaptive: reuse the factorised tangent while it converges fast (modified Newton); always: "
+                 "refactorise every iteration (plain Newton)");
+      s.field("camera.width", &S::camera_width).def(std::int64_t{c.width}).range(16, 8192).unit("px").doc("image width");
+      s.field("camera.height", &S::camera_height).def(std::int64_t{c.height}).range(16, 8192).unit("px").doc("image height");
+      s.field("camera.fx", &S::camera_fx).def(c.fx).above(0).unit("px").doc("focal length along u");
+      s.field("camera.fy", &S::camera_fy).def(c.fy).above(0).unit("px").doc("focal length along v");
+      s.field("camera.cx", &S::camera_cx).def(c.cx).range(-1e4, 1e4).unit("px").doc("principal point u");
+      s.field("camera.cy", &S::camera_cy).def(c.cy).range(-1e4, 1e4).unit("px").doc("principal point v");
+      s.field("camera.distortion", &S::camera_distortion).def(softservo::Doubles{0, 0, 0, 0, 0}).size(5).range(-10, 10)
+            .doc("OpenCV distortion [k1, k2, p1, p2, k3]");
+      s.field("camera.position", &S::camera_position).def(softservo::Doubles{c.position.x(), c.position.y(), c.position.z()})
+            .size(3).unit("m").doc("camera centre in the world");
+      s.field("camera.look_at", &S::camera_look_at).def(softservo::Doubles{c.look_at.x(), c.look_at.y(), c.look_at.z()})
+            .size(3).unit("m").doc("point on the optical axis");
+      s.field("camera.up", &S::camera_up).def(softservo::Doubles{c.up.x(), c.up.y(), c.up.z()}).size(3)
+            .doc("world direction that appears up in the image (before roll)");
+      s.field("camera.roll_deg", &S::camera_roll_deg).def(c.roll_deg).range(-180, 180).unit("deg")
+            .doc("rotation of the camera about its optical axis");
+      s.field("camera.noise_px", &S::camera_noise_px).def(c.noise_px).range(0, 20).unit("px")
+            .doc("sigma of Gaussian noise on image positions (sim.truth points, rendered vertices)");
+      s.field("camera.intensity_noise", &S::camera_intensity_noise).def(c.intensity_noise).range(0, 50).unit("grey levels")
+            .doc("sigma of Gaussian sensor noise added to rendered images");
+      s.field("camera.fps", &S::camera_fps).def(c.fps).bounds(0, false, 10000, true).unit("Hz")
+            .doc("frame rate of sim.camera; between frames the last one is held");
+      s.field("camera.color", &S::camera_color).def(false).doc("render BGR (a yellow sponge) instead of grey");
+      s.field("log", &S::log).def(false)
+            .doc("add per-cycle log columns: Newton iterations, residual, displacement summary, grasp forces");
+      return s;
+    }();
+    return spec;
+  }
+};
+
+WorldConfig config_from(const ElasticSettings& p) {
   WorldConfig w;
   auto& b = w.body;
-  b.size = vec3(p, "object.size");
-  b.origin = vec3(p, "object.origin");
-  const auto& cells = p.get_ints("object.cells");
+  b.size = vec3(p.object_size, "object.size");
+  b.origin = vec3(p.object_origin, "object.origin");
+  const auto& cells = p.object_cells;
   if (cells.size() != 3) throw ConfigError("object.cells", "object.cells must have 3 elements");
   for (int a = 0; a < 3; ++a) b.cells[a] = static_cast<int>(cells[a]);
-  b.young_modulus = p.get_double("object.young_modulus");
-  b.poisson_ratio = p.get_double("object.poisson_ratio");
-  b.density = p.get_double("object.density");
-  b.gravity = vec3(p, "gravity");
-  const auto& cl = p.get_string("object.clamped");
+  b.young_modulus = p.object_young_modulus;
+  b.poisson_ratio = p.object_poisson_ratio;
+  b.density = p.object_density;
+  b.gravity = vec3(p.gravity, "gravity");
+  const auto& cl = p.object_clamped;
   if (cl == "none") b.clamped.reset();
   else b.clamped = parse_face(cl);
-  b.clamp_depth = p.get_double("object.clamp_depth");
+  b.clamp_depth = p.object_clamp_depth;
   b.grasps.clear();
-  for (const auto& g : p.get_strings("object.grasps")) b.grasps.push_back(parse_face(g));
-  b.grasp_depth = p.get_double("object.grasp_depth");
-  const Face mf = parse_face(p.get_string("object.marker_face"));
+  for (const auto& g : p.object_grasps) b.grasps.push_back(parse_face(g));
+  b.grasp_depth = p.object_grasp_depth;
+  const Face mf = parse_face(p.object_marker_face);
   b.markers.clear();
-  for (const auto& row : p.get_matrix("object.markers")) {
+  for (const auto& row : p.object_markers) {
     if (row.size() != 2) throw ConfigError("object.markers", "every marker row must be [a, b]");
     b.markers.push_back({mf, row[0], row[1]});
   }
-  b.solver.tolerance = p.get_double("solver.tolerance");
-  b.solver.max_iterations = static_cast<int>(p.get_int("solver.max_iterations"));
-  b.solver.tangent = p.get_string("solver.tangent") == "always" ? Tangent::Always : Tangent::Adaptive;
+  b.solver.tolerance = p.solver_tolerance;
+  b.solver.max_iterations = p.solver_max_iterations;
+  b.solver.tangent = p.solver_tangent == "always" ? Tangent::Always : Tangent::Adaptive;
   auto& c = w.camera;
-  c.width = static_cast<int>(p.get_int("camera.width"));
-  c.height = static_cast<int>(p.get_int("camera.height"));
-  c.fx = p.get_double("camera.fx");
-  c.fy = p.get_double("camera.fy");
-  c.cx = p.get_double("camera.cx");
-  c.cy = p.get_double("camera.cy");
-  const auto d = p.get_doubles("camera.distortion");
+  c.width = p.camera_width;
+  c.height = p.camera_height;
+  c.fx = p.camera_fx;
+  c.fy = p.camera_fy;
+  c.cx = p.camera_cx;
+  c.cy = p.camera_cy;
+  const auto& d = p.camera_distortion;
   for (std::size_t i = 0; i < 5 && i < d.size(); ++i) c.distortion[i] = d[i];
-  c.position = vec3(p, "camera.position");
-  c.look_at = vec3(p, "camera.look_at");
-  c.up = vec3(p, "camera.up");
-  c.roll_deg = p.get_double("camera.roll_deg");
-  c.noise_px = p.get_double("camera.noise_px");
-  c.intensity_noise = p.get_double("camera.intensity_noise");
-  c.fps = p.get_double("camera.fps");
-  w.render.color = p.get_bool("camera.color");
-  w.render.marker_radius = p.get_double("object.marker_radius");
-  w.render.texture_ppm = p.get_double("object.texture_ppm");
-  w.log = p.get_bool("log");
+  c.position = vec3(p.camera_position, "camera.position");
+  c.look_at = vec3(p.camera_look_at, "camera.look_at");
+  c.up = vec3(p.camera_up, "camera.up");
+  c.roll_deg = p.camera_roll_deg;
+  c.noise_px = p.camera_noise_px;
+  c.intensity_noise = p.camera_intensity_noise;
+  c.fps = p.camera_fps;
+  w.render.color = p.camera_color;
+  w.render.marker_radius = p.object_marker_radius;
+  w.render.texture_ppm = p.object_texture_ppm;
+  w.log = p.log;
   return w;
 }
+
 }  // namespace
+
+std::vector<ParamSpec> ElasticWorld::params() { return ElasticSettings::spec().params(); }
 
 softservo::Params default_params(const std::vector<ParamSpec>& specs) {
   softservo::Params p;
@@ -158,7 +205,7 @@ softservo::Params default_params(const std::vector<ParamSpec>& specs) {
   return p;
 }
 
-ElasticWorld::ElasticWorld(const softservo::Context& ctx) : config_(config_from(ctx.params)), seed_(ctx.seed) {
+ElasticWorld::ElasticWorld(const softservo::Context& ctx) : config_(config_from(ctx.params.as<ElasticSettings>())), seed_(ctx.seed) {
   build();
 }
 

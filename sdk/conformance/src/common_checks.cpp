@@ -100,6 +100,7 @@ void check_bad_values(const ComponentInfo& info, Reporter& r) {
   std::vector<std::string> accepted;
   std::string example;
   for (const auto& p : info.params) {
+    if (p.is_alias()) continue;  // a former name of another parameter
     auto [v, how] = bad_value(p);
     const std::string why = p.check(v);
     if (why.empty()) accepted.push_back(p.name() + " = " + softservo::to_string(v) + " (" + how + ")");

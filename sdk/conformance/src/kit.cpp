@@ -107,11 +107,15 @@ Params default_params(const ComponentInfo& info, int m, std::vector<std::string>
   // A tracker's starting points, when it takes them: the dots of the
   // synthetic scene the tracker checks render.
   if (info.kind == Kind::Tracker) {
-    if (const ParamSpec* s = find_param(info, "initial"); s && s->type() == ParamType::Matrix) {
-      Rows rows;
-      for (const auto& d : tracker_dots()) rows.push_back({d.x, d.y});
-      p.set("initial", rows);
-    }
+    // `initial_points` is the name in-tree trackers use; `initial` the one
+    // older third-party trackers may still declare.
+    for (const char* key : {"initial_points", "initial"})
+      if (const ParamSpec* s = find_param(info, key); s && !s->is_alias() && s->type() == ParamType::Matrix) {
+        Rows rows;
+        for (const auto& d : tracker_dots()) rows.push_back({d.x, d.y});
+        p.set(key, rows);
+        break;
+      }
     if (const ParamSpec* s = find_param(info, "count"); s && s->type() == ParamType::Int)
       p.set("count", std::int64_t(tracker_dots().size()));
   }

@@ -1,24 +1,41 @@
 #include "polygon_area.hpp"
 
+#include <softservo/settings.hpp>
+
 #include <cmath>
 
 namespace polygon_area {
 
 using namespace softservo;
 
-std::vector<ParamSpec> PolygonArea::params() {
-  return {
-      ParamSpec::text("orientation").def("screen_ccw").one_of({"screen_ccw", "screen_cw"})
-          .doc("vertex order whose area counts positive, as seen on screen (v down)"),
-      ParamSpec::number("flat_ratio").def(1e-6).range(0.0, 0.01)
-          .doc("|area| / perimeter² below this flags the polygon degenerate (collinear or coincident points)"),
-  };
-}
+namespace {
 
-PolygonArea::PolygonArea(const Context& ctx)
-    : n_(ctx.feature_points),
-      sign_(ctx.params.get_string("orientation") == "screen_ccw" ? -1.0 : 1.0),
-      flat_ratio_(ctx.params.get_double("flat_ratio")) {
+// The parameters, declared once: each name is bound to the member it is read into.
+struct Settings {
+  std::string orientation;
+  double flat_ratio = 0;
+
+  static const SettingsSpec<Settings>& spec() {
+    static const auto spec = [] {
+      SettingsSpec<Settings> s;
+      s.field("orientation", &Settings::orientation).def("screen_ccw").one_of({"screen_ccw", "screen_cw"})
+          .doc("vertex order whose area counts positive, as seen on screen (v down)");
+      s.field("flat_ratio", &Settings::flat_ratio).def(1e-6).range(0.0, 0.01)
+          .doc("|area| / perimeter² below this flags the polygon degenerate (collinear or coincident points)");
+      return s;
+    }();
+    return spec;
+  }
+};
+
+}  // namespace
+
+std::vector<ParamSpec> PolygonArea::params() { return Settings::spec().params(); }
+
+PolygonArea::PolygonArea(const Context& ctx) : n_(ctx.feature_points) {
+  const auto settings = ctx.params.as<Settings>();
+  sign_ = settings.orientation == "screen_ccw" ? -1.0 : 1.0;
+  flat_ratio_ = settings.flat_ratio;
   if (n_ < 3)
     throw ConfigError("points", "polygon_area needs at least 3 points, got " + std::to_string(n_));
 }

@@ -55,6 +55,17 @@ class ParamSpec {
   static ParamSpec integers(std::string name) { return ParamSpec(std::move(name), ParamType::Ints); }
   static ParamSpec texts(std::string name) { return ParamSpec(std::move(name), ParamType::Strings); }
   static ParamSpec matrix(std::string name) { return ParamSpec(std::move(name), ParamType::Matrix); }
+  // A former name of parameter `new_name` (declared in the same list). The
+  // host accepts it, prints one `warning:` line with its file:line:col, and
+  // uses the value for `new_name`; giving both is an error. Not listed by
+  // `inspect` and not passed to the component.
+  static ParamSpec deprecated_alias(std::string old_name, std::string new_name) {
+    ParamSpec s(std::move(old_name), ParamType::Bool);
+    s.presence_ = Presence::Optional;
+    s.alias_ = true;
+    s.doc_ = std::move(new_name);
+    return s;
+  }
 
   // The value used when the pipeline file does not give one.
   ParamSpec& def(Value v) {
@@ -132,6 +143,9 @@ class ParamSpec {
   int size() const { return size_; }
   bool scalar_ok() const { return scalar_ok_; }
   bool per_coordinate() const { return per_coordinate_; }
+  bool is_alias() const { return alias_; }
+  // The current name, for a deprecated_alias.
+  const std::string& alias_of() const { return doc_; }
   bool has_bounds() const { return lo_ != -kInf || hi_ != kInf; }
 
   // "[0, 1]", "(0, 1]", ">= 0", "one of: a, b", or "any".
@@ -154,7 +168,8 @@ class ParamSpec {
   Strings allowed_;
   int size_ = -1;
   bool scalar_ok_ = false;
-  bool per_coordinate_ = false;
+  bool per_coordinate_ = false;  // (in scalar_ok_'s padding: the layout is unchanged)
+  bool alias_ = false;           // (likewise; doc_ holds the current name)
   std::string unit_;
   std::string doc_;
 };

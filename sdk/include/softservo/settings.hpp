@@ -39,6 +39,8 @@
 //   Rows                 Matrix
 //   std::optional<T>     as T       declared optional(); absent = nullopt
 //
+// A plain member declared optional() keeps its initial value when absent.
+//
 // field() returns the ParamSpec, so every other property (default, range,
 // set, unit, doc) is set as in params.hpp. The list params() returns is what
 // the host validates, fills in and prints (`softservo inspect`); the old
@@ -153,15 +155,36 @@ class SettingsSpec {
     if constexpr (is_optional<T>::value) {
       using U = typename is_optional<T>::type;
       specs_.push_back(declare<U>(name).optional());
-      readers_.push_back([member, name](const Params& p, S& s) {
+      readers_.push_back([member, name](const Params& p, S& s, const std::vector<ParamSpec>&) {
         if (p.has(name)) s.*member = settings_detail::read<U>(p, name);
         else s.*member = std::nullopt;
       });
     } else {
       specs_.push_back(declare<T>(name));
-      readers_.push_back([member, name](const Params& p, S& s) { s.*member = settings_detail::read<T>(p, name); });
+      // Declared optional() but not an std::optional: absent keeps the
+      // member's initial value (e.g. an empty vector meaning "none").
+      const std::size_t index = specs_.size() - 1;
+      readers_.push_back([member, name, index](const Params& p, S& s, const std::vector<ParamSpec>& specs) {
+        if (!p.has(name) && specs[index].presence() == ParamSpec::Presence::Optional) return;
+        s.*member = settings_detail::read<T>(p, name);
+      });
     }
     return specs_.back();
+  }
+
+  // Declares every parameter of another settings struct, read into the
+  // member `part` (parameters several components share, e.g. a tracker's
+  // initial points).
+  template <class Part>
+  void include(Part S::*part, const SettingsSpec<Part>& spec) {
+    for (const auto& p : spec.params()) specs_.push_back(p);
+    readers_.push_back([part, spec](const Params& p, S& s, const std::vector<ParamSpec>&) { s.*part = spec.read(p); });
+  }
+
+  // Accepts `old_name` as a deprecated spelling of `new_name` (see
+  // ParamSpec::deprecated_alias).
+  void alias(std::string old_name, std::string new_name) {
+    specs_.push_back(ParamSpec::deprecated_alias(std::move(old_name), std::move(new_name)));
   }
 
   // The declarations, for describe<T>() (ComponentInfo::params) or a host table.
@@ -172,13 +195,13 @@ class SettingsSpec {
   // or does not fit the member.
   S read(const Params& p) const {
     S s{};
-    for (const auto& r : readers_) r(p, s);
+    for (const auto& r : readers_) r(p, s, specs_);
     return s;
   }
 
  private:
   std::vector<ParamSpec> specs_;
-  std::vector<std::function<void(const Params&, S&)>> readers_;
+  std::vector<std::function<void(const Params&, S&, const std::vector<ParamSpec>&)>> readers_;
 };
 
 template <class S>
