@@ -75,8 +75,11 @@ std::string pipeline(const std::string& header, const std::string& plugin, const
     const bool target = t.header == header;
     if (!t.plugin.empty()) put("plugin = \"" + (target && !plugin.empty() ? plugin : t.plugin) + "\"");
     const std::string key = line.substr(0, line.find(' '));
+    // Another plugin in a component table: the base plugin's keys go (the
+    // host keys of [[features]] stay).
+    const bool keep = !target || plugin.empty() || plugin == t.plugin || t.header == "[[features]]";
     for (const auto& l : t.lines)
-      if (!target || l.substr(0, l.find(' ')) != key) put(l);
+      if (keep && (!target || l.substr(0, l.find(' ')) != key)) put(l);
     if (target) {
       for (const auto& s : specs)
         if (s.presence() == ParamSpec::Presence::Required && s.name() != key && s.name() != "points" &&
