@@ -23,6 +23,15 @@ Robot::~Robot() = default;
 World::~World() = default;
 FaultTarget::~FaultTarget() = default;
 
+const Matrix& empty_matrix() {
+  static const Matrix m;
+  return m;
+}
+const Vector& empty_vector() {
+  static const Vector v;
+  return v;
+}
+
 double Robot::max_velocity() const { return std::numeric_limits<double>::infinity(); }
 
 const char* to_string(Kind k) {

@@ -23,7 +23,12 @@ ControlCycle::ControlCycle(Pipeline& p, const PipelineConfig& cfg, CycleSignals&
 }
 
 void ControlCycle::prepare() {
-  if (!eval_features()) throw Error("a point a feature uses is not valid in the first frame");
+  const FeaturesOut first = eval_features();
+  if (first == FeaturesOut::InvalidPoint) throw Error("a point a feature uses is not valid in the first frame");
+  if (first == FeaturesOut::Degenerate)
+    throw Error(p_.features[static_cast<std::size_t>(sig_.degenerate)].table + " (" +
+                p_.features[static_cast<std::size_t>(sig_.degenerate)].feature_name +
+                ") flags the first frame's points degenerate (coincident or collinear): η cannot be trusted there");
   if (!sig_.eta.allFinite()) throw Error("a feature returned a non-finite value on the first frame");
   p_.estimator->reset(sig_.eta, sig_.x);
   p_.controller->reset(p_.m);
@@ -78,22 +83,31 @@ void ControlCycle::measure() {
   if (!(st = safety_.check_points(sig_.s))) return fault(FaultCause::NonFinite, st.message());
 }
 
-// η from the points each feature uses; false when one of them is invalid.
-bool ControlCycle::eval_features() {
-  for (auto& f : p_.features) {
+// η and the stacked ∂η/∂s from the points each feature uses; stops at the
+// first invalid point, and flags the first feature that finds its input
+// degenerate (its η is a finite fallback that must not drive the robots).
+ControlCycle::FeaturesOut ControlCycle::eval_features() {
+  sig_.degenerate = -1;
+  sig_.feature_jacobian.setZero();
+  for (std::size_t i = 0; i < p_.features.size(); ++i) {
+    auto& f = p_.features[i];
     for (std::size_t j = 0; j < f.points.size(); ++j) {
       const int idx = f.points[j];
-      if (!sig_.s.valid[static_cast<std::size_t>(idx)]) return false;
+      if (!sig_.s.valid[static_cast<std::size_t>(idx)]) return FeaturesOut::InvalidPoint;
       f.s_local.segment<2>(2 * static_cast<long>(j)) = sig_.s.uv.segment<2>(2 * idx);
     }
-    f.feature->eval(f.s_local, sig_.eta.segment(f.offset, f.dim), f.jac);
+    const FeatureStatus st = f.feature->eval(f.s_local, sig_.eta.segment(f.offset, f.dim), f.jac);
+    if (st == FeatureStatus::Degenerate && sig_.degenerate < 0) sig_.degenerate = static_cast<int>(i);
+    for (std::size_t j = 0; j < f.points.size(); ++j)
+      sig_.feature_jacobian.block(f.offset, 2 * f.points[j], f.dim, 2) += f.jac.middleCols(2 * static_cast<long>(j), 2);
   }
-  return true;
+  return sig_.degenerate < 0 ? FeaturesOut::Ok : FeaturesOut::Degenerate;
 }
 
 void ControlCycle::features() {
   if (!running()) return;
-  sig_.valid = eval_features();
+  const FeaturesOut got = eval_features();
+  sig_.valid = got == FeaturesOut::Ok;
   if (!sig_.valid) {
     sig_.invalid_time += dt_;
     return;
@@ -113,7 +127,8 @@ void ControlCycle::estimate() {
     const double span = std::max(sig_.t_meas - t_meas_prev_, dt_);
     sig_.etadot = sig_.deta / span;
     sig_.xdot = sig_.dx / span;
-    p_.estimator->update(EstimatorInput{sig_.t, span, sig_.eta, sig_.x_meas, sig_.deta, sig_.dx});
+    p_.estimator->update(EstimatorInput{sig_.t, span, sig_.eta, sig_.x_meas, sig_.deta, sig_.dx,
+                                        sig_.feature_jacobian, sig_.s.uv});
     eta_prev_ = sig_.eta;
     x_meas_prev_ = sig_.x_meas;
     t_meas_prev_ = sig_.t_meas;
@@ -135,7 +150,12 @@ void ControlCycle::control() {
   if (!running()) return;
   if (!sig_.valid) {
     sig_.phase = Phase::Hold;
-    if (sig_.invalid_time > cfg_.safety.max_invalid_time) {
+    if (sig_.invalid_time > cfg_.safety.max_invalid_time && sig_.degenerate >= 0) {
+      const auto& f = p_.features[static_cast<std::size_t>(sig_.degenerate)];
+      fault(FaultCause::Degenerate, fmt::format("features degenerate, {} ({}) for {:.3f} s > max_invalid_time {:.3f} s",
+                                                f.table, f.feature_name, sig_.invalid_time,
+                                                cfg_.safety.max_invalid_time));
+    } else if (sig_.invalid_time > cfg_.safety.max_invalid_time) {
       std::string lost;
       for (int i = 0; i < sig_.s.size(); ++i)
         if (!sig_.s.valid[static_cast<std::size_t>(i)]) lost += (lost.empty() ? "" : " ") + std::to_string(i);
@@ -147,7 +167,8 @@ void ControlCycle::control() {
     sig_.out.u = u_explore_;
     init_time_ = sig_.t + dt_;
   } else {
-    p_.controller->update(ControlInput{sig_.t, dt_, sig_.err, sig_.eta, sig_.x, sig_.A}, sig_.out);
+    p_.controller->update(ControlInput{sig_.t, dt_, sig_.err, sig_.eta, sig_.x, sig_.A, sig_.feature_jacobian},
+                          sig_.out);
   }
 }
 

@@ -62,7 +62,8 @@ class ControlCycle {
   void judge();
   void command();
 
-  bool eval_features();
+  enum class FeaturesOut { Ok, InvalidPoint, Degenerate };
+  FeaturesOut eval_features();
   void fault(FaultCause cause, std::string message);
   bool running() const { return !sig_.stop.stopped(); }
 

@@ -27,10 +27,12 @@ struct CycleSignals {
   double t_meas = 0.0; // the loop time they were asked for
 
   // ---- features ----
-  bool valid = true;   // every point a feature uses is valid
+  bool valid = true;   // every point a feature uses is valid, and no feature is degenerate
+  int degenerate = -1; // index of the first feature that flagged its input degenerate, or -1
   Vector eta;          // η, R^m
+  Matrix feature_jacobian;  // ∂η/∂s stacked, m × 2k (zero where a feature does not use a point)
   Vector err;          // Δη = η − η*, R^m (held while the points are invalid)
-  double invalid_time = 0.0;  // s the used points have been invalid in a row
+  double invalid_time = 0.0;  // s the used points have been invalid (or degenerate) in a row
 
   // ---- estimate ----
   Vector deta, dx;        // δη, δx of the last estimator update (zero on a cycle without one)
@@ -50,7 +52,7 @@ struct CycleSignals {
 
 inline CycleSignals::CycleSignals(int m, int k)
     : x(Vector::Zero(m)), s(k), x_meas(Vector::Zero(m)), eta(Vector::Zero(m)), err(Vector::Zero(m)),
-      deta(Vector::Zero(m)), dx(Vector::Zero(m)), etadot(Vector::Zero(m)), xdot(Vector::Zero(m)),
+      feature_jacobian(Matrix::Zero(m, 2 * k)), deta(Vector::Zero(m)), dx(Vector::Zero(m)), etadot(Vector::Zero(m)), xdot(Vector::Zero(m)),
       A(Matrix::Zero(m, m)), z(Vector::Zero(m)), out(m), u_sent(Vector::Zero(m)) {}
 
 }  // namespace softservo::host

@@ -51,6 +51,7 @@ LogSchema::LogSchema(const Pipeline& p, int k) {
   add({"cond"}, [](S s, CsvLog& l) { l.push(s.condition); });
   add({"near_singular"}, [](S s, CsvLog& l) { l.push(s.out.near_singular ? 1.0 : 0.0); });
   add({"limited"}, [](S s, CsvLog& l) { l.push(s.limited ? 1.0 : 0.0); });
+  add({"degenerate"}, [](S s, CsvLog& l) { l.push(s.degenerate >= 0 ? 1.0 : 0.0); });
 
   add_component(p.world.get(), "world");
   add_component(p.camera.get(), "camera");

@@ -22,7 +22,7 @@ class LogSchema {
  public:
   // The host's columns (t, phase, x0.., s0.., valid0.., eta0.., err0.., u0..,
   // p0.., H, A00.. row-major, z0.., etadot0.., xdot0.., cond, near_singular,
-  // limited), then the extra columns each component asks for, named
+  // limited, degenerate), then the extra columns each component asks for, named
   // "<table>.<name>" (world, camera, tracker, estimator, controller, robots[i]).
   LogSchema(const Pipeline& p, int k);
 

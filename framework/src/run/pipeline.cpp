@@ -45,6 +45,7 @@ Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry) {
     ctx.feature_points = static_cast<int>(f.points.size());
     FeatureSlot slot;
     slot.table = f.table;
+    slot.feature_name = f.plugin;
     slot.feature = make<Feature>(registry, f, ctx, p.world);
     slot.points = f.points;
     slot.offset = p.m;

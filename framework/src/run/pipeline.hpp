@@ -22,6 +22,7 @@ class Registry;
 
 struct FeatureSlot {
   std::string table;          // "features[i]"
+  std::string feature_name;   // its plugin, e.g. "curvature"
   std::shared_ptr<Feature> feature;
   std::vector<int> points;    // indices into s
   int offset = 0;             // first η coordinate of this block

@@ -24,6 +24,7 @@ enum class FaultCause {
   NonFinite,      // NaN or Inf in x, s, η, Â or u
   Box,            // x or x + u·δt outside the task-space box
   PointsInvalid,  // used points invalid for longer than max_invalid_time
+  Degenerate,     // a feature flagged its input degenerate for longer than max_invalid_time
   Jacobian,       // Â ill-conditioned beyond max_condition
   RobotRefused,   // a robot refused a command
   World,          // the simulated world could not advance

@@ -13,6 +13,9 @@ struct ControlInput {
   VectorCRef eta;       // η, R^m
   VectorCRef x;         // x, R^m (model-based laws may use it)
   MatrixCRef jacobian;  // Â, m × m, from the estimator
+  // ∂η/∂s stacked over the features, m × 2k (see EstimatorInput); 0 × 0
+  // when the caller has none. Since API minor 1.
+  MatrixCRef feature_jacobian = empty_matrix();
 };
 
 // Written by update(); preallocated by the host to size m.

@@ -15,6 +15,14 @@ struct EstimatorInput {
   VectorCRef x;      // x(t), R^m
   VectorCRef deta;   // δη(t), R^m
   VectorCRef dx;     // δx(t), R^m
+  // The features' analytic Jacobian ∂η/∂s at this measurement, stacked:
+  // m × 2k, each feature's rows at its η block and its columns at the
+  // points it uses, zero elsewhere. With the (unknown) ∂s/∂x it gives the
+  // deformation Jacobian A = (∂η/∂s)(∂s/∂x) of eq. (4). 0 × 0 when the
+  // caller has none (an older host, a test harness). Since API minor 1.
+  MatrixCRef feature_jacobian = empty_matrix();
+  // The measured points s (2k, pixels) η was computed from. Since API minor 1.
+  VectorCRef s = empty_vector();
 };
 
 class Estimator : public Component {

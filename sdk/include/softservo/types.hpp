@@ -23,6 +23,10 @@ using VectorCRef = Eigen::Ref<const Vector>;
 using MatrixRef = Eigen::Ref<Matrix>;
 using MatrixCRef = Eigen::Ref<const Matrix>;
 
+// An empty (0-size) matrix and vector, the defaults of optional inputs.
+const Matrix& empty_matrix();
+const Vector& empty_vector();
+
 // k image points with a validity flag each. `uv` holds (u0, v0, u1, v1, ...).
 // A point that is not valid has unspecified coordinates; nothing downstream
 // may use them (the host never feeds an invalid point to a feature).
