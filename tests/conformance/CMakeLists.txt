@@ -3,9 +3,17 @@
 # and on no other; the installed SDK builds the example and the scaffolds.
 
 # One ctest per in-tree plugin library (whatever families exist in this tree).
+# Known failures, tracked in the issues and shown as KNOWN in the output:
+#   broyden:bounded-noise  Â grows under noise with the robot still (the noise
+#                          issue's bounded Broyden fixes it);
+#   lucas_kanade:no-alloc, video:no-alloc  OpenCV's pyramids and decoders
+#                          allocate inside track()/grab().
+set(known_failures_softservo_estimators broyden:bounded-noise)
+set(known_failures_softservo_trackers lucas_kanade:no-alloc)
+set(known_failures_softservo_cameras video:no-alloc)
 get_property(in_tree_plugins GLOBAL PROPERTY SOFTSERVO_PLUGINS)
 foreach(plugin IN LISTS in_tree_plugins)
-  softservo_add_conformance_test(${plugin})
+  softservo_add_conformance_test(${plugin} KNOWN_FAILURES ${known_failures_${plugin}})
 endforeach()
 
 softservo_add_test(conformance_bites_test

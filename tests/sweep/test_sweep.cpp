@@ -216,8 +216,10 @@ pipeline = ")" + linear_pipeline() + R"("
     CHECK_FALSE(t.rows[i].converged);
     CHECK(t.rows[i].stop_reason == "failed");
   }
-  // They died mid-run: the log has the cycles from before the robot died (0.4 s = 100 cycles).
-  for (int i : {1, 2}) CHECK(read_text(out + "/cases/" + t.rows[i].id + "/log.csv").size() > 5000);
+  // They died mid-run, after the outputs were opened: the log has its header.
+  // Its rows may be gone: a SIGKILL loses up to one batch of log.csv (256
+  // rows, docs/realtime-and-safety.md), and the robot died at 0.4 s = 100 cycles.
+  for (int i : {1, 2}) CHECK(read_text(out + "/cases/" + t.rows[i].id + "/log.csv").rfind("t,phase,", 0) == 0);
   // The hang was ended at its timeout, not left behind: SIGTERM, then SIGKILL.
   CHECK(*t.rows[4].wall_time_s >= 20.0);
   CHECK(*t.rows[4].wall_time_s < 60.0);

@@ -54,6 +54,9 @@ struct ConformanceCommandOptions {
   std::vector<std::string> overrides;  // --set KEY=VALUE: check with these parameter values
   int points = 0;                      // --points N: features only at n = N
   bool list = false;                   // --list: print the checks and what each proves
+  // --known-failure COMPONENT:CHECK: a failure the author knows of and
+  // tracks; printed as KNOWN with its measurement, not counted as failed.
+  std::vector<std::string> known_failures;
 };
 // Exit 1 on any failed check (conformance_command.cpp).
 int conformance_command(const CommonOptions& common, const ConformanceCommandOptions& opt);

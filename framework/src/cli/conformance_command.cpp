@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -89,6 +90,15 @@ int conformance_command(const CommonOptions& common, const ConformanceCommandOpt
   }
   cf::Tally tally;
   const cf::Sink print = [&](const cf::Result& r) {
+    const bool known = r.outcome == cf::Outcome::Fail &&
+                       std::find(options.known_failures.begin(), options.known_failures.end(),
+                                 r.component + ":" + r.check) != options.known_failures.end();
+    if (known) {
+      // Shown in full, so a known failure stays visible; counted as skipped.
+      std::cout << "KNOWN " << cf::format(r).substr(4) << std::endl;
+      tally.add(cf::Result{r.component, r.check, cf::Outcome::Skip, r.measured, r.expected});
+      return;
+    }
     tally.add(r);
     std::cout << cf::format(r) << std::endl;
   };

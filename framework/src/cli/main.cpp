@@ -65,6 +65,8 @@ int main(int argc, char** argv) {
                               "check with parameter KEY=VALUE instead of the drawn sets (TOML value; repeatable)");
   conformance_cmd->add_option("--points", conformance.points, "check features only at this many points")
       ->check(CLI::Range(1, 1000));
+  conformance_cmd->add_option("--known-failure", conformance.known_failures,
+                              "COMPONENT:CHECK known to fail (tracked): reported as KNOWN, not counted (repeatable)");
   conformance_cmd->add_flag("--list", conformance.list, "print every check and what it proves, then exit");
 
   std::string new_plugin_kind, new_plugin_name, new_plugin_dir;

@@ -82,14 +82,15 @@ using namespace softservo;
 // read into, and the member's type fixes the parameter's type.
 struct Settings {
   double gain = 0.05;
-  double min_step = 1e-9;
+  double min_step = 1e-5;
 
   static const SettingsSpec<Settings>& spec() {
     static const auto spec = [] {
       SettingsSpec<Settings> s;
       s.field("gain", &Settings::gain).def(0.05).range_open_closed(0.0, 1.0).doc("Broyden gain Γ");
-      s.field("min_step", &Settings::min_step).def(1e-9).at_least(0.0).unit("x unit")
-          .doc("no update while ‖δx‖ is below this");
+      s.field("min_step", &Settings::min_step).def(1e-5).at_least(0.0).unit("x unit")
+          .doc("no update while ‖δx‖ is below this: a smaller step is sensor noise, whose quotient δη/δx "
+               "would grow Â without bound (set it above your x noise)");
       return s;
     }();
     return spec;

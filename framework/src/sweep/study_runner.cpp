@@ -81,6 +81,57 @@ RunRecord finish(const SweepOptions& opt, const PlannedRun& r, const ChildOutcom
   return rec;
 }
 
+// One row per case that ran, with its oracle twin's time where it has one.
+ResultsTable results_of(const Study& study, const StudyPlan& plan, const std::vector<std::optional<RunRecord>>& records,
+                        SweepTally& tally) {
+  const std::size_t n_cases = plan.cases.size();
+  ResultsTable table;
+  table.keys = study.columns;
+  for (std::size_t i = 0; i < n_cases; ++i) {
+    if (!records[i]) continue;  // interrupted before it ran
+    const auto& pc = plan.cases[i];
+    const StudyCase& c = *pc.study_case;
+    const RunRecord& rec = *records[i];
+    ResultRow row;
+    row.index = c.index;
+    row.id = c.id;
+    row.group = study.groups[c.group].name;
+    row.seed = c.seed ? std::to_string(*c.seed) : "";
+    for (const auto& key : study.columns) {
+      std::string v;
+      for (const auto& o : c.varied)
+        if (o.key == key) v = o.value;
+      row.values.push_back(v);
+    }
+    row.command = pc.run.command();
+    row.wall_time_s = rec.wall_time_s;
+    row.failure = rec.failure;
+    if (rec.summary) {
+      const auto& s = *rec.summary;
+      row.converged = s.converged;
+      row.stop_reason = s.stop_reason;
+      if (s.converge_time >= 0) row.converge_time_s = s.converge_time;
+      if (s.init_time >= 0) row.init_time_s = s.init_time;
+      if (s.final_error_norm >= 0) row.final_error_norm = s.final_error_norm;
+    } else {
+      row.stop_reason = "failed";
+    }
+    if (pc.twin >= 0) {
+      const auto& twin = records[n_cases + static_cast<std::size_t>(pc.twin)];
+      if (twin && twin->summary && twin->summary->converge_time > 0) {
+        row.oracle_converge_time_s = twin->summary->converge_time;
+        if (row.converge_time_s) row.time_ratio = *row.converge_time_s / *row.oracle_converge_time_s;
+      }
+    }
+    table.rows.push_back(std::move(row));
+  }
+  for (const auto& r : table.rows) {
+    if (!r.failure.empty()) ++tally.failed;
+    else if (r.converged) ++tally.converged;
+  }
+  return table;
+}
+
 }  // namespace
 
 ResultsTable run_study(const Study& study, const StudyPlan& plan, const SweepOptions& opt, SweepTally& tally) {
@@ -160,51 +211,7 @@ ResultsTable run_study(const Study& study, const StudyPlan& plan, const SweepOpt
   if (stop_requested() && std::any_of(records.begin(), records.end(), [](const auto& r) { return !r.has_value(); }))
     tally.interrupted = true;
 
-  ResultsTable table;
-  table.keys = study.columns;
-  for (std::size_t i = 0; i < n_cases; ++i) {
-    if (!records[i]) continue;  // interrupted before it ran
-    const auto& pc = plan.cases[i];
-    const StudyCase& c = *pc.study_case;
-    const RunRecord& rec = *records[i];
-    ResultRow row;
-    row.index = c.index;
-    row.id = c.id;
-    row.group = study.groups[c.group].name;
-    row.seed = c.seed ? std::to_string(*c.seed) : "";
-    for (const auto& key : study.columns) {
-      std::string v;
-      for (const auto& o : c.varied)
-        if (o.key == key) v = o.value;
-      row.values.push_back(v);
-    }
-    row.command = pc.run.command();
-    row.wall_time_s = rec.wall_time_s;
-    row.failure = rec.failure;
-    if (rec.summary) {
-      const auto& s = *rec.summary;
-      row.converged = s.converged;
-      row.stop_reason = s.stop_reason;
-      if (s.converge_time >= 0) row.converge_time_s = s.converge_time;
-      if (s.init_time >= 0) row.init_time_s = s.init_time;
-      if (s.final_error_norm >= 0) row.final_error_norm = s.final_error_norm;
-    } else {
-      row.stop_reason = "failed";
-    }
-    if (pc.twin >= 0) {
-      const auto& twin = records[n_cases + static_cast<std::size_t>(pc.twin)];
-      if (twin && twin->summary && twin->summary->converge_time > 0) {
-        row.oracle_converge_time_s = twin->summary->converge_time;
-        if (row.converge_time_s) row.time_ratio = *row.converge_time_s / *row.oracle_converge_time_s;
-      }
-    }
-    table.rows.push_back(std::move(row));
-  }
-  for (const auto& r : table.rows) {
-    if (!r.failure.empty()) ++tally.failed;
-    else if (r.converged) ++tally.converged;
-  }
-  return table;
+  return results_of(study, plan, records, tally);
 }
 
 }  // namespace softservo::host

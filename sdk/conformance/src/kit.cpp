@@ -106,8 +106,9 @@ Params default_params(const ComponentInfo& info, int m, std::vector<std::string>
     p.set(spec.name(), sample_value(spec, m));
   }
   // A tracker's starting points, when it takes them: the dots of the
-  // synthetic scene the tracker checks render.
-  if (info.kind == Kind::Tracker) {
+  // synthetic scene the tracker checks render. A tracker that reads x
+  // (its points are a mapping of the robots' coordinates) keeps its own.
+  if (info.kind == Kind::Tracker && !has_trait(info, "reads-x")) {
     // `initial_points` is the name in-tree trackers use; `initial` the one
     // older third-party trackers may still declare.
     for (const char* key : {"initial_points", "initial"})
