@@ -8,6 +8,7 @@ packages=(
   doctest-dev libcli11-dev nlohmann-json3-dev
   gnuplot-nox
   xvfb xauth xdotool  # a virtual X server and clicks, for the test of the --pick window
+  clang-14 libclang-rt-14-dev  # libFuzzer and its sanitizer runtimes (scripts/fuzz-robot-protocol.sh)
 )
 missing=()
 for p in "${packages[@]}"; do

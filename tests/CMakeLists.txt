@@ -22,7 +22,7 @@ function(softservo_add_test name)
   endif()
 endfunction()
 
-foreach(area plugins unit methods sim vision integration realtime faults conformance experiments)
+foreach(area plugins unit methods sim vision integration realtime faults fuzz conformance experiments)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -8,6 +8,7 @@
 #include "run/safety.hpp"
 
 #include <fmt/format.h>
+#include <softservo/interrupt.hpp>
 
 #include <algorithm>
 #include <optional>
@@ -127,7 +128,22 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
     std::ofstream(opt.out_dir + "/config.toml") << cfg.resolved_toml;
   }
   if (p.camera) p.camera->start();
-  for (auto& rb : p.robots) rb.robot->start();
+  // A driver's start() can wait for long (connecting, retrying); on Ctrl-C it
+  // throws Interrupted. Nothing has been commanded: stop the robots that did
+  // start and end the run as "interrupted" with its summary.
+  for (std::size_t i = 0; i < p.robots.size(); ++i) {
+    try {
+      p.robots[i].robot->start();
+    } catch (const Interrupted&) {
+      for (std::size_t j = 0; j < i; ++j)
+        if (!p.robots[j].robot->stop()) r.robots_stopped = false;
+      r.stop_reason = "interrupted";
+      r.final_error = Vector::Zero(m);
+      r.wall_time_s = std::chrono::duration<double>(SteadyClock::now() - wall_start).count();
+      if (!opt.out_dir.empty()) write_summary(opt.out_dir + "/summary.json", r);
+      return r;
+    }
+  }
   if (p.world) p.world->start();
 
   Vector x = Vector::Zero(m), eta = Vector::Zero(m), err = Vector::Zero(m);
@@ -370,7 +386,7 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
       }
     }
     if (stop.empty() && t + 1e-12 >= cfg.task.duration) stop = "timeout";
-    if (stop.empty() && opt.interrupt && opt.interrupt->load()) stop = "interrupted";
+    if (stop.empty() && ((opt.interrupt && opt.interrupt->load()) || stop_requested())) stop = "interrupted";
 
     // ---- command: only a command that passed every guard reaches a robot ----
     if (stop.empty()) {
