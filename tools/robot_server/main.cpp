@@ -121,7 +121,8 @@ Options parse(int argc, char** argv) {
       std::size_t start = 0;
       for (;;) {
         const auto comma = s.find(',', start);
-        o.initial.push_back(number(s.substr(start, comma == std::string::npos ? std::string::npos : comma - start), "--initial"));
+        o.initial.push_back(number(s.substr(start, comma == std::string::npos ? std::string::npos : comma - start),
+                                   "a field of --initial '" + s + "'"));
         if (comma == std::string::npos) break;
         start = comma + 1;
       }

@@ -92,9 +92,16 @@ Status SafetyLayer::limit_command(VectorRef u, bool& limited) {
     for (Eigen::Index i = 0; i < u.size(); ++i) {
       const double allowed = amax_(i) * dt_;
       double v = last_u_(i) + ramp * (u(i) - last_u_(i));
-      // Rounding can leave |v − u_prev| an ulp above the allowed step:
-      // step v towards u_prev until the check, as computed, holds.
-      while (std::abs(v - last_u_(i)) > allowed) v = std::nextafter(v, last_u_(i));
+      // Rounding can leave the computed |v − u_prev| an ulp above the allowed
+      // step. That ulp is at the scale of the larger of |v| and |u_prev|, so
+      // step v towards u_prev by that much until the check, as computed,
+      // holds (one or two steps); failing that, hold the last command.
+      for (int k = 0; k < 8 && std::abs(v - last_u_(i)) > allowed; ++k) {
+        const double scale = std::max(std::abs(v), std::abs(last_u_(i)));
+        const double ulp = std::nextafter(scale, kInf) - scale;
+        v += v > last_u_(i) ? -ulp : ulp;
+      }
+      if (std::abs(v - last_u_(i)) > allowed) v = last_u_(i);
       u(i) = v;
     }
     // u_prev was sent, so it is inside the velocity limits and so are the

@@ -10,6 +10,7 @@
 // check accepts really holds the promised values (finite, integral flags).
 #include "robot_protocol.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
