@@ -43,12 +43,12 @@ void throw_if_stop_requested(const char* during) {
 
 // Sleeps `seconds` in slices of at most 20 ms, giving up when the host asks to stop.
 void interruptible_sleep(double seconds, const char* during) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  const auto start = std::chrono::steady_clock::now();
   for (;;) {
     throw_if_stop_requested(during);
-    const auto left = deadline - std::chrono::steady_clock::now();
-    if (left <= std::chrono::steady_clock::duration::zero()) return;
-    std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(left, std::chrono::milliseconds(20)));
+    const double left = seconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (left <= 0) return;
+    std::this_thread::sleep_for(std::chrono::duration<double>(std::min(left, 0.02)));
   }
 }
 
