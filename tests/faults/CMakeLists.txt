@@ -5,7 +5,8 @@ softservo_add_test(fault_tests
   LABELS faults TIMEOUT 180)
 target_compile_definitions(fault_tests PRIVATE
   SOFTSERVO_ROBOT_SERVER="$<TARGET_FILE:softservo-robot-server>")
-add_dependencies(fault_tests softservo-robot-server softservo_testworld softservo_features
+# softservo: the SIGINT-while-connecting test runs the binary.
+add_dependencies(fault_tests softservo softservo-robot-server softservo_testworld softservo_features
   softservo_estimators softservo_controllers softservo_robots)
 
 # Protocol fuzz: hostile streams against softservo-robot-server, hostile
