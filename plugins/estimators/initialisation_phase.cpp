@@ -130,7 +130,15 @@ bool InitialisationPhase::observe_test_motions(const EstimatorInput& in, Matrix&
   bool next_axis = false;
   switch (leg_) {
     case Leg::Plus:
-      if (d >= step) start_leg(Leg::HoldPlus, in.t);
+      if (d >= step) {
+        if (test_hold_ > 0.0) {
+          start_leg(Leg::HoldPlus, in.t);
+        } else {  // no hold: this cycle's η is the end point
+          eta_plus_ = in.eta;
+          x_plus_ = in.x(axis_);
+          start_leg(Leg::Minus, in.t);
+        }
+      }
       break;
     case Leg::HoldPlus:
       accumulate();
@@ -141,7 +149,15 @@ bool InitialisationPhase::observe_test_motions(const EstimatorInput& in, Matrix&
       }
       break;
     case Leg::Minus:
-      if (d <= -step) start_leg(Leg::HoldMinus, in.t);
+      if (d <= -step) {
+        if (test_hold_ > 0.0) {
+          start_leg(Leg::HoldMinus, in.t);
+        } else {
+          eta_minus_ = in.eta;
+          x_minus_ = in.x(axis_);
+          start_leg(Leg::Back, in.t);
+        }
+      }
       break;
     case Leg::HoldMinus:
       accumulate();

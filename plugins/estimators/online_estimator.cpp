@@ -77,7 +77,7 @@ void OnlineEstimator::update(const EstimatorInput& in) {
     last_step_ = RuleStep::Skipped;
     return;
   }
-  noise_.feed(in.eta, in.deta);
+  noise_.feed(in.eta, in.deta, in.x, A_);
   const Vector& deta_f = deta_filter_.filter(in.deta);
   const Vector& dx_f = dx_filter_.filter(in.dx);
   noise_norm_ = noise_.sigma().norm() * noise_.filtered_noise_gain(deta_filter_.alpha());

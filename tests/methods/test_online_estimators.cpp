@@ -49,10 +49,27 @@ void drive(Estimator& est, int m, int cycles, F A_of, std::uint64_t seed = 3, in
   }
 }
 
+// A smooth motion, as a robot makes: coordinate i oscillates at its own
+// frequency, so every direction is excited.
+template <class F>
+void drive_smooth(Estimator& est, int m, int cycles, F A_of, int first) {
+  Vector x(m), x_prev(m);
+  const auto pos = [&](int k, Vector& out) {
+    for (int i = 0; i < m; ++i) out(i) = 0.01 * std::sin(2 * M_PI * (0.7 + 0.45 * i) * k * kDt + i);
+  };
+  pos(first - 1, x_prev);
+  for (int k = first; k < first + cycles; ++k) {
+    pos(k, x);
+    const Matrix A = A_of(k);
+    est.update(EstimatorInput{k * kDt, kDt, A * x, x, A * (x - x_prev), x - x_prev});
+    x_prev = x;
+  }
+}
+
 }  // namespace
 
 TEST_CASE("rls, sliding_window and ensemble converge to A under persistent excitation") {
-  for (const char* kind : {"rls", "sliding_window", "ensemble"}) {
+  for (const std::string kind : {"rls", "sliding_window", "ensemble"}) {
     for (int m : {2, 3, 4, 6}) {
       CAPTURE(kind);
       CAPTURE(m);
@@ -94,11 +111,14 @@ TEST_CASE("sliding_window: after a change of the plant, Â is the new plant's on
   SlidingWindowEstimator est(
       method_context(SlidingWindowEstimator::params(), {{"window", std::int64_t{100}}, {"filter_cutoff", 0.0}}, m, 0, kDt));
   est.reset(Vector::Zero(m), Vector::Zero(m));
-  drive(est, m, 500, [&](int) { return A1; });
+  // A smooth motion: after a change that makes Â four times too small in some
+  // direction, a white-noise motion would look like measurement noise to the
+  // dead zone (noise_estimator.hpp); a robot's smooth one does not.
+  drive_smooth(est, m, 500, [&](int) { return A1; }, 0);
   CHECK(rel_error(est.jacobian(), A1) < 1e-6);
-  drive(est, m, 50, [&](int) { return A2; }, 4, 500);
+  drive_smooth(est, m, 50, [&](int) { return A2; }, 500);
   const double half = rel_error(est.jacobian(), A2);
-  drive(est, m, 300, [&](int) { return A2; }, 5, 550);
+  drive_smooth(est, m, 300, [&](int) { return A2; }, 550);
   MESSAGE("halfway through the window: " << half << ", after: " << rel_error(est.jacobian(), A2));
   CHECK(half > 0.1);
   CHECK(rel_error(est.jacobian(), A2) < 1e-4);
@@ -133,7 +153,7 @@ TEST_CASE("every online estimator at rest under 1 px noise for 60 s: ‖Â‖ ch
   const Matrix A = 2000.0 * random_jacobian(m, 61);  // px/m, like the default task
   Rows rows;
   for (int i = 0; i < m; ++i) rows.push_back({A(i, 0), A(i, 1)});
-  for (const char* kind : {"broyden", "rls", "sliding_window", "ensemble"}) {
+  for (const std::string kind : {"broyden", "rls", "sliding_window", "ensemble"}) {
     for (int every : {1, 8}) {  // fresh η every cycle, or a 30 fps camera under the 250 Hz loop
       CAPTURE(kind);
       CAPTURE(every);
