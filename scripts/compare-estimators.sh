@@ -78,8 +78,8 @@ for n in names:
             if s is None:
                 cells.append("no run"); times.append("NaN"); continue
             if s.get("converged"):
-                cells.append(f"{s['time_s']:.2f} s (start-up {s['init_time_s']:.2f} s)")
-                times.append(f"{s['time_s']:.3f}")
+                cells.append(f"{s['converge_time_s']:.2f} s (start-up {s['init_time_s']:.2f} s)")
+                times.append(f"{s['converge_time_s']:.3f}")
             else:
                 cells.append(f"not converged ({s.get('stop_reason', '?')}, ‖Δη‖ {s.get('final_error_norm', float('nan')):.2f})")
                 times.append("NaN")
@@ -89,9 +89,9 @@ open(os.path.join(fig, "table.md"), "w").write("\n".join(rows) + "\n")
 open(os.path.join(fig, "time.dat"), "w").write("\n".join(dat) + "\n")
 PY
 gnuplot <<EOF2
-set terminal pngcairo size 1000,520 font ",10"
+set terminal pngcairo size 1000,520 font ",10" noenhanced
 set output "$fig/time.png"
-set title "Time to converge (s), per estimator; a missing bar = did not converge"
+set title "Time to converge (s) per estimator; no bar = did not converge"
 set style data histograms
 set style histogram clustered gap 1
 set style fill solid 0.8 border -1
@@ -99,6 +99,6 @@ set ylabel "time to converge (s)"
 set xtics rotate by -30
 set key top left
 set yrange [0:*]
-plot "$fig/time.dat" using 2:xtic(1) title "broyden", '' using 3 title "rls", '' using 4 title "sliding\\\\_window", '' using 5 title "ensemble"
+plot "$fig/time.dat" using 2:xtic(1) title "broyden", '' using 3 title "rls", '' using 4 title "sliding_window", '' using 5 title "ensemble"
 EOF2
 cat "$fig/table.md"
