@@ -19,8 +19,7 @@ std::vector<ParamSpec> InitialisationPhase::params() {
           .doc("slow_motion: coordinate i follows v_slow_i·cos(2π f (1 + i/2) t), which excites "
                "every direction and stays near the start; 0 = the paper's constant v_slow"),
       ParamSpec::number("small_error").def(1.0).above(0.0).unit("η unit/s")
-          .doc("slow_motion ends when the flow error ‖z − η̇‖ (z = Â ẋ, eq. 31) stays below this plus "
-               "3 × the flow error the measured noise alone makes"),
+          .doc("slow_motion ends when the flow error ‖z − η̇‖ (z = Â ẋ, eq. 31) stays below this"),
       ParamSpec::number("explore_hold").def(1.0).at_least(0.0).unit("s")
           .doc("slow_motion: how long the flow error must stay below small_error"),
       ParamSpec::number("explore_timeout").def(30.0).above(0.0).unit("s")
@@ -94,7 +93,8 @@ bool InitialisationPhase::observe(const EstimatorInput& in, Matrix& A, double fl
 
 bool InitialisationPhase::observe_slow_motion(const EstimatorInput& in, double flow_error, double noise_flow,
                                               bool moving) {
-  if (moving && flow_error < small_error_ + 3.0 * noise_flow) {
+  (void)noise_flow;  // see initialisation_phase.hpp: the noise-adapted criterion ended B1 too early
+  if (moving && flow_error < small_error_) {
     if (below_since_t_ < 0.0) below_since_t_ = in.t;
     if (in.t - below_since_t_ >= explore_hold_) return finish();
   } else {

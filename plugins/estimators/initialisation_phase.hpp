@@ -4,10 +4,12 @@
 //
 //   * "slow_motion" (Appendix, B1): move with v_slow (all coordinates at
 //     once) while the estimator updates Â, until the flow error ‖z − η̇‖ with
-//     z = Â ẋ (eq. 31) stays below `small_error` for `explore_hold` s. Under
-//     noise the flow error cannot go below what the noise alone makes, so the
-//     threshold is small_error + 3 × that noise flow (measured, not
-//     configured): without noise it is the paper's criterion. With
+//     z = Â ẋ (eq. 31) stays below `small_error` for `explore_hold` s — the
+//     paper's criterion. (Raising the threshold by the flow error the
+//     measured noise makes was tried and is NOT used: at 1 px that floor,
+//     ~35 px/s, exceeds the whole flow of a 2 mm/s motion, so any Â passed
+//     and B1 handed over after 1.2 s with a wrong Â. Under noise the phase
+//     runs to explore_timeout, as before.) With
 //     explore_frequency f > 0 coordinate i follows v_slow_i·cos(2π f (1 + i/2) t):
 //     it starts as the paper's all-coordinates-at-once motion, but turns its
 //     direction so every column of Â gets excited and the robot oscillates

@@ -90,7 +90,13 @@ void OnlineEstimator::update(const EstimatorInput& in) {
   const double step = dx_f.norm();
   if (!phase_.owns_estimate() && step >= min_step_ && step > 0.0) {
     const double excitation = std::max(deta_f.norm(), predicted_.norm());
-    const bool below_noise = dead_zone_ > 0.0 && noise_norm_ > 0.0 && excitation < dead_zone_ * noise_norm_;
+    // Not during slow motion: that phase moves on purpose, persistently, and
+    // its per-cycle flow (a few hundredths of a pixel) is below any pixel
+    // noise, so the dead zone would stop B1 from learning at all; Γ's
+    // averaging is what filters the noise there.
+    const bool slow_motion = phase_.active() && phase_.kind() == InitialisationPhase::Kind::SlowMotion;
+    const bool below_noise =
+        !slow_motion && dead_zone_ > 0.0 && noise_norm_ > 0.0 && excitation < dead_zone_ * noise_norm_;
     if (!below_noise) last_step_ = correct(deta_f, dx_f, max_norm_);
   }
   const bool moving = step >= std::max(min_step_, 1e-300);
