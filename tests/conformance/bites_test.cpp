@@ -134,6 +134,14 @@ TEST_CASE("a kink left unflagged at coincident points fails on degenerate only")
 }
 
 TEST_CASE("an allocation inside eval fails on no-alloc only") {
+  // A sanitizer owns malloc: there the kit cannot count and says so with a
+  // SKIP of no-alloc (docs/realtime-and-safety.md), so there is nothing to catch.
+  const Outcome probe = conformance("allocating_feature_plugin");
+  if (probe.output.find("SKIP  broken_allocating  no-alloc") != std::string::npos) {
+    MESSAGE("no-alloc cannot count allocations in this build (sanitizer): nothing to catch");
+    CHECK(probe.exit_code == 0);
+    return;
+  }
   expect_fails_only("allocating_feature_plugin", {"broken_allocating no-alloc"}, {"allocations ("});
 }
 
