@@ -16,12 +16,17 @@ foreach(plugin IN LISTS in_tree_plugins)
   softservo_add_conformance_test(${plugin} KNOWN_FAILURES ${known_failures_${plugin}})
 endforeach()
 
-softservo_add_test(conformance_bites_test
-  SOURCES bites_test.cpp
-  LABELS conformance
-  TIMEOUT 300)
-target_compile_definitions(conformance_bites_test PRIVATE SOFTSERVO_TEST_PLUGIN_DIR="${SOFTSERVO_TEST_PLUGIN_DIR}")
-add_dependencies(conformance_bites_test softservo conformance_test_plugins good_plugin incomplete_descriptor_plugin)
+# The broken plugins throw, abort and crash on purpose inside forked checks;
+# under AddressSanitizer its own signal handling changes what the parent
+# sees, so the bites are proved in the normal build only.
+if(NOT SOFTSERVO_SANITIZE)
+  softservo_add_test(conformance_bites_test
+    SOURCES bites_test.cpp
+    LABELS conformance
+    TIMEOUT 300)
+  target_compile_definitions(conformance_bites_test PRIVATE SOFTSERVO_TEST_PLUGIN_DIR="${SOFTSERVO_TEST_PLUGIN_DIR}")
+  add_dependencies(conformance_bites_test softservo conformance_test_plugins good_plugin incomplete_descriptor_plugin)
+endif()
 
 # Install into a temporary prefix, then build against it as an outsider.
 # Needs everything built (cmake --install installs every target).
