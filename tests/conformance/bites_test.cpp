@@ -64,15 +64,19 @@ bool has_summary(const Outcome& o) {
 
 // Fails on exactly `expected`; `says` must appear in the output (the FAIL
 // line saying what happened).
-Outcome expect_fails_only(const std::string& plugin, const std::set<std::string>& expected,
+Outcome expect_fails_only(const std::string& plugin, const Outcome& o, const std::set<std::string>& expected,
                           const std::vector<std::string>& says = {}) {
-  const Outcome o = conformance(plugin);
   INFO(plugin << " output:\n" << o.output);
   CHECK(o.exit_code == 1);
   CHECK(o.failed == expected);
   CHECK(has_summary(o));
   for (const auto& text : says) CHECK_MESSAGE(o.output.find(text) != std::string::npos, "missing: " << text);
   return o;
+}
+
+Outcome expect_fails_only(const std::string& plugin, const std::set<std::string>& expected,
+                          const std::vector<std::string>& says = {}) {
+  return expect_fails_only(plugin, conformance(plugin), expected, says);
 }
 
 }  // namespace
@@ -142,7 +146,7 @@ TEST_CASE("an allocation inside eval fails on no-alloc only") {
     CHECK(probe.exit_code == 0);
     return;
   }
-  expect_fails_only("allocating_feature_plugin", {"broken_allocating no-alloc"}, {"allocations ("});
+  expect_fails_only("allocating_feature_plugin", probe, {"broken_allocating no-alloc"}, {"allocations ("});
 }
 
 TEST_CASE("an estimator poisoned for good by one NaN fails on recovers only") {
