@@ -21,7 +21,11 @@ const SettingsSpec<TaskSettings>& task_spec() {
     s.field("tolerance", &S::tolerance).def(Doubles{1.0}).per_coordinate().above(0.0).unit("feature units")
         .doc("per η coordinate (or one for all): |Δη_i| below it counts as reached");
     s.field("settle", &S::settle).def(0.5).at_least(0.0).unit("s")
-        .doc("every |Δη_i| must stay below its tolerance this long to count as converged");
+        .doc("the window over which convergence is judged: its mean |Δη_i| below tolerance, and no sample beyond "
+             "tolerance + 4σ of the measured noise (without noise: every |Δη_i| below tolerance this long)");
+    s.field("max_explore_time", &S::max_explore_time).def(60.0).above(0.0).unit("s")
+        .doc("the estimator's initialisation phase (test motions) may last this long; an estimator still exploring "
+             "after it stops the run (fault)");
     s.field("seed", &S::seed).def(std::int64_t{1}).at_least(0)
         .doc("seed of every random stream (noise, random Â(0)); same seed, same run");
     return s;

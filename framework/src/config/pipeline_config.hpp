@@ -62,6 +62,7 @@ struct TaskSettings {
   double duration = 120.0;
   std::vector<double> tolerance{1.0};  // one per η coordinate, or one for all
   double settle = 0.5;
+  double max_explore_time = 60.0;  // s the estimator's initialisation phase may last
   std::uint64_t seed = 1;
 };
 

@@ -12,7 +12,7 @@ namespace softservo::host {
 ControlCycle::ControlCycle(Pipeline& p, const PipelineConfig& cfg, CycleSignals& sig, MeasurementSource& source,
                            const std::atomic<bool>* interrupt)
     : p_(p), cfg_(cfg), sig_(sig), source_(source), interrupt_(interrupt), dt_(cfg.task.period),
-      u_explore_(Vector::Zero(p.m)), zero_(Vector::Zero(p.m)) {
+      judge_(p.tolerance, cfg.task.settle, cfg.task.period), u_explore_(Vector::Zero(p.m)), zero_(Vector::Zero(p.m)) {
   const int k = sig.s.size();
   safety_.configure(cfg.safety, p.m, p.robots, dt_);
   faults_.configure(cfg.faults, p, k);
@@ -164,6 +164,9 @@ void ControlCycle::control() {
     }
   } else if (p_.estimator->exploring(u_explore_)) {
     sig_.phase = Phase::Explore;
+    if (sig_.t >= cfg_.task.max_explore_time)
+      return fault(FaultCause::Exploration, fmt::format("the estimator still explores after max_explore_time {:.3f} s",
+                                                        cfg_.task.max_explore_time));
     sig_.out.u = u_explore_;
     init_time_ = sig_.t + dt_;
   } else {
@@ -181,18 +184,16 @@ void ControlCycle::guard() {
   if (!(st = safety_.limit_command(sig_.out.u, sig_.x, sig_.limited))) fault(FaultCause::Box, st.message());
 }
 
-// Converged, out of time, or interrupted.
+// Converged (run/convergence_judge.hpp: the settle window's mean inside the
+// tolerance, no sample beyond what the noise explains), out of time, or
+// interrupted.
 void ControlCycle::judge() {
   if (!running()) return;
-  if (sig_.phase == Phase::Control) {
-    if ((sig_.err.array().abs() < p_.tolerance.array()).all()) {
-      if (!entered_) entered_ = sig_.t;
-      settled_ += dt_;
-      if (settled_ >= cfg_.task.settle - 1e-12) sig_.stop.kind = StopKind::Converged;
-    } else {
-      settled_ = 0.0;
-      entered_.reset();
-    }
+  if (sig_.phase != Phase::Control) {
+    judge_.restart();
+  } else if (judge_.add(sig_.t, sig_.err, sig_.fresh && sig_.valid)) {
+    entered_ = judge_.window_start();
+    sig_.stop.kind = StopKind::Converged;
   }
   if (running() && sig_.t + 1e-12 >= cfg_.task.duration) sig_.stop.kind = StopKind::Timeout;
   if (running() && interrupt_ && interrupt_->load()) sig_.stop.kind = StopKind::Interrupted;

@@ -15,6 +15,7 @@
 #pragma once
 
 #include "config/pipeline_config.hpp"
+#include "run/convergence_judge.hpp"
 #include "run/cycle_signals.hpp"
 #include "run/fault_injector.hpp"
 #include "run/measurement_source.hpp"
@@ -46,11 +47,13 @@ class ControlCycle {
   // [loop] Moves the simulated world (if any) on by one period.
   void advance();
 
-  // The faults armed so far, the time the initialisation phase ended and
-  // the time Δη entered the tolerance band for good.
+  // The faults armed so far, the time the initialisation phase ended, the
+  // time Δη entered the tolerance band for good (converged runs) and the
+  // judge, which knows the noise it judged against.
   const FaultInjector& faults() const { return faults_; }
   double init_time() const { return init_time_; }
   std::optional<double> converge_time() const { return entered_; }
+  const ConvergenceJudge& judge() const { return judge_; }
 
  private:
   void begin(long n);
@@ -76,12 +79,13 @@ class ControlCycle {
   SafetyLayer safety_;
   FaultInjector faults_;
   std::optional<run::PointFilter> point_filter_;
+  ConvergenceJudge judge_;
 
   // The last pair the estimator saw: δη and δx always span the same two instants.
   Vector eta_prev_, x_meas_prev_;
   double t_meas_prev_ = 0.0;
   Vector u_explore_, zero_;
-  double settled_ = 0.0, init_time_ = 0.0;
+  double init_time_ = 0.0;
   std::optional<double> entered_;
 };
 

@@ -51,8 +51,9 @@ struct CycleSignals {
 };
 
 inline CycleSignals::CycleSignals(int m, int k)
-    : x(Vector::Zero(m)), s(k), x_meas(Vector::Zero(m)), eta(Vector::Zero(m)), err(Vector::Zero(m)),
-      feature_jacobian(Matrix::Zero(m, 2 * k)), deta(Vector::Zero(m)), dx(Vector::Zero(m)), etadot(Vector::Zero(m)), xdot(Vector::Zero(m)),
+    : x(Vector::Zero(m)), s(k), x_meas(Vector::Zero(m)), eta(Vector::Zero(m)),
+      feature_jacobian(Matrix::Zero(m, 2 * k)), err(Vector::Zero(m)), deta(Vector::Zero(m)), dx(Vector::Zero(m)),
+      etadot(Vector::Zero(m)), xdot(Vector::Zero(m)),
       A(Matrix::Zero(m, m)), z(Vector::Zero(m)), out(m), u_sent(Vector::Zero(m)) {}
 
 }  // namespace softservo::host

@@ -100,7 +100,11 @@ void finish(Pipeline& p, const CycleSignals& sig, const ControlCycle& cycle, Run
   r.cycles = sig.n + 1;
   r.final_error = sig.err;
   r.final_error_norm = sig.err.norm();
-  r.init_time_s = cycle.init_time();
+  // A run that stops while exploring explored until the stop, not a period beyond it.
+  r.init_time_s = std::min(cycle.init_time(), r.time_s);
+  const ConvergenceJudge& judge = cycle.judge();
+  if (judge.noise_known()) r.noise = judge.noise();
+  r.noise_window_s = judge.window_s();
   r.faults_injected = cycle.faults().fired();
 }
 
@@ -177,6 +181,7 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
   r.jitter_us = stats_of(pacer.jitter_us());
   r.deadline_misses = pacer.deadline_misses();
   if (!opt.out_dir.empty()) write_summary(opt.out_dir + "/summary.json", r);
+  if (const std::string w = noise_warning(r, p.tolerance); !w.empty() && !opt.quiet) std::cerr << w << "\n";
   return r;
 }
 

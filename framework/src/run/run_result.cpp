@@ -37,6 +37,13 @@ void write_summary(const std::string& path, const RunResult& r) {
   j["overruns"] = r.overruns;
   j["faults_injected"] = r.faults_injected;
   j["init_time_s"] = number(r.init_time_s);
+  if (r.noise) {
+    j["noise"] = nlohmann::json::array();
+    for (Eigen::Index i = 0; i < r.noise->size(); ++i) j["noise"].push_back(number((*r.noise)(i)));
+  } else {
+    j["noise"] = nullptr;
+  }
+  j["noise_window_s"] = number(r.noise_window_s);
   j["clock"] = r.clock;
   j["robots_stopped"] = r.robots_stopped;
   j["eta_features"] = r.units.eta_features;
@@ -62,6 +69,22 @@ std::string describe(const RunResult& r) {
                      r.task, r.stop.text(), r.time_s, r.cycles, r.wall_time_s,
                      r.wall_time_s > 0 ? r.time_s / r.wall_time_s : 0.0, err, r.final_error_norm,
                      r.converge_time_s ? fmt::format("; reached tolerance at {:.3f} s", *r.converge_time_s) : "");
+}
+
+std::string noise_warning(const RunResult& r, const Vector& tolerance) {
+  if (!r.noise) return {};
+  std::string which;
+  for (Eigen::Index i = 0; i < r.noise->size() && i < tolerance.size(); ++i) {
+    if ((*r.noise)(i) <= tolerance(i)) continue;
+    const std::string unit = static_cast<std::size_t>(i) < r.units.eta_units.size()
+                                 ? r.units.eta_units[static_cast<std::size_t>(i)] : std::string();
+    which += fmt::format("{}η[{}] noise σ {} > tolerance {} {}", which.empty() ? "" : ", ", i,
+                         format_in_unit((*r.noise)(i), unit), format_in_unit(tolerance(i), unit), unit_text(unit));
+  }
+  if (which.empty()) return {};
+  return fmt::format("warning: {} (over the last {:.3g} s); convergence is judged on the window mean, "
+                     "a tolerance above the noise is more telling",
+                     which, r.noise_window_s);
 }
 
 }  // namespace softservo::host

@@ -40,7 +40,9 @@ struct RunResult {
   long deadline_misses = 0;
   long overruns = 0;                        // wall clock: cycles whose compute time exceeded the period
   int faults_injected = 0;                  // [[faults]] entries that fired
-  double init_time_s = 0.0;                 // time spent in the estimator's initialisation phase
+  double init_time_s = 0.0;                 // time spent in the estimator's initialisation phase (≤ time_s)
+  std::optional<Vector> noise;              // σ of each η coordinate over the last settle window (none: no full window)
+  double noise_window_s = 0.0;              // that window's length
   std::string clock = "virtual";
   bool robots_stopped = true;               // every robot confirmed stop()
   RealtimeApplied realtime;
@@ -51,5 +53,8 @@ struct RunResult {
 void write_summary(const std::string& path, const RunResult& r);
 // One line for the terminal.
 std::string describe(const RunResult& r);
+// A warning line when some coordinate's measured noise exceeds its
+// tolerance (convergence then rests on the window mean), else empty.
+std::string noise_warning(const RunResult& r, const Vector& tolerance);
 
 }  // namespace softservo::host

@@ -10,7 +10,7 @@ namespace softservo::host {
 
 enum class StopKind {
   None,         // still running
-  Converged,    // every |Δη_i| stayed within tolerance for `settle` s
+  Converged,    // Δη within tolerance for `settle` s, judged above the noise (convergence_judge.hpp)
   Timeout,      // `duration` of loop time passed
   Interrupted,  // SIGINT / SIGTERM (RunOptions::interrupt)
   Fault,        // a guard tripped or a component failed: robots stopped
@@ -28,6 +28,7 @@ enum class FaultCause {
   Jacobian,       // Â ill-conditioned beyond max_condition
   RobotRefused,   // a robot refused a command
   World,          // the simulated world could not advance
+  Exploration,    // the estimator still explored after task.max_explore_time
 };
 
 struct Stop {
