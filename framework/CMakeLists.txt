@@ -8,8 +8,10 @@ target_link_libraries(softservo_framework PUBLIC softservo::sdk
   PRIVATE softservo_conformance tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11 Boost::headers
   ${CMAKE_DL_LIBS} Threads::Threads opencv_imgcodecs opencv_imgproc opencv_videoio opencv_highgui)
 target_compile_options(softservo_framework PRIVATE -Wall -Wextra)
-target_compile_definitions(softservo_framework PRIVATE
-  SOFTSERVO_BUILD_PLUGIN_DIR="${SOFTSERVO_PLUGIN_OUTPUT_DIR}")
+# Only the registry needs the build tree's plugin directory; keeping this
+# absolute path off every other file lets ccache share them between checkouts.
+set_source_files_properties(src/plugin/registry.cpp PROPERTIES
+  COMPILE_DEFINITIONS "SOFTSERVO_BUILD_PLUGIN_DIR=\"${SOFTSERVO_PLUGIN_OUTPUT_DIR}\"")
 
 add_executable(softservo src/cli/main.cpp)
 target_link_libraries(softservo PRIVATE softservo_framework)

@@ -42,7 +42,8 @@ int plugins_command(const CommonOptions& common) {
   for (const auto& c : registry->components())
     std::cout << fmt::format("{:<11} {:<20} {:<8} {}\n", to_string(c.info.kind), c.info.name, c.info.version,
                              c.info.description);
-  return registry->failures().empty() ? kExitOk : kExitUsage;
+  // A skipped library is a warning (named above), not a failed listing.
+  return kExitOk;
 }
 
 int inspect_command(const CommonOptions& common, const std::string& name) {

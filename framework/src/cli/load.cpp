@@ -9,7 +9,7 @@ std::unique_ptr<Registry> load_registry(const CommonOptions& common, const std::
   auto registry = std::make_unique<Registry>();
   for (const auto& dir : plugin_search_path(common.plugin_paths, config_paths)) registry->add_directory(dir);
   if (warn)
-    for (const auto& f : registry->failures()) std::cerr << "warning: plugin not loaded: " << f.message() << "\n";
+    for (const auto& f : registry->failures()) std::cerr << "warning: skipped " << f.message() << "\n";
   return registry;
 }
 

@@ -4,8 +4,12 @@
 
 #include <elf.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstring>
-#include <fstream>
 #include <vector>
 
 namespace softservo::host {
@@ -14,38 +18,64 @@ namespace {
 
 std::string fixed(const char* s, std::size_t n) { return std::string(s, strnlen(s, n)); }
 
+// Reads exactly [off, off + len) of the file, or fails: a short read means a
+// truncated file, never a partial header.
+bool read_at(int fd, std::uint64_t size, std::uint64_t off, void* out, std::uint64_t len) {
+  if (off > size || len > size - off) return false;
+  auto* p = static_cast<char*>(out);
+  while (len > 0) {
+    const ssize_t got = ::pread(fd, p, len, static_cast<off_t>(off));
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) return false;
+    p += got;
+    off += static_cast<std::uint64_t>(got);
+    len -= static_cast<std::uint64_t>(got);
+  }
+  return true;
+}
+
+struct Fd {
+  int fd = -1;
+  ~Fd() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
 }  // namespace
 
+// Only the ELF header, the section table, the section names and the
+// descriptor itself are read (a few KiB whatever the file's size): a huge
+// or sparse file costs nothing, and a FIFO or device is refused before any
+// read (O_NONBLOCK: opening a FIFO does not wait for a writer).
 std::variant<PluginDescriptor, std::string> read_descriptor(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return "cannot open file";
-  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  auto fits = [&](std::uint64_t off, std::uint64_t len) { return off <= bytes.size() && len <= bytes.size() - off; };
-  if (!fits(0, sizeof(Elf64_Ehdr)) || std::memcmp(bytes.data(), ELFMAG, SELFMAG) != 0)
-    return "not a shared library (no ELF header)";
+  Fd f;
+  f.fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (f.fd < 0) return std::string("cannot open file: ") + std::strerror(errno);
+  struct stat st {};
+  if (::fstat(f.fd, &st) != 0) return std::string("cannot stat file: ") + std::strerror(errno);
+  if (!S_ISREG(st.st_mode)) return "not a regular file (a directory, FIFO, device or socket)";
+  const auto size = static_cast<std::uint64_t>(st.st_size);
   Elf64_Ehdr eh;
-  std::memcpy(&eh, bytes.data(), sizeof eh);
+  if (!read_at(f.fd, size, 0, &eh, sizeof eh) || std::memcmp(eh.e_ident, ELFMAG, SELFMAG) != 0)
+    return "not a shared library (no ELF header)";
   if (eh.e_ident[EI_CLASS] != ELFCLASS64 || eh.e_ident[EI_DATA] != ELFDATA2LSB)
     return "not a 64-bit little-endian ELF library";
-  if (eh.e_shentsize != sizeof(Elf64_Shdr) || eh.e_shstrndx >= eh.e_shnum ||
-      !fits(eh.e_shoff, std::uint64_t(eh.e_shnum) * sizeof(Elf64_Shdr)))
+  if (eh.e_shentsize != sizeof(Elf64_Shdr) || eh.e_shnum == 0 || eh.e_shstrndx >= eh.e_shnum)
     return "truncated or malformed ELF section table";
-  auto section = [&](unsigned i) {
-    Elf64_Shdr sh;
-    std::memcpy(&sh, bytes.data() + eh.e_shoff + std::uint64_t(i) * sizeof sh, sizeof sh);
-    return sh;
-  };
-  const Elf64_Shdr names = section(eh.e_shstrndx);
-  if (!fits(names.sh_offset, names.sh_size)) return "truncated ELF section names";
-  for (unsigned i = 0; i < eh.e_shnum; ++i) {
-    const Elf64_Shdr sh = section(i);
-    if (sh.sh_name >= names.sh_size) continue;
-    const char* name = bytes.data() + names.sh_offset + sh.sh_name;
-    if (fixed(name, names.sh_size - sh.sh_name) != SOFTSERVO_DESCRIPTOR_SECTION) continue;
-    if (sh.sh_size < sizeof(PluginDescriptor) || !fits(sh.sh_offset, sizeof(PluginDescriptor)))
-      return "descriptor section is too small (built with an incompatible SDK?)";
+  std::vector<Elf64_Shdr> sections(eh.e_shnum);
+  if (!read_at(f.fd, size, eh.e_shoff, sections.data(), std::uint64_t(eh.e_shnum) * sizeof(Elf64_Shdr)))
+    return "truncated or malformed ELF section table";
+  const Elf64_Shdr& names_hdr = sections[eh.e_shstrndx];
+  constexpr std::uint64_t kMaxNames = 1u << 20;  // section names of a real library are a few hundred bytes
+  if (names_hdr.sh_size > kMaxNames) return "malformed ELF section names (too large)";
+  std::vector<char> names(names_hdr.sh_size);
+  if (!read_at(f.fd, size, names_hdr.sh_offset, names.data(), names.size())) return "truncated ELF section names";
+  for (const Elf64_Shdr& sh : sections) {
+    if (sh.sh_name >= names.size()) continue;
+    if (fixed(names.data() + sh.sh_name, names.size() - sh.sh_name) != SOFTSERVO_DESCRIPTOR_SECTION) continue;
     PluginDescriptor d;
-    std::memcpy(&d, bytes.data() + sh.sh_offset, sizeof d);
+    if (sh.sh_size < sizeof(PluginDescriptor) || !read_at(f.fd, size, sh.sh_offset, &d, sizeof d))
+      return "descriptor section is too small (built with an incompatible SDK?)";
     if (std::memcmp(d.magic, kDescriptorMagic, sizeof d.magic) != 0)
       return "descriptor has the wrong magic (not a softservo plugin, or a corrupt one)";
     return d;

@@ -1,6 +1,7 @@
 #include "plugin/registry.hpp"
 
 #include "plugin/elf_descriptor.hpp"
+#include "plugin/load_probe.hpp"
 #include "softservo/error.hpp"
 #include "softservo/plugin.hpp"
 #include "util/suggest.hpp"
@@ -73,6 +74,8 @@ void Registry::add_directory(const std::string& dir) {
     failures_.push_back({dir, "plugin directory does not exist"});
     return;
   }
+  // Every *.so entry is looked at, so that one that is not a regular file (a
+  // directory, a FIFO, a link to a device) is named among the skipped.
   std::vector<std::string> files;
   for (const auto& entry : fs::directory_iterator(dir, ec))
     if (entry.path().extension() == ".so") files.push_back(entry.path().string());
@@ -80,15 +83,16 @@ void Registry::add_directory(const std::string& dir) {
   for (const auto& f : files) add_library(f);
 }
 
+std::optional<LoadFailure> Registry::failed(const std::string& path, std::string reason) {
+  failures_.push_back({path, std::move(reason)});
+  return failures_.back();
+}
+
 std::optional<LoadFailure> Registry::add_library(const std::string& path_in) {
   std::error_code ec;
   const std::string path = fs::weakly_canonical(path_in, ec).string();
   if (std::find(loaded_paths_.begin(), loaded_paths_.end(), path) != loaded_paths_.end()) return std::nullopt;
-  auto fail = [&](std::string reason) {
-    LoadFailure f{path_in, std::move(reason)};
-    failures_.push_back(f);
-    return std::optional<LoadFailure>(f);
-  };
+  auto fail = [&](std::string reason) { return failed(path_in, std::move(reason)); };
   if (!fs::exists(path_in, ec)) return fail("no such file");
 
   // Rule 1: the descriptor is read from the file and checked before loading.
@@ -97,13 +101,34 @@ std::optional<LoadFailure> Registry::add_library(const std::string& path_in) {
   const PluginDescriptor d = std::get<PluginDescriptor>(desc);
   if (auto why = check_descriptor(d); !why.empty()) return fail(why);
 
-  // Rule 2: nothing the library does may take the host down.
+  // Rule 2: nothing the library does may take the host down. It is loaded
+  // here only after a child process loaded it and lived (plugin/load_probe.hpp).
+  // The child also reads every description the host would print, so a
+  // corrupt list crashes there, not here.
+  const ProbeVerdict verdict = probe_library(path, [&] {
+    Registry scratch;
+    scratch.load_checked(path_in, path, d);
+    std::size_t touched = 0;
+    for (const auto& c : scratch.components()) {
+      touched += c.info.name.size() + c.info.version.size() + c.info.description.size() + c.info.traits.size();
+      for (const auto& p : c.info.params) touched += p.name().size() + p.doc().size() + p.describe_range().size();
+    }
+    asm volatile("" : : "g"(touched) : "memory");  // keeps the reads
+  });
+  if (!verdict.safe) return fail(verdict.reason);
+  return load_checked(path_in, path, d);
+}
+
+// The library's descriptor has been checked: load it and register its components.
+std::optional<LoadFailure> Registry::load_checked(const std::string& path_in, const std::string& path,
+                                                  const PluginDescriptor& d) {
+  auto fail = [&](std::string reason) { return failed(path_in, std::move(reason)); };
   auto lib = std::make_shared<LoadedLibrary>();
   boost::dll::fs::error_code lec;
   lib->lib.load(path, lec, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
   if (lec || !lib->lib.is_loaded()) {
     const char* detail = dlerror();
-    return fail(std::string("cannot load: ") + (detail ? detail : lec.message()));
+    return fail("cannot load: " + printable_line(detail ? detail : lec.message()));
   }
   if (!lib->lib.has("softservo_plugin_components"))
     return fail("descriptor present but no softservo_plugin_components() (built without SOFTSERVO_PLUGIN?)");

@@ -79,6 +79,10 @@ class Registry {
   }
 
  private:
+  std::optional<LoadFailure> failed(const std::string& path, std::string reason);
+  std::optional<LoadFailure> load_checked(const std::string& path_in, const std::string& path,
+                                          const PluginDescriptor& d);
+
   std::vector<RegisteredComponent> components_;
   std::vector<LoadFailure> failures_;
   std::vector<std::string> loaded_paths_;

@@ -1,0 +1,42 @@
+// Proves a plugin library safe to load before the host loads it, as
+// GStreamer's plugin scanner does: the library is first loaded in a child
+// process. A library whose loading crashes (SIGSEGV, SIGTRAP, an ld.so
+// assertion), aborts or hangs is then reported by name and reason — "crashed
+// while loading (SIGSEGV)" — and never takes the host down; `softservo
+// plugins`, `validate` and `run` go on with the others.
+//
+// Verdicts are cached by the library's path, size and mtime, so a command
+// pays the fork only for a library not seen since it last changed. (A
+// library whose own dependencies are later replaced keeps its verdict until
+// it is rebuilt or touched.)
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+
+namespace softservo::host {
+
+struct ProbeVerdict {
+  bool safe = false;   // loading returned (successfully or with a clean failure)
+  std::string reason;  // when not safe: one printable line
+};
+
+// Runs `load` in a child process and waits for it at most `timeout_s`.
+// The child's stderr is kept for the reason (its first line).
+ProbeVerdict probe_in_child(const std::function<void()>& load, double timeout_s);
+
+// The verdict for `path`: from the cache when the file is unchanged, else
+// probed (probe_in_child) and stored. SOFTSERVO_PLUGIN_PROBE=off skips the
+// child (for a debugger on a plugin's static constructors).
+ProbeVerdict probe_library(const std::string& path, const std::function<void()>& load);
+
+// The first non-empty line of `text`, printable ASCII only (a corrupt
+// library's dlerror may carry raw bytes), at most 200 characters.
+std::string printable_line(const std::string& text);
+
+// The cache file: $XDG_CACHE_HOME/softservo/plugin-probe.tsv, else under
+// $HOME/.cache; empty when neither is set (then nothing is cached).
+std::string probe_cache_path();
+
+}  // namespace softservo::host
