@@ -149,6 +149,16 @@ TEST_CASE("an allocation inside eval fails on no-alloc only") {
   expect_fails_only("allocating_feature_plugin", probe, {"broken_allocating no-alloc"}, {"allocations ("});
 }
 
+TEST_CASE("a camera whose heap grows with every grab fails on heap-steady only") {
+  const Outcome probe = conformance("leaky_camera_plugin");
+  if (probe.output.find("SKIP  broken_leaky  heap-steady") != std::string::npos) {
+    MESSAGE("heap-steady cannot count allocations in this build (sanitizer): nothing to catch");
+    CHECK(probe.exit_code == 0);
+    return;
+  }
+  expect_fails_only("leaky_camera_plugin", probe, {"broken_leaky heap-steady"}, {"the heap grows"});
+}
+
 TEST_CASE("an estimator poisoned for good by one NaN fails on recovers only") {
   expect_fails_only("poisoned_estimator_plugin", {"broken_poisoned recovers"}, {"never converged again"});
 }

@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include <malloc.h>
+
 #include <atomic>
 #include <cerrno>
 
@@ -16,6 +18,7 @@ std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
 std::atomic<long> g_frees{0};
 std::atomic<std::size_t> g_bytes{0};
+std::atomic<long long> g_net_bytes{0};  // usable bytes taken minus usable bytes returned
 }  // namespace
 
 #ifndef SOFTSERVO_NO_MALLOC_INTERPOSE
@@ -27,17 +30,22 @@ extern "C" __attribute__((noinline)) void softservo_allocation_seen() { asm vola
 
 namespace softservo::conformance {
 namespace {
-inline void note_allocation(std::size_t n) {
+// `p` is what the allocation returned (null when it failed).
+inline void* note_allocation(std::size_t n, void* p) {
   if (g_counting.load(std::memory_order_relaxed)) {
     softservo_allocation_seen();
     g_allocations.fetch_add(1, std::memory_order_relaxed);
     g_bytes.fetch_add(n, std::memory_order_relaxed);
+    if (p) g_net_bytes.fetch_add(static_cast<long long>(malloc_usable_size(p)), std::memory_order_relaxed);
   }
+  return p;
 }
+// Before the block is returned (its size is still readable).
 inline void note_free(void* p) {
   if (p && g_counting.load(std::memory_order_relaxed)) {
     softservo_allocation_seen();
     g_frees.fetch_add(1, std::memory_order_relaxed);
+    g_net_bytes.fetch_sub(static_cast<long long>(malloc_usable_size(p)), std::memory_order_relaxed);
   }
 }
 }  // namespace
@@ -47,12 +55,13 @@ void start_counting_allocations() {
   g_allocations.store(0);
   g_frees.store(0);
   g_bytes.store(0);
+  g_net_bytes.store(0);
   g_counting.store(true);
 }
 
 AllocationCount stop_counting_allocations() {
   g_counting.store(false);
-  return AllocationCount{g_allocations.load(), g_frees.load(), g_bytes.load()};
+  return AllocationCount{g_allocations.load(), g_frees.load(), g_bytes.load(), g_net_bytes.load()};
 }
 
 bool allocation_counter_works() {
@@ -94,41 +103,28 @@ void __libc_free(void*);
 void* __libc_memalign(std::size_t, std::size_t);
 void* __libc_valloc(std::size_t);
 
-void* malloc(std::size_t n) {
-  note_allocation(n);
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  note_allocation(n * size);
-  return __libc_calloc(n, size);
-}
+void* malloc(std::size_t n) { return note_allocation(n, __libc_malloc(n)); }
+void* calloc(std::size_t n, std::size_t size) { return note_allocation(n * size, __libc_calloc(n, size)); }
 void* realloc(void* p, std::size_t n) {
-  note_allocation(n);
-  return __libc_realloc(p, n);
+  note_free(p);  // counted as the old block returned and a new one taken
+  return note_allocation(n, __libc_realloc(p, n));
 }
 void free(void* p) {
   note_free(p);
   __libc_free(p);
 }
 int posix_memalign(void** out, std::size_t alignment, std::size_t n) {
-  note_allocation(n);
-  if (alignment % sizeof(void*) != 0 || (alignment & (alignment - 1)) != 0) return EINVAL;
-  void* p = __libc_memalign(alignment, n);
+  if (alignment % sizeof(void*) != 0 || (alignment & (alignment - 1)) != 0) {
+    note_allocation(n, nullptr);
+    return EINVAL;
+  }
+  void* p = note_allocation(n, __libc_memalign(alignment, n));
   if (!p) return ENOMEM;
   *out = p;
   return 0;
 }
-void* aligned_alloc(std::size_t alignment, std::size_t n) {
-  note_allocation(n);
-  return __libc_memalign(alignment, n);
-}
-void* memalign(std::size_t alignment, std::size_t n) {
-  note_allocation(n);
-  return __libc_memalign(alignment, n);
-}
-void* valloc(std::size_t n) {
-  note_allocation(n);
-  return __libc_valloc(n);
-}
+void* aligned_alloc(std::size_t alignment, std::size_t n) { return note_allocation(n, __libc_memalign(alignment, n)); }
+void* memalign(std::size_t alignment, std::size_t n) { return note_allocation(n, __libc_memalign(alignment, n)); }
+void* valloc(std::size_t n) { return note_allocation(n, __libc_valloc(n)); }
 }
 #endif

@@ -64,15 +64,15 @@ void check_frames(const ComponentInfo& info, const Shape&, const Options& opt, R
             "at least 2 frames; time strictly increasing with the index");
 }
 
-void check_no_alloc(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
-  if (!allocation_counter_ready(r, "no-alloc")) return;
+void check_heap_steady(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
+  if (!allocation_counter_ready(r, "heap-steady")) return;
   std::string error;
   auto cam = make_as<Camera>(info, make_context(info, configured_params(info, 0, opt), 0, 0, opt.seed), error);
-  if (!cam) return r.skip("no-alloc", "skipped: source absent (" + error + ")");
+  if (!cam) return r.skip("heap-steady", "skipped: source absent (" + error + ")");
   try {
     cam->start();
   } catch (const std::exception& e) {
-    return r.skip("no-alloc", std::string("skipped: device or source absent (") + e.what() + ")");
+    return r.skip("heap-steady", std::string("skipped: device or source absent (") + e.what() + ")");
   }
   // The rule holds once the frame size is stable: two grabs first.
   Frame f;
@@ -80,14 +80,18 @@ void check_no_alloc(const ComponentInfo& info, const Shape&, const Options& opt,
   for (int k = 0; k < 2; ++k) cam->grab(k * 0.05, f);
   cam->log_values(log_buffer);
   int grabs = 0;
-  const AllocationCount n = count_allocations([&] {
-    for (int k = 2; k < 30; ++k, ++grabs) {
-      if (!cam->grab(k * 0.05, f)) break;
-      cam->log_values(log_buffer);
-    }
-  });
-  report_allocations(r, "no-alloc", fmt::format("{} grab and log_values calls after the first two", grabs),
-                     n.allocations, n.frees, n.bytes);
+  auto round = [&](int from, int to) {
+    return count_allocations([&] {
+      for (int k = from; k < to; ++k, ++grabs) {
+        if (!cam->grab(k * 0.05, f)) break;
+        cam->log_values(log_buffer);
+      }
+    });
+  };
+  const AllocationCount first = round(2, 16);
+  const AllocationCount second = round(16, 30);
+  report_acquisition_heap(r, "heap-steady", fmt::format("{} grab and log_values calls after the first two", grabs),
+                          first, second);
 }
 
 }  // namespace
@@ -95,8 +99,10 @@ void check_no_alloc(const ComponentInfo& info, const Shape&, const Options& opt,
 std::vector<Check> camera_checks() {
   return {
       {"frames", "frames are 8-bit grey or BGR images of the declared size", check_frames},
-      {"no-alloc", "grab and log_values make no heap call (malloc level) once the frame size is stable",
-       check_no_alloc},
+      {"heap-steady",
+       "grab and log_values return every heap byte they take once the frame size is stable ([acquire]: malloc "
+       "level, no net growth)",
+       check_heap_steady},
   };
 }
 

@@ -350,6 +350,22 @@ void report_allocations(Reporter& r, const std::string& check, const std::string
             "one warm-up call)");
 }
 
+void report_acquisition_heap(Reporter& r, const std::string& check, const std::string& calls,
+                             const AllocationCount& first, const AllocationCount& second) {
+  // Growth in both halves is a leak; growth in one only is a one-off (a
+  // worker thread of the library starting, a pool reaching its size).
+  const bool ok = first.net_bytes <= 0 || second.net_bytes <= 0;
+  const long allocations = first.allocations + second.allocations, frees = first.frees + second.frees;
+  r.verdict(ok, check,
+            allocations == 0 && frees == 0
+                ? fmt::format("no heap call in {}", calls)
+                : fmt::format("{} allocations and {} frees in {}; net heap growth {} B, then {} B{}", allocations,
+                              frees, calls, first.net_bytes, second.net_bytes,
+                              ok ? "" : ": the heap grows with the calls"),
+            "[acquire] calls return every heap byte they take: no net growth at the C allocator in at least one "
+            "of two rounds of calls after warm-up; transient allocations inside the wrapped library are allowed");
+}
+
 std::string num(double x) {
   if (std::isnan(x)) return "nan";
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";

@@ -2,6 +2,7 @@
 // component from its declared defaults, and small numeric utilities.
 #pragma once
 
+#include "softservo/conformance/allocation_counter.hpp"
 #include "softservo/conformance/conformance.hpp"
 #include "softservo/plugin.hpp"
 
@@ -156,6 +157,12 @@ std::vector<Check> lifecycle_checks();
 // cannot count (sanitized build), else PASS on zero heap calls.
 void report_allocations(Reporter& r, const std::string& check, const std::string& calls,
                         long allocations, long frees, std::size_t bytes);
+// The acquisition rule of Camera::grab and Tracker::track ([acquire],
+// softservo/component.hpp): transient heap calls inside the wrapped library
+// are allowed, a net growth of the heap is not. `first` and `second` count
+// two equal rounds of calls.
+void report_acquisition_heap(Reporter& r, const std::string& check, const std::string& calls,
+                             const AllocationCount& first, const AllocationCount& second);
 // False (and a SKIP for `check`) when the counter cannot see allocations here.
 bool allocation_counter_ready(Reporter& r, const std::string& check);
 

@@ -163,11 +163,11 @@ void check_leaves_image(const ComponentInfo& info, const Shape&, const Options& 
               expected);
 }
 
-void check_no_alloc(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
-  if (!allocation_counter_ready(r, "no-alloc")) return;
+void check_heap_steady(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
+  if (!allocation_counter_ready(r, "heap-steady")) return;
   std::string error;
   auto tracker = make_as<Tracker>(info, make_context(info, tracker_params(info, opt), 0, 0, opt.seed), error);
-  if (!tracker) return r.fail("no-alloc", "does not construct any more: " + error, "constructs");
+  if (!tracker) return r.fail("heap-steady", "does not construct any more: " + error, "constructs");
   const bool images = !has_trait(info, "reads-x");
   const TexturedScene scene(kW, kH, kDots);
   const auto motions = translation();
@@ -188,8 +188,7 @@ void check_no_alloc(const ComponentInfo& info, const Shape&, const Options& opt,
   }
   if (images) tracker->init(&frame, TrackContext{0.0, x}, s);
   Vector log_buffer(static_cast<Eigen::Index>(tracker->log_columns().size()));
-  long allocations = 0, frees = 0;
-  std::size_t bytes = 0;
+  AllocationCount half[2];  // the first and the second half of the calls
   int calls = 0;
   for (std::size_t k = 1; k < motions.size(); ++k) {
     scene.render(motions[k].t, motions[k].angle, frame.image);  // not counted: the camera's work
@@ -205,13 +204,15 @@ void check_no_alloc(const ComponentInfo& info, const Shape&, const Options& opt,
       tracker->track(images ? &frame : nullptr, ctx, s);
       tracker->log_values(log_buffer);
     });
-    allocations += n.allocations;
-    frees += n.frees;
-    bytes += n.bytes;
+    AllocationCount& h = half[2 * k >= motions.size() ? 1 : 0];
+    h.allocations += n.allocations;
+    h.frees += n.frees;
+    h.bytes += n.bytes;
+    h.net_bytes += n.net_bytes;
     ++calls;
   }
-  report_allocations(r, "no-alloc", fmt::format("{} track and log_values calls (a translating scene)", calls),
-                     allocations, frees, bytes);
+  report_acquisition_heap(r, "heap-steady", fmt::format("{} track and log_values calls (a translating scene)", calls),
+                          half[0], half[1]);
 }
 
 }  // namespace
@@ -222,7 +223,9 @@ std::vector<Check> tracker_checks() {
       {"rotation", "points follow a rotating textured scene within 1 px (RMS 0.5 px)", check_rotation},
       {"leaves-image", "a point that leaves the image is reported invalid, never clamped or guessed",
        check_leaves_image},
-      {"no-alloc", "track and log_values make no heap call (malloc level) once running", check_no_alloc},
+      {"heap-steady",
+       "track and log_values return every heap byte they take once running ([acquire]: malloc level, no net growth)",
+       check_heap_steady},
   };
 }
 

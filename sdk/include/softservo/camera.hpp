@@ -24,10 +24,11 @@ class Camera : public Component {
   // reason (e.g. "no camera at /dev/video0").
   virtual void start() = 0;
 
-  // [loop] Makes `out` the newest frame at loop time t (seconds). A camera
+  // [acquire] Makes `out` the newest frame at loop time t (seconds). A camera
   // slower than the loop keeps returning its last frame (same index). Returns
   // false when the source has ended or failed; the host then stops the run.
-  // May reuse out.image's buffer; must not allocate once the size is stable.
+  // Reuses out.image's buffer once the size is stable; a decoder may
+  // allocate transiently, but the heap must not grow (component.hpp).
   virtual bool grab(double t, Frame& out) = 0;
 
   // Frame size, valid after start().

@@ -10,6 +10,13 @@
 //   loop calls          — marked "[loop]" in each header: must not throw, must
 //                         not allocate on the heap, must not block beyond the
 //                         documented bound.
+//   acquisition calls   — marked "[acquire]" (Camera::grab, Tracker::track):
+//                         the host runs them on its acquisition thread in
+//                         wall-clock runs, so the control thread never waits
+//                         on them. Must not throw or block beyond the bound;
+//                         may allocate transiently inside the library they
+//                         wrap (OpenCV's pyramids, a video decoder), but must
+//                         return every byte within the call: no net growth.
 //   destruct            — must release everything; never throws.
 #pragma once
 

@@ -22,9 +22,11 @@ class Tracker : public Component {
   // allocate and throw Error (e.g. "found 3 markers, expected 5").
   virtual void init(const Frame* first, const TrackContext& ctx, PointSet& s) = 0;
 
-  // [loop] Updates s (size fixed by init) from the newest frame (nullptr
+  // [acquire] Updates s (size fixed by init) from the newest frame (nullptr
   // without a camera). A point that cannot be followed reliably, or that is
   // outside the image, must be marked invalid — never clamped or guessed.
+  // May allocate transiently inside a vision library; the heap must not
+  // grow (component.hpp).
   virtual void track(const Frame* frame, const TrackContext& ctx, PointSet& s) = 0;
 
   // k. Before init(): the number the configuration implies, or -1 when only
