@@ -138,7 +138,7 @@ std::string plot_error_trajectories(const std::vector<RunData>& runs, const std:
     // The legend in columns under the plot, away from the curves and the target.
     script = png_header(800, 700 + 20 * static_cast<int>((all.size() + 2) / 3), png);
     script += "set title 'Image-plane error trajectory (start: black dot, target: red circle at the origin)'\n" + axes +
-              "set key outside bottom center horizontal maxcols 3 noenhanced\n";
+              "set key outside bottom center horizontal maxcols 3 height 1.5 noenhanced\n";
     script += trajectory_plot(all, out_dir, true, false);
   } else {
     // One small panel per task: a legend of many runs would be illegible.
@@ -211,7 +211,7 @@ std::string plot_normalised_errors(const RunData& r, const std::string& out_dir)
   script += fmt::format("set title '{}: every error coordinate over its initial magnitude' noenhanced\n",
                         gnuplot_quote(r.name));
   script += "set xlabel 'time (s)'\nset ylabel 'Δη_i(t) / |Δη_i(0)|'\nset xzeroaxis lt -1\nset autoscale xfix\n";
-  script += "set key outside bottom center horizontal maxcols 2\n";
+  script += "set key outside bottom center horizontal maxcols 2 height 1.5\n";  // clear of the x label
   script += handover_marker(r);
   std::string plots;
   for (int i = 0; i < m; ++i) {
