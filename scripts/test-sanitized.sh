@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds what handles untrusted input and memory — the SDK, the host, every
-# plugin, and the unit, method, sim, vision, fault, fuzz and conformance tests
-# — with AddressSanitizer + UndefinedBehaviorSanitizer (SOFTSERVO_SANITIZE=ON)
+# plugin, and the unit, fault, fuzz and conformance tests (conformance runs
+# every plugin library through its checks) — with AddressSanitizer +
+# UndefinedBehaviorSanitizer (SOFTSERVO_SANITIZE=ON)
 # in its own build directory, and runs those tests once. Any sanitizer report
 # fails the run (UBSan does not recover; ASan aborts on the first error).
 #
@@ -9,6 +10,9 @@
 #   * the long runs of whole tasks — the paper's experiments and the whole-task
 #     sim/vision runs (label `long`) — are neither built nor run
 #     (SOFTSERVO_BUILD_LONG_TESTS=OFF); the normal build runs them;
+#   * neither are the method, simulator, vision and real-time suites, nor the
+#     packaging tests (install, scaffold): they prove behaviour, not memory
+#     (tests/CMakeLists.txt);
 #   * no benchmarks (SOFTSERVO_BUILD_BENCH=OFF);
 #   * -O1 -g1: ASan's recommended optimisation, and line tables only (stack
 #     traces keep function, file and line) — far less to compile and link
@@ -26,9 +30,9 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DSOFTSERVO_SANITIZE=ON -DSOFTSERVO_BUILD_BENCH=OFF -DSOFTSERVO_BUILD_LONG_TESTS=OFF >/dev/null
 cmake --build "$build" -j "$jobs"
 
-# The host dlopen()s plugins; keep their symbols for readable reports, and
-# make every finding fatal.
-export ASAN_OPTIONS="${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:fast_unwind_on_malloc=0}"
+# Every finding is fatal. Stacks are unwound by frame pointer (the build keeps
+# them: -fno-omit-frame-pointer), the fast default.
+export ASAN_OPTIONS="${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 # Leaks inside system GUI libraries (the --pick window test) are theirs.
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan.supp:print_suppressions=0}"

@@ -38,7 +38,16 @@ function(softservo_add_test name)
   endif()
 endfunction()
 
-set(areas plugins unit architecture methods sim vision integration realtime faults conformance lint)
+# A sanitized build (scripts/test-sanitized.sh) proves what handles untrusted
+# input and memory: the unit, fault, fuzz and conformance tests — the last
+# run every plugin library through its checks under the sanitizer. The
+# method, simulator, vision and real-time suites prove behaviour, which the
+# normal build does; they are neither built nor run there.
+if(SOFTSERVO_SANITIZE)
+  set(areas plugins unit architecture faults fuzz conformance)
+else()
+  set(areas plugins unit architecture methods sim vision integration realtime faults fuzz conformance lint)
+endif()
 if(SOFTSERVO_BUILD_LONG_TESTS)
   list(APPEND areas experiments sweep)  # every test there runs whole tasks
 endif()

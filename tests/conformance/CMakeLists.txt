@@ -25,7 +25,9 @@ if(NOT SOFTSERVO_SANITIZE)
 endif()
 
 # Install into a temporary prefix, then build against it as an outsider.
-# Needs everything built (cmake --install installs every target).
+# Needs everything built (cmake --install installs every target). Packaging,
+# not memory: the normal build proves it (the sanitized run skips it).
+if(NOT SOFTSERVO_SANITIZE)
 add_test(NAME sdk_install_test
   COMMAND ${CMAKE_COMMAND} -E env CMAKE=${CMAKE_COMMAND} CMAKE_GENERATOR=${CMAKE_GENERATOR}
           sh ${CMAKE_CURRENT_SOURCE_DIR}/sdk_install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
@@ -34,3 +36,4 @@ add_test(NAME scaffold_kinds_test
   COMMAND ${CMAKE_COMMAND} -E env CMAKE=${CMAKE_COMMAND} CMAKE_GENERATOR=${CMAKE_GENERATOR}
           sh ${CMAKE_CURRENT_SOURCE_DIR}/scaffold_kinds_test.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(scaffold_kinds_test PROPERTIES LABELS "conformance;install" TIMEOUT 300)
+endif()
