@@ -2,6 +2,7 @@
 # library that anchors the interfaces' vtables and holds the parameter checks.
 add_library(softservo_sdk SHARED
   src/interfaces.cpp
+  src/interrupt.cpp
   src/params.cpp
   src/linalg.cpp
   src/robust_solver.cpp

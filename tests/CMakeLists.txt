@@ -38,7 +38,7 @@ function(softservo_add_test name)
   endif()
 endfunction()
 
-set(areas plugins unit architecture methods sim vision integration realtime faults conformance lint)
+set(areas plugins unit architecture methods sim vision integration realtime faults fuzz conformance lint)
 if(SOFTSERVO_BUILD_LONG_TESTS)
   list(APPEND areas experiments sweep)  # every test there runs whole tasks
 endif()

@@ -1,19 +1,16 @@
 #include "controllers/velocity_limit.hpp"
 
-#include <algorithm>
-#include <cmath>
+#include <softservo/linalg.hpp>
+
+#include <limits>
 
 namespace softservo::controllers {
 
-double VelocityLimit::apply(VectorRef u) const {
-  double kappa = 1.0;
-  for (Eigen::Index i = 0; i < u.size() && i < limits_.size(); ++i) {
-    const double lim = limits_(i);
-    const double mag = std::fabs(u(i));
-    if (lim > 0.0 && mag > lim) kappa = std::min(kappa, lim / mag);
-  }
-  if (kappa < 1.0) u *= kappa;
-  return kappa;
+VelocityLimit::VelocityLimit(Vector limits) : limits_(std::move(limits)), effective_(limits_) {
+  for (Eigen::Index i = 0; i < effective_.size(); ++i)
+    if (!(effective_(i) > 0.0)) effective_(i) = std::numeric_limits<double>::infinity();
 }
+
+double VelocityLimit::apply(VectorRef u) const { return scale_into_limits(u, effective_); }
 
 }  // namespace softservo::controllers

@@ -13,7 +13,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <softservo/interrupt.hpp>
+
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -71,6 +74,30 @@ struct TcpVelocitySettings {
     return spec;
   }
 };
+
+// Every value passed to the spawned server keeps all its digits
+// (std::to_string's six decimals turned a limit of 1e-7 into 0).
+std::string exact(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// The host asked to stop (Ctrl-C) while start() waits: give up at once.
+void throw_if_stop_requested(const char* during) {
+  if (stop_requested()) throw Interrupted(std::string("tcp_velocity: interrupted while ") + during);
+}
+
+// Sleeps `seconds` in slices of at most 20 ms, giving up when the host asks to stop.
+void interruptible_sleep(double seconds, const char* during) {
+  const auto start = std::chrono::steady_clock::now();
+  for (;;) {
+    throw_if_stop_requested(during);
+    const double left = seconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (left <= 0) return;
+    std::this_thread::sleep_for(std::chrono::duration<double>(std::min(left, 0.02)));
+  }
+}
 
 }  // namespace
 
@@ -135,13 +162,13 @@ void TcpVelocityRobot::spawn_server() {
     if (path.empty()) path = "softservo-robot-server";  // PATH
   }
   std::vector<std::string> args{path, "--host", "127.0.0.1", "--port", "0", "--dof", std::to_string(dof_),
-                                "--period", std::to_string(period_), "--once", "--timeout",
-                                std::to_string(std::max(1.0, 50 * period_))};
+                                "--period", exact(period_), "--once", "--timeout",
+                                exact(std::max(1.0, 50 * period_)), "--handshake-timeout", exact(connect_timeout_)};
   const char* names[] = {"--max-velocity", "--max-acceleration", "--limit"};
   for (std::size_t i = 0; i < server_args_.size(); ++i)
     if (server_args_[i] > 0) {
       args.push_back(names[i]);
-      args.push_back(std::to_string(server_args_[i]));
+      args.push_back(exact(server_args_[i]));
     }
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -164,6 +191,10 @@ void TcpVelocityRobot::spawn_server() {
   std::string line;
   const auto deadline = Clock::now() + std::chrono::duration<double>(connect_timeout_);
   while (line.find('\n') == std::string::npos && Clock::now() < deadline) {
+    if (stop_requested()) {
+      ::close(out[0]);
+      throw_if_stop_requested("starting the robot server");
+    }
     pollfd p{out[0], POLLIN, 0};
     if (::poll(&p, 1, 50) <= 0) continue;
     char buf[256];
@@ -190,8 +221,19 @@ bool TcpVelocityRobot::connect_once(std::string& why) {
   inet_pton(AF_INET, host_.c_str(), &addr.sin_addr);
   int rc = ::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
   if (rc != 0 && errno == EINPROGRESS) {
-    pollfd p{fd, POLLOUT, 0};
-    rc = ::poll(&p, 1, static_cast<int>(connect_timeout_ * 1000));
+    // Waited in 20 ms slices: connect_timeout may be a minute, Ctrl-C must
+    // be obeyed at once.
+    const auto deadline = Clock::now() + std::chrono::duration<double>(connect_timeout_);
+    rc = 0;
+    while (rc == 0 && Clock::now() < deadline) {
+      if (stop_requested()) {
+        ::close(fd);
+        throw_if_stop_requested("connecting");
+      }
+      pollfd p{fd, POLLOUT, 0};
+      rc = ::poll(&p, 1, 20);
+      if (rc < 0 && errno == EINTR) rc = 0;
+    }
     if (rc == 0) {
       ::close(fd);
       why = "connect timed out";
@@ -217,8 +259,9 @@ bool TcpVelocityRobot::connect_once(std::string& why) {
 void TcpVelocityRobot::connect_with_retries() {
   std::string why;
   for (int attempt = 1; attempt <= connect_attempts_; ++attempt) {
+    throw_if_stop_requested("connecting");
     if (connect_once(why)) return;
-    if (attempt < connect_attempts_) std::this_thread::sleep_for(std::chrono::duration<double>(retry_interval_));
+    if (attempt < connect_attempts_) interruptible_sleep(retry_interval_, "waiting to retry the connection");
   }
   throw Error("tcp_velocity: cannot connect to " + host_ + ":" + std::to_string(port_) + " after " +
               std::to_string(connect_attempts_) + " attempt(s): " + why);
@@ -229,21 +272,29 @@ void TcpVelocityRobot::handshake() {
   if (!send(rp::MsgType::Hello, hello, 3)) throw Error(std::string("tcp_velocity: HELLO not sent: ") + std::strerror(errno));
   const auto deadline = Clock::now() + std::chrono::duration<double>(connect_timeout_);
   while (Clock::now() < deadline) {
+    throw_if_stop_requested("waiting for the handshake");
     pollfd p{fd_, POLLIN, 0};
     ::poll(&p, 1, 20);
     const ssize_t k = rp::receive_available(fd_, decoder_);
     if (k == 0 || k == -1) throw Error("tcp_velocity: the server closed the connection during the handshake");
-    if (decoder_.next(msg_) != rp::Decoder::Result::Message) continue;
-    if (msg_.type() == rp::MsgType::Error)
-      throw Error("tcp_velocity: the server refused the handshake (error " + std::to_string(static_cast<int>(msg_.v[0])) +
-                  (static_cast<int>(msg_.v[0]) == rp::kBadDof ? ": dof mismatch" : "") + ")");
-    if (msg_.type() != rp::MsgType::Welcome || msg_.h.count < 3 + dof_)
-      throw Error("tcp_velocity: expected WELCOME from the server");
-    if (static_cast<int>(msg_.v[0]) != dof_)
+    const rp::Decoder::Result r = decoder_.next(msg_);
+    if (r == rp::Decoder::Result::Bad || r == rp::Decoder::Result::TooLong)
+      throw Error("tcp_velocity: bad framing from the server during the handshake");
+    if (r != rp::Decoder::Result::Message) continue;
+    if (msg_.type() == rp::MsgType::Error) {
+      const double code = msg_.h.count >= 1 ? msg_.v[0] : -1.0;
+      const bool known = rp::is_integer_in(code, 0, 1e6);
+      throw Error("tcp_velocity: the server refused the handshake (error " +
+                  (known ? std::to_string(static_cast<int>(code)) : std::string("?")) +
+                  (known && static_cast<int>(code) == rp::kBadDof ? ": dof mismatch" : "") + ")");
+    }
+    if (msg_.type() == rp::MsgType::Welcome && msg_.h.count >= 1 && rp::is_integer_in(msg_.v[0], 1, rp::kMaxDof) &&
+        static_cast<int>(msg_.v[0]) != dof_)
       throw Error("tcp_velocity: the server has " + std::to_string(static_cast<int>(msg_.v[0])) + " DOF, the config says " +
                   std::to_string(dof_));
+    if (const char* bad = rp::check_welcome(msg_, dof_)) throw Error(std::string("tcp_velocity: ") + bad);
     max_velocity_ = std::min(max_velocity_, msg_.v[1]);
-    for (int i = 0; i < dof_; ++i) x_(i) = msg_.v[3 + i];
+    for (int i = 0; i < dof_; ++i) x_(i) = msg_.v[3 + static_cast<std::size_t>(i)];
     last_state_ = Clock::now();
     return;
   }
@@ -299,25 +350,37 @@ bool TcpVelocityRobot::poll_socket() {
     while ((r = decoder_.next(msg_)) == rp::Decoder::Result::Message) {
       switch (msg_.type()) {
         case rp::MsgType::State:
-        case rp::MsgType::Stopped:
-          if (msg_.h.count >= dof_ + 1) {
-            for (int i = 0; i < dof_; ++i) x_(i) = msg_.v[static_cast<std::size_t>(i)];
-            flags_ = static_cast<std::uint32_t>(msg_.v[static_cast<std::size_t>(dof_)]);
+        case rp::MsgType::Stopped: {
+          // Only a complete, sane STATE counts as a sign of life: one without
+          // values would keep the link "alive" while x never updates.
+          std::uint32_t flags = 0;
+          if (const char* bad = rp::check_state(msg_, dof_, flags)) {
+            errno = 0;
+            link_down(bad);
+            return false;
           }
+          for (int i = 0; i < dof_; ++i) x_(i) = msg_.v[static_cast<std::size_t>(i)];
+          flags_ = flags;
+          if (flags & rp::kRefused) refused_ = true;  // sticky until command() reports it
           acked_ = msg_.h.ack;
           last_state_seq_ = msg_.h.seq;
           last_state_ = Clock::now();
           if (msg_.type() == rp::MsgType::Stopped) ++stops_confirmed_;
           break;
+        }
         case rp::MsgType::Error:
+          errno = 0;
           link_down("the server sent ERROR and closed the connection");
           return false;
-        default:
-          break;
+        default:  // HELLO, WELCOME again, VELOCITY, ...: the peer does not speak the protocol
+          errno = 0;
+          link_down("unexpected message type from the server");
+          return false;
       }
     }
-    if (r == rp::Decoder::Result::Bad) {
-      link_down("bad framing from the server");
+    if (r == rp::Decoder::Result::Bad || r == rp::Decoder::Result::TooLong) {
+      errno = 0;
+      link_down(r == rp::Decoder::Result::Bad ? "bad framing from the server" : "message longer than 64 values from the server");
       return false;
     }
   }
@@ -338,7 +401,16 @@ Status TcpVelocityRobot::command(VectorCRef u, double /*dt*/) {
   last_command_ns_.store(Clock::now().time_since_epoch().count());
   if (!poll_socket())
     return Status::fault(std::string("link down: ") + down_why_ + (down_errno_ ? std::string(" (") + std::strerror(down_errno_) + ")" : ""));
-  if (u.size() != dof_ || !u.allFinite() || u.cwiseAbs().maxCoeff() > max_velocity_ * (1.0 + 1e-12)) {
+  if (refused_) {
+    // The server refused an earlier VELOCITY and stopped the arm: the motion
+    // the host believes in did not happen. Never carry on as if it had.
+    send(rp::MsgType::Stop, nullptr, 0);
+    commanding_.store(false);
+    return Status::fault("the server refused a velocity command (refused flag in STATE); STOP sent");
+  }
+  // Exactly: the safety layer clamps to the limit, so a value even one ulp
+  // above it is a defect upstream, and the server would refuse it.
+  if (u.size() != dof_ || !u.allFinite() || u.cwiseAbs().maxCoeff() > max_velocity_) {
     send(rp::MsgType::Stop, nullptr, 0);
     commanding_.store(false);
     return Status::fault(u.size() != dof_ ? "command has the wrong size"

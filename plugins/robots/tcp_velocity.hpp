@@ -14,7 +14,14 @@
 //   * a watchdog thread sends STOP when command() has not been called for
 //     watchdog_periods periods (a hung host), and heartbeats while idle; the
 //     server runs the same watchdog on its side;
-//   * non-finite or over-limit commands are refused here, and again by the server.
+//   * non-finite or over-limit commands are refused here, and again by the
+//     server; a STATE whose refused flag is set makes the next command() a
+//     fault (the server stopped the arm: the host's command did not happen);
+//   * every STATE is checked (dof finite values and integer flags): a
+//     malformed one, an unexpected message type or bad framing is a link
+//     fault, never a silent "alive";
+//   * start()'s waits (server start, connect, retries, handshake) poll the
+//     host's stop request (softservo/interrupt.hpp) and throw Interrupted.
 //
 // With spawn = true the driver starts its own server on 127.0.0.1 with an
 // ephemeral port (tests, demos) and owns it; the fault `kill_robot_server`
@@ -93,6 +100,7 @@ class TcpVelocityRobot final : public Robot, public FaultTarget {
   std::uint32_t flags_ = 0;
   long stops_sent_ = 0, stops_confirmed_ = 0;  // one STOPPED answers each STOP, in order
   std::atomic<long> watchdog_trips_{0};
+  bool refused_ = false;  // a STATE said the server refused a VELOCITY: the next command() is a fault
   bool down_ = false;
   const char* down_why_ = "";  // static strings only: no allocation on the loop path
   int down_errno_ = 0;

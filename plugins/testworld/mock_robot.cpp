@@ -54,7 +54,9 @@ Status MockRobot::command(VectorCRef u, double dt) {
     v_.setZero();
     return Status::fault("non-finite velocity command refused");
   }
-  if (u.cwiseAbs().maxCoeff() > max_velocity_ * (1.0 + 1e-12)) {
+  // Exactly, as a robot server checks: the host clamps every command to the
+  // limit, so even one ulp above it is a defect this must expose.
+  if (u.cwiseAbs().maxCoeff() > max_velocity_) {
     v_.setZero();
     return Status::fault("velocity command above max_velocity refused");
   }

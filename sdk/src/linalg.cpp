@@ -17,6 +17,21 @@ void saturate(VectorCRef e, double slope, VectorCRef limit, VectorRef out) {
   }
 }
 
+double scale_into_limits(VectorRef u, VectorCRef limit) {
+  const Eigen::Index n = std::min(u.size(), limit.size());
+  double kappa = 1.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double mag = std::fabs(u(i));
+    if (mag > limit(i)) kappa = std::min(kappa, limit(i) / mag);
+  }
+  if (kappa >= 1.0) return 1.0;
+  for (Eigen::Index i = 0; i < u.size(); ++i) {
+    u(i) *= kappa;
+    if (i < n) u(i) = std::clamp(u(i), -limit(i), limit(i));  // the one-ulp overshoot of the product
+  }
+  return kappa;
+}
+
 Vector per_coordinate(const Params& p, const std::string& key, int m) {
   const Doubles v = p.get_doubles(key);
   if (v.size() == 1) return Vector::Constant(m, v[0]);

@@ -1,12 +1,30 @@
 # Fault injection, the safety layer and the TCP robot driver (issue 8).
 softservo_add_test(fault_tests
-  SOURCES test_faults.cpp test_tcp_robot.cpp
+  SOURCES test_faults.cpp test_tcp_robot.cpp test_tcp_driver_faults.cpp test_robot_server.cpp
   LIBRARIES softservo_framework robots_impl nlohmann_json::nlohmann_json
   LABELS faults TIMEOUT 180)
 target_compile_definitions(fault_tests PRIVATE
   SOFTSERVO_ROBOT_SERVER="$<TARGET_FILE:softservo-robot-server>")
-add_dependencies(fault_tests softservo-robot-server softservo_testworld softservo_features
+# softservo: the SIGINT-while-connecting test runs the binary.
+add_dependencies(fault_tests softservo softservo-robot-server softservo_testworld softservo_features
   softservo_estimators softservo_controllers softservo_robots)
+
+# Protocol fuzz: hostile streams against softservo-robot-server, hostile
+# peers against tcp_velocity (127.0.0.1 only).
+softservo_add_test(protocol_fuzz_tests
+  SOURCES test_protocol_fuzz.cpp
+  LIBRARIES robots_impl
+  LABELS faults TIMEOUT 240)
+target_compile_definitions(protocol_fuzz_tests PRIVATE
+  SOFTSERVO_ROBOT_SERVER="$<TARGET_FILE:softservo-robot-server>")
+add_dependencies(protocol_fuzz_tests softservo-robot-server)
+
+# Every velocity limit a command passes through holds exactly, as doubles
+# (random property checks).
+softservo_add_test(command_limit_tests
+  SOURCES test_command_limits.cpp
+  LIBRARIES softservo_framework controllers_impl
+  LABELS faults TIMEOUT 60)
 
 # 1,000 mutated pipeline files through the validation path; a sample through
 # the `softservo validate` binary.

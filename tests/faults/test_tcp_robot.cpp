@@ -1,6 +1,7 @@
 // The tcp_velocity driver against a real softservo-robot-server process on
 // 127.0.0.1 (never another address): handshake, motion, watchdogs on both
 // sides, refusal of bad commands, a killed server stopping the run.
+#include "robot_server_process.hpp"
 #include "run_support.hpp"
 #include "tcp_velocity.hpp"
 
@@ -23,7 +24,6 @@ using softservo::host::FaultCause;
 using softservo::host::StopKind;
 namespace rp = softservo::robot_protocol;
 
-extern char** environ;
 
 namespace {
 
@@ -37,48 +37,6 @@ Context driver_context(const std::vector<std::pair<std::string, Value>>& values)
   ctx.period = 0.004;
   ctx.instance = "robots[0]";
   return ctx;
-}
-
-void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
-
-// A server process started by the test, with the port it reported.
-struct ServerProcess {
-  pid_t pid = -1;
-  int port = 0;
-  void wait() {
-    if (pid <= 0) return;
-    int status = 0;
-    for (int i = 0; i < 400 && ::waitpid(pid, &status, WNOHANG) == 0; ++i) sleep_s(0.005);
-    if (::waitpid(pid, &status, WNOHANG) == 0) {
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
-    }
-    pid = -1;
-  }
-};
-
-ServerProcess run_command_async(const std::string& command) {
-  ServerProcess sp;
-  int out[2];
-  REQUIRE(::pipe(out) == 0);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_adddup2(&fa, out[1], 1);
-  posix_spawn_file_actions_addclose(&fa, out[0]);
-  const char* argv[] = {"/bin/sh", "-c", command.c_str(), nullptr};
-  const std::string exec_command = "exec " + command;
-  argv[2] = exec_command.c_str();
-  REQUIRE(posix_spawn(&sp.pid, "/bin/sh", &fa, nullptr, const_cast<char**>(argv), environ) == 0);
-  posix_spawn_file_actions_destroy(&fa);
-  ::close(out[1]);
-  std::string line;
-  char c;
-  pollfd p{out[0], POLLIN, 0};
-  while (line.find('\n') == std::string::npos && ::poll(&p, 1, 2000) > 0 && ::read(out[0], &c, 1) == 1) line += c;
-  ::close(out[0]);
-  const auto colon = line.rfind(':');
-  if (colon != std::string::npos) sp.port = std::atoi(line.c_str() + colon + 1);
-  return sp;
 }
 
 }  // namespace

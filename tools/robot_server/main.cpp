@@ -3,7 +3,9 @@
 // whose task coordinates integrate the commanded velocity in real time,
 // with a velocity limit (commands above it are refused), an acceleration
 // limit (the velocity ramps), a workspace box (axes stop at its faces) and a
-// watchdog (no VELOCITY for N periods: the arm stops).
+// watchdog (no VELOCITY for N periods: the arm stops). A client that sends
+// no HELLO within --handshake-timeout, or no complete message for
+// --timeout, or does not read its STATE, is dropped.
 //
 // It listens on 127.0.0.1 unless another address is given explicitly with
 // --host. One client at a time; a client that disconnects, or sends nothing
@@ -11,7 +13,12 @@
 //
 //   softservo-robot-server [--host 127.0.0.1] [--port 30100 | 0 = any free]
 //       [--dof 2] [--period 0.004] [--max-velocity V] [--max-acceleration A]
-//       [--initial x0,x1,..] [--limit L] [--timeout 1.0] [--once]
+//       [--initial x0,x1,..] [--limit L] [--timeout 1.0]
+//       [--handshake-timeout 1.0] [--once]
+//
+// Every option is checked (limits > 0, whole numbers where counts are
+// meant, every --initial field a number inside --limit); a bad one is one
+// "error:" line and exit 2.
 //
 // Prints "softservo-robot-server: listening on HOST:PORT" on stdout once it
 // accepts connections (the driver reads it when it spawns the server).
@@ -44,58 +51,90 @@ struct Options {
   double max_acceleration = std::numeric_limits<double>::infinity();
   double limit = std::numeric_limits<double>::infinity();  // |x_i| <= limit
   std::vector<double> initial;
-  double timeout = 1.0;
+  double timeout = 1.0;            // s without a complete message after HELLO
+  double handshake_timeout = 1.0;  // s from connecting to a complete HELLO
   bool once = false;
+  // A client that does not take its STATE within one period (a full socket
+  // buffer) is dropped instead of stalling the arm's clock.
+  int send_timeout_ms() const { return std::max(1, static_cast<int>(period * 1000)); }
 };
 
 volatile sig_atomic_t g_quit = 0;
 extern "C" void on_signal(int) { g_quit = 1; }
 
-[[noreturn]] void usage(const char* why) {
-  std::fprintf(stderr, "softservo-robot-server: %s\n(see the comment at the top of tools/robot_server/main.cpp)\n", why);
+[[noreturn]] void usage(const std::string& why) {
+  std::fprintf(stderr, "error: softservo-robot-server: %s (see docs/robot-protocol.md)\n", why.c_str());
   std::exit(2);
 }
 
-double number(const char* s, const char* name) {
+// A finite number, the whole text of `s`.
+double number(const std::string& s, const std::string& name) {
   char* end = nullptr;
-  const double v = std::strtod(s, &end);
-  if (!end || *end || !std::isfinite(v)) usage((std::string("bad number for ") + name).c_str());
+  errno = 0;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || !end || *end || errno == ERANGE || !std::isfinite(v))
+    usage("bad number for " + name + ": '" + s + "'");
+  return v;
+}
+
+// A whole number in [lo, hi] (2.7, 1e3 or 0x10 are refused, not rounded).
+int integer(const std::string& s, const std::string& name, long lo, long hi) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(s.c_str(), &end, 10);
+  if (s.empty() || !end || *end || errno == ERANGE || v < lo || v > hi)
+    usage(name + " must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + s + "'");
+  return static_cast<int>(v);
+}
+
+// A number > 0 (a limit); `inf` is the default and may not be written out.
+double positive(const std::string& s, const std::string& name) {
+  const double v = number(s, name);
+  if (!(v > 0)) usage(name + " must be > 0, got '" + s + "'");
   return v;
 }
 
 Options parse(int argc, char** argv) {
   Options o;
+  bool have_initial = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto value = [&]() -> const char* {
-      if (i + 1 >= argc) usage(("missing value after " + a).c_str());
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) usage("missing value after " + a);
       return argv[++i];
     };
     if (a == "--host") o.host = value();
-    else if (a == "--port") o.port = static_cast<int>(number(value(), "--port"));
-    else if (a == "--dof") o.dof = static_cast<int>(number(value(), "--dof"));
+    else if (a == "--port") o.port = integer(value(), "--port", 0, 65535);
+    else if (a == "--dof") o.dof = integer(value(), "--dof", 1, rp::kMaxDof);
     else if (a == "--period") o.period = number(value(), "--period");
-    else if (a == "--max-velocity") o.max_velocity = number(value(), "--max-velocity");
-    else if (a == "--max-acceleration") o.max_acceleration = number(value(), "--max-acceleration");
-    else if (a == "--limit") o.limit = number(value(), "--limit");
+    else if (a == "--max-velocity") o.max_velocity = positive(value(), "--max-velocity");
+    else if (a == "--max-acceleration") o.max_acceleration = positive(value(), "--max-acceleration");
+    else if (a == "--limit") o.limit = positive(value(), "--limit");
     else if (a == "--timeout") o.timeout = number(value(), "--timeout");
+    else if (a == "--handshake-timeout") o.handshake_timeout = number(value(), "--handshake-timeout");
     else if (a == "--once") o.once = true;
     else if (a == "--initial") {
-      std::string s = value();
+      // Every field is a number: "," or "1,,2" is an error, not zeros.
+      const std::string s = value();
+      have_initial = true;
+      o.initial.clear();
       std::size_t start = 0;
-      while (start <= s.size()) {
+      for (;;) {
         const auto comma = s.find(',', start);
-        o.initial.push_back(number(s.substr(start, comma - start).c_str(), "--initial"));
+        o.initial.push_back(number(s.substr(start, comma == std::string::npos ? std::string::npos : comma - start),
+                                   "a field of --initial '" + s + "'"));
         if (comma == std::string::npos) break;
         start = comma + 1;
       }
-    } else usage(("unknown option " + a).c_str());
+    } else usage("unknown option " + a);
   }
-  if (o.dof < 1 || o.dof > 32) usage("--dof must be in [1, 32]");
-  if (!(o.period > 0 && o.period <= 1)) usage("--period must be in (0, 1] s");
-  if (o.port < 0 || o.port > 65535) usage("--port must be in [0, 65535]");
-  if (!o.initial.empty() && o.initial.size() != 1 && static_cast<int>(o.initial.size()) != o.dof)
+  if (!(o.period > 0 && o.period <= rp::kMaxHelloPeriod)) usage("--period must be in (0, 1] s");
+  if (!(o.timeout > 0 && o.timeout <= 3600)) usage("--timeout must be in (0, 3600] s");
+  if (!(o.handshake_timeout > 0 && o.handshake_timeout <= 3600)) usage("--handshake-timeout must be in (0, 3600] s");
+  if (have_initial && o.initial.size() != 1 && static_cast<int>(o.initial.size()) != o.dof)
     usage("--initial needs 1 or dof values");
+  for (double x0 : o.initial)
+    if (std::abs(x0) > o.limit) usage("--initial puts the arm outside --limit");
   return o;
 }
 
@@ -139,10 +178,11 @@ struct Client {
   bool hello = false;
   int watchdog_periods = 5;
   long idle_periods = 0;  // periods since the last VELOCITY
-  double last_message = 0.0;
+  double connected_at = 0.0;
+  double last_message = 0.0;  // time of the last *complete* message: dribbled bytes do not count
 };
 
-bool send(Client& c, rp::MsgType type, const Arm& arm, std::initializer_list<double> extra = {}) {
+bool send(Client& c, rp::MsgType type, const Arm& arm, const Options& o) {
   rp::Message m;
   m.h.type = static_cast<std::uint16_t>(type);
   m.h.seq = ++c.seq;
@@ -152,9 +192,8 @@ bool send(Client& c, rp::MsgType type, const Arm& arm, std::initializer_list<dou
     for (double xi : arm.x) m.v[n++] = xi;
     m.v[n++] = static_cast<double>(arm.flags);
   }
-  for (double e : extra) m.v[n++] = e;
   m.h.count = static_cast<std::uint16_t>(n);
-  return rp::send_message(c.fd, m);
+  return rp::send_message(c.fd, m, o.send_timeout_ms());
 }
 
 void close_client(Client& c, Arm& arm, const char* why) {
@@ -176,17 +215,29 @@ void error_and_close(Client& c, Arm& arm, rp::ErrorCode code, const char* why) {
   close_client(c, arm, why);
 }
 
-// Handles one message; false when the client must go.
+// Handles one message; false when the client must go. Anything out of
+// protocol (before HELLO, a second HELLO, a server-only type, values where
+// none belong) is ERROR 2; only a VELOCITY of the wrong size or value is a
+// refusal the client may recover from.
 bool handle(Client& c, Arm& arm, const Options& o, const rp::Message& m) {
   const int dof = static_cast<int>(arm.x.size());
+  if (!c.hello && m.type() != rp::MsgType::Hello) {
+    error_and_close(c, arm, rp::kBadHello, "message before HELLO");
+    return false;
+  }
   switch (m.type()) {
     case rp::MsgType::Hello: {
-      if (m.h.count < 3 || static_cast<int>(m.v[2]) != dof) {
-        error_and_close(c, arm, rp::kBadDof, "HELLO with another dof");
+      if (c.hello) {
+        error_and_close(c, arm, rp::kBadHello, "a second HELLO");
+        return false;
+      }
+      if (const std::uint32_t code = rp::check_hello(m, dof)) {
+        error_and_close(c, arm, static_cast<rp::ErrorCode>(code),
+                        code == rp::kBadDof ? "HELLO with another dof" : "HELLO with unsafe or malformed values");
         return false;
       }
       c.hello = true;
-      c.watchdog_periods = std::max(1, static_cast<int>(m.v[1]));
+      c.watchdog_periods = static_cast<int>(m.v[1]);
       rp::Message w;
       w.h.type = static_cast<std::uint16_t>(rp::MsgType::Welcome);
       w.h.seq = ++c.seq;
@@ -196,13 +247,9 @@ bool handle(Client& c, Arm& arm, const Options& o, const rp::Message& m) {
       w.v[n++] = o.max_acceleration;
       for (double xi : arm.x) w.v[n++] = xi;
       w.h.count = static_cast<std::uint16_t>(n);
-      return rp::send_message(c.fd, w);
+      return rp::send_message(c.fd, w, o.send_timeout_ms());
     }
     case rp::MsgType::Velocity: {
-      if (!c.hello) {
-        error_and_close(c, arm, rp::kBadHello, "VELOCITY before HELLO");
-        return false;
-      }
       bool ok = m.h.count == dof;
       for (int i = 0; ok && i < dof; ++i) ok = std::isfinite(m.v[i]) && std::abs(m.v[i]) <= o.max_velocity;
       if (!ok) {
@@ -217,14 +264,17 @@ bool handle(Client& c, Arm& arm, const Options& o, const rp::Message& m) {
       return true;
     }
     case rp::MsgType::Stop:
+      if (m.h.count != 0) break;
       arm.stop();
-      return send(c, rp::MsgType::Stopped, arm);
+      return send(c, rp::MsgType::Stopped, arm, o);
     case rp::MsgType::Heartbeat:
+      if (m.h.count != 0) break;
       return true;
     default:
-      error_and_close(c, arm, rp::kBadHello, "unexpected message type");
-      return false;
+      break;
   }
+  error_and_close(c, arm, rp::kBadHello, "message out of protocol");
+  return false;
 }
 
 }  // namespace
@@ -276,13 +326,15 @@ int main(int argc, char** argv) {
         setsockopt(nfd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
         c = Client{};
         c.fd = nfd;
-        c.last_message = now_s();
+        c.connected_at = c.last_message = now_s();
         served = true;
       }
     }
     if (c.fd >= 0 && ready > 0 && (fds[1].revents & (POLLIN | POLLHUP | POLLERR))) {
       bool alive = true;
-      for (;;) {
+      // A bounded number of reads per wake-up: a client that floods the
+      // socket cannot keep the arm's clock from ticking.
+      for (int reads = 0; reads < 16; ++reads) {
         const ssize_t k = rp::receive_available(c.fd, c.decoder);
         if (k == -2) break;
         if (k <= 0) {
@@ -290,12 +342,17 @@ int main(int argc, char** argv) {
           alive = false;
           break;
         }
-        c.last_message = now_s();
         rp::Message m;
         rp::Decoder::Result r;
-        while (alive && (r = c.decoder.next(m)) == rp::Decoder::Result::Message) alive = handle(c, arm, o, m);
+        while (alive && (r = c.decoder.next(m)) == rp::Decoder::Result::Message) {
+          c.last_message = now_s();
+          alive = handle(c, arm, o, m);
+        }
         if (alive && r == rp::Decoder::Result::Bad) {
           error_and_close(c, arm, rp::kBadMagic, "bad framing");
+          alive = false;
+        } else if (alive && r == rp::Decoder::Result::TooLong) {
+          error_and_close(c, arm, rp::kTooLong, "message longer than 64 values");
           alive = false;
         }
         if (!alive) break;
@@ -308,15 +365,19 @@ int main(int argc, char** argv) {
     next_tick += o.period;
     if (next_tick < now) next_tick = now + o.period;  // fell behind: do not burst
     arm.step(o, o.period);
-    if (c.fd >= 0 && c.hello) {
+    if (c.fd >= 0 && !c.hello && now - c.connected_at > o.handshake_timeout) {
+      // Connected but no complete HELLO (silent, or dribbling bytes): the
+      // one client slot must not be held forever.
+      error_and_close(c, arm, rp::kTimeout, "no HELLO within --handshake-timeout");
+    } else if (c.fd >= 0 && c.hello) {
       if (++c.idle_periods > c.watchdog_periods && (arm.flags & rp::kMoving)) {
         arm.stop();
         arm.flags |= rp::kWatchdog;
       }
       if (now - c.last_message > o.timeout) {
-        error_and_close(c, arm, rp::kTimeout, "silent for longer than --timeout");
-      } else if (!send(c, rp::MsgType::State, arm)) {
-        close_client(c, arm, "send failed");
+        error_and_close(c, arm, rp::kTimeout, "no complete message for longer than --timeout");
+      } else if (!send(c, rp::MsgType::State, arm, o)) {
+        close_client(c, arm, "send failed (the client does not read)");
       }
     }
     if (o.once && served && c.fd < 0) break;

@@ -5,6 +5,8 @@
 #include "observe/observers.hpp"
 #include "run/loop.hpp"
 
+#include <softservo/interrupt.hpp>
+
 #include <atomic>
 #include <csignal>
 #include <iostream>
@@ -16,7 +18,11 @@ namespace softservo::host {
 namespace {
 
 std::atomic<bool> g_interrupted{false};
-extern "C" void on_signal(int) { g_interrupted.store(true); }
+// Also the SDK's request, which a driver's start() polls while it connects.
+extern "C" void on_signal(int) {
+  g_interrupted.store(true);
+  softservo::request_stop();
+}
 
 }  // namespace
 

@@ -1,6 +1,7 @@
 #include "run/control_cycle.hpp"
 
 #include "softservo/error.hpp"
+#include "softservo/interrupt.hpp"
 
 #include <fmt/format.h>
 
@@ -195,7 +196,8 @@ void ControlCycle::judge() {
     }
   }
   if (running() && sig_.t + 1e-12 >= cfg_.task.duration) sig_.stop.kind = StopKind::Timeout;
-  if (running() && interrupt_ && interrupt_->load()) sig_.stop.kind = StopKind::Interrupted;
+  // The host's flag, or the SDK's stop request (the same signal handler sets both).
+  if (running() && ((interrupt_ && interrupt_->load()) || stop_requested())) sig_.stop.kind = StopKind::Interrupted;
 }
 
 // Only a command that passed every guard reaches a robot.

@@ -6,6 +6,7 @@
 #include "run/cycle_pacer.hpp"
 #include "run/log_schema.hpp"
 #include "run/measurement_source.hpp"
+#include "softservo/error.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -53,7 +54,17 @@ struct FirstMeasurement {
 
 FirstMeasurement start_and_measure(Pipeline& p, const PipelineConfig& cfg) {
   if (p.camera) p.camera->start();
-  for (auto& rb : p.robots) rb.robot->start();
+  // A driver's start() can wait for long (connecting, retrying); on Ctrl-C
+  // it throws Interrupted. Nothing has been commanded: the robots that did
+  // start are stopped before the run ends as "interrupted".
+  for (std::size_t i = 0; i < p.robots.size(); ++i) {
+    try {
+      p.robots[i].robot->start();
+    } catch (const Interrupted&) {
+      for (std::size_t j = 0; j < i; ++j) p.robots[j].robot->stop();
+      throw;
+    }
+  }
   if (p.world) p.world->start();
   FirstMeasurement first;
   first.x = Vector::Zero(p.m);
@@ -119,7 +130,16 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
     std::filesystem::create_directories(opt.out_dir);
     std::ofstream(opt.out_dir + "/config.toml") << cfg.resolved_toml;
   }
-  FirstMeasurement first = start_and_measure(p, cfg);
+  FirstMeasurement first;
+  try {
+    first = start_and_measure(p, cfg);
+  } catch (const Interrupted&) {  // Ctrl-C while a robot was connecting
+    r.stop.kind = StopKind::Interrupted;
+    r.final_error = Vector::Zero(p.m);
+    r.wall_time_s = std::chrono::duration<double>(SteadyClock::now() - wall_start).count();
+    if (!opt.out_dir.empty()) write_summary(opt.out_dir + "/summary.json", r);
+    return r;
+  }
   CycleSignals sig(p.m, first.tracked.size());
   sig.x = first.x;
   sig.x_meas = first.x;

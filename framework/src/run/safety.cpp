@@ -1,10 +1,12 @@
 #include "run/safety.hpp"
 
 #include "run/pipeline.hpp"
+#include "softservo/linalg.hpp"
 
 #include <Eigen/SVD>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -85,22 +87,32 @@ Status SafetyLayer::check_position(VectorCRef x) const {
 Status SafetyLayer::limit_command(VectorRef u, bool& limited) {
   limited = false;
   if (!u.allFinite()) return Status::fault("non-finite u, u = " + format_vector(u));
-  double scale = 1.0;
-  for (Eigen::Index i = 0; i < u.size(); ++i)
-    if (std::abs(u(i)) > vmax_(i)) scale = std::min(scale, vmax_(i) / std::abs(u(i)));
-  if (scale < 1.0) {
-    u *= scale;
-    limited = true;
-  }
-  // The ramp: u_prev and u are both inside the velocity limits, so every
-  // point between them is too.
+  if (scale_into_limits(u, vmax_) < 1.0) limited = true;
+  // The ramp: Δu scaled down uniformly until every |Δu_i| <= amax_i·δt.
   double ramp = 1.0;
   for (Eigen::Index i = 0; i < u.size(); ++i) {
     const double du = std::abs(u(i) - last_u_(i)), allowed = amax_(i) * dt_;
     if (du > allowed) ramp = std::min(ramp, allowed / du);
   }
   if (ramp < 1.0) {
-    for (Eigen::Index i = 0; i < u.size(); ++i) u(i) = last_u_(i) + ramp * (u(i) - last_u_(i));
+    for (Eigen::Index i = 0; i < u.size(); ++i) {
+      const double allowed = amax_(i) * dt_;
+      double v = last_u_(i) + ramp * (u(i) - last_u_(i));
+      // Rounding can leave the computed |v − u_prev| an ulp above the allowed
+      // step. That ulp is at the scale of the larger of |v| and |u_prev|, so
+      // step v towards u_prev by that much until the check, as computed,
+      // holds (one or two steps); failing that, hold the last command.
+      for (int k = 0; k < 8 && std::abs(v - last_u_(i)) > allowed; ++k) {
+        const double scale = std::max(std::abs(v), std::abs(last_u_(i)));
+        const double ulp = std::nextafter(scale, kInf) - scale;
+        v += v > last_u_(i) ? -ulp : ulp;
+      }
+      if (std::abs(v - last_u_(i)) > allowed) v = last_u_(i);
+      u(i) = v;
+    }
+    // u_prev was sent, so it is inside the velocity limits and so are the
+    // points between it and u — up to rounding, which this clamps away.
+    for (Eigen::Index i = 0; i < u.size(); ++i) u(i) = std::clamp(u(i), -vmax_(i), vmax_(i));
     limited = true;
   }
   return Status::ok();

@@ -11,6 +11,9 @@
 //   velocity      — u scaled down uniformly (direction kept) until every |u_i| <= vmax_i
 //   acceleration  — the change from the last command sent is scaled down until
 //                   every |Δu_i| <= amax_i·δt (a ramp, direction of Δu kept)
+// Both hold exactly, as doubles, for the command that leaves: the scaled
+// values are clamped, since a product can round one ulp above a limit that a
+// robot server checks exactly (and refuses).
 #pragma once
 
 #include "config/pipeline_config.hpp"

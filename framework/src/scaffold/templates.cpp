@@ -189,7 +189,12 @@ class @CLASS@ final : public Controller {
     out.near_singular = solver_.solve(in.jacobian, y_, out.u);
     if (!out.u.allFinite()) out.u.setZero();
     const double peak = out.u.cwiseAbs().maxCoeff();
-    if (max_velocity_ > 0 && peak > max_velocity_) out.u *= max_velocity_ / peak;
+    if (max_velocity_ > 0 && peak > max_velocity_) {
+      out.u *= max_velocity_ / peak;
+      // The product can round one ulp above the limit, which a robot that
+      // checks |u_i| <= max exactly would refuse: clamp it away.
+      out.u = out.u.cwiseMax(-max_velocity_).cwiseMin(max_velocity_);
+    }
     out.p.setZero();
     out.energy = 0.5 * in.error.squaredNorm();
   }

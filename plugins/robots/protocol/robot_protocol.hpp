@@ -15,6 +15,7 @@
 
 #include <array>
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 
@@ -49,8 +50,16 @@ enum Flags : std::uint32_t {
   kAtLimit = 1u << 3,      // an axis sits at the server's workspace limit
 };
 
-// ERROR codes.
+// ERROR codes. kBadHello covers every message out of protocol: one before
+// HELLO, a second HELLO, a HELLO with unsafe values, a server-only type, a
+// STOP or HEARTBEAT that carries values.
 enum ErrorCode : std::uint32_t { kBadMagic = 1, kBadHello = 2, kBadDof = 3, kTooLong = 4, kTimeout = 5 };
+
+// What a HELLO may ask for. A watchdog longer than kMaxWatchdogPeriods would
+// in effect switch it off; a period outside (0, 1] s is not a control loop.
+constexpr double kMaxHelloPeriod = 1.0;
+constexpr int kMaxWatchdogPeriods = 1000;
+constexpr int kMaxDof = 32;
 
 struct Header {
   std::uint32_t magic = kMagic;
@@ -87,7 +96,9 @@ constexpr std::size_t kMaxMessageBytes = kHeaderBytes + 8u * kMaxValues;
 // allocation.
 class Decoder {
  public:
-  enum class Result { Message, NeedMore, Bad };
+  // Bad: the magic is wrong. TooLong: count > kMaxValues (ERROR 4). Both
+  // mean the stream is corrupt; the buffer is left as it is.
+  enum class Result { Message, NeedMore, Bad, TooLong };
 
   // Room for the next recv().
   unsigned char* space() { return buf_.data() + used_; }
@@ -102,7 +113,8 @@ class Decoder {
     std::memcpy(&m.h.count, buf_.data() + 6, 2);
     std::memcpy(&m.h.seq, buf_.data() + 8, 4);
     std::memcpy(&m.h.ack, buf_.data() + 12, 4);
-    if (m.h.magic != kMagic || m.h.count > kMaxValues) return Result::Bad;
+    if (m.h.magic != kMagic) return Result::Bad;
+    if (m.h.count > kMaxValues) return Result::TooLong;
     const std::size_t size = kHeaderBytes + 8u * m.h.count;
     if (used_ < size) return Result::NeedMore;
     std::memcpy(m.v.data(), buf_.data() + kHeaderBytes, 8u * m.h.count);
@@ -115,6 +127,54 @@ class Decoder {
   std::array<unsigned char, 8 * kMaxMessageBytes> buf_{};
   std::size_t used_ = 0;
 };
+
+// ---- checks of message contents, shared by both sides (and fuzzed) ----
+
+// True when v is a whole number in [lo, hi] (no NaN, no 2.7 taken as 2).
+inline bool is_integer_in(double v, double lo, double hi) {
+  return std::isfinite(v) && v >= lo && v <= hi && std::floor(v) == v;
+}
+
+// The server's check of a HELLO for a `dof`-coordinate arm: 0 when it is
+// acceptable, else the ERROR code to answer (kBadDof for another dof, kBadHello
+// for anything else: wrong count, a period outside (0, 1] s, a watchdog not a
+// whole number of periods in [1, kMaxWatchdogPeriods], a dof not an integer).
+inline std::uint32_t check_hello(const Message& m, int dof) {
+  if (m.h.count != 3) return kBadHello;
+  const double period = m.v[0], watchdog = m.v[1], d = m.v[2];
+  if (!(std::isfinite(period) && period > 0 && period <= kMaxHelloPeriod)) return kBadHello;
+  if (!is_integer_in(watchdog, 1, kMaxWatchdogPeriods)) return kBadHello;
+  if (!is_integer_in(d, 1, kMaxDof)) return kBadHello;
+  if (static_cast<int>(d) != dof) return kBadDof;
+  return 0;
+}
+
+// The client's check of a WELCOME: nullptr when it is acceptable for a
+// `dof`-coordinate robot, else the reason. Limits must be > 0 (inf = none),
+// the coordinates finite.
+inline const char* check_welcome(const Message& m, int dof) {
+  if (m.type() != MsgType::Welcome) return "expected WELCOME from the server";
+  if (m.h.count != 3 + dof) return "WELCOME has the wrong number of values";
+  if (!is_integer_in(m.v[0], 1, kMaxDof) || static_cast<int>(m.v[0]) != dof) return "the server has another dof";
+  if (!(m.v[1] > 0) || !(m.v[2] > 0)) return "WELCOME carries a limit that is not > 0";
+  for (int i = 0; i < dof; ++i)
+    if (!std::isfinite(m.v[3 + static_cast<std::size_t>(i)])) return "WELCOME carries a non-finite coordinate";
+  return nullptr;
+}
+
+// The client's check of a STATE or STOPPED: nullptr when it carries exactly
+// `dof` finite coordinates and a flags value that is a whole number in
+// [0, 2^32); then `flags` is set. Else the reason (a STATE without values
+// would keep the link alive while x never updates).
+inline const char* check_state(const Message& m, int dof, std::uint32_t& flags) {
+  if (m.h.count != dof + 1) return "STATE with the wrong number of values";
+  for (int i = 0; i < dof; ++i)
+    if (!std::isfinite(m.v[static_cast<std::size_t>(i)])) return "STATE with a non-finite coordinate";
+  const double f = m.v[static_cast<std::size_t>(dof)];
+  if (!is_integer_in(f, 0, 4294967295.0)) return "STATE with malformed flags";
+  flags = static_cast<std::uint32_t>(f);
+  return nullptr;
+}
 
 // Sends a whole message without blocking for long: a socket whose send
 // buffer stays full for `timeout_ms` is treated as a dead link. Returns false

@@ -29,6 +29,14 @@ class ConfigError : public Error {
   std::string key_;
 };
 
+// A set-up call gave up because the host was asked to stop
+// (softservo/interrupt.hpp): not a failure of the component; the run ends
+// with stop_reason "interrupted".
+class Interrupted : public Error {
+ public:
+  using Error::Error;
+};
+
 // Loading or describing a plugin library failed.
 class PluginError : public Error {
  public:

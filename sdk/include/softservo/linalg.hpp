@@ -74,6 +74,18 @@ class RobustSolver {
 // entry per coordinate, or a single entry used for all.
 void saturate(VectorCRef e, double slope, VectorCRef limit, VectorRef out);
 
+// [loop] The velocity limit of every law and of the host's safety layer.
+// When some |u_i| > limit_i, scales the whole of u by
+// κ = min_i limit_i / |u_i| (the direction is kept), then clamps every
+// coordinate to [−limit_i, limit_i]: the product u_i·κ can round one ulp
+// above the limit (50.00000000000001 against 50), and a robot or server that
+// checks |u_i| <= limit_i exactly would refuse it. Afterwards |u_i| <= limit_i
+// holds exactly, as doubles, for every coordinate that has a limit.
+// Coordinates i >= limit.size(), and limits of +inf, are not limited; a
+// limit must be >= 0 (0 holds that coordinate at rest). Returns κ ∈ [0, 1]
+// (1 = untouched). u must be finite.
+double scale_into_limits(VectorRef u, VectorCRef limit);
+
 // A parameter declared scalar_ok, broadcast to m entries: one value for all
 // coordinates, or exactly m values (else ConfigError naming the key).
 Vector per_coordinate(const Params& p, const std::string& key, int m);
