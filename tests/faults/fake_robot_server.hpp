@@ -16,6 +16,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <functional>
@@ -46,12 +47,21 @@ class FakePeer {
         if (m.type() == rp::MsgType::Stop) ++stops;
         return true;
       }
-      if (r != rp::Decoder::Result::NeedMore) return false;
-      if (quitting() || std::chrono::steady_clock::now() >= deadline) return false;
+      if (r != rp::Decoder::Result::NeedMore) {
+        link_gone_ = true;
+        return false;
+      }
+      const auto now = std::chrono::steady_clock::now();
+      if (quitting() || now >= deadline) return false;
+      // At most 5 ms (quitting() is seen), never past the deadline.
+      const auto left_ms = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now).count();
       pollfd p{fd_, POLLIN, 0};
-      if (::poll(&p, 1, 5) <= 0) continue;
+      if (::poll(&p, 1, static_cast<int>(std::min<long long>(5, left_ms))) <= 0) continue;
       const ssize_t k = rp::receive_available(fd_, decoder_);
-      if (k == 0 || k == -1) return false;
+      if (k == 0 || k == -1) {
+        link_gone_ = true;
+        return false;
+      }
     }
   }
 
@@ -82,22 +92,32 @@ class FakePeer {
     return send(rp::MsgType::Welcome, w);
   }
 
+  // Takes the client's messages for `seconds` (answering each STOP with a
+  // STOPPED carrying `flags`); false once the link is gone or finish() ran.
+  bool take_for(double seconds, int dof = 2, std::uint32_t flags = 0) {
+    using Clock = std::chrono::steady_clock;
+    return take_until(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds)),
+                      dof, flags);
+  }
+
   // Plays a well-behaved server for `seconds`: a STATE every `period` with
   // `flags`, a STOPPED for every STOP. `state` may rewrite each STATE's
   // values before it goes (a malformed one).
+  //
+  // STATEs keep their own clock, as the reference server's do: the client's
+  // messages are taken until the next STATE is due, never "until the client
+  // falls silent" — a driver commanding every period never does, and would
+  // then get no STATE at all (its read_timeout fault).
   void serve(int dof, double seconds, std::uint32_t flags = 0, double period = 0.004,
              const std::function<void(std::vector<double>&, int&)>& state = {}) {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-    while (!quitting() && std::chrono::steady_clock::now() < end) {
-      rp::Message m;
-      while (receive(m, period)) {
-        if (m.type() == rp::MsgType::Velocity) last_velocity_seq_ = m.h.seq;
-        if (m.type() == rp::MsgType::Stop) {
-          std::vector<double> v(static_cast<std::size_t>(dof) + 1, 0.0);
-          v.back() = static_cast<double>(flags);
-          send(rp::MsgType::Stopped, v);
-        }
-      }
+    using Clock = std::chrono::steady_clock;
+    const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+    const auto step = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
+    auto next_state = Clock::now() + step;
+    while (!quitting() && Clock::now() < end) {
+      if (!take_until(next_state, dof, flags)) return;
+      next_state += step;
+      if (next_state < Clock::now()) next_state = Clock::now() + step;  // fell behind: no burst
       std::vector<double> v(static_cast<std::size_t>(dof) + 1, 0.0);
       v.back() = static_cast<double>(flags);
       int count = -1;
@@ -110,7 +130,27 @@ class FakePeer {
   long stops = 0;
 
  private:
+  bool take_until(std::chrono::steady_clock::time_point due, int dof, std::uint32_t flags) {
+    for (;;) {
+      const double left = std::chrono::duration<double>(due - std::chrono::steady_clock::now()).count();
+      if (quitting()) return false;
+      if (left <= 0) return true;
+      rp::Message m;
+      if (!receive(m, left)) {
+        if (quitting() || link_gone_) return false;
+        continue;  // nothing yet: wait out the rest
+      }
+      if (m.type() == rp::MsgType::Velocity) last_velocity_seq_ = m.h.seq;
+      if (m.type() == rp::MsgType::Stop) {
+        std::vector<double> v(static_cast<std::size_t>(dof) + 1, 0.0);
+        v.back() = static_cast<double>(flags);
+        if (!send(rp::MsgType::Stopped, v)) return false;
+      }
+    }
+  }
+
   int fd_;
+  bool link_gone_ = false;  // the client closed, or its stream is corrupt
   const std::atomic<bool>& quit_;
   rp::Decoder decoder_;
   std::uint32_t seq_ = 0, last_velocity_seq_ = 0;

@@ -5,7 +5,8 @@
 // limit (the velocity ramps), a workspace box (axes stop at its faces) and a
 // watchdog (no VELOCITY for N periods: the arm stops). A client that sends
 // no HELLO within --handshake-timeout, or no complete message for
-// --timeout, or does not read its STATE, is dropped.
+// --timeout, or leaves more than --timeout's worth of STATEs unread, is
+// dropped.
 //
 // It listens on 127.0.0.1 unless another address is given explicitly with
 // --host. One client at a time; a client that disconnects, or sends nothing
@@ -25,9 +26,11 @@
 #include "robot_protocol.hpp"
 
 #include <arpa/inet.h>
+#include <linux/sockios.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <signal.h>
+#include <sys/ioctl.h>
 #include <time.h>
 
 #include <algorithm>
@@ -57,6 +60,14 @@ struct Options {
   // A client that does not take its STATE within one period (a full socket
   // buffer) is dropped instead of stalling the arm's clock.
   int send_timeout_ms() const { return std::max(1, static_cast<int>(period * 1000)); }
+  // A client may leave at most --timeout's worth of STATEs unread in the
+  // server's send queue (at least 4). The queue, not a full buffer, is the
+  // test: Linux grows a socket's send buffer to megabytes, which at one
+  // STATE per period takes minutes to fill.
+  int max_unread_bytes() const {
+    const double states = std::max(4.0, std::ceil(timeout / period));
+    return static_cast<int>(std::min(states, 1e6) * static_cast<double>(rp::kHeaderBytes + 8 * (dof + 1)));
+  }
 };
 
 volatile sig_atomic_t g_quit = 0;
@@ -194,6 +205,14 @@ bool send(Client& c, rp::MsgType type, const Arm& arm, const Options& o) {
   }
   m.h.count = static_cast<std::uint16_t>(n);
   return rp::send_message(c.fd, m, o.send_timeout_ms());
+}
+
+// Bytes sent to the client that it has not yet taken (the socket's send
+// queue: not acknowledged by the client's kernel, whose receive buffer is
+// full when the client does not read). 0 when it cannot be known.
+int unread_bytes(const Client& c) {
+  int queued = 0;
+  return ::ioctl(c.fd, SIOCOUTQ, &queued) == 0 ? queued : 0;
 }
 
 void close_client(Client& c, Arm& arm, const char* why) {
@@ -376,6 +395,8 @@ int main(int argc, char** argv) {
       }
       if (now - c.last_message > o.timeout) {
         error_and_close(c, arm, rp::kTimeout, "no complete message for longer than --timeout");
+      } else if (unread_bytes(c) > o.max_unread_bytes()) {
+        close_client(c, arm, "the client does not read its STATEs");
       } else if (!send(c, rp::MsgType::State, arm, o)) {
         close_client(c, arm, "send failed (the client does not read)");
       }
