@@ -338,17 +338,8 @@ int main(int argc, char** argv) {
     timespec ts{static_cast<time_t>(wait), static_cast<long>((wait - std::floor(wait)) * 1e9)};
     const int ready = ppoll(fds, c.fd >= 0 ? 2 : 1, &ts, nullptr);
     if (ready < 0 && errno != EINTR) break;
-    if (ready > 0 && (fds[0].revents & POLLIN)) {
-      const int nfd = ::accept4(lfd, nullptr, nullptr, SOCK_CLOEXEC);
-      if (nfd >= 0 && c.fd >= 0) ::close(nfd);  // one client at a time
-      else if (nfd >= 0) {
-        setsockopt(nfd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
-        c = Client{};
-        c.fd = nfd;
-        c.connected_at = c.last_message = now_s();
-        served = true;
-      }
-    }
+    // The current client first: one that has just hung up frees the slot
+    // before a connection that arrived in the same wake-up is judged.
     if (c.fd >= 0 && ready > 0 && (fds[1].revents & (POLLIN | POLLHUP | POLLERR))) {
       bool alive = true;
       // A bounded number of reads per wake-up: a client that floods the
@@ -377,6 +368,17 @@ int main(int argc, char** argv) {
         if (!alive) break;
       }
       if (!alive && o.once) break;
+    }
+    if (ready > 0 && (fds[0].revents & POLLIN)) {
+      const int nfd = ::accept4(lfd, nullptr, nullptr, SOCK_CLOEXEC);
+      if (nfd >= 0 && c.fd >= 0) ::close(nfd);  // one client at a time
+      else if (nfd >= 0) {
+        setsockopt(nfd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+        c = Client{};
+        c.fd = nfd;
+        c.connected_at = c.last_message = now_s();
+        served = true;
+      }
     }
     const double now = now_s();
     if (now < next_tick) continue;
