@@ -6,6 +6,8 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
+
 using namespace softservo;
 using namespace softservo::host;
 
@@ -116,4 +118,55 @@ TEST_CASE("--set overrides: dotted keys, array elements, bare words, errors") {
 
 TEST_CASE("syntax errors are located") {
   CHECK(error_of("[task]\nperiod = = 3\n").find("pipe.toml:2:") == 0);
+}
+
+// Issue 13, item 10: task.period = 1e-300 was inside (0, 1], and the run
+// never ended while its log grew without bound.
+TEST_CASE("a period below 0.1 ms, or a task of more than 10^7 cycles, is refused at its key") {
+  CHECK(error_of(with("tolerance = 1.0", "tolerance = 1.0\nperiod = 1e-300")) ==
+        "pipe.toml:4:10: [task] period: must be in [0.0001, 1.0], got 1e-300");
+  CHECK(error_of(with("tolerance = 1.0", "tolerance = 1.0\nperiod = 0.0001\nduration = 1000.0")).empty());
+  const std::string too_long = error_of(with("tolerance = 1.0", "tolerance = 1.0\nduration = 1e9"));
+  CHECK(too_long.find("pipe.toml:4:12: ") == 0);
+  CHECK(too_long.find("2.5e+11 cycles, more than the 1e+07 a run may have") != std::string::npos);
+  CHECK(too_long.find("use at most duration = 40000 s") != std::string::npos);
+  // The same through --set: located at the override.
+  CHECK(error_of(kGood, {"task.duration=1e12"}).find("--set task.duration=1e12:") == 0);
+  CHECK(error_of(kGood, {"task.period=1e-300"}).find("--set task.period=1e-300:") == 0);
+}
+
+// Issue 13, item 4: a 50,000-deep table header overflowed the TOML parser's
+// stack (SIGSEGV). Integer indices beyond int are refused by the settings
+// binding ("out of range"), tested with the features' points.
+TEST_CASE("keys nested deeper than 64 levels are refused at the segment, before the parser recurses") {
+  auto deep = [](int n) {
+    std::string key = "a";
+    for (int i = 1; i < n; ++i) key += ".a";
+    return key;
+  };
+  const std::string good = kGood;
+  const auto line_after_good = std::to_string(std::count(good.begin(), good.end(), '\n') + 1);
+  const std::string header = error_of(good + "\n[" + deep(50000) + "]\n");
+  CHECK(header.find("pipe.toml:" + std::to_string(std::stoi(line_after_good) + 1) + ":129: ") == 0);
+  CHECK(header.find("a key nested deeper than 64 levels") != std::string::npos);
+  CHECK(error_of(good + deep(65) + " = 1\n").find("pipe.toml:" + line_after_good + ":128: ") == 0);
+  CHECK(error_of(kGood, {"world.x={" + deep(100) + "=1}"}).find("--set world.x={") == 0);
+  // Depth 64 itself, dots in values and in strings are not keys' depth.
+  CHECK(error_of(std::string(kGood) + "[" + deep(64) + "]\n").find("nested deeper") == std::string::npos);
+  CHECK(error_of(with("target = [340.0, 250.0]", "target = [340.0, 250.0] # " + deep(100) + "\n" +
+                                                      "# " + std::string(200, '.')))
+            .empty());
+  CHECK(error_of(with("name = \"t\"", "name = \"" + deep(100) + "\"")).empty());
+  CHECK(error_of(with("tolerance = 1.0", "tolerance = [\n" + [] {
+                        std::string v;
+                        for (int i = 0; i < 100; ++i) v += "1.5, ";
+                        return v;
+                      }() + "1.5]"))
+            .find("nested deeper") == std::string::npos);
+}
+
+TEST_CASE("integer indices beyond int are refused, not narrowed") {
+  for (const char* v : {"2147483648", "4294967296", "4294967295"})
+    CHECK(error_of(kGood, {std::string("features[0].points=[") + v + "]"}).find("is out of range") !=
+          std::string::npos);
 }

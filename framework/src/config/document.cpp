@@ -1,6 +1,7 @@
 #include "config/document.hpp"
 
 #include "config/host_tables.hpp"
+#include "config/key_depth.hpp"
 #include "config/toml_convert.hpp"
 #include "plugin/registry.hpp"
 #include "util/suggest.hpp"
@@ -71,6 +72,7 @@ void apply_override(toml::table& root, const std::string& text) {
     throw LocatedError(where, e.what());
   }
   const std::string value_text = text.substr(eq + 1);
+  check_key_depth(value_text, where.file, true);  // an inline table's own dotted keys
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + value_text, "--set " + text);
@@ -280,6 +282,7 @@ ConfigDocument ConfigDocument::parse(const std::string& text, const std::string&
                                      const std::vector<std::string>& overrides) {
   auto impl = std::make_unique<Impl>();
   impl->path = name;
+  check_key_depth(text, name);
   try {
     impl->root = toml::parse(text, name);
   } catch (const toml::parse_error& e) {

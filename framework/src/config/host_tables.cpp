@@ -3,6 +3,8 @@
 #include "softservo/error.hpp"
 #include "softservo/settings.hpp"
 
+#include <fmt/format.h>
+
 
 namespace softservo::host {
 
@@ -14,10 +16,10 @@ const SettingsSpec<TaskSettings>& task_spec() {
   static const auto spec = [] {
     SettingsSpec<S> s;
     s.field("name", &S::name).def("task").doc("name of the task, copied to the summary");
-    s.field("period", &S::period).def(0.004).range_open_closed(0.0, 1.0).unit("s")
+    s.field("period", &S::period).def(0.004).range(S::kMinPeriod, 1.0).unit("s")
         .doc("control period δt (the paper: 4 ms)");
     s.field("duration", &S::duration).def(120.0).above(0.0).unit("s")
-        .doc("give up (stop_reason = \"timeout\") after this much loop time");
+        .doc("give up (stop_reason = \"timeout\") after this much loop time; at most 10^7 periods");
     s.field("tolerance", &S::tolerance).def(Doubles{1.0}).per_coordinate().above(0.0).unit("feature units")
         .doc("per η coordinate (or one for all): |Δη_i| below it counts as reached");
     s.field("settle", &S::settle).def(0.5).at_least(0.0).unit("s")
@@ -146,7 +148,19 @@ const std::vector<ParamSpec>& fault_params() { return fault_settings_spec().para
 const std::vector<ParamSpec>& plugins_params() { return plugins_spec().params(); }
 const std::vector<ParamSpec>& feature_host_params() { return feature_host_spec().params(); }
 
-TaskSettings task_settings(const Params& p) { return task_spec().read(p); }
+// What the declarations cannot say: duration / period is the number of
+// cycles, and so of log.csv rows; 1e-300 s passed (0, 1] and never ended.
+TaskSettings task_settings(const Params& p) {
+  TaskSettings t = task_spec().read(p);
+  const double cycles = t.duration / t.period;
+  if (!(cycles <= TaskSettings::kMaxCycles))
+    throw ConfigError("duration", fmt::format("[task] duration = {:g} s at period = {:g} s is {:.3g} cycles, more than "
+                                              "the {:g} a run may have (log.csv gets one row per cycle); use at most "
+                                              "duration = {:g} s at this period, or a longer period",
+                                              t.duration, t.period, cycles, TaskSettings::kMaxCycles,
+                                              TaskSettings::kMaxCycles * t.period));
+  return t;
+}
 SafetySettings safety_settings(const Params& p) { return safety_spec().read(p); }
 FilterSettings filter_settings(const Params& p) { return filter_spec().read(p); }
 RealtimeSettings realtime_settings(const Params& p) { return realtime_spec().read(p); }

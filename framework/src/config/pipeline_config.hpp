@@ -57,6 +57,13 @@ struct FeatureConfig : ComponentConfig {
 
 // [task]
 struct TaskSettings {
+  // A run has at most kMaxCycles cycles (duration / period): 11 h at 4 ms,
+  // 1000 s at the shortest period kMinPeriod (10 kHz). The cap bounds the
+  // run's time and its log.csv (one row per cycle); a longer task is split
+  // into several runs.
+  static constexpr double kMinPeriod = 1e-4;
+  static constexpr double kMaxCycles = 1e7;
+
   std::string name;
   double period = 0.004;
   double duration = 120.0;
