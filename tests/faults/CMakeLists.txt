@@ -42,3 +42,10 @@ add_test(NAME fault_stiffness_x2
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stiffness_step_test.sh $<TARGET_FILE:softservo>
           ${PROJECT_SOURCE_DIR}/configs/faults/sim_stiffness_x2.toml ${PROJECT_BINARY_DIR}/test-runs/stiffness-x2)
 set_tests_properties(fault_stiffness_x2 PROPERTIES TIMEOUT 120 LABELS faults)
+
+# Outputs that cannot be written (a directory in the way, /dev/full, a full
+# tmpfs) are exit 1 with one error line naming the file (issue 13, item 3).
+add_test(NAME output_failures
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_failures_test.sh $<TARGET_FILE:softservo>
+          ${PROJECT_SOURCE_DIR}/configs/linear_point_2dof.toml ${PROJECT_BINARY_DIR}/test-runs/output-failures)
+set_tests_properties(output_failures PROPERTIES TIMEOUT 120 LABELS faults)

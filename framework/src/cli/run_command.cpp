@@ -4,6 +4,7 @@
 #include "cli/pick_initial_points.hpp"
 #include "observe/observers.hpp"
 #include "run/loop.hpp"
+#include "util/checked_file.hpp"
 
 #include <softservo/interrupt.hpp>
 
@@ -72,9 +73,19 @@ int run_command(const CommonOptions& common, const RunCommandOptions& opt) {
     if (opt.display) observers.push_back(std::make_unique<DisplayObserver>(loaded.config));
     for (auto& o : observers) ro.observers.push_back(o.get());
     result = run_pipeline(pipeline, loaded.config, ro);
+  } catch (const OutputError& e) {  // config.toml: before anything started
+    std::cerr << "error: " << e.what() << "; nothing was commanded\n";
+    return kExitNotConverged;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitUsage;
+  }
+  if (!result.output_error.empty()) {
+    // Never "converged" with a cut log or an empty summary: one error line,
+    // what the run itself did after it, exit 1.
+    std::cerr << "error: " << result.output_error << "; the run's outputs in " << ro.out_dir << " are incomplete\n";
+    std::cerr << "the run: " << describe(result) << "\n";
+    return kExitNotConverged;
   }
   std::cout << describe(result) << "\n";
   if (!opt.quiet) {

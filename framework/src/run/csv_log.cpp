@@ -1,6 +1,7 @@
 #include "run/csv_log.hpp"
 
 #include "softservo/error.hpp"
+#include "util/checked_file.hpp"
 
 #include <fcntl.h>
 #include <sys/uio.h>
@@ -38,7 +39,7 @@ CsvLog::~CsvLog() { close(); }
 void CsvLog::open(const std::string& path, const std::vector<std::string>& columns) {
   close();
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw Error("cannot write " + path + ": " + std::strerror(errno));
+  if (fd_ < 0) throw OutputError("cannot write " + path + ": " + std::strerror(errno));
   path_ = path;
   columns_ = columns.size();
   std::string header;
@@ -48,7 +49,7 @@ void CsvLog::open(const std::string& path, const std::vector<std::string>& colum
     const int e = errno;
     ::close(fd_);
     fd_ = -1;
-    throw Error("cannot write " + path + ": " + std::strerror(e));
+    throw OutputError("cannot write " + path + ": " + std::strerror(e));
   }
   slot_bytes_ = columns_ * 26 + 2;  // %.10g of a double fits in 25 chars, plus ',' or '\n'
   ring_.assign(kBufferRows * slot_bytes_, '\0');

@@ -40,7 +40,7 @@ class CsvLog {
   CsvLog& operator=(const CsvLog&) = delete;
 
   // Opens `path`, writes the header and starts the writer thread. Throws
-  // Error if it cannot.
+  // OutputError (util/checked_file.hpp) if it cannot.
   void open(const std::string& path, const std::vector<std::string>& columns);
   bool is_open() const { return fd_ >= 0; }
   std::size_t columns() const { return columns_; }

@@ -7,6 +7,7 @@
 #include "run/log_schema.hpp"
 #include "run/measurement_source.hpp"
 #include "softservo/error.hpp"
+#include "util/checked_file.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -115,6 +116,16 @@ void finish(Pipeline& p, const CycleSignals& sig, const ControlCycle& cycle, Run
   r.faults_injected = cycle.faults().fired();
 }
 
+// summary.json after the run: a failure is recorded, not thrown (the robots
+// are already at rest; the caller reports it).
+void write_summary_into(const std::string& dir, RunResult& r) {
+  try {
+    write_summary(dir + "/summary.json", r);
+  } catch (const OutputError& e) {
+    if (r.output_error.empty()) r.output_error = e.what();
+  }
+}
+
 }  // namespace
 
 RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions& opt) {
@@ -128,7 +139,7 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
   // ---- set-up: may throw (nothing has been commanded yet) ----
   if (!opt.out_dir.empty()) {
     std::filesystem::create_directories(opt.out_dir);
-    std::ofstream(opt.out_dir + "/config.toml") << cfg.resolved_toml;
+    write_whole_file(opt.out_dir + "/config.toml", cfg.resolved_toml);  // OutputError: nothing has started
   }
   FirstMeasurement first;
   try {
@@ -137,7 +148,7 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
     r.stop.kind = StopKind::Interrupted;
     r.final_error = Vector::Zero(p.m);
     r.wall_time_s = std::chrono::duration<double>(SteadyClock::now() - wall_start).count();
-    if (!opt.out_dir.empty()) write_summary(opt.out_dir + "/summary.json", r);
+    if (!opt.out_dir.empty()) write_summary_into(opt.out_dir, r);
     return r;
   }
   CycleSignals sig(p.m, first.tracked.size());
@@ -150,7 +161,14 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
 
   CsvLog log;
   const LogSchema schema(p, sig.s.size());
-  if (!opt.out_dir.empty()) log.open(opt.out_dir + "/log.csv", schema.header());
+  if (!opt.out_dir.empty()) {
+    try {
+      log.open(opt.out_dir + "/log.csv", schema.header());
+    } catch (const OutputError&) {  // the robots have started: at rest before the error is reported
+      for (auto& rb : p.robots) rb.robot->stop();
+      throw;
+    }
+  }
   const long max_cycles = planned_cycles(cfg);
   std::vector<float> cycle_us;
   cycle_us.reserve(static_cast<std::size_t>(max_cycles));
@@ -175,7 +193,12 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
     pacer.wait();
     const auto c0 = SteadyClock::now();
     cycle.run_stages(n);
-    if (log.is_open()) schema.write_row(sig, log);
+    if (log.is_open()) {
+      schema.write_row(sig, log);
+      // A log that can no longer be written (disk full) stops the run: its
+      // outputs would not be what it did.
+      if (!log.ok() && !sig.stop.stopped()) sig.stop = Stop::fault(FaultCause::Output, log.write_error());
+    }
     const float compute_us = std::chrono::duration<float, std::micro>(SteadyClock::now() - c0).count();
     cycle_us.push_back(compute_us);
     if (wall && compute_us > static_cast<float>(cfg.task.period * 1e6)) ++r.overruns;
@@ -190,13 +213,13 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
   source->stop();
   rt::release(realtime);
   log.close();
-  if (!log.ok()) std::cerr << "warning: " << log.write_error() << "; log.csv is incomplete\n";
+  if (!log.ok()) r.output_error = log.write_error();
   for (auto* o : opt.observers) o->on_finish(view(zero));
   r.wall_time_s = std::chrono::duration<double>(SteadyClock::now() - wall_start).count();
   r.cycle_time_us = stats_of(cycle_us);
   r.jitter_us = stats_of(pacer.jitter_us());
   r.deadline_misses = pacer.deadline_misses();
-  if (!opt.out_dir.empty()) write_summary(opt.out_dir + "/summary.json", r);
+  if (!opt.out_dir.empty()) write_summary_into(opt.out_dir, r);
   return r;
 }
 

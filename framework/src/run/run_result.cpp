@@ -1,13 +1,13 @@
 #include "run/run_result.hpp"
 
 #include "softservo/error.hpp"
+#include "util/checked_file.hpp"
 #include "util/unit_format.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <fstream>
 
 namespace softservo::host {
 
@@ -49,9 +49,7 @@ void write_summary(const std::string& path, const RunResult& r) {
                    {"timer_slack_ns", rt.timer_slack_ns >= 0 ? nlohmann::json(rt.timer_slack_ns) : nlohmann::json(nullptr)},
                    {"spin_us", rt.spin_us},
                    {"acquisition_thread", rt.acquisition_thread}};
-  std::ofstream out(path);
-  if (!out) throw Error("cannot write " + path);
-  out << j.dump(2) << "\n";
+  write_whole_file(path, j.dump(2) + "\n");
 }
 
 std::string describe(const RunResult& r) {

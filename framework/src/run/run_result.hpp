@@ -45,9 +45,11 @@ struct RunResult {
   bool robots_stopped = true;               // every robot confirmed stop()
   RealtimeApplied realtime;
   RunUnits units;                           // of η and x, for reports
+  std::string output_error;                 // the first output not written completely ("cannot write PATH: why")
 };
 
-// Writes summary.json. Throws Error if it cannot.
+// Writes summary.json. Throws OutputError (util/checked_file.hpp) if any
+// write fails.
 void write_summary(const std::string& path, const RunResult& r);
 // One line for the terminal.
 std::string describe(const RunResult& r);

@@ -28,6 +28,7 @@ enum class FaultCause {
   Jacobian,       // Â ill-conditioned beyond max_condition
   RobotRefused,   // a robot refused a command
   World,          // the simulated world could not advance
+  Output,         // log.csv could not be written (disk full, ...): the outputs would not be the run
 };
 
 struct Stop {
