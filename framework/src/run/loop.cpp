@@ -6,6 +6,8 @@
 #include "run/cycle_pacer.hpp"
 #include "run/log_schema.hpp"
 #include "run/measurement_source.hpp"
+#include "softservo/error.hpp"
+#include "util/checked_file.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -53,7 +55,17 @@ struct FirstMeasurement {
 
 FirstMeasurement start_and_measure(Pipeline& p, const PipelineConfig& cfg) {
   if (p.camera) p.camera->start();
-  for (auto& rb : p.robots) rb.robot->start();
+  // A driver's start() can wait for long (connecting, retrying); on Ctrl-C
+  // it throws Interrupted. Nothing has been commanded: the robots that did
+  // start are stopped before the run ends as "interrupted".
+  for (std::size_t i = 0; i < p.robots.size(); ++i) {
+    try {
+      p.robots[i].robot->start();
+    } catch (const Interrupted&) {
+      for (std::size_t j = 0; j < i; ++j) p.robots[j].robot->stop();
+      throw;
+    }
+  }
   if (p.world) p.world->start();
   FirstMeasurement first;
   first.x = Vector::Zero(p.m);
@@ -108,6 +120,16 @@ void finish(Pipeline& p, const CycleSignals& sig, const ControlCycle& cycle, Run
   r.faults_injected = cycle.faults().fired();
 }
 
+// summary.json after the run: a failure is recorded, not thrown (the robots
+// are already at rest; the caller reports it).
+void write_summary_into(const std::string& dir, RunResult& r) {
+  try {
+    write_summary(dir + "/summary.json", r);
+  } catch (const OutputError& e) {
+    if (r.output_error.empty()) r.output_error = e.what();
+  }
+}
+
 }  // namespace
 
 RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions& opt) {
@@ -121,9 +143,18 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
   // ---- set-up: may throw (nothing has been commanded yet) ----
   if (!opt.out_dir.empty()) {
     std::filesystem::create_directories(opt.out_dir);
-    std::ofstream(opt.out_dir + "/config.toml") << cfg.resolved_toml;
+    write_whole_file(opt.out_dir + "/config.toml", cfg.resolved_toml);  // OutputError: nothing has started
   }
-  FirstMeasurement first = start_and_measure(p, cfg);
+  FirstMeasurement first;
+  try {
+    first = start_and_measure(p, cfg);
+  } catch (const Interrupted&) {  // Ctrl-C while a robot was connecting
+    r.stop.kind = StopKind::Interrupted;
+    r.final_error = Vector::Zero(p.m);
+    r.wall_time_s = std::chrono::duration<double>(SteadyClock::now() - wall_start).count();
+    if (!opt.out_dir.empty()) write_summary_into(opt.out_dir, r);
+    return r;
+  }
   CycleSignals sig(p.m, first.tracked.size());
   sig.x = first.x;
   sig.x_meas = first.x;
@@ -134,7 +165,14 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
 
   CsvLog log;
   const LogSchema schema(p, sig.s.size());
-  if (!opt.out_dir.empty()) log.open(opt.out_dir + "/log.csv", schema.header());
+  if (!opt.out_dir.empty()) {
+    try {
+      log.open(opt.out_dir + "/log.csv", schema.header());
+    } catch (const OutputError&) {  // the robots have started: at rest before the error is reported
+      for (auto& rb : p.robots) rb.robot->stop();
+      throw;
+    }
+  }
   const long max_cycles = planned_cycles(cfg);
   std::vector<float> cycle_us;
   cycle_us.reserve(static_cast<std::size_t>(max_cycles));
@@ -159,7 +197,12 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
     pacer.wait();
     const auto c0 = SteadyClock::now();
     cycle.run_stages(n);
-    if (log.is_open()) schema.write_row(sig, log);
+    if (log.is_open()) {
+      schema.write_row(sig, log);
+      // A log that can no longer be written (disk full) stops the run: its
+      // outputs would not be what it did.
+      if (!log.ok() && !sig.stop.stopped()) sig.stop = Stop::fault(FaultCause::Output, log.write_error());
+    }
     const float compute_us = std::chrono::duration<float, std::micro>(SteadyClock::now() - c0).count();
     cycle_us.push_back(compute_us);
     if (wall && compute_us > static_cast<float>(cfg.task.period * 1e6)) ++r.overruns;
@@ -174,13 +217,13 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
   source->stop();
   rt::release(realtime);
   log.close();
-  if (!log.ok()) std::cerr << "warning: " << log.write_error() << "; log.csv is incomplete\n";
+  if (!log.ok()) r.output_error = log.write_error();
   for (auto* o : opt.observers) o->on_finish(view(zero));
   r.wall_time_s = std::chrono::duration<double>(SteadyClock::now() - wall_start).count();
   r.cycle_time_us = stats_of(cycle_us);
   r.jitter_us = stats_of(pacer.jitter_us());
   r.deadline_misses = pacer.deadline_misses();
-  if (!opt.out_dir.empty()) write_summary(opt.out_dir + "/summary.json", r);
+  if (!opt.out_dir.empty()) write_summary_into(opt.out_dir, r);
   if (const std::string w = noise_warning(r, p.tolerance); !w.empty() && !opt.quiet) std::cerr << w << "\n";
   return r;
 }

@@ -29,6 +29,7 @@ enum class FaultCause {
   RobotRefused,   // a robot refused a command
   World,          // the simulated world could not advance
   Exploration,    // the estimator still explored after task.max_explore_time
+  Output,         // log.csv could not be written (disk full, ...): the outputs would not be the run
 };
 
 struct Stop {
