@@ -91,6 +91,15 @@ section() { cat "docs/figures/$1/report.md"; }
     echo
     cat docs/figures/robustness/summary.md
   fi
+  # the estimator comparison (scripts/compare-estimators.sh makes its table)
+  sed -n '/^<!-- narrative: estimators -->$/,/^<!-- end -->$/p' docs/experiments.in.md | sed '1d;$d'
+  if [[ -f docs/figures/estimators/table.md ]]; then
+    echo
+    cat docs/figures/estimators/table.md
+    echo
+    echo '![time to converge per estimator](figures/estimators/time.png)'
+    echo
+  fi
   sed -n '/^<!-- narrative: outro -->$/,/^<!-- end -->$/p' docs/experiments.in.md | sed '1d;$d'
 } > docs/experiments.md
 echo "wrote docs/experiments.md"

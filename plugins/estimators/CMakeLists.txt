@@ -11,6 +11,13 @@ add_library(estimators_impl STATIC
   least_squares_fit.cpp
   parameter_file.cpp
   identification_motion.cpp
+  noise_estimator.cpp
+  initial_matrix.cpp
+  initialisation_phase.cpp
+  online_estimator.cpp
+  rls_estimator.cpp
+  sliding_window_estimator.cpp
+  ensemble_estimator.cpp
   least_squares_estimator.cpp
   identification_recorder.cpp)
 target_include_directories(estimators_impl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -4,11 +4,10 @@
 
 # One ctest per in-tree plugin library (whatever families exist in this tree).
 # Known failures, tracked in the issues and shown as KNOWN in the output:
-#   broyden:bounded-noise  Â grows under noise with the robot still (the noise
-#                          issue's bounded Broyden fixes it);
 #   lucas_kanade:no-alloc, video:no-alloc  OpenCV's pyramids and decoders
 #                          allocate inside track()/grab().
-set(known_failures_softservo_estimators broyden:bounded-noise)
+# (broyden:bounded-noise was one until the dead zone and the absolute bound
+# of the online estimators, issue 14.)
 set(known_failures_softservo_trackers lucas_kanade:no-alloc)
 set(known_failures_softservo_cameras video:no-alloc)
 get_property(in_tree_plugins GLOBAL PROPERTY SOFTSERVO_PLUGINS)

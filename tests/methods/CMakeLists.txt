@@ -4,6 +4,7 @@ softservo_add_test(methods_broyden SOURCES test_broyden.cpp LIBRARIES estimators
 softservo_add_test(methods_robust_solver SOURCES test_robust_solver.cpp LIBRARIES softservo::sdk TIMEOUT 60)
 softservo_add_test(methods_passivity SOURCES test_passivity_loop.cpp LIBRARIES controllers_impl TIMEOUT 60)
 softservo_add_test(methods_camera_roll SOURCES test_camera_roll.cpp LIBRARIES controllers_impl estimators_impl TIMEOUT 60)
+softservo_add_test(methods_online_estimators SOURCES test_online_estimators.cpp LIBRARIES estimators_impl TIMEOUT 60)
 softservo_add_test(methods_least_squares SOURCES test_least_squares.cpp LIBRARIES estimators_impl TIMEOUT 60)
 softservo_add_test(methods_params SOURCES test_param_declarations.cpp
   LIBRARIES features_impl estimators_impl controllers_impl TIMEOUT 60)

@@ -200,14 +200,139 @@ TEST_CASE("broyden B2: local test motions along each axis give Â by central dif
     const Matrix A = random_jacobian(m, 31 + m);
     LinearPlant plant(A, Vector::Zero(m));
     plant.x = Vector::LinSpaced(m, 0.1, 0.3);  // not at the origin: differences, not ratios
-    auto est = make(m, {{"explore", std::string("test_motions")}, {"v_slow", Doubles{0.01}},
+    auto est = make(m, {{"explore", std::string("test_motions")}, {"test_time", 0.5}, {"test_hold", 0.05},
                         {"test_step", Doubles{0.001}}});
     const Vector x0 = plant.x;
     const ExploreRun run = explore(est, plant, 100000);
     REQUIRE(run.cycles > 0);
     CHECK(rel_error(est.jacobian(), A) < 1e-9);
     CHECK((run.x_end - x0).norm() < 1e-9);  // back at the start
-    // 4 legs of 0.1 s per axis
-    CHECK(run.cycles == doctest::Approx(m * 4 * 0.1 / kDt).epsilon(0.05));
+    // test_time per axis (each leg may end one cycle late)
+    CHECK(run.cycles * kDt == doctest::Approx(m * 0.5).epsilon(0.05));
   }
+}
+
+TEST_CASE("broyden B2: the default test motions take at most 1 s per axis") {
+  for (int m : {2, 4}) {
+    CAPTURE(m);
+    const Matrix A = 2000.0 * random_jacobian(m, 41 + m);  // px/m
+    LinearPlant plant(A, Vector::Constant(m, 300.0));
+    auto est = make(m, {{"explore", std::string("test_motions")}});
+    const ExploreRun run = explore(est, plant, 100000);
+    REQUIRE(run.cycles > 0);
+    MESSAGE("m = " << m << ": test motions took " << run.cycles * kDt << " s");
+    CHECK(run.cycles * kDt <= 1.0 * m);
+    CHECK(rel_error(est.jacobian(), A) < 1e-9);
+  }
+}
+
+TEST_CASE("broyden B2 under 1 px noise: the holds average the end points") {
+  const int m = 2;
+  const Matrix A = 2000.0 * random_jacobian(m, 51);  // px/m
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> pixel(0.0, 1.0);
+  double err_hold = 0, err_nohold = 0;
+  for (double hold : {0.15, 0.0}) {
+    auto est = make(m, {{"explore", std::string("test_motions")}, {"test_hold", hold}});
+    LinearPlant plant(A, Vector::Constant(m, 300.0));
+    double sum = 0;
+    const int trials = 20;
+    for (int trial = 0; trial < trials; ++trial) {
+      plant.x.setZero();
+      Vector noise = Vector::Zero(m), eta_prev = plant.eta(), x_prev = plant.x, u(m);
+      est.reset(eta_prev, x_prev);
+      for (int k = 0; k < 100000; ++k) {
+        for (int i = 0; i < m; ++i) noise(i) = pixel(rng);
+        const Vector eta = plant.eta() + noise;
+        feed(est, k * kDt, eta, plant.x, eta - eta_prev, plant.x - x_prev);
+        eta_prev = eta;
+        x_prev = plant.x;
+        if (!est.exploring(u)) break;
+        plant.step(u, kDt);
+      }
+      sum += rel_error(est.jacobian(), A);
+    }
+    (hold > 0 ? err_hold : err_nohold) = sum / trials;
+  }
+  MESSAGE("mean ‖Â − A‖/‖A‖ after test motions at 1 px: hold " << err_hold << ", no hold " << err_nohold);
+  CHECK(err_hold < 0.6 * err_nohold);
+}
+
+namespace {
+
+// The robot at rest under a control law that answers the noise: δx is a tiny
+// noise-driven jitter, δη is the pixel noise. Returns max and min ‖Â‖/‖Â(0)‖.
+std::pair<double, double> at_rest_norm_range(std::map<std::string, Value> overrides, double noise_px,
+                                             double seconds, int eta_every = 1) {
+  const int m = 2;
+  const Matrix A = 2000.0 * random_jacobian(m, 61);  // px/m, like the default task
+  Rows rows;
+  for (int i = 0; i < m; ++i) rows.push_back({A(i, 0), A(i, 1)});
+  overrides["initial"] = std::string("given");
+  overrides["matrix"] = rows;
+  auto est = make(m, overrides);
+  std::mt19937_64 rng(13);
+  std::normal_distribution<double> pixel(0.0, noise_px), jitter(0.0, 1e-6);  // 1 µm per cycle
+  Vector x = Vector::Zero(m), eta = Vector::Constant(m, 300.0), eta_prev = eta, dx(m);
+  est.reset(eta, x);
+  const double n0 = est.jacobian().norm();
+  double hi = 1.0, lo = 1.0;
+  const int cycles = static_cast<int>(seconds / kDt);
+  for (int k = 0; k < cycles; ++k) {
+    for (int i = 0; i < m; ++i) dx(i) = jitter(rng);
+    x += dx;
+    if (k % eta_every == 0) {  // a fresh camera frame
+      eta = A * x + Vector::Constant(m, 300.0);
+      for (int i = 0; i < m; ++i) eta(i) += pixel(rng);
+    }
+    feed(est, k * kDt, eta, x, eta - eta_prev, dx);
+    eta_prev = eta;
+    REQUIRE(est.jacobian().allFinite());
+    const double r = est.jacobian().norm() / n0;
+    hi = std::max(hi, r);
+    lo = std::min(lo, r);
+  }
+  return {hi, lo};
+}
+
+}  // namespace
+
+TEST_CASE("broyden at rest under 1 px noise for 60 s: ‖Â‖ changes less than 2×") {
+  for (int every : {1, 8}) {  // fresh η every cycle (sim.truth), or a 30 fps camera under a 250 Hz loop
+    CAPTURE(every);
+    for (double cutoff : {10.0, 2.0, 0.0}) {
+      CAPTURE(cutoff);
+      const auto [hi, lo] = at_rest_norm_range({{"filter_cutoff", cutoff}}, 1.0, 60.0, every);
+      MESSAGE("every " << every << ", cut-off " << cutoff << " Hz: ‖Â‖/‖Â(0)‖ in [" << lo << ", " << hi << "]");
+      CHECK(hi < 2.0);
+      CHECK(lo > 0.5);
+    }
+  }
+  // the same without the dead zone: the relative bound alone lets ‖Â‖ run away
+  // (until the absolute bound, 10 × ‖Â(0)‖ for a given Â(0))
+  const auto [hi, lo] = at_rest_norm_range({{"dead_zone", 0.0}}, 1.0, 60.0);
+  MESSAGE("dead zone off: ‖Â‖/‖Â(0)‖ in [" << lo << ", " << hi << "]");
+  CHECK(hi > 3.0);
+  CHECK(hi <= 10.0 + 1e-9);
+}
+
+TEST_CASE("broyden without noise: the dead zone is empty, every update is eq. (9)") {
+  const int m = 2;
+  const Matrix A = random_jacobian(m, 71);
+  auto with = make(m, {{"gain", 0.1}});
+  auto without = make(m, {{"gain", 0.1}, {"dead_zone", 0.0}});
+  with.reset(Vector::Zero(m), Vector::Zero(m));
+  without.reset(Vector::Zero(m), Vector::Zero(m));
+  Vector x = Vector::Zero(m), dx(m), eta_prev = Vector::Zero(m);
+  for (int k = 0; k < 3000; ++k) {
+    const double t = k * kDt;
+    // a slow, decaying motion: the small-δx end a converging task ends in
+    for (int i = 0; i < m; ++i) dx(i) = 1e-3 * std::exp(-t) * std::cos(2 * M_PI * (0.5 + i) * t) * kDt;
+    x += dx;
+    const Vector eta = A * x;
+    feed(with, t, eta, x, eta - eta_prev, dx);
+    feed(without, t, eta, x, eta - eta_prev, dx);
+    eta_prev = eta;
+  }
+  CHECK(with.jacobian() == without.jacobian());
 }

@@ -5,6 +5,9 @@
 #include "controllers/ibvs_controller.hpp"
 #include "controllers/passivity_controllers.hpp"
 #include "estimators/broyden_estimator.hpp"
+#include "estimators/ensemble_estimator.hpp"
+#include "estimators/rls_estimator.hpp"
+#include "estimators/sliding_window_estimator.hpp"
 #include "estimators/fixed_estimator.hpp"
 #include "estimators/least_squares_estimator.hpp"
 #include "features/angle_feature.hpp"
@@ -87,6 +90,11 @@ TEST_CASE("estimator update and exploration do not allocate") {
         method_context(estimators::BroydenEstimator::params(), {{"explore", std::string("slow_motion")}}, m)));
     es.push_back(std::make_unique<estimators::BroydenEstimator>(method_context(
         estimators::BroydenEstimator::params(), {{"explore", std::string("test_motions")}, {"test_step", Doubles{1e-4}}}, m)));
+    es.push_back(std::make_unique<estimators::RlsEstimator>(method_context(estimators::RlsEstimator::params(), {}, m)));
+    es.push_back(std::make_unique<estimators::SlidingWindowEstimator>(
+        method_context(estimators::SlidingWindowEstimator::params(), {{"window", std::int64_t{50}}}, m)));
+    es.push_back(std::make_unique<estimators::EnsembleEstimator>(method_context(
+        estimators::EnsembleEstimator::params(), {{"explore", std::string("test_motions")}, {"test_step", Doubles{1e-4}}}, m)));
     Rows I(static_cast<std::size_t>(m), std::vector<double>(static_cast<std::size_t>(m), 0.0));
     Rows deg = I;
     for (int i = 0; i < m; ++i) I[i][i] = deg[i][i] = 2.0;
@@ -101,6 +109,7 @@ TEST_CASE("estimator update and exploration do not allocate") {
               const double t = i * 0.004;
               dx = Vector::Constant(m, 1e-4 * std::cos(t));  // no allocation: fixed size
               deta = 2.0 * dx;
+              deta(0) += 1e-4 * ((i * 7919) % 13 - 6);  // a little noise: the dead zone and the median run
               x += dx;
               eta += deta;
               e->update(EstimatorInput{t, 0.004, eta, x, deta, dx});

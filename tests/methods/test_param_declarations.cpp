@@ -6,6 +6,9 @@
 #include "controllers/ibvs_controller.hpp"
 #include "controllers/passivity_controllers.hpp"
 #include "estimators/broyden_estimator.hpp"
+#include "estimators/ensemble_estimator.hpp"
+#include "estimators/rls_estimator.hpp"
+#include "estimators/sliding_window_estimator.hpp"
 #include "estimators/fixed_estimator.hpp"
 #include "estimators/least_squares_estimator.hpp"
 #include "features/angle_feature.hpp"
@@ -33,6 +36,9 @@ std::vector<Declared> all_components() {
       {"angle", features::AngleFeature::params()},
       {"curvature", features::CurvatureFeature::params()},
       {"broyden", estimators::BroydenEstimator::params()},
+      {"rls", estimators::RlsEstimator::params()},
+      {"sliding_window", estimators::SlidingWindowEstimator::params()},
+      {"ensemble", estimators::EnsembleEstimator::params()},
       {"fixed", estimators::FixedEstimator::params()},
       {"least_squares", estimators::LeastSquaresEstimator::params()},
       {"passivity", controllers::PassivityController::params()},
@@ -93,6 +99,9 @@ TEST_CASE("components without required parameters construct from their defaults"
   for (int m : {1, 2, 3, 4, 6}) {
     CAPTURE(m);
     CHECK_NOTHROW(estimators::BroydenEstimator(method_context(estimators::BroydenEstimator::params(), {}, m)));
+    CHECK_NOTHROW(estimators::RlsEstimator(method_context(estimators::RlsEstimator::params(), {}, m)));
+    CHECK_NOTHROW(estimators::SlidingWindowEstimator(method_context(estimators::SlidingWindowEstimator::params(), {}, m)));
+    CHECK_NOTHROW(estimators::EnsembleEstimator(method_context(estimators::EnsembleEstimator::params(), {}, m)));
     CHECK_NOTHROW(controllers::PassivityController(method_context(controllers::PassivityController::params(), {}, m)));
     CHECK_NOTHROW(controllers::RobustPassivityController(
         method_context(controllers::RobustPassivityController::params(), {}, m)));

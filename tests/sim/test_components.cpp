@@ -107,11 +107,76 @@ TEST_CASE("sim.oracle: the exact Jacobian, without disturbing the world") {
   CHECK(std::memcmp(w2->body().positions().data(), w->body().positions().data(), sizeof(double) * before.size()) == 0);
 }
 
+TEST_CASE("sim.oracle without points: Â = (∂η/∂s)(∂s/∂x) for any feature, held until ∂η/∂s arrives") {
+  auto w = simtest::world();
+  SimArm arm(simtest::context(SimArm::params(), {}, w.get()));
+  SimOracle points(simtest::context(SimOracle::params(), {{"points", softservo::Ints{2}}}, w.get(), 2));
+  SimOracle any(simtest::context(SimOracle::params(), {}, w.get(), 2));
+  w->start();
+  for (int k = 0; k < 50; ++k) {
+    REQUIRE(arm.command(Eigen::Vector2d(0.02, 0.03), 0.004).is_ok());
+    REQUIRE(w->advance(0, 0.004).is_ok());
+  }
+  Eigen::Vector2d x;
+  arm.read(x);
+  points.reset(Eigen::Vector2d::Zero(), x);
+  any.reset(Eigen::Vector2d::Zero(), x);
+  REQUIRE(any.log_columns() == std::vector<std::string>{"oracle_ok"});
+  Eigen::VectorXd u = Eigen::VectorXd::Constant(2, 7.0), logged(1);
+  // Before the first update there is no ∂η/∂s: the robot is held, Â is a placeholder.
+  CHECK(any.exploring(u));
+  CHECK(u.isZero());
+  CHECK_FALSE(points.exploring(u));
+  const int k = w->marker_count();
+  // A point feature of marker 2 as the host stacks it: ∂η/∂s selects s's columns 4, 5.
+  softservo::Matrix F = softservo::Matrix::Zero(2, 2 * k);
+  F(0, 4) = F(1, 5) = 1.0;
+  const Eigen::Vector2d z = Eigen::Vector2d::Zero();
+  any.update(softservo::EstimatorInput{0.004, 0.004, z, x, z, z, F});
+  CHECK_FALSE(any.exploring(u));
+  any.log_values(logged);
+  CHECK(logged(0) == 1.0);
+  INFO("point mode " << points.jacobian() << "\nfeature mode " << any.jacobian());
+  CHECK((any.jacobian() - points.jacobian()).norm() <= 1e-9 * points.jacobian().norm());
+  // Any linear combination of the points, e.g. the midpoint of markers 1 and 3 (a distance feature).
+  softservo::Matrix G = softservo::Matrix::Zero(2, 2 * k);
+  G(0, 2) = G(0, 6) = G(1, 3) = G(1, 7) = 0.5;
+  SimOracle p1(simtest::context(SimOracle::params(), {{"points", softservo::Ints{1}}}, w.get(), 2));
+  SimOracle p3(simtest::context(SimOracle::params(), {{"points", softservo::Ints{3}}}, w.get(), 2));
+  p1.reset(z, x);
+  p3.reset(z, x);
+  any.update(softservo::EstimatorInput{0.008, 0.004, z, x, z, z, G});
+  CHECK((any.jacobian() - 0.5 * (p1.jacobian() + p3.jacobian())).norm() <= 1e-9 * p1.jacobian().norm());
+  // A tracker that numbers the markers in its own order (here reversed): the
+  // oracle finds which marker each tracked point is from the image.
+  SimOracle reordered(simtest::context(SimOracle::params(), {}, w.get(), 2));
+  reordered.reset(z, x);
+  Eigen::VectorXd s(2 * k);
+  for (int i = 0; i < k; ++i) {
+    Eigen::Vector2d uv;
+    REQUIRE(w->camera().project(w->body().marker_position(i), uv));
+    s.segment<2>(2 * (k - 1 - i)) = uv;
+  }
+  softservo::Matrix H = softservo::Matrix::Zero(2, 2 * k);
+  H(0, 2 * (k - 1 - 2)) = H(1, 2 * (k - 1 - 2) + 1) = 1.0;  // tracked point k−3 is marker 2
+  reordered.update(softservo::EstimatorInput{0.004, 0.004, z, x, z, z, H, s});
+  CHECK((reordered.jacobian() - points.jacobian()).norm() <= 1e-9 * points.jacobian().norm());
+  // A ∂η/∂s that does not fit the markers keeps the last Â (never non-finite, never a wrong shape).
+  const softservo::Matrix kept = any.jacobian();
+  any.update(softservo::EstimatorInput{0.012, 0.004, z, x, z, z, softservo::Matrix::Zero(2, 4)});
+  CHECK(any.jacobian() == kept);
+}
+
 TEST_CASE("sim.oracle refuses a task it cannot describe") {
   auto w = simtest::world();
   CHECK_THROWS_AS(SimOracle(simtest::context(SimOracle::params(), {{"points", softservo::Ints{2}}}, w.get(), 3)),
                   softservo::ConfigError);
   CHECK_THROWS_AS(SimOracle(simtest::context(SimOracle::params(), {{"points", softservo::Ints{9}}}, w.get(), 2)),
+                  softservo::ConfigError);
+  CHECK_THROWS_AS(SimOracle(simtest::context(SimOracle::params(), {{"markers", softservo::Ints{0, 9}}}, w.get(), 2)),
+                  softservo::ConfigError);
+  CHECK_THROWS_AS(SimOracle(simtest::context(SimOracle::params(),
+                                             {{"points", softservo::Ints{2}}, {"markers", softservo::Ints{2}}}, w.get(), 2)),
                   softservo::ConfigError);
 }
 

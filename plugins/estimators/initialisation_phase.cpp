@@ -1,0 +1,211 @@
+#include "estimators/initialisation_phase.hpp"
+
+#include <softservo/linalg.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace softservo::estimators {
+
+const SettingsSpec<InitialisationSettings>& InitialisationSettings::spec() {
+  using S = InitialisationSettings;
+  static const auto spec = [] {
+    SettingsSpec<S> s;
+    s.field("explore", &S::explore).def("none").one_of({"none", "slow_motion", "test_motions"})
+        .doc("initialisation phase (Appendix): none; slow_motion = command v_slow while updating "
+             "until the flow error is small (B1); test_motions = small ± moves along each axis, held "
+             "at each end, Â from central differences (B2)");
+    s.field("v_slow", &S::v_slow).def(Doubles{0.002}).unit("x unit/s")
+        .doc("slow_motion: slow exploration velocity v_slow, one value or one per coordinate (test "
+             "motions take their speed from test_time since broyden 1.1.0)");
+    s.field("explore_frequency", &S::explore_frequency).def(0.2).at_least(0.0).unit("Hz")
+        .doc("slow_motion: coordinate i follows v_slow_i·cos(2π f (1 + i/2) t), which excites "
+             "every direction and stays near the start; 0 = the paper's constant v_slow");
+    s.field("small_error", &S::small_error).def(1.0).above(0.0).unit("η unit/s")
+        .doc("slow_motion ends when the flow error ‖z − η̇‖ (z = Â ẋ, eq. 31) stays below this");
+    s.field("explore_hold", &S::explore_hold).def(1.0).at_least(0.0).unit("s")
+        .doc("slow_motion: how long the flow error must stay below small_error");
+    s.field("explore_timeout", &S::explore_timeout).def(30.0).above(0.0).unit("s")
+        .doc("the initialisation phase hands over to the control law after this, converged or not");
+    s.field("test_step", &S::test_step).def(Doubles{0.002}).above(0.0).unit("x unit")
+        .doc("test_motions: amplitude of the ± move along each axis, one value or one per coordinate");
+    s.field("test_time", &S::test_time).def(0.9).range_open_closed(0.0, 60.0).unit("s")
+        .doc("test_motions: time per axis (moves and both holds); the speed is 4·test_step / "
+             "(test_time − 2·test_hold)");
+    s.field("test_hold", &S::test_hold).def(0.15).range(0.0, 30.0).unit("s")
+        .doc("test_motions: stop at +test_step and at −test_step for this long; η there is the mean "
+             "over the hold's second half (the object settles, the camera catches up, noise averages)");
+    return s;
+  }();
+  return spec;
+}
+
+InitialisationPhase::InitialisationPhase(const InitialisationSettings& s, int m, double min_step)
+    : m_(m), min_step_(std::max(min_step, 1e-300)) {
+  kind_ = s.explore == "slow_motion"    ? Kind::SlowMotion
+          : s.explore == "test_motions" ? Kind::TestMotions
+                                        : Kind::None;
+  v_slow_ = s.v_slow.expand(m_, "v_slow");
+  test_step_ = s.test_step.expand(m_, "test_step");
+  explore_frequency_ = s.explore_frequency;
+  small_error_ = s.small_error;
+  explore_hold_ = s.explore_hold;
+  explore_timeout_ = s.explore_timeout;
+  test_time_ = s.test_time;
+  test_hold_ = s.test_hold;
+  if (kind_ == Kind::TestMotions && !(test_time_ > 2.0 * test_hold_))
+    throw ConfigError("test_time", "test_time (" + std::to_string(test_time_) + " s) must exceed 2 × test_hold (" +
+                                       std::to_string(test_hold_) + " s), or no time is left to move");
+  // four step lengths per axis: out to +step, across to −step, back to the start
+  test_speed_ = (4.0 / (test_time_ - 2.0 * test_hold_)) * test_step_.cwiseAbs();
+  x_start_ = Vector::Zero(m_);
+  eta_plus_ = Vector::Zero(m_);
+  eta_minus_ = Vector::Zero(m_);
+  eta_sum_ = Vector::Zero(m_);
+}
+
+void InitialisationPhase::reset(VectorCRef x0) {
+  active_ = kind_ != Kind::None;
+  start_t_ = -1.0;
+  below_since_t_ = -1.0;
+  t_now_ = 0.0;
+  axis_ = 0;
+  start_leg(Leg::Plus, 0.0);
+  x_start_ = x0;
+}
+
+bool InitialisationPhase::finish() {
+  active_ = false;
+  return true;
+}
+
+bool InitialisationPhase::observe(const EstimatorInput& in, Matrix& A, double flow_error, double noise_flow,
+                                  bool moving) {
+  t_now_ = in.t;
+  if (!active_) return false;
+  if (start_t_ < 0.0) {
+    start_t_ = in.t;
+    leg_start_t_ = in.t;
+    x_start_ = in.x;
+  }
+  const bool ended = kind_ == Kind::TestMotions ? observe_test_motions(in, A)
+                                                : observe_slow_motion(in, flow_error, noise_flow, moving);
+  if (ended) return true;
+  if (in.t - start_t_ >= explore_timeout_) return finish();
+  return false;
+}
+
+bool InitialisationPhase::observe_slow_motion(const EstimatorInput& in, double flow_error, double noise_flow,
+                                              bool moving) {
+  (void)noise_flow;  // see initialisation_phase.hpp: the noise-adapted criterion ended B1 too early
+  if (moving && flow_error < small_error_) {
+    if (below_since_t_ < 0.0) below_since_t_ = in.t;
+    if (in.t - below_since_t_ >= explore_hold_) return finish();
+  } else {
+    below_since_t_ = -1.0;
+  }
+  return false;
+}
+
+void InitialisationPhase::start_leg(Leg next, double t) {
+  leg_ = next;
+  leg_start_t_ = t;
+  eta_sum_.setZero();
+  x_sum_ = 0.0;
+  held_ = 0;
+}
+
+bool InitialisationPhase::observe_test_motions(const EstimatorInput& in, Matrix& A) {
+  const double step = std::fabs(test_step_(axis_));
+  const double d = in.x(axis_) - x_start_(axis_);
+  const double speed = test_speed_(axis_);
+  const double leg_duration = leg_ == Leg::Minus                    ? 2.0 * step / speed
+                              : leg_ == Leg::Plus || leg_ == Leg::Back ? step / speed
+                                                                        : test_hold_;
+  // an end point's η: the mean over the hold's second half
+  const auto accumulate = [&] {
+    if (in.t - leg_start_t_ >= 0.5 * test_hold_) {
+      eta_sum_ += in.eta;
+      x_sum_ += in.x(axis_);
+      ++held_;
+    }
+  };
+  const auto hold_done = [&] { return held_ > 0 && in.t - leg_start_t_ >= test_hold_ * (1.0 - 1e-9); };
+  bool next_axis = false;
+  switch (leg_) {
+    case Leg::Plus:
+      if (d >= step) {
+        if (test_hold_ > 0.0) {
+          start_leg(Leg::HoldPlus, in.t);
+        } else {  // no hold: this cycle's η is the end point
+          eta_plus_ = in.eta;
+          x_plus_ = in.x(axis_);
+          start_leg(Leg::Minus, in.t);
+        }
+      }
+      break;
+    case Leg::HoldPlus:
+      accumulate();
+      if (hold_done()) {
+        eta_plus_ = eta_sum_ / held_;
+        x_plus_ = x_sum_ / held_;
+        start_leg(Leg::Minus, in.t);
+      }
+      break;
+    case Leg::Minus:
+      if (d <= -step) {
+        if (test_hold_ > 0.0) {
+          start_leg(Leg::HoldMinus, in.t);
+        } else {
+          eta_minus_ = in.eta;
+          x_minus_ = in.x(axis_);
+          start_leg(Leg::Back, in.t);
+        }
+      }
+      break;
+    case Leg::HoldMinus:
+      accumulate();
+      if (hold_done()) {
+        eta_minus_ = eta_sum_ / held_;
+        x_minus_ = x_sum_ / held_;
+        start_leg(Leg::Back, in.t);
+      }
+      break;
+    case Leg::Back:
+      if (d >= 0.0) {
+        const double span = x_plus_ - x_minus_;
+        if (std::fabs(span) >= min_step_) A.col(axis_) = (eta_plus_ - eta_minus_) / span;
+        next_axis = true;
+      }
+      break;
+  }
+  // A robot that does not follow (blocked, limited) must not stall the run:
+  // keep this column of Â(0) and go on.
+  if (in.t - leg_start_t_ > 5.0 * leg_duration + 1.0) next_axis = true;
+  if (next_axis) {
+    ++axis_;
+    start_leg(Leg::Plus, in.t);
+    x_start_ = in.x;
+    if (axis_ >= m_) return finish();
+  }
+  return false;
+}
+
+bool InitialisationPhase::command(VectorRef u) const {
+  if (!active_) return false;
+  u.setZero();
+  if (kind_ == Kind::SlowMotion) {
+    const double tau = start_t_ < 0.0 ? 0.0 : t_now_ - start_t_;
+    for (int i = 0; i < m_; ++i) {
+      const double shape =
+          explore_frequency_ > 0.0 ? std::cos(2.0 * M_PI * explore_frequency_ * (1.0 + 0.5 * i) * tau) : 1.0;
+      u(i) = v_slow_(i) * shape;
+    }
+  } else if (leg_ == Leg::Plus || leg_ == Leg::Minus || leg_ == Leg::Back) {
+    u(axis_) = leg_ == Leg::Minus ? -test_speed_(axis_) : test_speed_(axis_);
+  }
+  return true;
+}
+
+}  // namespace softservo::estimators

@@ -1,0 +1,100 @@
+// The Appendix's initialisation phase, shared by the online estimators
+// (broyden, rls, sliding_window): while it runs, Estimator::exploring() tells
+// the host to command test motion instead of the control law.
+//
+//   * "slow_motion" (Appendix, B1): move with v_slow (all coordinates at
+//     once) while the estimator updates Â, until the flow error ‖z − η̇‖ with
+//     z = Â ẋ (eq. 31) stays below `small_error` for `explore_hold` s — the
+//     paper's criterion. (Raising the threshold by the flow error the
+//     measured noise makes was tried and is NOT used: at 1 px that floor,
+//     ~35 px/s, exceeds the whole flow of a 2 mm/s motion, so any Â passed
+//     and B1 handed over after 1.2 s with a wrong Â. Under noise the phase
+//     runs to explore_timeout, as before.) With
+//     explore_frequency f > 0 coordinate i follows v_slow_i·cos(2π f (1 + i/2) t):
+//     it starts as the paper's all-coordinates-at-once motion, but turns its
+//     direction so every column of Â gets excited and the robot oscillates
+//     about the start instead of drifting away. f = 0 is the paper's
+//     constant v_slow.
+//   * "test_motions" (B2, local testing deformations): per axis j, move to
+//     +test_step, hold `test_hold` s, move to −test_step, hold, move back to
+//     the start — `test_time` s per axis in all. Column j of Â is the central
+//     difference (η(+) − η(−)) / (x_j(+) − x_j(−)), each end point the mean
+//     over the second half of its hold: the object has settled, a 30 fps
+//     camera has delivered a frame of the stopped object, and the noise
+//     averages out. The estimator does not update meanwhile.
+//
+// Either phase gives up after `explore_timeout` s and hands over anyway; a
+// test motion that does not arrive (a blocked robot) moves on to the next axis.
+#pragma once
+
+#include <softservo/estimator.hpp>
+#include <softservo/settings.hpp>
+
+#include <string>
+
+namespace softservo::estimators {
+
+// The parameters `explore`, `v_slow`, `explore_frequency`, `small_error`,
+// `explore_hold`, `explore_timeout`, `test_step`, `test_time`, `test_hold`.
+struct InitialisationSettings {
+  std::string explore;
+  PerCoordinate v_slow;
+  double explore_frequency = 0.0;
+  double small_error = 0.0;
+  double explore_hold = 0.0;
+  double explore_timeout = 0.0;
+  PerCoordinate test_step;
+  double test_time = 0.0;
+  double test_hold = 0.0;
+  static const SettingsSpec<InitialisationSettings>& spec();
+};
+
+class InitialisationPhase {
+ public:
+  enum class Kind { None, SlowMotion, TestMotions };
+
+  // Throws ConfigError on inconsistent values. min_step: the smallest
+  // central-difference span that gives a column.
+  InitialisationPhase(const InitialisationSettings& s, int m, double min_step);
+
+  void reset(VectorCRef x0);
+  bool active() const { return active_; }
+  Kind kind() const { return kind_; }
+  // True while the test motions run: the estimator must not update Â.
+  bool owns_estimate() const { return active_ && kind_ == Kind::TestMotions; }
+
+  // [loop] Advances the phase with this cycle's observations; test motions
+  // write a finished column into A. flow_error and noise_flow (η units/s)
+  // and moving (‖δx_f‖ above the estimator's threshold) drive slow_motion.
+  // Returns true on the cycle the phase ends.
+  bool observe(const EstimatorInput& in, Matrix& A, double flow_error, double noise_flow, bool moving);
+
+  // [loop] The command while the phase runs (Estimator::exploring()).
+  bool command(VectorRef u) const;
+
+ private:
+  enum class Leg { Plus, HoldPlus, Minus, HoldMinus, Back };
+  bool observe_slow_motion(const EstimatorInput& in, double flow_error, double noise_flow, bool moving);
+  bool observe_test_motions(const EstimatorInput& in, Matrix& A);
+  void start_leg(Leg next, double t);
+  bool finish();
+
+  int m_;
+  double min_step_;
+  Kind kind_ = Kind::None;
+  Vector v_slow_, test_step_, test_speed_;
+  double explore_frequency_, small_error_, explore_hold_, explore_timeout_, test_time_, test_hold_;
+  bool active_ = false;
+  double start_t_ = -1.0;        // loop time of the first cycle of the phase
+  double below_since_t_ = -1.0;  // since when the flow error is below the threshold
+  double t_now_ = 0.0;
+  // test motions
+  int axis_ = 0;
+  Leg leg_ = Leg::Plus;
+  double leg_start_t_ = 0.0;
+  Vector x_start_, eta_plus_, eta_minus_, eta_sum_;
+  double x_plus_ = 0.0, x_minus_ = 0.0, x_sum_ = 0.0;
+  int held_ = 0;  // cycles summed in eta_sum_
+};
+
+}  // namespace softservo::estimators

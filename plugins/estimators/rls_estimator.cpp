@@ -1,0 +1,74 @@
+#include "estimators/rls_estimator.hpp"
+
+#include <cmath>
+
+namespace softservo::estimators {
+
+// The rule's keys (forgetting, covariance), then the shared ones.
+struct RlsOptions {
+  double forgetting = 0.0;
+  double covariance = 0.0;
+  OnlineSettings online;
+  static const SettingsSpec<RlsOptions>& spec();
+};
+
+const SettingsSpec<RlsOptions>& RlsOptions::spec() {
+  using S = RlsOptions;
+  static const auto spec = [] {
+    SettingsSpec<S> s;
+    s.field("forgetting", &S::forgetting).def(0.995).range_open_closed(0.0, 1.0)
+        .doc("forgetting factor λ per informative sample: memory ≈ 1/(1 − λ) samples; 1 = no "
+             "forgetting (ordinary recursive least squares)");
+    s.field("covariance", &S::covariance).def(100.0).above(0.0)
+        .doc("initial covariance P(0) = covariance·I of the normalised regressor (large = trust "
+             "Â(0) little), and the wind-up cap: trace P ≤ m·covariance");
+    s.include(&S::online, OnlineSettings::spec());
+    return s;
+  }();
+  return spec;
+}
+
+std::vector<ParamSpec> RlsEstimator::params() { return RlsOptions::spec().params(); }
+
+RlsEstimator::RlsEstimator(const Context& ctx) : RlsEstimator(ctx, ctx.params.as<RlsOptions>()) {}
+
+RlsEstimator::RlsEstimator(const Context& ctx, const RlsOptions& c)
+    : OnlineEstimator(ctx, c.online, "rls"), lambda_(c.forgetting), p0_(c.covariance) {
+  P_ = p0_ * Matrix::Identity(m_, m_);
+  phi_ = y_ = Pphi_ = k_ = e_ = Ak_ = Vector::Zero(m_);
+}
+
+void RlsEstimator::restart() { P_ = p0_ * Matrix::Identity(m_, m_); }
+
+RuleStep RlsEstimator::correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm) {
+  const double step = dx_f.norm();
+  phi_ = dx_f / step;
+  y_ = deta_f / step;
+  Pphi_.noalias() = P_ * phi_;
+  const double denom = lambda_ + phi_.dot(Pphi_);
+  if (!(denom > 0.0) || !std::isfinite(denom)) return RuleStep::Skipped;
+  k_ = Pphi_ / denom;
+  e_ = y_;
+  e_.noalias() -= A_ * phi_;
+  if (max_norm > 0.0) {
+    // ‖Â + e kᵀ‖² = ‖Â‖² + 2 eᵀ Â k + ‖e‖² ‖k‖²
+    Ak_.noalias() = A_ * k_;
+    const double n = A_.norm();
+    if (n * n + 2.0 * e_.dot(Ak_) + e_.squaredNorm() * k_.squaredNorm() > max_norm * max_norm)
+      return RuleStep::Skipped;
+  }
+  A_.noalias() += e_ * k_.transpose();
+  P_.noalias() -= k_ * Pphi_.transpose();
+  P_ /= lambda_;
+  for (int i = 0; i < m_; ++i)  // keep P symmetric against rounding (in place, no temporary)
+    for (int j = i + 1; j < m_; ++j) P_(i, j) = P_(j, i) = 0.5 * (P_(i, j) + P_(j, i));
+  RuleStep result = RuleStep::Updated;
+  const double cap = m_ * p0_;
+  if (const double tr = P_.trace(); tr > cap) {  // wind-up
+    P_ *= cap / tr;
+    result = RuleStep::Bounded;
+  }
+  return result;
+}
+
+}  // namespace softservo::estimators

@@ -1,0 +1,86 @@
+#include "estimators/sliding_window_estimator.hpp"
+
+namespace softservo::estimators {
+
+// The rule's keys (window, regularisation), then the shared ones.
+struct SlidingWindowOptions {
+  int window = 0;
+  double regularisation = 0.0;
+  OnlineSettings online;
+  static const SettingsSpec<SlidingWindowOptions>& spec();
+};
+
+const SettingsSpec<SlidingWindowOptions>& SlidingWindowOptions::spec() {
+  using S = SlidingWindowOptions;
+  static const auto spec = [] {
+    SettingsSpec<S> s;
+    s.field("window", &S::window).def(std::int64_t{250}).range(2, 100000)
+        .doc("informative samples the least squares runs over (the last N; at 250 Hz, 250 ≈ 1 s of motion)");
+    s.field("regularisation", &S::regularisation).def(1.0).above(0.0)
+        .doc("μ, the pull towards the previous estimate, in samples' worth: keeps unexplored "
+             "directions of Â where they were (a bias of μ/N)");
+    s.include(&S::online, OnlineSettings::spec());
+    return s;
+  }();
+  return spec;
+}
+
+std::vector<ParamSpec> SlidingWindowEstimator::params() { return SlidingWindowOptions::spec().params(); }
+
+SlidingWindowEstimator::SlidingWindowEstimator(const Context& ctx)
+    : SlidingWindowEstimator(ctx, ctx.params.as<SlidingWindowOptions>()) {}
+
+SlidingWindowEstimator::SlidingWindowEstimator(const Context& ctx, const SlidingWindowOptions& c)
+    : OnlineEstimator(ctx, c.online, "sliding_window"), window_(c.window), mu_(c.regularisation), llt_(ctx.task_dim) {
+  phis_ = Matrix::Zero(m_, window_);
+  ys_ = Matrix::Zero(m_, window_);
+  S_yphi_ = S_phiphi_ = M_ = B_ = Matrix::Zero(m_, m_);
+  phi_ = y_ = Vector::Zero(m_);
+  llt_.compute(Matrix::Identity(m_, m_));  // sizes its storage before the loop
+}
+
+void SlidingWindowEstimator::restart() {
+  count_ = head_ = since_recompute_ = 0;
+  S_yphi_.setZero();
+  S_phiphi_.setZero();
+}
+
+void SlidingWindowEstimator::recompute_sums() {
+  S_yphi_.noalias() = ys_.leftCols(count_) * phis_.leftCols(count_).transpose();
+  S_phiphi_.noalias() = phis_.leftCols(count_) * phis_.leftCols(count_).transpose();
+  since_recompute_ = 0;
+}
+
+RuleStep SlidingWindowEstimator::correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm) {
+  const double step = dx_f.norm();
+  phi_ = dx_f / step;
+  y_ = deta_f / step;
+  if (count_ == window_) {  // the oldest sample leaves the window
+    S_yphi_.noalias() -= ys_.col(head_) * phis_.col(head_).transpose();
+    S_phiphi_.noalias() -= phis_.col(head_) * phis_.col(head_).transpose();
+  }
+  phis_.col(head_) = phi_;
+  ys_.col(head_) = y_;
+  head_ = (head_ + 1) % window_;
+  count_ = std::min(count_ + 1, window_);
+  if (++since_recompute_ >= window_ && count_ == window_) {
+    recompute_sums();  // the ring is full: the sums from scratch, against drift
+  } else {
+    S_yphi_.noalias() += y_ * phi_.transpose();
+    S_phiphi_.noalias() += phi_ * phi_.transpose();
+  }
+  // Âᵀ = M⁻¹ (Σ y φᵀ + μ Â_prev)ᵀ with M = Σ φ φᵀ + μ I (symmetric)
+  M_ = S_phiphi_;
+  M_.diagonal().array() += mu_;
+  llt_.compute(M_);
+  if (llt_.info() != Eigen::Success) return RuleStep::Skipped;
+  B_ = S_yphi_.transpose();
+  B_.noalias() += mu_ * A_.transpose();
+  llt_.solveInPlace(B_);
+  if (!B_.allFinite()) return RuleStep::Skipped;
+  if (max_norm > 0.0 && B_.norm() > max_norm) return RuleStep::Skipped;
+  A_ = B_.transpose();
+  return RuleStep::Updated;
+}
+
+}  // namespace softservo::estimators
