@@ -72,11 +72,10 @@ EnsembleEstimator::EnsembleEstimator(const Context& ctx) {
   names_ = options.members;
   if (names_.empty()) throw ConfigError("members", "ensemble needs at least one member, e.g. [\"broyden\", \"rls\"]");
   for (const auto& kind : names_) {
-    // Every member reads the keys it declares from the ensemble's table
-    // (the union of theirs): one [estimator] table configures them all.
-    Context member = ctx;
-    member.instance = ctx.instance + "." + kind;
-    members_.push_back(make_member(kind, member));
+    // Every member reads the keys it declares from the ensemble's own
+    // Context (its table holds the union of theirs): one [estimator] table
+    // configures them all, and no copy of the parameters is made.
+    members_.push_back(make_member(kind, ctx));
     member_log_size_.push_back(static_cast<int>(members_.back()->log_columns().size()));
   }
   average_.assign(members_.size(), 0.0);

@@ -67,6 +67,7 @@ void OnlineEstimator::reset(VectorCRef /*eta0*/, VectorCRef x0) {
   phase_.reset(x0);
   flow_error_ = 0.0;
   noise_norm_ = 0.0;
+  first_weight_ = 1.0;
   max_norm_ = max_norm_given_ > 0.0                                                      ? max_norm_given_
               : initial_given_ && phase_.kind() == InitialisationPhase::Kind::None ? 10.0 * A0_.norm()
                                                                                    : 0.0;
@@ -82,7 +83,13 @@ void OnlineEstimator::update(const EstimatorInput& in) {
   noise_.feed(in.eta, in.deta, in.x, A_);
   const Vector& deta_f = deta_filter_.filter(in.deta);
   const Vector& dx_f = dx_filter_.filter(in.dx);
-  noise_norm_ = noise_.sigma().norm() * noise_.filtered_noise_gain(deta_filter_.alpha());
+  // The filter starts from its first sample (no ramp), so for its first
+  // ~1/α cycles δη_f still carries that sample's unfiltered noise, √2 σ
+  // (a difference of two noisy samples), with weight (1 − α)^n: the
+  // steady-state gain alone would let those cycles through the dead zone.
+  const double gain = std::max(noise_.filtered_noise_gain(deta_filter_.alpha()), std::sqrt(2.0) * first_weight_);
+  first_weight_ *= 1.0 - deta_filter_.alpha();
+  noise_norm_ = noise_.sigma().norm() * gain;
   // Flow error with the estimate the law used this cycle: ‖Â δx − δη‖ / δt.
   predicted_.noalias() = A_ * dx_f;
   flow_ = predicted_ - deta_f;
