@@ -4,9 +4,10 @@
 
 # One ctest per in-tree plugin library (whatever families exist in this tree).
 # Known failures, tracked in the issues and shown as KNOWN in the output:
-#   broyden:bounded-noise  Â grows under noise with the robot still (the noise
-#                          issue's bounded Broyden fixes it).
-set(known_failures_softservo_estimators broyden:bounded-noise)
+#   none: broyden:bounded-noise was one until the dead zone and the absolute
+#   bound of the online estimators (issue 14); lucas_kanade:no-alloc and
+#   video:no-alloc until cameras and trackers got the [acquire] rule (their
+#   check is heap-steady, softservo/component.hpp).
 get_property(in_tree_plugins GLOBAL PROPERTY SOFTSERVO_PLUGINS)
 foreach(plugin IN LISTS in_tree_plugins)
   softservo_add_conformance_test(${plugin} KNOWN_FAILURES ${known_failures_${plugin}})
