@@ -45,7 +45,10 @@ std::string with(const std::string& from, const std::string& to) {
 }
 
 std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
-  auto registry = softservo::testing::build_registry();
+  // One registry for every case: loading the plugins is most of the time
+  // of a case (about a second on a loaded machine), and resolving never
+  // changes the registry.
+  static const auto registry = softservo::testing::build_registry();
   try {
     auto cfg = ConfigDocument::parse(text, "pipe.toml", overrides).resolve(*registry);
     Pipeline::build(cfg, *registry);
