@@ -290,12 +290,16 @@ TEST_CASE("protocol fuzz: the server survives 400 hostile streams and slow clien
       if (!c.send_bytes(stream.data() + sent, n)) break;
       sent += n;
     }
+    // Read until the server closes, past any ERROR: it sends one and then
+    // closes, and a slow server (a sanitized build) sends it after the first
+    // window, which then must not end the wait for the close.
+    constexpr auto kUntilClosed = rp::MsgType::Hello;  // a type the server never sends
     bool closed = false;
-    auto got = c.read_for(0.015, closed);
+    auto got = c.read_for(0.015, closed, kUntilClosed);
     if (!closed) {
       // Hang up and wait for the server to see it, so the next case gets the slot.
       ::shutdown(c.fd, SHUT_WR);
-      const auto more = c.read_for(1.0, closed);
+      const auto more = c.read_for(1.0, closed, kUntilClosed);
       got.insert(got.end(), more.begin(), more.end());
       CHECK(closed);
     } else {
