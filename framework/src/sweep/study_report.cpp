@@ -52,13 +52,19 @@ std::string write_study_report(const ResultsTable& t, const std::string& title, 
     md += fmt::format("\n![convergence per value of {}]({})\n", a.key, png);
   }
 
+  auto list_case = [&md](const auto& r, const std::string& why) {
+    md += fmt::format("- `{}` (case {}): {}. Reproduce with\n\n  ```sh\n  {}\n  ```\n", r.id, r.index, why, r.command);
+  };
   md += "\n## Failures\n\n";
   if (failed == 0) md += "None.\n";
-  for (const auto& r : t.rows) {
-    if (r.failure.empty()) continue;
-    md += fmt::format("- `{}` (case {}): {}. Reproduce with\n\n  ```sh\n  {}\n  ```\n", r.id, r.index, r.failure,
-                      r.command);
-  }
+  for (const auto& r : t.rows)
+    if (!r.failure.empty()) list_case(r, r.failure);
+  // Cases that ran to their end without converging are results, not
+  // failures; a researcher still wants each one's reason and command.
+  md += "\n## Did not converge\n\n";
+  if (n - converged - failed == 0) md += "None.\n";
+  for (const auto& r : t.rows)
+    if (!r.converged && r.failure.empty()) list_case(r, r.stop_reason);
   const std::string path = out_dir + "/summary.md";
   std::ofstream out(path);
   if (!out) throw Error("cannot write " + path);
