@@ -175,6 +175,22 @@ TEST_CASE("tcp_velocity: a WELCOME with unsafe values is a start() error") {
 // asserted (the machine may be loaded). What is asserted is the path: start()
 // throws Interrupted, long before the wait it was in could have ended by
 // itself (a 10 s retry interval, a 60 s connect timeout).
+// A stop request 0.3 s into robot.start() must make it throw Interrupted;
+// returns how long after the request it gave up (printed, bounded by the caller).
+static double interrupted_start_latency(robots::TcpVelocityRobot& robot) {
+  std::thread interrupter([] {
+    sleep_s(0.3);
+    request_stop();
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  CHECK_THROWS_AS(robot.start(), softservo::Interrupted);
+  const double after_request = seconds_since(t0) - 0.3;
+  interrupter.join();
+  clear_stop_request();
+  MESSAGE("start() gave up " << after_request << " s after the stop request");
+  return after_request;
+}
+
 TEST_CASE("tcp_velocity: Ctrl-C while start() retries or waits for the handshake ends it with Interrupted") {
   // Retrying against a port nothing listens on (a free port, closed again).
   int closed_port = 0;
@@ -185,34 +201,14 @@ TEST_CASE("tcp_velocity: Ctrl-C while start() retries or waits for the handshake
   SUBCASE("retrying the connection") {
     robots::TcpVelocityRobot robot(peer_context(closed_port, {{"connect_attempts", std::int64_t{100}},
                                                               {"retry_interval", 10.0}, {"connect_timeout", 60.0}}));
-    std::thread interrupter([] {
-      sleep_s(0.3);
-      request_stop();
-    });
-    const auto t0 = std::chrono::steady_clock::now();
-    CHECK_THROWS_AS(robot.start(), softservo::Interrupted);
-    const double after_request = seconds_since(t0) - 0.3;
-    interrupter.join();
-    clear_stop_request();
-    MESSAGE("start() gave up " << after_request << " s after the stop request");
-    CHECK(after_request < 10.0);  // the retry interval was cut short, not waited out
+    CHECK(interrupted_start_latency(robot) < 10.0);  // the retry interval was cut short, not waited out
   }
   SUBCASE("waiting for a WELCOME that never comes") {
     FakeRobotServer silent([](FakePeer& peer) {
       while (!peer.quitting()) sleep_s(0.01);
     });
     robots::TcpVelocityRobot robot(peer_context(silent.port(), {{"connect_timeout", 60.0}}));
-    std::thread interrupter([] {
-      sleep_s(0.3);
-      request_stop();
-    });
-    const auto t0 = std::chrono::steady_clock::now();
-    CHECK_THROWS_AS(robot.start(), softservo::Interrupted);
-    const double after_request = seconds_since(t0) - 0.3;
-    interrupter.join();
-    clear_stop_request();
-    MESSAGE("start() gave up " << after_request << " s after the stop request");
-    CHECK(after_request < 60.0);  // the handshake wait was cut short, not waited out
+    CHECK(interrupted_start_latency(robot) < 60.0);  // the handshake wait was cut short, not waited out
   }
 }
 
