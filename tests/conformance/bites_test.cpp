@@ -24,6 +24,7 @@ struct Outcome {
   int exit_code = -1;
   std::set<std::string> failed;  // "component check"
   std::set<std::string> passes;  // "component check"
+  std::set<std::string> skips;   // "component check"
   int passed = 0;
   std::string output;
 };
@@ -45,6 +46,7 @@ Outcome conformance(const std::string& plugin) {
       ++o.passed;
       o.passes.insert(component + " " + check);
     }
+    if (verdict == "SKIP") o.skips.insert(component + " " + check);
   }
   return o;
 }
@@ -159,6 +161,16 @@ TEST_CASE("a camera whose heap grows with every grab fails on heap-steady only")
   expect_fails_only("leaky_camera_plugin", probe, {"broken_leaky heap-steady"}, {"the heap grows"});
 }
 
+TEST_CASE("a feature that keeps memory per construction fails on leaks only") {
+  const Outcome probe = conformance("leaky_feature_plugin");
+  if (probe.skips.count("broken_leaky_feature leaks")) {
+    MESSAGE("leaks cannot count allocations in this build (sanitizer): nothing to catch");
+    CHECK(probe.exit_code == 0);
+    return;
+  }
+  expect_fails_only("leaky_feature_plugin", probe, {"broken_leaky_feature leaks"}, {"heap growth per construct"});
+}
+
 TEST_CASE("an estimator poisoned for good by one NaN fails on recovers only") {
   expect_fails_only("poisoned_estimator_plugin", {"broken_poisoned recovers"}, {"never converged again"});
 }
@@ -185,8 +197,10 @@ TEST_CASE("exceptions and aborts in eval are FAIL lines of the checks that met t
   }
   CHECK(threw == 3);
   CHECK(aborted == 3);
-  for (const char* passing : {"dimension", "jacobian", "deterministic", "leaks"})
+  for (const char* passing : {"dimension", "jacobian", "deterministic"})
     CHECK(o.passes.count(std::string("broken_throwing ") + passing) == 1);
+  // leaks counts at the C allocator; a sanitized build cannot, and skips it.
+  CHECK(o.passes.count("broken_throwing leaks") + o.skips.count("broken_throwing leaks") == 1);
   CHECK(o.output.find("conformance: ") != std::string::npos);
 }
 

@@ -3,10 +3,10 @@
 // construction / destruction that leak nothing.
 #include "kit.hpp"
 
-#include <malloc.h>
 
 #include <algorithm>
 #include <cctype>
+#include <functional>
 #include <regex>
 #include <set>
 
@@ -119,10 +119,19 @@ void check_bad_values(const ComponentInfo& info, const Shape&, const Options&, R
   }
 }
 
-// Heap bytes in use (arena chunks plus mmap-ed blocks), from glibc.
-std::size_t heap_in_use() {
-  const struct mallinfo2 mi = mallinfo2();
-  return mi.uordblks + mi.hblkhd;
+// Net heap growth of `rounds` calls of `make`, in bytes: usable bytes taken
+// minus returned, counted at the C allocator. (glibc's mallinfo2 is no
+// substitute: it counts chunks parked in per-thread caches as in use, so it
+// moves by a few bytes with the heap's layout when nothing leaks.)
+long long heap_growth(const std::function<void()>& make, int rounds) {
+  start_counting_allocations();
+  try {
+    for (int i = 0; i < rounds; ++i) make();
+  } catch (...) {
+    stop_counting_allocations();
+    throw;
+  }
+  return stop_counting_allocations().net_bytes;
 }
 
 void check_leaks(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
@@ -134,18 +143,17 @@ void check_leaks(const ComponentInfo& info, const Shape& shape, const Options& o
   try {
     // Warm up: first-use statics (locale, caches) allocate once and stay.
     for (int i = 0; i < 3; ++i) make();
+    // A sanitized build cannot count; its LeakSanitizer reports leaks at exit.
+    if (!allocation_counter_ready(r, "leaks")) return;
     constexpr int kRounds = 32;
-    const std::size_t m0 = heap_in_use();
-    for (int i = 0; i < kRounds; ++i) make();
-    const std::size_t m1 = heap_in_use();
-    for (int i = 0; i < kRounds; ++i) make();
-    const std::size_t m2 = heap_in_use();
-    const double first = (double(m1) - double(m0)) / kRounds, second = (double(m2) - double(m1)) / kRounds;
-    // A leak grows the heap in both rounds; allocator noise does not repeat.
+    const double first = double(heap_growth(make, kRounds)) / kRounds;
+    const double second = double(heap_growth(make, kRounds)) / kRounds;
+    // A leak grows the heap in both rounds; a cache that fills once does not.
     const bool leak = first >= 1.0 && second >= 1.0;
     r.verdict(!leak, "leaks",
-              fmt::format("heap growth per construct+destroy: {} B, then {} B ({} cycles each)", num(first),
-                          num(second), kRounds),
+              fmt::format("heap growth per construct+destroy: {} B, then {} B ({} cycles each, counted at the C "
+                          "allocator)",
+                          num(first), num(second), kRounds),
               "no growth (< 1 B/cycle in at least one round)");
   } catch (const std::exception& e) {
     r.fail("leaks", std::string("construction threw during the leak check: ") + e.what(),
