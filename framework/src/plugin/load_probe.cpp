@@ -182,7 +182,14 @@ ProbeVerdict probe_library(const std::string& path, const std::function<void()>&
   if (const char* mode = std::getenv("SOFTSERVO_PLUGIN_PROBE"); mode && std::string(mode) == "off") return {true, {}};
   const FileStamp lib = stamp_of(path);
   const std::string file = probe_cache_path();
-  std::vector<CacheLine> cache = file.empty() ? std::vector<CacheLine>{} : read_cache(file);
+  // Read once per process, not once per library: a registry asks for every
+  // library of every directory in turn.
+  static std::string cached_file;
+  static std::vector<CacheLine> cache;
+  if (cached_file != file) {
+    cache = file.empty() ? std::vector<CacheLine>{} : read_cache(file);
+    cached_file = file;
+  }
   for (const auto& l : cache)
     if (l.path == path && l.lib.size == lib.size && l.lib.mtime_ns == lib.mtime_ns) return {l.safe, l.reason};
   const ProbeVerdict v = probe_in_child(load, kProbeTimeoutS);
