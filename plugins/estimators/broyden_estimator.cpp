@@ -2,7 +2,14 @@
 
 #include <softservo/settings.hpp>
 
+#include <algorithm>
+#include <cmath>
+
 namespace softservo::estimators {
+
+namespace {
+constexpr int kMaxSecantCycles = 10;
+}  // namespace
 
 // The rule's keys (gain, max_correction), then the shared ones.
 struct BroydenOptions {
@@ -35,13 +42,19 @@ BroydenEstimator::BroydenEstimator(const Context& ctx) : BroydenEstimator(ctx, c
 BroydenEstimator::BroydenEstimator(const Context& ctx, const BroydenOptions& c)
     : OnlineEstimator(ctx, c.online, "broyden") {
   settings_.gain = c.gain;
+  gain_ = c.gain;
   settings_.min_step = c.online.min_step;
   settings_.max_correction = c.max_correction;
   innovation_ = Vector::Zero(m_);
 }
 
-RuleStep BroydenEstimator::correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm) {
+RuleStep BroydenEstimator::correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm, int cycles) {
   settings_.max_norm = max_norm;
+  // A secant over k cycles stands for k per-cycle steps along about the same
+  // δx, which would shrink the innovation along it by (1 − Γ)^k; but it is
+  // one noisy pair, not k, so it counts for at most kMaxSecantCycles of them
+  // (with the full (1 − Γ)^k, fig15b's small angle rows went ill-conditioned).
+  settings_.gain = 1.0 - std::pow(1.0 - gain_, std::clamp(cycles, 1, kMaxSecantCycles));
   switch (broyden_update(A_, deta_f, dx_f, settings_, innovation_)) {
     case BroydenStep::Updated: return RuleStep::Updated;
     case BroydenStep::Bounded: return RuleStep::Bounded;

@@ -30,9 +30,11 @@ const SettingsSpec<InitialisationSettings>& InitialisationSettings::spec() {
         .doc("the initialisation phase hands over to the control law after this, converged or not");
     s.field("test_step", &S::test_step).def(Doubles{0.002}).above(0.0).unit("x unit")
         .doc("test_motions: amplitude of the ± move along each axis, one value or one per coordinate");
-    s.field("test_time", &S::test_time).def(0.9).range_open_closed(0.0, 60.0).unit("s")
-        .doc("test_motions: time per axis (moves and both holds); the speed is 4·test_step / "
-             "(test_time − 2·test_hold)");
+    s.field("test_time", &S::test_time).def(0.7).range_open_closed(0.0, 60.0).unit("s")
+        .doc("test_motions: time per axis (moves and both holds) if the axes ran one after "
+             "another; the speed is 4·test_step / (test_time − 2·test_hold). One axis's way back "
+             "overlaps the next one's way out, so m axes take m·test_time − (m − 1)·(test_time − "
+             "2·test_hold)/4");
     s.field("test_hold", &S::test_hold).def(0.15).range(0.0, 30.0).unit("s")
         .doc("test_motions: stop at +test_step and at −test_step for this long; η there is the mean "
              "over the hold's second half (the object settles, the camera catches up, noise averages)");
@@ -71,6 +73,7 @@ void InitialisationPhase::reset(VectorCRef x0) {
   below_since_t_ = -1.0;
   t_now_ = 0.0;
   axis_ = 0;
+  returning_axis_ = -1;
   start_leg(Leg::Plus, 0.0);
   x_start_ = x0;
 }
@@ -98,8 +101,7 @@ bool InitialisationPhase::observe(const EstimatorInput& in, Matrix& A, double fl
 
 bool InitialisationPhase::observe_slow_motion(const EstimatorInput& in, double flow_error, double noise_flow,
                                               bool moving) {
-  (void)noise_flow;  // see initialisation_phase.hpp: the noise-adapted criterion ended B1 too early
-  if (moving && flow_error < small_error_) {
+  if (moving && flow_error < small_error_ + noise_flow) {
     if (below_since_t_ < 0.0) below_since_t_ = in.t;
     if (in.t - below_since_t_ >= explore_hold_) return finish();
   } else {
@@ -133,9 +135,11 @@ bool InitialisationPhase::observe_test_motions(const EstimatorInput& in, Matrix&
   };
   const auto hold_done = [&] { return held_ > 0 && in.t - leg_start_t_ >= test_hold_ * (1.0 - 1e-9); };
   bool next_axis = false;
+  // the previous axis is home (overshoot by one cycle, as every leg's end)
+  if (returning_axis_ >= 0 && in.x(returning_axis_) - x_start_(returning_axis_) >= 0.0) returning_axis_ = -1;
   switch (leg_) {
     case Leg::Plus:
-      if (d >= step) {
+      if (d >= step && returning_axis_ < 0) {
         if (test_hold_ > 0.0) {
           start_leg(Leg::HoldPlus, in.t);
         } else {  // no hold: this cycle's η is the end point
@@ -169,15 +173,20 @@ bool InitialisationPhase::observe_test_motions(const EstimatorInput& in, Matrix&
       if (hold_done()) {
         eta_minus_ = eta_sum_ / held_;
         x_minus_ = x_sum_ / held_;
-        start_leg(Leg::Back, in.t);
-      }
-      break;
-    case Leg::Back:
-      if (d >= 0.0) {
         const double span = x_plus_ - x_minus_;
         if (std::fabs(span) >= min_step_) A.col(axis_) = (eta_plus_ - eta_minus_) / span;
-        next_axis = true;
+        if (axis_ + 1 < m_) {  // home while the next axis goes out
+          returning_axis_ = axis_;
+          ++axis_;
+          x_start_(axis_) = in.x(axis_);
+          start_leg(Leg::Plus, in.t);
+        } else {
+          start_leg(Leg::Back, in.t);
+        }
       }
+      break;
+    case Leg::Back:  // the last axis: home, then hand over
+      if (d >= 0.0) next_axis = true;
       break;
   }
   // A robot that does not follow (blocked, limited) must not stall the run:
@@ -185,6 +194,7 @@ bool InitialisationPhase::observe_test_motions(const EstimatorInput& in, Matrix&
   if (in.t - leg_start_t_ > 5.0 * leg_duration + 1.0) next_axis = true;
   if (next_axis) {
     ++axis_;
+    returning_axis_ = -1;
     start_leg(Leg::Plus, in.t);
     x_start_ = in.x;
     if (axis_ >= m_) return finish();
@@ -204,6 +214,7 @@ bool InitialisationPhase::command(VectorRef u) const {
     }
   } else if (leg_ == Leg::Plus || leg_ == Leg::Minus || leg_ == Leg::Back) {
     u(axis_) = leg_ == Leg::Minus ? -test_speed_(axis_) : test_speed_(axis_);
+    if (returning_axis_ >= 0) u(returning_axis_) = test_speed_(returning_axis_);
   }
   return true;
 }

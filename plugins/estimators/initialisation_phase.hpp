@@ -5,11 +5,12 @@
 //   * "slow_motion" (Appendix, B1): move with v_slow (all coordinates at
 //     once) while the estimator updates Â, until the flow error ‖z − η̇‖ with
 //     z = Â ẋ (eq. 31) stays below `small_error` for `explore_hold` s — the
-//     paper's criterion. (Raising the threshold by the flow error the
-//     measured noise makes was tried and is NOT used: at 1 px that floor,
-//     ~35 px/s, exceeds the whole flow of a 2 mm/s motion, so any Â passed
-//     and B1 handed over after 1.2 s with a wrong Â. Under noise the phase
-//     runs to explore_timeout, as before.) With
+//     paper's criterion, judged on the flow error averaged over 0.25 s
+//     (online_estimator.cpp) and above the noise that average keeps: the
+//     threshold is small_error + the averaged flow's noise floor (0 without
+//     noise, ~1 px/s at 1 px). One cycle's flow error cannot be used under
+//     noise: at 1 px its floor, ~35 px/s, exceeds the whole flow of a
+//     2 mm/s motion, so any Â would pass. With
 //     explore_frequency f > 0 coordinate i follows v_slow_i·cos(2π f (1 + i/2) t):
 //     it starts as the paper's all-coordinates-at-once motion, but turns its
 //     direction so every column of Â gets excited and the robot oscillates
@@ -17,7 +18,11 @@
 //     constant v_slow.
 //   * "test_motions" (B2, local testing deformations): per axis j, move to
 //     +test_step, hold `test_hold` s, move to −test_step, hold, move back to
-//     the start — `test_time` s per axis in all. Column j of Â is the central
+//     the start. Axis j's way back overlaps axis j+1's way out (both at
+//     the same speed, so they arrive together, and j+1's hold starts only
+//     once j is home): m axes take m·(3 step lengths + 2 holds) + 1 step
+//     length, where `test_time` (4 step lengths + 2 holds, the speed's
+//     reference) would take m·test_time in sequence. Column j of Â is the central
 //     difference (η(+) − η(−)) / (x_j(+) − x_j(−)), each end point the mean
 //     over the second half of its hold: the object has settled, a 30 fps
 //     camera has delivered a frame of the stopped object, and the noise
@@ -64,7 +69,8 @@ class InitialisationPhase {
   bool owns_estimate() const { return active_ && kind_ == Kind::TestMotions; }
 
   // [loop] Advances the phase with this cycle's observations; test motions
-  // write a finished column into A. flow_error and noise_flow (η units/s)
+  // write a finished column into A. flow_error (averaged) and noise_flow,
+  // the noise left in that average (η units/s),
   // and moving (‖δx_f‖ above the estimator's threshold) drive slow_motion.
   // Returns true on the cycle the phase ends.
   bool observe(const EstimatorInput& in, Matrix& A, double flow_error, double noise_flow, bool moving);
@@ -90,6 +96,7 @@ class InitialisationPhase {
   double t_now_ = 0.0;
   // test motions
   int axis_ = 0;
+  int returning_axis_ = -1;  // the previous axis, still on its way back to its start (-1: none)
   Leg leg_ = Leg::Plus;
   double leg_start_t_ = 0.0;
   Vector x_start_, eta_plus_, eta_minus_, eta_sum_;

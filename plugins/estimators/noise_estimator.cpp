@@ -29,7 +29,7 @@ void NoiseEstimator::configure(int size, int window) {
 
 void NoiseEstimator::clear() {
   count_ = head_ = 0;
-  fresh_seen_ = rates_ = 0;
+  fresh_seen_ = rates_ = fresh_count_ = 0;
   cycles_since_fresh_ = 0;
   cycles_per_sample_ = 1.0;
   sigma_.setZero();
@@ -88,6 +88,7 @@ void NoiseEstimator::feed(VectorCRef eta, VectorCRef deta, VectorCRef x, const M
   last_eta_ = eta;
   last_x_ = x;
   fresh_seen_ = 1;
+  fresh_count_ = std::min(fresh_count_ + 1, 1 << 30);
 }
 
 void NoiseEstimator::refresh_sigma() {
@@ -105,6 +106,11 @@ void NoiseEstimator::refresh_sigma() {
 double NoiseEstimator::filtered_noise_gain(double alpha) const {
   const double n = std::max(cycles_per_sample_, 1.0);
   return alpha * std::sqrt(2.0 / (1.0 + std::pow(1.0 - alpha, n)));
+}
+
+double NoiseEstimator::level_noise_gain(double alpha) const {
+  const double beta = std::pow(1.0 - alpha, std::max(cycles_per_sample_, 1.0));
+  return std::sqrt(2.0 * (1.0 - beta) / (1.0 + beta));
 }
 
 }  // namespace softservo::estimators

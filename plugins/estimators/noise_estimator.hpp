@@ -51,6 +51,9 @@ class NoiseEstimator {
   // True once a difference of two fresh samples was seen, so sigma() is a
   // measurement (possibly zero: no noise) rather than "not known yet".
   bool measured() const { return rates_ > 0; }
+  // Fresh samples seen since clear(): how much σ̂ rests on (one difference
+  // of two samples can be small by chance; sixteen rarely are all).
+  int fresh_samples() const { return fresh_count_; }
   // Mean number of loop cycles per fresh sample (1 when every cycle is fresh).
   double cycles_per_sample() const { return cycles_per_sample_; }
 
@@ -60,6 +63,12 @@ class NoiseEstimator {
   //   var(y) = 2 α² σ² / (1 + (1 − α)^N)
   // (N = 1: 2α²/(2 − α); α = 1, no filter: 2, the variance of n_k − n_{k−1}).
   double filtered_noise_gain(double alpha) const;
+  // Standard deviation, per unit σ, of a sum of consecutive filtered
+  // differences Σ y — the difference of two filtered levels of η — at its
+  // largest (levels far apart, independent): √2 times the filtered level's,
+  //   var(level) = σ² (1 − β) / (1 + β),  β = (1 − α)^N
+  // (N = 1: α/(2 − α); α = 1: 1, the raw sample).
+  double level_noise_gain(double alpha) const;
 
  private:
   void refresh_sigma();
@@ -71,7 +80,7 @@ class NoiseEstimator {
   Vector last_eta_, last_x_;
   Matrix rate_eta_, rate_x_;      // size_ × 3: the last three rates, newest first
   Vector d_eta_, d_x_, explained_;
-  int fresh_seen_ = 0, rates_ = 0;
+  int fresh_seen_ = 0, rates_ = 0, fresh_count_ = 0;
   int cycles_since_fresh_ = 0;
   double cycles_per_sample_ = 1.0;
   Vector sigma_;

@@ -7,6 +7,12 @@ namespace softservo::estimators {
 
 namespace {
 
+// Time constant of B1's averaged flow error, s: short against the slow
+// motion's turning (0.2 Hz), long against a 30 fps camera's frames.
+constexpr double kFlowAverage = 0.25;
+// Fresh samples of η before the dead zone trusts σ̂ (0.5 s of a 30 fps camera).
+constexpr int kNoiseSamples = 16;
+
 int checked_dim(const Context& ctx, const std::string& name) {
   if (ctx.task_dim <= 0) throw ConfigError("initial", name + " needs the task dimension m > 0");
   return ctx.task_dim;
@@ -29,6 +35,9 @@ const SettingsSpec<OnlineSettings>& OnlineSettings::spec() {
         .doc("no update while the excitation (the larger of the filtered ‖δη‖ and ‖Â δx‖) "
              "is below this many times the noise measured in δη; 0 = off. Without noise it "
              "has no effect");
+    s.field("secant_horizon", &S::secant_horizon).def(1.0).range(0.0, 60.0).unit("s")
+        .doc("under noise, pairs the dead zone refuses are summed into one secant over up to "
+             "this long, applied once it clears the dead zone; 0 = refused pairs are dropped");
     s.field("noise_window", &S::noise_window).def(std::int64_t{250}).range(8, 100000)
         .doc("fresh samples of η over which its noise is measured (median of third "
              "differences of η's rate, the part the motion does not explain)");
@@ -48,12 +57,17 @@ OnlineEstimator::OnlineEstimator(const Context& ctx, const OnlineSettings& s, co
       min_step_(s.min_step),
       dead_zone_(s.dead_zone),
       max_norm_given_(s.max_norm),
+      secant_cycles_max_(std::max(1, static_cast<int>(std::lround(s.secant_horizon / ctx.period)))),
       initial_given_(s.initial.given()),
       A0_(estimators::initial_matrix(s.initial, m_, ctx.seed)),
       phase_(s.phase, m_, min_step_) {
   A_ = A0_;
   predicted_ = Vector::Zero(m_);
   flow_ = Vector::Zero(m_);
+  secant_deta_ = Vector::Zero(m_);
+  secant_dx_ = Vector::Zero(A0_.cols());
+  predicted_secant_ = Vector::Zero(m_);
+  flow_average_ = Vector::Zero(m_);
   deta_filter_.configure(m_, s.filter_cutoff, period_);
   dx_filter_.configure(m_, s.filter_cutoff, period_);
   noise_.configure(m_, s.noise_window);
@@ -72,7 +86,15 @@ void OnlineEstimator::reset(VectorCRef /*eta0*/, VectorCRef x0) {
               : initial_given_ && phase_.kind() == InitialisationPhase::Kind::None ? 10.0 * A0_.norm()
                                                                                    : 0.0;
   last_step_ = RuleStep::Skipped;
+  clear_secant();
+  flow_average_.setZero();
   restart();
+}
+
+void OnlineEstimator::clear_secant() {
+  secant_deta_.setZero();
+  secant_dx_.setZero();
+  secant_cycles_ = 0;
 }
 
 void OnlineEstimator::update(const EstimatorInput& in) {
@@ -97,22 +119,58 @@ void OnlineEstimator::update(const EstimatorInput& in) {
 
   last_step_ = RuleStep::Skipped;
   const double step = dx_f.norm();
-  if (!phase_.owns_estimate() && step >= min_step_ && step > 0.0) {
-    const double excitation = std::max(deta_f.norm(), predicted_.norm());
-    // Not during slow motion: that phase moves on purpose, persistently, and
-    // its per-cycle flow (a few hundredths of a pixel) is below any pixel
-    // noise, so the dead zone would stop B1 from learning at all; Γ's
-    // averaging is what filters the noise there.
-    const bool slow_motion = phase_.active() && phase_.kind() == InitialisationPhase::Kind::SlowMotion;
-    const bool below_noise =
-        !slow_motion && dead_zone_ > 0.0 && noise_norm_ > 0.0 && excitation < dead_zone_ * noise_norm_;
-    const bool noise_unknown = dead_zone_ > 0.0 && waits_for_noise_estimate() && !noise_.measured();
-    if (!below_noise && !noise_unknown) last_step_ = correct(deta_f, dx_f, max_norm_);
-  }
+  // Not during slow motion: that phase moves on purpose, persistently, and
+  // its per-cycle flow (a few hundredths of a pixel) is below any pixel
+  // noise, so the dead zone would stop B1 from learning at all; Γ's
+  // averaging is what filters the noise there.
+  const bool slow_motion = phase_.active() && phase_.kind() == InitialisationPhase::Kind::SlowMotion;
+  // Nor while the filter's first sample still weighs in: it started from a
+  // raw δη (y = δη, no ramp), and a sum keeps 1/α of it, far above the
+  // level noise that bounds a sum otherwise.
+  if (phase_.owns_estimate() || slow_motion || dead_zone_ <= 0.0 || first_weight_ > 1e-3) clear_secant();
+  if (!phase_.owns_estimate()) correct_from_secant(deta_f, dx_f, slow_motion);
   const bool moving = step >= std::max(min_step_, 1e-300);
-  const double noise_flow = in.dt > 0.0 ? noise_norm_ / in.dt : 0.0;
-  if (phase_.observe(in, A_, flow_error_, noise_flow, moving) && max_norm_given_ <= 0.0)
+  // B1 judges the flow error averaged over kFlowAverage (the vector, so
+  // noise, a difference of levels, averages out while a wrong Â's error,
+  // systematic, stays), above the noise left in that average: the level
+  // noise over the averaging time. One cycle's flow error under 1 px of
+  // noise is ~35 px/s, far above any criterion; the average's floor, ~1.
+  double flow_floor = 0.0;
+  if (in.dt > 0.0) {
+    const double beta = 1.0 - std::exp(-in.dt / kFlowAverage);
+    flow_average_ += beta * (flow_ / in.dt - flow_average_);
+    flow_floor = 2.0 * beta / in.dt * noise_.sigma().norm() * noise_.level_noise_gain(deta_filter_.alpha());
+  }
+  if (phase_.observe(in, A_, flow_average_.norm(), flow_floor, moving) && max_norm_given_ <= 0.0)
     max_norm_ = 10.0 * A_.norm();
+}
+
+void OnlineEstimator::correct_from_secant(const Vector& deta_f, const Vector& dx_f, bool slow_motion) {
+  // A cycle without motion ends the secant: η moving while the robot stands
+  // still (the object settling, a disturbance) is not the robot's doing.
+  if (!(dx_f.norm() >= min_step_) || dx_f.norm() == 0.0) {
+    clear_secant();
+    return;
+  }
+  if (secant_cycles_ >= secant_cycles_max_) clear_secant();  // too old: the plant may have moved on
+  secant_deta_ += deta_f;
+  secant_dx_ += dx_f;
+  ++secant_cycles_;
+  const double step = secant_dx_.norm();
+  if (!(step >= min_step_ && step > 0.0)) return;
+  // One cycle's pair carries ν; a sum of several is a difference of two
+  // filtered levels, whose noise is at most level_noise_gain · σ.
+  const double noise =
+      secant_cycles_ == 1
+          ? noise_norm_
+          : std::max(noise_norm_, noise_.sigma().norm() * noise_.level_noise_gain(deta_filter_.alpha()));
+  predicted_secant_.noalias() = A_ * secant_dx_;
+  const double excitation = std::max(secant_deta_.norm(), predicted_secant_.norm());
+  const bool below_noise = !slow_motion && dead_zone_ > 0.0 && noise > 0.0 && excitation < dead_zone_ * noise;
+  const bool noise_unknown = dead_zone_ > 0.0 && (!noise_.measured() || noise_.fresh_samples() < kNoiseSamples);
+  if (below_noise || noise_unknown) return;
+  last_step_ = correct(secant_deta_, secant_dx_, max_norm_, secant_cycles_);
+  clear_secant();
 }
 
 std::vector<std::string> OnlineEstimator::log_columns() const {

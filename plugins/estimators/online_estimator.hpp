@@ -11,6 +11,19 @@
 //     ‖Â δx_f‖, is below `dead_zone` × ν, ν the measurement noise that
 //     reaches δη_f (measured online, noise_estimator.hpp). Without noise
 //     ν = 0 and the dead zone is empty;
+//   * under noise, a secant over several cycles instead of none: a pair the
+//     dead zone refuses is not thrown away but added to the next, so
+//     Σδη_f, Σδx_f grow with the motion while their noise stays that of a
+//     difference of two filtered levels (bounded, noise_estimator.hpp); once
+//     the sum clears the dead zone the rule gets it as one pair spanning k
+//     cycles. Near the target, where one cycle's flow is far below a pixel,
+//     the estimate keeps learning instead of freezing at Â(0). A sum older
+//     than `secant_horizon` s is dropped (the plant may have changed).
+//     With the dead zone on, no rule gets a pair before the noise has been
+//     measured on 16 fresh samples: the very first δη could be pure noise over a tiny δx
+//     (a 30 fps camera's first frame: 1 px over 8 µm moved Broyden's Â 10 %
+//     per cycle until its bound). Those cycles are summed into the secant,
+//     not lost;
 //   * the absolute bound on ‖Â‖_F (`max_norm`) the rule must respect: given,
 //     or 10 × ‖Â‖ when the initialisation phase hands over (10 × ‖Â(0)‖ for
 //     a given Â(0) without one); none before (an identity or random Â(0)
@@ -44,6 +57,7 @@ struct OnlineSettings {
   double filter_cutoff = 0.0;
   double min_step = 0.0;
   double dead_zone = 0.0;
+  double secant_horizon = 0.0;
   int noise_window = 0;
   double max_norm = 0.0;
   InitialisationSettings phase;
@@ -72,15 +86,11 @@ class OnlineEstimator : public Estimator {
   // `name` only names the estimator in a configuration error.
   OnlineEstimator(const Context& ctx, const OnlineSettings& s, const std::string& name);
 
-  // [loop] The rule: corrects A_ from one informative, filtered pair. It
-  // must not take ‖A_‖_F above max_norm (> 0; 0 = no bound), no allocation.
-  virtual RuleStep correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm) = 0;
-  // True for a rule that may take a whole step on one sample (rls,
-  // sliding_window: with P large, one sample sets Â): it gets no sample
-  // before the noise has been measured once, because the very first δη
-  // could be pure noise over a tiny δx. Broyden's step is Γ-small and
-  // bounded, so it keeps eq. 9 from the first cycle.
-  virtual bool waits_for_noise_estimate() const { return false; }
+  // [loop] The rule: corrects A_ from one informative, filtered pair that
+  // spans `cycles` loop cycles (1, or more for a secant accumulated under
+  // noise). It must not take ‖A_‖_F above max_norm (> 0; 0 = no bound), no
+  // allocation.
+  virtual RuleStep correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm, int cycles) = 0;
   // Called by reset() after A_ = Â(0): the rule clears its own state.
   virtual void restart() {}
   virtual std::vector<std::string> rule_log_columns() const { return {}; }
@@ -91,13 +101,23 @@ class OnlineEstimator : public Estimator {
   Matrix A_;
 
  private:
+  // The secant under way: sums of the refused pairs (see the header comment).
+  void clear_secant();
+  // Adds this cycle's filtered pair to the secant and hands the sum to the
+  // rule once it clears the dead zone.
+  void correct_from_secant(const Vector& deta_f, const Vector& dx_f, bool slow_motion);
+
   double min_step_, dead_zone_, max_norm_given_;
+  int secant_cycles_max_;
   bool initial_given_;
   Matrix A0_;
   LowPassFilter deta_filter_, dx_filter_;
   NoiseEstimator noise_;
   InitialisationPhase phase_;
   Vector predicted_, flow_;
+  Vector secant_deta_, secant_dx_, predicted_secant_;
+  Vector flow_average_;  // Â δx_f − δη_f per second, averaged (B1's criterion)
+  int secant_cycles_ = 0;
   double max_norm_ = 0.0;
   double flow_error_ = 0.0;
   double noise_norm_ = 0.0;

@@ -40,7 +40,7 @@ RlsEstimator::RlsEstimator(const Context& ctx, const RlsOptions& c)
 
 void RlsEstimator::restart() { P_ = p0_ * Matrix::Identity(m_, m_); }
 
-RuleStep RlsEstimator::correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm) {
+RuleStep RlsEstimator::correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm, int /*cycles*/) {
   const double step = dx_f.norm();
   phi_ = dx_f / step;
   y_ = deta_f / step;

@@ -40,9 +40,9 @@ class RlsEstimator final : public OnlineEstimator {
 
  private:
   RlsEstimator(const Context& ctx, const RlsOptions& options);
-  RuleStep correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm) override;
+  // A secant over several cycles is one sample: memory counts samples.
+  RuleStep correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm, int cycles) override;
   void restart() override;
-  bool waits_for_noise_estimate() const override { return true; }
   std::vector<std::string> rule_log_columns() const override { return {"rls_trace"}; }
   void rule_log_values(VectorRef out) const override { out(0) = P_.trace() / m_; }
 

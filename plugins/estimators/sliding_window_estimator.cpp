@@ -51,7 +51,7 @@ void SlidingWindowEstimator::recompute_sums() {
   since_recompute_ = 0;
 }
 
-RuleStep SlidingWindowEstimator::correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm) {
+RuleStep SlidingWindowEstimator::correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm, int /*cycles*/) {
   const double step = dx_f.norm();
   phi_ = dx_f / step;
   y_ = deta_f / step;

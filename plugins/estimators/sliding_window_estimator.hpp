@@ -36,9 +36,9 @@ class SlidingWindowEstimator final : public OnlineEstimator {
 
  private:
   SlidingWindowEstimator(const Context& ctx, const SlidingWindowOptions& options);
-  RuleStep correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm) override;
+  // A secant over several cycles is one sample: memory counts samples.
+  RuleStep correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm, int cycles) override;
   void restart() override;
-  bool waits_for_noise_estimate() const override { return true; }
   void recompute_sums();
   std::vector<std::string> rule_log_columns() const override { return {"window_fill"}; }
   void rule_log_values(VectorRef out) const override { out(0) = count_; }

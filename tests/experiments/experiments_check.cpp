@@ -44,9 +44,10 @@ int shell(const std::string& cmd) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-// Runs configs/paper/<name>.toml into <build>/experiments/<name>.
-RunData run(const std::string& name, const std::string& extra = "") {
-  const std::string dir = out_dir(name);
+// Runs configs/paper/<name>.toml into <build>/experiments/<label> (label:
+// the name unless given) with `extra` arguments.
+RunData run(const std::string& name, const std::string& extra = "", const std::string& label = "") {
+  const std::string dir = out_dir(label.empty() ? name : label);
   std::filesystem::remove_all(dir);
   const int rc = shell(std::string("'") + SOFTSERVO_EXE + "' run '" + config_path(name) + "' --quiet --out '" + dir +
                        "'" + extra);
@@ -116,6 +117,19 @@ TEST_CASE("fig08_b1") {
   // exploration, brings it there, after the hand-over.
   CHECK(m.error_at_init_end > 0.5 * m.initial_error);
   CHECK(m.converge_time > m.init_end);
+}
+
+TEST_CASE("fig08_b1_noisy") {
+  // 1 px of noise on every tracked point: B1's flow criterion, judged on
+  // the averaged flow error above its noise floor, still ends the
+  // initialisation (before: it ran to its 30 s timeout at 0.5 px already).
+  const RunData r = run("fig08_b1", " --set world.camera.noise_px=1.0", "fig08_b1_noisy");
+  const RunMetrics m = compute_metrics(r);
+  MESSAGE("B1 at 1 px: initialisation " << m.init_time << " s, converged at " << m.converge_time << " s");
+  CHECK(m.init_time > 0.5);
+  CHECK(m.init_time < 29.0);
+  CHECK(m.error_at_init_end > 0.5 * m.initial_error);
+  check_pose(r, kFig08Delta);
 }
 
 TEST_CASE("fig08_b2") {

@@ -207,12 +207,14 @@ TEST_CASE("broyden B2: local test motions along each axis give Â by central dif
     REQUIRE(run.cycles > 0);
     CHECK(rel_error(est.jacobian(), A) < 1e-9);
     CHECK((run.x_end - x0).norm() < 1e-9);  // back at the start
-    // test_time per axis (each leg may end one cycle late)
-    CHECK(run.cycles * kDt == doctest::Approx(m * 0.5).epsilon(0.05));
+    // test_time per axis, less one way back per axis after the first, which
+    // overlaps the next axis's way out: (0.5 − 2·0.05)/4 = 0.1 s each (each
+    // leg may end one cycle late)
+    CHECK(run.cycles * kDt == doctest::Approx(m * 0.5 - (m - 1) * 0.1).epsilon(0.05));
   }
 }
 
-TEST_CASE("broyden B2: the default test motions take at most 1 s per axis") {
+TEST_CASE("broyden B2: the default test motions take at most 0.7 s per axis (1.32 s for 2, 2.54 s for 4)") {
   for (int m : {2, 4}) {
     CAPTURE(m);
     const Matrix A = 2000.0 * random_jacobian(m, 41 + m);  // px/m
@@ -221,7 +223,7 @@ TEST_CASE("broyden B2: the default test motions take at most 1 s per axis") {
     const ExploreRun run = explore(est, plant, 100000);
     REQUIRE(run.cycles > 0);
     MESSAGE("m = " << m << ": test motions took " << run.cycles * kDt << " s");
-    CHECK(run.cycles * kDt <= 1.0 * m);
+    CHECK(run.cycles * kDt <= 0.7 * m);
     CHECK(rel_error(est.jacobian(), A) < 1e-9);
   }
 }
@@ -324,6 +326,8 @@ TEST_CASE("broyden without noise: the dead zone is empty, every update is eq. (9
   with.reset(Vector::Zero(m), Vector::Zero(m));
   without.reset(Vector::Zero(m), Vector::Zero(m));
   Vector x = Vector::Zero(m), dx(m), eta_prev = Vector::Zero(m);
+  Vector logged(with.log_columns().size()), logged_without(without.log_columns().size());
+  int differ_after_start = 0;
   for (int k = 0; k < 3000; ++k) {
     const double t = k * kDt;
     // a slow, decaying motion: the small-δx end a converging task ends in
@@ -333,6 +337,70 @@ TEST_CASE("broyden without noise: the dead zone is empty, every update is eq. (9
     feed(with, t, eta, x, eta - eta_prev, dx);
     feed(without, t, eta, x, eta - eta_prev, dx);
     eta_prev = eta;
+    with.log_values(logged);
+    without.log_values(logged_without);
+    if (k >= 16 && (logged(2) != 0.0) != (logged_without(2) != 0.0)) ++differ_after_start;  // `updated`
   }
-  CHECK(with.jacobian() == without.jacobian());
+  // The first 16 cycles, while σ̂ settles, are summed into one secant; every
+  // cycle after updates (or not: δx below min_step) as without the dead zone.
+  CHECK(differ_after_start == 0);
+  CHECK((with.jacobian() - without.jacobian()).norm() < 1e-4 * A.norm());
+}
+
+namespace {
+
+// A slow, persistently exciting motion (2 mm/s, like a task's approach) seen
+// through 1 px of noise with a 30 fps camera: one cycle's flow (~0.01 px) is
+// far below the noise, so only a secant over many cycles is informative.
+// Returns ‖Â − A‖/‖A‖ after `seconds`, from Â(0) = A with its first column
+// 30 % off.
+double error_after_slow_noisy_motion(std::map<std::string, Value> overrides, int m, double seconds) {
+  const Matrix A = 2000.0 * random_jacobian(m, 83);  // px/m
+  Matrix A0 = A;
+  A0.col(0) *= 1.3;
+  Rows rows;
+  for (int i = 0; i < m; ++i) {
+    rows.emplace_back();
+    for (int j = 0; j < m; ++j) rows.back().push_back(A0(i, j));
+  }
+  overrides["initial"] = std::string("given");
+  overrides["matrix"] = rows;
+  auto est = make(m, overrides);
+  std::mt19937_64 rng(29);
+  std::normal_distribution<double> pixel(0.0, 1.0);
+  Vector x = Vector::Zero(m), eta = Vector::Constant(m, 300.0), eta_prev = eta, dx(m);
+  est.reset(eta, x);
+  const int cycles = static_cast<int>(seconds / kDt);
+  for (int k = 0; k < cycles; ++k) {
+    const double t = k * kDt;
+    for (int i = 0; i < m; ++i) dx(i) = 0.002 * std::cos(2.0 * M_PI * 0.2 * (1.0 + 0.5 * i) * t) * kDt;
+    x += dx;
+    if (k % 8 == 0) {  // a fresh camera frame
+      eta = A * x + Vector::Constant(m, 300.0);
+      for (int i = 0; i < m; ++i) eta(i) += pixel(rng);
+    }
+    feed(est, t, eta, x, eta - eta_prev, dx);
+    eta_prev = eta;
+    REQUIRE(est.jacobian().allFinite());
+  }
+  return rel_error(est.jacobian(), A);
+}
+
+}  // namespace
+
+TEST_CASE("broyden under 1 px noise keeps learning from a slow motion: a secant over cycles clears the dead zone") {
+  for (int m : {2, 3, 4}) {
+    CAPTURE(m);
+    const Matrix A = 2000.0 * random_jacobian(m, 83);
+    Matrix A0 = A;
+    A0.col(0) *= 1.3;
+    const double start = rel_error(A0, A);
+    const double secant = error_after_slow_noisy_motion({{"filter_cutoff", 2.0}}, m, 30.0);
+    // one cycle at a time (no secant): every pair is below the noise, Â(0) stays
+    const double per_cycle = error_after_slow_noisy_motion({{"filter_cutoff", 2.0}, {"secant_horizon", 0.0}}, m, 30.0);
+    MESSAGE("m = " << m << ": ‖Â − A‖/‖A‖ " << start << " at the start, " << per_cycle << " per cycle, " << secant
+                   << " with the secant");
+    CHECK(per_cycle == doctest::Approx(start).epsilon(0.02));
+    CHECK(secant < 0.7 * start);
+  }
 }
