@@ -52,7 +52,7 @@ class NoiseEstimator {
   // measurement (possibly zero: no noise) rather than "not known yet".
   bool measured() const { return rates_ > 0; }
   // Fresh samples seen since clear(): how much σ̂ rests on (one difference
-  // of two samples can be small by chance; sixteen rarely are all).
+  // of two samples can be small by chance; eight rarely are all).
   int fresh_samples() const { return fresh_count_; }
   // Mean number of loop cycles per fresh sample (1 when every cycle is fresh).
   double cycles_per_sample() const { return cycles_per_sample_; }

@@ -10,8 +10,8 @@ namespace {
 // Time constant of B1's averaged flow error, s: short against the slow
 // motion's turning (0.2 Hz), long against a 30 fps camera's frames.
 constexpr double kFlowAverage = 0.25;
-// Fresh samples of η before the dead zone trusts σ̂ (0.5 s of a 30 fps camera).
-constexpr int kNoiseSamples = 16;
+// Fresh samples of η before the dead zone trusts σ̂ (0.27 s of a 30 fps camera).
+constexpr int kNoiseSamples = 8;
 
 int checked_dim(const Context& ctx, const std::string& name) {
   if (ctx.task_dim <= 0) throw ConfigError("initial", name + " needs the task dimension m > 0");

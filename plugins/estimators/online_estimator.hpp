@@ -20,7 +20,7 @@
 //     the estimate keeps learning instead of freezing at Â(0). A sum older
 //     than `secant_horizon` s is dropped (the plant may have changed).
 //     With the dead zone on, no rule gets a pair before the noise has been
-//     measured on 16 fresh samples: the very first δη could be pure noise over a tiny δx
+//     measured on 8 fresh samples: the very first δη could be pure noise over a tiny δx
 //     (a 30 fps camera's first frame: 1 px over 8 µm moved Broyden's Â 10 %
 //     per cycle until its bound). Those cycles are summed into the secant,
 //     not lost;

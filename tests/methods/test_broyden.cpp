@@ -339,9 +339,9 @@ TEST_CASE("broyden without noise: the dead zone is empty, every update is eq. (9
     eta_prev = eta;
     with.log_values(logged);
     without.log_values(logged_without);
-    if (k >= 16 && (logged(2) != 0.0) != (logged_without(2) != 0.0)) ++differ_after_start;  // `updated`
+    if (k >= 8 && (logged(2) != 0.0) != (logged_without(2) != 0.0)) ++differ_after_start;  // `updated`
   }
-  // The first 16 cycles, while σ̂ settles, are summed into one secant; every
+  // The first 8 cycles, while σ̂ settles, are summed into one secant; every
   // cycle after updates (or not: δx below min_step) as without the dead zone.
   CHECK(differ_after_start == 0);
   CHECK((with.jacobian() - without.jacobian()).norm() < 1e-4 * A.norm());

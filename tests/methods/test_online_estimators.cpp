@@ -143,7 +143,15 @@ TEST_CASE("ensemble: uses the member that predicts best, and logs which") {
   MESSAGE("average prediction errors: broyden " << logged(1) << ", rls " << logged(2));
   CHECK(logged(0) == 1.0);
   CHECK(logged(2) < 0.1 * logged(1));
-  CHECK(rel_error(est->jacobian(), A) < 1e-6);  // it hands out rls's Â
+  // it hands out rls's Â: the same as an rls alone fed the same cycles
+  auto rls = make("rls", m, {});
+  rls->reset(Vector::Zero(m), Vector::Zero(m));
+  drive(*rls, m, 1000, [&](int) { return A; });
+  CHECK(est->jacobian() == rls->jacobian());
+  // (1e-4, not exact: with Â(0) = I against a 50× larger plant, the motion
+  // Â(0) cannot explain counts as noise until Â has learnt, and the dead
+  // zone slows the first seconds)
+  CHECK(rel_error(est->jacobian(), A) < 1e-4);
   // members read their own parameters, and reject what they reject
   CHECK_THROWS_AS(make("ensemble", m, {{"members", Strings{}}}), ConfigError);
 }
