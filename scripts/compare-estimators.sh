@@ -59,7 +59,7 @@ for p in "${pipelines[@]}"; do for e in "${estimators[@]}"; do
   jobs+=("$c $out/$n" "$c $out/$n--noisy --set world.camera.noise_px=$noise")
 done; done
 printf '%s\n' "${jobs[@]}" | xargs -P 2 -L 1 sh -c \
-  'o=$1; shift; rm -rf "$o"; "'"$exe"'" run "$0" --quiet --out "$o" "$@" >/dev/null 2>"$o.stderr"; echo "$(basename "$o"): exit $?"'
+  'o=$1; shift; "'"$exe"'" run "$0" --quiet --force --out "$o" "$@" >/dev/null 2>"$o.stderr"; echo "$(basename "$o"): exit $?"'
 
 python3 - "$out" "$fig" "$noise" "${pipelines[@]}" <<'PY'
 import json, os, sys

@@ -40,8 +40,8 @@ record() {
   [[ -x $bin ]] || { echo "error: $bin is not an executable" >&2; exit 2; }
   mkdir -p "$out"
   printf '%s\n' "${pipelines[@]}" | xargs -P 2 -I{} sh -c '
-    name=$(basename "$3" .toml); rm -rf "$2/$name"
-    "$1" run "$3" --quiet --out "$2/$name" >/dev/null 2>"$2/$name.stderr"
+    name=$(basename "$3" .toml)
+    "$1" run "$3" --quiet --force --out "$2/$name" >/dev/null 2>"$2/$name.stderr"
     echo "$name: exit $?"' _ "$bin" "$out" {}
 }
 

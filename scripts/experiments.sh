@@ -31,13 +31,12 @@ echo "== identify (fig08_ls)"
 names=(fig08_ls fig08_b1 fig08_b2 fig10_b2 fig10_hw1 fig10_hw2 fig11a fig11b fig15a fig15b)
 echo "== runs"
 printf '%s\n' "${names[@]}" | xargs -P 2 -I{} sh -c \
-  'rm -rf "$2/$3" && "$1" run "configs/paper/$3.toml" --quiet --out "$2/$3"' _ "$exe" "$runs" {}
+  '"$1" run "configs/paper/$3.toml" --quiet --force --out "$2/$3"' _ "$exe" "$runs" {}
 
 echo "== LS identified over a narrow box (a quarter of the way to the target)"
 "$exe" identify configs/paper/fig08_ls.toml --set 'estimator.identify_amplitude=[0.005, 0.004]' \
   --out "$runs/fig08_ls_narrow.params.toml"
-rm -rf "$runs/fig08_ls_narrow"
-"$exe" run configs/paper/fig08_ls.toml --quiet --out "$runs/fig08_ls_narrow" \
+"$exe" run configs/paper/fig08_ls.toml --quiet --force --out "$runs/fig08_ls_narrow" \
   --set "estimator.file=\"$PWD/$runs/fig08_ls_narrow.params.toml\""
 
 echo "== reports"
@@ -47,8 +46,7 @@ report() {  # report FIGURE RUN...
   local dirs=()
   for r in "$@"; do dirs+=("$runs/$r"); done
   local tmp=$runs/report-$fig
-  rm -rf "$tmp"
-  "$exe" report "${dirs[@]}" --out "$tmp" >/dev/null
+  "$exe" report "${dirs[@]}" --force --out "$tmp" >/dev/null
   rm -rf "docs/figures/$fig"
   mkdir -p "docs/figures/$fig"
   cp "$tmp"/*.png "docs/figures/$fig/"

@@ -7,9 +7,9 @@ scripts/build.sh
 config=configs/sim_point_2dof.toml
 [ -f "$config" ] || config=configs/linear_point_2dof.toml
 out=runs/quickstart
-rm -rf "$out"
 status=0
-build/bin/softservo run "$config" --out "$out" --snapshot || status=$?
+# --force: a quick start run again replaces its earlier run (and report/).
+build/bin/softservo run "$config" --out "$out" --snapshot --force || status=$?
 build/bin/softservo report "$out" --out "$out/report" || true
 echo "figures and report: $out/report/ (first and last camera frames: $out/first.png, $out/last.png)"
 exit $status

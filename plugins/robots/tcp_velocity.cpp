@@ -325,11 +325,11 @@ bool TcpVelocityRobot::send(rp::MsgType type, const double* v, int n) {
   return rp::send_message(fd_, m, static_cast<int>(std::max(1.0, 1000 * period_)));
 }
 
-void TcpVelocityRobot::link_down(const char* why) {
+void TcpVelocityRobot::link_down(const char* why, int err) {
   if (down_) return;
   down_ = true;
   down_why_ = why;
-  down_errno_ = errno;
+  down_errno_ = err;
 }
 
 bool TcpVelocityRobot::poll_socket() {
@@ -338,12 +338,12 @@ bool TcpVelocityRobot::poll_socket() {
     const ssize_t k = rp::receive_available(fd_, decoder_);
     if (k == -2) break;
     if (k == 0) {
-      errno = 0;  // an orderly close: no error number to report
       link_down("the server closed the connection");
       return false;
     }
     if (k < 0) {
-      link_down(errno == ECONNRESET || errno == EPIPE ? "the server reset the connection" : "socket error");
+      const int err = errno;
+      link_down(err == ECONNRESET || err == EPIPE ? "the server reset the connection" : "socket error", err);
       return false;
     }
     rp::Decoder::Result r;
@@ -355,7 +355,6 @@ bool TcpVelocityRobot::poll_socket() {
           // values would keep the link "alive" while x never updates.
           std::uint32_t flags = 0;
           if (const char* bad = rp::check_state(msg_, dof_, flags)) {
-            errno = 0;
             link_down(bad);
             return false;
           }
@@ -369,17 +368,14 @@ bool TcpVelocityRobot::poll_socket() {
           break;
         }
         case rp::MsgType::Error:
-          errno = 0;
           link_down("the server sent ERROR and closed the connection");
           return false;
         default:  // HELLO, WELCOME again, VELOCITY, ...: the peer does not speak the protocol
-          errno = 0;
           link_down("unexpected message type from the server");
           return false;
       }
     }
     if (r == rp::Decoder::Result::Bad || r == rp::Decoder::Result::TooLong) {
-      errno = 0;
       link_down(r == rp::Decoder::Result::Bad ? "bad framing from the server" : "message longer than 64 values from the server");
       return false;
     }
@@ -418,8 +414,9 @@ Status TcpVelocityRobot::command(VectorCRef u, double /*dt*/) {
                                           : "velocity command above max_velocity refused (STOP sent)");
   }
   if (!send(rp::MsgType::Velocity, u.data(), dof_)) {
-    link_down("send failed");
-    return Status::fault(std::string("link down: send failed (") + std::strerror(errno) + ")");
+    const int err = errno;
+    link_down("send failed", err);
+    return Status::fault(std::string("link down: send failed (") + std::strerror(err) + ")");
   }
   return Status::ok();
 }

@@ -73,7 +73,9 @@ class TcpVelocityRobot final : public Robot, public FaultTarget {
   // false when the link is down (down_why_ set).
   bool poll_socket();
   bool send(robot_protocol::MsgType type, const double* v, int n);
-  void link_down(const char* why);
+  // `err`: the errno of the system call that failed, 0 when none did (a
+  // protocol fault or a timeout must not carry a stale errno in its text).
+  void link_down(const char* why, int err = 0);
   void watchdog_loop();
   void close_all();
 

@@ -224,7 +224,7 @@ TEST_CASE("softservo run: SIGINT while tcp_velocity retries connecting ends the 
   const std::string out_dir = std::string(SOFTSERVO_BINARY_DIR) + "/test-runs/tcp-sigint-retry";
   const std::string log = out_dir + ".out";
   const std::string command = std::string(SOFTSERVO_BINARY_DIR) + "/bin/softservo run " + SOFTSERVO_SOURCE_DIR +
-                              "/tests/faults/linear_tcp_2dof.toml --clock wall --out " + out_dir +
+                              "/tests/faults/linear_tcp_2dof.toml --clock wall --force --out " + out_dir +
                               " --set robots[0].spawn=false --set robots[0].port=" + std::to_string(closed_port) +
                               " --set robots[0].connect_attempts=100 --set robots[0].retry_interval=10" +
                               " --set robots[0].connect_timeout=60 > " + log + " 2>&1";
@@ -255,4 +255,25 @@ TEST_CASE("softservo run: SIGINT while tcp_velocity retries connecting ends the 
   std::stringstream ss;
   ss << summary.rdbuf();
   CHECK(ss.str().find("\"interrupted\"") != std::string::npos);
+}
+
+// A stop reason names what happened and nothing else: a read timeout or a
+// protocol fault used to carry the errno of whatever call failed last
+// ("no STATE within read_timeout (Resource temporarily unavailable)").
+TEST_CASE("tcp_velocity: a silent server is a read-timeout fault with no leftover errno text") {
+  FakeRobotServer server([](FakePeer& peer) {
+    if (!peer.welcome(2, 50.0)) return;
+    peer.serve(2, 0.05);
+    std::this_thread::sleep_for(std::chrono::milliseconds(800));  // silent, connection open
+  });
+  robots::TcpVelocityRobot robot(peer_context(server.port()));
+  robot.start();
+  Vector u(2);
+  u << 1.0, 1.0;
+  const Status st = command_for(robot, u, 150);
+  REQUIRE_FALSE(st);
+  MESSAGE(st.message());
+  CHECK(st.message() == "link down: no STATE within read_timeout");
+  robot.stop();
+  server.finish();
 }

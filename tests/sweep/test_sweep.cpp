@@ -92,7 +92,7 @@ TEST_CASE("a 50-case study with --jobs 2: results.csv, summary.md, figures; a re
   {
     const auto& row = t.rows[17];
     const std::string again = work_dir("fifty") + "/by-hand";
-    const std::string cmd = row.command.substr(0, row.command.find(" --out ")) + " --out " + again;
+    const std::string cmd = row.command.substr(0, row.command.find(" --out ")) + " --force --out " + again;
     CHECK(run_command(cmd).exit_code == 0);
     const auto j = nlohmann::json::parse(read_text(again + "/summary.json"));
     CHECK(j["converge_time_s"].get<double>() == *row.converge_time_s);
@@ -169,7 +169,7 @@ estimator = { plugin = "fixed", matrix = [[2.0, 0.3], [-0.4, 1.5]] }
     CHECK(comparable_rows(merged + "/results.csv") == comparable_rows(out + "/results.csv"));
     CHECK(fs::exists(merged + "/axis_estimator.png"));
     // A missing shard is said, not hidden.
-    auto partial = run_command(host() + " sweep merge " + work_dir("shards") + "/shard-1 --out " + merged + "-1");
+    auto partial = run_command(host() + " sweep merge " + work_dir("shards") + "/shard-1 --force --out " + merged + "-1");
     CHECK(partial.output.find("warning: 1 of 3 shards merged") != std::string::npos);
   }
 }

@@ -53,9 +53,11 @@ TEST_CASE("inspect broyden documents the gain") {
 TEST_CASE("run exits 0 on convergence, 1 on timeout, 2 on a bad config") {
   const std::string cfg = source_path("configs/linear_point_2dof.toml");
   const std::string out = std::string(SOFTSERVO_BINARY_DIR) + "/test-runs/cli-run";
+  std::filesystem::remove_all(out);
   CHECK(run_command(host_binary() + " run " + cfg + " --quiet --out " + out).exit_code == 0);
-  CHECK(run_command(host_binary() + " run " + cfg + " --quiet --set task.duration=0.5 --out " + out).exit_code == 1);
-  CHECK(run_command(host_binary() + " run " + cfg + " --set estimator.gain=7 --out " + out).exit_code == 2);
+  CHECK(run_command(host_binary() + " run " + cfg + " --quiet --set task.duration=0.5 --force --out " + out).exit_code ==
+        1);
+  CHECK(run_command(host_binary() + " run " + cfg + " --set estimator.gain=7 --force --out " + out).exit_code == 2);
   CHECK(run_command(host_binary() + " frobnicate").exit_code == 2);
 }
 
@@ -109,4 +111,69 @@ TEST_CASE("SIGINT and SIGTERM leave a complete log (batched writes flushed) and 
     CHECK(rows == summary["cycles"].get<long>());
     CHECK(rows > 10);
   }
+}
+
+// Issue 13, item 12: every message is one readable line that starts with
+// "error:", and input that cannot be honoured is refused, not half-used.
+TEST_CASE("command-line errors: one 'error:' line, exit 2 (CLI11, --seed -1, a newline in --set, --video x.txt)") {
+  const std::string cfg = source_path("configs/linear_point_2dof.toml");
+  const auto first_line = [](const std::string& s) { return s.substr(0, s.find('\n')); };
+  for (const std::string& args : std::vector<std::string>{" run", " frobnicate", " run " + cfg + " --clock sundial", " conformance point --seed -1",
+                                 " conformance point --seed 99999999999999999999999", " inspect"}) {
+    CAPTURE(args);
+    const auto r = run_command(host_binary() + args);
+    CHECK(r.exit_code == 2);
+    CHECK(first_line(r.output).rfind("error: ", 0) == 0);
+  }
+  CHECK(first_line(run_command(host_binary() + " conformance point --seed -1").output) ==
+        "error: --seed: expected an integer from 0 to 18446744073709551615, got -1");
+
+  // `--set 'task.seed=1\nfoo=2'` used to set the seed and drop foo unseen.
+  const auto newline = run_command(host_binary() + " validate " + cfg + " --set \"$(printf 'task.seed=1\\nfoo=2')\"");  // sh, not bash
+  CHECK(newline.exit_code == 2);
+  CHECK(first_line(newline.output) ==
+        "error: --set task.seed=1\\nfoo=2: an override is one line, KEY=VALUE: give each key its own --set");
+
+  // A video name OpenCV cannot write: one line before the run, not a
+  // many-line OpenCV assertion at the first frame and a run without video.
+  const std::string out = std::string(SOFTSERVO_BINARY_DIR) + "/test-runs/cli-video";
+  std::filesystem::remove_all(out);
+  const auto video = run_command(host_binary() + " run " + cfg + " --quiet --out " + out + " --video " + out + ".txt");
+  CHECK(video.exit_code == 2);
+  CHECK(video.output == "error: --video " + out + ".txt: cannot write a video of that name (use a .avi or .mp4 file "
+                                                  "name)\n");
+  CHECK_FALSE(std::filesystem::exists(out + ".txt"));
+  CHECK_FALSE(std::filesystem::exists(out + "/log.csv"));
+}
+
+// Config errors that used to have no line:col: a missing table, a value
+// given under a deprecated name, a [safety] limit that turns itself off.
+TEST_CASE("config errors carry file:line:col: a missing table, a deprecated name's value, an infinite limit") {
+  const std::string text = read_file(source_path("configs/linear_point_2dof.toml"));
+  std::string no_features = text;
+  const auto at = no_features.find("[[features]]");
+  no_features.replace(at, no_features.find("[estimator]") - at, "");
+  const std::string missing = write_temp("missing-table.toml", no_features);
+  auto r = run_command(host_binary() + " validate " + missing);
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.rfind("error: " + missing + ":1:1: missing table [[features]]", 0) == 0);
+
+  std::string alias = text;
+  alias.replace(alias.find("initial_points"), 14, "points        ");  // the deprecated name
+  alias.replace(alias.find("[[300.0, 200.0]]"), 16, "[0]");          // and a wrong type
+  const std::string aliased = write_temp("alias.toml", alias);
+  r = run_command(host_binary() + " validate " + aliased);
+  CHECK(r.exit_code == 2);
+  CAPTURE(r.output);
+  CHECK(r.output.find("error: " + aliased + ":17:") != std::string::npos);
+
+  r = run_command(host_binary() + " validate " + source_path("configs/linear_point_2dof.toml") +
+                  " --set safety.max_velocity=inf");
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.rfind("error: --set safety.max_velocity=inf:1:5: [safety] max_velocity: must be finite, got inf", 0) ==
+        0);
+  r = run_command(host_binary() + " validate " + source_path("configs/linear_point_2dof.toml") +
+                  " --set 'safety.box_min=[1.0, 1.0]' --set 'safety.box_max=[2.0, 0.0]'");
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find("box_min[1] = 1 is not below box_max[1] = 0: the box is empty") != std::string::npos);
 }

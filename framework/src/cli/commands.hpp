@@ -28,6 +28,7 @@ struct RunCommandOptions {
   bool pick = false;  // click the tracker's initial points on the first frame
   bool snapshot = false;
   bool quiet = false;
+  bool force = false;  // replace an earlier run in --out (and an earlier recording in --record)
 };
 
 int run_command(const CommonOptions& common, const RunCommandOptions& opt);
@@ -38,12 +39,13 @@ struct SweepCommandOptions {
   int jobs = 1;         // cases run at once
   std::string shard;    // "I/N": run every N-th case from the I-th; empty: all
   bool dry_run = false; // check every case and list the commands, run nothing
+  bool force = false;   // replace an earlier study in --out instead of resuming it or refusing
 };
 // Exit 0 when every case of the study (shard) has a result, crashed or not;
 // 1 when interrupted; 2 on a bad study file or a case that fails its check.
 int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt);
 // Joins the results.csv of shards into out_dir (results, summary, figures).
-int sweep_merge_command(const std::vector<std::string>& dirs, const std::string& out_dir);
+int sweep_merge_command(const std::vector<std::string>& dirs, const std::string& out_dir, bool force);
 int validate_command(const CommonOptions& common, const std::string& config,
                      const std::vector<std::string>& overrides);
 int plugins_command(const CommonOptions& common);
@@ -62,7 +64,7 @@ struct ConformanceCommandOptions {
 int conformance_command(const CommonOptions& common, const ConformanceCommandOptions& opt);
 // Writes a ready-to-build plugin skeleton of `kind` into `dir` (new_plugin_command.cpp).
 int new_plugin_command(const std::string& kind, const std::string& name, const std::string& dir);
-int report_command(const std::vector<std::string>& runs, const std::string& out);
+int report_command(const std::vector<std::string>& runs, const std::string& out, bool force);
 // The offline identification of an [estimator] that implements
 // softservo::Identifiable: its testing deformations through the loop, then
 // its fit, written to out_file (identify_command.cpp). Exit 2 when the

@@ -4,8 +4,20 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdlib>
 #include <iostream>
 #include <thread>
+
+namespace {
+
+// CLI11 messages are one line, but an option's value is quoted in them as given.
+std::string one_line(std::string s) {
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  return s;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace softservo::host;
@@ -29,6 +41,7 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--display", run.display, "show the camera view in a window");
   run_cmd->add_flag("--pick", run.pick, "click the tracker's initial points on the first camera frame before the run");
   run_cmd->add_flag("--quiet", run.quiet, "print only the result line");
+  run_cmd->add_flag("--force", run.force, "replace an earlier run in --out (and an earlier recording in --record)");
 
   SweepCommandOptions sweep;
   sweep.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -39,11 +52,14 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--jobs,-j", sweep.jobs, "cases run at once (default: the number of cores)");
   sweep_cmd->add_option("--shard", sweep.shard, "I/N: run only the I-th of N deterministic slices");
   sweep_cmd->add_flag("--dry-run", sweep.dry_run, "check every case and print its command; run nothing");
+  sweep_cmd->add_flag("--force", sweep.force, "start afresh: replace an earlier study in --out instead of resuming it");
   std::vector<std::string> merge_dirs;
   std::string merge_out;
   auto* merge_cmd = sweep_cmd->add_subcommand("merge", "join the results of shards of one study");
   merge_cmd->add_option("dirs", merge_dirs, "the shards' output directories")->required();
   merge_cmd->add_option("--out", merge_out, "output directory")->required();
+  bool merge_force = false;
+  merge_cmd->add_flag("--force", merge_force, "replace an earlier merge in --out");
 
   std::string validate_config;
   std::vector<std::string> validate_overrides;
@@ -60,7 +76,17 @@ int main(int argc, char** argv) {
   ConformanceCommandOptions conformance;
   auto* conformance_cmd = app.add_subcommand("conformance", "run the conformance checks on a plugin library");
   conformance_cmd->add_option("target", conformance.target, "library file or component name (not with --list)");
-  conformance_cmd->add_option("--seed", conformance.seed, "seed of every random draw of the checks");
+  // Checked as text first: a negative number would wrap round to 2^64 - 1.
+  conformance_cmd->add_option("--seed", conformance.seed, "seed of every random draw of the checks")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            const bool digits = !v.empty() && v.find_first_not_of("0123456789") == std::string::npos;
+            errno = 0;
+            if (digits) std::strtoull(v.c_str(), nullptr, 10);
+            return digits && errno == 0 ? std::string()
+                                        : "expected an integer from 0 to 18446744073709551615, got " + v;
+          },
+          "UINT"));
   conformance_cmd->add_option("--set", conformance.overrides,
                               "check with parameter KEY=VALUE instead of the drawn sets (TOML value; repeatable)");
   conformance_cmd->add_option("--points", conformance.points, "check features only at this many points")
@@ -82,6 +108,8 @@ int main(int argc, char** argv) {
   auto* report_cmd = app.add_subcommand("report", "PNG figures and a markdown summary of runs");
   report_cmd->add_option("runs", report_runs, "run directories")->required();
   report_cmd->add_option("--out", report_out, "output directory");
+  bool report_force = false;
+  report_cmd->add_flag("--force", report_force, "replace an earlier report in --out");
 
   std::string identify_config, identify_out;
   std::vector<std::string> identify_overrides;
@@ -100,13 +128,15 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
+    // One line that starts with "error:", like every other error; CLI11's
+    // own printer gives its bare message.
+    std::cerr << "error: " << one_line(e.what()) << "\n" << "run `softservo --help` for the commands and options\n";
     return kExitUsage;
   }
 
   try {
     if (*run_cmd) return run_command(common, run);
-    if (*merge_cmd) return sweep_merge_command(merge_dirs, merge_out);
+    if (*merge_cmd) return sweep_merge_command(merge_dirs, merge_out, merge_force);
     if (*sweep_cmd) {
       if (sweep.study.empty() || sweep.out_dir.empty()) {
         std::cerr << "error: sweep needs a study file and --out DIR: softservo sweep STUDY.toml --out DIR\n";
@@ -117,7 +147,7 @@ int main(int argc, char** argv) {
     if (*validate_cmd) return validate_command(common, validate_config, validate_overrides);
     if (*plugins_cmd) return plugins_command(common);
     if (*inspect_cmd) return inspect_command(common, inspect_name);
-    if (*report_cmd) return report_command(report_runs, report_out);
+    if (*report_cmd) return report_command(report_runs, report_out, report_force);
     if (*identify_cmd) return identify_command(common, identify_config, identify_overrides, identify_out);
     if (*conformance_cmd) return conformance_command(common, conformance);
     if (*new_plugin_cmd) return new_plugin_command(new_plugin_kind, new_plugin_name, new_plugin_dir);

@@ -5,6 +5,7 @@
 #include "observe/observers.hpp"
 #include "run/loop.hpp"
 #include "util/checked_file.hpp"
+#include "util/output_dir.hpp"
 
 #include <softservo/interrupt.hpp>
 
@@ -67,7 +68,11 @@ int run_command(const CommonOptions& common, const RunCommandOptions& opt) {
   std::vector<std::unique_ptr<CycleObserver>> observers;
   RunResult result;
   try {
+    // --video checks its file name first: a bad one must not cost an earlier run.
     if (!opt.video.empty()) observers.push_back(std::make_unique<VideoObserver>(loaded.config, opt.video));
+    // The recording before --out: it may lie inside it, which then sees it empty.
+    if (!opt.record.empty()) prepare_output_dir(opt.record, recording_layout(), opt.force);
+    prepare_output_dir(ro.out_dir, run_layout(), opt.force);
     if (opt.snapshot) observers.push_back(std::make_unique<SnapshotObserver>(loaded.config, ro.out_dir));
     if (!opt.record.empty()) observers.push_back(std::make_unique<RecordObserver>(opt.record));
     if (opt.display) observers.push_back(std::make_unique<DisplayObserver>(loaded.config));

@@ -6,6 +6,7 @@
 #include "sweep/case_plan.hpp"
 #include "sweep/study_report.hpp"
 #include "sweep/study_runner.hpp"
+#include "util/output_dir.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -53,6 +54,22 @@ void write_study_info(const std::string& dir, const Study& study, int shard, int
   std::ofstream(dir + "/study.json") << j.dump(2) << "\n";
 }
 
+// An earlier sweep of the same study in `dir` is resumed: its finished
+// cases are reused by their config hash (docs/studies.md). An earlier
+// study of another file is refused unless --force, which, like --force on
+// the same study, removes the earlier study's own files and starts afresh.
+void prepare_study_dir(const std::string& dir, const Study& study, bool force) {
+  if (force) return prepare_output_dir(dir, study_layout(), true);
+  std::ifstream info(dir + "/study.json");
+  if (!info) return;  // new, or a sweep killed before it wrote study.json: its cases resume by hash
+  const auto j = nlohmann::json::parse(info, nullptr, false);
+  const std::string earlier = j.is_discarded() ? std::string() : j.value("study", "");
+  std::error_code ec1, ec2;
+  if (!earlier.empty() && fs::weakly_canonical(earlier, ec1) == fs::weakly_canonical(study.path, ec2)) return;
+  throw Error(dir + " holds an earlier study" + (earlier.empty() ? "" : " of " + earlier) +
+              " (study.json); --force replaces it, or choose another directory");
+}
+
 }  // namespace
 
 int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt) {
@@ -86,6 +103,7 @@ int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt) {
     return kExitOk;
   }
   try {
+    prepare_study_dir(opt.out_dir, study, opt.force);
     SweepOptions so;
     so.out_dir = opt.out_dir;
     so.jobs = opt.jobs;
@@ -114,7 +132,7 @@ int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt) {
   }
 }
 
-int sweep_merge_command(const std::vector<std::string>& dirs, const std::string& out_dir) {
+int sweep_merge_command(const std::vector<std::string>& dirs, const std::string& out_dir, bool force) {
   try {
     ResultsTable merged;
     std::map<int, std::string> id_of, from;
@@ -154,7 +172,7 @@ int sweep_merge_command(const std::vector<std::string>& dirs, const std::string&
     if (shards > 0 && static_cast<int>(shards_seen.size()) < shards)
       std::cerr << fmt::format("warning: {} of {} shards merged; the study is incomplete\n", shards_seen.size(),
                                shards);
-    fs::create_directories(out_dir);
+    prepare_output_dir(out_dir, study_layout(), force);
     write_results_csv(merged, out_dir + "/results.csv");
     const std::string summary = write_study_report(merged, name.empty() ? "merged" : name, out_dir);
     std::cout << fmt::format("merged {} directories: {} cases; outputs: {}/results.csv, {}\n", dirs.size(),

@@ -61,6 +61,15 @@ namespace {
 
 // Applies one "KEY=VALUE" override to the document.
 void apply_override(toml::table& root, const std::string& text) {
+  // One override is one KEY=VALUE: a newline would start a second
+  // assignment in the TOML text below, silently dropped (issue 13, item 12).
+  if (text.find_first_of("\n\r") != std::string::npos) {
+    std::string shown = text;
+    for (std::size_t i = 0; (i = shown.find_first_of("\n\r", i)) != std::string::npos;)
+      shown.replace(i, 1, shown[i] == '\n' ? "\\n" : "\\r");
+    throw LocatedError(SourceLoc{"--set " + shown, 0, 0},
+                       "an override is one line, KEY=VALUE: give each key its own --set");
+  }
   const SourceLoc where{"--set " + text, 0, 0};
   const std::size_t eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
@@ -158,7 +167,7 @@ class TableResolver {
       // array, ...) is a type error, never "absent, take the default"; a
       // table under no declared name is an unknown key, even when empty.
       if (std::find(reserved.begin(), reserved.end(), key) != reserved.end()) return false;
-      const SourceLoc where = loc_of(node, file_);
+      const SourceLoc where = located(key, node);
       const ParamSpec* spec = find_spec(specs, key);
       if (spec && spec->is_alias()) spec = find_spec(specs, spec->alias_of());
       if (spec) throw LocatedError(where, what + " " + key + ": " + type_error(*spec, node));
@@ -168,7 +177,7 @@ class TableResolver {
     auto on_value = [&](const std::string& key, const toml::key& name, toml::node& node) {
       if (std::find(reserved.begin(), reserved.end(), key) != reserved.end()) return;
       const ParamSpec* spec = find_spec(specs, key);
-      const SourceLoc where = loc_of(node, file_);
+      const SourceLoc where = located(key, node);
       if (!spec) throw unknown(key, name, where);
       if (spec->is_alias()) throw LocatedError(where, what + " " + key + ": an alias of an undeclared key");
       auto value = node_to_value(node, *spec);
@@ -192,6 +201,15 @@ class TableResolver {
   }
 
  private:
+  // Where a value is written: its own source region, or, for a value moved
+  // from a deprecated name, where the old name wrote it.
+  SourceLoc located(const std::string& key, const toml::node& node) const {
+    SourceLoc where = loc_of(node, file_);
+    if (where.line > 0) return where;
+    const auto it = moved_.find(key);
+    return it == moved_.end() ? where : it->second;
+  }
+  std::map<std::string, SourceLoc> moved_;  // current name -> where the deprecated one was
   template <class T, class V>
   void walk(toml::table& table, const std::string& prefix, T&& on_table, V&& on_value) {
     for (auto&& [k, v] : table) {
@@ -235,6 +253,7 @@ class TableResolver {
         throw LocatedError(where, what + " " + alias.name() + ": rename it to " + current);
       toml::table& target = cdot == std::string::npos ? table : *table.at_path(current.substr(0, cdot)).as_table();
       old_node->visit([&](auto&& v) { target.insert_or_assign(current.substr(cdot + 1), v); });
+      moved_[current] = where;  // the copy has no source region of its own
       parent->erase(leaf);
     }
   }
@@ -270,7 +289,8 @@ void check_top_level_tables(toml::table& root, const std::string& file) {
         root.insert("task", toml::table{});
         continue;
       }
-      throw LocatedError(SourceLoc{file, 0, 0}, std::string("missing table [") + (t.array ? "[" : "") + t.name +
+      // Nowhere in the file: its first line, so the message still has a file:line:col.
+      throw LocatedError(SourceLoc{file, 1, 1}, std::string("missing table [") + (t.array ? "[" : "") + t.name +
                                                     (t.array ? "]" : "") + "]");
     }
   }

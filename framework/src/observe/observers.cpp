@@ -1,5 +1,8 @@
 #include "observe/observers.hpp"
 
+#include "softservo/error.hpp"
+
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include <filesystem>
@@ -7,10 +10,41 @@
 
 namespace softservo::host {
 
+namespace {
+
+int video_fourcc(const std::string& path) {
+  const bool mp4 = path.size() > 4 && path.substr(path.size() - 4) == ".mp4";
+  return mp4 ? cv::VideoWriter::fourcc('m', 'p', '4', 'v') : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
+}
+
+// OpenCV picks the container by the file name; for a name it cannot write
+// (x.txt) it threw a many-line assertion at the first frame, and the run
+// went on without its video. Tried once before the run instead, quietly.
+void check_video_path(const std::string& path, double fps) {
+  const auto level = cv::utils::logging::getLogLevel();
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  bool opened = false;
+  try {
+    cv::VideoWriter probe;
+    opened = probe.open(path, video_fourcc(path), fps, cv::Size(64, 48), true);
+  } catch (const std::exception&) {
+    opened = false;
+  }
+  cv::utils::logging::setLogLevel(level);
+  std::error_code ec;
+  std::filesystem::remove(path, ec);  // the probe's empty file; the run writes its own
+  if (!opened) throw Error("--video " + path + ": cannot write a video of that name (use a .avi or .mp4 file name)");
+}
+
+}  // namespace
+
 VideoObserver::VideoObserver(const PipelineConfig& cfg, std::string path, double fps)
     : overlay_(cfg), path_(std::move(path)), fps_(fps) {
   const auto parent = std::filesystem::path(path_).parent_path();
-  if (!parent.empty()) std::filesystem::create_directories(parent);
+  std::error_code ec;
+  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+  if (ec) throw Error("--video " + path_ + ": cannot create " + parent.string() + ": " + ec.message());
+  check_video_path(path_, fps_);
 }
 
 void VideoObserver::on_cycle(const View& v) {
@@ -26,15 +60,14 @@ void VideoObserver::on_cycle(const View& v) {
   try {
     overlay_.draw(v, canvas_);
     if (!writer_.isOpened()) {
-      const bool mp4 = path_.size() > 4 && path_.substr(path_.size() - 4) == ".mp4";
-      const int fourcc = mp4 ? cv::VideoWriter::fourcc('m', 'p', '4', 'v') : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
-      if (!writer_.open(path_, fourcc, fps_, canvas_.size(), true))
+      if (!writer_.open(path_, video_fourcc(path_), fps_, canvas_.size(), true))
         throw std::runtime_error("cannot open a video writer for " + path_ + " (try a .avi file name)");
     }
     writer_.write(canvas_);
     ++frames_;
   } catch (const std::exception& e) {
-    std::cerr << "warning: --video stopped: " << e.what() << "\n";
+    const std::string what = e.what();  // OpenCV's own messages span lines: the first says it
+    std::cerr << "warning: --video stopped: " << what.substr(0, what.find('\n')) << "\n";
     failed_ = true;
   }
 }

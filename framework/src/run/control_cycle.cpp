@@ -1,5 +1,7 @@
 #include "run/control_cycle.hpp"
 
+#include "config/source_location.hpp"
+
 #include "softservo/error.hpp"
 #include "softservo/interrupt.hpp"
 
@@ -24,13 +26,29 @@ ControlCycle::ControlCycle(Pipeline& p, const PipelineConfig& cfg, CycleSignals&
 }
 
 void ControlCycle::prepare() {
+  // Each error names the feature's table in the pipeline file (file:line:col).
+  const auto where = [&](std::size_t i, const char* key) {
+    return i < cfg_.features.size() ? cfg_.features[i].locate(key) : cfg_.tracker.where;
+  };
   const FeaturesOut first = eval_features();
-  if (first == FeaturesOut::InvalidPoint) throw Error("a point a feature uses is not valid in the first frame");
-  if (first == FeaturesOut::Degenerate)
-    throw Error(p_.features[static_cast<std::size_t>(sig_.degenerate)].table + " (" +
-                p_.features[static_cast<std::size_t>(sig_.degenerate)].feature_name +
-                ") flags the first frame's points degenerate (coincident or collinear): η cannot be trusted there");
-  if (!sig_.eta.allFinite()) throw Error("a feature returned a non-finite value on the first frame");
+  if (first == FeaturesOut::InvalidPoint) {
+    for (std::size_t i = 0; i < p_.features.size(); ++i)
+      for (const int idx : p_.features[i].points)
+        if (!sig_.s.valid[static_cast<std::size_t>(idx)])
+          throw LocatedError(where(i, "points"), "[" + p_.features[i].table + "] (" + p_.features[i].feature_name +
+                                                     ") uses point " + std::to_string(idx) +
+                                                     ", which the tracker has not found in the first frame");
+  }
+  if (first == FeaturesOut::Degenerate) {
+    const auto i = static_cast<std::size_t>(sig_.degenerate);
+    throw LocatedError(where(i, "points"), "[" + p_.features[i].table + "] (" + p_.features[i].feature_name +
+                                               ") flags the first frame's points degenerate (coincident or "
+                                               "collinear): η cannot be trusted there");
+  }
+  for (std::size_t i = 0; i < p_.features.size(); ++i)
+    if (!sig_.eta.segment(p_.features[i].offset, p_.features[i].dim).allFinite())
+      throw LocatedError(where(i, "points"), "[" + p_.features[i].table + "] (" + p_.features[i].feature_name +
+                                                 ") returned a non-finite value on the first frame");
   p_.estimator->reset(sig_.eta, sig_.x);
   p_.controller->reset(p_.m);
   sig_.err = sig_.eta - p_.target;

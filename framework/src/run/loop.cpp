@@ -1,5 +1,6 @@
 #include "run/loop.hpp"
 
+#include "config/source_location.hpp"
 #include "realtime/realtime.hpp"
 #include "run/control_cycle.hpp"
 #include "run/csv_log.hpp"
@@ -70,7 +71,9 @@ FirstMeasurement start_and_measure(Pipeline& p, const PipelineConfig& cfg) {
   FirstMeasurement first;
   first.x = Vector::Zero(p.m);
   for (auto& rb : p.robots) rb.robot->read(first.x.segment(rb.offset, rb.dof));
-  if (p.camera && !p.camera->grab(0.0, first.frame)) throw Error("the camera gave no first frame");
+  if (p.camera && !p.camera->grab(0.0, first.frame))
+    throw LocatedError(cfg.camera ? cfg.camera->where : SourceLoc{cfg.path, 1, 1},
+                       "[camera] (" + (cfg.camera ? cfg.camera->plugin : std::string("?")) + ") gave no first frame");
   p.tracker->init(p.camera ? &first.frame : nullptr, TrackContext{0.0, first.x}, first.tracked);
   const int k = p.tracker->point_count();
   if (first.tracked.size() != k) first.tracked.resize(k);

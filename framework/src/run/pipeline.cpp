@@ -1,6 +1,7 @@
 #include "run/pipeline.hpp"
 
 #include "config/per_coordinate_check.hpp"
+#include "config/safety_limits_check.hpp"
 #include "plugin/registry.hpp"
 
 namespace softservo::host {
@@ -68,6 +69,7 @@ Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry, Bu
     for (int j = 0; j < p.features[i].dim; ++j) p.target(p.features[i].offset + j) = cfg.features[i].target[j];
 
   check_per_coordinate(cfg, p.m);
+  check_safety_limits(cfg, p.m);
   const auto& tol = cfg.task.tolerance;
   p.tolerance = tol.size() == 1 ? Vector(Vector::Constant(p.m, tol[0])) : Vector(Eigen::Map<const Vector>(tol.data(), p.m));
 
