@@ -1,2 +1,5 @@
 softservo_add_bench(bench_host_cycle SOURCES bench_host_cycle.cpp LIBRARIES softservo_framework)
 target_compile_definitions(bench_host_cycle PRIVATE SOFTSERVO_PLUGIN_DIR="${SOFTSERVO_PLUGIN_OUTPUT_DIR}")
+softservo_add_bench(bench_startup SOURCES bench_startup.cpp)
+target_compile_definitions(bench_startup PRIVATE SOFTSERVO_BINARY_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(bench_startup softservo)

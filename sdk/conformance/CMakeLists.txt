@@ -19,6 +19,7 @@ add_library(softservo_conformance STATIC
   src/isolate.cpp
   src/kit.cpp
   src/synthetic_images.cpp
+  src/png_writer.cpp
   src/common_checks.cpp
   src/feature_checks.cpp
   src/estimator_checks.cpp
@@ -28,5 +29,5 @@ add_library(softservo_conformance STATIC
   src/robot_checks.cpp)
 target_include_directories(softservo_conformance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(softservo_conformance PUBLIC softservo::sdk softservo_alloc_counter
-  PRIVATE fmt::fmt opencv_imgproc opencv_imgcodecs)
+  PRIVATE fmt::fmt opencv_imgproc)
 target_compile_options(softservo_conformance PRIVATE -Wall -Wextra)

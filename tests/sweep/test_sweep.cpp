@@ -92,7 +92,7 @@ TEST_CASE("a 50-case study with --jobs 2: results.csv, summary.md, figures; a re
   {
     const auto& row = t.rows[17];
     const std::string again = work_dir("fifty") + "/by-hand";
-    const std::string cmd = row.command.substr(0, row.command.find(" --out ")) + " --force --out " + again;
+    const std::string cmd = row.command.substr(0, row.command.find(" --out ")) + " --out " + again;
     CHECK(run_command(cmd).exit_code == 0);
     const auto j = nlohmann::json::parse(read_text(again + "/summary.json"));
     CHECK(j["converge_time_s"].get<double>() == *row.converge_time_s);

@@ -1,5 +1,6 @@
 // The command line as a user meets it: exit codes and messages.
 #include "test_support.hpp"
+#include "../signal_ready.hpp"
 
 #include <doctest/doctest.h>
 
@@ -16,6 +17,7 @@
 using softservo::testing::host_binary;
 using softservo::testing::run_command;
 using softservo::testing::source_path;
+using softservo::testing::catches_signal;
 
 namespace {
 std::string write_temp(const std::string& name, const std::string& text) {
@@ -176,4 +178,46 @@ TEST_CASE("config errors carry file:line:col: a missing table, a deprecated name
                   " --set 'safety.box_min=[1.0, 1.0]' --set 'safety.box_max=[2.0, 0.0]'");
   CHECK(r.exit_code == 2);
   CHECK(r.output.find("box_min[1] = 1 is not below box_max[1] = 0: the box is empty") != std::string::npos);
+}
+
+// Issue 13, item 11: a signal in the first ~0.7 s (the host still loading
+// ~260 libraries) killed it with no outputs. The handler is now main()'s
+// first statement and the heavy OpenCV modules are not linked into the
+// host; a signal from then on ends the run at its first cycle with the
+// complete outputs of an interrupted run. Signalled the moment the
+// handler is in place (no guessed delay), for SIGINT and SIGTERM.
+TEST_CASE("a signal at the earliest moment the host can catch it still leaves complete outputs") {
+  for (const int sig : {SIGINT, SIGTERM}) {
+    CAPTURE(sig);
+    const std::string out = std::string(SOFTSERVO_BINARY_DIR) + "/test-runs/cli-early-signal-" + std::to_string(sig);
+    std::filesystem::remove_all(out);
+    const auto t0 = std::chrono::steady_clock::now();
+    const pid_t pid = fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) {
+      execl(host_binary().c_str(), "softservo", "run", source_path("configs/linear_point_2dof.toml").c_str(), "--quiet",
+            "--clock", "wall", "--set", "task.duration=60", "--out", out.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    while (!catches_signal(pid, SIGINT, host_binary())) {
+      int status = 0;
+      REQUIRE(waitpid(pid, &status, WNOHANG) == 0);  // still starting
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    MESSAGE("handler in place " << ms << " ms after fork and exec");
+    kill(pid, sig);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 1);
+    REQUIRE(std::filesystem::exists(out + "/summary.json"));
+    auto summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+    CHECK(summary["stop_reason"] == "interrupted");
+    CHECK(std::filesystem::exists(out + "/config.toml"));
+    const std::string log = read_file(out + "/log.csv");
+    REQUIRE(!log.empty());
+    CHECK(log.back() == '\n');
+    CHECK(std::count(log.begin(), log.end(), '\n') - 1 == summary["cycles"].get<long>());
+  }
 }

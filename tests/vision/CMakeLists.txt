@@ -14,7 +14,7 @@ softservo_add_test(vision_trackers
   LABELS vision)
 
 softservo_add_test(vision_cameras
-  SOURCES test_replay.cpp ${framework_run}/frame_recorder.cpp
+  SOURCES test_replay.cpp ${PROJECT_SOURCE_DIR}/framework/src/media/frame_recorder.cpp
   LIBRARIES cameras_impl trackers_impl vision_test_support opencv_imgcodecs opencv_videoio
   LABELS vision)
 target_include_directories(vision_cameras PRIVATE ${PROJECT_SOURCE_DIR}/framework/src)

@@ -5,7 +5,7 @@
 #include "device_camera.hpp"
 #include "lucas_kanade.hpp"
 #include "markers.hpp"
-#include "run/frame_recorder.hpp"
+#include "media/frame_recorder.hpp"
 #include "video_camera.hpp"
 #include "vision_support.hpp"
 

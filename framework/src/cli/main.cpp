@@ -1,5 +1,6 @@
 // softservo — the host program. Parses the command line and dispatches.
 #include "cli/commands.hpp"
+#include "cli/stop_signals.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -21,6 +22,9 @@ std::string one_line(std::string s) {
 
 int main(int argc, char** argv) {
   using namespace softservo::host;
+  // First of all (cli/stop_signals.hpp); the commands that never poll for
+  // it get the default action back below.
+  install_stop_signal_handlers();
   CLI::App app{"softservo: model-free visually servoed deformation control of elastic objects"};
   app.require_subcommand(1);
   // Global options may also follow the subcommand: `softservo plugins --plugin-path DIR`.
@@ -134,6 +138,9 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
 
+  // run, sweep and identify poll the flag (a driver connecting too); the
+  // others end at once on Ctrl-C, as they always did.
+  if (!*run_cmd && !*sweep_cmd && !*identify_cmd) restore_default_stop_signals();
   try {
     if (*run_cmd) return run_command(common, run);
     if (*merge_cmd) return sweep_merge_command(merge_dirs, merge_out, merge_force);

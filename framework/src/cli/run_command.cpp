@@ -2,12 +2,11 @@
 #include "cli/commands.hpp"
 #include "cli/load.hpp"
 #include "cli/pick_initial_points.hpp"
-#include "observe/observers.hpp"
+#include "cli/stop_signals.hpp"
+#include "cli/media.hpp"
 #include "run/loop.hpp"
 #include "util/checked_file.hpp"
 #include "util/output_dir.hpp"
-
-#include <softservo/interrupt.hpp>
 
 #include <atomic>
 #include <csignal>
@@ -17,33 +16,18 @@
 
 namespace softservo::host {
 
-namespace {
-
-std::atomic<bool> g_interrupted{false};
-// Also the SDK's request, which a driver's start() polls while it connects.
-extern "C" void on_signal(int) {
-  g_interrupted.store(true);
-  softservo::request_stop();
-}
-
-}  // namespace
-
 int run_command(const CommonOptions& common, const RunCommandOptions& opt) {
-  // First thing: a signal during set-up must not kill the process before it
-  // can write its outputs; the loop checks the flag every cycle.
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  // main() has installed them already; again here for a caller that is not
+  // main. A signal during set-up ends the run at its first cycle, with
+  // complete outputs and stop_reason "interrupted".
+  install_stop_signal_handlers();
   LoadedPipeline loaded;
   Pipeline pipeline;
   try {
     loaded = load_pipeline(common, opt.config, opt.overrides);
     pipeline = Pipeline::build(loaded.config, *loaded.registry);
     if (opt.pick) {
-      std::optional<std::string> picked;
-      {
-        HighGuiPickWindow window;
-        picked = pick_initial_points(loaded.config, pipeline, window);
-      }
+      const std::optional<std::string> picked = media::pick_initial_points_in_window(loaded.config, pipeline);
       if (!picked) {
         std::cerr << "error: --pick cancelled; nothing was commanded\n";
         return kExitUsage;
@@ -63,19 +47,19 @@ int run_command(const CommonOptions& common, const RunCommandOptions& opt) {
   RunOptions ro;
   ro.out_dir = opt.out_dir.empty() ? "runs/" + loaded.config.task.name : opt.out_dir;
   ro.clock = opt.clock == "wall" ? Clock::Wall : Clock::Virtual;
-  ro.interrupt = &g_interrupted;
+  ro.interrupt = &stop_signal_received();
   ro.quiet = opt.quiet;
   std::vector<std::unique_ptr<CycleObserver>> observers;
   RunResult result;
   try {
     // --video checks its file name first: a bad one must not cost an earlier run.
-    if (!opt.video.empty()) observers.push_back(std::make_unique<VideoObserver>(loaded.config, opt.video));
+    if (!opt.video.empty()) observers.push_back(media::video_observer(loaded.config, opt.video));
     // The recording before --out: it may lie inside it, which then sees it empty.
     if (!opt.record.empty()) prepare_output_dir(opt.record, recording_layout(), opt.force);
     prepare_output_dir(ro.out_dir, run_layout(), opt.force);
-    if (opt.snapshot) observers.push_back(std::make_unique<SnapshotObserver>(loaded.config, ro.out_dir));
-    if (!opt.record.empty()) observers.push_back(std::make_unique<RecordObserver>(opt.record));
-    if (opt.display) observers.push_back(std::make_unique<DisplayObserver>(loaded.config));
+    if (opt.snapshot) observers.push_back(media::snapshot_observer(loaded.config, ro.out_dir));
+    if (!opt.record.empty()) observers.push_back(media::record_observer(opt.record));
+    if (opt.display) observers.push_back(media::display_observer(loaded.config));
     for (auto& o : observers) ro.observers.push_back(o.get());
     result = run_pipeline(pipeline, loaded.config, ro);
   } catch (const OutputError& e) {  // config.toml: before anything started

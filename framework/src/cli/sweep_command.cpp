@@ -2,6 +2,7 @@
 // --out DIR`: robustness studies, on one machine or as shards of a cluster
 // job array (docs/studies.md).
 #include "cli/commands.hpp"
+#include "cli/stop_signals.hpp"
 #include "softservo/error.hpp"
 #include "sweep/case_plan.hpp"
 #include "sweep/study_report.hpp"
@@ -28,8 +29,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::atomic<bool> g_sweep_interrupted{false};
-extern "C" void on_sweep_signal(int) { g_sweep_interrupted.store(true); }
 
 // "I/N" with 1 <= I <= N.
 bool parse_shard(const std::string& s, int& shard, int& shards) {
@@ -82,8 +81,7 @@ int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt) {
     std::cerr << "error: --jobs " << opt.jobs << ": at least 1\n";
     return kExitUsage;
   }
-  std::signal(SIGINT, on_sweep_signal);
-  std::signal(SIGTERM, on_sweep_signal);
+  install_stop_signal_handlers();  // main() did already; a case interrupted stops the sweep
   Study study;
   StudyPlan plan;
   try {
@@ -108,7 +106,7 @@ int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt) {
     so.out_dir = opt.out_dir;
     so.jobs = opt.jobs;
     so.progress = ::isatty(2) == 1;
-    so.interrupt = &g_sweep_interrupted;
+    so.interrupt = &stop_signal_received();
     SweepTally tally;
     const ResultsTable table = run_study(study, plan, so, tally);
     write_results_csv(table, opt.out_dir + "/results.csv");

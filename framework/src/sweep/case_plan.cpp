@@ -64,7 +64,10 @@ class Planner {
 
   void set_out(PlannedRun& run, const std::string& id) {
     run.id = id;
-    run.argv.insert(run.argv.end(), {"--out", cases_dir_ + "/" + id});
+    // --force: the command, copied from results.csv or summary.md, re-runs
+    // the case by hand into its directory, which holds the sweep's run of
+    // it. The sweep itself starts each case in a directory it has emptied.
+    run.argv.insert(run.argv.end(), {"--force", "--out", cases_dir_ + "/" + id});
   }
 
  private:

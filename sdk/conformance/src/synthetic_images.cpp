@@ -1,6 +1,6 @@
 #include "synthetic_images.hpp"
 
-#include <opencv2/imgcodecs.hpp>
+#include "png_writer.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -62,7 +62,7 @@ struct FrameFolder {
     cv::Mat img;
     for (int i = 0; i < 6; ++i) {
       scene.render({0.5 * i, 0.25 * i}, 0.0, img);
-      cv::imwrite((dir / ("frame_" + std::to_string(1000 + i) + ".png")).string(), img);
+      write_png((dir / ("frame_" + std::to_string(1000 + i) + ".png")).string(), img);
     }
     path = dir.string();
   }

@@ -5,7 +5,7 @@
 #pragma once
 
 #include "observe/overlay.hpp"
-#include "run/frame_recorder.hpp"
+#include "media/frame_recorder.hpp"
 
 #include <opencv2/videoio.hpp>
 

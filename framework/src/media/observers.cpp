@@ -1,4 +1,4 @@
-#include "observe/observers.hpp"
+#include "media/observers.hpp"
 
 #include "softservo/error.hpp"
 

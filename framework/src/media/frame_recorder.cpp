@@ -1,4 +1,4 @@
-#include "run/frame_recorder.hpp"
+#include "media/frame_recorder.hpp"
 
 #include "softservo/error.hpp"
 
