@@ -10,7 +10,7 @@ packages=(
   clang-tidy  # scripts/check-function-length.sh (the ctest function_length)
   xvfb xauth xdotool  # a virtual X server and clicks, for the test of the --pick window
   slurm-wlm munge     # a single-node Slurm on 127.0.0.1, for the test of a study as a job array
-  clang-14 libclang-rt-14-dev  # libFuzzer and its sanitizer runtimes (scripts/fuzz-robot-protocol.sh)
+  clang-14 libclang-rt-14-dev  # libFuzzer and its sanitizer runtimes (scripts/fuzz.sh)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -17,7 +17,7 @@ add_dependencies(sweep_tests softservo softservo_testworld softservo_features so
   dying_robot_plugin)
 foreach(part IN ITEMS "files|a group*,shards partition*,study file errors*,results.csv keeps*"
                       "fifty|a 50-case study*" "shards|shards 1/3*" "failures|a case killed*"
-                      "oracle|an oracle twin*" "invalid|an invalid study*")
+                      "oracle|an oracle twin*" "invalid|an invalid study*" "owner|an output directory of another study*")
   string(REPLACE "|" ";" part "${part}")
   list(GET part 0 name)
   list(GET part 1 filter)

@@ -285,3 +285,29 @@ TEST_CASE("an invalid study exits 2 with file:line:col before any case runs") {
   CHECK(shard.exit_code == 2);
   CHECK(shard.output.find("error: --shard 4/3") != std::string::npos);
 }
+
+// Issue 13, item 13: the same study into its DIR resumes; another study
+// there is refused unless --force, which starts afresh without a stale case.
+TEST_CASE("an output directory of another study is refused unless --force; the same study resumes") {
+  const std::string head = "[[groups]]\nname = \"lin\"\npipeline = \"" + linear_pipeline() + "\"\n";
+  const std::string first = write_study("dir-first", head + "[groups.axes]\n\"estimator.gain\" = [0.01, 0.02]\n");
+  const std::string second = write_study("dir-second", head + "[groups.axes]\n\"estimator.gain\" = [0.05]\n");
+  const std::string out = work_dir("dir-owner") + "/out";
+  fs::remove_all(out);
+  REQUIRE(run_command(sweep(first, out, "--jobs 2")).exit_code == 0);
+  const auto resumed = run_command(sweep(first, out, "--jobs 2"));
+  CHECK(resumed.exit_code == 0);
+  CHECK(resumed.output.find("2 cases (0 run, 2 already done)") != std::string::npos);
+  const auto refused = run_command(sweep(second, out));
+  CHECK(refused.exit_code == 2);
+  CHECK(refused.output.rfind("error: " + out + " holds an earlier study of " + first +
+                                 " (study.json); --force replaces it, or choose another directory",
+                             0) == 0);
+  const auto forced = run_command(sweep(second, out, "--force"));
+  INFO(forced.output);
+  CHECK(forced.exit_code == 0);
+  CHECK(read_results_csv(out + "/results.csv").rows.size() == 1);
+  int case_dirs = 0;
+  for (const auto& e : fs::directory_iterator(out + "/cases")) case_dirs += e.is_directory() ? 1 : 0;
+  CHECK(case_dirs == 1);  // the first study's two cases are gone
+}

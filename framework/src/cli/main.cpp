@@ -18,6 +18,46 @@ std::string one_line(std::string s) {
   return s;
 }
 
+CLI::App* add_run_command(CLI::App& app, softservo::host::RunCommandOptions& o) {
+  auto* cmd = app.add_subcommand("run", "run a pipeline until it converges, times out or faults");
+  cmd->add_option("config", o.config, "pipeline file (TOML)")->required();
+  cmd->add_option("--set", o.overrides, "override KEY=VALUE (TOML value, dotted key; repeatable)");
+  cmd->add_option("--out", o.out_dir, "output directory (default runs/<task name>)");
+  cmd->add_option("--clock", o.clock, "virtual (as fast as possible, deterministic) or wall (real time)")
+      ->check(CLI::IsMember({"virtual", "wall"}));
+  cmd->add_option("--video", o.video, "write the frames with tracked points, targets and errors to FILE");
+  cmd->add_option("--record", o.record, "save every frame the pipeline saw into DIR (replay with `video`)");
+  cmd->add_flag("--snapshot", o.snapshot, "write PNGs of the first and last frames into the output directory");
+  cmd->add_flag("--display", o.display, "show the camera view in a window");
+  cmd->add_flag("--pick", o.pick, "click the tracker's initial points on the first camera frame before the run");
+  cmd->add_flag("--quiet", o.quiet, "print only the result line");
+  cmd->add_flag("--force", o.force, "replace an earlier run in --out (and an earlier recording in --record)");
+  return cmd;
+}
+
+CLI::App* add_conformance_command(CLI::App& app, softservo::host::ConformanceCommandOptions& o) {
+  auto* cmd = app.add_subcommand("conformance", "run the conformance checks on a plugin library");
+  cmd->add_option("target", o.target, "library file or component name (not with --list)");
+  // Checked as text first: a negative number would wrap round to 2^64 - 1.
+  cmd->add_option("--seed", o.seed, "seed of every random draw of the checks")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            const bool digits = !v.empty() && v.find_first_not_of("0123456789") == std::string::npos;
+            errno = 0;
+            if (digits) std::strtoull(v.c_str(), nullptr, 10);
+            return digits && errno == 0 ? std::string()
+                                        : "expected an integer from 0 to 18446744073709551615, got " + v;
+          },
+          "UINT"));
+  cmd->add_option("--set", o.overrides,
+                  "check with parameter KEY=VALUE instead of the drawn sets (TOML value; repeatable)");
+  cmd->add_option("--points", o.points, "check features only at this many points")->check(CLI::Range(1, 1000));
+  cmd->add_option("--known-failure", o.known_failures,
+                  "COMPONENT:CHECK known to fail (tracked): reported as KNOWN, not counted (repeatable)");
+  cmd->add_flag("--list", o.list, "print every check and what it proves, then exit");
+  return cmd;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -33,19 +73,7 @@ int main(int argc, char** argv) {
   app.add_option("--plugin-path", common.plugin_paths, "extra plugin directory (searched first; repeatable)");
 
   RunCommandOptions run;
-  auto* run_cmd = app.add_subcommand("run", "run a pipeline until it converges, times out or faults");
-  run_cmd->add_option("config", run.config, "pipeline file (TOML)")->required();
-  run_cmd->add_option("--set", run.overrides, "override KEY=VALUE (TOML value, dotted key; repeatable)");
-  run_cmd->add_option("--out", run.out_dir, "output directory (default runs/<task name>)");
-  run_cmd->add_option("--clock", run.clock, "virtual (as fast as possible, deterministic) or wall (real time)")
-      ->check(CLI::IsMember({"virtual", "wall"}));
-  run_cmd->add_option("--video", run.video, "write the frames with tracked points, targets and errors to FILE");
-  run_cmd->add_option("--record", run.record, "save every frame the pipeline saw into DIR (replay with `video`)");
-  run_cmd->add_flag("--snapshot", run.snapshot, "write PNGs of the first and last frames into the output directory");
-  run_cmd->add_flag("--display", run.display, "show the camera view in a window");
-  run_cmd->add_flag("--pick", run.pick, "click the tracker's initial points on the first camera frame before the run");
-  run_cmd->add_flag("--quiet", run.quiet, "print only the result line");
-  run_cmd->add_flag("--force", run.force, "replace an earlier run in --out (and an earlier recording in --record)");
+  auto* run_cmd = add_run_command(app, run);
 
   SweepCommandOptions sweep;
   sweep.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -78,26 +106,7 @@ int main(int argc, char** argv) {
   inspect_cmd->add_option("name", inspect_name, "component name (or task, safety, plugins, realtime, faults)")->required();
 
   ConformanceCommandOptions conformance;
-  auto* conformance_cmd = app.add_subcommand("conformance", "run the conformance checks on a plugin library");
-  conformance_cmd->add_option("target", conformance.target, "library file or component name (not with --list)");
-  // Checked as text first: a negative number would wrap round to 2^64 - 1.
-  conformance_cmd->add_option("--seed", conformance.seed, "seed of every random draw of the checks")
-      ->check(CLI::Validator(
-          [](std::string& v) {
-            const bool digits = !v.empty() && v.find_first_not_of("0123456789") == std::string::npos;
-            errno = 0;
-            if (digits) std::strtoull(v.c_str(), nullptr, 10);
-            return digits && errno == 0 ? std::string()
-                                        : "expected an integer from 0 to 18446744073709551615, got " + v;
-          },
-          "UINT"));
-  conformance_cmd->add_option("--set", conformance.overrides,
-                              "check with parameter KEY=VALUE instead of the drawn sets (TOML value; repeatable)");
-  conformance_cmd->add_option("--points", conformance.points, "check features only at this many points")
-      ->check(CLI::Range(1, 1000));
-  conformance_cmd->add_option("--known-failure", conformance.known_failures,
-                              "COMPONENT:CHECK known to fail (tracked): reported as KNOWN, not counted (repeatable)");
-  conformance_cmd->add_flag("--list", conformance.list, "print every check and what it proves, then exit");
+  auto* conformance_cmd = add_conformance_command(app, conformance);
 
   std::string new_plugin_kind, new_plugin_name, new_plugin_dir;
   auto* new_plugin_cmd = app.add_subcommand("new-plugin", "write a ready-to-build plugin skeleton");

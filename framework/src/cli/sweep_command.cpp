@@ -88,6 +88,7 @@ int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt) {
     study = load_study(opt.study);
     const std::string exe = fs::read_symlink("/proc/self/exe").string();
     plan = plan_study(study, common, exe, opt.out_dir, shard, shards);
+    if (!opt.dry_run) prepare_study_dir(opt.out_dir, study, opt.force);  // before a line of output
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitUsage;
@@ -101,7 +102,6 @@ int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt) {
     return kExitOk;
   }
   try {
-    prepare_study_dir(opt.out_dir, study, opt.force);
     SweepOptions so;
     so.out_dir = opt.out_dir;
     so.jobs = opt.jobs;

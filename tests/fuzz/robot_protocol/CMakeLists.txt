@@ -1,6 +1,6 @@
 # The robot protocol decoder under libFuzzer.
 #
-# Configured on its own (scripts/fuzz-robot-protocol.sh, clang only):
+# Configured on its own (scripts/fuzz.sh robot_protocol, clang only):
 # builds robot_protocol_fuzzer with -fsanitize=fuzzer,address,undefined.
 # Inside the project: builds robot_protocol_replay (the same target with a
 # plain main) and replays every file in regressions/ as the ctest
@@ -21,7 +21,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   return()
 endif()
 
-add_executable(robot_protocol_replay robot_protocol_fuzz.cpp replay_main.cpp)
+add_executable(robot_protocol_replay robot_protocol_fuzz.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../replay_main.cpp)
 target_include_directories(robot_protocol_replay PRIVATE ${PROJECT_SOURCE_DIR}/plugins/robots/protocol)
 target_compile_options(robot_protocol_replay PRIVATE -Wall -Wextra)
 set_target_properties(robot_protocol_replay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin/tests)
