@@ -1,14 +1,70 @@
 // softservo — the host program. Parses the command line and dispatches.
 #include "cli/commands.hpp"
+#include "cli/stop_signals.hpp"
 
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdlib>
 #include <iostream>
 #include <thread>
 
+namespace {
+
+// CLI11 messages are one line, but an option's value is quoted in them as given.
+std::string one_line(std::string s) {
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  return s;
+}
+
+CLI::App* add_run_command(CLI::App& app, softservo::host::RunCommandOptions& o) {
+  auto* cmd = app.add_subcommand("run", "run a pipeline until it converges, times out or faults");
+  cmd->add_option("config", o.config, "pipeline file (TOML)")->required();
+  cmd->add_option("--set", o.overrides, "override KEY=VALUE (TOML value, dotted key; repeatable)");
+  cmd->add_option("--out", o.out_dir, "output directory (default runs/<task name>)");
+  cmd->add_option("--clock", o.clock, "virtual (as fast as possible, deterministic) or wall (real time)")
+      ->check(CLI::IsMember({"virtual", "wall"}));
+  cmd->add_option("--video", o.video, "write the frames with tracked points, targets and errors to FILE");
+  cmd->add_option("--record", o.record, "save every frame the pipeline saw into DIR (replay with `video`)");
+  cmd->add_flag("--snapshot", o.snapshot, "write PNGs of the first and last frames into the output directory");
+  cmd->add_flag("--display", o.display, "show the camera view in a window");
+  cmd->add_flag("--pick", o.pick, "click the tracker's initial points on the first camera frame before the run");
+  cmd->add_flag("--quiet", o.quiet, "print only the result line");
+  cmd->add_flag("--force", o.force, "replace an earlier run in --out (and an earlier recording in --record)");
+  return cmd;
+}
+
+CLI::App* add_conformance_command(CLI::App& app, softservo::host::ConformanceCommandOptions& o) {
+  auto* cmd = app.add_subcommand("conformance", "run the conformance checks on a plugin library");
+  cmd->add_option("target", o.target, "library file or component name (not with --list)");
+  // Checked as text first: a negative number would wrap round to 2^64 - 1.
+  cmd->add_option("--seed", o.seed, "seed of every random draw of the checks")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            const bool digits = !v.empty() && v.find_first_not_of("0123456789") == std::string::npos;
+            errno = 0;
+            if (digits) std::strtoull(v.c_str(), nullptr, 10);
+            return digits && errno == 0 ? std::string()
+                                        : "expected an integer from 0 to 18446744073709551615, got " + v;
+          },
+          "UINT"));
+  cmd->add_option("--set", o.overrides,
+                  "check with parameter KEY=VALUE instead of the drawn sets (TOML value; repeatable)");
+  cmd->add_option("--points", o.points, "check features only at this many points")->check(CLI::Range(1, 1000));
+  cmd->add_option("--known-failure", o.known_failures,
+                  "COMPONENT:CHECK known to fail (tracked): reported as KNOWN, not counted (repeatable)");
+  cmd->add_flag("--list", o.list, "print every check and what it proves, then exit");
+  return cmd;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace softservo::host;
+  // First of all (cli/stop_signals.hpp); the commands that never poll for
+  // it get the default action back below.
+  install_stop_signal_handlers();
   CLI::App app{"softservo: model-free visually servoed deformation control of elastic objects"};
   app.require_subcommand(1);
   // Global options may also follow the subcommand: `softservo plugins --plugin-path DIR`.
@@ -17,18 +73,7 @@ int main(int argc, char** argv) {
   app.add_option("--plugin-path", common.plugin_paths, "extra plugin directory (searched first; repeatable)");
 
   RunCommandOptions run;
-  auto* run_cmd = app.add_subcommand("run", "run a pipeline until it converges, times out or faults");
-  run_cmd->add_option("config", run.config, "pipeline file (TOML)")->required();
-  run_cmd->add_option("--set", run.overrides, "override KEY=VALUE (TOML value, dotted key; repeatable)");
-  run_cmd->add_option("--out", run.out_dir, "output directory (default runs/<task name>)");
-  run_cmd->add_option("--clock", run.clock, "virtual (as fast as possible, deterministic) or wall (real time)")
-      ->check(CLI::IsMember({"virtual", "wall"}));
-  run_cmd->add_option("--video", run.video, "write the frames with tracked points, targets and errors to FILE");
-  run_cmd->add_option("--record", run.record, "save every frame the pipeline saw into DIR (replay with `video`)");
-  run_cmd->add_flag("--snapshot", run.snapshot, "write PNGs of the first and last frames into the output directory");
-  run_cmd->add_flag("--display", run.display, "show the camera view in a window");
-  run_cmd->add_flag("--pick", run.pick, "click the tracker's initial points on the first camera frame before the run");
-  run_cmd->add_flag("--quiet", run.quiet, "print only the result line");
+  auto* run_cmd = add_run_command(app, run);
 
   SweepCommandOptions sweep;
   sweep.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -39,11 +84,14 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--jobs,-j", sweep.jobs, "cases run at once (default: the number of cores)");
   sweep_cmd->add_option("--shard", sweep.shard, "I/N: run only the I-th of N deterministic slices");
   sweep_cmd->add_flag("--dry-run", sweep.dry_run, "check every case and print its command; run nothing");
+  sweep_cmd->add_flag("--force", sweep.force, "start afresh: replace an earlier study in --out instead of resuming it");
   std::vector<std::string> merge_dirs;
   std::string merge_out;
   auto* merge_cmd = sweep_cmd->add_subcommand("merge", "join the results of shards of one study");
   merge_cmd->add_option("dirs", merge_dirs, "the shards' output directories")->required();
   merge_cmd->add_option("--out", merge_out, "output directory")->required();
+  bool merge_force = false;
+  merge_cmd->add_flag("--force", merge_force, "replace an earlier merge in --out");
 
   std::string validate_config;
   std::vector<std::string> validate_overrides;
@@ -58,16 +106,7 @@ int main(int argc, char** argv) {
   inspect_cmd->add_option("name", inspect_name, "component name (or task, safety, plugins, realtime, faults)")->required();
 
   ConformanceCommandOptions conformance;
-  auto* conformance_cmd = app.add_subcommand("conformance", "run the conformance checks on a plugin library");
-  conformance_cmd->add_option("target", conformance.target, "library file or component name (not with --list)");
-  conformance_cmd->add_option("--seed", conformance.seed, "seed of every random draw of the checks");
-  conformance_cmd->add_option("--set", conformance.overrides,
-                              "check with parameter KEY=VALUE instead of the drawn sets (TOML value; repeatable)");
-  conformance_cmd->add_option("--points", conformance.points, "check features only at this many points")
-      ->check(CLI::Range(1, 1000));
-  conformance_cmd->add_option("--known-failure", conformance.known_failures,
-                              "COMPONENT:CHECK known to fail (tracked): reported as KNOWN, not counted (repeatable)");
-  conformance_cmd->add_flag("--list", conformance.list, "print every check and what it proves, then exit");
+  auto* conformance_cmd = add_conformance_command(app, conformance);
 
   std::string new_plugin_kind, new_plugin_name, new_plugin_dir;
   auto* new_plugin_cmd = app.add_subcommand("new-plugin", "write a ready-to-build plugin skeleton");
@@ -82,6 +121,8 @@ int main(int argc, char** argv) {
   auto* report_cmd = app.add_subcommand("report", "PNG figures and a markdown summary of runs");
   report_cmd->add_option("runs", report_runs, "run directories")->required();
   report_cmd->add_option("--out", report_out, "output directory");
+  bool report_force = false;
+  report_cmd->add_flag("--force", report_force, "replace an earlier report in --out");
 
   std::string identify_config, identify_out;
   std::vector<std::string> identify_overrides;
@@ -100,13 +141,18 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
+    // One line that starts with "error:", like every other error; CLI11's
+    // own printer gives its bare message.
+    std::cerr << "error: " << one_line(e.what()) << "\n" << "run `softservo --help` for the commands and options\n";
     return kExitUsage;
   }
 
+  // run, sweep and identify poll the flag (a driver connecting too); the
+  // others end at once on Ctrl-C, as they always did.
+  if (!*run_cmd && !*sweep_cmd && !*identify_cmd) restore_default_stop_signals();
   try {
     if (*run_cmd) return run_command(common, run);
-    if (*merge_cmd) return sweep_merge_command(merge_dirs, merge_out);
+    if (*merge_cmd) return sweep_merge_command(merge_dirs, merge_out, merge_force);
     if (*sweep_cmd) {
       if (sweep.study.empty() || sweep.out_dir.empty()) {
         std::cerr << "error: sweep needs a study file and --out DIR: softservo sweep STUDY.toml --out DIR\n";
@@ -117,7 +163,7 @@ int main(int argc, char** argv) {
     if (*validate_cmd) return validate_command(common, validate_config, validate_overrides);
     if (*plugins_cmd) return plugins_command(common);
     if (*inspect_cmd) return inspect_command(common, inspect_name);
-    if (*report_cmd) return report_command(report_runs, report_out);
+    if (*report_cmd) return report_command(report_runs, report_out, report_force);
     if (*identify_cmd) return identify_command(common, identify_config, identify_overrides, identify_out);
     if (*conformance_cmd) return conformance_command(common, conformance);
     if (*new_plugin_cmd) return new_plugin_command(new_plugin_kind, new_plugin_name, new_plugin_dir);

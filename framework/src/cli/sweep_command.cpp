@@ -2,10 +2,12 @@
 // --out DIR`: robustness studies, on one machine or as shards of a cluster
 // job array (docs/studies.md).
 #include "cli/commands.hpp"
+#include "cli/stop_signals.hpp"
 #include "softservo/error.hpp"
 #include "sweep/case_plan.hpp"
 #include "sweep/study_report.hpp"
 #include "sweep/study_runner.hpp"
+#include "util/output_dir.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -27,8 +29,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::atomic<bool> g_sweep_interrupted{false};
-extern "C" void on_sweep_signal(int) { g_sweep_interrupted.store(true); }
 
 // "I/N" with 1 <= I <= N.
 bool parse_shard(const std::string& s, int& shard, int& shards) {
@@ -53,6 +53,22 @@ void write_study_info(const std::string& dir, const Study& study, int shard, int
   std::ofstream(dir + "/study.json") << j.dump(2) << "\n";
 }
 
+// An earlier sweep of the same study in `dir` is resumed: its finished
+// cases are reused by their config hash (docs/studies.md). An earlier
+// study of another file is refused unless --force, which, like --force on
+// the same study, removes the earlier study's own files and starts afresh.
+void prepare_study_dir(const std::string& dir, const Study& study, bool force) {
+  if (force) return prepare_output_dir(dir, study_layout(), true);
+  std::ifstream info(dir + "/study.json");
+  if (!info) return;  // new, or a sweep killed before it wrote study.json: its cases resume by hash
+  const auto j = nlohmann::json::parse(info, nullptr, false);
+  const std::string earlier = j.is_discarded() ? std::string() : j.value("study", "");
+  std::error_code ec1, ec2;
+  if (!earlier.empty() && fs::weakly_canonical(earlier, ec1) == fs::weakly_canonical(study.path, ec2)) return;
+  throw Error(dir + " holds an earlier study" + (earlier.empty() ? "" : " of " + earlier) +
+              " (study.json); --force replaces it, or choose another directory");
+}
+
 }  // namespace
 
 int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt) {
@@ -65,14 +81,14 @@ int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt) {
     std::cerr << "error: --jobs " << opt.jobs << ": at least 1\n";
     return kExitUsage;
   }
-  std::signal(SIGINT, on_sweep_signal);
-  std::signal(SIGTERM, on_sweep_signal);
+  install_stop_signal_handlers();  // main() did already; a case interrupted stops the sweep
   Study study;
   StudyPlan plan;
   try {
     study = load_study(opt.study);
     const std::string exe = fs::read_symlink("/proc/self/exe").string();
     plan = plan_study(study, common, exe, opt.out_dir, shard, shards);
+    if (!opt.dry_run) prepare_study_dir(opt.out_dir, study, opt.force);  // before a line of output
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitUsage;
@@ -90,7 +106,7 @@ int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt) {
     so.out_dir = opt.out_dir;
     so.jobs = opt.jobs;
     so.progress = ::isatty(2) == 1;
-    so.interrupt = &g_sweep_interrupted;
+    so.interrupt = &stop_signal_received();
     SweepTally tally;
     const ResultsTable table = run_study(study, plan, so, tally);
     write_results_csv(table, opt.out_dir + "/results.csv");
@@ -114,7 +130,7 @@ int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt) {
   }
 }
 
-int sweep_merge_command(const std::vector<std::string>& dirs, const std::string& out_dir) {
+int sweep_merge_command(const std::vector<std::string>& dirs, const std::string& out_dir, bool force) {
   try {
     ResultsTable merged;
     std::map<int, std::string> id_of, from;
@@ -154,7 +170,7 @@ int sweep_merge_command(const std::vector<std::string>& dirs, const std::string&
     if (shards > 0 && static_cast<int>(shards_seen.size()) < shards)
       std::cerr << fmt::format("warning: {} of {} shards merged; the study is incomplete\n", shards_seen.size(),
                                shards);
-    fs::create_directories(out_dir);
+    prepare_output_dir(out_dir, study_layout(), force);
     write_results_csv(merged, out_dir + "/results.csv");
     const std::string summary = write_study_report(merged, name.empty() ? "merged" : name, out_dir);
     std::cout << fmt::format("merged {} directories: {} cases; outputs: {}/results.csv, {}\n", dirs.size(),
