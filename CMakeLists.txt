@@ -37,6 +37,7 @@ set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
 
 include(cmake/Dependencies.cmake)
 include(sdk/cmake/softservoPlugin.cmake)
+include(cmake/Ros1.cmake)
 # In-tree plugin families install themselves into <prefix>/lib/softservo/plugins.
 set(SOFTSERVO_INSTALL_PLUGINS ON)
 

@@ -11,6 +11,13 @@ packages=(
   xvfb xauth xdotool  # a virtual X server and clicks, for the test of the --pick window
   slurm-wlm munge     # a single-node Slurm on 127.0.0.1, for the test of a study as a job array
   clang-14 libclang-rt-14-dev  # libFuzzer and its sanitizer runtimes (scripts/fuzz-robot-protocol.sh)
+  # ROS 1 (plugins/ros, softservo-sim-node, the `ros` tests): the C++ client and the
+  # message headers found by pkg-config, and only the tools the tests run: roscore
+  # (python3-roslaunch, with rosmaster and rosout), rostopic, rosbag. Not ros-core-dev:
+  # that metapackage pulls catkin, every message family and the rosinstall tooling.
+  libroscpp-dev libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev
+  libcv-bridge-dev libimage-transport-dev
+  python3-roslaunch rosout python3-rostopic python3-rosbag
 )
 missing=()
 for p in "${packages[@]}"; do

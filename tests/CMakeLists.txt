@@ -46,7 +46,7 @@ endfunction()
 if(SOFTSERVO_SANITIZE)
   set(areas plugins unit architecture faults fuzz conformance)
 else()
-  set(areas plugins unit architecture methods sim vision integration realtime faults fuzz conformance lint)
+  set(areas plugins unit architecture methods sim vision integration realtime faults fuzz conformance lint ros)
 endif()
 if(SOFTSERVO_BUILD_LONG_TESTS)
   list(APPEND areas experiments sweep)  # every test there runs whole tasks

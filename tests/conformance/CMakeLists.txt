@@ -10,6 +10,9 @@
 #   check is heap-steady, softservo/component.hpp).
 get_property(in_tree_plugins GLOBAL PROPERTY SOFTSERVO_PLUGINS)
 foreach(plugin IN LISTS in_tree_plugins)
+  if(plugin STREQUAL "softservo_ros")
+    continue()  # needs a ROS master and a peer node: tests/ros runs it with both
+  endif()
   softservo_add_conformance_test(${plugin} KNOWN_FAILURES ${known_failures_${plugin}})
 endforeach()
 

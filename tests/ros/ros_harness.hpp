@@ -1,0 +1,66 @@
+// What the `ros` tests need around them: a real roscore of their own on
+// 127.0.0.1 with a free port, and child processes (softservo-sim-node, the
+// host) that are always stopped — each child runs in its own process group,
+// which the destructor ends (SIGINT, then SIGKILL), and gets SIGTERM if the
+// test process itself dies (PR_SET_PDEATHSIG), so no roscore outlives a
+// failed or killed test. No ROS header here.
+#pragma once
+
+#include <string>
+#include <sys/types.h>
+#include <vector>
+
+namespace softservo::rostest {
+
+class ChildProcess {
+ public:
+  // Starts argv[0] (PATH searched) with its output in `log_path`.
+  ChildProcess(const std::vector<std::string>& argv, const std::string& log_path);
+  ~ChildProcess();
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  pid_t pid() const { return pid_; }
+  bool running();
+  void signal(int sig);  // to the child's process group
+  // Waits up to `seconds`; the exit code, 128 + signal, or -1 on timeout.
+  int wait(double seconds);
+  // SIGINT to the group, then SIGKILL after `grace` seconds; reaps it.
+  void stop(double grace = 3.0);
+  std::string log() const;
+
+ private:
+  pid_t pid_ = -1;
+  int status_ = -1;
+  std::string log_path_;
+};
+
+// A roscore on 127.0.0.1:<free port>. Sets ROS_MASTER_URI, ROS_IP and
+// ROS_HOME (a fresh temporary directory) in this process's environment, so
+// the children it starts afterwards, and this process's own node, use it.
+class RosCore {
+ public:
+  RosCore();
+  ~RosCore();
+  int port() const { return port_; }
+  const std::string& dir() const { return dir_; }  // temporary: logs, run outputs
+  bool ready() const { return ready_; }
+  std::string log() const { return core_ ? core_->log() : ""; }
+
+ private:
+  int port_ = 0;
+  std::string dir_;
+  bool ready_ = false;
+  ChildProcess* core_ = nullptr;
+};
+
+// The shared roscore of this test program, started on first use.
+RosCore& shared_core();
+
+// Seconds on a monotonic clock.
+double now_s();
+
+// The whole file, or "" if absent.
+std::string read_file(const std::string& path);
+
+}  // namespace softservo::rostest
