@@ -6,6 +6,7 @@
 #include <ros/ros.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <mutex>
 #include <thread>
 
@@ -14,6 +15,15 @@ namespace softservo::ros_plugins {
 namespace {
 std::mutex g_mutex;
 bool g_started = false;
+ros::AsyncSpinner* g_spinner = nullptr;
+
+// At exit, before roscpp's own static objects are destroyed (registered
+// after they were built, so it runs first): without it a spinner thread
+// could lock a destroyed roscpp mutex (boost::lock_error at exit).
+void shutdown_node() {
+  if (g_spinner) g_spinner->stop();
+  if (ros::isStarted()) ros::shutdown();
+}
 }  // namespace
 
 std::string master_uri() {
@@ -46,9 +56,10 @@ void ensure_node(double master_timeout, const char* who) {
   }
   ros::start();
   // Two threads: an image callback (a copy of a frame) never delays a state
-  // message. Never deleted: it runs until the process ends (see the header).
-  auto* spinner = new ros::AsyncSpinner(2);
-  spinner->start();
+  // message. It runs until the process ends (see the header).
+  g_spinner = new ros::AsyncSpinner(2);
+  g_spinner->start();
+  std::atexit(shutdown_node);
   g_started = true;
 }
 
