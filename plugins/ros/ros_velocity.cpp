@@ -41,7 +41,7 @@ struct VelocitySettings {
       s.field("axes", &S::axes).def(Strings{"x", "y"})
           .doc("one entry per task coordinate, '-' prefix flips the sign: x y z rx ry rz for twist/pose, "
                "joint names for joint_state (docs/ros.md)");
-      s.field("command_indices", &S::command_indices).def(Ints{}).doc(
+      s.field("command_indices", &S::command_indices).def(Ints{}).range(0, 63).doc(
           "float64_array: the data index of each coordinate (default 0, 1, ...)");
       s.field("command_size", &S::command_size).def(std::int64_t{0}).range(0, 64)
           .doc("float64_array: length of data (0 = the number of coordinates); the other entries are sent as 0");

@@ -7,6 +7,9 @@
 
 #include <opencv2/core.hpp>
 
+#include <chrono>
+#include <thread>
+
 namespace softservo::conformance::detail {
 
 namespace {
@@ -33,7 +36,11 @@ void check_frames(const ComponentInfo& info, const Shape&, const Options& opt, R
   std::int64_t last_index = -1;
   double last_t = -1e300;
   std::string time_problem;
-  for (int k = 0; k < 30; ++k) {
+  // 30 grabs at once; a live source (a device, a ROS topic) delivers in
+  // wall time, so it is then given up to 2 s more, grabbed every 10 ms.
+  const auto live_until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  for (int k = 0; k < 30 || (distinct < 2 && std::chrono::steady_clock::now() < live_until); ++k) {
+    if (k >= 30) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     const double t = k * 0.05;
     if (!cam->grab(t, f)) break;
     ++grabbed;

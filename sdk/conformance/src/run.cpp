@@ -150,6 +150,15 @@ void check_component(const ComponentInfo& info, const Options& opt, const Sink& 
   }
   if (!shape) return;  // construct failed or was skipped, with its reason
   for (const Check& c : lifecycle_checks()) run_isolated(info, c, *shape, opt, sink);
+  if (has_trait(info, "needs-peer")) {
+    // Its data comes from another process (a ROS topic): the kit's own
+    // images and plants cannot drive it. Construction and leaks were real.
+    for (const Check& c : kind_checks(info.kind))
+      sink(Result{info.name, c.name, Outcome::Skip, "",
+                  "needs a live peer (trait needs-peer): its input comes from another process, not from the kit; "
+                  "run it against its peer"});
+    return;
+  }
   for (const Check& c : kind_checks(info.kind)) run_isolated(info, c, *shape, opt, sink);
 }
 

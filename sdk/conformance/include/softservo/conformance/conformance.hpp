@@ -23,6 +23,9 @@
 //                  the checks that assume an arbitrary plant are skipped;
 //   "static"       (estimator) keeps the Â it was configured with, so
 //                  "converges to A" becomes "Â stays as configured";
+//   "needs-peer"   its input comes from another process (e.g. ros.points: a
+//                  topic), not from anything the kit can feed it: construct
+//                  and leaks run, the kind's checks are skipped;
 //   "reads-x"      (tracker) computes s from x, not from images, so the
 //                  image checks do not apply.
 #pragma once
