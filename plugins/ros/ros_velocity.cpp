@@ -111,10 +111,10 @@ RosVelocityRobot::RosVelocityRobot(const Context& ctx) : period_(ctx.period) {
 }
 
 RosVelocityRobot::~RosVelocityRobot() {
-  if (link_) {
+  if (publisher_.joinable()) {
     publish_zero_and_wait();  // a run that never called stop() still leaves the robot at rest
-    link_->sub.shutdown();
   }
+  if (link_) link_->sub.shutdown();
   {
     std::lock_guard<std::mutex> lock(slot_mutex_);
     quit_ = true;
@@ -233,7 +233,7 @@ Status RosVelocityRobot::command(VectorCRef u, double /*dt*/) {
 }
 
 Status RosVelocityRobot::stop() {
-  if (!link_) return Status::ok();  // never started: nothing was commanded
+  if (!publisher_.joinable()) return Status::ok();  // start() never finished: nothing was commanded
   if (!publish_zero_and_wait()) return Status::fault("zero velocity could not be published on " + command_topic_);
   return Status::ok();
 }

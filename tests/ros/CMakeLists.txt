@@ -1,0 +1,22 @@
+# The `ros` label: the ROS 1 plugins and softservo-sim-node against a real
+# roscore each test program starts on 127.0.0.1 with a free port
+# (ros_harness.hpp), and stops, even when a test fails.
+if(NOT SOFTSERVO_HAVE_ROS)
+  add_test(NAME ros_tests_skipped
+    COMMAND ${CMAKE_COMMAND} -E echo "ros tests skipped: ROS 1 is not installed (scripts/install-deps.sh installs it)")
+  set_tests_properties(ros_tests_skipped PROPERTIES LABELS ros SKIP_REGULAR_EXPRESSION "ros tests skipped")
+  return()
+endif()
+
+# The components in this process (fault paths and their latency, axis
+# mapping), then the cell as processes. ROS headers: C++17 (cmake/Ros1.cmake).
+softservo_add_test(ros_components_test SOURCES ros_harness.cpp components_test.cpp axis_mapping_test.cpp
+  LIBRARIES ros_impl softservo::ros1 opencv_core LABELS ros TIMEOUT 120)
+softservo_add_test(ros_cell_test SOURCES ros_harness.cpp cell_test.cpp
+  LIBRARIES ros_impl softservo::ros1 nlohmann_json::nlohmann_json LABELS ros TIMEOUT 240)
+foreach(t ros_components_test ros_cell_test)
+  set_target_properties(${t} PROPERTIES CXX_STANDARD 17)
+  target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/plugins/ros)
+endforeach()
+get_property(in_tree_plugins GLOBAL PROPERTY SOFTSERVO_PLUGINS)
+add_dependencies(ros_cell_test softservo softservo-sim-node ${in_tree_plugins})

@@ -1,0 +1,170 @@
+// The ROS cell as two processes: softservo-sim-node serving
+// configs/sim_point_2dof_vision.toml and `softservo run
+// configs/ros/sim_point_2dof.toml --clock wall`, joined only by a roscore of
+// this test. This process watches the command topic. Asserts: the task
+// converges in bounded wall time; killing the node makes the host stop on a
+// fault within the stale-state timeout, with zero velocity as its last
+// command; SIGINT and SIGTERM to the host publish zero velocity and leave
+// complete outputs; `rostopic list` sees the topics; the conformance suite
+// passes for the ros library with the node as its peer.
+#include "../command_runner.hpp"
+#include "ros_observer.hpp"
+
+#include <doctest/doctest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <csignal>
+#include <filesystem>
+
+using namespace softservo::rostest;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kBin = std::string(SOFTSERVO_BINARY_DIR) + "/bin/";
+const std::string kVision = std::string(SOFTSERVO_SOURCE_DIR) + "/configs/sim_point_2dof_vision.toml";
+const std::string kHost = std::string(SOFTSERVO_SOURCE_DIR) + "/configs/ros/sim_point_2dof.toml";
+constexpr double kStaleTimeout = 0.2;  // robots[0].stale_timeout of kHost
+
+// One cell: a fresh node (the world starts at rest) and the host.
+struct Cell {
+  std::string dir;
+  std::unique_ptr<ChildProcess> node, host;
+  std::unique_ptr<CommandRecorder> cmds;
+
+  explicit Cell(const std::string& name) : dir(shared_core().dir() + "/" + name) {
+    fs::create_directories(dir);
+    cmds = std::make_unique<CommandRecorder>("/sim/robots0/cmd_twist", true);
+    node = std::make_unique<ChildProcess>(std::vector<std::string>{kBin + "softservo-sim-node", kVision}, dir + "/node.log");
+  }
+  // Waits until the node serves (its pose topic is advertised).
+  bool node_ready() {
+    const double end = now_s() + 30.0;
+    while (now_s() < end && node->running()) {
+      if (node->log().find("serving") != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  }
+  void start_host(std::vector<std::string> extra = {}) {
+    std::vector<std::string> argv{kBin + "softservo", "run", kHost, "--clock", "wall", "--out", dir + "/run"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    host = std::make_unique<ChildProcess>(argv, dir + "/host.log");
+  }
+  nlohmann::json summary() const {
+    const std::string text = read_file(dir + "/run/summary.json");
+    return text.empty() ? nlohmann::json() : nlohmann::json::parse(text);
+  }
+  // The host is moving the arm (a non-zero command was published).
+  bool moving(double seconds) {
+    return cmds->wait_for(seconds, [](const auto& s) { return !s.empty() && !s.back().zero(); });
+  }
+};
+
+bool ready() {
+  if (!shared_core().ready()) {
+    MESSAGE("roscore did not start: " << shared_core().log());
+    return false;
+  }
+  softservo::ros_plugins::ensure_node(10.0, "test");
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("the cell converges over ROS, and rostopic sees its topics") {
+  REQUIRE(ready());
+  Cell cell("converge");
+  REQUIRE_MESSAGE(cell.node_ready(), cell.node->log());
+  const double t0 = now_s();
+  cell.start_host();
+  const int rc = cell.host->wait(60.0);
+  const double wall = now_s() - t0;
+  INFO(cell.host->log());
+  REQUIRE(rc == 0);
+  const auto s = cell.summary();
+  CHECK(s["converged"] == true);
+  MESSAGE("converged over ROS: converge_time_s = " << s["converge_time_s"] << " (loop time), process wall time " << wall
+                                                   << " s, final error norm " << s["final_error_norm"] << " px");
+  CHECK(wall < 40.0);
+  CHECK(cell.cmds->seen().back().zero());  // stop() after convergence: at rest
+  const std::string topics = softservo::testing::run_command("rostopic list").output;
+  for (const char* t : {"/sim/camera/image", "/sim/robots0/pose", "/sim/robots0/cmd_twist"})
+    CHECK_MESSAGE(topics.find(t) != std::string::npos, t << " not in: " << topics);
+}
+
+TEST_CASE("killing the node: the host stops on a stale-state fault with zero velocity last") {
+  REQUIRE(ready());
+  Cell cell("kill-node");
+  REQUIRE_MESSAGE(cell.node_ready(), cell.node->log());
+  cell.start_host();
+  REQUIRE_MESSAGE(cell.moving(20.0), cell.host->log());
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  cell.node->signal(SIGKILL);
+  const double killed = now_s();
+  const int rc = cell.host->wait(10.0);
+  INFO(cell.host->log());
+  CHECK(rc == 1);
+  const auto s = cell.summary();
+  const std::string reason = s.value("stop_reason", std::string());
+  CHECK(reason.find("fault") != std::string::npos);
+  CHECK(reason.find("stale state") != std::string::npos);
+  // The first zero after the kill is the fault's; the last message is zero.
+  const auto seen = cell.cmds->seen();
+  REQUIRE(!seen.empty());
+  CHECK(seen.back().zero());
+  double first_zero = -1;
+  for (const auto& m : seen)
+    if (m.t > killed && m.zero()) {
+      first_zero = m.t;
+      break;
+    }
+  REQUIRE(first_zero > 0);
+  MESSAGE("node killed: zero velocity published " << first_zero - killed << " s later (stale_timeout " << kStaleTimeout
+                                                  << " s); host exited " << now_s() - killed << " s later: " << reason);
+  CHECK(first_zero - killed < kStaleTimeout + 0.15);
+}
+
+TEST_CASE("SIGINT and SIGTERM to the host: zero velocity published, complete outputs") {
+  REQUIRE(ready());
+  for (int sig : {SIGINT, SIGTERM}) {
+    CAPTURE(sig);
+    Cell cell(sig == SIGINT ? "sigint" : "sigterm");
+    REQUIRE_MESSAGE(cell.node_ready(), cell.node->log());
+    cell.start_host();
+    REQUIRE_MESSAGE(cell.moving(20.0), cell.host->log());
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    cell.host->signal(sig);
+    const double sent = now_s();
+    const int rc = cell.host->wait(10.0);
+    INFO(cell.host->log());
+    CHECK(rc == 1);
+    const auto s = cell.summary();
+    CHECK(s.value("stop_reason", std::string()) == "interrupted");
+    const auto seen = cell.cmds->seen();
+    REQUIRE(!seen.empty());
+    CHECK(seen.back().zero());
+    CHECK(seen.back().t - sent < 0.5);
+    // log.csv: a header and one complete row per cycle.
+    const std::string log = read_file(cell.dir + "/run/log.csv");
+    REQUIRE(!log.empty());
+    CHECK(log.back() == '\n');
+    const long rows = static_cast<long>(std::count(log.begin(), log.end(), '\n')) - 1;
+    CHECK(rows == s.value("cycles", -1L));
+  }
+}
+
+TEST_CASE("conformance of the ros library, with the node as its peer") {
+  REQUIRE(ready());
+  Cell cell("conformance");
+  REQUIRE_MESSAGE(cell.node_ready(), cell.node->log());
+  const std::string out = softservo::testing::run_command(
+      kBin + "softservo conformance " + std::string(SOFTSERVO_PLUGIN_DIR) + "/softservo_ros.so" +
+      " --set topic=/sim/camera/image --set state_topic=/sim/robots0/pose --set command_topic=/sim/robots0/cmd_twist").output;
+  INFO(out);
+  CHECK(out.find("0 failed") != std::string::npos);
+  for (const char* line : {"PASS  ros.camera         timestamps", "PASS  ros.velocity       stop",
+                           "PASS  ros.velocity       no-alloc", "SKIP  ros.points         translation"})
+    CHECK_MESSAGE(out.find(line) != std::string::npos, line);
+}
