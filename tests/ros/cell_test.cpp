@@ -12,6 +12,8 @@
 
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
+#include <std_msgs/Float64.h>
+#include <std_msgs/String.h>
 
 #include <algorithm>
 #include <csignal>
@@ -73,12 +75,28 @@ bool ready() {
 
 }  // namespace
 
-TEST_CASE("the cell converges over ROS, and rostopic sees its topics") {
+TEST_CASE("the cell converges over ROS; telemetry is published; rostopic sees the topics") {
   REQUIRE(ready());
   Cell cell("converge");
   REQUIRE_MESSAGE(cell.node_ready(), cell.node->log());
+  // The run's telemetry, as rqt_plot would see it.
+  ros::NodeHandle nh;
+  std::mutex mutex;
+  std::vector<double> H;
+  std::vector<std::string> states;
+  std::string topics_during;
+  ros::Subscriber h_sub = nh.subscribe<std_msgs::Float64>("/softservo/telemetry/H", 100, [&](const std_msgs::Float64::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    H.push_back(m->data);
+  });
+  ros::Subscriber state_sub = nh.subscribe<std_msgs::String>("/softservo/telemetry/state", 10, [&](const std_msgs::String::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    states.push_back(m->data);
+  });
+  ChildProcess telemetry({kBin + "softservo-ros-telemetry", cell.dir + "/run"}, cell.dir + "/telemetry.log");
   const double t0 = now_s();
   cell.start_host();
+  if (cell.moving(20.0)) topics_during = softservo::testing::run_command("rostopic list").output;
   const int rc = cell.host->wait(60.0);
   const double wall = now_s() - t0;
   INFO(cell.host->log());
@@ -89,9 +107,20 @@ TEST_CASE("the cell converges over ROS, and rostopic sees its topics") {
                                                    << " s, final error norm " << s["final_error_norm"] << " px");
   CHECK(wall < 40.0);
   CHECK(cell.cmds->seen().back().zero());  // stop() after convergence: at rest
-  const std::string topics = softservo::testing::run_command("rostopic list").output;
-  for (const char* t : {"/sim/camera/image", "/sim/robots0/pose", "/sim/robots0/cmd_twist"})
-    CHECK_MESSAGE(topics.find(t) != std::string::npos, t << " not in: " << topics);
+  for (const char* t : {"/sim/camera/image", "/sim/robots0/pose", "/sim/robots0/cmd_twist", "/softservo/telemetry/eta",
+                        "/softservo/telemetry/err", "/softservo/telemetry/u", "/softservo/telemetry/A",
+                        "/softservo/telemetry/H", "/softservo/telemetry/state"})
+    CHECK_MESSAGE(topics_during.find(t) != std::string::npos, t << " not in: " << topics_during);
+  CHECK(telemetry.wait(5.0) == 0);  // it exits once the summary is written
+  std::lock_guard<std::mutex> lock(mutex);
+  MESSAGE("telemetry: " << H.size() << " H messages; states seen:" << [&] {
+    std::string all;
+    for (auto& st : states) all += " " + st;
+    return all;
+  }());
+  CHECK(H.size() > 50);
+  REQUIRE(!states.empty());
+  CHECK(states.back() == "converged");
 }
 
 TEST_CASE("killing the node: the host stops on a stale-state fault with zero velocity last") {
