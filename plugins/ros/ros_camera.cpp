@@ -19,7 +19,7 @@ namespace softservo::ros_plugins {
 namespace {
 
 struct CameraSettings {
-  std::string topic, transport, encoding;
+  std::string topic, transport, encoding, stamp;
   double timeout, master_timeout;
   static const SettingsSpec<CameraSettings>& spec() {
     using S = CameraSettings;
@@ -30,6 +30,9 @@ struct CameraSettings {
           .doc("image_transport transport; other than raw needs its transport plugin installed");
       s.field("encoding", &S::encoding).def("auto").one_of({"auto", "bgr8", "mono8"})
           .doc("frames handed on: auto keeps mono8 grey and converts every other encoding to bgr8");
+      s.field("stamp", &S::stamp).def("header").one_of({"header", "arrival"})
+          .doc("frame time from the image's header stamp, or from its arrival (a bag replayed without "
+               "/use_sim_time keeps its recording's stamps)");
       s.field("timeout", &S::timeout).def(1.0).range_open_closed(0.0, 60.0).unit("s")
           .doc("no new frame for this long is a fault; also the wait for the first frame at start()");
       s.field("master_timeout", &S::master_timeout).def(5.0).range(0.0, 120.0).unit("s")
@@ -59,6 +62,7 @@ RosCamera::RosCamera(const Context& ctx) {
   topic_ = conf.topic;
   transport_ = conf.transport;
   encoding_ = conf.encoding;
+  use_header_stamp_ = conf.stamp == "header";
   timeout_ = conf.timeout;
   master_timeout_ = conf.master_timeout;
   if (topic_.empty()) throw ConfigError("topic", "an image topic is needed");
@@ -74,10 +78,11 @@ void RosCamera::start() {
   link_->nh = std::make_unique<ros::NodeHandle>();
   link_->it = std::make_unique<image_transport::ImageTransport>(*link_->nh);
   const std::string want = encoding_;
+  const bool header = use_header_stamp_;
   try {
     link_->sub = link_->it->subscribe(
         topic_, 2,
-        [this, want](const sensor_msgs::ImageConstPtr& msg) {
+        [this, want, header](const sensor_msgs::ImageConstPtr& msg) {
           const bool grey = msg->encoding == sensor_msgs::image_encodings::MONO8;
           const std::string enc = want == "auto" ? (grey ? "mono8" : "bgr8") : want;
           cv_bridge::CvImageConstPtr img;
@@ -86,7 +91,7 @@ void RosCamera::start() {
           } catch (const std::exception&) {
             return;  // an encoding cv_bridge cannot convert: no frame, the timeout reports it
           }
-          deliver(img->image, msg->header.stamp.toSec(), ros::Time::now().toSec());
+          deliver(img->image, header ? msg->header.stamp.toSec() : 0.0, ros::Time::now().toSec());
         },
         ros::VoidPtr(), image_transport::TransportHints(transport_));
   } catch (const std::exception& e) {

@@ -4,8 +4,10 @@
 //
 //   * The frame time is the image's header stamp, moved onto the loop clock
 //     by its age: t_frame = t_grab − (now − stamp). A stamp of 0 (some
-//     drivers leave it empty) counts as the time of arrival. The raw stamp
-//     and the age go to the log (columns stamp, age).
+//     drivers leave it empty) counts as the time of arrival, and so does
+//     every frame with stamp = "arrival" (a bag replayed without
+//     /use_sim_time). The stamp used and the age go to the log (columns
+//     stamp, age).
 //   * No new frame within `timeout` is a fault: grab() returns false and the
 //     host stops the run (camera unplugged, driver dead, network gone).
 //   * The subscription callback runs on the node's spinner thread and keeps
@@ -44,6 +46,7 @@ class RosCamera final : public Camera {
   std::unique_ptr<Link> link_;
   std::string topic_, transport_, encoding_;
   double timeout_, master_timeout_;
+  bool use_header_stamp_ = true;
   int width_ = 0, height_ = 0;
 
   mutable std::mutex mutex_;

@@ -18,5 +18,8 @@ foreach(t ros_components_test ros_cell_test)
   set_target_properties(${t} PROPERTIES CXX_STANDARD 17)
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/plugins/ros)
 endforeach()
+# The cell keeps two processes busy (the node's world, the host's loop) and
+# asserts wall-clock latencies: ctest -j2 runs nothing beside it.
+set_tests_properties(ros_cell_test PROPERTIES PROCESSORS 2)
 get_property(in_tree_plugins GLOBAL PROPERTY SOFTSERVO_PLUGINS)
 add_dependencies(ros_cell_test softservo softservo-sim-node softservo-ros-telemetry ${in_tree_plugins})

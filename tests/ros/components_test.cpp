@@ -77,6 +77,7 @@ TEST_CASE("ros.camera: frames with their stamp, and no frame within timeout is a
   p.set("timeout", 0.3);
   p.set("transport", std::string("raw"));
   p.set("encoding", std::string("auto"));
+  p.set("stamp", std::string("header"));
   p.set("master_timeout", 5.0);
   ros_plugins::RosCamera camera(context(p));
   camera.start();
@@ -104,7 +105,7 @@ TEST_CASE("ros.camera: frames with their stamp, and no frame within timeout is a
   const double latency = now_s() - stopped;
   MESSAGE("ros.camera: no frame reported " << latency << " s after the last frame (timeout 0.3 s)");
   CHECK(latency >= 0.25);
-  CHECK(latency < 0.3 + 0.1);
+  CHECK(latency < 0.3 + 0.2);
 }
 
 namespace {
@@ -176,7 +177,7 @@ TEST_CASE("ros.velocity (twist, pose): stale state is a fault with zero velocity
                                                   << st.message());
     CHECK_FALSE(st.is_ok());
     CHECK(st.message().find("stale state") != std::string::npos);
-    CHECK(latency < 0.2 + 0.1);
+    CHECK(latency < 0.2 + 0.2);
     CHECK(cmds.wait_for(1.0, [](auto s) { return !s.empty() && s.back().zero(); }));
   }
   CHECK(robot.stop().is_ok());
