@@ -145,7 +145,7 @@ bool RosCamera::grab(double t, Frame& out) {
 
 void RosCamera::log_values(VectorRef out) const {
   std::lock_guard<std::mutex> lock(mutex_);
-  out(0) = log_stamp_;
+  out(0) = log_stamp_ > 0 ? log_stamp_ - log_epoch() : 0.0;
   out(1) = log_age_;
 }
 

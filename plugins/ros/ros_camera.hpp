@@ -6,8 +6,8 @@
 //     by its age: t_frame = t_grab − (now − stamp). A stamp of 0 (some
 //     drivers leave it empty) counts as the time of arrival, and so does
 //     every frame with stamp = "arrival" (a bag replayed without
-//     /use_sim_time). The stamp used and the age go to the log (columns
-//     stamp, age).
+//     /use_sim_time). The stamp used (s after log_epoch(), ros_node.hpp)
+//     and the age go to the log (columns stamp, age).
 //   * No new frame within `timeout` is a fault: grab() returns false and the
 //     host stops the run (camera unplugged, driver dead, network gone).
 //   * The subscription callback runs on the node's spinner thread and keeps

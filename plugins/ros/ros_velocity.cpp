@@ -205,6 +205,7 @@ long RosVelocityRobot::post(VectorCRef v) {
     seq = ++slot_seq_;
     moving_ = !v.isZero(0.0);
     last_command_ = Clock::now();
+    last_post_wall_ = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   }
   slot_cv_.notify_all();  // the publisher thread, and a stop() waiting for its zero
   return seq;
@@ -251,8 +252,12 @@ bool RosVelocityRobot::publish_zero_and_wait() {
 }
 
 void RosVelocityRobot::log_values(VectorRef out) const {
-  std::lock_guard<std::mutex> lock(state_mutex_);
-  out(0) = have_state_ ? age_s(last_state_) : -1.0;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    out(0) = have_state_ ? age_s(last_state_) : -1.0;
+  }
+  std::lock_guard<std::mutex> lock(slot_mutex_);
+  out(1) = last_post_wall_ > 0 ? last_post_wall_ - log_epoch() : 0.0;
 }
 
 // ---- the publisher thread (allocates: roscpp messages) ----

@@ -51,7 +51,11 @@ class RosVelocityRobot final : public Robot {
   Status stop() override;
   double max_velocity() const override { return max_velocity_; }
 
-  std::vector<std::string> log_columns() const override { return {"state_age"}; }
+  // state_age: s since the newest state; command_time: the wall clock (s
+  // after log_epoch(), ros_node.hpp, as ros.camera's `stamp` column) at
+  // which this cycle's command was handed to the publisher: the two give
+  // the image stamp to command latency (bench/ros).
+  std::vector<std::string> log_columns() const override { return {"state_age", "command_time"}; }
   void log_values(VectorRef out) const override;
 
   // Called by the state subscription (spinner thread) with raw values:
@@ -82,13 +86,14 @@ class RosVelocityRobot final : public Robot {
   Clock::time_point last_state_{};
   bool have_state_ = false;
 
-  std::mutex slot_mutex_;
+  mutable std::mutex slot_mutex_;
   std::condition_variable slot_cv_;
   Vector slot_;              // the newest command to publish
   long slot_seq_ = 0;        // posted
   long published_seq_ = 0;   // sent by the publisher thread
   bool moving_ = false;      // the last post was non-zero
   Clock::time_point last_command_{};
+  double last_post_wall_ = 0.0;  // s since the epoch
   bool quit_ = false;
   std::thread publisher_;
   std::atomic<long> watchdog_trips_{0};

@@ -252,3 +252,21 @@ TEST_CASE("a camera topic replayed from a bag drives the tracker") {
   CHECK(valid_rows > 0.9 * rows);
   CHECK(hi - lo > 0.5);
 }
+
+TEST_CASE("the launch file starts the node") {
+  REQUIRE(ready());
+  const std::string dir = shared_core().dir() + "/launch";
+  fs::create_directories(dir);
+  ::setenv("ROS_PACKAGE_PATH", (std::string(SOFTSERVO_SOURCE_DIR) + "/tools/ros_launch").c_str(), 1);
+  ::setenv("SOFTSERVO_BIN", kBin.c_str(), 1);
+  ChildProcess launch({"roslaunch", "softservo_sim", "sim_node.launch", "config:=" + kVision, "ns:=/launched"},
+                      dir + "/roslaunch.log");
+  bool serving = false;
+  for (double end = now_s() + 30.0; now_s() < end && launch.running() && !serving;) {
+    serving = launch.log().find("serving 1 robot(s) and a camera on /launched") != std::string::npos;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  INFO(launch.log());
+  CHECK(serving);
+  CHECK(softservo::testing::run_command("rostopic list").output.find("/launched/robots0/pose") != std::string::npos);
+}
