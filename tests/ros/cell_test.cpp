@@ -6,7 +6,9 @@
 // fault within the stale-state timeout, with zero velocity as its last
 // command; SIGINT and SIGTERM to the host publish zero velocity and leave
 // complete outputs; `rostopic list` sees the topics; the conformance suite
-// passes for the ros library with the node as its peer.
+// passes for the ros library with the node (started by the launch file) as
+// its peer; a camera topic replayed from a bag drives the tracker; points
+// from a perception node and joint-group commands converge too.
 #include "../command_runner.hpp"
 #include "ros_observer.hpp"
 
@@ -36,10 +38,14 @@ struct Cell {
   std::unique_ptr<ChildProcess> node, host;
   std::unique_ptr<CommandRecorder> cmds;
 
-  explicit Cell(const std::string& name) : dir(shared_core().dir() + "/" + name) {
+  explicit Cell(const std::string& name, const std::vector<std::string>& node_options = {},
+                const std::string& command_topic = "/sim/robots0/cmd_twist", bool twist = true)
+      : dir(shared_core().dir() + "/" + name) {
     fs::create_directories(dir);
-    cmds = std::make_unique<CommandRecorder>("/sim/robots0/cmd_twist", true);
-    node = std::make_unique<ChildProcess>(std::vector<std::string>{kBin + "softservo-sim-node", kVision}, dir + "/node.log");
+    cmds = std::make_unique<CommandRecorder>(command_topic, twist);
+    std::vector<std::string> argv{kBin + "softservo-sim-node", kVision};
+    argv.insert(argv.end(), node_options.begin(), node_options.end());
+    node = std::make_unique<ChildProcess>(argv, dir + "/node.log");
   }
   // Waits until the node serves (its pose topic is advertised).
   bool node_ready() {
@@ -136,6 +142,28 @@ TEST_CASE("the cell converges over ROS; telemetry is published; rostopic sees th
   CHECK(states.back() == "converged");
 }
 
+TEST_CASE("points from a perception node and joint-group commands: the cell converges") {
+  // The node tracks its own frames (--track: a lab's perception node); the
+  // host has no camera (ros.points) and drives the arm as a ros_control
+  // joint-group velocity controller with joint states.
+  REQUIRE(ready());
+  Cell cell("points-joints", {"--track"}, "/sim/robots0/command", false);
+  REQUIRE_MESSAGE(cell.node_ready(), cell.node->log());
+  cell.host = std::make_unique<ChildProcess>(
+      std::vector<std::string>{kBin + "softservo", "run", std::string(SOFTSERVO_SOURCE_DIR) + "/configs/ros/sim_point_2dof_points.toml",
+                               "--clock", "wall", "--out", cell.dir + "/run",
+                               "--set", "robots[0].command_type=\"float64_array\"",
+                               "--set", "robots[0].command_topic=\"/sim/robots0/command\"",
+                               "--set", "robots[0].state_type=\"joint_state\"",
+                               "--set", "robots[0].state_topic=\"/sim/robots0/state\""},
+      cell.dir + "/host.log");
+  const int rc = cell.host->wait(60.0);
+  INFO(cell.host->log());
+  CHECK(rc == 0);
+  MESSAGE("points + joint group: converge_time_s = " << cell.summary()["converge_time_s"]);
+  CHECK(cell.cmds->seen().back().zero());
+}
+
 TEST_CASE("killing the node: the host stops on a stale-state fault with zero velocity last") {
   REQUIRE(ready());
   Cell cell("kill-node");
@@ -197,10 +225,19 @@ TEST_CASE("SIGINT and SIGTERM to the host: zero velocity published, complete out
   }
 }
 
-TEST_CASE("conformance of the ros library, with the node as its peer") {
+TEST_CASE("the launch file starts the node; conformance of the ros library with it as the peer") {
   REQUIRE(ready());
-  Cell cell("conformance");
-  REQUIRE_MESSAGE(cell.node_ready(), cell.node->log());
+  const std::string dir = shared_core().dir() + "/launch";
+  fs::create_directories(dir);
+  ::setenv("ROS_PACKAGE_PATH", (std::string(SOFTSERVO_SOURCE_DIR) + "/tools/ros_launch").c_str(), 1);
+  ::setenv("SOFTSERVO_BIN", kBin.c_str(), 1);
+  ChildProcess launch({"roslaunch", "softservo_sim", "sim_node.launch", "config:=" + kVision}, dir + "/roslaunch.log");
+  bool serving = false;
+  for (double end = now_s() + 30.0; now_s() < end && launch.running() && !serving;) {
+    serving = launch.log().find("serving 1 robot(s) and a camera on /sim") != std::string::npos;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  REQUIRE_MESSAGE(serving, launch.log());
   const std::string out = softservo::testing::run_command(
       kBin + "softservo conformance " + std::string(SOFTSERVO_PLUGIN_DIR) + "/softservo_ros.so" +
       " --set topic=/sim/camera/image --set state_topic=/sim/robots0/pose --set command_topic=/sim/robots0/cmd_twist").output;
@@ -253,20 +290,3 @@ TEST_CASE("a camera topic replayed from a bag drives the tracker") {
   CHECK(hi - lo > 0.5);
 }
 
-TEST_CASE("the launch file starts the node") {
-  REQUIRE(ready());
-  const std::string dir = shared_core().dir() + "/launch";
-  fs::create_directories(dir);
-  ::setenv("ROS_PACKAGE_PATH", (std::string(SOFTSERVO_SOURCE_DIR) + "/tools/ros_launch").c_str(), 1);
-  ::setenv("SOFTSERVO_BIN", kBin.c_str(), 1);
-  ChildProcess launch({"roslaunch", "softservo_sim", "sim_node.launch", "config:=" + kVision, "ns:=/launched"},
-                      dir + "/roslaunch.log");
-  bool serving = false;
-  for (double end = now_s() + 30.0; now_s() < end && launch.running() && !serving;) {
-    serving = launch.log().find("serving 1 robot(s) and a camera on /launched") != std::string::npos;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  INFO(launch.log());
-  CHECK(serving);
-  CHECK(softservo::testing::run_command("rostopic list").output.find("/launched/robots0/pose") != std::string::npos);
-}

@@ -1,5 +1,5 @@
 // softservo-sim-node CONFIG [--set K=V]... [--ns NS] [--command-timeout S]
-//                   [--plugin-path DIR]... [ROS remappings NAME:=VALUE]...
+//                   [--plugin-path DIR]... [--track] [ROS remappings NAME:=VALUE]...
 //
 // The simulated world of a normal pipeline file (its [world], [camera] and
 // [[robots]]) as a ROS 1 node, so a host in another process — or on another
@@ -29,7 +29,7 @@ extern "C" void on_signal(int) {
 int usage(const char* why) {
   std::cerr << "error: " << why << "\n"
             << "usage: softservo-sim-node CONFIG [--set KEY=VALUE]... [--ns NS] [--command-timeout S] "
-               "[--plugin-path DIR]... [NAME:=VALUE]...\n";
+               "[--plugin-path DIR]... [--track] [NAME:=VALUE]...\n";
   return softservo::host::kExitUsage;
 }
 
@@ -57,6 +57,8 @@ int main(int argc, char** argv) {
       else if (a == "--ns") opt.ns = v;
       else if (a == "--plugin-path") common.plugin_paths.push_back(v);
       else opt.command_timeout = std::atof(v);
+    } else if (a == "--track") {
+      opt.track = true;
     } else if (a.find(":=") != std::string::npos) {
       continue;  // a ROS remapping: ros::init reads it from argv
     } else if (a.rfind("--", 0) == 0) {

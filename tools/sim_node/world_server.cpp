@@ -1,6 +1,7 @@
 #include "world_server.hpp"
 
 #include <cv_bridge/cv_bridge.h>
+#include <geometry_msgs/PolygonStamped.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TwistStamped.h>
 #include <image_transport/image_transport.h>
@@ -9,6 +10,7 @@
 #include <std_msgs/Float64MultiArray.h>
 
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <mutex>
 #include <thread>
@@ -115,6 +117,38 @@ void publish_states(std::vector<std::unique_ptr<RobotPort>>& ports) {
   }
 }
 
+// --track: the file's tracker on the node's own frames, published as points.
+struct PointsPort {
+  ros::Publisher pub;
+  PointSet s;
+  bool started = false;
+
+  void publish(host::Pipeline& p, const Frame& frame, const std_msgs::Header& h, VectorCRef x) {
+    if (!started) {
+      p.tracker->init(&frame, TrackContext{frame.t, x}, s);
+      started = true;
+    } else {
+      p.tracker->track(&frame, TrackContext{frame.t, x}, s);
+    }
+    geometry_msgs::PolygonStamped m;
+    m.header = h;
+    for (int j = 0; j < s.size(); ++j) {
+      geometry_msgs::Point32 q;
+      const bool ok = s.valid[static_cast<std::size_t>(j)] != 0;
+      q.x = ok ? static_cast<float>(s.uv(2 * j)) : std::nanf("");
+      q.y = ok ? static_cast<float>(s.uv(2 * j + 1)) : std::nanf("");
+      m.polygon.points.push_back(q);
+    }
+    pub.publish(m);
+  }
+};
+
+Vector stacked_x(host::Pipeline& p, const std::vector<std::unique_ptr<RobotPort>>& ports) {
+  Vector x = Vector::Zero(p.m);
+  for (const auto& r : ports) x.segment(r->slot->offset, r->slot->dof) = r->x;
+  return x;
+}
+
 }  // namespace
 
 int serve(host::Pipeline& p, const ServerOptions& opt, const std::atomic<bool>& quit, int argc, char** argv) {
@@ -148,7 +182,11 @@ int serve(host::Pipeline& p, const ServerOptions& opt, const std::atomic<bool>& 
   image_transport::ImageTransport it(nh);
   image_transport::Publisher image_pub;
   if (p.camera) image_pub = it.advertise(opt.ns + "/camera/image", 2);
+  PointsPort points;
+  const bool track = opt.track && p.camera;
+  if (track) points.pub = nh.advertise<geometry_msgs::PolygonStamped>(opt.ns + "/points", 4);
   std::cout << "softservo-sim-node: serving " << ports.size() << " robot(s)" << (p.camera ? " and a camera" : "")
+            << (track ? " and its tracked points" : "")
             << " on " << opt.ns << " (master " << ros::master::getURI() << ")" << std::endl;
 
   const auto step = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt.period));
@@ -180,6 +218,15 @@ int serve(host::Pipeline& p, const ServerOptions& opt, const std::atomic<bool>& 
       h.seq = static_cast<std::uint32_t>(frame.index);
       image_pub.publish(cv_bridge::CvImage(h, frame.image.channels() == 1 ? "mono8" : "bgr8", frame.image).toImageMsg());
       published = frame.index;
+      if (track) {
+        try {
+          points.publish(p, frame, h, stacked_x(p, ports));
+        } catch (const std::exception& e) {  // init: e.g. not the markers it expects
+          std::cerr << "error: softservo-sim-node: --track: " << e.what() << "\n";
+          exit_code = 2;
+          break;
+        }
+      }
     }
     publish_states(ports);
     next += step;

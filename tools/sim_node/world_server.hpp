@@ -12,6 +12,10 @@
 //                            axes of those names (else coordinate i = entry i of
 //                            linear xyz, angular xyz)
 //   NS/robots<i>/command     std_msgs/Float64MultiArray in: data[j] = u_j
+//   NS/points             with --track: geometry_msgs/PolygonStamped, the file's
+//                         [tracker] run on each published frame (u, v in px, NaN =
+//                         invalid; stamp = the frame's): a stand-in for a lab's own
+//                         perception node feeding ros.points
 // A robot whose newest command is older than command_timeout is held at
 // rest (the host died or its link went). A refused command (the sim's own
 // limits) is printed and the robot held; the node keeps serving.
@@ -28,6 +32,7 @@ namespace softservo::simnode {
 struct ServerOptions {
   std::string ns = "/sim";
   double command_timeout = 0.1;  // s
+  bool track = false;            // run the file's tracker here and publish NS/points
   double period = 0.004;         // s, the world's step in wall time
   std::vector<std::vector<std::string>> axes;  // per robot: its `axes` key, or empty
 };
