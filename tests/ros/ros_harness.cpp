@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <memory>
 #include <thread>
 
@@ -123,8 +124,9 @@ bool accepts(int port) {
 }  // namespace
 
 RosCore::RosCore() {
-  char tmpl[] = "/tmp/softservo-ros-XXXXXX";
-  dir_ = ::mkdtemp(tmpl) ? tmpl : "/tmp";
+  std::string tmpl = (std::filesystem::temp_directory_path() / "softservo-ros-XXXXXX").string();
+  if (::mkdtemp(tmpl.data())) dir_ = tmpl, own_dir_ = true;
+  else dir_ = std::filesystem::temp_directory_path().string();
   port_ = free_port();
   ::setenv("ROS_MASTER_URI", ("http://127.0.0.1:" + std::to_string(port_)).c_str(), 1);
   ::setenv("ROS_IP", "127.0.0.1", 1);
@@ -139,7 +141,8 @@ RosCore::RosCore() {
 
 RosCore::~RosCore() {
   delete core_;  // stops roscore and its children
-  if (dir_.rfind("/tmp/softservo-ros-", 0) == 0) std::system(("rm -rf '" + dir_ + "'").c_str());
+  std::error_code ec;
+  if (own_dir_) std::filesystem::remove_all(dir_, ec);
 }
 
 RosCore& shared_core() {

@@ -51,6 +51,7 @@ class RosCore {
   int port_ = 0;
   std::string dir_;
   bool ready_ = false;
+  bool own_dir_ = false;  // made here: removed by the destructor
   ChildProcess* core_ = nullptr;
 };
 
