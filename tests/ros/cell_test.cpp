@@ -180,20 +180,17 @@ TEST_CASE("killing the node: the host stops on a stale-state fault with zero vel
   const std::string reason = s.value("stop_reason", std::string());
   CHECK(reason.find("fault") != std::string::npos);
   CHECK(reason.find("stale state") != std::string::npos);
-  // The first zero after the kill is the fault's; the last message is zero.
+  // The last command is zero: the one stop() published after the fault
+  // (the law itself may command zero now and then, so the first zero after
+  // the kill proves nothing).
   const auto seen = cell.cmds->seen();
   REQUIRE(!seen.empty());
   CHECK(seen.back().zero());
-  double first_zero = -1;
-  for (const auto& m : seen)
-    if (m.t > killed && m.zero()) {
-      first_zero = m.t;
-      break;
-    }
-  REQUIRE(first_zero > 0);
-  MESSAGE("node killed: zero velocity published " << first_zero - killed << " s later (stale_timeout " << kStaleTimeout
-                                                  << " s); host exited " << now_s() - killed << " s later: " << reason);
-  CHECK(first_zero - killed < kStaleTimeout + 0.25);  // measured: 0.20 s
+  const double last_zero = seen.back().t - killed;
+  MESSAGE("node killed: last command (zero) published " << last_zero << " s later (stale_timeout " << kStaleTimeout
+                                                       << " s); host exited " << now_s() - killed << " s later: " << reason);
+  CHECK(last_zero > kStaleTimeout - 0.05);  // not before the state could be stale
+  CHECK(last_zero < kStaleTimeout + 0.25);
 }
 
 TEST_CASE("SIGINT and SIGTERM to the host: zero velocity published, complete outputs") {
