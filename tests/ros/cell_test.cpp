@@ -237,15 +237,14 @@ TEST_CASE("the launch file starts the node; conformance of the ros library with 
   REQUIRE_MESSAGE(serving, launch.log());
   const std::string out = softservo::testing::run_command(
       kBin + "softservo conformance " + std::string(SOFTSERVO_PLUGIN_DIR) + "/softservo_ros.so" +
-      " --set topic=/sim/camera/image --set state_topic=/sim/robots0/pose --set command_topic=/sim/robots0/cmd_twist"
-      // no-alloc counts the heap calls of every thread: ros.velocity's
-      // read/command allocate nothing, but roscpp's threads (a state message
-      // arriving, the publisher thread serialising a command) do whenever one
-      // falls in the check's window (docs/ros.md, Tests).
-      " --known-failure ros.velocity:no-alloc").output;
+      " --set topic=/sim/camera/image --set state_topic=/sim/robots0/pose --set command_topic=/sim/robots0/cmd_twist")
+                              .output;
   INFO(out);
   CHECK(out.find("0 failed") != std::string::npos);
+  // no-alloc counts the calling thread: roscpp's own threads (a state
+  // message arriving, the publisher serialising a command) do not count.
   for (const char* line : {"PASS  ros.camera         timestamps", "PASS  ros.velocity       stop",
+                           "PASS  ros.velocity       no-alloc",
                            "PASS  ros.velocity       non-finite", "SKIP  ros.points         translation"})
     CHECK_MESSAGE(out.find(line) != std::string::npos, line);
 }

@@ -15,6 +15,10 @@ namespace softservo::conformance {
 
 namespace {
 std::atomic<bool> g_counting{false};
+std::atomic<bool> g_calling_thread_only{false};
+// The thread that started counting. initial-exec: the executable's own TLS,
+// which no malloc call can find uninitialised.
+__attribute__((tls_model("initial-exec"))) thread_local bool t_counting_thread = false;
 std::atomic<long> g_allocations{0};
 std::atomic<long> g_frees{0};
 std::atomic<std::size_t> g_bytes{0};
@@ -31,8 +35,12 @@ extern "C" __attribute__((noinline)) void softservo_allocation_seen() { asm vola
 namespace softservo::conformance {
 namespace {
 // `p` is what the allocation returned (null when it failed).
+inline bool counted_here() {
+  return g_counting.load(std::memory_order_relaxed) &&
+         (!g_calling_thread_only.load(std::memory_order_relaxed) || t_counting_thread);
+}
 inline void* note_allocation(std::size_t n, void* p) {
-  if (g_counting.load(std::memory_order_relaxed)) {
+  if (counted_here()) {
     softservo_allocation_seen();
     g_allocations.fetch_add(1, std::memory_order_relaxed);
     g_bytes.fetch_add(n, std::memory_order_relaxed);
@@ -42,7 +50,7 @@ inline void* note_allocation(std::size_t n, void* p) {
 }
 // Before the block is returned (its size is still readable).
 inline void note_free(void* p) {
-  if (p && g_counting.load(std::memory_order_relaxed)) {
+  if (p && counted_here()) {
     softservo_allocation_seen();
     g_frees.fetch_add(1, std::memory_order_relaxed);
     g_net_bytes.fetch_sub(static_cast<long long>(malloc_usable_size(p)), std::memory_order_relaxed);
@@ -51,7 +59,9 @@ inline void note_free(void* p) {
 }  // namespace
 #endif
 
-void start_counting_allocations() {
+void start_counting_allocations(CountedThreads which) {
+  t_counting_thread = true;
+  g_calling_thread_only.store(which == CountedThreads::Calling);
   g_allocations.store(0);
   g_frees.store(0);
   g_bytes.store(0);
@@ -61,6 +71,7 @@ void start_counting_allocations() {
 
 AllocationCount stop_counting_allocations() {
   g_counting.store(false);
+  t_counting_thread = false;
   return AllocationCount{g_allocations.load(), g_frees.load(), g_bytes.load(), g_net_bytes.load()};
 }
 

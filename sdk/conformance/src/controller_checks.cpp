@@ -281,7 +281,7 @@ void check_no_alloc(const ComponentInfo& info, const Shape& shape, const Options
     }
     for (const auto& c : singular)
       for (int k = 0; k < 20; ++k) su.law->update(ControlInput{k * kDt, kDt, eta, eta, x, c.second}, out);
-  });
+  }, CountedThreads::Calling);
   report_allocations(r, "no-alloc",
                      fmt::format("{} closed-loop cycles of update and log_values, and 80 updates with singular Â",
                                  cycles),

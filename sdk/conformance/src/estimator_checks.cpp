@@ -416,7 +416,7 @@ void check_no_alloc(const ComponentInfo& info, const Shape& shape, const Options
   cycle(0);  // warm-up
   const AllocationCount n = count_allocations([&] {
     for (int k = 1; k < cycles; ++k) cycle(k);
-  });
+  }, CountedThreads::Calling);
   asm volatile("" : : "g"(&sink) : "memory");
   report_allocations(r, "no-alloc",
                      fmt::format("{} cycles of update, jacobian, exploring and log_values (NaN and δx = 0 cycles "

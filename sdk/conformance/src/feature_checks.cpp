@@ -457,7 +457,7 @@ void check_no_alloc(const ComponentInfo& info, const Shape& shape, const Options
     const AllocationCount n = count_allocations([&] {
       for (const auto& c : configs) v.f->eval(c.s, eta, jac);
       v.f->log_values(log_buffer);
-    });
+    }, CountedThreads::Calling);
     calls += static_cast<long>(configs.size()) + 1;
     if (n.total() > 0) {
       report_allocations(r, "no-alloc", fmt::format("{} eval calls and log_values at {}", configs.size(), v.label),

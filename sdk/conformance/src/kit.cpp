@@ -346,8 +346,8 @@ void report_allocations(Reporter& r, const std::string& check, const std::string
   r.verdict(ok, check,
             ok ? fmt::format("no heap call in {}", calls)
                : fmt::format("{} allocations ({} B) and {} frees in {}", allocations, bytes, frees, calls),
-            "no malloc/calloc/realloc/free/aligned allocation in [loop] calls (counted at the C allocator, after "
-            "one warm-up call)");
+            "no malloc/calloc/realloc/free/aligned allocation in [loop] calls (counted at the C allocator on the "
+            "calling thread, after one warm-up call)");
 }
 
 void report_acquisition_heap(Reporter& r, const std::string& check, const std::string& calls,

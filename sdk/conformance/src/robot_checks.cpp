@@ -180,7 +180,7 @@ void check_no_alloc(const ComponentInfo& info, const Shape&, const Options& opt,
       if (!robot->command(k % 2 ? back : u, kDt)) ++refused;
       robot->log_values(log_buffer);
     }
-  });
+  }, CountedThreads::Calling);
   robot->stop();
   if (refused > 0)
     return r.skip("no-alloc", fmt::format("not measured: {} of 100 commands at {} were refused", refused, num(speed)));

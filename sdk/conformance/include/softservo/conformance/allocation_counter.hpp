@@ -7,7 +7,15 @@
 // valloc — for the whole process that links it (the `softservo` host, which
 // runs `softservo conformance`, and the tests that link
 // softservo_alloc_counter). Each call is forwarded to glibc; while counting
-// is on, every call on any thread is counted.
+// is on, every call on any thread is counted, or only the calls of the thread
+// that started counting (CountedThreads::Calling).
+//
+// Which to use: the `[loop]` rule is about the call itself, so a no-alloc
+// check counts the calling thread only — a driver's middleware threads (a
+// ROS spinner receiving a state message, a publisher thread serialising a
+// command) allocate on their own schedule, whatever the call did. A heap
+// growth check ([acquire], leaks) counts every thread: a camera's own
+// acquisition thread growing the heap is the camera's leak.
 //
 // A sanitized build (AddressSanitizer owns malloc) cannot interpose: there
 // allocation_counter_works() is false and the callers skip their checks with
@@ -26,8 +34,10 @@ struct AllocationCount {
   long total() const { return allocations + frees; }
 };
 
+enum class CountedThreads { All, Calling };
+
 // Starts counting (resets the count). Not nestable.
-void start_counting_allocations();
+void start_counting_allocations(CountedThreads which = CountedThreads::All);
 // Stops counting and returns what was counted since the start.
 AllocationCount stop_counting_allocations();
 
@@ -41,8 +51,8 @@ const char* allocation_counter_unavailable_reason();
 
 // Counts the heap calls made by f().
 template <class F>
-AllocationCount count_allocations(F&& f) {
-  start_counting_allocations();
+AllocationCount count_allocations(F&& f, CountedThreads which = CountedThreads::All) {
+  start_counting_allocations(which);
   f();
   return stop_counting_allocations();
 }
