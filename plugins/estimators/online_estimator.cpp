@@ -81,6 +81,7 @@ void OnlineEstimator::reset(VectorCRef /*eta0*/, VectorCRef x0) {
   phase_.reset(x0);
   flow_error_ = 0.0;
   noise_norm_ = 0.0;
+  level_noise_ = 0.0;
   first_weight_ = 1.0;
   max_norm_ = max_norm_given_ > 0.0                                                      ? max_norm_given_
               : initial_given_ && phase_.kind() == InitialisationPhase::Kind::None ? 10.0 * A0_.norm()
@@ -112,6 +113,7 @@ void OnlineEstimator::update(const EstimatorInput& in) {
   const double gain = std::max(noise_.filtered_noise_gain(deta_filter_.alpha()), std::sqrt(2.0) * first_weight_);
   first_weight_ *= 1.0 - deta_filter_.alpha();
   noise_norm_ = noise_.sigma().norm() * gain;
+  level_noise_ = noise_.sigma().norm() * noise_.level_noise_gain(deta_filter_.alpha());
   // Flow error with the estimate the law used this cycle: ‖Â δx − δη‖ / δt.
   predicted_.noalias() = A_ * dx_f;
   flow_ = predicted_ - deta_f;
@@ -139,7 +141,7 @@ void OnlineEstimator::update(const EstimatorInput& in) {
   if (in.dt > 0.0) {
     const double beta = 1.0 - std::exp(-in.dt / kFlowAverage);
     flow_average_ += beta * (flow_ / in.dt - flow_average_);
-    flow_floor = 2.0 * beta / in.dt * noise_.sigma().norm() * noise_.level_noise_gain(deta_filter_.alpha());
+    flow_floor = 2.0 * beta / in.dt * level_noise_;
   }
   if (phase_.observe(in, A_, flow_average_.norm(), flow_floor, moving) && max_norm_given_ <= 0.0)
     max_norm_ = 10.0 * A_.norm();
@@ -160,10 +162,7 @@ void OnlineEstimator::correct_from_secant(const Vector& deta_f, const Vector& dx
   if (!(step >= min_step_ && step > 0.0)) return;
   // One cycle's pair carries ν; a sum of several is a difference of two
   // filtered levels, whose noise is at most level_noise_gain · σ.
-  const double noise =
-      secant_cycles_ == 1
-          ? noise_norm_
-          : std::max(noise_norm_, noise_.sigma().norm() * noise_.level_noise_gain(deta_filter_.alpha()));
+  const double noise = secant_cycles_ == 1 ? noise_norm_ : std::max(noise_norm_, level_noise_);
   predicted_secant_.noalias() = A_ * secant_dx_;
   const double excitation = std::max(secant_deta_.norm(), predicted_secant_.norm());
   const bool below_noise = !slow_motion && dead_zone_ > 0.0 && noise > 0.0 && excitation < dead_zone_ * noise;
