@@ -12,6 +12,9 @@ function(softservo_add_test_plugin name)
 endfunction()
 
 softservo_add_test_plugin(good_plugin good_plugin.cpp)
+# Says when it is loaded: the host loads only the libraries a pipeline uses.
+softservo_add_test_plugin(announcing_plugin announcing_plugin.cpp)
+softservo_add_test_plugin(crashing_at_exit_plugin crashing_at_exit_plugin.cpp)
 softservo_add_test_plugin(wrong_abi_plugin wrong_abi_plugin.cpp)
 softservo_add_test_plugin(wrong_eigen_heap_plugin wrong_eigen_heap_plugin.cpp)
 softservo_add_test_plugin(not_a_plugin not_a_plugin.cpp)
@@ -36,5 +39,5 @@ endforeach()
 softservo_add_test_plugin(dying_robot_plugin dying_robot_plugin.cpp)
 add_custom_target(conformance_test_plugins DEPENDS wrong_jacobian_plugin diverging_estimator_plugin
   unlimited_controller_plugin unstoppable_robot_plugin incomplete_metadata_plugin ${conformance_bites})
-add_custom_target(test_plugins DEPENDS good_plugin wrong_abi_plugin wrong_eigen_heap_plugin not_a_plugin throwing_factory_plugin
+add_custom_target(test_plugins DEPENDS good_plugin announcing_plugin crashing_at_exit_plugin wrong_abi_plugin wrong_eigen_heap_plugin not_a_plugin throwing_factory_plugin
   throwing_list_plugin missing_symbol_plugin incomplete_descriptor_plugin)

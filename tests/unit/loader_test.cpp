@@ -7,6 +7,9 @@
 
 #include <doctest/doctest.h>
 
+#include <filesystem>
+#include <fstream>
+
 using namespace softservo;
 using namespace softservo::host;
 
@@ -61,6 +64,10 @@ TEST_CASE("each broken library is refused with its own one-line reason, and the 
     CHECK(failure->message().find('\n') == std::string::npos);
     CHECK(failure->message().find(c.file) != std::string::npos);
   }
+  // Loads, lists and works, then crashes in a static destructor at exit.
+  auto at_exit = r.add_library(test_plugin("crashing_at_exit_plugin"));
+  REQUIRE(at_exit);
+  CHECK(at_exit->reason == "crashed at exit (SIGSEGV)");
   auto missing = r.add_library(test_plugin("no_such_library"));
   REQUIRE(missing);
   CHECK(missing->reason == "no such file");
@@ -103,4 +110,71 @@ TEST_CASE("the descriptor is read from the file without loading it") {
   // The library has a static constructor that traps: had it been loaded,
   // this process would have died before reaching this line.
   CHECK(check_descriptor(std::get<PluginDescriptor>(d)).find("ABI mismatch") == 0);
+}
+
+// Rule 3: a library is scanned in a child and loaded into the host only when
+// one of its components is asked for.
+TEST_CASE("a registry loads a library only when one of its components is asked for") {
+  Registry r;
+  r.add_directory(SOFTSERVO_PLUGIN_DIR);
+  CHECK(r.failures().empty());
+  CHECK(r.loaded_libraries().empty());
+  // The wrong kind is answered from the index, with nothing loaded.
+  CHECK_THROWS_WITH_AS(r.get("point", Kind::Robot), doctest::Contains("'point' is a feature, not a robot"),
+                       PluginError);
+  CHECK_THROWS_WITH_AS(r.get("pont", Kind::Feature), doctest::Contains("did you mean 'point'?"), PluginError);
+  CHECK(r.loaded_libraries().empty());
+  const auto& point = r.get("point", Kind::Feature);
+  REQUIRE(r.loaded_libraries().size() == 1);
+  CHECK(r.loaded_libraries()[0] == point.library_path);
+  CHECK(std::filesystem::path(point.library_path).filename() == "softservo_features.so");
+  CHECK(&r.get("point") == &point);  // a second lookup neither reloads nor moves it
+  r.get("broyden", Kind::Estimator);
+  CHECK(r.loaded_libraries().size() == 2);
+  CHECK(&r.get("point") == &point);  // what get() returned stays put as others load
+  // A listing loads them all.
+  const std::size_t listed = r.components().size();
+  CHECK(listed > 10);
+  CHECK(r.loaded_libraries().size() > 2);
+}
+
+TEST_CASE("the host process loads only the libraries its pipeline uses, also from the cached scan") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(SOFTSERVO_BINARY_DIR) / "test-runs" / "lazy-loading";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "plugins");
+  // A fresh copy: a new path for the scan cache, which lives in the test's own cache directory.
+  fs::copy_file(test_plugin("announcing_plugin"), dir / "plugins" / "announcing_plugin.so");
+  const fs::path log = dir / "loads.log";
+  const std::string env = "XDG_CACHE_HOME=" + (dir / "cache").string() + " SOFTSERVO_TEST_LOAD_LOG=" + log.string() +
+                          " SOFTSERVO_PLUGIN_PROBE=on ";
+  auto loads = [&] {
+    std::ifstream in(log);
+    int lines = 0;
+    for (std::string row; std::getline(in, row);) ++lines;
+    return lines;
+  };
+  const std::string config = softservo::testing::source_path("configs/linear_point_2dof.toml");
+  const std::string validate = env + softservo::testing::host_binary() + " validate " + config + " --plugin-path " +
+                               (dir / "plugins").string();
+  auto r = softservo::testing::run_command(validate);
+  CHECK_MESSAGE(r.exit_code == 0, r.output);
+  CHECK(loads() == 1);  // the scanner child, never the host
+  r = softservo::testing::run_command(validate);
+  CHECK_MESSAGE(r.exit_code == 0, r.output);
+  CHECK(loads() == 1);  // the cached scan: no child, and still not the host
+  r = softservo::testing::run_command(validate + " --set 'features[0].plugin=\"test_announcing\"'");
+  CHECK_MESSAGE(r.exit_code == 0, r.output);
+  CHECK(loads() == 2);  // the pipeline uses it: the host loads it
+  r = softservo::testing::run_command(env + softservo::testing::host_binary() + " plugins --plugin-path " +
+                                      (dir / "plugins").string());
+  CHECK(r.output.find("test_announcing") != std::string::npos);
+  CHECK(loads() == 3);  // a listing loads every library
+  // An older host's cache (no header, no index) is not trusted: scanned again.
+  const fs::path lib = fs::weakly_canonical(dir / "plugins" / "announcing_plugin.so");
+  std::ofstream(dir / "cache" / "softservo" / "plugin-probe.tsv")
+      << lib.string() << "\t" << fs::file_size(lib) << " 0 safe\t\n";
+  r = softservo::testing::run_command(validate);
+  CHECK_MESSAGE(r.exit_code == 0, r.output);
+  CHECK(loads() == 4);
 }

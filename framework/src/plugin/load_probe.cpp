@@ -1,5 +1,7 @@
 #include "plugin/load_probe.hpp"
 
+#include "softservo/version.hpp"
+
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -24,6 +26,15 @@ namespace {
 
 constexpr double kProbeTimeoutS = 10.0;
 constexpr std::size_t kMaxChildOutput = 4096;
+constexpr std::size_t kMaxFindings = 1 << 20;
+// The first line of the cache file: a file in another format, or written by
+// a host of another SDK (whose scan may judge differently), is ignored and
+// rewritten. The number counts changes of format or of what a scan tries.
+constexpr const char* kCacheHeader = "# softservo plugin-probe 3 sdk " SOFTSERVO_SDK_VERSION " abi " SOFTSERVO_STR(
+    SOFTSERVO_ABI_MAJOR) "." SOFTSERVO_STR(SOFTSERVO_API_MINOR);
+
+// Set in the scanner child only, which exits through the host's exit path.
+bool in_probe_child = false;
 
 }  // namespace
 
@@ -55,21 +66,60 @@ std::string signal_name(int sig) {
   }
 }
 
-// Reads the child's stderr until it closes or the deadline passes.
-bool read_until(int fd, std::chrono::steady_clock::time_point deadline, std::string& out) {
-  char buf[512];
-  for (;;) {
+// Reads the child's stderr and findings until both close or the deadline
+// passes. Returns false on the deadline.
+bool read_until(int err_fd, int findings_fd, std::chrono::steady_clock::time_point deadline, std::string& err,
+                std::string& findings) {
+  char buf[4096];
+  pollfd p[2] = {{err_fd, POLLIN, 0}, {findings_fd, POLLIN, 0}};
+  std::string* into[2] = {&err, &findings};
+  const std::size_t cap[2] = {kMaxChildOutput, kMaxFindings};
+  int open_fds = 2;
+  while (open_fds > 0) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) return false;
-    pollfd p{fd, POLLIN, 0};
-    const int ready = ::poll(&p, 1, static_cast<int>(left.count()));
+    const int ready = ::poll(p, 2, static_cast<int>(left.count()));
     if (ready < 0 && errno == EINTR) continue;
-    if (ready <= 0) return ready == 0 ? false : true;
-    const ssize_t got = ::read(fd, buf, sizeof buf);
-    if (got < 0 && errno == EINTR) continue;
-    if (got <= 0) return true;  // EOF: the child is done
-    if (out.size() < kMaxChildOutput) out.append(buf, static_cast<std::size_t>(got));
+    if (ready < 0) return true;
+    if (ready == 0) return false;
+    for (int i = 0; i < 2; ++i) {
+      if (p[i].fd < 0 || p[i].revents == 0) continue;
+      const ssize_t got = ::read(p[i].fd, buf, sizeof buf);
+      if (got < 0 && errno == EINTR) continue;
+      if (got <= 0) {  // EOF: that end is done
+        p[i].fd = -1;
+        --open_fds;
+        continue;
+      }
+      if (into[i]->size() < cap[i]) into[i]->append(buf, static_cast<std::size_t>(got));
+    }
   }
+  return true;
+}
+
+// Findings hold tabs and line breaks; a cache line may not.
+std::string escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '\\') out += "\\\\";
+    else if (c == '\n') out += "\\n";
+    else if (c == '\t') out += "\\t";
+    else out += c;
+  }
+  return out;
+}
+
+std::string unescape(const std::string& s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] != '\\' || i + 1 == s.size()) {
+      out += s[i];
+      continue;
+    }
+    const char c = s[++i];
+    out += c == 'n' ? '\n' : c == 't' ? '\t' : c;
+  }
+  return out;
 }
 
 struct FileStamp {
@@ -83,26 +133,29 @@ FileStamp stamp_of(const std::string& path) {
           static_cast<long long>(st.st_mtim.tv_sec) * 1'000'000'000LL + st.st_mtim.tv_nsec};
 }
 
-// One line per library: path, size, mtime, verdict, reason.
+// One line per library: path, size, mtime, verdict, reason, findings.
 struct CacheLine {
   std::string path;
   FileStamp lib;
   bool safe = false;
-  std::string reason;
+  std::string reason, findings;
 };
 
 std::vector<CacheLine> read_cache(const std::string& file) {
   std::vector<CacheLine> lines;
   std::ifstream in(file);
   std::string row;
+  if (!std::getline(in, row) || row != kCacheHeader) return lines;
   while (std::getline(in, row)) {
     std::istringstream cols(row);
     CacheLine l;
-    std::string safe;
+    std::string safe, findings;
     if (!std::getline(cols, l.path, '\t')) continue;
     if (!(cols >> l.lib.size >> l.lib.mtime_ns >> safe)) continue;
     cols.get();
-    std::getline(cols, l.reason);
+    if (!std::getline(cols, l.reason, '\t')) continue;
+    std::getline(cols, findings);
+    l.findings = unescape(findings);
     l.safe = safe == "safe";
     lines.push_back(std::move(l));
   }
@@ -117,9 +170,10 @@ void write_cache(const std::string& file, const std::vector<CacheLine>& lines) {
   const std::string tmp = file + "." + std::to_string(::getpid()) + ".tmp";
   {
     std::ofstream out(tmp);
+    out << kCacheHeader << '\n';
     for (const auto& l : lines)
       out << l.path << '\t' << l.lib.size << ' ' << l.lib.mtime_ns << ' ' << (l.safe ? "safe" : "unsafe") << '\t'
-          << l.reason << '\n';
+          << l.reason << '\t' << escape(l.findings) << '\n';
     if (!out) {
       fs::remove(tmp, ec);
       return;
@@ -131,33 +185,54 @@ void write_cache(const std::string& file, const std::vector<CacheLine>& lines) {
 
 }  // namespace
 
-ProbeVerdict probe_in_child(const std::function<void()>& load, double timeout_s) {
-  int pipe_fd[2];
-  if (::pipe2(pipe_fd, O_CLOEXEC) != 0) return {false, std::string("cannot probe: pipe: ") + std::strerror(errno)};
+ProbeVerdict probe_in_child(const std::function<std::string()>& scan, double timeout_s) {
+  int err_fd[2], findings_fd[2];
+  if (::pipe2(err_fd, O_CLOEXEC) != 0) return {false, std::string("cannot probe: pipe: ") + std::strerror(errno), {}};
+  if (::pipe2(findings_fd, O_CLOEXEC) != 0) {
+    ::close(err_fd[0]);
+    ::close(err_fd[1]);
+    return {false, std::string("cannot probe: pipe: ") + std::strerror(errno), {}};
+  }
   std::fflush(nullptr);  // nothing buffered is printed twice
   const pid_t pid = ::fork();
   if (pid < 0) {
-    ::close(pipe_fd[0]);
-    ::close(pipe_fd[1]);
-    return {false, std::string("cannot probe: fork: ") + std::strerror(errno)};
+    for (int fd : {err_fd[0], err_fd[1], findings_fd[0], findings_fd[1]}) ::close(fd);
+    return {false, std::string("cannot probe: fork: ") + std::strerror(errno), {}};
   }
   if (pid == 0) {
-    // The child: its stderr goes to the parent, stdout nowhere; _exit so
-    // that no destructor or atexit handler of the host runs twice.
-    ::dup2(pipe_fd[1], STDERR_FILENO);
+    // The child: its stderr goes to the parent, stdout nowhere, its findings
+    // down their own pipe.
+    ::dup2(err_fd[1], STDERR_FILENO);
     const int null_fd = ::open("/dev/null", O_WRONLY);
     if (null_fd >= 0) ::dup2(null_fd, STDOUT_FILENO);
+    std::string findings;
     try {
-      load();
+      findings = scan();
     } catch (...) {
     }
-    ::_exit(0);
+    for (std::size_t done = 0; done < findings.size();) {
+      const ssize_t put = ::write(findings_fd[1], findings.data() + done, findings.size() - done);
+      if (put < 0 && errno == EINTR) continue;
+      if (put <= 0) ::_exit(3);
+      done += static_cast<std::size_t>(put);
+    }
+    ::close(findings_fd[1]);
+    // A library's life ends at exit, with its static destructors: a plugin
+    // library is never unloaded before (its unique symbols pin it), so the
+    // child exits as a host would, and a library whose destructors crash is
+    // caught here. (No leak check: the child's heap is the parent's.)
+    in_probe_child = true;
+    std::exit(0);
   }
-  ::close(pipe_fd[1]);
-  std::string output;
+  ::close(err_fd[1]);
+  ::close(findings_fd[1]);
+  std::string output, findings;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  const bool finished = read_until(pipe_fd[0], std::chrono::time_point_cast<std::chrono::steady_clock::duration>(deadline), output);
-  ::close(pipe_fd[0]);
+  const bool finished = read_until(err_fd[0], findings_fd[0],
+                                   std::chrono::time_point_cast<std::chrono::steady_clock::duration>(deadline), output,
+                                   findings);
+  ::close(err_fd[0]);
+  ::close(findings_fd[0]);
   if (!finished) ::kill(pid, SIGKILL);
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
@@ -165,11 +240,26 @@ ProbeVerdict probe_in_child(const std::function<void()>& load, double timeout_s)
   const std::string said = printable_line(output);
   const std::string detail = said.empty() ? "" : ": " + said;
   if (!finished)
-    return {false, "hung while loading (no answer within " + std::to_string(static_cast<int>(timeout_s)) + " s)"};
-  if (WIFSIGNALED(status)) return {false, "crashed while loading (" + signal_name(WTERMSIG(status)) + ")" + detail};
+    return {false, "hung while loading (no answer within " + std::to_string(static_cast<int>(timeout_s)) + " s)", {}};
+  // Findings arrive before the child exits: with them, the crash came at exit.
+  const std::string when = findings.empty() ? "while loading" : "at exit";
+  if (WIFSIGNALED(status)) return {false, "crashed " + when + " (" + signal_name(WTERMSIG(status)) + ")" + detail, {}};
   if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
-    return {false, "crashed while loading (exit " + std::to_string(WEXITSTATUS(status)) + ")" + detail};
-  return {true, {}};
+    return {false, "crashed " + when + " (exit " + std::to_string(WEXITSTATUS(status)) + ")" + detail, {}};
+  return {true, {}, std::move(findings)};
+}
+
+}  // namespace softservo::host
+
+// LeakSanitizer's hook, asked at exit (sanitized builds): the scanner child
+// holds the parent's whole heap, unreachable from its one thread.
+extern "C" int __lsan_is_turned_off() { return softservo::host::in_probe_child ? 1 : 0; }
+
+namespace softservo::host {
+
+bool probing_enabled() {
+  const char* mode = std::getenv("SOFTSERVO_PLUGIN_PROBE");
+  return !(mode && std::string(mode) == "off");
 }
 
 std::string probe_cache_path() {
@@ -178,8 +268,8 @@ std::string probe_cache_path() {
   return {};
 }
 
-ProbeVerdict probe_library(const std::string& path, const std::function<void()>& load) {
-  if (const char* mode = std::getenv("SOFTSERVO_PLUGIN_PROBE"); mode && std::string(mode) == "off") return {true, {}};
+ProbeVerdict probe_library(const std::string& path, const std::function<std::string()>& scan,
+                           const std::function<bool(const std::string&)>& usable) {
   const FileStamp lib = stamp_of(path);
   const std::string file = probe_cache_path();
   // Read once per process, not once per library: a registry asks for every
@@ -191,11 +281,12 @@ ProbeVerdict probe_library(const std::string& path, const std::function<void()>&
     cached_file = file;
   }
   for (const auto& l : cache)
-    if (l.path == path && l.lib.size == lib.size && l.lib.mtime_ns == lib.mtime_ns) return {l.safe, l.reason};
-  const ProbeVerdict v = probe_in_child(load, kProbeTimeoutS);
+    if (l.path == path && l.lib.size == lib.size && l.lib.mtime_ns == lib.mtime_ns && (!l.safe || usable(l.findings)))
+      return {l.safe, l.reason, l.findings};
+  const ProbeVerdict v = probe_in_child(scan, kProbeTimeoutS);
   if (file.empty()) return v;
   std::erase_if(cache, [&](const CacheLine& l) { return l.path == path; });
-  cache.push_back({path, lib, v.safe, v.reason});
+  cache.push_back({path, lib, v.safe, v.reason, v.findings});
   write_cache(file, cache);
   return v;
 }

@@ -5,10 +5,12 @@
 // while loading (SIGSEGV)" — and never takes the host down; `softservo
 // plugins`, `validate` and `run` go on with the others.
 //
-// Verdicts are cached by the library's path, size and mtime, so a command
-// pays the fork only for a library not seen since it last changed. (A
-// library whose own dependencies are later replaced keeps its verdict until
-// it is rebuilt or touched.)
+// The child also reports what it found in the library (its findings: the
+// component index of plugin/library_index.hpp), so the host need not load a
+// library to know what it holds. Verdicts and findings are cached by the
+// library's path, size and mtime, so a command pays the fork only for a
+// library not seen since it last changed. (A library whose own dependencies
+// are later replaced keeps its verdict until it is rebuilt or touched.)
 #pragma once
 
 #include <functional>
@@ -18,18 +20,26 @@
 namespace softservo::host {
 
 struct ProbeVerdict {
-  bool safe = false;   // loading returned (successfully or with a clean failure)
-  std::string reason;  // when not safe: one printable line
+  bool safe = false;     // loading returned (successfully or with a clean failure)
+  std::string reason;    // when not safe: one printable line
+  std::string findings;  // when safe: what `scan` returned in the child
 };
 
-// Runs `load` in a child process and waits for it at most `timeout_s`.
-// The child's stderr is kept for the reason (its first line).
-ProbeVerdict probe_in_child(const std::function<void()>& load, double timeout_s);
+// Runs `scan` in a child process and waits for it at most `timeout_s`. What
+// it returns comes back as the findings (at most 1 MiB); the child's stderr
+// is kept for the reason (its first line).
+ProbeVerdict probe_in_child(const std::function<std::string()>& scan, double timeout_s);
 
-// The verdict for `path`: from the cache when the file is unchanged, else
-// probed (probe_in_child) and stored. SOFTSERVO_PLUGIN_PROBE=off skips the
-// child (for a debugger on a plugin's static constructors).
-ProbeVerdict probe_library(const std::string& path, const std::function<void()>& load);
+// True unless SOFTSERVO_PLUGIN_PROBE=off, which skips the child (for a
+// debugger on a plugin's static constructors): the host then loads every
+// library itself.
+bool probing_enabled();
+
+// The verdict for `path`: from the cache when the file is unchanged and
+// `usable(findings)` accepts what the cache holds, else probed
+// (probe_in_child) and stored.
+ProbeVerdict probe_library(const std::string& path, const std::function<std::string()>& scan,
+                           const std::function<bool(const std::string&)>& usable);
 
 // The first non-empty line of `text`, printable ASCII only (a corrupt
 // library's dlerror may carry raw bytes), at most 200 characters.

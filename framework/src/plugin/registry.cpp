@@ -1,6 +1,7 @@
 #include "plugin/registry.hpp"
 
 #include "plugin/elf_descriptor.hpp"
+#include "plugin/library_index.hpp"
 #include "plugin/load_probe.hpp"
 #include "softservo/error.hpp"
 #include "softservo/plugin.hpp"
@@ -69,6 +70,7 @@ Registry::Registry() = default;
 Registry::~Registry() = default;
 
 void Registry::add_directory(const std::string& dir) {
+  std::lock_guard lock(mutex_);
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) {
     failures_.push_back({dir, "plugin directory does not exist"});
@@ -83,15 +85,85 @@ void Registry::add_directory(const std::string& dir) {
   for (const auto& f : files) add_library(f);
 }
 
-std::optional<LoadFailure> Registry::failed(const std::string& path, std::string reason) {
+std::optional<LoadFailure> Registry::failed(const std::string& path, std::string reason) const {
   failures_.push_back({path, std::move(reason)});
   return failures_.back();
 }
 
+struct OpenedLibrary {
+  std::shared_ptr<LoadedLibrary> lib;
+  const ComponentList* list = nullptr;
+  std::optional<std::string> refused;  // one line; then lib and list are unset
+};
+
+namespace {
+
+// Loads the library at `path` (its descriptor checked) and reads its component list.
+OpenedLibrary open_library(const std::string& path) {
+  OpenedLibrary out;
+  auto lib = std::make_shared<LoadedLibrary>();
+  boost::dll::fs::error_code lec;
+  lib->lib.load(path, lec, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
+  if (lec || !lib->lib.is_loaded()) {
+    const char* detail = dlerror();
+    out.refused = "cannot load: " + printable_line(detail ? detail : lec.message());
+    return out;
+  }
+  if (!lib->lib.has("softservo_plugin_components")) {
+    out.refused = "descriptor present but no softservo_plugin_components() (built without SOFTSERVO_PLUGIN?)";
+    return out;
+  }
+  const ComponentList* list = nullptr;
+  try {
+    list = lib->lib.get<const ComponentList*()>("softservo_plugin_components")();
+  } catch (const std::exception& e) {
+    out.refused = printable_line(std::string("listing its components threw: ") + e.what());
+    return out;
+  } catch (...) {
+    out.refused = "listing its components threw an unknown exception";
+    return out;
+  }
+  if (!list || list->empty()) {
+    out.refused = "exports no components";
+    return out;
+  }
+  out.lib = std::move(lib);
+  out.list = list;
+  return out;
+}
+
+bool usable(const ComponentInfo& info) { return !info.name.empty() && info.make; }
+
+// The index of an opened library. Every description the host would print is
+// read, so that a corrupt list crashes the scanner child, not the host.
+LibraryIndex index_of(const OpenedLibrary& opened) {
+  LibraryIndex index;
+  if (opened.refused) {
+    index.refused = opened.refused;
+    return index;
+  }
+  std::size_t touched = 0;
+  for (const auto& c : *opened.list) {
+    if (!usable(c)) {
+      index.skipped.push_back("a component without a name or factory was skipped");
+      continue;
+    }
+    touched += c.name.size() + c.version.size() + c.description.size() + c.traits.size();
+    for (const auto& p : c.params) touched += p.name().size() + p.doc().size() + p.describe_range().size();
+    index.components.push_back({c.name, c.kind});
+  }
+  asm volatile("" : : "g"(touched) : "memory");  // keeps the reads
+  return index;
+}
+
+}  // namespace
+
 std::optional<LoadFailure> Registry::add_library(const std::string& path_in) {
+  std::lock_guard lock(mutex_);
   std::error_code ec;
   const std::string path = fs::weakly_canonical(path_in, ec).string();
-  if (std::find(loaded_paths_.begin(), loaded_paths_.end(), path) != loaded_paths_.end()) return std::nullopt;
+  for (const auto& l : libraries_)
+    if (l.path == path) return std::nullopt;
   auto fail = [&](std::string reason) { return failed(path_in, std::move(reason)); };
   if (!fs::exists(path_in, ec)) return fail("no such file");
 
@@ -101,78 +173,114 @@ std::optional<LoadFailure> Registry::add_library(const std::string& path_in) {
   const PluginDescriptor d = std::get<PluginDescriptor>(desc);
   if (auto why = check_descriptor(d); !why.empty()) return fail(why);
 
-  // Rule 2: nothing the library does may take the host down. It is loaded
-  // here only after a child process loaded it and lived (plugin/load_probe.hpp).
-  // The child also reads every description the host would print, so a
-  // corrupt list crashes there, not here.
-  const ProbeVerdict verdict = probe_library(path, [&] {
-    Registry scratch;
-    scratch.load_checked(path_in, path, d);
-    std::size_t touched = 0;
-    for (const auto& c : scratch.components()) {
-      touched += c.info.name.size() + c.info.version.size() + c.info.description.size() + c.info.traits.size();
-      for (const auto& p : c.info.params) touched += p.name().size() + p.doc().size() + p.describe_range().size();
-    }
-    asm volatile("" : : "g"(touched) : "memory");  // keeps the reads
-  });
-  if (!verdict.safe) return fail(verdict.reason);
-  return load_checked(path_in, path, d);
-}
+  // Rule 2: nothing the library does may take the host down. A child
+  // process loads it first and, if it lives, tells what it holds
+  // (plugin/load_probe.hpp); rule 3: this process loads it only when asked
+  // for one of its components.
+  LibraryIndex index;
+  std::optional<OpenedLibrary> opened;
+  if (probing_enabled()) {
+    // The child keeps the library open to its exit, so that what it does at
+    // unload runs where the child's exit catches it.
+    std::optional<OpenedLibrary> kept;
+    const ProbeVerdict verdict = probe_library(
+        path, [&] { return encode_index(index_of(kept.emplace(open_library(path)))); },
+        [](const std::string& findings) { return decode_index(findings).has_value(); });
+    if (!verdict.safe) return fail(verdict.reason);
+    auto decoded = decode_index(verdict.findings);
+    if (!decoded) return fail("its scan reported nothing readable");
+    index = std::move(*decoded);
+  } else {
+    opened = open_library(path);
+    index = index_of(*opened);
+  }
+  for (const auto& why : index.skipped) failures_.push_back({path_in, why});
+  if (index.refused) return fail(*index.refused);
 
-// The library's descriptor has been checked: load it and register its components.
-std::optional<LoadFailure> Registry::load_checked(const std::string& path_in, const std::string& path,
-                                                  const PluginDescriptor& d) {
-  auto fail = [&](std::string reason) { return failed(path_in, std::move(reason)); };
-  auto lib = std::make_shared<LoadedLibrary>();
-  boost::dll::fs::error_code lec;
-  lib->lib.load(path, lec, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
-  if (lec || !lib->lib.is_loaded()) {
-    const char* detail = dlerror();
-    return fail("cannot load: " + printable_line(detail ? detail : lec.message()));
-  }
-  if (!lib->lib.has("softservo_plugin_components"))
-    return fail("descriptor present but no softservo_plugin_components() (built without SOFTSERVO_PLUGIN?)");
-  const ComponentList* list = nullptr;
-  try {
-    list = lib->lib.get<const ComponentList*()>("softservo_plugin_components")();
-  } catch (const std::exception& e) {
-    return fail(std::string("listing its components threw: ") + e.what());
-  } catch (...) {
-    return fail("listing its components threw an unknown exception");
-  }
-  if (!list || list->empty()) return fail("exports no components");
-
-  loaded_paths_.push_back(path);
-  for (const auto& info : *list) {
-    if (info.name.empty() || !info.make) {
-      failures_.push_back({path_in, "a component without a name or factory was skipped"});
-      continue;
-    }
-    if (find(info.name)) continue;  // an earlier directory shadows this one
-    components_.push_back({lib, info, path, d});
-  }
+  libraries_.push_back({path_in, path, d});
+  for (const auto& c : index.components)
+    if (!indexed(c.name)) index_.push_back({c.name, c.kind, libraries_.size() - 1});  // earlier directories shadow
+  if (opened) register_components(libraries_.size() - 1, *opened);
   return std::nullopt;
 }
 
-const RegisteredComponent* Registry::find(std::string_view name) const {
+void Registry::load(std::size_t lib) const {
+  const Library& l = libraries_[lib];
+  if (l.loaded) return;
+  l.loaded = true;  // tried once: a failure is recorded, not retried
+  const OpenedLibrary opened = open_library(l.path);
+  if (opened.refused) {
+    failed(l.path_in, *opened.refused);
+    return;
+  }
+  register_components(lib, opened);
+}
+
+void Registry::register_components(std::size_t lib, const OpenedLibrary& opened) const {
+  const Library& l = libraries_[lib];
+  l.loaded = true;
+  for (const auto& info : *opened.list) {
+    const Indexed* owner = usable(info) ? indexed(info.name) : nullptr;
+    if (owner && owner->library == lib) components_.push_back({opened.lib, info, l.path, l.descriptor});
+  }
+}
+
+const Registry::Indexed* Registry::indexed(std::string_view name) const {
+  for (const auto& e : index_)
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+const RegisteredComponent* Registry::find_locked(std::string_view name) const {
+  const Indexed* e = indexed(name);
+  if (!e) return nullptr;
+  load(e->library);
   for (const auto& c : components_)
     if (c.info.name == name) return &c;
   return nullptr;
 }
 
+const RegisteredComponent* Registry::find(std::string_view name) const {
+  std::lock_guard lock(mutex_);
+  return find_locked(name);
+}
+
+const std::deque<RegisteredComponent>& Registry::components() const {
+  std::lock_guard lock(mutex_);
+  for (std::size_t i = 0; i < libraries_.size(); ++i) load(i);
+  return components_;
+}
+
+std::vector<LoadFailure> Registry::failures() const {
+  std::lock_guard lock(mutex_);
+  return failures_;
+}
+
+std::vector<std::string> Registry::loaded_libraries() const {
+  std::lock_guard lock(mutex_);
+  std::vector<std::string> out;
+  for (const auto& l : libraries_)
+    if (l.loaded) out.push_back(l.path);
+  return out;
+}
+
 const RegisteredComponent& Registry::get(std::string_view name, std::optional<Kind> kind) const {
+  std::lock_guard lock(mutex_);
   std::vector<std::string> names;
-  for (const auto& c : components_)
-    if (!kind || c.info.kind == *kind) names.push_back(c.info.name);
-  const RegisteredComponent* c = find(name);
+  for (const auto& e : index_)
+    if (!kind || e.kind == *kind) names.push_back(e.name);
+  // The kind is known from the index: a component of another kind is not loaded.
+  const Indexed* e = indexed(name);
+  const bool other_kind = e && kind && e->kind != *kind;
+  const RegisteredComponent* c = other_kind ? nullptr : find_locked(name);
   if (c && (!kind || c->info.kind == *kind)) return *c;
   std::string msg;
-  if (c)
-    msg = "'" + std::string(name) + "' is a " + to_string(c->info.kind) + ", not a " + to_string(*kind);
+  if (other_kind)
+    msg = "'" + std::string(name) + "' is a " + to_string(e->kind) + ", not a " + to_string(*kind);
   else
     msg = std::string("unknown ") + (kind ? to_string(*kind) : "component") + " '" + std::string(name) + "'";
   msg += did_you_mean(name, names);
-  if (!c) {
+  if (!other_kind) {
     std::string known;
     for (auto& n : names) known += (known.empty() ? "" : ", ") + n;
     msg += " (known: " + (known.empty() ? std::string("none") : known) + ")";

@@ -1,11 +1,19 @@
 // The registry of every component the host can make, gathered from plugin
 // libraries found on the search path (docs/architecture.md §3).
+//
+// Adding a library scans it in a child process (plugin/load_probe.hpp) and
+// keeps its index: the names and kinds of its components. The library is
+// loaded into this process only when one of its components is asked for
+// (find, get) or every component is (components), so a run loads only the
+// libraries its pipeline uses.
 #pragma once
 
 #include "softservo/component.hpp"
 #include "softservo/version.hpp"
 
+#include <deque>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -14,6 +22,7 @@
 namespace softservo::host {
 
 class LoadedLibrary;  // a loaded .so; kept alive by every object it made
+struct OpenedLibrary;  // a loaded .so with its component list
 
 struct RegisteredComponent {
   // First member, so destroyed last: `info` holds code (the factory) and
@@ -46,15 +55,25 @@ class Registry {
   Registry(const Registry&) = delete;
   Registry& operator=(const Registry&) = delete;
 
-  // Loads every *.so in `dir` (sorted by name). Failures are recorded, never thrown.
+  // Adds every *.so in `dir` (sorted by name). Failures are recorded, never thrown.
   void add_directory(const std::string& dir);
-  // Loads one library. Checks its descriptor from the file first, then
-  // loads it and reads its component list. Returns the failure, if any.
+  // Adds one library: checks its descriptor from the file, then scans it in
+  // a child (or takes the cached scan) for its component index. Returns the
+  // failure, if any. With SOFTSERVO_PLUGIN_PROBE=off the library is loaded
+  // here and now instead.
   std::optional<LoadFailure> add_library(const std::string& path);
 
-  const std::vector<LoadFailure>& failures() const { return failures_; }
-  const std::vector<RegisteredComponent>& components() const { return components_; }
+  // Every library that was refused, with its reason. (A library the child
+  // scanned but this process could not load is added when it is tried.)
+  std::vector<LoadFailure> failures() const;
+  // Every component, in the order of the search path: loads every library
+  // not loaded yet. For listings; a pipeline asks by name.
+  const std::deque<RegisteredComponent>& components() const;
+  // The libraries loaded into this process so far (canonical paths).
+  std::vector<std::string> loaded_libraries() const;
 
+  // The component of that name, its library loaded if need be; nullptr when
+  // no library has one (or its library failed to load: see failures()).
   const RegisteredComponent* find(std::string_view name) const;
   // Like find(), but throws PluginError with a "did you mean" when absent or
   // of another kind, and names load failures that might explain it.
@@ -79,13 +98,33 @@ class Registry {
   }
 
  private:
-  std::optional<LoadFailure> failed(const std::string& path, std::string reason);
-  std::optional<LoadFailure> load_checked(const std::string& path_in, const std::string& path,
-                                          const PluginDescriptor& d);
+  // A library whose descriptor checked out and whose child scan (if any) lived.
+  struct Library {
+    std::string path_in, path;
+    PluginDescriptor descriptor;
+    mutable bool loaded = false;  // into this process, by a const lookup
+  };
+  struct Indexed {
+    std::string name;
+    Kind kind;
+    std::size_t library;  // into libraries_: the first library on the path to have that name
+  };
 
-  std::vector<RegisteredComponent> components_;
-  std::vector<LoadFailure> failures_;
-  std::vector<std::string> loaded_paths_;
+  std::optional<LoadFailure> failed(const std::string& path, std::string reason) const;
+  // Loads libraries_[lib] into this process (once) and registers the
+  // components the index gave it.
+  void load(std::size_t lib) const;
+  void register_components(std::size_t lib, const OpenedLibrary& opened) const;
+  const Indexed* indexed(std::string_view name) const;
+  const RegisteredComponent* find_locked(std::string_view name) const;
+
+  // The index is fixed when a library is added; loading (a cache of the
+  // index's libraries, in this process) happens in const lookups.
+  std::vector<Library> libraries_;
+  std::vector<Indexed> index_;
+  mutable std::deque<RegisteredComponent> components_;  // a deque: what find() returned stays put
+  mutable std::vector<LoadFailure> failures_;
+  mutable std::recursive_mutex mutex_;
 };
 
 }  // namespace softservo::host
