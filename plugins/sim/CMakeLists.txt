@@ -3,6 +3,7 @@
 add_library(sim_impl STATIC
   src/mesh.cpp
   src/material.cpp
+  src/tet10.cpp
   src/solver.cpp
   src/body.cpp
   src/kinematics.cpp

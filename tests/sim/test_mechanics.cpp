@@ -15,42 +15,6 @@
 
 using namespace sim;
 
-namespace {
-
-// Tip deflection of a clamped bar (clamped at x-, load P along -z spread
-// over the x+ face as consistent nodal loads of a uniform traction).
-double cantilever_tip(std::array<int, 3> cells, double L, double h, double E, double nu, double P) {
-  BodyConfig c;
-  c.origin = Eigen::Vector3d::Zero();
-  c.size = {L, h, h};
-  c.cells = cells;
-  c.young_modulus = E;
-  c.poisson_ratio = nu;
-  c.density = 0;
-  c.gravity.setZero();
-  c.clamped = Face::XMinus;
-  c.grasps.clear();
-  c.markers.clear();
-  c.solver.tolerance = 1e-11;
-  ElasticBody body(c);
-  // Uniform traction over the tip face: each quad gives a quarter of its share to each corner.
-  const double quad_force = P / (cells[1] * cells[2]);
-  std::vector<Eigen::Vector3d> load(static_cast<std::size_t>(body.node_count()), Eigen::Vector3d::Zero());
-  for (const auto& q : body.mesh().boundary())
-    if (q.face == Face::XPlus)
-      for (int n : q.nodes) load[static_cast<std::size_t>(n)].z() -= quad_force / 4;
-  for (int n = 0; n < body.node_count(); ++n)
-    if (load[static_cast<std::size_t>(n)].squaredNorm() > 0) body.set_node_load(n, load[static_cast<std::size_t>(n)]);
-  const SolveStats st = body.solve();
-  REQUIRE(st.converged);
-  // Mean vertical displacement of the tip face.
-  const auto tip = body.mesh().select(Face::XPlus, 0.0);
-  double w = 0;
-  for (int n : tip) w += body.position(n).z() - body.mesh().rest()[n].z();
-  return -w / static_cast<double>(tip.size());
-}
-
-}  // namespace
 
 TEST_CASE("Lamé constants from E and nu") {
   const Lame l = Lame::from_young_poisson(1e5, 0.25);
@@ -100,11 +64,11 @@ TEST_CASE("cantilever bar: tip deflection within 5% of PL^3/3EI") {
   const double theory = P * L * L * L / (3 * E * I);
   double err_coarse = 0, err_fine = 0;
   {
-    const double w = cantilever_tip({40, 2, 2}, L, h, E, nu, P);
+    const double w = simtest::cantilever_tip({40, 2, 2}, L, h, E, nu, P);
     err_coarse = std::abs(w - theory) / theory;
   }
   {
-    const double w = cantilever_tip({100, 10, 10}, L, h, E, nu, P);
+    const double w = simtest::cantilever_tip({100, 10, 10}, L, h, E, nu, P);
     err_fine = std::abs(w - theory) / theory;
     std::printf("cantilever %gx%gx%g m, 100x10x10 cells: tip %.6e m, theory %.6e m, error %.2f%% (40x2x2: %.2f%%)\n",
                 L, h, h, w, theory, 100 * err_fine, 100 * err_coarse);

@@ -13,7 +13,7 @@ std::vector<MarkerSpec> default_markers() {
 }
 
 ElasticBody::ElasticBody(const BodyConfig& config)
-    : config_(config), mesh_(config.origin, config.size, config.cells) {
+    : config_(config), mesh_(config.origin, config.size, config.cells, config.element) {
   const int N = mesh_.node_count();
   if (!(config.young_modulus > 0)) throw std::invalid_argument("Young's modulus must be positive");
   if (!(config.poisson_ratio >= 0 && config.poisson_ratio < 0.5))
@@ -52,18 +52,34 @@ ElasticBody::ElasticBody(const BodyConfig& config)
   x_ = rest_;
   backup_ = rest_;
   prev_eq_ = rest_;
+  substep_backup_ = rest_;
   work_.setZero(3 * N);
+  solved_load_.setZero(3 * N);  // the rest shape is the equilibrium without loads
+  step_load_.setZero(3 * N);
 
-  // Elements, gravity as consistent nodal loads (a quarter of each tet's weight per node).
+  // Elements, gravity as consistent nodal loads (linear tets: a quarter of
+  // each tet's weight per node; quadratic: tet10_load_shares()).
   std::vector<TetRest> tets;
-  tets.reserve(mesh_.tets().size());
+  std::vector<Tet10Rest> tets10;
   gravity_.setZero(3 * N);
-  for (const auto& t : mesh_.tets()) {
-    std::array<Eigen::Vector3d, 4> X;
-    for (int a = 0; a < 4; ++a) X[a] = mesh_.rest()[t[a]];
-    tets.push_back(TetRest::make(t, X));
-    const Eigen::Vector3d w = config.density * tets.back().volume * config.gravity / 4.0;
-    for (int a = 0; a < 4; ++a) gravity_.segment<3>(3 * t[a]) += w;
+  if (config.element == ElementType::Tet4) {
+    tets.reserve(mesh_.tets().size());
+    for (const auto& t : mesh_.tets()) {
+      std::array<Eigen::Vector3d, 4> X;
+      for (int a = 0; a < 4; ++a) X[a] = mesh_.rest()[t[a]];
+      tets.push_back(TetRest::make(t, X));
+      const Eigen::Vector3d w = config.density * tets.back().volume * config.gravity / 4.0;
+      for (int a = 0; a < 4; ++a) gravity_.segment<3>(3 * t[a]) += w;
+    }
+  } else {
+    tets10.reserve(mesh_.tets10().size());
+    for (const auto& t : mesh_.tets10()) {
+      std::array<Eigen::Vector3d, 4> X;
+      for (int a = 0; a < 4; ++a) X[a] = mesh_.rest()[t[a]];
+      tets10.push_back(Tet10Rest::make(t, X));
+      const Eigen::Vector3d w = config.density * tets10.back().volume * config.gravity;
+      for (int a = 0; a < 10; ++a) gravity_.segment<3>(3 * t[a]) += tet10_load_shares()[a] * w;
+    }
   }
   load_ = gravity_;
 
@@ -93,7 +109,7 @@ ElasticBody::ElasticBody(const BodyConfig& config)
         const Eigen::Vector2d l = M.inverse() * (p - v[0]);
         const Eigen::Vector3d w(1.0 - l.sum(), l[0], l[1]);
         if (w.minCoeff() >= -1e-12) {
-          markers_.push_back({ms.face, tri, w, P});
+          markers_.push_back(surface_point(ms.face, tri, w, P));
           found = true;
           break;
         }
@@ -107,14 +123,18 @@ ElasticBody::ElasticBody(const BodyConfig& config)
   for (int n = 0; n < N; ++n) constrained[n] = owner[n] != -2;
   constrained_ = constrained;
   const double h = mesh_.min_cell_size();
-  solver_ = std::make_unique<QuasiStaticSolver>(std::move(tets), Lame::from_young_poisson(config.young_modulus,
-                                                                                           config.poisson_ratio),
-                                                N, constrained, config.solver, config.young_modulus * h * h);
+  const Lame lame = Lame::from_young_poisson(config.young_modulus, config.poisson_ratio);
+  const double force_scale = config.young_modulus * h * h;
+  if (config.element == ElementType::Tet4)
+    solver_ = std::make_unique<QuasiStaticSolver>(std::move(tets), lame, N, constrained, config.solver, force_scale);
+  else
+    solver_ = std::make_unique<QuasiStaticSolver>(std::move(tets10), lame, N, constrained, config.solver, force_scale);
 }
 
 void ElasticBody::copy_state_from(const ElasticBody& other) {
   x_ = other.x_;
   prev_eq_ = other.x_;  // no secant prediction from a copied state
+  solved_load_ = other.solved_load_;
   for (std::size_t g = 0; g < grasp_motion_.size(); ++g) {
     grasp_motion_[g] = other.grasp_motion_[g];
     solved_motion_[g] = other.solved_motion_[g];
@@ -124,6 +144,7 @@ void ElasticBody::copy_state_from(const ElasticBody& other) {
 void ElasticBody::reset() {
   x_ = rest_;
   prev_eq_ = rest_;
+  solved_load_.setZero();
   for (auto& T : grasp_motion_) T.setIdentity();
   solved_motion_ = grasp_motion_;
   solver_->invalidate_tangent();
@@ -148,6 +169,12 @@ Eigen::Isometry3d interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3
 }  // namespace
 
 SolveStats ElasticBody::solve() {
+  for (const auto& T : grasp_motion_)
+    if (!T.matrix().allFinite()) {
+      last_stats_ = SolveStats{};
+      last_stats_.failure = "a grasp motion is not finite";
+      return last_stats_;
+    }
   backup_ = x_;
   place_constrained();
   // Secant predictor for the free nodes.
@@ -167,34 +194,64 @@ SolveStats ElasticBody::solve() {
         for (int i = 3 * n; i < 3 * n + 3; ++i) x_[i] += alpha * (backup_[i] - prev_eq_[i]);
   }
   last_stats_ = solver_->solve(x_, load_);
-  if (!last_stats_.converged) {
-    // Too large a jump: walk there in sub-steps from the last equilibrium.
-    for (std::size_t g = 0; g < grasp_motion_.size(); ++g) target_motion_[g] = grasp_motion_[g];
-    SolveStats total;
-    for (int n = 2; n <= 64 && !total.converged; n *= 2) {
-      x_ = backup_;
-      total = SolveStats{};
-      for (int k = 1; k <= n; ++k) {
-        for (std::size_t g = 0; g < grasp_motion_.size(); ++g)
-          grasp_motion_[g] = interpolate(solved_motion_[g], target_motion_[g], double(k) / n);
-        place_constrained();
-        const SolveStats st = solver_->solve(x_, load_);
-        total.iterations += st.iterations;
-        total.factorizations += st.factorizations;
-        total.residual = st.residual;
-        total.converged = st.converged;
-        if (!st.converged) break;
-      }
-    }
-    for (std::size_t g = 0; g < grasp_motion_.size(); ++g) grasp_motion_[g] = target_motion_[g];
-    last_stats_ = total;
-    if (!total.converged) x_ = backup_;
-  }
+  last_stats_.reached = last_stats_.converged ? 1.0 : 0.0;
+  last_stats_.substeps = 1;
+  if (!last_stats_.converged) last_stats_ = continue_from_last_equilibrium();
   if (last_stats_.converged) {
     solved_motion_ = grasp_motion_;
+    solved_load_ = load_;
     prev_eq_ = backup_;
+  } else {
+    x_ = backup_;  // never a silent jump: the body stays at its last equilibrium
   }
   return last_stats_;
+}
+
+SolveStats ElasticBody::continue_from_last_equilibrium() {
+  // Continuation in s ∈ [0, 1] from the last equilibrium (s = 0) to the
+  // requested grasp motions and loads (s = 1): the step length adapts, halved
+  // after a failed sub-step and doubled after an easy one, and each sub-step
+  // is solved by the careful Newton (energy line search, stabilised tangent).
+  // A step that still fails at the smallest sub-step is not solvable from
+  // here (e.g. it would crush the body through itself): reported, not taken.
+  constexpr double kMinSubstep = 1.0 / 1024;
+  constexpr int kMaxSubsteps = 512;  // attempts, successful or not: bounds the time a fault takes
+  for (std::size_t g = 0; g < grasp_motion_.size(); ++g) target_motion_[g] = grasp_motion_[g];
+  x_ = backup_;
+  substep_backup_ = backup_;
+  SolveStats total;
+  total.converged = false;
+  double s = 0.0, ds = 0.5;
+  int attempts = 0;
+  while (s < 1.0 && attempts < kMaxSubsteps) {
+    ++attempts;
+    const double s_next = std::min(1.0, s + ds);
+    for (std::size_t g = 0; g < grasp_motion_.size(); ++g)
+      grasp_motion_[g] = interpolate(solved_motion_[g], target_motion_[g], s_next);
+    place_constrained();
+    step_load_ = solved_load_ + s_next * (load_ - solved_load_);
+    const SolveStats st = solver_->solve_robust(x_, step_load_);
+    total.iterations += st.iterations;
+    total.factorizations += st.factorizations;
+    total.residual = st.residual;
+    if (st.converged) {
+      s = s_next;
+      ++total.substeps;
+      substep_backup_ = x_;
+      if (st.iterations <= 8) ds *= 2;  // an easy sub-step: try a longer one
+      continue;
+    }
+    x_ = substep_backup_;
+    total.failure = st.failure;
+    ds *= 0.5;
+    if (ds < kMinSubstep) break;
+  }
+  for (std::size_t g = 0; g < grasp_motion_.size(); ++g) grasp_motion_[g] = target_motion_[g];
+  total.reached = s;
+  total.converged = s >= 1.0;
+  if (total.converged) total.failure = nullptr;
+  else if (ds >= kMinSubstep) total.failure = "the continuation needed more than 512 sub-step attempts";
+  return total;
 }
 
 void ElasticBody::set_young_modulus(double E) {
@@ -218,10 +275,38 @@ Eigen::Vector3d ElasticBody::grasp_force(int g) {
   return -f;
 }
 
+Marker ElasticBody::surface_point(Face face, const std::array<int, 3>& tri, const Eigen::Vector3d& w,
+                                  const Eigen::Vector3d& rest) const {
+  Marker m;
+  m.face = face;
+  m.rest = rest;
+  if (mesh_.element() == ElementType::Tet4) {
+    m.count = 3;
+    for (int k = 0; k < 3; ++k) {
+      m.nodes[k] = tri[k];
+      m.weights[k] = w[k];
+    }
+    return m;
+  }
+  // The quadratic surface triangle (corners and mid-edge nodes): the marker
+  // sits on the curved surface the elements really have.
+  m.count = 6;
+  for (int k = 0; k < 3; ++k) {
+    m.nodes[k] = tri[k];
+    m.weights[k] = w[k] * (2 * w[k] - 1);
+    const int l = (k + 1) % 3;
+    m.nodes[3 + k] = mesh_.midedge_node(tri[k], tri[l]);
+    if (m.nodes[3 + k] < 0) throw std::invalid_argument("marker triangle edge is not a mesh edge");
+    m.weights[3 + k] = 4 * w[k] * w[l];
+  }
+  return m;
+}
+
 Eigen::Vector3d ElasticBody::marker_position(int i) const {
   const auto& m = markers_[i];
-  return m.weights[0] * position(m.nodes[0]) + m.weights[1] * position(m.nodes[1]) +
-         m.weights[2] * position(m.nodes[2]);
+  Eigen::Vector3d p = m.weights[0] * position(m.nodes[0]);
+  for (int k = 1; k < m.count; ++k) p += m.weights[k] * position(m.nodes[k]);
+  return p;
 }
 
 void ElasticBody::displacement_summary(double& max_disp, double& mean_disp) const {

@@ -46,14 +46,8 @@ bool neo_hookean_element(const Lame& m, const TetRest& t, const Eigen::Matrix3d&
   f.rightCols<3>() = H;
   f.col(0) = -H.rowwise().sum();
   if (K) {
-    const Eigen::Matrix<double, 3, 4> h = FinvT * t.grad;  // spatial gradients
-    const double c1 = t.volume * m.mu, c2 = t.volume * (m.mu - m.lambda * lnJ), c3 = t.volume * m.lambda;
-    for (int a = 0; a < 4; ++a)
-      for (int b = 0; b < 4; ++b) {
-        Eigen::Matrix3d Kab = c2 * h.col(b) * h.col(a).transpose() + c3 * h.col(a) * h.col(b).transpose();
-        Kab.diagonal().array() += c1 * t.grad.col(a).dot(t.grad.col(b));
-        K->block<3, 3>(3 * a, 3 * b) = Kab;
-      }
+    K->setZero();
+    add_neo_hookean_tangent<4>(m, t.volume, lnJ, FinvT, t.grad, *K);
   }
   return true;
 }

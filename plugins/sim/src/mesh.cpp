@@ -1,6 +1,8 @@
 // Structured block mesh: nodes, Kuhn-split tetrahedra, boundary quads.
 #include "sim/mesh.hpp"
 
+#include "sim/tet10.hpp"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -21,6 +23,14 @@ const char* face_name(Face f) {
   return names[static_cast<int>(f)];
 }
 
+ElementType parse_element(const std::string& name) {
+  if (name == "tet4") return ElementType::Tet4;
+  if (name == "tet10") return ElementType::Tet10;
+  throw std::invalid_argument("unknown element '" + name + "' (expected tet4 or tet10)");
+}
+
+const char* element_name(ElementType e) { return e == ElementType::Tet10 ? "tet10" : "tet4"; }
+
 std::array<int, 2> face_plane_axes(Face f) {
   switch (face_axis(f)) {
     case 0: return {1, 2};
@@ -29,8 +39,16 @@ std::array<int, 2> face_plane_axes(Face f) {
   }
 }
 
-BlockMesh::BlockMesh(const Eigen::Vector3d& origin, const Eigen::Vector3d& size, std::array<int, 3> cells)
-    : origin_(origin), size_(size), cells_(cells) {
+namespace {
+long edge_key(int a, int b) {
+  if (a > b) std::swap(a, b);
+  return static_cast<long>(a) * (1L << 31) + b;
+}
+}  // namespace
+
+BlockMesh::BlockMesh(const Eigen::Vector3d& origin, const Eigen::Vector3d& size, std::array<int, 3> cells,
+                     ElementType element)
+    : origin_(origin), size_(size), cells_(cells), element_(element) {
   for (int a = 0; a < 3; ++a) {
     if (!(size[a] > 0)) throw std::invalid_argument("block size must be positive");
     if (cells[a] < 1) throw std::invalid_argument("cell counts must be >= 1");
@@ -64,6 +82,26 @@ BlockMesh::BlockMesh(const Eigen::Vector3d& origin, const Eigen::Vector3d& size,
           tets_.push_back(t);
         }
 
+  corner_nodes_ = node_count();
+  if (element == ElementType::Tet10) {
+    // One mid-edge node per mesh edge, shared by every tet around the edge.
+    for (const auto& t : tets_)
+      for (const auto& e : kTet10Edges) midedge_.emplace_back(edge_key(t[e[0]], t[e[1]]), -1);
+    std::sort(midedge_.begin(), midedge_.end());
+    midedge_.erase(std::unique(midedge_.begin(), midedge_.end()), midedge_.end());
+    for (auto& [key, n] : midedge_) {
+      const int a = static_cast<int>(key >> 31), b = static_cast<int>(key & ((1L << 31) - 1));
+      n = node_count();
+      rest_.push_back(0.5 * (rest_[a] + rest_[b]));
+    }
+    tets10_.reserve(tets_.size());
+    for (const auto& t : tets_) {
+      std::array<int, 10> q{t[0], t[1], t[2], t[3]};
+      for (int e = 0; e < 6; ++e) q[4 + e] = midedge_node(t[kTet10Edges[e][0]], t[kTet10Edges[e][1]]);
+      tets10_.push_back(q);
+    }
+  }
+
   // Boundary quads, oriented counter-clockwise seen from outside.
   auto add_quad = [&](Face f, int n0, int n1, int n2, int n3) {
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();
@@ -87,6 +125,12 @@ BlockMesh::BlockMesh(const Eigen::Vector3d& origin, const Eigen::Vector3d& size,
         add_quad(side ? Face::ZPlus : Face::ZMinus, node(a, b, k), node(a + 1, b, k), node(a + 1, b + 1, k),
                  node(a, b + 1, k));
   }
+}
+
+int BlockMesh::midedge_node(int a, int b) const {
+  const long key = edge_key(a, b);
+  const auto it = std::lower_bound(midedge_.begin(), midedge_.end(), std::make_pair(key, -1));
+  return it != midedge_.end() && it->first == key ? it->second : -1;
 }
 
 double BlockMesh::min_cell_size() const {

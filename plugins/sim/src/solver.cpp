@@ -11,29 +11,75 @@
 namespace sim {
 
 namespace {
-inline void gather(const Eigen::VectorXd& x, const std::array<int, 4>& n, std::array<Eigen::Vector3d, 4>& out) {
-  for (int a = 0; a < 4; ++a) out[a] = x.segment<3>(3 * n[a]);
+
+// What the solver needs of an element type: its node count, and its energy,
+// gradient and tangent from the current node positions. The assembly
+// (pattern, scatter, residual) is the same code for every element.
+template <class Rest>
+struct ElementKernel;
+
+template <>
+struct ElementKernel<TetRest> {
+  static constexpr int kNodes = 4;
+  static bool forces(const Lame& m, const TetRest& t, const std::array<Eigen::Vector3d, 4>& x,
+                     Eigen::Matrix<double, 3, 4>& f, Eigen::Matrix<double, 12, 12>* K) {
+    return neo_hookean_element(m, t, deformation_gradient(t, x), f, K);
+  }
+  static double energy(const Lame& m, const TetRest& t, const std::array<Eigen::Vector3d, 4>& x) {
+    return neo_hookean_energy(m, t, deformation_gradient(t, x));
+  }
+};
+
+template <>
+struct ElementKernel<Tet10Rest> {
+  static constexpr int kNodes = 10;
+  static bool forces(const Lame& m, const Tet10Rest& t, const std::array<Eigen::Vector3d, 10>& x,
+                     Eigen::Matrix<double, 3, 10>& f, Eigen::Matrix<double, 30, 30>* K) {
+    return tet10_element(m, t, x, f, K);
+  }
+  static double energy(const Lame& m, const Tet10Rest& t, const std::array<Eigen::Vector3d, 10>& x) {
+    return tet10_energy(m, t, x);
+  }
+};
+
+template <std::size_t N>
+inline void gather(const Eigen::VectorXd& x, const std::array<int, N>& n, std::array<Eigen::Vector3d, N>& out) {
+  for (std::size_t a = 0; a < N; ++a) out[a] = x.segment<3>(3 * n[a]);
 }
+
 }  // namespace
 
 QuasiStaticSolver::QuasiStaticSolver(std::vector<TetRest> tets, Lame material, int node_count,
                                      const std::vector<char>& constrained, SolverOptions options, double force_scale)
     : tets_(std::move(tets)), material_(material), node_count_(node_count), options_(options),
       force_scale_(force_scale) {
-  if (static_cast<int>(constrained.size()) != node_count) throw std::invalid_argument("constraint flags: wrong size");
+  setup(tets_, constrained);
+}
+
+QuasiStaticSolver::QuasiStaticSolver(std::vector<Tet10Rest> tets, Lame material, int node_count,
+                                     const std::vector<char>& constrained, SolverOptions options, double force_scale)
+    : tets10_(std::move(tets)), material_(material), node_count_(node_count), options_(options),
+      force_scale_(force_scale) {
+  setup(tets10_, constrained);
+}
+
+template <class Rest>
+void QuasiStaticSolver::setup(const std::vector<Rest>& elements, const std::vector<char>& constrained) {
+  constexpr int n = ElementKernel<Rest>::kNodes, m = 3 * n;
+  if (static_cast<int>(constrained.size()) != node_count_) throw std::invalid_argument("constraint flags: wrong size");
   // Natural numbering of the free dofs.
-  dof_.assign(static_cast<std::size_t>(3 * node_count), -1);
-  for (int n = 0; n < node_count; ++n)
-    if (!constrained[n])
-      for (int i = 0; i < 3; ++i) dof_[3 * n + i] = n_free_++;
+  dof_.assign(static_cast<std::size_t>(3 * node_count_), -1);
+  for (int k = 0; k < node_count_; ++k)
+    if (!constrained[k])
+      for (int i = 0; i < 3; ++i) dof_[3 * k + i] = n_free_++;
   if (n_free_ == 0) throw std::invalid_argument("the body has no free node");
 
   auto build_pattern = [&](bool upper_only) {
     std::vector<Eigen::Triplet<double, int>> trip;
-    trip.reserve(tets_.size() * 144);
-    for (const auto& t : tets_)
-      for (int a = 0; a < 4; ++a)
-        for (int b = 0; b < 4; ++b)
+    trip.reserve(elements.size() * m * m);
+    for (const auto& t : elements)
+      for (int a = 0; a < n; ++a)
+        for (int b = 0; b < n; ++b)
           for (int i = 0; i < 3; ++i)
             for (int j = 0; j < 3; ++j) {
               const int r = dof_[3 * t.nodes[a] + i], c = dof_[3 * t.nodes[b] + j];
@@ -63,11 +109,11 @@ QuasiStaticSolver::QuasiStaticSolver(std::vector<TetRest> tets, Lame material, i
   std::fill(K_.valuePtr(), K_.valuePtr() + K_.nonZeros(), 0.0);
 
   // Where each element stiffness entry lands in K_.
-  slots_.assign(tets_.size() * 144, -1);
-  for (std::size_t e = 0; e < tets_.size(); ++e) {
-    const auto& t = tets_[e];
-    for (int a = 0; a < 4; ++a)
-      for (int b = 0; b < 4; ++b)
+  slots_.assign(elements.size() * m * m, -1);
+  for (std::size_t e = 0; e < elements.size(); ++e) {
+    const auto& t = elements[e];
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b)
         for (int i = 0; i < 3; ++i)
           for (int j = 0; j < 3; ++j) {
             const int r = dof_[3 * t.nodes[a] + i], c = dof_[3 * t.nodes[b] + j];
@@ -75,39 +121,76 @@ QuasiStaticSolver::QuasiStaticSolver(std::vector<TetRest> tets, Lame material, i
             const int* begin = K_.innerIndexPtr() + K_.outerIndexPtr()[c];
             const int* end = K_.innerIndexPtr() + K_.outerIndexPtr()[c + 1];
             const int* it = std::lower_bound(begin, end, r);
-            slots_[e * 144 + (3 * a + i) * 12 + (3 * b + j)] = static_cast<int>(it - K_.innerIndexPtr());
+            slots_[e * m * m + (3 * a + i) * m + (3 * b + j)] = static_cast<int>(it - K_.innerIndexPtr());
           }
   }
   ldlt_.analyzePattern(K_);
   if (ldlt_.info() != Eigen::Success) throw std::invalid_argument("tangent pattern analysis failed");
+  // Upper triangle, sorted rows: each column's last entry is its diagonal
+  // (always present: a free dof couples with itself).
+  diagonal_slots_.resize(static_cast<std::size_t>(n_free_));
+  for (int c = 0; c < n_free_; ++c) diagonal_slots_[c] = K_.outerIndexPtr()[c + 1] - 1;
+  K_values_.setZero(K_.nonZeros());
 
-  grad_.setZero(3 * node_count);
+  grad_.setZero(3 * node_count_);
   r_.setZero(n_free_);
   r_trial_.setZero(n_free_);
   dx_.setZero(n_free_);
-  x_trial_.setZero(3 * node_count);
+  x_trial_.setZero(3 * node_count_);
 }
 
-bool QuasiStaticSolver::energy_gradient(const Eigen::VectorXd& x, Eigen::VectorXd& out) const {
+template <class Rest>
+bool QuasiStaticSolver::gradient_of(const std::vector<Rest>& elements, const Eigen::VectorXd& x,
+                                    Eigen::VectorXd& out) const {
+  constexpr int n = ElementKernel<Rest>::kNodes;
   out.setZero();
-  std::array<Eigen::Vector3d, 4> xe;
-  Eigen::Matrix<double, 3, 4> f;
-  for (const auto& t : tets_) {
+  std::array<Eigen::Vector3d, n> xe;
+  Eigen::Matrix<double, 3, n> f;
+  for (const auto& t : elements) {
     gather(x, t.nodes, xe);
-    if (!neo_hookean_element(material_, t, deformation_gradient(t, xe), f, nullptr)) return false;
-    for (int a = 0; a < 4; ++a) out.segment<3>(3 * t.nodes[a]) += f.col(a);
+    if (!ElementKernel<Rest>::forces(material_, t, xe, f, nullptr)) return false;
+    for (int a = 0; a < n; ++a) out.template segment<3>(3 * t.nodes[a]) += f.col(a);
   }
   return true;
 }
 
-double QuasiStaticSolver::energy(const Eigen::VectorXd& x) const {
+template <class Rest>
+double QuasiStaticSolver::energy_of(const std::vector<Rest>& elements, const Eigen::VectorXd& x) const {
   double w = 0.0;
-  std::array<Eigen::Vector3d, 4> xe;
-  for (const auto& t : tets_) {
+  std::array<Eigen::Vector3d, ElementKernel<Rest>::kNodes> xe;
+  for (const auto& t : elements) {
     gather(x, t.nodes, xe);
-    w += neo_hookean_energy(material_, t, deformation_gradient(t, xe));
+    w += ElementKernel<Rest>::energy(material_, t, xe);
   }
   return w;
+}
+
+template <class Rest>
+bool QuasiStaticSolver::assemble(const std::vector<Rest>& elements, const Eigen::VectorXd& x) {
+  constexpr int n = ElementKernel<Rest>::kNodes, m = 3 * n;
+  double* v = K_.valuePtr();
+  std::fill(v, v + K_.nonZeros(), 0.0);
+  std::array<Eigen::Vector3d, n> xe;
+  Eigen::Matrix<double, 3, n> f;
+  Eigen::Matrix<double, m, m> Ke;
+  for (std::size_t e = 0; e < elements.size(); ++e) {
+    const auto& t = elements[e];
+    gather(x, t.nodes, xe);
+    if (!ElementKernel<Rest>::forces(material_, t, xe, f, &Ke)) return false;
+    const int* s = &slots_[e * m * m];
+    for (int p = 0; p < m; ++p)
+      for (int q = 0; q < m; ++q)
+        if (const int k = s[p * m + q]; k >= 0) v[k] += Ke(p, q);
+  }
+  return true;
+}
+
+bool QuasiStaticSolver::energy_gradient(const Eigen::VectorXd& x, Eigen::VectorXd& out) const {
+  return tets10_.empty() ? gradient_of(tets_, x, out) : gradient_of(tets10_, x, out);
+}
+
+double QuasiStaticSolver::energy(const Eigen::VectorXd& x) const {
+  return tets10_.empty() ? energy_of(tets_, x) : energy_of(tets10_, x);
 }
 
 double QuasiStaticSolver::residual(const Eigen::VectorXd& x, const Eigen::VectorXd& f_ext, Eigen::VectorXd& r) {
@@ -123,20 +206,7 @@ double QuasiStaticSolver::residual(const Eigen::VectorXd& x, const Eigen::Vector
 }
 
 bool QuasiStaticSolver::factorize(const Eigen::VectorXd& x) {
-  double* v = K_.valuePtr();
-  std::fill(v, v + K_.nonZeros(), 0.0);
-  std::array<Eigen::Vector3d, 4> xe;
-  Eigen::Matrix<double, 3, 4> f;
-  Eigen::Matrix<double, 12, 12> Ke;
-  for (std::size_t e = 0; e < tets_.size(); ++e) {
-    const auto& t = tets_[e];
-    gather(x, t.nodes, xe);
-    if (!neo_hookean_element(material_, t, deformation_gradient(t, xe), f, &Ke)) return false;
-    const int* s = &slots_[e * 144];
-    for (int p = 0; p < 12; ++p)
-      for (int q = 0; q < 12; ++q)
-        if (const int k = s[p * 12 + q]; k >= 0) v[k] += Ke(p, q);
-  }
+  if (!(tets10_.empty() ? assemble(tets_, x) : assemble(tets10_, x))) return false;
   ldlt_.factorize_in_place(K_);
   ++factorizations_total_;
   tangent_valid_ = ldlt_.info() == Eigen::Success;
@@ -148,7 +218,10 @@ SolveStats QuasiStaticSolver::solve(Eigen::VectorXd& x, const Eigen::VectorXd& f
   const double tol = absolute_tolerance();
   double rnorm = residual(x, f_ext, r_);
   st.residual = rnorm;
-  if (!std::isfinite(rnorm)) return st;  // inverted on entry
+  if (!std::isfinite(rnorm)) {
+    st.failure = "an element is inverted at the start of the step";
+    return st;
+  }
   auto step_to = [&](double alpha) {
     x_trial_ = x;
     for (int g = 0; g < 3 * node_count_; ++g)
@@ -161,7 +234,10 @@ SolveStats QuasiStaticSolver::solve(Eigen::VectorXd& x, const Eigen::VectorXd& f
     }
     bool fresh = false;
     if (options_.tangent == Tangent::Always || !tangent_valid_ || last_ratio_ > options_.refresh_ratio) {
-      if (!factorize(x)) return st;
+      if (!factorize(x)) {
+        st.failure = "the tangent could not be factorised";
+        return st;
+      }
       ++st.factorizations;
       fresh = true;
     }
@@ -177,7 +253,10 @@ SolveStats QuasiStaticSolver::solve(Eigen::VectorXd& x, const Eigen::VectorXd& f
         break;
       }
       if (!fresh) {  // a stale tangent: refresh it and retry a full step
-        if (!factorize(x)) return st;
+        if (!factorize(x)) {
+          st.failure = "the tangent could not be factorised";
+          return st;
+        }
         ++st.factorizations;
         fresh = true;
         dx_ = ldlt_.solve(r_);
@@ -187,7 +266,10 @@ SolveStats QuasiStaticSolver::solve(Eigen::VectorXd& x, const Eigen::VectorXd& f
       }
       alpha *= 0.5;
     }
-    if (!accepted) break;
+    if (!accepted) {
+      st.failure = "the line search found no smaller residual";
+      break;
+    }
     last_ratio_ = trial / rnorm;
     x.swap(x_trial_);
     r_.swap(r_trial_);
@@ -195,7 +277,114 @@ SolveStats QuasiStaticSolver::solve(Eigen::VectorXd& x, const Eigen::VectorXd& f
     ++st.iterations;
     st.residual = rnorm;
   }
-  if (rnorm <= tol) st.converged = true;
+  if (rnorm <= tol) {
+    st.converged = true;
+    st.failure = nullptr;
+  } else if (!st.failure) {
+    st.failure = "Newton's method did not converge within solver.max_iterations";
+  }
+  return st;
+}
+
+}  // namespace sim
+
+namespace sim {
+
+double QuasiStaticSolver::potential(const Eigen::VectorXd& x, const Eigen::VectorXd& f_ext) const {
+  const double w = energy(x);
+  return std::isfinite(w) ? w - f_ext.dot(x) : std::numeric_limits<double>::infinity();
+}
+
+bool QuasiStaticSolver::is_stable(const Eigen::VectorXd& x) {
+  const bool ok = factorize(x) && ldlt_.vectorD().minCoeff() > 0;
+  return ok;
+}
+
+bool QuasiStaticSolver::factorize_shifted(double shift) {
+  double* v = K_.valuePtr();
+  std::copy(K_values_.data(), K_values_.data() + K_values_.size(), v);
+  if (shift > 0) {
+    double dmax = 0.0;
+    for (int k : diagonal_slots_) dmax = std::max(dmax, std::abs(v[k]));
+    for (int k : diagonal_slots_) v[k] += shift * dmax;
+  }
+  ldlt_.factorize_in_place(K_);
+  ++factorizations_total_;
+  // LDLᵀ without pivoting: positive definite iff every pivot is positive.
+  return ldlt_.info() == Eigen::Success && ldlt_.vectorD().minCoeff() > 0;
+}
+
+SolveStats QuasiStaticSolver::solve_robust(Eigen::VectorXd& x, const Eigen::VectorXd& f_ext) {
+  SolveStats st;
+  const double tol = absolute_tolerance();
+  double rnorm = residual(x, f_ext, r_);
+  st.residual = rnorm;
+  if (!std::isfinite(rnorm)) {
+    st.failure = "an element is inverted at the start of the step";
+    return st;
+  }
+  double pi = potential(x, f_ext);
+  tangent_valid_ = false;  // the factorisation below may be shifted: never reuse it in solve()
+  for (int it = 0; it < options_.max_iterations; ++it) {
+    if (rnorm <= tol) break;
+    if (!factorize(x)) {
+      st.failure = "the tangent could not be factorised";
+      tangent_valid_ = false;
+      return st;
+    }
+    ++st.factorizations;
+    std::copy(K_.valuePtr(), K_.valuePtr() + K_.nonZeros(), K_values_.data());
+    // Unstable (indefinite) tangent: shift it until it is positive definite,
+    // which turns the Newton step into a descent direction of the energy.
+    bool definite = ldlt_.info() == Eigen::Success && ldlt_.vectorD().minCoeff() > 0;
+    for (double shift = 1e-6; !definite && shift <= 1e3; shift *= 10) {
+      definite = factorize_shifted(shift);
+      ++st.factorizations;
+    }
+    tangent_valid_ = false;
+    if (!definite) {
+      st.failure = "no positive definite shift of the tangent was found";
+      return st;
+    }
+    dx_ = ldlt_.solve(r_);
+    dx_ = -dx_;
+    const double slope = r_.dot(dx_);  // directional derivative of the potential (< 0)
+    double alpha = 1.0, trial = std::numeric_limits<double>::infinity();
+    bool accepted = false;
+    for (int ls = 0; ls < 40; ++ls, alpha *= 0.5) {
+      x_trial_ = x;
+      for (int g = 0; g < 3 * node_count_; ++g)
+        if (const int d = dof_[g]; d >= 0) x_trial_[g] += alpha * dx_[d];
+      const double pi_trial = potential(x_trial_, f_ext);
+      if (!std::isfinite(pi_trial)) continue;  // an element would invert: shorter step
+      const bool armijo = pi_trial <= pi + 1e-4 * alpha * slope;
+      // Near equilibrium the energy decrease drowns in round-off: then a
+      // smaller residual decides.
+      const bool flat = std::abs(pi_trial - pi) <= 1e-12 * std::max(std::abs(pi), 1e-300) + 1e-300;
+      if (!armijo && !flat) continue;
+      trial = residual(x_trial_, f_ext, r_trial_);
+      if (armijo || trial < rnorm) {
+        accepted = true;
+        pi = pi_trial;
+        break;
+      }
+    }
+    if (!accepted) {
+      st.failure = "the line search found no lower energy along the Newton direction";
+      break;
+    }
+    x.swap(x_trial_);
+    r_.swap(r_trial_);
+    rnorm = trial;
+    ++st.iterations;
+    st.residual = rnorm;
+  }
+  if (rnorm <= tol) {
+    st.converged = true;
+    st.failure = nullptr;
+  } else if (!st.failure) {
+    st.failure = "Newton's method did not converge within solver.max_iterations";
+  }
   return st;
 }
 

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
@@ -33,6 +34,7 @@ struct ElasticSettings {
   softservo::Doubles object_size;
   softservo::Doubles object_origin;
   softservo::Ints object_cells;
+  std::string object_element;
   double object_young_modulus;
   double object_poisson_ratio;
   double object_density;
@@ -80,6 +82,9 @@ struct ElasticSettings {
             .unit("m").doc("world position of the block's minimum corner at rest");
       s.field("object.cells", &S::object_cells).def(softservo::Ints{b.cells[0], b.cells[1], b.cells[2]}).size(3)
             .range(1, 200).doc("mesh resolution: hexahedral cells along x, y, z (each split into 6 tetrahedra)");
+      s.field("object.element", &S::object_element).def("tet4").one_of({"tet4", "tet10"})
+            .doc("finite element: tet4 (linear, 4 nodes) or tet10 (quadratic, 10 nodes: bends without locking on "
+                 "coarse meshes, about 7x the nodes of the same cells)");
       s.field("object.young_modulus", &S::object_young_modulus).def(b.young_modulus).above(0).unit("Pa")
             .doc("Young's modulus E of the neo-Hookean material");
       s.field("object.poisson_ratio", &S::object_poisson_ratio).def(b.poisson_ratio).bounds(0, true, 0.49, true)
@@ -151,6 +156,7 @@ WorldConfig config_from(const ElasticSettings& p) {
   const auto& cells = p.object_cells;
   if (cells.size() != 3) throw ConfigError("object.cells", "object.cells must have 3 elements");
   for (int a = 0; a < 3; ++a) b.cells[a] = static_cast<int>(cells[a]);
+  b.element = parse_element(p.object_element);
   b.young_modulus = p.object_young_modulus;
   b.poisson_ratio = p.object_poisson_ratio;
   b.density = p.object_density;
@@ -252,6 +258,15 @@ int ElasticWorld::total_dof() const {
   return m;
 }
 
+std::string failure_text(const SolveStats& st) {
+  char reached[32];
+  std::snprintf(reached, sizeof reached, "%.1f %%", 100.0 * st.reached);
+  return std::string("did not converge: ") + (st.failure ? st.failure : "unknown reason") + " (continuation reached " +
+         reached + " of the step in " + std::to_string(st.substeps) + " sub-steps; residual " +
+         std::to_string(st.residual) + " N after " + std::to_string(st.iterations) +
+         " iterations); the body stays at its last equilibrium";
+}
+
 SolveStats ElasticWorld::update_grasps_and_solve() {
   for (auto* d : drivers_)
     if (d->grasp_index() >= 0) body_->set_grasp_motion(d->grasp_index(), d->grasp_motion(nullptr));
@@ -260,9 +275,7 @@ SolveStats ElasticWorld::update_grasps_and_solve() {
 
 void ElasticWorld::start() {
   const SolveStats st = update_grasps_and_solve();
-  if (!st.converged)
-    throw softservo::Error("sim.elastic: the initial equilibrium did not converge (residual " +
-                           std::to_string(st.residual) + " N)");
+  if (!st.converged) throw softservo::Error("sim.elastic: the initial equilibrium " + failure_text(st));
   started_ = true;
 }
 
@@ -271,10 +284,7 @@ softservo::Status ElasticWorld::advance(double /*t*/, double /*dt*/) {
   ++cycles_;
   for (auto& h : hidden_cycles_)
     if (h > 0) --h;
-  if (!st.converged)
-    return softservo::Status::fault("sim.elastic: quasi-static solve did not converge (residual " +
-                                    std::to_string(st.residual) + " N after " + std::to_string(st.iterations) +
-                                    " iterations)");
+  if (!st.converged) return softservo::Status::fault("sim.elastic: the quasi-static step " + failure_text(st));
   return softservo::Status::ok();
 }
 

@@ -30,6 +30,9 @@ struct BodyConfig {
   Eigen::Vector3d origin{0.40, -0.03, 0.20};  // min corner of the block at rest, m
   Eigen::Vector3d size{0.10, 0.06, 0.03};     // m
   std::array<int, 3> cells{8, 5, 3};
+  // Linear tetrahedra (the default: the shipped experiments) or quadratic
+  // ones (bending without locking on coarse meshes; ~7x the nodes).
+  ElementType element = ElementType::Tet4;
   double young_modulus = 1e5;  // Pa
   double poisson_ratio = 0.3;
   double density = 30.0;                        // kg/m³
@@ -42,11 +45,14 @@ struct BodyConfig {
   SolverOptions solver;
 };
 
-// A marker: a point on a boundary triangle, with barycentric weights.
+// A marker: a point on a boundary triangle, a weighted sum of its nodes:
+// the 3 corners (barycentric weights) with linear elements, the 3 corners
+// and 3 mid-edge nodes (quadratic shape functions) with quadratic ones.
 struct Marker {
   Face face;
-  std::array<int, 3> nodes;
-  Eigen::Vector3d weights;
+  std::array<int, 6> nodes{};
+  std::array<double, 6> weights{};
+  int count = 3;
   Eigen::Vector3d rest;
 };
 
@@ -89,9 +95,11 @@ class ElasticBody {
   // increment projects on the last one (smooth robot motion: ~1 Newton
   // iteration per step). If the
   // jump from the last equilibrium is too large for one solve (elements
-  // inverted, no convergence), the grasp motions are applied in 2, 4, … 64
-  // sub-steps (interpolated rigid motions). On failure the body is left at
-  // the last equilibrium.
+  // inverted, no convergence), it is walked by continuation: interpolated
+  // rigid motions and loads in adaptive sub-steps (down to 1/1024 of the
+  // step), each solved with QuasiStaticSolver::solve_robust. On failure the
+  // body is left at the last equilibrium and the stats say what failed
+  // (failure) and how far the continuation got (reached).
   SolveStats solve();
   const SolveStats& last_stats() const { return last_stats_; }
 
@@ -118,6 +126,9 @@ class ElasticBody {
 
  private:
   void place_constrained();
+  Marker surface_point(Face face, const std::array<int, 3>& tri, const Eigen::Vector3d& w,
+                       const Eigen::Vector3d& rest) const;
+  SolveStats continue_from_last_equilibrium();
 
   BodyConfig config_;
   BlockMesh mesh_;
@@ -134,6 +145,9 @@ class ElasticBody {
   Eigen::VectorXd x_;        // 3N
   Eigen::VectorXd gravity_;  // 3N consistent nodal weights
   Eigen::VectorXd load_;     // 3N gravity + node loads
+  Eigen::VectorXd solved_load_;     // 3N: the load of the last equilibrium (continuation start)
+  Eigen::VectorXd step_load_;       // 3N: the load of a continuation sub-step
+  Eigen::VectorXd substep_backup_;  // 3N: the last converged continuation sub-step
   Eigen::VectorXd work_;     // 3N
   std::unique_ptr<QuasiStaticSolver> solver_;
   SolveStats last_stats_;

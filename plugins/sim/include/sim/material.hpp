@@ -57,4 +57,21 @@ Eigen::Matrix3d neo_hookean_stress(const Lame& m, const Eigen::Matrix3d& F);
 bool neo_hookean_element(const Lame& m, const TetRest& t, const Eigen::Matrix3d& F,
                          Eigen::Matrix<double, 3, 4>& f, Eigen::Matrix<double, 12, 12>* K);
 
+// The consistent tangent of one material point, shared by every element:
+// adds w [ μ (g_a·g_b) I + (μ − λ ln J) h_b h_aᵀ + λ h_a h_bᵀ ] (h = F⁻ᵀ g) to
+// block (a, b) of K, for the rest gradients g (3 × n: column a = ∇N_a at the
+// point) and the point's weight w (its share of the volume).
+template <int N>
+void add_neo_hookean_tangent(const Lame& m, double w, double lnJ, const Eigen::Matrix3d& FinvT,
+                             const Eigen::Matrix<double, 3, N>& g, Eigen::Matrix<double, 3 * N, 3 * N>& K) {
+  const Eigen::Matrix<double, 3, N> h = FinvT * g;  // spatial gradients
+  const double c1 = w * m.mu, c2 = w * (m.mu - m.lambda * lnJ), c3 = w * m.lambda;
+  for (int a = 0; a < N; ++a)
+    for (int b = 0; b < N; ++b) {
+      Eigen::Matrix3d Kab = c2 * h.col(b) * h.col(a).transpose() + c3 * h.col(a) * h.col(b).transpose();
+      Kab.diagonal().array() += c1 * g.col(a).dot(g.col(b));
+      K.template block<3, 3>(3 * a, 3 * b) += Kab;
+    }
+}
+
 }  // namespace sim

@@ -12,6 +12,7 @@
 
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace sim {
@@ -30,6 +31,12 @@ inline bool face_is_max(Face f) { return static_cast<int>(f) % 2 == 1; }
 // and for marker coordinates: x faces (y, z), y faces (x, z), z faces (x, y).
 std::array<int, 2> face_plane_axes(Face f);
 
+// Linear (4-node) or quadratic (10-node, sim/tet10.hpp) tetrahedra.
+enum class ElementType : int { Tet4 = 0, Tet10 };
+// "tet4" / "tet10"; throws std::invalid_argument otherwise.
+ElementType parse_element(const std::string& name);
+const char* element_name(ElementType e);
+
 struct BoundaryQuad {
   Face face;
   std::array<int, 4> nodes;  // counter-clockwise seen from outside
@@ -39,13 +46,25 @@ class BlockMesh {
  public:
   BlockMesh() = default;
   // Throws std::invalid_argument for a non-positive size or cell count.
-  BlockMesh(const Eigen::Vector3d& origin, const Eigen::Vector3d& size, std::array<int, 3> cells);
+  // Tet10 adds one node at the midpoint of every mesh edge, after the
+  // corner (grid) nodes: nodes 0 … corner_node_count()−1 are the grid, so
+  // node(i, j, k), the tets and the boundary quads keep their meaning.
+  BlockMesh(const Eigen::Vector3d& origin, const Eigen::Vector3d& size, std::array<int, 3> cells,
+            ElementType element = ElementType::Tet4);
 
   int node_count() const { return static_cast<int>(rest_.size()); }
   int tet_count() const { return static_cast<int>(tets_.size()); }
   const std::vector<Eigen::Vector3d>& rest() const { return rest_; }
   const std::vector<std::array<int, 4>>& tets() const { return tets_; }  // positive volume
   const std::vector<BoundaryQuad>& boundary() const { return boundary_; }
+  ElementType element() const { return element_; }
+  // Grid nodes (all nodes with Tet4).
+  int corner_node_count() const { return corner_nodes_; }
+  // Tet10: the 10 nodes of each tet (corners as in tets(), then the mid-edge
+  // nodes in sim/tet10.hpp's edge order). Empty with Tet4.
+  const std::vector<std::array<int, 10>>& tets10() const { return tets10_; }
+  // The mid-edge node between grid nodes a and b, or -1 (no such edge, or Tet4).
+  int midedge_node(int a, int b) const;
 
   const Eigen::Vector3d& origin() const { return origin_; }
   const Eigen::Vector3d& size() const { return size_; }
@@ -65,6 +84,10 @@ class BlockMesh {
   std::vector<Eigen::Vector3d> rest_;
   std::vector<std::array<int, 4>> tets_;
   std::vector<BoundaryQuad> boundary_;
+  ElementType element_ = ElementType::Tet4;
+  int corner_nodes_ = 0;
+  std::vector<std::array<int, 10>> tets10_;
+  std::vector<std::pair<long, int>> midedge_;  // (edge key, node), sorted by key
 };
 
 }  // namespace sim

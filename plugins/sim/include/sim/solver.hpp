@@ -18,6 +18,7 @@
 #pragma once
 
 #include "sim/material.hpp"
+#include "sim/tet10.hpp"
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
@@ -44,6 +45,13 @@ struct SolveStats {
   int iterations = 0;      // Newton iterations of this solve
   int factorizations = 0;  // numeric factorisations of this solve
   double residual = 0.0;   // final max |r_i|, N
+  // On failure, what failed (a static string, never allocated): names the
+  // reason a host fault message repeats.
+  const char* failure = nullptr;
+  // Continuation (ElasticBody::solve): fraction of the requested step that
+  // was reached in equilibrium, and the number of sub-steps taken.
+  double reached = 0.0;
+  int substeps = 0;
 };
 
 // SimplicialLDLT whose numeric factorisation works in place: Eigen's
@@ -65,16 +73,32 @@ class QuasiStaticSolver {
   // free or the tangent pattern cannot be analysed.
   QuasiStaticSolver(std::vector<TetRest> tets, Lame material, int node_count, const std::vector<char>& constrained,
                     SolverOptions options, double force_scale);
+  // The same with quadratic tetrahedra (sim/tet10.hpp).
+  QuasiStaticSolver(std::vector<Tet10Rest> tets, Lame material, int node_count, const std::vector<char>& constrained,
+                    SolverOptions options, double force_scale);
 
   // [loop] Moves the free nodes of x (3N, node-major) to equilibrium under
   // f_ext (3N); constrained entries of x are left as given. On failure
   // (no convergence, inverted elements) x holds the last accepted iterate.
   SolveStats solve(Eigen::VectorXd& x, const Eigen::VectorXd& f_ext);
 
+  // [loop] The careful variant, for steps solve() could not take: a fresh
+  // tangent every iteration, made positive definite by a diagonal shift where
+  // the body is unstable (buckling: the Newton step would climb the energy),
+  // and a backtracking (Armijo) line search on the total potential energy
+  // W − f·x, so every accepted iterate lowers it and no element inverts.
+  // Slower per iteration, but it converges from much farther away. Same
+  // convergence test as solve(); x holds the last accepted iterate on failure.
+  SolveStats solve_robust(Eigen::VectorXd& x, const Eigen::VectorXd& f_ext);
+
   // ∂W/∂x at every node (3N): at equilibrium, its entries at constrained
   // nodes minus f_ext are the forces the constraints apply to the body.
   // Returns false if an element is inverted. [loop]
   bool energy_gradient(const Eigen::VectorXd& x, Eigen::VectorXd& out) const;
+
+  // Whether x is a stable equilibrium configuration: the tangent of the free
+  // dofs is positive definite (false if inverted). Refactorises.
+  bool is_stable(const Eigen::VectorXd& x);
 
   // Total strain energy W(x) (+inf if inverted).
   double energy(const Eigen::VectorXd& x) const;
@@ -93,7 +117,9 @@ class QuasiStaticSolver {
   const SolverOptions& options() const { return options_; }
   double absolute_tolerance() const { return options_.tolerance * force_scale_; }
   const Lame& material() const { return material_; }
+  // The elements: linear (tets) or quadratic (tets10); the other is empty.
   const std::vector<TetRest>& tets() const { return tets_; }
+  const std::vector<Tet10Rest>& tets10() const { return tets10_; }
   long factorizations_total() const { return factorizations_total_; }
   // Non-zeros of the factor L (fill-in diagnostics; valid after a factorisation).
   long factor_nonzeros() const { return static_cast<long>(ldlt_.matrixL().nestedExpression().nonZeros()); }
@@ -103,15 +129,33 @@ class QuasiStaticSolver {
   // or +inf if an element is inverted.
   double residual(const Eigen::VectorXd& x, const Eigen::VectorXd& f_ext, Eigen::VectorXd& r);
   bool factorize(const Eigen::VectorXd& x);
+  // Shared by both element types (solver.cpp).
+  template <class Rest>
+  void setup(const std::vector<Rest>& elements, const std::vector<char>& constrained);
+  template <class Rest>
+  bool gradient_of(const std::vector<Rest>& elements, const Eigen::VectorXd& x, Eigen::VectorXd& out) const;
+  template <class Rest>
+  double energy_of(const std::vector<Rest>& elements, const Eigen::VectorXd& x) const;
+  template <class Rest>
+  bool assemble(const std::vector<Rest>& elements, const Eigen::VectorXd& x);  // into K_
+  // Refactorises the assembled tangent (kept in K_values_) plus shift · the
+  // largest diagonal entry on the diagonal. Returns whether it is positive
+  // definite.
+  bool factorize_shifted(double shift);
+  // Total potential energy W(x) − f_ext·x (+inf if inverted).
+  double potential(const Eigen::VectorXd& x, const Eigen::VectorXd& f_ext) const;
 
   std::vector<TetRest> tets_;
+  std::vector<Tet10Rest> tets10_;
   Lame material_;
   int node_count_;
   SolverOptions options_;
   double force_scale_;
   int n_free_ = 0;
   std::vector<int> dof_;    // 3N: global dof -> free (permuted) index, or -1
-  std::vector<int> slots_;  // 144 per tet: index into K_.valuePtr(), or -1
+  std::vector<int> slots_;  // (3n)² per element: index into K_.valuePtr(), or -1
+  std::vector<int> diagonal_slots_;  // index into K_.valuePtr() of each diagonal entry
+  Eigen::VectorXd K_values_;         // the unshifted assembled tangent (robust solve)
   using SpMat = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
   SpMat K_;                 // upper triangle of the free-free tangent
   InPlaceLDLT ldlt_;

@@ -130,6 +130,10 @@ class ElasticWorld : public softservo::World, public softservo::FaultTarget {
   mutable Eigen::VectorXd force_work_;
 };
 
+// Why a solve failed, for fault messages: "did not converge: <reason>
+// (continuation reached …)".
+std::string failure_text(const SolveStats& st);
+
 // The world of a pipeline, for the other sim components: throws
 // softservo::Error if the pipeline has no [world] or it is not sim.elastic.
 ElasticWorld& world_of(const softservo::Context& ctx, const char* component);
