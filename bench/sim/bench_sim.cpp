@@ -115,6 +115,62 @@ int main() {
     std::printf("quasi-static step, tangent=%-8s          wall %7.1f us median, %7.1f p99; CPU %7.1f us mean\n",
                 tangent, st.median, st.p99, 1e3 * (cpu_now() - c0));
   }
+  // The same step with quadratic tetrahedra on the default cells.
+  {
+    ElasticWorld w(ctx(ElasticWorld::params(), nullptr, {{"object.element", std::string("tet10")}}));
+    w.start();
+    std::vector<double> us;
+    const double c0 = cpu_now();
+    for (int k = 1; k <= 300; ++k) {
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+      T.translation() = Eigen::Vector3d(4e-5 * k * 0.25, 4e-5 * k * 0.3, 0);
+      w.body().set_grasp_motion(0, T);
+      const auto a = Clock::now();
+      w.body().solve();
+      us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
+    }
+    const Stats st = stats(us);
+    std::printf("quasi-static step, tet10 (%d free dofs)   wall %7.1f us median, %7.1f p99; CPU %7.1f us mean\n",
+                w.body().solver().free_dofs(), st.median, st.p99, 1e6 * (cpu_now() - c0) / 300);
+  }
+  // Large deformation: compression to 50 % of the length in the controller's
+  // 40 µm steps (buckles near 42 mm: those steps are walked by
+  // continuation), and a 30 mm push in one step.
+  {
+    ElasticWorld w(WorldConfig{});
+    w.start();
+    std::vector<double> us;
+    int continued = 0, substeps = 0;
+    const double c0 = cpu_now();
+    for (int k = 1; k <= 1250; ++k) {
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+      T.translation().x() = 4e-5 * k;
+      w.body().set_grasp_motion(0, T);
+      const auto a = Clock::now();
+      const SolveStats s = w.body().solve();
+      us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
+      if (!s.converged) std::printf("compression: fault at %.2f mm\n", 0.04 * k);
+      continued += s.substeps > 1;
+      substeps += s.substeps;
+    }
+    const Stats st = stats(us);
+    std::printf("compression to 50 %%, 40 um steps            wall %7.1f us median, %7.1f p99, %7.1f max; CPU %7.1f "
+                "us mean; %d steps by continuation (%d sub-steps in all)\n",
+                st.median, st.p99, us.empty() ? 0.0 : *std::max_element(us.begin(), us.end()),
+                1e6 * (cpu_now() - c0) / 1250, continued, substeps);
+    ElasticWorld j(WorldConfig{});
+    j.start();
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation().x() = 0.03;
+    j.body().set_grasp_motion(0, T);
+    const auto a = Clock::now();
+    const double c1 = cpu_now();
+    const SolveStats s = j.body().solve();
+    std::printf("30 mm push in one step (continuation)        wall %7.1f ms, CPU %7.1f ms; %s, %d sub-steps, %d "
+                "Newton iterations\n",
+                std::chrono::duration<double, std::milli>(Clock::now() - a).count(), 1e3 * (cpu_now() - c1),
+                s.converged ? "converged" : "FAILED", s.substeps, s.iterations);
+  }
   // One render.
   for (bool color : {false, true}) {
     ElasticWorld w(ctx(ElasticWorld::params(), nullptr, {{"camera.color", color}}));
