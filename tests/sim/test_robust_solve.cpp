@@ -171,3 +171,70 @@ TEST_CASE("a step that cannot be solved is a clear fault, and the body stays at 
     w.detach(&pusher);
   }
 }
+
+// Item 3's long soft beam (foam 300 × 30 × 30 mm, quadratic tetrahedra,
+// markers along the top): it sags under its own weight and is bent into a
+// quarter circle by turning its grasped end by 90° in one step.
+TEST_CASE("a long soft foam beam: gravity sag near qL^4/8EI, and a quarter-circle bend in one step") {
+  WorldConfig wc;
+  auto& b = wc.body;
+  b.size = {0.30, 0.03, 0.03};
+  b.origin = {0.30, -0.015, 0.20};
+  b.cells = {10, 1, 1};  // 30 mm quadratic cells: one through the thickness bends correctly
+  b.element = ElementType::Tet10;
+  b.clamped = Face::XMinus;
+  b.grasps = {Face::XPlus};
+  b.grasp_depth = 0.015;
+  b.markers.clear();
+  for (int i = 1; i <= 9; ++i) b.markers.push_back({Face::ZPlus, 0.1 * i, 0.5});
+  ElasticWorld w(wc);
+  // The sag with the far end free: the same beam with the grasp released.
+  {
+    WorldConfig free_end = wc;
+    free_end.body.grasps.clear();
+    ElasticWorld f(free_end);
+    const auto t0 = std::chrono::steady_clock::now();
+    f.start();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double q = b.density * 9.81 * b.size.y() * b.size.z(), I = std::pow(b.size.y(), 4) / 12;
+    const double theory = q * std::pow(b.size.x(), 4) / (8 * b.young_modulus * I);
+    const auto tip = f.body().mesh().select(Face::XPlus, 0.0);
+    double sag = 0;
+    for (int n : tip) sag -= f.body().position(n).z() - f.body().mesh().rest()[n].z();
+    sag /= static_cast<double>(tip.size());
+    std::printf("foam beam sag: %.2f mm (linear theory %.2f mm), %d unknowns, %d sub-steps, %.2f s\n", 1e3 * sag,
+                1e3 * theory, f.body().solver().free_dofs(), f.body().last_stats().substeps, seconds);
+    // Large enough (13 % of the length) for the geometric nonlinearity to
+    // show: the arc is shorter vertically than the linear theory says.
+    CHECK(sag > 0.85 * theory);
+    CHECK(sag < 1.02 * theory);
+  }
+  w.start();
+  const double R = b.size.x() / (M_PI / 2);
+  const Eigen::Vector3d c = w.body().grasp_center(0);
+  const Eigen::Vector3d clamp_mid = b.origin + Eigen::Vector3d(0, 0.5 * b.size.y(), 0.5 * b.size.z());
+  const Eigen::Vector3d target = clamp_mid + Eigen::Vector3d(R, 0, R);
+  const Eigen::Isometry3d T = Eigen::Translation3d(target) *
+                              Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY()) * Eigen::Translation3d(-c);
+  w.body().set_grasp_motion(0, T);
+  const auto t0 = std::chrono::steady_clock::now();
+  const SolveStats st = w.body().solve();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("foam beam, quarter-circle bend in one step: %s, %d sub-steps, %d iterations, %.2f s\n",
+              st.converged ? "converged" : "failed", st.substeps, st.iterations, seconds);
+  REQUIRE_MESSAGE(st.converged, (st.failure ? st.failure : ""));
+  // The markers climb along the arc, each near the circle of radius R − h/2
+  // (the top face is the inside of an upward bend).
+  double last_z = -1e9, worst = 0;
+  const Eigen::Vector3d centre = clamp_mid + Eigen::Vector3d(0, 0, R);
+  for (int i = 0; i < w.marker_count(); ++i) {
+    const Eigen::Vector3d p = w.body().marker_position(i);
+    CHECK(p.z() > last_z);
+    last_z = p.z();
+    const double r = std::hypot(p.x() - centre.x(), p.z() - centre.z());
+    worst = std::max(worst, std::abs(r - (R - 0.5 * b.size.z())));
+  }
+  std::printf("foam beam markers: worst distance to the arc R - h/2 = %.1f mm: %.2f mm\n",
+              1e3 * (R - 0.5 * b.size.z()), 1e3 * worst);
+  CHECK(worst < 0.1 * R);
+}
