@@ -89,3 +89,21 @@ TEST_CASE("sim loop: arm.read/command, camera.grab, truth.track, oracle.update, 
   CHECK(cam.frames_rendered() > 10);
   CHECK(allocations.load() == 0);
 }
+
+TEST_CASE("a step walked by continuation (robust Newton, shifted tangents, energy line search) does not allocate") {
+  auto w = simtest::world();
+  w->start();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation().x() = 0.001;
+  w->body().set_grasp_motion(0, T);
+  REQUIRE(w->body().solve().converged);  // warm-up
+  T.translation().x() = 0.031;  // 30 mm in one step: too far for the fast solve
+  w->body().set_grasp_motion(0, T);
+  allocations = 0;
+  counting = true;
+  const SolveStats st = w->body().solve();
+  counting = false;
+  CHECK(st.converged);
+  CHECK(st.substeps > 1);
+  CHECK(allocations.load() == 0);
+}

@@ -296,7 +296,7 @@ double QuasiStaticSolver::potential(const Eigen::VectorXd& x, const Eigen::Vecto
 }
 
 bool QuasiStaticSolver::is_stable(const Eigen::VectorXd& x) {
-  const bool ok = factorize(x) && ldlt_.vectorD().minCoeff() > 0;
+  const bool ok = factorize(x) && ldlt_.min_pivot() > 0;
   return ok;
 }
 
@@ -311,7 +311,7 @@ bool QuasiStaticSolver::factorize_shifted(double shift) {
   ldlt_.factorize_in_place(K_);
   ++factorizations_total_;
   // LDLᵀ without pivoting: positive definite iff every pivot is positive.
-  return ldlt_.info() == Eigen::Success && ldlt_.vectorD().minCoeff() > 0;
+  return ldlt_.info() == Eigen::Success && ldlt_.min_pivot() > 0;
 }
 
 SolveStats QuasiStaticSolver::solve_robust(Eigen::VectorXd& x, const Eigen::VectorXd& f_ext) {
@@ -336,7 +336,7 @@ SolveStats QuasiStaticSolver::solve_robust(Eigen::VectorXd& x, const Eigen::Vect
     std::copy(K_.valuePtr(), K_.valuePtr() + K_.nonZeros(), K_values_.data());
     // Unstable (indefinite) tangent: shift it until it is positive definite,
     // which turns the Newton step into a descent direction of the energy.
-    bool definite = ldlt_.info() == Eigen::Success && ldlt_.vectorD().minCoeff() > 0;
+    bool definite = ldlt_.info() == Eigen::Success && ldlt_.min_pivot() > 0;
     for (double shift = 1e-6; !definite && shift <= 1e3; shift *= 10) {
       definite = factorize_shifted(shift);
       ++st.factorizations;

@@ -65,6 +65,8 @@ class InPlaceLDLT
   void factorize_in_place(const Eigen::SparseMatrix<double, Eigen::ColMajor, int>& a) {
     this->template factorize_preordered<true>(a);
   }
+  // The smallest pivot of D (vectorD() returns a copy: it allocates).
+  double min_pivot() const { return this->m_diag.minCoeff(); }
 };
 
 class QuasiStaticSolver {
