@@ -297,6 +297,7 @@ double QuasiStaticSolver::potential(const Eigen::VectorXd& x, const Eigen::Vecto
 
 bool QuasiStaticSolver::is_stable(const Eigen::VectorXd& x) {
   const bool ok = factorize(x) && ldlt_.min_pivot() > 0;
+  tangent_valid_ = false;  // factorised at x, which need not be the next solve's start
   return ok;
 }
 

@@ -1,5 +1,6 @@
-// sim/solver.hpp — quasi-static equilibrium of a tetrahedral body by Newton's
-// method with a sparse LDLᵀ factorisation.
+// sim/solver.hpp — quasi-static equilibrium of a tetrahedral body (linear
+// or quadratic tetrahedra: one assembly for both) by Newton's method with a
+// sparse LDLᵀ factorisation.
 //
 // Unknowns are the positions of the free nodes; constrained nodes (clamped or
 // grasped) are given. Equilibrium: ∂W/∂x_f = f_ext,f, with W the neo-Hookean
@@ -14,7 +15,8 @@
 // construction. With Tangent::Adaptive the numeric factorisation is reused
 // across iterations and steps while it still contracts the residual quickly
 // (modified Newton) and refreshed when it does not; Tangent::Always is plain
-// Newton. solve() does not allocate.
+// Newton. solve() does not allocate. solve_robust() is the slower, careful
+// variant ElasticBody's continuation uses for the steps solve() cannot take.
 #pragma once
 
 #include "sim/material.hpp"
@@ -99,7 +101,8 @@ class QuasiStaticSolver {
   bool energy_gradient(const Eigen::VectorXd& x, Eigen::VectorXd& out) const;
 
   // Whether x is a stable equilibrium configuration: the tangent of the free
-  // dofs is positive definite (false if inverted). Refactorises.
+  // dofs is positive definite (false if inverted). Refactorises; the next
+  // solve() starts with a fresh tangent.
   bool is_stable(const Eigen::VectorXd& x);
 
   // Total strain energy W(x) (+inf if inverted).
