@@ -5,6 +5,7 @@ add_library(sim_impl STATIC
   src/material.cpp
   src/tet10.cpp
   src/solver.cpp
+  src/solver_robust.cpp
   src/body.cpp
   src/kinematics.cpp
   src/camera_model.cpp
