@@ -177,4 +177,18 @@ TEST_CASE("the host process loads only the libraries its pipeline uses, also fro
   r = softservo::testing::run_command(validate);
   CHECK_MESSAGE(r.exit_code == 0, r.output);
   CHECK(loads() == 4);
+  // Another SDK's verdict on the same file is neither used nor dropped: two
+  // installed hosts share one cache.
+  const fs::path cache = dir / "cache" / "softservo" / "plugin-probe.tsv";
+  std::ofstream(cache, std::ios::app) << lib.string() << "\t" << fs::file_size(lib) << " 0 9.9.9/9.9 unsafe\tother\t\n";
+  r = softservo::testing::run_command(validate + " --set 'features[0].plugin=\"test_announcing\"'");
+  CHECK_MESSAGE(r.exit_code == 0, r.output);
+  CHECK(loads() == 5);  // the host itself: its own verdict is cached
+  fs::copy_file(test_plugin("announcing_plugin"), dir / "plugins" / "announcing_plugin.so",
+                fs::copy_options::overwrite_existing);  // a new mtime: scanned again, and the cache rewritten
+  r = softservo::testing::run_command(validate);
+  CHECK(loads() == 6);
+  std::ifstream in(cache);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  CHECK(text.find("9.9.9/9.9 unsafe\tother") != std::string::npos);
 }

@@ -15,6 +15,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 #include <vector>
 
@@ -27,11 +28,14 @@ namespace {
 constexpr double kProbeTimeoutS = 10.0;
 constexpr std::size_t kMaxChildOutput = 4096;
 constexpr std::size_t kMaxFindings = 1 << 20;
-// The first line of the cache file: a file in another format, or written by
-// a host of another SDK (whose scan may judge differently), is ignored and
+// The first line of the cache file: a file in another format is ignored and
 // rewritten. The number counts changes of format or of what a scan tries.
-constexpr const char* kCacheHeader = "# softservo plugin-probe 3 sdk " SOFTSERVO_SDK_VERSION " abi " SOFTSERVO_STR(
-    SOFTSERVO_ABI_MAJOR) "." SOFTSERVO_STR(SOFTSERVO_API_MINOR);
+constexpr const char* kCacheHeader = "# softservo plugin-probe 4";
+// Each line says which host judged it: a host of another SDK (whose scan may
+// judge differently) neither uses it nor drops it, so that two installed
+// versions share one cache without rescanning each other's libraries.
+constexpr const char* kHostStamp = SOFTSERVO_SDK_VERSION "/" SOFTSERVO_STR(SOFTSERVO_ABI_MAJOR) "." SOFTSERVO_STR(
+    SOFTSERVO_API_MINOR);
 
 // Set in the scanner child only, which exits through the host's exit path.
 bool in_probe_child = false;
@@ -133,10 +137,11 @@ FileStamp stamp_of(const std::string& path) {
           static_cast<long long>(st.st_mtim.tv_sec) * 1'000'000'000LL + st.st_mtim.tv_nsec};
 }
 
-// One line per library: path, size, mtime, verdict, reason, findings.
+// One line per library and host: path, size, mtime, host, verdict, reason, findings.
 struct CacheLine {
   std::string path;
   FileStamp lib;
+  std::string host;
   bool safe = false;
   std::string reason, findings;
 };
@@ -151,7 +156,7 @@ std::vector<CacheLine> read_cache(const std::string& file) {
     CacheLine l;
     std::string safe, findings;
     if (!std::getline(cols, l.path, '\t')) continue;
-    if (!(cols >> l.lib.size >> l.lib.mtime_ns >> safe)) continue;
+    if (!(cols >> l.lib.size >> l.lib.mtime_ns >> l.host >> safe)) continue;
     cols.get();
     if (!std::getline(cols, l.reason, '\t')) continue;
     std::getline(cols, findings);
@@ -172,7 +177,7 @@ void write_cache(const std::string& file, const std::vector<CacheLine>& lines) {
     std::ofstream out(tmp);
     out << kCacheHeader << '\n';
     for (const auto& l : lines)
-      out << l.path << '\t' << l.lib.size << ' ' << l.lib.mtime_ns << ' ' << (l.safe ? "safe" : "unsafe") << '\t'
+      out << l.path << '\t' << l.lib.size << ' ' << l.lib.mtime_ns << ' ' << l.host << ' ' << (l.safe ? "safe" : "unsafe") << '\t'
           << l.reason << '\t' << escape(l.findings) << '\n';
     if (!out) {
       fs::remove(tmp, ec);
@@ -273,7 +278,9 @@ ProbeVerdict probe_library(const std::string& path, const std::function<std::str
   const FileStamp lib = stamp_of(path);
   const std::string file = probe_cache_path();
   // Read once per process, not once per library: a registry asks for every
-  // library of every directory in turn.
+  // library of every directory in turn. (One lock: registries of two threads share it.)
+  static std::mutex mutex;
+  std::lock_guard lock(mutex);
   static std::string cached_file;
   static std::vector<CacheLine> cache;
   if (cached_file != file) {
@@ -281,12 +288,16 @@ ProbeVerdict probe_library(const std::string& path, const std::function<std::str
     cached_file = file;
   }
   for (const auto& l : cache)
-    if (l.path == path && l.lib.size == lib.size && l.lib.mtime_ns == lib.mtime_ns && (!l.safe || usable(l.findings)))
+    if (l.path == path && l.host == kHostStamp && l.lib.size == lib.size && l.lib.mtime_ns == lib.mtime_ns &&
+        (!l.safe || usable(l.findings)))
       return {l.safe, l.reason, l.findings};
   const ProbeVerdict v = probe_in_child(scan, kProbeTimeoutS);
   if (file.empty()) return v;
-  std::erase_if(cache, [&](const CacheLine& l) { return l.path == path; });
-  cache.push_back({path, lib, v.safe, v.reason, v.findings});
+  // Read again just before writing: what other commands stored since this
+  // one started is kept (the window for a lost line is one rename).
+  cache = read_cache(file);
+  std::erase_if(cache, [&](const CacheLine& l) { return l.path == path && l.host == kHostStamp; });
+  cache.push_back({path, lib, kHostStamp, v.safe, v.reason, v.findings});
   write_cache(file, cache);
   return v;
 }
