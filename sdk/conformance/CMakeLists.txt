@@ -26,7 +26,8 @@ add_library(softservo_conformance STATIC
   src/controller_checks.cpp
   src/tracker_checks.cpp
   src/camera_checks.cpp
-  src/robot_checks.cpp)
+  src/robot_checks.cpp
+  src/observer_checks.cpp)
 target_include_directories(softservo_conformance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(softservo_conformance PUBLIC softservo::sdk softservo_alloc_counter
   PRIVATE fmt::fmt opencv_imgproc)

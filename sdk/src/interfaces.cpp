@@ -6,6 +6,7 @@
 #include "softservo/fault_target.hpp"
 #include "softservo/feature.hpp"
 #include "softservo/identifiable.hpp"
+#include "softservo/observer.hpp"
 #include "softservo/robot.hpp"
 #include "softservo/tracker.hpp"
 #include "softservo/world.hpp"
@@ -22,6 +23,7 @@ Estimator::~Estimator() = default;
 Controller::~Controller() = default;
 Robot::~Robot() = default;
 World::~World() = default;
+Observer::~Observer() = default;
 FaultTarget::~FaultTarget() = default;
 Identifiable::~Identifiable() = default;
 
@@ -36,6 +38,16 @@ const Vector& empty_vector() {
 
 double Robot::max_velocity() const { return std::numeric_limits<double>::infinity(); }
 
+const char* to_string(RunState s) {
+  switch (s) {
+    case RunState::Initialising: return "initialising";
+    case RunState::Controlling: return "controlling";
+    case RunState::Holding: return "holding";
+    case RunState::Stopped: return "stopped";
+  }
+  return "?";
+}
+
 const char* to_string(Kind k) {
   switch (k) {
     case Kind::Camera: return "camera";
@@ -45,6 +57,7 @@ const char* to_string(Kind k) {
     case Kind::Controller: return "controller";
     case Kind::Robot: return "robot";
     case Kind::World: return "world";
+    case Kind::Observer: return "observer";
   }
   return "?";
 }

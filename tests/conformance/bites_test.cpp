@@ -171,6 +171,21 @@ TEST_CASE("a feature that keeps memory per construction fails on leaks only") {
   expect_fails_only("leaky_feature_plugin", probe, {"broken_leaky_feature leaks"}, {"heap growth per construct"});
 }
 
+TEST_CASE("an observer that builds a message on the heap every cycle fails on no-alloc only") {
+  const Outcome probe = conformance("allocating_observer_plugin");
+  if (probe.skips.count("broken_allocating_observer no-alloc")) {
+    MESSAGE("no-alloc cannot count allocations in this build (sanitizer): nothing to catch");
+    CHECK(probe.exit_code == 0);
+    return;
+  }
+  expect_fails_only("allocating_observer_plugin", probe, {"broken_allocating_observer no-alloc"},
+                    {"allocations (", "on_cycle calls after 16 warm-up cycles"});
+  // The observer's other checks ran and passed: the kit drives the new kind.
+  for (const char* passing : {"broken_allocating_observer run", "broken_allocating_observer leaks"})
+    CHECK_MESSAGE(probe.passes.count(passing), passing);
+  CHECK(probe.skips.count("broken_allocating_observer images"));  // it wants neither frame nor overlay
+}
+
 TEST_CASE("an estimator poisoned for good by one NaN fails on recovers only") {
   expect_fails_only("poisoned_estimator_plugin", {"broken_poisoned recovers"}, {"never converged again"});
 }

@@ -12,7 +12,7 @@ trap 'rm -rf "$WORK"' EXIT
 P=$WORK/prefix
 "$CMAKE" --install "$BUILD" --prefix "$P" >"$WORK/install.log" || { cat "$WORK/install.log"; exit 1; }
 status=0
-for kind in camera tracker feature estimator controller robot; do
+for kind in camera tracker feature estimator controller robot observer; do
   dir=$WORK/my_$kind
   "$P/bin/softservo" new-plugin "$kind" "my_$kind" "$dir" >/dev/null
   if ! { "$CMAKE" -S "$dir" -B "$dir/build" -G "$GEN" -DCMAKE_PREFIX_PATH="$P" && "$CMAKE" --build "$dir/build"; } \

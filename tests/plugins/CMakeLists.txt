@@ -19,6 +19,8 @@ softservo_add_test_plugin(throwing_factory_plugin throwing_factory_plugin.cpp)
 softservo_add_test_plugin(throwing_list_plugin throwing_list_plugin.cpp)
 softservo_add_test_plugin(missing_symbol_plugin missing_symbol_plugin.cpp)
 softservo_add_test_plugin(incomplete_descriptor_plugin incomplete_descriptor_plugin.cpp)
+# Observers that record or throw (tests/unit/observer_test.cpp).
+softservo_add_test_plugin(recording_observer_plugin recording_observer_plugin.cpp)
 # Each breaks exactly one conformance check (tests/conformance proves it).
 softservo_add_test_plugin(wrong_jacobian_plugin wrong_jacobian_plugin.cpp)
 softservo_add_test_plugin(diverging_estimator_plugin diverging_estimator_plugin.cpp)
@@ -28,7 +30,7 @@ softservo_add_test_plugin(incomplete_metadata_plugin incomplete_metadata_plugin.
 # The defects a first conformance kit missed (issue 15), one each.
 set(conformance_bites wrong_jacobian_n3_plugin wrong_jacobian_param_plugin nan_isotropic_plugin
   unflagged_kink_plugin allocating_feature_plugin poisoned_estimator_plugin endless_exploring_plugin
-  throwing_feature_plugin leaky_camera_plugin leaky_feature_plugin)
+  throwing_feature_plugin leaky_camera_plugin leaky_feature_plugin allocating_observer_plugin)
 foreach(bite IN LISTS conformance_bites)
   softservo_add_test_plugin(${bite} ${bite}.cpp)
 endforeach()
@@ -37,4 +39,4 @@ softservo_add_test_plugin(dying_robot_plugin dying_robot_plugin.cpp)
 add_custom_target(conformance_test_plugins DEPENDS wrong_jacobian_plugin diverging_estimator_plugin
   unlimited_controller_plugin unstoppable_robot_plugin incomplete_metadata_plugin ${conformance_bites})
 add_custom_target(test_plugins DEPENDS good_plugin wrong_abi_plugin wrong_eigen_heap_plugin not_a_plugin throwing_factory_plugin
-  throwing_list_plugin missing_symbol_plugin incomplete_descriptor_plugin)
+  throwing_list_plugin missing_symbol_plugin incomplete_descriptor_plugin recording_observer_plugin)

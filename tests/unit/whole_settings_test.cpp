@@ -123,7 +123,7 @@ std::vector<Declared> every_declaration(const Registry& registry) {
     static const std::map<Kind, std::string> header{
         {Kind::Camera, "[camera]"},         {Kind::Tracker, "[tracker]"}, {Kind::Feature, "[[features]]"},
         {Kind::Estimator, "[estimator]"},   {Kind::Controller, "[controller]"}, {Kind::Robot, "[[robots]]"},
-        {Kind::World, "[world]"}};
+        {Kind::World, "[world]"},           {Kind::Observer, "[[observers]]"}};
     out.push_back({header.at(c.info.kind), c.info.name, c.info.params});
   }
   return out;

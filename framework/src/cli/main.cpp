@@ -110,9 +110,9 @@ int main(int argc, char** argv) {
 
   std::string new_plugin_kind, new_plugin_name, new_plugin_dir;
   auto* new_plugin_cmd = app.add_subcommand("new-plugin", "write a ready-to-build plugin skeleton");
-  new_plugin_cmd->add_option("kind", new_plugin_kind, "camera, tracker, feature, estimator, controller or robot")
+  new_plugin_cmd->add_option("kind", new_plugin_kind, "camera, tracker, feature, estimator, controller, robot or observer")
       ->required()
-      ->check(CLI::IsMember({"camera", "tracker", "feature", "estimator", "controller", "robot"}));
+      ->check(CLI::IsMember({"camera", "tracker", "feature", "estimator", "controller", "robot", "observer"}));
   new_plugin_cmd->add_option("name", new_plugin_name, "component name, e.g. myfeat")->required();
   new_plugin_cmd->add_option("dir", new_plugin_dir, "directory to create")->required();
 

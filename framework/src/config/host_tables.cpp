@@ -186,6 +186,7 @@ const std::vector<TopLevelTable>& top_level_tables() {
       {"tracker", false, true},     {"features", true, true},     {"estimator", false, true},
       {"controller", false, true},  {"robots", true, true},       {"safety", false, false},
       {"plugins", false, false},    {"realtime", false, false},   {"filter", false, false},   {"faults", true, false},
+      {"observers", true, false},
   };
   return tables;
 }

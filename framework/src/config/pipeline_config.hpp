@@ -128,6 +128,7 @@ struct PipelineConfig {
   ComponentConfig estimator;
   ComponentConfig controller;
   std::vector<ComponentConfig> robots;
+  std::vector<ComponentConfig> observers;  // [[observers]], in file order; may be empty
   std::string resolved_toml;  // the whole pipeline, overrides applied, defaults filled
   std::vector<ResolvedTable> tables;  // every table validated, in file order of the kinds
   // One "warning: file:line:col: ..." line each (e.g. a deprecated key name);

@@ -39,28 +39,20 @@ void check_video_path(const std::string& path, double fps) {
 }  // namespace
 
 VideoObserver::VideoObserver(const PipelineConfig& cfg, std::string path, double fps)
-    : overlay_(cfg), path_(std::move(path)), fps_(fps) {
+    : overlay_(cfg), path_(std::move(path)), clock_(fps) {
   const auto parent = std::filesystem::path(path_).parent_path();
   std::error_code ec;
   if (!parent.empty()) std::filesystem::create_directories(parent, ec);
   if (ec) throw Error("--video " + path_ + ": cannot create " + parent.string() + ": " + ec.message());
-  check_video_path(path_, fps_);
+  check_video_path(path_, clock_.fps());
 }
 
 void VideoObserver::on_cycle(const View& v) {
-  if (failed_) return;
-  // A new camera frame, or (no camera) the next tick of the video's own clock.
-  if (v.frame) {
-    if (v.frame->index == last_index_) return;
-    last_index_ = v.frame->index;
-  } else {
-    if (v.t + 1e-9 < next_t_) return;
-    next_t_ = v.t + 1.0 / fps_;
-  }
+  if (failed_ || !clock_.due(v)) return;
   try {
     overlay_.draw(v, canvas_);
     if (!writer_.isOpened()) {
-      if (!writer_.open(path_, video_fourcc(path_), fps_, canvas_.size(), true))
+      if (!writer_.open(path_, video_fourcc(path_), clock_.fps(), canvas_.size(), true))
         throw std::runtime_error("cannot open a video writer for " + path_ + " (try a .avi file name)");
     }
     writer_.write(canvas_);
@@ -109,13 +101,7 @@ DisplayObserver::DisplayObserver(const PipelineConfig& cfg) : overlay_(cfg) {
 }
 
 void DisplayObserver::on_cycle(const View& v) {
-  if (v.frame) {
-    if (v.frame->index == last_index_) return;
-    last_index_ = v.frame->index;
-  } else {
-    if (v.t + 1e-9 < next_t_) return;
-    next_t_ = v.t + 1.0 / 30.0;
-  }
+  if (!clock_.due(v)) return;
   overlay_.draw(v, canvas_);
   cv::imshow("softservo", canvas_);
   cv::waitKey(1);

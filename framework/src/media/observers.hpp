@@ -4,6 +4,7 @@
 // so a full disk never stops a robot mid-task.
 #pragma once
 
+#include "observe/image_clock.hpp"
 #include "observe/overlay.hpp"
 #include "media/frame_recorder.hpp"
 
@@ -27,11 +28,9 @@ class VideoObserver final : public CycleObserver {
  private:
   Overlay overlay_;
   std::string path_;
-  double fps_;
+  ImageClock clock_;
   cv::VideoWriter writer_;
   cv::Mat canvas_;
-  std::int64_t last_index_ = -1;
-  double next_t_ = 0.0;
   long frames_ = 0;
   bool failed_ = false;
 };
@@ -79,9 +78,8 @@ class DisplayObserver final : public CycleObserver {
 
  private:
   Overlay overlay_;
+  ImageClock clock_;
   cv::Mat canvas_;
-  std::int64_t last_index_ = -1;
-  double next_t_ = 0.0;
 };
 
 }  // namespace softservo::host

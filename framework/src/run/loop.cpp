@@ -1,6 +1,7 @@
 #include "run/loop.hpp"
 
 #include "config/source_location.hpp"
+#include "observe/component_observer.hpp"
 #include "realtime/realtime.hpp"
 #include "run/control_cycle.hpp"
 #include "run/csv_log.hpp"
@@ -85,10 +86,11 @@ FirstMeasurement start_and_measure(Pipeline& p, const PipelineConfig& cfg) {
 // simulated world is stepped by this loop (it is not thread-safe) or an
 // observer wants the frame each cycle.
 std::unique_ptr<MeasurementSource> choose_source(Pipeline& p, const PipelineConfig& cfg, const RunOptions& opt,
+                                                 const std::vector<CycleObserver*>& observers,
                                                  FirstMeasurement& first) {
   if (opt.clock == Clock::Wall && cfg.realtime.acquisition_thread) {
     bool observers_need_frame = false;
-    for (auto* o : opt.observers) observers_need_frame = observers_need_frame || o->needs_frame();
+    for (auto* o : observers) observers_need_frame = observers_need_frame || o->needs_frame();
     if (!p.world && !observers_need_frame) return make_threaded_source(p, first.frame, first.tracked, first.x);
     if (!opt.quiet)
       std::cerr << "note: camera and tracker run in the control thread ("
@@ -158,11 +160,18 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
     if (!opt.out_dir.empty()) write_summary_into(opt.out_dir, r);
     return r;
   }
+  // The host's own observers (--video, ...), then the pipeline's [[observers]].
+  std::vector<CycleObserver*> observers = opt.observers;
+  std::vector<std::unique_ptr<ComponentObserver>> components;
+  for (const auto& slot : p.observers) {
+    components.push_back(std::make_unique<ComponentObserver>(slot, cfg));
+    observers.push_back(components.back().get());
+  }
   CycleSignals sig(p.m, first.tracked.size());
   sig.x = first.x;
   sig.x_meas = first.x;
   sig.s = first.tracked;
-  std::unique_ptr<MeasurementSource> source = choose_source(p, cfg, opt, first);
+  std::unique_ptr<MeasurementSource> source = choose_source(p, cfg, opt, observers, first);
   ControlCycle cycle(p, cfg, sig, *source, opt.interrupt);
   cycle.prepare();
 
@@ -188,10 +197,12 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
                                  realtime.locked, realtime.timer_slack_ns, cfg.realtime.spin_us, source->own_thread()};
   }
   const Vector zero = Vector::Zero(p.m);
-  auto view = [&](VectorCRef u) {
-    return CycleObserver::View{sig.t, source->frame(), sig.s, sig.eta, sig.err, p.target, u, p};
+  std::string stop_reason;  // filled at the stop, for on_finish
+  auto view = [&](VectorCRef u, long n) {
+    return CycleObserver::View{sig.t, source->frame(), sig.s, sig.eta, sig.err, p.target, u, p, sig, n,
+                               stop_reason.c_str()};
   };
-  for (auto* o : opt.observers) o->on_start(view(zero));
+  for (auto* o : observers) o->on_start(view(zero, -1));
   source->start();
 
   // ---- the loop: nothing below throws or allocates on the normal path ----
@@ -209,7 +220,7 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
     const float compute_us = std::chrono::duration<float, std::micro>(SteadyClock::now() - c0).count();
     cycle_us.push_back(compute_us);
     if (wall && compute_us > static_cast<float>(cfg.task.period * 1e6)) ++r.overruns;
-    for (auto* o : opt.observers) o->on_cycle(view(sig.u_sent));
+    for (auto* o : observers) o->on_cycle(view(sig.u_sent, n));
     if (sig.stop.stopped()) break;
     cycle.advance();
     if (sig.stop.stopped()) break;
@@ -221,7 +232,8 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
   rt::release(realtime);
   log.close();
   if (!log.ok()) r.output_error = log.write_error();
-  for (auto* o : opt.observers) o->on_finish(view(zero));
+  stop_reason = r.stop.text();
+  for (auto* o : observers) o->on_finish(view(zero, static_cast<long>(sig.n)));
   r.wall_time_s = std::chrono::duration<double>(SteadyClock::now() - wall_start).count();
   r.cycle_time_us = stats_of(cycle_us);
   r.jitter_us = stats_of(pacer.jitter_us());

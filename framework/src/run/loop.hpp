@@ -6,6 +6,7 @@
 #pragma once
 
 #include "config/pipeline_config.hpp"
+#include "run/cycle_signals.hpp"
 #include "run/pipeline.hpp"
 #include "run/run_result.hpp"
 
@@ -18,8 +19,10 @@ namespace softservo::host {
 enum class Clock { Virtual, Wall };
 
 // Sees every cycle after the command was sent: for video, recording and
-// display. Called from the control loop, so on_cycle() must be quick; it may
-// allocate (observers are opt-in tools, not part of the real-time path).
+// display, and (observe/component_observer.hpp) the pipeline's
+// [[observers]] components. Called from the control loop, so on_cycle()
+// must be quick; it may allocate (observers are opt-in tools, not part of
+// the real-time path).
 class CycleObserver {
  public:
   virtual ~CycleObserver() = default;
@@ -29,6 +32,9 @@ class CycleObserver {
     const PointSet& s;
     VectorCRef eta, error, target, u;
     const Pipeline& pipeline;
+    const CycleSignals& signals;  // the whole cycle (x, Â, p, H, phase, ...)
+    long cycle;                   // n; -1 in on_start
+    const char* stop_reason;      // on_finish: summary.json's stop_reason; "" before
   };
   // An observer that reads View::frame keeps the camera and tracker in the
   // control thread (wall clock), where the frame is safe to read; one that

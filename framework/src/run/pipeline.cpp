@@ -97,6 +97,9 @@ Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry, Bu
                                                      "] but the features give m = " + std::to_string(p.m) + " [" +
                                                      fdetail + "]; the deformation Jacobian must be square");
   }
+  for (const auto& o : cfg.observers)
+    p.observers.push_back(
+        ObserverSlot{o.table, o.plugin, make<Observer>(registry, o, context_for(cfg, o, w, p.m), p.world)});
   return p;
 }
 

@@ -8,6 +8,7 @@
 #include "softservo/controller.hpp"
 #include "softservo/estimator.hpp"
 #include "softservo/feature.hpp"
+#include "softservo/observer.hpp"
 #include "softservo/robot.hpp"
 #include "softservo/tracker.hpp"
 #include "softservo/world.hpp"
@@ -38,6 +39,12 @@ struct RobotSlot {
   int dof = 0;
 };
 
+struct ObserverSlot {
+  std::string table;          // "observers[i]"
+  std::string plugin;         // its component name, e.g. "ros.telemetry"
+  std::shared_ptr<Observer> observer;
+};
+
 // What a pipeline is built for: a run, or `softservo identify`, which builds
 // the [estimator] with Context::identifying (softservo/identifiable.hpp).
 enum class BuildPurpose { Run, Identify };
@@ -51,10 +58,11 @@ struct Pipeline {
   std::shared_ptr<Estimator> estimator;
   std::shared_ptr<Controller> controller;
   std::vector<RobotSlot> robots;
+  std::vector<ObserverSlot> observers;  // [[observers]]; the loop hands each its view (run/loop.hpp)
   Vector target;              // η*, stacked
   Vector tolerance;           // per coordinate
 
-  // Constructs every component (world first, robots last) and checks: the
+  // Constructs every component (world first, robots, then observers) and checks: the
   // feature blocks' dimensions sum to m, the robots' DOFs sum to m, every
   // target has its block's size, the tolerance has 1 or m entries. Errors
   // are LocatedError at the offending key, or PluginError.

@@ -270,6 +270,7 @@ std::vector<Shape> shapes_to_try(Kind kind) {
     }
     case Kind::Estimator:
     case Kind::Controller: return {{3, 0}, {2, 0}, {1, 0}, {4, 0}, {6, 0}};
+    case Kind::Observer: return {{2, 0}, {1, 0}, {3, 0}};
     default: return {{0, 0}};
   }
 }
@@ -330,6 +331,7 @@ std::vector<Check> kind_checks(Kind kind) {
     case Kind::Camera: return camera_checks();
     case Kind::Robot: return robot_checks();
     case Kind::World: return {};  // a world is exercised through the sim components that share it
+    case Kind::Observer: return observer_checks();
   }
   return {};
 }

@@ -103,7 +103,7 @@ std::unique_ptr<T> make_as(const ComponentInfo& info, const Context& ctx, std::s
 }
 
 // The dimensions a component is tried at: the first that constructs wins.
-// For features, `n` points; for estimators and controllers, m; else 0.
+// For features, `n` points; for estimators, controllers and observers, m; else 0.
 struct Shape {
   int task_dim = 0;
   int feature_points = 0;
@@ -146,6 +146,7 @@ std::vector<Check> controller_checks();
 std::vector<Check> tracker_checks();
 std::vector<Check> camera_checks();
 std::vector<Check> robot_checks();
+std::vector<Check> observer_checks();
 std::vector<Check> kind_checks(Kind kind);
 
 // The checks every kind shares: before construction (declarations only)...

@@ -6,7 +6,8 @@
 //                         ConfigError / Error. Not in the control loop.
 //   start-like call     — kind-specific (Camera::start, Tracker::init,
 //                         Estimator::reset, Controller::reset, Robot::start,
-//                         World::start); may allocate and throw.
+//                         World::start, Observer::on_start); may allocate
+//                         and throw.
 //   loop calls          — marked "[loop]" in each header: must not throw, must
 //                         not allocate on the heap, must not block beyond the
 //                         documented bound.
@@ -33,7 +34,7 @@ namespace softservo {
 
 // The component kinds. The names are a contract (they are the TOML table
 // names and the first word of `softservo plugins`).
-enum class Kind { Camera, Tracker, Feature, Estimator, Controller, Robot, World };
+enum class Kind { Camera, Tracker, Feature, Estimator, Controller, Robot, World, Observer };  // Observer: API minor 3
 const char* to_string(Kind k);
 
 class World;

@@ -27,6 +27,7 @@
 #include "softservo/estimator.hpp"
 #include "softservo/feature.hpp"
 #include "softservo/robot.hpp"
+#include "softservo/observer.hpp"
 #include "softservo/tracker.hpp"
 #include "softservo/version.hpp"
 #include "softservo/world.hpp"
@@ -47,6 +48,7 @@ constexpr Kind kind_of() {
   else if constexpr (std::is_base_of_v<Estimator, T>) return Kind::Estimator;
   else if constexpr (std::is_base_of_v<Controller, T>) return Kind::Controller;
   else if constexpr (std::is_base_of_v<Robot, T>) return Kind::Robot;
+  else if constexpr (std::is_base_of_v<Observer, T>) return Kind::Observer;
   else {
     static_assert(std::is_base_of_v<World, T>, "T must derive from one of the component kinds");
     return Kind::World;
