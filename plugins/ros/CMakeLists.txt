@@ -1,7 +1,8 @@
 # The ROS 1 family (cmake/Ros1.cmake decides whether it is built). ROS
 # headers are heavy: they stay in the component .cpp files, one small
 # translation unit each; the headers the tests include have none.
-add_library(ros_impl STATIC ros_node.cpp ros_camera.cpp ros_points.cpp ros_velocity.cpp axis_mapping.cpp)
+add_library(ros_impl STATIC ros_node.cpp ros_camera.cpp ros_points.cpp ros_velocity.cpp ros_telemetry.cpp
+  axis_mapping.cpp)
 target_include_directories(ros_impl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ros_impl PUBLIC softservo::sdk Threads::Threads PRIVATE softservo::ros1 opencv_core)
 target_compile_options(ros_impl PRIVATE -Wall -Wextra)

@@ -1,9 +1,10 @@
-// The ROS 1 plugin library: `ros.camera`, `ros.points`, `ros.velocity`
-// (docs/ros.md). Each constructs without a ROS master (so inspect, validate
+// The ROS 1 plugin library: `ros.camera`, `ros.points`, `ros.velocity`,
+// `ros.telemetry` (docs/ros.md). Each constructs without a ROS master (so inspect, validate
 // and conformance's declaration checks work anywhere) and connects in its
 // start-like call.
 #include "ros_camera.hpp"
 #include "ros_points.hpp"
+#include "ros_telemetry.hpp"
 #include "ros_velocity.hpp"
 
 #include <softservo/plugin.hpp>
@@ -20,4 +21,7 @@ SOFTSERVO_PLUGIN(softservo_ros,
                                      RosPoints::params(), {"needs-peer"}),
                  describe<RosVelocityRobot>("ros.velocity", "1.0.0",
                                             "velocity commands (TwistStamped or Float64MultiArray) out, state (PoseStamped or JointState) in, over ROS 1",
-                                            RosVelocityRobot::params()))
+                                            RosVelocityRobot::params()),
+                 describe<RosTelemetry>("ros.telemetry", "1.0.0",
+                                        "publishes η, Δη, u, Â, H, the points and the run state as topics while the run goes on (and the overlay image when asked)",
+                                        RosTelemetry::params()))

@@ -22,4 +22,4 @@ endforeach()
 # asserts wall-clock latencies: ctest -j2 runs nothing beside it.
 set_tests_properties(ros_cell_test PROPERTIES PROCESSORS 2)
 get_property(in_tree_plugins GLOBAL PROPERTY SOFTSERVO_PLUGINS)
-add_dependencies(ros_cell_test softservo softservo-sim-node softservo-ros-telemetry ${in_tree_plugins})
+add_dependencies(ros_cell_test softservo softservo-sim-node ${in_tree_plugins})

@@ -5,7 +5,9 @@
 // converges in bounded wall time; killing the node makes the host stop on a
 // fault within the stale-state timeout, with zero velocity as its last
 // command; SIGINT and SIGTERM to the host publish zero velocity and leave
-// complete outputs; `rostopic list` sees the topics; the conformance suite
+// complete outputs; `rostopic list` sees the topics, the telemetry ones
+// published by the run itself (its ros.telemetry observer, with the overlay
+// image); the conformance suite
 // passes for the ros library with the node (started by the launch file) as
 // its peer; a camera topic replayed from a bag drives the tracker; points
 // from a perception node and joint-group commands converge too.
@@ -15,6 +17,7 @@
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 #include <std_msgs/Float64.h>
+#include <sensor_msgs/Image.h>
 #include <std_msgs/String.h>
 
 #include <algorithm>
@@ -85,7 +88,7 @@ bool ready() {
 
 }  // namespace
 
-TEST_CASE("the cell converges over ROS; telemetry is published; rostopic sees the topics") {
+TEST_CASE("the cell converges over ROS; its own ros.telemetry publishes while it runs; rostopic sees the topics") {
   REQUIRE(ready());
   Cell cell("converge");
   REQUIRE_MESSAGE(cell.node_ready(), cell.node->log());
@@ -103,12 +106,20 @@ TEST_CASE("the cell converges over ROS; telemetry is published; rostopic sees th
     std::lock_guard<std::mutex> lock(mutex);
     states.push_back(m->data);
   });
-  ChildProcess telemetry({kBin + "softservo-ros-telemetry", cell.dir + "/run"}, cell.dir + "/telemetry.log");
+  // The overlay the run's own ros.telemetry publishes (overlay = true below).
+  long overlays = 0;
+  unsigned overlay_width = 0, overlay_height = 0;
+  std::string overlay_encoding;
+  ros::Subscriber overlay_sub = nh.subscribe<sensor_msgs::Image>("/softservo/telemetry/overlay", 10, [&](const sensor_msgs::Image::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    ++overlays;
+    overlay_width = m->width, overlay_height = m->height, overlay_encoding = m->encoding;
+  });
   // The camera topic of this run, for the replay test below.
   auto bag = std::make_unique<ChildProcess>(std::vector<std::string>{"rosbag", "record", "-O", bag_path(), "/sim/camera/image"},
                                             cell.dir + "/rosbag.log");
   const double t0 = now_s();
-  cell.start_host();
+  cell.start_host({"--set", "observers[0].overlay=true"});
   if (cell.moving(20.0)) topics_during = softservo::testing::run_command("rostopic list").output;
   const int rc = cell.host->wait(60.0);
   const double wall = now_s() - t0;
@@ -122,7 +133,9 @@ TEST_CASE("the cell converges over ROS; telemetry is published; rostopic sees th
   CHECK(cell.cmds->seen().back().zero());  // stop() after convergence: at rest
   for (const char* t : {"/sim/camera/image", "/sim/robots0/pose", "/sim/robots0/cmd_twist", "/softservo/telemetry/eta",
                         "/softservo/telemetry/err", "/softservo/telemetry/u", "/softservo/telemetry/A",
-                        "/softservo/telemetry/H", "/softservo/telemetry/state"})
+                        "/softservo/telemetry/H", "/softservo/telemetry/state", "/softservo/telemetry/x",
+                        "/softservo/telemetry/p", "/softservo/telemetry/t", "/softservo/telemetry/points",
+                        "/softservo/telemetry/overlay"})
     CHECK_MESSAGE(topics_during.find(t) != std::string::npos, t << " not in: " << topics_during);
   // SIGINT to rosbag's group: its recorder closes the bag (renames
   // camera.bag.active), which may outlast the python wrapper that started it.
@@ -130,16 +143,21 @@ TEST_CASE("the cell converges over ROS; telemetry is published; rostopic sees th
   for (double end = now_s() + 5.0; now_s() < end && !fs::exists(bag_path());)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   bag.reset();
-  CHECK(telemetry.wait(5.0) == 0);  // it exits once the summary is written
   std::lock_guard<std::mutex> lock(mutex);
-  MESSAGE("telemetry: " << H.size() << " H messages; states seen:" << [&] {
-    std::string all;
-    for (auto& st : states) all += " " + st;
-    return all;
-  }());
+  MESSAGE("telemetry from the run itself: " << H.size() << " H messages, " << overlays << " overlay images ("
+                                            << overlay_width << "x" << overlay_height << " " << overlay_encoding
+                                            << "); states seen:" << [&] {
+                                                 std::string all;
+                                                 for (auto& st : states) all += " " + st;
+                                                 return all;
+                                               }());
   CHECK(H.size() > 50);
   REQUIRE(!states.empty());
+  CHECK(std::find(states.begin(), states.end(), "controlling") != states.end());
   CHECK(states.back() == "converged");
+  CHECK(overlays > 10);  // the sim renders 30 fps: one overlay per new frame
+  CHECK(overlay_encoding == "bgr8");
+  CHECK(overlay_width > 0);
 }
 
 TEST_CASE("points from a perception node and joint-group commands: the cell converges") {

@@ -1,10 +1,12 @@
-// ros.camera, ros.velocity and ros.points in this process, against a real
-// roscore and publishers of this test: the fault paths with their latency
-// (no frame, stale state, a NaN command), the axis mapping of both message
-// families, and invalid points.
+// ros.camera, ros.velocity, ros.points and ros.telemetry in this process,
+// against a real roscore and publishers and subscribers of this test: the
+// fault paths with their latency (no frame, stale state, a NaN command), the
+// axis mapping of both message families, invalid points, and the telemetry
+// an observer publishes.
 #include "ros_camera.hpp"
 #include "ros_observer.hpp"
 #include "ros_points.hpp"
+#include "ros_telemetry.hpp"
 #include "ros_velocity.hpp"
 
 #include <cv_bridge/cv_bridge.h>
@@ -12,8 +14,11 @@
 #include <geometry_msgs/PolygonStamped.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <image_transport/image_transport.h>
+#include <sensor_msgs/Image.h>
 #include <sensor_msgs/JointState.h>
+#include <std_msgs/String.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 
@@ -266,4 +271,95 @@ TEST_CASE("ros.points: points by index, NaN invalid, no message within timeout i
   tracker.track(nullptr, TrackContext{0.0, empty_vector()}, s);
   CHECK(s.valid[0] == 0);
   CHECK(s.valid[2] == 0);
+}
+
+TEST_CASE("ros.telemetry: the view's values on their topics, the state sequence, the overlay; on_cycle never waits") {
+  REQUIRE(ready());
+  ros::NodeHandle nh;
+  std::mutex mutex;
+  std::vector<std::string> states;
+  std_msgs::Float64MultiArray last_A, last_err;
+  long overlays = 0, errs = 0;
+  unsigned overlay_width = 0;
+  auto sub_state = nh.subscribe<std_msgs::String>("/t/telemetry/state", 10, [&](const std_msgs::String::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    states.push_back(m->data);
+  });
+  auto sub_A = nh.subscribe<std_msgs::Float64MultiArray>("/t/telemetry/A", 100, [&](const std_msgs::Float64MultiArray::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    last_A = *m;
+  });
+  auto sub_err = nh.subscribe<std_msgs::Float64MultiArray>("/t/telemetry/err", 100, [&](const std_msgs::Float64MultiArray::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    last_err = *m;
+    ++errs;
+  });
+  auto sub_overlay = nh.subscribe<sensor_msgs::Image>("/t/telemetry/overlay", 10, [&](const sensor_msgs::Image::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    ++overlays;
+    overlay_width = m->width;
+  });
+  Params p;
+  p.set("ns", std::string("/t/telemetry"));
+  p.set("rate", 1000.0);  // every cycle of a 4 ms loop
+  p.set("overlay", true);
+  p.set("master_timeout", 5.0);
+  p.set("linger", 0.3);
+  ros_plugins::RosTelemetry tel(context(p));
+  CHECK(tel.wants_overlay());
+  CHECK_FALSE(tel.wants_frame());
+
+  const int m = 2;
+  Vector eta = Vector::Constant(m, 5.0), err = Vector::Constant(m, 1.0), target = Vector::Constant(m, 4.0);
+  Vector u = Vector::Zero(m), x = Vector::Zero(m), pstate = Vector::Zero(m);
+  Matrix A(m, m);
+  A << 1.0, 2.0, 3.0, 4.0;
+  PointSet pts(3);
+  cv::Mat overlay(48, 64, CV_8UC3, cv::Scalar(10, 20, 30));
+  auto view = [&](long n, RunState st, const char* reason, bool with_overlay) {
+    return ObserverView{n * 0.004, n, st, reason, eta, err, target, u, x, A, pstate, 0.5, pts, nullptr,
+                        with_overlay ? &overlay : nullptr};
+  };
+  tel.on_start(view(-1, RunState::Initialising, "", false));
+  // Subscribers connect to the new publishers.
+  for (double end = now_s() + 5.0; now_s() < end && (sub_err.getNumPublishers() == 0 || sub_overlay.getNumPublishers() == 0 ||
+                                                     sub_state.getNumPublishers() == 0 || sub_A.getNumPublishers() == 0);)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  std::vector<double> cycle_us;
+  for (long n = 0; n < 250; ++n) {
+    err(0) = static_cast<double>(n);
+    const auto st = n < 50 ? RunState::Initialising : n < 200 ? RunState::Controlling : RunState::Holding;
+    const auto t0 = std::chrono::steady_clock::now();
+    tel.on_cycle(view(n, st, "", n % 8 == 0));
+    cycle_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    std::this_thread::sleep_for(std::chrono::milliseconds(4));
+  }
+  tel.on_finish(view(249, RunState::Stopped, "converged", false));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const double worst_us = *std::max_element(cycle_us.begin(), cycle_us.end());
+  std::nth_element(cycle_us.begin(), cycle_us.begin() + 125, cycle_us.end());
+  const double median_us = cycle_us[125];
+  std::lock_guard<std::mutex> lock(mutex);
+  MESSAGE("ros.telemetry: " << errs << " err messages for 250 cycles, " << overlays << " overlays, on_cycle median "
+                            << median_us << " us, worst " << worst_us << " us; states:" << [&] {
+                                 std::string all;
+                                 for (auto& s : states) all += " " + s;
+                                 return all;
+                               }());
+  // A copy into the mailbox, never a wait on ROS (the worst case is the
+  // machine's scheduling, not the observer: printed, not asserted).
+  CHECK(median_us < 200.0);
+  CHECK(errs > 100);
+  REQUIRE(!last_err.data.empty());
+  CHECK(last_err.data[0] == 249.0);  // the final sample
+  REQUIRE(last_A.layout.dim.size() == 2);
+  CHECK(last_A.layout.dim[0].label == "rows");
+  CHECK(last_A.layout.dim[0].size == 2);
+  CHECK(last_A.layout.dim[0].stride == 4);
+  CHECK(last_A.layout.dim[1].size == 2);
+  CHECK(last_A.data == std::vector<double>{1.0, 2.0, 3.0, 4.0});  // row-major
+  CHECK(states == std::vector<std::string>{"initialising", "controlling", "holding", "converged"});
+  CHECK(overlays > 10);
+  CHECK(overlay_width == 64);
 }
