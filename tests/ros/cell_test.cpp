@@ -263,7 +263,8 @@ TEST_CASE("the launch file starts the node; conformance of the ros library with 
   // message arriving, the publisher serialising a command) do not count.
   for (const char* line : {"PASS  ros.camera         timestamps", "PASS  ros.velocity       stop",
                            "PASS  ros.velocity       no-alloc",
-                           "PASS  ros.velocity       non-finite", "SKIP  ros.points         translation"})
+                           "PASS  ros.velocity       non-finite", "SKIP  ros.points         translation",
+                           "PASS  ros.telemetry      run", "PASS  ros.telemetry      no-alloc"})
     CHECK_MESSAGE(out.find(line) != std::string::npos, line);
 }
 

@@ -70,9 +70,9 @@ struct Run {
 };
 
 // Runs the text in virtual time into `dir`, capturing stderr.
-Run run_text(const std::string& text, const std::string& dir) {
+Run run_text(const std::string& text, const std::string& dir, const std::vector<std::string>& overrides = {}) {
   std::filesystem::remove_all(dir);
-  auto cfg = ConfigDocument::parse(text, "pipe.toml").resolve(registry());
+  auto cfg = ConfigDocument::parse(text, "pipe.toml", overrides).resolve(registry());
   auto p = Pipeline::build(cfg, registry());
   RunOptions opt;
   opt.out_dir = dir;
@@ -153,7 +153,9 @@ TEST_CASE("[[observers]] resolves like the other component tables") {
 TEST_CASE("an observer sees every cycle of a virtual-time run as log.csv records it") {
   const std::string dir = test_dir("observer-record");
   const std::string rec = test_dir("observer-record.txt");
-  const Run r = run_text(linear_task("[[observers]]\nplugin = \"test.recorder\"\npath = \"" + rec + "\"\n"), dir);
+  // Test motions first (the estimator's initialisation phase), then control.
+  const Run r = run_text(linear_task("[[observers]]\nplugin = \"test.recorder\"\npath = \"" + rec + "\"\n"), dir,
+                         {"estimator.explore=\"test_motions\""});
   CHECK(r.result.converged);
   CHECK(r.err.find("warning") == std::string::npos);
 
@@ -215,6 +217,7 @@ TEST_CASE("an observer sees every cycle of a virtual-time run as log.csv records
     CHECK(c[25] == "-1");  // no overlay asked for
   }
   CHECK(mismatches == 0);
+  CHECK(states["initialising"] > 0);
   CHECK(states["controlling"] > 0);
   MESSAGE(rows.size() << " cycles compared with log.csv; states: initialising " << states["initialising"]
                       << ", controlling " << states["controlling"] << ", holding " << states["holding"]);

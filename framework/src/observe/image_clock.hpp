@@ -6,6 +6,7 @@
 
 #include "run/loop.hpp"
 
+#include <algorithm>
 #include <cstdint>
 
 namespace softservo::host {
@@ -21,7 +22,11 @@ class ImageClock {
       return true;
     }
     if (v.t + 1e-9 < next_t_) return false;
-    next_t_ = v.t + 1.0 / fps_;
+    // Ticks on the fps grid, not fps after the cycle that drew: 30 pictures
+    // a second of loop time, not one per 9 cycles of 4 ms (27.8 fps). After
+    // a gap (the first call, a long cycle) the grid restarts at this cycle.
+    next_t_ = std::max(next_t_ + 1.0 / fps_, v.t);
+    if (next_t_ <= v.t + 1e-9) next_t_ = v.t + 1.0 / fps_;
     return true;
   }
   double fps() const { return fps_; }
