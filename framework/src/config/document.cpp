@@ -440,7 +440,7 @@ PipelineConfig ConfigDocument::resolve(const Registry& registry) {
   for (std::size_t i = 0; i < robot_tables.size(); ++i)
     cfg.robots.push_back(component(*robot_tables.get(i)->as_table(), table_name({"robots", true, true}, i),
                                    Kind::Robot, {}));
-  // Optional: an empty [[observers]] array (observers = []) is no observer.
+  // Optional, any number; each is validated like every component table.
   if (auto* observer_tables = root["observers"].as_array())
     for (std::size_t i = 0; i < observer_tables->size(); ++i)
       cfg.observers.push_back(component(*observer_tables->get(i)->as_table(),
