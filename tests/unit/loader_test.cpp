@@ -4,6 +4,7 @@
 #include "plugin/registry.hpp"
 #include "softservo/feature.hpp"
 #include "test_support.hpp"
+#include "util/suggest.hpp"
 
 #include <doctest/doctest.h>
 
@@ -101,6 +102,10 @@ TEST_CASE("unknown names get a did-you-mean, wrong kinds say what they are") {
                        doctest::Contains("unknown feature 'test_ecko'; did you mean 'test_echo'?"), PluginError);
   CHECK_THROWS_WITH_AS(r.get("test_echo", Kind::Robot), doctest::Contains("'test_echo' is a feature, not a robot"),
                        PluginError);
+  CHECK_THROWS_WITH_AS(r.get("test_echo", Kind::Estimator),
+                       doctest::Contains("'test_echo' is a feature, not an estimator"), PluginError);
+  CHECK(with_article("observer") == "an observer");
+  CHECK(with_article("camera") == "a camera");
 }
 
 TEST_CASE("the descriptor is read from the file without loading it") {

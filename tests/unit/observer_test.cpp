@@ -130,7 +130,7 @@ TEST_CASE("[[observers]] resolves like the other component tables") {
   }
   SUBCASE("a component of another kind") {
     CHECK(error_of(linear_task("[[observers]]\nplugin = \"broyden\"\n"))
-              .find("pipe.toml:" + std::to_string(line + 1) + ":10: 'broyden' is a estimator, not a observer") == 0);
+              .find("pipe.toml:" + std::to_string(line + 1) + ":10: 'broyden' is an estimator, not an observer") == 0);
   }
   SUBCASE("an unknown observer, with a suggestion") {
     CHECK(error_of(linear_task("[[observers]]\nplugin = \"test.recordr\"\n"))
@@ -138,7 +138,7 @@ TEST_CASE("[[observers]] resolves like the other component tables") {
   }
   SUBCASE("no plugin key") {
     CHECK(error_of(linear_task("[[observers]]\npath = \"x\"\n")) ==
-          "pipe.toml:" + std::to_string(line) + ":1: [observers[0]] needs a 'plugin' key naming a observer");
+          "pipe.toml:" + std::to_string(line) + ":1: [observers[0]] needs a 'plugin' key naming an observer");
   }
   SUBCASE("a misspelt table name") {
     CHECK(error_of(linear_task("[[obsevers]]\nplugin = \"test.recorder\"\n"))

@@ -401,7 +401,7 @@ PipelineConfig ConfigDocument::resolve(const Registry& registry) {
     c.kind = kind;
     c.where = loc_of(table, file);
     toml::node* plugin = table.get("plugin");
-    if (!plugin) throw LocatedError(c.where, "[" + name + "] needs a 'plugin' key naming a " + to_string(kind));
+    if (!plugin) throw LocatedError(c.where, "[" + name + "] needs a 'plugin' key naming " + with_article(to_string(kind)));
     auto plugin_name = plugin->value<std::string>();
     if (!plugin_name) throw LocatedError(loc_of(*plugin, file), "[" + name + "] plugin must be a string");
     c.plugin = *plugin_name;

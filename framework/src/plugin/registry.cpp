@@ -276,7 +276,7 @@ const RegisteredComponent& Registry::get(std::string_view name, std::optional<Ki
   if (c && (!kind || c->info.kind == *kind)) return *c;
   std::string msg;
   if (other_kind)
-    msg = "'" + std::string(name) + "' is a " + to_string(e->kind) + ", not a " + to_string(*kind);
+    msg = "'" + std::string(name) + "' is " + with_article(to_string(e->kind)) + ", not " + with_article(to_string(*kind));
   else
     msg = std::string("unknown ") + (kind ? to_string(*kind) : "component") + " '" + std::string(name) + "'";
   msg += did_you_mean(name, names);

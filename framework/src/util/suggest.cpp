@@ -50,4 +50,10 @@ std::string did_you_mean(std::string_view word, const std::vector<std::string>& 
   return s + "?";
 }
 
+std::string with_article(std::string_view noun) {
+  // By the first letter: every kind and table name reads so ("an estimator", "a robot").
+  const bool vowel = !noun.empty() && std::string_view("aeiouAEIOU").find(noun.front()) != std::string_view::npos;
+  return (vowel ? "an " : "a ") + std::string(noun);
+}
+
 }  // namespace softservo::host

@@ -18,4 +18,7 @@ std::vector<std::string> closest(std::string_view word, const std::vector<std::s
 // "; did you mean 'gain'?" / "; did you mean one of: 'a', 'b'?" / "".
 std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates);
 
+// The noun with its indefinite article: "a feature", "an estimator", "an observer".
+std::string with_article(std::string_view noun);
+
 }  // namespace softservo::host
