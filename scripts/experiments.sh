@@ -14,6 +14,7 @@
 #    the robustness study configs/studies/robustness.toml with `softservo
 #    sweep` into runs/robustness (resumable: an interrupted run continues) and
 #    copies its summary and figures into docs/figures/robustness/;
+#    The shape tasks (configs/shape) run too and get one report, "shape".
 # 5. writes docs/experiments.md: the narrative below, then each report, then
 #    the robustness study's summary when docs/figures/robustness/ has one.
 # Needs a build of softservo and the plugins, and gnuplot.
@@ -32,6 +33,11 @@ names=(fig08_ls fig08_b1 fig08_b2 fig10_b2 fig10_hw1 fig10_hw2 fig11a fig11b fig
 echo "== runs"
 printf '%s\n' "${names[@]}" | xargs -P 2 -I{} sh -c \
   '"$1" run "configs/paper/$3.toml" --quiet --force --out "$2/$3"' _ "$exe" "$runs" {}
+
+echo "== shape tasks (configs/shape)"
+shapes=(beam_s_bend)
+printf '%s\n' "${shapes[@]}" | xargs -P 2 -I{} sh -c \
+  '"$1" run "configs/shape/$3.toml" --quiet --force --out "$2/$3"' _ "$exe" "$runs" {}
 
 echo "== LS identified over a narrow box (a quarter of the way to the target)"
 "$exe" identify configs/paper/fig08_ls.toml --set 'estimator.identify_amplitude=[0.005, 0.004]' \
@@ -60,6 +66,7 @@ report fig11a fig11a
 report fig11b fig11b
 report fig15a fig15a
 report fig15b fig15b
+report shape "${shapes[@]}"
 
 if [[ ${SOFTSERVO_ROBUSTNESS:-0} == 1 ]]; then
   echo "== robustness study (configs/studies/robustness.toml)"
@@ -98,6 +105,11 @@ section() { cat "docs/figures/$1/report.md"; }
     echo '![time to converge per estimator](figures/estimators/time.png)'
     echo
   fi
+  sed -n '/^<!-- narrative: shape -->$/,/^<!-- end -->$/p' docs/experiments.in.md | sed '1d;$d'
+  echo
+  echo "### Generated tables and figures"
+  echo
+  section shape
   sed -n '/^<!-- narrative: outro -->$/,/^<!-- end -->$/p' docs/experiments.in.md | sed '1d;$d'
 } > docs/experiments.md
 echo "wrote docs/experiments.md"

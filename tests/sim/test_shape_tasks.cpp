@@ -1,0 +1,113 @@
+// The configs/shape tasks end to end through the host (issue 16, item 4):
+// each converges with Broyden and robust passivity, ends at the deformation
+// its target was recorded at, and its deformation Jacobian ∂η/∂x changes by
+// at least 50 % (relative Frobenius) from start to target, measured by an
+// oracle twin of the task (the same pipeline with sim.oracle, the exact
+// Jacobian, as its estimator).
+#include <doctest/doctest.h>
+
+#include <nlohmann/json.hpp>
+#include <toml++/toml.h>
+
+#include <Eigen/Dense>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+const std::string kOut = std::string(SOFTSERVO_BINARY_DIR) + "/test_shape_tasks";
+
+nlohmann::json run(const std::string& config, const std::string& name) {
+  const std::string out = kOut + "/" + name;
+  std::filesystem::remove_all(out);
+  std::filesystem::create_directories(kOut);
+  const char* host_env = std::getenv("SOFTSERVO_TEST_HOST");
+  const std::string host = host_env ? host_env : std::string(SOFTSERVO_BINARY_DIR) + "/bin/softservo";
+  const std::string cmd = host + " run " + config + " --quiet --out " + out + " > " + out + ".txt 2>&1";
+  const int rc = std::system(cmd.c_str());
+  INFO(cmd);
+  CHECK(WEXITSTATUS(rc) == 0);
+  std::ifstream f(out + "/summary.json");
+  REQUIRE(f.good());
+  return nlohmann::json::parse(f);
+}
+
+// The task with its [estimator] replaced by the exact-Jacobian oracle
+// (recomputed every 10 cycles: the Jacobian varies slowly, finite
+// differences of the FEM solve are costly).
+std::string oracle_twin(const std::string& config, const std::string& name) {
+  auto cfg = toml::parse_file(config);
+  cfg.insert_or_assign("estimator", toml::table{{"plugin", "sim.oracle"}, {"every", 10}});
+  std::filesystem::create_directories(kOut);
+  const std::string path = kOut + "/" + name + ".toml";
+  std::ofstream(path) << cfg << "\n";
+  return path;
+}
+
+// log.csv as rows of named columns.
+std::vector<std::map<std::string, double>> read_log(const std::string& dir) {
+  std::ifstream f(dir + "/log.csv");
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::string> names;
+  for (std::stringstream ss(line); std::getline(ss, line, ',');) names.push_back(line);
+  std::vector<std::map<std::string, double>> rows;
+  while (std::getline(f, line)) {
+    std::map<std::string, double> row;
+    std::stringstream ss(line);
+    std::string cell;
+    for (std::size_t i = 0; i < names.size() && std::getline(ss, cell, ','); ++i)
+      row[names[i]] = std::strtod(cell.c_str(), nullptr);
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+Eigen::Matrix2d jacobian(const std::map<std::string, double>& row) {
+  Eigen::Matrix2d A;
+  A << row.at("A00"), row.at("A01"), row.at("A10"), row.at("A11");
+  return A;
+}
+
+}  // namespace
+
+TEST_CASE("configs/shape/beam_s_bend.toml converges, at its recorded pose, and its Jacobian changes by >= 50 %") {
+  const std::string config = std::string(SOFTSERVO_SOURCE_DIR) + "/configs/shape/beam_s_bend.toml";
+  const auto s = run(config, "beam_s_bend");
+  std::printf("beam_s_bend: converged=%d converge_time=%s final_error_norm=%.4f wall=%.2fs\n",
+              s.value("converged", false), s["converge_time_s"].dump().c_str(), s.value("final_error_norm", -1.0),
+              s.value("wall_time_s", -1.0));
+  CHECK(s.value("converged", false));
+  // The target was recorded at x* = x(0) + [-20, +50] mm (the config's
+  // comments): the run ends there, not at another pose with the same shape.
+  const auto log = read_log(kOut + "/beam_s_bend");
+  REQUIRE(log.size() > 1);
+  const double dx = log.back().at("x0") - log.front().at("x0"), dz = log.back().at("x1") - log.front().at("x1");
+  std::printf("beam_s_bend: x(end) - x(0) = [%.2f, %.2f] mm\n", 1e3 * dx, 1e3 * dz);
+  CHECK(std::abs(dx - (-0.020)) < 0.002);
+  CHECK(std::abs(dz - 0.050) < 0.002);
+
+  const auto o = run(oracle_twin(config, "beam_s_bend_oracle"), "beam_s_bend_oracle");
+  CHECK(o.value("converged", false));
+  const auto olog = read_log(kOut + "/beam_s_bend_oracle");
+  // J(start): the first cycle with the oracle's Jacobian (the robot is held
+  // until then); J(target): the last cycle, converged at the target.
+  const std::map<std::string, double>* first = nullptr;
+  for (const auto& row : olog)
+    if (row.at("estimator.oracle_ok") == 1.0) {
+      first = &row;
+      break;
+    }
+  REQUIRE(first);
+  const Eigen::Matrix2d J0 = jacobian(*first), J1 = jacobian(olog.back());
+  const double change = (J1 - J0).norm() / J0.norm();
+  std::printf("beam_s_bend: ||J(target) - J(start)||_F / ||J(start)||_F = %.1f %%\n", 100 * change);
+  CHECK(change >= 0.5);
+}
