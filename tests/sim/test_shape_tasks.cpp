@@ -1,5 +1,6 @@
 // The configs/shape tasks end to end through the host (issue 16, item 4):
-// each converges with Broyden and robust passivity, ends at the deformation
+// each converges with Broyden and robust passivity (also under a 30° camera
+// roll), ends at the deformation
 // its target was recorded at, and its deformation Jacobian ∂η/∂x changes by
 // at least 50 % (relative Frobenius) from start to target, measured by an
 // oracle twin of the task (the same pipeline with sim.oracle, the exact
@@ -24,13 +25,13 @@ namespace {
 
 const std::string kOut = std::string(SOFTSERVO_BINARY_DIR) + "/test_shape_tasks";
 
-nlohmann::json run(const std::string& config, const std::string& name) {
+nlohmann::json run(const std::string& config, const std::string& name, const std::string& sets = "") {
   const std::string out = kOut + "/" + name;
   std::filesystem::remove_all(out);
   std::filesystem::create_directories(kOut);
   const char* host_env = std::getenv("SOFTSERVO_TEST_HOST");
   const std::string host = host_env ? host_env : std::string(SOFTSERVO_BINARY_DIR) + "/bin/softservo";
-  const std::string cmd = host + " run " + config + " --quiet --out " + out + " > " + out + ".txt 2>&1";
+  const std::string cmd = host + " run " + config + " " + sets + " --quiet --out " + out + " > " + out + ".txt 2>&1";
   const int rc = std::system(cmd.c_str());
   INFO(cmd);
   CHECK(WEXITSTATUS(rc) == 0);
@@ -78,7 +79,7 @@ Eigen::Matrix2d jacobian(const std::map<std::string, double>& row) {
 
 }  // namespace
 
-TEST_CASE("configs/shape/beam_s_bend.toml converges, at its recorded pose, and its Jacobian changes by >= 50 %") {
+TEST_CASE("configs/shape/beam_s_bend.toml converges (roll 0 and 30), at its recorded pose, and its Jacobian changes by >= 50 %") {
   const std::string config = std::string(SOFTSERVO_SOURCE_DIR) + "/configs/shape/beam_s_bend.toml";
   const auto s = run(config, "beam_s_bend");
   std::printf("beam_s_bend: converged=%d converge_time=%s final_error_norm=%.4f wall=%.2fs\n",
@@ -110,4 +111,10 @@ TEST_CASE("configs/shape/beam_s_bend.toml converges, at its recorded pose, and i
   const double change = (J1 - J0).norm() / J0.norm();
   std::printf("beam_s_bend: ||J(target) - J(start)||_F / ||J(start)||_F = %.1f %%\n", 100 * change);
   CHECK(change >= 0.5);
+
+  // Issue 16's check: also under the paper's uncertain (rolled) camera.
+  const auto r = run(config, "beam_s_bend_roll30", "--set world.camera.roll_deg=30");
+  std::printf("beam_s_bend roll 30: converged=%d converge_time=%s\n", r.value("converged", false),
+              r["converge_time_s"].dump().c_str());
+  CHECK(r.value("converged", false));
 }
