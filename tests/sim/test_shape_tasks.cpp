@@ -1,10 +1,9 @@
 // The configs/shape tasks end to end through the host (issue 16, item 4):
 // each converges with Broyden and robust passivity (also under a 30° camera
-// roll), ends at the deformation
-// its target was recorded at, and its deformation Jacobian ∂η/∂x changes by
-// at least 50 % (relative Frobenius) from start to target, measured by an
-// oracle twin of the task (the same pipeline with sim.oracle, the exact
-// Jacobian, as its estimator).
+// roll), ends at the deformation its target was recorded at, and its
+// deformation Jacobian ∂η/∂x changes by at least 50 % (relative Frobenius)
+// from start to target, measured by an oracle twin of the task (the same
+// pipeline with sim.oracle, the exact Jacobian, as its estimator).
 #include <doctest/doctest.h>
 
 #include <nlohmann/json.hpp>
