@@ -68,7 +68,8 @@ TEST_CASE("each broken library is refused with its own one-line reason, and the 
   // Loads, lists and works, then crashes in a static destructor at exit.
   auto at_exit = r.add_library(test_plugin("crashing_at_exit_plugin"));
   REQUIRE(at_exit);
-  CHECK(at_exit->reason == "crashed at exit (SIGSEGV)");
+  // (SIGSEGV; SIGABRT under AddressSanitizer, which turns the fault into an abort)
+  CHECK(at_exit->reason.find("crashed at exit (SIG") == 0);
   auto missing = r.add_library(test_plugin("no_such_library"));
   REQUIRE(missing);
   CHECK(missing->reason == "no such file");
@@ -122,7 +123,7 @@ TEST_CASE("the descriptor is read from the file without loading it") {
 TEST_CASE("a registry loads a library only when one of its components is asked for") {
   Registry r;
   r.add_directory(SOFTSERVO_PLUGIN_DIR);
-  CHECK(r.failures().empty());
+  for (const auto& f : r.failures()) FAIL_CHECK(f.message());
   CHECK(r.loaded_libraries().empty());
   // The wrong kind is answered from the index, with nothing loaded.
   CHECK_THROWS_WITH_AS(r.get("point", Kind::Robot), doctest::Contains("'point' is a feature, not a robot"),
