@@ -277,12 +277,7 @@ SolveStats QuasiStaticSolver::solve(Eigen::VectorXd& x, const Eigen::VectorXd& f
     ++st.iterations;
     st.residual = rnorm;
   }
-  if (rnorm <= tol) {
-    st.converged = true;
-    st.failure = nullptr;
-  } else if (!st.failure) {
-    st.failure = "Newton's method did not converge within solver.max_iterations";
-  }
+  st.conclude(rnorm, tol);
   return st;
 }
 

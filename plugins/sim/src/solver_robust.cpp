@@ -98,12 +98,7 @@ SolveStats QuasiStaticSolver::solve_robust(Eigen::VectorXd& x, const Eigen::Vect
     ++st.iterations;
     st.residual = rnorm;
   }
-  if (rnorm <= tol) {
-    st.converged = true;
-    st.failure = nullptr;
-  } else if (!st.failure) {
-    st.failure = "Newton's method did not converge within solver.max_iterations";
-  }
+  st.conclude(rnorm, tol);
   return st;
 }
 

@@ -54,6 +54,17 @@ struct SolveStats {
   // was reached in equilibrium, and the number of sub-steps taken.
   double reached = 0.0;
   int substeps = 0;
+
+  // The end of a Newton loop (both solvers): converged when the residual is
+  // within tolerance, else the failure met, or the iteration budget spent.
+  void conclude(double rnorm, double tol) {
+    if (rnorm <= tol) {
+      converged = true;
+      failure = nullptr;
+    } else if (!failure) {
+      failure = "Newton's method did not converge within solver.max_iterations";
+    }
+  }
 };
 
 // SimplicialLDLT whose numeric factorisation works in place: Eigen's
