@@ -70,10 +70,10 @@ int main() {
   const auto ros_run = softservo::testing::run_command(kBin + "softservo run " + kSrc +
                                                        "/configs/ros/sim_point_2dof.toml --clock wall --quiet --out " + dir + "/ros");
   node.stop();
-  const auto lat = frame_latencies(read_file(dir + "/ros/log.csv"));
+  const auto lat = frame_latencies(read_text(dir + "/ros/log.csv"));
   const auto local_run = softservo::testing::run_command(kBin + "softservo run " + kSrc +
                                                          "/configs/sim_point_2dof_vision.toml --clock wall --quiet --out " + dir + "/local");
-  const auto local = nlohmann::json::parse(read_file(dir + "/local/summary.json"));
+  const auto local = nlohmann::json::parse(read_text(dir + "/local/summary.json"));
   std::printf("image stamp -> published command (ms)   median    p99    frames\n");
   std::printf("  loopback ROS (sim node + host)       %6.2f  %6.2f   %ld\n", 1e3 * quantile(lat, 0.5),
               1e3 * quantile(lat, 0.99), static_cast<long>(lat.size()));

@@ -98,12 +98,11 @@ int main() {
                 w.body().mesh().tet_count(), w.body().solver().free_dofs());
   }
   // One quasi-static step: the grasp moves by 40 µm (10 mm/s × 4 ms).
-  for (const char* tangent : {"adaptive", "always"}) {
-    ElasticWorld w(ctx(ElasticWorld::params(), nullptr, {{"solver.tangent", std::string(tangent)}}));
-    w.start();
+  // `steps` such steps of a started world: wall-clock stats, and the mean CPU time in us.
+  auto time_steps = [](ElasticWorld& w, int steps, double& cpu_us) {
     std::vector<double> us;
     const double c0 = cpu_now();
-    for (int k = 1; k <= 1000; ++k) {
+    for (int k = 1; k <= steps; ++k) {
       Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
       T.translation() = Eigen::Vector3d(4e-5 * k * 0.25, 4e-5 * k * 0.3, 0);
       w.body().set_grasp_motion(0, T);
@@ -111,27 +110,25 @@ int main() {
       w.body().solve();
       us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
     }
-    const Stats st = stats(us);
+    cpu_us = 1e6 * (cpu_now() - c0) / steps;
+    return stats(us);
+  };
+  for (const char* tangent : {"adaptive", "always"}) {
+    ElasticWorld w(ctx(ElasticWorld::params(), nullptr, {{"solver.tangent", std::string(tangent)}}));
+    w.start();
+    double cpu_us = 0;
+    const Stats st = time_steps(w, 1000, cpu_us);
     std::printf("quasi-static step, tangent=%-8s          wall %7.1f us median, %7.1f p99; CPU %7.1f us mean\n",
-                tangent, st.median, st.p99, 1e3 * (cpu_now() - c0));
+                tangent, st.median, st.p99, cpu_us);
   }
   // The same step with quadratic tetrahedra on the default cells.
   {
     ElasticWorld w(ctx(ElasticWorld::params(), nullptr, {{"object.element", std::string("tet10")}}));
     w.start();
-    std::vector<double> us;
-    const double c0 = cpu_now();
-    for (int k = 1; k <= 300; ++k) {
-      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-      T.translation() = Eigen::Vector3d(4e-5 * k * 0.25, 4e-5 * k * 0.3, 0);
-      w.body().set_grasp_motion(0, T);
-      const auto a = Clock::now();
-      w.body().solve();
-      us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
-    }
-    const Stats st = stats(us);
+    double cpu_us = 0;
+    const Stats st = time_steps(w, 300, cpu_us);
     std::printf("quasi-static step, tet10 (%d free dofs)   wall %7.1f us median, %7.1f p99; CPU %7.1f us mean\n",
-                w.body().solver().free_dofs(), st.median, st.p99, 1e6 * (cpu_now() - c0) / 300);
+                w.body().solver().free_dofs(), st.median, st.p99, cpu_us);
   }
   // Large deformation: compression to 50 % of the length in the controller's
   // 40 µm steps (buckles near 42 mm: those steps are walked by

@@ -7,6 +7,7 @@
 #include "run/loop.hpp"
 #include "plugin/registry.hpp"
 #include "softservo/fault_target.hpp"
+#include "../text_file.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -29,13 +30,6 @@ inline std::unique_ptr<host::Registry> registry() {
   auto r = std::make_unique<host::Registry>();
   r->add_directory(SOFTSERVO_PLUGIN_DIR);
   return r;
-}
-
-inline std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 // Sees every command on its way to the wrapped robot (and passes injected

@@ -24,16 +24,12 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include "../text_file.hpp"
+
 using namespace softservo;
+using softservo::testing::read_text;
 
 namespace {
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> out;

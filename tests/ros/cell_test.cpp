@@ -65,7 +65,7 @@ struct Cell {
     host = std::make_unique<ChildProcess>(argv, dir + "/host.log");
   }
   nlohmann::json summary() const {
-    const std::string text = read_file(dir + "/run/summary.json");
+    const std::string text = read_text(dir + "/run/summary.json");
     return text.empty() ? nlohmann::json() : nlohmann::json::parse(text);
   }
   // The host is moving the arm (a non-zero command was published).
@@ -232,7 +232,7 @@ TEST_CASE("SIGINT and SIGTERM to the host: zero velocity published, complete out
     CHECK(seen.back().zero());
     CHECK(seen.back().t - sent < 0.5);
     // log.csv: a header and one complete row per cycle.
-    const std::string log = read_file(cell.dir + "/run/log.csv");
+    const std::string log = read_text(cell.dir + "/run/log.csv");
     REQUIRE(!log.empty());
     CHECK(log.back() == '\n');
     const long rows = static_cast<long>(std::count(log.begin(), log.end(), '\n')) - 1;
@@ -281,7 +281,7 @@ TEST_CASE("a camera topic replayed from a bag drives the tracker") {
   const int rc = host.wait(30.0);
   INFO(host.log());
   CHECK(rc == 1);  // the 2 s replay run times out: it is not a task to finish
-  const std::string log = read_file(dir + "/run/log.csv");
+  const std::string log = read_text(dir + "/run/log.csv");
   REQUIRE(!log.empty());
   // Marker 2 (s4, s5) followed through the replayed frames: valid, and it
   // moved as it did in the recorded run.

@@ -23,13 +23,6 @@ double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::string& log_path) : log_path_(log_path) {
   const pid_t parent = ::getpid();
   pid_ = ::fork();
@@ -94,7 +87,7 @@ void ChildProcess::stop(double grace) {
   ::kill(-group, SIGKILL);  // whatever of the group is left (rosmaster, rosout)
 }
 
-std::string ChildProcess::log() const { return read_file(log_path_); }
+std::string ChildProcess::log() const { return read_text(log_path_); }
 
 namespace {
 

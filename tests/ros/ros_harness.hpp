@@ -6,6 +6,8 @@
 // failed or killed test. No ROS header here.
 #pragma once
 
+#include "../text_file.hpp"
+
 #include <string>
 #include <sys/types.h>
 #include <vector>
@@ -62,6 +64,6 @@ RosCore& shared_core();
 double now_s();
 
 // The whole file, or "" if absent.
-std::string read_file(const std::string& path);
+using softservo::testing::read_text;
 
 }  // namespace softservo::rostest

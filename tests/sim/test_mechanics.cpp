@@ -1,6 +1,7 @@
 // Mechanics of the elastic body: cantilever vs Euler–Bernoulli, patch test,
 // elastic release, determinism.
 #include "sim/body.hpp"
+#include "sim/rest_elements.hpp"
 #include "sim/solver.hpp"
 #include "sim_test_util.hpp"
 
@@ -80,12 +81,7 @@ TEST_CASE("cantilever bar: tip deflection within 5% of PL^3/3EI") {
 
 TEST_CASE("patch test: affine boundary motion gives a uniform strain (to 1e-8)") {
   BlockMesh mesh(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.1, 0.06, 0.03), {5, 4, 3});
-  std::vector<TetRest> tets;
-  for (const auto& t : mesh.tets()) {
-    std::array<Eigen::Vector3d, 4> X;
-    for (int a = 0; a < 4; ++a) X[a] = mesh.rest()[t[a]];
-    tets.push_back(TetRest::make(t, X));
-  }
+  std::vector<TetRest> tets = rest_elements<TetRest>(mesh, mesh.tets());
   const int N = mesh.node_count();
   std::vector<char> constrained(static_cast<std::size_t>(N), 0);
   for (const auto& q : mesh.boundary())

@@ -4,6 +4,8 @@
 // deformation Jacobian ∂η/∂x changes by at least 50 % (relative Frobenius)
 // from start to target, measured by an oracle twin of the task (the same
 // pipeline with sim.oracle, the exact Jacobian, as its estimator).
+#include "host_task_run.hpp"
+
 #include <doctest/doctest.h>
 
 #include <nlohmann/json.hpp>
@@ -25,18 +27,7 @@ namespace {
 const std::string kOut = std::string(SOFTSERVO_BINARY_DIR) + "/test_shape_tasks";
 
 nlohmann::json run(const std::string& config, const std::string& name, const std::string& sets = "") {
-  const std::string out = kOut + "/" + name;
-  std::filesystem::remove_all(out);
-  std::filesystem::create_directories(kOut);
-  const char* host_env = std::getenv("SOFTSERVO_TEST_HOST");
-  const std::string host = host_env ? host_env : std::string(SOFTSERVO_BINARY_DIR) + "/bin/softservo";
-  const std::string cmd = host + " run " + config + " " + sets + " --quiet --out " + out + " > " + out + ".txt 2>&1";
-  const int rc = std::system(cmd.c_str());
-  INFO(cmd);
-  CHECK(WEXITSTATUS(rc) == 0);
-  std::ifstream f(out + "/summary.json");
-  REQUIRE(f.good());
-  return nlohmann::json::parse(f);
+  return simtest::run_task(config, kOut + "/" + name, sets + " --quiet");
 }
 
 // The task with its [estimator] replaced by the exact-Jacobian oracle

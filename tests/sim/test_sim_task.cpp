@@ -2,6 +2,7 @@
 // it converges with sim.truth at camera roll 0 and 30°, and at half and
 // twice the default Young's modulus. Also: its target is where the middle
 // marker appears for a known, reachable deformation.
+#include "host_task_run.hpp"
 #include "sim_test_util.hpp"
 
 #include <doctest/doctest.h>
@@ -19,21 +20,7 @@ namespace {
 const std::string kConfig = std::string(SOFTSERVO_SOURCE_DIR) + "/configs/sim_point_2dof.toml";
 
 nlohmann::json run(const std::string& name, const std::string& sets) {
-  const std::string out = std::string(SOFTSERVO_BINARY_DIR) + "/test_sim_task/" + name;
-  std::filesystem::remove_all(out);
-  // The build tree's host; SOFTSERVO_TEST_HOST may name another build's
-  // (with SOFTSERVO_PLUGIN_PATH for the plugins).
-  const char* host_env = std::getenv("SOFTSERVO_TEST_HOST");
-  const std::string host = host_env ? host_env : std::string(SOFTSERVO_BINARY_DIR) + "/bin/softservo";
-  const std::string cmd = host + " run " + kConfig + " " + sets +
-                          " --out " + out + " > " + out + ".txt 2>&1";
-  std::filesystem::create_directories(std::string(SOFTSERVO_BINARY_DIR) + "/test_sim_task");
-  const int rc = std::system(cmd.c_str());
-  INFO(cmd);
-  CHECK(WEXITSTATUS(rc) == 0);
-  std::ifstream f(out + "/summary.json");
-  REQUIRE(f.good());
-  return nlohmann::json::parse(f);
+  return simtest::run_task(kConfig, std::string(SOFTSERVO_BINARY_DIR) + "/test_sim_task/" + name, sets);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Quadratic tetrahedra: element derivatives, patch test, cantilever on a
 // coarse mesh against Euler–Bernoulli, and a tet10 world end to end.
 #include "sim/body.hpp"
+#include "sim/rest_elements.hpp"
 #include "sim/tet10.hpp"
 #include "sim/world.hpp"
 #include "sim_test_util.hpp"
@@ -69,12 +70,7 @@ TEST_CASE("tet10 patch test: an affine boundary motion is reproduced exactly ins
   c.grasps.clear();
   c.markers.clear();
   const BlockMesh mesh(c.origin, c.size, c.cells, c.element);
-  std::vector<Tet10Rest> tets;
-  for (const auto& t : mesh.tets10()) {
-    std::array<Eigen::Vector3d, 4> X;
-    for (int a = 0; a < 4; ++a) X[a] = mesh.rest()[t[a]];
-    tets.push_back(Tet10Rest::make(t, X));
-  }
+  std::vector<Tet10Rest> tets = rest_elements<Tet10Rest>(mesh, mesh.tets10());
   const int N = mesh.node_count();
   // Boundary: every node (corner or mid-edge) on the block's surface.
   std::vector<char> constrained(static_cast<std::size_t>(N), 0);

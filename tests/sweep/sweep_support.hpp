@@ -2,6 +2,7 @@
 #pragma once
 
 #include "../command_runner.hpp"
+#include "../text_file.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -24,9 +25,6 @@ inline std::string write_study(const std::string& name, const std::string& text)
 
 inline std::string linear_pipeline() { return std::string(SOFTSERVO_SOURCE_DIR) + "/configs/linear_point_2dof.toml"; }
 inline std::string host() { return std::string(SOFTSERVO_BINARY_DIR) + "/bin/softservo"; }
-inline std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+using softservo::testing::read_text;
 
 }  // namespace sweeptest

@@ -1,6 +1,7 @@
 // The command line as a user meets it: exit codes and messages.
 #include "test_support.hpp"
 #include "../signal_ready.hpp"
+#include "../text_file.hpp"
 
 #include <doctest/doctest.h>
 
@@ -18,6 +19,7 @@ using softservo::testing::host_binary;
 using softservo::testing::run_command;
 using softservo::testing::source_path;
 using softservo::testing::catches_signal;
+using softservo::testing::read_text;
 
 namespace {
 std::string write_temp(const std::string& name, const std::string& text) {
@@ -25,10 +27,6 @@ std::string write_temp(const std::string& name, const std::string& text) {
   std::filesystem::create_directories(std::filesystem::path(path).parent_path());
   std::ofstream(path) << text;
   return path;
-}
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 }  // namespace
 
@@ -64,7 +62,7 @@ TEST_CASE("run exits 0 on convergence, 1 on timeout, 2 on a bad config") {
 }
 
 TEST_CASE("validate: a misspelt key exits 2 with line, column and the right spelling") {
-  std::string text = read_file(source_path("configs/linear_point_2dof.toml"));
+  std::string text = read_text(source_path("configs/linear_point_2dof.toml"));
   text.replace(text.find("damping  ="), 10, "dampnig  =");
   auto r = run_command(host_binary() + " validate " + write_temp("misspelt.toml", text));
   CHECK(r.exit_code == 2);
@@ -95,7 +93,7 @@ TEST_CASE("SIGINT and SIGTERM leave a complete log (batched writes flushed) and 
     // Signal once the run is under way (its log has rows), however loaded the machine is.
     for (int i = 0; i < 600; ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      const std::string so_far = read_file(out + "/log.csv");
+      const std::string so_far = read_text(out + "/log.csv");
       if (std::count(so_far.begin(), so_far.end(), '\n') > 20) break;
     }
     kill(pid, sig);
@@ -106,7 +104,7 @@ TEST_CASE("SIGINT and SIGTERM leave a complete log (batched writes flushed) and 
     auto summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
     CHECK(summary["stop_reason"] == "interrupted");
     CHECK(summary["converged"] == false);
-    const std::string log = read_file(out + "/log.csv");
+    const std::string log = read_text(out + "/log.csv");
     REQUIRE(!log.empty());
     CHECK(log.back() == '\n');
     const long rows = std::count(log.begin(), log.end(), '\n') - 1;
@@ -151,7 +149,7 @@ TEST_CASE("command-line errors: one 'error:' line, exit 2 (CLI11, --seed -1, a n
 // Config errors that used to have no line:col: a missing table, a value
 // given under a deprecated name, a [safety] limit that turns itself off.
 TEST_CASE("config errors carry file:line:col: a missing table, a deprecated name's value, an infinite limit") {
-  const std::string text = read_file(source_path("configs/linear_point_2dof.toml"));
+  const std::string text = read_text(source_path("configs/linear_point_2dof.toml"));
   std::string no_features = text;
   const auto at = no_features.find("[[features]]");
   no_features.replace(at, no_features.find("[estimator]") - at, "");
@@ -215,7 +213,7 @@ TEST_CASE("a signal at the earliest moment the host can catch it still leaves co
     auto summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
     CHECK(summary["stop_reason"] == "interrupted");
     CHECK(std::filesystem::exists(out + "/config.toml"));
-    const std::string log = read_file(out + "/log.csv");
+    const std::string log = read_text(out + "/log.csv");
     REQUIRE(!log.empty());
     CHECK(log.back() == '\n');
     CHECK(std::count(log.begin(), log.end(), '\n') - 1 == summary["cycles"].get<long>());

@@ -5,6 +5,7 @@
 #include "config/document.hpp"
 #include "run/loop.hpp"
 #include "test_support.hpp"
+#include "../text_file.hpp"
 
 #include <doctest/doctest.h>
 
@@ -16,15 +17,9 @@
 
 using namespace softservo;
 using namespace softservo::host;
+using softservo::testing::read_text;
 
 namespace {
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // The linear 2-DOF task, with `extra` appended (an [[observers]] table).
 std::string linear_task(const std::string& extra) {

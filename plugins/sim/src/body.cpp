@@ -1,6 +1,8 @@
 // The elastic object: constraints, markers, loads and the quasi-static state.
 #include "sim/body.hpp"
 
+#include "sim/rest_elements.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -63,22 +65,16 @@ ElasticBody::ElasticBody(const BodyConfig& config)
   std::vector<Tet10Rest> tets10;
   gravity_.setZero(3 * N);
   if (config.element == ElementType::Tet4) {
-    tets.reserve(mesh_.tets().size());
-    for (const auto& t : mesh_.tets()) {
-      std::array<Eigen::Vector3d, 4> X;
-      for (int a = 0; a < 4; ++a) X[a] = mesh_.rest()[t[a]];
-      tets.push_back(TetRest::make(t, X));
-      const Eigen::Vector3d w = config.density * tets.back().volume * config.gravity / 4.0;
-      for (int a = 0; a < 4; ++a) gravity_.segment<3>(3 * t[a]) += w;
+    tets = rest_elements<TetRest>(mesh_, mesh_.tets());
+    for (const auto& e : tets) {
+      const Eigen::Vector3d w = config.density * e.volume * config.gravity / 4.0;
+      for (int a = 0; a < 4; ++a) gravity_.segment<3>(3 * e.nodes[a]) += w;
     }
   } else {
-    tets10.reserve(mesh_.tets10().size());
-    for (const auto& t : mesh_.tets10()) {
-      std::array<Eigen::Vector3d, 4> X;
-      for (int a = 0; a < 4; ++a) X[a] = mesh_.rest()[t[a]];
-      tets10.push_back(Tet10Rest::make(t, X));
-      const Eigen::Vector3d w = config.density * tets10.back().volume * config.gravity;
-      for (int a = 0; a < 10; ++a) gravity_.segment<3>(3 * t[a]) += tet10_load_shares()[a] * w;
+    tets10 = rest_elements<Tet10Rest>(mesh_, mesh_.tets10());
+    for (const auto& e : tets10) {
+      const Eigen::Vector3d w = config.density * e.volume * config.gravity;
+      for (int a = 0; a < 10; ++a) gravity_.segment<3>(3 * e.nodes[a]) += tet10_load_shares()[a] * w;
     }
   }
   load_ = gravity_;
