@@ -47,26 +47,18 @@ ObserverView ComponentObserver::translate(const View& v, RunState state, const c
                       overlay};
 }
 
+const cv::Mat* ComponentObserver::overlay_for(const View& v) {
+  if (!overlay_ || !clock_.due(v)) return nullptr;
+  overlay_->draw(v, canvas_);
+  return &canvas_;
+}
+
 void ComponentObserver::on_start(const View& v) {
-  guarded("on_start", [&] {
-    const cv::Mat* overlay = nullptr;
-    if (overlay_ && clock_.due(v)) {
-      overlay_->draw(v, canvas_);
-      overlay = &canvas_;
-    }
-    observer_->on_start(translate(v, RunState::Initialising, overlay));
-  });
+  guarded("on_start", [&] { observer_->on_start(translate(v, RunState::Initialising, overlay_for(v))); });
 }
 
 void ComponentObserver::on_cycle(const View& v) {
-  guarded("on_cycle", [&] {
-    const cv::Mat* overlay = nullptr;
-    if (overlay_ && clock_.due(v)) {
-      overlay_->draw(v, canvas_);
-      overlay = &canvas_;
-    }
-    observer_->on_cycle(translate(v, run_state(v.signals.phase), overlay));
-  });
+  guarded("on_cycle", [&] { observer_->on_cycle(translate(v, run_state(v.signals.phase), overlay_for(v))); });
 }
 
 void ComponentObserver::on_finish(const View& v) {

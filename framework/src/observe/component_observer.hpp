@@ -31,6 +31,9 @@ class ComponentObserver final : public CycleObserver {
   // Runs one hook; an exception disables the observer (one warning line).
   template <class Hook>
   void guarded(const char* hook, Hook&& call);
+  // The overlay when one is due for this cycle (drawn into canvas_), else null.
+  const cv::Mat* overlay_for(const View& v);
+
 
   std::shared_ptr<Observer> observer_;
   std::string name_;  // "[observers[0]] (ros.telemetry)", for the warning

@@ -266,14 +266,15 @@ std::vector<std::string> Registry::loaded_libraries() const {
 
 const RegisteredComponent& Registry::get(std::string_view name, std::optional<Kind> kind) const {
   std::lock_guard lock(mutex_);
-  std::vector<std::string> names;
-  for (const auto& e : index_)
-    if (!kind || e.kind == *kind) names.push_back(e.name);
   // The kind is known from the index: a component of another kind is not loaded.
   const Indexed* e = indexed(name);
   const bool other_kind = e && kind && e->kind != *kind;
   const RegisteredComponent* c = other_kind ? nullptr : find_locked(name);
   if (c && (!kind || c->info.kind == *kind)) return *c;
+  // Not found: the names a suggestion may come from.
+  std::vector<std::string> names;
+  for (const auto& i : index_)
+    if (!kind || i.kind == *kind) names.push_back(i.name);
   std::string msg;
   if (other_kind)
     msg = "'" + std::string(name) + "' is " + with_article(to_string(e->kind)) + ", not " + with_article(to_string(*kind));
