@@ -13,9 +13,11 @@
 # the condition guard is lifted for the probe). The camera renders
 # every cycle (fps = 1/period) so the last frame shows the last pose.
 # Prints x(0), x(T) and η(T); copy η(T) into the features' `target`.
+# With several [[robots]], v has one entry per coordinate of x, the robots'
+# axes in the order of their tables (configs/shape/beam_two_grippers.toml).
 set -euo pipefail
 if [[ $# -lt 3 ]]; then
-  sed -n '2,14p' "$0"
+  sed -n '2,16p' "$0"
   exit 2
 fi
 config=$1 v=$2 T=$3

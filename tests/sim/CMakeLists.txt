@@ -9,10 +9,13 @@ if(TARGET softservo)
   softservo_add_test(test_sim_task SOURCES test_sim_task.cpp
     LIBRARIES sim_impl nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus LABELS sim integration TIMEOUT 900
     LONG)
-  # The configs/shape tasks and their oracle twins: whole runs, ~5 s.
+  # The configs/shape tasks, their oracle twins, rolled and noisy runs: whole runs, ~20 s.
   softservo_add_test(test_shape_tasks SOURCES test_shape_tasks.cpp
     LIBRARIES nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus Eigen3::Eigen LABELS sim integration TIMEOUT 600
     LONG)
+  # Every configs/shape/*_ls.toml against its Broyden sibling: whole runs, ~20 s.
+  softservo_add_test(test_shape_ls_contrast SOURCES test_shape_ls_contrast.cpp
+    LIBRARIES nlohmann_json::nlohmann_json Eigen3::Eigen LABELS sim integration TIMEOUT 600 LONG)
 endif()
 # Interposes malloc: not with the sanitizers, which own the allocator.
 if(NOT SOFTSERVO_SANITIZE)

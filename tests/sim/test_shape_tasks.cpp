@@ -1,10 +1,12 @@
 // The configs/shape tasks end to end through the host (issue 16, item 4):
 // each converges with Broyden and robust passivity (also under a 30° camera
-// roll), ends at the deformation its target was recorded at, and its
-// deformation Jacobian ∂η/∂x changes by at least 50 % (relative Frobenius)
-// from start to target, measured by an oracle twin of the task (the same
-// pipeline with sim.oracle, the exact Jacobian, as its estimator).
+// roll and 0.5 px of image noise), ends at the deformation its target was
+// recorded at, and its deformation Jacobian ∂η/∂x changes by at least 50 %
+// (relative Frobenius) from start to target, measured by an oracle twin of
+// the task (the same pipeline with sim.oracle, the exact Jacobian, as its
+// estimator).
 #include "host_task_run.hpp"
+#include "shape_task_log.hpp"
 
 #include <doctest/doctest.h>
 
@@ -14,11 +16,8 @@
 #include <Eigen/Dense>
 
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -42,69 +41,69 @@ std::string oracle_twin(const std::string& config, const std::string& name) {
   return path;
 }
 
-// log.csv as rows of named columns.
-std::vector<std::map<std::string, double>> read_log(const std::string& dir) {
-  std::ifstream f(dir + "/log.csv");
-  std::string line;
-  std::getline(f, line);
-  std::vector<std::string> names;
-  for (std::stringstream ss(line); std::getline(ss, line, ',');) names.push_back(line);
-  std::vector<std::map<std::string, double>> rows;
-  while (std::getline(f, line)) {
-    std::map<std::string, double> row;
-    std::stringstream ss(line);
-    std::string cell;
-    for (std::size_t i = 0; i < names.size() && std::getline(ss, cell, ','); ++i)
-      row[names[i]] = std::strtod(cell.c_str(), nullptr);
-    rows.push_back(std::move(row));
-  }
-  return rows;
-}
-
-Eigen::Matrix2d jacobian(const std::map<std::string, double>& row) {
-  Eigen::Matrix2d A;
-  A << row.at("A00"), row.at("A01"), row.at("A10"), row.at("A11");
-  return A;
-}
-
-}  // namespace
-
-TEST_CASE("configs/shape/beam_s_bend.toml converges (roll 0 and 30), at its recorded pose, and its Jacobian changes by >= 50 %") {
-  const std::string config = std::string(SOFTSERVO_SOURCE_DIR) + "/configs/shape/beam_s_bend.toml";
-  const auto s = run(config, "beam_s_bend");
-  std::printf("beam_s_bend: converged=%d converge_time=%s final_error_norm=%.4f wall=%.2fs\n",
+void print_outcome(const std::string& what, const nlohmann::json& s) {
+  std::printf("%s: converged=%d converge_time=%s final_error_norm=%.4f noise=%s wall=%.2fs\n", what.c_str(),
               s.value("converged", false), s["converge_time_s"].dump().c_str(), s.value("final_error_norm", -1.0),
-              s.value("wall_time_s", -1.0));
-  CHECK(s.value("converged", false));
-  // The target was recorded at x* = x(0) + [-20, +50] mm (the config's
-  // comments): the run ends there, not at another pose with the same shape.
-  const auto log = read_log(kOut + "/beam_s_bend");
-  REQUIRE(log.size() > 1);
-  const double dx = log.back().at("x0") - log.front().at("x0"), dz = log.back().at("x1") - log.front().at("x1");
-  std::printf("beam_s_bend: x(end) - x(0) = [%.2f, %.2f] mm\n", 1e3 * dx, 1e3 * dz);
-  CHECK(std::abs(dx - (-0.020)) < 0.002);
-  CHECK(std::abs(dz - 0.050) < 0.002);
+              s["noise"].dump().c_str(), s.value("wall_time_s", -1.0));
+}
 
-  const auto o = run(oracle_twin(config, "beam_s_bend_oracle"), "beam_s_bend_oracle");
+// Runs configs/shape/<name>.toml and checks what the file's header states:
+// it converges at the pose its target was recorded at, x(0) + `recorded`
+// (m), within 2 mm, also under a 30° camera roll and 0.5 px of noise; and
+// the oracle twin's Jacobian changes by >= 50 % from start to target.
+void check_shape_task(const std::string& name, const Eigen::VectorXd& recorded) {
+  const std::string config = std::string(SOFTSERVO_SOURCE_DIR) + "/configs/shape/" + name + ".toml";
+  const auto s = run(config, name);
+  print_outcome(name, s);
+  CHECK(s.value("converged", false));
+  // The run ends at the recorded pose, not at another pose with the same shape.
+  const auto log = simtest::read_log(kOut + "/" + name);
+  REQUIRE(log.size() > 1);
+  const Eigen::VectorXd moved = simtest::robot_x(log.back()) - simtest::robot_x(log.front());
+  REQUIRE(moved.size() == recorded.size());
+  const Eigen::VectorXd mm = 1e3 * moved;
+  std::printf("%s: x(end) - x(0) = [", name.c_str());
+  for (Eigen::Index j = 0; j < mm.size(); ++j) std::printf("%s%.2f", j ? ", " : "", mm(j));
+  std::printf("] mm, robot path %.1f mm\n", 1e3 * simtest::path_length(log));
+  CHECK((moved - recorded).cwiseAbs().maxCoeff() < 0.002);
+
+  const auto o = run(oracle_twin(config, name + "_oracle"), name + "_oracle");
   CHECK(o.value("converged", false));
-  const auto olog = read_log(kOut + "/beam_s_bend_oracle");
+  const auto olog = simtest::read_log(kOut + "/" + name + "_oracle");
   // J(start): the first cycle with the oracle's Jacobian (the robot is held
   // until then); J(target): the last cycle, converged at the target.
-  const std::map<std::string, double>* first = nullptr;
+  const simtest::LogRow* first = nullptr;
   for (const auto& row : olog)
     if (row.at("estimator.oracle_ok") == 1.0) {
       first = &row;
       break;
     }
   REQUIRE(first);
-  const Eigen::Matrix2d J0 = jacobian(*first), J1 = jacobian(olog.back());
+  const Eigen::MatrixXd J0 = simtest::jacobian(*first), J1 = simtest::jacobian(olog.back());
+  REQUIRE(J0.rows() == recorded.size());
+  REQUIRE(J0.cols() == recorded.size());
   const double change = (J1 - J0).norm() / J0.norm();
-  std::printf("beam_s_bend: ||J(target) - J(start)||_F / ||J(start)||_F = %.1f %%\n", 100 * change);
+  std::printf("%s: ||J(target) - J(start)||_F / ||J(start)||_F = %.1f %%\n", name.c_str(), 100 * change);
   CHECK(change >= 0.5);
 
-  // Issue 16's check: also under the paper's uncertain (rolled) camera.
-  const auto r = run(config, "beam_s_bend_roll30", "--set world.camera.roll_deg=30");
-  std::printf("beam_s_bend roll 30: converged=%d converge_time=%s\n", r.value("converged", false),
-              r["converge_time_s"].dump().c_str());
+  // Issue 16's checks: also under the paper's uncertain (rolled) camera and
+  // with image noise (converged by the noise-aware rule, docs/user-guide.md).
+  const auto r = run(config, name + "_roll30", "--set world.camera.roll_deg=30");
+  print_outcome(name + " roll 30", r);
   CHECK(r.value("converged", false));
+  const auto n = run(config, name + "_noise05", "--set world.camera.noise_px=0.5");
+  print_outcome(name + " noise 0.5 px", n);
+  CHECK(n.value("converged", false));
+}
+
+}  // namespace
+
+TEST_CASE("configs/shape/beam_s_bend.toml: converges (roll 30, noise 0.5 px too), at its recorded pose; Jacobian change >= 50 %") {
+  // Recorded at x* = x(0) + [-20, +50] mm (the config's header).
+  check_shape_task("beam_s_bend", Eigen::Vector2d(-0.020, 0.050));
+}
+
+TEST_CASE("configs/shape/beam_two_grippers.toml: converges (roll 30, noise 0.5 px too), at its recorded pose; Jacobian change >= 50 %") {
+  // Recorded at x* = x(0) + [-30, -40] mm (the config's header).
+  check_shape_task("beam_two_grippers", Eigen::Vector2d(-0.030, -0.040));
 }
