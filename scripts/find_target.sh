@@ -17,7 +17,7 @@
 # axes in the order of their tables (configs/shape/beam_two_grippers.toml).
 set -euo pipefail
 if [[ $# -lt 3 ]]; then
-  sed -n '2,16p' "$0"
+  sed -n '2,17p' "$0"
   exit 2
 fi
 config=$1 v=$2 T=$3
