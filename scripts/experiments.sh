@@ -14,7 +14,9 @@
 #    the robustness study configs/studies/robustness.toml with `softservo
 #    sweep` into runs/robustness (resumable: an interrupted run continues) and
 #    copies its summary and figures into docs/figures/robustness/;
-#    The shape tasks (configs/shape) run too and get one report, "shape".
+#    The shape tasks (configs/shape) run too and get one report, "shape"
+#    (each narrow-LS variant X_ls.toml identified first), plus the
+#    Broyden-against-LS table and figures of scripts/shape-ls-figures.sh.
 # 5. writes docs/experiments.md: the narrative below, then each report, then
 #    the robustness study's summary when docs/figures/robustness/ has one.
 # Needs a build of softservo and the plugins, and gnuplot.
@@ -34,8 +36,12 @@ echo "== runs"
 printf '%s\n' "${names[@]}" | xargs -P 2 -I{} sh -c \
   '"$1" run "configs/paper/$3.toml" --quiet --force --out "$2/$3"' _ "$exe" "$runs" {}
 
-echo "== shape tasks (configs/shape)"
-shapes=(beam_s_bend)
+echo "== shape tasks (configs/shape): identify each narrow-LS variant, then run every task"
+for ls in configs/shape/*_ls.toml; do
+  "$exe" identify "$ls" --out "${ls%.toml}.params.toml"
+done
+shapes=()
+for f in configs/shape/*.toml; do [[ $f == *.params.toml ]] || shapes+=("$(basename "$f" .toml)"); done
 printf '%s\n' "${shapes[@]}" | xargs -P 2 -I{} sh -c \
   '"$1" run "configs/shape/$3.toml" --quiet --force --out "$2/$3"' _ "$exe" "$runs" {}
 
@@ -67,6 +73,7 @@ report fig11b fig11b
 report fig15a fig15a
 report fig15b fig15b
 report shape "${shapes[@]}"
+scripts/shape-ls-figures.sh "$runs" > docs/figures/shape/ls_contrast.md
 
 if [[ ${SOFTSERVO_ROBUSTNESS:-0} == 1 ]]; then
   echo "== robustness study (configs/studies/robustness.toml)"
@@ -107,6 +114,12 @@ section() { cat "docs/figures/$1/report.md"; }
   fi
   sed -n '/^<!-- narrative: shape -->$/,/^<!-- end -->$/p' docs/experiments.in.md | sed '1d;$d'
   echo
+  cat docs/figures/shape/ls_contrast.md
+  echo
+  for png in docs/figures/shape/*_ls_contrast.png; do
+    echo "![$(basename "$png" .png)](figures/shape/$(basename "$png"))"
+    echo
+  done
   echo "### Generated tables and figures"
   echo
   section shape
