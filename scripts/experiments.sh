@@ -42,8 +42,9 @@ for ls in configs/shape/*_ls.toml; do
 done
 shapes=()
 for f in configs/shape/*.toml; do [[ $f == *.params.toml ]] || shapes+=("$(basename "$f" .toml)"); done
+# (the narrow-LS variants are meant to fail: their non-zero exit is reported, not fatal)
 printf '%s\n' "${shapes[@]}" | xargs -P 2 -I{} sh -c \
-  '"$1" run "configs/shape/$3.toml" --quiet --force --out "$2/$3"' _ "$exe" "$runs" {}
+  '"$1" run "configs/shape/$3.toml" --quiet --force --out "$2/$3" || echo "$3: exit status $? (did not converge)"' _ "$exe" "$runs" {}
 
 echo "== LS identified over a narrow box (a quarter of the way to the target)"
 "$exe" identify configs/paper/fig08_ls.toml --set 'estimator.identify_amplitude=[0.005, 0.004]' \
