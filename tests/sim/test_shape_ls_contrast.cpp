@@ -68,7 +68,8 @@ TEST_CASE("configs/shape/*_ls.toml: the narrow-LS model fails, converges >= 1.5x
     std::printf("%s: broyden converged=%d t=%.2f s path=%.1f mm | LS converged=%d (%s) t=%s path=%.1f mm\n",
                 name.c_str(), b.converged, b.converge_time, 1e3 * b.path, ls.converged, ls.stop_reason.c_str(),
                 ls.converged ? std::to_string(ls.converge_time).c_str() : "-", 1e3 * ls.path);
-    REQUIRE(b.converged);
+    CHECK(b.converged);  // the sibling must show Broyden converging, or the contrast says nothing
+    if (!b.converged) continue;
     const bool later = ls.converged && ls.converge_time >= kLater * b.converge_time;
     const bool longer = ls.path >= kLater * b.path;
     std::printf("%s: LS/broyden time %s, path %.2f\n", name.c_str(),
