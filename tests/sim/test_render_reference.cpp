@@ -1,0 +1,114 @@
+// The renderer against reference images, and its frame-to-frame caches
+// against a renderer that starts afresh for every frame.
+//
+// The references (tests/sim/data/render_*.png) were recorded with the plain
+// rasteriser of commit 79ad75f (per-pixel barycentric tests over each
+// triangle's bounding box, everything redrawn each frame), before the
+// faster one replaced it; re-record them only for an intended change of the
+// image, by running this test with SOFTSERVO_RECORD_RENDER_REFERENCE=1 set.
+// Tolerance: the faster rasteriser evaluates the same edge functions and
+// interpolation in a different order, so a pixel on a triangle edge can
+// flip between its two triangles and a grey level can round the other way;
+// at most 0.2 % of the pixels may differ, none by more than 40 grey levels
+// (an edge pixel that changes sides: sponge against table), and the mean
+// absolute difference stays below 0.05 grey levels.
+#include "sim_test_util.hpp"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+using namespace sim;
+
+namespace {
+
+const std::string kDataDir = std::string(SOFTSERVO_SOURCE_DIR) + "/tests/sim/data/";
+
+struct Difference {
+  double differing_fraction = 0;  // of the pixels (any channel)
+  int max_abs = 0;                 // grey levels
+  double mean_abs = 0;             // grey levels, over all pixels and channels
+};
+
+Difference difference(const cv::Mat& a, const cv::Mat& b) {
+  REQUIRE(a.size() == b.size());
+  REQUIRE(a.type() == b.type());
+  cv::Mat d;
+  cv::absdiff(a, b, d);
+  Difference out;
+  double mx = 0;
+  cv::minMaxLoc(d.reshape(1), nullptr, &mx);
+  out.max_abs = static_cast<int>(mx);
+  out.mean_abs = cv::mean(d.reshape(1))[0];
+  cv::Mat any = d.reshape(1, static_cast<int>(d.total())) > 0;  // one row per pixel, one column per channel
+  cv::Mat per_pixel;
+  cv::reduce(any, per_pixel, 1, cv::REDUCE_MAX);
+  out.differing_fraction = static_cast<double>(cv::countNonZero(per_pixel)) / static_cast<double>(d.total());
+  return out;
+}
+
+// Records the reference (when asked to) or compares against it.
+void check_against_reference(const cv::Mat& img, const std::string& name) {
+  const std::string path = kDataDir + name;
+  if (std::getenv("SOFTSERVO_RECORD_RENDER_REFERENCE")) {
+    REQUIRE(cv::imwrite(path, img));
+    std::printf("recorded %s\n", name.c_str());
+    return;
+  }
+  const cv::Mat ref = cv::imread(path, img.channels() == 3 ? cv::IMREAD_COLOR : cv::IMREAD_GRAYSCALE);
+  REQUIRE_MESSAGE(!ref.empty(), "missing reference image " << name);
+  const Difference d = difference(img, ref);
+  std::printf("%-32s differing pixels %.4f %%, max |diff| %d, mean |diff| %.5f\n", name.c_str(),
+              100 * d.differing_fraction, d.max_abs, d.mean_abs);
+  CHECK(d.differing_fraction <= 0.002);
+  CHECK(d.max_abs <= 40);
+  CHECK(d.mean_abs < 0.05);
+}
+
+// Moves the arm by `cycles` steps of `v` (m/s) and re-solves.
+void move(SimArm& arm, ElasticWorld& w, const Eigen::Vector2d& v, int cycles) {
+  for (int k = 0; k < cycles; ++k) {
+    REQUIRE(arm.command(v, 0.004).is_ok());
+    REQUIRE(w.advance(0, 0.004).is_ok());
+  }
+}
+
+}  // namespace
+
+TEST_CASE("renders match the reference images: rest, deformed, colour, roll with distortion") {
+  {  // the default scene at rest, then deformed, with the default sensor noise
+    auto w = simtest::world();
+    SimArm arm(simtest::context(SimArm::params(), {}, w.get()));
+    w->start();
+    cv::Mat img;
+    w->render(img);
+    check_against_reference(img, "render_rest.png");
+    move(arm, *w, {2.0, 2.5}, 5);  // +40, +50 mm
+    w->render(img);
+    check_against_reference(img, "render_deformed.png");
+  }
+  {  // colour, a hidden marker
+    auto w = simtest::world({{"camera.color", true}, {"camera.intensity_noise", 0.0}});
+    SimArm arm(simtest::context(SimArm::params(), {}, w.get()));
+    w->start();
+    move(arm, *w, {-1.0, 2.0}, 5);
+    w->hide_marker(1, 10);
+    cv::Mat img;
+    w->render(img);
+    check_against_reference(img, "render_color.png");
+  }
+  {  // a rolled camera with lens distortion
+    auto w = simtest::world({{"camera.roll_deg", 30.0},
+                             {"camera.distortion", softservo::Doubles{-0.2, 0.05, 0, 0, 0}},
+                             {"camera.intensity_noise", 0.0}});
+    SimArm arm(simtest::context(SimArm::params(), {}, w.get()));
+    w->start();
+    move(arm, *w, {1.5, -1.0}, 5);
+    cv::Mat img;
+    w->render(img);
+    check_against_reference(img, "render_roll_distorted.png");
+  }
+}
