@@ -1,5 +1,6 @@
-// The renderer against reference images, and its frame-to-frame caches
-// against a renderer that starts afresh for every frame.
+// The renderer against reference images, and its frame-to-frame cache
+// (resting boxes drawn once, only the last frame's rectangle restored)
+// against the same renderer redrawing every frame whole.
 //
 // The references (tests/sim/data/render_*.png) were recorded with the plain
 // rasteriser of commit 79ad75f (per-pixel barycentric tests over each
@@ -17,6 +18,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -63,6 +65,12 @@ void check_against_reference(const cv::Mat& img, const std::string& name) {
   const Difference d = difference(img, ref);
   std::printf("%-32s differing pixels %.4f %%, max |diff| %d, mean |diff| %.5f\n", name.c_str(),
               100 * d.differing_fraction, d.max_abs, d.mean_abs);
+  if (d.max_abs > 0) {  // for a look: this render, and where it differs (x 8) in the build directory
+    cv::Mat diff;
+    cv::absdiff(img, ref, diff);
+    cv::imwrite(std::string(SOFTSERVO_BINARY_DIR) + "/" + name, img);
+    cv::imwrite(std::string(SOFTSERVO_BINARY_DIR) + "/diff_" + name, diff * 8);
+  }
   CHECK(d.differing_fraction <= 0.002);
   CHECK(d.max_abs <= 40);
   CHECK(d.mean_abs < 0.05);
@@ -111,4 +119,39 @@ TEST_CASE("renders match the reference images: rest, deformed, colour, roll with
     w->render(img);
     check_against_reference(img, "render_roll_distorted.png");
   }
+}
+
+TEST_CASE("the cached layer of resting boxes gives the frames a whole redraw gives, through motion, rest and a roll") {
+  // Two identical worlds (same seed: same texture and noise), one rendering with the cache, one without.
+  WorldConfig plain_cfg;
+  plain_cfg.render.cache = false;
+  ElasticWorld cached(WorldConfig{}), plain(plain_cfg);
+  SimArm arm_c(simtest::context(SimArm::params(), {}, &cached)), arm_p(simtest::context(SimArm::params(), {}, &plain));
+  cached.start();
+  plain.start();
+  cv::Mat a, b;
+  int layer_frames = 0;  // frames drawn while the gripper rested (in the layer)
+  double worst = 0;
+  for (int frame = 0; frame < 60; ++frame) {
+    // moving (0-19), at rest (20-34: the gripper joins the layer), moving again (35-44), a roll and a hidden marker, rest
+    const bool moving = frame < 20 || (frame >= 35 && frame < 45);
+    const Eigen::Vector2d v = moving ? Eigen::Vector2d(0.3 * std::sin(0.2 * frame), 0.25) : Eigen::Vector2d::Zero();
+    if (frame == 45) {
+      cached.set_camera_roll(20.0);
+      plain.set_camera_roll(20.0);
+      cached.hide_marker(2, 40);
+      plain.hide_marker(2, 40);
+    }
+    move(arm_c, cached, v, 2);
+    move(arm_p, plain, v, 2);
+    cached.render(a);
+    plain.render(b);
+    if (!moving) ++layer_frames;
+    const Difference d = difference(a, b);
+    CAPTURE(frame);
+    CHECK(d.differing_fraction <= 1e-4);  // exact, but for surfaces at exactly the same depth
+    worst = std::max(worst, d.differing_fraction);
+  }
+  std::printf("cached vs whole redraw over 60 frames: worst differing fraction %.6f %%\n", 100 * worst);
+  CHECK(layer_frames > 10);
 }

@@ -11,16 +11,40 @@ namespace sim {
 
 namespace {
 
-// Bilinear lookup in an 8-bit texture of at least 2 × 2 texels, clamped to its edges.
-inline double bilinear(const cv::Mat& m, double x, double y) {
-  x = std::clamp(x, 0.0, m.cols - 1.0);
-  y = std::clamp(y, 0.0, m.rows - 1.0);
-  const int x0 = std::min(static_cast<int>(x), m.cols - 2), y0 = std::min(static_cast<int>(y), m.rows - 2);
-  const int x1 = x0 + 1, y1 = y0 + 1;
-  const double fx = x - x0, fy = y - y0;
-  const std::uint8_t* r0 = m.ptr<std::uint8_t>(y0);
-  const std::uint8_t* r1 = m.ptr<std::uint8_t>(y1);
-  return (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x1]);
+// An 8-bit texture of at least 2 × 2 texels as a pointer and a row step
+// (no cv::Mat indirection in the per-pixel loop).
+struct Texels {
+  const std::uint8_t* data;
+  std::size_t step;
+  int cols, rows;
+  explicit Texels(const cv::Mat& m) : data(m.ptr<std::uint8_t>(0)), step(m.step[0]), cols(m.cols), rows(m.rows) {}
+  std::uint8_t at(int r, int c) const { return data[static_cast<std::size_t>(r) * step + c]; }
+  // Bilinear lookup, clamped to the edges.
+  double bilinear(double x, double y) const {
+    x = std::clamp(x, 0.0, cols - 1.0);
+    y = std::clamp(y, 0.0, rows - 1.0);
+    const int x0 = std::min(static_cast<int>(x), cols - 2), y0 = std::min(static_cast<int>(y), rows - 2);
+    const int x1 = x0 + 1;
+    const double fx = x - x0, fy = y - y0;
+    const std::uint8_t* r0 = data + static_cast<std::size_t>(y0) * step;
+    const std::uint8_t* r1 = r0 + step;
+    return (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x1]);
+  }
+};
+
+// The nearest texel index, clamped: std::lround without the library call
+// (for t >= 0, floor(t + 0.5); below 0 both clamp to 0).
+inline int nearest_index(double t, int n) { return std::clamp(static_cast<int>(t + 0.5), 0, n - 1); }
+
+// The columns [lo, hi] of row y where an edge function w(x) = a x + k may be
+// >= 0, widened by a pixel (the per-pixel test decides; this only skips the
+// pixels surely outside).
+// (The bound is clamped to the row in double before the cast: a nearly
+// horizontal edge puts it far beyond int.)
+inline void clip_span(double a, double k, int& lo, int& hi) {
+  if (a > 0) lo = static_cast<int>(std::clamp(std::ceil(-k / a) - 1, double(lo), double(hi) + 1));
+  else if (a < 0) hi = static_cast<int>(std::clamp(std::floor(-k / a) + 1, double(lo) - 1, double(hi)));
+  else if (k < 0) hi = lo - 1;
 }
 
 }  // namespace
@@ -46,9 +70,14 @@ Renderer::Renderer(const ElasticBody& body, const PinholeCamera& camera, const R
         background_.at<std::uint8_t>(r, c) =
             cv::saturate_cast<std::uint8_t>(100.0 + 8.0 * big.at<float>(r, c) + 6.0 * (r - H / 2.0) / H);
   }
-  grey_.create(H, W, CV_8U);
-  material_.create(H, W, CV_8U);
-  depth_.create(H, W, CV_32F);
+  for (Layers* l : {&layer_, &work_}) {
+    l->grey.create(H, W, CV_8U);
+    l->material.create(H, W, CV_8U);
+    l->depth.create(H, W, CV_32F);
+  }
+  last_boxes_.reserve(16);
+  still_frames_.reserve(16);
+  in_layer_.reserve(16);
 
   if (camera_.has_distortion()) {
     // For every distorted pixel, where it comes from in the ideal image.
@@ -73,8 +102,16 @@ Renderer::Renderer(const ElasticBody& body, const PinholeCamera& camera, const R
   if (camera_.config().intensity_noise > 0) {
     std::mt19937_64 rng(options.seed * 104729 + 3);
     std::normal_distribution<double> n(0.0, camera_.config().intensity_noise);
-    noise_bank_.resize(static_cast<std::size_t>(W) * (H + 97));
-    for (auto& v : noise_bank_) v = static_cast<std::int16_t>(std::lround(n(rng)));
+    noise_add_.create(H + 97, W, CV_8U);
+    noise_sub_.create(H + 97, W, CV_8U);
+    std::uint8_t* add = noise_add_.ptr<std::uint8_t>(0);
+    std::uint8_t* sub = noise_sub_.ptr<std::uint8_t>(0);
+    for (std::size_t i = 0; i < noise_add_.total(); ++i) {
+      // (beyond ±255 the saturation gives the same image)
+      const long v = std::clamp(std::lround(n(rng)), -255L, 255L);
+      add[i] = static_cast<std::uint8_t>(std::max(v, 0L));
+      sub[i] = static_cast<std::uint8_t>(std::max(-v, 0L));
+    }
   }
   node_px_.resize(static_cast<std::size_t>(body.node_count()));
   node_z_.resize(static_cast<std::size_t>(body.node_count()));
@@ -147,80 +184,74 @@ void Renderer::build_textures(const ElasticBody& body) {
 
 double Renderer::lambert(const Eigen::Vector3d& n) const { return 0.55 + 0.45 * std::max(0.0, n.dot(light_)); }
 
-void Renderer::draw_triangle(const Vertex& v0, const Vertex& v1, const Vertex& v2, double shade, int face,
-                             double albedo, const std::vector<std::uint8_t>& hidden) {
+void Renderer::draw_triangle(Layers& into, const Vertex& v0, const Vertex& v1, const Vertex& v2, double shade,
+                             int face, double albedo, const std::vector<std::uint8_t>& hidden) {
   const int W = width(), H = height();
   const double area = (v1.p - v0.p).x() * (v2.p - v0.p).y() - (v1.p - v0.p).y() * (v2.p - v0.p).x();
   if (std::abs(area) < 1e-12) return;
   const double minx = std::min({v0.p.x(), v1.p.x(), v2.p.x()}), maxx = std::max({v0.p.x(), v1.p.x(), v2.p.x()});
   const double miny = std::min({v0.p.y(), v1.p.y(), v2.p.y()}), maxy = std::max({v0.p.y(), v1.p.y(), v2.p.y()});
+  // (bounds tested in double first: a vertex far outside must not overflow int)
+  if (maxx < 0 || maxy < 0 || minx > W - 1 || miny > H - 1) return;
   const int x0 = std::max(0, static_cast<int>(std::ceil(minx))), x1 = std::min(W - 1, static_cast<int>(std::floor(maxx)));
   const int y0 = std::max(0, static_cast<int>(std::ceil(miny))), y1 = std::min(H - 1, static_cast<int>(std::floor(maxy)));
   if (x0 > x1 || y0 > y1) return;
+  into.touched |= cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
   const double inv_area = 1.0 / area;
   const double iz0 = 1.0 / v0.z, iz1 = 1.0 / v1.z, iz2 = 1.0 / v2.z;
-  const FaceTexture* tex = face >= 0 ? &tex_[face] : nullptr;
-  // Edge functions w_i(x, y) = a_i x + b_i y + c_i (barycentric coordinates),
-  // stepped incrementally along each row.
+  // Edge functions w_i(x, y) = a_i x + b_i y + c_i (barycentric coordinates,
+  // w2 = 1 - w0 - w1), stepped incrementally along each row's span.
   const double a0 = (v1.p.y() - v2.p.y()) * inv_area, b0 = (v2.p.x() - v1.p.x()) * inv_area;
   const double c0 = (v1.p.x() * v2.p.y() - v2.p.x() * v1.p.y()) * inv_area;
   const double a1 = (v2.p.y() - v0.p.y()) * inv_area, b1 = (v0.p.x() - v2.p.x()) * inv_area;
   const double c1 = (v2.p.x() * v0.p.y() - v0.p.x() * v2.p.y()) * inv_area;
+  const bool textured = face >= 0;
+  const FaceTexture* tex = textured ? &tex_[face] : &tex_[0];
+  const Texels albedo_tx(tex->albedo), alpha_tx(tex->marker_alpha), id_tx(tex->marker_id), near_tx(tex->marker_near);
+  const std::uint8_t flat = cv::saturate_cast<std::uint8_t>(255.0 * albedo * shade);  // a solid's grey
+  const int hidden_n = static_cast<int>(hidden.size());
   for (int y = y0; y <= y1; ++y) {
-    float* zrow = depth_.ptr<float>(y);
-    std::uint8_t* grow = grey_.ptr<std::uint8_t>(y);
-    std::uint8_t* mrow = material_.ptr<std::uint8_t>(y);
-    double w0 = a0 * x0 + b0 * y + c0, w1 = a1 * x0 + b1 * y + c1;
-    for (int x = x0; x <= x1; ++x, w0 += a0, w1 += a1) {
+    const double k0 = b0 * y + c0, k1 = b1 * y + c1;
+    int xs = x0, xe = x1;
+    clip_span(a0, k0, xs, xe);
+    clip_span(a1, k1, xs, xe);
+    clip_span(-(a0 + a1), 1.0 - k0 - k1, xs, xe);
+    if (xs > xe) continue;
+    float* zrow = into.depth.ptr<float>(y);
+    std::uint8_t* grow = into.grey.ptr<std::uint8_t>(y);
+    std::uint8_t* mrow = into.material.ptr<std::uint8_t>(y);
+    double w0 = a0 * xs + k0, w1 = a1 * xs + k1;
+    for (int x = xs; x <= xe; ++x, w0 += a0, w1 += a1) {
       const double w2 = 1.0 - w0 - w1;
       if (w0 < 0 || w1 < 0 || w2 < 0) continue;
       const double q0 = w0 * iz0, q1 = w1 * iz1, q2 = w2 * iz2, iz = q0 + q1 + q2;
-      const float z = static_cast<float>(1.0 / iz);
+      const double zd = 1.0 / iz;
+      const float z = static_cast<float>(zd);
       if (z >= zrow[x]) continue;
       zrow[x] = z;
-      double value;
-      if (tex) {
-        const double inv = 1.0 / iz;
-        const double ta = (q0 * v0.ta + q1 * v1.ta + q2 * v2.ta) * inv;
-        const double tb = (q0 * v0.tb + q1 * v1.tb + q2 * v2.tb) * inv;
-        value = bilinear(tex->albedo, ta, tb);
-        const int ia = std::clamp(static_cast<int>(std::lround(ta)), 0, tex->marker_id.cols - 1);
-        const int ib = std::clamp(static_cast<int>(std::lround(tb)), 0, tex->marker_id.rows - 1);
-        if (tex->marker_near.at<std::uint8_t>(ib, ia)) {
-          const double alpha = bilinear(tex->marker_alpha, ta, tb) / 255.0;
-          const int id = tex->marker_id.at<std::uint8_t>(ib, ia);
-          if (alpha > 0 && (id == 255 || id >= static_cast<int>(hidden.size()) || !hidden[id]))
-            value *= 1.0 - 0.9 * alpha;
-        }
-        mrow[x] = 1;
-      } else {
-        value = 255.0 * albedo;
+      if (!textured) {
         mrow[x] = 2;
+        grow[x] = flat;
+        continue;
       }
+      const double ta = (q0 * v0.ta + q1 * v1.ta + q2 * v2.ta) * zd;
+      const double tb = (q0 * v0.tb + q1 * v1.tb + q2 * v2.tb) * zd;
+      double value = albedo_tx.bilinear(ta, tb);
+      const int ia = nearest_index(ta, near_tx.cols), ib = nearest_index(tb, near_tx.rows);
+      if (near_tx.at(ib, ia)) {
+        const double alpha = alpha_tx.bilinear(ta, tb) / 255.0;
+        const int id = id_tx.at(ib, ia);
+        if (alpha > 0 && (id == 255 || id >= hidden_n || !hidden[id])) value *= 1.0 - 0.9 * alpha;
+      }
+      mrow[x] = 1;
       grow[x] = cv::saturate_cast<std::uint8_t>(value * shade);
     }
   }
 }
 
-void Renderer::render(const ElasticBody& body, const std::vector<SolidBox>& boxes,
-                      const std::vector<std::uint8_t>& marker_hidden, std::mt19937_64& rng, cv::Mat& out) {
-  const int W = width(), H = height();
+void Renderer::draw_body(Layers& into, const ElasticBody& body, const std::vector<std::uint8_t>& hidden) {
   const auto& cc = camera_.config();
-  background_.copyTo(grey_);
-  // (plain fills: cv::Mat::setTo allocates a scratch buffer on every call)
-  std::fill(material_.ptr<std::uint8_t>(0), material_.ptr<std::uint8_t>(0) + material_.total(), std::uint8_t{0});
-  std::fill(depth_.ptr<float>(0), depth_.ptr<float>(0) + depth_.total(), std::numeric_limits<float>::infinity());
-  const Eigen::Vector3d C = camera_.config().position;
-
-  // Project the nodes once (with optional per-vertex jitter: noise_px).
-  std::normal_distribution<double> jitter(0.0, 1.0);
-  const bool jit = cc.noise_px > 0;
-  for (int n = 0; n < body.node_count(); ++n) {
-    const Eigen::Vector3d Xc = camera_.to_camera(body.position(n));
-    node_z_[n] = Xc.z();
-    node_px_[n] = {cc.fx * Xc.x() / Xc.z() + cc.cx, cc.fy * Xc.y() / Xc.z() + cc.cy};
-    if (jit) node_px_[n] += cc.noise_px * Eigen::Vector2d(jitter(rng), jitter(rng));
-  }
+  const Eigen::Vector3d C = cc.position;
   // Body: every boundary quad facing the camera, as two triangles.
   const auto& cfg = body.config();
   const double ppm = options_.texture_ppm;
@@ -244,62 +275,131 @@ void Renderer::render(const ElasticBody& body, const std::vector<SolidBox>& boxe
       Eigen::Vector3d nrm = (P1 - P0).cross(P2 - P0);
       if (nrm.dot(C - P0) <= 0) continue;  // back face
       nrm.normalize();
-      draw_triangle(v[t[0]], v[t[1]], v[t[2]], lambert(nrm), f, 0.0, marker_hidden);
+      draw_triangle(into, v[t[0]], v[t[1]], v[t[2]], lambert(nrm), f, 0.0, hidden);
     }
   }
-  // Solid boxes.
+}
+
+void Renderer::draw_box(Layers& into, const SolidBox& b, const std::vector<std::uint8_t>& hidden) {
   static const int corner_faces[6][4] = {{0, 2, 6, 4}, {1, 5, 7, 3}, {0, 4, 5, 1},
                                          {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 6, 7, 5}};
-  for (const auto& b : boxes) {
-    Eigen::Vector3d P[8];
-    Vertex v[8];
-    bool front = true;
-    for (int k = 0; k < 8; ++k) {
-      const Eigen::Vector3d local((k & 1 ? 1 : -1) * b.half.x(), (k & 2 ? 1 : -1) * b.half.y(),
-                                  (k & 4 ? 1 : -1) * b.half.z());
-      P[k] = b.pose * local;
-      const Eigen::Vector3d Xc = camera_.to_camera(P[k]);
-      if (!(Xc.z() > 1e-6)) front = false;
-      v[k] = {{cc.fx * Xc.x() / Xc.z() + cc.cx, cc.fy * Xc.y() / Xc.z() + cc.cy}, Xc.z(), 0, 0};
-    }
-    if (!front) continue;
-    for (const auto& fc : corner_faces) {
-      Eigen::Vector3d nrm = (P[fc[1]] - P[fc[0]]).cross(P[fc[2]] - P[fc[0]]);
-      if (nrm.dot(b.pose.translation() - P[fc[0]]) > 0) nrm = -nrm;  // make it outward
-      if (nrm.dot(C - P[fc[0]]) <= 0) continue;
-      nrm.normalize();
-      const double s = lambert(nrm);
-      draw_triangle(v[fc[0]], v[fc[1]], v[fc[2]], s, -1, b.albedo, marker_hidden);
-      draw_triangle(v[fc[0]], v[fc[2]], v[fc[3]], s, -1, b.albedo, marker_hidden);
-    }
+  const auto& cc = camera_.config();
+  const Eigen::Vector3d C = cc.position;
+  Eigen::Vector3d P[8];
+  Vertex v[8];
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d local((k & 1 ? 1 : -1) * b.half.x(), (k & 2 ? 1 : -1) * b.half.y(),
+                                (k & 4 ? 1 : -1) * b.half.z());
+    P[k] = b.pose * local;
+    const Eigen::Vector3d Xc = camera_.to_camera(P[k]);
+    if (!(Xc.z() > 1e-6)) return;  // crossing the camera plane: not drawn
+    v[k] = {{cc.fx * Xc.x() / Xc.z() + cc.cx, cc.fy * Xc.y() / Xc.z() + cc.cy}, Xc.z(), 0, 0};
   }
+  for (const auto& fc : corner_faces) {
+    Eigen::Vector3d nrm = (P[fc[1]] - P[fc[0]]).cross(P[fc[2]] - P[fc[0]]);
+    if (nrm.dot(b.pose.translation() - P[fc[0]]) > 0) nrm = -nrm;  // make it outward
+    if (nrm.dot(C - P[fc[0]]) <= 0) continue;
+    nrm.normalize();
+    const double s = lambert(nrm);
+    draw_triangle(into, v[fc[0]], v[fc[1]], v[fc[2]], s, -1, b.albedo, hidden);
+    draw_triangle(into, v[fc[0]], v[fc[2]], v[fc[3]], s, -1, b.albedo, hidden);
+  }
+}
 
-  // Lens distortion.
-  cv::Mat* src = &grey_;
-  if (!map_x_.empty()) {
-    cv::remap(grey_, distorted_, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-    src = &distorted_;
-  }
-  // Sensor noise: a random window of the precomputed bank.
-  if (!noise_bank_.empty()) {
-    std::uniform_int_distribution<int> off(0, 96);
-    const std::int16_t* nz = noise_bank_.data() + static_cast<std::size_t>(off(rng)) * W;
-    for (int r = 0; r < H; ++r) {
-      std::uint8_t* row = src->ptr<std::uint8_t>(r);
-      const std::int16_t* nr = nz + static_cast<std::size_t>(r) * W;
-      for (int c = 0; c < W; ++c) row[c] = static_cast<std::uint8_t>(std::clamp(row[c] + nr[c], 0, 255));
+namespace {
+bool same_box(const SolidBox& a, const SolidBox& b) {
+  return a.pose.matrix() == b.pose.matrix() && a.half == b.half && a.albedo == b.albedo;
+}
+}  // namespace
+
+bool Renderer::update_box_layer(const std::vector<SolidBox>& boxes, const std::vector<std::uint8_t>& hidden) {
+  bool redraw = !layer_valid_;
+  if (boxes.size() != last_boxes_.size()) {  // another scene: start counting again
+    still_frames_.assign(boxes.size(), 0);
+    in_layer_.assign(boxes.size(), 0);
+    redraw = true;
+  } else {
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+      const bool still = same_box(boxes[i], last_boxes_[i]);
+      still_frames_[i] = still ? still_frames_[i] + 1 : 0;
+      const bool want = options_.cache && still_frames_[i] >= kStillFrames;
+      if (want != static_cast<bool>(in_layer_[i])) redraw = true;  // moved away, or came to rest
     }
+  }
+  last_boxes_.assign(boxes.begin(), boxes.end());
+  if (!redraw) return false;
+  background_.copyTo(layer_.grey);
+  std::fill(layer_.material.ptr<std::uint8_t>(0), layer_.material.ptr<std::uint8_t>(0) + layer_.material.total(),
+            std::uint8_t{0});
+  std::fill(layer_.depth.ptr<float>(0), layer_.depth.ptr<float>(0) + layer_.depth.total(),
+            std::numeric_limits<float>::infinity());
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    in_layer_[i] = options_.cache && still_frames_[i] >= kStillFrames;
+    if (in_layer_[i]) draw_box(layer_, boxes[i], hidden);
+  }
+  layer_valid_ = true;
+  return true;
+}
+
+void Renderer::restore(const cv::Rect& r) {
+  if (r.empty()) return;
+  layer_.grey(r).copyTo(work_.grey(r));
+  layer_.material(r).copyTo(work_.material(r));
+  layer_.depth(r).copyTo(work_.depth(r));
+}
+
+void Renderer::add_sensor_noise(const cv::Mat& src, std::mt19937_64& rng, cv::Mat& dst) {
+  std::uniform_int_distribution<int> off(0, 96);
+  const int r0 = off(rng);
+  // clamp(src + n, 0, 255) for a signed n: add its positive part, subtract its negative part, both saturating.
+  cv::add(src, noise_add_.rowRange(r0, r0 + height()), dst);
+  cv::subtract(dst, noise_sub_.rowRange(r0, r0 + height()), dst);
+}
+
+void Renderer::render(const ElasticBody& body, const std::vector<SolidBox>& boxes,
+                      const std::vector<std::uint8_t>& marker_hidden, std::mt19937_64& rng, cv::Mat& out) {
+  const int W = width(), H = height();
+  const auto& cc = camera_.config();
+  // The work images back to the cached layer where the last frame drew.
+  if (update_box_layer(boxes, marker_hidden) || !options_.cache) work_.touched = cv::Rect(0, 0, W, H);
+  restore(work_.touched);
+  work_.touched = cv::Rect();
+
+  // Project the nodes once (with optional per-vertex jitter: noise_px).
+  std::normal_distribution<double> jitter(0.0, 1.0);
+  const bool jit = cc.noise_px > 0;
+  for (int n = 0; n < body.node_count(); ++n) {
+    const Eigen::Vector3d Xc = camera_.to_camera(body.position(n));
+    node_z_[n] = Xc.z();
+    node_px_[n] = {cc.fx * Xc.x() / Xc.z() + cc.cx, cc.fy * Xc.y() / Xc.z() + cc.cy};
+    if (jit) node_px_[n] += cc.noise_px * Eigen::Vector2d(jitter(rng), jitter(rng));
+  }
+  draw_body(work_, body, marker_hidden);
+  for (std::size_t i = 0; i < boxes.size(); ++i)
+    if (!in_layer_[i]) draw_box(work_, boxes[i], marker_hidden);
+
+  // Lens distortion, then sensor noise (into other images: work_ stays the
+  // clean drawing the next frame restores from).
+  const cv::Mat* src = &work_.grey;
+  if (!map_x_.empty()) {
+    cv::remap(work_.grey, distorted_, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    src = &distorted_;
   }
   if (!options_.color) {
     out.create(H, W, CV_8UC1);
-    src->copyTo(out);
+    if (!noise_add_.empty()) add_sensor_noise(*src, rng, out);
+    else src->copyTo(out);
     return;
+  }
+  if (!noise_add_.empty()) {
+    add_sensor_noise(*src, rng, noisy_);
+    src = &noisy_;
   }
   // Colour: tint the body yellow (a cleaning sponge), the rest stays neutral.
   out.create(H, W, CV_8UC3);
   for (int r = 0; r < H; ++r) {
     const std::uint8_t* g = src->ptr<std::uint8_t>(r);
-    const std::uint8_t* m = material_.ptr<std::uint8_t>(r);  // ideal-image ids (close enough under distortion)
+    const std::uint8_t* m = work_.material.ptr<std::uint8_t>(r);  // ideal-image ids (close enough under distortion)
     cv::Vec3b* o = out.ptr<cv::Vec3b>(r);
     for (int c = 0; c < W; ++c) {
       if (m[c] == 1) o[c] = cv::Vec3b(static_cast<std::uint8_t>(g[c] * 0.45), static_cast<std::uint8_t>(g[c] * 0.9), g[c]);

@@ -15,6 +15,16 @@
 //     lens distortion (a remap precomputed once) and sensor noise.
 // Rasterisation happens in the ideal pinhole image; a pixel (i, j) is sampled
 // at its centre (u, v) = (i, j), the convention of cv::projectPoints.
+//
+// Cost (a render falls every ~8 control cycles at 30 fps): boxes that have
+// not moved for a few frames (the clamping fixture; a gripper at rest) are
+// drawn once into a cached layer (grey, material ids and depth over the
+// backdrop); each frame restores only the rectangle the previous frame drew
+// into, then draws the body and the moving boxes over it, with the same
+// depth test. Rasterisation walks each row's span between the triangle's
+// edges only. The result equals a full redraw except where two surfaces have
+// exactly the same depth (tests/sim/test_render_reference.cpp bounds the
+// difference to the plain rasteriser).
 #pragma once
 
 #include "sim/body.hpp"
@@ -40,6 +50,9 @@ struct RenderOptions {
   double marker_radius = 0.002; // m
   bool color = false;           // BGR (sponge yellow) instead of grey
   std::uint64_t seed = 1;       // texture and noise patterns
+  // Draw resting boxes once into a cached layer and restore only what the
+  // last frame drew (false: every frame redrawn whole, the plain reference).
+  bool cache = true;
 };
 
 class Renderer {
@@ -53,8 +66,12 @@ class Renderer {
               const std::vector<std::uint8_t>& marker_hidden, std::mt19937_64& rng, cv::Mat& out);
 
   const PinholeCamera& camera() const { return camera_; }
-  // A new pose for the same intrinsics (e.g. a camera-roll fault).
-  void set_camera_pose(const PinholeCamera& c) { camera_ = c; }
+  // A new pose for the same intrinsics (e.g. a camera-roll fault): the
+  // cached layer of resting boxes is redrawn.
+  void set_camera_pose(const PinholeCamera& c) {
+    camera_ = c;
+    layer_valid_ = false;
+  }
   const RenderOptions& options() const { return options_; }
   int width() const { return camera_.config().width; }
   int height() const { return camera_.config().height; }
@@ -65,6 +82,12 @@ class Renderer {
     double z;           // camera depth
     double ta, tb;      // texel coordinates (sponge) or unused
   };
+  // Images a triangle is drawn into, and the rectangle drawn into so far.
+  struct Layers {
+    cv::Mat grey, material;  // CV_8U (material: 0 backdrop, 1 body, 2 solid)
+    cv::Mat depth;           // CV_32F
+    cv::Rect touched;        // empty: nothing drawn
+  };
   struct FaceTexture {
     cv::Mat albedo;       // CV_8U
     cv::Mat marker_alpha; // CV_8U, coverage 0..255
@@ -72,19 +95,36 @@ class Renderer {
     cv::Mat marker_near;  // CV_8U, 1 within two texels of a marker (skip the alpha lookup elsewhere)
   };
   void build_textures(const ElasticBody& body);
-  void draw_triangle(const Vertex& v0, const Vertex& v1, const Vertex& v2, double shade, int face,
+  void draw_triangle(Layers& into, const Vertex& v0, const Vertex& v1, const Vertex& v2, double shade, int face,
                      double albedo, const std::vector<std::uint8_t>& hidden);
+  void draw_body(Layers& into, const ElasticBody& body, const std::vector<std::uint8_t>& hidden);
+  void draw_box(Layers& into, const SolidBox& b, const std::vector<std::uint8_t>& hidden);
+  // Which boxes go into the cached layer (unchanged for kStillFrames frames);
+  // redraws the layer when that set changes. Returns whether it did.
+  bool update_box_layer(const std::vector<SolidBox>& boxes, const std::vector<std::uint8_t>& hidden);
+  // Copies `r` of the cached layer into the work images.
+  void restore(const cv::Rect& r);
+  // dst = src + one random window of the noise bank, saturated.
+  void add_sensor_noise(const cv::Mat& src, std::mt19937_64& rng, cv::Mat& dst);
   double lambert(const Eigen::Vector3d& n) const;
+
+  static constexpr int kStillFrames = 3;
 
   PinholeCamera camera_;
   RenderOptions options_;
   std::vector<FaceTexture> tex_;  // per Face
   cv::Mat background_;            // CV_8U
-  cv::Mat grey_, material_;       // CV_8U work images (material: 0 backdrop, 1 body, 2 solid)
-  cv::Mat depth_;                 // CV_32F
+  Layers layer_;                  // backdrop + resting boxes, drawn when they change
+  Layers work_;                   // the frame being drawn (touched: what the next frame restores)
+  bool layer_valid_ = false;
+  std::vector<SolidBox> last_boxes_;     // the previous frame's boxes
+  std::vector<int> still_frames_;        // per box: frames unchanged
+  std::vector<std::uint8_t> in_layer_;   // per box: drawn into layer_
   cv::Mat map_x_, map_y_;         // distortion remap (empty if none)
-  cv::Mat distorted_;
-  std::vector<std::int16_t> noise_bank_;
+  cv::Mat distorted_, noisy_;
+  // Sensor noise, split by sign into two 8-bit banks (saturating SIMD adds):
+  // W × (H + 97), a frame uses a random window of H rows.
+  cv::Mat noise_add_, noise_sub_;
   std::vector<Eigen::Vector2d> node_px_;
   std::vector<double> node_z_;
   Eigen::Vector3d light_;
