@@ -132,6 +132,22 @@ void QuasiStaticSolver::setup(const std::vector<Rest>& elements, const std::vect
   for (int c = 0; c < n_free_; ++c) diagonal_slots_[c] = K_.outerIndexPtr()[c + 1] - 1;
   K_values_.setZero(K_.nonZeros());
 
+  // Which elements use each node (kept_gradient re-evaluates those of the nodes that moved).
+  node_elements_start_.assign(static_cast<std::size_t>(node_count_) + 1, 0);
+  for (const auto& t : elements)
+    for (int a = 0; a < n; ++a) ++node_elements_start_[static_cast<std::size_t>(t.nodes[a]) + 1];
+  for (int k = 0; k < node_count_; ++k) node_elements_start_[k + 1] += node_elements_start_[k];
+  node_elements_.resize(static_cast<std::size_t>(node_elements_start_.back()));
+  {
+    std::vector<int> fill(node_elements_start_.begin(), node_elements_start_.end() - 1);
+    for (std::size_t e = 0; e < elements.size(); ++e)
+      for (int a = 0; a < n; ++a) node_elements_[fill[elements[e].nodes[a]]++] = static_cast<int>(e);
+  }
+  element_forces_.assign(elements.size() * m, 0.0);
+  element_marked_.assign(elements.size(), 0);
+  moved_elements_.reserve(elements.size());
+  gradient_x_.setZero(3 * node_count_);
+
   grad_.setZero(3 * node_count_);
   r_.setZero(n_free_);
   r_trial_.setZero(n_free_);
@@ -152,6 +168,55 @@ bool QuasiStaticSolver::gradient_of(const std::vector<Rest>& elements, const Eig
     for (int a = 0; a < n; ++a) out.template segment<3>(3 * t.nodes[a]) += f.col(a);
   }
   return true;
+}
+
+template <class Rest>
+bool QuasiStaticSolver::kept_gradient_of(const std::vector<Rest>& elements, const Eigen::VectorXd& x) {
+  constexpr int n = ElementKernel<Rest>::kNodes, m = 3 * n;
+  // The elements around the nodes that moved; all of them once half the body has.
+  moved_elements_.clear();
+  const std::size_t all = elements.size();
+  bool full = !gradient_valid_;
+  for (int k = 0; k < node_count_ && !full; ++k) {
+    if (x.segment<3>(3 * k) == gradient_x_.segment<3>(3 * k)) continue;
+    for (int i = node_elements_start_[k]; i < node_elements_start_[k + 1]; ++i)
+      if (const int e = node_elements_[i]; !element_marked_[e]) {
+        element_marked_[e] = 1;
+        moved_elements_.push_back(e);
+      }
+    full = 2 * moved_elements_.size() > all;
+  }
+  for (int e : moved_elements_) element_marked_[e] = 0;
+  gradient_valid_ = false;  // until this evaluation succeeds
+  std::array<Eigen::Vector3d, n> xe;
+  Eigen::Matrix<double, 3, n> f;
+  if (full) {  // as gradient_of, keeping each element's share
+    grad_.setZero();
+    for (std::size_t e = 0; e < all; ++e) {
+      const auto& t = elements[e];
+      gather(x, t.nodes, xe);
+      if (!ElementKernel<Rest>::forces(material_, t, xe, f, nullptr)) return false;
+      Eigen::Map<Eigen::Matrix<double, 3, n>> kept(&element_forces_[e * m]);
+      kept = f;
+      for (int a = 0; a < n; ++a) grad_.template segment<3>(3 * t.nodes[a]) += f.col(a);
+    }
+  } else {  // replace the shares of the elements that moved
+    for (int e : moved_elements_) {
+      const auto& t = elements[static_cast<std::size_t>(e)];
+      gather(x, t.nodes, xe);
+      if (!ElementKernel<Rest>::forces(material_, t, xe, f, nullptr)) return false;
+      Eigen::Map<Eigen::Matrix<double, 3, n>> kept(&element_forces_[static_cast<std::size_t>(e) * m]);
+      for (int a = 0; a < n; ++a) grad_.template segment<3>(3 * t.nodes[a]) += f.col(a) - kept.col(a);
+      kept = f;
+    }
+  }
+  gradient_x_ = x;
+  gradient_valid_ = true;
+  return true;
+}
+
+bool QuasiStaticSolver::kept_gradient(const Eigen::VectorXd& x) {
+  return tets10_.empty() ? kept_gradient_of(tets_, x) : kept_gradient_of(tets10_, x);
 }
 
 template <class Rest>
@@ -194,7 +259,7 @@ double QuasiStaticSolver::energy(const Eigen::VectorXd& x) const {
 }
 
 double QuasiStaticSolver::residual(const Eigen::VectorXd& x, const Eigen::VectorXd& f_ext, Eigen::VectorXd& r) {
-  if (!energy_gradient(x, grad_)) return std::numeric_limits<double>::infinity();
+  if (!kept_gradient(x)) return std::numeric_limits<double>::infinity();
   double m = 0.0;
   for (int g = 0; g < 3 * node_count_; ++g) {
     const int d = dof_[g];

@@ -111,6 +111,11 @@ class QuasiStaticSolver {
   // Returns false if an element is inverted. [loop]
   bool energy_gradient(const Eigen::VectorXd& x, Eigen::VectorXd& out) const;
 
+  // The same gradient as solve() evaluates it: kept between calls, only the
+  // elements around the nodes that moved since the last call re-evaluated
+  // (equal to energy_gradient up to rounding). nullptr if inverted. [loop]
+  const Eigen::VectorXd* kept_energy_gradient(const Eigen::VectorXd& x) { return kept_gradient(x) ? &grad_ : nullptr; }
+
   // Whether x is a stable equilibrium configuration: the tangent of the free
   // dofs is positive definite (false if inverted). Refactorises; the next
   // solve() starts with a fresh tangent.
@@ -125,6 +130,7 @@ class QuasiStaticSolver {
     material_ = m;
     force_scale_ = force_scale;
     tangent_valid_ = false;
+    gradient_valid_ = false;
   }
   // Forget the factorisation (the next solve refactorises).
   void invalidate_tangent() { tangent_valid_ = false; }
@@ -152,6 +158,12 @@ class QuasiStaticSolver {
   bool gradient_of(const std::vector<Rest>& elements, const Eigen::VectorXd& x, Eigen::VectorXd& out) const;
   template <class Rest>
   double energy_of(const std::vector<Rest>& elements, const Eigen::VectorXd& x) const;
+  // ∂W/∂x at x into grad_, re-evaluating only the elements around the nodes
+  // where x differs from the last call's positions (a new step: only the
+  // grasped nodes moved), else every element. Returns false if inverted.
+  bool kept_gradient(const Eigen::VectorXd& x);
+  template <class Rest>
+  bool kept_gradient_of(const std::vector<Rest>& elements, const Eigen::VectorXd& x);
   template <class Rest>
   bool assemble(const std::vector<Rest>& elements, const Eigen::VectorXd& x);  // into K_
   // Refactorises the assembled tangent (kept in K_values_) plus shift · the
@@ -180,6 +192,14 @@ class QuasiStaticSolver {
   long factorizations_total_ = 0;
   // Work buffers (sized once).
   Eigen::VectorXd grad_, r_, r_trial_, dx_, x_trial_;
+  // kept_gradient(): grad_ is ∂W/∂x at gradient_x_ when gradient_valid_,
+  // each element's share of it in element_forces_ (3n per element).
+  Eigen::VectorXd gradient_x_;
+  bool gradient_valid_ = false;
+  std::vector<double> element_forces_;
+  std::vector<int> node_elements_start_, node_elements_;  // node -> the elements using it (CSR)
+  std::vector<char> element_marked_;
+  std::vector<int> moved_elements_;
 };
 
 }  // namespace sim
