@@ -1,15 +1,25 @@
 // Simulator benchmarks (printed, never asserted): one quasi-static step of
-// the default mesh, one 640×480 render, and the simulated speed of the
-// default task (sim.arm + sim.truth [+ sim.camera at its fps]) at a 4 ms period.
+// the default mesh, one 640×480 render, the simulated speed of the default
+// task's parts (sim.arm + sim.truth [+ sim.camera at its fps]) at a 4 ms
+// period, and the real-time ratio of whole host runs (virtual duration /
+// wall time) of the default task and of configs/shape/beam_s_bend.toml.
 #include "sim/components.hpp"
 #include "sim/world.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <string>
 #include <vector>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 using namespace sim;
 using Clock = std::chrono::steady_clock;
@@ -87,6 +97,38 @@ void task(const char* label, std::initializer_list<std::pair<const char*, softse
               "it/cycle, %.3f factorisations/cycle; %.1fx real time (wall), %.1fx (CPU time)\n",
               label, cycles, st.median, st.p99, 1e6 * cpu / cycles, double(iters) / cycles, double(facts) / cycles,
               cycles * 0.004 / wall, cycles * 0.004 / cpu);
+}
+
+// One whole run of `config` through the host program (virtual time, its
+// own output directory): the real-time ratio it reports. `runs` runs, the
+// best wall time printed (the machine may be shared: the least disturbed run).
+void host_run(const char* config, int runs) {
+  const std::string host = std::string(SOFTSERVO_BINARY_DIR) + "/bin/softservo";
+  const std::string out = (std::filesystem::temp_directory_path() / ("bench_sim_" + std::to_string(getpid()))).string();
+  double best_wall = 1e9, virt = 0;
+  long cycles = 0;
+  bool converged = false;
+  for (int k = 0; k < runs; ++k) {
+    std::filesystem::remove_all(out);
+    const std::string cmd = host + " run " + std::string(SOFTSERVO_SOURCE_DIR) + "/" + config + " --out " + out + " > /dev/null 2>&1";
+    const int rc = std::system(cmd.c_str());
+    std::ifstream f(out + "/summary.json");
+    if (WEXITSTATUS(rc) != 0 || !f) {
+      std::printf("host run %s: failed (exit %d)\n", config, WEXITSTATUS(rc));
+      std::filesystem::remove_all(out);
+      return;
+    }
+    const auto j = nlohmann::json::parse(f);
+    best_wall = std::min(best_wall, j.value("wall_time_s", 1e9));
+    virt = j.value("time_s", 0.0);
+    cycles = j.value("cycles", 0L);
+    converged = j.value("converged", false);
+  }
+  std::filesystem::remove_all(out);
+  std::printf("host run %-36s %s, %.3f s virtual (%ld cycles) in %.3f s wall (best of %d): %.1fx real time (wall), "
+              "%.1f us/cycle\n",
+              config, converged ? "converged" : "NOT converged", virt, cycles, best_wall, runs, virt / best_wall,
+              1e6 * best_wall / std::max(1L, cycles));
 }
 
 }  // namespace
@@ -189,5 +231,8 @@ int main() {
   task("task: sim.arm + sim.truth", {}, false, 15000);
   task("task: sim.arm + sim.truth + sim.camera 30 fps", {}, true, 15000);
   task("task: as above, tangent=always", {{"solver.tangent", std::string("always")}}, true, 5000);
+  // Whole pipelines through the host: the default task (goal 50x) and a shape task (goal 20x).
+  host_run("configs/sim_point_2dof.toml", 5);
+  host_run("configs/shape/beam_s_bend.toml", 5);
   return 0;
 }

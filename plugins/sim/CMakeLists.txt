@@ -15,5 +15,13 @@ add_library(sim_impl STATIC
 target_include_directories(sim_impl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sim_impl PUBLIC softservo::sdk Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d)
 target_compile_options(sim_impl PRIVATE -Wall -Wextra)
+# The per-cycle hot paths (element forces and tangents, the rasteriser) at
+# -O3 in optimised builds: at -O2 GCC leaves Eigen's fixed-size 3×3 kernels
+# as out-of-line calls. Without -ffast-math (and without FMA in the baseline
+# x86-64 target) the results are the same bits.
+if(NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
+  set_source_files_properties(src/material.cpp src/tet10.cpp src/solver.cpp src/renderer.cpp
+                              PROPERTIES COMPILE_OPTIONS -O3)
+endif()
 
 softservo_add_plugin(softservo_sim SOURCES plugin.cpp LIBRARIES sim_impl)

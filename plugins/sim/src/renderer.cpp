@@ -374,9 +374,11 @@ void Renderer::render(const ElasticBody& body, const std::vector<SolidBox>& boxe
     node_px_[n] = {cc.fx * Xc.x() / Xc.z() + cc.cx, cc.fy * Xc.y() / Xc.z() + cc.cy};
     if (jit) node_px_[n] += cc.noise_px * Eigen::Vector2d(jitter(rng), jitter(rng));
   }
-  draw_body(work_, body, marker_hidden);
+  // The moving boxes first: the body's pixels behind a gripper jaw then fail
+  // the depth test before they are textured.
   for (std::size_t i = 0; i < boxes.size(); ++i)
     if (!in_layer_[i]) draw_box(work_, boxes[i], marker_hidden);
+  draw_body(work_, body, marker_hidden);
 
   // Lens distortion, then sensor noise (into other images: work_ stays the
   // clean drawing the next frame restores from).
