@@ -210,6 +210,10 @@ void Renderer::draw_triangle(Layers& into, const Vertex& v0, const Vertex& v1, c
   const Texels albedo_tx(tex->albedo), alpha_tx(tex->marker_alpha), id_tx(tex->marker_id), near_tx(tex->marker_near);
   const std::uint8_t flat = cv::saturate_cast<std::uint8_t>(255.0 * albedo * shade);  // a solid's grey
   const int hidden_n = static_cast<int>(hidden.size());
+  const std::uint8_t* hidden_flag = hidden.data();
+  // Local copies: the 8-bit stores below may alias anything reached through
+  // a reference, which would make the compiler reload these at every pixel.
+  const double ta0 = v0.ta, ta1 = v1.ta, ta2 = v2.ta, tb0 = v0.tb, tb1 = v1.tb, tb2 = v2.tb;
   for (int y = y0; y <= y1; ++y) {
     const double k0 = b0 * y + c0, k1 = b1 * y + c1;
     int xs = x0, xe = x1;
@@ -234,14 +238,14 @@ void Renderer::draw_triangle(Layers& into, const Vertex& v0, const Vertex& v1, c
         grow[x] = flat;
         continue;
       }
-      const double ta = (q0 * v0.ta + q1 * v1.ta + q2 * v2.ta) * zd;
-      const double tb = (q0 * v0.tb + q1 * v1.tb + q2 * v2.tb) * zd;
+      const double ta = (q0 * ta0 + q1 * ta1 + q2 * ta2) * zd;
+      const double tb = (q0 * tb0 + q1 * tb1 + q2 * tb2) * zd;
       double value = albedo_tx.bilinear(ta, tb);
       const int ia = nearest_index(ta, near_tx.cols), ib = nearest_index(tb, near_tx.rows);
       if (near_tx.at(ib, ia)) {
         const double alpha = alpha_tx.bilinear(ta, tb) / 255.0;
         const int id = id_tx.at(ib, ia);
-        if (alpha > 0 && (id == 255 || id >= hidden_n || !hidden[id])) value *= 1.0 - 0.9 * alpha;
+        if (alpha > 0 && (id == 255 || id >= hidden_n || !hidden_flag[id])) value *= 1.0 - 0.9 * alpha;
       }
       mrow[x] = 1;
       grow[x] = cv::saturate_cast<std::uint8_t>(value * shade);
