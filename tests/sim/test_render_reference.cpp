@@ -1,0 +1,157 @@
+// The renderer against reference images, and its frame-to-frame cache
+// (resting boxes drawn once, only the last frame's rectangle restored)
+// against the same renderer redrawing every frame whole.
+//
+// The references (tests/sim/data/render_*.png) were recorded with the plain
+// rasteriser of commit 79ad75f (per-pixel barycentric tests over each
+// triangle's bounding box, everything redrawn each frame), before the
+// faster one replaced it; re-record them only for an intended change of the
+// image, by running this test with SOFTSERVO_RECORD_RENDER_REFERENCE=1 set.
+// Tolerance: the faster rasteriser evaluates the same edge functions and
+// interpolation in a different order, so a pixel on a triangle edge can
+// flip between its two triangles and a grey level can round the other way;
+// at most 0.2 % of the pixels may differ, none by more than 40 grey levels
+// (an edge pixel that changes sides: sponge against table), and the mean
+// absolute difference stays below 0.05 grey levels.
+#include "sim_test_util.hpp"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+using namespace sim;
+
+namespace {
+
+const std::string kDataDir = std::string(SOFTSERVO_SOURCE_DIR) + "/tests/sim/data/";
+
+struct Difference {
+  double differing_fraction = 0;  // of the pixels (any channel)
+  int max_abs = 0;                 // grey levels
+  double mean_abs = 0;             // grey levels, over all pixels and channels
+};
+
+Difference difference(const cv::Mat& a, const cv::Mat& b) {
+  REQUIRE(a.size() == b.size());
+  REQUIRE(a.type() == b.type());
+  cv::Mat d;
+  cv::absdiff(a, b, d);
+  Difference out;
+  double mx = 0;
+  cv::minMaxLoc(d.reshape(1), nullptr, &mx);
+  out.max_abs = static_cast<int>(mx);
+  out.mean_abs = cv::mean(d.reshape(1))[0];
+  cv::Mat any = d.reshape(1, static_cast<int>(d.total())) > 0;  // one row per pixel, one column per channel
+  cv::Mat per_pixel;
+  cv::reduce(any, per_pixel, 1, cv::REDUCE_MAX);
+  out.differing_fraction = static_cast<double>(cv::countNonZero(per_pixel)) / static_cast<double>(d.total());
+  return out;
+}
+
+// Records the reference (when asked to) or compares against it.
+void check_against_reference(const cv::Mat& img, const std::string& name) {
+  const std::string path = kDataDir + name;
+  if (std::getenv("SOFTSERVO_RECORD_RENDER_REFERENCE")) {
+    REQUIRE(cv::imwrite(path, img));
+    std::printf("recorded %s\n", name.c_str());
+    return;
+  }
+  const cv::Mat ref = cv::imread(path, img.channels() == 3 ? cv::IMREAD_COLOR : cv::IMREAD_GRAYSCALE);
+  REQUIRE_MESSAGE(!ref.empty(), "missing reference image " << name);
+  const Difference d = difference(img, ref);
+  std::printf("%-32s differing pixels %.4f %%, max |diff| %d, mean |diff| %.5f\n", name.c_str(),
+              100 * d.differing_fraction, d.max_abs, d.mean_abs);
+  if (d.max_abs > 0) {  // for a look: this render, and where it differs (x 8) in the build directory
+    cv::Mat diff;
+    cv::absdiff(img, ref, diff);
+    cv::imwrite(std::string(SOFTSERVO_BINARY_DIR) + "/" + name, img);
+    cv::imwrite(std::string(SOFTSERVO_BINARY_DIR) + "/diff_" + name, diff * 8);
+  }
+  CHECK(d.differing_fraction <= 0.002);
+  CHECK(d.max_abs <= 40);
+  CHECK(d.mean_abs < 0.05);
+}
+
+// Moves the arm by `cycles` steps of `v` (m/s) and re-solves.
+void move(SimArm& arm, ElasticWorld& w, const Eigen::Vector2d& v, int cycles) {
+  for (int k = 0; k < cycles; ++k) {
+    REQUIRE(arm.command(v, 0.004).is_ok());
+    REQUIRE(w.advance(0, 0.004).is_ok());
+  }
+}
+
+}  // namespace
+
+TEST_CASE("renders match the reference images: rest, deformed, colour, roll with distortion") {
+  {  // the default scene at rest, then deformed, with the default sensor noise
+    auto w = simtest::world();
+    SimArm arm(simtest::context(SimArm::params(), {}, w.get()));
+    w->start();
+    cv::Mat img;
+    w->render(img);
+    check_against_reference(img, "render_rest.png");
+    move(arm, *w, {2.0, 2.5}, 5);  // +40, +50 mm
+    w->render(img);
+    check_against_reference(img, "render_deformed.png");
+  }
+  {  // colour, a hidden marker
+    auto w = simtest::world({{"camera.color", true}, {"camera.intensity_noise", 0.0}});
+    SimArm arm(simtest::context(SimArm::params(), {}, w.get()));
+    w->start();
+    move(arm, *w, {-1.0, 2.0}, 5);
+    w->hide_marker(1, 10);
+    cv::Mat img;
+    w->render(img);
+    check_against_reference(img, "render_color.png");
+  }
+  {  // a rolled camera with lens distortion
+    auto w = simtest::world({{"camera.roll_deg", 30.0},
+                             {"camera.distortion", softservo::Doubles{-0.2, 0.05, 0, 0, 0}},
+                             {"camera.intensity_noise", 0.0}});
+    SimArm arm(simtest::context(SimArm::params(), {}, w.get()));
+    w->start();
+    move(arm, *w, {1.5, -1.0}, 5);
+    cv::Mat img;
+    w->render(img);
+    check_against_reference(img, "render_roll_distorted.png");
+  }
+}
+
+TEST_CASE("the cached layer of resting boxes gives the frames a whole redraw gives, through motion, rest and a roll") {
+  // Two identical worlds (same seed: same texture and noise), one rendering with the cache, one without.
+  WorldConfig plain_cfg;
+  plain_cfg.render.cache = false;
+  ElasticWorld cached(WorldConfig{}), plain(plain_cfg);
+  SimArm arm_c(simtest::context(SimArm::params(), {}, &cached)), arm_p(simtest::context(SimArm::params(), {}, &plain));
+  cached.start();
+  plain.start();
+  cv::Mat a, b;
+  int layer_frames = 0;  // frames drawn while the gripper rested (in the layer)
+  double worst = 0;
+  for (int frame = 0; frame < 60; ++frame) {
+    // moving (0-19), at rest (20-34: the gripper joins the layer), moving again (35-44), a roll and a hidden marker, rest
+    const bool moving = frame < 20 || (frame >= 35 && frame < 45);
+    const Eigen::Vector2d v = moving ? Eigen::Vector2d(0.3 * std::sin(0.2 * frame), 0.25) : Eigen::Vector2d::Zero();
+    if (frame == 45) {
+      cached.set_camera_roll(20.0);
+      plain.set_camera_roll(20.0);
+      cached.hide_marker(2, 40);
+      plain.hide_marker(2, 40);
+    }
+    move(arm_c, cached, v, 2);
+    move(arm_p, plain, v, 2);
+    cached.render(a);
+    plain.render(b);
+    if (!moving) ++layer_frames;
+    const Difference d = difference(a, b);
+    CAPTURE(frame);
+    CHECK(d.differing_fraction <= 1e-4);  // exact, but for surfaces at exactly the same depth
+    worst = std::max(worst, d.differing_fraction);
+  }
+  std::printf("cached vs whole redraw over 60 frames: worst differing fraction %.6f %%\n", 100 * worst);
+  CHECK(layer_frames > 10);
+}
