@@ -6,6 +6,7 @@ add_library(sim_impl STATIC
   src/tet10.cpp
   src/solver.cpp
   src/solver_robust.cpp
+  src/contact.cpp
   src/body.cpp
   src/kinematics.cpp
   src/camera_model.cpp

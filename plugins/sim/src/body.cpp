@@ -125,6 +125,11 @@ ElasticBody::ElasticBody(const BodyConfig& config)
     solver_ = std::make_unique<QuasiStaticSolver>(std::move(tets), lame, N, constrained, config.solver, force_scale);
   else
     solver_ = std::make_unique<QuasiStaticSolver>(std::move(tets10), lame, N, constrained, config.solver, force_scale);
+  if (config.table.enabled) {
+    if (!(config.table.stiffness > 0)) throw std::invalid_argument("the table's stiffness must be positive");
+    table_ = std::make_unique<TableContact>(config.table.height, config.table.stiffness * config.young_modulus * h);
+    solver_->set_contact(table_.get());
+  }
 }
 
 void ElasticBody::copy_state_from(const ElasticBody& other) {
@@ -254,6 +259,7 @@ void ElasticBody::set_young_modulus(double E) {
   config_.young_modulus = E;
   const double h = mesh_.min_cell_size();
   solver_->set_material(Lame::from_young_poisson(E, config_.poisson_ratio), E * h * h);
+  if (table_) table_->set_spring(config_.table.stiffness * E * h);
 }
 
 void ElasticBody::set_node_load(int node, const Eigen::Vector3d& f) {

@@ -186,11 +186,14 @@ bool QuasiStaticSolver::assemble(const std::vector<Rest>& elements, const Eigen:
 }
 
 bool QuasiStaticSolver::energy_gradient(const Eigen::VectorXd& x, Eigen::VectorXd& out) const {
-  return tets10_.empty() ? gradient_of(tets_, x, out) : gradient_of(tets10_, x, out);
+  const bool ok = tets10_.empty() ? gradient_of(tets_, x, out) : gradient_of(tets10_, x, out);
+  if (ok && contact_) contact_->add_gradient(x, out);
+  return ok;
 }
 
 double QuasiStaticSolver::energy(const Eigen::VectorXd& x) const {
-  return tets10_.empty() ? energy_of(tets_, x) : energy_of(tets10_, x);
+  const double w = tets10_.empty() ? energy_of(tets_, x) : energy_of(tets10_, x);
+  return contact_ ? w + contact_->energy(x) : w;
 }
 
 double QuasiStaticSolver::residual(const Eigen::VectorXd& x, const Eigen::VectorXd& f_ext, Eigen::VectorXd& r) {
@@ -207,6 +210,7 @@ double QuasiStaticSolver::residual(const Eigen::VectorXd& x, const Eigen::Vector
 
 bool QuasiStaticSolver::factorize(const Eigen::VectorXd& x) {
   if (!(tets10_.empty() ? assemble(tets_, x) : assemble(tets10_, x))) return false;
+  if (contact_) contact_->add_tangent(x, dof_, diagonal_slots_, K_.valuePtr());
   ldlt_.factorize_in_place(K_);
   ++factorizations_total_;
   tangent_valid_ = ldlt_.info() == Eigen::Success;

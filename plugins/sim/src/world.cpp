@@ -47,6 +47,9 @@ struct ElasticSettings {
   double object_marker_radius;
   double object_texture_ppm;
   softservo::Doubles gravity;
+  bool table_enabled;
+  double table_height;
+  double table_stiffness;
   double solver_tolerance;
   int solver_max_iterations;
   std::string solver_tangent;
@@ -110,6 +113,14 @@ struct ElasticSettings {
             .doc("texels per metre of the procedural sponge texture");
       s.field("gravity", &S::gravity).def(softservo::Doubles{b.gravity.x(), b.gravity.y(), b.gravity.z()}).size(3)
             .unit("m/s^2").doc("gravitational acceleration");
+      s.field("table.enabled", &S::table_enabled).def(b.table.enabled)
+            .doc("a frictionless table plane z = table.height under the object (penalty contact in the "
+                 "quasi-static solve; drawn as a grey slab)");
+      s.field("table.height", &S::table_height).def(b.table.height).range(-10, 10).unit("m")
+            .doc("world z of the table's top; the object should rest on or above it at rest");
+      s.field("table.stiffness", &S::table_stiffness).def(b.table.stiffness).range(1, 1e6)
+            .doc("penalty spring per node in units of E*h (Young's modulus times the smallest cell edge): a node "
+                 "under a nodal force f sinks f / (stiffness E h) into the table");
       s.field("solver.tolerance", &S::solver_tolerance).def(b.solver.tolerance).bounds(0, false, 1e-2, true)
             .doc("Newton stops when max |residual| <= tolerance * E * h^2 (h: smallest cell edge)");
       s.field("solver.max_iterations", &S::solver_max_iterations).def(std::int64_t{b.solver.max_iterations}).range(1, 1000)
@@ -174,6 +185,9 @@ WorldConfig config_from(const ElasticSettings& p) {
     if (row.size() != 2) throw ConfigError("object.markers", "every marker row must be [a, b]");
     b.markers.push_back({mf, row[0], row[1]});
   }
+  b.table.enabled = p.table_enabled;
+  b.table.height = p.table_height;
+  b.table.stiffness = p.table_stiffness;
   b.solver.tolerance = p.solver_tolerance;
   b.solver.max_iterations = p.solver_max_iterations;
   b.solver.tangent = p.solver_tangent == "always" ? Tangent::Always : Tangent::Adaptive;
@@ -326,6 +340,17 @@ void ElasticWorld::scene_boxes(std::vector<SolidBox>& out) const {
     b.half = 0.5 * cfg.size + Eigen::Vector3d::Constant(0.008);
     b.half[ax] = th / 2;
     b.albedo = 0.48;
+    out.push_back(b);
+  }
+  // The table: a slab under the object's footprint (with a margin), its top
+  // at the table plane.
+  if (const auto* table = body_->table()) {
+    SolidBox b;
+    const double th = 0.01;
+    b.pose.translation() = Eigen::Vector3d(cfg.origin.x() + 0.5 * cfg.size.x(), cfg.origin.y() + 0.5 * cfg.size.y(),
+                                           table->height() - th / 2);
+    b.half = Eigen::Vector3d(0.75 * cfg.size.x(), 0.75 * cfg.size.y(), th / 2);
+    b.albedo = 0.35;
     out.push_back(b);
   }
   // Gripper jaws on every grasp region, moved with the grasp.

@@ -9,6 +9,7 @@
 // only on the current grasp motions, not on the path.
 #pragma once
 
+#include "sim/contact.hpp"
 #include "sim/mesh.hpp"
 #include "sim/solver.hpp"
 
@@ -42,6 +43,8 @@ struct BodyConfig {
   std::vector<Face> grasps{Face::XMinus};
   double grasp_depth = 0.0125;                  // m
   std::vector<MarkerSpec> markers;
+  // A frictionless table plane under the body (sim/contact.hpp); off by default.
+  TableConfig table;
   SolverOptions solver;
 };
 
@@ -103,8 +106,9 @@ class ElasticBody {
   SolveStats solve();
   const SolveStats& last_stats() const { return last_stats_; }
 
-  // Change Young's modulus (the shape changes only through gravity and
-  // node loads; forces scale). Does not solve.
+  // Change Young's modulus (the shape changes only through gravity, node
+  // loads and the table; forces scale, and so does the table's penalty
+  // spring). Does not solve.
   void set_young_modulus(double E);
 
   // Optional extra load on a node (N), e.g. the cantilever's tip load.
@@ -123,6 +127,8 @@ class ElasticBody {
   void displacement_summary(double& max_disp, double& mean_disp) const;
 
   QuasiStaticSolver& solver() { return *solver_; }
+  // The table contact, or nullptr without a table.
+  const TableContact* table() const { return table_.get(); }
 
  private:
   void place_constrained();
@@ -149,6 +155,7 @@ class ElasticBody {
   Eigen::VectorXd step_load_;       // 3N: the load of a continuation sub-step
   Eigen::VectorXd substep_backup_;  // 3N: the last converged continuation sub-step
   Eigen::VectorXd work_;     // 3N
+  std::unique_ptr<TableContact> table_;  // before solver_, which points to it
   std::unique_ptr<QuasiStaticSolver> solver_;
   SolveStats last_stats_;
 };

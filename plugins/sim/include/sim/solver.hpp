@@ -19,6 +19,7 @@
 // variant ElasticBody's continuation uses for the steps solve() cannot take.
 #pragma once
 
+#include "sim/contact.hpp"
 #include "sim/material.hpp"
 #include "sim/tet10.hpp"
 
@@ -106,7 +107,7 @@ class QuasiStaticSolver {
   // convergence test as solve(); x holds the last accepted iterate on failure.
   SolveStats solve_robust(Eigen::VectorXd& x, const Eigen::VectorXd& f_ext);
 
-  // ∂W/∂x at every node (3N): at equilibrium, its entries at constrained
+  // ∂W/∂x at every node (3N), W including the table contact if any: at equilibrium, its entries at constrained
   // nodes minus f_ext are the forces the constraints apply to the body.
   // Returns false if an element is inverted. [loop]
   bool energy_gradient(const Eigen::VectorXd& x, Eigen::VectorXd& out) const;
@@ -116,7 +117,7 @@ class QuasiStaticSolver {
   // solve() starts with a fresh tangent.
   bool is_stable(const Eigen::VectorXd& x);
 
-  // Total strain energy W(x) (+inf if inverted).
+  // Total strain energy W(x), plus the contact's (+inf if inverted).
   double energy(const Eigen::VectorXd& x) const;
 
   // Change the material (e.g. a stiffness fault); the tangent is refreshed
@@ -128,6 +129,12 @@ class QuasiStaticSolver {
   }
   // Forget the factorisation (the next solve refactorises).
   void invalidate_tangent() { tangent_valid_ = false; }
+  // A table plane whose penalty joins the energy, residual and tangent
+  // (sim/contact.hpp), or nullptr; not owned, must outlive the solver.
+  void set_contact(const TableContact* contact) {
+    contact_ = contact;
+    tangent_valid_ = false;
+  }
 
   int free_dofs() const { return n_free_; }
   const SolverOptions& options() const { return options_; }
@@ -178,6 +185,7 @@ class QuasiStaticSolver {
   bool tangent_valid_ = false;
   double last_ratio_ = 1.0;
   long factorizations_total_ = 0;
+  const TableContact* contact_ = nullptr;
   // Work buffers (sized once).
   Eigen::VectorXd grad_, r_, r_trial_, dx_, x_trial_;
 };
