@@ -4,6 +4,8 @@
 // deformation Jacobian ∂η/∂x changes by at least 50 % (relative Frobenius)
 // from start to target, measured by an oracle twin of the task (the same
 // pipeline with sim.oracle, the exact Jacobian, as its estimator).
+// plate_edge_lift also converges with 0.5 px noise and at 4E, and its
+// material matters: 4E moves the dot clearly at the same gripper pose.
 #include "host_task_run.hpp"
 
 #include <doctest/doctest.h>
@@ -107,4 +109,91 @@ TEST_CASE("configs/shape/beam_s_bend.toml converges (roll 0 and 30), at its reco
   std::printf("beam_s_bend roll 30: converged=%d converge_time=%s\n", r.value("converged", false),
               r["converge_time_s"].dump().c_str());
   CHECK(r.value("converged", false));
+}
+
+namespace {
+
+// The fixed-velocity probe of scripts/find_target.sh: the broyden
+// estimator's initialisation phase holding v for T seconds, the run stopped
+// at T. Returns the last log row (x(T), η(T)).
+std::map<std::string, double> probe(const std::string& config, const std::string& name, const std::string& v, double T,
+                                    const std::string& sets = "") {
+  const std::string t = std::to_string(T);
+  const auto s = simtest::run_task(config, kOut + "/" + name,
+                     sets + " --quiet --set estimator.explore='\"slow_motion\"' --set estimator.explore_frequency=0"
+                            " --set 'estimator.v_slow=" + v + "' --set estimator.small_error=1e-12"
+                            " --set estimator.explore_timeout=" + t + " --set task.duration=" + t +
+                            " --set safety.max_condition=1e300",
+                     false);
+  CHECK(s.value("stop_reason", std::string()) == "timeout");
+  const auto log = read_log(kOut + "/" + name);
+  REQUIRE(!log.empty());
+  return log.back();
+}
+
+std::vector<double> config_target(const std::string& config) {
+  const auto cfg = toml::parse_file(config);
+  std::vector<double> t;
+  for (const auto& v : *cfg["features"].as_array()->front().as_table()->get("target")->as_array())
+    t.push_back(v.value<double>().value());
+  return t;
+}
+
+}  // namespace
+
+TEST_CASE("configs/shape/plate_edge_lift.toml converges (roll 30, noise 0.5 px, 4E too), its Jacobian changes by >= 50 %, and 4E moves the dot clearly") {
+  const std::string config = std::string(SOFTSERVO_SOURCE_DIR) + "/configs/shape/plate_edge_lift.toml";
+  const auto s = run(config, "plate_edge_lift");
+  std::printf("plate_edge_lift: converged=%d converge_time=%s final_error_norm=%.3f wall=%.2fs\n",
+              s.value("converged", false), s["converge_time_s"].dump().c_str(), s.value("final_error_norm", -1.0),
+              s.value("wall_time_s", -1.0));
+  CHECK(s.value("converged", false));
+  // The target was recorded at x* = x(0) + [+10, +45] mm (the config's
+  // header): the run ends there.
+  const auto log = read_log(kOut + "/plate_edge_lift");
+  REQUIRE(log.size() > 1);
+  const double dx = log.back().at("x0") - log.front().at("x0"), dz = log.back().at("x1") - log.front().at("x1");
+  std::printf("plate_edge_lift: x(end) - x(0) = [%.2f, %.2f] mm\n", 1e3 * dx, 1e3 * dz);
+  CHECK(std::abs(dx - 0.010) < 0.002);
+  CHECK(std::abs(dz - 0.045) < 0.002);
+
+  const auto o = run(oracle_twin(config, "plate_edge_lift_oracle"), "plate_edge_lift_oracle");
+  CHECK(o.value("converged", false));
+  const auto olog = read_log(kOut + "/plate_edge_lift_oracle");
+  const std::map<std::string, double>* first = nullptr;
+  for (const auto& row : olog)
+    if (row.at("estimator.oracle_ok") == 1.0) {
+      first = &row;
+      break;
+    }
+  REQUIRE(first);
+  const Eigen::Matrix2d J0 = jacobian(*first), J1 = jacobian(olog.back());
+  const double change = (J1 - J0).norm() / J0.norm();
+  std::printf("plate_edge_lift: ||J(target) - J(start)||_F / ||J(start)||_F = %.1f %% (dv/dz %.0f -> %.0f px/m)\n",
+              100 * change, J0(1, 1), J1(1, 1));
+  CHECK(change >= 0.5);
+
+  for (const char* set : {"world.camera.roll_deg=30", "world.camera.noise_px=0.5", "world.object.young_modulus=8e5"}) {
+    const std::string name = std::string("plate_edge_lift_") + (set + 13);
+    const auto r = run(config, name, std::string("--set ") + set);
+    std::printf("plate_edge_lift %s: converged=%d converge_time=%s\n", set, r.value("converged", false),
+                r["converge_time_s"].dump().c_str());
+    CHECK(r.value("converged", false));
+  }
+
+  // A material that matters (issue 16, item 5): at the same gripper pose
+  // (the target's probe) the stiffer sheet peels off over a longer length,
+  // which moves the dot by many times the task's 1 px tolerance. The probe
+  // at E reproduces the recorded target.
+  const auto at_E = probe(config, "plate_edge_lift_probe_E", "[0.0005, 0.00225]", 20);
+  const auto at_4E = probe(config, "plate_edge_lift_probe_4E", "[0.0005, 0.00225]", 20,
+                           "--set world.object.young_modulus=8e5");
+  const auto target = config_target(config);
+  REQUIRE(target.size() == 2);
+  CHECK(std::hypot(at_E.at("eta0") - target[0], at_E.at("eta1") - target[1]) < 0.05);
+  CHECK(at_E.at("x0") == doctest::Approx(at_4E.at("x0")).epsilon(1e-9));
+  CHECK(at_E.at("x1") == doctest::Approx(at_4E.at("x1")).epsilon(1e-9));
+  const double moved = std::hypot(at_4E.at("eta0") - at_E.at("eta0"), at_4E.at("eta1") - at_E.at("eta1"));
+  std::printf("plate_edge_lift: E -> 4E at the target pose moves the dot by %.1f px\n", moved);
+  CHECK(moved > 10.0);
 }
