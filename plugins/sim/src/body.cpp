@@ -26,11 +26,11 @@ ElasticBody::ElasticBody(const BodyConfig& config)
     for (int n : clamped_nodes_) owner[n] = -1;
   }
   for (std::size_t g = 0; g < config.grasps.size(); ++g) {
-    auto nodes = mesh_.select(config.grasps[g], config.grasp_depth);
+    auto nodes = select_region(mesh_, config.grasps[g], config.grasp_depth);
     for (int n : nodes)
       if (owner[n] != -2)
         throw std::invalid_argument(std::string("grasp region ") + std::to_string(g) + " (" +
-                                    face_name(config.grasps[g]) + ") overlaps " +
+                                    grasp_region_name(config.grasps[g]) + ") overlaps " +
                                     (owner[n] == -1 ? std::string("the clamped region")
                                                     : "grasp region " + std::to_string(owner[n])));
       else owner[n] = static_cast<int>(g);

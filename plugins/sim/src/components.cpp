@@ -291,8 +291,7 @@ SimRotary::SimRotary(const softservo::Context& ctx) : world_(world_of(ctx, "sim.
                             : (grasp_ >= 0 ? body.grasp_center(grasp_) : body.config().origin + body.config().size / 2);
   outward_ = Eigen::Vector3d::Zero();
   if (grasp_ >= 0) {
-    const Face f = body.config().grasps[grasp_];
-    outward_[face_axis(f)] = face_is_max(f) ? 1 : -1;
+    outward_ = body.config().grasps[grasp_].outward();
   }
   theta0_ = theta_ = conf.angle0_deg * kDeg;
   min_ = conf.min_deg * kDeg;

@@ -98,8 +98,10 @@ struct ElasticSettings {
             .doc("face held fixed (resting against a fixture), or none");
       s.field("object.clamp_depth", &S::object_clamp_depth).def(b.clamp_depth).at_least(0).unit("m")
             .doc("nodes within this distance of the clamped face are clamped too");
-      s.field("object.grasps", &S::object_grasps).def(softservo::Strings{"x-"}).one_of(kFaces)
-            .doc("faces grasped by end effectors, one region per entry; robots name theirs by index");
+      s.field("object.grasps", &S::object_grasps).def(softservo::Strings{"x-"}).one_of(grasp_region_names())
+            .doc("regions grasped by end effectors, one per entry, robots name theirs by index: a face (x-, x+, y-, "
+                 "y+, z-, z+) or an edge of two faces in axis order (x-y-, x-y+, ..., y+z+; a corner of a thin "
+                 "sheet)");
       s.field("object.grasp_depth", &S::object_grasp_depth).def(b.grasp_depth).at_least(0).unit("m")
             .doc("nodes within this distance of a grasped face move rigidly with the gripper");
       s.field("object.marker_face", &S::object_marker_face).def("z+").one_of(kFaces)
@@ -177,7 +179,7 @@ WorldConfig config_from(const ElasticSettings& p) {
   else b.clamped = parse_face(cl);
   b.clamp_depth = p.object_clamp_depth;
   b.grasps.clear();
-  for (const auto& g : p.object_grasps) b.grasps.push_back(parse_face(g));
+  for (const auto& g : p.object_grasps) b.grasps.push_back(parse_grasp_region(g));
   b.grasp_depth = p.object_grasp_depth;
   const Face mf = parse_face(p.object_marker_face);
   b.markers.clear();
@@ -356,13 +358,16 @@ void ElasticWorld::scene_boxes(std::vector<SolidBox>& out) const {
   // Gripper jaws on every grasp region, moved with the grasp.
   for (int g = 0; g < body_->grasp_count(); ++g) {
     const auto& box = body_->grasp_box(g);
-    const Face f = cfg.grasps[g];
-    const int jaw_axis = face_axis(f) == 2 ? 1 : 2;
+    const GraspRegion& region = cfg.grasps[g];
+    const int jaw_axis = region.jaw_axis();
     for (int side = 0; side < 2; ++side) {
       SolidBox b;
       Eigen::Vector3d lo = box.min() - Eigen::Vector3d::Constant(0.003), hi = box.max() + Eigen::Vector3d::Constant(0.003);
-      lo[face_axis(f)] = box.min()[face_axis(f)] - (face_is_max(f) ? 0.002 : 0.004);
-      hi[face_axis(f)] = box.max()[face_axis(f)] + (face_is_max(f) ? 0.004 : 0.002);
+      // Past the grasped face(s) a little outwards, less inwards.
+      for (const Face f : {region.face, region.edge_with.value_or(region.face)}) {
+        lo[face_axis(f)] = box.min()[face_axis(f)] - (face_is_max(f) ? 0.002 : 0.004);
+        hi[face_axis(f)] = box.max()[face_axis(f)] + (face_is_max(f) ? 0.004 : 0.002);
+      }
       const double t = 0.006;
       if (side == 0) {
         lo[jaw_axis] = box.max()[jaw_axis];

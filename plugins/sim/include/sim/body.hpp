@@ -10,6 +10,7 @@
 #pragma once
 
 #include "sim/contact.hpp"
+#include "sim/grasp_region.hpp"
 #include "sim/mesh.hpp"
 #include "sim/solver.hpp"
 
@@ -40,7 +41,7 @@ struct BodyConfig {
   Eigen::Vector3d gravity{0.0, 0.0, -9.81};     // m/s²
   std::optional<Face> clamped = Face::XPlus;    // none: no clamped face
   double clamp_depth = 0.0;                     // m
-  std::vector<Face> grasps{Face::XMinus};
+  std::vector<GraspRegion> grasps{Face::XMinus};  // faces or edges (sim/grasp_region.hpp)
   double grasp_depth = 0.0125;                  // m
   std::vector<MarkerSpec> markers;
   // A frictionless table plane under the body (sim/contact.hpp); off by default.
