@@ -9,7 +9,7 @@ if(TARGET softservo)
   softservo_add_test(test_sim_task SOURCES test_sim_task.cpp
     LIBRARIES sim_impl nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus LABELS sim integration TIMEOUT 900
     LONG)
-  # The configs/shape tasks, their oracle twins and variants: whole runs, ~25 s.
+  # The configs/shape tasks, their oracle twins and variants: whole runs, ~70 s.
   softservo_add_test(test_shape_tasks SOURCES test_shape_tasks.cpp
     LIBRARIES nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus Eigen3::Eigen LABELS sim integration TIMEOUT 600
     LONG)

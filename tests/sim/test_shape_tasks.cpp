@@ -4,8 +4,9 @@
 // deformation Jacobian ∂η/∂x changes by at least 50 % (relative Frobenius)
 // from start to target, measured by an oracle twin of the task (the same
 // pipeline with sim.oracle, the exact Jacobian, as its estimator).
-// plate_edge_lift also converges with 0.5 px noise and at 4E, and its
-// material matters: 4E moves the dot clearly at the same gripper pose.
+// The plate tasks also converge with 0.5 px noise; plate_edge_lift at 4E
+// too, and its material matters: 4E moves the dot clearly at the same
+// gripper pose.
 #include "host_task_run.hpp"
 
 #include <doctest/doctest.h>
@@ -19,6 +20,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <map>
 #include <sstream>
 #include <string>
@@ -131,6 +133,51 @@ std::map<std::string, double> probe(const std::string& config, const std::string
   return log.back();
 }
 
+// The relative Frobenius change of ∂η/∂x from start to target, measured by
+// the task's oracle twin (which must converge too); prints ∂v/∂z at both.
+double oracle_jacobian_change(const std::string& config, const std::string& name) {
+  const auto o = run(oracle_twin(config, name + "_oracle"), name + "_oracle");
+  CHECK(o.value("converged", false));
+  const auto olog = read_log(kOut + "/" + name + "_oracle");
+  const std::map<std::string, double>* first = nullptr;
+  for (const auto& row : olog)
+    if (row.at("estimator.oracle_ok") == 1.0) {
+      first = &row;
+      break;
+    }
+  REQUIRE(first);
+  const Eigen::Matrix2d J0 = jacobian(*first), J1 = jacobian(olog.back());
+  const double change = (J1 - J0).norm() / J0.norm();
+  std::printf("%s: ||J(target) - J(start)||_F / ||J(start)||_F = %.1f %% (dv/dz %.0f -> %.0f px/m)\n", name.c_str(),
+              100 * change, J0(1, 1), J1(1, 1));
+  return change;
+}
+
+// Runs the task, checks it converges at x(0) + dx (within 2 mm per axis).
+void check_converges_at(const std::string& config, const std::string& name, const Eigen::Vector2d& dx) {
+  const auto s = run(config, name);
+  std::printf("%s: converged=%d converge_time=%s final_error_norm=%.3f wall=%.2fs\n", name.c_str(),
+              s.value("converged", false), s["converge_time_s"].dump().c_str(), s.value("final_error_norm", -1.0),
+              s.value("wall_time_s", -1.0));
+  CHECK(s.value("converged", false));
+  const auto log = read_log(kOut + "/" + name);
+  REQUIRE(log.size() > 1);
+  const Eigen::Vector2d moved(log.back().at("x0") - log.front().at("x0"), log.back().at("x1") - log.front().at("x1"));
+  std::printf("%s: x(end) - x(0) = [%.2f, %.2f] mm\n", name.c_str(), 1e3 * moved[0], 1e3 * moved[1]);
+  CHECK((moved - dx).cwiseAbs().maxCoeff() < 0.002);
+}
+
+// The task converges with each of the --set variations.
+void check_converges_with(const std::string& config, const std::string& name, std::initializer_list<const char*> sets) {
+  for (const char* set : sets) {
+    const std::string variant = name + "_" + (std::string(set).substr(std::string(set).rfind('.') + 1));
+    const auto r = run(config, variant, std::string("--set ") + set);
+    std::printf("%s %s: converged=%d converge_time=%s\n", name.c_str(), set, r.value("converged", false),
+                r["converge_time_s"].dump().c_str());
+    CHECK(r.value("converged", false));
+  }
+}
+
 std::vector<double> config_target(const std::string& config) {
   const auto cfg = toml::parse_file(config);
   std::vector<double> t;
@@ -143,43 +190,12 @@ std::vector<double> config_target(const std::string& config) {
 
 TEST_CASE("configs/shape/plate_edge_lift.toml converges (roll 30, noise 0.5 px, 4E too), its Jacobian changes by >= 50 %, and 4E moves the dot clearly") {
   const std::string config = std::string(SOFTSERVO_SOURCE_DIR) + "/configs/shape/plate_edge_lift.toml";
-  const auto s = run(config, "plate_edge_lift");
-  std::printf("plate_edge_lift: converged=%d converge_time=%s final_error_norm=%.3f wall=%.2fs\n",
-              s.value("converged", false), s["converge_time_s"].dump().c_str(), s.value("final_error_norm", -1.0),
-              s.value("wall_time_s", -1.0));
-  CHECK(s.value("converged", false));
   // The target was recorded at x* = x(0) + [+10, +45] mm (the config's
   // header): the run ends there.
-  const auto log = read_log(kOut + "/plate_edge_lift");
-  REQUIRE(log.size() > 1);
-  const double dx = log.back().at("x0") - log.front().at("x0"), dz = log.back().at("x1") - log.front().at("x1");
-  std::printf("plate_edge_lift: x(end) - x(0) = [%.2f, %.2f] mm\n", 1e3 * dx, 1e3 * dz);
-  CHECK(std::abs(dx - 0.010) < 0.002);
-  CHECK(std::abs(dz - 0.045) < 0.002);
-
-  const auto o = run(oracle_twin(config, "plate_edge_lift_oracle"), "plate_edge_lift_oracle");
-  CHECK(o.value("converged", false));
-  const auto olog = read_log(kOut + "/plate_edge_lift_oracle");
-  const std::map<std::string, double>* first = nullptr;
-  for (const auto& row : olog)
-    if (row.at("estimator.oracle_ok") == 1.0) {
-      first = &row;
-      break;
-    }
-  REQUIRE(first);
-  const Eigen::Matrix2d J0 = jacobian(*first), J1 = jacobian(olog.back());
-  const double change = (J1 - J0).norm() / J0.norm();
-  std::printf("plate_edge_lift: ||J(target) - J(start)||_F / ||J(start)||_F = %.1f %% (dv/dz %.0f -> %.0f px/m)\n",
-              100 * change, J0(1, 1), J1(1, 1));
-  CHECK(change >= 0.5);
-
-  for (const char* set : {"world.camera.roll_deg=30", "world.camera.noise_px=0.5", "world.object.young_modulus=8e5"}) {
-    const std::string name = std::string("plate_edge_lift_") + (set + 13);
-    const auto r = run(config, name, std::string("--set ") + set);
-    std::printf("plate_edge_lift %s: converged=%d converge_time=%s\n", set, r.value("converged", false),
-                r["converge_time_s"].dump().c_str());
-    CHECK(r.value("converged", false));
-  }
+  check_converges_at(config, "plate_edge_lift", {0.010, 0.045});
+  CHECK(oracle_jacobian_change(config, "plate_edge_lift") >= 0.5);
+  check_converges_with(config, "plate_edge_lift",
+                       {"world.camera.roll_deg=30", "world.camera.noise_px=0.5", "world.object.young_modulus=8e5"});
 
   // A material that matters (issue 16, item 5): at the same gripper pose
   // (the target's probe) the stiffer sheet peels off over a longer length,
@@ -196,4 +212,12 @@ TEST_CASE("configs/shape/plate_edge_lift.toml converges (roll 30, noise 0.5 px, 
   const double moved = std::hypot(at_4E.at("eta0") - at_E.at("eta0"), at_4E.at("eta1") - at_E.at("eta1"));
   std::printf("plate_edge_lift: E -> 4E at the target pose moves the dot by %.1f px\n", moved);
   CHECK(moved > 10.0);
+}
+
+TEST_CASE("configs/shape/plate_corner_lift.toml converges (roll 30, noise 0.5 px) at its recorded pose, and its Jacobian changes by >= 50 %") {
+  const std::string config = std::string(SOFTSERVO_SOURCE_DIR) + "/configs/shape/plate_corner_lift.toml";
+  // Recorded at x* = x(0) + [+10, +60] mm (the config's header).
+  check_converges_at(config, "plate_corner_lift", {0.010, 0.060});
+  CHECK(oracle_jacobian_change(config, "plate_corner_lift") >= 0.5);
+  check_converges_with(config, "plate_corner_lift", {"world.camera.roll_deg=30", "world.camera.noise_px=0.5"});
 }
