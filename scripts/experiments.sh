@@ -35,7 +35,7 @@ printf '%s\n' "${names[@]}" | xargs -P 2 -I{} sh -c \
   '"$1" run "configs/paper/$3.toml" --quiet --force --out "$2/$3"' _ "$exe" "$runs" {}
 
 echo "== shape tasks (configs/shape)"
-shapes=(beam_s_bend plate_edge_lift plate_edge_lift_ls)
+shapes=(beam_s_bend plate_edge_lift plate_edge_lift_ls plate_corner_lift plate_corner_lift_ls)
 printf '%s\n' "${shapes[@]}" | xargs -P 2 -I{} sh -c \
   '"$1" run "configs/shape/$3.toml" --quiet --force --out "$2/$3"' _ "$exe" "$runs" {}
 
