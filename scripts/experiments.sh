@@ -19,6 +19,9 @@
 #    Broyden-against-LS table and figures of scripts/shape-ls-figures.sh.
 # 5. writes docs/experiments.md: the narrative below, then each report, then
 #    the robustness study's summary when docs/figures/robustness/ has one.
+# With SOFTSERVO_PAPER=0 the paper's runs and reports (steps 1-3 for
+# configs/paper) are skipped and their committed reports reused: only the
+# shape tasks run again (a few minutes instead of the whole set).
 # Needs a build of softservo and the plugins, and gnuplot.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,13 +31,16 @@ exe=$build/bin/softservo
 runs=runs/paper
 mkdir -p "$runs"
 
-echo "== identify (fig08_ls)"
-"$exe" identify configs/paper/fig08_ls.toml --out configs/paper/fig08_ls.params.toml
+paper=${SOFTSERVO_PAPER:-1}
+if [[ $paper == 1 ]]; then
+  echo "== identify (fig08_ls)"
+  "$exe" identify configs/paper/fig08_ls.toml --out configs/paper/fig08_ls.params.toml
 
-names=(fig08_ls fig08_b1 fig08_b2 fig10_b2 fig10_hw1 fig10_hw2 fig11a fig11b fig15a fig15b)
-echo "== runs"
-printf '%s\n' "${names[@]}" | xargs -P 2 -I{} sh -c \
-  '"$1" run "configs/paper/$3.toml" --quiet --force --out "$2/$3"' _ "$exe" "$runs" {}
+  names=(fig08_ls fig08_b1 fig08_b2 fig10_b2 fig10_hw1 fig10_hw2 fig11a fig11b fig15a fig15b)
+  echo "== runs"
+  printf '%s\n' "${names[@]}" | xargs -P 2 -I{} sh -c \
+    '"$1" run "configs/paper/$3.toml" --quiet --force --out "$2/$3"' _ "$exe" "$runs" {}
+fi
 
 echo "== shape tasks (configs/shape): identify each narrow-LS variant, then run every task"
 for ls in configs/shape/*_ls.toml; do
@@ -46,11 +52,13 @@ for f in configs/shape/*.toml; do [[ $f == *.params.toml ]] || shapes+=("$(basen
 printf '%s\n' "${shapes[@]}" | xargs -P 2 -I{} sh -c \
   '"$1" run "configs/shape/$3.toml" --quiet --force --out "$2/$3" || echo "$3: exit status $? (did not converge)"' _ "$exe" "$runs" {}
 
-echo "== LS identified over a narrow box (a quarter of the way to the target)"
-"$exe" identify configs/paper/fig08_ls.toml --set 'estimator.identify_amplitude=[0.005, 0.004]' \
-  --out "$runs/fig08_ls_narrow.params.toml"
-"$exe" run configs/paper/fig08_ls.toml --quiet --force --out "$runs/fig08_ls_narrow" \
-  --set "estimator.file=\"$PWD/$runs/fig08_ls_narrow.params.toml\""
+if [[ $paper == 1 ]]; then
+  echo "== LS identified over a narrow box (a quarter of the way to the target)"
+  "$exe" identify configs/paper/fig08_ls.toml --set 'estimator.identify_amplitude=[0.005, 0.004]' \
+    --out "$runs/fig08_ls_narrow.params.toml"
+  "$exe" run configs/paper/fig08_ls.toml --quiet --force --out "$runs/fig08_ls_narrow" \
+    --set "estimator.file=\"$PWD/$runs/fig08_ls_narrow.params.toml\""
+fi
 
 echo "== reports"
 report() {  # report FIGURE RUN...
@@ -67,12 +75,14 @@ report() {  # report FIGURE RUN...
   sed -e "s#](\([^)]*\.png\))#](figures/$fig/\1)#" -e 's/^## /#### /' -e '/^# softservo report/d' \
     "$tmp/report.md" > "docs/figures/$fig/report.md"
 }
-report fig08 fig08_ls fig08_ls_narrow fig08_b1 fig08_b2
-report fig10 fig10_b2 fig10_hw1 fig10_hw2
-report fig11a fig11a
-report fig11b fig11b
-report fig15a fig15a
-report fig15b fig15b
+if [[ $paper == 1 ]]; then
+  report fig08 fig08_ls fig08_ls_narrow fig08_b1 fig08_b2
+  report fig10 fig10_b2 fig10_hw1 fig10_hw2
+  report fig11a fig11a
+  report fig11b fig11b
+  report fig15a fig15a
+  report fig15b fig15b
+fi
 report shape "${shapes[@]}"
 scripts/shape-ls-figures.sh "$runs" > docs/figures/shape/ls_contrast.md
 

@@ -9,7 +9,7 @@ if(TARGET softservo)
   softservo_add_test(test_sim_task SOURCES test_sim_task.cpp
     LIBRARIES sim_impl nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus LABELS sim integration TIMEOUT 900
     LONG)
-  # The configs/shape tasks, their oracle twins, rolled and noisy runs: whole runs, ~20 s.
+  # The configs/shape tasks, their oracle twins, rolled, noisy and stiffer runs: whole runs, ~70 s.
   softservo_add_test(test_shape_tasks SOURCES test_shape_tasks.cpp
     LIBRARIES nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus Eigen3::Eigen LABELS sim integration TIMEOUT 600
     LONG)
@@ -25,3 +25,5 @@ softservo_add_test(test_sim_robust_solve SOURCES test_robust_solve.cpp LIBRARIES
 softservo_add_test(test_sim_tet10 SOURCES test_tet10.cpp LIBRARIES sim_impl LABELS sim)
 softservo_add_test(test_sim_render SOURCES test_render_reference.cpp LIBRARIES sim_impl opencv_imgcodecs LABELS sim)
 softservo_add_test(test_sim_solver_reuse SOURCES test_solver_reuse.cpp LIBRARIES sim_impl LABELS sim)
+softservo_add_test(test_sim_contact SOURCES test_contact.cpp LIBRARIES sim_impl LABELS sim)
+softservo_add_test(test_sim_grasp_region SOURCES test_grasp_region.cpp LIBRARIES sim_impl LABELS sim)

@@ -4,7 +4,9 @@
 // recorded at, and its deformation Jacobian ∂η/∂x changes by at least 50 %
 // (relative Frobenius) from start to target, measured by an oracle twin of
 // the task (the same pipeline with sim.oracle, the exact Jacobian, as its
-// estimator).
+// estimator). The plate on the table is also a material that matters
+// (item 5): at the same gripper pose a 4× stiffer sheet moves the dot by
+// many times the task's tolerance, and the task still converges at 4E.
 #include "host_task_run.hpp"
 #include "shape_task_log.hpp"
 
@@ -15,6 +17,7 @@
 
 #include <Eigen/Dense>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -49,9 +52,11 @@ void print_outcome(const std::string& what, const nlohmann::json& s) {
 
 // Runs configs/shape/<name>.toml and checks what the file's header states:
 // it converges at the pose its target was recorded at, x(0) + `recorded`
-// (m), within 2 mm, also under a 30° camera roll and 0.5 px of noise; and
-// the oracle twin's Jacobian changes by >= 50 % from start to target.
-void check_shape_task(const std::string& name, const Eigen::VectorXd& recorded) {
+// (m), within 2 mm, also under a 30° camera roll and 0.5 px of noise (and
+// with each `also_converges_with` --set); and the oracle twin's Jacobian
+// changes by >= 50 % from start to target.
+void check_shape_task(const std::string& name, const Eigen::VectorXd& recorded,
+                      const std::vector<std::string>& also_converges_with = {}) {
   const std::string config = std::string(SOFTSERVO_SOURCE_DIR) + "/configs/shape/" + name + ".toml";
   const auto s = run(config, name);
   print_outcome(name, s);
@@ -94,6 +99,38 @@ void check_shape_task(const std::string& name, const Eigen::VectorXd& recorded) 
   const auto n = run(config, name + "_noise05", "--set world.camera.noise_px=0.5");
   print_outcome(name + " noise 0.5 px", n);
   CHECK(n.value("converged", false));
+  for (std::size_t k = 0; k < also_converges_with.size(); ++k) {
+    const auto v = run(config, name + "_also" + std::to_string(k), "--set " + also_converges_with[k]);
+    print_outcome(name + " " + also_converges_with[k], v);
+    CHECK(v.value("converged", false));
+  }
+}
+
+// The fixed-velocity probe of scripts/find_target.sh: the broyden
+// estimator's initialisation phase holding v for T seconds, the run stopped
+// at T. Returns the last log row (x(T), η(T)).
+simtest::LogRow probe(const std::string& config, const std::string& name, const std::string& v, double T,
+                      const std::string& sets = "") {
+  const std::string t = std::to_string(T);
+  const auto s = simtest::run_task(config, kOut + "/" + name,
+                                   sets + " --quiet --set estimator.explore='\"slow_motion\"' --set estimator.explore_frequency=0"
+                                          " --set 'estimator.v_slow=" + v + "' --set estimator.small_error=1e-12"
+                                          " --set estimator.explore_timeout=" + t + " --set task.duration=" + t +
+                                          " --set safety.max_condition=1e300",
+                                   false);
+  CHECK(s.value("stop_reason", std::string()) == "timeout");
+  const auto log = simtest::read_log(kOut + "/" + name);
+  REQUIRE(!log.empty());
+  return log.back();
+}
+
+// The first feature's target, as the config file states it.
+std::vector<double> config_target(const std::string& config) {
+  const auto cfg = toml::parse_file(config);
+  std::vector<double> t;
+  for (const auto& v : *cfg["features"].as_array()->front().as_table()->get("target")->as_array())
+    t.push_back(v.value<double>().value());
+  return t;
 }
 
 }  // namespace
@@ -106,4 +143,31 @@ TEST_CASE("configs/shape/beam_s_bend.toml: converges (roll 30, noise 0.5 px too)
 TEST_CASE("configs/shape/beam_two_grippers.toml: converges (roll 30, noise 0.5 px too), at its recorded pose; Jacobian change >= 50 %") {
   // Recorded at x* = x(0) + [-30, -40] mm (the config's header).
   check_shape_task("beam_two_grippers", Eigen::Vector2d(-0.030, -0.040));
+}
+
+TEST_CASE("configs/shape/plate_edge_lift.toml: converges (roll 30, noise 0.5 px, 4E too), at its recorded pose; Jacobian change >= 50 %; 4E moves the dot clearly") {
+  // Recorded at x* = x(0) + [+10, +45] mm (the config's header).
+  check_shape_task("plate_edge_lift", Eigen::Vector2d(0.010, 0.045), {"world.object.young_modulus=8e5"});
+
+  // A material that matters (issue 16, item 5): at the same gripper pose
+  // (the target's probe) the stiffer sheet peels off over a longer length,
+  // which moves the dot by many times the task's 1 px tolerance. The probe
+  // at E reproduces the recorded target.
+  const std::string config = std::string(SOFTSERVO_SOURCE_DIR) + "/configs/shape/plate_edge_lift.toml";
+  const auto at_E = probe(config, "plate_edge_lift_probe_E", "[0.0005, 0.00225]", 20);
+  const auto at_4E = probe(config, "plate_edge_lift_probe_4E", "[0.0005, 0.00225]", 20,
+                           "--set world.object.young_modulus=8e5");
+  const auto target = config_target(config);
+  REQUIRE(target.size() == 2);
+  CHECK(std::hypot(at_E.at("eta0") - target[0], at_E.at("eta1") - target[1]) < 0.05);
+  CHECK(at_E.at("x0") == doctest::Approx(at_4E.at("x0")).epsilon(1e-9));
+  CHECK(at_E.at("x1") == doctest::Approx(at_4E.at("x1")).epsilon(1e-9));
+  const double moved = std::hypot(at_4E.at("eta0") - at_E.at("eta0"), at_4E.at("eta1") - at_E.at("eta1"));
+  std::printf("plate_edge_lift: E -> 4E at the target pose moves the dot by %.1f px\n", moved);
+  CHECK(moved > 10.0);
+}
+
+TEST_CASE("configs/shape/plate_corner_lift.toml: converges (roll 30, noise 0.5 px too), at its recorded pose; Jacobian change >= 50 %") {
+  // Recorded at x* = x(0) + [+10, +60] mm (the config's header).
+  check_shape_task("plate_corner_lift", Eigen::Vector2d(0.010, 0.060));
 }

@@ -26,11 +26,11 @@ ElasticBody::ElasticBody(const BodyConfig& config)
     for (int n : clamped_nodes_) owner[n] = -1;
   }
   for (std::size_t g = 0; g < config.grasps.size(); ++g) {
-    auto nodes = mesh_.select(config.grasps[g], config.grasp_depth);
+    auto nodes = select_region(mesh_, config.grasps[g], config.grasp_depth);
     for (int n : nodes)
       if (owner[n] != -2)
         throw std::invalid_argument(std::string("grasp region ") + std::to_string(g) + " (" +
-                                    face_name(config.grasps[g]) + ") overlaps " +
+                                    grasp_region_name(config.grasps[g]) + ") overlaps " +
                                     (owner[n] == -1 ? std::string("the clamped region")
                                                     : "grasp region " + std::to_string(owner[n])));
       else owner[n] = static_cast<int>(g);
@@ -125,6 +125,11 @@ ElasticBody::ElasticBody(const BodyConfig& config)
     solver_ = std::make_unique<QuasiStaticSolver>(std::move(tets), lame, N, constrained, config.solver, force_scale);
   else
     solver_ = std::make_unique<QuasiStaticSolver>(std::move(tets10), lame, N, constrained, config.solver, force_scale);
+  if (config.table.enabled) {
+    if (!(config.table.stiffness > 0)) throw std::invalid_argument("the table's stiffness must be positive");
+    table_ = std::make_unique<TableContact>(config.table.height, config.table.stiffness * config.young_modulus * h);
+    solver_->set_contact(table_.get());
+  }
 }
 
 void ElasticBody::copy_state_from(const ElasticBody& other) {
@@ -254,6 +259,7 @@ void ElasticBody::set_young_modulus(double E) {
   config_.young_modulus = E;
   const double h = mesh_.min_cell_size();
   solver_->set_material(Lame::from_young_poisson(E, config_.poisson_ratio), E * h * h);
+  if (table_) table_->set_spring(config_.table.stiffness * E * h);
 }
 
 void ElasticBody::set_node_load(int node, const Eigen::Vector3d& f) {

@@ -251,11 +251,14 @@ bool QuasiStaticSolver::assemble(const std::vector<Rest>& elements, const Eigen:
 }
 
 bool QuasiStaticSolver::energy_gradient(const Eigen::VectorXd& x, Eigen::VectorXd& out) const {
-  return tets10_.empty() ? gradient_of(tets_, x, out) : gradient_of(tets10_, x, out);
+  const bool ok = tets10_.empty() ? gradient_of(tets_, x, out) : gradient_of(tets10_, x, out);
+  if (ok && contact_) contact_->add_gradient(x, out);
+  return ok;
 }
 
 double QuasiStaticSolver::energy(const Eigen::VectorXd& x) const {
-  return tets10_.empty() ? energy_of(tets_, x) : energy_of(tets10_, x);
+  const double w = tets10_.empty() ? energy_of(tets_, x) : energy_of(tets10_, x);
+  return contact_ ? w + contact_->energy(x) : w;
 }
 
 double QuasiStaticSolver::residual(const Eigen::VectorXd& x, const Eigen::VectorXd& f_ext, Eigen::VectorXd& r) {
@@ -265,6 +268,9 @@ double QuasiStaticSolver::residual(const Eigen::VectorXd& x, const Eigen::Vector
     const int d = dof_[g];
     if (d < 0) continue;
     r[d] = grad_[g] - f_ext[g];
+    // The kept gradient is the elements' only; the table's push is added per
+    // node (it changes with every iterate, and costs nothing to evaluate).
+    if (contact_ && g % 3 == 2) r[d] += contact_->z_gradient(x[g]);
     m = std::max(m, std::abs(r[d]));
   }
   return std::isfinite(m) ? m : std::numeric_limits<double>::infinity();
@@ -272,6 +278,7 @@ double QuasiStaticSolver::residual(const Eigen::VectorXd& x, const Eigen::Vector
 
 bool QuasiStaticSolver::factorize(const Eigen::VectorXd& x) {
   if (!(tets10_.empty() ? assemble(tets_, x) : assemble(tets10_, x))) return false;
+  if (contact_) contact_->add_tangent(x, dof_, diagonal_slots_, K_.valuePtr());
   ldlt_.factorize_in_place(K_);
   ++factorizations_total_;
   tangent_valid_ = ldlt_.info() == Eigen::Success;

@@ -47,6 +47,9 @@ struct ElasticSettings {
   double object_marker_radius;
   double object_texture_ppm;
   softservo::Doubles gravity;
+  bool table_enabled;
+  double table_height;
+  double table_stiffness;
   double solver_tolerance;
   int solver_max_iterations;
   std::string solver_tangent;
@@ -95,8 +98,10 @@ struct ElasticSettings {
             .doc("face held fixed (resting against a fixture), or none");
       s.field("object.clamp_depth", &S::object_clamp_depth).def(b.clamp_depth).at_least(0).unit("m")
             .doc("nodes within this distance of the clamped face are clamped too");
-      s.field("object.grasps", &S::object_grasps).def(softservo::Strings{"x-"}).one_of(kFaces)
-            .doc("faces grasped by end effectors, one region per entry; robots name theirs by index");
+      s.field("object.grasps", &S::object_grasps).def(softservo::Strings{"x-"}).one_of(grasp_region_names())
+            .doc("regions grasped by end effectors, one per entry, robots name theirs by index: a face (x-, x+, y-, "
+                 "y+, z-, z+) or an edge of two faces in axis order (x-y-, x-y+, ..., y+z+; a corner of a thin "
+                 "sheet)");
       s.field("object.grasp_depth", &S::object_grasp_depth).def(b.grasp_depth).at_least(0).unit("m")
             .doc("nodes within this distance of a grasped face move rigidly with the gripper");
       s.field("object.marker_face", &S::object_marker_face).def("z+").one_of(kFaces)
@@ -110,6 +115,14 @@ struct ElasticSettings {
             .doc("texels per metre of the procedural sponge texture");
       s.field("gravity", &S::gravity).def(softservo::Doubles{b.gravity.x(), b.gravity.y(), b.gravity.z()}).size(3)
             .unit("m/s^2").doc("gravitational acceleration");
+      s.field("table.enabled", &S::table_enabled).def(b.table.enabled)
+            .doc("a frictionless table plane z = table.height under the object (penalty contact in the "
+                 "quasi-static solve; drawn as a grey slab)");
+      s.field("table.height", &S::table_height).def(b.table.height).range(-10, 10).unit("m")
+            .doc("world z of the table's top; the object should rest on or above it at rest");
+      s.field("table.stiffness", &S::table_stiffness).def(b.table.stiffness).range(1, 1e6)
+            .doc("penalty spring per node in units of E*h (Young's modulus times the smallest cell edge): a node "
+                 "under a nodal force f sinks f / (stiffness E h) into the table");
       s.field("solver.tolerance", &S::solver_tolerance).def(b.solver.tolerance).bounds(0, false, 1e-2, true)
             .doc("Newton stops when max |residual| <= tolerance * E * h^2 (h: smallest cell edge)");
       s.field("solver.max_iterations", &S::solver_max_iterations).def(std::int64_t{b.solver.max_iterations}).range(1, 1000)
@@ -166,7 +179,7 @@ WorldConfig config_from(const ElasticSettings& p) {
   else b.clamped = parse_face(cl);
   b.clamp_depth = p.object_clamp_depth;
   b.grasps.clear();
-  for (const auto& g : p.object_grasps) b.grasps.push_back(parse_face(g));
+  for (const auto& g : p.object_grasps) b.grasps.push_back(parse_grasp_region(g));
   b.grasp_depth = p.object_grasp_depth;
   const Face mf = parse_face(p.object_marker_face);
   b.markers.clear();
@@ -174,6 +187,9 @@ WorldConfig config_from(const ElasticSettings& p) {
     if (row.size() != 2) throw ConfigError("object.markers", "every marker row must be [a, b]");
     b.markers.push_back({mf, row[0], row[1]});
   }
+  b.table.enabled = p.table_enabled;
+  b.table.height = p.table_height;
+  b.table.stiffness = p.table_stiffness;
   b.solver.tolerance = p.solver_tolerance;
   b.solver.max_iterations = p.solver_max_iterations;
   b.solver.tangent = p.solver_tangent == "always" ? Tangent::Always : Tangent::Adaptive;
@@ -328,16 +344,30 @@ void ElasticWorld::scene_boxes(std::vector<SolidBox>& out) const {
     b.albedo = 0.48;
     out.push_back(b);
   }
+  // The table: a slab under the object's footprint (with a margin), its top
+  // at the table plane.
+  if (const auto* table = body_->table()) {
+    SolidBox b;
+    const double th = 0.01;
+    b.pose.translation() = Eigen::Vector3d(cfg.origin.x() + 0.5 * cfg.size.x(), cfg.origin.y() + 0.5 * cfg.size.y(),
+                                           table->height() - th / 2);
+    b.half = Eigen::Vector3d(0.75 * cfg.size.x(), 0.75 * cfg.size.y(), th / 2);
+    b.albedo = 0.35;
+    out.push_back(b);
+  }
   // Gripper jaws on every grasp region, moved with the grasp.
   for (int g = 0; g < body_->grasp_count(); ++g) {
     const auto& box = body_->grasp_box(g);
-    const Face f = cfg.grasps[g];
-    const int jaw_axis = face_axis(f) == 2 ? 1 : 2;
+    const GraspRegion& region = cfg.grasps[g];
+    const int jaw_axis = region.jaw_axis();
     for (int side = 0; side < 2; ++side) {
       SolidBox b;
       Eigen::Vector3d lo = box.min() - Eigen::Vector3d::Constant(0.003), hi = box.max() + Eigen::Vector3d::Constant(0.003);
-      lo[face_axis(f)] = box.min()[face_axis(f)] - (face_is_max(f) ? 0.002 : 0.004);
-      hi[face_axis(f)] = box.max()[face_axis(f)] + (face_is_max(f) ? 0.004 : 0.002);
+      // Past the grasped face(s) a little outwards, less inwards.
+      for (const Face f : {region.face, region.edge_with.value_or(region.face)}) {
+        lo[face_axis(f)] = box.min()[face_axis(f)] - (face_is_max(f) ? 0.002 : 0.004);
+        hi[face_axis(f)] = box.max()[face_axis(f)] + (face_is_max(f) ? 0.004 : 0.002);
+      }
       const double t = 0.006;
       if (side == 0) {
         lo[jaw_axis] = box.max()[jaw_axis];

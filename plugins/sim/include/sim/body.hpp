@@ -9,6 +9,8 @@
 // only on the current grasp motions, not on the path.
 #pragma once
 
+#include "sim/contact.hpp"
+#include "sim/grasp_region.hpp"
 #include "sim/mesh.hpp"
 #include "sim/solver.hpp"
 
@@ -39,9 +41,11 @@ struct BodyConfig {
   Eigen::Vector3d gravity{0.0, 0.0, -9.81};     // m/s²
   std::optional<Face> clamped = Face::XPlus;    // none: no clamped face
   double clamp_depth = 0.0;                     // m
-  std::vector<Face> grasps{Face::XMinus};
+  std::vector<GraspRegion> grasps{Face::XMinus};  // faces or edges (sim/grasp_region.hpp)
   double grasp_depth = 0.0125;                  // m
   std::vector<MarkerSpec> markers;
+  // A frictionless table plane under the body (sim/contact.hpp); off by default.
+  TableConfig table;
   SolverOptions solver;
 };
 
@@ -103,8 +107,9 @@ class ElasticBody {
   SolveStats solve();
   const SolveStats& last_stats() const { return last_stats_; }
 
-  // Change Young's modulus (the shape changes only through gravity and
-  // node loads; forces scale). Does not solve.
+  // Change Young's modulus (the shape changes only through gravity, node
+  // loads and the table; forces scale, and so does the table's penalty
+  // spring). Does not solve.
   void set_young_modulus(double E);
 
   // Optional extra load on a node (N), e.g. the cantilever's tip load.
@@ -123,6 +128,8 @@ class ElasticBody {
   void displacement_summary(double& max_disp, double& mean_disp) const;
 
   QuasiStaticSolver& solver() { return *solver_; }
+  // The table contact, or nullptr without a table.
+  const TableContact* table() const { return table_.get(); }
 
  private:
   void place_constrained();
@@ -149,6 +156,7 @@ class ElasticBody {
   Eigen::VectorXd step_load_;       // 3N: the load of a continuation sub-step
   Eigen::VectorXd substep_backup_;  // 3N: the last converged continuation sub-step
   Eigen::VectorXd work_;     // 3N
+  std::unique_ptr<TableContact> table_;  // before solver_, which points to it
   std::unique_ptr<QuasiStaticSolver> solver_;
   SolveStats last_stats_;
 };
