@@ -211,9 +211,21 @@ void Renderer::draw_triangle(Layers& into, const Vertex& v0, const Vertex& v1, c
   const std::uint8_t flat = cv::saturate_cast<std::uint8_t>(255.0 * albedo * shade);  // a solid's grey
   const int hidden_n = static_cast<int>(hidden.size());
   const std::uint8_t* hidden_flag = hidden.data();
-  // Local copies: the 8-bit stores below may alias anything reached through
-  // a reference, which would make the compiler reload these at every pixel.
-  const double ta0 = v0.ta, ta1 = v1.ta, ta2 = v2.ta, tb0 = v0.tb, tb1 = v1.tb, tb2 = v2.tb;
+  // 1/z and the texel coordinates times 1/z are affine in the pixel (x, y):
+  // q(x, y) = q_x x + q_y y + q_1, from the vertex values through the
+  // barycentric weights. One multiply-add each per pixel instead of the
+  // weighted sums, and few enough live values to stay in registers (the
+  // 8-bit stores below may alias anything reached through a reference, so
+  // everything the loop reads is a local).
+  struct Affine {
+    double ax, ay, k;
+    Affine(double q0, double q1, double q2, double a0, double b0, double c0, double a1, double b1, double c1)
+        : ax(a0 * (q0 - q2) + a1 * (q1 - q2)), ay(b0 * (q0 - q2) + b1 * (q1 - q2)), k(c0 * (q0 - q2) + c1 * (q1 - q2) + q2) {}
+  };
+  const Affine IZ(iz0, iz1, iz2, a0, b0, c0, a1, b1, c1);
+  const Affine TA(iz0 * v0.ta, iz1 * v1.ta, iz2 * v2.ta, a0, b0, c0, a1, b1, c1);
+  const Affine TB(iz0 * v0.tb, iz1 * v1.tb, iz2 * v2.tb, a0, b0, c0, a1, b1, c1);
+  const double iz_x = IZ.ax, ta_x = TA.ax, tb_x = TB.ax;
   for (int y = y0; y <= y1; ++y) {
     const double k0 = b0 * y + c0, k1 = b1 * y + c1;
     int xs = x0, xe = x1;
@@ -224,12 +236,12 @@ void Renderer::draw_triangle(Layers& into, const Vertex& v0, const Vertex& v1, c
     float* zrow = into.depth.ptr<float>(y);
     std::uint8_t* grow = into.grey.ptr<std::uint8_t>(y);
     std::uint8_t* mrow = into.material.ptr<std::uint8_t>(y);
+    const double iz_k = IZ.ay * y + IZ.k, ta_k = TA.ay * y + TA.k, tb_k = TB.ay * y + TB.k;
     double w0 = a0 * xs + k0, w1 = a1 * xs + k1;
     for (int x = xs; x <= xe; ++x, w0 += a0, w1 += a1) {
       const double w2 = 1.0 - w0 - w1;
       if (w0 < 0 || w1 < 0 || w2 < 0) continue;
-      const double q0 = w0 * iz0, q1 = w1 * iz1, q2 = w2 * iz2, iz = q0 + q1 + q2;
-      const double zd = 1.0 / iz;
+      const double zd = 1.0 / (iz_x * x + iz_k);
       const float z = static_cast<float>(zd);
       if (z >= zrow[x]) continue;
       zrow[x] = z;
@@ -238,8 +250,7 @@ void Renderer::draw_triangle(Layers& into, const Vertex& v0, const Vertex& v1, c
         grow[x] = flat;
         continue;
       }
-      const double ta = (q0 * ta0 + q1 * ta1 + q2 * ta2) * zd;
-      const double tb = (q0 * tb0 + q1 * tb1 + q2 * tb2) * zd;
+      const double ta = (ta_x * x + ta_k) * zd, tb = (tb_x * x + tb_k) * zd;
       double value = albedo_tx.bilinear(ta, tb);
       const int ia = nearest_index(ta, near_tx.cols), ib = nearest_index(tb, near_tx.rows);
       if (near_tx.at(ib, ia)) {
