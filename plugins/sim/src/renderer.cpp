@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace sim {
 
@@ -70,10 +71,15 @@ Renderer::Renderer(const ElasticBody& body, const PinholeCamera& camera, const R
         background_.at<std::uint8_t>(r, c) =
             cv::saturate_cast<std::uint8_t>(100.0 + 8.0 * big.at<float>(r, c) + 6.0 * (r - H / 2.0) / H);
   }
+  // The layers are written whole here, not first at the first frame: the
+  // first touch of their ~3.6 MB of fresh pages costs ~10 ms of page faults
+  // (on a virtual machine), which belongs to construction, not to the first
+  // control cycle. The first frame redraws them anyway.
   for (Layers* l : {&layer_, &work_}) {
-    l->grey.create(H, W, CV_8U);
-    l->material.create(H, W, CV_8U);
+    background_.copyTo(l->grey);
+    l->material = cv::Mat::zeros(H, W, CV_8U);
     l->depth.create(H, W, CV_32F);
+    l->depth.setTo(std::numeric_limits<float>::infinity());
   }
   last_boxes_.reserve(16);
   still_frames_.reserve(16);
