@@ -210,9 +210,10 @@ int main() {
                 std::chrono::duration<double, std::milli>(Clock::now() - a).count(), 1e3 * (cpu_now() - c1),
                 s.converged ? "converged" : "FAILED", s.substeps, s.iterations);
   }
-  // One render.
-  for (bool color : {false, true}) {
-    ElasticWorld w(ctx(ElasticWorld::params(), nullptr, {{"camera.color", color}}));
+  // One render, on one thread and as two bands (the CPU column is the calling thread's share).
+  for (bool color : {false, true})
+  for (std::int64_t threads : {1, 2}) {
+    ElasticWorld w(ctx(ElasticWorld::params(), nullptr, {{"camera.color", color}, {"camera.render_threads", threads}}));
     SimArm arm(ctx(SimArm::params(), &w));
     w.start();
     cv::Mat img;
@@ -224,8 +225,9 @@ int main() {
       us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
     }
     const Stats st = stats(us);
-    std::printf("render %dx%d %-6s                         wall %7.1f us median, %7.1f p99; CPU %7.1f us mean\n",
-                img.cols, img.rows, color ? "BGR" : "grey", st.median, st.p99, 1e4 * (cpu_now() - c0));
+    std::printf("render %dx%d %-4s %d thread%s                wall %7.1f us median, %7.1f p99; CPU %7.1f us mean\n",
+                img.cols, img.rows, color ? "BGR" : "grey", static_cast<int>(threads), threads > 1 ? "s" : " ",
+                st.median, st.p99, 1e4 * (cpu_now() - c0));
   }
   // The default task, 60 s of virtual time.
   task("task: sim.arm + sim.truth", {}, false, 15000);

@@ -155,3 +155,45 @@ TEST_CASE("the cached layer of resting boxes gives the frames a whole redraw giv
   std::printf("cached vs whole redraw over 60 frames: worst differing fraction %.6f %%\n", 100 * worst);
   CHECK(layer_frames > 10);
 }
+
+TEST_CASE("two bands drawn at once give the same bits as one thread: grey with noise, colour, roll, distortion, rest") {
+  // Same seed, same motion: the worlds differ only in render.threads.
+  struct Variant {
+    const char* name;
+    bool color;
+    double roll;
+    std::array<double, 5> distortion;
+  };
+  for (const Variant& v : {Variant{"grey, noise", false, 0.0, {0, 0, 0, 0, 0}}, Variant{"colour, noise", true, 0.0, {0, 0, 0, 0, 0}},
+                           Variant{"grey, roll 30, distortion", false, 30.0, {-0.2, 0.05, 0, 0, 0}}}) {
+    CAPTURE(v.name);
+    WorldConfig one_cfg, two_cfg;
+    for (WorldConfig* c : {&one_cfg, &two_cfg}) {
+      c->render.color = v.color;
+      c->camera.roll_deg = v.roll;
+      c->camera.distortion = v.distortion;
+    }
+    one_cfg.render.threads = 1;
+    two_cfg.render.threads = 2;
+    ElasticWorld one(one_cfg), two(two_cfg);
+    SimArm arm_1(simtest::context(SimArm::params(), {}, &one)), arm_2(simtest::context(SimArm::params(), {}, &two));
+    one.start();
+    two.start();
+    cv::Mat a, b;
+    for (int frame = 0; frame < 30; ++frame) {
+      const bool moving = frame < 12 || frame >= 22;  // at rest in between: the gripper joins the cached layer
+      const Eigen::Vector2d vel = moving ? Eigen::Vector2d(0.4 * std::sin(0.3 * frame), -0.3) : Eigen::Vector2d::Zero();
+      if (frame == 25) {
+        one.hide_marker(1, 40);
+        two.hide_marker(1, 40);
+      }
+      move(arm_1, one, vel, 2);
+      move(arm_2, two, vel, 2);
+      one.render(a);
+      two.render(b);
+      CAPTURE(frame);
+      REQUIRE(a.size() == b.size());
+      CHECK(difference(a, b).max_abs == 0);
+    }
+  }
+}

@@ -121,6 +121,7 @@ Renderer::Renderer(const ElasticBody& body, const PinholeCamera& camera, const R
   }
   node_px_.resize(static_cast<std::size_t>(body.node_count()));
   node_z_.resize(static_cast<std::size_t>(body.node_count()));
+  if (options_.threads >= 2) split_ = std::make_unique<TwoWaySplit>();
 }
 
 void Renderer::build_textures(const ElasticBody& body) {
@@ -190,19 +191,20 @@ void Renderer::build_textures(const ElasticBody& body) {
 
 double Renderer::lambert(const Eigen::Vector3d& n) const { return 0.55 + 0.45 * std::max(0.0, n.dot(light_)); }
 
-void Renderer::draw_triangle(Layers& into, const Vertex& v0, const Vertex& v1, const Vertex& v2, double shade,
-                             int face, double albedo, const std::vector<std::uint8_t>& hidden) {
-  const int W = width(), H = height();
+void Renderer::draw_triangle(Layers& into, Band& band, const Vertex& v0, const Vertex& v1, const Vertex& v2,
+                             double shade, int face, double albedo, const std::vector<std::uint8_t>& hidden) {
+  const int W = width();
   const double area = (v1.p - v0.p).x() * (v2.p - v0.p).y() - (v1.p - v0.p).y() * (v2.p - v0.p).x();
   if (std::abs(area) < 1e-12) return;
   const double minx = std::min({v0.p.x(), v1.p.x(), v2.p.x()}), maxx = std::max({v0.p.x(), v1.p.x(), v2.p.x()});
   const double miny = std::min({v0.p.y(), v1.p.y(), v2.p.y()}), maxy = std::max({v0.p.y(), v1.p.y(), v2.p.y()});
   // (bounds tested in double first: a vertex far outside must not overflow int)
-  if (maxx < 0 || maxy < 0 || minx > W - 1 || miny > H - 1) return;
+  if (maxx < 0 || maxy < band.y0 || minx > W - 1 || miny > band.y1 - 1) return;
   const int x0 = std::max(0, static_cast<int>(std::ceil(minx))), x1 = std::min(W - 1, static_cast<int>(std::floor(maxx)));
-  const int y0 = std::max(0, static_cast<int>(std::ceil(miny))), y1 = std::min(H - 1, static_cast<int>(std::floor(maxy)));
+  const int y0 = std::max(band.y0, static_cast<int>(std::ceil(miny)));
+  const int y1 = std::min(band.y1 - 1, static_cast<int>(std::floor(maxy)));
   if (x0 > x1 || y0 > y1) return;
-  into.touched |= cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+  band.touched |= cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
   const double inv_area = 1.0 / area;
   const double iz0 = 1.0 / v0.z, iz1 = 1.0 / v1.z, iz2 = 1.0 / v2.z;
   // Edge functions w_i(x, y) = a_i x + b_i y + c_i (barycentric coordinates,
@@ -270,7 +272,7 @@ void Renderer::draw_triangle(Layers& into, const Vertex& v0, const Vertex& v1, c
   }
 }
 
-void Renderer::draw_body(Layers& into, const ElasticBody& body, const std::vector<std::uint8_t>& hidden) {
+void Renderer::draw_body(Layers& into, Band& band, const ElasticBody& body, const std::vector<std::uint8_t>& hidden) {
   const auto& cc = camera_.config();
   const Eigen::Vector3d C = cc.position;
   // Body: every boundary quad facing the camera, as two triangles.
@@ -296,12 +298,12 @@ void Renderer::draw_body(Layers& into, const ElasticBody& body, const std::vecto
       Eigen::Vector3d nrm = (P1 - P0).cross(P2 - P0);
       if (nrm.dot(C - P0) <= 0) continue;  // back face
       nrm.normalize();
-      draw_triangle(into, v[t[0]], v[t[1]], v[t[2]], lambert(nrm), f, 0.0, hidden);
+      draw_triangle(into, band, v[t[0]], v[t[1]], v[t[2]], lambert(nrm), f, 0.0, hidden);
     }
   }
 }
 
-void Renderer::draw_box(Layers& into, const SolidBox& b, const std::vector<std::uint8_t>& hidden) {
+void Renderer::draw_box(Layers& into, Band& band, const SolidBox& b, const std::vector<std::uint8_t>& hidden) {
   static const int corner_faces[6][4] = {{0, 2, 6, 4}, {1, 5, 7, 3}, {0, 4, 5, 1},
                                          {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 6, 7, 5}};
   const auto& cc = camera_.config();
@@ -322,8 +324,8 @@ void Renderer::draw_box(Layers& into, const SolidBox& b, const std::vector<std::
     if (nrm.dot(C - P[fc[0]]) <= 0) continue;
     nrm.normalize();
     const double s = lambert(nrm);
-    draw_triangle(into, v[fc[0]], v[fc[1]], v[fc[2]], s, -1, b.albedo, hidden);
-    draw_triangle(into, v[fc[0]], v[fc[2]], v[fc[3]], s, -1, b.albedo, hidden);
+    draw_triangle(into, band, v[fc[0]], v[fc[1]], v[fc[2]], s, -1, b.albedo, hidden);
+    draw_triangle(into, band, v[fc[0]], v[fc[2]], v[fc[3]], s, -1, b.albedo, hidden);
   }
 }
 
@@ -354,9 +356,10 @@ bool Renderer::update_box_layer(const std::vector<SolidBox>& boxes, const std::v
             std::uint8_t{0});
   std::fill(layer_.depth.ptr<float>(0), layer_.depth.ptr<float>(0) + layer_.depth.total(),
             std::numeric_limits<float>::infinity());
+  Band all{0, height(), {}};
   for (std::size_t i = 0; i < boxes.size(); ++i) {
     in_layer_[i] = options_.cache && still_frames_[i] >= kStillFrames;
-    if (in_layer_[i]) draw_box(layer_, boxes[i], hidden);
+    if (in_layer_[i]) draw_box(layer_, all, boxes[i], hidden);
   }
   layer_valid_ = true;
   return true;
@@ -369,22 +372,59 @@ void Renderer::restore(const cv::Rect& r) {
   layer_.depth(r).copyTo(work_.depth(r));
 }
 
-void Renderer::add_sensor_noise(const cv::Mat& src, std::mt19937_64& rng, cv::Mat& dst) {
+int Renderer::noise_row(std::mt19937_64& rng) {
   std::uniform_int_distribution<int> off(0, 96);
-  const int r0 = off(rng);
+  return off(rng);
+}
+
+void Renderer::add_sensor_noise(const cv::Mat& src, int r0, cv::Mat& dst, int y0, int y1) const {
+  if (y1 < 0) y1 = height();
+  if (y0 >= y1) return;
+  const cv::Range rows(y0, y1), noise_rows(r0 + y0, r0 + y1);
+  cv::Mat d = dst.rowRange(rows);
   // clamp(src + n, 0, 255) for a signed n: add its positive part, subtract its negative part, both saturating.
-  cv::add(src, noise_add_.rowRange(r0, r0 + height()), dst);
-  cv::subtract(dst, noise_sub_.rowRange(r0, r0 + height()), dst);
+  cv::add(src.rowRange(rows), noise_add_.rowRange(noise_rows), d);
+  cv::subtract(d, noise_sub_.rowRange(noise_rows), d);
+}
+
+int Renderer::split_row() const {
+  const int H = height();
+  double lo = H, hi = 0;
+  for (std::size_t n = 0; n < node_px_.size(); ++n)
+    if (node_z_[n] > 1e-6) {
+      lo = std::min(lo, node_px_[n].y());
+      hi = std::max(hi, node_px_[n].y());
+    }
+  lo = std::max(lo, 0.0);
+  hi = std::min(hi, H - 1.0);
+  return lo < hi ? static_cast<int>(0.5 * (lo + hi)) : H / 2;
+}
+
+void Renderer::draw_band(const FrameJob& job, Band& band) {
+  band.touched = cv::Rect();
+  if (band.y0 >= band.y1) return;
+  restore(job.restore & cv::Rect(0, band.y0, width(), band.y1 - band.y0));
+  // The moving boxes first: the body's pixels behind a gripper jaw then fail
+  // the depth test before they are textured.
+  for (std::size_t i = 0; i < job.boxes->size(); ++i)
+    if (!in_layer_[i]) draw_box(work_, band, (*job.boxes)[i], *job.hidden);
+  draw_body(work_, band, *job.body, *job.hidden);
+  if (!job.out) return;
+  if (job.noise_row >= 0) add_sensor_noise(work_.grey, job.noise_row, *job.out, band.y0, band.y1);
+  else work_.grey.rowRange(band.y0, band.y1).copyTo(job.out->rowRange(band.y0, band.y1));
+}
+
+void Renderer::draw_band_of(void* job, int half) {
+  const auto* j = static_cast<const FrameJob*>(job);
+  j->self->draw_band(*j, j->self->bands_[half]);
 }
 
 void Renderer::render(const ElasticBody& body, const std::vector<SolidBox>& boxes,
                       const std::vector<std::uint8_t>& marker_hidden, std::mt19937_64& rng, cv::Mat& out) {
   const int W = width(), H = height();
   const auto& cc = camera_.config();
-  // The work images back to the cached layer where the last frame drew.
+  // Where the last frame drew: the work images go back to the cached layer there.
   if (update_box_layer(boxes, marker_hidden) || !options_.cache) work_.touched = cv::Rect(0, 0, W, H);
-  restore(work_.touched);
-  work_.touched = cv::Rect();
 
   // Project the nodes once (with optional per-vertex jitter: noise_px).
   std::normal_distribution<double> jitter(0.0, 1.0);
@@ -395,11 +435,25 @@ void Renderer::render(const ElasticBody& body, const std::vector<SolidBox>& boxe
     node_px_[n] = {cc.fx * Xc.x() / Xc.z() + cc.cx, cc.fy * Xc.y() / Xc.z() + cc.cy};
     if (jit) node_px_[n] += cc.noise_px * Eigen::Vector2d(jitter(rng), jitter(rng));
   }
-  // The moving boxes first: the body's pixels behind a gripper jaw then fail
-  // the depth test before they are textured.
-  for (std::size_t i = 0; i < boxes.size(); ++i)
-    if (!in_layer_[i]) draw_box(work_, boxes[i], marker_hidden);
-  draw_body(work_, body, marker_hidden);
+  // (the noise window is drawn before the drawing: the drawing takes nothing from rng)
+  const int r0 = noise_add_.empty() ? -1 : noise_row(rng);
+  // A grey undistorted frame is finished inside the bands; otherwise the
+  // distortion and the colour need the whole drawing first.
+  const bool finish_in_bands = !options_.color && map_x_.empty();
+  if (finish_in_bands) out.create(H, W, CV_8UC1);
+  FrameJob job{this, &body, &boxes, &marker_hidden, work_.touched, finish_in_bands ? &out : nullptr, r0};
+  if (split_) {
+    const int ys = split_row();
+    bands_[0] = {0, ys, {}};
+    bands_[1] = {ys, H, {}};
+    split_->run(&Renderer::draw_band_of, &job);
+    work_.touched = bands_[0].touched | bands_[1].touched;
+  } else {
+    bands_[0] = {0, H, {}};
+    draw_band(job, bands_[0]);
+    work_.touched = bands_[0].touched;
+  }
+  if (finish_in_bands) return;
 
   // Lens distortion, then sensor noise (into other images: work_ stays the
   // clean drawing the next frame restores from).
@@ -410,12 +464,13 @@ void Renderer::render(const ElasticBody& body, const std::vector<SolidBox>& boxe
   }
   if (!options_.color) {
     out.create(H, W, CV_8UC1);
-    if (!noise_add_.empty()) add_sensor_noise(*src, rng, out);
+    if (r0 >= 0) add_sensor_noise(*src, r0, out);
     else src->copyTo(out);
     return;
   }
-  if (!noise_add_.empty()) {
-    add_sensor_noise(*src, rng, noisy_);
+  if (r0 >= 0) {
+    noisy_.create(H, W, CV_8UC1);
+    add_sensor_noise(*src, r0, noisy_);
     src = &noisy_;
   }
   // Colour: tint the body yellow (a cleaning sponge), the rest stays neutral.

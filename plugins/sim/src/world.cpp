@@ -68,6 +68,7 @@ struct ElasticSettings {
   double camera_intensity_noise;
   double camera_fps;
   bool camera_color;
+  int camera_render_threads;
   bool log;
 
   static const softservo::SettingsSpec<ElasticSettings>& spec() {
@@ -153,6 +154,9 @@ struct ElasticSettings {
       s.field("camera.fps", &S::camera_fps).def(c.fps).bounds(0, false, 10000, true).unit("Hz")
             .doc("frame rate of sim.camera; between frames the last one is held");
       s.field("camera.color", &S::camera_color).def(false).doc("render BGR (a yellow sponge) instead of grey");
+      s.field("camera.render_threads", &S::camera_render_threads).def(std::int64_t{r.threads}).range(1, 2)
+            .doc("threads a render uses: 2 draws two bands of rows at once (the same image, about half the wall "
+                 "time on a second core), 1 keeps it on the loop's thread");
       s.field("log", &S::log).def(false)
             .doc("add per-cycle log columns: Newton iterations, residual, displacement summary, grasp forces");
       return s;
@@ -210,6 +214,7 @@ WorldConfig config_from(const ElasticSettings& p) {
   c.intensity_noise = p.camera_intensity_noise;
   c.fps = p.camera_fps;
   w.render.color = p.camera_color;
+  w.render.threads = p.camera_render_threads;
   w.render.marker_radius = p.object_marker_radius;
   w.render.texture_ppm = p.object_texture_ppm;
   w.log = p.log;

@@ -24,15 +24,20 @@
 // depth test. Rasterisation walks each row's span between the triangle's
 // edges only. The result equals a full redraw except where two surfaces have
 // exactly the same depth (tests/sim/test_render_reference.cpp bounds the
-// difference to the plain rasteriser).
+// difference to the plain rasteriser). With threads = 2 the frame is drawn
+// as two bands of rows at once (sim/two_way_split.hpp), split where the
+// body's image is halved; every pixel sees the same triangles in the same
+// order, so the image is the same bits as on one thread.
 #pragma once
 
 #include "sim/body.hpp"
 #include "sim/camera_model.hpp"
+#include "sim/two_way_split.hpp"
 
 #include <opencv2/core/mat.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -53,6 +58,9 @@ struct RenderOptions {
   // Draw resting boxes once into a cached layer and restore only what the
   // last frame drew (false: every frame redrawn whole, the plain reference).
   bool cache = true;
+  // 1: draw on the calling thread; 2: two bands of rows at once, one on a
+  // helper thread (the same image, about half the wall time).
+  int threads = 2;
 };
 
 class Renderer {
@@ -88,6 +96,21 @@ class Renderer {
     cv::Mat depth;           // CV_32F
     cv::Rect touched;        // empty: nothing drawn
   };
+  // The rows [y0, y1) one thread draws, and the rectangle it drew into.
+  struct Band {
+    int y0 = 0, y1 = 0;
+    cv::Rect touched;
+  };
+  // One frame's drawing, shared by the two bands.
+  struct FrameJob {
+    Renderer* self;
+    const ElasticBody* body;
+    const std::vector<SolidBox>* boxes;
+    const std::vector<std::uint8_t>* hidden;
+    cv::Rect restore;   // what the previous frame drew
+    cv::Mat* out;       // grey output written per band, or nullptr (distortion / colour follow)
+    int noise_row;      // first row of the noise window, or -1
+  };
   struct FaceTexture {
     cv::Mat albedo;       // CV_8U
     cv::Mat marker_alpha; // CV_8U, coverage 0..255
@@ -95,17 +118,24 @@ class Renderer {
     cv::Mat marker_near;  // CV_8U, 1 within two texels of a marker (skip the alpha lookup elsewhere)
   };
   void build_textures(const ElasticBody& body);
-  void draw_triangle(Layers& into, const Vertex& v0, const Vertex& v1, const Vertex& v2, double shade, int face,
-                     double albedo, const std::vector<std::uint8_t>& hidden);
-  void draw_body(Layers& into, const ElasticBody& body, const std::vector<std::uint8_t>& hidden);
-  void draw_box(Layers& into, const SolidBox& b, const std::vector<std::uint8_t>& hidden);
+  void draw_triangle(Layers& into, Band& band, const Vertex& v0, const Vertex& v1, const Vertex& v2, double shade,
+                     int face, double albedo, const std::vector<std::uint8_t>& hidden);
+  void draw_body(Layers& into, Band& band, const ElasticBody& body, const std::vector<std::uint8_t>& hidden);
+  void draw_box(Layers& into, Band& band, const SolidBox& b, const std::vector<std::uint8_t>& hidden);
+  // Restores, draws and (grey, undistorted) adds noise to one band's rows.
+  void draw_band(const FrameJob& job, Band& band);
+  static void draw_band_of(void* job, int half);
+  // The row that halves the body's image (where the bands meet).
+  int split_row() const;
   // Which boxes go into the cached layer (unchanged for kStillFrames frames);
   // redraws the layer when that set changes. Returns whether it did.
   bool update_box_layer(const std::vector<SolidBox>& boxes, const std::vector<std::uint8_t>& hidden);
   // Copies `r` of the cached layer into the work images.
   void restore(const cv::Rect& r);
-  // dst = src + one random window of the noise bank, saturated.
-  void add_sensor_noise(const cv::Mat& src, std::mt19937_64& rng, cv::Mat& dst);
+  // dst = src + the noise bank's window from row r0, saturated, over rows
+  // [y0, y1) (all rows by default); noise_row draws r0.
+  void add_sensor_noise(const cv::Mat& src, int r0, cv::Mat& dst, int y0 = 0, int y1 = -1) const;
+  static int noise_row(std::mt19937_64& rng);
   double lambert(const Eigen::Vector3d& n) const;
 
   static constexpr int kStillFrames = 3;
@@ -116,6 +146,8 @@ class Renderer {
   cv::Mat background_;            // CV_8U
   Layers layer_;                  // backdrop + resting boxes, drawn when they change
   Layers work_;                   // the frame being drawn (touched: what the next frame restores)
+  Band bands_[2];
+  std::unique_ptr<TwoWaySplit> split_;  // threads = 2
   bool layer_valid_ = false;
   std::vector<SolidBox> last_boxes_;     // the previous frame's boxes
   std::vector<int> still_frames_;        // per box: frames unchanged

@@ -1,0 +1,77 @@
+// TwoWaySplit: both halves run exactly once per job, their writes are seen by
+// the caller, exceptions from either half reach the caller, and the helper
+// that comes too late leaves its half to the caller.
+#include "sim/two_way_split.hpp"
+
+#include <doctest/doctest.h>
+
+#include <atomic>
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+
+using sim::TwoWaySplit;
+
+namespace {
+
+struct Counts {
+  int calls[2] = {0, 0};
+  long sum[2] = {0, 0};
+  int throw_in = -1;  // half that throws, or -1
+  int sleep_us = 0;   // half 0 waits this long first
+};
+
+void count(void* c, int half) {
+  auto* k = static_cast<Counts*>(c);
+  if (half == 0 && k->sleep_us) std::this_thread::sleep_for(std::chrono::microseconds(k->sleep_us));
+  ++k->calls[half];
+  for (int i = 0; i < 1000; ++i) k->sum[half] += i;  // plain writes the caller must see after run()
+  if (half == k->throw_in) throw std::runtime_error(half == 0 ? "half 0" : "half 1");
+}
+
+}  // namespace
+
+TEST_CASE("every job runs each half once, and the caller sees both halves' writes") {
+  TwoWaySplit split;
+  for (int job = 0; job < 2000; ++job) {
+    Counts c;
+    c.sleep_us = job % 100 == 0 ? 2000 : 0;  // now and then a slow half 0: the helper surely takes half 1
+    split.run(&count, &c);
+    REQUIRE(c.calls[0] == 1);
+    REQUIRE(c.calls[1] == 1);
+    REQUIRE(c.sum[0] == 499500);
+    REQUIRE(c.sum[1] == 499500);
+  }
+  CHECK(split.helped() + split.alone() == 2000);
+  CHECK(split.helped() >= 20);  // the slow jobs at least
+}
+
+TEST_CASE("an exception in either half reaches the caller after both halves ran") {
+  TwoWaySplit split;
+  for (int half : {0, 1}) {
+    for (int rep = 0; rep < 50; ++rep) {
+      Counts c;
+      c.throw_in = half;
+      c.sleep_us = rep % 10 == 0 ? 1000 : 0;
+      CHECK_THROWS_WITH_AS(split.run(&count, &c), half == 0 ? "half 0" : "half 1", std::runtime_error);
+      CHECK(c.calls[0] == 1);
+      CHECK(c.calls[1] == 1);
+    }
+  }
+  Counts c;  // and it still works afterwards
+  split.run(&count, &c);
+  CHECK(c.calls[0] + c.calls[1] == 2);
+}
+
+TEST_CASE("destroyed idle or right after a job, it stops its helper (a hang here is the failure)") {
+  int jobs = 0;
+  for (int i = 0; i < 50; ++i) {
+    TwoWaySplit split;
+    if (i % 2) {
+      Counts c;
+      split.run(&count, &c);
+      jobs += c.calls[0] + c.calls[1];
+    }
+  }
+  CHECK(jobs == 50);
+}
