@@ -4,7 +4,7 @@
 # velocity command v held for T seconds, and prints the features measured
 # there (by the experiment's own camera, tracker and features).
 #
-#   scripts/find_target.sh CONFIG "[vx, vy, ...]" T [BUILD_DIR]
+#   scripts/find_target.sh CONFIG "[vx, vy, ...]" T [BUILD_DIR] [--set KEY=VALUE ...]
 #
 # The fixed command is the broyden estimator's initialisation phase with a
 # constant v_slow (explore = "slow_motion", explore_frequency = 0) that never
@@ -15,13 +15,20 @@
 # Prints x(0), x(T) and η(T); copy η(T) into the features' `target`.
 # With several [[robots]], v has one entry per coordinate of x, the robots'
 # axes in the order of their tables (configs/shape/beam_two_grippers.toml).
+# Further --set overrides go to the probe run as well (e.g. another material:
+# tests/sim/test_shape_tasks.cpp probes through this script).
 set -euo pipefail
 if [[ $# -lt 3 ]]; then
-  sed -n '2,17p' "$0"
+  sed -n '2,20p' "$0"
   exit 2
 fi
 config=$1 v=$2 T=$3
-build=${4:-build}
+shift 3
+build=build
+if [[ $# -gt 0 && $1 != --* ]]; then
+  build=$1
+  shift
+fi
 exe=$build/bin/softservo
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
@@ -34,7 +41,7 @@ fps=${FPS:-250}  # = 1 / task.period for the paper's 4 ms
   --set "estimator.explore_timeout=$T" \
   --set "task.duration=$T" \
   --set safety.max_condition=1e300 \
-  --set "world.camera.fps=$fps" >/dev/null || true
+  --set "world.camera.fps=$fps" "$@" >/dev/null || true
 grep -q '"stop_reason": *"timeout"' "$out/summary.json" || {
   echo "error: the probe run did not run to its end:" >&2
   cat "$out/summary.json" >&2

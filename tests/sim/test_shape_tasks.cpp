@@ -21,8 +21,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <sstream>
 #include <string>
 #include <vector>
+
+#include <sys/wait.h>
 
 namespace {
 
@@ -106,22 +110,34 @@ void check_shape_task(const std::string& name, const Eigen::VectorXd& recorded,
   }
 }
 
-// The fixed-velocity probe of scripts/find_target.sh: the broyden
+// scripts/find_target.sh itself (one list of probe overrides): the broyden
 // estimator's initialisation phase holding v for T seconds, the run stopped
-// at T. Returns the last log row (x(T), η(T)).
-simtest::LogRow probe(const std::string& config, const std::string& name, const std::string& v, double T,
-                      const std::string& sets = "") {
-  const std::string t = std::to_string(T);
-  const auto s = simtest::run_task(config, kOut + "/" + name,
-                                   sets + " --quiet --set estimator.explore='\"slow_motion\"' --set estimator.explore_frequency=0"
-                                          " --set 'estimator.v_slow=" + v + "' --set estimator.small_error=1e-12"
-                                          " --set estimator.explore_timeout=" + t + " --set task.duration=" + t +
-                                          " --set safety.max_condition=1e300",
-                                   false);
-  CHECK(s.value("stop_reason", std::string()) == "timeout");
-  const auto log = simtest::read_log(kOut + "/" + name);
-  REQUIRE(!log.empty());
-  return log.back();
+// at T. Returns x(T) and eta(T) as the script prints them.
+struct Probe {
+  std::vector<double> x, eta;
+};
+std::vector<double> printed_vector(const std::string& text, const std::string& name) {
+  const auto at = text.find(name + " = [");
+  REQUIRE_MESSAGE(at != std::string::npos, "find_target.sh printed no " << name << ":\n" << text);
+  std::istringstream in(text.substr(at + name.size() + 4, text.find(']', at) - at - name.size() - 4));
+  std::vector<double> v;
+  for (std::string item; std::getline(in, item, ',');) v.push_back(std::stod(item));
+  return v;
+}
+Probe probe(const std::string& config, const std::string& name, const std::string& v, double T,
+            const std::string& sets = "") {
+  std::filesystem::create_directories(kOut);
+  const std::string printed = kOut + "/" + name + ".txt";
+  const std::string cmd = "FPS=30 bash '" + std::string(SOFTSERVO_SOURCE_DIR) + "/scripts/find_target.sh' '" + config +
+                          "' '" + v + "' " + std::to_string(T) + " '" + SOFTSERVO_BINARY_DIR + "' " + sets + " > '" +
+                          printed + "' 2>&1";
+  INFO(cmd);
+  const int rc = std::system(cmd.c_str());
+  REQUIRE(WIFEXITED(rc));
+  REQUIRE(WEXITSTATUS(rc) == 0);
+  std::ifstream f(printed);
+  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  return {printed_vector(text, "x(T)"), printed_vector(text, "eta(T)")};
 }
 
 // The first feature's target, as the config file states it.
@@ -159,10 +175,11 @@ TEST_CASE("configs/shape/plate_edge_lift.toml: converges (roll 30, noise 0.5 px,
                            "--set world.object.young_modulus=8e5");
   const auto target = config_target(config);
   REQUIRE(target.size() == 2);
-  CHECK(std::hypot(at_E.at("eta0") - target[0], at_E.at("eta1") - target[1]) < 0.05);
-  CHECK(at_E.at("x0") == doctest::Approx(at_4E.at("x0")).epsilon(1e-9));
-  CHECK(at_E.at("x1") == doctest::Approx(at_4E.at("x1")).epsilon(1e-9));
-  const double moved = std::hypot(at_4E.at("eta0") - at_E.at("eta0"), at_4E.at("eta1") - at_E.at("eta1"));
+  REQUIRE(at_E.eta.size() == 2);
+  REQUIRE(at_4E.eta.size() == 2);
+  CHECK(std::hypot(at_E.eta[0] - target[0], at_E.eta[1] - target[1]) < 0.05);
+  CHECK(at_E.x == at_4E.x);  // the same gripper pose (as printed, 6 digits)
+  const double moved = std::hypot(at_4E.eta[0] - at_E.eta[0], at_4E.eta[1] - at_E.eta[1]);
   std::printf("plate_edge_lift: E -> 4E at the target pose moves the dot by %.1f px\n", moved);
   CHECK(moved > 10.0);
 }
