@@ -121,6 +121,7 @@ Renderer::Renderer(const ElasticBody& body, const PinholeCamera& camera, const R
   }
   node_px_.resize(static_cast<std::size_t>(body.node_count()));
   node_z_.resize(static_cast<std::size_t>(body.node_count()));
+  row_work_.assign(static_cast<std::size_t>(H), 0);
   if (options_.threads >= 2) split_ = std::make_unique<TwoWaySplit>();
 }
 
@@ -241,6 +242,7 @@ void Renderer::draw_triangle(Layers& into, Band& band, const Vertex& v0, const V
     clip_span(a1, k1, xs, xe);
     clip_span(-(a0 + a1), 1.0 - k0 - k1, xs, xe);
     if (xs > xe) continue;
+    row_work_[y] += (textured ? kTexturedWork : 1) * (xe - xs + 1);
     float* zrow = into.depth.ptr<float>(y);
     std::uint8_t* grow = into.grey.ptr<std::uint8_t>(y);
     std::uint8_t* mrow = into.material.ptr<std::uint8_t>(y);
@@ -389,6 +391,13 @@ void Renderer::add_sensor_noise(const cv::Mat& src, int r0, cv::Mat& dst, int y0
 
 int Renderer::split_row() const {
   const int H = height();
+  long total = 0;
+  for (int w : row_work_) total += w;
+  if (total > 0) {
+    long below = 0;
+    for (int y = 0; y < H; ++y)
+      if ((below += row_work_[y]) * 2 >= total) return y + 1;
+  }
   double lo = H, hi = 0;
   for (std::size_t n = 0; n < node_px_.size(); ++n)
     if (node_z_[n] > 1e-6) {
@@ -403,6 +412,7 @@ int Renderer::split_row() const {
 void Renderer::draw_band(const FrameJob& job, Band& band) {
   band.touched = cv::Rect();
   if (band.y0 >= band.y1) return;
+  std::fill(row_work_.begin() + band.y0, row_work_.begin() + band.y1, 0);
   restore(job.restore & cv::Rect(0, band.y0, width(), band.y1 - band.y0));
   // The moving boxes first: the body's pixels behind a gripper jaw then fail
   // the depth test before they are textured.

@@ -125,7 +125,8 @@ class Renderer {
   // Restores, draws and (grey, undistorted) adds noise to one band's rows.
   void draw_band(const FrameJob& job, Band& band);
   static void draw_band_of(void* job, int half);
-  // The row that halves the body's image (where the bands meet).
+  // Where the bands meet: the row that halves the last frame's drawing work
+  // (row_work_), or the body's image before there is one.
   int split_row() const;
   // Which boxes go into the cached layer (unchanged for kStillFrames frames);
   // redraws the layer when that set changes. Returns whether it did.
@@ -147,6 +148,11 @@ class Renderer {
   Layers layer_;                  // backdrop + resting boxes, drawn when they change
   Layers work_;                   // the frame being drawn (touched: what the next frame restores)
   Band bands_[2];
+  // Per row, the drawing work of the last frame (pixels visited, a textured
+  // one counted as kTexturedWork flat ones): frames change little, so it
+  // predicts the next frame's balance.
+  std::vector<int> row_work_;
+  static constexpr int kTexturedWork = 4;
   std::unique_ptr<TwoWaySplit> split_;  // threads = 2
   bool layer_valid_ = false;
   std::vector<SolidBox> last_boxes_;     // the previous frame's boxes
