@@ -121,33 +121,47 @@ TEST_CASE("renders match the reference images: rest, deformed, colour, roll with
   }
 }
 
+// Two worlds that differ only in how they render (same seed: same texture
+// and noise), driven alike frame by frame: a velocity held for two cycles
+// each frame, with a camera roll and a hidden marker from frame `event` on.
+struct Twins {
+  ElasticWorld a, b;
+  SimArm arm_a, arm_b;
+  Twins(const WorldConfig& ca, const WorldConfig& cb)
+      : a(ca), b(cb), arm_a(simtest::context(SimArm::params(), {}, &a)), arm_b(simtest::context(SimArm::params(), {}, &b)) {
+    a.start();
+    b.start();
+  }
+  // Moves both, then renders both; returns how they differ.
+  Difference frame(const Eigen::Vector2d& v, bool event, double roll, int hidden_marker) {
+    if (event) {
+      for (ElasticWorld* w : {&a, &b}) {
+        if (roll != 0) w->set_camera_roll(roll);
+        w->hide_marker(hidden_marker, 40);
+      }
+    }
+    move(arm_a, a, v, 2);
+    move(arm_b, b, v, 2);
+    a.render(img_a);
+    b.render(img_b);
+    REQUIRE(img_a.size() == img_b.size());
+    return difference(img_a, img_b);
+  }
+  cv::Mat img_a, img_b;
+};
+
 TEST_CASE("the cached layer of resting boxes gives the frames a whole redraw gives, through motion, rest and a roll") {
-  // Two identical worlds (same seed: same texture and noise), one rendering with the cache, one without.
   WorldConfig plain_cfg;
   plain_cfg.render.cache = false;
-  ElasticWorld cached(WorldConfig{}), plain(plain_cfg);
-  SimArm arm_c(simtest::context(SimArm::params(), {}, &cached)), arm_p(simtest::context(SimArm::params(), {}, &plain));
-  cached.start();
-  plain.start();
-  cv::Mat a, b;
+  Twins t(WorldConfig{}, plain_cfg);  // cached, plain
   int layer_frames = 0;  // frames drawn while the gripper rested (in the layer)
   double worst = 0;
   for (int frame = 0; frame < 60; ++frame) {
     // moving (0-19), at rest (20-34: the gripper joins the layer), moving again (35-44), a roll and a hidden marker, rest
     const bool moving = frame < 20 || (frame >= 35 && frame < 45);
     const Eigen::Vector2d v = moving ? Eigen::Vector2d(0.3 * std::sin(0.2 * frame), 0.25) : Eigen::Vector2d::Zero();
-    if (frame == 45) {
-      cached.set_camera_roll(20.0);
-      plain.set_camera_roll(20.0);
-      cached.hide_marker(2, 40);
-      plain.hide_marker(2, 40);
-    }
-    move(arm_c, cached, v, 2);
-    move(arm_p, plain, v, 2);
-    cached.render(a);
-    plain.render(b);
+    const Difference d = t.frame(v, frame == 45, 20.0, 2);
     if (!moving) ++layer_frames;
-    const Difference d = difference(a, b);
     CAPTURE(frame);
     CHECK(d.differing_fraction <= 1e-4);  // exact, but for surfaces at exactly the same depth
     worst = std::max(worst, d.differing_fraction);
@@ -157,43 +171,31 @@ TEST_CASE("the cached layer of resting boxes gives the frames a whole redraw giv
 }
 
 TEST_CASE("two bands drawn at once give the same bits as one thread: grey with noise, colour, roll, distortion, rest") {
-  // Same seed, same motion: the worlds differ only in render.threads.
   struct Variant {
     const char* name;
     bool color;
     double roll;
     std::array<double, 5> distortion;
   };
-  for (const Variant& v : {Variant{"grey, noise", false, 0.0, {0, 0, 0, 0, 0}}, Variant{"colour, noise", true, 0.0, {0, 0, 0, 0, 0}},
+  for (const Variant& v : {Variant{"grey, noise", false, 0.0, {0, 0, 0, 0, 0}},
+                           Variant{"colour, noise", true, 0.0, {0, 0, 0, 0, 0}},
                            Variant{"grey, roll 30, distortion", false, 30.0, {-0.2, 0.05, 0, 0, 0}}}) {
     CAPTURE(v.name);
-    WorldConfig one_cfg, two_cfg;
-    for (WorldConfig* c : {&one_cfg, &two_cfg}) {
+    WorldConfig one, two;
+    for (WorldConfig* c : {&one, &two}) {
       c->render.color = v.color;
       c->camera.roll_deg = v.roll;
       c->camera.distortion = v.distortion;
     }
-    one_cfg.render.threads = 1;
-    two_cfg.render.threads = 2;
-    ElasticWorld one(one_cfg), two(two_cfg);
-    SimArm arm_1(simtest::context(SimArm::params(), {}, &one)), arm_2(simtest::context(SimArm::params(), {}, &two));
-    one.start();
-    two.start();
-    cv::Mat a, b;
+    one.render.threads = 1;
+    two.render.threads = 2;
+    Twins t(one, two);
     for (int frame = 0; frame < 30; ++frame) {
       const bool moving = frame < 12 || frame >= 22;  // at rest in between: the gripper joins the cached layer
       const Eigen::Vector2d vel = moving ? Eigen::Vector2d(0.4 * std::sin(0.3 * frame), -0.3) : Eigen::Vector2d::Zero();
-      if (frame == 25) {
-        one.hide_marker(1, 40);
-        two.hide_marker(1, 40);
-      }
-      move(arm_1, one, vel, 2);
-      move(arm_2, two, vel, 2);
-      one.render(a);
-      two.render(b);
+      const Difference d = t.frame(vel, frame == 25, 10.0, 1);  // then the camera rolled to 10° and a marker hidden
       CAPTURE(frame);
-      REQUIRE(a.size() == b.size());
-      CHECK(difference(a, b).max_abs == 0);
+      CHECK(d.max_abs == 0);
     }
   }
 }
