@@ -75,3 +75,26 @@ TEST_CASE("destroyed idle or right after a job, it stops its helper (a hang here
   }
   CHECK(jobs == 50);
 }
+
+TEST_CASE("prepare() before a job: the helper waits for it awake; a prepare() with no job after it is harmless") {
+  TwoWaySplit split;
+  long helped_before = 0;
+  for (int job = 0; job < 200; ++job) {
+    split.prepare();
+    if (job % 4 == 0) std::this_thread::sleep_for(std::chrono::microseconds(200));  // a control cycle or so
+    Counts c;
+    c.sleep_us = job % 10 == 0 ? 1000 : 0;
+    split.run(&count, &c);
+    REQUIRE(c.calls[0] == 1);
+    REQUIRE(c.calls[1] == 1);
+  }
+  helped_before = split.helped();
+  CHECK(helped_before >= 20);  // the slow jobs at least (in practice nearly all)
+  // Announced, then no job for longer than the helper waits: it sleeps again, and the next job still runs.
+  split.prepare();
+  std::this_thread::sleep_for(std::chrono::microseconds(2 * TwoWaySplit::kLingerMicros));
+  Counts c;
+  split.run(&count, &c);
+  CHECK(c.calls[0] + c.calls[1] == 2);
+  CHECK(split.helped() + split.alone() == 201);
+}

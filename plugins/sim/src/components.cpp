@@ -356,6 +356,9 @@ bool SimCamera::grab(double t, softservo::Frame& out) {
     ++rendered_;
     t_frame_ = t;
   }
+  if (const double dt = t - t_last_grab_; t_last_grab_ >= 0 && dt > 0 && t + dt >= t_first_ + (index_ + 1) * period_ - 1e-9)
+    world_.prepare_render();
+  t_last_grab_ = t;
   out.image = buf_[static_cast<std::size_t>(current_)];
   out.t = t_frame_;
   out.index = index_;

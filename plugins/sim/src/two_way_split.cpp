@@ -5,6 +5,9 @@
 #include <pthread.h>
 #include <sched.h>
 
+#include <chrono>
+#include <utility>
+
 namespace sim {
 
 namespace {
@@ -31,11 +34,25 @@ TwoWaySplit::~TwoWaySplit() {
 
 void TwoWaySplit::helper_loop() {
   for (;;) {
+    bool announced = false;
+    long announced_at = 0;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       wake_.wait(lock, [this] { return pending_ || stop_; });
       if (stop_) return;
       pending_ = false;
+      announced = std::exchange(announced_, false);
+      announced_at = announced_at_;
+    }
+    // Announced: wait for the next job to be posted, spinning (and looking at
+    // the clock now and then). Once one has been posted, stop waiting: it is
+    // ours, or the caller has already taken it.
+    if (announced) {
+      const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(kLingerMicros);
+      for (int i = 1; posts_.load(std::memory_order_acquire) == announced_at; ++i) {
+        pause();
+        if (i % 64 == 0 && std::chrono::steady_clock::now() > until) break;
+      }
     }
     int expected = kPosted;
     if (!state_.compare_exchange_strong(expected, kTaken, std::memory_order_acq_rel)) continue;  // the caller took it
@@ -47,6 +64,7 @@ void TwoWaySplit::helper_loop() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       state_.store(kDone, std::memory_order_release);
+      pending_ = false;  // set by the run() of this job, which it has served
     }
     done_.notify_one();
   }
@@ -63,11 +81,23 @@ void TwoWaySplit::place_helper() {
   pthread_setaffinity_np(helper_.native_handle(), sizeof allowed, &allowed);
 }
 
+void TwoWaySplit::prepare() {
+  place_helper();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending_ = true;
+    announced_ = true;
+    announced_at_ = posts_.load(std::memory_order_relaxed);
+  }
+  wake_.notify_one();
+}
+
 void TwoWaySplit::run(Half half, void* context) {
   place_helper();
   job_ = half;
   context_ = context;
   state_.store(kPosted, std::memory_order_release);
+  posts_.fetch_add(1, std::memory_order_release);
   {
     std::lock_guard<std::mutex> lock(mutex_);
     pending_ = true;

@@ -106,7 +106,9 @@ class SimCamera final : public softservo::Camera {
   // Renders a new frame when a frame period has passed since the last one
   // (the first grab always renders), otherwise hands back the held frame.
   // Frames rotate through three buffers, so a consumer may keep the
-  // previous frame's cv::Mat header across one grab.
+  // previous frame's cv::Mat header across one grab. When the next grab
+  // (one loop period on, as the last two grabs were apart) will render, the
+  // renderer is told now (ElasticWorld::prepare_render).
   bool grab(double t, softservo::Frame& out) override;
   int width() const override { return world_.camera().config().width; }
   int height() const override { return world_.camera().config().height; }
@@ -119,6 +121,7 @@ class SimCamera final : public softservo::Camera {
   int current_ = -1;
   std::int64_t index_ = -1;
   double t_first_ = 0.0, t_frame_ = 0.0;
+  double t_last_grab_ = -1.0;
   long rendered_ = 0;
 };
 

@@ -73,6 +73,12 @@ class Renderer {
   void render(const ElasticBody& body, const std::vector<SolidBox>& boxes,
               const std::vector<std::uint8_t>& marker_hidden, std::mt19937_64& rng, cv::Mat& out);
 
+  // A render() follows soon: wakes the helper thread of threads = 2 now (it
+  // takes tens of µs to wake on an idle virtual core). No-op on one thread.
+  void prepare() {
+    if (split_) split_->prepare();
+  }
+
   const PinholeCamera& camera() const { return camera_; }
   // A new pose for the same intrinsics (e.g. a camera-roll fault): the
   // cached layer of resting boxes is redrawn.

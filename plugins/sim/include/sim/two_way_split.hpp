@@ -9,6 +9,8 @@
 // or its core is busy with another process), the calling thread takes half
 // 1 itself. The helper is kept off the calling thread's core (a woken thread
 // is otherwise often queued behind its waker, which defeats the split).
+// A helper asleep takes tens of µs to wake on a virtual machine's idle
+// core; prepare() wakes it ahead of a job the caller knows is coming.
 //
 // run() does not allocate (the job is a function pointer and a context), so
 // it may be called in the control loop. An exception thrown by either half
@@ -36,6 +38,12 @@ class TwoWaySplit {
   // returns when both have returned. One job at a time (not reentrant).
   void run(Half half, void* context);
 
+  // A job follows soon: wakes the helper now and lets it wait for the job
+  // spinning, for at most kLingerMicros (then it sleeps again). Cheap when
+  // the helper is already awake.
+  void prepare();
+  static constexpr int kLingerMicros = 2000;
+
   // Jobs whose half 1 ran on the helper, and those the caller ran itself.
   long helped() const { return helped_; }
   long alone() const { return alone_; }
@@ -49,6 +57,9 @@ class TwoWaySplit {
   std::mutex mutex_;
   std::condition_variable wake_, done_;
   bool pending_ = false, stop_ = false;  // under mutex_
+  bool announced_ = false;               // under mutex_: woken by prepare(), a job to wait for
+  long announced_at_ = 0;                // under mutex_: posts_ when prepare() was called
+  std::atomic<long> posts_{0};           // jobs posted so far
   std::atomic<int> state_{kIdle};        // of half 1
   Half job_ = nullptr;                   // written before state_ = kPosted
   void* context_ = nullptr;

@@ -96,6 +96,9 @@ class ElasticWorld : public softservo::World, public softservo::FaultTarget {
   // Renders the current state (grippers included) into `out` (8-bit grey,
   // or BGR with render.color). Uses the world's noise stream.
   void render(cv::Mat& out);
+  // A render follows within about a control cycle: lets the renderer's
+  // helper thread wake now rather than when the frame is drawn. [loop]
+  void prepare_render() { renderer_->prepare(); }
 
   // Exact projections (with distortion) of every marker: uv 2k, valid k.
   // A marker is invalid when it is behind the camera, outside the image,
