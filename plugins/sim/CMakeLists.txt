@@ -7,6 +7,7 @@ add_library(sim_impl STATIC
   src/solver.cpp
   src/solver_robust.cpp
   src/contact.cpp
+  src/contact_update.cpp
   src/grasp_region.cpp
   src/body.cpp
   src/kinematics.cpp

@@ -26,4 +26,5 @@ softservo_add_test(test_sim_tet10 SOURCES test_tet10.cpp LIBRARIES sim_impl LABE
 softservo_add_test(test_sim_render SOURCES test_render_reference.cpp LIBRARIES sim_impl opencv_imgcodecs LABELS sim)
 softservo_add_test(test_sim_solver_reuse SOURCES test_solver_reuse.cpp LIBRARIES sim_impl LABELS sim)
 softservo_add_test(test_sim_contact SOURCES test_contact.cpp LIBRARIES sim_impl LABELS sim)
+softservo_add_test(test_sim_contact_update SOURCES test_contact_update.cpp LIBRARIES sim_impl LABELS sim)
 softservo_add_test(test_sim_grasp_region SOURCES test_grasp_region.cpp LIBRARIES sim_impl LABELS sim)

@@ -23,6 +23,13 @@ void TableContact::add_tangent(const Eigen::VectorXd& x, const std::vector<int>&
       if (const int d = dof[static_cast<std::size_t>(i)]; d >= 0) values[diagonal_slot[static_cast<std::size_t>(d)]] += k_;
 }
 
+void TableContact::mark_active(const Eigen::VectorXd& x, const std::vector<int>& dof, std::vector<char>& active) const {
+  std::fill(active.begin(), active.end(), 0);
+  for (Eigen::Index i = 2; i < x.size(); i += 3)
+    if (x[i] < height_)
+      if (const int d = dof[static_cast<std::size_t>(i)]; d >= 0) active[static_cast<std::size_t>(d)] = 1;
+}
+
 double TableContact::reaction(const Eigen::VectorXd& x) const {
   double f = 0.0;
   for (Eigen::Index i = 2; i < x.size(); i += 3) f += k_ * std::max(0.0, height_ - x[i]);

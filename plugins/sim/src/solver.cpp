@@ -47,6 +47,10 @@ inline void gather(const Eigen::VectorXd& x, const std::array<int, N>& n, std::a
   for (std::size_t a = 0; a < N; ++a) out[a] = x.segment<3>(3 * n[a]);
 }
 
+// solve(): how many poor steps in a row a change of the contact set excuses
+// from the refresh of the tangent.
+constexpr int kMaxExcused = 2;
+
 }  // namespace
 
 QuasiStaticSolver::QuasiStaticSolver(std::vector<TetRest> tets, Lame material, int node_count,
@@ -276,13 +280,37 @@ double QuasiStaticSolver::residual(const Eigen::VectorXd& x, const Eigen::Vector
   return std::isfinite(m) ? m : std::numeric_limits<double>::infinity();
 }
 
+void QuasiStaticSolver::set_contact(const TableContact* contact) {
+  contact_ = contact;
+  tangent_valid_ = false;
+  contact_update_.reserve(contact ? n_free_ : 0, contact ? options_.contact_rank : 0);
+  active_.assign(contact ? static_cast<std::size_t>(n_free_) : 0, 0);
+}
+
 bool QuasiStaticSolver::factorize(const Eigen::VectorXd& x) {
   if (!(tets10_.empty() ? assemble(tets_, x) : assemble(tets10_, x))) return false;
   if (contact_) contact_->add_tangent(x, dof_, diagonal_slots_, K_.valuePtr());
   ldlt_.factorize_in_place(K_);
   ++factorizations_total_;
   tangent_valid_ = ldlt_.info() == Eigen::Success;
+  if (tangent_valid_ && corrects_contact()) {  // the correction starts again from this active set
+    contact_->mark_active(x, dof_, active_);
+    factor_spring_ = contact_->spring();
+    contact_update_.refactored(factor_spring_, active_);
+  }
   return tangent_valid_;
+}
+
+bool QuasiStaticSolver::follow_contact(const Eigen::VectorXd& x) {
+  if (contact_->spring() != factor_spring_) return false;  // every contact diagonal is off: refactorise
+  contact_->mark_active(x, dof_, active_);
+  return contact_update_.update(active_, ldlt_);
+}
+
+void QuasiStaticSolver::newton_direction() {
+  dx_ = ldlt_.solve(r_);
+  if (corrects_contact()) contact_update_.correct(dx_);
+  dx_ = -dx_;
 }
 
 SolveStats QuasiStaticSolver::solve(Eigen::VectorXd& x, const Eigen::VectorXd& f_ext) {
@@ -305,16 +333,32 @@ SolveStats QuasiStaticSolver::solve(Eigen::VectorXd& x, const Eigen::VectorXd& f
       break;
     }
     bool fresh = false;
-    if (options_.tangent == Tangent::Always || !tangent_valid_ || last_ratio_ > options_.refresh_ratio) {
+    bool refresh = options_.tangent == Tangent::Always || !tangent_valid_;
+    bool contact_moved = false;  // the active set at x differs from the one at the last iterate
+    if (!refresh && corrects_contact()) {
+      refresh = !follow_contact(x);
+      contact_moved = contact_update_.changed();
+    }
+    // A step that contracted badly asks for a fresh tangent, unless nodes
+    // touched or left the table in it: a kink of the penalty that no tangent
+    // foresees, which the corrected one now includes. A few such steps in a
+    // row: the elastic part is stale too.
+    if (!refresh && last_ratio_ > options_.refresh_ratio) {
+      if (contact_moved && excused_ < kMaxExcused)
+        ++excused_;
+      else
+        refresh = true;
+    }
+    if (refresh) {
       if (!factorize(x)) {
         st.failure = "the tangent could not be factorised";
         return st;
       }
       ++st.factorizations;
       fresh = true;
+      excused_ = 0;
     }
-    dx_ = ldlt_.solve(r_);
-    dx_ = -dx_;
+    newton_direction();
     double alpha = 1.0, trial = std::numeric_limits<double>::infinity();
     bool accepted = false;
     for (int ls = 0; ls < 30; ++ls) {
@@ -331,8 +375,8 @@ SolveStats QuasiStaticSolver::solve(Eigen::VectorXd& x, const Eigen::VectorXd& f
         }
         ++st.factorizations;
         fresh = true;
-        dx_ = ldlt_.solve(r_);
-        dx_ = -dx_;
+        excused_ = 0;
+        newton_direction();
         alpha = 1.0;
         continue;
       }
@@ -343,6 +387,7 @@ SolveStats QuasiStaticSolver::solve(Eigen::VectorXd& x, const Eigen::VectorXd& f
       break;
     }
     last_ratio_ = trial / rnorm;
+    if (last_ratio_ <= options_.refresh_ratio) excused_ = 0;
     x.swap(x_trial_);
     r_.swap(r_trial_);
     rnorm = trial;

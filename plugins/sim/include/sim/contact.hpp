@@ -47,6 +47,10 @@ class TableContact {
   // index to its diagonal entry in values. [loop]
   void add_tangent(const Eigen::VectorXd& x, const std::vector<int>& dof, const std::vector<int>& diagonal_slot,
                    double* values) const;
+  // Flags (active, one per free index) the free dofs add_tangent raises by k,
+  // clearing the others: the active set a kept factorisation is corrected
+  // for (sim/contact_update.hpp). [loop]
+  void mark_active(const Eigen::VectorXd& x, const std::vector<int>& dof, std::vector<char>& active) const;
 
   // The total force the table exerts on the body (N, along +z).
   double reaction(const Eigen::VectorXd& x) const;

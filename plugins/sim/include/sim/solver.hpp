@@ -15,11 +15,14 @@
 // construction. With Tangent::Adaptive the numeric factorisation is reused
 // across iterations and steps while it still contracts the residual quickly
 // (modified Newton) and refreshed when it does not; Tangent::Always is plain
-// Newton. solve() does not allocate. solve_robust() is the slower, careful
+// Newton. With a table, the kept factorisation follows the contact's active
+// set by a low-rank correction (sim/contact_update.hpp) instead of being
+// refactorised for it. solve() does not allocate. solve_robust() is the slower, careful
 // variant ElasticBody's continuation uses for the steps solve() cannot take.
 #pragma once
 
 #include "sim/contact.hpp"
+#include "sim/contact_update.hpp"
 #include "sim/material.hpp"
 #include "sim/tet10.hpp"
 
@@ -41,6 +44,11 @@ struct SolverOptions {
   // Adaptive: refactorise when the last iteration reduced the residual by
   // less than this factor.
   double refresh_ratio = 0.05;
+  // Adaptive, with a table: the most free dofs whose contact state may differ
+  // from the kept factorisation's before it is refactorised (the columns of
+  // the low-rank correction, sim/contact_update.hpp); 0 refactorises on any
+  // change the ratio test catches, as without the correction.
+  int contact_rank = 64;
 };
 
 struct SolveStats {
@@ -139,10 +147,8 @@ class QuasiStaticSolver {
   void invalidate_tangent() { tangent_valid_ = false; }
   // A table plane whose penalty joins the energy, residual and tangent
   // (sim/contact.hpp), or nullptr; not owned, must outlive the solver.
-  void set_contact(const TableContact* contact) {
-    contact_ = contact;
-    tangent_valid_ = false;
-  }
+  // Sizes the contact correction's buffers (allocates).
+  void set_contact(const TableContact* contact);
 
   int free_dofs() const { return n_free_; }
   const SolverOptions& options() const { return options_; }
@@ -160,6 +166,16 @@ class QuasiStaticSolver {
   // or +inf if an element is inverted.
   double residual(const Eigen::VectorXd& x, const Eigen::VectorXd& f_ext, Eigen::VectorXd& r);
   bool factorize(const Eigen::VectorXd& x);
+  // Whether solve() keeps the factorisation's contact part current by the
+  // low-rank correction.
+  bool corrects_contact() const {
+    return contact_ && options_.tangent == Tangent::Adaptive && contact_update_.capacity() > 0;
+  }
+  // Brings the correction to the active set at x; false if the factorisation
+  // must be refreshed instead (too many changes, or a changed spring).
+  bool follow_contact(const Eigen::VectorXd& x);
+  // dx_ = −K⁻¹ r_ through the kept factorisation and the contact correction.
+  void newton_direction();
   // Shared by both element types (solver.cpp).
   template <class Rest>
   void setup(const std::vector<Rest>& elements, const std::vector<char>& constrained);
@@ -200,6 +216,10 @@ class QuasiStaticSolver {
   double last_ratio_ = 1.0;
   long factorizations_total_ = 0;
   const TableContact* contact_ = nullptr;
+  ContactUpdate contact_update_;
+  std::vector<char> active_;     // per free index: the contact's active set (follow_contact, factorize)
+  double factor_spring_ = 0.0;   // the table's k in the kept factorisation
+  int excused_ = 0;              // consecutive poor steps let pass because the contact set changed
   // Work buffers (sized once).
   Eigen::VectorXd grad_, r_, r_trial_, dx_, x_trial_;
   // kept_gradient(): grad_ is ∂W/∂x at gradient_x_ when gradient_valid_,
