@@ -2,7 +2,10 @@
 // (sim/contact_update.hpp): a solve through the corrected factorisation of
 // K0 equals a solve through a fresh factorisation of K0 ± k on the changed
 // diagonals, for active sets that grow, shrink and return, of sizes 0, 1 and
-// many; past its capacity it declines, and the caller refactorises.
+// many; past its capacity it declines, and the caller refactorises. In the
+// solver it changes the cost, not the equilibria: a plate peeled off the
+// table reaches the same shapes with and without it, in fewer refactorisations.
+#include "sim/body.hpp"
 #include "sim/contact_update.hpp"
 
 #include <doctest/doctest.h>
@@ -164,4 +167,44 @@ TEST_CASE("with capacity 0 only the refactorisation's own set is accepted") {
   CHECK(f.error(active) < 1e-10);
   touch(active, 30, 31, 1);
   CHECK_FALSE(f.update.update(active, f.factor));
+}
+
+TEST_CASE("a plate peeled off the table: the same equilibria with the correction as without, in fewer factorisations") {
+  auto config = [](int rank) {
+    BodyConfig c;
+    c.origin = {0.40, -0.03, 0.20};
+    c.size = {0.12, 0.06, 0.003};
+    c.cells = {16, 2, 1};
+    c.element = ElementType::Tet10;
+    c.young_modulus = 2e5;
+    c.density = 1100;
+    c.clamped.reset();
+    c.grasps = {Face::XMinus};
+    c.grasp_depth = 0.0;
+    c.markers.clear();
+    c.table.enabled = true;
+    c.table.height = 0.20;
+    c.solver.tolerance = 1e-9;
+    c.solver.contact_rank = rank;
+    return c;
+  };
+  ElasticBody corrected(config(64)), plain(config(0));
+  REQUIRE(corrected.solve().converged);
+  REQUIRE(plain.solve().converged);
+  const long f0c = corrected.solver().factorizations_total(), f0p = plain.solver().factorizations_total();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  double worst = 0.0;
+  for (int k = 1; k <= 80; ++k) {  // up 20 mm and sideways 8 mm in 0.25 / 0.1 mm steps
+    T.translation() = Eigen::Vector3d(0.0001 * k, 0.0, 0.00025 * k);
+    corrected.set_grasp_motion(0, T);
+    plain.set_grasp_motion(0, T);
+    REQUIRE(corrected.solve().converged);
+    REQUIRE(plain.solve().converged);
+    worst = std::max(worst, (corrected.positions() - plain.positions()).cwiseAbs().maxCoeff());
+  }
+  const long fc = corrected.solver().factorizations_total() - f0c, fp = plain.solver().factorizations_total() - f0p;
+  MESSAGE("largest difference of a node position " << worst << " m; factorisations " << fc << " corrected, " << fp
+                                                   << " without");
+  CHECK(worst < 1e-8);  // the solves' own tolerance (1e-9 · h of displacement) is far below
+  CHECK(fc < fp);
 }

@@ -107,3 +107,35 @@ TEST_CASE("a step walked by continuation (robust Newton, shifted tangents, energ
   CHECK(st.substeps > 1);
   CHECK(allocations.load() == 0);
 }
+
+TEST_CASE("a plate peeled off the table step by step (the contact set changes: the low-rank correction) does not allocate") {
+  BodyConfig c;
+  c.origin = {0.40, -0.03, 0.20};
+  c.size = {0.12, 0.06, 0.003};
+  c.cells = {16, 2, 1};
+  c.element = ElementType::Tet10;
+  c.young_modulus = 2e5;
+  c.density = 1100;
+  c.clamped.reset();
+  c.grasps = {Face::XMinus};
+  c.grasp_depth = 0.0;
+  c.markers.clear();
+  c.table.enabled = true;
+  c.table.height = 0.20;
+  ElasticBody body(c);
+  REQUIRE(body.solve().converged);  // warm-up: settled on the table
+  const int touching = body.table()->contact_count(body.positions());
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  allocations = 0;
+  counting = true;
+  bool converged = true;
+  for (int k = 1; k <= 40; ++k) {  // 0.25 mm a step, as a servo cycle moves the gripper
+    T.translation().z() = 0.00025 * k;
+    body.set_grasp_motion(0, T);
+    converged = converged && body.solve().converged;
+  }
+  counting = false;
+  CHECK(converged);
+  CHECK(body.table()->contact_count(body.positions()) < touching);
+  CHECK(allocations.load() == 0);
+}
