@@ -12,9 +12,10 @@
 // Z_S its rows at S. So a step sees the contact as a fresh tangent would, at
 // the cost of one back-substitution per dof of S (each column of Z is kept
 // until the next refactorisation) and a small dense |S|×|S| solve, instead
-// of a numeric refactorisation (which costs as much as hundreds of
-// back-substitutions on the plate meshes). The elastic part stays as stale
-// as before: the solver still refactorises when the steps contract badly.
+// of a numeric refactorisation (on the tet10 plates one costs as much as
+// 25–45 back-substitutions, and an assembly more). The elastic part stays
+// as stale as before: the solver still refactorises when the steps contract
+// badly.
 //
 // Nothing allocates after reserve(): the columns, the capacitance matrix and
 // its pivots live in buffers of the largest size, `capacity` dofs.

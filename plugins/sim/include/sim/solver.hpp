@@ -17,8 +17,9 @@
 // (modified Newton) and refreshed when it does not; Tangent::Always is plain
 // Newton. With a table, the kept factorisation follows the contact's active
 // set by a low-rank correction (sim/contact_update.hpp) instead of being
-// refactorised for it. solve() does not allocate. solve_robust() is the slower, careful
-// variant ElasticBody's continuation uses for the steps solve() cannot take.
+// refactorised for it. solve() does not allocate. solve_robust() is the
+// slower, careful variant ElasticBody's continuation uses for the steps
+// solve() cannot take.
 #pragma once
 
 #include "sim/contact.hpp"
