@@ -27,4 +27,5 @@ softservo_add_test(test_sim_render SOURCES test_render_reference.cpp LIBRARIES s
 softservo_add_test(test_sim_two_way_split SOURCES test_two_way_split.cpp LIBRARIES sim_impl LABELS sim)
 softservo_add_test(test_sim_solver_reuse SOURCES test_solver_reuse.cpp LIBRARIES sim_impl LABELS sim)
 softservo_add_test(test_sim_contact SOURCES test_contact.cpp LIBRARIES sim_impl LABELS sim)
+softservo_add_test(test_sim_contact_update SOURCES test_contact_update.cpp LIBRARIES sim_impl LABELS sim)
 softservo_add_test(test_sim_grasp_region SOURCES test_grasp_region.cpp LIBRARIES sim_impl LABELS sim)
