@@ -29,6 +29,27 @@ inline softservo::Context context(const std::vector<softservo::ParamSpec>& specs
   return c;
 }
 
+// A 120 × 60 × 3 mm tet10 sheet (16 × 2 × 1 cells) lying on a table at
+// z = 0.20, held at its x- face only (no clamp, no markers): lifting the
+// grasp peels it off step by step, so the contact set changes.
+inline sim::BodyConfig peeling_sheet() {
+  using namespace sim;
+  BodyConfig c;
+  c.origin = {0.40, -0.03, 0.20};
+  c.size = {0.12, 0.06, 0.003};
+  c.cells = {16, 2, 1};
+  c.element = ElementType::Tet10;
+  c.young_modulus = 2e5;
+  c.density = 1100;
+  c.clamped.reset();
+  c.grasps = {Face::XMinus};
+  c.grasp_depth = 0.0;
+  c.markers.clear();
+  c.table.enabled = true;
+  c.table.height = 0.20;
+  return c;
+}
+
 inline std::unique_ptr<sim::ElasticWorld> world(std::initializer_list<std::pair<const char*, softservo::Value>> set = {}) {
   return std::make_unique<sim::ElasticWorld>(context(sim::ElasticWorld::params(), set));
 }

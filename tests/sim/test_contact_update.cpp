@@ -5,6 +5,8 @@
 // many; past its capacity it declines, and the caller refactorises. In the
 // solver it changes the cost, not the equilibria: a plate peeled off the
 // table reaches the same shapes with and without it, in fewer refactorisations.
+#include "sim_test_util.hpp"
+
 #include "sim/body.hpp"
 #include "sim/contact_update.hpp"
 
@@ -171,19 +173,7 @@ TEST_CASE("with capacity 0 only the refactorisation's own set is accepted") {
 
 TEST_CASE("a plate peeled off the table: the same equilibria with the correction as without, in fewer factorisations") {
   auto config = [](int rank) {
-    BodyConfig c;
-    c.origin = {0.40, -0.03, 0.20};
-    c.size = {0.12, 0.06, 0.003};
-    c.cells = {16, 2, 1};
-    c.element = ElementType::Tet10;
-    c.young_modulus = 2e5;
-    c.density = 1100;
-    c.clamped.reset();
-    c.grasps = {Face::XMinus};
-    c.grasp_depth = 0.0;
-    c.markers.clear();
-    c.table.enabled = true;
-    c.table.height = 0.20;
+    BodyConfig c = simtest::peeling_sheet();
     c.solver.tolerance = 1e-9;
     c.solver.contact_rank = rank;
     return c;

@@ -109,20 +109,7 @@ TEST_CASE("a step walked by continuation (robust Newton, shifted tangents, energ
 }
 
 TEST_CASE("a plate peeled off the table step by step (the contact set changes: the low-rank correction) does not allocate") {
-  BodyConfig c;
-  c.origin = {0.40, -0.03, 0.20};
-  c.size = {0.12, 0.06, 0.003};
-  c.cells = {16, 2, 1};
-  c.element = ElementType::Tet10;
-  c.young_modulus = 2e5;
-  c.density = 1100;
-  c.clamped.reset();
-  c.grasps = {Face::XMinus};
-  c.grasp_depth = 0.0;
-  c.markers.clear();
-  c.table.enabled = true;
-  c.table.height = 0.20;
-  ElasticBody body(c);
+  ElasticBody body(simtest::peeling_sheet());
   REQUIRE(body.solve().converged);  // warm-up: settled on the table
   const int touching = body.table()->contact_count(body.positions());
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
