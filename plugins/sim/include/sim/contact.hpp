@@ -33,13 +33,15 @@ class TableContact {
   double spring() const { return k_; }
   void set_spring(double k) { k_ = k; }
 
+  // The one rule every member below applies: how far a node at height z is
+  // below the plane (0 above it), and whether it touches (is below).
+  double penetration(double z) const { return height_ - z > 0 ? height_ - z : 0.0; }
+  bool touching(double z) const { return height_ - z > 0; }
+
   // ½ k Σ penetration² over the nodes of x (3N).
   double energy(const Eigen::VectorXd& x) const;
-  // ∂W_c/∂z of one node at height z: −k · penetration below the plane, else 0.
-  double z_gradient(double z) const {
-    const double d = height_ - z;
-    return d > 0 ? -k_ * d : 0.0;
-  }
+  // ∂W_c/∂z of one node at height z: −k · penetration.
+  double z_gradient(double z) const { return -k_ * penetration(z); }
   // Adds the contact's gradient ∂W_c/∂x (the negative of the table's push) to g (3N). [loop]
   void add_gradient(const Eigen::VectorXd& x, Eigen::VectorXd& g) const;
   // Adds k to the tangent's z-diagonal entries of penetrating free nodes:
