@@ -327,12 +327,23 @@ SolveStats QuasiStaticSolver::solve(Eigen::VectorXd& x, const Eigen::VectorXd& f
     for (int g = 0; g < 3 * node_count_; ++g)
       if (const int d = dof_[g]; d >= 0) x_trial_[g] += alpha * dx_[d];
   };
+  // A fresh tangent at x and the Newton direction through it; false (with
+  // the failure noted) if it cannot be factorised.
+  auto refresh_tangent = [&] {
+    if (!factorize(x)) {
+      st.failure = "the tangent could not be factorised";
+      return false;
+    }
+    ++st.factorizations;
+    excused_ = 0;
+    newton_direction();
+    return true;
+  };
   for (int it = 0; it < options_.max_iterations; ++it) {
     if (rnorm <= tol) {
       st.converged = true;
       break;
     }
-    bool fresh = false;
     bool refresh = options_.tangent == Tangent::Always || !tangent_valid_;
     bool contact_moved = false;  // the active set at x differs from the one at the last iterate
     if (!refresh && corrects_contact()) {
@@ -349,16 +360,9 @@ SolveStats QuasiStaticSolver::solve(Eigen::VectorXd& x, const Eigen::VectorXd& f
       else
         refresh = true;
     }
-    if (refresh) {
-      if (!factorize(x)) {
-        st.failure = "the tangent could not be factorised";
-        return st;
-      }
-      ++st.factorizations;
-      fresh = true;
-      excused_ = 0;
-    }
-    newton_direction();
+    if (refresh && !refresh_tangent()) return st;
+    if (!refresh) newton_direction();
+    bool fresh = refresh;  // the direction comes from a tangent at x
     double alpha = 1.0, trial = std::numeric_limits<double>::infinity();
     bool accepted = false;
     for (int ls = 0; ls < 30; ++ls) {
@@ -369,14 +373,8 @@ SolveStats QuasiStaticSolver::solve(Eigen::VectorXd& x, const Eigen::VectorXd& f
         break;
       }
       if (!fresh) {  // a stale tangent: refresh it and retry a full step
-        if (!factorize(x)) {
-          st.failure = "the tangent could not be factorised";
-          return st;
-        }
-        ++st.factorizations;
+        if (!refresh_tangent()) return st;
         fresh = true;
-        excused_ = 0;
-        newton_direction();
         alpha = 1.0;
         continue;
       }
