@@ -15,6 +15,7 @@
 //   * the frame, if any, is ignored: the points are someone else's work.
 #pragma once
 
+#include <softservo/deferred_pixels.hpp>
 #include <softservo/tracker.hpp>
 
 #include <chrono>
@@ -25,7 +26,7 @@
 
 namespace softservo::ros_plugins {
 
-class RosPoints final : public Tracker {
+class RosPoints final : public Tracker, public PixelFree {
  public:
   static std::vector<ParamSpec> params();
   explicit RosPoints(const Context& ctx);

@@ -9,13 +9,14 @@
 // model-free law can be tested against a known plant (and a rolled camera).
 #pragma once
 
+#include "softservo/deferred_pixels.hpp"
 #include "softservo/tracker.hpp"
 
 #include <random>
 
 namespace softservo::testworld {
 
-class LinearTracker final : public Tracker {
+class LinearTracker final : public Tracker, public PixelFree {
  public:
   explicit LinearTracker(const Context& ctx);
   static std::vector<ParamSpec> params();

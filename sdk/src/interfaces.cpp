@@ -2,6 +2,7 @@
 // type information in the SDK library, so host and plugins agree on them.
 #include "softservo/camera.hpp"
 #include "softservo/controller.hpp"
+#include "softservo/deferred_pixels.hpp"
 #include "softservo/estimator.hpp"
 #include "softservo/fault_target.hpp"
 #include "softservo/feature.hpp"
@@ -26,6 +27,8 @@ World::~World() = default;
 Observer::~Observer() = default;
 FaultTarget::~FaultTarget() = default;
 Identifiable::~Identifiable() = default;
+DeferredPixels::~DeferredPixels() = default;
+PixelFree::~PixelFree() = default;
 
 const Matrix& empty_matrix() {
   static const Matrix m;

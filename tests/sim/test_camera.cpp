@@ -1,5 +1,6 @@
 // Camera model vs OpenCV, rendered images: markers where they project,
-// hidden markers, frame holding; writes sim_frame*.png into the build dir.
+// hidden markers, frame holding, deferred frames; writes sim_frame*.png into
+// the build dir.
 #include "sim_test_util.hpp"
 
 #include <doctest/doctest.h>
@@ -9,7 +10,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cstdint>
 #include <cstdio>
+#include <memory>
+#include <utility>
 
 using namespace sim;
 
@@ -189,4 +193,66 @@ TEST_CASE("distortion and colour render; texture has corners for Lucas–Kanade"
     if (std::abs(c.y - uv[5]) < 40 && c.x > uv[0] - 20 && c.x < uv[8] + 20) ++near;
   std::printf("corners on the sponge's top face: %d\n", near);
   CHECK(near > 40);
+}
+
+TEST_CASE("sim.camera, deferred: every frame is the one of its grab's instant, bit for bit, while the world moves on") {
+  // As the host runs it: grab, then the arm and the world step while the
+  // frame is drawn, then the pixels are asked for. The reference twin
+  // grabs finished frames; both are driven alike, with a camera roll and a
+  // hidden marker half-way.
+  struct Variant {
+    const char* name;
+    std::unique_ptr<ElasticWorld> (*world)();
+  };
+  for (const Variant& v :
+       {Variant{"grey, sensor noise", [] { return simtest::world(); }},
+        Variant{"colour, distortion",
+                [] {
+                  return simtest::world(
+                      {{"camera.color", true}, {"camera.distortion", softservo::Doubles{-0.2, 0.05, 0, 0, 0}}});
+                }},
+        Variant{"one render thread", [] { return simtest::world({{"camera.render_threads", std::int64_t{1}}}); }}}) {
+    CAPTURE(v.name);
+    auto wa = v.world(), wb = v.world();
+    SimArm arm_a(simtest::context(SimArm::params(), {}, wa.get())), arm_b(simtest::context(SimArm::params(), {}, wb.get()));
+    SimCamera cam_a(simtest::context(SimCamera::params(), {}, wa.get())), cam_b(simtest::context(SimCamera::params(), {}, wb.get()));
+    wa->start();
+    wb->start();
+    cam_a.start();
+    cam_b.start();
+    cam_b.defer_pixels(true);
+    softservo::Frame fa, fb;
+    std::int64_t last = -1;
+    int compared = 0;
+    for (int k = 0; k < 150; ++k) {
+      const double t = k * 0.004;
+      if (k == 70)
+        for (ElasticWorld* w : {wa.get(), wb.get()}) {
+          w->set_camera_roll(10.0);
+          w->hide_marker(1, 40);
+        }
+      REQUIRE(cam_a.grab(t, fa));
+      REQUIRE(cam_b.grab(t, fb));
+      REQUIRE(fb.index == fa.index);
+      REQUIRE(fb.t == fa.t);
+      REQUIRE(fb.image.size() == fa.image.size());
+      REQUIRE(fb.image.type() == fa.image.type());
+      const Eigen::Vector2d u(0.25 * std::sin(0.05 * k), 0.2);
+      for (auto [arm, w] : {std::pair{&arm_a, wa.get()}, std::pair{&arm_b, wb.get()}}) {
+        REQUIRE(arm->command(u, 0.004).is_ok());
+        REQUIRE(w->advance(t, 0.004).is_ok());
+      }
+      if (fb.index == last) continue;
+      last = fb.index;
+      cam_b.finish_pixels();
+      CAPTURE(k);
+      CHECK(cv::norm(fa.image, fb.image, cv::NORM_INF) == 0);
+      ++compared;
+    }
+    CHECK(compared == 18);
+    // Not vacuous: drawn after the steps, the last frame would differ.
+    cv::Mat later;
+    wb->render(later);
+    CHECK(cv::norm(later, fb.image, cv::NORM_INF) > 0);
+  }
 }

@@ -53,41 +53,46 @@ TEST_CASE("the counter sees allocations") {
 }
 
 TEST_CASE("sim loop: arm.read/command, camera.grab, truth.track, oracle.update, world.advance and log_values do not allocate") {
-  auto w = simtest::world({{"log", true}});
-  SimArm arm(simtest::context(SimArm::params(), {{"log", true}}, w.get()));
-  SimCamera cam(simtest::context(SimCamera::params(), {}, w.get()));
-  SimTruth truth(simtest::context(SimTruth::params(), {{"extra_noise_px", 0.2}}, w.get()));
-  SimOracle oracle(simtest::context(SimOracle::params(), {{"points", softservo::Ints{2}}}, w.get(), 2));
-  w->start();
-  cam.start();
-  softservo::Frame f;
-  softservo::PointSet s;
-  Eigen::Vector2d x, dx = Eigen::Vector2d::Zero();
-  arm.read(x);
-  truth.init(nullptr, {0.0, x}, s);
-  oracle.reset(x, x);
-  Eigen::VectorXd wlog(static_cast<Eigen::Index>(w->log_columns().size())), alog(static_cast<Eigen::Index>(arm.log_columns().size()));
-  bool all_ok = true;  // (no doctest assertion inside the counted loop: they may allocate)
-  auto cycle = [&](int k) {
-    const double t = k * 0.004;
+  for (const bool deferred : {false, true}) {  // the frames finished by grab(), or drawn while the world steps
+    CAPTURE(deferred);
+    auto w = simtest::world({{"log", true}});
+    SimArm arm(simtest::context(SimArm::params(), {{"log", true}}, w.get()));
+    SimCamera cam(simtest::context(SimCamera::params(), {}, w.get()));
+    SimTruth truth(simtest::context(SimTruth::params(), {{"extra_noise_px", 0.2}}, w.get()));
+    SimOracle oracle(simtest::context(SimOracle::params(), {{"points", softservo::Ints{2}}}, w.get(), 2));
+    w->start();
+    cam.start();
+    cam.defer_pixels(deferred);
+    softservo::Frame f;
+    softservo::PointSet s;
+    Eigen::Vector2d x, dx = Eigen::Vector2d::Zero();
     arm.read(x);
-    all_ok = cam.grab(t, f) && all_ok;
-    truth.track(&f, {t, x}, s);
-    softservo::EstimatorInput in{t, 0.004, x, x, dx, dx};
-    oracle.update(in);
-    const Eigen::Vector2d u(0.01 * std::sin(0.5 * t), 0.012 * std::cos(0.4 * t));
-    all_ok = arm.command(u, 0.004).is_ok() && w->advance(t, 0.004).is_ok() && all_ok;
-    w->log_values(wlog);
-    arm.log_values(alog);
-  };
-  for (int k = 0; k < 20; ++k) cycle(k);  // warm-up: buffers reach their size
-  allocations = 0;
-  counting = true;
-  for (int k = 20; k < 400; ++k) cycle(k);
-  counting = false;
-  CHECK(all_ok);
-  CHECK(cam.frames_rendered() > 10);
-  CHECK(allocations.load() == 0);
+    truth.init(nullptr, {0.0, x}, s);
+    oracle.reset(x, x);
+    Eigen::VectorXd wlog(static_cast<Eigen::Index>(w->log_columns().size())), alog(static_cast<Eigen::Index>(arm.log_columns().size()));
+    bool all_ok = true;  // (no doctest assertion inside the counted loop: they may allocate)
+    auto cycle = [&](int k) {
+      const double t = k * 0.004;
+      arm.read(x);
+      all_ok = cam.grab(t, f) && all_ok;
+      truth.track(&f, {t, x}, s);
+      softservo::EstimatorInput in{t, 0.004, x, x, dx, dx};
+      oracle.update(in);
+      const Eigen::Vector2d u(0.01 * std::sin(0.5 * t), 0.012 * std::cos(0.4 * t));
+      all_ok = arm.command(u, 0.004).is_ok() && w->advance(t, 0.004).is_ok() && all_ok;
+      w->log_values(wlog);
+      arm.log_values(alog);
+      if (k % 3 == 0) cam.finish_pixels();  // a reader now and then
+    };
+    for (int k = 0; k < 20; ++k) cycle(k);  // warm-up: buffers reach their size
+    allocations = 0;
+    counting = true;
+    for (int k = 20; k < 400; ++k) cycle(k);
+    counting = false;
+    CHECK(all_ok);
+    CHECK(cam.frames_rendered() > 10);
+    CHECK(allocations.load() == 0);
+  }
 }
 
 TEST_CASE("a step walked by continuation (robust Newton, shifted tangents, energy line search) does not allocate") {

@@ -1,6 +1,7 @@
 // TwoWaySplit: both halves run exactly once per job, their writes are seen by
-// the caller, exceptions from either half reach the caller, and the helper
-// that comes too late leaves its half to the caller.
+// the caller, exceptions from either half reach the caller, the helper that
+// comes too late leaves its half to the caller, and a posted job runs on the
+// helper until wait() (or the destructor) finishes it.
 #include "sim/two_way_split.hpp"
 
 #include <doctest/doctest.h>
@@ -97,4 +98,47 @@ TEST_CASE("prepare() before a job: the helper waits for it awake; a prepare() wi
   split.run(&count, &c);
   CHECK(c.calls[0] + c.calls[1] == 2);
   CHECK(split.helped() + split.alone() == 201);
+}
+
+TEST_CASE("post() then wait(): the helper runs a posted job while the caller goes on; wait() finishes it") {
+  TwoWaySplit split;
+  split.wait();  // nothing posted: returns at once
+  int by_helper = 0;
+  for (int job = 0; job < 200; ++job) {
+    Counts c;
+    split.post(&count, &c);
+    CHECK(split.posted());
+    if (job % 2 == 0) std::this_thread::sleep_for(std::chrono::microseconds(3000));  // the caller busy elsewhere
+    split.wait();
+    CHECK_FALSE(split.posted());
+    REQUIRE(c.calls[0] == 1);
+    REQUIRE(c.calls[1] == 1);
+    REQUIRE(c.sum[0] == 499500);
+    REQUIRE(c.sum[1] == 499500);
+    by_helper += job % 2 == 0;
+  }
+  CHECK(split.helped() + split.alone() == 200);
+  CHECK(split.helped() >= by_helper / 2);  // after 3 ms the helper has surely had the job (in practice all 100)
+  // Exceptions from the halves reach wait(), whoever ran them.
+  for (int half : {0, 1}) {
+    Counts c;
+    c.throw_in = half;
+    split.post(&count, &c);
+    std::this_thread::sleep_for(std::chrono::microseconds(2000));
+    CHECK_THROWS_WITH_AS(split.wait(), half == 0 ? "half 0" : "half 1", std::runtime_error);
+    CHECK(c.calls[0] + c.calls[1] == 2);
+  }
+}
+
+TEST_CASE("destroyed with a posted job never waited for, it runs the job to the end first") {
+  for (int i = 0; i < 20; ++i) {
+    Counts c;
+    c.sleep_us = i % 2 ? 1000 : 0;
+    {
+      TwoWaySplit split;
+      split.post(&count, &c);
+    }
+    REQUIRE(c.calls[0] == 1);
+    REQUIRE(c.calls[1] == 1);
+  }
 }

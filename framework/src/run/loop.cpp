@@ -198,9 +198,11 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
   }
   const Vector zero = Vector::Zero(p.m);
   std::string stop_reason;  // filled at the stop, for on_finish
+  // The frame (its pixels finished: source->frame()) only when an observer reads it.
+  const bool frame_read = std::any_of(observers.begin(), observers.end(), [](auto* o) { return o->needs_frame(); });
   auto view = [&](VectorCRef u, long n) {
-    return CycleObserver::View{sig.t, source->frame(), sig.s, sig.eta, sig.err, p.target, u, p, sig, n,
-                               stop_reason.c_str()};
+    return CycleObserver::View{sig.t, frame_read ? source->frame() : nullptr, sig.s, sig.eta, sig.err, p.target,
+                               u, p, sig, n, stop_reason.c_str()};
   };
   for (auto* o : observers) o->on_start(view(zero, -1));
   source->start();

@@ -1,5 +1,7 @@
 #include "run/measurement_source.hpp"
 
+#include "softservo/deferred_pixels.hpp"
+
 #include <algorithm>
 
 namespace softservo::host {
@@ -15,23 +17,44 @@ void copy_points(const PointSet& from, PointSet& to) {
 
 class InThreadSource final : public MeasurementSource {
  public:
-  InThreadSource(Pipeline& p, Frame& frame, PointSet& tracked) : p_(p), frame_(frame), tracked_(tracked) {}
+  // A camera that can finish its pixels after grab() is let do so
+  // (softservo/deferred_pixels.hpp): they are waited for only where they
+  // are read, by the tracker (unless it is PixelFree) or by an observer.
+  InThreadSource(Pipeline& p, Frame& frame, PointSet& tracked)
+      : p_(p),
+        frame_(frame),
+        tracked_(tracked),
+        deferred_(dynamic_cast<DeferredPixels*>(p.camera.get())),
+        tracker_reads_pixels_(dynamic_cast<const PixelFree*>(p.tracker.get()) == nullptr) {
+    if (deferred_) deferred_->defer_pixels(true);
+  }
+  ~InThreadSource() override {
+    if (!deferred_) return;
+    deferred_->finish_pixels();
+    deferred_->defer_pixels(false);
+  }
 
   Measured measure(double t, VectorCRef x, bool drop, MeasurementView out) override {
     if (drop) return Measured::None;  // the camera is not even asked
     if (p_.camera && !p_.camera->grab(t, frame_)) return Measured::Failed;
-    p_.tracker->track(frame(), TrackContext{t, x}, tracked_);
+    if (deferred_ && tracker_reads_pixels_) deferred_->finish_pixels();
+    p_.tracker->track(p_.camera ? &frame_ : nullptr, TrackContext{t, x}, tracked_);
     copy_points(tracked_, out.s);
     out.x = x;
     out.t = t;
     return Measured::New;
   }
-  const Frame* frame() const override { return p_.camera ? &frame_ : nullptr; }
+  const Frame* frame() const override {
+    if (deferred_) deferred_->finish_pixels();
+    return p_.camera ? &frame_ : nullptr;
+  }
 
  private:
   Pipeline& p_;
   Frame& frame_;
   PointSet& tracked_;
+  DeferredPixels* deferred_;  // the camera, when it can defer its pixels
+  bool tracker_reads_pixels_;
 };
 
 class ThreadedSource final : public MeasurementSource {

@@ -32,7 +32,8 @@ class MeasurementSource {
   // [loop] A measurement asked for at loop time t, with the robots at x.
   // `drop`: a fault drops this cycle's frame (nothing new may be returned).
   virtual Measured measure(double t, VectorCRef x, bool drop, MeasurementView out) = 0;
-  // The frame the observers may read this cycle (nullptr: none in this thread).
+  // The frame the observers may read this cycle, its pixels finished
+  // (nullptr: none in this thread). Ask only when someone reads it.
   virtual const Frame* frame() const = 0;
   // True when camera and tracker run on a thread of their own (for summary.json).
   virtual bool own_thread() const { return false; }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace sim {
 
@@ -121,6 +122,9 @@ Renderer::Renderer(const ElasticBody& body, const PinholeCamera& camera, const R
   }
   node_px_.resize(static_cast<std::size_t>(body.node_count()));
   node_z_.resize(static_cast<std::size_t>(body.node_count()));
+  node_pos_.resize(static_cast<std::size_t>(body.node_count()));
+  boxes_.reserve(16);
+  hidden_.reserve(static_cast<std::size_t>(body.marker_count()));
   row_work_.assign(static_cast<std::size_t>(H), 0);
   if (options_.threads >= 2) split_ = std::make_unique<TwoWaySplit>();
 }
@@ -295,8 +299,8 @@ void Renderer::draw_body(Layers& into, Band& band, const ElasticBody& body, cons
     if (!front) continue;  // crossing the camera plane: not drawn
     const int tri[2][3] = {{0, 1, 2}, {0, 2, 3}};
     for (const auto& t : tri) {
-      const Eigen::Vector3d P0 = body.position(q.nodes[t[0]]), P1 = body.position(q.nodes[t[1]]),
-                            P2 = body.position(q.nodes[t[2]]);
+      const Eigen::Vector3d &P0 = node_pos_[q.nodes[t[0]]], &P1 = node_pos_[q.nodes[t[1]]],
+                            &P2 = node_pos_[q.nodes[t[2]]];
       Eigen::Vector3d nrm = (P1 - P0).cross(P2 - P0);
       if (nrm.dot(C - P0) <= 0) continue;  // back face
       nrm.normalize();
@@ -416,9 +420,9 @@ void Renderer::draw_band(const FrameJob& job, Band& band) {
   restore(job.restore & cv::Rect(0, band.y0, width(), band.y1 - band.y0));
   // The moving boxes first: the body's pixels behind a gripper jaw then fail
   // the depth test before they are textured.
-  for (std::size_t i = 0; i < job.boxes->size(); ++i)
-    if (!in_layer_[i]) draw_box(work_, band, (*job.boxes)[i], *job.hidden);
-  draw_body(work_, band, *job.body, *job.hidden);
+  for (std::size_t i = 0; i < boxes_.size(); ++i)
+    if (!in_layer_[i]) draw_box(work_, band, boxes_[i], hidden_);
+  draw_body(work_, band, *job.body, hidden_);
   if (!job.out) return;
   if (job.noise_row >= 0) add_sensor_noise(work_.grey, job.noise_row, *job.out, band.y0, band.y1);
   else work_.grey.rowRange(band.y0, band.y1).copyTo(job.out->rowRange(band.y0, band.y1));
@@ -429,42 +433,71 @@ void Renderer::draw_band_of(void* job, int half) {
   j->self->draw_band(*j, j->self->bands_[half]);
 }
 
+Renderer::~Renderer() {
+  try {
+    finish_render();
+  } catch (...) {  // a band's failure: nobody is left to see this frame
+  }
+}
+
 void Renderer::render(const ElasticBody& body, const std::vector<SolidBox>& boxes,
                       const std::vector<std::uint8_t>& marker_hidden, std::mt19937_64& rng, cv::Mat& out) {
+  start_render(body, boxes, marker_hidden, rng, out);
+  finish_render();
+}
+
+void Renderer::start_render(const ElasticBody& body, const std::vector<SolidBox>& boxes,
+                            const std::vector<std::uint8_t>& marker_hidden, std::mt19937_64& rng, cv::Mat& out) {
+  finish_render();  // the previous frame: this one restores what it drew
   const int W = width(), H = height();
   const auto& cc = camera_.config();
   // Where the last frame drew: the work images go back to the cached layer there.
   if (update_box_layer(boxes, marker_hidden) || !options_.cache) work_.touched = cv::Rect(0, 0, W, H);
 
-  // Project the nodes once (with optional per-vertex jitter: noise_px).
+  // The scene as it is now: the nodes projected once (with optional
+  // per-vertex jitter: noise_px), the boxes and the hidden markers copied.
   std::normal_distribution<double> jitter(0.0, 1.0);
   const bool jit = cc.noise_px > 0;
   for (int n = 0; n < body.node_count(); ++n) {
-    const Eigen::Vector3d Xc = camera_.to_camera(body.position(n));
+    node_pos_[n] = body.position(n);
+    const Eigen::Vector3d Xc = camera_.to_camera(node_pos_[n]);
     node_z_[n] = Xc.z();
     node_px_[n] = {cc.fx * Xc.x() / Xc.z() + cc.cx, cc.fy * Xc.y() / Xc.z() + cc.cy};
     if (jit) node_px_[n] += cc.noise_px * Eigen::Vector2d(jitter(rng), jitter(rng));
   }
+  boxes_ = boxes;
+  hidden_ = marker_hidden;
   // (the noise window is drawn before the drawing: the drawing takes nothing from rng)
   const int r0 = noise_add_.empty() ? -1 : noise_row(rng);
   // A grey undistorted frame is finished inside the bands; otherwise the
   // distortion and the colour need the whole drawing first.
   const bool finish_in_bands = !options_.color && map_x_.empty();
-  if (finish_in_bands) out.create(H, W, CV_8UC1);
-  FrameJob job{this, &body, &boxes, &marker_hidden, work_.touched, finish_in_bands ? &out : nullptr, r0};
+  out.create(H, W, options_.color ? CV_8UC3 : CV_8UC1);
+  job_ = FrameJob{this, &body, work_.touched, finish_in_bands ? &out : nullptr, r0};
+  out_ = &out;
   if (split_) {
     const int ys = split_row();
     bands_[0] = {0, ys, {}};
     bands_[1] = {ys, H, {}};
-    split_->run(&Renderer::draw_band_of, &job);
-    work_.touched = bands_[0].touched | bands_[1].touched;
+    split_->post(&Renderer::draw_band_of, &job_);
   } else {
     bands_[0] = {0, H, {}};
-    draw_band(job, bands_[0]);
-    work_.touched = bands_[0].touched;
+    bands_[1] = {H, H, {}};
+    draw_band(job_, bands_[0]);
   }
-  if (finish_in_bands) return;
+}
 
+void Renderer::finish_render() {
+  if (!out_) return;
+  cv::Mat& out = *std::exchange(out_, nullptr);
+  work_.touched = cv::Rect(0, 0, width(), height());  // if a band fails: the next frame restores everything
+  if (split_) split_->wait();
+  work_.touched = bands_[0].touched | bands_[1].touched;
+  if (!job_.out) finish_image(out);
+}
+
+void Renderer::finish_image(cv::Mat& out) {
+  const int W = width(), H = height();
   // Lens distortion, then sensor noise (into other images: work_ stays the
   // clean drawing the next frame restores from).
   const cv::Mat* src = &work_.grey;
@@ -472,8 +505,8 @@ void Renderer::render(const ElasticBody& body, const std::vector<SolidBox>& boxe
     cv::remap(work_.grey, distorted_, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
     src = &distorted_;
   }
+  const int r0 = job_.noise_row;
   if (!options_.color) {
-    out.create(H, W, CV_8UC1);
     if (r0 >= 0) add_sensor_noise(*src, r0, out);
     else src->copyTo(out);
     return;
@@ -484,7 +517,6 @@ void Renderer::render(const ElasticBody& body, const std::vector<SolidBox>& boxe
     src = &noisy_;
   }
   // Colour: tint the body yellow (a cleaning sponge), the rest stays neutral.
-  out.create(H, W, CV_8UC3);
   for (int r = 0; r < H; ++r) {
     const std::uint8_t* g = src->ptr<std::uint8_t>(r);
     const std::uint8_t* m = work_.material.ptr<std::uint8_t>(r);  // ideal-image ids (close enough under distortion)

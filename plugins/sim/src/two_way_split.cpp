@@ -1,5 +1,5 @@
-// One helper thread that runs the second half of each job, or leaves it to
-// the caller when it comes too late.
+// One helper thread that runs the halves of each job it comes to before the
+// caller does.
 #include "sim/two_way_split.hpp"
 
 #include <pthread.h>
@@ -24,6 +24,10 @@ inline void pause() {
 TwoWaySplit::TwoWaySplit() : helper_([this] { helper_loop(); }) {}
 
 TwoWaySplit::~TwoWaySplit() {
+  try {
+    wait();  // a job posted and never waited for
+  } catch (...) {
+  }
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
@@ -54,20 +58,32 @@ void TwoWaySplit::helper_loop() {
         if (i % 64 == 0 && std::chrono::steady_clock::now() > until) break;
       }
     }
-    int expected = kPosted;
-    if (!state_.compare_exchange_strong(expected, kTaken, std::memory_order_acq_rel)) continue;  // the caller took it
-    try {
-      job_(context_, 1);
-    } catch (...) {
-      error_ = std::current_exception();
-    }
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      state_.store(kDone, std::memory_order_release);
-      pending_ = false;  // set by the run() of this job, which it has served
-    }
-    done_.notify_one();
+    take(1, true);
+    take(0, true);
   }
+}
+
+bool TwoWaySplit::take(int h, bool on_helper) {
+  int expected = kPosted;
+  if (!state_[h].compare_exchange_strong(expected, kTaken, std::memory_order_acq_rel)) return false;
+  try {
+    job_(context_, h);
+  } catch (...) {
+    error_[h] = std::current_exception();
+  }
+  if (!on_helper) {
+    state_[h].store(kDone, std::memory_order_release);
+    return true;
+  }
+  {
+    // Under the lock, with the wake-up flag: a caller that sees this half
+    // done and posts the next job sets the flag after this, never before.
+    std::lock_guard<std::mutex> lock(mutex_);
+    state_[h].store(kDone, std::memory_order_release);
+    pending_ = false;
+  }
+  done_.notify_one();
+  return true;
 }
 
 void TwoWaySplit::place_helper() {
@@ -93,42 +109,43 @@ void TwoWaySplit::prepare() {
 }
 
 void TwoWaySplit::run(Half half, void* context) {
+  post(half, context);
+  wait();
+}
+
+void TwoWaySplit::post(Half half, void* context) {
   place_helper();
   job_ = half;
   context_ = context;
-  state_.store(kPosted, std::memory_order_release);
+  error_[0] = error_[1] = nullptr;
+  state_[0].store(kPosted, std::memory_order_release);
+  state_[1].store(kPosted, std::memory_order_release);
+  posted_ = true;
   posts_.fetch_add(1, std::memory_order_release);
   {
     std::lock_guard<std::mutex> lock(mutex_);
     pending_ = true;
   }
   wake_.notify_one();
-  std::exception_ptr mine;
-  try {
-    half(context, 0);
-  } catch (...) {
-    mine = std::current_exception();
-  }
-  int expected = kPosted;
-  if (state_.compare_exchange_strong(expected, kTaken, std::memory_order_acq_rel)) {  // the helper is late: do it here
-    ++alone_;
-    try {
-      half(context, 1);
-    } catch (...) {
-      if (!mine) mine = std::current_exception();
-    }
-  } else {  // the helper has it: wait for it to finish
-    ++helped_;
-    for (int i = 0; i < kSpins && state_.load(std::memory_order_acquire) != kDone; ++i) pause();
-    if (state_.load(std::memory_order_acquire) != kDone) {
+}
+
+void TwoWaySplit::wait() {
+  if (!posted_) return;
+  posted_ = false;
+  take(0, false);
+  if (take(1, false)) ++alone_;  // the helper is late: done here
+  else ++helped_;
+  for (auto& state : state_) {
+    for (int i = 0; i < kSpins && state.load(std::memory_order_acquire) != kDone; ++i) pause();
+    if (state.load(std::memory_order_acquire) != kDone) {
       std::unique_lock<std::mutex> lock(mutex_);
-      done_.wait(lock, [this] { return state_.load(std::memory_order_acquire) == kDone; });
+      done_.wait(lock, [&state] { return state.load(std::memory_order_acquire) == kDone; });
     }
-    if (error_ && !mine) mine = error_;
-    error_ = nullptr;
   }
-  state_.store(kIdle, std::memory_order_relaxed);
-  if (mine) std::rethrow_exception(mine);
+  state_[0].store(kIdle, std::memory_order_relaxed);
+  state_[1].store(kIdle, std::memory_order_relaxed);
+  for (auto& error : error_)
+    if (error) std::rethrow_exception(std::exchange(error, nullptr));
 }
 
 }  // namespace sim

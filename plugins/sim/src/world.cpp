@@ -391,9 +391,14 @@ void ElasticWorld::scene_boxes(std::vector<SolidBox>& out) const {
 }
 
 void ElasticWorld::render(cv::Mat& out) {
+  start_render(out);
+  finish_render();
+}
+
+void ElasticWorld::start_render(cv::Mat& out) {
   scene_boxes(boxes_);
   for (std::size_t i = 0; i < hidden_cycles_.size(); ++i) hidden_flags_[i] = hidden_cycles_[i] != 0;
-  renderer_->render(*body_, boxes_, hidden_flags_, render_rng_, out);
+  renderer_->start_render(*body_, boxes_, hidden_flags_, render_rng_, out);
 }
 
 void ElasticWorld::project_markers(Eigen::Ref<Eigen::VectorXd> uv, std::vector<std::uint8_t>& valid) const {

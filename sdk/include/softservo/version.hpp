@@ -21,9 +21,10 @@
 #include <cstdint>
 
 #define SOFTSERVO_ABI_MAJOR 1
-#define SOFTSERVO_API_MINOR 3  // 1: Context::identifying, Identifiable; EstimatorInput feature_jacobian and s, ControlInput feature_jacobian
+#define SOFTSERVO_API_MINOR 4  // 1: Context::identifying, Identifiable; EstimatorInput feature_jacobian and s, ControlInput feature_jacobian
                                // 2: stop_requested() (interrupt.hpp), Interrupted
                                // 3: Kind::Observer (observer.hpp)
+                               // 4: DeferredPixels, PixelFree (deferred_pixels.hpp)
 #define SOFTSERVO_SDK_VERSION "0.1.0"
 
 // One string naming the compiler and its major/minor version, e.g. "GNU 12.2".

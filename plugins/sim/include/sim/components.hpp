@@ -14,11 +14,13 @@
 #include "sim/world.hpp"
 
 #include <softservo/camera.hpp>
+#include <softservo/deferred_pixels.hpp>
 #include <softservo/estimator.hpp>
 #include <softservo/robot.hpp>
 #include <softservo/tracker.hpp>
 
 #include <array>
+#include <exception>
 #include <optional>
 #include <memory>
 #include <random>
@@ -98,7 +100,7 @@ class SimRotary final : public softservo::Robot, public GraspDriver {
   double theta0_, theta_, min_, max_, max_rate_;
 };
 
-class SimCamera final : public softservo::Camera {
+class SimCamera final : public softservo::Camera, public softservo::DeferredPixels {
  public:
   static std::vector<softservo::ParamSpec> params();
   explicit SimCamera(const softservo::Context& ctx);
@@ -108,8 +110,13 @@ class SimCamera final : public softservo::Camera {
   // Frames rotate through three buffers, so a consumer may keep the
   // previous frame's cv::Mat header across one grab. When the next grab
   // (one loop period on, as the last two grabs were apart) will render, the
-  // renderer is told now (ElasticWorld::prepare_render).
+  // renderer is told now (ElasticWorld::prepare_render). Deferred
+  // (defer_pixels(true)), a new frame is drawn by the renderer's helper
+  // thread from the scene as it is at the grab, while the caller steps the
+  // world on: the same image, finished by finish_pixels() or the next grab.
   bool grab(double t, softservo::Frame& out) override;
+  void defer_pixels(bool on) override;
+  void finish_pixels() noexcept override;
   int width() const override { return world_.camera().config().width; }
   int height() const override { return world_.camera().config().height; }
   long frames_rendered() const { return rendered_; }
@@ -123,9 +130,11 @@ class SimCamera final : public softservo::Camera {
   double t_first_ = 0.0, t_frame_ = 0.0;
   double t_last_grab_ = -1.0;
   long rendered_ = 0;
+  bool defer_ = false;
+  std::exception_ptr failed_;  // of a deferred drawing, for the next grab
 };
 
-class SimTruth final : public softservo::Tracker {
+class SimTruth final : public softservo::Tracker, public softservo::PixelFree {
  public:
   static std::vector<softservo::ParamSpec> params();
   explicit SimTruth(const softservo::Context& ctx);

@@ -28,6 +28,12 @@
 // as two bands of rows at once (sim/two_way_split.hpp), split where the
 // body's image is halved; every pixel sees the same triangles in the same
 // order, so the image is the same bits as on one thread.
+//
+// A frame may also be drawn in the background (start_render(), then
+// finish_render() when its pixels are needed): what the drawing reads of the
+// scene (node positions, boxes, hidden markers, the noise it draws) is taken
+// when it starts, so the world may be stepped meanwhile and the image is
+// still the one of the instant it was started: the same bits as render().
 #pragma once
 
 #include "sim/body.hpp"
@@ -67,11 +73,26 @@ class Renderer {
  public:
   Renderer(const ElasticBody& body, const PinholeCamera& camera, const RenderOptions& options);
 
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+  ~Renderer();  // finishes a frame still being drawn
+
   // Draws the scene into `out` (allocated on first use, then reused).
   // marker_hidden: one flag per marker (1 = do not draw it), may be empty.
   // rng drives the per-frame noise (vertex jitter noise_px, sensor noise).
   void render(const ElasticBody& body, const std::vector<SolidBox>& boxes,
               const std::vector<std::uint8_t>& marker_hidden, std::mt19937_64& rng, cv::Mat& out);
+
+  // render() in two parts. start_render() takes the scene as it is now,
+  // gives `out` its size and type and, with threads = 2, leaves the drawing
+  // to the helper thread and returns; `out` must stay where it is until
+  // finish_render() returns, which completes the pixels (helping with what
+  // the helper has not begun). With one thread it draws at once. The next
+  // start_render() (and set_camera_pose()) finishes the previous frame first.
+  void start_render(const ElasticBody& body, const std::vector<SolidBox>& boxes,
+                    const std::vector<std::uint8_t>& marker_hidden, std::mt19937_64& rng, cv::Mat& out);
+  void finish_render();
+  bool rendering() const { return out_ != nullptr; }
 
   // A render() follows soon: wakes the helper thread of threads = 2 now (it
   // takes tens of µs to wake on an idle virtual core). No-op on one thread.
@@ -83,6 +104,7 @@ class Renderer {
   // A new pose for the same intrinsics (e.g. a camera-roll fault): the
   // cached layer of resting boxes is redrawn.
   void set_camera_pose(const PinholeCamera& c) {
+    finish_render();
     camera_ = c;
     layer_valid_ = false;
   }
@@ -107,15 +129,14 @@ class Renderer {
     int y0 = 0, y1 = 0;
     cv::Rect touched;
   };
-  // One frame's drawing, shared by the two bands.
+  // One frame's drawing, shared by the two bands. The scene it draws is the
+  // renderer's copy (node_*, boxes_, hidden_), taken by start_render().
   struct FrameJob {
-    Renderer* self;
-    const ElasticBody* body;
-    const std::vector<SolidBox>* boxes;
-    const std::vector<std::uint8_t>* hidden;
-    cv::Rect restore;   // what the previous frame drew
-    cv::Mat* out;       // grey output written per band, or nullptr (distortion / colour follow)
-    int noise_row;      // first row of the noise window, or -1
+    Renderer* self = nullptr;
+    const ElasticBody* body = nullptr;  // its mesh (constant) only
+    cv::Rect restore;                   // what the previous frame drew
+    cv::Mat* out = nullptr;             // grey output written per band, or nullptr (distortion / colour follow)
+    int noise_row = -1;                 // first row of the noise window, or -1
   };
   struct FaceTexture {
     cv::Mat albedo;       // CV_8U
@@ -127,6 +148,9 @@ class Renderer {
   void draw_triangle(Layers& into, Band& band, const Vertex& v0, const Vertex& v1, const Vertex& v2, double shade,
                      int face, double albedo, const std::vector<std::uint8_t>& hidden);
   void draw_body(Layers& into, Band& band, const ElasticBody& body, const std::vector<std::uint8_t>& hidden);
+  // After the bands: lens distortion, sensor noise and colour into *out_
+  // (a grey undistorted frame is finished inside the bands).
+  void finish_image(cv::Mat& out);
   void draw_box(Layers& into, Band& band, const SolidBox& b, const std::vector<std::uint8_t>& hidden);
   // Restores, draws and (grey, undistorted) adds noise to one band's rows.
   void draw_band(const FrameJob& job, Band& band);
@@ -169,8 +193,14 @@ class Renderer {
   // Sensor noise, split by sign into two 8-bit banks (saturating SIMD adds):
   // W × (H + 97), a frame uses a random window of H rows.
   cv::Mat noise_add_, noise_sub_;
+  // The scene of the frame being drawn, as start_render() found it.
   std::vector<Eigen::Vector2d> node_px_;
   std::vector<double> node_z_;
+  std::vector<Eigen::Vector3d> node_pos_;  // world positions
+  std::vector<SolidBox> boxes_;
+  std::vector<std::uint8_t> hidden_;
+  FrameJob job_;
+  cv::Mat* out_ = nullptr;  // the frame being drawn, until finish_render()
   Eigen::Vector3d light_;
 };
 

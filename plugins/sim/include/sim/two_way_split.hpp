@@ -1,20 +1,24 @@
-// sim/two_way_split.hpp — runs a job as two halves at once: half 0 on the
-// calling thread, half 1 on one helper thread kept for the object's life.
+// sim/two_way_split.hpp — runs a job as two halves on the calling thread
+// and one helper thread kept for the object's life: at once (run()), or in
+// the background until the caller needs the result (post(), then wait()).
 //
 // Why: a render (a few hundred µs, every ~8 control cycles) is split into
-// two bands of rows, which halves its wall time when a second core is free.
+// two bands of rows, which halves its wall time when a second core is free;
+// and a render nobody needs at once (a camera's frame that no tracker reads)
+// is drawn by the helper while the caller goes on with the physics.
 //
-// Never slower than doing both halves in turn: when the calling thread has
-// finished half 0 and the helper has not yet started half 1 (it woke late,
-// or its core is busy with another process), the calling thread takes half
-// 1 itself. The helper is kept off the calling thread's core (a woken thread
+// Each half is claimed once, by whichever thread comes to it first: the
+// helper takes half 1, then half 0; the caller, in wait(), takes half 0,
+// then half 1. So it is never slower than doing both halves in turn: when
+// the helper has not started a half (it woke late, or its core is busy with
+// another process), the caller does it itself. The helper is kept off the calling thread's core (a woken thread
 // is otherwise often queued behind its waker, which defeats the split).
 // A helper asleep takes tens of µs to wake on a virtual machine's idle
 // core; prepare() wakes it ahead of a job the caller knows is coming.
 //
-// run() does not allocate (the job is a function pointer and a context), so
+// Nothing here allocates (the job is a function pointer and a context), so
 // it may be called in the control loop. An exception thrown by either half
-// is rethrown by run() after both halves have finished.
+// is rethrown by wait() (and so run()) after both halves have finished.
 #pragma once
 
 #include <atomic>
@@ -30,13 +34,21 @@ class TwoWaySplit {
   using Half = void (*)(void* context, int half);
 
   TwoWaySplit();
-  ~TwoWaySplit();  // stops and joins the helper
+  ~TwoWaySplit();  // waits for a posted job, then stops and joins the helper
   TwoWaySplit(const TwoWaySplit&) = delete;
   TwoWaySplit& operator=(const TwoWaySplit&) = delete;
 
   // Calls half(context, 0) and half(context, 1), at once where it can;
-  // returns when both have returned. One job at a time (not reentrant).
+  // returns when both have returned. Same as post() then wait().
   void run(Half half, void* context);
+  // Hands the job to the helper and returns; the helper starts on it as
+  // soon as it is awake. One job at a time: the last one must have been
+  // waited for.
+  void post(Half half, void* context);
+  // Returns when both halves of the posted job have run (doing on this
+  // thread what the helper has not started). No-op without a posted job.
+  void wait();
+  bool posted() const { return posted_; }
 
   // A job follows soon: wakes the helper now and lets it wait for the job
   // spinning, for at most kLingerMicros (then it sleeps again). Cheap when
@@ -44,13 +56,16 @@ class TwoWaySplit {
   void prepare();
   static constexpr int kLingerMicros = 2000;
 
-  // Jobs whose half 1 ran on the helper, and those the caller ran itself.
+  // Jobs whose half 1 ran on the helper, and those whose half 1 the caller ran.
   long helped() const { return helped_; }
   long alone() const { return alone_; }
 
  private:
   enum : int { kIdle, kPosted, kTaken, kDone };
   void helper_loop();
+  // Claims half h for this thread (false: the other thread has it) and runs
+  // it, keeping its exception.
+  bool take(int h, bool on_helper);
   // Keeps the helper off the core the caller runs on now.
   void place_helper();
 
@@ -60,10 +75,11 @@ class TwoWaySplit {
   bool announced_ = false;               // under mutex_: woken by prepare(), a job to wait for
   long announced_at_ = 0;                // under mutex_: posts_ when prepare() was called
   std::atomic<long> posts_{0};           // jobs posted so far
-  std::atomic<int> state_{kIdle};        // of half 1
-  Half job_ = nullptr;                   // written before state_ = kPosted
+  std::atomic<int> state_[2] = {kIdle, kIdle};  // of each half
+  Half job_ = nullptr;                          // written before state_ = kPosted
   void* context_ = nullptr;
-  std::exception_ptr error_;             // of half 1 on the helper
+  std::exception_ptr error_[2];                 // of each half, by whoever ran it
+  bool posted_ = false;                         // caller's: a job not yet waited for
   int caller_cpu_ = -1;
   long helped_ = 0, alone_ = 0;
   std::thread helper_;  // last: started once the state above exists

@@ -96,6 +96,11 @@ class ElasticWorld : public softservo::World, public softservo::FaultTarget {
   // Renders the current state (grippers included) into `out` (8-bit grey,
   // or BGR with render.color). Uses the world's noise stream.
   void render(cv::Mat& out);
+  // render() in two parts (Renderer::start_render): the scene is taken now,
+  // the pixels are finished by finish_render() (or the next render) while
+  // the world may be stepped meanwhile. `out` must not move until then.
+  void start_render(cv::Mat& out);
+  void finish_render() { renderer_->finish_render(); }
   // A render follows within about a control cycle: lets the renderer's
   // helper thread wake now rather than when the frame is drawn. [loop]
   void prepare_render() { renderer_->prepare(); }
