@@ -59,14 +59,19 @@ Eigen::Vector2d command(int k) {
   return {0.010 * std::sin(0.7 * t), 0.012 * std::sin(0.5 * t + 0.3)};
 }
 
-void task(const char* label, std::initializer_list<std::pair<const char*, softservo::Value>> world_set, bool camera,
+// The camera of a task: none, frames finished by grab(), or frames drawn
+// while the world steps on (softservo::DeferredPixels, as the host runs it).
+enum class Frames { None, Finished, Deferred };
+
+void task(const char* label, std::initializer_list<std::pair<const char*, softservo::Value>> world_set, Frames frames,
           int cycles) {
   ElasticWorld w(ctx(ElasticWorld::params(), nullptr, world_set));
   SimArm arm(ctx(SimArm::params(), &w));
   SimTruth truth(ctx(SimTruth::params(), &w));
   std::unique_ptr<SimCamera> cam;
-  if (camera) cam = std::make_unique<SimCamera>(ctx(SimCamera::params(), &w));
+  if (frames != Frames::None) cam = std::make_unique<SimCamera>(ctx(SimCamera::params(), &w));
   w.start();
+  if (cam) cam->defer_pixels(frames == Frames::Deferred);
   softservo::PointSet s;
   Eigen::Vector2d x;
   arm.read(x);
@@ -230,11 +235,14 @@ int main() {
                 st.median, st.p99, 1e4 * (cpu_now() - c0));
   }
   // The default task, 60 s of virtual time.
-  task("task: sim.arm + sim.truth", {}, false, 15000);
-  task("task: sim.arm + sim.truth + sim.camera 30 fps", {}, true, 15000);
-  task("task: as above, tangent=always", {{"solver.tangent", std::string("always")}}, true, 5000);
-  // Whole pipelines through the host: the default task (goal 50x) and a shape task (goal 20x).
+  task("task: sim.arm + sim.truth", {}, Frames::None, 15000);
+  task("task: sim.arm + sim.truth + sim.camera 30 fps", {}, Frames::Finished, 15000);
+  task("task: as above, frames deferred", {}, Frames::Deferred, 15000);
+  task("task: as above, tangent=always", {{"solver.tangent", std::string("always")}}, Frames::Deferred, 5000);
+  // Whole pipelines through the host: the default task (goal 50x) and every shape task (goal 20x).
   host_run("configs/sim_point_2dof.toml", 5);
-  host_run("configs/shape/beam_s_bend.toml", 5);
+  for (const char* shape : {"configs/shape/beam_s_bend.toml", "configs/shape/beam_two_grippers.toml",
+                            "configs/shape/plate_edge_lift.toml", "configs/shape/plate_corner_lift.toml"})
+    host_run(shape, 3);
   return 0;
 }
