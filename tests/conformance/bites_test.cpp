@@ -161,6 +161,16 @@ TEST_CASE("a camera whose heap grows with every grab fails on heap-steady only")
   expect_fails_only("leaky_camera_plugin", probe, {"broken_leaky heap-steady"}, {"the heap grows"});
 }
 
+TEST_CASE("deferred cameras: unfinished pixels, or an index that comes with them, fail on deferred-pixels only") {
+  const Outcome o = conformance("deferred_camera_plugin");
+  expect_fails_only("deferred_camera_plugin", o,
+                    {"broken_unfinished deferred-pixels", "broken_late_index deferred-pixels"},
+                    {"after finish_pixels() its pixels differ", "index and time must be final at grab()"});
+  CHECK(o.passes.count("deferred_sound deferred-pixels") == 1);
+  CHECK(o.passes.count("deferred_sound frames") == 1);
+  CHECK(o.passes.count("broken_unfinished frames") == 1);  // without deferring, a sound camera
+}
+
 TEST_CASE("a feature that keeps memory per construction fails on leaks only") {
   const Outcome probe = conformance("leaky_feature_plugin");
   if (probe.skips.count("broken_leaky_feature leaks")) {

@@ -1,9 +1,12 @@
 // Camera checks: frames of the declared size and type, with strictly
-// increasing timestamps. A camera whose device or source is absent is
-// skipped with the reason — never counted as a pass.
+// increasing timestamps; a heap that stays steady; and, for a camera that can
+// finish its pixels after grab() (DeferredPixels), deferred frames that are
+// the frames it gives without deferring. A camera whose device or source is
+// absent is skipped with the reason — never counted as a pass.
 #include "kit.hpp"
 
 #include "softservo/conformance/allocation_counter.hpp"
+#include "softservo/deferred_pixels.hpp"
 
 #include <opencv2/core.hpp>
 
@@ -101,6 +104,77 @@ void check_heap_steady(const ComponentInfo& info, const Shape&, const Options& o
                           first, second);
 }
 
+bool same_frame(const Frame& a, const Frame& b) {
+  return a.index == b.index && a.t == b.t && a.image.size() == b.image.size() && a.image.type() == b.image.type() &&
+         (a.image.empty() || cv::norm(a.image, b.image, cv::NORM_INF) == 0);
+}
+
+// Deferred (softservo/deferred_pixels.hpp): index, time, size and type are
+// final when grab() returns; after finish_pixels() (called twice: harmless)
+// the pixels are those of the same camera's finished frame at that time.
+// The pixels are compared when the source is reproducible (two instances
+// that do not defer give the same frames: a file, a simulation), not for a
+// live one.
+void check_deferred_pixels(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
+  const char* name = "deferred-pixels";
+  std::string error;
+  auto make = [&] { return make_as<Camera>(info, make_context(info, configured_params(info, 0, opt), 0, 0, opt.seed), error); };
+  auto cam = make();
+  if (!cam) return r.skip(name, "skipped: source absent (" + error + ")");
+  auto* deferred = dynamic_cast<DeferredPixels*>(cam.get());
+  if (!deferred) return r.skip(name, "skipped: not a DeferredPixels camera (every grab() returns a finished frame)");
+  auto plain = make(), again = make();
+  if (!plain || !again) return r.fail(name, "a second and third instance do not construct: " + error, "constructs");
+  try {
+    cam->start();
+    plain->start();
+    again->start();
+  } catch (const std::exception& e) {
+    return r.skip(name, std::string("skipped: device or source absent, or not three at once (") + e.what() + ")");
+  }
+  const int w = cam->width(), h = cam->height();
+  deferred->defer_pixels(true);
+  Frame fd, fp, fa;
+  std::string bad;
+  int grabs = 0, compared = 0;
+  bool reproducible = true;
+  for (int k = 0; k < 30 && bad.empty(); ++k) {
+    const double t = k * 0.05;
+    const bool ok_d = cam->grab(t, fd), ok_p = plain->grab(t, fp), ok_a = again->grab(t, fa);
+    if (!ok_d || !ok_p) {
+      if (ok_d != ok_p) bad = fmt::format("at t = {} s grab() returned {} deferred, {} not", num(t), ok_d, ok_p);
+      break;
+    }
+    ++grabs;
+    if (fd.image.cols != w || fd.image.rows != h || (fd.image.type() != CV_8UC1 && fd.image.type() != CV_8UC3))
+      bad = fmt::format("a deferred grab() returned a {}×{} image of OpenCV type {} (declared {}×{}, 8-bit grey or BGR)",
+                        fd.image.cols, fd.image.rows, fd.image.type(), w, h);
+    else if (fd.index != fp.index || fd.t != fp.t)
+      bad = fmt::format("at t = {} s a deferred grab() returned frame {} at {} s, a finished one frame {} at {} s "
+                        "(index and time must be final at grab())",
+                        num(t), fd.index, num(fd.t), fp.index, num(fp.t));
+    deferred->finish_pixels();
+    deferred->finish_pixels();
+    if (!ok_a || !same_frame(fp, fa)) reproducible = false;
+    if (!bad.empty() || !reproducible) continue;
+    if (!same_frame(fd, fp))
+      bad = fmt::format("frame {}: after finish_pixels() its pixels differ from the same camera's finished frame",
+                        fd.index);
+    ++compared;
+  }
+  deferred->defer_pixels(false);
+  if (bad.empty() && grabs == 0) bad = "no frame";
+  r.verdict(bad.empty(), name,
+            bad.empty() ? fmt::format("{} deferred grabs: index, time, size and type final at grab(); {}", grabs,
+                                      reproducible ? fmt::format("pixels after finish_pixels() equal to finished "
+                                                                 "frames ({} compared)",
+                                                                 compared)
+                                                   : std::string("pixels not compared (two instances of the source "
+                                                                 "give different frames: a live source)"))
+                        : bad,
+            "index, time, size and type final at grab(); after finish_pixels() the pixels of a finished frame");
+}
+
 }  // namespace
 
 std::vector<Check> camera_checks() {
@@ -110,6 +184,10 @@ std::vector<Check> camera_checks() {
        "grab and log_values return every heap byte they take once the frame size is stable ([acquire]: malloc "
        "level, no net growth)",
        check_heap_steady},
+      {"deferred-pixels",
+       "a DeferredPixels camera, deferring, gives the frames it gives without: index, time, size and type at "
+       "grab(), the pixels after finish_pixels()",
+       check_deferred_pixels},
   };
 }
 
