@@ -92,7 +92,6 @@ class Renderer {
   void start_render(const ElasticBody& body, const std::vector<SolidBox>& boxes,
                     const std::vector<std::uint8_t>& marker_hidden, std::mt19937_64& rng, cv::Mat& out);
   void finish_render();
-  bool rendering() const { return out_ != nullptr; }
 
   // A render() follows soon: wakes the helper thread of threads = 2 now (it
   // takes tens of µs to wake on an idle virtual core). No-op on one thread.
@@ -148,7 +147,7 @@ class Renderer {
   void draw_triangle(Layers& into, Band& band, const Vertex& v0, const Vertex& v1, const Vertex& v2, double shade,
                      int face, double albedo, const std::vector<std::uint8_t>& hidden);
   void draw_body(Layers& into, Band& band, const ElasticBody& body, const std::vector<std::uint8_t>& hidden);
-  // After the bands: lens distortion, sensor noise and colour into *out_
+  // After the bands: lens distortion, sensor noise and colour into `out`
   // (a grey undistorted frame is finished inside the bands).
   void finish_image(cv::Mat& out);
   void draw_box(Layers& into, Band& band, const SolidBox& b, const std::vector<std::uint8_t>& hidden);
