@@ -1,6 +1,7 @@
 // Grasp regions (sim/grasp_region.hpp): faces and edges by name, the nodes
 // an edge selects, and a thin sheet held at a corner.
 #include "sim/body.hpp"
+#include "sim_test_util.hpp"
 
 #include <doctest/doctest.h>
 
@@ -44,19 +45,12 @@ TEST_CASE("an edge selects the nodes within the depth of both faces") {
 }
 
 TEST_CASE("a sheet on the table held at one corner: lifting the corner peels a corner off, the opposite one stays down") {
-  BodyConfig c;
+  BodyConfig c = simtest::peeling_sheet();  // the same sheet on the table, wider, coarser, held at a corner
   c.origin = {0.40, -0.04, 0.20};
   c.size = {0.12, 0.08, 0.003};
   c.cells = {6, 4, 1};
-  c.element = ElementType::Tet10;
-  c.young_modulus = 2e5;
-  c.density = 1100;
-  c.clamped.reset();
   c.grasps = {parse_grasp_region("x-y-")};
   c.grasp_depth = 0.01;
-  c.markers.clear();
-  c.table.enabled = true;
-  c.table.height = 0.20;
   ElasticBody body(c);
   REQUIRE(body.solve().converged);
   const int touching = body.table()->contact_count(body.positions());

@@ -155,8 +155,8 @@ struct ElasticSettings {
             .doc("frame rate of sim.camera; between frames the last one is held");
       s.field("camera.color", &S::camera_color).def(false).doc("render BGR (a yellow sponge) instead of grey");
       s.field("camera.render_threads", &S::camera_render_threads).def(std::int64_t{r.threads}).range(1, 2)
-            .doc("threads a render uses: 2 draws two bands of rows at once (the same image, about half the wall "
-                 "time on a second core), 1 keeps it on the loop's thread");
+            .doc("threads a render uses: 2 draws on a helper thread too (two bands of rows at once, or, in a host "
+                 "run, the whole frame while the loop steps on; the same image), 1 keeps it on the loop's thread");
       s.field("log", &S::log).def(false)
             .doc("add per-cycle log columns: Newton iterations, residual, displacement summary, grasp forces");
       return s;
