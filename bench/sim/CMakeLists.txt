@@ -4,3 +4,6 @@ target_compile_definitions(bench_sim PRIVATE SOFTSERVO_BINARY_DIR="${PROJECT_BIN
 if(TARGET softservo)
   add_dependencies(bench_sim softservo)
 endif()
+# The solver's share of a shape task's cycle, from its kernels and their counts per cycle.
+softservo_add_bench(bench_shape_solver SOURCES bench_shape_solver.cpp LIBRARIES sim_impl softservo_framework)
+target_compile_definitions(bench_shape_solver PRIVATE SOFTSERVO_PLUGIN_DIR="${SOFTSERVO_PLUGIN_OUTPUT_DIR}")
