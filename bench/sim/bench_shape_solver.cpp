@@ -1,11 +1,13 @@
 // What one control cycle of each shape task costs in the quasi-static solve,
 // from its parts: the task's own body (its [world] table, resolved as the
 // host resolves it), the cost of one numeric refactorisation (assembly and
-// LDLᵀ) and of one Newton iteration through the kept factorisation (a
-// back-substitution and a residual), and how many of each a whole run takes
-// per cycle (its world.log columns). Their sum is the solver's floor per
-// cycle; the 20× goal of issue 16 gives period / 20 for everything. Printed,
-// never asserted; compare the ratios within one run.
+// LDLᵀ) and of a step through the kept factorisation (a fixed part plus one
+// per Newton iteration: a back-substitution, the contact's correction and a
+// residual; fitted over 200 lift steps), and how many iterations and
+// refactorisations a whole run takes per cycle (its world.log columns).
+// Their sum is the solver's share of a cycle; the 20× goal of issue 16 gives
+// period / 20 for the whole cycle. Printed, never asserted; compare the
+// ratios within one run.
 #include "config/document.hpp"
 #include "plugin/registry.hpp"
 #include "run/loop.hpp"
@@ -143,6 +145,10 @@ Kernels time_kernels(sim::ElasticBody& body) {
 void shape_task(const Registry& registry, const std::string& config) {
   const std::string path = std::string(SOFTSERVO_SOURCE_DIR) + "/" + config;
   const PerCycle c = counts_per_cycle(registry, path);
+  if (c.cycles == 0) {
+    std::printf("%s: the logged run took no cycle\n", config.c_str());
+    return;
+  }
   auto cfg = ConfigDocument::load(path).resolve(registry);
   const double wall_us = best_wall_per_cycle_us(registry, cfg);
   softservo::Context ctx;
