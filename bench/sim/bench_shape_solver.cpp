@@ -10,15 +10,16 @@
 // ratios within one run.
 #include "config/document.hpp"
 #include "plugin/registry.hpp"
+#include "report/run_data.hpp"
 #include "run/loop.hpp"
 #include "sim/world.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -30,28 +31,6 @@ using SteadyClock = std::chrono::steady_clock;
 namespace {
 
 double since_us(SteadyClock::time_point a) { return std::chrono::duration<double, std::micro>(SteadyClock::now() - a).count(); }
-
-// Sums of the log.csv columns `names` over every row.
-std::vector<double> column_sums(const std::string& path, const std::vector<std::string>& names) {
-  std::ifstream f(path);
-  std::string line, cell;
-  std::getline(f, line);
-  std::vector<int> index(names.size(), -1);
-  {
-    std::stringstream header(line);
-    for (int c = 0; std::getline(header, cell, ','); ++c)
-      for (std::size_t k = 0; k < names.size(); ++k)
-        if (cell == names[k]) index[k] = c;
-  }
-  std::vector<double> sum(names.size(), 0.0);
-  while (std::getline(f, line)) {
-    std::stringstream row(line);
-    for (int c = 0; std::getline(row, cell, ','); ++c)
-      for (std::size_t k = 0; k < names.size(); ++k)
-        if (index[k] == c) sum[k] += std::stod(cell);
-  }
-  return sum;
-}
 
 // A whole run's Newton iterations and refactorisations per cycle, from a
 // logged run (not timed: the log's grasp forces cost a gradient per cycle).
@@ -71,10 +50,12 @@ PerCycle counts_per_cycle(const Registry& registry, const std::string& path) {
     opt.quiet = true;
     c.cycles = run_pipeline(p, logged, opt).cycles;
   }
-  const auto sums = column_sums((dir / "log.csv").string(), {"world.sim_iterations", "world.sim_factorizations"});
+  const RunData run = load_run(dir.string());
+  const auto& its = run.col("world.sim_iterations");
+  const auto& facts = run.col("world.sim_factorizations");
+  c.iterations = std::accumulate(its.begin(), its.end(), 0.0) / c.cycles;
+  c.factorisations = std::accumulate(facts.begin(), facts.end(), 0.0) / c.cycles;
   std::filesystem::remove_all(dir);
-  c.iterations = sums[0] / c.cycles;
-  c.factorisations = sums[1] / c.cycles;
   return c;
 }
 
@@ -181,6 +162,10 @@ int main() {
   registry.add_directory(SOFTSERVO_PLUGIN_DIR);
   for (const char* config : {"configs/shape/beam_s_bend.toml", "configs/shape/beam_two_grippers.toml",
                              "configs/shape/plate_edge_lift.toml", "configs/shape/plate_corner_lift.toml"})
-    shape_task(registry, config);
+    try {
+      shape_task(registry, config);
+    } catch (const std::exception& e) {
+      std::printf("%s: failed: %s\n", config, e.what());
+    }
   return 0;
 }
