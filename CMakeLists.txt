@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
-project(softservo VERSION 0.1.0 DESCRIPTION "Model-free visually servoed deformation control" LANGUAGES CXX)
+include(cmake/Version.cmake)
+project(softservo VERSION ${SOFTSERVO_VERSION} DESCRIPTION "Model-free visually servoed deformation control" LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -15,6 +16,10 @@ option(SOFTSERVO_BUILD_BENCH "Build the benchmarks" ON)
 option(SOFTSERVO_BUILD_LONG_TESTS
   "Build the long tests (label long): the paper's experiments and the whole-task sim/vision runs" ON)
 option(SOFTSERVO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SOFTSERVO_TSAN "Build with ThreadSanitizer (not together with SOFTSERVO_SANITIZE)" OFF)
+if(SOFTSERVO_SANITIZE AND SOFTSERVO_TSAN)
+  message(FATAL_ERROR "SOFTSERVO_SANITIZE and SOFTSERVO_TSAN exclude each other: use two build trees")
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -24,6 +29,10 @@ endif()
 if(SOFTSERVO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(SOFTSERVO_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 # Everything lands under build/: the host in bin/, libraries in lib/, plugins
@@ -36,6 +45,7 @@ set(SOFTSERVO_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/lib/softservo/plugins)
 set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
 
 include(cmake/Dependencies.cmake)
+include(cmake/Warnings.cmake)
 include(sdk/cmake/softservoPlugin.cmake)
 include(cmake/Ros1.cmake)
 # In-tree plugin families install themselves into <prefix>/lib/softservo/plugins.

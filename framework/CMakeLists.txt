@@ -10,7 +10,7 @@ target_include_directories(softservo_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(softservo_framework PUBLIC softservo::sdk
   PRIVATE softservo_conformance tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11 Boost::headers
   ${CMAKE_DL_LIBS} Threads::Threads opencv_imgproc)
-target_compile_options(softservo_framework PRIVATE -Wall -Wextra)
+target_link_libraries(softservo_framework PRIVATE softservo_warnings)
 
 # libsoftservo-media: images, videos and windows (--video, --snapshot,
 # --record, --display, --pick), loaded by the host with dlopen only when
@@ -21,7 +21,7 @@ set_target_properties(softservo_media PROPERTIES OUTPUT_NAME softservo-media PRE
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib BUILD_RPATH "$ORIGIN" INSTALL_RPATH "$ORIGIN")
 target_link_libraries(softservo_media PRIVATE softservo_framework softservo_conformance tomlplusplus::tomlplusplus
   fmt::fmt nlohmann_json::nlohmann_json Boost::headers opencv_imgcodecs opencv_imgproc opencv_videoio opencv_highgui)
-target_compile_options(softservo_media PRIVATE -Wall -Wextra)
+target_link_libraries(softservo_media PRIVATE softservo_warnings)
 # Only the registry needs the build tree's plugin directory; keeping this
 # absolute path off every other file lets ccache share them between checkouts.
 set_source_files_properties(src/plugin/registry.cpp PROPERTIES
@@ -30,7 +30,7 @@ set_source_files_properties(src/plugin/registry.cpp PROPERTIES
 add_executable(softservo src/cli/main.cpp)
 target_link_libraries(softservo PRIVATE softservo_framework)
 add_dependencies(softservo softservo_media)
-target_compile_options(softservo PRIVATE -Wall -Wextra)
+target_link_libraries(softservo PRIVATE softservo_warnings)
 set_target_properties(softservo PROPERTIES BUILD_RPATH "$ORIGIN/../lib" INSTALL_RPATH "$ORIGIN/../lib")
 
 # The installed host finds libsoftservo-sdk in ../lib and its plugins in

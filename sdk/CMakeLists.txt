@@ -13,7 +13,7 @@ target_include_directories(softservo_sdk PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(softservo_sdk PUBLIC Eigen3::Eigen opencv_core)
-target_compile_options(softservo_sdk PRIVATE -Wall -Wextra)
+target_link_libraries(softservo_sdk PRIVATE softservo_warnings)
 # A sanitized SDK needs sanitized plugins: they share its sanitizer runtime,
 # and AddressSanitizer changes Eigen's heap ABI (the host refuses a plugin
 # whose Eigen allocates differently). Out-of-tree plugins get the flags from
@@ -22,8 +22,15 @@ if(SOFTSERVO_SANITIZE)
   target_compile_options(softservo_sdk INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(softservo_sdk INTERFACE -fsanitize=address,undefined)
 endif()
+if(SOFTSERVO_TSAN)
+  target_compile_options(softservo_sdk INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(softservo_sdk INTERFACE -fsanitize=thread)
+endif()
+# The SONAME carries the ABI major (libsoftservo-sdk.so.1): a plugin built
+# for another ABI cannot bind to this library by accident, the same rule the
+# descriptor check enforces (softservo/version.hpp).
 set_target_properties(softservo_sdk PROPERTIES OUTPUT_NAME softservo-sdk
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+  VERSION ${PROJECT_VERSION} SOVERSION ${SOFTSERVO_ABI_MAJOR})
 
 # The conformance kit the host runs with `softservo conformance`.
 add_subdirectory(conformance)

@@ -22,7 +22,7 @@ function(softservo_add_test name)
   endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE softservo_doctest_main ${ARG_LIBRARIES})
-  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  target_link_libraries(${name} PRIVATE softservo_warnings)
   target_compile_definitions(${name} PRIVATE
     SOFTSERVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SOFTSERVO_BINARY_DIR="${PROJECT_BINARY_DIR}"
@@ -49,7 +49,7 @@ else()
   set(areas plugins unit architecture methods sim vision integration realtime faults fuzz conformance lint ros)
 endif()
 if(SOFTSERVO_BUILD_LONG_TESTS)
-  list(APPEND areas experiments sweep)  # every test there runs whole tasks
+  list(APPEND areas experiments sweep identity)  # every test there runs whole tasks
 endif()
 foreach(area IN LISTS areas)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)

@@ -1,4 +1,4 @@
-// Start-up time of the host (issue 13, item 11): from exec to the SIGINT
+// Start-up time of the host: from exec to the SIGINT
 // handler in place (main()'s first statement; the dynamic loading before it
 // is the window in which a signal still kills the process), to the first
 // control cycle on disk (log.csv's first row, a wall-clock run), and a
@@ -56,8 +56,9 @@ Sample measure(const std::string& host, const std::string& config, const std::st
   Sample s;
   fs::remove_all(out);
   const auto t0 = Clock::now();
-  const pid_t pid = spawn({host, "run", config, "--quiet", "--clock", "wall", "--set", "task.duration=30", "--out", out},
-                          load_every_library);
+  const pid_t pid =
+      spawn({host, "run", config, "--quiet", "--clock", "wall", "--set", "task.duration=30", "--out", out},
+            load_every_library);
   while (ms_since(t0) < 10000) {
     if (s.handler_ms < 0 && softservo::testing::catches_signal(pid, SIGINT, host)) s.handler_ms = ms_since(t0);
     if (s.handler_ms >= 0 && has_first_row(out + "/log.csv")) {
@@ -85,7 +86,8 @@ void print(const char* what, std::vector<double> v) {
 int main(int argc, char** argv) {
   const std::string host = argc > 1 ? argv[1] : std::string(SOFTSERVO_BINARY_DIR) + "/bin/softservo";
   const std::string config = std::string(SOFTSERVO_SOURCE_DIR) + "/configs/linear_point_2dof.toml";
-  const std::string out = (fs::temp_directory_path() / ("softservo-bench-startup-" + std::to_string(getpid()))).string();
+  const std::string out =
+      (fs::temp_directory_path() / ("softservo-bench-startup-" + std::to_string(getpid()))).string();
   std::vector<double> handler, first, first_all, help;
   for (int i = 0; i < 10; ++i) {
     const Sample s = measure(host, config, out, false);

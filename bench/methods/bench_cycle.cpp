@@ -54,8 +54,12 @@ std::vector<Block> layout(int m) {
     blocks.push_back({std::move(f), next, points});
     next += points;
   };
-  auto point = [&] { add(std::make_unique<features::PointFeature>(context(features::PointFeature::params(), m, 1)), 1); };
-  auto angle = [&] { add(std::make_unique<features::AngleFeature>(context(features::AngleFeature::params(), m, 2)), 2); };
+  auto point = [&] {
+    add(std::make_unique<features::PointFeature>(context(features::PointFeature::params(), m, 1)), 1);
+  };
+  auto angle = [&] {
+    add(std::make_unique<features::AngleFeature>(context(features::AngleFeature::params(), m, 2)), 2);
+  };
   auto curvature = [&] {
     add(std::make_unique<features::CurvatureFeature>(context(features::CurvatureFeature::params(), m, 3)), 3);
   };
@@ -168,8 +172,8 @@ int main() {
   std::printf("one control cycle of the methods (ns; median / p99 over 20000 cycles)\n");
   std::printf("law = robust_passivity as shipped (LU fast path, SVD near singular); law_svd = forced to the SVD\n");
   std::printf("fast%% = cycles solved by the LU; damped%% = cycles the SVD damped (near_singular)\n");
-  std::printf("%2s  %15s  %15s  %15s  %15s  %5s  %7s  %15s  %15s  %13s\n", "m", "features", "broyden", "law",
-              "total", "fast%", "damped%", "law_svd", "total_svd", "total_svd/tot");
+  std::printf("%2s  %15s  %15s  %15s  %15s  %5s  %7s  %15s  %15s  %13s\n", "m", "features", "broyden", "law", "total",
+              "fast%", "damped%", "law_svd", "total_svd", "total_svd/tot");
   for (int m : {2, 3, 4, 6, 8}) {
     CycleCost fast = run_cycles(m, RobustSolver::Method::automatic);
     CycleCost svd = run_cycles(m, RobustSolver::Method::svd);

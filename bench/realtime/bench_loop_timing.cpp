@@ -86,8 +86,8 @@ Figures bare_loop(double hz, long slack_ns, long spin_us, double seconds) {
 
 void print_row(const std::string& what, double hz, long cycles, const Figures& jitter, double floor_p99,
                const std::string& compute) {
-  fmt::print("{:>5.0f}Hz {:>7} | {:>7.1f} {:>7.1f} {:>7.1f} | {:>5.0f}% | {:>6} | {:<31} | {}\n", hz, cycles, jitter.median,
-             jitter.p99, jitter.max, jitter.cpu_percent,
+  fmt::print("{:>5.0f}Hz {:>7} | {:>7.1f} {:>7.1f} {:>7.1f} | {:>5.0f}% | {:>6} | {:<31} | {}\n", hz, cycles,
+             jitter.median, jitter.p99, jitter.max, jitter.cpu_percent,
              floor_p99 > 0 ? fmt::format("{:.2f}x", jitter.p99 / floor_p99) : std::string("-"), compute, what);
 }
 
@@ -114,8 +114,8 @@ int main(int argc, char** argv) {
              "p99/fl", "compute us (med/p99/max) miss ovr", "what");
 
   auto run_loop = [&](double hz, bool threaded, long spin) {
-    const std::vector<std::string> overrides{fmt::format("task.period={}", 1.0 / hz), fmt::format("task.duration={}", seconds),
-                                             "task.tolerance=1e-12",
+    const std::vector<std::string> overrides{fmt::format("task.period={}", 1.0 / hz),
+                                             fmt::format("task.duration={}", seconds), "task.tolerance=1e-12",
                                              fmt::format("realtime.acquisition_thread={}", threaded ? "true" : "false"),
                                              fmt::format("realtime.spin_us={}", spin)};
     auto cfg = host::ConfigDocument::parse(text.str(), path, overrides).resolve(reg);
@@ -123,7 +123,8 @@ int main(int argc, char** argv) {
     host::RunOptions opt;
     opt.clock = host::Clock::Wall;
     opt.quiet = true;
-    const auto dir = std::filesystem::temp_directory_path() / fmt::format("softservo-bench-rt-{}", static_cast<int>(hz));
+    const auto dir =
+        std::filesystem::temp_directory_path() / fmt::format("softservo-bench-rt-{}", static_cast<int>(hz));
     opt.out_dir = dir.string();  // logging on, as in a real run
     const double cpu0 = process_cpu_s();
     const auto r = host::run_pipeline(p, cfg, opt);
@@ -146,8 +147,8 @@ int main(int argc, char** argv) {
       print_row("floor: bare loop, slack 1 ns" + tail, hz, std::lround(seconds * hz), floor, 0.0, "");
       for (const bool threaded : {true, false}) {
         const auto [r, f] = run_loop(hz, threaded, spin);
-        print_row(std::string("softservo loop, ") + (threaded ? "tracker on its own thread" : "tracker in the control thread") +
-                      tail,
+        print_row(std::string("softservo loop, ") +
+                      (threaded ? "tracker on its own thread" : "tracker in the control thread") + tail,
                   hz, r.cycles, f, floor.p99,
                   fmt::format("{:>6.1f} {:>6.1f} {:>7.1f} {:>3} {:>3}", r.cycle_time_us.median, r.cycle_time_us.p99,
                               r.cycle_time_us.max, r.deadline_misses, r.overruns));

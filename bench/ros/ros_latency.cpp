@@ -41,7 +41,9 @@ std::vector<double> frame_latencies(const std::string& log) {
   std::getline(in, line);
   std::vector<std::string> head;
   for (std::stringstream hs(line); std::getline(hs, line, ',');) head.push_back(line);
-  auto col = [&](const char* n) { return static_cast<std::size_t>(std::find(head.begin(), head.end(), n) - head.begin()); };
+  auto col = [&](const char* n) {
+    return static_cast<std::size_t>(std::find(head.begin(), head.end(), n) - head.begin());
+  };
   const std::size_t stamp = col("camera.stamp"), sent = col("robots[0].command_time");
   std::vector<double> out;
   double last_stamp = 0.0;
@@ -67,18 +69,20 @@ int main() {
   ChildProcess node({kBin + "softservo-sim-node", kSrc + "/configs/sim_point_2dof_vision.toml"}, dir + "/node.log");
   for (double end = now_s() + 30; now_s() < end && node.log().find("serving") == std::string::npos;)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  const auto ros_run = softservo::testing::run_command(kBin + "softservo run " + kSrc +
-                                                       "/configs/ros/sim_point_2dof.toml --clock wall --quiet --out " + dir + "/ros");
+  const auto ros_run = softservo::testing::run_command(
+      kBin + "softservo run " + kSrc + "/configs/ros/sim_point_2dof.toml --clock wall --quiet --out " + dir + "/ros");
   node.stop();
   const auto lat = frame_latencies(read_text(dir + "/ros/log.csv"));
-  const auto local_run = softservo::testing::run_command(kBin + "softservo run " + kSrc +
-                                                         "/configs/sim_point_2dof_vision.toml --clock wall --quiet --out " + dir + "/local");
+  const auto local_run = softservo::testing::run_command(
+      kBin + "softservo run " + kSrc + "/configs/sim_point_2dof_vision.toml --clock wall --quiet --out " + dir +
+      "/local");
   const auto local = nlohmann::json::parse(read_text(dir + "/local/summary.json"));
   std::printf("image stamp -> published command (ms)   median    p99    frames\n");
   std::printf("  loopback ROS (sim node + host)       %6.2f  %6.2f   %ld\n", 1e3 * quantile(lat, 0.5),
               1e3 * quantile(lat, 0.99), static_cast<long>(lat.size()));
-  std::printf("  in process (world in the loop)       %6.2f  %6.2f   (compute time of every cycle; a frame arrives every"
-              " 8th or 9th, so p99 is a frame's render + track + control)\n",
-              1e-3 * local["cycle_time_us"]["median"].get<double>(), 1e-3 * local["cycle_time_us"]["p99"].get<double>());
+  std::printf(
+      "  in process (world in the loop)       %6.2f  %6.2f   (compute time of every cycle; a frame arrives every"
+      " 8th or 9th, so p99 is a frame's render + track + control)\n",
+      1e-3 * local["cycle_time_us"]["median"].get<double>(), 1e-3 * local["cycle_time_us"]["p99"].get<double>());
   return 0;
 }

@@ -5,7 +5,7 @@
 // per Newton iteration: a back-substitution, the contact's correction and a
 // residual; fitted over 200 lift steps), and how many iterations and
 // refactorisations a whole run takes per cycle (its world.log columns).
-// Their sum is the solver's share of a cycle; the 20× goal of issue 16 gives
+// Their sum is the solver's share of a cycle; a 20× real-time goal gives
 // period / 20 for the whole cycle. Printed, never asserted; compare the
 // ratios within one run.
 #include "config/document.hpp"
@@ -30,7 +30,9 @@ using SteadyClock = std::chrono::steady_clock;
 
 namespace {
 
-double since_us(SteadyClock::time_point a) { return std::chrono::duration<double, std::micro>(SteadyClock::now() - a).count(); }
+double since_us(SteadyClock::time_point a) {
+  return std::chrono::duration<double, std::micro>(SteadyClock::now() - a).count();
+}
 
 // A whole run's Newton iterations and refactorisations per cycle, from a
 // logged run (not timed: the log's grasp forces cost a gradient per cycle).
@@ -144,15 +146,18 @@ void shape_task(const Registry& registry, const std::string& config) {
   const double solver_us = stepping_us + refactorising_us;
   const auto& solver = w.body().solver();
   std::printf("%s: %d free dofs, L %ld non-zeros\n", config.c_str(), solver.free_dofs(), solver.factor_nonzeros());
-  std::printf("  one refactorisation %7.0f us; a step %5.1f us + %5.1f us per Newton iteration (%zu lift steps of 200 "
-              "kept the factorisation, %.2f iterations each)\n",
-              k.factorisation_us, k.step_us, k.iteration_us, k.steps, k.iterations_per_step);
-  std::printf("  per cycle (%ld cycles): %.2f iterations, %.4f refactorisations -> solver %6.1f us "
-              "(%5.1f us stepping and iterating, %5.1f us refactorising)\n",
-              c.cycles, c.iterations, c.factorisations, solver_us, stepping_us, refactorising_us);
-  std::printf("  whole cycle %6.1f us wall (best of 3, %.1fx real time); 20x allows %5.1f us: the solver alone is %.2fx "
-              "that\n",
-              wall_us, period_us / wall_us, period_us / 20, solver_us / (period_us / 20));
+  std::printf(
+      "  one refactorisation %7.0f us; a step %5.1f us + %5.1f us per Newton iteration (%zu lift steps of 200 "
+      "kept the factorisation, %.2f iterations each)\n",
+      k.factorisation_us, k.step_us, k.iteration_us, k.steps, k.iterations_per_step);
+  std::printf(
+      "  per cycle (%ld cycles): %.2f iterations, %.4f refactorisations -> solver %6.1f us "
+      "(%5.1f us stepping and iterating, %5.1f us refactorising)\n",
+      c.cycles, c.iterations, c.factorisations, solver_us, stepping_us, refactorising_us);
+  std::printf(
+      "  whole cycle %6.1f us wall (best of 3, %.1fx real time); 20x allows %5.1f us: the solver alone is %.2fx "
+      "that\n",
+      wall_us, period_us / wall_us, period_us / 20, solver_us / (period_us / 20));
 }
 
 }  // namespace

@@ -98,10 +98,11 @@ void task(const char* label, std::initializer_list<std::pair<const char*, softse
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   const double cpu = cpu_now() - c0;
   const Stats st = stats(step_us);
-  std::printf("%-44s %6d cycles: wall %7.1f us/cycle median, %7.1f p99; CPU %7.1f us/cycle mean; %.2f Newton "
-              "it/cycle, %.3f factorisations/cycle; %.1fx real time (wall), %.1fx (CPU time)\n",
-              label, cycles, st.median, st.p99, 1e6 * cpu / cycles, double(iters) / cycles, double(facts) / cycles,
-              cycles * 0.004 / wall, cycles * 0.004 / cpu);
+  std::printf(
+      "%-44s %6d cycles: wall %7.1f us/cycle median, %7.1f p99; CPU %7.1f us/cycle mean; %.2f Newton "
+      "it/cycle, %.3f factorisations/cycle; %.1fx real time (wall), %.1fx (CPU time)\n",
+      label, cycles, st.median, st.p99, 1e6 * cpu / cycles, double(iters) / cycles, double(facts) / cycles,
+      cycles * 0.004 / wall, cycles * 0.004 / cpu);
 }
 
 // One whole run of `config` through the host program (virtual time, its
@@ -115,7 +116,8 @@ void host_run(const char* config, int runs) {
   bool converged = false;
   for (int k = 0; k < runs; ++k) {
     std::filesystem::remove_all(out);
-    const std::string cmd = host + " run " + std::string(SOFTSERVO_SOURCE_DIR) + "/" + config + " --out " + out + " > /dev/null 2>&1";
+    const std::string cmd =
+        host + " run " + std::string(SOFTSERVO_SOURCE_DIR) + "/" + config + " --out " + out + " > /dev/null 2>&1";
     const int rc = std::system(cmd.c_str());
     std::ifstream f(out + "/summary.json");
     if (WEXITSTATUS(rc) != 0 || !f) {
@@ -130,10 +132,11 @@ void host_run(const char* config, int runs) {
     converged = j.value("converged", false);
   }
   std::filesystem::remove_all(out);
-  std::printf("host run %-36s %s, %.3f s virtual (%ld cycles) in %.3f s wall (best of %d): %.1fx real time (wall), "
-              "%.1f us/cycle\n",
-              config, converged ? "converged" : "NOT converged", virt, cycles, best_wall, runs, virt / best_wall,
-              1e6 * best_wall / std::max(1L, cycles));
+  std::printf(
+      "host run %-36s %s, %.3f s virtual (%ld cycles) in %.3f s wall (best of %d): %.1fx real time (wall), "
+      "%.1f us/cycle\n",
+      config, converged ? "converged" : "NOT converged", virt, cycles, best_wall, runs, virt / best_wall,
+      1e6 * best_wall / std::max(1L, cycles));
 }
 
 }  // namespace
@@ -198,10 +201,11 @@ int main() {
       substeps += s.substeps;
     }
     const Stats st = stats(us);
-    std::printf("compression to 50 %%, 40 um steps            wall %7.1f us median, %7.1f p99, %7.1f max; CPU %7.1f "
-                "us mean; %d steps by continuation (%d sub-steps in all)\n",
-                st.median, st.p99, us.empty() ? 0.0 : *std::max_element(us.begin(), us.end()),
-                1e6 * (cpu_now() - c0) / 1250, continued, substeps);
+    std::printf(
+        "compression to 50 %%, 40 um steps            wall %7.1f us median, %7.1f p99, %7.1f max; CPU %7.1f "
+        "us mean; %d steps by continuation (%d sub-steps in all)\n",
+        st.median, st.p99, us.empty() ? 0.0 : *std::max_element(us.begin(), us.end()), 1e6 * (cpu_now() - c0) / 1250,
+        continued, substeps);
     ElasticWorld j(WorldConfig{});
     j.start();
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -210,30 +214,32 @@ int main() {
     const auto a = Clock::now();
     const double c1 = cpu_now();
     const SolveStats s = j.body().solve();
-    std::printf("30 mm push in one step (continuation)        wall %7.1f ms, CPU %7.1f ms; %s, %d sub-steps, %d "
-                "Newton iterations\n",
-                std::chrono::duration<double, std::milli>(Clock::now() - a).count(), 1e3 * (cpu_now() - c1),
-                s.converged ? "converged" : "FAILED", s.substeps, s.iterations);
+    std::printf(
+        "30 mm push in one step (continuation)        wall %7.1f ms, CPU %7.1f ms; %s, %d sub-steps, %d "
+        "Newton iterations\n",
+        std::chrono::duration<double, std::milli>(Clock::now() - a).count(), 1e3 * (cpu_now() - c1),
+        s.converged ? "converged" : "FAILED", s.substeps, s.iterations);
   }
   // One render, on one thread and as two bands (the CPU column is the calling thread's share).
   for (bool color : {false, true})
-  for (std::int64_t threads : {1, 2}) {
-    ElasticWorld w(ctx(ElasticWorld::params(), nullptr, {{"camera.color", color}, {"camera.render_threads", threads}}));
-    SimArm arm(ctx(SimArm::params(), &w));
-    w.start();
-    cv::Mat img;
-    std::vector<double> us;
-    const double c0 = cpu_now();
-    for (int k = 0; k < 100; ++k) {
-      const auto a = Clock::now();
-      w.render(img);
-      us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
+    for (std::int64_t threads : {1, 2}) {
+      ElasticWorld w(
+          ctx(ElasticWorld::params(), nullptr, {{"camera.color", color}, {"camera.render_threads", threads}}));
+      SimArm arm(ctx(SimArm::params(), &w));
+      w.start();
+      cv::Mat img;
+      std::vector<double> us;
+      const double c0 = cpu_now();
+      for (int k = 0; k < 100; ++k) {
+        const auto a = Clock::now();
+        w.render(img);
+        us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
+      }
+      const Stats st = stats(us);
+      std::printf("render %dx%d %-4s %d thread%s                wall %7.1f us median, %7.1f p99; CPU %7.1f us mean\n",
+                  img.cols, img.rows, color ? "BGR" : "grey", static_cast<int>(threads), threads > 1 ? "s" : " ",
+                  st.median, st.p99, 1e4 * (cpu_now() - c0));
     }
-    const Stats st = stats(us);
-    std::printf("render %dx%d %-4s %d thread%s                wall %7.1f us median, %7.1f p99; CPU %7.1f us mean\n",
-                img.cols, img.rows, color ? "BGR" : "grey", static_cast<int>(threads), threads > 1 ? "s" : " ",
-                st.median, st.p99, 1e4 * (cpu_now() - c0));
-  }
   // The default task, 60 s of virtual time.
   task("task: sim.arm + sim.truth", {}, Frames::None, 15000);
   task("task: sim.arm + sim.truth + sim.camera 30 fps", {}, Frames::Finished, 15000);

@@ -71,8 +71,8 @@ double per_frame_us(int frames, F&& step) {
 int main() {
   const int frames = 200, reps = 3;
   std::printf("tracking cost per frame, 640x480 grey, window 21, 3 levels, %d frames (best of %d), us\n", frames, reps);
-  std::printf("%4s %8s %8s | %8s %8s %8s %8s | %11s %11s %10s %8s | %8s\n", "k", "bare", "bare+FB", "plugin",
-              "no-FB", "FB-only", "min", "plugin/bare", "plugin/b+FB", "no-FB/bare", "min/bare", "markers");
+  std::printf("%4s %8s %8s | %8s %8s %8s %8s | %11s %11s %10s %8s | %8s\n", "k", "bare", "bare+FB", "plugin", "no-FB",
+              "FB-only", "min", "plugin/bare", "plugin/b+FB", "no-FB/bare", "min/bare", "markers");
   const std::vector<std::pair<const char*, std::map<std::string, Value>>> variants = {
       {"plugin", {}},  // the default configuration
       {"no-FB", {{"fb_threshold", 0.0}}},
@@ -95,19 +95,23 @@ int main() {
       std::vector<cv::Point2f> prev = init, next, back;
       std::vector<uchar> status, back_status;
       std::vector<float> err, back_err;
-      bare = std::min(bare, per_frame_us(frames, [&](int n) {
-        cv::calcOpticalFlowPyrLK(imgs[n - 1], imgs[n], prev, next, status, err, cv::Size(21, 21), 3, crit);
-        std::swap(prev, next);
-      }));
+      bare =
+          std::min(bare, per_frame_us(frames, [&](int n) {
+                     cv::calcOpticalFlowPyrLK(imgs[n - 1], imgs[n], prev, next, status, err, cv::Size(21, 21), 3, crit);
+                     std::swap(prev, next);
+                   }));
       // Bare with OpenCV's own forward-backward check (samples/python/lk_track.py):
       // track forward, track the result back, keep points that return within 0.5 px.
       prev = init;
-      bare_fb = std::min(bare_fb, per_frame_us(frames, [&](int n) {
-        cv::calcOpticalFlowPyrLK(imgs[n - 1], imgs[n], prev, next, status, err, cv::Size(21, 21), 3, crit);
-        cv::calcOpticalFlowPyrLK(imgs[n], imgs[n - 1], next, back, back_status, back_err, cv::Size(21, 21), 3, crit);
-        for (std::size_t j = 0; j < next.size(); ++j) status[j] = status[j] && cv::norm(back[j] - prev[j]) < 0.5;
-        std::swap(prev, next);
-      }));
+      bare_fb =
+          std::min(bare_fb, per_frame_us(frames, [&](int n) {
+                     cv::calcOpticalFlowPyrLK(imgs[n - 1], imgs[n], prev, next, status, err, cv::Size(21, 21), 3, crit);
+                     cv::calcOpticalFlowPyrLK(imgs[n], imgs[n - 1], next, back, back_status, back_err, cv::Size(21, 21),
+                                              3, crit);
+                     for (std::size_t j = 0; j < next.size(); ++j)
+                       status[j] = status[j] && cv::norm(back[j] - prev[j]) < 0.5;
+                     std::swap(prev, next);
+                   }));
 
       auto run_tracker = [&](Tracker& tr) {
         PointSet s;

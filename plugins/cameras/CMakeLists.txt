@@ -6,6 +6,6 @@ add_library(cameras_impl STATIC
 target_include_directories(cameras_impl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cameras_impl PUBLIC softservo::sdk opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
   Threads::Threads)
-target_compile_options(cameras_impl PRIVATE -Wall -Wextra)
+target_link_libraries(cameras_impl PRIVATE softservo_warnings)
 
 softservo_add_plugin(softservo_cameras SOURCES plugin.cpp LIBRARIES cameras_impl)

@@ -36,9 +36,13 @@ struct DeviceSettings {
       s.field("width", &S::width).def(640).range(0, 10000).unit("px").doc("requested width; 0 = the driver's");
       s.field("height", &S::height).def(480).range(0, 10000).unit("px").doc("requested height; 0 = the driver's");
       s.field("fps", &S::fps).def(30.0).at_least(0).unit("Hz").doc("requested frame rate; 0 = the driver's");
-      s.field("timeout", &S::timeout).def(1.0).above(0).unit("s").doc(
-            "no new frame for this long ends the run (camera unplugged or stalled); also the wait for the "
-            "first frame at start()");
+      s.field("timeout", &S::timeout)
+          .def(1.0)
+          .above(0)
+          .unit("s")
+          .doc(
+              "no new frame for this long ends the run (camera unplugged or stalled); also the wait for the "
+              "first frame at start()");
       return s;
     }();
     return spec;

@@ -46,8 +46,8 @@ class DeviceCamera : public Camera {
   std::atomic<bool> running_{false};
   std::atomic<bool> failed_{false};
   std::mutex mutex_;
-  cv::Mat latest_;                 // guarded by mutex_
-  std::int64_t latest_seq_ = -1;   // guarded by mutex_
+  cv::Mat latest_;                                     // guarded by mutex_
+  std::int64_t latest_seq_ = -1;                       // guarded by mutex_
   std::chrono::steady_clock::time_point latest_time_;  // guarded by mutex_
   std::int64_t delivered_seq_ = -1;
   std::int64_t next_index_ = 0;

@@ -30,15 +30,22 @@ struct VideoSettings {
     using S = VideoSettings;
     static const auto spec = [] {
       SettingsSpec<S> s;
-      s.field("path", &S::path).required().doc(
-            "video file, image folder, printf pattern (frames/%06d.png) or a `run --record` folder; "
-            "relative to the pipeline file");
-      s.field("fps", &S::fps).def(0.0).at_least(0).unit("Hz").doc(
-            "frame rate of the source; 0 = the video file's own (30 for image sequences); recordings use "
-            "their timestamps");
+      s.field("path", &S::path)
+          .required()
+          .doc(
+              "video file, image folder, printf pattern (frames/%06d.png) or a `run --record` folder; "
+              "relative to the pipeline file");
+      s.field("fps", &S::fps)
+          .def(0.0)
+          .at_least(0)
+          .unit("Hz")
+          .doc(
+              "frame rate of the source; 0 = the video file's own (30 for image sequences); recordings use "
+              "their timestamps");
       s.field("loop", &S::loop).def(false).doc("start over at the end instead of ending the run");
-      s.field("preload", &S::preload).def(false).doc(
-            "decode every frame at start() so grab() does no file I/O or decoding (costs memory)");
+      s.field("preload", &S::preload)
+          .def(false)
+          .doc("decode every frame at start() so grab() does no file I/O or decoding (costs memory)");
       return s;
     }();
     return spec;
@@ -148,7 +155,8 @@ void VideoCamera::start() {
   if (preload_) {
     cache_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
-      if (!load(static_cast<std::int64_t>(i))) throw Error("video: cannot decode frame " + std::to_string(i) + " of " + path_);
+      if (!load(static_cast<std::int64_t>(i)))
+        throw Error("video: cannot decode frame " + std::to_string(i) + " of " + path_);
       cache_[i] = current_.clone();
     }
     loaded_ = -1;

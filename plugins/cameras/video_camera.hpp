@@ -50,12 +50,12 @@ class VideoCamera : public Camera {
   bool loop_, preload_;
 
   enum class Source { Files, Video } source_ = Source::Files;
-  std::vector<std::string> files_;    // Files: one per frame
-  std::vector<double> times_;         // time of each frame in one pass
-  std::vector<std::int64_t> indices_; // index of each frame in one pass
-  std::vector<cv::Mat> cache_;        // preload: every decoded frame
+  std::vector<std::string> files_;     // Files: one per frame
+  std::vector<double> times_;          // time of each frame in one pass
+  std::vector<std::int64_t> indices_;  // index of each frame in one pass
+  std::vector<cv::Mat> cache_;         // preload: every decoded frame
   cv::VideoCapture capture_;
-  std::int64_t decoded_ = -1;         // Video: index in the file of current_
+  std::int64_t decoded_ = -1;  // Video: index in the file of current_
   cv::Mat current_;
   std::vector<unsigned char> bytes_;  // Files: encoded file, read without reallocating
   std::int64_t loaded_ = -1;

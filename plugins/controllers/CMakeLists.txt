@@ -14,6 +14,6 @@ add_library(controllers_impl STATIC
   hirai_wada_controller.cpp)
 target_include_directories(controllers_impl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(controllers_impl PUBLIC softservo::sdk)
-target_compile_options(controllers_impl PRIVATE -Wall -Wextra)
+target_link_libraries(controllers_impl PRIVATE softservo_warnings)
 
 softservo_add_plugin(softservo_controllers SOURCES plugin.cpp LIBRARIES controllers_impl)

@@ -28,29 +28,48 @@ struct HiraiWadaSettings {
     using S = HiraiWadaSettings;
     static const auto spec = [] {
       SettingsSpec<S> s;
-      s.field("gain", &S::gain).def(1.0).above(0.0).unit("1/s")
-          .doc("λ of the iterative law u = −λ J⁻¹ Δη");
-      s.field("cells", &S::cells).def(Ints{2, 2}).size(2).range(1, 20)
-          .doc("lattice size in cells (columns, rows); nodes are numbered row by row from the "
-               "bottom-left, (cells[0]+1)·(cells[1]+1) of them");
-      s.field("spring_constant", &S::spring_constant).def(0.5).above(0.0)
+      s.field("gain", &S::gain).def(1.0).above(0.0).unit("1/s").doc("λ of the iterative law u = −λ J⁻¹ Δη");
+      s.field("cells", &S::cells)
+          .def(Ints{2, 2})
+          .size(2)
+          .range(1, 20)
+          .doc(
+              "lattice size in cells (columns, rows); nodes are numbered row by row from the "
+              "bottom-left, (cells[0]+1)·(cells[1]+1) of them");
+      s.field("spring_constant", &S::spring_constant)
+          .def(0.5)
+          .above(0.0)
           .doc("stiffness of every lattice spring (edges and diagonals); the paper's comparison uses 0.5");
-      s.field("spacing", &S::spacing).def(0.01).above(0.0).unit("x unit")
-          .doc("lattice cell size, in the units of x");
-      s.field("fixed_nodes", &S::fixed_nodes).def(Ints{0, 1, 2}).at_least(0)
+      s.field("spacing", &S::spacing).def(0.01).above(0.0).unit("x unit").doc("lattice cell size, in the units of x");
+      s.field("fixed_nodes", &S::fixed_nodes)
+          .def(Ints{0, 1, 2})
+          .at_least(0)
           .doc("clamped lattice nodes (default: the bottom row of the 2×2 lattice)");
-      s.field("grasped_nodes", &S::grasped_nodes).def(Ints{7}).at_least(0)
+      s.field("grasped_nodes", &S::grasped_nodes)
+          .def(Ints{7})
+          .at_least(0)
           .doc("nodes moved by the robot; x stacks their (x, y) displacements (default: top middle)");
-      s.field("positioned_nodes", &S::positioned_nodes).def(Ints{4}).at_least(0)
+      s.field("positioned_nodes", &S::positioned_nodes)
+          .def(Ints{4})
+          .at_least(0)
           .doc("nodes whose image points form η (point features, in this order; default: the centre)");
-      s.field("camera_scale", &S::camera_scale).def(2000.0).above(0.0).unit("px / x unit")
+      s.field("camera_scale", &S::camera_scale)
+          .def(2000.0)
+          .above(0.0)
+          .unit("px / x unit")
           .doc("fixed camera model: image scale");
-      s.field("camera_roll_deg", &S::camera_roll_deg).def(0.0).range(-180.0, 180.0).unit("deg")
-          .doc("fixed camera model: rotation of the image about the optical axis as the model "
-               "believes it (0 = calibrated for an unrolled camera)");
-      s.field("camera_flip_v", &S::camera_flip_v).def(false)
-          .doc("fixed camera model: true when image v grows opposite to the model's y (camera "
-               "looking at the plane from the other side)");
+      s.field("camera_roll_deg", &S::camera_roll_deg)
+          .def(0.0)
+          .range(-180.0, 180.0)
+          .unit("deg")
+          .doc(
+              "fixed camera model: rotation of the image about the optical axis as the model "
+              "believes it (0 = calibrated for an unrolled camera)");
+      s.field("camera_flip_v", &S::camera_flip_v)
+          .def(false)
+          .doc(
+              "fixed camera model: true when image v grows opposite to the model's y (camera "
+              "looking at the plane from the other side)");
       s.include(&S::limits, LawLimits::spec());
       return s;
     }();
@@ -104,8 +123,9 @@ HiraiWadaController::HiraiWadaController(const Context& ctx) {
 }
 
 void HiraiWadaController::reset(int m) {
-  if (m != jacobian_.rows()) throw Error("hirai_wada configured for m = " + std::to_string(jacobian_.rows()) +
-                                         ", reset with m = " + std::to_string(m));
+  if (m != jacobian_.rows())
+    throw Error("hirai_wada configured for m = " + std::to_string(jacobian_.rows()) +
+                ", reset with m = " + std::to_string(m));
   effort_.setZero();
 }
 

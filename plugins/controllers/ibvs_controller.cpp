@@ -16,7 +16,10 @@ struct IbvsSettings {
     using S = IbvsSettings;
     static const auto spec = [] {
       SettingsSpec<S> s;
-      s.field("gain", &S::gain).def(1.0).above(0.0).unit("1/s")
+      s.field("gain", &S::gain)
+          .def(1.0)
+          .above(0.0)
+          .unit("1/s")
           .doc("λ of u = −λ Â⁻¹ Δη: the exponential decay rate of Δη with an exact Â (keep λ·δt << 1)");
       s.include(&S::limits, LawLimits::spec());
       return s;
@@ -40,8 +43,8 @@ IbvsController::IbvsController(const Context& ctx) {
 }
 
 void IbvsController::reset(int m) {
-  if (m != effort_.size()) throw Error("ibvs configured for m = " + std::to_string(effort_.size()) +
-                                       ", reset with m = " + std::to_string(m));
+  if (m != effort_.size())
+    throw Error("ibvs configured for m = " + std::to_string(effort_.size()) + ", reset with m = " + std::to_string(m));
   effort_.setZero();
 }
 

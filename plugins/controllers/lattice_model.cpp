@@ -30,7 +30,8 @@ LatticeModel::LatticeModel(const LatticeSpec& spec) : spec_(spec) {
   if (R < 2 || C < 2) throw Error("lattice needs at least 2×2 nodes");
   for (const auto* list : {&spec.fixed, &spec.grasped, &spec.positioned})
     for (int n : *list)
-      if (n < 0 || n >= N) throw Error("lattice node " + std::to_string(n) + " out of range 0.." + std::to_string(N - 1));
+      if (n < 0 || n >= N)
+        throw Error("lattice node " + std::to_string(n) + " out of range 0.." + std::to_string(N - 1));
   for (int g : spec.grasped)
     if (contains(spec.fixed, g)) throw Error("lattice node " + std::to_string(g) + " is both fixed and grasped");
   if (spec.grasped.empty() || spec.positioned.empty()) throw Error("lattice needs grasped and positioned nodes");

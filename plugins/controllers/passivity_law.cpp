@@ -19,10 +19,7 @@ PassivityGains read_passivity_gains(const Params& p, int m, bool with_iss_gain) 
 }
 
 PassivityLaw::PassivityLaw(const PassivityGains& gains, int m)
-    : gains_(gains),
-      potential_(gains.slope, gains.limit),
-      limit_(gains.max_velocity),
-      solver_(m, gains.max_condition) {
+    : gains_(gains), potential_(gains.slope, gains.limit), limit_(gains.max_velocity), solver_(m, gains.max_condition) {
   resize(m);
 }
 

@@ -33,11 +33,11 @@
 namespace softservo::controllers {
 
 struct PassivityGains {
-  Vector damping;        // C diagonal, m entries, > 0
-  double iss_gain = 0;   // c ≥ 0 (0 = the plain law 10)
+  Vector damping;       // C diagonal, m entries, > 0
+  double iss_gain = 0;  // c ≥ 0 (0 = the plain law 10)
   double slope = 3.0;
-  Vector limit;          // r, m entries
-  Vector max_velocity;   // m entries, 0 = none
+  Vector limit;         // r, m entries
+  Vector max_velocity;  // m entries, 0 = none
   double max_condition = 1e4;
 };
 

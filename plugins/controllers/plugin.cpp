@@ -10,8 +10,7 @@ using namespace softservo::controllers;
 
 SOFTSERVO_PLUGIN(
     softservo_controllers,
-    describe<PassivityController>("passivity", "1.0.0",
-                                  "energy-shaping dynamic-state feedback u = Â⁻¹p (eqs. 10-11)",
+    describe<PassivityController>("passivity", "1.0.0", "energy-shaping dynamic-state feedback u = Â⁻¹p (eqs. 10-11)",
                                   PassivityController::params(), {"passive"}),
     describe<RobustPassivityController>("robust_passivity", "1.0.0",
                                         "robust passivity-based law u = Â⁻¹(p − c∂U/∂η), ISS (eq. 17)",

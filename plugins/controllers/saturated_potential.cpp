@@ -6,9 +6,7 @@
 
 namespace softservo::controllers {
 
-void SaturatedPotential::gradient(VectorCRef error, VectorRef grad) const {
-  saturate(error, slope_, limit_, grad);
-}
+void SaturatedPotential::gradient(VectorCRef error, VectorRef grad) const { saturate(error, slope_, limit_, grad); }
 
 double SaturatedPotential::energy(VectorCRef error) const {
   double U = 0.0;

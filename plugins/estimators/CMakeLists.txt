@@ -22,6 +22,6 @@ add_library(estimators_impl STATIC
   identification_recorder.cpp)
 target_include_directories(estimators_impl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(estimators_impl PUBLIC softservo::sdk PRIVATE tomlplusplus::tomlplusplus)
-target_compile_options(estimators_impl PRIVATE -Wall -Wextra)
+target_link_libraries(estimators_impl PRIVATE softservo_warnings)
 
 softservo_add_plugin(softservo_estimators SOURCES plugin.cpp LIBRARIES estimators_impl)

@@ -23,12 +23,18 @@ const SettingsSpec<BroydenOptions>& BroydenOptions::spec() {
   using S = BroydenOptions;
   static const auto spec = [] {
     SettingsSpec<S> s;
-    s.field("gain", &S::gain).def(0.01).range_open_closed(0.0, 1.0)
-        .doc("Broyden gain Γ of eq. (9): 1 = follow each observation fully, small = smooth, "
-             "noise-rejecting estimate (the paper uses 0.01)");
-    s.field("max_correction", &S::max_correction).def(0.1).above(0.0)
-        .doc("bound on one update's correction, as a fraction of ‖Â‖_F (guards the small-δx / "
-             "large-δη case); max_norm bounds ‖Â‖_F itself");
+    s.field("gain", &S::gain)
+        .def(0.01)
+        .range_open_closed(0.0, 1.0)
+        .doc(
+            "Broyden gain Γ of eq. (9): 1 = follow each observation fully, small = smooth, "
+            "noise-rejecting estimate (the paper uses 0.01)");
+    s.field("max_correction", &S::max_correction)
+        .def(0.1)
+        .above(0.0)
+        .doc(
+            "bound on one update's correction, as a fraction of ‖Â‖_F (guards the small-δx / "
+            "large-δη case); max_norm bounds ‖Â‖_F itself");
     s.include(&S::online, OnlineSettings::spec());
     return s;
   }();
@@ -56,9 +62,12 @@ RuleStep BroydenEstimator::correct(VectorCRef deta_f, VectorCRef dx_f, double ma
   // (with the full (1 − Γ)^k, fig15b's small angle rows went ill-conditioned).
   settings_.gain = 1.0 - std::pow(1.0 - gain_, std::clamp(cycles, 1, kMaxSecantCycles));
   switch (broyden_update(A_, deta_f, dx_f, settings_, innovation_)) {
-    case BroydenStep::Updated: return RuleStep::Updated;
-    case BroydenStep::Bounded: return RuleStep::Bounded;
-    default: return RuleStep::Skipped;
+    case BroydenStep::Updated:
+      return RuleStep::Updated;
+    case BroydenStep::Bounded:
+      return RuleStep::Bounded;
+    default:
+      return RuleStep::Skipped;
   }
 }
 

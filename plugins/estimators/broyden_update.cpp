@@ -5,8 +5,7 @@
 
 namespace softservo::estimators {
 
-BroydenStep broyden_update(Matrix& A, VectorCRef deta, VectorCRef dx, const BroydenSettings& s,
-                           Vector& innovation) {
+BroydenStep broyden_update(Matrix& A, VectorCRef deta, VectorCRef dx, const BroydenSettings& s, Vector& innovation) {
   if (!deta.allFinite() || !dx.allFinite()) return BroydenStep::SkippedNonFinite;
   const double dx2 = dx.squaredNorm();
   if (!(std::sqrt(dx2) >= s.min_step) || dx2 == 0.0) return BroydenStep::SkippedSmallStep;

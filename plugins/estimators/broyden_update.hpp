@@ -21,16 +21,15 @@
 namespace softservo::estimators {
 
 struct BroydenSettings {
-  double gain = 0.01;            // Γ ∈ (0, 1]
-  double min_step = 1e-9;        // ‖δx‖ threshold, units of x
-  double max_correction = 0.1;   // max ‖ΔÂ‖_F / ‖Â‖_F per update
-  double max_norm = 0.0;         // bound on ‖Â‖_F, η unit / x unit; 0 = none
+  double gain = 0.01;           // Γ ∈ (0, 1]
+  double min_step = 1e-9;       // ‖δx‖ threshold, units of x
+  double max_correction = 0.1;  // max ‖ΔÂ‖_F / ‖Â‖_F per update
+  double max_norm = 0.0;        // bound on ‖Â‖_F, η unit / x unit; 0 = none
 };
 
 enum class BroydenStep { Updated, Bounded, SkippedSmallStep, SkippedNonFinite, SkippedNormBound };
 
 // [loop] Updates A in place; `innovation` is scratch of size m (no allocation).
-BroydenStep broyden_update(Matrix& A, VectorCRef deta, VectorCRef dx, const BroydenSettings& s,
-                           Vector& innovation);
+BroydenStep broyden_update(Matrix& A, VectorCRef deta, VectorCRef dx, const BroydenSettings& s, Vector& innovation);
 
 }  // namespace softservo::estimators

@@ -43,13 +43,21 @@ const SettingsSpec<EnsembleOptions>& EnsembleOptions::spec() {
   using S = EnsembleOptions;
   static const auto spec = [] {
     SettingsSpec<S> s;
-    s.field("members", &S::members).def(Strings{"broyden", "rls", "sliding_window"}).one_of(member_kinds())
+    s.field("members", &S::members)
+        .def(Strings{"broyden", "rls", "sliding_window"})
+        .one_of(member_kinds())
         .doc("the online estimators to run side by side, each with the parameters below it declares");
-    s.field("error_window", &S::error_window).def(0.5).range_open_closed(0.0, 3600.0).unit("s")
+    s.field("error_window", &S::error_window)
+        .def(0.5)
+        .range_open_closed(0.0, 3600.0)
+        .unit("s")
         .doc("time constant of the average of each member's prediction error ‖z − η̇‖");
-    s.field("switch_margin", &S::switch_margin).def(0.8).range_open_closed(0.0, 1.0)
-        .doc("switch to another member only when its average error is below this fraction of the "
-             "current one's");
+    s.field("switch_margin", &S::switch_margin)
+        .def(0.8)
+        .range_open_closed(0.0, 1.0)
+        .doc(
+            "switch to another member only when its average error is below this fraction of the "
+            "current one's");
     return s;
   }();
   return spec;
@@ -102,7 +110,8 @@ void EnsembleEstimator::update(const EstimatorInput& in) {
   int best = current_;
   for (std::size_t i = 0; i < members_.size(); ++i)
     if (average_[i] < average_[static_cast<std::size_t>(best)]) best = static_cast<int>(i);
-  if (best != current_ && average_[static_cast<std::size_t>(best)] < margin_ * average_[static_cast<std::size_t>(current_)])
+  if (best != current_ &&
+      average_[static_cast<std::size_t>(best)] < margin_ * average_[static_cast<std::size_t>(current_)])
     current_ = best;
 }
 

@@ -13,7 +13,9 @@ struct FixedSettings {
   static const SettingsSpec<FixedSettings>& spec() {
     static const auto spec = [] {
       SettingsSpec<FixedSettings> s;
-      s.field("matrix", &FixedSettings::matrix).required().unit("η unit / x unit")
+      s.field("matrix", &FixedSettings::matrix)
+          .required()
+          .unit("η unit / x unit")
           .doc("the constant Jacobian Â: m rows of m numbers, row-major (row i = ∂η_i/∂x)");
       return s;
     }();

@@ -10,12 +10,19 @@ const SettingsSpec<InitialMatrixSettings>& InitialMatrixSettings::spec() {
   using S = InitialMatrixSettings;
   static const auto spec = [] {
     SettingsSpec<S> s;
-    s.field("initial", &S::initial).def("identity").one_of({"identity", "given", "random"})
-        .doc("initial matrix Â(0): init_scale·I, the `matrix` parameter (a priori knowledge, B2), "
-             "or uniform random entries in [-init_scale, init_scale] from the task seed (B1)");
-    s.field("matrix", &S::matrix).unit("η unit / x unit")
+    s.field("initial", &S::initial)
+        .def("identity")
+        .one_of({"identity", "given", "random"})
+        .doc(
+            "initial matrix Â(0): init_scale·I, the `matrix` parameter (a priori knowledge, B2), "
+            "or uniform random entries in [-init_scale, init_scale] from the task seed (B1)");
+    s.field("matrix", &S::matrix)
+        .unit("η unit / x unit")
         .doc("Â(0) when initial = \"given\": m rows of m numbers, row-major");
-    s.field("init_scale", &S::init_scale).def(1.0).above(0.0).unit("η unit / x unit")
+    s.field("init_scale", &S::init_scale)
+        .def(1.0)
+        .above(0.0)
+        .unit("η unit / x unit")
         .doc("scale of the identity or random initial matrix");
     return s;
   }();

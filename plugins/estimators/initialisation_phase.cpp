@@ -12,32 +12,62 @@ const SettingsSpec<InitialisationSettings>& InitialisationSettings::spec() {
   using S = InitialisationSettings;
   static const auto spec = [] {
     SettingsSpec<S> s;
-    s.field("explore", &S::explore).def("none").one_of({"none", "slow_motion", "test_motions"})
-        .doc("initialisation phase (Appendix): none; slow_motion = command v_slow while updating "
-             "until the flow error is small (B1); test_motions = small ± moves along each axis, held "
-             "at each end, Â from central differences (B2)");
-    s.field("v_slow", &S::v_slow).def(Doubles{0.002}).unit("x unit/s")
-        .doc("slow_motion: slow exploration velocity v_slow, one value or one per coordinate (test "
-             "motions take their speed from test_time since broyden 1.1.0)");
-    s.field("explore_frequency", &S::explore_frequency).def(0.2).at_least(0.0).unit("Hz")
-        .doc("slow_motion: coordinate i follows v_slow_i·cos(2π f (1 + i/2) t), which excites "
-             "every direction and stays near the start; 0 = the paper's constant v_slow");
-    s.field("small_error", &S::small_error).def(1.0).above(0.0).unit("η unit/s")
+    s.field("explore", &S::explore)
+        .def("none")
+        .one_of({"none", "slow_motion", "test_motions"})
+        .doc(
+            "initialisation phase (Appendix): none; slow_motion = command v_slow while updating "
+            "until the flow error is small (B1); test_motions = small ± moves along each axis, held "
+            "at each end, Â from central differences (B2)");
+    s.field("v_slow", &S::v_slow)
+        .def(Doubles{0.002})
+        .unit("x unit/s")
+        .doc(
+            "slow_motion: slow exploration velocity v_slow, one value or one per coordinate (test "
+            "motions take their speed from test_time since broyden 1.1.0)");
+    s.field("explore_frequency", &S::explore_frequency)
+        .def(0.2)
+        .at_least(0.0)
+        .unit("Hz")
+        .doc(
+            "slow_motion: coordinate i follows v_slow_i·cos(2π f (1 + i/2) t), which excites "
+            "every direction and stays near the start; 0 = the paper's constant v_slow");
+    s.field("small_error", &S::small_error)
+        .def(1.0)
+        .above(0.0)
+        .unit("η unit/s")
         .doc("slow_motion ends when the flow error ‖z − η̇‖ (z = Â ẋ, eq. 31) stays below this");
-    s.field("explore_hold", &S::explore_hold).def(1.0).at_least(0.0).unit("s")
+    s.field("explore_hold", &S::explore_hold)
+        .def(1.0)
+        .at_least(0.0)
+        .unit("s")
         .doc("slow_motion: how long the flow error must stay below small_error");
-    s.field("explore_timeout", &S::explore_timeout).def(30.0).above(0.0).unit("s")
+    s.field("explore_timeout", &S::explore_timeout)
+        .def(30.0)
+        .above(0.0)
+        .unit("s")
         .doc("the initialisation phase hands over to the control law after this, converged or not");
-    s.field("test_step", &S::test_step).def(Doubles{0.002}).above(0.0).unit("x unit")
+    s.field("test_step", &S::test_step)
+        .def(Doubles{0.002})
+        .above(0.0)
+        .unit("x unit")
         .doc("test_motions: amplitude of the ± move along each axis, one value or one per coordinate");
-    s.field("test_time", &S::test_time).def(0.7).range_open_closed(0.0, 60.0).unit("s")
-        .doc("test_motions: time per axis (moves and both holds) if the axes ran one after "
-             "another; the speed is 4·test_step / (test_time − 2·test_hold). One axis's way back "
-             "overlaps the next one's way out, so m axes take m·test_time − (m − 1)·(test_time − "
-             "2·test_hold)/4");
-    s.field("test_hold", &S::test_hold).def(0.15).range(0.0, 30.0).unit("s")
-        .doc("test_motions: stop at +test_step and at −test_step for this long; η there is the mean "
-             "over the hold's second half (the object settles, the camera catches up, noise averages)");
+    s.field("test_time", &S::test_time)
+        .def(0.7)
+        .range_open_closed(0.0, 60.0)
+        .unit("s")
+        .doc(
+            "test_motions: time per axis (moves and both holds) if the axes ran one after "
+            "another; the speed is 4·test_step / (test_time − 2·test_hold). One axis's way back "
+            "overlaps the next one's way out, so m axes take m·test_time − (m − 1)·(test_time − "
+            "2·test_hold)/4");
+    s.field("test_hold", &S::test_hold)
+        .def(0.15)
+        .range(0.0, 30.0)
+        .unit("s")
+        .doc(
+            "test_motions: stop at +test_step and at −test_step for this long; η there is the mean "
+            "over the hold's second half (the object settles, the camera catches up, noise averages)");
     return s;
   }();
   return spec;
@@ -45,9 +75,7 @@ const SettingsSpec<InitialisationSettings>& InitialisationSettings::spec() {
 
 InitialisationPhase::InitialisationPhase(const InitialisationSettings& s, int m, double min_step)
     : m_(m), min_step_(std::max(min_step, 1e-300)) {
-  kind_ = s.explore == "slow_motion"    ? Kind::SlowMotion
-          : s.explore == "test_motions" ? Kind::TestMotions
-                                        : Kind::None;
+  kind_ = s.explore == "slow_motion" ? Kind::SlowMotion : s.explore == "test_motions" ? Kind::TestMotions : Kind::None;
   v_slow_ = s.v_slow.expand(m_, "v_slow");
   test_step_ = s.test_step.expand(m_, "test_step");
   explore_frequency_ = s.explore_frequency;
@@ -122,9 +150,9 @@ bool InitialisationPhase::observe_test_motions(const EstimatorInput& in, Matrix&
   const double step = std::fabs(test_step_(axis_));
   const double d = in.x(axis_) - x_start_(axis_);
   const double speed = test_speed_(axis_);
-  const double leg_duration = leg_ == Leg::Minus                    ? 2.0 * step / speed
+  const double leg_duration = leg_ == Leg::Minus                       ? 2.0 * step / speed
                               : leg_ == Leg::Plus || leg_ == Leg::Back ? step / speed
-                                                                        : test_hold_;
+                                                                       : test_hold_;
   // an end point's η: the mean over the hold's second half
   const auto accumulate = [&] {
     if (in.t - leg_start_t_ >= 0.5 * test_hold_) {

@@ -61,24 +61,42 @@ const SettingsSpec<LeastSquaresSettings>& LeastSquaresSettings::spec() {
   using S = LeastSquaresSettings;
   static const auto spec = [] {
     SettingsSpec<S> s;
-    s.field("degrees", &S::degrees).required().range(0, 12)
-          .doc("regressor W(x) of eq. (5): row i, column j = highest power of x_j in the polynomial "
-               "of η_i (each row also has a constant); eq. (30) is [[3, 2], [2, 3]]");
+    s.field("degrees", &S::degrees)
+        .required()
+        .range(0, 12)
+        .doc(
+            "regressor W(x) of eq. (5): row i, column j = highest power of x_j in the polynomial "
+            "of η_i (each row also has a constant); eq. (30) is [[3, 2], [2, 3]]");
     s.field("file", &S::file)
-          .doc("b̂ written by `softservo identify CONFIG --out FILE` (relative to the pipeline file)");
-    s.field("parameters", &S::parameters).range(-1e15, 1e15)
-          .doc("b̂ inline instead of `file`, in the regressor's order (η_0's constant, then its "
-               "powers of x_0, x_1, ..., then η_1's ...)");
-    s.field("identify_amplitude", &S::identify_amplitude).def(Doubles{0.005}).above(0.0).unit("x unit")
-          .doc("identify: half-width of the testing-deformation box around the start, one value or "
-               "one per coordinate");
-    s.field("identify_frequency", &S::identify_frequency).def(0.1).above(0.0).unit("Hz")
-          .doc("identify: base frequency of the Lissajous testing motion (coordinate i at "
-               "f·(1 + 0.618·i))");
-    s.field("identify_duration", &S::identify_duration).def(40.0).above(0.0).unit("s")
-          .doc("identify: how long the testing deformations run (sample count = duration / period)");
-    s.field("regularisation", &S::regularisation).def(1e-6).above(0.0)
-          .doc("identify: Tikhonov λ/σ_max used when W⃗ᵀW⃗ is singular (eq. 8 cannot be inverted)");
+        .doc("b̂ written by `softservo identify CONFIG --out FILE` (relative to the pipeline file)");
+    s.field("parameters", &S::parameters)
+        .range(-1e15, 1e15)
+        .doc(
+            "b̂ inline instead of `file`, in the regressor's order (η_0's constant, then its "
+            "powers of x_0, x_1, ..., then η_1's ...)");
+    s.field("identify_amplitude", &S::identify_amplitude)
+        .def(Doubles{0.005})
+        .above(0.0)
+        .unit("x unit")
+        .doc(
+            "identify: half-width of the testing-deformation box around the start, one value or "
+            "one per coordinate");
+    s.field("identify_frequency", &S::identify_frequency)
+        .def(0.1)
+        .above(0.0)
+        .unit("Hz")
+        .doc(
+            "identify: base frequency of the Lissajous testing motion (coordinate i at "
+            "f·(1 + 0.618·i))");
+    s.field("identify_duration", &S::identify_duration)
+        .def(40.0)
+        .above(0.0)
+        .unit("s")
+        .doc("identify: how long the testing deformations run (sample count = duration / period)");
+    s.field("regularisation", &S::regularisation)
+        .def(1e-6)
+        .above(0.0)
+        .doc("identify: Tikhonov λ/σ_max used when W⃗ᵀW⃗ is singular (eq. 8 cannot be inverted)");
     return s;
   }();
   return spec;
@@ -134,8 +152,10 @@ void LeastSquaresEstimator::reset(VectorCRef eta0, VectorCRef x0) {
 }
 
 void LeastSquaresEstimator::update(const EstimatorInput& in) {
-  if (recorder_) recorder_->record(in);
-  else if (in.x.allFinite()) regressor_.jacobian(in.x, b_, A_);
+  if (recorder_)
+    recorder_->record(in);
+  else if (in.x.allFinite())
+    regressor_.jacobian(in.x, b_, A_);
 }
 
 bool LeastSquaresEstimator::exploring(VectorRef u) {

@@ -36,7 +36,7 @@ namespace softservo::estimators {
 // The identification settings of the [estimator] table.
 struct IdentifySettings {
   PolynomialRegressor regressor;
-  Vector amplitude;        // x units, m entries
+  Vector amplitude;  // x units, m entries
   double frequency_hz = 0.1;
   double duration_s = 40.0;
   FitOptions fit;
@@ -65,8 +65,8 @@ class LeastSquaresEstimator final : public Estimator, public Identifiable {
   PolynomialRegressor regressor_;
   IdentifySettings identify_;
   double period_;
-  Vector b_;   // zero while identifying without a model yet
-  Matrix A_;   // identity while identifying: never used for control, only logged
+  Vector b_;                                        // zero while identifying without a model yet
+  Matrix A_;                                        // identity while identifying: never used for control, only logged
   std::optional<IdentificationRecorder> recorder_;  // engaged by begin_identification()
 };
 

@@ -26,11 +26,11 @@ struct FitOptions {
 };
 
 struct FitResult {
-  Vector b;                  // b̂, l entries
-  int samples = 0;           // N
-  bool regularised = false;  // Tikhonov was used
-  double condition = 0.0;    // σ_max / σ_min of W⃗ (inf when rank deficient)
-  double residual_rms = 0.0; // √(mean over samples and coordinates of (η − W b̂)²)
+  Vector b;                   // b̂, l entries
+  int samples = 0;            // N
+  bool regularised = false;   // Tikhonov was used
+  double condition = 0.0;     // σ_max / σ_min of W⃗ (inf when rank deficient)
+  double residual_rms = 0.0;  // √(mean over samples and coordinates of (η − W b̂)²)
 };
 
 // Collects samples; every x and η must have the regressor's m entries.

@@ -80,8 +80,10 @@ void NoiseEstimator::feed(VectorCRef eta, VectorCRef deta, VectorCRef x, const M
       refresh_sigma();
     } else if (count_ == 0) {
       // warm-up: the latest lower-order difference stands in
-      if (small_share || smooth) sigma_ = d_eta_.cwiseAbs() / std::sqrt(kDifferenceVariance[order]);
-      else sigma_.setZero();
+      if (small_share || smooth)
+        sigma_ = d_eta_.cwiseAbs() / std::sqrt(kDifferenceVariance[order]);
+      else
+        sigma_.setZero();
     }
   }
   cycles_since_fresh_ = 0;

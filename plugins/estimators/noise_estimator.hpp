@@ -74,11 +74,11 @@ class NoiseEstimator {
   void refresh_sigma();
 
   int size_ = 0, window_ = 0;
-  std::vector<double> samples_;   // window_ × size_, ring buffer of |third difference| · gap
-  std::vector<double> scratch_;   // window_, for the median
+  std::vector<double> samples_;  // window_ × size_, ring buffer of |third difference| · gap
+  std::vector<double> scratch_;  // window_, for the median
   int count_ = 0, head_ = 0;
   Vector last_eta_, last_x_;
-  Matrix rate_eta_, rate_x_;      // size_ × 3: the last three rates, newest first
+  Matrix rate_eta_, rate_x_;  // size_ × 3: the last three rates, newest first
   Vector d_eta_, d_x_, explained_;
   int fresh_seen_ = 0, rates_ = 0, fresh_count_ = 0;
   int cycles_since_fresh_ = 0;

@@ -25,26 +25,48 @@ const SettingsSpec<OnlineSettings>& OnlineSettings::spec() {
   static const auto spec = [] {
     SettingsSpec<S> s;
     s.include(&S::initial, InitialMatrixSettings::spec());
-    s.field("filter_cutoff", &S::filter_cutoff).def(10.0).at_least(0.0).unit("Hz")
-        .doc("cut-off of the first-order low-pass filter applied to both δη and δx (same "
-             "filter, so they stay in phase); 0 disables filtering");
-    s.field("min_step", &S::min_step).def(1e-9).at_least(0.0).unit("x unit")
-        .doc("no update while the filtered ‖δx‖ is below this (the quotient δη/δx is then "
-             "rounding noise)");
-    s.field("dead_zone", &S::dead_zone).def(4.0).range(0.0, 1000.0)
-        .doc("no update while the excitation (the larger of the filtered ‖δη‖ and ‖Â δx‖) "
-             "is below this many times the noise measured in δη; 0 = off. Without noise it "
-             "has no effect");
-    s.field("secant_horizon", &S::secant_horizon).def(1.0).range(0.0, 60.0).unit("s")
-        .doc("under noise, pairs the dead zone refuses are summed into one secant over up to "
-             "this long, applied once it clears the dead zone; 0 = refused pairs are dropped");
-    s.field("noise_window", &S::noise_window).def(std::int64_t{250}).range(8, 100000)
-        .doc("fresh samples of η over which its noise is measured (median of third "
-             "differences of η's rate, the part the motion does not explain)");
-    s.field("max_norm", &S::max_norm).def(0.0).at_least(0.0).unit("η unit / x unit")
-        .doc("absolute bound on ‖Â‖_F: an update beyond it is not applied. 0 = 10 × ‖Â‖ when "
-             "the initialisation phase hands over (10 × ‖Â(0)‖ for initial = \"given\" "
-             "without one), none before");
+    s.field("filter_cutoff", &S::filter_cutoff)
+        .def(10.0)
+        .at_least(0.0)
+        .unit("Hz")
+        .doc(
+            "cut-off of the first-order low-pass filter applied to both δη and δx (same "
+            "filter, so they stay in phase); 0 disables filtering");
+    s.field("min_step", &S::min_step)
+        .def(1e-9)
+        .at_least(0.0)
+        .unit("x unit")
+        .doc(
+            "no update while the filtered ‖δx‖ is below this (the quotient δη/δx is then "
+            "rounding noise)");
+    s.field("dead_zone", &S::dead_zone)
+        .def(4.0)
+        .range(0.0, 1000.0)
+        .doc(
+            "no update while the excitation (the larger of the filtered ‖δη‖ and ‖Â δx‖) "
+            "is below this many times the noise measured in δη; 0 = off. Without noise it "
+            "has no effect");
+    s.field("secant_horizon", &S::secant_horizon)
+        .def(1.0)
+        .range(0.0, 60.0)
+        .unit("s")
+        .doc(
+            "under noise, pairs the dead zone refuses are summed into one secant over up to "
+            "this long, applied once it clears the dead zone; 0 = refused pairs are dropped");
+    s.field("noise_window", &S::noise_window)
+        .def(std::int64_t{250})
+        .range(8, 100000)
+        .doc(
+            "fresh samples of η over which its noise is measured (median of third "
+            "differences of η's rate, the part the motion does not explain)");
+    s.field("max_norm", &S::max_norm)
+        .def(0.0)
+        .at_least(0.0)
+        .unit("η unit / x unit")
+        .doc(
+            "absolute bound on ‖Â‖_F: an update beyond it is not applied. 0 = 10 × ‖Â‖ when "
+            "the initialisation phase hands over (10 × ‖Â(0)‖ for initial = \"given\" "
+            "without one), none before");
     s.include(&S::phase, InitialisationSettings::spec());
     return s;
   }();
@@ -83,7 +105,7 @@ void OnlineEstimator::reset(VectorCRef /*eta0*/, VectorCRef x0) {
   noise_norm_ = 0.0;
   level_noise_ = 0.0;
   first_weight_ = 1.0;
-  max_norm_ = max_norm_given_ > 0.0                                                      ? max_norm_given_
+  max_norm_ = max_norm_given_ > 0.0                                                ? max_norm_given_
               : initial_given_ && phase_.kind() == InitialisationPhase::Kind::None ? 10.0 * A0_.norm()
                                                                                    : 0.0;
   last_step_ = RuleStep::Skipped;

@@ -121,7 +121,7 @@ class OnlineEstimator : public Estimator {
   double max_norm_ = 0.0;
   double flow_error_ = 0.0;
   double noise_norm_ = 0.0;
-  double level_noise_ = 0.0;  // noise of a difference of two filtered levels of η (a secant, an average)
+  double level_noise_ = 0.0;   // noise of a difference of two filtered levels of η (a secant, an average)
   double first_weight_ = 1.0;  // weight of the filter's first sample in δη_f
   RuleStep last_step_ = RuleStep::Skipped;
 };

@@ -27,8 +27,10 @@ void write_parameter_file(const std::string& path, const PolynomialRegressor& re
   out << "]\n";
   out << "samples = " << fit.samples << "\n";
   out << "regularised = " << (fit.regularised ? "true" : "false") << "\n";
-  if (std::isfinite(fit.condition)) out << "condition = " << fit.condition << "\n";
-  else out << "condition = inf\n";
+  if (std::isfinite(fit.condition))
+    out << "condition = " << fit.condition << "\n";
+  else
+    out << "condition = inf\n";
   out << "residual_rms = " << fit.residual_rms << "\n";
   if (!out) throw Error("cannot write least-squares parameters to '" + path + "'");
 }

@@ -16,12 +16,18 @@ const SettingsSpec<RlsOptions>& RlsOptions::spec() {
   using S = RlsOptions;
   static const auto spec = [] {
     SettingsSpec<S> s;
-    s.field("forgetting", &S::forgetting).def(0.995).range_open_closed(0.0, 1.0)
-        .doc("forgetting factor λ per informative sample: memory ≈ 1/(1 − λ) samples; 1 = no "
-             "forgetting (ordinary recursive least squares)");
-    s.field("covariance", &S::covariance).def(100.0).above(0.0)
-        .doc("initial covariance P(0) = covariance·I of the normalised regressor (large = trust "
-             "Â(0) little), and the wind-up cap: trace P ≤ m·covariance");
+    s.field("forgetting", &S::forgetting)
+        .def(0.995)
+        .range_open_closed(0.0, 1.0)
+        .doc(
+            "forgetting factor λ per informative sample: memory ≈ 1/(1 − λ) samples; 1 = no "
+            "forgetting (ordinary recursive least squares)");
+    s.field("covariance", &S::covariance)
+        .def(100.0)
+        .above(0.0)
+        .doc(
+            "initial covariance P(0) = covariance·I of the normalised regressor (large = trust "
+            "Â(0) little), and the wind-up cap: trace P ≤ m·covariance");
     s.include(&S::online, OnlineSettings::spec());
     return s;
   }();
@@ -54,8 +60,7 @@ RuleStep RlsEstimator::correct(VectorCRef deta_f, VectorCRef dx_f, double max_no
     // ‖Â + e kᵀ‖² = ‖Â‖² + 2 eᵀ Â k + ‖e‖² ‖k‖²
     Ak_.noalias() = A_ * k_;
     const double n = A_.norm();
-    if (n * n + 2.0 * e_.dot(Ak_) + e_.squaredNorm() * k_.squaredNorm() > max_norm * max_norm)
-      return RuleStep::Skipped;
+    if (n * n + 2.0 * e_.dot(Ak_) + e_.squaredNorm() * k_.squaredNorm() > max_norm * max_norm) return RuleStep::Skipped;
   }
   A_.noalias() += e_ * k_.transpose();
   P_.noalias() -= k_ * Pphi_.transpose();

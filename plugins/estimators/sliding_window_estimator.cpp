@@ -14,11 +14,16 @@ const SettingsSpec<SlidingWindowOptions>& SlidingWindowOptions::spec() {
   using S = SlidingWindowOptions;
   static const auto spec = [] {
     SettingsSpec<S> s;
-    s.field("window", &S::window).def(std::int64_t{250}).range(2, 100000)
+    s.field("window", &S::window)
+        .def(std::int64_t{250})
+        .range(2, 100000)
         .doc("informative samples the least squares runs over (the last N; at 250 Hz, 250 ≈ 1 s of motion)");
-    s.field("regularisation", &S::regularisation).def(1.0).above(0.0)
-        .doc("μ, the pull towards the previous estimate, in samples' worth: keeps unexplored "
-             "directions of Â where they were (a bias of μ/N)");
+    s.field("regularisation", &S::regularisation)
+        .def(1.0)
+        .above(0.0)
+        .doc(
+            "μ, the pull towards the previous estimate, in samples' worth: keeps unexplored "
+            "directions of Â where they were (a bias of μ/N)");
     s.include(&S::online, OnlineSettings::spec());
     return s;
   }();

@@ -45,7 +45,7 @@ class SlidingWindowEstimator final : public OnlineEstimator {
 
   int window_;
   double mu_;
-  Matrix phis_, ys_;   // m × window rings of φ and y
+  Matrix phis_, ys_;  // m × window rings of φ and y
   int count_ = 0, head_ = 0, since_recompute_ = 0;
   Matrix S_yphi_, S_phiphi_, M_, B_;
   Vector phi_, y_;

@@ -8,6 +8,6 @@ add_library(features_impl STATIC
   curvature_feature.cpp)
 target_include_directories(features_impl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(features_impl PUBLIC softservo::sdk)
-target_compile_options(features_impl PRIVATE -Wall -Wextra)
+target_link_libraries(features_impl PRIVATE softservo_warnings)
 
 softservo_add_plugin(softservo_features SOURCES plugin.cpp LIBRARIES features_impl)

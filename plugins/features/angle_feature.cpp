@@ -23,12 +23,17 @@ struct AngleSettings {
     using S = AngleSettings;
     static const auto spec = [] {
       SettingsSpec<S> s;
-      s.field("variant", &S::variant).def("arccos").one_of({"arccos", "atan2"})
-            .doc("arccos: θ = arccos(l·i) in [0, π] as eq. (24), kinked (Jacobian sign flip) where "
-                 "the line crosses i; atan2: signed θ in (-π, π], smooth through i, wraps only at ±π "
-                 "— choose it when the line may pass through the reference direction");
-      s.field("reference", &S::reference).def(Doubles{1.0, 0.0}).size(2)
-            .doc("reference vector i (u, v) of eq. (24); normalised, must be non-zero");
+      s.field("variant", &S::variant)
+          .def("arccos")
+          .one_of({"arccos", "atan2"})
+          .doc(
+              "arccos: θ = arccos(l·i) in [0, π] as eq. (24), kinked (Jacobian sign flip) where "
+              "the line crosses i; atan2: signed θ in (-π, π], smooth through i, wraps only at ±π "
+              "— choose it when the line may pass through the reference direction");
+      s.field("reference", &S::reference)
+          .def(Doubles{1.0, 0.0})
+          .size(2)
+          .doc("reference vector i (u, v) of eq. (24); normalised, must be non-zero");
       return s;
     }();
     return spec;

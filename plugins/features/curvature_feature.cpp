@@ -18,12 +18,17 @@ struct CurvatureSettings {
     using S = CurvatureSettings;
     static const auto spec = [] {
       SettingsSpec<S> s;
-      s.field("signed", &S::signed_result).def(false)
-            .doc("false: ξ = sin of the angle at s2 in [0, 1] as eqs. (26)-(27); true: signed "
-                 "ς/(‖s1−s2‖‖s2−s3‖) in [-1, 1], smooth through flatness and telling the bending side");
-      s.field("collinear_tolerance", &S::collinear_tolerance).def(1e-9).range(0.0, 0.1)
-            .doc("|ξ| at or below this counts as collinear: ξ = 0 is returned and the result is flagged "
-                 "degenerate");
+      s.field("signed", &S::signed_result)
+          .def(false)
+          .doc(
+              "false: ξ = sin of the angle at s2 in [0, 1] as eqs. (26)-(27); true: signed "
+              "ς/(‖s1−s2‖‖s2−s3‖) in [-1, 1], smooth through flatness and telling the bending side");
+      s.field("collinear_tolerance", &S::collinear_tolerance)
+          .def(1e-9)
+          .range(0.0, 0.1)
+          .doc(
+              "|ξ| at or below this counts as collinear: ξ = 0 is returned and the result is flagged "
+              "degenerate");
       return s;
     }();
     return spec;

@@ -19,14 +19,23 @@ struct DistanceSettings {
     using S = DistanceSettings;
     static const auto spec = [] {
       SettingsSpec<S> s;
-      s.field("mode", &S::mode).def("centroid").one_of({"centroid", "norm"})
-            .doc("centroid: a coordinate of the centroid (midpoint for 2 points) of the points; "
-                 "norm: distance of the centroid from the bias vector e (eq. 22)");
-      s.field("axis", &S::axis).def("u").one_of({"u", "v", "both"})
-            .doc("centroid mode: which image coordinate(s) of the centroid form the block "
-                 "(both = a 2-coordinate block [c_u, c_v]); ignored in norm mode");
-      s.field("bias", &S::bias).def(Doubles{0.0, 0.0}).size(2).unit("px")
-            .doc("norm mode: the bias vector e of eq. (22), image coordinates (u, v)");
+      s.field("mode", &S::mode)
+          .def("centroid")
+          .one_of({"centroid", "norm"})
+          .doc(
+              "centroid: a coordinate of the centroid (midpoint for 2 points) of the points; "
+              "norm: distance of the centroid from the bias vector e (eq. 22)");
+      s.field("axis", &S::axis)
+          .def("u")
+          .one_of({"u", "v", "both"})
+          .doc(
+              "centroid mode: which image coordinate(s) of the centroid form the block "
+              "(both = a 2-coordinate block [c_u, c_v]); ignored in norm mode");
+      s.field("bias", &S::bias)
+          .def(Doubles{0.0, 0.0})
+          .size(2)
+          .unit("px")
+          .doc("norm mode: the bias vector e of eq. (22), image coordinates (u, v)");
       return s;
     }();
     return spec;

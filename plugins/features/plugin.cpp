@@ -10,16 +10,15 @@
 using namespace softservo;
 using namespace softservo::features;
 
-SOFTSERVO_PLUGIN(
-    softservo_features,
-    describe<PointFeature>("point", "1.0.0", "pixel coordinates (u, v) of one point (eq. 21)",
-                           PointFeature::params()),
-    describe<DistanceFeature>("distance", "1.0.0",
-                              "centroid/midpoint coordinate of points, or its norm from a bias (eq. 22)",
-                              DistanceFeature::params()),
-    describe<AngleFeature>("angle", "1.0.0",
-                           "angle of the line through two points against a reference (eq. 24)",
-                           AngleFeature::params()),
-    describe<CurvatureFeature>("curvature", "1.0.0",
-                               "quasi-curvature of three points via the circumcentre (eqs. 26-27)",
-                               CurvatureFeature::params()))
+SOFTSERVO_PLUGIN(softservo_features,
+                 describe<PointFeature>("point", "1.0.0", "pixel coordinates (u, v) of one point (eq. 21)",
+                                        PointFeature::params()),
+                 describe<DistanceFeature>("distance", "1.0.0",
+                                           "centroid/midpoint coordinate of points, or its norm from a bias (eq. 22)",
+                                           DistanceFeature::params()),
+                 describe<AngleFeature>("angle", "1.0.0",
+                                        "angle of the line through two points against a reference (eq. 24)",
+                                        AngleFeature::params()),
+                 describe<CurvatureFeature>("curvature", "1.0.0",
+                                            "quasi-curvature of three points via the circumcentre (eqs. 26-27)",
+                                            CurvatureFeature::params()))

@@ -3,5 +3,5 @@
 add_library(robots_impl STATIC tcp_velocity.cpp)
 target_include_directories(robots_impl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/protocol)
 target_link_libraries(robots_impl PUBLIC softservo::sdk Threads::Threads)
-target_compile_options(robots_impl PRIVATE -Wall -Wextra)
+target_link_libraries(robots_impl PRIVATE softservo_warnings)
 softservo_add_plugin(softservo_robots SOURCES plugin.cpp LIBRARIES robots_impl)

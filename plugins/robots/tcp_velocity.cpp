@@ -48,27 +48,55 @@ struct TcpVelocitySettings {
     using S = TcpVelocitySettings;
     static const auto spec = [] {
       SettingsSpec<S> s;
-      s.field("host", &S::host).def("127.0.0.1")
-            .doc("IPv4 address of the robot server; loopback unless another address is given explicitly");
-      s.field("port", &S::port).def(std::int64_t{rp::kDefaultPort}).range(0, 65535)
-            .doc("TCP port of the robot server (ignored with spawn = true: the spawned server picks a free one)");
-      s.field("dof", &S::dof).def(std::int64_t{2}).range(1, 32).doc("task coordinates of the robot (checked against the server)");
-      s.field("spawn", &S::spawn).def(false)
-            .doc("start a softservo-robot-server on 127.0.0.1 for this run, and stop it afterwards");
-      s.field("server_path", &S::server_path).def("")
-            .doc("spawn: the server program (default: softservo-robot-server beside the host program, then PATH)");
-      s.field("server_args", &S::server_args).def(Doubles{}).at_least(0.0).doc("spawn: --max-velocity, --max-acceleration, --limit of the spawned server (0 = none), in that order");
-      s.field("connect_timeout", &S::connect_timeout).def(2.0).range_open_closed(0.0, 60.0).unit("s")
-            .doc("longest wait for the connection and the handshake (per attempt)");
-      s.field("read_timeout", &S::read_timeout).def(0.05).range_open_closed(0.0, 10.0).unit("s")
-            .doc("a link that sends no STATE for this long is down (fault)");
-      s.field("connect_attempts", &S::connect_attempts).def(std::int64_t{3}).range(1, 100)
-            .doc("connection attempts at start(); during a run a lost link is a fault, never reconnected");
-      s.field("retry_interval", &S::retry_interval).def(0.2).range(0.0, 10.0).unit("s").doc("pause between connection attempts");
-      s.field("watchdog_periods", &S::watchdog_periods).def(std::int64_t{5}).range(1, 1000)
-            .doc("no command for this many periods: the driver sends STOP (the server applies the same rule)");
-      s.field("max_velocity", &S::max_velocity).def(std::numeric_limits<double>::infinity()).above(0.0).unit("x units/s")
-            .doc("largest |u_i| sent; larger commands are refused (the server's own limit also applies)");
+      s.field("host", &S::host)
+          .def("127.0.0.1")
+          .doc("IPv4 address of the robot server; loopback unless another address is given explicitly");
+      s.field("port", &S::port)
+          .def(std::int64_t{rp::kDefaultPort})
+          .range(0, 65535)
+          .doc("TCP port of the robot server (ignored with spawn = true: the spawned server picks a free one)");
+      s.field("dof", &S::dof)
+          .def(std::int64_t{2})
+          .range(1, 32)
+          .doc("task coordinates of the robot (checked against the server)");
+      s.field("spawn", &S::spawn)
+          .def(false)
+          .doc("start a softservo-robot-server on 127.0.0.1 for this run, and stop it afterwards");
+      s.field("server_path", &S::server_path)
+          .def("")
+          .doc("spawn: the server program (default: softservo-robot-server beside the host program, then PATH)");
+      s.field("server_args", &S::server_args)
+          .def(Doubles{})
+          .at_least(0.0)
+          .doc("spawn: --max-velocity, --max-acceleration, --limit of the spawned server (0 = none), in that order");
+      s.field("connect_timeout", &S::connect_timeout)
+          .def(2.0)
+          .range_open_closed(0.0, 60.0)
+          .unit("s")
+          .doc("longest wait for the connection and the handshake (per attempt)");
+      s.field("read_timeout", &S::read_timeout)
+          .def(0.05)
+          .range_open_closed(0.0, 10.0)
+          .unit("s")
+          .doc("a link that sends no STATE for this long is down (fault)");
+      s.field("connect_attempts", &S::connect_attempts)
+          .def(std::int64_t{3})
+          .range(1, 100)
+          .doc("connection attempts at start(); during a run a lost link is a fault, never reconnected");
+      s.field("retry_interval", &S::retry_interval)
+          .def(0.2)
+          .range(0.0, 10.0)
+          .unit("s")
+          .doc("pause between connection attempts");
+      s.field("watchdog_periods", &S::watchdog_periods)
+          .def(std::int64_t{5})
+          .range(1, 1000)
+          .doc("no command for this many periods: the driver sends STOP (the server applies the same rule)");
+      s.field("max_velocity", &S::max_velocity)
+          .def(std::numeric_limits<double>::infinity())
+          .above(0.0)
+          .unit("x units/s")
+          .doc("largest |u_i| sent; larger commands are refused (the server's own limit also applies)");
       return s;
     }();
     return spec;
@@ -118,7 +146,8 @@ TcpVelocityRobot::TcpVelocityRobot(const Context& ctx) : base_dir_(ctx.base_dir)
   max_velocity_ = conf.max_velocity;
   x_ = Vector::Zero(dof_);
   in_addr a{};
-  if (inet_pton(AF_INET, host_.c_str(), &a) != 1) throw ConfigError("host", "must be an IPv4 address, got '" + host_ + "'");
+  if (inet_pton(AF_INET, host_.c_str(), &a) != 1)
+    throw ConfigError("host", "must be an IPv4 address, got '" + host_ + "'");
   if (spawn_) host_ = "127.0.0.1";  // a spawned server is always local
   if (!spawn_ && port_ == 0) throw ConfigError("port", "port 0 only makes sense with spawn = true");
   const Doubles args = conf.server_args;
@@ -161,9 +190,20 @@ void TcpVelocityRobot::spawn_server() {
       }
     if (path.empty()) path = "softservo-robot-server";  // PATH
   }
-  std::vector<std::string> args{path, "--host", "127.0.0.1", "--port", "0", "--dof", std::to_string(dof_),
-                                "--period", exact(period_), "--once", "--timeout",
-                                exact(std::max(1.0, 50 * period_)), "--handshake-timeout", exact(connect_timeout_)};
+  std::vector<std::string> args{path,
+                                "--host",
+                                "127.0.0.1",
+                                "--port",
+                                "0",
+                                "--dof",
+                                std::to_string(dof_),
+                                "--period",
+                                exact(period_),
+                                "--once",
+                                "--timeout",
+                                exact(std::max(1.0, 50 * period_)),
+                                "--handshake-timeout",
+                                exact(connect_timeout_)};
   const char* names[] = {"--max-velocity", "--max-acceleration", "--limit"};
   for (std::size_t i = 0; i < server_args_.size(); ++i)
     if (server_args_[i] > 0) {
@@ -269,7 +309,8 @@ void TcpVelocityRobot::connect_with_retries() {
 
 void TcpVelocityRobot::handshake() {
   const double hello[3] = {period_, static_cast<double>(watchdog_periods_), static_cast<double>(dof_)};
-  if (!send(rp::MsgType::Hello, hello, 3)) throw Error(std::string("tcp_velocity: HELLO not sent: ") + std::strerror(errno));
+  if (!send(rp::MsgType::Hello, hello, 3))
+    throw Error(std::string("tcp_velocity: HELLO not sent: ") + std::strerror(errno));
   const auto deadline = Clock::now() + std::chrono::duration<double>(connect_timeout_);
   while (Clock::now() < deadline) {
     throw_if_stop_requested("waiting for the handshake");
@@ -290,8 +331,8 @@ void TcpVelocityRobot::handshake() {
     }
     if (msg_.type() == rp::MsgType::Welcome && msg_.h.count >= 1 && rp::is_integer_in(msg_.v[0], 1, rp::kMaxDof) &&
         static_cast<int>(msg_.v[0]) != dof_)
-      throw Error("tcp_velocity: the server has " + std::to_string(static_cast<int>(msg_.v[0])) + " DOF, the config says " +
-                  std::to_string(dof_));
+      throw Error("tcp_velocity: the server has " + std::to_string(static_cast<int>(msg_.v[0])) +
+                  " DOF, the config says " + std::to_string(dof_));
     if (const char* bad = rp::check_welcome(msg_, dof_)) throw Error(std::string("tcp_velocity: ") + bad);
     max_velocity_ = std::min(max_velocity_, msg_.v[1]);
     for (int i = 0; i < dof_; ++i) x_(i) = msg_.v[3 + static_cast<std::size_t>(i)];
@@ -376,7 +417,8 @@ bool TcpVelocityRobot::poll_socket() {
       }
     }
     if (r == rp::Decoder::Result::Bad || r == rp::Decoder::Result::TooLong) {
-      link_down(r == rp::Decoder::Result::Bad ? "bad framing from the server" : "message longer than 64 values from the server");
+      link_down(r == rp::Decoder::Result::Bad ? "bad framing from the server"
+                                              : "message longer than 64 values from the server");
       return false;
     }
   }
@@ -396,7 +438,8 @@ Status TcpVelocityRobot::command(VectorCRef u, double /*dt*/) {
   commanding_.store(true);
   last_command_ns_.store(Clock::now().time_since_epoch().count());
   if (!poll_socket())
-    return Status::fault(std::string("link down: ") + down_why_ + (down_errno_ ? std::string(" (") + std::strerror(down_errno_) + ")" : ""));
+    return Status::fault(std::string("link down: ") + down_why_ +
+                         (down_errno_ ? std::string(" (") + std::strerror(down_errno_) + ")" : ""));
   if (refused_) {
     // The server refused an earlier VELOCITY and stopped the arm: the motion
     // the host believes in did not happen. Never carry on as if it had.

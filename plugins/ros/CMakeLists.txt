@@ -5,7 +5,7 @@ add_library(ros_impl STATIC ros_node.cpp ros_camera.cpp ros_points.cpp ros_veloc
   axis_mapping.cpp)
 target_include_directories(ros_impl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ros_impl PUBLIC softservo::sdk Threads::Threads PRIVATE softservo::ros1 opencv_core)
-target_compile_options(ros_impl PRIVATE -Wall -Wextra)
+target_link_libraries(ros_impl PRIVATE softservo_warnings)
 # ROS 1's generated message headers use std::allocator<void>::rebind, which
 # C++20 removed: these translation units are C++17 (the SDK headers they
 # include are valid C++17; same compiler, same ABI).

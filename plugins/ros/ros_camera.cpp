@@ -25,17 +25,32 @@ struct CameraSettings {
     using S = CameraSettings;
     static const auto spec = [] {
       SettingsSpec<S> s;
-      s.field("topic", &S::topic).def("/camera/image_raw").doc("sensor_msgs/Image topic (the base topic of image_transport)");
-      s.field("transport", &S::transport).def("raw").one_of({"raw", "compressed", "theora"})
+      s.field("topic", &S::topic)
+          .def("/camera/image_raw")
+          .doc("sensor_msgs/Image topic (the base topic of image_transport)");
+      s.field("transport", &S::transport)
+          .def("raw")
+          .one_of({"raw", "compressed", "theora"})
           .doc("image_transport transport; other than raw needs its transport plugin installed");
-      s.field("encoding", &S::encoding).def("auto").one_of({"auto", "bgr8", "mono8"})
+      s.field("encoding", &S::encoding)
+          .def("auto")
+          .one_of({"auto", "bgr8", "mono8"})
           .doc("frames handed on: auto keeps mono8 grey and converts every other encoding to bgr8");
-      s.field("stamp", &S::stamp).def("header").one_of({"header", "arrival"})
-          .doc("frame time from the image's header stamp, or from its arrival (a bag replayed without "
-               "/use_sim_time keeps its recording's stamps)");
-      s.field("timeout", &S::timeout).def(1.0).range_open_closed(0.0, 60.0).unit("s")
+      s.field("stamp", &S::stamp)
+          .def("header")
+          .one_of({"header", "arrival"})
+          .doc(
+              "frame time from the image's header stamp, or from its arrival (a bag replayed without "
+              "/use_sim_time keeps its recording's stamps)");
+      s.field("timeout", &S::timeout)
+          .def(1.0)
+          .range_open_closed(0.0, 60.0)
+          .unit("s")
           .doc("no new frame for this long is a fault; also the wait for the first frame at start()");
-      s.field("master_timeout", &S::master_timeout).def(5.0).range(0.0, 120.0).unit("s")
+      s.field("master_timeout", &S::master_timeout)
+          .def(5.0)
+          .range(0.0, 120.0)
+          .unit("s")
           .doc("wait at start() for the ROS master (ROS_MASTER_URI)");
       return s;
     }();

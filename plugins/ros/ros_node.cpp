@@ -37,8 +37,8 @@ std::string master_uri() {
 }
 
 double log_epoch() {
-  static const double epoch = std::floor(
-      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count());
+  static const double epoch =
+      std::floor(std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count());
   return epoch;
 }
 
@@ -47,8 +47,7 @@ void ensure_node(double master_timeout, const char* who) {
   if (!ros::isInitialized()) {
     int argc = 0;
     ros::init(argc, nullptr, "softservo",
-              ros::init_options::NoSigintHandler | ros::init_options::AnonymousName |
-                  ros::init_options::NoRosout);
+              ros::init_options::NoSigintHandler | ros::init_options::AnonymousName | ros::init_options::NoRosout);
   }
   log_epoch();  // fixed before the first frame or command is logged
   if (g_started) return;
@@ -59,7 +58,8 @@ void ensure_node(double master_timeout, const char* who) {
   while (!ros::master::check()) {
     if (stop_requested()) throw Interrupted(std::string(who) + ": interrupted while waiting for the ROS master");
     if (std::chrono::steady_clock::now() > deadline)
-      throw Error(std::string(who) + ": no ROS master at " + ros::master::getURI() + " (start roscore, or set ROS_MASTER_URI)");
+      throw Error(std::string(who) + ": no ROS master at " + ros::master::getURI() +
+                  " (start roscore, or set ROS_MASTER_URI)");
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   ros::start();

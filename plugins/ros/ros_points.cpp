@@ -24,13 +24,22 @@ struct PointsSettings {
     using S = PointsSettings;
     static const auto spec = [] {
       SettingsSpec<S> s;
-      s.field("topic", &S::topic).def("/softservo/points")
+      s.field("topic", &S::topic)
+          .def("/softservo/points")
           .doc("geometry_msgs/PolygonStamped topic: point j = (u, v) in px; a non-finite u or v = invalid");
-      s.field("count", &S::count).def(std::int64_t{0}).range(0, 1000)
+      s.field("count", &S::count)
+          .def(std::int64_t{0})
+          .range(0, 1000)
           .doc("points expected (0 = as many as the first message has)");
-      s.field("timeout", &S::timeout).def(0.5).range_open_closed(0.0, 60.0).unit("s")
+      s.field("timeout", &S::timeout)
+          .def(0.5)
+          .range_open_closed(0.0, 60.0)
+          .unit("s")
           .doc("no message for this long marks every point invalid; also the wait for the first message at init()");
-      s.field("master_timeout", &S::master_timeout).def(5.0).range(0.0, 120.0).unit("s")
+      s.field("master_timeout", &S::master_timeout)
+          .def(5.0)
+          .range(0.0, 120.0)
+          .unit("s")
           .doc("wait at init() for the ROS master (ROS_MASTER_URI)");
       return s;
     }();
@@ -72,7 +81,8 @@ void RosPoints::init(const Frame*, const TrackContext&, PointSet& s) {
   link_ = std::make_unique<Link>();
   link_->nh = std::make_unique<ros::NodeHandle>();
   link_->sub = link_->nh->subscribe<geometry_msgs::PolygonStamped>(
-      topic_, 4, [this](const geometry_msgs::PolygonStamped::ConstPtr& m) {
+      topic_, 4,
+      [this](const geometry_msgs::PolygonStamped::ConstPtr& m) {
         std::vector<double> uv;
         uv.reserve(2 * m->polygon.points.size());
         for (const auto& p : m->polygon.points) {
@@ -80,7 +90,8 @@ void RosPoints::init(const Frame*, const TrackContext&, PointSet& s) {
           uv.push_back(p.y);
         }
         deliver(uv);
-      }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+      },
+      ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
   const auto t0 = std::chrono::steady_clock::now();
   for (;;) {
     {
@@ -88,7 +99,8 @@ void RosPoints::init(const Frame*, const TrackContext&, PointSet& s) {
       if (latest_seq_ > 0) {
         const int k = static_cast<int>(latest_.size() / 2);
         if (count_ > 0 && k != count_)
-          throw Error("ros.points: " + topic_ + " has " + std::to_string(k) + " points, count = " + std::to_string(count_));
+          throw Error("ros.points: " + topic_ + " has " + std::to_string(k) +
+                      " points, count = " + std::to_string(count_));
         if (count_ == 0) count_ = k;
         if (count_ == 0) throw Error("ros.points: the first message on " + topic_ + " has no points");
         break;

@@ -32,14 +32,25 @@ struct TelemetrySettings {
     static const auto spec = [] {
       SettingsSpec<S> s;
       s.field("ns", &S::ns).def("/softservo/telemetry").doc("namespace of the topics (NS/eta, NS/state, ...)");
-      s.field("rate", &S::rate).def(50.0).range_open_closed(0.0, 10000.0).unit("Hz")
+      s.field("rate", &S::rate)
+          .def(50.0)
+          .range_open_closed(0.0, 10000.0)
+          .unit("Hz")
           .doc("most samples per second of loop time (a state change is always sent); ≥ 1/period sends every cycle");
-      s.field("overlay", &S::overlay).def(false)
-          .doc("also publish the host's overlay (points, targets, error over the frame) as sensor_msgs/Image on "
-               "NS/overlay, at the camera's frame rate; keeps the camera in the control thread");
-      s.field("master_timeout", &S::master_timeout).def(5.0).range(0.0, 120.0).unit("s")
+      s.field("overlay", &S::overlay)
+          .def(false)
+          .doc(
+              "also publish the host's overlay (points, targets, error over the frame) as sensor_msgs/Image on "
+              "NS/overlay, at the camera's frame rate; keeps the camera in the control thread");
+      s.field("master_timeout", &S::master_timeout)
+          .def(5.0)
+          .range(0.0, 120.0)
+          .unit("s")
           .doc("wait at the run's start for the ROS master (ROS_MASTER_URI); none: this observer is disabled");
-      s.field("linger", &S::linger).def(0.2).range(0.0, 5.0).unit("s")
+      s.field("linger", &S::linger)
+          .def(0.2)
+          .range(0.0, 5.0)
+          .unit("s")
           .doc("at the run's end, time given to connected subscribers to receive the final state");
       return s;
     }();
@@ -173,11 +184,9 @@ void RosTelemetry::on_finish(const ObserverView& view) {
     done_.wait_for(lock, std::chrono::seconds(2), [&] { return final_published_; });
   }
   // roscpp sends on its own threads: give connected subscribers the final state.
-  if (link_->state.getNumSubscribers() > 0)
-    std::this_thread::sleep_for(std::chrono::duration<double>(linger_));
+  if (link_->state.getNumSubscribers() > 0) std::this_thread::sleep_for(std::chrono::duration<double>(linger_));
   stop_thread();
-  if (dropped_ > 0)
-    ROS_DEBUG("ros.telemetry: %ld samples dropped (publisher busy)", dropped_);
+  if (dropped_ > 0) ROS_DEBUG("ros.telemetry: %ld samples dropped (publisher busy)", dropped_);
 }
 
 void RosTelemetry::publish_loop() {

@@ -59,14 +59,14 @@ class RosTelemetry final : public Observer {
 
   std::mutex mutex_;
   std::condition_variable wake_, done_;
-  Sample mailbox_;                 // written by the control thread under mutex_
+  Sample mailbox_;  // written by the control thread under mutex_
   bool fresh_ = false, final_ = false, final_published_ = false, quit_ = false;
-  Sample sending_;                 // the publisher thread's copy
+  Sample sending_;  // the publisher thread's copy
   std::thread thread_;
   bool started_ = false;
-  double next_t_ = -1e300;         // loop time of the next rate-limited sample
-  const char* last_state_ = "";    // the state last handed over
-  long dropped_ = 0;               // samples the control thread found the mailbox busy for
+  double next_t_ = -1e300;       // loop time of the next rate-limited sample
+  const char* last_state_ = "";  // the state last handed over
+  long dropped_ = 0;             // samples the control thread found the mailbox busy for
 };
 
 }  // namespace softservo::ros_plugins

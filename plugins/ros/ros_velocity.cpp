@@ -31,31 +31,58 @@ struct VelocitySettings {
     using S = VelocitySettings;
     static const auto spec = [] {
       SettingsSpec<S> s;
-      s.field("command_topic", &S::command_topic).def("/softservo/cmd_vel").doc("topic the velocity commands are published on");
-      s.field("command_type", &S::command_type).def("twist").one_of({"twist", "float64_array"})
-          .doc("twist: geometry_msgs/TwistStamped (Cartesian); float64_array: std_msgs/Float64MultiArray "
-               "(a ros_control joint-group velocity controller)");
+      s.field("command_topic", &S::command_topic)
+          .def("/softservo/cmd_vel")
+          .doc("topic the velocity commands are published on");
+      s.field("command_type", &S::command_type)
+          .def("twist")
+          .one_of({"twist", "float64_array"})
+          .doc(
+              "twist: geometry_msgs/TwistStamped (Cartesian); float64_array: std_msgs/Float64MultiArray "
+              "(a ros_control joint-group velocity controller)");
       s.field("state_topic", &S::state_topic).def("/softservo/pose").doc("topic the robot state x is read from");
-      s.field("state_type", &S::state_type).def("pose").one_of({"pose", "joint_state"})
+      s.field("state_type", &S::state_type)
+          .def("pose")
+          .one_of({"pose", "joint_state"})
           .doc("pose: geometry_msgs/PoseStamped; joint_state: sensor_msgs/JointState (positions by joint name)");
-      s.field("axes", &S::axes).def(Strings{"x", "y"})
-          .doc("one entry per task coordinate, '-' prefix flips the sign: x y z rx ry rz for twist/pose, "
-               "joint names for joint_state (docs/ros.md)");
-      s.field("command_indices", &S::command_indices).def(Ints{}).range(0, 63).doc(
-          "float64_array: the data index of each coordinate (default 0, 1, ...)");
-      s.field("command_size", &S::command_size).def(std::int64_t{0}).range(0, 64)
+      s.field("axes", &S::axes)
+          .def(Strings{"x", "y"})
+          .doc(
+              "one entry per task coordinate, '-' prefix flips the sign: x y z rx ry rz for twist/pose, "
+              "joint names for joint_state (docs/ros.md)");
+      s.field("command_indices", &S::command_indices)
+          .def(Ints{})
+          .range(0, 63)
+          .doc("float64_array: the data index of each coordinate (default 0, 1, ...)");
+      s.field("command_size", &S::command_size)
+          .def(std::int64_t{0})
+          .range(0, 64)
           .doc("float64_array: length of data (0 = the number of coordinates); the other entries are sent as 0");
       s.field("frame_id", &S::frame_id).def("").doc("twist: header.frame_id of the commands");
-      s.field("stale_timeout", &S::stale_timeout).def(0.2).range_open_closed(0.0, 10.0).unit("s")
+      s.field("stale_timeout", &S::stale_timeout)
+          .def(0.2)
+          .range_open_closed(0.0, 10.0)
+          .unit("s")
           .doc("no state for this long is a fault: zero velocity published, the run stops");
-      s.field("start_timeout", &S::start_timeout).def(5.0).range_open_closed(0.0, 120.0).unit("s")
+      s.field("start_timeout", &S::start_timeout)
+          .def(5.0)
+          .range_open_closed(0.0, 120.0)
+          .unit("s")
           .doc("wait at start() for the first state and for a subscriber of the commands");
-      s.field("master_timeout", &S::master_timeout).def(5.0).range(0.0, 120.0).unit("s")
+      s.field("master_timeout", &S::master_timeout)
+          .def(5.0)
+          .range(0.0, 120.0)
+          .unit("s")
           .doc("wait at start() for the ROS master (ROS_MASTER_URI)");
-      s.field("watchdog_periods", &S::watchdog_periods).def(std::int64_t{5}).range(1, 1000)
+      s.field("watchdog_periods", &S::watchdog_periods)
+          .def(std::int64_t{5})
+          .range(1, 1000)
           .doc("no command for this many periods while moving: zero velocity is published");
-      s.field("max_velocity", &S::max_velocity).def(std::numeric_limits<double>::infinity()).above(0.0)
-          .unit("x units/s").doc("largest |u_i| published; larger commands are refused (zero sent, fault)");
+      s.field("max_velocity", &S::max_velocity)
+          .def(std::numeric_limits<double>::infinity())
+          .above(0.0)
+          .unit("x units/s")
+          .doc("largest |u_i| published; larger commands are refused (zero sent, fault)");
       return s;
     }();
     return spec;
@@ -93,7 +120,8 @@ RosVelocityRobot::RosVelocityRobot(const Context& ctx) : period_(ctx.period) {
   try {
     axes_ = parse_axes(c.axes, cartesian);
   } catch (const std::invalid_argument& e) {
-    throw ConfigError("axes", e.what() + std::string(cartesian ? " (twist commands and pose states are Cartesian)" : ""));
+    throw ConfigError("axes",
+                      e.what() + std::string(cartesian ? " (twist commands and pose states are Cartesian)" : ""));
   }
   const int n = dof();
   command_size_ = c.command_size > 0 ? c.command_size : n;
@@ -133,12 +161,14 @@ void RosVelocityRobot::start() {
     link_->pub = link_->nh->advertise<std_msgs::Float64MultiArray>(command_topic_, 4);
   if (state_type_ == "pose") {
     link_->sub = link_->nh->subscribe<geometry_msgs::PoseStamped>(
-        state_topic_, 4, [this](const geometry_msgs::PoseStamped::ConstPtr& m) {
+        state_topic_, 4,
+        [this](const geometry_msgs::PoseStamped::ConstPtr& m) {
           double raw[6] = {m->pose.position.x, m->pose.position.y, m->pose.position.z, 0, 0, 0};
           const auto& q = m->pose.orientation;
           quaternion_to_rpy(q.x, q.y, q.z, q.w, raw + 3);
           deliver_cartesian(raw);
-        }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+        },
+        ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
   } else {
     link_->sub = link_->nh->subscribe<sensor_msgs::JointState>(
         state_topic_, 4, [this](const sensor_msgs::JointState::ConstPtr& m) { deliver_joints(m->name, m->position); },
@@ -155,8 +185,9 @@ void RosVelocityRobot::start() {
     if (stop_requested()) throw Interrupted("ros.velocity: interrupted while waiting for the robot");
     if (age_s(t0) > start_timeout_) {
       std::lock_guard<std::mutex> lock(state_mutex_);
-      throw Error("ros.velocity: " + std::string(!have_state_ ? "no valid " + state_type_ + " state on " + state_topic_
-                                                                : "nobody subscribes to " + command_topic_) +
+      throw Error("ros.velocity: " +
+                  std::string(!have_state_ ? "no valid " + state_type_ + " state on " + state_topic_
+                                           : "nobody subscribes to " + command_topic_) +
                   " within start_timeout (" + std::to_string(start_timeout_) + " s)");
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -169,7 +200,8 @@ void RosVelocityRobot::start() {
 
 void RosVelocityRobot::deliver_cartesian(const double raw[6]) {
   std::lock_guard<std::mutex> lock(state_mutex_);
-  for (int i = 0; i < dof(); ++i) x_(i) = axes_[static_cast<std::size_t>(i)].sign * raw[axes_[static_cast<std::size_t>(i)].cartesian];
+  for (int i = 0; i < dof(); ++i)
+    x_(i) = axes_[static_cast<std::size_t>(i)].sign * raw[axes_[static_cast<std::size_t>(i)].cartesian];
   if (!x_.allFinite()) return;  // never a NaN into the loop: the state goes stale instead
   last_state_ = Clock::now();
   have_state_ = true;
@@ -270,7 +302,8 @@ void RosVelocityRobot::publisher_loop() {
   const auto watchdog = std::chrono::duration<double>(watchdog_periods_ * period_);
   std::unique_lock<std::mutex> lock(slot_mutex_);
   while (!quit_) {
-    slot_cv_.wait_for(lock, std::chrono::duration<double>(period_), [&] { return quit_ || slot_seq_ != published_seq_; });
+    slot_cv_.wait_for(lock, std::chrono::duration<double>(period_),
+                      [&] { return quit_ || slot_seq_ != published_seq_; });
     if (slot_seq_ == published_seq_) {
       if (moving_ && Clock::now() - last_command_ > watchdog) {  // a hung host: bring the robot to rest
         slot_.setZero();
@@ -285,7 +318,8 @@ void RosVelocityRobot::publisher_loop() {
     lock.unlock();
     if (command_type_ == "twist") {
       double c[6] = {0, 0, 0, 0, 0, 0};
-      for (int i = 0; i < dof(); ++i) c[axes_[static_cast<std::size_t>(i)].cartesian] = axes_[static_cast<std::size_t>(i)].sign * v(i);
+      for (int i = 0; i < dof(); ++i)
+        c[axes_[static_cast<std::size_t>(i)].cartesian] = axes_[static_cast<std::size_t>(i)].sign * v(i);
       twist.header.stamp = ros::Time::now();
       twist.twist.linear.x = c[0], twist.twist.linear.y = c[1], twist.twist.linear.z = c[2];
       twist.twist.angular.x = c[3], twist.twist.angular.y = c[4], twist.twist.angular.z = c[5];
@@ -293,7 +327,8 @@ void RosVelocityRobot::publisher_loop() {
     } else {
       array.data.assign(static_cast<std::size_t>(command_size_), 0.0);
       for (int i = 0; i < dof(); ++i)
-        array.data[static_cast<std::size_t>(command_indices_[static_cast<std::size_t>(i)])] = axes_[static_cast<std::size_t>(i)].sign * v(i);
+        array.data[static_cast<std::size_t>(command_indices_[static_cast<std::size_t>(i)])] =
+            axes_[static_cast<std::size_t>(i)].sign * v(i);
       link_->pub.publish(array);
     }
     lock.lock();

@@ -88,10 +88,10 @@ class RosVelocityRobot final : public Robot {
 
   mutable std::mutex slot_mutex_;
   std::condition_variable slot_cv_;
-  Vector slot_;              // the newest command to publish
-  long slot_seq_ = 0;        // posted
-  long published_seq_ = 0;   // sent by the publisher thread
-  bool moving_ = false;      // the last post was non-zero
+  Vector slot_;             // the newest command to publish
+  long slot_seq_ = 0;       // posted
+  long published_seq_ = 0;  // sent by the publisher thread
+  bool moving_ = false;     // the last post was non-zero
   Clock::time_point last_command_{};
   double last_post_wall_ = 0.0;  // s since the epoch
   bool quit_ = false;

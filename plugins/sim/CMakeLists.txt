@@ -18,7 +18,7 @@ add_library(sim_impl STATIC
   src/components.cpp)
 target_include_directories(sim_impl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sim_impl PUBLIC softservo::sdk Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d Threads::Threads)
-target_compile_options(sim_impl PRIVATE -Wall -Wextra)
+target_link_libraries(sim_impl PRIVATE softservo_warnings)
 # The per-cycle hot paths (element forces and tangents, the rasteriser) at
 # -O3 in optimised builds: at -O2 GCC leaves Eigen's fixed-size 3×3 kernels
 # as out-of-line calls. Without -ffast-math (and without FMA in the baseline

@@ -4,5 +4,5 @@
 add_library(testworld_impl STATIC mock_robot.cpp linear_tracker.cpp)
 target_link_libraries(testworld_impl PUBLIC softservo::sdk)
 target_include_directories(testworld_impl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_options(testworld_impl PRIVATE -Wall -Wextra)
+target_link_libraries(testworld_impl PRIVATE softservo_warnings)
 softservo_add_plugin(softservo_testworld SOURCES plugin.cpp LIBRARIES testworld_impl)

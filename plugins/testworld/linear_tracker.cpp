@@ -20,15 +20,28 @@ struct LinearSettings {
     using S = LinearSettings;
     static const auto spec = [] {
       SettingsSpec<S> s;
-      s.field("initial_points", &S::initial_points).def(Rows{{300.0, 200.0}}).unit("px")
+      s.field("initial_points", &S::initial_points)
+          .def(Rows{{300.0, 200.0}})
+          .unit("px")
           .doc("rest positions s0 of the k points at x = 0, one [u, v] row per point");
-      s.field("B", &S::B).def(Rows{{2.0, 0.3}, {-0.4, 1.5}}).unit("px per x unit")
+      s.field("B", &S::B)
+          .def(Rows{{2.0, 0.3}, {-0.4, 1.5}})
+          .unit("px per x unit")
           .doc("∂s/∂x of the unrolled camera: 2k rows (u0, v0, u1, ...) × m columns");
-      s.field("roll_deg", &S::roll_deg).def(0.0).range(-180.0, 180.0).unit("deg")
+      s.field("roll_deg", &S::roll_deg)
+          .def(0.0)
+          .range(-180.0, 180.0)
+          .unit("deg")
           .doc("camera roll about the optical axis; rotates the whole image about `center`");
-      s.field("center", &S::center).def(Doubles{320.0, 240.0}).size(2).unit("px")
+      s.field("center", &S::center)
+          .def(Doubles{320.0, 240.0})
+          .size(2)
+          .unit("px")
           .doc("principal point the roll turns about");
-      s.field("noise_px", &S::noise_px).def(0.0).at_least(0.0).unit("px")
+      s.field("noise_px", &S::noise_px)
+          .def(0.0)
+          .at_least(0.0)
+          .unit("px")
           .doc("standard deviation of Gaussian noise added to every coordinate");
       s.alias("points", "initial_points");  // its old name; `points` means point indices everywhere else
       return s;

@@ -27,8 +27,8 @@ class LinearTracker final : public Tracker, public PixelFree {
 
  private:
   void project(VectorCRef x, PointSet& s);
-  Vector s0_;   // 2k, unrolled rest positions
-  Matrix B_;    // 2k × m, already rotated by the roll
+  Vector s0_;  // 2k, unrolled rest positions
+  Matrix B_;   // 2k × m, already rotated by the roll
   Eigen::Vector2d center_;
   Eigen::Matrix2d R_;
   double noise_;

@@ -20,9 +20,14 @@ struct MockSettings {
       SettingsSpec<S> s;
       s.field("dof", &S::dof).def(std::int64_t{2}).range(1, 12).doc("number of task coordinates this robot moves");
       // One per DOF of this robot (not per task coordinate): checked below.
-      s.field("initial_x", &S::initial_x).def(Doubles{0.0}).scalar_ok().unit("x units")
+      s.field("initial_x", &S::initial_x)
+          .def(Doubles{0.0})
+          .scalar_ok()
+          .unit("x units")
           .doc("starting coordinates, one per DOF (or one for all)");
-      s.field("max_velocity", &S::max_velocity).def(std::numeric_limits<double>::infinity()).above(0.0)
+      s.field("max_velocity", &S::max_velocity)
+          .def(std::numeric_limits<double>::infinity())
+          .above(0.0)
           .unit("x units/s")
           .doc("largest |u_i| accepted; larger commands are refused, not clipped (clipping is the safety layer's job)");
       s.alias("initial", "initial_x");  // its old name; `initial` is how broyden's estimate starts
@@ -42,7 +47,8 @@ MockRobot::MockRobot(const Context& ctx) {
   const int n = c.dof;
   const Doubles& init = c.initial_x;
   if (init.empty() || (init.size() != 1 && static_cast<int>(init.size()) != n))
-    throw ConfigError("initial_x", "needs 1 or " + std::to_string(n) + " values (dof), got " + std::to_string(init.size()));
+    throw ConfigError("initial_x",
+                      "needs 1 or " + std::to_string(n) + " values (dof), got " + std::to_string(init.size()));
   x_.resize(n);
   for (int i = 0; i < n; ++i) x_(i) = init.size() == 1 ? init[0] : init[static_cast<std::size_t>(i)];
   v_ = Vector::Zero(n);

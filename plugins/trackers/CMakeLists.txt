@@ -8,6 +8,6 @@ add_library(trackers_impl STATIC
   markers.cpp)
 target_include_directories(trackers_impl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(trackers_impl PUBLIC softservo::sdk opencv_core opencv_imgproc opencv_video)
-target_compile_options(trackers_impl PRIVATE -Wall -Wextra)
+target_link_libraries(trackers_impl PRIVATE softservo_warnings)
 
 softservo_add_plugin(softservo_trackers SOURCES plugin.cpp LIBRARIES trackers_impl)

@@ -36,8 +36,10 @@ double Assignment::solve(const double* cost, int n, int m, int* row_to_col) {
         if (minv_[j] < delta) delta = minv_[j], j1 = j;
       }
       for (int j = 0; j <= m; ++j) {
-        if (used_[j]) u_[p_[j]] += delta, v_[j] -= delta;
-        else minv_[j] -= delta;
+        if (used_[j])
+          u_[p_[j]] += delta, v_[j] -= delta;
+        else
+          minv_[j] -= delta;
       }
       j0 = j1;
     } while (p_[j0] != 0);

@@ -63,7 +63,8 @@ void BlobDetector::refine_centroid(const cv::Mat& image, cv::Rect box, Blob& b) 
         for (int j = 0; j < 3; ++j) S[i][j] += f[i] * f[j];
       }
     }
-  const double det = S[0][0] * (S[1][1] * S[2][2] - S[1][2] * S[2][1]) - S[0][1] * (S[1][0] * S[2][2] - S[1][2] * S[2][0]) +
+  const double det = S[0][0] * (S[1][1] * S[2][2] - S[1][2] * S[2][1]) -
+                     S[0][1] * (S[1][0] * S[2][2] - S[1][2] * S[2][0]) +
                      S[0][2] * (S[1][0] * S[2][1] - S[1][1] * S[2][0]);
   if (!(std::abs(det) > 1e-9)) return;  // no ring (image edge): keep the thresholded centroid
   auto solve = [&](int col) {
@@ -71,7 +72,8 @@ void BlobDetector::refine_centroid(const cv::Mat& image, cv::Rect box, Blob& b) 
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) M[i][j] = j == col ? R[i] : S[i][j];
     return (M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
-            M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0])) / det;
+            M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0])) /
+           det;
   };
   const double a = solve(0), p = solve(1), q = solve(2);
   double peak = -1e300;

@@ -62,9 +62,9 @@ class BlobDetector {
 
   BlobOptions opt_;
   int width_ = 0, height_ = 0, max_blobs_ = 0;
-  cv::Mat resp_;             // CV_32F, > 0 inside a dot
-  cv::Mat visited_;          // CV_8U
-  std::vector<int> stack_;   // flood-fill stack of pixel indices
+  cv::Mat resp_;            // CV_32F, > 0 inside a dot
+  cv::Mat visited_;         // CV_8U
+  std::vector<int> stack_;  // flood-fill stack of pixel indices
 };
 
 }  // namespace softservo::trackers

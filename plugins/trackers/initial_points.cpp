@@ -27,10 +27,8 @@ void sort_grouped(std::vector<cv::Point2d>& pts, bool rows, double tol) {
 void sort_points(std::vector<cv::Point2d>& pts, const std::string& order, double row_tolerance) {
   if (order == "rows") return sort_grouped(pts, true, row_tolerance);
   if (order == "columns") return sort_grouped(pts, false, row_tolerance);
-  if (order == "u")
-    return std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.x < b.x; });
-  if (order == "v")
-    return std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.y < b.y; });
+  if (order == "u") return std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.x < b.x; });
+  if (order == "v") return std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.y < b.y; });
   throw ConfigError("order", "order must be rows, columns, u or v, got '" + order + "'");
 }
 
@@ -38,15 +36,23 @@ const SettingsSpec<InitialPointSettings>& InitialPointSettings::spec() {
   using S = InitialPointSettings;
   static const auto spec = [] {
     SettingsSpec<S> s;
-    s.field("initial_points", &S::initial_points).unit("px").doc(
-        "initial points [[u, v], ...]; when absent, the dots found in the first frame, sorted by `order`");
-    s.field("count", &S::count).at_least(1).doc(
-        "expected number of points; init fails with a reason when the first frame shows another number");
-    s.field("order", &S::order).def("rows").one_of({"rows", "columns", "u", "v"}).doc(
-        "order of dots found in the first frame: rows = top to bottom then left to right (reading order), "
-        "columns = left to right then top to bottom, u or v = by that coordinate only");
-    s.field("row_tolerance", &S::row_tolerance).def(20.0).at_least(0).unit("px").doc(
-        "dots whose v (u for columns) differ by at most this form one row (column) when sorting");
+    s.field("initial_points", &S::initial_points)
+        .unit("px")
+        .doc("initial points [[u, v], ...]; when absent, the dots found in the first frame, sorted by `order`");
+    s.field("count", &S::count)
+        .at_least(1)
+        .doc("expected number of points; init fails with a reason when the first frame shows another number");
+    s.field("order", &S::order)
+        .def("rows")
+        .one_of({"rows", "columns", "u", "v"})
+        .doc(
+            "order of dots found in the first frame: rows = top to bottom then left to right (reading order), "
+            "columns = left to right then top to bottom, u or v = by that coordinate only");
+    s.field("row_tolerance", &S::row_tolerance)
+        .def(20.0)
+        .at_least(0)
+        .unit("px")
+        .doc("dots whose v (u for columns) differ by at most this form one row (column) when sorting");
     s.alias("initial", "initial_points");
     return s;
   }();
@@ -57,17 +63,32 @@ const SettingsSpec<BlobSettings>& BlobSettings::spec() {
   using S = BlobSettings;
   static const auto spec = [] {
     SettingsSpec<S> s;
-    s.field("polarity", &S::polarity).def("dark").one_of({"dark", "bright", "color"}).doc(
-        "what a marker dot looks like: darker or brighter than `threshold`, or close to `color`");
-    s.field("threshold", &S::threshold).def(70).range(0, 255).unit("grey level").doc(
-        "dark: dot pixels are below it; bright: above it");
-    s.field("color", &S::color).def(Doubles{0, 0, 255}).size(3).range(0, 255).unit("BGR").doc(
-        "colour of the dots when polarity = color");
-    s.field("color_tolerance", &S::color_tolerance).def(60.0).above(0).unit("BGR distance").doc(
-        "a pixel within this distance of `color` belongs to a dot (polarity = color)");
+    s.field("polarity", &S::polarity)
+        .def("dark")
+        .one_of({"dark", "bright", "color"})
+        .doc("what a marker dot looks like: darker or brighter than `threshold`, or close to `color`");
+    s.field("threshold", &S::threshold)
+        .def(70)
+        .range(0, 255)
+        .unit("grey level")
+        .doc("dark: dot pixels are below it; bright: above it");
+    s.field("color", &S::color)
+        .def(Doubles{0, 0, 255})
+        .size(3)
+        .range(0, 255)
+        .unit("BGR")
+        .doc("colour of the dots when polarity = color");
+    s.field("color_tolerance", &S::color_tolerance)
+        .def(60.0)
+        .above(0)
+        .unit("BGR distance")
+        .doc("a pixel within this distance of `color` belongs to a dot (polarity = color)");
     s.field("min_area", &S::min_area).def(5).at_least(1).unit("px").doc("smallest dot area; smaller blobs are noise");
-    s.field("max_area", &S::max_area).def(2000).at_least(1).unit("px").doc(
-        "largest dot area; larger dark regions (shadows, grippers) are not dots");
+    s.field("max_area", &S::max_area)
+        .def(2000)
+        .at_least(1)
+        .unit("px")
+        .doc("largest dot area; larger dark regions (shadows, grippers) are not dots");
     return s;
   }();
   return spec;

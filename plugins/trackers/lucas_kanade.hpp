@@ -109,7 +109,7 @@ class LucasKanadeTracker : public Tracker {
   std::vector<std::uint8_t> valid_;  // 1 = followed
   std::vector<cv::Mat> templates_;   // CV_32F, zero-mean, from init
   std::vector<double> template_norm_;
-  std::vector<std::uint8_t> is_dot_;   // the point started on a dot (centroid refinement found one)
+  std::vector<std::uint8_t> is_dot_;  // the point started on a dot (centroid refinement found one)
 
   // Scratch, sized at init so track() does not allocate.
   cv::Mat grey_, patch_;

@@ -13,18 +13,33 @@ const SettingsSpec<MarkerSettings>& MarkerSettings::spec() {
   using S = MarkerSettings;
   static const auto spec = [] {
     SettingsSpec<S> s;
-    s.field("gate", &S::gate).def(12.0).above(0).unit("px").doc(
-          "a dot farther than this from a point's predicted position is not that point's");
-    s.field("gate_growth", &S::gate_growth).def(3.0).at_least(0).unit("px/frame").doc(
-          "the gate widens by this for each frame a point is unseen (its prediction gets less certain)");
+    s.field("gate", &S::gate)
+        .def(12.0)
+        .above(0)
+        .unit("px")
+        .doc("a dot farther than this from a point's predicted position is not that point's");
+    s.field("gate_growth", &S::gate_growth)
+        .def(3.0)
+        .at_least(0)
+        .unit("px/frame")
+        .doc("the gate widens by this for each frame a point is unseen (its prediction gets less certain)");
     s.field("max_gate", &S::max_gate).def(40.0).above(0).unit("px").doc("the gate never exceeds this");
-    s.field("max_extrapolate", &S::max_extrapolate).def(5).range(0, 1000).unit("frames").doc(
-          "constant-velocity prediction of an unseen point runs for at most this many frames, then holds");
-    s.field("search_margin", &S::search_margin).def(10.0).at_least(0).unit("px").doc(
-          "dots are looked for only within gate + this of each prediction (the margin holds the whole dot: "
-          "make it at least the dot diameter); the work per frame is bounded by k windows, not the image");
-    s.field("max_blobs", &S::max_blobs).def(256).range(1, 100000).doc(
-          "at most this many dots are considered per frame (bounds the per-frame work)");
+    s.field("max_extrapolate", &S::max_extrapolate)
+        .def(5)
+        .range(0, 1000)
+        .unit("frames")
+        .doc("constant-velocity prediction of an unseen point runs for at most this many frames, then holds");
+    s.field("search_margin", &S::search_margin)
+        .def(10.0)
+        .at_least(0)
+        .unit("px")
+        .doc(
+            "dots are looked for only within gate + this of each prediction (the margin holds the whole dot: "
+            "make it at least the dot diameter); the work per frame is bounded by k windows, not the image");
+    s.field("max_blobs", &S::max_blobs)
+        .def(256)
+        .range(1, 100000)
+        .doc("at most this many dots are considered per frame (bounds the per-frame work)");
     s.include(&S::points, InitialPointSettings::spec());
     s.include(&S::blobs, BlobSettings::spec());
     return s;

@@ -52,10 +52,10 @@ class MarkerTracker : public Tracker {
 
  private:
   struct Track {
-    cv::Point2d pos;        // last seen
-    cv::Point2d vel;        // px per frame
-    std::int64_t seen = -1; // frame index when last seen
-    int lost = 0;           // new frames since last seen
+    cv::Point2d pos;         // last seen
+    cv::Point2d vel;         // px per frame
+    std::int64_t seen = -1;  // frame index when last seen
+    int lost = 0;            // new frames since last seen
     bool valid = false;
   };
   void publish(PointSet& s) const;
@@ -75,7 +75,7 @@ class MarkerTracker : public Tracker {
   Assignment assignment_;
   // Scratch, sized at init.
   std::vector<Blob> blobs_;
-  std::vector<int> candidates_;    // indices into blobs_ inside some gate
+  std::vector<int> candidates_;  // indices into blobs_ inside some gate
   std::vector<cv::Point2d> pred_;
   std::vector<double> gates_;
   std::vector<double> cost_;

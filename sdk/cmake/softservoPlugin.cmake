@@ -21,7 +21,13 @@ function(softservo_add_plugin name)
   cmake_parse_arguments(ARG "INSTALL;NO_INSTALL" "" "SOURCES;LIBRARIES" ${ARGN})
   add_library(${name} MODULE ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE softservo::sdk ${ARG_LIBRARIES})
-  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  # Inside the softservo tree its one warning set (cmake/Warnings.cmake);
+  # out of tree, the same flags, which the author's own options may extend.
+  if(TARGET softservo_warnings)
+    target_link_libraries(${name} PRIVATE softservo_warnings)
+  else()
+    target_compile_options(${name} PRIVATE -Wall -Wextra)
+  endif()
   set_target_properties(${name} PROPERTIES
     PREFIX ""
     CXX_VISIBILITY_PRESET hidden

@@ -9,7 +9,7 @@
 add_library(softservo_alloc_counter STATIC src/allocation_counter.cpp)
 target_include_directories(softservo_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(softservo_alloc_counter PUBLIC Eigen3::Eigen)
-target_compile_options(softservo_alloc_counter PRIVATE -Wall -Wextra)
+target_link_libraries(softservo_alloc_counter PRIVATE softservo_warnings)
 if(SOFTSERVO_SANITIZE)
   target_compile_definitions(softservo_alloc_counter PRIVATE SOFTSERVO_NO_MALLOC_INTERPOSE)
 endif()
@@ -31,4 +31,4 @@ add_library(softservo_conformance STATIC
 target_include_directories(softservo_conformance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(softservo_conformance PUBLIC softservo::sdk softservo_alloc_counter
   PRIVATE fmt::fmt opencv_imgproc)
-target_compile_options(softservo_conformance PRIVATE -Wall -Wextra)
+target_link_libraries(softservo_conformance PRIVATE softservo_warnings)

@@ -43,24 +43,36 @@ double Robot::max_velocity() const { return std::numeric_limits<double>::infinit
 
 const char* to_string(RunState s) {
   switch (s) {
-    case RunState::Initialising: return "initialising";
-    case RunState::Controlling: return "controlling";
-    case RunState::Holding: return "holding";
-    case RunState::Stopped: return "stopped";
+    case RunState::Initialising:
+      return "initialising";
+    case RunState::Controlling:
+      return "controlling";
+    case RunState::Holding:
+      return "holding";
+    case RunState::Stopped:
+      return "stopped";
   }
   return "?";
 }
 
 const char* to_string(Kind k) {
   switch (k) {
-    case Kind::Camera: return "camera";
-    case Kind::Tracker: return "tracker";
-    case Kind::Feature: return "feature";
-    case Kind::Estimator: return "estimator";
-    case Kind::Controller: return "controller";
-    case Kind::Robot: return "robot";
-    case Kind::World: return "world";
-    case Kind::Observer: return "observer";
+    case Kind::Camera:
+      return "camera";
+    case Kind::Tracker:
+      return "tracker";
+    case Kind::Feature:
+      return "feature";
+    case Kind::Estimator:
+      return "estimator";
+    case Kind::Controller:
+      return "controller";
+    case Kind::Robot:
+      return "robot";
+    case Kind::World:
+      return "world";
+    case Kind::Observer:
+      return "observer";
   }
   return "?";
 }

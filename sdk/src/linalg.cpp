@@ -36,8 +36,8 @@ Vector per_coordinate(const Params& p, const std::string& key, int m) {
   const Doubles v = p.get_doubles(key);
   if (v.size() == 1) return Vector::Constant(m, v[0]);
   if (static_cast<int>(v.size()) != m)
-    throw ConfigError(key, key + " must have 1 or m = " + std::to_string(m) + " entries, got " +
-                               std::to_string(v.size()));
+    throw ConfigError(key,
+                      key + " must have 1 or m = " + std::to_string(m) + " entries, got " + std::to_string(v.size()));
   return Eigen::Map<const Vector>(v.data(), m);
 }
 

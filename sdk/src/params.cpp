@@ -9,14 +9,22 @@ namespace softservo {
 
 const char* to_string(ParamType t) {
   switch (t) {
-    case ParamType::Bool: return "bool";
-    case ParamType::Int: return "int";
-    case ParamType::Double: return "float";
-    case ParamType::String: return "string";
-    case ParamType::Doubles: return "float[]";
-    case ParamType::Ints: return "int[]";
-    case ParamType::Strings: return "string[]";
-    case ParamType::Matrix: return "float[][]";
+    case ParamType::Bool:
+      return "bool";
+    case ParamType::Int:
+      return "int";
+    case ParamType::Double:
+      return "float";
+    case ParamType::String:
+      return "string";
+    case ParamType::Doubles:
+      return "float[]";
+    case ParamType::Ints:
+      return "int[]";
+    case ParamType::Strings:
+      return "string[]";
+    case ParamType::Matrix:
+      return "float[][]";
   }
   return "?";
 }
@@ -120,9 +128,12 @@ std::string ParamSpec::check(const Value& v) const {
       return type_error();
     case ParamType::Doubles: {
       Doubles xs;
-      if (auto* d = std::get_if<Doubles>(&v)) xs = *d;
-      else if (auto* i = std::get_if<Ints>(&v)) xs.assign(i->begin(), i->end());
-      else return type_error();
+      if (auto* d = std::get_if<Doubles>(&v))
+        xs = *d;
+      else if (auto* i = std::get_if<Ints>(&v))
+        xs.assign(i->begin(), i->end());
+      else
+        return type_error();
       // One for all or one each: an empty array is neither (and would lift a limit).
       if (scalar_ok_ && xs.empty()) return "must have 1 value (for all coordinates) or one per coordinate, got none";
       if (!(scalar_ok_ && xs.size() == 1))

@@ -26,7 +26,7 @@ class PivotedLu {
   Matrix lu_;             // L (unit, strictly below the diagonal) and U, in place
   Eigen::VectorXi perm_;  // row i of P·A is row perm_(i) of A
   Matrix inverse_;
-  Vector unit_;           // e_j, the right-hand side of column j of A⁻¹
+  Vector unit_;  // e_j, the right-hand side of column j of A⁻¹
 };
 
 }  // namespace softservo::detail

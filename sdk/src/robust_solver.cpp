@@ -85,7 +85,7 @@ bool RobustSolver::try_solve_by_lu(VectorCRef y, VectorRef u) {
   if (!impl_->lu.factor(impl_->work)) return false;
   if (!impl_->provably_conditioned(std::min(max_condition_, kMaxFastCondition))) return false;
   impl_->lu.solve(y, u);
-  if (!u.allFinite()) return false;  // overflow: let the SVD path decide (it zeroes u)
+  if (!u.allFinite()) return false;       // overflow: let the SVD path decide (it zeroes u)
   set_condition(std::nan(""), Path::lu);  // the exact value is computed on demand
   return true;
 }

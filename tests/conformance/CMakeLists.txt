@@ -5,7 +5,7 @@
 # One ctest per in-tree plugin library (whatever families exist in this tree).
 # Known failures, tracked in the issues and shown as KNOWN in the output:
 #   none: broyden:bounded-noise was one until the dead zone and the absolute
-#   bound of the online estimators (issue 14); lucas_kanade:no-alloc and
+#   bound of the online estimators; lucas_kanade:no-alloc and
 #   video:no-alloc until cameras and trackers got the [acquire] rule (their
 #   check is heap-steady, softservo/component.hpp).
 get_property(in_tree_plugins GLOBAL PROPERTY SOFTSERVO_PLUGINS)

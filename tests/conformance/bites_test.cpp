@@ -1,8 +1,8 @@
 // Proof that the conformance checks bite: each deliberately broken plugin in
 // tests/plugins fails `softservo conformance` on exactly the check it was
 // built to break — and on no unrelated check — while a sound plugin passes.
-#include "../command_runner.hpp"
 #include <doctest/doctest.h>
+#include "../command_runner.hpp"
 
 #include <sys/wait.h>
 
@@ -120,7 +120,7 @@ TEST_CASE("incomplete metadata fails on metadata and parameters only") {
   expect_fails_only("incomplete_metadata_plugin", {"broken_metadata metadata", "broken_metadata parameters"});
 }
 
-// The defects a first kit missed (issue 15): each caught by its own check.
+// The defects a first kit missed: each caught by its own check.
 
 TEST_CASE("a Jacobian right only at the smallest n fails on jacobian only") {
   expect_fails_only("wrong_jacobian_n3_plugin", {"broken_centroid_n jacobian"}, {"worst at n = 8"});

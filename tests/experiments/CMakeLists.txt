@@ -6,7 +6,7 @@
 #   ctest -L experiments -j2
 add_executable(experiments_check experiments_check.cpp)
 target_link_libraries(experiments_check PRIVATE softservo_doctest_main softservo_framework)
-target_compile_options(experiments_check PRIVATE -Wall -Wextra)
+target_link_libraries(experiments_check PRIVATE softservo_warnings)
 target_compile_definitions(experiments_check PRIVATE
   SOFTSERVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SOFTSERVO_BINARY_DIR="${PROJECT_BINARY_DIR}"

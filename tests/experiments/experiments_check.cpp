@@ -49,8 +49,8 @@ int shell(const std::string& cmd) {
 RunData run(const std::string& name, const std::string& extra = "", const std::string& label = "") {
   const std::string dir = out_dir(label.empty() ? name : label);
   std::filesystem::remove_all(dir);
-  const int rc = shell(std::string("'") + SOFTSERVO_EXE + "' run '" + config_path(name) + "' --quiet --out '" + dir +
-                       "'" + extra);
+  const int rc =
+      shell(std::string("'") + SOFTSERVO_EXE + "' run '" + config_path(name) + "' --quiet --out '" + dir + "'" + extra);
   CHECK_MESSAGE(rc == 0, name << ": softservo run exited with " << rc << " (0 = converged)");
   REQUIRE(std::filesystem::exists(dir + "/log.csv"));
   RunData r = load_run(dir);
@@ -71,8 +71,8 @@ void check_pose(const RunData& r, const std::vector<double>& delta) {
   }
 }
 
-const std::vector<double> kFig08Delta{0.020, 0.016};              // m: gripper y, x
-const std::vector<double> kFig11Delta{0.010, 0.012, 0.015};       // m: x, y, z
+const std::vector<double> kFig08Delta{0.020, 0.016};               // m: gripper y, x
+const std::vector<double> kFig11Delta{0.010, 0.012, 0.015};        // m: x, y, z
 const std::vector<double> kFig15Delta{0.008, 0.010, 0.012, 0.15};  // m, m, m, rad
 
 }  // namespace
@@ -82,8 +82,8 @@ TEST_CASE("fig08_ls_identify") {
   std::filesystem::create_directories(out_dir(""));
   const std::string file = out_dir("fig08_ls.params.toml");
   std::filesystem::remove(file);
-  const int rc = shell(std::string("'") + SOFTSERVO_EXE + "' identify '" + config_path("fig08_ls") + "' --out '" +
-                       file + "'");
+  const int rc =
+      shell(std::string("'") + SOFTSERVO_EXE + "' identify '" + config_path("fig08_ls") + "' --out '" + file + "'");
   CHECK(rc == 0);
   CHECK(std::filesystem::exists(file));
 }

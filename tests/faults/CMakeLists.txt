@@ -1,4 +1,4 @@
-# Fault injection, the safety layer and the TCP robot driver (issue 8).
+# Fault injection, the safety layer and the TCP robot driver.
 softservo_add_test(fault_tests
   SOURCES test_faults.cpp test_tcp_robot.cpp test_tcp_driver_faults.cpp test_robot_server.cpp
   LIBRARIES softservo_framework robots_impl nlohmann_json::nlohmann_json
@@ -56,7 +56,7 @@ add_dependencies(corrupt_plugin_tests softservo softservo_cameras softservo_test
   softservo_estimators softservo_controllers)
 
 # Outputs that cannot be written (a directory in the way, /dev/full, a full
-# tmpfs) are exit 1 with one error line naming the file (issue 13, item 3).
+# tmpfs) are exit 1 with one error line naming the file.
 add_test(NAME output_failures
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_failures_test.sh $<TARGET_FILE:softservo>
           ${PROJECT_SOURCE_DIR}/configs/linear_point_2dof.toml ${PROJECT_BINARY_DIR}/test-runs/output-failures)

@@ -96,8 +96,8 @@ class FakePeer {
   // STOPPED carrying `flags`); false once the link is gone or finish() ran.
   bool take_for(double seconds, int dof = 2, std::uint32_t flags = 0) {
     using Clock = std::chrono::steady_clock;
-    return take_until(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds)),
-                      dof, flags);
+    return take_until(
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds)), dof, flags);
   }
 
   // Plays a well-behaved server for `seconds`: a STATE every `period` with

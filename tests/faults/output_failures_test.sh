@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Outputs that cannot be written are never a success (issue 13, item 3):
+# Outputs that cannot be written are never a success:
 # each case must exit 1 with one first line "error: cannot write PATH: why".
 #   config.toml a directory | summary.json a directory | log.csv on /dev/full
 #   (ENOSPC at the header) | --out on a 64 KiB tmpfs (ENOSPC mid-run; needs

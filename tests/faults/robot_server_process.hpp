@@ -125,7 +125,7 @@ struct RawClient {
   // What the server sent within `timeout_s`, until it closed (closed = true)
   // or `stop_at` arrived. Returns the messages.
   std::vector<robot_protocol::Message> read_for(double timeout_s, bool& closed,
-                                                 robot_protocol::MsgType stop_at = robot_protocol::MsgType::Error) {
+                                                robot_protocol::MsgType stop_at = robot_protocol::MsgType::Error) {
     std::vector<robot_protocol::Message> got;
     closed = false;
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);

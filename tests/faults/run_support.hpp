@@ -3,11 +3,11 @@
 // every command they receive, and read log.csv back.
 #pragma once
 
-#include "config/document.hpp"
-#include "run/loop.hpp"
-#include "plugin/registry.hpp"
-#include "softservo/fault_target.hpp"
 #include "../text_file.hpp"
+#include "config/document.hpp"
+#include "plugin/registry.hpp"
+#include "run/loop.hpp"
+#include "softservo/fault_target.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -42,8 +42,10 @@ class RecordingRobot final : public Robot, public FaultTarget {
   void read(VectorRef x) override { inner_->read(x); }
   Status command(VectorCRef u, double dt) override {
     ++commands;
-    if (!u.allFinite()) ++non_finite;
-    else max_abs = std::max(max_abs, u.cwiseAbs().maxCoeff());
+    if (!u.allFinite())
+      ++non_finite;
+    else
+      max_abs = std::max(max_abs, u.cwiseAbs().maxCoeff());
     return inner_->command(u, dt);
   }
   Status stop() override {
@@ -81,7 +83,8 @@ struct RunOutcome {
 // --set style `overrides`, writing outputs into test-runs/<name>.
 inline RunOutcome run_config(const std::string& config, const std::string& extra,
                              const std::vector<std::string>& overrides, const std::string& name,
-                             host::Clock clock = host::Clock::Virtual, std::vector<host::CycleObserver*> observers = {}) {
+                             host::Clock clock = host::Clock::Virtual,
+                             std::vector<host::CycleObserver*> observers = {}) {
   auto reg = registry();
   RunOutcome o;
   const std::string path = source_path(config);
@@ -169,8 +172,10 @@ inline LogCheck check_log(const RunOutcome& o, int m) {
   c.complete = log.parse_ok && static_cast<long>(log.rows.size()) == o.result.cycles;
   for (int i = 0; i < m; ++i)
     for (double u : log.column("u" + std::to_string(i))) {
-      if (!std::isfinite(u)) c.all_finite_u = false;
-      else c.max_abs_u = std::max(c.max_abs_u, std::abs(u));
+      if (!std::isfinite(u))
+        c.all_finite_u = false;
+      else
+        c.max_abs_u = std::max(c.max_abs_u, std::abs(u));
     }
   return c;
 }

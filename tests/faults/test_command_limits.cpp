@@ -2,8 +2,8 @@
 // SDK's scale_into_limits, each law's VelocityLimit, and the host's safety
 // layer (velocity limit and acceleration ramp): over many random commands and
 // limits, every |u_i| <= vmax_i and every |Δu_i| <= amax_i·δt hold exactly,
-// as doubles, the way a robot server checks them (issue 13: 33 of 750
-// VELOCITY messages carried 50.00000000000001 against a limit of 50).
+// as doubles, the way a robot server checks them (a robot server once saw 33 of
+// 750 VELOCITY messages carry 50.00000000000001 against a limit of 50).
 #include "controllers/velocity_limit.hpp"
 #include "run/pipeline.hpp"
 #include "run/safety.hpp"
@@ -34,11 +34,16 @@ struct RandomCommands {
   double value() { return (rng() & 1 ? 1.0 : -1.0) * magnitude(); }
   double limit() {
     switch (rng() % 6) {
-      case 0: return 50.0;
-      case 1: return 0.1;
-      case 2: return 1e-3;
-      case 3: return kInf;
-      default: return magnitude();
+      case 0:
+        return 50.0;
+      case 1:
+        return 0.1;
+      case 2:
+        return 1e-3;
+      case 3:
+        return kInf;
+      default:
+        return magnitude();
     }
   }
   int dim() { return 1 + static_cast<int>(rng() % 6); }

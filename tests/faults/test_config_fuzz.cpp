@@ -10,11 +10,12 @@
 // must be refused, and a sample runs through `softservo run` in virtual
 // time, which must never exit 0.
 #include "config/document.hpp"
-#include "run/pipeline.hpp"
 #include "plugin/registry.hpp"
+#include "run/pipeline.hpp"
 
 #include <doctest/doctest.h>
 
+#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -22,7 +23,6 @@
 #include <random>
 #include <regex>
 #include <sstream>
-#include <sys/wait.h>
 
 #include "../text_file.hpp"
 
@@ -55,10 +55,28 @@ std::vector<std::size_t> key_lines(const std::vector<std::string>& lines) {
   return out;
 }
 
-const std::array<const char*, 22> kValues{
-    "true", "\"text\"", "[1, 2]", "[[1.0, 2.0], [3.0]]", "1e308", "-1e308", "9223372036854775807",
-    "-9223372036854775808", "nan", "inf", "-inf", "0", "-1", "[]", "{}", "\"\"", "2024-01-01T00:00:00Z",
-    "[\"a\", 1]", "0.0", "1e-320", "[1e308, -1e308]", "{ a = 1 }"};
+const std::array<const char*, 22> kValues{"true",
+                                          "\"text\"",
+                                          "[1, 2]",
+                                          "[[1.0, 2.0], [3.0]]",
+                                          "1e308",
+                                          "-1e308",
+                                          "9223372036854775807",
+                                          "-9223372036854775808",
+                                          "nan",
+                                          "inf",
+                                          "-inf",
+                                          "0",
+                                          "-1",
+                                          "[]",
+                                          "{}",
+                                          "\"\"",
+                                          "2024-01-01T00:00:00Z",
+                                          "[\"a\", 1]",
+                                          "0.0",
+                                          "1e-320",
+                                          "[1e308, -1e308]",
+                                          "{ a = 1 }"};
 
 std::string mutate(const std::string& seed, std::mt19937& rng) {
   auto pick = [&](std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng); };
@@ -121,9 +139,10 @@ std::string mutate(const std::string& seed, std::mt19937& rng) {
       }
       case 8: {  // an integer past 32 or 64 bits, alone or in an array
         if (keys.empty()) break;
-        static const char* const kBig[] = {"2147483648", "4294967296", "4294967295", "-2147483649",
-                                           "9223372036854775807", "-9223372036854775808", "18446744073709551616",
-                                           "[2147483648]", "[4294967296]", "[-1]", "[9223372036854775807]"};
+        static const char* const kBig[] = {
+            "2147483648",           "4294967296",           "4294967295",   "-2147483649",  "9223372036854775807",
+            "-9223372036854775808", "18446744073709551616", "[2147483648]", "[4294967296]", "[-1]",
+            "[9223372036854775807]"};
         auto& l = lines[keys[pick(keys.size())]];
         const auto eq = l.find('=');
         if (eq != std::string::npos) l = l.substr(0, eq + 1) + " " + kBig[pick(std::size(kBig))];
@@ -147,7 +166,9 @@ std::string mutate(const std::string& seed, std::mt19937& rng) {
         const int d = kDepth[pick(std::size(kDepth))];
         std::string v;
         switch (pick(3)) {
-          case 0: v = "x = " + std::string(static_cast<std::size_t>(d), '[') + std::string(static_cast<std::size_t>(d), ']'); break;
+          case 0:
+            v = "x = " + std::string(static_cast<std::size_t>(d), '[') + std::string(static_cast<std::size_t>(d), ']');
+            break;
           case 1: {
             v = "x = ";
             for (int i = 0; i < d; ++i) v += "{a=";
@@ -271,7 +292,8 @@ TEST_CASE("a sample of mutants through `softservo validate`: exit code 0 or 2, e
     const std::string file = dir + "/mutant-" + std::to_string(i) + ".toml";
     std::ofstream(file, std::ios::binary) << text;
     // A hang is a failure too (exit 124), not a stuck test.
-    const std::string cmd = "timeout 60 " + std::string(SOFTSERVO_BINARY_DIR) + "/bin/softservo validate " + file + " 2>&1";
+    const std::string cmd =
+        "timeout 60 " + std::string(SOFTSERVO_BINARY_DIR) + "/bin/softservo validate " + file + " 2>&1";
     std::FILE* pipe = popen(cmd.c_str(), "r");
     REQUIRE(pipe);
     std::string out;
@@ -301,20 +323,47 @@ struct SafetyMutant {
   const char* value;
 };
 constexpr SafetyMutant kInvalidSafety[] = {
-    {"max_velocity", "0.0"},          {"max_velocity", "-1.0"},          {"max_velocity", "nan"},
-    {"max_velocity", "inf"},          {"max_velocity", "-inf"},          {"max_velocity", "[]"},
-    {"max_velocity", "{}"},           {"max_velocity", "\"fast\""},      {"max_velocity", "true"},
-    {"max_velocity", "[1.0, 2.0, 3.0]"}, {"max_velocity", "[50.0, -50.0]"}, {"max_velocity", "[50.0, inf]"},
-    {"max_velocity", "[[50.0]]"},     {"max_velocity", "{ x = 50.0 }"},  {"max_velocity", "[50.0, nan]"},
-    {"max_velocity", "2147483648e400"}, {"max_acceleration", "0"},       {"max_acceleration", "-5.0"},
-    {"max_acceleration", "inf"},      {"max_acceleration", "[]"},        {"max_acceleration", "{}"},
-    {"max_acceleration", "nan"},      {"max_acceleration", "[1.0, 2.0, 3.0]"}, {"max_condition", "1.0"},
-    {"max_condition", "0.5"},         {"max_condition", "inf"},          {"max_condition", "nan"},
-    {"max_condition", "[]"},          {"max_condition", "-1e308"},       {"max_invalid_time", "-1.0"},
-    {"max_invalid_time", "inf"},      {"max_invalid_time", "nan"},       {"max_invalid_time", "{}"},
-    {"box_min", "[]"},                {"box_min", "-inf"},               {"box_min", "[nan, 0.0]"},
-    {"box_min", "[1.0, 2.0, 3.0]"},   {"box_max", "inf"},                {"box_max", "{}"},
-    {"box_min", "[10.0, 10.0]\nbox_max = [0.0, 0.0]"},  {"box_min", "5.0\nbox_max = 5.0"},
+    {"max_velocity", "0.0"},
+    {"max_velocity", "-1.0"},
+    {"max_velocity", "nan"},
+    {"max_velocity", "inf"},
+    {"max_velocity", "-inf"},
+    {"max_velocity", "[]"},
+    {"max_velocity", "{}"},
+    {"max_velocity", "\"fast\""},
+    {"max_velocity", "true"},
+    {"max_velocity", "[1.0, 2.0, 3.0]"},
+    {"max_velocity", "[50.0, -50.0]"},
+    {"max_velocity", "[50.0, inf]"},
+    {"max_velocity", "[[50.0]]"},
+    {"max_velocity", "{ x = 50.0 }"},
+    {"max_velocity", "[50.0, nan]"},
+    {"max_velocity", "2147483648e400"},
+    {"max_acceleration", "0"},
+    {"max_acceleration", "-5.0"},
+    {"max_acceleration", "inf"},
+    {"max_acceleration", "[]"},
+    {"max_acceleration", "{}"},
+    {"max_acceleration", "nan"},
+    {"max_acceleration", "[1.0, 2.0, 3.0]"},
+    {"max_condition", "1.0"},
+    {"max_condition", "0.5"},
+    {"max_condition", "inf"},
+    {"max_condition", "nan"},
+    {"max_condition", "[]"},
+    {"max_condition", "-1e308"},
+    {"max_invalid_time", "-1.0"},
+    {"max_invalid_time", "inf"},
+    {"max_invalid_time", "nan"},
+    {"max_invalid_time", "{}"},
+    {"box_min", "[]"},
+    {"box_min", "-inf"},
+    {"box_min", "[nan, 0.0]"},
+    {"box_min", "[1.0, 2.0, 3.0]"},
+    {"box_max", "inf"},
+    {"box_max", "{}"},
+    {"box_min", "[10.0, 10.0]\nbox_max = [0.0, 0.0]"},
+    {"box_min", "5.0\nbox_max = 5.0"},
 };
 
 // The linear seed with one [safety] key set to `value` (replaced where the

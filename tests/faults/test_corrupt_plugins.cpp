@@ -55,8 +55,8 @@ std::pair<std::size_t, std::size_t> section(const std::vector<char>& elf, const 
 }
 
 struct Corruption {
-  std::string file;   // its name in the plugin directory
-  bool must_skip;     // a library that cannot possibly load (or is not a file)
+  std::string file;  // its name in the plugin directory
+  bool must_skip;    // a library that cannot possibly load (or is not a file)
 };
 
 // Writes every corruption of `source` into `dir`.
@@ -87,10 +87,10 @@ std::vector<Corruption> make_corruptions(const std::string& source, const fs::pa
     for (int k = 0; k < 64; ++k) b[at(rng)] ^= static_cast<char>(1 << (k % 8));
     put("flip-" + std::to_string(seed) + ".so", b, false);
   }
-  for (const std::size_t len : {std::size_t{0}, std::size_t{16}, std::size_t{63}, std::size_t{1000},
-                                good.size() / 2, good.size() - 1}) {
-    put("truncated-" + std::to_string(len) + ".so", std::vector<char>(good.begin(), good.begin() + static_cast<long>(len)),
-        true);
+  for (const std::size_t len :
+       {std::size_t{0}, std::size_t{16}, std::size_t{63}, std::size_t{1000}, good.size() / 2, good.size() - 1}) {
+    put("truncated-" + std::to_string(len) + ".so",
+        std::vector<char>(good.begin(), good.begin() + static_cast<long>(len)), true);
   }
   put("text-file.so", std::vector<char>{'h', 'e', 'l', 'l', 'o', '\n'}, true);
 
@@ -124,12 +124,12 @@ TEST_CASE("corrupted libraries on the plugin path are skipped by name; plugins, 
   const auto listed = run_command(host + " plugins");
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   MESSAGE(listed.output);
-  CHECK(listed.exit_code == 0);                                      // not killed by a signal, not exit 2
+  CHECK(listed.exit_code == 0);                                         // not killed by a signal, not exit 2
   CHECK(listed.output.find("feature     point") != std::string::npos);  // the good libraries are still there
   for (const auto& c : corruptions) {
     CAPTURE(c.file);
-    if (c.must_skip) CHECK(listed.output.find("warning: skipped " + (dir / "lib" / c.file).string() + ": ") !=
-                           std::string::npos);
+    if (c.must_skip)
+      CHECK(listed.output.find("warning: skipped " + (dir / "lib" / c.file).string() + ": ") != std::string::npos);
   }
   CHECK(listed.output.find("crashed while loading (SIG") != std::string::npos);  // the int3 text, at least
   CHECK(listed.output.find("not a regular file") != std::string::npos);

@@ -70,8 +70,8 @@ TEST_CASE("hidden marker for good: a fault stop once max_invalid_time has passed
 }
 
 TEST_CASE("camera roll step of 20 degrees mid-run: Broyden re-adapts and the task converges") {
-  auto o = run_config(kLinear, "[[faults]]\ntype = \"camera_roll\"\nat = 0.5\nvalue = 20.0\ncenter = [320.0, 240.0]\n", {},
-                      "faults-roll");
+  auto o = run_config(kLinear, "[[faults]]\ntype = \"camera_roll\"\nat = 0.5\nvalue = 20.0\ncenter = [320.0, 240.0]\n",
+                      {}, "faults-roll");
   CHECK(o.result.converged);
   check_common(o);
   // The image point jumps at the step, so the error does too.

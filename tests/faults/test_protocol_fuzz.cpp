@@ -1,4 +1,4 @@
-// Protocol fuzz (issue 13): malformed, truncated, oversized and out-of-order
+// Protocol fuzz: malformed, truncated, oversized and out-of-order
 // messages, plus slow clients, against both sides of the robot protocol, on
 // 127.0.0.1 only, free ports, bounded in count and time, every process and
 // thread stopped at the end.
@@ -57,16 +57,26 @@ struct Generator {
   bool chance(double p) { return std::uniform_real_distribution<double>(0, 1)(rng) < p; }
   double value(double typical) {
     switch (below(12)) {
-      case 0: return kNan;
-      case 1: return kInf;
-      case 2: return -kInf;
-      case 3: return 1e300;
-      case 4: return -0.0;
-      case 5: return std::numeric_limits<double>::denorm_min();
-      case 6: return std::nextafter(typical, kInf);
-      case 7: return typical;
-      case 8: return 2.5;
-      default: return std::uniform_real_distribution<double>(-typical, typical)(rng);
+      case 0:
+        return kNan;
+      case 1:
+        return kInf;
+      case 2:
+        return -kInf;
+      case 3:
+        return 1e300;
+      case 4:
+        return -0.0;
+      case 5:
+        return std::numeric_limits<double>::denorm_min();
+      case 6:
+        return std::nextafter(typical, kInf);
+      case 7:
+        return typical;
+      case 8:
+        return 2.5;
+      default:
+        return std::uniform_real_distribution<double>(-typical, typical)(rng);
     }
   }
   std::vector<unsigned char> bytes(std::size_t n) {
@@ -197,11 +207,10 @@ void driver_peer_script(FakePeer& peer, std::uint64_t case_seed) {
                 g.chance(0.5) ? -1 : static_cast<int>(g.below(64)));
       break;
     case 1:  // garbage instead
-      {
-        auto b = g.bytes(1 + g.below(200));
-        peer.send_bytes(b.data(), b.size());
-      }
-      break;
+    {
+      auto b = g.bytes(1 + g.below(200));
+      peer.send_bytes(b.data(), b.size());
+    } break;
     case 2:  // silence: start() must give up within connect_timeout
       for (int i = 0; i < 60 && !peer.quitting(); ++i) sleep_s(0.005);
       return;
@@ -229,9 +238,15 @@ void driver_peer_script(FakePeer& peer, std::uint64_t case_seed) {
     if (!peer.take_for(0.004)) return;  // one period of the driver's messages (a STATE is due)
     std::vector<double> state{g.chance(0.9) ? 0.5 * k : g.value(1), g.chance(0.9) ? -0.5 * k : g.value(1), 0};
     switch (g.below(16)) {
-      case 0: state.back() = static_cast<double>(rp::kRefused); break;
-      case 1: state.back() = g.value(8); break;
-      case 2: state.clear(); break;
+      case 0:
+        state.back() = static_cast<double>(rp::kRefused);
+        break;
+      case 1:
+        state.back() = g.value(8);
+        break;
+      case 2:
+        state.clear();
+        break;
       case 3: {
         auto b = g.bytes(1 + g.below(100));
         peer.send_bytes(b.data(), b.size());
@@ -259,7 +274,8 @@ void driver_peer_script(FakePeer& peer, std::uint64_t case_seed) {
         peer.send_bytes(m.data() + cut, m.size() - cut);
         continue;
       }
-      default: break;
+      default:
+        break;
     }
     if (!peer.send(rp::MsgType::State, state)) return;
   }
@@ -269,10 +285,12 @@ void driver_peer_script(FakePeer& peer, std::uint64_t case_seed) {
 
 }  // namespace
 
-TEST_CASE("protocol fuzz: the server survives 400 hostile streams and slow clients, and only sends well-formed messages") {
+TEST_CASE(
+    "protocol fuzz: the server survives 400 hostile streams and slow clients, and only sends well-formed messages") {
   constexpr double kLimit = 100.0;
-  auto server = run_command_async(std::string(SOFTSERVO_ROBOT_SERVER) +
-                                  " --port 0 --dof 2 --max-velocity 50 --limit 100 --handshake-timeout 0.2 --timeout 0.2");
+  auto server =
+      run_command_async(std::string(SOFTSERVO_ROBOT_SERVER) +
+                        " --port 0 --dof 2 --max-velocity 50 --limit 100 --handshake-timeout 0.2 --timeout 0.2");
   REQUIRE(server.port > 0);
   Generator g(seed());
   long states = 0, closed_by_server = 0, errors = 0;
@@ -286,7 +304,8 @@ TEST_CASE("protocol fuzz: the server survives 400 hostile streams and slow clien
     // Sometimes in pieces, so the decoder sees a message split anywhere.
     std::size_t sent = 0;
     while (sent < stream.size()) {
-      const std::size_t n = g.chance(0.3) ? std::min<std::size_t>(stream.size() - sent, 1 + g.below(20)) : stream.size() - sent;
+      const std::size_t n =
+          g.chance(0.3) ? std::min<std::size_t>(stream.size() - sent, 1 + g.below(20)) : stream.size() - sent;
       if (!c.send_bytes(stream.data() + sent, n)) break;
       sent += n;
     }
@@ -403,8 +422,8 @@ TEST_CASE("protocol fuzz: the driver survives 150 hostile peers and never sends 
     }
   }
   MESSAGE(kCases << " hostile peers in " << seconds_since(t0) << " s: " << started << " handshakes accepted, " << faults
-                 << " fault stops, " << velocities << " VELOCITY messages checked; longest case "
-                 << longest_case << " s");
+                 << " fault stops, " << velocities << " VELOCITY messages checked; longest case " << longest_case
+                 << " s");
   CHECK(started > kCases / 3);
   CHECK(velocities > 0);
 }

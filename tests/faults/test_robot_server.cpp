@@ -1,4 +1,4 @@
-// softservo-robot-server as an adversary would use it (issue 13): every
+// softservo-robot-server as an adversary would use it: every
 // unsafe option and HELLO field refused, every out-of-protocol message
 // answered with its documented ERROR code, and clients that never say
 // HELLO, dribble bytes or never read are dropped instead of holding the
@@ -41,16 +41,41 @@ bool serves_a_new_client(int port, int dof = 2) {
 }  // namespace
 
 TEST_CASE("softservo-robot-server: every unsafe or malformed option is one error line and exit 2") {
-  const std::vector<std::string> bad = {
-      "--max-acceleration -1", "--max-acceleration 0", "--max-acceleration nan", "--max-velocity -1",
-      "--max-velocity 0",      "--max-velocity 1e999", "--limit -1",            "--limit 0",
-      "--dof 2.7",             "--dof 0",              "--dof 33",              "--dof x",
-      "--port 2.7",            "--port -1",            "--port 70000",          "--port 1e3",
-      "--initial ,",           "--initial 1,",         "--initial 1,,2",        "--initial ''",
-      "--initial 1,2,3",       "--initial nan",        "--limit 1 --initial 5", "--initial 0,3 --limit 2",
-      "--period 0",            "--period 2",           "--period -0.004",       "--timeout 0",
-      "--timeout -1",          "--timeout inf",        "--handshake-timeout 0", "--host 999.1.1.1",
-      "--bogus",               "--period",             "--dof 2 --initial 1,2,3,4"};
+  const std::vector<std::string> bad = {"--max-acceleration -1",
+                                        "--max-acceleration 0",
+                                        "--max-acceleration nan",
+                                        "--max-velocity -1",
+                                        "--max-velocity 0",
+                                        "--max-velocity 1e999",
+                                        "--limit -1",
+                                        "--limit 0",
+                                        "--dof 2.7",
+                                        "--dof 0",
+                                        "--dof 33",
+                                        "--dof x",
+                                        "--port 2.7",
+                                        "--port -1",
+                                        "--port 70000",
+                                        "--port 1e3",
+                                        "--initial ,",
+                                        "--initial 1,",
+                                        "--initial 1,,2",
+                                        "--initial ''",
+                                        "--initial 1,2,3",
+                                        "--initial nan",
+                                        "--limit 1 --initial 5",
+                                        "--initial 0,3 --limit 2",
+                                        "--period 0",
+                                        "--period 2",
+                                        "--period -0.004",
+                                        "--timeout 0",
+                                        "--timeout -1",
+                                        "--timeout inf",
+                                        "--handshake-timeout 0",
+                                        "--host 999.1.1.1",
+                                        "--bogus",
+                                        "--period",
+                                        "--dof 2 --initial 1,2,3,4"};
   for (const auto& args : bad) {
     CAPTURE(args);
     const auto r = run_command(kServer + " --port 0 --once " + args);
@@ -68,11 +93,14 @@ TEST_CASE("softservo-robot-server: HELLO fields are checked (ERROR 2, or 3 for a
   };
   const double nan = std::nan("");
   const std::vector<Hello> hellos = {
-      {{0.004, 1e9, 2}, 2},   // a watchdog that is in effect off
-      {{0.004, 0, 2}, 2},     {{0.004, 2.5, 2}, 2}, {{0.004, nan, 2}, 2}, {{0.004, -3, 2}, 2},
-      {{0, 5, 2}, 2},         {{-1, 5, 2}, 2},      {{nan, 5, 2}, 2},     {{5, 5, 2}, 2},
-      {{0.004, 5, 2.7}, 2},   {{0.004, 5, nan}, 2}, {{0.004, 5, 1e300}, 2},
-      {{0.004, 5}, 2},        {{0.004, 5, 2, 0}, 2}, {{}, 2},
+      {{0.004, 1e9, 2}, 2},  // a watchdog that is in effect off
+      {{0.004, 0, 2}, 2},     {{0.004, 2.5, 2}, 2},
+      {{0.004, nan, 2}, 2},   {{0.004, -3, 2}, 2},
+      {{0, 5, 2}, 2},         {{-1, 5, 2}, 2},
+      {{nan, 5, 2}, 2},       {{5, 5, 2}, 2},
+      {{0.004, 5, 2.7}, 2},   {{0.004, 5, nan}, 2},
+      {{0.004, 5, 1e300}, 2}, {{0.004, 5}, 2},
+      {{0.004, 5, 2, 0}, 2},  {{}, 2},
       {{0.004, 5, 3}, 3},     {{0.004, 5, 1}, 3},
   };
   for (const auto& h : hellos) {

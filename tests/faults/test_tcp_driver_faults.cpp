@@ -1,4 +1,4 @@
-// The tcp_velocity driver against a scripted peer on 127.0.0.1 (issue 13):
+// The tcp_velocity driver against a scripted peer on 127.0.0.1:
 // a refused command is a fault; a STATE without values (or with NaN, or
 // with flags that are not an integer) is a fault, not a sign of life; an
 // unexpected message type is a fault; Ctrl-C while start() retries or waits
@@ -60,8 +60,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 TEST_CASE("tcp_velocity: a STATE with the refused flag makes the next command a fault (STOP sent)") {
   FakeRobotServer server([](FakePeer& peer) {
     if (!peer.welcome(2, 50.0)) return;
-    peer.serve(2, 0.1);                    // accepted for a while
-    peer.serve(2, 2.0, rp::kRefused);      // then every STATE says "refused"
+    peer.serve(2, 0.1);                // accepted for a while
+    peer.serve(2, 2.0, rp::kRefused);  // then every STATE says "refused"
   });
   robots::TcpVelocityRobot robot(peer_context(server.port()));
   robot.start();
@@ -149,13 +149,13 @@ TEST_CASE("tcp_velocity: an unexpected message type or an oversized count from t
 
 TEST_CASE("tcp_velocity: a WELCOME with unsafe values is a start() error") {
   const std::vector<std::vector<double>> welcomes = {
-      {2, 50, 1e9},                     // no coordinates
-      {2, -1, 1e9, 0, 0},               // negative velocity limit
-      {2, 50, 0, 0, 0},                 // zero acceleration limit
-      {2, std::nan(""), 1e9, 0, 0},     // NaN limit
-      {2, 50, 1e9, std::nan(""), 0},    // NaN coordinate
-      {2.5, 50, 1e9, 0, 0},             // fractional dof
-      {3, 50, 1e9, 0, 0, 0},            // another dof
+      {2, 50, 1e9},                   // no coordinates
+      {2, -1, 1e9, 0, 0},             // negative velocity limit
+      {2, 50, 0, 0, 0},               // zero acceleration limit
+      {2, std::nan(""), 1e9, 0, 0},   // NaN limit
+      {2, 50, 1e9, std::nan(""), 0},  // NaN coordinate
+      {2.5, 50, 1e9, 0, 0},           // fractional dof
+      {3, 50, 1e9, 0, 0, 0},          // another dof
   };
   for (const auto& w : welcomes) {
     CAPTURE(w.size());
@@ -199,8 +199,8 @@ TEST_CASE("tcp_velocity: Ctrl-C while start() retries or waits for the handshake
     closed_port = probe.port();
   }
   SUBCASE("retrying the connection") {
-    robots::TcpVelocityRobot robot(peer_context(closed_port, {{"connect_attempts", std::int64_t{100}},
-                                                              {"retry_interval", 10.0}, {"connect_timeout", 60.0}}));
+    robots::TcpVelocityRobot robot(peer_context(
+        closed_port, {{"connect_attempts", std::int64_t{100}}, {"retry_interval", 10.0}, {"connect_timeout", 60.0}}));
     CHECK(interrupted_start_latency(robot) < 10.0);  // the retry interval was cut short, not waited out
   }
   SUBCASE("waiting for a WELCOME that never comes") {
@@ -238,8 +238,10 @@ TEST_CASE("softservo run: SIGINT while tcp_velocity retries connecting ends the 
   bool exited = false;
   while (!(exited = ::waitpid(run.pid, &status, WNOHANG) == run.pid) && seconds_since(t0) < 9.0) sleep_s(0.005);
   const double took = seconds_since(t0);
-  if (exited) run.pid = -1;
-  else run.terminate();
+  if (exited)
+    run.pid = -1;
+  else
+    run.terminate();
   MESSAGE("exited " << took << " s after SIGINT");
   REQUIRE(exited);  // within the first retry interval: the wait was interrupted
   CHECK(WIFEXITED(status));

@@ -24,7 +24,6 @@ using softservo::host::FaultCause;
 using softservo::host::StopKind;
 namespace rp = softservo::robot_protocol;
 
-
 namespace {
 
 Context driver_context(const std::vector<std::pair<std::string, Value>>& values) {
@@ -143,8 +142,8 @@ TEST_CASE("softservo-robot-server: its own watchdog stops a client that goes sil
 }
 
 TEST_CASE("tcp_velocity: nothing listening is a start() error after the configured attempts, quickly") {
-  robots::TcpVelocityRobot robot(driver_context({{"spawn", false}, {"port", std::int64_t{1}},
-                                                 {"connect_attempts", std::int64_t{2}}, {"retry_interval", 0.05}}));
+  robots::TcpVelocityRobot robot(driver_context(
+      {{"spawn", false}, {"port", std::int64_t{1}}, {"connect_attempts", std::int64_t{2}}, {"retry_interval", 0.05}}));
   const auto t0 = std::chrono::steady_clock::now();
   CHECK_THROWS_WITH_AS(robot.start(), doctest::Contains("after 2 attempt(s)"), softservo::Error);
   CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 2.0);
@@ -157,8 +156,12 @@ TEST_CASE("robot server killed mid-run: the run stops within 2 periods with a cl
                       host::Clock::Wall);
   CHECK_FALSE(o.result.converged);
   // EOF or a reset, depending on whether the server had unread input when it died.
-  const bool closed = o.result.stop.cause == FaultCause::RobotRefused && o.result.stop.message.rfind("robots[0] refused the command: link down: the server closed the connection", 0) == 0;
-  const bool reset = o.result.stop.cause == FaultCause::RobotRefused && o.result.stop.message.rfind("robots[0] refused the command: link down: the server reset the connection", 0) == 0;
+  const bool closed =
+      o.result.stop.cause == FaultCause::RobotRefused &&
+      o.result.stop.message.rfind("robots[0] refused the command: link down: the server closed the connection", 0) == 0;
+  const bool reset =
+      o.result.stop.cause == FaultCause::RobotRefused &&
+      o.result.stop.message.rfind("robots[0] refused the command: link down: the server reset the connection", 0) == 0;
   CHECK((closed || reset));
   const double dt = o.cfg.task.period;
   CHECK(o.result.time_s >= 0.3 - 1e-9);

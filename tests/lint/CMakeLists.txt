@@ -11,3 +11,10 @@ if(CLANG_TIDY AND NOT SOFTSERVO_SANITIZE)
             ${PROJECT_SOURCE_DIR}/scripts/check-function-length.sh ${PROJECT_BINARY_DIR} 120)
   set_tests_properties(function_length PROPERTIES LABELS lint TIMEOUT 900)
 endif()
+
+# Every C++ file is formatted as .clang-format says (scripts/check-format.sh).
+find_program(CLANG_FORMAT clang-format)
+if(CLANG_FORMAT AND NOT SOFTSERVO_SANITIZE)
+  add_test(NAME format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
+  set_tests_properties(format PROPERTIES LABELS lint TIMEOUT 300)
+endif()

@@ -13,9 +13,8 @@
 
 namespace softservo::testing {
 
-inline Context method_context(const std::vector<ParamSpec>& specs,
-                              const std::map<std::string, Value>& overrides = {}, int task_dim = 2,
-                              int feature_points = 0, double period = 0.004, std::uint64_t seed = 1) {
+inline Context method_context(const std::vector<ParamSpec>& specs, const std::map<std::string, Value>& overrides = {},
+                              int task_dim = 2, int feature_points = 0, double period = 0.004, std::uint64_t seed = 1) {
   Context ctx;
   for (const auto& spec : specs)
     if (spec.default_value()) ctx.params.set(spec.name(), *spec.default_value());

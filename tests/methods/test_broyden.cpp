@@ -27,8 +27,7 @@ BroydenEstimator make(int m, std::map<std::string, Value> overrides, std::uint64
 double rel_error(const Matrix& Ahat, const Matrix& A) { return (Ahat - A).norm() / A.norm(); }
 
 // Feeds one cycle of observations (δη, δx) to the estimator.
-void feed(BroydenEstimator& est, double t, const Vector& eta, const Vector& x, const Vector& deta,
-          const Vector& dx) {
+void feed(BroydenEstimator& est, double t, const Vector& eta, const Vector& x, const Vector& deta, const Vector& dx) {
   est.update(EstimatorInput{t, kDt, eta, x, deta, dx});
 }
 
@@ -90,16 +89,15 @@ TEST_CASE("broyden correction is bounded against the small-δx / large-δη case
   const Vector dx2(Vector::Constant(m, 0.01)), deta2(Vector::Constant(m, 0.011));
   BroydenSettings s2{0.5, 1e-9, 10.0};
   CHECK(broyden_update(B, deta2, dx2, s2, scratch) == BroydenStep::Updated);
-  const Matrix expected =
-      Matrix::Identity(m, m) + 0.5 * (deta2 - dx2) * dx2.transpose() / dx2.squaredNorm();
+  const Matrix expected = Matrix::Identity(m, m) + 0.5 * (deta2 - dx2) * dx2.transpose() / dx2.squaredNorm();
   CHECK((B - expected).norm() < 1e-15);
 }
 
 TEST_CASE("broyden with noisy observations and Γ = 0.01 stays bounded") {
   const int m = 3;
   const Matrix A = 100.0 * random_jacobian(m, 9);  // e.g. px per cm
-  auto est = make(m, {{"gain", 0.01}, {"initial", std::string("given")},
-                      {"matrix", Rows{{100, 0, 0}, {0, 100, 0}, {0, 0, 100}}}});
+  auto est = make(
+      m, {{"gain", 0.01}, {"initial", std::string("given")}, {"matrix", Rows{{100, 0, 0}, {0, 100, 0}, {0, 0, 100}}}});
   est.reset(Vector::Zero(m), Vector::Zero(m));
   std::mt19937_64 rng(5);
   std::normal_distribution<double> pixel_noise(0.0, 0.5);  // px
@@ -122,8 +120,8 @@ TEST_CASE("broyden with noisy observations and Γ = 0.01 stays bounded") {
   }
   // Per cycle the true flow is ~0.04 px against 0.7 px of differenced noise:
   // Â cannot be accurate, but it must not drift or grow.
-  MESSAGE("noise: worst ‖Â − A‖/‖A‖ first half " << worst_first << ", second half " << worst_second
-                                                  << ", max ‖Â‖/‖A‖ " << largest / A.norm());
+  MESSAGE("noise: worst ‖Â − A‖/‖A‖ first half " << worst_first << ", second half " << worst_second << ", max ‖Â‖/‖A‖ "
+                                                 << largest / A.norm());
   CHECK(largest < 3.0 * A.norm());
   CHECK(worst_second < 1.2 * worst_first);
 }
@@ -182,14 +180,19 @@ TEST_CASE("broyden B1: random Â(0), slow motion until the flow error is small (
   const int m = 2;
   const Matrix A = 400.0 * random_jacobian(m, 21);  // px per unit of x
   LinearPlant plant(A, Vector::Constant(m, 300.0));
-  auto est = make(m, {{"initial", std::string("random")}, {"init_scale", 400.0}, {"explore", std::string("slow_motion")},
-                      {"gain", 0.1}, {"v_slow", Doubles{0.02}}, {"small_error", 0.2}, {"explore_hold", 2.0}});
+  auto est = make(m, {{"initial", std::string("random")},
+                      {"init_scale", 400.0},
+                      {"explore", std::string("slow_motion")},
+                      {"gain", 0.1},
+                      {"v_slow", Doubles{0.02}},
+                      {"small_error", 0.2},
+                      {"explore_hold", 2.0}});
   const double err0 = rel_error(est.initial_matrix(), A);
   const ExploreRun run = explore(est, plant, 20000);
   REQUIRE(run.cycles > 0);  // ended by the flow-error test, not the 30 s timeout
   CHECK(run.cycles * kDt < 30.0);
-  MESSAGE("B1: ‖Â − A‖/‖A‖ from " << err0 << " to " << rel_error(est.jacobian(), A) << " in "
-                                  << run.cycles * kDt << " s");
+  MESSAGE("B1: ‖Â − A‖/‖A‖ from " << err0 << " to " << rel_error(est.jacobian(), A) << " in " << run.cycles * kDt
+                                  << " s");
   CHECK(rel_error(est.jacobian(), A) < 0.15);  // a start for the loop, which keeps refining it
   CHECK(est.flow_error() < 0.2);
   CHECK(run.x_end.norm() < 0.1);  // oscillated about the start instead of drifting off
@@ -200,7 +203,9 @@ TEST_CASE("broyden B2: local test motions along each axis give Â by central dif
     const Matrix A = random_jacobian(m, 31 + m);
     LinearPlant plant(A, Vector::Zero(m));
     plant.x = Vector::LinSpaced(m, 0.1, 0.3);  // not at the origin: differences, not ratios
-    auto est = make(m, {{"explore", std::string("test_motions")}, {"test_time", 0.5}, {"test_hold", 0.05},
+    auto est = make(m, {{"explore", std::string("test_motions")},
+                        {"test_time", 0.5},
+                        {"test_hold", 0.05},
                         {"test_step", Doubles{0.001}}});
     const Vector x0 = plant.x;
     const ExploreRun run = explore(est, plant, 100000);
@@ -264,8 +269,8 @@ namespace {
 
 // The robot at rest under a control law that answers the noise: δx is a tiny
 // noise-driven jitter, δη is the pixel noise. Returns max and min ‖Â‖/‖Â(0)‖.
-std::pair<double, double> at_rest_norm_range(std::map<std::string, Value> overrides, double noise_px,
-                                             double seconds, int eta_every = 1) {
+std::pair<double, double> at_rest_norm_range(std::map<std::string, Value> overrides, double noise_px, double seconds,
+                                             int eta_every = 1) {
   const int m = 2;
   const Matrix A = 2000.0 * random_jacobian(m, 61);  // px/m, like the default task
   Rows rows;

@@ -129,9 +129,8 @@ TEST_CASE("camera rolled by 30°: robust_passivity + broyden near-straight, hira
   HiraiWadaController hw1_law(method_context(HiraiWadaController::params(), hirai_wada_model(), 2));
   const PathResult hw1 = servo(calibrated, hw1_law, nullptr, 60.0);
 
-  MESSAGE("path length / straight distance: robust_passivity+broyden (B2) " << ours.ratio << ", HW1 (calibrated) "
-                                                                           << hw1.ratio << ", HW2 (rolled 30°) "
-                                                                           << hw2.ratio);
+  MESSAGE("path length / straight distance: robust_passivity+broyden (B2) "
+          << ours.ratio << ", HW1 (calibrated) " << hw1.ratio << ", HW2 (rolled 30°) " << hw2.ratio);
   MESSAGE("final error px: ours " << ours.final_error << ", HW1 " << hw1.final_error << ", HW2 " << hw2.final_error);
   // all converge: [9] is robust to model error, it just goes the long way round
   CHECK(ours.final_error < 0.5);

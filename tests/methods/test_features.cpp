@@ -25,8 +25,7 @@ struct Eval {
 };
 
 Eval eval(const Feature& f, const Vector& s) {
-  Eval e{FeatureStatus::Ok, Vector::Constant(f.dimension(), 123.0),
-         Matrix::Constant(f.dimension(), s.size(), 123.0)};
+  Eval e{FeatureStatus::Ok, Vector::Constant(f.dimension(), 123.0), Matrix::Constant(f.dimension(), s.size(), 123.0)};
   e.status = f.eval(s, e.eta, e.jac);
   return e;
 }
@@ -99,8 +98,7 @@ TEST_CASE("distance: midpoint, centroid and norm-to-bias (eq. 22) by hand") {
 
   DistanceFeature norm1(method_context(specs, {{"mode", std::string("norm")}}, 1, 1));
   CHECK(eval(norm1, pts({3, 4})).eta(0) == doctest::Approx(5.0));  // ρ2 = ‖s3 − e‖
-  DistanceFeature norm_biased(
-      method_context(specs, {{"mode", std::string("norm")}, {"bias", Doubles{10, 10}}}, 1, 2));
+  DistanceFeature norm_biased(method_context(specs, {{"mode", std::string("norm")}, {"bias", Doubles{10, 10}}}, 1, 2));
   CHECK(eval(norm_biased, s).eta(0) == doctest::Approx(std::hypot(140.0, 55.0)));
 
   SUBCASE("norm at the bias is flagged, finite") {
@@ -190,18 +188,22 @@ TEST_CASE("every feature's analytic Jacobian matches central differences (rel. e
   features.emplace_back(std::make_unique<PointFeature>(method_context(PointFeature::params(), {}, 2, 1)), 1);
   for (int n : {1, 2, 5}) {
     const auto specs = DistanceFeature::params();
-    features.emplace_back(std::make_unique<DistanceFeature>(method_context(specs, {{"axis", std::string("both")}}, 2, n)), n);
-    features.emplace_back(std::make_unique<DistanceFeature>(method_context(specs, {{"axis", std::string("v")}}, 1, n)), n);
-    features.emplace_back(std::make_unique<DistanceFeature>(
-                              method_context(specs, {{"mode", std::string("norm")}, {"bias", Doubles{320, 240}}}, 1, n)),
+    features.emplace_back(
+        std::make_unique<DistanceFeature>(method_context(specs, {{"axis", std::string("both")}}, 2, n)), n);
+    features.emplace_back(std::make_unique<DistanceFeature>(method_context(specs, {{"axis", std::string("v")}}, 1, n)),
+                          n);
+    features.emplace_back(std::make_unique<DistanceFeature>(method_context(
+                              specs, {{"mode", std::string("norm")}, {"bias", Doubles{320, 240}}}, 1, n)),
                           n);
   }
   for (const char* variant : {"arccos", "atan2"})
-    features.emplace_back(std::make_unique<AngleFeature>(method_context(
-                              AngleFeature::params(), {{"variant", std::string(variant)}, {"reference", Doubles{0.6, -0.8}}}, 1, 2)),
-                          2);
+    features.emplace_back(
+        std::make_unique<AngleFeature>(method_context(
+            AngleFeature::params(), {{"variant", std::string(variant)}, {"reference", Doubles{0.6, -0.8}}}, 1, 2)),
+        2);
   for (bool sgn : {false, true})
-    features.emplace_back(std::make_unique<CurvatureFeature>(method_context(CurvatureFeature::params(), {{"signed", sgn}}, 1, 3)), 3);
+    features.emplace_back(
+        std::make_unique<CurvatureFeature>(method_context(CurvatureFeature::params(), {{"signed", sgn}}, 1, 3)), 3);
 
   for (auto& [f, n] : features) {
     int checked = 0;

@@ -82,7 +82,9 @@ TEST_CASE("identify fits the linear world's s0 and B through the host loop") {
 
 TEST_CASE("identify refuses a pipeline whose estimator cannot be identified, naming it") {
   std::string text = kPipeline;
-  const std::string from = "plugin = \"least_squares\"\ndegrees = [[3, 2], [2, 3]]\nfile = \"b.toml\"\nidentify_amplitude = 10.0\nidentify_duration = 20.0";
+  const std::string from =
+      "plugin = \"least_squares\"\ndegrees = [[3, 2], [2, 3]]\nfile = \"b.toml\"\nidentify_amplitude = "
+      "10.0\nidentify_duration = 20.0";
   text.replace(text.find(from), from.size(), "plugin = \"broyden\"");
   const auto config = write_pipeline("broyden.toml", text);
   const auto out = config.parent_path() / "x.toml";

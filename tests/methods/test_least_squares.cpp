@@ -10,11 +10,11 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
-#include <algorithm>
 
 using namespace softservo;
 using namespace softservo::estimators;
@@ -125,8 +125,8 @@ TEST_CASE("least_squares estimator: Â = ∂(W b̂)/∂x at the current x, from 
   const Vector b = eq30_b();
   Doubles inline_b(b.data(), b.data() + b.size());
   const Rows degrees{{3, 2}, {2, 3}};
-  LeastSquaresEstimator est(method_context(LeastSquaresEstimator::params(),
-                                           {{"degrees", degrees}, {"parameters", inline_b}}, 2));
+  LeastSquaresEstimator est(
+      method_context(LeastSquaresEstimator::params(), {{"degrees", degrees}, {"parameters", inline_b}}, 2));
   const Vector x = (Vector(2) << 0.2, -0.1).finished(), zero = Vector::Zero(2);
   est.reset(zero, zero);
   est.update(EstimatorInput{0.0, 0.004, eq30(b, x), x, zero, zero});
@@ -139,16 +139,19 @@ TEST_CASE("least_squares estimator: Â = ∂(W b̂)/∂x at the current x, from 
   std::filesystem::create_directories(dir);
   const FitResult fit = fit_least_squares(PolynomialRegressor(kEq30), lissajous_data(b, 500, 0.5));
   write_parameter_file((dir / "b.toml").string(), PolynomialRegressor(kEq30), fit);
-  auto ctx = method_context(LeastSquaresEstimator::params(), {{"degrees", degrees}, {"file", std::string("b.toml")}}, 2);
+  auto ctx =
+      method_context(LeastSquaresEstimator::params(), {{"degrees", degrees}, {"file", std::string("b.toml")}}, 2);
   ctx.base_dir = dir.string();
   LeastSquaresEstimator from_file(ctx);
   CHECK((from_file.parameters() - b).cwiseAbs().maxCoeff() < 1e-9);
 
   SUBCASE("a file for other degrees, a missing file, both sources or none are config errors") {
-    auto other = method_context(LeastSquaresEstimator::params(), {{"degrees", Rows{{1, 1}, {1, 1}}}, {"file", std::string("b.toml")}}, 2);
+    auto other = method_context(LeastSquaresEstimator::params(),
+                                {{"degrees", Rows{{1, 1}, {1, 1}}}, {"file", std::string("b.toml")}}, 2);
     other.base_dir = dir.string();
     CHECK_THROWS_AS(LeastSquaresEstimator{other}, ConfigError);
-    auto missing = method_context(LeastSquaresEstimator::params(), {{"degrees", degrees}, {"file", std::string("nope.toml")}}, 2);
+    auto missing =
+        method_context(LeastSquaresEstimator::params(), {{"degrees", degrees}, {"file", std::string("nope.toml")}}, 2);
     missing.base_dir = dir.string();
     CHECK_THROWS_AS(LeastSquaresEstimator{missing}, ConfigError);
     CHECK_THROWS_AS(LeastSquaresEstimator(method_context(LeastSquaresEstimator::params(), {{"degrees", degrees}}, 2)),
@@ -160,8 +163,9 @@ TEST_CASE("least_squares estimator: Â = ∂(W b̂)/∂x at the current x, from 
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("least_squares identifies itself: built to be identified it needs no b̂, commands the testing motion, "
-          "records and writes a file it then loads") {
+TEST_CASE(
+    "least_squares identifies itself: built to be identified it needs no b̂, commands the testing motion, "
+    "records and writes a file it then loads") {
   const Vector b = eq30_b();
   const Rows degrees{{3, 2}, {2, 3}};
   const auto dir = std::filesystem::temp_directory_path() / "softservo_methods_ls_identify";
@@ -169,8 +173,11 @@ TEST_CASE("least_squares identifies itself: built to be identified it needs no b
   const auto file = dir / "identified.toml";
   std::filesystem::remove(file);
   auto ctx = method_context(LeastSquaresEstimator::params(),
-                            {{"degrees", degrees}, {"file", std::string("identified.toml")},
-                             {"identify_amplitude", Doubles{0.5}}, {"identify_duration", 20.0}}, 2);
+                            {{"degrees", degrees},
+                             {"file", std::string("identified.toml")},
+                             {"identify_amplitude", Doubles{0.5}},
+                             {"identify_duration", 20.0}},
+                            2);
   ctx.base_dir = dir.string();
   CHECK_THROWS_AS(LeastSquaresEstimator{ctx}, ConfigError);  // to run, the file must exist
   ctx.identifying = true;

@@ -6,10 +6,10 @@
 #include "controllers/passivity_controllers.hpp"
 #include "estimators/broyden_estimator.hpp"
 #include "estimators/ensemble_estimator.hpp"
-#include "estimators/rls_estimator.hpp"
-#include "estimators/sliding_window_estimator.hpp"
 #include "estimators/fixed_estimator.hpp"
 #include "estimators/least_squares_estimator.hpp"
+#include "estimators/rls_estimator.hpp"
+#include "estimators/sliding_window_estimator.hpp"
 #include "features/angle_feature.hpp"
 #include "features/curvature_feature.hpp"
 #include "features/distance_feature.hpp"
@@ -67,17 +67,24 @@ long allocations(F&& f, int warmup = 3, int cycles = 50) {
 
 TEST_CASE("feature eval does not allocate") {
   std::vector<std::pair<std::unique_ptr<Feature>, int>> fs;
-  fs.emplace_back(std::make_unique<features::PointFeature>(method_context(features::PointFeature::params(), {}, 2, 1)), 1);
+  fs.emplace_back(std::make_unique<features::PointFeature>(method_context(features::PointFeature::params(), {}, 2, 1)),
+                  1);
   fs.emplace_back(std::make_unique<features::DistanceFeature>(
-                      method_context(features::DistanceFeature::params(), {{"mode", std::string("norm")}}, 1, 3)), 3);
-  fs.emplace_back(std::make_unique<features::AngleFeature>(method_context(features::AngleFeature::params(), {}, 1, 2)), 2);
-  fs.emplace_back(std::make_unique<features::CurvatureFeature>(method_context(features::CurvatureFeature::params(), {}, 1, 3)), 3);
+                      method_context(features::DistanceFeature::params(), {{"mode", std::string("norm")}}, 1, 3)),
+                  3);
+  fs.emplace_back(std::make_unique<features::AngleFeature>(method_context(features::AngleFeature::params(), {}, 1, 2)),
+                  2);
+  fs.emplace_back(
+      std::make_unique<features::CurvatureFeature>(method_context(features::CurvatureFeature::params(), {}, 1, 3)), 3);
   for (auto& [f, n] : fs) {
     Vector s = Vector::LinSpaced(2 * n, 10.0, 300.0);
     s(1) += 17.0;
     Vector eta(f->dimension());
     Matrix jac(f->dimension(), 2 * n);
-    CHECK(allocations([&](int i) { s(0) += 0.01 * i; f->eval(s, eta, jac); }) == 0);
+    CHECK(allocations([&](int i) {
+            s(0) += 0.01 * i;
+            f->eval(s, eta, jac);
+          }) == 0);
   }
 }
 
@@ -85,37 +92,43 @@ TEST_CASE("estimator update and exploration do not allocate") {
   for (int m : {2, 3, 6}) {
     CAPTURE(m);
     std::vector<std::unique_ptr<Estimator>> es;
-    es.push_back(std::make_unique<estimators::BroydenEstimator>(method_context(estimators::BroydenEstimator::params(), {}, m)));
+    es.push_back(
+        std::make_unique<estimators::BroydenEstimator>(method_context(estimators::BroydenEstimator::params(), {}, m)));
     es.push_back(std::make_unique<estimators::BroydenEstimator>(
         method_context(estimators::BroydenEstimator::params(), {{"explore", std::string("slow_motion")}}, m)));
-    es.push_back(std::make_unique<estimators::BroydenEstimator>(method_context(
-        estimators::BroydenEstimator::params(), {{"explore", std::string("test_motions")}, {"test_step", Doubles{1e-4}}}, m)));
+    es.push_back(std::make_unique<estimators::BroydenEstimator>(
+        method_context(estimators::BroydenEstimator::params(),
+                       {{"explore", std::string("test_motions")}, {"test_step", Doubles{1e-4}}}, m)));
     es.push_back(std::make_unique<estimators::RlsEstimator>(method_context(estimators::RlsEstimator::params(), {}, m)));
     es.push_back(std::make_unique<estimators::SlidingWindowEstimator>(
         method_context(estimators::SlidingWindowEstimator::params(), {{"window", std::int64_t{50}}}, m)));
-    es.push_back(std::make_unique<estimators::EnsembleEstimator>(method_context(
-        estimators::EnsembleEstimator::params(), {{"explore", std::string("test_motions")}, {"test_step", Doubles{1e-4}}}, m)));
+    es.push_back(std::make_unique<estimators::EnsembleEstimator>(
+        method_context(estimators::EnsembleEstimator::params(),
+                       {{"explore", std::string("test_motions")}, {"test_step", Doubles{1e-4}}}, m)));
     Rows I(static_cast<std::size_t>(m), std::vector<double>(static_cast<std::size_t>(m), 0.0));
     Rows deg = I;
     for (int i = 0; i < m; ++i) I[i][i] = deg[i][i] = 2.0;
-    es.push_back(std::make_unique<estimators::FixedEstimator>(method_context(estimators::FixedEstimator::params(), {{"matrix", I}}, m)));
+    es.push_back(std::make_unique<estimators::FixedEstimator>(
+        method_context(estimators::FixedEstimator::params(), {{"matrix", I}}, m)));
     const int l = 3 * m;  // each η_i: constant + x_i + x_i²
     es.push_back(std::make_unique<estimators::LeastSquaresEstimator>(method_context(
         estimators::LeastSquaresEstimator::params(), {{"degrees", deg}, {"parameters", Doubles(l, 0.5)}}, m)));
     for (auto& e : es) {
       Vector x = Vector::Zero(m), eta = Vector::Zero(m), deta(m), dx(m), u(m);
       e->reset(eta, x);
-      CHECK(allocations([&](int i) {
-              const double t = i * 0.004;
-              dx = Vector::Constant(m, 1e-4 * std::cos(t));  // no allocation: fixed size
-              deta = 2.0 * dx;
-              deta(0) += 1e-4 * ((i * 7919) % 13 - 6);  // a little noise: the dead zone and the median run
-              x += dx;
-              eta += deta;
-              e->update(EstimatorInput{t, 0.004, eta, x, deta, dx});
-              e->exploring(u);
-              (void)e->jacobian();
-            }, 3, 400) == 0);
+      CHECK(allocations(
+                [&](int i) {
+                  const double t = i * 0.004;
+                  dx = Vector::Constant(m, 1e-4 * std::cos(t));  // no allocation: fixed size
+                  deta = 2.0 * dx;
+                  deta(0) += 1e-4 * ((i * 7919) % 13 - 6);  // a little noise: the dead zone and the median run
+                  x += dx;
+                  eta += deta;
+                  e->update(EstimatorInput{t, 0.004, eta, x, deta, dx});
+                  e->exploring(u);
+                  (void)e->jacobian();
+                },
+                3, 400) == 0);
     }
   }
 }
@@ -124,12 +137,15 @@ TEST_CASE("control-law update does not allocate") {
   for (int m : {2, 4, 6}) {
     CAPTURE(m);
     std::vector<std::unique_ptr<Controller>> cs;
-    cs.push_back(std::make_unique<controllers::PassivityController>(method_context(controllers::PassivityController::params(), {}, m)));
+    cs.push_back(std::make_unique<controllers::PassivityController>(
+        method_context(controllers::PassivityController::params(), {}, m)));
     cs.push_back(std::make_unique<controllers::RobustPassivityController>(
         method_context(controllers::RobustPassivityController::params(), {{"max_velocity", Doubles{0.1}}}, m)));
-    cs.push_back(std::make_unique<controllers::IbvsController>(method_context(controllers::IbvsController::params(), {}, m)));
+    cs.push_back(
+        std::make_unique<controllers::IbvsController>(method_context(controllers::IbvsController::params(), {}, m)));
     if (m == 2)
-      cs.push_back(std::make_unique<controllers::HiraiWadaController>(method_context(controllers::HiraiWadaController::params(), {}, m)));
+      cs.push_back(std::make_unique<controllers::HiraiWadaController>(
+          method_context(controllers::HiraiWadaController::params(), {}, m)));
     const Matrix A = Matrix::Identity(m, m) + 0.1 * Matrix::Ones(m, m);
     for (auto& c : cs) {
       c->reset(m);

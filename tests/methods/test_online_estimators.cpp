@@ -27,9 +27,11 @@ constexpr double kDt = 0.004;
 double rel_error(const Matrix& Ahat, const Matrix& A) { return (Ahat - A).norm() / A.norm(); }
 
 std::unique_ptr<Estimator> make(const std::string& kind, int m, std::map<std::string, Value> overrides = {}) {
-  if (kind == "rls") return std::make_unique<RlsEstimator>(method_context(RlsEstimator::params(), overrides, m, 0, kDt));
+  if (kind == "rls")
+    return std::make_unique<RlsEstimator>(method_context(RlsEstimator::params(), overrides, m, 0, kDt));
   if (kind == "sliding_window")
-    return std::make_unique<SlidingWindowEstimator>(method_context(SlidingWindowEstimator::params(), overrides, m, 0, kDt));
+    return std::make_unique<SlidingWindowEstimator>(
+        method_context(SlidingWindowEstimator::params(), overrides, m, 0, kDt));
   if (kind == "ensemble")
     return std::make_unique<EnsembleEstimator>(method_context(EnsembleEstimator::params(), overrides, m, 0, kDt));
   return std::make_unique<BroydenEstimator>(method_context(BroydenEstimator::params(), overrides, m, 0, kDt));
@@ -108,17 +110,20 @@ TEST_CASE("rls: no wind-up when one direction goes unexcited for a long time") {
 TEST_CASE("sliding_window: after a change of the plant, Â is the new plant's once the window turns over") {
   const int m = 3;
   const Matrix A1 = random_jacobian(m, 401), A2 = 2.0 * random_jacobian(m, 402);
-  SlidingWindowEstimator est(
-      method_context(SlidingWindowEstimator::params(), {{"window", std::int64_t{100}}, {"filter_cutoff", 0.0}}, m, 0, kDt));
+  SlidingWindowEstimator est(method_context(SlidingWindowEstimator::params(),
+                                            {{"window", std::int64_t{100}}, {"filter_cutoff", 0.0}}, m, 0, kDt));
   est.reset(Vector::Zero(m), Vector::Zero(m));
   // A smooth motion: after a change that makes Â four times too small in some
   // direction, a white-noise motion would look like measurement noise to the
   // dead zone (noise_estimator.hpp); a robot's smooth one does not.
-  drive_smooth(est, m, 500, [&](int) { return A1; }, 0);
+  drive_smooth(
+      est, m, 500, [&](int) { return A1; }, 0);
   CHECK(rel_error(est.jacobian(), A1) < 1e-6);
-  drive_smooth(est, m, 50, [&](int) { return A2; }, 500);
+  drive_smooth(
+      est, m, 50, [&](int) { return A2; }, 500);
   const double half = rel_error(est.jacobian(), A2);
-  drive_smooth(est, m, 300, [&](int) { return A2; }, 550);
+  drive_smooth(
+      est, m, 300, [&](int) { return A2; }, 550);
   MESSAGE("halfway through the window: " << half << ", after: " << rel_error(est.jacobian(), A2));
   CHECK(half > 0.1);
   CHECK(rel_error(est.jacobian(), A2) < 1e-4);

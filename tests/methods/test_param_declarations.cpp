@@ -7,10 +7,10 @@
 #include "controllers/passivity_controllers.hpp"
 #include "estimators/broyden_estimator.hpp"
 #include "estimators/ensemble_estimator.hpp"
-#include "estimators/rls_estimator.hpp"
-#include "estimators/sliding_window_estimator.hpp"
 #include "estimators/fixed_estimator.hpp"
 #include "estimators/least_squares_estimator.hpp"
+#include "estimators/rls_estimator.hpp"
+#include "estimators/sliding_window_estimator.hpp"
 #include "features/angle_feature.hpp"
 #include "features/curvature_feature.hpp"
 #include "features/distance_feature.hpp"
@@ -68,8 +68,8 @@ TEST_CASE("every parameter has a doc, a valid default, and bounds or a set") {
                            s.type() == ParamType::Doubles || s.type() == ParamType::Ints;
       // numbers whose every value is meaningful are the exceptions: vectors in pixels
       // (bias, reference), v_slow (signed), and inline b̂ / Â matrices
-      const bool unbounded_ok = s.name() == "bias" || s.name() == "reference" || s.name() == "v_slow" ||
-                                s.name() == "parameters";
+      const bool unbounded_ok =
+          s.name() == "bias" || s.name() == "reference" || s.name() == "v_slow" || s.name() == "parameters";
       if (numeric && !unbounded_ok) CHECK(s.has_bounds());
     }
   }
@@ -100,7 +100,8 @@ TEST_CASE("components without required parameters construct from their defaults"
     CAPTURE(m);
     CHECK_NOTHROW(estimators::BroydenEstimator(method_context(estimators::BroydenEstimator::params(), {}, m)));
     CHECK_NOTHROW(estimators::RlsEstimator(method_context(estimators::RlsEstimator::params(), {}, m)));
-    CHECK_NOTHROW(estimators::SlidingWindowEstimator(method_context(estimators::SlidingWindowEstimator::params(), {}, m)));
+    CHECK_NOTHROW(
+        estimators::SlidingWindowEstimator(method_context(estimators::SlidingWindowEstimator::params(), {}, m)));
     CHECK_NOTHROW(estimators::EnsembleEstimator(method_context(estimators::EnsembleEstimator::params(), {}, m)));
     CHECK_NOTHROW(controllers::PassivityController(method_context(controllers::PassivityController::params(), {}, m)));
     CHECK_NOTHROW(controllers::RobustPassivityController(

@@ -132,8 +132,7 @@ TEST_CASE("robust_passivity is ISS: bounded Δη under a bounded d (16), back to
     if (tr.t[k] > d_on - 1 && tr.t[k] < d_on) before = std::max(before, tr.error_norm[k]);
     if (tr.t[k] >= d_on && tr.t[k] < d_off) during = std::max(during, tr.error_norm[k]);
   }
-  MESSAGE("ISS: ‖Δη‖ before d " << before << ", max during d " << during << ", 40 s after d stops "
-                               << after_end);
+  MESSAGE("ISS: ‖Δη‖ before d " << before << ", max during d " << during << ", 40 s after d stops " << after_end);
   CHECK(before < 0.1);      // converged before the disturbance
   CHECK(during < 5.0);      // bounded while it acts (the gain bound of Prop. 1)
   CHECK(during > 0.1);      // ... and it did act
@@ -173,8 +172,8 @@ TEST_CASE("the laws honour max_velocity by uniform scaling, and survive a singul
 }
 
 TEST_CASE("passivity-law parameters are checked against m") {
-  CHECK_THROWS_AS(RobustPassivityController(method_context(RobustPassivityController::params(),
-                                                           {{"limit", Doubles{20.0, 20.0, 20.0}}}, 2)),
+  CHECK_THROWS_AS(RobustPassivityController(
+                      method_context(RobustPassivityController::params(), {{"limit", Doubles{20.0, 20.0, 20.0}}}, 2)),
                   ConfigError);
   CHECK_NOTHROW(RobustPassivityController(
       method_context(RobustPassivityController::params(), {{"damping", Doubles{5.0, 2.0}}}, 2)));

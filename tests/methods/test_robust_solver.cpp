@@ -48,8 +48,7 @@ struct BothPaths {
   RobustSolver fast, svd;
   Vector u_fast, u_svd;
   bool damped_fast = false, damped_svd = false;
-  BothPaths(int m, double max_condition)
-      : fast(m, max_condition), svd(m, max_condition), u_fast(m), u_svd(m) {
+  BothPaths(int m, double max_condition) : fast(m, max_condition), svd(m, max_condition), u_fast(m), u_svd(m) {
     svd.set_method(RobustSolver::Method::svd);
   }
   void solve(const Matrix& A, const Vector& y) {

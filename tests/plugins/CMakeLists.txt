@@ -30,7 +30,7 @@ softservo_add_test_plugin(diverging_estimator_plugin diverging_estimator_plugin.
 softservo_add_test_plugin(unlimited_controller_plugin unlimited_controller_plugin.cpp)
 softservo_add_test_plugin(unstoppable_robot_plugin unstoppable_robot_plugin.cpp)
 softservo_add_test_plugin(incomplete_metadata_plugin incomplete_metadata_plugin.cpp)
-# The defects a first conformance kit missed (issue 15), one each.
+# The defects a first conformance kit missed, one each.
 set(conformance_bites wrong_jacobian_n3_plugin wrong_jacobian_param_plugin nan_isotropic_plugin
   unflagged_kink_plugin allocating_feature_plugin poisoned_estimator_plugin endless_exploring_plugin
   throwing_feature_plugin leaky_camera_plugin leaky_feature_plugin allocating_observer_plugin deferred_camera_plugin)

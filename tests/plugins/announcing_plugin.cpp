@@ -5,9 +5,9 @@
 // scanner child's load is the only other line).
 #include "test_feature.hpp"
 
+#include <unistd.h>
 #include <cstdio>
 #include <cstdlib>
-#include <unistd.h>
 
 namespace {
 
@@ -23,5 +23,6 @@ const bool announced = [] {
 
 }  // namespace
 
-SOFTSERVO_PLUGIN(announcing_plugin, softservo::describe<softservo::testing::EchoFeature>(
-                                        "test_announcing", "1.0.0", "echoes its point; announces its loads", {}))
+SOFTSERVO_PLUGIN(announcing_plugin,
+                 softservo::describe<softservo::testing::EchoFeature>("test_announcing", "1.0.0",
+                                                                      "echoes its point; announces its loads", {}))

@@ -14,5 +14,6 @@ CrashesWhenDestroyed at_exit;
 
 }  // namespace
 
-SOFTSERVO_PLUGIN(crashing_at_exit_plugin, softservo::describe<softservo::testing::EchoFeature>(
-                                              "test_crashing_at_exit", "1.0.0", "crashes at exit", {}))
+SOFTSERVO_PLUGIN(crashing_at_exit_plugin,
+                 softservo::describe<softservo::testing::EchoFeature>("test_crashing_at_exit", "1.0.0",
+                                                                      "crashes at exit", {}))

@@ -35,8 +35,10 @@ class PatternCamera final : public Camera, public DeferredPixels {
       if (!defer_) draw();
     }
     out.image = image_;
-    if (flaw != Flaw::LateIndex || pending_ < 0) stamp(out);
-    else out_ = &out;  // the flaw: index and time only when the pixels are done
+    if (flaw != Flaw::LateIndex || pending_ < 0)
+      stamp(out);
+    else
+      out_ = &out;  // the flaw: index and time only when the pixels are done
     return true;
   }
   int width() const override { return kW; }

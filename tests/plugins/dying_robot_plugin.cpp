@@ -17,7 +17,8 @@ using namespace softservo;
 class DyingRobot final : public Robot {
  public:
   explicit DyingRobot(const Context& ctx)
-      : x_(Vector::Zero(ctx.params.get_int("dof"))), die_at_(ctx.params.get_double("die_at")),
+      : x_(Vector::Zero(ctx.params.get_int("dof"))),
+        die_at_(ctx.params.get_double("die_at")),
         how_(ctx.params.get_string("how")) {}
   static std::vector<ParamSpec> params() {
     return {ParamSpec::integer("dof").def(std::int64_t{2}).range(1, 12).doc("task coordinates"),

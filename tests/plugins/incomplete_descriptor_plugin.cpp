@@ -2,9 +2,14 @@
 #include "test_feature.hpp"
 
 extern "C" __attribute__((section(SOFTSERVO_DESCRIPTOR_SECTION), used, visibility("default")))
-const softservo::PluginDescriptor softservo_plugin_descriptor = {
-    "SOFTSERVO-PLUG1", SOFTSERVO_ABI_MAJOR, SOFTSERVO_API_MINOR, "", SOFTSERVO_COMPILER_ID,
-    SOFTSERVO_EIGEN_VERSION_NUMBER, 0, "incomplete_descriptor_plugin"};
+const softservo::PluginDescriptor softservo_plugin_descriptor = {"SOFTSERVO-PLUG1",
+                                                                 SOFTSERVO_ABI_MAJOR,
+                                                                 SOFTSERVO_API_MINOR,
+                                                                 "",
+                                                                 SOFTSERVO_COMPILER_ID,
+                                                                 SOFTSERVO_EIGEN_VERSION_NUMBER,
+                                                                 0,
+                                                                 "incomplete_descriptor_plugin"};
 
 extern "C" __attribute__((visibility("default"))) const softservo::ComponentList* softservo_plugin_components() {
   static const softservo::ComponentList list{

@@ -4,5 +4,5 @@
 #include "test_feature.hpp"
 
 SOFTSERVO_PLUGIN(incomplete_metadata_plugin,
-                 softservo::describe<softservo::testing::EchoFeature>(
-                     "broken_metadata", "1", "", {softservo::ParamSpec::number("gain").def(1.0)}))
+                 softservo::describe<softservo::testing::EchoFeature>("broken_metadata", "1", "",
+                                                                      {softservo::ParamSpec::number("gain").def(1.0)}))

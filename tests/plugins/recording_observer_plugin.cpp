@@ -79,7 +79,9 @@ struct ThrowingSettings {
   static const SettingsSpec<ThrowingSettings>& spec() {
     static const auto spec = [] {
       SettingsSpec<ThrowingSettings> s;
-      s.field("hook", &ThrowingSettings::hook).def("on_cycle").one_of({"on_start", "on_cycle", "on_finish"})
+      s.field("hook", &ThrowingSettings::hook)
+          .def("on_cycle")
+          .one_of({"on_start", "on_cycle", "on_finish"})
           .doc("the hook that throws");
       s.field("at", &ThrowingSettings::at).def(10).at_least(0).doc("on_cycle: the cycle it throws at");
       return s;

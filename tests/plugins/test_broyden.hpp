@@ -19,7 +19,10 @@ template <BroydenDefect Defect>
 class TestBroyden final : public Estimator {
  public:
   explicit TestBroyden(const Context& ctx)
-      : m_(ctx.task_dim), A_(Matrix::Identity(m_, m_)), deta_f_(Vector::Zero(m_)), dx_f_(Vector::Zero(m_)),
+      : m_(ctx.task_dim),
+        A_(Matrix::Identity(m_, m_)),
+        deta_f_(Vector::Zero(m_)),
+        dx_f_(Vector::Zero(m_)),
         innovation_(Vector::Zero(m_)) {
     if (m_ < 1) throw ConfigError("", "needs the task dimension");
   }

@@ -31,7 +31,11 @@ class UnlimitedController final : public Controller {
 }  // namespace
 
 SOFTSERVO_PLUGIN(unlimited_controller_plugin,
-                 softservo::describe<UnlimitedController>(
-                     "broken_unlimited", "1.0.0", "IBVS law that ignores its velocity limit",
-                     {softservo::ParamSpec::numbers("max_velocity").def(softservo::Doubles{0.0}).scalar_ok()
-                          .at_least(0.0).unit("x unit/s").doc("velocity limit (ignored: the bug)")}))
+                 softservo::describe<UnlimitedController>("broken_unlimited", "1.0.0",
+                                                          "IBVS law that ignores its velocity limit",
+                                                          {softservo::ParamSpec::numbers("max_velocity")
+                                                               .def(softservo::Doubles{0.0})
+                                                               .scalar_ok()
+                                                               .at_least(0.0)
+                                                               .unit("x unit/s")
+                                                               .doc("velocity limit (ignored: the bug)")}))

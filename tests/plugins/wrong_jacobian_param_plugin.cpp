@@ -14,7 +14,9 @@ class ModeFeature final : public Feature {
     if (ctx.feature_points != 2) throw ConfigError("points", "needs exactly 2 points");
   }
   static std::vector<ParamSpec> params() {
-    return {ParamSpec::text("mode").def("difference").one_of({"difference", "sum"})
+    return {ParamSpec::text("mode")
+                .def("difference")
+                .one_of({"difference", "sum"})
                 .doc("difference: η = u1 − u0; sum: η = u1 + u0")};
   }
   int dimension() const override { return 1; }

@@ -92,8 +92,8 @@ TEST_CASE("safety limits and injected faults on the normal path do not allocate 
 
 TEST_CASE("wall clock with the acquisition thread: no allocation in 250 steady-state cycles, on any thread") {
   Window w(100, 350);
-  auto o = run_config("configs/linear_point_2dof.toml", "", {"task.tolerance=1e-12", "task.duration=1.6"},
-                      "alloc-wall", host::Clock::Wall, {&w});
+  auto o = run_config("configs/linear_point_2dof.toml", "", {"task.tolerance=1e-12", "task.duration=1.6"}, "alloc-wall",
+                      host::Clock::Wall, {&w});
   REQUIRE(w.done());
   MESSAGE("wall clock: " << w.counted() << " allocations in cycles 100..350");
   CHECK(w.counted() == 0);

@@ -7,9 +7,9 @@
 
 #include <doctest/doctest.h>
 
-#include <csignal>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <csignal>
 
 using namespace softservo;
 using namespace softservo::testing;
@@ -115,10 +115,10 @@ TEST_CASE("SIGKILL loses at most kBufferRows rows of log.csv, and what is left r
     CAPTURE(name);
     const std::string dir = run_and_kill(c.name, c.clock, c.overrides, c.kill_at);
     const std::string text = read_text(dir + "/log.csv");
-    const long finished = c.kill_at - 1;  // rows 0 .. kill_at-2 were handed to the log
+    const long finished = c.kill_at - 1;                                // rows 0 .. kill_at-2 were handed to the log
     const long lines = std::count(text.begin(), text.end(), '\n') - 1;  // whole rows after the header
-    MESSAGE(name << ": " << lines << " of " << finished << " rows in the file after SIGKILL (bound: "
-                   << host::CsvLog::kBufferRows << " lost)");
+    MESSAGE(name << ": " << lines << " of " << finished
+                 << " rows in the file after SIGKILL (bound: " << host::CsvLog::kBufferRows << " lost)");
     CHECK(lines <= finished);
     CHECK(lines >= finished - static_cast<long>(host::CsvLog::kBufferRows));
     // The rows that are there are the first ones, whole and in order.
@@ -127,7 +127,8 @@ TEST_CASE("SIGKILL loses at most kBufferRows rows of log.csv, and what is left r
     const auto& t = r.col("t");
     const double dt = c.clock == host::Clock::Wall ? 0.001 : 0.004;
     bool consecutive = true;
-    for (std::size_t i = 0; i < t.size(); ++i) consecutive = consecutive && std::abs(t[i] - dt * static_cast<double>(i)) < 1e-9;
+    for (std::size_t i = 0; i < t.size(); ++i)
+      consecutive = consecutive && std::abs(t[i] - dt * static_cast<double>(i)) < 1e-9;
     CHECK(consecutive);
   }
 }

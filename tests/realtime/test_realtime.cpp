@@ -98,8 +98,8 @@ TEST_CASE("real-time requests that are not permitted are warnings, never failure
 }
 
 TEST_CASE("wall clock with the acquisition thread off runs the tracker in the control thread") {
-  auto o = run_config("configs/linear_point_2dof.toml", "[realtime]\nacquisition_thread = false\n",
-                      kFast, "realtime-inline", host::Clock::Wall);
+  auto o = run_config("configs/linear_point_2dof.toml", "[realtime]\nacquisition_thread = false\n", kFast,
+                      "realtime-inline", host::Clock::Wall);
   CHECK(o.result.converged);
 }
 

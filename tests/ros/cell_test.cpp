@@ -15,10 +15,10 @@
 #include "ros_observer.hpp"
 
 #include <doctest/doctest.h>
-#include <nlohmann/json.hpp>
-#include <std_msgs/Float64.h>
 #include <sensor_msgs/Image.h>
+#include <std_msgs/Float64.h>
 #include <std_msgs/String.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <csignal>
@@ -98,26 +98,29 @@ TEST_CASE("the cell converges over ROS; its own ros.telemetry publishes while it
   std::vector<double> H;
   std::vector<std::string> states;
   std::string topics_during;
-  ros::Subscriber h_sub = nh.subscribe<std_msgs::Float64>("/softservo/telemetry/H", 100, [&](const std_msgs::Float64::ConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex);
-    H.push_back(m->data);
-  });
-  ros::Subscriber state_sub = nh.subscribe<std_msgs::String>("/softservo/telemetry/state", 10, [&](const std_msgs::String::ConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex);
-    states.push_back(m->data);
-  });
+  ros::Subscriber h_sub =
+      nh.subscribe<std_msgs::Float64>("/softservo/telemetry/H", 100, [&](const std_msgs::Float64::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        H.push_back(m->data);
+      });
+  ros::Subscriber state_sub =
+      nh.subscribe<std_msgs::String>("/softservo/telemetry/state", 10, [&](const std_msgs::String::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        states.push_back(m->data);
+      });
   // The overlay the run's own ros.telemetry publishes (overlay = true below).
   long overlays = 0;
   unsigned overlay_width = 0, overlay_height = 0;
   std::string overlay_encoding;
-  ros::Subscriber overlay_sub = nh.subscribe<sensor_msgs::Image>("/softservo/telemetry/overlay", 10, [&](const sensor_msgs::Image::ConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex);
-    ++overlays;
-    overlay_width = m->width, overlay_height = m->height, overlay_encoding = m->encoding;
-  });
+  ros::Subscriber overlay_sub =
+      nh.subscribe<sensor_msgs::Image>("/softservo/telemetry/overlay", 10, [&](const sensor_msgs::Image::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        ++overlays;
+        overlay_width = m->width, overlay_height = m->height, overlay_encoding = m->encoding;
+      });
   // The camera topic of this run, for the replay test below.
-  auto bag = std::make_unique<ChildProcess>(std::vector<std::string>{"rosbag", "record", "-O", bag_path(), "/sim/camera/image"},
-                                            cell.dir + "/rosbag.log");
+  auto bag = std::make_unique<ChildProcess>(
+      std::vector<std::string>{"rosbag", "record", "-O", bag_path(), "/sim/camera/image"}, cell.dir + "/rosbag.log");
   const double t0 = now_s();
   cell.start_host({"--set", "observers[0].overlay=true"});
   if (cell.moving(20.0)) topics_during = softservo::testing::run_command("rostopic list").output;
@@ -131,11 +134,11 @@ TEST_CASE("the cell converges over ROS; its own ros.telemetry publishes while it
                                                    << " s, final error norm " << s["final_error_norm"] << " px");
   CHECK(wall < 40.0);
   CHECK(cell.cmds->seen().back().zero());  // stop() after convergence: at rest
-  for (const char* t : {"/sim/camera/image", "/sim/robots0/pose", "/sim/robots0/cmd_twist", "/softservo/telemetry/eta",
-                        "/softservo/telemetry/err", "/softservo/telemetry/u", "/softservo/telemetry/A",
-                        "/softservo/telemetry/H", "/softservo/telemetry/state", "/softservo/telemetry/x",
-                        "/softservo/telemetry/p", "/softservo/telemetry/t", "/softservo/telemetry/points",
-                        "/softservo/telemetry/overlay"})
+  for (const char* t :
+       {"/sim/camera/image", "/sim/robots0/pose", "/sim/robots0/cmd_twist", "/softservo/telemetry/eta",
+        "/softservo/telemetry/err", "/softservo/telemetry/u", "/softservo/telemetry/A", "/softservo/telemetry/H",
+        "/softservo/telemetry/state", "/softservo/telemetry/x", "/softservo/telemetry/p", "/softservo/telemetry/t",
+        "/softservo/telemetry/points", "/softservo/telemetry/overlay"})
     CHECK_MESSAGE(topics_during.find(t) != std::string::npos, t << " not in: " << topics_during);
   // SIGINT to rosbag's group: its recorder closes the bag (renames
   // camera.bag.active), which may outlast the python wrapper that started it.
@@ -168,12 +171,11 @@ TEST_CASE("points from a perception node and joint-group commands: the cell conv
   Cell cell("points-joints", {"--track"}, "/sim/robots0/command", false);
   REQUIRE_MESSAGE(cell.node_ready(), cell.node->log());
   cell.host = std::make_unique<ChildProcess>(
-      std::vector<std::string>{kBin + "softservo", "run", std::string(SOFTSERVO_SOURCE_DIR) + "/configs/ros/sim_point_2dof_points.toml",
-                               "--clock", "wall", "--out", cell.dir + "/run",
-                               "--set", "robots[0].command_type=\"float64_array\"",
-                               "--set", "robots[0].command_topic=\"/sim/robots0/command\"",
-                               "--set", "robots[0].state_type=\"joint_state\"",
-                               "--set", "robots[0].state_topic=\"/sim/robots0/state\""},
+      std::vector<std::string>{
+          kBin + "softservo", "run", std::string(SOFTSERVO_SOURCE_DIR) + "/configs/ros/sim_point_2dof_points.toml",
+          "--clock", "wall", "--out", cell.dir + "/run", "--set", "robots[0].command_type=\"float64_array\"", "--set",
+          "robots[0].command_topic=\"/sim/robots0/command\"", "--set", "robots[0].state_type=\"joint_state\"", "--set",
+          "robots[0].state_topic=\"/sim/robots0/state\""},
       cell.dir + "/host.log");
   const int rc = cell.host->wait(60.0);
   INFO(cell.host->log());
@@ -206,7 +208,8 @@ TEST_CASE("killing the node: the host stops on a stale-state fault with zero vel
   CHECK(seen.back().zero());
   const double last_zero = seen.back().t - killed;
   MESSAGE("node killed: last command (zero) published " << last_zero << " s later (stale_timeout " << kStaleTimeout
-                                                       << " s); host exited " << now_s() - killed << " s later: " << reason);
+                                                        << " s); host exited " << now_s() - killed
+                                                        << " s later: " << reason);
   CHECK(last_zero > kStaleTimeout - 0.05);  // not before the state could be stale
   CHECK(last_zero < kStaleTimeout + 0.25);
 }
@@ -253,18 +256,20 @@ TEST_CASE("the launch file starts the node; conformance of the ros library with 
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   REQUIRE_MESSAGE(serving, launch.log());
-  const std::string out = softservo::testing::run_command(
-      kBin + "softservo conformance " + std::string(SOFTSERVO_PLUGIN_DIR) + "/softservo_ros.so" +
-      " --set topic=/sim/camera/image --set state_topic=/sim/robots0/pose --set command_topic=/sim/robots0/cmd_twist")
-                              .output;
+  const std::string out =
+      softservo::testing::run_command(kBin + "softservo conformance " + std::string(SOFTSERVO_PLUGIN_DIR) +
+                                      "/softservo_ros.so" +
+                                      " --set topic=/sim/camera/image --set state_topic=/sim/robots0/pose --set "
+                                      "command_topic=/sim/robots0/cmd_twist")
+          .output;
   INFO(out);
   CHECK(out.find("0 failed") != std::string::npos);
   // no-alloc counts the calling thread: roscpp's own threads (a state
   // message arriving, the publisher serialising a command) do not count.
-  for (const char* line : {"PASS  ros.camera         timestamps", "PASS  ros.velocity       stop",
-                           "PASS  ros.velocity       no-alloc",
-                           "PASS  ros.velocity       non-finite", "SKIP  ros.points         translation",
-                           "PASS  ros.telemetry      run", "PASS  ros.telemetry      no-alloc"})
+  for (const char* line :
+       {"PASS  ros.camera         timestamps", "PASS  ros.velocity       stop", "PASS  ros.velocity       no-alloc",
+        "PASS  ros.velocity       non-finite", "SKIP  ros.points         translation", "PASS  ros.telemetry      run",
+        "PASS  ros.telemetry      no-alloc"})
     CHECK_MESSAGE(out.find(line) != std::string::npos, line);
 }
 
@@ -290,7 +295,9 @@ TEST_CASE("a camera topic replayed from a bag drives the tracker") {
   std::getline(in, line);
   std::vector<std::string> head;
   for (std::stringstream hs(line); std::getline(hs, line, ',');) head.push_back(line);
-  const auto col = [&](const std::string& n) { return static_cast<std::size_t>(std::find(head.begin(), head.end(), n) - head.begin()); };
+  const auto col = [&](const std::string& n) {
+    return static_cast<std::size_t>(std::find(head.begin(), head.end(), n) - head.begin());
+  };
   const std::size_t u = col("s4"), valid = col("valid2");
   REQUIRE(valid < head.size());
   double lo = 1e9, hi = -1e9;
@@ -304,9 +311,9 @@ TEST_CASE("a camera topic replayed from a bag drives the tracker") {
     ++valid_rows;
     lo = std::min(lo, v[u]), hi = std::max(hi, v[u]);
   }
-  MESSAGE("replay: " << valid_rows << " of " << rows << " cycles with marker 2 tracked; its u spans " << hi - lo << " px");
+  MESSAGE("replay: " << valid_rows << " of " << rows << " cycles with marker 2 tracked; its u spans " << hi - lo
+                     << " px");
   CHECK(rows > 100);
   CHECK(valid_rows > 0.9 * rows);
   CHECK(hi - lo > 0.5);
 }
-

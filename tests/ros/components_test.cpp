@@ -38,12 +38,13 @@ Context context(Params p, double period = 0.004) {
 class Repeater {
  public:
   template <class F>
-  Repeater(double hz, F f) : thread_([this, hz, f] {
-      while (!quit_) {
-        if (!paused_) f();
-        std::this_thread::sleep_for(std::chrono::duration<double>(1.0 / hz));
-      }
-    }) {}
+  Repeater(double hz, F f)
+      : thread_([this, hz, f] {
+          while (!quit_) {
+            if (!paused_) f();
+            std::this_thread::sleep_for(std::chrono::duration<double>(1.0 / hz));
+          }
+        }) {}
   ~Repeater() {
     quit_ = true;
     thread_.join();
@@ -106,7 +107,8 @@ TEST_CASE("ros.camera: frames with their stamp, and no frame within timeout is a
   CHECK(distinct >= 10);
   cam.pause();
   const double stopped = now_s();
-  while (camera.grab(now_s() - t0, f) && now_s() - stopped < 2.0) std::this_thread::sleep_for(std::chrono::milliseconds(4));
+  while (camera.grab(now_s() - t0, f) && now_s() - stopped < 2.0)
+    std::this_thread::sleep_for(std::chrono::milliseconds(4));
   const double latency = now_s() - stopped;
   MESSAGE("ros.camera: no frame reported " << latency << " s after the last frame (timeout 0.3 s)");
   CHECK(latency >= 0.25);
@@ -149,7 +151,8 @@ TEST_CASE("ros.velocity (twist, pose): stale state is a fault with zero velocity
     m.pose.orientation.w = 1.0;
     pose.publish(m);
   });
-  ros_plugins::RosVelocityRobot robot(context(velocity_params("/t/cmd_vel", "/t/pose", "twist", "pose", {"x", "-y", "z"})));
+  ros_plugins::RosVelocityRobot robot(
+      context(velocity_params("/t/cmd_vel", "/t/pose", "twist", "pose", {"x", "-y", "z"})));
   robot.start();
   Vector x(3);
   robot.read(x);
@@ -178,8 +181,8 @@ TEST_CASE("ros.velocity (twist, pose): stale state is a fault with zero velocity
     while ((st = robot.command(u, 0.004)).is_ok() && now_s() - paused < 3.0)
       std::this_thread::sleep_for(std::chrono::milliseconds(4));
     const double latency = now_s() - paused;
-    MESSAGE("ros.velocity: stale state reported " << latency << " s after the last pose (stale_timeout 0.2 s): "
-                                                  << st.message());
+    MESSAGE("ros.velocity: stale state reported " << latency
+                                                  << " s after the last pose (stale_timeout 0.2 s): " << st.message());
     CHECK_FALSE(st.is_ok());
     CHECK(st.message().find("stale state") != std::string::npos);
     CHECK(latency < 0.2 + 0.2);
@@ -222,7 +225,8 @@ TEST_CASE("ros.velocity (float64_array, joint_state): joints by name, data by in
   // No command for 5 periods while moving (a hung host): the watchdog sends zero.
   const double hung = now_s();
   REQUIRE(cmds.wait_for(1.0, [](auto s) { return !s.empty() && s.back().zero(); }));
-  MESSAGE("ros.velocity: watchdog zero " << cmds.seen().back().t - hung << " s after the last command (5 periods = 0.02 s)");
+  MESSAGE("ros.velocity: watchdog zero " << cmds.seen().back().t - hung
+                                         << " s after the last command (5 periods = 0.02 s)");
   CHECK(robot.stop().is_ok());
 }
 
@@ -285,20 +289,23 @@ TEST_CASE("ros.telemetry: the view's values on their topics, the state sequence,
     std::lock_guard<std::mutex> lock(mutex);
     states.push_back(m->data);
   });
-  auto sub_A = nh.subscribe<std_msgs::Float64MultiArray>("/t/telemetry/A", 100, [&](const std_msgs::Float64MultiArray::ConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex);
-    last_A = *m;
-  });
-  auto sub_err = nh.subscribe<std_msgs::Float64MultiArray>("/t/telemetry/err", 100, [&](const std_msgs::Float64MultiArray::ConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex);
-    last_err = *m;
-    ++errs;
-  });
-  auto sub_overlay = nh.subscribe<sensor_msgs::Image>("/t/telemetry/overlay", 10, [&](const sensor_msgs::Image::ConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex);
-    ++overlays;
-    overlay_width = m->width;
-  });
+  auto sub_A = nh.subscribe<std_msgs::Float64MultiArray>("/t/telemetry/A", 100,
+                                                         [&](const std_msgs::Float64MultiArray::ConstPtr& m) {
+                                                           std::lock_guard<std::mutex> lock(mutex);
+                                                           last_A = *m;
+                                                         });
+  auto sub_err = nh.subscribe<std_msgs::Float64MultiArray>("/t/telemetry/err", 100,
+                                                           [&](const std_msgs::Float64MultiArray::ConstPtr& m) {
+                                                             std::lock_guard<std::mutex> lock(mutex);
+                                                             last_err = *m;
+                                                             ++errs;
+                                                           });
+  auto sub_overlay =
+      nh.subscribe<sensor_msgs::Image>("/t/telemetry/overlay", 10, [&](const sensor_msgs::Image::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        ++overlays;
+        overlay_width = m->width;
+      });
   Params p;
   p.set("ns", std::string("/t/telemetry"));
   p.set("rate", 1000.0);  // every cycle of a 4 ms loop
@@ -317,13 +324,15 @@ TEST_CASE("ros.telemetry: the view's values on their topics, the state sequence,
   PointSet pts(3);
   cv::Mat overlay(48, 64, CV_8UC3, cv::Scalar(10, 20, 30));
   auto view = [&](long n, RunState st, const char* reason, bool with_overlay) {
-    return ObserverView{n * 0.004, n, st, reason, eta, err, target, u, x, A, pstate, 0.5, pts, nullptr,
-                        with_overlay ? &overlay : nullptr};
+    return ObserverView{n * 0.004, n,      st,  reason,  eta,
+                        err,       target, u,   x,       A,
+                        pstate,    0.5,    pts, nullptr, with_overlay ? &overlay : nullptr};
   };
   tel.on_start(view(-1, RunState::Initialising, "", false));
   // Subscribers connect to the new publishers.
-  for (double end = now_s() + 5.0; now_s() < end && (sub_err.getNumPublishers() == 0 || sub_overlay.getNumPublishers() == 0 ||
-                                                     sub_state.getNumPublishers() == 0 || sub_A.getNumPublishers() == 0);)
+  for (double end = now_s() + 5.0;
+       now_s() < end && (sub_err.getNumPublishers() == 0 || sub_overlay.getNumPublishers() == 0 ||
+                         sub_state.getNumPublishers() == 0 || sub_A.getNumPublishers() == 0);)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   std::vector<double> cycle_us;

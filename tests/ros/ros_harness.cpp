@@ -1,16 +1,16 @@
 #include "ros_harness.hpp"
 
 #include <arpa/inet.h>
-#include <csignal>
-#include <cstdlib>
 #include <fcntl.h>
-#include <fstream>
 #include <netinet/in.h>
-#include <sstream>
 #include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <csignal>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
 
 #include <chrono>
 #include <filesystem>
@@ -19,9 +19,7 @@
 
 namespace softservo::rostest {
 
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::string& log_path) : log_path_(log_path) {
   const pid_t parent = ::getpid();
@@ -118,8 +116,10 @@ bool accepts(int port) {
 
 RosCore::RosCore() {
   std::string tmpl = (std::filesystem::temp_directory_path() / "softservo-ros-XXXXXX").string();
-  if (::mkdtemp(tmpl.data())) dir_ = tmpl, own_dir_ = true;
-  else dir_ = std::filesystem::temp_directory_path().string();
+  if (::mkdtemp(tmpl.data()))
+    dir_ = tmpl, own_dir_ = true;
+  else
+    dir_ = std::filesystem::temp_directory_path().string();
   port_ = free_port();
   ::setenv("ROS_MASTER_URI", ("http://127.0.0.1:" + std::to_string(port_)).c_str(), 1);
   ::setenv("ROS_IP", "127.0.0.1", 1);

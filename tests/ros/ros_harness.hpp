@@ -8,8 +8,8 @@
 
 #include "../text_file.hpp"
 
-#include <string>
 #include <sys/types.h>
+#include <string>
 #include <vector>
 
 namespace softservo::rostest {

@@ -34,13 +34,14 @@ class CommandRecorder {
     ros_plugins::ensure_node(10.0, "test");
     ros::NodeHandle nh;
     if (twist)
-      sub_ = nh.subscribe<geometry_msgs::TwistStamped>(topic, 100, [this](const geometry_msgs::TwistStamped::ConstPtr& m) {
-        add({m->twist.linear.x, m->twist.linear.y, m->twist.linear.z, m->twist.angular.x, m->twist.angular.y,
-             m->twist.angular.z});
-      });
+      sub_ =
+          nh.subscribe<geometry_msgs::TwistStamped>(topic, 100, [this](const geometry_msgs::TwistStamped::ConstPtr& m) {
+            add({m->twist.linear.x, m->twist.linear.y, m->twist.linear.z, m->twist.angular.x, m->twist.angular.y,
+                 m->twist.angular.z});
+          });
     else
-      sub_ = nh.subscribe<std_msgs::Float64MultiArray>(topic, 100,
-                                                       [this](const std_msgs::Float64MultiArray::ConstPtr& m) { add(m->data); });
+      sub_ = nh.subscribe<std_msgs::Float64MultiArray>(
+          topic, 100, [this](const std_msgs::Float64MultiArray::ConstPtr& m) { add(m->data); });
   }
   std::vector<Seen> seen() {
     std::lock_guard<std::mutex> lock(mutex_);

@@ -30,8 +30,10 @@ inline nlohmann::json run_task(const std::string& config, const std::string& out
   const int rc = std::system(cmd.c_str());
   INFO(cmd);
   REQUIRE_MESSAGE(WIFEXITED(rc), "the host did not exit normally (a crash?); console in " << out << ".txt");
-  if (must_succeed) CHECK(WEXITSTATUS(rc) == 0);
-  else CHECK_MESSAGE(WEXITSTATUS(rc) <= 1, "exit " << WEXITSTATUS(rc) << ": the run was refused or failed to start");
+  if (must_succeed)
+    CHECK(WEXITSTATUS(rc) == 0);
+  else
+    CHECK_MESSAGE(WEXITSTATUS(rc) <= 1, "exit " << WEXITSTATUS(rc) << ": the run was refused or failed to start");
   std::ifstream f(out + "/summary.json");
   REQUIRE(f.good());
   return nlohmann::json::parse(f);

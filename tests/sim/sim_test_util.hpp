@@ -50,7 +50,8 @@ inline sim::BodyConfig peeling_sheet() {
   return c;
 }
 
-inline std::unique_ptr<sim::ElasticWorld> world(std::initializer_list<std::pair<const char*, softservo::Value>> set = {}) {
+inline std::unique_ptr<sim::ElasticWorld> world(
+    std::initializer_list<std::pair<const char*, softservo::Value>> set = {}) {
   return std::make_unique<sim::ElasticWorld>(context(sim::ElasticWorld::params(), set));
 }
 

@@ -28,7 +28,8 @@ std::vector<Eigen::Vector2d> dark_blobs(const cv::Mat& img, int threshold = 55) 
   const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
   std::vector<Eigen::Vector2d> out;
   for (int i = 1; i < n; ++i)
-    if (stats.at<int>(i, cv::CC_STAT_AREA) >= 3) out.emplace_back(centroids.at<double>(i, 0), centroids.at<double>(i, 1));
+    if (stats.at<int>(i, cv::CC_STAT_AREA) >= 3)
+      out.emplace_back(centroids.at<double>(i, 0), centroids.at<double>(i, 1));
   return out;
 }
 
@@ -116,7 +117,8 @@ TEST_CASE("rendered marker centroids lie within 0.5 px of their projections at n
       std::printf("roll %g, %s: worst marker centroid error %.3f px\n", roll, deformed ? "deformed" : "rest", worst);
       CHECK(worst < 0.5);
       if (roll == 0)
-        cv::imwrite(std::string(SOFTSERVO_BINARY_DIR) + (deformed ? "/sim_frame_deformed.png" : "/sim_frame_rest.png"), img);
+        cv::imwrite(std::string(SOFTSERVO_BINARY_DIR) + (deformed ? "/sim_frame_deformed.png" : "/sim_frame_rest.png"),
+                    img);
     }
   }
 }
@@ -211,11 +213,15 @@ TEST_CASE("sim.camera, deferred: every frame is the one of its grab's instant, b
                   return simtest::world(
                       {{"camera.color", true}, {"camera.distortion", softservo::Doubles{-0.2, 0.05, 0, 0, 0}}});
                 }},
-        Variant{"one render thread", [] { return simtest::world({{"camera.render_threads", std::int64_t{1}}}); }}}) {
+        Variant{"one render thread", [] {
+                  return simtest::world({{"camera.render_threads", std::int64_t{1}}});
+                }}}) {
     CAPTURE(v.name);
     auto wa = v.world(), wb = v.world();
-    SimArm arm_a(simtest::context(SimArm::params(), {}, wa.get())), arm_b(simtest::context(SimArm::params(), {}, wb.get()));
-    SimCamera cam_a(simtest::context(SimCamera::params(), {}, wa.get())), cam_b(simtest::context(SimCamera::params(), {}, wb.get()));
+    SimArm arm_a(simtest::context(SimArm::params(), {}, wa.get())),
+        arm_b(simtest::context(SimArm::params(), {}, wb.get()));
+    SimCamera cam_a(simtest::context(SimCamera::params(), {}, wa.get())),
+        cam_b(simtest::context(SimCamera::params(), {}, wb.get()));
     wa->start();
     wb->start();
     cam_a.start();

@@ -175,9 +175,10 @@ TEST_CASE("sim.oracle refuses a task it cannot describe") {
                   softservo::ConfigError);
   CHECK_THROWS_AS(SimOracle(simtest::context(SimOracle::params(), {{"markers", softservo::Ints{0, 9}}}, w.get(), 2)),
                   softservo::ConfigError);
-  CHECK_THROWS_AS(SimOracle(simtest::context(SimOracle::params(),
-                                             {{"points", softservo::Ints{2}}, {"markers", softservo::Ints{2}}}, w.get(), 2)),
-                  softservo::ConfigError);
+  CHECK_THROWS_AS(
+      SimOracle(simtest::context(SimOracle::params(), {{"points", softservo::Ints{2}}, {"markers", softservo::Ints{2}}},
+                                 w.get(), 2)),
+      softservo::ConfigError);
 }
 
 TEST_CASE("world log columns behind the flag") {
@@ -195,14 +196,13 @@ TEST_CASE("world log columns behind the flag") {
   }
   Eigen::VectorXd v(static_cast<Eigen::Index>(cols.size()));
   w->log_values(v);
-  CHECK(v[0] >= 1);         // Newton iterations
-  CHECK(v[3] > 1e-3);       // max displacement: the push of 1.6 mm
-  CHECK(v[5] < 0);          // the compressed sponge pushes the gripper back along -x
+  CHECK(v[0] >= 1);    // Newton iterations
+  CHECK(v[3] > 1e-3);  // max displacement: the push of 1.6 mm
+  CHECK(v[5] < 0);     // the compressed sponge pushes the gripper back along -x
 }
 
 TEST_CASE("a two-robot setup (arm + rotary stage) from parameters") {
-  auto w = simtest::world({{"object.clamped", std::string("none")},
-                           {"object.grasps", softservo::Strings{"x-", "x+"}}});
+  auto w = simtest::world({{"object.clamped", std::string("none")}, {"object.grasps", softservo::Strings{"x-", "x+"}}});
   SimArm arm(simtest::context(SimArm::params(), {{"axes", softservo::Strings{"x", "y", "z"}}}, w.get()));
   SimRotary stage(simtest::context(SimRotary::params(), {}, w.get()));
   SimOracle oracle(simtest::context(SimOracle::params(), {{"points", softservo::Ints{1, 3}}}, w.get(), 4));

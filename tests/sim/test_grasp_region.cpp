@@ -18,7 +18,8 @@ TEST_CASE("grasp region names: 6 faces and 12 edges, each parsed back to itself"
   CHECK(parse_grasp_region("x+y-").is_edge());
   CHECK(!parse_grasp_region("z+").is_edge());
   // Not an edge: the same axis twice, the wrong order, anything else.
-  for (const char* bad : {"x-x+", "y+x-", "x", "x-y", "w+", "x-y+z-", ""}) CHECK_THROWS_AS(parse_grasp_region(bad), std::invalid_argument);
+  for (const char* bad : {"x-x+", "y+x-", "x", "x-y", "w+", "x-y+z-", ""})
+    CHECK_THROWS_AS(parse_grasp_region(bad), std::invalid_argument);
   CHECK_THROWS_AS(GraspRegion(Face::YMinus, Face::YPlus), std::invalid_argument);
   // Either order of the two faces is the same edge.
   CHECK(grasp_region_name(GraspRegion(Face::ZPlus, Face::XMinus)) == "x-z+");
@@ -44,7 +45,8 @@ TEST_CASE("an edge selects the nodes within the depth of both faces") {
   CHECK(corner.size() < ys.size());
 }
 
-TEST_CASE("a sheet on the table held at one corner: lifting the corner peels a corner off, the opposite one stays down") {
+TEST_CASE(
+    "a sheet on the table held at one corner: lifting the corner peels a corner off, the opposite one stays down") {
   BodyConfig c = simtest::peeling_sheet();  // the same sheet on the table, wider, coarser, held at a corner
   c.origin = {0.40, -0.04, 0.20};
   c.size = {0.12, 0.08, 0.003};

@@ -124,8 +124,7 @@ TEST_CASE("sim.arm scales joint rates to the joint speed limits") {
 }
 
 TEST_CASE("sim.rotary: angle in rad, limits refused, grasp turns about its axis") {
-  auto w = simtest::world({{"object.clamped", std::string("none")},
-                           {"object.grasps", softservo::Strings{"x-", "x+"}}});
+  auto w = simtest::world({{"object.clamped", std::string("none")}, {"object.grasps", softservo::Strings{"x-", "x+"}}});
   SimArm arm(simtest::context(SimArm::params(), {}, w.get()));
   SimRotary stage(simtest::context(SimRotary::params(), {{"max_deg", 10.0}}, w.get()));
   w->start();

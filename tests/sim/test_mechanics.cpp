@@ -16,7 +16,6 @@
 
 using namespace sim;
 
-
 TEST_CASE("Lamé constants from E and nu") {
   const Lame l = Lame::from_young_poisson(1e5, 0.25);
   CHECK(l.mu == doctest::Approx(4e4));
@@ -43,7 +42,8 @@ TEST_CASE("element gradient and stiffness agree with finite differences of the e
       xp[a][i] += h;
       xm[a][i] -= h;
       const double fd = (neo_hookean_energy(m, t, deformation_gradient(t, xp)) -
-                         neo_hookean_energy(m, t, deformation_gradient(t, xm))) / (2 * h);
+                         neo_hookean_energy(m, t, deformation_gradient(t, xm))) /
+                        (2 * h);
       CHECK(f(i, a) == doctest::Approx(fd).epsilon(1e-6));
       Eigen::Matrix<double, 3, 4> fp, fm;
       neo_hookean_element(m, t, deformation_gradient(t, xp), fp, nullptr);
@@ -71,8 +71,8 @@ TEST_CASE("cantilever bar: tip deflection within 5% of PL^3/3EI") {
   {
     const double w = simtest::cantilever_tip({100, 10, 10}, L, h, E, nu, P);
     err_fine = std::abs(w - theory) / theory;
-    std::printf("cantilever %gx%gx%g m, 100x10x10 cells: tip %.6e m, theory %.6e m, error %.2f%% (40x2x2: %.2f%%)\n",
-                L, h, h, w, theory, 100 * err_fine, 100 * err_coarse);
+    std::printf("cantilever %gx%gx%g m, 100x10x10 cells: tip %.6e m, theory %.6e m, error %.2f%% (40x2x2: %.2f%%)\n", L,
+                h, h, w, theory, 100 * err_fine, 100 * err_coarse);
   }
   CHECK(err_fine < 0.05);
   // Refinement helps: linear tets are too stiff in bending on coarse meshes.
@@ -95,8 +95,8 @@ TEST_CASE("patch test: affine boundary motion gives a uniform strain (to 1e-8)")
   QuasiStaticSolver solver(tets, Lame::from_young_poisson(E, 0.3), N, constrained, opt, E * 0.01 * 0.01);
   Eigen::VectorXd x(3 * N), f = Eigen::VectorXd::Zero(3 * N);
   for (int n = 0; n < N; ++n)
-    x.segment<3>(3 * n) = constrained[static_cast<std::size_t>(n)] ? Eigen::Vector3d(F0 * mesh.rest()[n])
-                                                                   : mesh.rest()[n];
+    x.segment<3>(3 * n) =
+        constrained[static_cast<std::size_t>(n)] ? Eigen::Vector3d(F0 * mesh.rest()[n]) : mesh.rest()[n];
   const SolveStats st = solver.solve(x, f);
   REQUIRE(st.converged);
   const Eigen::Matrix3d E0 = 0.5 * (F0.transpose() * F0 - Eigen::Matrix3d::Identity());

@@ -31,8 +31,8 @@ const std::string kDataDir = std::string(SOFTSERVO_SOURCE_DIR) + "/tests/sim/dat
 
 struct Difference {
   double differing_fraction = 0;  // of the pixels (any channel)
-  int max_abs = 0;                 // grey levels
-  double mean_abs = 0;             // grey levels, over all pixels and channels
+  int max_abs = 0;                // grey levels
+  double mean_abs = 0;            // grey levels, over all pixels and channels
 };
 
 Difference difference(const cv::Mat& a, const cv::Mat& b) {
@@ -128,7 +128,10 @@ struct Twins {
   ElasticWorld a, b;
   SimArm arm_a, arm_b;
   Twins(const WorldConfig& ca, const WorldConfig& cb)
-      : a(ca), b(cb), arm_a(simtest::context(SimArm::params(), {}, &a)), arm_b(simtest::context(SimArm::params(), {}, &b)) {
+      : a(ca),
+        b(cb),
+        arm_a(simtest::context(SimArm::params(), {}, &a)),
+        arm_b(simtest::context(SimArm::params(), {}, &b)) {
     a.start();
     b.start();
   }
@@ -154,10 +157,11 @@ TEST_CASE("the cached layer of resting boxes gives the frames a whole redraw giv
   WorldConfig plain_cfg;
   plain_cfg.render.cache = false;
   Twins t(WorldConfig{}, plain_cfg);  // cached, plain
-  int layer_frames = 0;  // frames drawn while the gripper rested (in the layer)
+  int layer_frames = 0;               // frames drawn while the gripper rested (in the layer)
   double worst = 0;
   for (int frame = 0; frame < 60; ++frame) {
-    // moving (0-19), at rest (20-34: the gripper joins the layer), moving again (35-44), a roll and a hidden marker, rest
+    // moving (0-19), at rest (20-34: the gripper joins the layer), moving again (35-44), a roll and a hidden marker,
+    // rest
     const bool moving = frame < 20 || (frame >= 35 && frame < 45);
     const Eigen::Vector2d v = moving ? Eigen::Vector2d(0.3 * std::sin(0.2 * frame), 0.25) : Eigen::Vector2d::Zero();
     const Difference d = t.frame(v, frame == 45, 20.0, 2);
@@ -177,9 +181,9 @@ TEST_CASE("two bands drawn at once give the same bits as one thread: grey with n
     double roll;
     std::array<double, 5> distortion;
   };
-  for (const Variant& v : {Variant{"grey, noise", false, 0.0, {0, 0, 0, 0, 0}},
-                           Variant{"colour, noise", true, 0.0, {0, 0, 0, 0, 0}},
-                           Variant{"grey, roll 30, distortion", false, 30.0, {-0.2, 0.05, 0, 0, 0}}}) {
+  for (const Variant& v :
+       {Variant{"grey, noise", false, 0.0, {0, 0, 0, 0, 0}}, Variant{"colour, noise", true, 0.0, {0, 0, 0, 0, 0}},
+        Variant{"grey, roll 30, distortion", false, 30.0, {-0.2, 0.05, 0, 0, 0}}}) {
     CAPTURE(v.name);
     WorldConfig one, two;
     for (WorldConfig* c : {&one, &two}) {

@@ -77,10 +77,11 @@ void compress_to_half(double step, double sideways) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   double volume = 0, min_det = 0;
   volume_summary(body, volume, min_det);
-  std::printf("compression to 50 %% in %g mm steps, %g mm sideways: %d steps (%d walked by continuation, %d "
-              "sub-steps, %d buckling snap) in %.2f s; volume %.3f of rest, min det F %.3f, push-back %.2f N, energy %.4f J\n",
-              step * 1e3, sideways * 1e3, steps, continued, substeps, snaps, seconds, volume / volume0, min_det, last_force,
-              last_energy);
+  std::printf(
+      "compression to 50 %% in %g mm steps, %g mm sideways: %d steps (%d walked by continuation, %d "
+      "sub-steps, %d buckling snap) in %.2f s; volume %.3f of rest, min det F %.3f, push-back %.2f N, energy %.4f J\n",
+      step * 1e3, sideways * 1e3, steps, continued, substeps, snaps, seconds, volume / volume0, min_det, last_force,
+      last_energy);
   // Every element keeps a positive volume, and the compressible foam
   // (ν = 0.3) lost volume without vanishing; the end state is an equilibrium.
   CHECK(min_det > 0);
@@ -172,7 +173,7 @@ TEST_CASE("a step that cannot be solved is a clear fault, and the body stays at 
   }
 }
 
-// Item 3's long soft beam (foam 300 × 30 × 30 mm, quadratic tetrahedra,
+// A long soft beam (foam 300 × 30 × 30 mm, quadratic tetrahedra,
 // markers along the top): it sags under its own weight and is bent into a
 // quarter circle by turning its grasped end by 90° in one step.
 TEST_CASE("a long soft foam beam: gravity sag near qL^4/8EI, and a quarter-circle bend in one step") {
@@ -214,8 +215,8 @@ TEST_CASE("a long soft foam beam: gravity sag near qL^4/8EI, and a quarter-circl
   const Eigen::Vector3d c = w.body().grasp_center(0);
   const Eigen::Vector3d clamp_mid = b.origin + Eigen::Vector3d(0, 0.5 * b.size.y(), 0.5 * b.size.z());
   const Eigen::Vector3d target = clamp_mid + Eigen::Vector3d(R, 0, R);
-  const Eigen::Isometry3d T = Eigen::Translation3d(target) *
-                              Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY()) * Eigen::Translation3d(-c);
+  const Eigen::Isometry3d T =
+      Eigen::Translation3d(target) * Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY()) * Eigen::Translation3d(-c);
   w.body().set_grasp_motion(0, T);
   const auto t0 = std::chrono::steady_clock::now();
   const SolveStats st = w.body().solve();
@@ -234,7 +235,7 @@ TEST_CASE("a long soft foam beam: gravity sag near qL^4/8EI, and a quarter-circl
     const double r = std::hypot(p.x() - centre.x(), p.z() - centre.z());
     worst = std::max(worst, std::abs(r - (R - 0.5 * b.size.z())));
   }
-  std::printf("foam beam markers: worst distance to the arc R - h/2 = %.1f mm: %.2f mm\n",
-              1e3 * (R - 0.5 * b.size.z()), 1e3 * worst);
+  std::printf("foam beam markers: worst distance to the arc R - h/2 = %.1f mm: %.2f mm\n", 1e3 * (R - 0.5 * b.size.z()),
+              1e3 * worst);
   CHECK(worst < 0.1 * R);
 }

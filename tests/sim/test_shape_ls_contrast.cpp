@@ -1,10 +1,8 @@
-// The paper's central contrast on the large-deformation tasks (issue 16,
-// item 4): an offline model identified near the start degrades away from
-// its identification region, Broyden adapts. For every narrow-LS variant
-// configs/shape/X_ls.toml on disk, against its Broyden sibling X.toml: the
-// Broyden run converges, and the LS run fails to converge, or converges at
-// least 1.5× later, or moves the robot along a path at least 1.5× longer
-// (the sum of ‖Δx‖ over log.csv's rows). The figures are printed.
+// The paper's central contrast on the large-deformation tasks: an offline model identified near the start degrades away
+// from its identification region, Broyden adapts. For every narrow-LS variant configs/shape/X_ls.toml on disk, against
+// its Broyden sibling X.toml: the Broyden run converges, and the LS run fails to converge, or converges at least 1.5×
+// later, or moves the robot along a path at least 1.5× longer (the sum of ‖Δx‖ over log.csv's rows). The figures are
+// printed.
 #include "host_task_run.hpp"
 #include "shape_task_log.hpp"
 
@@ -31,7 +29,8 @@ std::vector<std::string> ls_variants() {
   for (const auto& entry : std::filesystem::directory_iterator(kShape)) {
     const std::string file = entry.path().filename().string();
     const std::string suffix = "_ls.toml";
-    if (file.size() > suffix.size() && file.ends_with(suffix)) names.push_back(file.substr(0, file.size() - suffix.size()));
+    if (file.size() > suffix.size() && file.ends_with(suffix))
+      names.push_back(file.substr(0, file.size() - suffix.size()));
   }
   std::sort(names.begin(), names.end());
   return names;
@@ -56,7 +55,9 @@ Outcome run(const std::string& config, const std::string& name, bool must_succee
 
 }  // namespace
 
-TEST_CASE("configs/shape/*_ls.toml: the narrow-LS model fails, converges >= 1.5x later or takes a >= 1.5x longer path than Broyden") {
+TEST_CASE(
+    "configs/shape/*_ls.toml: the narrow-LS model fails, converges >= 1.5x later or takes a >= 1.5x longer path than "
+    "Broyden") {
   const auto names = ls_variants();
   REQUIRE(!names.empty());
   for (const auto& name : names) {

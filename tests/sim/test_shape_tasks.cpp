@@ -1,19 +1,19 @@
-// The configs/shape tasks end to end through the host (issue 16, item 4):
+// The configs/shape tasks end to end through the host:
 // each converges with Broyden and robust passivity (also under a 30° camera
 // roll and 0.5 px of image noise), ends at the deformation its target was
 // recorded at, and its deformation Jacobian ∂η/∂x changes by at least 50 %
 // (relative Frobenius) from start to target, measured by an oracle twin of
 // the task (the same pipeline with sim.oracle, the exact Jacobian, as its
-// estimator). The plate on the table is also a material that matters
-// (item 5): at the same gripper pose a 4× stiffer sheet moves the dot by
+// estimator). The plate on the table is also a material that matters:
+// at the same gripper pose a 4× stiffer sheet moves the dot by
 // many times the task's tolerance, and the task still converges at 4E.
 #include "host_task_run.hpp"
 #include "shape_task_log.hpp"
 
 #include <doctest/doctest.h>
 
-#include <nlohmann/json.hpp>
 #include <toml++/toml.h>
+#include <nlohmann/json.hpp>
 
 #include <Eigen/Dense>
 
@@ -95,7 +95,7 @@ void check_shape_task(const std::string& name, const Eigen::VectorXd& recorded,
   std::printf("%s: ||J(target) - J(start)||_F / ||J(start)||_F = %.1f %%\n", name.c_str(), 100 * change);
   CHECK(change >= 0.5);
 
-  // Issue 16's checks: also under the paper's uncertain (rolled) camera and
+  // Also under the paper's uncertain (rolled) camera and
   // with image noise (converged by the noise-aware rule, docs/user-guide.md).
   const auto r = run(config, name + "_roll30", "--set world.camera.roll_deg=30");
   print_outcome(name + " roll 30", r);
@@ -151,28 +151,34 @@ std::vector<double> config_target(const std::string& config) {
 
 }  // namespace
 
-TEST_CASE("configs/shape/beam_s_bend.toml: converges (roll 30, noise 0.5 px too), at its recorded pose; Jacobian change >= 50 %") {
+TEST_CASE(
+    "configs/shape/beam_s_bend.toml: converges (roll 30, noise 0.5 px too), at its recorded pose; Jacobian change >= "
+    "50 %") {
   // Recorded at x* = x(0) + [-20, +50] mm (the config's header).
   check_shape_task("beam_s_bend", Eigen::Vector2d(-0.020, 0.050));
 }
 
-TEST_CASE("configs/shape/beam_two_grippers.toml: converges (roll 30, noise 0.5 px too), at its recorded pose; Jacobian change >= 50 %") {
+TEST_CASE(
+    "configs/shape/beam_two_grippers.toml: converges (roll 30, noise 0.5 px too), at its recorded pose; Jacobian "
+    "change >= 50 %") {
   // Recorded at x* = x(0) + [-30, -40] mm (the config's header).
   check_shape_task("beam_two_grippers", Eigen::Vector2d(-0.030, -0.040));
 }
 
-TEST_CASE("configs/shape/plate_edge_lift.toml: converges (roll 30, noise 0.5 px, 4E too), at its recorded pose; Jacobian change >= 50 %; 4E moves the dot clearly") {
+TEST_CASE(
+    "configs/shape/plate_edge_lift.toml: converges (roll 30, noise 0.5 px, 4E too), at its recorded pose; Jacobian "
+    "change >= 50 %; 4E moves the dot clearly") {
   // Recorded at x* = x(0) + [+10, +45] mm (the config's header).
   check_shape_task("plate_edge_lift", Eigen::Vector2d(0.010, 0.045), {"world.object.young_modulus=8e5"});
 
-  // A material that matters (issue 16, item 5): at the same gripper pose
+  // A material that matters: at the same gripper pose
   // (the target's probe) the stiffer sheet peels off over a longer length,
   // which moves the dot by many times the task's 1 px tolerance. The probe
   // at E reproduces the recorded target.
   const std::string config = std::string(SOFTSERVO_SOURCE_DIR) + "/configs/shape/plate_edge_lift.toml";
   const auto at_E = probe(config, "plate_edge_lift_probe_E", "[0.0005, 0.00225]", 20);
-  const auto at_4E = probe(config, "plate_edge_lift_probe_4E", "[0.0005, 0.00225]", 20,
-                           "--set world.object.young_modulus=8e5");
+  const auto at_4E =
+      probe(config, "plate_edge_lift_probe_4E", "[0.0005, 0.00225]", 20, "--set world.object.young_modulus=8e5");
   const auto target = config_target(config);
   REQUIRE(target.size() == 2);
   REQUIRE(at_E.eta.size() == 2);
@@ -184,7 +190,9 @@ TEST_CASE("configs/shape/plate_edge_lift.toml: converges (roll 30, noise 0.5 px,
   CHECK(moved > 10.0);
 }
 
-TEST_CASE("configs/shape/plate_corner_lift.toml: converges (roll 30, noise 0.5 px too), at its recorded pose; Jacobian change >= 50 %") {
+TEST_CASE(
+    "configs/shape/plate_corner_lift.toml: converges (roll 30, noise 0.5 px too), at its recorded pose; Jacobian "
+    "change >= 50 %") {
   // Recorded at x* = x(0) + [+10, +60] mm (the config's header).
   check_shape_task("plate_corner_lift", Eigen::Vector2d(0.010, 0.060));
 }

@@ -52,7 +52,9 @@ TEST_CASE("the counter sees allocations") {
   CHECK(allocations.load() >= 1);
 }
 
-TEST_CASE("sim loop: arm.read/command, camera.grab, truth.track, oracle.update, world.advance and log_values do not allocate") {
+TEST_CASE(
+    "sim loop: arm.read/command, camera.grab, truth.track, oracle.update, world.advance and log_values do not "
+    "allocate") {
   for (const bool deferred : {false, true}) {  // the frames finished by grab(), or drawn while the world steps
     CAPTURE(deferred);
     auto w = simtest::world({{"log", true}});
@@ -69,7 +71,8 @@ TEST_CASE("sim loop: arm.read/command, camera.grab, truth.track, oracle.update, 
     arm.read(x);
     truth.init(nullptr, {0.0, x}, s);
     oracle.reset(x, x);
-    Eigen::VectorXd wlog(static_cast<Eigen::Index>(w->log_columns().size())), alog(static_cast<Eigen::Index>(arm.log_columns().size()));
+    Eigen::VectorXd wlog(static_cast<Eigen::Index>(w->log_columns().size())),
+        alog(static_cast<Eigen::Index>(arm.log_columns().size()));
     bool all_ok = true;  // (no doctest assertion inside the counted loop: they may allocate)
     auto cycle = [&](int k) {
       const double t = k * 0.004;
@@ -102,7 +105,7 @@ TEST_CASE("a step walked by continuation (robust Newton, shifted tangents, energ
   T.translation().x() = 0.001;
   w->body().set_grasp_motion(0, T);
   REQUIRE(w->body().solve().converged);  // warm-up
-  T.translation().x() = 0.031;  // 30 mm in one step: too far for the fast solve
+  T.translation().x() = 0.031;           // 30 mm in one step: too far for the fast solve
   w->body().set_grasp_motion(0, T);
   allocations = 0;
   counting = true;
@@ -113,7 +116,8 @@ TEST_CASE("a step walked by continuation (robust Newton, shifted tangents, energ
   CHECK(allocations.load() == 0);
 }
 
-TEST_CASE("a plate peeled off the table step by step (the contact set changes: the low-rank correction) does not allocate") {
+TEST_CASE(
+    "a plate peeled off the table step by step (the contact set changes: the low-rank correction) does not allocate") {
   ElasticBody body(simtest::peeling_sheet());
   REQUIRE(body.solve().converged);  // warm-up: settled on the table
   const int touching = body.table()->contact_count(body.positions());

@@ -7,8 +7,8 @@
 
 #include <doctest/doctest.h>
 
-#include <nlohmann/json.hpp>
 #include <toml++/toml.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <cstdlib>
@@ -46,9 +46,9 @@ TEST_CASE("configs/sim_point_2dof.toml converges (roll 0, roll 30, E/2, 2E)") {
     const char* name;
     const char* sets;
   };
-  for (const Case c : {Case{"roll0", ""}, Case{"roll30", "--set world.camera.roll_deg=30"},
-                       Case{"soft", "--set world.object.young_modulus=5e4"},
-                       Case{"stiff", "--set world.object.young_modulus=2e5"}}) {
+  for (const Case c :
+       {Case{"roll0", ""}, Case{"roll30", "--set world.camera.roll_deg=30"},
+        Case{"soft", "--set world.object.young_modulus=5e4"}, Case{"stiff", "--set world.object.young_modulus=2e5"}}) {
     CAPTURE(c.name);
     const auto s = run(c.name, c.sets);
     std::printf("%-6s converged=%d stop=%s converge_time=%s final_error_norm=%.3f cycles=%d wall=%.2fs\n", c.name,

@@ -23,7 +23,8 @@ TEST_CASE("the kept gradient equals a full evaluation after moves of a few nodes
       end_nodes.push_back(n);
     }
   const double E = 1e5;
-  QuasiStaticSolver solver(tets, Lame::from_young_poisson(E, 0.3), N, constrained, SolverOptions{}, E * 0.0125 * 0.0125);
+  QuasiStaticSolver solver(tets, Lame::from_young_poisson(E, 0.3), N, constrained, SolverOptions{},
+                           E * 0.0125 * 0.0125);
   Eigen::VectorXd x(3 * N), full(3 * N);
   for (int n = 0; n < N; ++n) x.segment<3>(3 * n) = mesh.rest()[n];
   std::mt19937_64 rng(3);

@@ -47,8 +47,8 @@ TEST_CASE("tet10: shape functions, load shares and the element gradient and tang
       tet10_element(m, t, xm, fm, nullptr);
       for (int b = 0; b < 10; ++b)
         for (int j = 0; j < 3; ++j)
-          worst_k = std::max(worst_k, std::abs(K(3 * b + j, 3 * a + i) - (fp(j, b) - fm(j, b)) / (2 * h)) /
-                                          K.cwiseAbs().maxCoeff());
+          worst_k = std::max(
+              worst_k, std::abs(K(3 * b + j, 3 * a + i) - (fp(j, b) - fm(j, b)) / (2 * h)) / K.cwiseAbs().maxCoeff());
     }
   std::printf("tet10 element vs finite differences: gradient %.1e, tangent %.1e (relative to the largest entry)\n",
               worst_f, worst_k);
@@ -93,8 +93,8 @@ TEST_CASE("tet10 patch test: an affine boundary motion is reproduced exactly ins
   QuasiStaticSolver solver(tets, Lame::from_young_poisson(E, 0.3), N, constrained, opt, E * 0.015 * 0.015);
   Eigen::VectorXd x(3 * N), f = Eigen::VectorXd::Zero(3 * N);
   for (int n = 0; n < N; ++n)
-    x.segment<3>(3 * n) = constrained[static_cast<std::size_t>(n)] ? Eigen::Vector3d(F0 * mesh.rest()[n] + t0)
-                                                                   : mesh.rest()[n];
+    x.segment<3>(3 * n) =
+        constrained[static_cast<std::size_t>(n)] ? Eigen::Vector3d(F0 * mesh.rest()[n] + t0) : mesh.rest()[n];
   const SolveStats st = solver.solve(x, f);
   REQUIRE(st.converged);
   double worst_x = 0;
@@ -123,10 +123,10 @@ TEST_CASE("tet10 cantilever: within 5% of PL^3/3EI on a coarse mesh with at leas
     double seconds = 0;
     const double w = simtest::cantilever_tip(k.cells, L, h, E, nu, P, ElementType::Tet10, &dofs, &seconds);
     const double err = std::abs(w - theory) / theory;
-    std::printf("tet10 cantilever %dx%dx%d cells: %d unknowns (tet4 100x10x10: %d, %.1fx more), tip %.6e m, "
-                "theory %.6e m, error %.2f%%, solve %.3f s\n",
-                k.cells[0], k.cells[1], k.cells[2], dofs, tet4_dofs, double(tet4_dofs) / dofs, w, theory, 100 * err,
-                seconds);
+    std::printf(
+        "tet10 cantilever %dx%dx%d cells: %d unknowns (tet4 100x10x10: %d, %.1fx more), tip %.6e m, "
+        "theory %.6e m, error %.2f%%, solve %.3f s\n",
+        k.cells[0], k.cells[1], k.cells[2], dofs, tet4_dofs, double(tet4_dofs) / dofs, w, theory, 100 * err, seconds);
     if (k.checked) {
       CHECK(err < 0.05);
       CHECK(4 * dofs <= tet4_dofs);
@@ -153,8 +153,7 @@ TEST_CASE("a tet10 world: markers on the curved surface, grasps with their mid-e
   T.translation() = Eigen::Vector3d(0.01, 0.005, 0.004);
   w.body().set_grasp_motion(0, T);
   REQUIRE(w.body().solve().converged);
-  for (int n : body.grasp_nodes(0))
-    CHECK((body.position(n) - (T * body.mesh().rest()[n])).norm() < 1e-12);
+  for (int n : body.grasp_nodes(0)) CHECK((body.position(n) - (T * body.mesh().rest()[n])).norm() < 1e-12);
   cv::Mat img;
   w.render(img);
   CHECK(img.rows == wc.camera.height);

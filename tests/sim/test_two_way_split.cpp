@@ -116,7 +116,7 @@ TEST_CASE("prepare() before a job: the helper waits for it awake; a prepare() wi
 
 TEST_CASE("post() then wait(): the helper runs a posted job while the caller goes on; wait() finishes it") {
   TwoWaySplit split;
-  split.wait();  // nothing posted: returns at once
+  split.wait();     // nothing posted: returns at once
   int started = 0;  // jobs whose half 1 the helper had begun before wait()
   for (int job = 0; job < 200; ++job) {
     Counts c;

@@ -6,7 +6,7 @@
 # dozens of `softservo run` processes (about a second of CPU each).
 add_executable(sweep_tests test_study_file.cpp test_sweep.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../doctest_main.cpp)
 target_link_libraries(sweep_tests PRIVATE doctest::doctest softservo_framework)
-target_compile_options(sweep_tests PRIVATE -Wall -Wextra)
+target_link_libraries(sweep_tests PRIVATE softservo_warnings)
 target_compile_definitions(sweep_tests PRIVATE
   SOFTSERVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SOFTSERVO_BINARY_DIR="${PROJECT_BINARY_DIR}"

@@ -77,8 +77,8 @@ TEST_CASE("shards partition the cases") {
 
 TEST_CASE("study file errors name file:line:col") {
   const std::string pl = "pipeline = \"" + linear_pipeline() + "\"\n";
-  CHECK(error_of(write_study("e1", "[study]\ntimeot_s = 5\n[[groups]]\n" + pl)).find(
-            "study.toml:2:1: unknown key 'timeot_s' in [study]; did you mean 'timeout_s'?") != std::string::npos);
+  CHECK(error_of(write_study("e1", "[study]\ntimeot_s = 5\n[[groups]]\n" + pl))
+            .find("study.toml:2:1: unknown key 'timeot_s' in [study]; did you mean 'timeout_s'?") != std::string::npos);
   CHECK(error_of(write_study("e2", "[[groups]]\n" + pl + "axis = { \"tracker.roll_deg\" = [0.0] }\n"))
             .find("study.toml:3:1: unknown key 'axis' in [[groups]] #1; did you mean 'axes'?") != std::string::npos);
   CHECK(error_of(write_study("e3", "[[groups]]\n" + pl + "axes = { \"tracker.roll_deg\" = [] }\n"))
@@ -88,8 +88,8 @@ TEST_CASE("study file errors name file:line:col") {
             .find("study.toml:2:12: [[groups]] #1 pipeline 'nowhere.toml': no such file") != std::string::npos);
   CHECK(error_of(write_study("e5", "[study]\ntimeout_s = -1\n[[groups]]\n" + pl))
             .find("study.toml:2:13: [study] timeout_s must be a positive number") != std::string::npos);
-  CHECK(error_of(write_study("e6", "[[groups]]\n" + pl + "axes = { \"a\" = [1, 1] }\n"))
-            .find("listed twice") != std::string::npos);
+  CHECK(error_of(write_study("e6", "[[groups]]\n" + pl + "axes = { \"a\" = [1, 1] }\n")).find("listed twice") !=
+        std::string::npos);
   CHECK(error_of(write_study("e7", "[[groups]\n")).find("study.toml:1:") != std::string::npos);
   CHECK(error_of(write_study("e8", "[study]\n")).find("no [[groups]]") != std::string::npos);
 }

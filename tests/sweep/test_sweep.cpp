@@ -30,7 +30,8 @@ seeds = [1, 2]
 
 [[groups]]
 name = "lin"
-pipeline = ")" + linear_pipeline() + R"("
+pipeline = ")" +
+         linear_pipeline() + R"("
 set = { "task.duration" = 20.0 }
 [groups.axes]
 "tracker.roll_deg" = [0.0, 10.0, 20.0, 30.0, 45.0]
@@ -59,8 +60,9 @@ std::map<int, std::string> comparable_rows(const std::string& csv) {
 
 }  // namespace
 
-TEST_CASE("a 50-case study with --jobs 2: results.csv, summary.md, figures; a re-run does no work; shards merge "
-          "to the same rows") {
+TEST_CASE(
+    "a 50-case study with --jobs 2: results.csv, summary.md, figures; a re-run does no work; shards merge "
+    "to the same rows") {
   const std::string study = write_study("fifty", fifty_case_study());
   const std::string out = work_dir("fifty") + "/all";
   fs::remove_all(out);
@@ -169,13 +171,15 @@ estimator = { plugin = "fixed", matrix = [[2.0, 0.3], [-0.4, 1.5]] }
     CHECK(comparable_rows(merged + "/results.csv") == comparable_rows(out + "/results.csv"));
     CHECK(fs::exists(merged + "/axis_estimator.png"));
     // A missing shard is said, not hidden.
-    auto partial = run_command(host() + " sweep merge " + work_dir("shards") + "/shard-1 --force --out " + merged + "-1");
+    auto partial =
+        run_command(host() + " sweep merge " + work_dir("shards") + "/shard-1 --force --out " + merged + "-1");
     CHECK(partial.output.find("warning: 1 of 3 shards merged") != std::string::npos);
   }
 }
 
-TEST_CASE("a case killed mid-run, one that aborts and one that hangs are recorded as failures; the study "
-          "completes") {
+TEST_CASE(
+    "a case killed mid-run, one that aborts and one that hangs are recorded as failures; the study "
+    "completes") {
   const std::string robot = R"("robots[0]" = { plugin = "test.dying", dof = 2, die_at = 0.4, how = )";
   // The hang has its own group for its short timeout (a normal case has the study's).
   const std::string study = write_study("dying", R"([study]
@@ -273,20 +277,20 @@ TEST_CASE("an invalid study exits 2 with file:line:col before any case runs") {
   };
   const std::string head = "[[groups]]\nname = \"lin\"\npipeline = \"" + linear_pipeline() + "\"\n";
   // The last value of an axis is out of the estimator's range: refused at that value, before the 3 good ones run.
-  refused("bad-value", head + "[groups.axes]\n\"estimator.gain\" = [0.01, 0.02, 0.05, 7.0]\n",
-          ":5:39: case lin-");
+  refused("bad-value", head + "[groups.axes]\n\"estimator.gain\" = [0.01, 0.02, 0.05, 7.0]\n", ":5:39: case lin-");
   refused("bad-value", head + "[groups.axes]\n\"estimator.gain\" = [0.01, 0.02, 0.05, 7.0]\n",
           "must be in (0.0, 1.0], got 7.0");
   refused("bad-key", head + "[[groups.cases]]\n\"estimator.gian\" = 0.1\n", ":5:20: case lin-");
   refused("bad-key", head + "[[groups.cases]]\n\"estimator.gian\" = 0.1\n", "did you mean 'gain'?");
   refused("bad-plugin", head + "[[groups.cases]]\n\"estimator.plugin\" = \"broydn\"\n", ":5:22: case lin-");
-  refused("bad-study-key", "[study]\nseed = [1]\n" + head, ":2:1: unknown key 'seed' in [study]; did you mean 'seeds'?");
+  refused("bad-study-key", "[study]\nseed = [1]\n" + head,
+          ":2:1: unknown key 'seed' in [study]; did you mean 'seeds'?");
   auto shard = run_command(sweep(write_study("shard", head), out, "--shard 4/3"));
   CHECK(shard.exit_code == 2);
   CHECK(shard.output.find("error: --shard 4/3") != std::string::npos);
 }
 
-// Issue 13, item 13: the same study into its DIR resumes; another study
+// The same study into its DIR resumes; another study
 // there is refused unless --force, which starts afresh without a stale case.
 TEST_CASE("an output directory of another study is refused unless --force; the same study resumes") {
   const std::string head = "[[groups]]\nname = \"lin\"\npipeline = \"" + linear_pipeline() + "\"\n";

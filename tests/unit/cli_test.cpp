@@ -1,7 +1,7 @@
 // The command line as a user meets it: exit codes and messages.
-#include "test_support.hpp"
 #include "../signal_ready.hpp"
 #include "../text_file.hpp"
+#include "test_support.hpp"
 
 #include <doctest/doctest.h>
 
@@ -15,11 +15,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+using softservo::testing::catches_signal;
 using softservo::testing::host_binary;
+using softservo::testing::read_text;
 using softservo::testing::run_command;
 using softservo::testing::source_path;
-using softservo::testing::catches_signal;
-using softservo::testing::read_text;
 
 namespace {
 std::string write_temp(const std::string& name, const std::string& text) {
@@ -55,8 +55,9 @@ TEST_CASE("run exits 0 on convergence, 1 on timeout, 2 on a bad config") {
   const std::string out = std::string(SOFTSERVO_BINARY_DIR) + "/test-runs/cli-run";
   std::filesystem::remove_all(out);
   CHECK(run_command(host_binary() + " run " + cfg + " --quiet --out " + out).exit_code == 0);
-  CHECK(run_command(host_binary() + " run " + cfg + " --quiet --set task.duration=0.5 --force --out " + out).exit_code ==
-        1);
+  CHECK(
+      run_command(host_binary() + " run " + cfg + " --quiet --set task.duration=0.5 --force --out " + out).exit_code ==
+      1);
   CHECK(run_command(host_binary() + " run " + cfg + " --set estimator.gain=7 --force --out " + out).exit_code == 2);
   CHECK(run_command(host_binary() + " frobnicate").exit_code == 2);
 }
@@ -113,13 +114,14 @@ TEST_CASE("SIGINT and SIGTERM leave a complete log (batched writes flushed) and 
   }
 }
 
-// Issue 13, item 12: every message is one readable line that starts with
+// Every message is one readable line that starts with
 // "error:", and input that cannot be honoured is refused, not half-used.
 TEST_CASE("command-line errors: one 'error:' line, exit 2 (CLI11, --seed -1, a newline in --set, --video x.txt)") {
   const std::string cfg = source_path("configs/linear_point_2dof.toml");
   const auto first_line = [](const std::string& s) { return s.substr(0, s.find('\n')); };
-  for (const std::string& args : std::vector<std::string>{" run", " frobnicate", " run " + cfg + " --clock sundial", " conformance point --seed -1",
-                                 " conformance point --seed 99999999999999999999999", " inspect"}) {
+  for (const std::string& args : std::vector<std::string>{
+           " run", " frobnicate", " run " + cfg + " --clock sundial", " conformance point --seed -1",
+           " conformance point --seed 99999999999999999999999", " inspect"}) {
     CAPTURE(args);
     const auto r = run_command(host_binary() + args);
     CHECK(r.exit_code == 2);
@@ -129,7 +131,8 @@ TEST_CASE("command-line errors: one 'error:' line, exit 2 (CLI11, --seed -1, a n
         "error: --seed: expected an integer from 0 to 18446744073709551615, got -1");
 
   // `--set 'task.seed=1\nfoo=2'` used to set the seed and drop foo unseen.
-  const auto newline = run_command(host_binary() + " validate " + cfg + " --set \"$(printf 'task.seed=1\\nfoo=2')\"");  // sh, not bash
+  const auto newline =
+      run_command(host_binary() + " validate " + cfg + " --set \"$(printf 'task.seed=1\\nfoo=2')\"");  // sh, not bash
   CHECK(newline.exit_code == 2);
   CHECK(first_line(newline.output) ==
         "error: --set task.seed=1\\nfoo=2: an override is one line, KEY=VALUE: give each key its own --set");
@@ -140,8 +143,9 @@ TEST_CASE("command-line errors: one 'error:' line, exit 2 (CLI11, --seed -1, a n
   std::filesystem::remove_all(out);
   const auto video = run_command(host_binary() + " run " + cfg + " --quiet --out " + out + " --video " + out + ".txt");
   CHECK(video.exit_code == 2);
-  CHECK(video.output == "error: --video " + out + ".txt: cannot write a video of that name (use a .avi or .mp4 file "
-                                                  "name)\n");
+  CHECK(video.output == "error: --video " + out +
+                            ".txt: cannot write a video of that name (use a .avi or .mp4 file "
+                            "name)\n");
   CHECK_FALSE(std::filesystem::exists(out + ".txt"));
   CHECK_FALSE(std::filesystem::exists(out + "/log.csv"));
 }
@@ -160,7 +164,7 @@ TEST_CASE("config errors carry file:line:col: a missing table, a deprecated name
 
   std::string alias = text;
   alias.replace(alias.find("initial_points"), 14, "points        ");  // the deprecated name
-  alias.replace(alias.find("[[300.0, 200.0]]"), 16, "[0]");          // and a wrong type
+  alias.replace(alias.find("[[300.0, 200.0]]"), 16, "[0]");           // and a wrong type
   const std::string aliased = write_temp("alias.toml", alias);
   r = run_command(host_binary() + " validate " + aliased);
   CHECK(r.exit_code == 2);
@@ -178,8 +182,8 @@ TEST_CASE("config errors carry file:line:col: a missing table, a deprecated name
   CHECK(r.output.find("box_min[1] = 1 is not below box_max[1] = 0: the box is empty") != std::string::npos);
 }
 
-// Issue 13, item 11: a signal in the first ~0.7 s (the host still loading
-// ~260 libraries) killed it with no outputs. The handler is now main()'s
+// A signal in the first ~0.7 s (the host still loading ~260 libraries)
+// used to kill it with no outputs. The handler is now main()'s
 // first statement and the heavy OpenCV modules are not linked into the
 // host; a signal from then on ends the run at its first cycle with the
 // complete outputs of an interrupted run. Signalled the moment the

@@ -83,13 +83,15 @@ TEST_CASE("a misspelt key gives file:line:col and the right spelling") {
 }
 
 TEST_CASE("an out-of-range value gives the allowed range") {
-  CHECK(error_of(with("gain = 0.01", "gain = 1.5")) == "pipe.toml:15:8: [estimator] (broyden) gain: must be in (0.0, 1.0], got 1.5");
+  CHECK(error_of(with("gain = 0.01", "gain = 1.5")) ==
+        "pipe.toml:15:8: [estimator] (broyden) gain: must be in (0.0, 1.0], got 1.5");
   CHECK(error_of(with("gain = 0.01", "gain = \"fast\"")).find("gain: must be of type float, got 'fast' (a string)") !=
         std::string::npos);
 }
 
 TEST_CASE("unknown plugin names are located and get a suggestion") {
-  CHECK(error_of(with("plugin = \"broyden\"", "plugin = \"broydn\"")).find("pipe.toml:14:10: unknown estimator 'broydn'; did you mean 'broyden'?") == 0);
+  CHECK(error_of(with("plugin = \"broyden\"", "plugin = \"broydn\""))
+            .find("pipe.toml:14:10: unknown estimator 'broydn'; did you mean 'broyden'?") == 0);
 }
 
 TEST_CASE("dimension checks: targets, robots' DOFs, tolerance, point indices") {
@@ -106,25 +108,23 @@ TEST_CASE("dimension checks: targets, robots' DOFs, tolerance, point indices") {
 
 TEST_CASE("--set overrides: dotted keys, array elements, bare words, errors") {
   auto registry = softservo::testing::build_registry();
-  auto cfg = ConfigDocument::parse(kGood, "pipe.toml",
-                                   {"tracker.roll_deg=30", "features[0].target=[400, 220]", "estimator.gain=0.5",
-                                    "task.name=renamed"})
+  auto cfg = ConfigDocument::parse(
+                 kGood, "pipe.toml",
+                 {"tracker.roll_deg=30", "features[0].target=[400, 220]", "estimator.gain=0.5", "task.name=renamed"})
                  .resolve(*registry);
   CHECK(cfg.tracker.params.get_double("roll_deg") == 30.0);
   CHECK(cfg.features[0].target == std::vector<double>{400.0, 220.0});
   CHECK(cfg.estimator.params.get_double("gain") == 0.5);
   CHECK(cfg.task.name == "renamed");
-  CHECK(error_of(kGood, {"estimator.gain=2"}).find("--set estimator.gain=2:1:5: [estimator] (broyden) gain: must be in (0.0, 1.0]") == 0);
+  CHECK(error_of(kGood, {"estimator.gain=2"})
+            .find("--set estimator.gain=2:1:5: [estimator] (broyden) gain: must be in (0.0, 1.0]") == 0);
   CHECK(error_of(kGood, {"features[4].target=[1,2]"}).find("index 4 is out of range") != std::string::npos);
   CHECK(error_of(kGood, {"nokey"}).find("an override must be KEY=VALUE") != std::string::npos);
 }
 
-TEST_CASE("syntax errors are located") {
-  CHECK(error_of("[task]\nperiod = = 3\n").find("pipe.toml:2:") == 0);
-}
+TEST_CASE("syntax errors are located") { CHECK(error_of("[task]\nperiod = = 3\n").find("pipe.toml:2:") == 0); }
 
-// Issue 13, item 10: task.period = 1e-300 was inside (0, 1], and the run
-// never ended while its log grew without bound.
+// task.period = 1e-300 is inside (0, 1], and such a run would never end while its log grew without bound.
 TEST_CASE("a period below 0.1 ms, or a task of more than 10^7 cycles, is refused at its key") {
   CHECK(error_of(with("tolerance = 1.0", "tolerance = 1.0\nperiod = 1e-300")) ==
         "pipe.toml:4:10: [task] period: must be in [0.0001, 1.0], got 1e-300");
@@ -138,7 +138,7 @@ TEST_CASE("a period below 0.1 ms, or a task of more than 10^7 cycles, is refused
   CHECK(error_of(kGood, {"task.period=1e-300"}).find("--set task.period=1e-300:") == 0);
 }
 
-// Issue 13, item 4: a 50,000-deep table header overflowed the TOML parser's
+// A 50,000-deep table header would overflow the TOML parser's
 // stack (SIGSEGV). Integer indices beyond int are refused by the settings
 // binding ("out of range"), tested with the features' points.
 TEST_CASE("keys nested deeper than 64 levels are refused at the segment, before the parser recurses") {
@@ -156,15 +156,18 @@ TEST_CASE("keys nested deeper than 64 levels are refused at the segment, before 
   CHECK(error_of(kGood, {"world.x={" + deep(100) + "=1}"}).find("--set world.x={") == 0);
   // Depth 64 itself, dots in values and in strings are not keys' depth.
   CHECK(error_of(std::string(kGood) + "[" + deep(64) + "]\n").find("nested deeper") == std::string::npos);
-  CHECK(error_of(with("target = [340.0, 250.0]", "target = [340.0, 250.0] # " + deep(100) + "\n" +
-                                                      "# " + std::string(200, '.')))
+  CHECK(error_of(with("target = [340.0, 250.0]",
+                      "target = [340.0, 250.0] # " + deep(100) + "\n" + "# " + std::string(200, '.')))
             .empty());
   CHECK(error_of(with("name = \"t\"", "name = \"" + deep(100) + "\"")).empty());
-  CHECK(error_of(with("tolerance = 1.0", "tolerance = [\n" + [] {
-                        std::string v;
-                        for (int i = 0; i < 100; ++i) v += "1.5, ";
-                        return v;
-                      }() + "1.5]"))
+  CHECK(error_of(with(
+                     "tolerance = 1.0", "tolerance = [\n" +
+                                            [] {
+                                              std::string v;
+                                              for (int i = 0; i < 100; ++i) v += "1.5, ";
+                                              return v;
+                                            }() +
+                                            "1.5]"))
             .find("nested deeper") == std::string::npos);
 }
 

@@ -3,9 +3,9 @@
 // runs the loop, finishes the pixels before every reader (a tracker that is
 // not PixelFree, an observer that wants the frame), and never waits when
 // nobody reads them.
+#include "softservo/deferred_pixels.hpp"
 #include "config/document.hpp"
 #include "run/loop.hpp"
-#include "softservo/deferred_pixels.hpp"
 #include "test_support.hpp"
 
 #include <doctest/doctest.h>
@@ -98,8 +98,7 @@ struct Setup {
   Pipeline p;
   std::shared_ptr<PendingCamera> camera = std::make_shared<PendingCamera>();
   Setup() {
-    cfg = ConfigDocument::load(softservo::testing::source_path("configs/linear_point_2dof.toml"),
-                               {"task.duration=2.0"})
+    cfg = ConfigDocument::load(softservo::testing::source_path("configs/linear_point_2dof.toml"), {"task.duration=2.0"})
               .resolve(*registry);
     p = Pipeline::build(cfg, *registry);
     p.camera = camera;
@@ -115,7 +114,7 @@ TEST_CASE("a PixelFree tracker and no frame reader: the camera defers and is nev
   CHECK(r.cycles > 400);
   CHECK(s.camera->defer_calls == 2);  // on for the loop, off after it
   CHECK_FALSE(s.camera->deferring());
-  CHECK(s.camera->finish_calls == 2);  // once when the loop ended, once by defer_pixels(false)
+  CHECK(s.camera->finish_calls == 2);   // once when the loop ended, once by defer_pixels(false)
   CHECK(s.camera->finished_late == 1);  // the last frame, when the loop ended
 }
 
@@ -140,8 +139,10 @@ TEST_CASE("an observer that wants the frame sees it finished; one that does not 
     } blind;
     FrameWatcher watcher;
     RunOptions opt;
-    if (wants) opt.observers.push_back(&watcher);
-    else opt.observers.push_back(&blind);
+    if (wants)
+      opt.observers.push_back(&watcher);
+    else
+      opt.observers.push_back(&blind);
     const RunResult r = run_pipeline(s.p, s.cfg, opt);
     if (wants) {
       CHECK(watcher.cycles == r.cycles);

@@ -161,8 +161,8 @@ TEST_CASE("the host process loads only the libraries its pipeline uses, also fro
     return lines;
   };
   const std::string config = softservo::testing::source_path("configs/linear_point_2dof.toml");
-  const std::string validate = env + softservo::testing::host_binary() + " validate " + config + " --plugin-path " +
-                               (dir / "plugins").string();
+  const std::string validate =
+      env + softservo::testing::host_binary() + " validate " + config + " --plugin-path " + (dir / "plugins").string();
   auto r = softservo::testing::run_command(validate);
   CHECK_MESSAGE(r.exit_code == 0, r.output);
   CHECK(loads() == 1);  // the scanner child, never the host

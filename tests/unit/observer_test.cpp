@@ -2,10 +2,10 @@
 // (file:line:col, did-you-mean), observer components see every cycle of a
 // virtual-time run exactly as log.csv records it, and an observer that
 // throws is disabled with one warning while the run goes on.
+#include "../text_file.hpp"
 #include "config/document.hpp"
 #include "run/loop.hpp"
 #include "test_support.hpp"
-#include "../text_file.hpp"
 
 #include <doctest/doctest.h>
 
@@ -120,8 +120,8 @@ TEST_CASE("[[observers]] resolves like the other component tables") {
               .find("pipe.toml:" + std::to_string(line + 3) + ":9: [observers[0]] (test.recorder) frame") == 0);
   }
   SUBCASE("a missing required key") {
-    CHECK(error_of(linear_task("[[observers]]\nplugin = \"test.recorder\"\n"))
-              .find("missing required key 'path'") != std::string::npos);
+    CHECK(error_of(linear_task("[[observers]]\nplugin = \"test.recorder\"\n")).find("missing required key 'path'") !=
+          std::string::npos);
   }
   SUBCASE("a component of another kind") {
     CHECK(error_of(linear_task("[[observers]]\nplugin = \"broyden\"\n"))
@@ -171,9 +171,12 @@ TEST_CASE("an observer sees every cycle of a virtual-time run as log.csv records
   std::vector<std::string> start, finish;
   while (std::getline(seen, line)) {
     auto f = split(line);
-    if (f[0] == "cycle") cycles.push_back(f);
-    else if (f[0] == "start") start = f;
-    else if (f[0] == "finish") finish = f;
+    if (f[0] == "cycle")
+      cycles.push_back(f);
+    else if (f[0] == "start")
+      start = f;
+    else if (f[0] == "finish")
+      finish = f;
   }
   REQUIRE(start.size() == 4);
   CHECK(start[2] == "initialising");
@@ -184,15 +187,16 @@ TEST_CASE("an observer sees every cycle of a virtual-time run as log.csv records
   CHECK(finish[2] == "stopped");
   CHECK(finish[3] == "converged");
 
-  // m = 2, k = 1: cycle,n,t,state, eta0-1, err0-1, target0-1, u0-1, x0-1, A00..A11, p0-1, H, s0,s1,valid0, frame, overlay
+  // m = 2, k = 1: cycle,n,t,state, eta0-1, err0-1, target0-1, u0-1, x0-1, A00..A11, p0-1, H, s0,s1,valid0, frame,
+  // overlay
   auto near = [](const std::string& logged, const std::string& observed) {
     const double a = std::stod(logged), b = std::stod(observed);
     return std::abs(a - b) <= 1e-8 * std::max(1.0, std::abs(b));  // the log keeps 10 significant digits
   };
-  const std::map<std::string, int> field{{"t", 2},     {"eta0", 4},  {"eta1", 5},  {"err0", 6}, {"err1", 7},
-                                         {"u0", 10},   {"u1", 11},   {"x0", 12},   {"x1", 13},  {"A00", 14},
-                                         {"A01", 15},  {"A10", 16},  {"A11", 17},  {"p0", 18},  {"p1", 19},
-                                         {"H", 20},    {"s0", 21},   {"s1", 22},   {"valid0", 23}};
+  const std::map<std::string, int> field{{"t", 2},    {"eta0", 4}, {"eta1", 5}, {"err0", 6},   {"err1", 7},
+                                         {"u0", 10},  {"u1", 11},  {"x0", 12},  {"x1", 13},    {"A00", 14},
+                                         {"A01", 15}, {"A10", 16}, {"A11", 17}, {"p0", 18},    {"p1", 19},
+                                         {"H", 20},   {"s0", 21},  {"s1", 22},  {"valid0", 23}};
   int mismatches = 0;
   std::map<std::string, int> states;
   for (std::size_t n = 0; n < rows.size(); ++n) {
@@ -205,7 +209,8 @@ TEST_CASE("an observer sees every cycle of a virtual-time run as log.csv records
     if (c[3] != expected_state) ++mismatches;
     for (const auto& [name, at] : field)
       if (!near(rows[n][col(name)], c[static_cast<std::size_t>(at)])) {
-        if (++mismatches < 5) MESSAGE("cycle " << n << " " << name << ": log " << rows[n][col(name)] << ", observer " << c[at]);
+        if (++mismatches < 5)
+          MESSAGE("cycle " << n << " " << name << ": log " << rows[n][col(name)] << ", observer " << c[at]);
       }
     CHECK(c[8] == "340");  // target, the [[features]] target
     CHECK(c[24] == "-2");  // no frame asked for
@@ -220,9 +225,9 @@ TEST_CASE("an observer sees every cycle of a virtual-time run as log.csv records
 
 TEST_CASE("an observer that asks for the overlay gets it 30 times a second of loop time without a camera") {
   const std::string rec = test_dir("observer-overlay.txt");
-  const Run r = run_text(linear_task("[[observers]]\nplugin = \"test.recorder\"\npath = \"" + rec +
-                                     "\"\noverlay = true\nframe = true\n"),
-                         test_dir("observer-overlay"));
+  const Run r = run_text(
+      linear_task("[[observers]]\nplugin = \"test.recorder\"\npath = \"" + rec + "\"\noverlay = true\nframe = true\n"),
+      test_dir("observer-overlay"));
   std::ifstream seen(rec);
   std::string line;
   long cycles = 0, overlays = 0, frames = 0;
@@ -245,16 +250,16 @@ TEST_CASE("an observer that throws is disabled with one warning; the run and the
   const Run plain = run_text(linear_task(""), reference);
   for (const char* hook : {"on_start", "on_cycle", "on_finish"}) {
     CAPTURE(hook);
-    const Run r = run_text(linear_task(std::string("[[observers]]\nplugin = \"test.throwing_observer\"\nhook = \"") +
-                                       hook + "\"\nat = 25\n\n[[observers]]\nplugin = \"test.recorder\"\npath = \"" +
-                                       rec + "\"\n"),
-                           test_dir(std::string("observer-throwing-") + hook));
+    const Run r =
+        run_text(linear_task(std::string("[[observers]]\nplugin = \"test.throwing_observer\"\nhook = \"") + hook +
+                             "\"\nat = 25\n\n[[observers]]\nplugin = \"test.recorder\"\npath = \"" + rec + "\"\n"),
+                 test_dir(std::string("observer-throwing-") + hook));
     CHECK(r.result.converged);
     CHECK(r.result.cycles == plain.result.cycles);  // the run is not changed by it
     CHECK(r.result.final_error == plain.result.final_error);
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
-    CHECK(r.err.rfind("warning: [observers[0]] (test.throwing_observer) disabled: " + std::string(hook) + " threw: ", 0) ==
-          0);
+    CHECK(r.err.rfind("warning: [observers[0]] (test.throwing_observer) disabled: " + std::string(hook) + " threw: ",
+                      0) == 0);
     // The recorder beside it saw the whole run.
     const std::string seen = read_text(rec);
     CHECK(std::count(seen.begin(), seen.end(), '\n') == r.result.cycles + 2);

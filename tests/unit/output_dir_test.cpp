@@ -1,9 +1,9 @@
-// An output directory that holds an earlier output (issue 13, item 13): a
+// An output directory that holds an earlier output: a
 // second run into the same --out silently overwrote the first and left its
 // stale files. Now it is refused unless --force, and --force removes only
 // softservo's own files.
-#include "test_support.hpp"
 #include "util/output_dir.hpp"
+#include "test_support.hpp"
 
 #include <doctest/doctest.h>
 

@@ -21,5 +21,4 @@ inline std::unique_ptr<host::Registry> build_registry() {
 inline std::string source_path(const std::string& rel) { return std::string(SOFTSERVO_SOURCE_DIR) + "/" + rel; }
 inline std::string host_binary() { return std::string(SOFTSERVO_BINARY_DIR) + "/bin/softservo"; }
 
-
 }  // namespace softservo::testing

@@ -40,18 +40,25 @@ std::vector<Table> base_tables() {
 // A value of spec's type its declaration accepts, for required keys.
 std::string sample(const ParamSpec& spec) {
   switch (spec.type()) {
-    case ParamType::Bool: return "true";
-    case ParamType::Int: return "1";
-    case ParamType::Double: return spec.check(Value(1.0)).empty() ? "1.0" : "0.001";
-    case ParamType::String: return "\"" + (spec.allowed().empty() ? std::string("x") : spec.allowed().front()) + "\"";
+    case ParamType::Bool:
+      return "true";
+    case ParamType::Int:
+      return "1";
+    case ParamType::Double:
+      return spec.check(Value(1.0)).empty() ? "1.0" : "0.001";
+    case ParamType::String:
+      return "\"" + (spec.allowed().empty() ? std::string("x") : spec.allowed().front()) + "\"";
     case ParamType::Doubles: {
       std::string v = "[";
       for (int i = 0; i < std::max(spec.size(), 1); ++i) v += i ? ", 1.0" : "1.0";
       return v + "]";
     }
-    case ParamType::Ints: return "[0]";
-    case ParamType::Strings: return "[\"x\"]";
-    case ParamType::Matrix: return "[[1.0, 0.0], [0.0, 1.0]]";
+    case ParamType::Ints:
+      return "[0]";
+    case ParamType::Strings:
+      return "[\"x\"]";
+    case ParamType::Matrix:
+      return "[[1.0, 0.0], [0.0, 1.0]]";
   }
   return "1";
 }
@@ -115,15 +122,18 @@ struct Declared {
 };
 
 std::vector<Declared> every_declaration(const Registry& registry) {
-  std::vector<Declared> out{{"[task]", "", task_params()},         {"[safety]", "", safety_params()},
-                            {"[filter]", "", filter_params()},     {"[realtime]", "", realtime_params()},
-                            {"[[faults]]", "", fault_params()},    {"[plugins]", "", plugins_params()},
+  std::vector<Declared> out{{"[task]", "", task_params()},
+                            {"[safety]", "", safety_params()},
+                            {"[filter]", "", filter_params()},
+                            {"[realtime]", "", realtime_params()},
+                            {"[[faults]]", "", fault_params()},
+                            {"[plugins]", "", plugins_params()},
                             {"[[features]]", "point", feature_host_params()}};
   for (const auto& c : registry.components()) {
     static const std::map<Kind, std::string> header{
-        {Kind::Camera, "[camera]"},         {Kind::Tracker, "[tracker]"}, {Kind::Feature, "[[features]]"},
-        {Kind::Estimator, "[estimator]"},   {Kind::Controller, "[controller]"}, {Kind::Robot, "[[robots]]"},
-        {Kind::World, "[world]"},           {Kind::Observer, "[[observers]]"}};
+        {Kind::Camera, "[camera]"},       {Kind::Tracker, "[tracker]"},       {Kind::Feature, "[[features]]"},
+        {Kind::Estimator, "[estimator]"}, {Kind::Controller, "[controller]"}, {Kind::Robot, "[[robots]]"},
+        {Kind::World, "[world]"},         {Kind::Observer, "[[observers]]"}};
     out.push_back({header.at(c.info.kind), c.info.name, c.info.params});
   }
   return out;
@@ -166,10 +176,10 @@ TEST_CASE("every per-coordinate key, in every table and component, takes 1 or m 
   }());
   // The keys the issue names are among them (a declaration losing its
   // per_coordinate() would drop out of the loop silently otherwise).
-  for (const char* must : {"max_velocity", "max_acceleration", "box_min", "box_max", "tolerance",
-                           "robust_passivity.limit", "passivity.damping", "ibvs.max_velocity",
-                           "hirai_wada.max_velocity", "broyden.v_slow", "broyden.test_step",
-                           "least_squares.identify_amplitude"})
+  for (const char* must :
+       {"max_velocity", "max_acceleration", "box_min", "box_max", "tolerance", "robust_passivity.limit",
+        "passivity.damping", "ibvs.max_velocity", "hirai_wada.max_velocity", "broyden.v_slow", "broyden.test_step",
+        "least_squares.identify_amplitude"})
     CHECK_MESSAGE(std::find(seen.begin(), seen.end(), std::string(must)) != seen.end(), must);
 }
 

@@ -109,8 +109,7 @@ TEST_CASE("--pick: clicked points become the tracker's initial points and the vi
   }
 
   // A person's clicks: about 2 px off each dot, one mistake undone.
-  std::deque<PickEvent> script{click(dots[0].x + 1.5, dots[0].y - 1.5), click(300, 300),
-                               key(PickEvent::Kind::Undo)};
+  std::deque<PickEvent> script{click(dots[0].x + 1.5, dots[0].y - 1.5), click(300, 300), key(PickEvent::Kind::Undo)};
   for (std::size_t i = 1; i < dots.size(); ++i) script.push_back(click(dots[i].x - 1.6, dots[i].y + 1.2));
   script.push_back(key(PickEvent::Kind::Accept));
   ScriptedWindow window(script);
@@ -155,8 +154,8 @@ TEST_CASE("--pick refuses a pipeline without a camera, and a tracker that takes 
   const host::Registry& registry = *reg;
   ScriptedWindow window({});
   auto refusal = [&](const std::string& file) {
-    const auto cfg = host::ConfigDocument::load(std::string(SOFTSERVO_SOURCE_DIR) + "/configs/" + file, {})
-                         .resolve(registry);
+    const auto cfg =
+        host::ConfigDocument::load(std::string(SOFTSERVO_SOURCE_DIR) + "/configs/" + file, {}).resolve(registry);
     auto p = host::Pipeline::build(cfg, registry);
     try {
       host::pick_initial_points(cfg, p, window);

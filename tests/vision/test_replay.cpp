@@ -61,8 +61,10 @@ TEST_CASE("a recorded run replays exactly, and the tracker reproduces the record
         sponge.render(n, f, truth, drawn);
         f.t = n / 30.0 + 0.0013 * std::sin(n);  // jittered capture time
         for (int cycle = 0; cycle < 3; ++cycle) REQUIRE(rec.record(f));
-        if (n == 0) live.init(&f, TrackContext{f.t, kNoX}, s);
-        else live.track(&f, TrackContext{f.t, kNoX}, s);
+        if (n == 0)
+          live.init(&f, TrackContext{f.t, kNoX}, s);
+        else
+          live.track(&f, TrackContext{f.t, kNoX}, s);
         seen.push_back(Frame{f.image.clone(), f.t, f.index});
         live_s.push_back(s);
       }
@@ -89,8 +91,10 @@ TEST_CASE("a recorded run replays exactly, and the tracker reproduces the record
       CHECK(g.t == seen[n].t);  // bit-exact timestamp
       CHECK(g.index == seen[n].index);
       CHECK(same_image(g.image, seen[n].image));
-      if (n == 0) replay.init(&g, TrackContext{t, kNoX}, s);
-      else replay.track(&g, TrackContext{t, kNoX}, s);
+      if (n == 0)
+        replay.init(&g, TrackContext{t, kNoX}, s);
+      else
+        replay.track(&g, TrackContext{t, kNoX}, s);
       CHECK(s.valid == live_s[n].valid);
       CHECK((s.uv - live_s[n].uv).cwiseAbs().maxCoeff() == 0.0);
       ++n;
@@ -122,8 +126,8 @@ TEST_CASE("image sequences: printf pattern and folder, fps, loop") {
     cv::imwrite(dir + name, img);
   }
   SUBCASE("pattern, counted from 1, at 10 fps") {
-    cameras::VideoCamera cam(context_for(cameras::VideoCamera::params(),
-                                         {{"path", dir + "/img_%03d.png"}, {"fps", 10.0}}));
+    cameras::VideoCamera cam(
+        context_for(cameras::VideoCamera::params(), {{"path", dir + "/img_%03d.png"}, {"fps", 10.0}}));
     cam.start();
     CHECK(cam.frame_count() == 5);
     Frame f;
@@ -139,8 +143,8 @@ TEST_CASE("image sequences: printf pattern and folder, fps, loop") {
     CHECK_FALSE(cam.grab(0.5, f));  // the end
   }
   SUBCASE("folder, looping: indices and times keep increasing") {
-    cameras::VideoCamera cam(context_for(cameras::VideoCamera::params(),
-                                         {{"path", dir}, {"fps", 10.0}, {"loop", true}, {"preload", true}}));
+    cameras::VideoCamera cam(
+        context_for(cameras::VideoCamera::params(), {{"path", dir}, {"fps", 10.0}, {"loop", true}, {"preload", true}}));
     cam.start();
     Frame f;
     REQUIRE(cam.grab(0.51, f));
@@ -171,7 +175,7 @@ TEST_CASE("a video file plays at its own frame rate") {
   REQUIRE(cam.grab(0.13, f));  // 25 fps: frame 3 from 0.12 s
   CHECK(f.index == 3);
   CHECK(std::abs(f.image.at<cv::Vec3b>(10, 10)[0] - 75) <= 4);  // MJPG is lossy
-  REQUIRE(cam.grab(0.05, f) == true);  // going back in time (a new run) rewinds
+  REQUIRE(cam.grab(0.05, f) == true);                           // going back in time (a new run) rewinds
   CHECK(f.index == 1);
   CHECK_FALSE(cam.grab(0.40, f));
 }
@@ -191,8 +195,9 @@ TEST_CASE("missing sources and cameras say what is missing") {
   CHECK(message([&] { d.start(); }) == "device: no camera at /dev/video97");
   cameras::DeviceCamera byindex(context_for(cameras::DeviceCamera::params(), {{"device", std::string("96")}}));
   CHECK(message([&] { byindex.start(); }) == "device: no camera at /dev/video96");
-  CHECK_THROWS_AS(cameras::DeviceCamera(context_for(cameras::DeviceCamera::params(), {{"device", std::string("webcam")}})),
-                  ConfigError);
+  CHECK_THROWS_AS(
+      cameras::DeviceCamera(context_for(cameras::DeviceCamera::params(), {{"device", std::string("webcam")}})),
+      ConfigError);
   CHECK(cameras::device_index("/dev/video3") == 3);
   CHECK(cameras::device_index("12") == 12);
   CHECK(cameras::device_index("/dev/videoX") == -1);

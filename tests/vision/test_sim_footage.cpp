@@ -30,8 +30,8 @@ struct SimFootage {
   std::vector<std::vector<std::uint8_t>> visible;  // projection valid (not hidden, inside)
 };
 
-SimFootage render_sim(int frames, int hide_marker = -1, int hide_from = 0, int hide_frames = 0,
-                      double slide = 0.0, double cx_shift = 0.0) {
+SimFootage render_sim(int frames, int hide_marker = -1, int hide_from = 0, int hide_frames = 0, double slide = 0.0,
+                      double cx_shift = 0.0) {
   sim::WorldConfig cfg;
   cfg.camera.noise_px = 0.2;
   cfg.camera.cx += cx_shift;  // moves the scene in the image (a camera looking further right)
@@ -75,8 +75,10 @@ Result run(Tracker& tr, const SimFootage& f) {
   const TrackContext ctx{0.0, kNoX};
   for (std::size_t n = 0; n < f.frames.size(); ++n) {
     Frame fr{f.frames[n], n / 30.0, static_cast<std::int64_t>(n)};
-    if (n == 0) tr.init(&fr, ctx, s);
-    else tr.track(&fr, ctx, s);
+    if (n == 0)
+      tr.init(&fr, ctx, s);
+    else
+      tr.track(&fr, ctx, s);
     REQUIRE(s.size() == static_cast<int>(f.visible[n].size()));
     for (int i = 0; i < s.size(); ++i) {
       if (!f.visible[n][i]) continue;
@@ -93,8 +95,10 @@ Result run(Tracker& tr, const SimFootage& f) {
 
 void picture(const std::string& name, const cv::Mat& frame, const Eigen::VectorXd& truth, const PointSet& s) {
   cv::Mat img;
-  if (frame.channels() == 1) cv::cvtColor(frame, img, cv::COLOR_GRAY2BGR);
-  else img = frame.clone();
+  if (frame.channels() == 1)
+    cv::cvtColor(frame, img, cv::COLOR_GRAY2BGR);
+  else
+    img = frame.clone();
   cv::resize(img, img, cv::Size(), 2, 2, cv::INTER_NEAREST);
   for (int i = 0; i < s.size(); ++i) {
     const cv::Point2d t(2 * truth[2 * i] + 0.5, 2 * truth[2 * i + 1] + 0.5);
@@ -115,8 +119,10 @@ TEST_CASE("sim footage: lucas_kanade and markers follow 5 markers for 300 frames
   const std::map<std::string, Value> over = {{"count", std::int64_t{5}}, {"order", std::string("u")}};
   for (int which = 0; which < 2; ++which) {
     std::unique_ptr<Tracker> tr;
-    if (which == 0) tr = std::make_unique<trackers::LucasKanadeTracker>(context_for(trackers::LucasKanadeTracker::params(), over));
-    else tr = std::make_unique<trackers::MarkerTracker>(context_for(trackers::MarkerTracker::params(), over));
+    if (which == 0)
+      tr = std::make_unique<trackers::LucasKanadeTracker>(context_for(trackers::LucasKanadeTracker::params(), over));
+    else
+      tr = std::make_unique<trackers::MarkerTracker>(context_for(trackers::MarkerTracker::params(), over));
     const Result r = run(*tr, f);
     MESSAGE(std::string(which == 0 ? "sim, lucas_kanade" : "sim, markers"), ": median ", r.err.median(), " px, max ",
             r.err.max(), " px over ", r.err.errors.size(), " point-frames, invalid while visible ",
@@ -135,8 +141,10 @@ TEST_CASE("sim footage: a marker hidden by the simulator for 10 frames") {
   const std::map<std::string, Value> over = {{"count", std::int64_t{5}}, {"order", std::string("u")}};
   for (int which = 0; which < 2; ++which) {
     std::unique_ptr<Tracker> tr;
-    if (which == 0) tr = std::make_unique<trackers::LucasKanadeTracker>(context_for(trackers::LucasKanadeTracker::params(), over));
-    else tr = std::make_unique<trackers::MarkerTracker>(context_for(trackers::MarkerTracker::params(), over));
+    if (which == 0)
+      tr = std::make_unique<trackers::LucasKanadeTracker>(context_for(trackers::LucasKanadeTracker::params(), over));
+    else
+      tr = std::make_unique<trackers::MarkerTracker>(context_for(trackers::MarkerTracker::params(), over));
     const Result r = run(*tr, f);
     int first_hidden = -1, first_invalid = -1, back = -1, others_lost = 0;
     double err_after = 0;
@@ -173,21 +181,27 @@ TEST_CASE("sim footage: a marker that leaves the image is reported invalid, neve
   const std::map<std::string, Value> over = {{"order", std::string("u")}};
   for (int which = 0; which < 2; ++which) {
     std::unique_ptr<Tracker> tr;
-    if (which == 0) tr = std::make_unique<trackers::LucasKanadeTracker>(context_for(trackers::LucasKanadeTracker::params(), over));
-    else tr = std::make_unique<trackers::MarkerTracker>(context_for(trackers::MarkerTracker::params(), over));
+    if (which == 0)
+      tr = std::make_unique<trackers::LucasKanadeTracker>(context_for(trackers::LucasKanadeTracker::params(), over));
+    else
+      tr = std::make_unique<trackers::MarkerTracker>(context_for(trackers::MarkerTracker::params(), over));
     PointSet s;
     const TrackContext ctx{0.0, kNoX};
     int outside = 0, valid_outside = 0;
     double worst = 0;
     for (int n = 0; n < 150; ++n) {
       Frame fr{f.frames[n], n / 30.0, n};
-      if (n == 0) tr->init(&fr, ctx, s);
-      else tr->track(&fr, ctx, s);
+      if (n == 0)
+        tr->init(&fr, ctx, s);
+      else
+        tr->track(&fr, ctx, s);
       if (n == 0) REQUIRE(s.size() == 5);
       if (!f.visible[n][0]) ++outside;
       if (s.valid[0]) {
-        if (!f.visible[n][0]) ++valid_outside;
-        else worst = std::max(worst, std::hypot(s.uv[0] - f.uv[n][0], s.uv[1] - f.uv[n][1]));
+        if (!f.visible[n][0])
+          ++valid_outside;
+        else
+          worst = std::max(worst, std::hypot(s.uv[0] - f.uv[n][0], s.uv[1] - f.uv[n][1]));
       }
       if (n == 149 && which == 0) picture("vision_sim_leaving_lk.png", f.frames[n], f.uv[n], s);
     }

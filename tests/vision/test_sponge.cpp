@@ -29,8 +29,10 @@ const Eigen::VectorXd kNoX = Eigen::VectorXd::Zero(0);
 // invalid) for a look with an image viewer.
 void picture(const std::string& name, const Frame& f, const std::vector<cv::Point2d>& truth, const PointSet& s) {
   cv::Mat img;
-  if (f.image.channels() == 1) cv::cvtColor(f.image, img, cv::COLOR_GRAY2BGR);
-  else img = f.image.clone();
+  if (f.image.channels() == 1)
+    cv::cvtColor(f.image, img, cv::COLOR_GRAY2BGR);
+  else
+    img = f.image.clone();
   for (const auto& p : truth) cv::circle(img, p, 9, cv::Scalar(0, 200, 0), 1, cv::LINE_AA);
   for (int i = 0; i < s.size(); ++i) {
     const cv::Point2d p(s.uv[2 * i], s.uv[2 * i + 1]);
@@ -57,8 +59,10 @@ Outcome run_clean(Tracker& tr, SyntheticSponge& sponge, const char* picture_name
   const TrackContext ctx{0.0, kNoX};
   for (int n = 0; n < sponge.options().frames; ++n) {
     sponge.render(n, f, truth, drawn);
-    if (n == 0) tr.init(&f, ctx, s);
-    else tr.track(&f, ctx, s);
+    if (n == 0)
+      tr.init(&f, ctx, s);
+    else
+      tr.track(&f, ctx, s);
     REQUIRE(s.size() == sponge.markers());
     for (int i = 0; i < s.size(); ++i) {
       if (!drawn[i]) continue;
@@ -105,10 +109,10 @@ TEST_CASE("markers follows 5 markers for 300 frames: median <= 0.2 px, max <= 1 
 namespace {
 // Occlusion of marker 2 for 10 frames from frame 100.
 struct OcclusionRun {
-  int first_invalid = -1;        // first frame (>= 100) where marker 2 is invalid
-  int valid_while_hidden = 0;    // hidden frames where marker 2 still was valid
-  int reacquired = -1;           // first frame >= 110 where marker 2 is valid again
-  double err_after = 0;          // max error of marker 2 after re-acquisition
+  int first_invalid = -1;      // first frame (>= 100) where marker 2 is invalid
+  int valid_while_hidden = 0;  // hidden frames where marker 2 still was valid
+  int reacquired = -1;         // first frame >= 110 where marker 2 is valid again
+  double err_after = 0;        // max error of marker 2 after re-acquisition
   int others_lost = 0;
 };
 
@@ -127,8 +131,10 @@ OcclusionRun occlusion(Tracker& tr) {
   const TrackContext ctx{0.0, kNoX};
   for (int n = 0; n < o.frames; ++n) {
     sponge.render(n, f, truth, drawn);
-    if (n == 0) tr.init(&f, ctx, s);
-    else tr.track(&f, ctx, s);
+    if (n == 0)
+      tr.init(&f, ctx, s);
+    else
+      tr.track(&f, ctx, s);
     for (int i = 0; i < 5; ++i)
       if (i != 2 && !s.valid[i]) ++r.others_lost;
     const bool hidden = n >= 100 && n < 110;
@@ -138,7 +144,10 @@ OcclusionRun occlusion(Tracker& tr) {
       if (r.reacquired < 0) r.reacquired = n;
       r.err_after = std::max(r.err_after, std::hypot(s.uv[4] - truth[2].x, s.uv[5] - truth[2].y));
     }
-    if (n == 105) picture(std::string("vision_occlusion_") + (dynamic_cast<trackers::MarkerTracker*>(&tr) ? "markers" : "lk") + ".png", f, truth, s);
+    if (n == 105)
+      picture(
+          std::string("vision_occlusion_") + (dynamic_cast<trackers::MarkerTracker*>(&tr) ? "markers" : "lk") + ".png",
+          f, truth, s);
   }
   return r;
 }
@@ -206,8 +215,10 @@ TEST_CASE("a marker that leaves the image is reported invalid, never clamped") {
     double worst = 0;
     for (int n = 0; n < o.frames; ++n) {
       sponge.render(n, f, truth, drawn);
-      if (n == 0) tr.get()->init(&f, ctx, s);
-      else tr->track(&f, ctx, s);
+      if (n == 0)
+        tr.get()->init(&f, ctx, s);
+      else
+        tr->track(&f, ctx, s);
       const bool outside = truth[0].x < -0.5;
       if (s.valid[0]) {
         last_valid = n;
@@ -219,8 +230,8 @@ TEST_CASE("a marker that leaves the image is reported invalid, never clamped") {
         ++invalid_frames;
       }
     }
-    MESSAGE(std::string(which == 0 ? "lucas_kanade" : "markers"), ": last valid frame ", last_valid, ", worst error while valid ",
-            worst, " px");
+    MESSAGE(std::string(which == 0 ? "lucas_kanade" : "markers"), ": last valid frame ", last_valid,
+            ", worst error while valid ", worst, " px");
     CHECK(valid_outside == 0);
     CHECK(invalid_frames > 0);
     CHECK(worst <= 1.0);

@@ -15,7 +15,8 @@ using namespace vision_test;
 namespace {
 
 const Eigen::VectorXd kNoX = Eigen::VectorXd::Zero(0);
-const std::vector<cv::Point2d> kDots = {{150.3, 120.7}, {320.0, 240.0}, {480.6, 130.2}, {200.25, 360.5}, {450.8, 370.1}};
+const std::vector<cv::Point2d> kDots = {
+    {150.3, 120.7}, {320.0, 240.0}, {480.6, 130.2}, {200.25, 360.5}, {450.8, 370.1}};
 
 cv::Mat scene() {
   cv::Mat img = random_texture(cv::Size(640, 480), 3);

@@ -69,7 +69,8 @@ SyntheticSponge::SyntheticSponge(SpongeOptions o) : o_(o), rng_(o.seed) {
 cv::Point2d SyntheticSponge::psi(int n, cv::Point2d u) const {
   const double tau = n / 300.0, two_pi = 2 * std::numbers::pi;
   const cv::Point2d c(o_.width / 2.0, o_.height / 2.0);
-  const cv::Point2d T(o_.amplitude * std::sin(two_pi * tau) - o_.drift * n, 0.4 * o_.amplitude * std::sin(2 * two_pi * tau));
+  const cv::Point2d T(o_.amplitude * std::sin(two_pi * tau) - o_.drift * n,
+                      0.4 * o_.amplitude * std::sin(2 * two_pi * tau));
   const double th = 0.08 * std::sin(two_pi * tau * 1.3);
   const double a = o_.bend * std::sin(two_pi * tau * 1.5);
   const cv::Point2d d = u - c - T;
@@ -106,7 +107,8 @@ void SyntheticSponge::render(int n, softservo::Frame& f, std::vector<cv::Point2d
   const double two_pi = 2 * std::numbers::pi, a = o_.bend * std::sin(two_pi * n / 300.0 * 1.5);
   auto bend_x = [&](double y) { return a * std::sin(two_pi * y / 350 + 1.0); };
   auto bend_y = [&](double x) { return a * std::sin(two_pi * x / 450); };
-  const cv::Point2d lin_ex = ex - cv::Point2d(0, bend_y(1) - bend_y(0)), lin_ey = ey - cv::Point2d(bend_x(1) - bend_x(0), 0);
+  const cv::Point2d lin_ex = ex - cv::Point2d(0, bend_y(1) - bend_y(0)),
+                    lin_ey = ey - cv::Point2d(bend_x(1) - bend_x(0), 0);
   const cv::Point2d lin_o = o - cv::Point2d(bend_x(0), bend_y(0));
   for (int y = 0; y < o_.height; ++y) row[y] = lin_o + y * lin_ey + cv::Point2d(bend_x(y), 0);
   for (int x = 0; x < o_.width; ++x) col[x] = x * lin_ex + cv::Point2d(0, bend_y(x));
@@ -129,8 +131,8 @@ void SyntheticSponge::render(int n, softservo::Frame& f, std::vector<cv::Point2d
     truth[i] = u + jitter;
     if (ideal) (*ideal)[i] = u;
     const bool hidden = i == o_.occlude_marker && n >= o_.occlude_from && n < o_.occlude_from + o_.occlude_frames;
-    const bool in_image = truth[i].x >= -0.5 && truth[i].y >= -0.5 && truth[i].x <= o_.width - 0.5 &&
-                          truth[i].y <= o_.height - 0.5;
+    const bool in_image =
+        truth[i].x >= -0.5 && truth[i].y >= -0.5 && truth[i].x <= o_.width - 0.5 && truth[i].y <= o_.height - 0.5;
     // The dot is round in the image: the bend and rotation are gentle, and a
     // round dot's centroid is its centre exactly.
     if (!hidden) draw_dot(img_, truth[i], o_.dot_radius);

@@ -59,7 +59,7 @@ class SyntheticSponge {
   const SpongeOptions& options() const { return o_; }
 
  private:
-  cv::Point2d psi(int n, cv::Point2d u) const;  // image -> object coordinates at frame n
+  cv::Point2d psi(int n, cv::Point2d u) const;      // image -> object coordinates at frame n
   cv::Point2d project(int n, cv::Point2d X) const;  // object -> image (Newton on psi)
 
   SpongeOptions o_;

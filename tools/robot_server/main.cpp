@@ -94,7 +94,8 @@ int integer(const std::string& s, const std::string& name, long lo, long hi) {
   errno = 0;
   const long v = std::strtol(s.c_str(), &end, 10);
   if (s.empty() || !end || *end || errno == ERANGE || v < lo || v > hi)
-    usage(name + " must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + s + "'");
+    usage(name + " must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + s +
+          "'");
   return static_cast<int>(v);
 }
 
@@ -114,16 +115,26 @@ Options parse(int argc, char** argv) {
       if (i + 1 >= argc) usage("missing value after " + a);
       return argv[++i];
     };
-    if (a == "--host") o.host = value();
-    else if (a == "--port") o.port = integer(value(), "--port", 0, 65535);
-    else if (a == "--dof") o.dof = integer(value(), "--dof", 1, rp::kMaxDof);
-    else if (a == "--period") o.period = number(value(), "--period");
-    else if (a == "--max-velocity") o.max_velocity = positive(value(), "--max-velocity");
-    else if (a == "--max-acceleration") o.max_acceleration = positive(value(), "--max-acceleration");
-    else if (a == "--limit") o.limit = positive(value(), "--limit");
-    else if (a == "--timeout") o.timeout = number(value(), "--timeout");
-    else if (a == "--handshake-timeout") o.handshake_timeout = number(value(), "--handshake-timeout");
-    else if (a == "--once") o.once = true;
+    if (a == "--host")
+      o.host = value();
+    else if (a == "--port")
+      o.port = integer(value(), "--port", 0, 65535);
+    else if (a == "--dof")
+      o.dof = integer(value(), "--dof", 1, rp::kMaxDof);
+    else if (a == "--period")
+      o.period = number(value(), "--period");
+    else if (a == "--max-velocity")
+      o.max_velocity = positive(value(), "--max-velocity");
+    else if (a == "--max-acceleration")
+      o.max_acceleration = positive(value(), "--max-acceleration");
+    else if (a == "--limit")
+      o.limit = positive(value(), "--limit");
+    else if (a == "--timeout")
+      o.timeout = number(value(), "--timeout");
+    else if (a == "--handshake-timeout")
+      o.handshake_timeout = number(value(), "--handshake-timeout");
+    else if (a == "--once")
+      o.once = true;
     else if (a == "--initial") {
       // Every field is a number: "," or "1,,2" is an error, not zeros.
       const std::string s = value();
@@ -137,7 +148,8 @@ Options parse(int argc, char** argv) {
         if (comma == std::string::npos) break;
         start = comma + 1;
       }
-    } else usage("unknown option " + a);
+    } else
+      usage("unknown option " + a);
   }
   if (!(o.period > 0 && o.period <= rp::kMaxHelloPeriod)) usage("--period must be in (0, 1] s");
   if (!(o.timeout > 0 && o.timeout <= 3600)) usage("--timeout must be in (0, 3600] s");
@@ -371,7 +383,8 @@ int main(int argc, char** argv) {
     }
     if (ready > 0 && (fds[0].revents & POLLIN)) {
       const int nfd = ::accept4(lfd, nullptr, nullptr, SOCK_CLOEXEC);
-      if (nfd >= 0 && c.fd >= 0) ::close(nfd);  // one client at a time
+      if (nfd >= 0 && c.fd >= 0)
+        ::close(nfd);  // one client at a time
       else if (nfd >= 0) {
         setsockopt(nfd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
         c = Client{};

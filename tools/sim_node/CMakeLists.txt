@@ -3,7 +3,7 @@
 # has no ROS header; world_server.cpp is the ROS side.
 add_executable(softservo-sim-node main.cpp world_server.cpp)
 target_link_libraries(softservo-sim-node PRIVATE softservo_framework softservo::ros1 opencv_core)
-target_compile_options(softservo-sim-node PRIVATE -Wall -Wextra)
+target_link_libraries(softservo-sim-node PRIVATE softservo_warnings)
 # ROS 1's message headers need C++17 (std::allocator<void>::rebind is gone in
 # C++20): the ROS side is compiled as C++17, main.cpp with the framework's C++20.
 set_source_files_properties(world_server.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")

@@ -53,10 +53,14 @@ int main(int argc, char** argv) {
     if (a == "--set" || a == "--ns" || a == "--command-timeout" || a == "--plugin-path") {
       const char* v = value(a.c_str());
       if (!v) return usage((a + " needs a value").c_str());
-      if (a == "--set") overrides.push_back(v);
-      else if (a == "--ns") opt.ns = v;
-      else if (a == "--plugin-path") common.plugin_paths.push_back(v);
-      else opt.command_timeout = std::atof(v);
+      if (a == "--set")
+        overrides.push_back(v);
+      else if (a == "--ns")
+        opt.ns = v;
+      else if (a == "--plugin-path")
+        common.plugin_paths.push_back(v);
+      else
+        opt.command_timeout = std::atof(v);
     } else if (a == "--track") {
       opt.track = true;
     } else if (a.find(":=") != std::string::npos) {

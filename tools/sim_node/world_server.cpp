@@ -47,7 +47,8 @@ void map_axes(RobotPort& r, const std::vector<std::string>& axes, int dof) {
   static const char* kNames[6] = {"x", "y", "z", "rx", "ry", "rz"};
   r.cartesian = static_cast<int>(axes.size()) == dof;
   for (int i = 0; i < dof; ++i) {
-    const std::string name = i < static_cast<int>(axes.size()) ? axes[static_cast<std::size_t>(i)] : "q" + std::to_string(i);
+    const std::string name =
+        i < static_cast<int>(axes.size()) ? axes[static_cast<std::size_t>(i)] : "q" + std::to_string(i);
     r.names.push_back(name);
     int k = i < 6 ? i : -1;
     for (int j = 0; j < 6; ++j)
@@ -62,17 +63,21 @@ void connect_robot(ros::NodeHandle& nh, const std::string& ns, int index, RobotP
   r.state_pub = nh.advertise<sensor_msgs::JointState>(base + "/state", 8);
   if (r.cartesian) r.pose_pub = nh.advertise<geometry_msgs::PoseStamped>(base + "/pose", 8);
   r.twist_sub = nh.subscribe<geometry_msgs::TwistStamped>(
-      base + "/cmd_twist", 8, [&r](const geometry_msgs::TwistStamped::ConstPtr& m) {
+      base + "/cmd_twist", 8,
+      [&r](const geometry_msgs::TwistStamped::ConstPtr& m) {
         const double all[6] = {m->twist.linear.x,  m->twist.linear.y,  m->twist.linear.z,
                                m->twist.angular.x, m->twist.angular.y, m->twist.angular.z};
         std::vector<double> v;
         for (int k : r.linear) v.push_back(k >= 0 ? all[k] : 0.0);
         r.take(v.data(), static_cast<int>(v.size()));
-      }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+      },
+      ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
   r.array_sub = nh.subscribe<std_msgs::Float64MultiArray>(
-      base + "/command", 8, [&r](const std_msgs::Float64MultiArray::ConstPtr& m) {
+      base + "/command", 8,
+      [&r](const std_msgs::Float64MultiArray::ConstPtr& m) {
         r.take(m->data.data(), static_cast<int>(m->data.size()));
-      }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+      },
+      ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
 }
 
 // Applies each robot's command (zero when stale or held) over dt.
@@ -82,12 +87,15 @@ void command_robots(std::vector<std::unique_ptr<RobotPort>>& ports, double dt, d
     {
       std::lock_guard<std::mutex> lock(r->mutex);
       const bool fresh = !r->held && std::chrono::duration<double>(now - r->stamp).count() <= command_timeout;
-      if (fresh) r->applied = r->u;
-      else r->applied.setZero();
+      if (fresh)
+        r->applied = r->u;
+      else
+        r->applied.setZero();
     }
     const Status st = r->slot->robot->command(r->applied, dt);
     if (!st) {
-      std::cerr << "softservo-sim-node: " << r->slot->table << " refused a command: " << st.message() << "; held at rest\n";
+      std::cerr << "softservo-sim-node: " << r->slot->table << " refused a command: " << st.message()
+                << "; held at rest\n";
       r->slot->robot->stop();
       std::lock_guard<std::mutex> lock(r->mutex);
       r->held = true;
@@ -186,8 +194,8 @@ int serve(host::Pipeline& p, const ServerOptions& opt, const std::atomic<bool>& 
   const bool track = opt.track && p.camera;
   if (track) points.pub = nh.advertise<geometry_msgs::PolygonStamped>(opt.ns + "/points", 4);
   std::cout << "softservo-sim-node: serving " << ports.size() << " robot(s)" << (p.camera ? " and a camera" : "")
-            << (track ? " and its tracked points" : "")
-            << " on " << opt.ns << " (master " << ros::master::getURI() << ")" << std::endl;
+            << (track ? " and its tracked points" : "") << " on " << opt.ns << " (master " << ros::master::getURI()
+            << ")" << std::endl;
 
   const auto step = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt.period));
   auto next = Clock::now(), last = next;
@@ -216,7 +224,8 @@ int serve(host::Pipeline& p, const ServerOptions& opt, const std::atomic<bool>& 
       h.stamp = ros::Time::now();
       h.frame_id = "camera";
       h.seq = static_cast<std::uint32_t>(frame.index);
-      image_pub.publish(cv_bridge::CvImage(h, frame.image.channels() == 1 ? "mono8" : "bgr8", frame.image).toImageMsg());
+      image_pub.publish(
+          cv_bridge::CvImage(h, frame.image.channels() == 1 ? "mono8" : "bgr8", frame.image).toImageMsg());
       published = frame.index;
       if (track) {
         try {

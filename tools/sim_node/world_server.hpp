@@ -31,9 +31,9 @@ namespace softservo::simnode {
 
 struct ServerOptions {
   std::string ns = "/sim";
-  double command_timeout = 0.1;  // s
-  bool track = false;            // run the file's tracker here and publish NS/points
-  double period = 0.004;         // s, the world's step in wall time
+  double command_timeout = 0.1;                // s
+  bool track = false;                          // run the file's tracker here and publish NS/points
+  double period = 0.004;                       // s, the world's step in wall time
   std::vector<std::vector<std::string>> axes;  // per robot: its `axes` key, or empty
 };
 

@@ -34,20 +34,19 @@ struct RunCommandOptions {
 int run_command(const CommonOptions& common, const RunCommandOptions& opt);
 
 struct SweepCommandOptions {
-  std::string study;    // the study file (TOML)
-  std::string out_dir;  // DIR: results.csv, summary.md, figures, cases/<id>/
-  int jobs = 1;         // cases run at once
-  std::string shard;    // "I/N": run every N-th case from the I-th; empty: all
-  bool dry_run = false; // check every case and list the commands, run nothing
-  bool force = false;   // replace an earlier study in --out instead of resuming it or refusing
+  std::string study;     // the study file (TOML)
+  std::string out_dir;   // DIR: results.csv, summary.md, figures, cases/<id>/
+  int jobs = 1;          // cases run at once
+  std::string shard;     // "I/N": run every N-th case from the I-th; empty: all
+  bool dry_run = false;  // check every case and list the commands, run nothing
+  bool force = false;    // replace an earlier study in --out instead of resuming it or refusing
 };
 // Exit 0 when every case of the study (shard) has a result, crashed or not;
 // 1 when interrupted; 2 on a bad study file or a case that fails its check.
 int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt);
 // Joins the results.csv of shards into out_dir (results, summary, figures).
 int sweep_merge_command(const std::vector<std::string>& dirs, const std::string& out_dir, bool force);
-int validate_command(const CommonOptions& common, const std::string& config,
-                     const std::vector<std::string>& overrides);
+int validate_command(const CommonOptions& common, const std::string& config, const std::vector<std::string>& overrides);
 int plugins_command(const CommonOptions& common);
 int inspect_command(const CommonOptions& common, const std::string& name);
 struct ConformanceCommandOptions {
@@ -69,7 +68,7 @@ int report_command(const std::vector<std::string>& runs, const std::string& out,
 // softservo::Identifiable: its testing deformations through the loop, then
 // its fit, written to out_file (identify_command.cpp). Exit 2 when the
 // estimator offers no identification, 1 when the motion stopped early.
-int identify_command(const CommonOptions& common, const std::string& config,
-                     const std::vector<std::string>& overrides, const std::string& out_file);
+int identify_command(const CommonOptions& common, const std::string& config, const std::vector<std::string>& overrides,
+                     const std::string& out_file);
 
 }  // namespace softservo::host

@@ -15,9 +15,9 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <iostream>
 #include <map>
 #include <optional>
-#include <iostream>
 
 namespace softservo::host {
 
@@ -45,8 +45,7 @@ std::map<std::string, Value> parse_overrides(const std::vector<std::string>& ove
   std::map<std::string, Value> out;
   for (const auto& text : overrides) {
     const auto eq = text.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw Error("--set " + text + ": expected KEY=VALUE, e.g. --set mode=norm");
+    if (eq == std::string::npos || eq == 0) throw Error("--set " + text + ": expected KEY=VALUE, e.g. --set mode=norm");
     const std::string key = text.substr(0, eq), value_text = text.substr(eq + 1);
     std::vector<const ParamSpec*> specs;
     std::vector<std::string> declared;
@@ -56,8 +55,7 @@ std::map<std::string, Value> parse_overrides(const std::vector<std::string>& ove
         if (p.name() == key) specs.push_back(&p);
       }
     if (specs.empty())
-      throw Error("--set " + text + ": no component under test declares '" + key + "'" +
-                  did_you_mean(key, declared));
+      throw Error("--set " + text + ": no component under test declares '" + key + "'" + did_you_mean(key, declared));
     // A TOML value; a bare word that is not one is a string (as for `run --set`).
     toml::table doc;
     try {
@@ -90,9 +88,9 @@ int conformance_command(const CommonOptions& common, const ConformanceCommandOpt
   }
   cf::Tally tally;
   const cf::Sink print = [&](const cf::Result& r) {
-    const bool known = r.outcome == cf::Outcome::Fail &&
-                       std::find(options.known_failures.begin(), options.known_failures.end(),
-                                 r.component + ":" + r.check) != options.known_failures.end();
+    const bool known =
+        r.outcome == cf::Outcome::Fail && std::find(options.known_failures.begin(), options.known_failures.end(),
+                                                    r.component + ":" + r.check) != options.known_failures.end();
     if (known) {
       // Shown in full, so a known failure stays visible; counted as skipped.
       std::cout << "KNOWN " << cf::format(r).substr(4) << std::endl;
@@ -159,8 +157,8 @@ int conformance_command(const CommonOptions& common, const ConformanceCommandOpt
   }
   for (const auto* c : subjects) cf::check_component(c->info, opt, print);
 
-  std::cout << fmt::format("conformance: {} passed, {} failed, {} skipped — {}\n", tally.pass, tally.fail,
-                           tally.skip, library);
+  std::cout << fmt::format("conformance: {} passed, {} failed, {} skipped — {}\n", tally.pass, tally.fail, tally.skip,
+                           library);
   return tally.fail == 0 ? kExitOk : kExitNotConverged;
 }
 

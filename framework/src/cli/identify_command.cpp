@@ -19,8 +19,8 @@
 
 namespace softservo::host {
 
-int identify_command(const CommonOptions& common, const std::string& config,
-                     const std::vector<std::string>& overrides, const std::string& out_file) {
+int identify_command(const CommonOptions& common, const std::string& config, const std::vector<std::string>& overrides,
+                     const std::string& out_file) {
   LoadedPipeline loaded;
   Pipeline pipeline;
   Identifiable* identifiable = nullptr;
@@ -37,8 +37,8 @@ int identify_command(const CommonOptions& common, const std::string& config,
     }
     const double duration = identifiable->begin_identification();
     if (!(duration > 0.0)) {
-      std::cerr << "error: [estimator] \"" << cfg.estimator.plugin
-                << "\" asked for an identification run of " << duration << " s\n";
+      std::cerr << "error: [estimator] \"" << cfg.estimator.plugin << "\" asked for an identification run of "
+                << duration << " s\n";
       return kExitUsage;
     }
     cfg.task.duration = duration;

@@ -21,9 +21,15 @@ void print_params(const std::vector<ParamSpec>& params) {
     if (p.is_alias()) continue;  // a former name: accepted with a warning, not documented
     std::string def;
     switch (p.presence()) {
-      case ParamSpec::Presence::Defaulted: def = to_string(*p.default_value()); break;
-      case ParamSpec::Presence::Required: def = "(required)"; break;
-      case ParamSpec::Presence::Optional: def = "(optional)"; break;
+      case ParamSpec::Presence::Defaulted:
+        def = to_string(*p.default_value());
+        break;
+      case ParamSpec::Presence::Required:
+        def = "(required)";
+        break;
+      case ParamSpec::Presence::Optional:
+        def = "(optional)";
+        break;
     }
     std::string type = to_string(p.type());
     if (p.size() >= 0) type += fmt::format(" (size {})", p.size());
@@ -49,8 +55,7 @@ int plugins_command(const CommonOptions& common) {
 int inspect_command(const CommonOptions& common, const std::string& name) {
   const std::vector<std::pair<std::string, const std::vector<ParamSpec>*>> host_tables{
       {"task", &task_params()},         {"safety", &safety_params()}, {"plugins", &plugins_params()},
-      {"realtime", &realtime_params()}, {"faults", &fault_params()},
-      {"filter", &filter_params()}};
+      {"realtime", &realtime_params()}, {"faults", &fault_params()},  {"filter", &filter_params()}};
   for (const auto& [table, specs] : host_tables)
     if (name == table) {
       std::cout << (table == "faults" ? "[[faults]]" : "[" + table + "]")

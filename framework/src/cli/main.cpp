@@ -77,8 +77,9 @@ int main(int argc, char** argv) {
 
   SweepCommandOptions sweep;
   sweep.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  auto* sweep_cmd = app.add_subcommand("sweep", "run a study: a pipeline over a grid of overrides, each case "
-                                                "in its own process (docs/studies.md)");
+  auto* sweep_cmd = app.add_subcommand("sweep",
+                                       "run a study: a pipeline over a grid of overrides, each case "
+                                       "in its own process (docs/studies.md)");
   sweep_cmd->add_option("study", sweep.study, "study file (TOML)");
   sweep_cmd->add_option("--out", sweep.out_dir, "output directory: results.csv, summary.md, figures, cases/");
   sweep_cmd->add_option("--jobs,-j", sweep.jobs, "cases run at once (default: the number of cores)");
@@ -103,14 +104,16 @@ int main(int argc, char** argv) {
 
   std::string inspect_name;
   auto* inspect_cmd = app.add_subcommand("inspect", "describe one component and all its parameters");
-  inspect_cmd->add_option("name", inspect_name, "component name (or task, safety, plugins, realtime, faults)")->required();
+  inspect_cmd->add_option("name", inspect_name, "component name (or task, safety, plugins, realtime, faults)")
+      ->required();
 
   ConformanceCommandOptions conformance;
   auto* conformance_cmd = add_conformance_command(app, conformance);
 
   std::string new_plugin_kind, new_plugin_name, new_plugin_dir;
   auto* new_plugin_cmd = app.add_subcommand("new-plugin", "write a ready-to-build plugin skeleton");
-  new_plugin_cmd->add_option("kind", new_plugin_kind, "camera, tracker, feature, estimator, controller, robot or observer")
+  new_plugin_cmd
+      ->add_option("kind", new_plugin_kind, "camera, tracker, feature, estimator, controller, robot or observer")
       ->required()
       ->check(CLI::IsMember({"camera", "tracker", "feature", "estimator", "controller", "robot", "observer"}));
   new_plugin_cmd->add_option("name", new_plugin_name, "component name, e.g. myfeat")->required();
@@ -126,10 +129,12 @@ int main(int argc, char** argv) {
 
   std::string identify_config, identify_out;
   std::vector<std::string> identify_overrides;
-  auto* identify_cmd = app.add_subcommand("identify", "identify the model of a pipeline's [estimator] offline from "
-                                                      "testing deformations (e.g. least_squares, eqs. 5-8)");
-  identify_cmd->add_option("config", identify_config,
-                           "pipeline file whose [estimator] can be identified (e.g. plugin = \"least_squares\")")
+  auto* identify_cmd = app.add_subcommand("identify",
+                                          "identify the model of a pipeline's [estimator] offline from "
+                                          "testing deformations (e.g. least_squares, eqs. 5-8)");
+  identify_cmd
+      ->add_option("config", identify_config,
+                   "pipeline file whose [estimator] can be identified (e.g. plugin = \"least_squares\")")
       ->required();
   identify_cmd->add_option("--out", identify_out, "parameter file to write (the estimator's `file`)")->required();
   identify_cmd->add_option("--set", identify_overrides, "override KEY=VALUE (repeatable)");
@@ -143,7 +148,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // One line that starts with "error:", like every other error; CLI11's
     // own printer gives its bare message.
-    std::cerr << "error: " << one_line(e.what()) << "\n" << "run `softservo --help` for the commands and options\n";
+    std::cerr << "error: " << one_line(e.what()) << "\n"
+              << "run `softservo --help` for the commands and options\n";
     return kExitUsage;
   }
 

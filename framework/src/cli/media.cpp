@@ -17,7 +17,8 @@ namespace fs = std::filesystem;
 // dlerror() may quote a file's bytes: one printable line.
 std::string printable(const char* text) {
   std::string s = text ? text : "unknown error";
-  std::replace_if(s.begin(), s.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }, '?');
+  std::replace_if(
+      s.begin(), s.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }, '?');
   return s;
 }
 

@@ -46,7 +46,8 @@ int new_plugin_command(const std::string& kind, const std::string& name, const s
   }
   // The name is the component name, the library name and a C identifier.
   if (!std::regex_match(name, std::regex("[a-z][a-z0-9_]*"))) {
-    std::cerr << "error: plugin name '" << name << "' must be lower case letters, digits and _, starting with a letter\n";
+    std::cerr << "error: plugin name '" << name
+              << "' must be lower case letters, digits and _, starting with a letter\n";
     return kExitUsage;
   }
   std::error_code ec;

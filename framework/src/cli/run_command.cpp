@@ -1,9 +1,9 @@
 // `softservo run CONFIG`: build the pipeline, run it, write the outputs.
 #include "cli/commands.hpp"
 #include "cli/load.hpp"
+#include "cli/media.hpp"
 #include "cli/pick_initial_points.hpp"
 #include "cli/stop_signals.hpp"
-#include "cli/media.hpp"
 #include "run/loop.hpp"
 #include "util/checked_file.hpp"
 #include "util/output_dir.hpp"

@@ -1,7 +1,7 @@
 // SIGINT and SIGTERM for the whole program. The handlers are installed as
 // the first statement of main(): a signal during set-up (plugin scanning,
 // config checks, a driver connecting) must not kill the process before a
-// run can write its outputs (issue 13, item 11). The handler only records
+// run can write its outputs. The handler only records
 // the signal and asks the SDK's stop (softservo/interrupt.hpp), which the
 // loop and a connecting driver poll.
 #pragma once

@@ -29,7 +29,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-
 // "I/N" with 1 <= I <= N.
 bool parse_shard(const std::string& s, int& shard, int& shards) {
   if (s.empty()) return shard = shards = 1, true;
@@ -48,8 +47,12 @@ bool parse_shard(const std::string& s, int& shard, int& shards) {
 
 // Which study and shard a directory holds, for merge's checks.
 void write_study_info(const std::string& dir, const Study& study, int shard, int shards, int cases) {
-  nlohmann::json j{{"name", study.name}, {"study", study.path}, {"shard", shard}, {"shards", shards},
-                   {"cases_in_study", study.cases.size()}, {"cases_in_shard", cases}};
+  nlohmann::json j{{"name", study.name},
+                   {"study", study.path},
+                   {"shard", shard},
+                   {"shards", shards},
+                   {"cases_in_study", study.cases.size()},
+                   {"cases_in_shard", cases}};
   std::ofstream(dir + "/study.json") << j.dump(2) << "\n";
 }
 
@@ -93,10 +96,9 @@ int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitUsage;
   }
-  std::cout << fmt::format("sweep {}: {} cases{}, {} oracle twin run(s); every case checked\n", study.name,
-                           plan.cases.size(),
-                           shards > 1 ? fmt::format(" (shard {}/{} of {})", shard, shards, study.cases.size()) : "",
-                           plan.twins.size());
+  std::cout << fmt::format(
+      "sweep {}: {} cases{}, {} oracle twin run(s); every case checked\n", study.name, plan.cases.size(),
+      shards > 1 ? fmt::format(" (shard {}/{} of {})", shard, shards, study.cases.size()) : "", plan.twins.size());
   if (opt.dry_run) {
     for (const auto& c : plan.cases) std::cout << c.run.id << ": " << c.run.command() << "\n";
     return kExitOk;
@@ -112,8 +114,8 @@ int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt) {
     write_results_csv(table, opt.out_dir + "/results.csv");
     write_study_info(opt.out_dir, study, shard, shards, tally.cases);
     if (tally.interrupted) {
-      std::cerr << "error: interrupted: " << table.rows.size() << " of " << tally.cases
-                << " cases recorded in " << opt.out_dir << "/results.csv; run the same command again to finish\n";
+      std::cerr << "error: interrupted: " << table.rows.size() << " of " << tally.cases << " cases recorded in "
+                << opt.out_dir << "/results.csv; run the same command again to finish\n";
       return kExitNotConverged;
     }
     const std::string summary = write_study_report(table, study.name, opt.out_dir);
@@ -140,7 +142,8 @@ int sweep_merge_command(const std::vector<std::string>& dirs, const std::string&
     for (std::size_t d = 0; d < dirs.size(); ++d) {
       const std::string path = dirs[d] + "/results.csv";
       ResultsTable t = read_results_csv(path);
-      if (d == 0) merged.keys = t.keys;
+      if (d == 0)
+        merged.keys = t.keys;
       else if (t.keys != merged.keys)
         throw Error(path + " varies other keys than " + dirs[0] + "/results.csv: not shards of one study");
       if (std::ifstream info(dirs[d] + "/study.json"); info) {

@@ -62,7 +62,7 @@ namespace {
 // Applies one "KEY=VALUE" override to the document.
 void apply_override(toml::table& root, const std::string& text) {
   // One override is one KEY=VALUE: a newline would start a second
-  // assignment in the TOML text below, silently dropped (issue 13, item 12).
+  // assignment in the TOML text below, silently dropped.
   if (text.find_first_of("\n\r") != std::string::npos) {
     std::string shown = text;
     for (std::size_t i = 0; (i = shown.find_first_of("\n\r", i)) != std::string::npos;)
@@ -99,8 +99,8 @@ void apply_override(toml::table& root, const std::string& text) {
       auto* arr = child ? child->as_array() : nullptr;
       if (!arr) throw LocatedError(where, "'" + seg.name + "' is not an array of tables");
       if (static_cast<std::size_t>(seg.index) >= arr->size())
-        throw LocatedError(where, "'" + seg.name + "' has " + std::to_string(arr->size()) +
-                                      " elements; index " + std::to_string(seg.index) + " is out of range");
+        throw LocatedError(where, "'" + seg.name + "' has " + std::to_string(arr->size()) + " elements; index " +
+                                      std::to_string(seg.index) + " is out of range");
       table = arr->get(static_cast<std::size_t>(seg.index))->as_table();
       if (!table) throw LocatedError(where, "'" + seg.name + "[" + std::to_string(seg.index) + "]' is not a table");
     } else {
@@ -145,8 +145,7 @@ bool is_declared_prefix(const std::vector<ParamSpec>& specs, const std::string& 
 // Validation of one table against a list of ParamSpec (component or host).
 class TableResolver {
  public:
-  TableResolver(std::string file, std::vector<std::string>& warnings)
-      : file_(std::move(file)), warnings_(warnings) {}
+  TableResolver(std::string file, std::vector<std::string>& warnings) : file_(std::move(file)), warnings_(warnings) {}
 
   // Fills `params` and `locations` from `table`; inserts defaults into
   // `table` so the resolved document is complete. `reserved` keys are
@@ -191,8 +190,8 @@ class TableResolver {
     for (const auto& spec : specs) {
       if (spec.is_alias() || params.has(spec.name())) continue;
       if (spec.presence() == ParamSpec::Presence::Required)
-        throw LocatedError(loc_of(table, file_), what + ": missing required key '" + spec.name() + "' (" +
-                                                     spec.doc() + ")");
+        throw LocatedError(loc_of(table, file_),
+                           what + ": missing required key '" + spec.name() + "' (" + spec.doc() + ")");
       if (spec.default_value()) {
         params.set(spec.name(), *spec.default_value());
         insert_value(table, spec.name(), *spec.default_value());
@@ -235,14 +234,14 @@ class TableResolver {
       toml::node* old_node = parent->get(leaf);
       if (!old_node) continue;
       const SourceLoc where = loc_of(*old_node, file_);
-      warnings_.push_back("warning: " + where.str() + ": " + what + " '" + alias.name() + "' is deprecated; it is now '" +
-                          current + "'");
+      warnings_.push_back("warning: " + where.str() + ": " + what + " '" + alias.name() +
+                          "' is deprecated; it is now '" + current + "'");
       if (const toml::node* now = table.at_path(current).node()) {
         const bool old_is_override = where.file.rfind("--set ", 0) == 0;
         const bool now_is_override = loc_of(*now, file_).file.rfind("--set ", 0) == 0;
         if (old_is_override == now_is_override)
-          throw LocatedError(where, what + " " + alias.name() + " is the deprecated name of " + current +
-                                        "; give only " + current);
+          throw LocatedError(
+              where, what + " " + alias.name() + " is the deprecated name of " + current + "; give only " + current);
         if (now_is_override) {
           parent->erase(leaf);
           continue;
@@ -280,8 +279,7 @@ void check_top_level_tables(toml::table& root, const std::string& file) {
     if (!t) throw LocatedError(where, "unknown table '" + key + "'" + did_you_mean(key, known));
     if (t->array && !v.is_array_of_tables())
       throw LocatedError(where, "'" + key + "' must be an array of tables: write [[" + key + "]]");
-    if (!t->array && !v.is_table())
-      throw LocatedError(where, "'" + key + "' must be a table: write [" + key + "]");
+    if (!t->array && !v.is_table()) throw LocatedError(where, "'" + key + "' must be a table: write [" + key + "]");
   }
   for (const auto& t : top_level_tables()) {
     if (t.required && !root.contains(t.name)) {
@@ -290,8 +288,8 @@ void check_top_level_tables(toml::table& root, const std::string& file) {
         continue;
       }
       // Nowhere in the file: its first line, so the message still has a file:line:col.
-      throw LocatedError(SourceLoc{file, 1, 1}, std::string("missing table [") + (t.array ? "[" : "") + t.name +
-                                                    (t.array ? "]" : "") + "]");
+      throw LocatedError(SourceLoc{file, 1, 1},
+                         std::string("missing table [") + (t.array ? "[" : "") + t.name + (t.array ? "]" : "") + "]");
     }
   }
 }
@@ -401,7 +399,8 @@ PipelineConfig ConfigDocument::resolve(const Registry& registry) {
     c.kind = kind;
     c.where = loc_of(table, file);
     toml::node* plugin = table.get("plugin");
-    if (!plugin) throw LocatedError(c.where, "[" + name + "] needs a 'plugin' key naming " + with_article(to_string(kind)));
+    if (!plugin)
+      throw LocatedError(c.where, "[" + name + "] needs a 'plugin' key naming " + with_article(to_string(kind)));
     auto plugin_name = plugin->value<std::string>();
     if (!plugin_name) throw LocatedError(loc_of(*plugin, file), "[" + name + "] plugin must be a string");
     c.plugin = *plugin_name;
@@ -415,9 +414,7 @@ PipelineConfig ConfigDocument::resolve(const Registry& registry) {
     resolve_table(table, specs, {"plugin"}, "[" + name + "] (" + c.plugin + ")", c.params, c.key_locations);
     return c;
   };
-  auto single = [&](const char* name, Kind kind) {
-    return component(*root[name].as_table(), name, kind, {});
-  };
+  auto single = [&](const char* name, Kind kind) { return component(*root[name].as_table(), name, kind, {}); };
   if (root.contains("world")) cfg.world = single("world", Kind::World);
   if (root.contains("camera")) cfg.camera = single("camera", Kind::Camera);
   cfg.tracker = single("tracker", Kind::Tracker);
@@ -428,8 +425,8 @@ PipelineConfig ConfigDocument::resolve(const Registry& registry) {
   for (std::size_t i = 0; i < feature_tables.size(); ++i) {
     auto& t = *root["features"].as_array()->get(i)->as_table();
     FeatureConfig f;
-    static_cast<ComponentConfig&>(f) = component(t, table_name({"features", true, true}, i), Kind::Feature,
-                                                 feature_host_params());
+    static_cast<ComponentConfig&>(f) =
+        component(t, table_name({"features", true, true}, i), Kind::Feature, feature_host_params());
     auto host = located(f.key_locations, f.where, [&] { return feature_host_settings(f.params); });
     f.points = std::move(host.points);
     f.target = std::move(host.target);
@@ -438,13 +435,13 @@ PipelineConfig ConfigDocument::resolve(const Registry& registry) {
   auto& robot_tables = *root["robots"].as_array();
   if (robot_tables.empty()) throw LocatedError(loc_of(robot_tables, file), "[[robots]] is empty");
   for (std::size_t i = 0; i < robot_tables.size(); ++i)
-    cfg.robots.push_back(component(*robot_tables.get(i)->as_table(), table_name({"robots", true, true}, i),
-                                   Kind::Robot, {}));
+    cfg.robots.push_back(
+        component(*robot_tables.get(i)->as_table(), table_name({"robots", true, true}, i), Kind::Robot, {}));
   // Optional, any number; each is validated like every component table.
   if (auto* observer_tables = root["observers"].as_array())
     for (std::size_t i = 0; i < observer_tables->size(); ++i)
-      cfg.observers.push_back(component(*observer_tables->get(i)->as_table(),
-                                        table_name({"observers", true, false}, i), Kind::Observer, {}));
+      cfg.observers.push_back(component(*observer_tables->get(i)->as_table(), table_name({"observers", true, false}, i),
+                                        Kind::Observer, {}));
 
   std::ostringstream out;
   out << root << "\n";

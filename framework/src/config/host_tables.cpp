@@ -5,7 +5,6 @@
 
 #include <fmt/format.h>
 
-
 namespace softservo::host {
 
 namespace {
@@ -16,19 +15,39 @@ const SettingsSpec<TaskSettings>& task_spec() {
   static const auto spec = [] {
     SettingsSpec<S> s;
     s.field("name", &S::name).def("task").doc("name of the task, copied to the summary");
-    s.field("period", &S::period).def(0.004).range(S::kMinPeriod, 1.0).unit("s")
+    s.field("period", &S::period)
+        .def(0.004)
+        .range(S::kMinPeriod, 1.0)
+        .unit("s")
         .doc("control period δt (the paper: 4 ms)");
-    s.field("duration", &S::duration).def(120.0).above(0.0).unit("s")
+    s.field("duration", &S::duration)
+        .def(120.0)
+        .above(0.0)
+        .unit("s")
         .doc("give up (stop_reason = \"timeout\") after this much loop time; at most 10^7 periods");
-    s.field("tolerance", &S::tolerance).def(Doubles{1.0}).per_coordinate().above(0.0).unit("feature units")
+    s.field("tolerance", &S::tolerance)
+        .def(Doubles{1.0})
+        .per_coordinate()
+        .above(0.0)
+        .unit("feature units")
         .doc("per η coordinate (or one for all): |Δη_i| below it counts as reached");
-    s.field("settle", &S::settle).def(0.5).at_least(0.0).unit("s")
-        .doc("the window over which convergence is judged: its mean |Δη_i| below tolerance, and no sample beyond "
-             "tolerance + 4σ of the measured noise (without noise: every |Δη_i| below tolerance this long)");
-    s.field("max_explore_time", &S::max_explore_time).def(60.0).above(0.0).unit("s")
-        .doc("the estimator's initialisation phase (test motions) may last this long; an estimator still exploring "
-             "after it stops the run (fault)");
-    s.field("seed", &S::seed).def(std::int64_t{1}).at_least(0)
+    s.field("settle", &S::settle)
+        .def(0.5)
+        .at_least(0.0)
+        .unit("s")
+        .doc(
+            "the window over which convergence is judged: its mean |Δη_i| below tolerance, and no sample beyond "
+            "tolerance + 4σ of the measured noise (without noise: every |Δη_i| below tolerance this long)");
+    s.field("max_explore_time", &S::max_explore_time)
+        .def(60.0)
+        .above(0.0)
+        .unit("s")
+        .doc(
+            "the estimator's initialisation phase (test motions) may last this long; an estimator still exploring "
+            "after it stops the run (fault)");
+    s.field("seed", &S::seed)
+        .def(std::int64_t{1})
+        .at_least(0)
         .doc("seed of every random stream (noise, random Â(0)); same seed, same run");
     return s;
   }();
@@ -40,17 +59,36 @@ const SettingsSpec<SafetySettings>& safety_spec() {
   using S = SafetySettings;
   static const auto spec = [] {
     SettingsSpec<S> s;
-    s.field("max_velocity", &S::max_velocity).optional().per_coordinate().above(0.0).unit("x units/s")
+    s.field("max_velocity", &S::max_velocity)
+        .optional()
+        .per_coordinate()
+        .above(0.0)
+        .unit("x units/s")
         .doc("per task coordinate (or one for all): |u_i| is clipped to it, direction kept");
-    s.field("max_invalid_time", &S::max_invalid_time).def(1.0).at_least(0.0).unit("s")
+    s.field("max_invalid_time", &S::max_invalid_time)
+        .def(1.0)
+        .at_least(0.0)
+        .unit("s")
         .doc("the robots are held while a used point is invalid; after this long the run stops");
-    s.field("max_condition", &S::max_condition).def(1e8).above(1.0)
+    s.field("max_condition", &S::max_condition)
+        .def(1e8)
+        .above(1.0)
         .doc("a condition number of Â above this stops the run (fault)");
-    s.field("max_acceleration", &S::max_acceleration).optional().per_coordinate().above(0.0).unit("x units/s²")
+    s.field("max_acceleration", &S::max_acceleration)
+        .optional()
+        .per_coordinate()
+        .above(0.0)
+        .unit("x units/s²")
         .doc("per task coordinate (or one for all): the change of u per period is limited to it × δt");
-    s.field("box_min", &S::box_min).optional().per_coordinate().unit("x units")
+    s.field("box_min", &S::box_min)
+        .optional()
+        .per_coordinate()
+        .unit("x units")
         .doc("task-space box, lower corner: a command that would take x below it within one period is a fault");
-    s.field("box_max", &S::box_max).optional().per_coordinate().unit("x units")
+    s.field("box_max", &S::box_max)
+        .optional()
+        .per_coordinate()
+        .unit("x units")
         .doc("task-space box, upper corner: a command that would take x above it within one period is a fault");
     return s;
   }();
@@ -62,7 +100,10 @@ const SettingsSpec<FilterSettings>& filter_spec() {
   static const auto spec = [] {
     SettingsSpec<S> s;
     s.field("enabled", &S::enabled).def(false).doc("low-pass filter the tracked points s before the features");
-    s.field("cutoff_hz", &S::cutoff_hz).def(0.0).at_least(0.0).unit("Hz")
+    s.field("cutoff_hz", &S::cutoff_hz)
+        .def(0.0)
+        .at_least(0.0)
+        .unit("Hz")
         .doc("first-order cut-off; 0 = ln2/(2π δt), exactly one period of lag (27.6 Hz at 4 ms)");
     return s;
   }();
@@ -73,20 +114,37 @@ const SettingsSpec<RealtimeSettings>& realtime_spec() {
   using S = RealtimeSettings;
   static const auto spec = [] {
     SettingsSpec<S> s;
-    s.field("priority", &S::priority).def(std::int64_t{0}).range(0, 99)
-        .doc("wall clock: SCHED_FIFO priority of the control thread (0 = normal scheduling); a warning if not permitted");
-    s.field("cpu", &S::cpu).def(std::int64_t{-1}).range(-1, 1023)
+    s.field("priority", &S::priority)
+        .def(std::int64_t{0})
+        .range(0, 99)
+        .doc(
+            "wall clock: SCHED_FIFO priority of the control thread (0 = normal scheduling); a warning if not "
+            "permitted");
+    s.field("cpu", &S::cpu)
+        .def(std::int64_t{-1})
+        .range(-1, 1023)
         .doc("wall clock: pin the control thread to this CPU (-1 = any); a warning if not permitted");
-    s.field("lock_memory", &S::lock_memory).def(false)
+    s.field("lock_memory", &S::lock_memory)
+        .def(false)
         .doc("wall clock: mlockall() so the loop never waits for a page fault; a warning if not permitted");
-    s.field("acquisition_thread", &S::acquisition_thread).def(true)
-        .doc("wall clock: camera and tracker run on their own thread; the loop takes the newest points without waiting");
-    s.field("timer_slack_ns", &S::timer_slack_ns).def(std::int64_t{1}).range(0, 1'000'000).unit("ns")
-        .doc("wall clock: timer slack of the control thread, how late the kernel may wake it (0 = the thread's "
-             "default, 50 us on Linux)");
-    s.field("spin_us", &S::spin_us).def(std::int64_t{0}).range(0, 1'000'000).unit("us")
-        .doc("wall clock: sleep until spin_us before each cycle's deadline, then busy-wait; costs spin_us of CPU per "
-             "period");
+    s.field("acquisition_thread", &S::acquisition_thread)
+        .def(true)
+        .doc(
+            "wall clock: camera and tracker run on their own thread; the loop takes the newest points without waiting");
+    s.field("timer_slack_ns", &S::timer_slack_ns)
+        .def(std::int64_t{1})
+        .range(0, 1'000'000)
+        .unit("ns")
+        .doc(
+            "wall clock: timer slack of the control thread, how late the kernel may wake it (0 = the thread's "
+            "default, 50 us on Linux)");
+    s.field("spin_us", &S::spin_us)
+        .def(std::int64_t{0})
+        .range(0, 1'000'000)
+        .unit("us")
+        .doc(
+            "wall clock: sleep until spin_us before each cycle's deadline, then busy-wait; costs spin_us of CPU per "
+            "period");
     return s;
   }();
   return spec;
@@ -96,20 +154,32 @@ const SettingsSpec<FaultSpec>& fault_settings_spec() {
   using S = FaultSpec;
   static const auto spec = [] {
     SettingsSpec<S> s;
-    s.field("type", &S::type).required()
+    s.field("type", &S::type)
+        .required()
         .one_of({"hide_marker", "drop_frames", "camera_roll", "nan", "stiffness", "kill_robot_server"})
         .doc("what goes wrong (see docs/realtime-and-safety.md)");
     s.field("at", &S::at).def(1.0).at_least(0.0).unit("s").doc("loop time at which it happens");
-    s.field("cycles", &S::cycles).def(std::int64_t{1}).at_least(-1)
+    s.field("cycles", &S::cycles)
+        .def(std::int64_t{1})
+        .at_least(-1)
         .doc("hide_marker, drop_frames: for how many control cycles (-1 = to the end of the run)");
     s.field("points", &S::points).def(Ints{0}).at_least(0).doc("hide_marker: the tracked points to hide");
-    s.field("value", &S::value).def(0.0).range(-1e6, 1e6)
+    s.field("value", &S::value)
+        .def(0.0)
+        .range(-1e6, 1e6)
         .doc("camera_roll: step of the roll in degrees; stiffness: factor on the Young modulus");
-    s.field("center", &S::center).optional().size(2).unit("px")
+    s.field("center", &S::center)
+        .optional()
+        .size(2)
+        .unit("px")
         .doc("camera_roll: the pixel the image turns about (default: the camera's image centre)");
-    s.field("signal", &S::signal).def("u").one_of({"x", "s", "eta", "A", "u"})
+    s.field("signal", &S::signal)
+        .def("u")
+        .one_of({"x", "s", "eta", "A", "u"})
         .doc("nan: the signal a NaN is written into, once");
-    s.field("robot", &S::robot).def(std::int64_t{0}).at_least(0)
+    s.field("robot", &S::robot)
+        .def(std::int64_t{0})
+        .at_least(0)
         .doc("kill_robot_server: index into [[robots]] of the robot whose server dies");
     return s;
   }();
@@ -123,7 +193,8 @@ struct PluginsSettings {
 const SettingsSpec<PluginsSettings>& plugins_spec() {
   static const auto spec = [] {
     SettingsSpec<PluginsSettings> s;
-    s.field("paths", &PluginsSettings::paths).def(Strings{})
+    s.field("paths", &PluginsSettings::paths)
+        .def(Strings{})
         .doc("extra plugin directories, searched after --plugin-path and SOFTSERVO_PLUGIN_PATH");
     return s;
   }();
@@ -134,7 +205,9 @@ const SettingsSpec<FeatureHostSettings>& feature_host_spec() {
   using S = FeatureHostSettings;
   static const auto spec = [] {
     SettingsSpec<S> s;
-    s.field("points", &S::points).required().at_least(0)
+    s.field("points", &S::points)
+        .required()
+        .at_least(0)
         .doc("indices of the tracked points this feature uses, in its order");
     s.field("target", &S::target).required().doc("η* for this block, one value per coordinate");
     return s;
@@ -182,11 +255,10 @@ FaultSpec fault_spec(const Params& p, const SourceLoc& where) {
 
 const std::vector<TopLevelTable>& top_level_tables() {
   static const std::vector<TopLevelTable> tables{
-      {"task", false, true},        {"world", false, false},      {"camera", false, false},
-      {"tracker", false, true},     {"features", true, true},     {"estimator", false, true},
-      {"controller", false, true},  {"robots", true, true},       {"safety", false, false},
-      {"plugins", false, false},    {"realtime", false, false},   {"filter", false, false},   {"faults", true, false},
-      {"observers", true, false},
+      {"task", false, true},    {"world", false, false},    {"camera", false, false},    {"tracker", false, true},
+      {"features", true, true}, {"estimator", false, true}, {"controller", false, true}, {"robots", true, true},
+      {"safety", false, false}, {"plugins", false, false},  {"realtime", false, false},  {"filter", false, false},
+      {"faults", true, false},  {"observers", true, false},
   };
   return tables;
 }

@@ -32,8 +32,10 @@ class KeyDepthScanner {
         while (i_ < text_.size() && text_[i_] != '\n') advance();
         continue;
       }
-      if (in_key_) key_char(c);
-      else value_char(c);
+      if (in_key_)
+        key_char(c);
+      else
+        value_char(c);
       advance();
     }
   }

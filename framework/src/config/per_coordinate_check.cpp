@@ -8,10 +8,9 @@ void check_per_coordinate(const PipelineConfig& cfg, int m) {
       if (!spec.per_coordinate() || !table.params.has(spec.name())) continue;
       const std::size_t n = table.params.get_doubles(spec.name()).size();
       if (n == 1 || static_cast<int>(n) == m) continue;
-      throw LocatedError(table.locate(spec.name()),
-                         table.what + " " + spec.name() + " has " + std::to_string(n) +
-                             " values; the features give m = " + std::to_string(m) + " coordinates (give 1 or " +
-                             std::to_string(m) + ")");
+      throw LocatedError(table.locate(spec.name()), table.what + " " + spec.name() + " has " + std::to_string(n) +
+                                                        " values; the features give m = " + std::to_string(m) +
+                                                        " coordinates (give 1 or " + std::to_string(m) + ")");
     }
 }
 

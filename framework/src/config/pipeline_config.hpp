@@ -16,12 +16,12 @@ struct RegisteredComponent;
 
 // One component table ([estimator], [[features]] element, ...).
 struct ComponentConfig {
-  std::string table;      // "estimator", "features[0]", "robots[1]", ...
-  std::string plugin;     // component name
+  std::string table;   // "estimator", "features[0]", "robots[1]", ...
+  std::string plugin;  // component name
   Kind kind = Kind::Feature;
   const RegisteredComponent* component = nullptr;
-  Params params;          // validated, defaults filled
-  SourceLoc where;        // the table itself
+  Params params;                                   // validated, defaults filled
+  SourceLoc where;                                 // the table itself
   std::map<std::string, SourceLoc> key_locations;  // parameter name -> where its value is
   SourceLoc locate(const std::string& key) const {
     auto it = key_locations.find(key);
@@ -51,7 +51,7 @@ struct FeatureHostSettings {
 };
 
 struct FeatureConfig : ComponentConfig {
-  std::vector<int> points;  // indices into s (host key `points`)
+  std::vector<int> points;     // indices into s (host key `points`)
   std::vector<double> target;  // η* block (host key `target`)
 };
 
@@ -75,21 +75,21 @@ struct TaskSettings {
 
 // [safety] — limits enforced between the law and the robots.
 struct SafetySettings {
-  std::vector<double> max_velocity;  // per task coordinate, or one for all; empty = none
-  double max_invalid_time = 1.0;     // s the used points may stay invalid before a fault stop
-  double max_condition = 1e8;        // condition number of Â beyond which the run stops
+  std::vector<double> max_velocity;      // per task coordinate, or one for all; empty = none
+  double max_invalid_time = 1.0;         // s the used points may stay invalid before a fault stop
+  double max_condition = 1e8;            // condition number of Â beyond which the run stops
   std::vector<double> max_acceleration;  // per task coordinate, or one for all; empty = none
   std::vector<double> box_min, box_max;  // task-space box on x, per coordinate or one for all; empty = none
 };
 
 // [realtime] — how the wall-clock loop asks the OS for determinism.
 struct RealtimeSettings {
-  int priority = 0;          // SCHED_FIFO priority of the control thread, 0 = leave the policy alone
-  int cpu = -1;              // CPU the control thread is pinned to, -1 = any
-  bool lock_memory = false;  // mlockall(MCL_CURRENT | MCL_FUTURE)
+  int priority = 0;                // SCHED_FIFO priority of the control thread, 0 = leave the policy alone
+  int cpu = -1;                    // CPU the control thread is pinned to, -1 = any
+  bool lock_memory = false;        // mlockall(MCL_CURRENT | MCL_FUTURE)
   bool acquisition_thread = true;  // wall clock: camera + tracker on their own thread
-  long timer_slack_ns = 1;   // timer slack of the control thread (prctl), 0 = leave the thread's default
-  long spin_us = 0;          // busy-wait the last spin_us before each deadline (realtime/deadline_sleep.hpp)
+  long timer_slack_ns = 1;         // timer slack of the control thread (prctl), 0 = leave the thread's default
+  long spin_us = 0;                // busy-wait the last spin_us before each deadline (realtime/deadline_sleep.hpp)
 };
 
 // [filter] — the optional low-pass filter on the tracked points s
@@ -101,20 +101,20 @@ struct FilterSettings {
 
 // One [[faults]] entry: something that goes wrong on purpose, mid-run.
 struct FaultSpec {
-  std::string type;          // hide_marker | drop_frames | camera_roll | nan | stiffness | kill_robot_server
-  double at = 0.0;           // s, loop time at which it happens
-  int cycles = 1;            // hide_marker / drop_frames: how many cycles (-1: to the end)
-  std::vector<int> points;   // hide_marker: which tracked points
-  double value = 0.0;        // camera_roll: degrees; stiffness: factor
+  std::string type;            // hide_marker | drop_frames | camera_roll | nan | stiffness | kill_robot_server
+  double at = 0.0;             // s, loop time at which it happens
+  int cycles = 1;              // hide_marker / drop_frames: how many cycles (-1: to the end)
+  std::vector<int> points;     // hide_marker: which tracked points
+  double value = 0.0;          // camera_roll: degrees; stiffness: factor
   std::vector<double> center;  // camera_roll: pixel it turns about (empty: image centre)
-  std::string signal;        // nan: x | s | eta | A | u
-  int robot = 0;             // kill_robot_server: index into [[robots]]
-  SourceLoc where;           // the table, for errors found once components exist
+  std::string signal;          // nan: x | s | eta | A | u
+  int robot = 0;               // kill_robot_server: index into [[robots]]
+  SourceLoc where;             // the table, for errors found once components exist
 };
 
 struct PipelineConfig {
-  std::string path;       // the pipeline file
-  std::string base_dir;   // its directory
+  std::string path;      // the pipeline file
+  std::string base_dir;  // its directory
   TaskSettings task;
   SafetySettings safety;
   RealtimeSettings realtime;
@@ -129,8 +129,8 @@ struct PipelineConfig {
   ComponentConfig controller;
   std::vector<ComponentConfig> robots;
   std::vector<ComponentConfig> observers;  // [[observers]], in file order; may be empty
-  std::string resolved_toml;  // the whole pipeline, overrides applied, defaults filled
-  std::vector<ResolvedTable> tables;  // every table validated, in file order of the kinds
+  std::string resolved_toml;               // the whole pipeline, overrides applied, defaults filled
+  std::vector<ResolvedTable> tables;       // every table validated, in file order of the kinds
   // One "warning: file:line:col: ..." line each (e.g. a deprecated key name);
   // the command prints them once.
   std::vector<std::string> warnings;

@@ -27,7 +27,8 @@ void check_safety_limits(const PipelineConfig& cfg, int m) {
     for (std::size_t i = 0; i < v.size(); ++i)
       if (!std::isfinite(v[i]))
         throw LocatedError(t->locate(key), fmt::format("[safety] {}: must be finite, got {} (leave the key out for "
-                                                       "no limit)", key, v[i]));
+                                                       "no limit)",
+                                                       key, v[i]));
   };
   finite("max_velocity", s.max_velocity);
   finite("max_acceleration", s.max_acceleration);
@@ -39,8 +40,8 @@ void check_safety_limits(const PipelineConfig& cfg, int m) {
   for (int i = 0; i < m; ++i)
     if (!(at(s.box_min, i) < at(s.box_max, i)))
       throw LocatedError(t->locate("box_min"), fmt::format("[safety] box_min[{}] = {} is not below box_max[{}] = {}: "
-                                                           "the box is empty", i, at(s.box_min, i), i,
-                                                           at(s.box_max, i)));
+                                                           "the box is empty",
+                                                           i, at(s.box_min, i), i, at(s.box_max, i)));
 }
 
 }  // namespace softservo::host

@@ -17,7 +17,8 @@ FrameRecorder::FrameRecorder(const std::string& dir) : dir_(dir) {
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) throw Error("record: cannot create folder " + dir + ": " + ec.message());
   const fs::path index = fs::path(dir) / "index.csv";
-  if (fs::exists(index)) throw Error("record: " + dir + " already holds a recording (index.csv); choose another folder");
+  if (fs::exists(index))
+    throw Error("record: " + dir + " already holds a recording (index.csv); choose another folder");
   index_.open(index);
   if (!index_) throw Error("record: cannot write " + index.string());
   index_ << "index,t,file\n";

@@ -18,8 +18,9 @@ extern "C" void on_pick_mouse(int event, int x, int y, int, void* user) {
 
 HighGuiPickWindow::HighGuiPickWindow(std::string title) : title_(std::move(title)) {
   if (!has_graphical_session())
-    throw Error("--pick needs a graphical session (DISPLAY is not set); give the tracker `initial = [[u, v], ...]` "
-                "or let it find the markers in the first frame");
+    throw Error(
+        "--pick needs a graphical session (DISPLAY is not set); give the tracker `initial = [[u, v], ...]` "
+        "or let it find the markers in the first frame");
   // GUI_NORMAL: no toolbar, and no context menu stealing the right click (Qt).
   cv::namedWindow(title_, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);
   cv::setMouseCallback(title_, on_pick_mouse, &pending_);
@@ -36,10 +37,21 @@ void HighGuiPickWindow::show(const cv::Mat& image) { cv::imshow(title_, image); 
 PickEvent HighGuiPickWindow::next_event() {
   const int key = cv::waitKey(20);
   switch (key & 0xff) {
-    case 13: case 10: case ' ': pending_.push_back({PickEvent::Kind::Accept, {}}); break;
-    case 8: case 127: pending_.push_back({PickEvent::Kind::Undo, {}}); break;
-    case 27: case 'q': pending_.push_back({PickEvent::Kind::Cancel, {}}); break;
-    default: break;
+    case 13:
+    case 10:
+    case ' ':
+      pending_.push_back({PickEvent::Kind::Accept, {}});
+      break;
+    case 8:
+    case 127:
+      pending_.push_back({PickEvent::Kind::Undo, {}});
+      break;
+    case 27:
+    case 'q':
+      pending_.push_back({PickEvent::Kind::Cancel, {}});
+      break;
+    default:
+      break;
   }
   if (pending_.empty() && cv::getWindowProperty(title_, cv::WND_PROP_VISIBLE) < 1) return {PickEvent::Kind::Cancel, {}};
   if (pending_.empty()) return {};

@@ -3,7 +3,7 @@
 // --display, --pick). OpenCV's imgcodecs, videoio and highgui pull in about
 // 240 libraries (FFmpeg, GStreamer, Qt): linked into the host they took
 // ~0.3 s to load before main() could install its signal handler, so a
-// Ctrl-C in that window left no outputs (issue 13, item 11). The host loads
+// Ctrl-C in that window left no outputs. The host loads
 // this module with dlopen only when one of those options asks for it
 // (cli/media.hpp); it is built from the same tree with the same compiler,
 // so C++ types cross the boundary as they are.

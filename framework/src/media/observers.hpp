@@ -4,9 +4,9 @@
 // so a full disk never stops a robot mid-task.
 #pragma once
 
+#include "media/frame_recorder.hpp"
 #include "observe/image_clock.hpp"
 #include "observe/overlay.hpp"
-#include "media/frame_recorder.hpp"
 
 #include <opencv2/videoio.hpp>
 

@@ -7,9 +7,12 @@ namespace softservo::host {
 
 RunState run_state(Phase phase) {
   switch (phase) {
-    case Phase::Explore: return RunState::Initialising;
-    case Phase::Control: return RunState::Controlling;
-    case Phase::Hold: return RunState::Holding;
+    case Phase::Explore:
+      return RunState::Initialising;
+    case Phase::Control:
+      return RunState::Controlling;
+    case Phase::Hold:
+      return RunState::Holding;
   }
   return RunState::Controlling;
 }
@@ -41,9 +44,8 @@ ComponentObserver::ComponentObserver(const ObserverSlot& slot, const PipelineCon
 
 ObserverView ComponentObserver::translate(const View& v, RunState state, const cv::Mat* overlay) const {
   const CycleSignals& sig = v.signals;
-  return ObserverView{v.t,      v.cycle,         state,          v.stop_reason, v.eta,
-                      v.error,  v.target,        v.u,            sig.x,         sig.A,
-                      sig.out.p, sig.out.energy, v.s,            wants_frame_ ? v.frame : nullptr,
+  return ObserverView{v.t,    v.cycle, state, v.stop_reason, v.eta,          v.error, v.target,
+                      v.u,    sig.x,   sig.A, sig.out.p,     sig.out.energy, v.s,     wants_frame_ ? v.frame : nullptr,
                       overlay};
 }
 

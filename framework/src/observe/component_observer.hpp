@@ -34,7 +34,6 @@ class ComponentObserver final : public CycleObserver {
   // The overlay when one is due for this cycle (drawn into canvas_), else null.
   const cv::Mat* overlay_for(const View& v);
 
-
   std::shared_ptr<Observer> observer_;
   std::string name_;  // "[observers[0]] (ros.telemetry)", for the warning
   bool wants_frame_ = false;

@@ -10,8 +10,10 @@
 namespace softservo::host {
 
 void frame_to_bgr(const cv::Mat& frame, cv::Mat& out) {
-  if (frame.channels() == 1) cv::cvtColor(frame, out, cv::COLOR_GRAY2BGR);
-  else frame.copyTo(out);
+  if (frame.channels() == 1)
+    cv::cvtColor(frame, out, cv::COLOR_GRAY2BGR);
+  else
+    frame.copyTo(out);
 }
 
 void put_caption(cv::Mat& img, const std::string& text, double scale) {

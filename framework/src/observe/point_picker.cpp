@@ -7,7 +7,6 @@
 #include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
 
-
 namespace softservo::host {
 
 void PointPicker::click(const cv::Point2d& at, const cv::Size& image) {
@@ -50,13 +49,19 @@ std::optional<std::vector<cv::Point2d>> pick_points(const cv::Mat& frame, int k,
     }
     const PickEvent e = window.next_event();
     switch (e.kind) {
-      case PickEvent::Kind::None: break;
-      case PickEvent::Kind::Click: picker.click(e.at, frame.size()), dirty = true; break;
-      case PickEvent::Kind::Undo: picker.undo(), dirty = true; break;
+      case PickEvent::Kind::None:
+        break;
+      case PickEvent::Kind::Click:
+        picker.click(e.at, frame.size()), dirty = true;
+        break;
+      case PickEvent::Kind::Undo:
+        picker.undo(), dirty = true;
+        break;
       case PickEvent::Kind::Accept:
         if (picker.complete()) return picker.points();
         break;
-      case PickEvent::Kind::Cancel: return std::nullopt;
+      case PickEvent::Kind::Cancel:
+        return std::nullopt;
     }
   }
 }

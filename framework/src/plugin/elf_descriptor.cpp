@@ -103,8 +103,8 @@ std::string check_descriptor(const PluginDescriptor& d) {
     return "Eigen mismatch: plugin built with Eigen " + std::to_string(d.eigen_version) + ", host with " +
            std::to_string(eigen);
   if (d.eigen_heap != 0 && d.eigen_heap != SOFTSERVO_EIGEN_HEAP_ABI)
-    return "Eigen heap mismatch: plugin allocates Eigen storage " + describe_eigen_heap(d.eigen_heap) +
-           ", host " + describe_eigen_heap(SOFTSERVO_EIGEN_HEAP_ABI) +
+    return "Eigen heap mismatch: plugin allocates Eigen storage " + describe_eigen_heap(d.eigen_heap) + ", host " +
+           describe_eigen_heap(SOFTSERVO_EIGEN_HEAP_ABI) +
            "; storage resized on one side and freed on the other would corrupt the heap (build the plugin with "
            "the host's flags: the same -m options and sanitizers)";
   return {};

@@ -29,7 +29,8 @@ std::optional<Kind> kind_named(const std::string& name) {
 
 std::string encode_index(const LibraryIndex& index) {
   std::string out;
-  for (const auto& c : index.components) out += "component\t" + std::string(to_string(c.kind)) + "\t" + one_field(c.name) + "\n";
+  for (const auto& c : index.components)
+    out += "component\t" + std::string(to_string(c.kind)) + "\t" + one_field(c.name) + "\n";
   for (const auto& s : index.skipped) out += "skipped\t" + one_field(s) + "\n";
   if (index.refused) out += "refused\t" + one_field(*index.refused) + "\n";
   return out;

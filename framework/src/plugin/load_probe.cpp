@@ -34,8 +34,8 @@ constexpr const char* kCacheHeader = "# softservo plugin-probe 4";
 // Each line says which host judged it: a host of another SDK (whose scan may
 // judge differently) neither uses it nor drops it, so that two installed
 // versions share one cache without rescanning each other's libraries.
-constexpr const char* kHostStamp = SOFTSERVO_SDK_VERSION "/" SOFTSERVO_STR(SOFTSERVO_ABI_MAJOR) "." SOFTSERVO_STR(
-    SOFTSERVO_API_MINOR);
+constexpr const char* kHostStamp =
+    SOFTSERVO_SDK_VERSION "/" SOFTSERVO_STR(SOFTSERVO_ABI_MAJOR) "." SOFTSERVO_STR(SOFTSERVO_API_MINOR);
 
 // Set in the scanner child only, which exits through the host's exit path.
 bool in_probe_child = false;
@@ -59,14 +59,22 @@ namespace {
 
 std::string signal_name(int sig) {
   switch (sig) {
-    case SIGSEGV: return "SIGSEGV";
-    case SIGBUS: return "SIGBUS";
-    case SIGILL: return "SIGILL";
-    case SIGTRAP: return "SIGTRAP";
-    case SIGABRT: return "SIGABRT";
-    case SIGFPE: return "SIGFPE";
-    case SIGKILL: return "SIGKILL";
-    default: return "signal " + std::to_string(sig);
+    case SIGSEGV:
+      return "SIGSEGV";
+    case SIGBUS:
+      return "SIGBUS";
+    case SIGILL:
+      return "SIGILL";
+    case SIGTRAP:
+      return "SIGTRAP";
+    case SIGABRT:
+      return "SIGABRT";
+    case SIGFPE:
+      return "SIGFPE";
+    case SIGKILL:
+      return "SIGKILL";
+    default:
+      return "signal " + std::to_string(sig);
   }
 }
 
@@ -80,7 +88,8 @@ bool read_until(int err_fd, int findings_fd, std::chrono::steady_clock::time_poi
   const std::size_t cap[2] = {kMaxChildOutput, kMaxFindings};
   int open_fds = 2;
   while (open_fds > 0) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) return false;
     const int ready = ::poll(p, 2, static_cast<int>(left.count()));
     if (ready < 0 && errno == EINTR) continue;
@@ -105,10 +114,14 @@ bool read_until(int err_fd, int findings_fd, std::chrono::steady_clock::time_poi
 std::string escape(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '\\') out += "\\\\";
-    else if (c == '\n') out += "\\n";
-    else if (c == '\t') out += "\\t";
-    else out += c;
+    if (c == '\\')
+      out += "\\\\";
+    else if (c == '\n')
+      out += "\\n";
+    else if (c == '\t')
+      out += "\\t";
+    else
+      out += c;
   }
   return out;
 }
@@ -177,8 +190,8 @@ void write_cache(const std::string& file, const std::vector<CacheLine>& lines) {
     std::ofstream out(tmp);
     out << kCacheHeader << '\n';
     for (const auto& l : lines)
-      out << l.path << '\t' << l.lib.size << ' ' << l.lib.mtime_ns << ' ' << l.host << ' ' << (l.safe ? "safe" : "unsafe") << '\t'
-          << l.reason << '\t' << escape(l.findings) << '\n';
+      out << l.path << '\t' << l.lib.size << ' ' << l.lib.mtime_ns << ' ' << l.host << ' '
+          << (l.safe ? "safe" : "unsafe") << '\t' << l.reason << '\t' << escape(l.findings) << '\n';
     if (!out) {
       fs::remove(tmp, ec);
       return;
@@ -233,9 +246,9 @@ ProbeVerdict probe_in_child(const std::function<std::string()>& scan, double tim
   ::close(findings_fd[1]);
   std::string output, findings;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  const bool finished = read_until(err_fd[0], findings_fd[0],
-                                   std::chrono::time_point_cast<std::chrono::steady_clock::duration>(deadline), output,
-                                   findings);
+  const bool finished =
+      read_until(err_fd[0], findings_fd[0], std::chrono::time_point_cast<std::chrono::steady_clock::duration>(deadline),
+                 output, findings);
   ::close(err_fd[0]);
   ::close(findings_fd[0]);
   if (!finished) ::kill(pid, SIGKILL);
@@ -268,8 +281,10 @@ bool probing_enabled() {
 }
 
 std::string probe_cache_path() {
-  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return std::string(xdg) + "/softservo/plugin-probe.tsv";
-  if (const char* home = std::getenv("HOME"); home && *home) return std::string(home) + "/.cache/softservo/plugin-probe.tsv";
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg)
+    return std::string(xdg) + "/softservo/plugin-probe.tsv";
+  if (const char* home = std::getenv("HOME"); home && *home)
+    return std::string(home) + "/.cache/softservo/plugin-probe.tsv";
   return {};
 }
 

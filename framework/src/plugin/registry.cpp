@@ -277,7 +277,8 @@ const RegisteredComponent& Registry::get(std::string_view name, std::optional<Ki
     if (!kind || i.kind == *kind) names.push_back(i.name);
   std::string msg;
   if (other_kind)
-    msg = "'" + std::string(name) + "' is " + with_article(to_string(e->kind)) + ", not " + with_article(to_string(*kind));
+    msg = "'" + std::string(name) + "' is " + with_article(to_string(e->kind)) + ", not " +
+          with_article(to_string(*kind));
   else
     msg = std::string("unknown ") + (kind ? to_string(*kind) : "component") + " '" + std::string(name) + "'";
   msg += did_you_mean(name, names);

@@ -21,7 +21,7 @@
 
 namespace softservo::host {
 
-class LoadedLibrary;  // a loaded .so; kept alive by every object it made
+class LoadedLibrary;   // a loaded .so; kept alive by every object it made
 struct OpenedLibrary;  // a loaded .so with its component list
 
 struct RegisteredComponent {

@@ -19,32 +19,42 @@ Applied apply_to_this_thread(const host::RealtimeSettings& s) {
     sched_param sp{};
     sp.sched_priority = s.priority;
     const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
-    if (err == 0) a.fifo = true;
+    if (err == 0)
+      a.fifo = true;
     else
-      a.warnings.push_back(fmt::format("warning: SCHED_FIFO priority {} not applied ({}); running with normal scheduling",
-                                       s.priority, std::strerror(err)));
+      a.warnings.push_back(
+          fmt::format("warning: SCHED_FIFO priority {} not applied ({}); running with normal scheduling", s.priority,
+                      std::strerror(err)));
   }
   if (s.cpu >= 0) {
     cpu_set_t set;
     CPU_ZERO(&set);
     CPU_SET(static_cast<unsigned>(s.cpu), &set);
     const int err = s.cpu < CPU_SETSIZE ? pthread_setaffinity_np(pthread_self(), sizeof(set), &set) : EINVAL;
-    if (err == 0) a.pinned = true;
-    else a.warnings.push_back(fmt::format("warning: could not pin the control thread to CPU {} ({})", s.cpu, std::strerror(err)));
+    if (err == 0)
+      a.pinned = true;
+    else
+      a.warnings.push_back(
+          fmt::format("warning: could not pin the control thread to CPU {} ({})", s.cpu, std::strerror(err)));
   }
   a.previous_slack_ns = timer_slack_ns();
   a.timer_slack_ns = a.previous_slack_ns;
   if (s.timer_slack_ns > 0) {
     // A thread of a real-time policy reads 0: the kernel gives it no slack at all.
     const long now = set_timer_slack_ns(s.timer_slack_ns);
-    if (now >= 0 && now <= s.timer_slack_ns) a.timer_slack_ns = now;
+    if (now >= 0 && now <= s.timer_slack_ns)
+      a.timer_slack_ns = now;
     else
-      a.warnings.push_back(fmt::format("warning: timer slack {} ns not applied (still {} ns); wake-ups may be late by that much",
-                                       s.timer_slack_ns, a.timer_slack_ns));
+      a.warnings.push_back(
+          fmt::format("warning: timer slack {} ns not applied (still {} ns); wake-ups may be late by that much",
+                      s.timer_slack_ns, a.timer_slack_ns));
   }
   if (s.lock_memory) {
-    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) a.locked = true;
-    else a.warnings.push_back(fmt::format("warning: mlockall failed ({}); pages may fault in the loop", std::strerror(errno)));
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0)
+      a.locked = true;
+    else
+      a.warnings.push_back(
+          fmt::format("warning: mlockall failed ({}); pages may fault in the loop", std::strerror(errno)));
   }
   return a;
 }

@@ -51,7 +51,8 @@ struct PanelStack {
   explicit PanelStack(int panels) : m(panels), w(820), h(kTop + kBottom + panels * kPanel + (panels - 1) * kGap) {}
   std::string begin(const std::string& title) const {
     return fmt::format(
-        "set multiplot layout {},1 title '{}' noenhanced margins screen 0.12, screen 0.97, screen {:.4f}, screen {:.4f} "
+        "set multiplot layout {},1 title '{}' noenhanced margins screen 0.12, screen 0.97, screen {:.4f}, screen "
+        "{:.4f} "
         "spacing screen 0, screen {:.4f}\nset autoscale xfix\n",
         m, gnuplot_quote(title), static_cast<double>(kBottom) / h, 1.0 - static_cast<double>(kTop) / h,
         static_cast<double>(kGap) / h);
@@ -83,16 +84,22 @@ std::string trajectory_plot(const std::vector<const RunData*>& group, const std:
   for (const RunData* r : group) {
     const std::string dat = out_dir + "/" + file_stem(r->name) + "_err.dat";
     const bool phased = r->has("phase");
-    write_columns(*r, phased ? std::vector<std::string>{"t", "err0", "err1", "phase"} : std::vector<std::string>{"t", "err0", "err1"}, dat);
+    write_columns(
+        *r,
+        phased ? std::vector<std::string>{"t", "err0", "err1", "phase"} : std::vector<std::string>{"t", "err0", "err1"},
+        dat);
     const std::string title = label_by_dir ? std::filesystem::path(r->dir).filename().string() : r->name;
     // The estimator's initialisation motion (phase 0) thin and grey: it is
     // not the control law's path, which is the coloured curve.
     if (phased)
-      plots += fmt::format("'{}' using 2:($4 == 0 ? $3 : NaN) with lines lw 1 lc rgb '#aaaaaa' {}, ", gnuplot_quote(dat),
-                           legend && r == group.front() ? "title 'estimator initialisation'" : "notitle");
+      plots +=
+          fmt::format("'{}' using 2:($4 == 0 ? $3 : NaN) with lines lw 1 lc rgb '#aaaaaa' {}, ", gnuplot_quote(dat),
+                      legend && r == group.front() ? "title 'estimator initialisation'" : "notitle");
     plots += fmt::format("'{}' using 2:({}$3) with lines lw 2 {} noenhanced, ", gnuplot_quote(dat),
-                         phased ? "$4 == 0 ? NaN : " : "", legend ? "title '" + gnuplot_quote(title) + "'" : std::string("notitle"));
-    plots += fmt::format("'{}' every ::0::0 using 2:3 with points pt 7 ps 1.2 lc rgb 'black' notitle, ", gnuplot_quote(dat));
+                         phased ? "$4 == 0 ? NaN : " : "",
+                         legend ? "title '" + gnuplot_quote(title) + "'" : std::string("notitle"));
+    plots +=
+        fmt::format("'{}' every ::0::0 using 2:3 with points pt 7 ps 1.2 lc rgb 'black' notitle, ", gnuplot_quote(dat));
   }
   return "plot " + plots + "'+' using (0):(0) every ::0::0 with points pt 6 ps 2.5 lw 2 lc rgb 'red' " +
          (legend ? "title 'target'" : "notitle") + "\n";
@@ -121,17 +128,20 @@ std::string plot_error_trajectories(const std::vector<RunData>& runs, const std:
   for (const auto& r : runs) {
     if (!image_plane(r)) continue;
     auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == r.task; });
-    if (it == groups.end()) groups.push_back({r.task, {&r}});
-    else it->second.push_back(&r);
+    if (it == groups.end())
+      groups.push_back({r.task, {&r}});
+    else
+      it->second.push_back(&r);
     ++total;
   }
   if (groups.empty()) throw Error("no run has two px error coordinates to draw an image-plane trajectory");
   const std::string png = out_dir + "/" + file;
   std::string script;
   // A margin round the data so the target circle at the origin is never cut by the border.
-  const std::string axes = "set xlabel 'Δμ (px)'\nset ylabel 'Δν (px)'\nset size ratio -1\n"
-                           "set xzeroaxis lt -1\nset yzeroaxis lt -1\n"
-                           "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n";
+  const std::string axes =
+      "set xlabel 'Δμ (px)'\nset ylabel 'Δν (px)'\nset size ratio -1\n"
+      "set xzeroaxis lt -1\nset yzeroaxis lt -1\n"
+      "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n";
   if (total <= kRunsPerPanel) {
     std::vector<const RunData*> all;
     for (const auto& g : groups) all.insert(all.end(), g.second.begin(), g.second.end());
@@ -267,7 +277,8 @@ std::string plot_flow(const RunData& r, const std::string& out_dir) {
     script += i == 0 ? stack.key() : "unset key\n";
     // A dimensionless η has a flow in 1/s.
     const std::string unit = r.eta_unit(i);
-    script += fmt::format("set ylabel 'dη_{{{}}}/dt ({}/s)'\n", i + 1, gnuplot_quote(unit == "dimensionless" ? "1" : unit));
+    script +=
+        fmt::format("set ylabel 'dη_{{{}}}/dt ({}/s)'\n", i + 1, gnuplot_quote(unit == "dimensionless" ? "1" : unit));
     script += i + 1 == m ? "set xlabel 'time (s)'\n" : "unset xlabel\n";
     script += fmt::format(
         "plot '{0}' using 1:{1} with lines lw 1.5 lc rgb '#888888' {3}, "

@@ -30,8 +30,10 @@ std::string table(const RunData& r, const RunMetrics& m) {
   if (m.init_time > 0)
     s += fmt::format("| estimator initialisation (phase 0) | {} s, ‖Δη‖ {} → {} |\n", number(m.init_time),
                      number(m.initial_error), number(m.error_at_init_end));
-  if (r.units_known()) s += fmt::format("| final error Δη | {} |\n", format_grouped(m.final_error, r.eta_units, 64, true));
-  else s += fmt::format("| final error Δη | [{}] |\n", err);
+  if (r.units_known())
+    s += fmt::format("| final error Δη | {} |\n", format_grouped(m.final_error, r.eta_units, 64, true));
+  else
+    s += fmt::format("| final error Δη | [{}] |\n", err);
   s += fmt::format("| path length in the image (all tracked points) | {} px |\n", number(m.image_path));
   if (m.error_path > 0 && image_plane(r))
     s += fmt::format("| error-plane path (Δη₁, Δη₂) / straight line, control phase | {} / {} (ratio {}) |\n",
@@ -78,8 +80,9 @@ std::string write_report(const std::vector<std::string>& run_dirs, const std::st
     if (same[i] > 1) runs[i].name += " (" + std::filesystem::path(runs[i].dir).filename().string() + ")";
   std::string md = "# softservo report\n\n";
   // One line per run, for comparing them at a glance.
-  md += "| run | converged | time to converge (s) | init (s) | error-plane path ratio | flow NRMSE | wall time (s) "
-        "|\n|---|---|---|---|---|---|---|\n";
+  md +=
+      "| run | converged | time to converge (s) | init (s) | error-plane path ratio | flow NRMSE | wall time (s) "
+      "|\n|---|---|---|---|---|---|---|\n";
   for (const auto& r : runs) {
     const RunMetrics m = compute_metrics(r);
     md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", r.name, m.converged ? "yes" : "no",

@@ -3,8 +3,8 @@
 #include "softservo/error.hpp"
 #include "util/unit_format.hpp"
 
-#include <nlohmann/json.hpp>
 #include <toml++/toml.h>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>

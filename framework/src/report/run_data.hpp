@@ -13,29 +13,29 @@ struct RunSummary {
   std::string task;
   bool converged = false;
   std::string stop_reason;
-  double converge_time = -1.0;         // s, < 0: none
-  double time = 0.0;                   // s, loop time at the stop
-  double wall_time = -1.0;             // s (< 0: unknown)
-  double init_time = -1.0;             // s the estimator's initialisation took (< 0: unknown)
-  double final_error_norm = -1.0;      // ‖Δη‖ at the stop (< 0: unknown)
+  double converge_time = -1.0;     // s, < 0: none
+  double time = 0.0;               // s, loop time at the stop
+  double wall_time = -1.0;         // s (< 0: unknown)
+  double init_time = -1.0;         // s the estimator's initialisation took (< 0: unknown)
+  double final_error_norm = -1.0;  // ‖Δη‖ at the stop (< 0: unknown)
 };
 // Throws Error when dir/summary.json is missing or malformed.
 RunSummary load_summary(const std::string& dir);
 
 struct RunData {
   std::string dir;
-  std::string name;                    // the task name (or the directory's name); a report may add the directory
-  std::string task;                    // the task name as the run recorded it
-  std::vector<std::string> columns;    // in file order
+  std::string name;                  // the task name (or the directory's name); a report may add the directory
+  std::string task;                  // the task name as the run recorded it
+  std::vector<std::string> columns;  // in file order
   std::map<std::string, std::vector<double>> data;  // column -> values, one per cycle
-  std::string summary_json;            // raw text
+  std::string summary_json;                         // raw text
   bool converged = false;
   std::string stop_reason;
-  double converge_time = -1.0;         // < 0: none
+  double converge_time = -1.0;  // < 0: none
   double time = 0.0;
-  double wall_time = -1.0;             // s, from summary.json (< 0: unknown)
-  double init_time = -1.0;             // s, from summary.json (< 0: unknown)
-  double final_error_norm = -1.0;      // from summary.json (< 0: unknown)
+  double wall_time = -1.0;         // s, from summary.json (< 0: unknown)
+  double init_time = -1.0;         // s, from summary.json (< 0: unknown)
+  double final_error_norm = -1.0;  // from summary.json (< 0: unknown)
   // Per η coordinate: the feature kind it comes from ("point", "angle", ...)
   // and its unit ("px", "rad", "" = dimensionless), from summary.json
   // (Feature::unit()); for runs older than that, guessed from config.toml

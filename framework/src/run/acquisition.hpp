@@ -21,9 +21,9 @@ namespace softservo::host {
 
 struct Measurement {
   PointSet s;
-  Vector x;             // the x the tracker was given
-  double t = 0.0;       // loop time it was asked for
-  long seq = 0;         // 1, 2, ... per finished measurement
+  Vector x;        // the x the tracker was given
+  double t = 0.0;  // loop time it was asked for
+  long seq = 0;    // 1, 2, ... per finished measurement
   bool camera_ok = true;
 };
 

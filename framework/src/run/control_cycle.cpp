@@ -14,8 +14,15 @@ namespace softservo::host {
 
 ControlCycle::ControlCycle(Pipeline& p, const PipelineConfig& cfg, CycleSignals& sig, MeasurementSource& source,
                            const std::atomic<bool>* interrupt)
-    : p_(p), cfg_(cfg), sig_(sig), source_(source), interrupt_(interrupt), dt_(cfg.task.period),
-      judge_(p.tolerance, cfg.task.settle, cfg.task.period), u_explore_(Vector::Zero(p.m)), zero_(Vector::Zero(p.m)) {
+    : p_(p),
+      cfg_(cfg),
+      sig_(sig),
+      source_(source),
+      interrupt_(interrupt),
+      dt_(cfg.task.period),
+      judge_(p.tolerance, cfg.task.settle, cfg.task.period),
+      u_explore_(Vector::Zero(p.m)),
+      zero_(Vector::Zero(p.m)) {
   const int k = sig.s.size();
   safety_.configure(cfg.safety, p.m, p.robots, dt_);
   faults_.configure(cfg.faults, p, k);
@@ -146,8 +153,8 @@ void ControlCycle::estimate() {
     const double span = std::max(sig_.t_meas - t_meas_prev_, dt_);
     sig_.etadot = sig_.deta / span;
     sig_.xdot = sig_.dx / span;
-    p_.estimator->update(EstimatorInput{sig_.t, span, sig_.eta, sig_.x_meas, sig_.deta, sig_.dx,
-                                        sig_.feature_jacobian, sig_.s.uv});
+    p_.estimator->update(
+        EstimatorInput{sig_.t, span, sig_.eta, sig_.x_meas, sig_.deta, sig_.dx, sig_.feature_jacobian, sig_.s.uv});
     eta_prev_ = sig_.eta;
     x_meas_prev_ = sig_.x_meas;
     t_meas_prev_ = sig_.t_meas;
@@ -171,9 +178,9 @@ void ControlCycle::control() {
     sig_.phase = Phase::Hold;
     if (sig_.invalid_time > cfg_.safety.max_invalid_time && sig_.degenerate >= 0) {
       const auto& f = p_.features[static_cast<std::size_t>(sig_.degenerate)];
-      fault(FaultCause::Degenerate, fmt::format("features degenerate, {} ({}) for {:.3f} s > max_invalid_time {:.3f} s",
-                                                f.table, f.feature_name, sig_.invalid_time,
-                                                cfg_.safety.max_invalid_time));
+      fault(FaultCause::Degenerate,
+            fmt::format("features degenerate, {} ({}) for {:.3f} s > max_invalid_time {:.3f} s", f.table,
+                        f.feature_name, sig_.invalid_time, cfg_.safety.max_invalid_time));
     } else if (sig_.invalid_time > cfg_.safety.max_invalid_time) {
       std::string lost;
       for (int i = 0; i < sig_.s.size(); ++i)

@@ -29,8 +29,10 @@ void ConvergenceJudge::restart() {
 
 bool ConvergenceJudge::add(double t, VectorCRef err, bool fresh) {
   ++added_;
-  if (count_ == w_) sum_ -= samples_.col(head_);  // the oldest sample leaves a full window
-  else ++count_;
+  if (count_ == w_)
+    sum_ -= samples_.col(head_);  // the oldest sample leaves a full window
+  else
+    ++count_;
   samples_.col(head_) = err;
   fresh_[static_cast<std::size_t>(head_)] = fresh ? 1 : 0;
   t_[static_cast<std::size_t>(head_)] = t;

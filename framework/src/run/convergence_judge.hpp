@@ -50,7 +50,7 @@ class ConvergenceJudge {
 
  private:
   int slot(int k) const { return (head_ + k) % w_; }  // k-th oldest sample of a full window
-  void measure_noise() const;  // noise_ from the second differences inside the window
+  void measure_noise() const;                         // noise_ from the second differences inside the window
   bool judge_exactly();
 
   Vector tol_;
@@ -60,7 +60,7 @@ class ConvergenceJudge {
   std::vector<unsigned char> fresh_;  // per slot: a new measurement, not a held one
   std::vector<double> t_;             // per slot: its loop time
   int head_ = 0, count_ = 0;
-  Vector sum_;                        // running sum over the window (a cheap first test of the mean)
+  Vector sum_;  // running sum over the window (a cheap first test of the mean)
   Vector mean_;
   // Measured on demand; `measured_at_` is the add() count it is valid for.
   mutable Vector noise_, d2_, prev_, last_;

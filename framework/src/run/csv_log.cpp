@@ -125,8 +125,7 @@ std::size_t CsvLog::write_pending() {
     // One writev per 64 rows (well under IOV_MAX).
     iovec iov[64];
     int n = 0;
-    for (std::size_t r = done; r < head && n < 64; ++r, ++n)
-      iov[n] = iovec{slot(r), length_[r % kBufferRows]};
+    for (std::size_t r = done; r < head && n < 64; ++r, ++n) iov[n] = iovec{slot(r), length_[r % kBufferRows]};
     std::size_t bytes = 0;
     for (int i = 0; i < n; ++i) bytes += iov[i].iov_len;
     ssize_t w;

@@ -30,9 +30,9 @@ namespace softservo::host {
 
 class CsvLog {
  public:
-  static constexpr std::size_t kBufferRows = 256;    // the ring: the most rows ever unwritten
-  static constexpr std::size_t kWakeRows = 32;       // rows that wake the writer early
-  static constexpr int kWritePeriodMs = 20;          // the writer writes at least this often
+  static constexpr std::size_t kBufferRows = 256;  // the ring: the most rows ever unwritten
+  static constexpr std::size_t kWakeRows = 32;     // rows that wake the writer early
+  static constexpr int kWritePeriodMs = 20;        // the writer writes at least this often
 
   CsvLog() = default;
   ~CsvLog();
@@ -63,7 +63,7 @@ class CsvLog {
 
  private:
   void writer_main();
-  std::size_t write_pending();  // writer: writes rows [tail, head); returns how many
+  std::size_t write_pending();        // writer: writes rows [tail, head); returns how many
   void publish(std::size_t written);  // writer: rows before `written` are in the file
   char* slot(std::size_t row) { return ring_.data() + (row % kBufferRows) * slot_bytes_; }
 
@@ -72,15 +72,15 @@ class CsvLog {
   std::size_t columns_ = 0;
   std::size_t pushed_ = 0;
   std::size_t slot_bytes_ = 0;
-  std::size_t used_ = 0;                  // bytes of the row being built (in slot(head_))
-  std::vector<char> ring_;                // kBufferRows slots of slot_bytes_
-  std::vector<std::size_t> length_;       // bytes of each finished row in its slot
-  std::atomic<std::size_t> head_{0};      // rows finished by the loop
-  std::atomic<std::size_t> tail_{0};      // rows written by the writer
+  std::size_t used_ = 0;              // bytes of the row being built (in slot(head_))
+  std::vector<char> ring_;            // kBufferRows slots of slot_bytes_
+  std::vector<std::size_t> length_;   // bytes of each finished row in its slot
+  std::atomic<std::size_t> head_{0};  // rows finished by the loop
+  std::atomic<std::size_t> tail_{0};  // rows written by the writer
   std::atomic<bool> closing_{false};
   std::atomic<int> write_errno_{0};
   long stalls_ = 0;
-  std::mutex mutex_;                      // for the condition variables only
+  std::mutex mutex_;  // for the condition variables only
   std::condition_variable wake_writer_, row_written_;
   std::thread writer_;
 };

@@ -16,44 +16,54 @@ struct CycleSignals {
   CycleSignals(int m, int k);
 
   // ---- clock ----
-  long n = 0;          // cycle index
-  double t = 0.0;      // loop time n·δt, s
+  long n = 0;      // cycle index
+  double t = 0.0;  // loop time n·δt, s
 
   // ---- measure ----
-  Vector x;            // robots' coordinates now, R^m
-  PointSet s;          // the measured points (after injected faults and the filter), k
-  bool fresh = false;  // s is a new measurement this cycle
-  Vector x_meas;       // the x the points were taken at
-  double t_meas = 0.0; // the loop time they were asked for
+  Vector x;             // robots' coordinates now, R^m
+  PointSet s;           // the measured points (after injected faults and the filter), k
+  bool fresh = false;   // s is a new measurement this cycle
+  Vector x_meas;        // the x the points were taken at
+  double t_meas = 0.0;  // the loop time they were asked for
 
   // ---- features ----
-  bool valid = true;   // every point a feature uses is valid, and no feature is degenerate
-  int degenerate = -1; // index of the first feature that flagged its input degenerate, or -1
-  Vector eta;          // η, R^m
-  Matrix feature_jacobian;  // ∂η/∂s stacked, m × 2k (zero where a feature does not use a point)
-  Vector err;          // Δη = η − η*, R^m (held while the points are invalid)
+  bool valid = true;          // every point a feature uses is valid, and no feature is degenerate
+  int degenerate = -1;        // index of the first feature that flagged its input degenerate, or -1
+  Vector eta;                 // η, R^m
+  Matrix feature_jacobian;    // ∂η/∂s stacked, m × 2k (zero where a feature does not use a point)
+  Vector err;                 // Δη = η − η*, R^m (held while the points are invalid)
   double invalid_time = 0.0;  // s the used points have been invalid (or degenerate) in a row
 
   // ---- estimate ----
-  Vector deta, dx;        // δη, δx of the last estimator update (zero on a cycle without one)
-  Vector etadot, xdot;    // measured flow δη/span and rate δx/span
-  Matrix A;               // Â after this cycle's update (and injected faults)
-  Vector z;               // estimated flow Â·ẋ (eq. 31)
-  double condition = 1.0; // cond(Â), from the guard
+  Vector deta, dx;         // δη, δx of the last estimator update (zero on a cycle without one)
+  Vector etadot, xdot;     // measured flow δη/span and rate δx/span
+  Matrix A;                // Â after this cycle's update (and injected faults)
+  Vector z;                // estimated flow Â·ẋ (eq. 31)
+  double condition = 1.0;  // cond(Â), from the guard
 
   // ---- control, guard, command ----
   Phase phase = Phase::Control;
-  ControlOutput out;      // the law's (or the exploration's) u, with p, H, near_singular
-  bool limited = false;   // the safety layer changed u
-  Vector u_sent;          // what reached the robots: out.u, or zero on a stop
+  ControlOutput out;     // the law's (or the exploration's) u, with p, H, near_singular
+  bool limited = false;  // the safety layer changed u
+  Vector u_sent;         // what reached the robots: out.u, or zero on a stop
 
-  Stop stop;              // set by the first stage that stops the run
+  Stop stop;  // set by the first stage that stops the run
 };
 
 inline CycleSignals::CycleSignals(int m, int k)
-    : x(Vector::Zero(m)), s(k), x_meas(Vector::Zero(m)), eta(Vector::Zero(m)),
-      feature_jacobian(Matrix::Zero(m, 2 * k)), err(Vector::Zero(m)), deta(Vector::Zero(m)), dx(Vector::Zero(m)),
-      etadot(Vector::Zero(m)), xdot(Vector::Zero(m)),
-      A(Matrix::Zero(m, m)), z(Vector::Zero(m)), out(m), u_sent(Vector::Zero(m)) {}
+    : x(Vector::Zero(m)),
+      s(k),
+      x_meas(Vector::Zero(m)),
+      eta(Vector::Zero(m)),
+      feature_jacobian(Matrix::Zero(m, 2 * k)),
+      err(Vector::Zero(m)),
+      deta(Vector::Zero(m)),
+      dx(Vector::Zero(m)),
+      etadot(Vector::Zero(m)),
+      xdot(Vector::Zero(m)),
+      A(Matrix::Zero(m, m)),
+      z(Vector::Zero(m)),
+      out(m),
+      u_sent(Vector::Zero(m)) {}
 
 }  // namespace softservo::host

@@ -46,12 +46,15 @@ void FaultInjector::configure(const std::vector<FaultSpec>& faults, Pipeline& p,
       a.target = find_target("camera_roll");
       if (!a.target && f.center.empty()) {
         if (!p.camera)
-          throw Error(where(f) + ": give center = [u, v], the pixel the image turns about (this pipeline has no camera)");
+          throw Error(where(f) +
+                      ": give center = [u, v], the pixel the image turns about (this pipeline has no camera)");
         a.spec.center = {0.5 * (p.camera->width() - 1), 0.5 * (p.camera->height() - 1)};
       }
     } else if (f.type == "stiffness") {
       a.target = find_target("stiffness");
-      if (!a.target) throw Error(where(f) + ": no component of this pipeline can change its stiffness (needs a [world] that supports it)");
+      if (!a.target)
+        throw Error(where(f) +
+                    ": no component of this pipeline can change its stiffness (needs a [world] that supports it)");
     } else if (f.type == "kill_robot_server") {
       if (f.robot >= static_cast<int>(p.robots.size()))
         throw Error(fmt::format("{}: robot {} does not exist ({} robots)", where(f), f.robot, p.robots.size()));
@@ -135,9 +138,15 @@ void FaultInjector::at(Probe probe, CycleSignals& sig) const {
       apply("x", sig.x);
       if (sig.fresh) apply_to_points(sig.s);
       return;
-    case Probe::Featured: apply("eta", sig.eta); return;
-    case Probe::Estimated: apply_to_jacobian(sig.A); return;
-    case Probe::Controlled: apply("u", sig.out.u); return;
+    case Probe::Featured:
+      apply("eta", sig.eta);
+      return;
+    case Probe::Estimated:
+      apply_to_jacobian(sig.A);
+      return;
+    case Probe::Controlled:
+      apply("u", sig.out.u);
+      return;
   }
 }
 

@@ -65,14 +65,14 @@ class FaultInjector {
     FaultSpec spec;
     FaultTarget* target = nullptr;  // component that makes it, or nullptr (the host)
     bool started = false;
-    long remaining = 0;              // cycles left (hide/drop), -1 = forever
+    long remaining = 0;  // cycles left (hide/drop), -1 = forever
   };
   std::vector<Active> faults_;
   int fired_ = 0;
   // This cycle's state, computed in begin_cycle().
   bool drop_now_ = false;
   std::vector<std::uint8_t> hide_now_;  // k
-  const char* nan_now_ = nullptr;        // signal that gets its NaN this cycle
+  const char* nan_now_ = nullptr;       // signal that gets its NaN this cycle
   bool roll_active_ = false;
   Eigen::Matrix2d roll_ = Eigen::Matrix2d::Identity();
   Eigen::Vector2d center_ = Eigen::Vector2d::Zero();

@@ -193,16 +193,29 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
     realtime = rt::apply_to_this_thread(cfg.realtime);
     for (const auto& w : realtime.warnings) std::cerr << w << "\n";
     rt::prefault_stack();
-    r.realtime = RealtimeApplied{realtime.fifo ? cfg.realtime.priority : 0, realtime.pinned ? cfg.realtime.cpu : -1,
-                                 realtime.locked, realtime.timer_slack_ns, cfg.realtime.spin_us, source->own_thread()};
+    r.realtime = RealtimeApplied{realtime.fifo ? cfg.realtime.priority : 0,
+                                 realtime.pinned ? cfg.realtime.cpu : -1,
+                                 realtime.locked,
+                                 realtime.timer_slack_ns,
+                                 cfg.realtime.spin_us,
+                                 source->own_thread()};
   }
   const Vector zero = Vector::Zero(p.m);
   std::string stop_reason;  // filled at the stop, for on_finish
   // The frame (its pixels finished: source->frame()) only when an observer reads it.
   const bool frame_read = std::any_of(observers.begin(), observers.end(), [](auto* o) { return o->needs_frame(); });
   auto view = [&](VectorCRef u, long n) {
-    return CycleObserver::View{sig.t, frame_read ? source->frame() : nullptr, sig.s, sig.eta, sig.err, p.target,
-                               u, p, sig, n, stop_reason.c_str()};
+    return CycleObserver::View{sig.t,
+                               frame_read ? source->frame() : nullptr,
+                               sig.s,
+                               sig.eta,
+                               sig.err,
+                               p.target,
+                               u,
+                               p,
+                               sig,
+                               n,
+                               stop_reason.c_str()};
   };
   for (auto* o : observers) o->on_start(view(zero, -1));
   source->start();

@@ -28,7 +28,7 @@ class CycleObserver {
   virtual ~CycleObserver() = default;
   struct View {
     double t;
-    const Frame* frame;        // nullptr without a camera
+    const Frame* frame;  // nullptr without a camera
     const PointSet& s;
     VectorCRef eta, error, target, u;
     const Pipeline& pipeline;
@@ -46,7 +46,7 @@ class CycleObserver {
 };
 
 struct RunOptions {
-  std::string out_dir;              // empty: no files
+  std::string out_dir;  // empty: no files
   Clock clock = Clock::Virtual;
   // Set (e.g. by a signal handler) to stop with StopKind::Interrupted.
   const std::atomic<bool>* interrupt = nullptr;

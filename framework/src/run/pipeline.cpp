@@ -53,8 +53,7 @@ Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry, Bu
     slot.offset = p.m;
     slot.dim = slot.feature->dimension();
     if (slot.dim <= 0)
-      throw LocatedError(f.where, "[" + f.table + "] (" + f.plugin + ") reports dimension " +
-                                      std::to_string(slot.dim));
+      throw LocatedError(f.where, "[" + f.table + "] (" + f.plugin + ") reports dimension " + std::to_string(slot.dim));
     if (static_cast<int>(f.target.size()) != slot.dim)
       throw LocatedError(f.locate("target"), "[" + f.table + "] target has " + std::to_string(f.target.size()) +
                                                  " values, but " + f.plugin + " has dimension " +
@@ -71,7 +70,8 @@ Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry, Bu
   check_per_coordinate(cfg, p.m);
   check_safety_limits(cfg, p.m);
   const auto& tol = cfg.task.tolerance;
-  p.tolerance = tol.size() == 1 ? Vector(Vector::Constant(p.m, tol[0])) : Vector(Eigen::Map<const Vector>(tol.data(), p.m));
+  p.tolerance =
+      tol.size() == 1 ? Vector(Vector::Constant(p.m, tol[0])) : Vector(Eigen::Map<const Vector>(tol.data(), p.m));
 
   Context estimator_ctx = context_for(cfg, cfg.estimator, w, p.m);
   estimator_ctx.identifying = purpose == BuildPurpose::Identify;
@@ -90,9 +90,11 @@ Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry, Bu
   }
   if (dofs != p.m) {
     std::string detail;
-    for (const auto& r : p.robots) detail += (detail.empty() ? "" : " + ") + std::to_string(r.dof) + " (" + r.table + ")";
+    for (const auto& r : p.robots)
+      detail += (detail.empty() ? "" : " + ") + std::to_string(r.dof) + " (" + r.table + ")";
     std::string fdetail;
-    for (const auto& f : p.features) fdetail += (fdetail.empty() ? "" : " + ") + std::to_string(f.dim) + " (" + f.table + ")";
+    for (const auto& f : p.features)
+      fdetail += (fdetail.empty() ? "" : " + ") + std::to_string(f.dim) + " (" + f.table + ")";
     throw LocatedError(cfg.robots.front().where, "the robots give " + std::to_string(dofs) + " DOF [" + detail +
                                                      "] but the features give m = " + std::to_string(p.m) + " [" +
                                                      fdetail + "]; the deformation Jacobian must be square");
@@ -107,10 +109,10 @@ void Pipeline::check_points(const PipelineConfig& cfg, int k) const {
   for (std::size_t i = 0; i < features.size(); ++i)
     for (int idx : features[i].points)
       if (idx >= k)
-        throw LocatedError(cfg.features[i].locate("points"),
-                           "[" + features[i].table + "] uses point " + std::to_string(idx) + ", but the tracker (" +
-                               cfg.tracker.plugin + ") has " + std::to_string(k) + " points (indices 0.." +
-                               std::to_string(k - 1) + ")");
+        throw LocatedError(cfg.features[i].locate("points"), "[" + features[i].table + "] uses point " +
+                                                                 std::to_string(idx) + ", but the tracker (" +
+                                                                 cfg.tracker.plugin + ") has " + std::to_string(k) +
+                                                                 " points (indices 0.." + std::to_string(k - 1) + ")");
 }
 
 }  // namespace softservo::host

@@ -22,26 +22,26 @@ namespace softservo::host {
 class Registry;
 
 struct FeatureSlot {
-  std::string table;          // "features[i]"
-  std::string feature_name;   // its plugin, e.g. "curvature"
+  std::string table;         // "features[i]"
+  std::string feature_name;  // its plugin, e.g. "curvature"
   std::shared_ptr<Feature> feature;
-  std::vector<int> points;    // indices into s
-  int offset = 0;             // first η coordinate of this block
+  std::vector<int> points;  // indices into s
+  int offset = 0;           // first η coordinate of this block
   int dim = 0;
-  Vector s_local;             // gathered points, 2n
-  Matrix jac;                 // dim × 2n
+  Vector s_local;  // gathered points, 2n
+  Matrix jac;      // dim × 2n
 };
 
 struct RobotSlot {
-  std::string table;          // "robots[i]"
+  std::string table;  // "robots[i]"
   std::shared_ptr<Robot> robot;
-  int offset = 0;             // first x coordinate of this robot
+  int offset = 0;  // first x coordinate of this robot
   int dof = 0;
 };
 
 struct ObserverSlot {
-  std::string table;          // "observers[i]"
-  std::string plugin;         // its component name, e.g. "ros.telemetry"
+  std::string table;   // "observers[i]"
+  std::string plugin;  // its component name, e.g. "ros.telemetry"
   std::shared_ptr<Observer> observer;
 };
 
@@ -50,7 +50,7 @@ struct ObserverSlot {
 enum class BuildPurpose { Run, Identify };
 
 struct Pipeline {
-  int m = 0;                  // task dimension
+  int m = 0;  // task dimension
   std::shared_ptr<World> world;
   std::shared_ptr<Camera> camera;
   std::shared_ptr<Tracker> tracker;
@@ -59,15 +59,14 @@ struct Pipeline {
   std::shared_ptr<Controller> controller;
   std::vector<RobotSlot> robots;
   std::vector<ObserverSlot> observers;  // [[observers]]; the loop hands each its view (run/loop.hpp)
-  Vector target;              // η*, stacked
-  Vector tolerance;           // per coordinate
+  Vector target;                        // η*, stacked
+  Vector tolerance;                     // per coordinate
 
   // Constructs every component (world first, robots, then observers) and checks: the
   // feature blocks' dimensions sum to m, the robots' DOFs sum to m, every
   // target has its block's size, the tolerance has 1 or m entries. Errors
   // are LocatedError at the offending key, or PluginError.
-  static Pipeline build(const PipelineConfig& cfg, const Registry& registry,
-                        BuildPurpose purpose = BuildPurpose::Run);
+  static Pipeline build(const PipelineConfig& cfg, const Registry& registry, BuildPurpose purpose = BuildPurpose::Run);
 
   // After the tracker's init(): every feature's point index is < k.
   void check_points(const PipelineConfig& cfg, int k) const;

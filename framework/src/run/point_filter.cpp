@@ -36,8 +36,10 @@ void PointFilter::apply(PointSet& s) {
       continue;
     }
     for (int c = 2 * i; c < 2 * i + 2; ++c) {
-      if (primed_[i]) state_[c] += alpha_ * (s.uv[c] - state_[c]);
-      else state_[c] = s.uv[c];
+      if (primed_[i])
+        state_[c] += alpha_ * (s.uv[c] - state_[c]);
+      else
+        state_[c] = s.uv[c];
       s.uv[c] = state_[c];
     }
     primed_[i] = 1;

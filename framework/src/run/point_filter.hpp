@@ -54,8 +54,8 @@ class PointFilter {
 
  private:
   double period_, cutoff_, alpha_;
-  Vector state_;                     // 2k
-  std::vector<std::uint8_t> primed_; // k: state holds a filtered value
+  Vector state_;                      // 2k
+  std::vector<std::uint8_t> primed_;  // k: state holds a filtered value
 };
 
 }  // namespace softservo::run

@@ -50,12 +50,13 @@ void write_summary(const std::string& path, const RunResult& r) {
   j["eta_units"] = r.units.eta_units;
   j["x_units"] = r.units.x_units;
   const RealtimeApplied& rt = r.realtime;
-  j["realtime"] = {{"priority", rt.priority},
-                   {"cpu", rt.cpu},
-                   {"memory_locked", rt.memory_locked},
-                   {"timer_slack_ns", rt.timer_slack_ns >= 0 ? nlohmann::json(rt.timer_slack_ns) : nlohmann::json(nullptr)},
-                   {"spin_us", rt.spin_us},
-                   {"acquisition_thread", rt.acquisition_thread}};
+  j["realtime"] = {
+      {"priority", rt.priority},
+      {"cpu", rt.cpu},
+      {"memory_locked", rt.memory_locked},
+      {"timer_slack_ns", rt.timer_slack_ns >= 0 ? nlohmann::json(rt.timer_slack_ns) : nlohmann::json(nullptr)},
+      {"spin_us", rt.spin_us},
+      {"acquisition_thread", rt.acquisition_thread}};
   write_whole_file(path, j.dump(2) + "\n");
 }
 
@@ -63,10 +64,10 @@ std::string describe(const RunResult& r) {
   // Each coordinate at its unit's precision, grouped by unit ("[-0.55 0.69] px  [-0.0003] rad").
   const std::vector<double> e(r.final_error.data(), r.final_error.data() + r.final_error.size());
   const std::string err = format_grouped(e, r.units.eta_units, 64);
-  return fmt::format("{}: {} after {:.3f} s ({} cycles, {:.2f} s wall, {:.0f}x real time); final error {} (norm {:.3g}){}",
-                     r.task, r.stop.text(), r.time_s, r.cycles, r.wall_time_s,
-                     r.wall_time_s > 0 ? r.time_s / r.wall_time_s : 0.0, err, r.final_error_norm,
-                     r.converge_time_s ? fmt::format("; reached tolerance at {:.3f} s", *r.converge_time_s) : "");
+  return fmt::format(
+      "{}: {} after {:.3f} s ({} cycles, {:.2f} s wall, {:.0f}x real time); final error {} (norm {:.3g}){}", r.task,
+      r.stop.text(), r.time_s, r.cycles, r.wall_time_s, r.wall_time_s > 0 ? r.time_s / r.wall_time_s : 0.0, err,
+      r.final_error_norm, r.converge_time_s ? fmt::format("; reached tolerance at {:.3f} s", *r.converge_time_s) : "");
 }
 
 std::string noise_warning(const RunResult& r, const Vector& tolerance) {
@@ -75,14 +76,16 @@ std::string noise_warning(const RunResult& r, const Vector& tolerance) {
   for (Eigen::Index i = 0; i < r.noise->size() && i < tolerance.size(); ++i) {
     if ((*r.noise)(i) <= tolerance(i)) continue;
     const std::string unit = static_cast<std::size_t>(i) < r.units.eta_units.size()
-                                 ? r.units.eta_units[static_cast<std::size_t>(i)] : std::string();
+                                 ? r.units.eta_units[static_cast<std::size_t>(i)]
+                                 : std::string();
     which += fmt::format("{}η[{}] noise σ {} > tolerance {} {}", which.empty() ? "" : ", ", i,
                          format_in_unit((*r.noise)(i), unit), format_in_unit(tolerance(i), unit), unit_text(unit));
   }
   if (which.empty()) return {};
-  return fmt::format("warning: {} (over the last {:.3g} s); convergence is judged on the window mean, "
-                     "a tolerance above the noise is more telling",
-                     which, r.noise_window_s);
+  return fmt::format(
+      "warning: {} (over the last {:.3g} s); convergence is judged on the window mean, "
+      "a tolerance above the noise is more telling",
+      which, r.noise_window_s);
 }
 
 }  // namespace softservo::host

@@ -27,27 +27,27 @@ struct RealtimeApplied {
 
 struct RunResult {
   std::string task;
-  bool converged = false;                   // stop.kind == StopKind::Converged
-  Stop stop;                                // why it ended; summary.json's stop_reason is stop.text()
-  double time_s = 0.0;                      // loop time at the stop
-  std::optional<double> converge_time_s;    // when Δη entered the tolerance band for good
-  Vector final_error;                       // Δη at the stop
+  bool converged = false;                 // stop.kind == StopKind::Converged
+  Stop stop;                              // why it ended; summary.json's stop_reason is stop.text()
+  double time_s = 0.0;                    // loop time at the stop
+  std::optional<double> converge_time_s;  // when Δη entered the tolerance band for good
+  Vector final_error;                     // Δη at the stop
   double final_error_norm = 0.0;
   long cycles = 0;
   double wall_time_s = 0.0;
-  TimingStats cycle_time_us;                // compute time of one cycle
-  TimingStats jitter_us;                    // |actual − planned| cycle start (wall clock)
+  TimingStats cycle_time_us;  // compute time of one cycle
+  TimingStats jitter_us;      // |actual − planned| cycle start (wall clock)
   long deadline_misses = 0;
-  long overruns = 0;                        // wall clock: cycles whose compute time exceeded the period
-  int faults_injected = 0;                  // [[faults]] entries that fired
-  double init_time_s = 0.0;                 // time spent in the estimator's initialisation phase (≤ time_s)
-  std::optional<Vector> noise;              // σ of each η coordinate over the last settle window (none: no full window)
-  double noise_window_s = 0.0;              // that window's length
+  long overruns = 0;            // wall clock: cycles whose compute time exceeded the period
+  int faults_injected = 0;      // [[faults]] entries that fired
+  double init_time_s = 0.0;     // time spent in the estimator's initialisation phase (≤ time_s)
+  std::optional<Vector> noise;  // σ of each η coordinate over the last settle window (none: no full window)
+  double noise_window_s = 0.0;  // that window's length
   std::string clock = "virtual";
-  bool robots_stopped = true;               // every robot confirmed stop()
+  bool robots_stopped = true;  // every robot confirmed stop()
   RealtimeApplied realtime;
-  RunUnits units;                           // of η and x, for reports
-  std::string output_error;                 // the first output not written completely ("cannot write PATH: why")
+  RunUnits units;            // of η and x, for reports
+  std::string output_error;  // the first output not written completely ("cannot write PATH: why")
 };
 
 // Writes summary.json. Throws OutputError (util/checked_file.hpp) if any

@@ -3,8 +3,8 @@
 #include "run/pipeline.hpp"
 #include "softservo/linalg.hpp"
 
-#include <Eigen/SVD>
 #include <fmt/format.h>
+#include <Eigen/SVD>
 
 #include <algorithm>
 #include <cmath>
@@ -124,8 +124,9 @@ Status SafetyLayer::limit_command(VectorRef u, VectorCRef x, bool& limited) {
   for (Eigen::Index i = 0; i < u.size(); ++i) {
     const double next = x(i) + u(i) * dt_;
     if (next < box_min_(i) || next > box_max_(i))
-      return Status::fault(fmt::format("task-space box, x{} + u{}·δt = {:.6g} + {:.6g}·{:g} = {:.6g} outside [{:.6g}, {:.6g}]",
-                                       i, i, x(i), u(i), dt_, next, box_min_(i), box_max_(i)));
+      return Status::fault(
+          fmt::format("task-space box, x{} + u{}·δt = {:.6g} + {:.6g}·{:g} = {:.6g} outside [{:.6g}, {:.6g}]", i, i,
+                      x(i), u(i), dt_, next, box_min_(i), box_max_(i)));
   }
   return Status::ok();
 }
@@ -142,8 +143,8 @@ Status SafetyLayer::check_jacobian(MatrixCRef A) {
   const double smin = s(s.size() - 1);
   last_condition_ = smin > 0 ? s(0) / smin : std::numeric_limits<double>::infinity();
   if (last_condition_ > max_condition_)
-    return Status::fault(fmt::format("ill-conditioned Jacobian estimate, cond(Â) = {:.3g} > {:.3g}", last_condition_,
-                                     max_condition_));
+    return Status::fault(
+        fmt::format("ill-conditioned Jacobian estimate, cond(Â) = {:.3g} > {:.3g}", last_condition_, max_condition_));
   return Status::ok();
 }
 

@@ -4,11 +4,16 @@ namespace softservo::host {
 
 const char* to_string(StopKind k) {
   switch (k) {
-    case StopKind::None: return "running";
-    case StopKind::Converged: return "converged";
-    case StopKind::Timeout: return "timeout";
-    case StopKind::Interrupted: return "interrupted";
-    case StopKind::Fault: return "fault";
+    case StopKind::None:
+      return "running";
+    case StopKind::Converged:
+      return "converged";
+    case StopKind::Timeout:
+      return "timeout";
+    case StopKind::Interrupted:
+      return "interrupted";
+    case StopKind::Fault:
+      return "fault";
   }
   return "?";
 }

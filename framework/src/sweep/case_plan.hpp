@@ -12,9 +12,9 @@ namespace softservo::host {
 
 // One child run: a case or an oracle twin.
 struct PlannedRun {
-  std::string id;           // directory name under DIR/cases
-  std::string config_hash;  // of the resolved pipeline (overrides applied, defaults filled)
-  double timeout_s = 0.0;   // wall seconds before it is ended
+  std::string id;                 // directory name under DIR/cases
+  std::string config_hash;        // of the resolved pipeline (overrides applied, defaults filled)
+  double timeout_s = 0.0;         // wall seconds before it is ended
   std::vector<std::string> argv;  // the softservo binary and its arguments
   std::string command() const;    // argv as one shell command (quoted where needed)
 };

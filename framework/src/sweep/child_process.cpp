@@ -56,7 +56,11 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::stri
 }
 
 ChildProcess::ChildProcess(ChildProcess&& o) noexcept
-    : pid_(o.pid_), start_(o.start_), term_sent_(o.term_sent_), timeout_s_(o.timeout_s_), term_(o.term_),
+    : pid_(o.pid_),
+      start_(o.start_),
+      term_sent_(o.term_sent_),
+      timeout_s_(o.timeout_s_),
+      term_(o.term_),
       outcome_(o.outcome_) {
   o.pid_ = -1;
 }

@@ -12,8 +12,8 @@
 namespace softservo::host {
 
 struct ChildOutcome {
-  int exit_code = -1;   // when it exited normally
-  int signal = 0;       // when a signal ended it
+  int exit_code = -1;  // when it exited normally
+  int signal = 0;      // when a signal ended it
   bool timed_out = false;
   double timeout_s = 0.0;
   double wall_time_s = 0.0;

@@ -10,9 +10,9 @@ namespace softservo::host {
 namespace {
 
 const std::vector<std::string> kBefore{"index", "id", "group", "seed"};
-const std::vector<std::string> kAfter{"converged",    "stop_reason",           "converge_time_s", "init_time_s",
+const std::vector<std::string> kAfter{"converged",        "stop_reason", "converge_time_s",        "init_time_s",
                                       "final_error_norm", "wall_time_s", "oracle_converge_time_s", "time_ratio",
-                                      "failure",      "command"};
+                                      "failure",          "command"};
 
 std::string number(const std::optional<double>& x) {
   if (!x) return {};
@@ -45,9 +45,12 @@ bool split_csv_record(const std::string& line, std::vector<std::string>& cells) 
   for (std::size_t i = 0; i < line.size(); ++i) {
     const char c = line[i];
     if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') cur += '"', ++i;
-      else if (c == '"') quoted = false;
-      else cur += c;
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"')
+        cur += '"', ++i;
+      else if (c == '"')
+        quoted = false;
+      else
+        cur += c;
     } else if (c == '"') {
       quoted = true;
     } else if (c == ',') {
@@ -88,14 +91,12 @@ ResultsTable read_results_csv(const std::string& path) {
   ResultsTable t;
   std::string line;
   std::vector<std::string> header, cells;
-  if (!std::getline(in, line) || !split_csv_record(line, header))
-    throw Error(path + ":1: not a results.csv header");
+  if (!std::getline(in, line) || !split_csv_record(line, header)) throw Error(path + ":1: not a results.csv header");
   const std::size_t fixed = kBefore.size() + kAfter.size();
   if (header.size() < fixed || !std::equal(kBefore.begin(), kBefore.end(), header.begin()) ||
       !std::equal(kAfter.begin(), kAfter.end(), header.end() - static_cast<long>(kAfter.size())))
     throw Error(path + ":1: not a results.csv header (expected index,id,group,seed,...,failure,command)");
-  t.keys.assign(header.begin() + static_cast<long>(kBefore.size()),
-                header.end() - static_cast<long>(kAfter.size()));
+  t.keys.assign(header.begin() + static_cast<long>(kBefore.size()), header.end() - static_cast<long>(kAfter.size()));
   long lineno = 1;
   while (std::getline(in, line)) {
     ++lineno;

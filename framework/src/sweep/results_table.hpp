@@ -21,7 +21,7 @@ struct ResultRow {
   std::string id, group, seed;
   std::vector<std::string> values;  // one per ResultsTable::keys
   bool converged = false;
-  std::string stop_reason;          // summary.json's, or "failed"
+  std::string stop_reason;  // summary.json's, or "failed"
   std::optional<double> converge_time_s, init_time_s, final_error_norm, wall_time_s;
   std::optional<double> oracle_converge_time_s, time_ratio;
   std::string failure;

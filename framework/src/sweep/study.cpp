@@ -48,8 +48,10 @@ void flatten(const toml::table& t, const std::string& prefix, const std::string&
              std::vector<std::pair<std::string, const toml::node*>>& out) {
   for (auto& [k, v] : in_file_order(t)) {
     const std::string key = prefix.empty() ? k : prefix + "." + k;
-    if (auto* sub = v->as_table(); sub && !sub->is_inline()) flatten(*sub, key, file, out);
-    else out.emplace_back(key, v);
+    if (auto* sub = v->as_table(); sub && !sub->is_inline())
+      flatten(*sub, key, file, out);
+    else
+      out.emplace_back(key, v);
   }
 }
 
@@ -113,8 +115,9 @@ StudyGroup read_group(const toml::table& t, std::size_t i, const std::string& fi
   if (g.name.empty()) g.name = "g" + std::to_string(i + 1);
   for (char c : g.name)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
-      throw LocatedError(t.get("name") ? loc_of(*t.get("name"), file) : g.where,
-                         what + " name '" + g.name + "': use letters, digits, '-', '_' and '.' only (it names directories)");
+      throw LocatedError(
+          t.get("name") ? loc_of(*t.get("name"), file) : g.where,
+          what + " name '" + g.name + "': use letters, digits, '-', '_' and '.' only (it names directories)");
   g.pipeline = string_key(t, "pipeline", what, file, true, g.where);
   const std::filesystem::path p(g.pipeline);
   g.pipeline_path = (p.is_absolute() ? p : std::filesystem::path(file).parent_path() / p).lexically_normal().string();
@@ -180,7 +183,8 @@ Study load_study(const std::string& path) {
     root = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
-    if (b.line == 0) throw LocatedError(SourceLoc{path, 0, 0}, "cannot read the study file: " + std::string(e.description()));
+    if (b.line == 0)
+      throw LocatedError(SourceLoc{path, 0, 0}, "cannot read the study file: " + std::string(e.description()));
     throw LocatedError(SourceLoc{path, static_cast<int>(b.line), static_cast<int>(b.column)},
                        "syntax error: " + std::string(e.description()));
   }
@@ -244,8 +248,8 @@ Study load_study(const std::string& path) {
         if (seed) identity += "seed=" + std::to_string(*seed) + "\n";
         c.id = g.name + "-" + hex64(stable_hash(identity)).substr(0, 8);
         if (!ids.insert(c.id).second)
-          throw LocatedError(c.where, "case " + c.id + " of group '" + g.name +
-                                          "' is listed twice (the same values and seed)");
+          throw LocatedError(c.where,
+                             "case " + c.id + " of group '" + g.name + "' is listed twice (the same values and seed)");
         for (const auto& o : c.varied)
           if (std::find(s.columns.begin(), s.columns.end(), o.key) == s.columns.end()) s.columns.push_back(o.key);
         s.cases.push_back(std::move(c));

@@ -42,7 +42,7 @@ struct StudyOverride {
 
 struct StudyGroup {
   std::string name;
-  std::string pipeline;  // as written
+  std::string pipeline;       // as written
   std::string pipeline_path;  // resolved against the study file's directory
   SourceLoc where;
   std::vector<std::int64_t> seeds;    // empty: the study's
@@ -53,19 +53,19 @@ struct StudyGroup {
     std::string key;
     std::vector<StudyOverride> values;
   };
-  std::vector<Axis> axes;                          // in file order
-  std::vector<std::vector<StudyOverride>> cases;   // explicit cases
+  std::vector<Axis> axes;                         // in file order
+  std::vector<std::vector<StudyOverride>> cases;  // explicit cases
   std::vector<SourceLoc> case_where;
 };
 
 // One run the study asks for.
 struct StudyCase {
-  int index = 0;            // position in the study (stable: shards and merges order by it)
-  std::string id;           // "<group>-<8 hex>": from the group and the case's overrides and seed
-  std::size_t group = 0;    // index into Study::groups
+  int index = 0;                      // position in the study (stable: shards and merges order by it)
+  std::string id;                     // "<group>-<8 hex>": from the group and the case's overrides and seed
+  std::size_t group = 0;              // index into Study::groups
   std::vector<StudyOverride> varied;  // the case's own values (axes or explicit)
   std::optional<std::int64_t> seed;
-  SourceLoc where;          // the case's place in the study file (first varied value, or the group)
+  SourceLoc where;  // the case's place in the study file (first varied value, or the group)
   // Every override in order: the group's `set`, the varied values, task.seed.
   std::vector<StudyOverride> overrides;
   // The twin's: the same followed by the group's `oracle` overrides; empty: no twin.

@@ -24,10 +24,14 @@ std::vector<std::string> table_items(const std::string& v) {
   std::string cur;
   for (std::size_t i = 1; i + 1 < v.size(); ++i) {
     const char c = v[i];
-    if (quote) quote = c == quote ? 0 : quote;
-    else if (c == '\'' || c == '"') quote = c;
-    else if (c == '[' || c == '{') ++depth;
-    else if (c == ']' || c == '}') --depth;
+    if (quote)
+      quote = c == quote ? 0 : quote;
+    else if (c == '\'' || c == '"')
+      quote = c;
+    else if (c == '[' || c == '{')
+      ++depth;
+    else if (c == ']' || c == '}')
+      --depth;
     if (c == ',' && depth == 0 && !quote) {
       items.push_back(cur);
       cur.clear();
@@ -57,7 +61,8 @@ std::vector<std::string> labels(const std::vector<std::string>& values) {
     } else {
       for (const auto& it : items[i]) {
         bool everywhere = values.size() > 1;
-        for (const auto& other : items) everywhere = everywhere && std::find(other.begin(), other.end(), it) != other.end();
+        for (const auto& other : items)
+          everywhere = everywhere && std::find(other.begin(), other.end(), it) != other.end();
         if (!everywhere) l += (l.empty() ? "" : ", ") + it;
       }
       if (l.empty()) l = values[i];
@@ -94,13 +99,14 @@ std::string plot_axis(const AxisStats& a, const std::string& out_dir) {
   }
   const std::string file = stem + ".png";
   const int n = static_cast<int>(a.values.size());
-  std::string script = png_header(std::max(640, 160 + 70 * n * static_cast<int>(a.groups.size())), 720,
-                                  out_dir + "/" + file);
-  script += "set datafile missing '?'\n"
-            "set style data histograms\nset style histogram cluster gap 1\n"
-            "set style fill solid 0.85 border -1\nset boxwidth 0.9\n"
-            "set key outside right top vertical noenhanced\nset xtics noenhanced\n"
-            "set grid noxtics ytics\n";
+  std::string script =
+      png_header(std::max(640, 160 + 70 * n * static_cast<int>(a.groups.size())), 720, out_dir + "/" + file);
+  script +=
+      "set datafile missing '?'\n"
+      "set style data histograms\nset style histogram cluster gap 1\n"
+      "set style fill solid 0.85 border -1\nset boxwidth 0.9\n"
+      "set key outside right top vertical noenhanced\nset xtics noenhanced\n"
+      "set grid noxtics ytics\n";
   {
     std::size_t longest = 0;
     for (const auto& l : labels(a.values)) longest = std::max(longest, l.size());
@@ -124,8 +130,9 @@ std::string plot_axis(const AxisStats& a, const std::string& out_dir) {
                            2 + 2 * g + (time ? 1 : 0), plots.empty() ? ":xtic(1)" : "", gnuplot_quote(a.groups[g]));
     }
     if (plots.empty())  // an empty panel that says why
-      return s + "set label 1 'no case converged' at graph 0.5, 0.5 center\nset xrange [0:1]\nset yrange [0:1]\n"
-                 "unset xtics\nunset ytics\nplot 2 with lines notitle\nunset label 1\n";
+      return s +
+             "set label 1 'no case converged' at graph 0.5, 0.5 center\nset xrange [0:1]\nset yrange [0:1]\n"
+             "unset xtics\nunset ytics\nplot 2 with lines notitle\nunset label 1\n";
     return s + "plot " + plots + "\n";
   };
   script += "set lmargin 12\n";

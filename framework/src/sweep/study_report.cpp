@@ -34,8 +34,8 @@ std::string write_study_report(const ResultsTable& t, const std::string& title, 
   }
   const int n = static_cast<int>(t.rows.size());
   std::string md = fmt::format("# Study: {}\n\n", title);
-  md += fmt::format("{} cases: {} converged ({:.0f}%), {} did not, {} failed (crashed, hung or refused to start).\n",
-                    n, converged, n ? 100.0 * converged / n : 0.0, n - converged - failed, failed);
+  md += fmt::format("{} cases: {} converged ({:.0f}%), {} did not, {} failed (crashed, hung or refused to start).\n", n,
+                    converged, n ? 100.0 * converged / n : 0.0, n - converged - failed, failed);
   if (ratios > 0) md += fmt::format("{} cases have a time ratio to their oracle twin.\n", ratios);
   md += "\nOne row per case is in `results.csv`; each case's run outputs are in `cases/<id>/`.\n";
 
@@ -46,8 +46,7 @@ std::string write_study_report(const ResultsTable& t, const std::string& title, 
     md += "|---|---|---|---|---|---|---|\n";
     for (const auto& s : a.cells)
       md += fmt::format("| `{}` | {} | {} | {} | {:.0f}% | {} | {} |\n", cell(s.value), cell(s.group), s.cases,
-                        s.converged, 100.0 * s.rate(), opt(s.median_converge_time_s, " s"),
-                        opt(s.median_time_ratio));
+                        s.converged, 100.0 * s.rate(), opt(s.median_converge_time_s, " s"), opt(s.median_time_ratio));
     const std::string png = plot_axis(a, out_dir);
     md += fmt::format("\n![convergence per value of {}]({})\n", a.key, png);
   }

@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 
 // What is known of one run once it is over (this time or an earlier one).
 struct RunRecord {
-  std::string failure;          // empty: the run produced its outputs
+  std::string failure;  // empty: the run produced its outputs
   double wall_time_s = 0.0;
   std::optional<RunSummary> summary;
 };
@@ -69,14 +69,9 @@ RunRecord finish(const SweepOptions& opt, const PlannedRun& r, const ChildOutcom
   } else if (o.exit_code >= 0 && !o.timed_out) {
     if (auto why = first_error_line(dir + "/output.txt"); !why.empty()) rec.failure += ": " + why;
   }
-  nlohmann::json j{{"id", r.id},
-                   {"config_hash", r.config_hash},
-                   {"command", r.command()},
-                   {"exit_code", o.exit_code},
-                   {"signal", o.signal},
-                   {"timed_out", o.timed_out},
-                   {"failure", rec.failure},
-                   {"wall_time_s", o.wall_time_s}};
+  nlohmann::json j{
+      {"id", r.id},         {"config_hash", r.config_hash}, {"command", r.command()}, {"exit_code", o.exit_code},
+      {"signal", o.signal}, {"timed_out", o.timed_out},     {"failure", rec.failure}, {"wall_time_s", o.wall_time_s}};
   std::ofstream(dir + "/case.json") << j.dump(2) << "\n";
   return rec;
 }
@@ -126,8 +121,10 @@ ResultsTable results_of(const Study& study, const StudyPlan& plan, const std::ve
     table.rows.push_back(std::move(row));
   }
   for (const auto& r : table.rows) {
-    if (!r.failure.empty()) ++tally.failed;
-    else if (r.converged) ++tally.converged;
+    if (!r.failure.empty())
+      ++tally.failed;
+    else if (r.converged)
+      ++tally.converged;
   }
   return table;
 }
@@ -147,8 +144,10 @@ ResultsTable run_study(const Study& study, const StudyPlan& plan, const SweepOpt
   fs::create_directories(opt.out_dir + "/cases");
   std::deque<std::size_t> queue;
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    if (auto rec = resumable(opt, *runs[i])) records[i] = std::move(rec);
-    else queue.push_back(i);
+    if (auto rec = resumable(opt, *runs[i]))
+      records[i] = std::move(rec);
+    else
+      queue.push_back(i);
   }
   tally.skipped = static_cast<int>(std::count_if(records.begin(), records.begin() + static_cast<long>(n_cases),
                                                  [](const auto& r) { return r.has_value(); }));
@@ -156,8 +155,10 @@ ResultsTable run_study(const Study& study, const StudyPlan& plan, const SweepOpt
   ProgressBar bar(static_cast<int>(runs.size()), opt.progress);
   int done = static_cast<int>(runs.size() - queue.size()), converged = 0, failed = 0, ran = 0;
   auto count = [&](const RunRecord& r) {
-    if (!r.failure.empty()) ++failed;
-    else if (r.summary && r.summary->converged) ++converged;
+    if (!r.failure.empty())
+      ++failed;
+    else if (r.summary && r.summary->converged)
+      ++converged;
   };
   for (const auto& r : records)
     if (r) count(*r);
@@ -194,8 +195,10 @@ ResultsTable run_study(const Study& study, const StudyPlan& plan, const SweepOpt
       count(*records[it->run]);
       ++done;
       ++ran;
-      if (it->run < n_cases) ++tally.ran;
-      else ++tally.twins_ran;
+      if (it->run < n_cases)
+        ++tally.ran;
+      else
+        ++tally.twins_ran;
       it = running.erase(it);
       any = true;
     }

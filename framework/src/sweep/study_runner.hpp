@@ -14,7 +14,7 @@ namespace softservo::host {
 struct SweepOptions {
   std::string out_dir;
   int jobs = 1;
-  bool progress = false;                       // draw the progress bar on stderr
+  bool progress = false;                         // draw the progress bar on stderr
   const std::atomic<bool>* interrupt = nullptr;  // set: stop starting cases, end those running
 };
 

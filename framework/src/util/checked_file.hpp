@@ -1,6 +1,6 @@
 // Writing a run's output files so that a failure is never silent: a full
 // disk, a read-only directory or a path that is a directory gave exit 0 and
-// "converged" with a cut log.csv and an empty summary.json (issue 13).
+// "converged" with a cut log.csv and an empty summary.json.
 #pragma once
 
 #include "softservo/error.hpp"

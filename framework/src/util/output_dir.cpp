@@ -51,16 +51,20 @@ void collect(const fs::path& dir, const std::string& prefix, const OutputLayout&
     const bool link = e.is_symlink(tec);
     if (!link && e.is_directory(tec)) {
       // Own subdirectories are looked into; no link is ever followed.
-      if (const OutputLayout* sub = subdir_layout(name, layout)) collect(e.path(), prefix + name + "/", *sub, c);
-      else if (!holds_no_file(e.path())) c.foreign.push_back(prefix + name + "/");
+      if (const OutputLayout* sub = subdir_layout(name, layout))
+        collect(e.path(), prefix + name + "/", *sub, c);
+      else if (!holds_no_file(e.path()))
+        c.foreign.push_back(prefix + name + "/");
       continue;
     }
     // Only a file (or a link, removed as a link) of an own name is own: a
     // FIFO or device named log.csv is not softservo's.
     const bool plain = e.is_regular_file(tec);  // a link to a file counts (and is removed as a link)
     if (plain && any_match(name, layout.kept)) continue;
-    if (plain && any_match(name, layout.files)) c.own.push_back(prefix + name);
-    else c.foreign.push_back(prefix + name);
+    if (plain && any_match(name, layout.files))
+      c.own.push_back(prefix + name);
+    else
+      c.foreign.push_back(prefix + name);
   }
 }
 
@@ -81,7 +85,8 @@ void remove_own(const fs::path& dir, const OutputDirContents& c) {
     if (!fs::remove(dir / rel, ec) && ec) throw Error("cannot remove " + (dir / rel).string() + ": " + ec.message());
     for (fs::path p = fs::path(rel).parent_path(); !p.empty(); p = p.parent_path()) subdirs.push_back(dir / p);
   }
-  std::sort(subdirs.begin(), subdirs.end(), [](const auto& a, const auto& b) { return a.native().size() > b.native().size(); });
+  std::sort(subdirs.begin(), subdirs.end(),
+            [](const auto& a, const auto& b) { return a.native().size() > b.native().size(); });
   subdirs.erase(std::unique(subdirs.begin(), subdirs.end()), subdirs.end());
   for (const auto& d : subdirs) {
     std::error_code ec;
@@ -112,11 +117,13 @@ void prepare_output_dir(const std::string& dir, const OutputLayout& layout, bool
   }
   if (c.own.empty()) return;  // nothing of an earlier output: nothing is overwritten
   if (!c.foreign.empty())
-    throw Error(dir + " holds an earlier " + layout.what + " (" + list(c.own) + ") and files softservo did not write (" +
-                list(c.foreign) + "); --force replaces only softservo's own outputs: move those files or choose "
+    throw Error(dir + " holds an earlier " + layout.what + " (" + list(c.own) +
+                ") and files softservo did not write (" + list(c.foreign) +
+                "); --force replaces only softservo's own outputs: move those files or choose "
                 "another directory");
   if (!force)
-    throw Error(dir + " holds an earlier " + layout.what + " (" + list(c.own) + "); --force replaces it, or choose "
+    throw Error(dir + " holds an earlier " + layout.what + " (" + list(c.own) +
+                "); --force replaces it, or choose "
                 "another directory");
   remove_own(dir, c);
 }
@@ -142,8 +149,11 @@ const OutputLayout& run_layout() {
 
 const OutputLayout& study_layout() {
   // A case's directory: its run, the child's output and the sweep's record of it.
-  static const OutputLayout case_dir{"case", {"config.toml", "log.csv", "summary.json", "first.png", "last.png",
-                                              "output.txt", "case.json"}, {{"report", &report_layout()}}, {}};
+  static const OutputLayout case_dir{
+      "case",
+      {"config.toml", "log.csv", "summary.json", "first.png", "last.png", "output.txt", "case.json"},
+      {{"report", &report_layout()}},
+      {}};
   static const OutputLayout cases{"cases", {}, {{"*", &case_dir}}, {}};
   static const OutputLayout l{"study",
                               {"results.csv", "summary.md", "study.json", "axis_*.png", "axis_*.dat", "axis_*.gp"},

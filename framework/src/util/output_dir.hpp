@@ -1,7 +1,7 @@
 // The directories softservo writes its outputs into (`run --out`, `report
 // --out`, `sweep --out`, `run --record`), and the one rule for an earlier
-// output found there (issue 13: a second run into the same --out silently
-// overwrote the first and left its stale files):
+// output found there (without it, a second run into the same --out would
+// silently overwrite the first and leave its stale files):
 //
 // - the directory does not exist, or holds none of this kind's files: it is
 //   used as it is (nothing is overwritten);
@@ -20,10 +20,10 @@ namespace softservo::host {
 // one '*' standing for any text) and its own subdirectories, each with its
 // own layout. An empty subdirectory is never counted as a file.
 struct OutputLayout {
-  std::string what;                  // "run", "report", "study", "recording"
-  std::vector<std::string> files;    // e.g. "log.csv", "axis_*.png"
+  std::string what;                // "run", "report", "study", "recording"
+  std::vector<std::string> files;  // e.g. "log.csv", "axis_*.png"
   struct Subdir {
-    std::string name;                // a pattern, as for files
+    std::string name;  // a pattern, as for files
     const OutputLayout* layout;
   };
   std::vector<Subdir> subdirs;

@@ -13,8 +13,8 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
   for (std::size_t i = 1; i <= n; ++i)
     for (std::size_t j = 1; j <= m; ++j) {
-      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
-                        std::tolower(static_cast<unsigned char>(b[j - 1]));
+      const bool same =
+          std::tolower(static_cast<unsigned char>(a[i - 1])) == std::tolower(static_cast<unsigned char>(b[j - 1]));
       d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (same ? 0 : 1)});
       if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
         d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
@@ -22,14 +22,13 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   return d[n][m];
 }
 
-std::vector<std::string> closest(std::string_view word, const std::vector<std::string>& candidates,
-                                 std::size_t max) {
+std::vector<std::string> closest(std::string_view word, const std::vector<std::string>& candidates, std::size_t max) {
   std::vector<std::pair<std::size_t, std::string>> scored;
   const std::size_t budget = std::max<std::size_t>(2, word.size() / 3);
   for (const auto& c : candidates) {
     const std::size_t d = edit_distance(word, c);
-    const bool prefix = c.size() >= 3 && word.size() >= 3 &&
-                        (c.rfind(word, 0) == 0 || std::string(word).rfind(c, 0) == 0);
+    const bool prefix =
+        c.size() >= 3 && word.size() >= 3 && (c.rfind(word, 0) == 0 || std::string(word).rfind(c, 0) == 0);
     if (d <= budget || prefix) scored.emplace_back(prefix ? std::min(d, budget) : d, c);
   }
   std::stable_sort(scored.begin(), scored.end(), [](auto& x, auto& y) { return x.first < y.first; });

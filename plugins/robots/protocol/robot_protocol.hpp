@@ -44,10 +44,10 @@ enum class MsgType : std::uint16_t {
 
 // STATE / STOPPED flags (bit set, as a double holding an integer).
 enum Flags : std::uint32_t {
-  kMoving = 1u << 0,       // commanded velocity is not zero
-  kWatchdog = 1u << 1,     // stopped by the watchdog (no VELOCITY for watchdog_periods)
-  kRefused = 1u << 2,      // the last VELOCITY was refused (non-finite, over max_velocity, wrong size)
-  kAtLimit = 1u << 3,      // an axis sits at the server's workspace limit
+  kMoving = 1u << 0,    // commanded velocity is not zero
+  kWatchdog = 1u << 1,  // stopped by the watchdog (no VELOCITY for watchdog_periods)
+  kRefused = 1u << 2,   // the last VELOCITY was refused (non-finite, over max_velocity, wrong size)
+  kAtLimit = 1u << 3,   // an axis sits at the server's workspace limit
 };
 
 // ERROR codes. kBadHello covers every message out of protocol: one before

@@ -10,8 +10,11 @@
 namespace sim {
 
 std::vector<MarkerSpec> default_markers() {
-  return {{Face::ZPlus, 0.20, 0.5}, {Face::ZPlus, 0.35, 0.5}, {Face::ZPlus, 0.50, 0.5},
-          {Face::ZPlus, 0.65, 0.5}, {Face::ZPlus, 0.80, 0.5}};
+  return {{Face::ZPlus, 0.20, 0.5},
+          {Face::ZPlus, 0.35, 0.5},
+          {Face::ZPlus, 0.50, 0.5},
+          {Face::ZPlus, 0.65, 0.5},
+          {Face::ZPlus, 0.80, 0.5}};
 }
 
 ElasticBody::ElasticBody(const BodyConfig& config)
@@ -29,11 +32,12 @@ ElasticBody::ElasticBody(const BodyConfig& config)
     auto nodes = select_region(mesh_, config.grasps[g], config.grasp_depth);
     for (int n : nodes)
       if (owner[n] != -2)
-        throw std::invalid_argument(std::string("grasp region ") + std::to_string(g) + " (" +
-                                    grasp_region_name(config.grasps[g]) + ") overlaps " +
-                                    (owner[n] == -1 ? std::string("the clamped region")
-                                                    : "grasp region " + std::to_string(owner[n])));
-      else owner[n] = static_cast<int>(g);
+        throw std::invalid_argument(
+            std::string("grasp region ") + std::to_string(g) + " (" + grasp_region_name(config.grasps[g]) +
+            ") overlaps " +
+            (owner[n] == -1 ? std::string("the clamped region") : "grasp region " + std::to_string(owner[n])));
+      else
+        owner[n] = static_cast<int>(g);
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     Eigen::AlignedBox3d box;
     for (int n : nodes) {
@@ -94,8 +98,8 @@ ElasticBody::ElasticBody(const BodyConfig& config)
     bool found = false;
     for (const auto& q : mesh_.boundary()) {
       if (q.face != ms.face) continue;
-      const std::array<std::array<int, 3>, 2> tris{{{q.nodes[0], q.nodes[1], q.nodes[2]},
-                                                    {q.nodes[0], q.nodes[2], q.nodes[3]}}};
+      const std::array<std::array<int, 3>, 2> tris{
+          {{q.nodes[0], q.nodes[1], q.nodes[2]}, {q.nodes[0], q.nodes[2], q.nodes[3]}}};
       for (const auto& tri : tris) {
         // 2-D barycentric coordinates in the face plane.
         Eigen::Vector2d p(P[ax[0]], P[ax[1]]), v[3];
@@ -250,8 +254,10 @@ SolveStats ElasticBody::continue_from_last_equilibrium() {
   for (std::size_t g = 0; g < grasp_motion_.size(); ++g) grasp_motion_[g] = target_motion_[g];
   total.reached = s;
   total.converged = s >= 1.0;
-  if (total.converged) total.failure = nullptr;
-  else if (ds >= kMinSubstep) total.failure = "the continuation needed more than 512 sub-step attempts";
+  if (total.converged)
+    total.failure = nullptr;
+  else if (ds >= kMinSubstep)
+    total.failure = "the continuation needed more than 512 sub-step attempts";
   return total;
 }
 

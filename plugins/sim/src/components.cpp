@@ -67,29 +67,62 @@ struct ArmSettings {
     static const auto spec = [] {
       const ArmGeometry g = ArmGeometry::tx60();
       SettingsSpec<S> s;
-      s.field("axes", &S::axes).def(softservo::Strings{"x", "y"}).one_of({"x", "y", "z"})
-          .doc("tool-point axes (world frame) exposed as x, in this order; the others and the tool orientation "
-               "are held");
-      s.field("grasp", &S::grasp).def(std::int64_t{0}).range(-1, 63)
+      s.field("axes", &S::axes)
+          .def(softservo::Strings{"x", "y"})
+          .one_of({"x", "y", "z"})
+          .doc(
+              "tool-point axes (world frame) exposed as x, in this order; the others and the tool orientation "
+              "are held");
+      s.field("grasp", &S::grasp)
+          .def(std::int64_t{0})
+          .range(-1, 63)
           .doc("index into world.object.grasps of the region this arm holds (-1: none)");
       s.field("base", &S::base).def(Doubles{0, 0, 0}).size(3).unit("m").doc("base position in the world");
-      s.field("base_yaw_deg", &S::base_yaw_deg).def(0.0).range(-180, 180).unit("deg").doc("base rotation about world z");
-      s.field("tool_offset", &S::tool_offset).def(g.tool_offset).range(0, 1).unit("m")
+      s.field("base_yaw_deg", &S::base_yaw_deg)
+          .def(0.0)
+          .range(-180, 180)
+          .unit("deg")
+          .doc("base rotation about world z");
+      s.field("tool_offset", &S::tool_offset)
+          .def(g.tool_offset)
+          .range(0, 1)
+          .unit("m")
           .doc("tool point (gripper centre) distance from the flange along its z axis");
-      s.field("home", &S::home).def(Doubles{0.40, 0.0, 0.35}).size(3).unit("m")
+      s.field("home", &S::home)
+          .def(Doubles{0.40, 0.0, 0.35})
+          .size(3)
+          .unit("m")
           .doc("initial tool position when grasp = -1 (tool pointing down)");
-      s.field("q_seed_deg", &S::q_seed_deg).def(Doubles{0, 20, 110, 0, 50, 0}).size(6).unit("deg")
+      s.field("q_seed_deg", &S::q_seed_deg)
+          .def(Doubles{0, 20, 110, 0, 50, 0})
+          .size(6)
+          .unit("deg")
           .doc("seed of the inverse kinematics that finds the initial joint angles");
-      s.field("joint_min_deg", &S::joint_min_deg).def(to_doubles(g.q_min, 1 / kDeg)).size(6).unit("deg")
+      s.field("joint_min_deg", &S::joint_min_deg)
+          .def(to_doubles(g.q_min, 1 / kDeg))
+          .size(6)
+          .unit("deg")
           .doc("lower joint limits (TX-60)");
-      s.field("joint_max_deg", &S::joint_max_deg).def(to_doubles(g.q_max, 1 / kDeg)).size(6).unit("deg")
+      s.field("joint_max_deg", &S::joint_max_deg)
+          .def(to_doubles(g.q_max, 1 / kDeg))
+          .size(6)
+          .unit("deg")
           .doc("upper joint limits (TX-60)");
-      s.field("joint_speed_deg", &S::joint_speed_deg).def(to_doubles(g.qd_max, 1 / kDeg)).size(6).above(0).unit("deg/s")
+      s.field("joint_speed_deg", &S::joint_speed_deg)
+          .def(to_doubles(g.qd_max, 1 / kDeg))
+          .size(6)
+          .above(0)
+          .unit("deg/s")
           .doc("joint speed limits (TX-60); faster joint rates are scaled down together");
       s.field("ik_damping", &S::ik_damping).def(0.02).at_least(0).doc("largest damping λ of the pseudo-inverse");
-      s.field("singular_threshold", &S::singular_threshold).def(0.04).above(0)
+      s.field("singular_threshold", &S::singular_threshold)
+          .def(0.04)
+          .above(0)
           .doc("smallest singular value of J below which damping starts");
-      s.field("hold_gain", &S::hold_gain).def(10.0).range(0, 200).unit("1/s")
+      s.field("hold_gain", &S::hold_gain)
+          .def(10.0)
+          .range(0, 200)
+          .unit("1/s")
           .doc("feedback gain that holds the pose (held axes, orientation) and removes integration drift");
       s.field("max_speed", &S::max_speed).def(0.25).above(0).unit("m/s").doc("largest accepted |u_i|");
       s.field("log", &S::log).def(false).doc("add per-cycle log columns: joint angles (rad), smallest singular value");
@@ -114,8 +147,8 @@ SimArm::SimArm(const softservo::Context& ctx) : world_(world_of(ctx, "sim.arm"))
       if (axes_[i] == axes_[j]) throw ConfigError("axes", "sim.arm: axes must not repeat");
   grasp_ = conf.grasp;
   ArmGeometry g = ArmGeometry::tx60();
-  g.base = Eigen::Translation3d(vec3(conf.base, "base")) * Eigen::AngleAxisd(conf.base_yaw_deg * kDeg,
-                                                                             Eigen::Vector3d::UnitZ());
+  g.base = Eigen::Translation3d(vec3(conf.base, "base")) *
+           Eigen::AngleAxisd(conf.base_yaw_deg * kDeg, Eigen::Vector3d::UnitZ());
   g.tool_offset = conf.tool_offset;
   g.q_min = vec6(conf.joint_min_deg, "joint_min_deg", kDeg);
   g.q_max = vec6(conf.joint_max_deg, "joint_max_deg", kDeg);
@@ -129,8 +162,9 @@ SimArm::SimArm(const softservo::Context& ctx) : world_(world_of(ctx, "sim.arm"))
 
   auto& body = world_.body();
   if (grasp_ >= body.grasp_count())
-    throw ConfigError("grasp", "sim.arm: grasp " + std::to_string(grasp_) + " does not exist (world.object.grasps has " +
-                                   std::to_string(body.grasp_count()) + ")");
+    throw ConfigError("grasp", "sim.arm: grasp " + std::to_string(grasp_) +
+                                   " does not exist (world.object.grasps has " + std::to_string(body.grasp_count()) +
+                                   ")");
   // Initial pose: tool at the grasp centre, pointing down, x along world x.
   Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
   target.linear() << 1, 0, 0, 0, -1, 0, 0, 0, -1;
@@ -139,9 +173,10 @@ SimArm::SimArm(const softservo::Context& ctx) : world_(world_of(ctx, "sim.arm"))
   const Vector6d seed = vec6(conf.q_seed_deg, "q_seed_deg", kDeg);
   if (!kin_.inverse(target, seed, q_)) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "sim.arm: cannot reach the initial tool position (%.3f, %.3f, %.3f) m within the "
-                  "joint limits (try another base or q_seed_deg)", target.translation().x(), target.translation().y(),
-                  target.translation().z());
+    std::snprintf(buf, sizeof buf,
+                  "sim.arm: cannot reach the initial tool position (%.3f, %.3f, %.3f) m within the "
+                  "joint limits (try another base or q_seed_deg)",
+                  target.translation().x(), target.translation().y(), target.translation().z());
     throw softservo::Error(buf);
   }
   T0_ = T_ = kin_.forward(q_);
@@ -184,8 +219,9 @@ Status SimArm::command(softservo::VectorCRef u, double dt) {
     if (q_next[i] < g.q_min[i] || q_next[i] > g.q_max[i]) {
       qd_.setZero();
       char buf[160];
-      std::snprintf(buf, sizeof buf, "sim.arm: refused: joint %d would leave its limits (%.2f deg, allowed [%.2f, %.2f])",
-                    i + 1, q_next[i] / kDeg, g.q_min[i] / kDeg, g.q_max[i] / kDeg);
+      std::snprintf(buf, sizeof buf,
+                    "sim.arm: refused: joint %d would leave its limits (%.2f deg, allowed [%.2f, %.2f])", i + 1,
+                    q_next[i] / kDeg, g.q_min[i] / kDeg, g.q_max[i] / kDeg);
       return Status::fault(buf);
     }
   qd_ = qd;
@@ -253,15 +289,25 @@ struct RotarySettings {
     using S = RotarySettings;
     static const auto spec = [] {
       SettingsSpec<S> s;
-      s.field("grasp", &S::grasp).def(std::int64_t{1}).range(-1, 63)
+      s.field("grasp", &S::grasp)
+          .def(std::int64_t{1})
+          .range(-1, 63)
           .doc("index into world.object.grasps of the region the stage holds (-1: none)");
-      s.field("rotation_axis", &S::rotation_axis).def(Doubles{1, 0, 0}).size(3).doc("rotation axis (world), any length");
-      s.field("axis_point", &S::axis_point).size(3).unit("m")
+      s.field("rotation_axis", &S::rotation_axis)
+          .def(Doubles{1, 0, 0})
+          .size(3)
+          .doc("rotation axis (world), any length");
+      s.field("axis_point", &S::axis_point)
+          .size(3)
+          .unit("m")
           .doc("a point on the axis (default: the centre of the held region)");
       s.field("angle0_deg", &S::angle0_deg).def(0.0).range(-360, 360).unit("deg").doc("stage angle at start");
       s.field("min_deg", &S::min_deg).def(-90.0).range(-360, 360).unit("deg").doc("lower angle limit");
       s.field("max_deg", &S::max_deg).def(90.0).range(-360, 360).unit("deg").doc("upper angle limit");
-      s.field("max_velocity", &S::max_velocity).def(1.0).above(0).unit("rad/s")
+      s.field("max_velocity", &S::max_velocity)
+          .def(1.0)
+          .above(0)
+          .unit("rad/s")
           .doc("speed limit; faster commands are clipped to it");
       // Their old names: `axis` is an image coordinate of the distance
       // feature, `center` a pixel (the camera roll's pivot).
@@ -297,7 +343,8 @@ SimRotary::SimRotary(const softservo::Context& ctx) : world_(world_of(ctx, "sim.
   theta0_ = theta_ = conf.angle0_deg * kDeg;
   min_ = conf.min_deg * kDeg;
   max_ = conf.max_deg * kDeg;
-  if (!(min_ <= theta_ && theta_ <= max_)) throw ConfigError("angle0_deg", "sim.rotary: angle0_deg is outside [min_deg, max_deg]");
+  if (!(min_ <= theta_ && theta_ <= max_))
+    throw ConfigError("angle0_deg", "sim.rotary: angle0_deg is outside [min_deg, max_deg]");
   max_rate_ = conf.max_velocity;
   world_.attach(this);
 }
@@ -312,8 +359,9 @@ Status SimRotary::command(softservo::VectorCRef u, double dt) {
   const double next = theta_ + w * dt;
   if (next < min_ || next > max_) {
     char buf[128];
-    std::snprintf(buf, sizeof buf, "sim.rotary: refused: the stage would leave its limits (%.2f deg, allowed [%.2f, %.2f])",
-                  next / kDeg, min_ / kDeg, max_ / kDeg);
+    std::snprintf(buf, sizeof buf,
+                  "sim.rotary: refused: the stage would leave its limits (%.2f deg, allowed [%.2f, %.2f])", next / kDeg,
+                  min_ / kDeg, max_ / kDeg);
     return Status::fault(buf);
   }
   theta_ = next;
@@ -353,8 +401,10 @@ bool SimCamera::grab(double t, softservo::Frame& out) {
   if (first) t_first_ = t;
   if (first || t >= t_first_ + (index_ + 1) * period_ - 1e-9) {
     current_ = (current_ + 1) % 3;
-    if (defer_) world_.start_render(buf_[static_cast<std::size_t>(current_)]);
-    else world_.render(buf_[static_cast<std::size_t>(current_)]);
+    if (defer_)
+      world_.start_render(buf_[static_cast<std::size_t>(current_)]);
+    else
+      world_.render(buf_[static_cast<std::size_t>(current_)]);
     ++index_;
     ++rendered_;
     t_frame_ = t;
@@ -392,7 +442,10 @@ struct TruthSettings {
   static const SettingsSpec<TruthSettings>& spec() {
     static const auto spec = [] {
       SettingsSpec<TruthSettings> s;
-      s.field("extra_noise_px", &TruthSettings::extra_noise_px).def(0.0).range(0, 50).unit("px")
+      s.field("extra_noise_px", &TruthSettings::extra_noise_px)
+          .def(0.0)
+          .range(0, 50)
+          .unit("px")
           .doc("Gaussian noise added on top of world.camera.noise_px");
       return s;
     }();
@@ -409,13 +462,19 @@ struct OracleSettings {
     using S = OracleSettings;
     static const auto spec = [] {
       SettingsSpec<S> s;
-      s.field("points", &S::points).at_least(0)
-          .doc("marker indices whose image positions are η (point features), in η order: m = 2 × count; "
-               "absent = any features: Â = (∂η/∂s)(∂s/∂x) with the host's ∂η/∂s");
-      s.field("markers", &S::markers).at_least(0)
-          .doc("without points: the marker each tracked point is, in tracker order (default: tracked "
-               "point j = marker j, as sim.truth tracks)");
-      s.field("step", &S::step).def(1e-4).range_open_closed(0, 0.01)
+      s.field("points", &S::points)
+          .at_least(0)
+          .doc(
+              "marker indices whose image positions are η (point features), in η order: m = 2 × count; "
+              "absent = any features: Â = (∂η/∂s)(∂s/∂x) with the host's ∂η/∂s");
+      s.field("markers", &S::markers)
+          .at_least(0)
+          .doc(
+              "without points: the marker each tracked point is, in tracker order (default: tracked "
+              "point j = marker j, as sim.truth tracks)");
+      s.field("step", &S::step)
+          .def(1e-4)
+          .range_open_closed(0, 0.01)
           .doc("central finite-difference step in each robot coordinate (m or rad)");
       s.field("every", &S::every).def(std::int64_t{1}).range(1, 100000).doc("recompute the Jacobian every N cycles");
       return s;
@@ -450,16 +509,18 @@ void SimTruth::track(const softservo::Frame*, const softservo::TrackContext&, so
 
 std::vector<ParamSpec> SimOracle::params() { return OracleSettings::spec().params(); }
 
-SimOracle::SimOracle(const softservo::Context& ctx)
-    : world_(world_of(ctx, "sim.oracle")), task_dim_(ctx.task_dim) {
+SimOracle::SimOracle(const softservo::Context& ctx) : world_(world_of(ctx, "sim.oracle")), task_dim_(ctx.task_dim) {
   const auto conf = ctx.params.as<OracleSettings>();
   feature_mode_ = !conf.points.has_value();
   if (!feature_mode_ && conf.markers)
-    throw ConfigError("markers", "sim.oracle: markers maps tracked points for feature mode; with points given "
-                                 "η is those markers already");
+    throw ConfigError("markers",
+                      "sim.oracle: markers maps tracked points for feature mode; with points given "
+                      "η is those markers already");
   std::vector<int> chosen;
-  if (!feature_mode_) chosen = *conf.points;
-  else if (conf.markers) chosen = *conf.markers;
+  if (!feature_mode_)
+    chosen = *conf.points;
+  else if (conf.markers)
+    chosen = *conf.markers;
   else
     for (int i = 0; i < world_.marker_count(); ++i) chosen.push_back(i);
   // Without `markers`, which marker each tracked point is comes from the

@@ -37,7 +37,8 @@ void TableContact::add_tangent(const Eigen::VectorXd& x, const std::vector<int>&
 void TableContact::mark_active(const Eigen::VectorXd& x, const std::vector<int>& dof, std::vector<char>& active) const {
   std::fill(active.begin(), active.end(), 0);
   for_each_z(x, [&](Eigen::Index i) {
-    if (const int d = dof[static_cast<std::size_t>(i)]; d >= 0 && touching(x[i])) active[static_cast<std::size_t>(d)] = 1;
+    if (const int d = dof[static_cast<std::size_t>(i)]; d >= 0 && touching(x[i]))
+      active[static_cast<std::size_t>(d)] = 1;
   });
 }
 

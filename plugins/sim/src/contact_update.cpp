@@ -109,7 +109,8 @@ void ContactUpdate::correct(Eigen::VectorXd& y) {
     rhs_[j] /= capacitance_(j, j);
     for (int i = 0; i < j; ++i) rhs_[i] -= capacitance_(i, j) * rhs_[j];
   }
-  for (int j = 0; j < m; ++j) y.noalias() -= rhs_[j] * z_.col(slot_[static_cast<std::size_t>(set_[static_cast<std::size_t>(j)])]);
+  for (int j = 0; j < m; ++j)
+    y.noalias() -= rhs_[j] * z_.col(slot_[static_cast<std::size_t>(set_[static_cast<std::size_t>(j)])]);
 }
 
 }  // namespace sim

@@ -34,8 +34,8 @@ Eigen::Matrix3d neo_hookean_stress(const Lame& m, const Eigen::Matrix3d& F) {
   return m.mu * (F - FinvT) + m.lambda * std::log(J) * FinvT;
 }
 
-bool neo_hookean_element(const Lame& m, const TetRest& t, const Eigen::Matrix3d& F,
-                         Eigen::Matrix<double, 3, 4>& f, Eigen::Matrix<double, 12, 12>* K) {
+bool neo_hookean_element(const Lame& m, const TetRest& t, const Eigen::Matrix3d& F, Eigen::Matrix<double, 3, 4>& f,
+                         Eigen::Matrix<double, 12, 12>* K) {
   const double J = F.determinant();
   if (!(J > 0)) return false;
   const double lnJ = std::log(J);

@@ -33,9 +33,12 @@ const char* element_name(ElementType e) { return e == ElementType::Tet10 ? "tet1
 
 std::array<int, 2> face_plane_axes(Face f) {
   switch (face_axis(f)) {
-    case 0: return {1, 2};
-    case 1: return {0, 2};
-    default: return {0, 1};
+    case 0:
+      return {1, 2};
+    case 1:
+      return {0, 2};
+    default:
+      return {0, 1};
   }
 }
 
@@ -107,8 +110,10 @@ BlockMesh::BlockMesh(const Eigen::Vector3d& origin, const Eigen::Vector3d& size,
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();
     normal[face_axis(f)] = face_is_max(f) ? 1.0 : -1.0;
     const Eigen::Vector3d c = (rest_[n1] - rest_[n0]).cross(rest_[n2] - rest_[n0]);
-    if (c.dot(normal) < 0) boundary_.push_back({f, {n0, n3, n2, n1}});
-    else boundary_.push_back({f, {n0, n1, n2, n3}});
+    if (c.dot(normal) < 0)
+      boundary_.push_back({f, {n0, n3, n2, n1}});
+    else
+      boundary_.push_back({f, {n0, n1, n2, n3}});
   };
   for (int side = 0; side < 2; ++side) {
     const int i = side ? nx : 0, j = side ? ny : 0, k = side ? nz : 0;

@@ -44,9 +44,12 @@ inline int nearest_index(double t, int n) { return std::clamp(static_cast<int>(t
 // (The bound is clamped to the row in double before the cast: a nearly
 // horizontal edge puts it far beyond int.)
 inline void clip_span(double a, double k, int& lo, int& hi) {
-  if (a > 0) lo = static_cast<int>(std::clamp(std::ceil(-k / a) - 1, double(lo), double(hi) + 1));
-  else if (a < 0) hi = static_cast<int>(std::clamp(std::floor(-k / a) + 1, double(lo) - 1, double(hi)));
-  else if (k < 0) hi = lo - 1;
+  if (a > 0)
+    lo = static_cast<int>(std::clamp(std::ceil(-k / a) - 1, double(lo), double(hi) + 1));
+  else if (a < 0)
+    hi = static_cast<int>(std::clamp(std::floor(-k / a) + 1, double(lo) - 1, double(hi)));
+  else if (k < 0)
+    hi = lo - 1;
 }
 
 }  // namespace
@@ -173,8 +176,10 @@ void Renderer::build_textures(const ElasticBody& body) {
     const double mx = (m.rest[ax[0]] - cfg.origin[ax[0]]) * ppm - 0.5;
     const double my = (m.rest[ax[1]] - cfg.origin[ax[1]]) * ppm - 0.5;
     auto& t = tex_[static_cast<int>(m.face)];
-    const int r0 = std::max(0, static_cast<int>(my - rad - 2)), r1 = std::min(t.marker_alpha.rows - 1, static_cast<int>(my + rad + 2));
-    const int c0 = std::max(0, static_cast<int>(mx - rad - 2)), c1 = std::min(t.marker_alpha.cols - 1, static_cast<int>(mx + rad + 2));
+    const int r0 = std::max(0, static_cast<int>(my - rad - 2)),
+              r1 = std::min(t.marker_alpha.rows - 1, static_cast<int>(my + rad + 2));
+    const int c0 = std::max(0, static_cast<int>(mx - rad - 2)),
+              c1 = std::min(t.marker_alpha.cols - 1, static_cast<int>(mx + rad + 2));
     for (int r = r0; r <= r1; ++r)
       for (int c = c0; c <= c1; ++c) {
         const double d = std::hypot(c - mx, r - my);
@@ -205,7 +210,8 @@ void Renderer::draw_triangle(Layers& into, Band& band, const Vertex& v0, const V
   const double miny = std::min({v0.p.y(), v1.p.y(), v2.p.y()}), maxy = std::max({v0.p.y(), v1.p.y(), v2.p.y()});
   // (bounds tested in double first: a vertex far outside must not overflow int)
   if (maxx < 0 || maxy < band.y0 || minx > W - 1 || miny > band.y1 - 1) return;
-  const int x0 = std::max(0, static_cast<int>(std::ceil(minx))), x1 = std::min(W - 1, static_cast<int>(std::floor(maxx)));
+  const int x0 = std::max(0, static_cast<int>(std::ceil(minx))),
+            x1 = std::min(W - 1, static_cast<int>(std::floor(maxx)));
   const int y0 = std::max(band.y0, static_cast<int>(std::ceil(miny)));
   const int y1 = std::min(band.y1 - 1, static_cast<int>(std::floor(maxy)));
   if (x0 > x1 || y0 > y1) return;
@@ -233,7 +239,9 @@ void Renderer::draw_triangle(Layers& into, Band& band, const Vertex& v0, const V
   struct Affine {
     double ax, ay, k;
     Affine(double q0, double q1, double q2, double a0, double b0, double c0, double a1, double b1, double c1)
-        : ax(a0 * (q0 - q2) + a1 * (q1 - q2)), ay(b0 * (q0 - q2) + b1 * (q1 - q2)), k(c0 * (q0 - q2) + c1 * (q1 - q2) + q2) {}
+        : ax(a0 * (q0 - q2) + a1 * (q1 - q2)),
+          ay(b0 * (q0 - q2) + b1 * (q1 - q2)),
+          k(c0 * (q0 - q2) + c1 * (q1 - q2) + q2) {}
   };
   const Affine IZ(iz0, iz1, iz2, a0, b0, c0, a1, b1, c1);
   const Affine TA(iz0 * v0.ta, iz1 * v1.ta, iz2 * v2.ta, a0, b0, c0, a1, b1, c1);
@@ -424,8 +432,10 @@ void Renderer::draw_band(const FrameJob& job, Band& band) {
     if (!in_layer_[i]) draw_box(work_, band, boxes_[i], hidden_);
   draw_body(work_, band, *job.body, hidden_);
   if (!job.out) return;
-  if (job.noise_row >= 0) add_sensor_noise(work_.grey, job.noise_row, *job.out, band.y0, band.y1);
-  else work_.grey.rowRange(band.y0, band.y1).copyTo(job.out->rowRange(band.y0, band.y1));
+  if (job.noise_row >= 0)
+    add_sensor_noise(work_.grey, job.noise_row, *job.out, band.y0, band.y1);
+  else
+    work_.grey.rowRange(band.y0, band.y1).copyTo(job.out->rowRange(band.y0, band.y1));
 }
 
 void Renderer::draw_band_of(void* job, int half) {
@@ -507,8 +517,10 @@ void Renderer::finish_image(cv::Mat& out) {
   }
   const int r0 = job_.noise_row;
   if (!options_.color) {
-    if (r0 >= 0) add_sensor_noise(*src, r0, out);
-    else src->copyTo(out);
+    if (r0 >= 0)
+      add_sensor_noise(*src, r0, out);
+    else
+      src->copyTo(out);
     return;
   }
   if (r0 >= 0) {
@@ -522,8 +534,10 @@ void Renderer::finish_image(cv::Mat& out) {
     const std::uint8_t* m = work_.material.ptr<std::uint8_t>(r);  // ideal-image ids (close enough under distortion)
     cv::Vec3b* o = out.ptr<cv::Vec3b>(r);
     for (int c = 0; c < W; ++c) {
-      if (m[c] == 1) o[c] = cv::Vec3b(static_cast<std::uint8_t>(g[c] * 0.45), static_cast<std::uint8_t>(g[c] * 0.9), g[c]);
-      else o[c] = cv::Vec3b(g[c], g[c], g[c]);
+      if (m[c] == 1)
+        o[c] = cv::Vec3b(static_cast<std::uint8_t>(g[c] * 0.45), static_cast<std::uint8_t>(g[c] * 0.9), g[c]);
+      else
+        o[c] = cv::Vec3b(g[c], g[c], g[c]);
     }
   }
 }

@@ -55,14 +55,20 @@ constexpr int kMaxExcused = 2;
 
 QuasiStaticSolver::QuasiStaticSolver(std::vector<TetRest> tets, Lame material, int node_count,
                                      const std::vector<char>& constrained, SolverOptions options, double force_scale)
-    : tets_(std::move(tets)), material_(material), node_count_(node_count), options_(options),
+    : tets_(std::move(tets)),
+      material_(material),
+      node_count_(node_count),
+      options_(options),
       force_scale_(force_scale) {
   setup(tets_, constrained);
 }
 
 QuasiStaticSolver::QuasiStaticSolver(std::vector<Tet10Rest> tets, Lame material, int node_count,
                                      const std::vector<char>& constrained, SolverOptions options, double force_scale)
-    : tets10_(std::move(tets)), material_(material), node_count_(node_count), options_(options),
+    : tets10_(std::move(tets)),
+      material_(material),
+      node_count_(node_count),
+      options_(options),
       force_scale_(force_scale) {
   setup(tets10_, constrained);
 }

@@ -133,8 +133,10 @@ void TwoWaySplit::wait() {
   if (!posted_) return;
   posted_ = false;
   take(0, false);
-  if (take(1, false)) ++alone_;  // the helper is late: done here
-  else ++helped_;
+  if (take(1, false))
+    ++alone_;  // the helper is late: done here
+  else
+    ++helped_;
   for (auto& state : state_) {
     for (int i = 0; i < kSpins && state.load(std::memory_order_acquire) != kDone; ++i) pause();
     if (state.load(std::memory_order_acquire) != kDone) {

@@ -47,16 +47,18 @@ void check_frames(const ComponentInfo& info, const Shape&, const Options& opt, R
     const double t = k * 0.05;
     if (!cam->grab(t, f)) break;
     ++grabbed;
-    if (f.image.empty()) bad = "an empty image";
+    if (f.image.empty())
+      bad = "an empty image";
     else if (f.image.cols != w || f.image.rows != h)
       bad = fmt::format("a {}×{} image (declared {}×{})", f.image.cols, f.image.rows, w, h);
     else if (f.image.type() != CV_8UC1 && f.image.type() != CV_8UC3)
       bad = fmt::format("OpenCV type {} (not 8-bit grey or BGR)", f.image.type());
     if (f.index != last_index) {
-      if (f.index < last_index) time_problem = fmt::format("index went back from {} to {}", last_index, f.index);
+      if (f.index < last_index)
+        time_problem = fmt::format("index went back from {} to {}", last_index, f.index);
       else if (!(f.t > last_t) && distinct > 0)
-        time_problem = fmt::format("frame {} at t = {} s is not after frame {} at {} s", f.index, num(f.t),
-                                   last_index, num(last_t));
+        time_problem = fmt::format("frame {} at t = {} s is not after frame {} at {} s", f.index, num(f.t), last_index,
+                                   num(last_t));
       ++distinct;
       last_index = f.index;
       last_t = f.t;
@@ -68,10 +70,10 @@ void check_frames(const ComponentInfo& info, const Shape&, const Options& opt, R
                                       f.image.channels() == 3 ? "BGR" : "grey")
                         : "grabbed " + bad,
             fmt::format("8-bit grey or BGR frames of the declared {}×{}", w, h));
-  r.verdict(time_problem.empty() && distinct >= 2, "timestamps",
-            time_problem.empty() ? fmt::format("{} distinct frames with increasing index and time", distinct)
-                                 : time_problem,
-            "at least 2 frames; time strictly increasing with the index");
+  r.verdict(
+      time_problem.empty() && distinct >= 2, "timestamps",
+      time_problem.empty() ? fmt::format("{} distinct frames with increasing index and time", distinct) : time_problem,
+      "at least 2 frames; time strictly increasing with the index");
 }
 
 void check_heap_steady(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
@@ -118,7 +120,9 @@ bool same_frame(const Frame& a, const Frame& b) {
 void check_deferred_pixels(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
   const char* name = "deferred-pixels";
   std::string error;
-  auto make = [&] { return make_as<Camera>(info, make_context(info, configured_params(info, 0, opt), 0, 0, opt.seed), error); };
+  auto make = [&] {
+    return make_as<Camera>(info, make_context(info, configured_params(info, 0, opt), 0, 0, opt.seed), error);
+  };
   auto cam = make();
   if (!cam) return r.skip(name, "skipped: source absent (" + error + ")");
   auto* deferred = dynamic_cast<DeferredPixels*>(cam.get());
@@ -147,12 +151,14 @@ void check_deferred_pixels(const ComponentInfo& info, const Shape&, const Option
     }
     ++grabs;
     if (fd.image.cols != w || fd.image.rows != h || (fd.image.type() != CV_8UC1 && fd.image.type() != CV_8UC3))
-      bad = fmt::format("a deferred grab() returned a {}×{} image of OpenCV type {} (declared {}×{}, 8-bit grey or BGR)",
-                        fd.image.cols, fd.image.rows, fd.image.type(), w, h);
+      bad =
+          fmt::format("a deferred grab() returned a {}×{} image of OpenCV type {} (declared {}×{}, 8-bit grey or BGR)",
+                      fd.image.cols, fd.image.rows, fd.image.type(), w, h);
     else if (fd.index != fp.index || fd.t != fp.t)
-      bad = fmt::format("at t = {} s a deferred grab() returned frame {} at {} s, a finished one frame {} at {} s "
-                        "(index and time must be final at grab())",
-                        num(t), fd.index, num(fd.t), fp.index, num(fp.t));
+      bad = fmt::format(
+          "at t = {} s a deferred grab() returned frame {} at {} s, a finished one frame {} at {} s "
+          "(index and time must be final at grab())",
+          num(t), fd.index, num(fd.t), fp.index, num(fp.t));
     deferred->finish_pixels();
     deferred->finish_pixels();
     if (!ok_a || !same_frame(fp, fa)) reproducible = false;

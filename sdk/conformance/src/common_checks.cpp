@@ -3,7 +3,6 @@
 // construction / destruction that leak nothing.
 #include "kit.hpp"
 
-
 #include <algorithm>
 #include <cctype>
 #include <functional>
@@ -25,8 +24,8 @@ void check_metadata(const ComponentInfo& info, const Shape&, const Options&, Rep
   if (info.description.find('\n') != std::string::npos) missing.push_back("description is not one line");
   if (!info.make) missing.push_back("no factory");
   if (missing.empty())
-    r.pass("metadata", fmt::format("{} {} {}: \"{}\"", softservo::to_string(info.kind), info.name, info.version,
-                                   info.description),
+    r.pass("metadata",
+           fmt::format("{} {} {}: \"{}\"", softservo::to_string(info.kind), info.name, info.version, info.description),
            "kind, name, semantic version, one-line description");
   else {
     std::string m;
@@ -105,7 +104,8 @@ void check_bad_values(const ComponentInfo& info, const Shape&, const Options&, R
     if (p.is_alias()) continue;  // a former name of another parameter
     auto [v, how] = bad_value(p);
     const std::string why = p.check(v);
-    if (why.empty()) accepted.push_back(p.name() + " = " + softservo::to_string(v) + " (" + how + ")");
+    if (why.empty())
+      accepted.push_back(p.name() + " = " + softservo::to_string(v) + " (" + how + ")");
     else if (example.empty() || how.rfind("out of range", 0) == 0)
       example = p.name() + " = " + softservo::to_string(v) + ": \"" + why + "\"";
   }
@@ -136,8 +136,8 @@ long long heap_growth(const std::function<void()>& make, int rounds) {
 
 void check_leaks(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
   const auto make = [&] {
-    auto ctx = make_context(info, configured_params(info, shape.task_dim, opt), shape.task_dim,
-                            shape.feature_points, opt.seed);
+    auto ctx = make_context(info, configured_params(info, shape.task_dim, opt), shape.task_dim, shape.feature_points,
+                            opt.seed);
     std::unique_ptr<Component> obj = info.make(ctx);
   };
   try {

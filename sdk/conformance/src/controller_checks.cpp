@@ -118,8 +118,10 @@ ExactRuns exact_runs(Setup& su) {
       continue;
     }
     out.worst_final = std::max(out.worst_final, run.final_error.norm() / kE0);
-    if (run.settle_time < 0) out.converged = false;
-    else out.worst_settle = std::max(out.worst_settle, run.settle_time);
+    if (run.settle_time < 0)
+      out.converged = false;
+    else
+      out.worst_settle = std::max(out.worst_settle, run.settle_time);
     out.worst_h = std::max(out.worst_h, run.max_h_increase / std::max(1.0, std::abs(run.h0)));
     out.h0 = std::max(out.h0, run.h0);
   }
@@ -192,10 +194,11 @@ void check_velocity_limit(const ComponentInfo& info, const Shape& shape, const O
     const LoopRun free_run = simulate(*su.law, A, A, e0, 10.0, 0.0);
     const double limit = 0.25 * free_run.max_u;
     Params limited = su.defaults;
-    if (spec->type() == ParamType::Double) limited.set("max_velocity", limit);
+    if (spec->type() == ParamType::Double)
+      limited.set("max_velocity", limit);
     else
       limited.set("max_velocity", Doubles(spec->size() > 0 ? static_cast<std::size_t>(spec->size())
-                                                            : (spec->scalar_ok() ? 1u : static_cast<std::size_t>(m)),
+                                                           : (spec->scalar_ok() ? 1u : static_cast<std::size_t>(m)),
                                           limit));
     auto limited_law = make_law(info, limited, m, opt, error);
     if (!limited_law || !(limit > 0)) {
@@ -271,21 +274,23 @@ void check_no_alloc(const ComponentInfo& info, const Shape& shape, const Options
   su.law->update(ControlInput{0.0, kDt, eta, eta, x, A}, out);  // warm-up
   su.law->log_values(log_buffer);
   const int cycles = 500;
-  const AllocationCount n = count_allocations([&] {
-    for (int k = 1; k <= cycles; ++k) {
-      su.law->update(ControlInput{k * kDt, kDt, eta, eta, x, A}, out);
-      su.law->log_values(log_buffer);
-      step.noalias() = A * out.u;
-      eta += step * kDt;
-      x += out.u * kDt;
-    }
-    for (const auto& c : singular)
-      for (int k = 0; k < 20; ++k) su.law->update(ControlInput{k * kDt, kDt, eta, eta, x, c.second}, out);
-  }, CountedThreads::Calling);
-  report_allocations(r, "no-alloc",
-                     fmt::format("{} closed-loop cycles of update and log_values, and 80 updates with singular Â",
-                                 cycles),
-                     n.allocations, n.frees, n.bytes);
+  const AllocationCount n = count_allocations(
+      [&] {
+        for (int k = 1; k <= cycles; ++k) {
+          su.law->update(ControlInput{k * kDt, kDt, eta, eta, x, A}, out);
+          su.law->log_values(log_buffer);
+          step.noalias() = A * out.u;
+          eta += step * kDt;
+          x += out.u * kDt;
+        }
+        for (const auto& c : singular)
+          for (int k = 0; k < 20; ++k) su.law->update(ControlInput{k * kDt, kDt, eta, eta, x, c.second}, out);
+      },
+      CountedThreads::Calling);
+  report_allocations(
+      r, "no-alloc",
+      fmt::format("{} closed-loop cycles of update and log_values, and 80 updates with singular Â", cycles),
+      n.allocations, n.frees, n.bytes);
 }
 
 }  // namespace

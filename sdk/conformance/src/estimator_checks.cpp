@@ -29,7 +29,7 @@ struct Poison {
   const char* name = nullptr;  // null: none
   int cycle = 0;
   bool on_dx = false;
-  double value = 0.0;          // NaN, Inf, or a spike (added to entry 0)
+  double value = 0.0;  // NaN, Inf, or a spike (added to entry 0)
 };
 
 // Drives the estimator with a smooth multi-sine excitation on a linear
@@ -98,12 +98,10 @@ Setup setup(const ComponentInfo& info, const Shape& shape, std::mt19937_64& rng)
 
 // A fresh estimator from the configured parameters; throws (a FAIL of the
 // running check) when it does not construct.
-std::unique_ptr<Estimator> fresh(const ComponentInfo& info, int m, const Options& opt,
-                                 const Params* params = nullptr) {
+std::unique_ptr<Estimator> fresh(const ComponentInfo& info, int m, const Options& opt, const Params* params = nullptr) {
   std::string error;
-  auto est = make_as<Estimator>(info, make_context(info, params ? *params : configured_params(info, m, opt), m, 0,
-                                                   opt.seed),
-                                error);
+  auto est = make_as<Estimator>(
+      info, make_context(info, params ? *params : configured_params(info, m, opt), m, 0, opt.seed), error);
   if (!est) throw Error("does not construct any more: " + error);
   return est;
 }
@@ -135,8 +133,10 @@ void check_converges(const ComponentInfo& info, const Shape& shape, const Option
     const PlantRun run = drive(*est, A, 40.0, 0.0, rng);
     if (su.is_static) unchanged = unchanged && est->jacobian() == A0;
     worst_final = std::max(worst_final, run.final_rel_error);
-    if (run.time_to_tolerance < 0) all_converged = false;
-    else worst_time = std::max(worst_time, run.time_to_tolerance);
+    if (run.time_to_tolerance < 0)
+      all_converged = false;
+    else
+      worst_time = std::max(worst_time, run.time_to_tolerance);
   }
   if (su.is_static)
     r.verdict(unchanged, "converges",
@@ -145,11 +145,10 @@ void check_converges(const ComponentInfo& info, const Shape& shape, const Option
               "a static estimator keeps its configured Â");
   else
     r.verdict(all_converged, "converges",
-              fmt::format("3 random {}×{} plants, 40 s of multi-sine excitation: worst final ‖Â − A‖/‖A‖ = {}{}", m,
-                          m, num(worst_final),
-                          all_converged ? fmt::format(", within {} after {} s", num(kConvergedRelError),
-                                                      num(worst_time))
-                                        : ""),
+              fmt::format(
+                  "3 random {}×{} plants, 40 s of multi-sine excitation: worst final ‖Â − A‖/‖A‖ = {}{}", m, m,
+                  num(worst_final),
+                  all_converged ? fmt::format(", within {} after {} s", num(kConvergedRelError), num(worst_time)) : ""),
               fmt::format("≤ {} and staying there", num(kConvergedRelError)));
 }
 
@@ -172,8 +171,7 @@ void check_still_on_zero_dx(const ComponentInfo& info, const Shape& shape, const
     worst_change = std::max(worst_change, (est->jacobian() - A0).cwiseAbs().maxCoeff());
   }
   r.verdict(worst_change == 0.0, "still-on-zero-dx",
-            fmt::format("max |ΔÂ| = {} over 250 cycles of δx = δη = 0 and 250 of δx = 0, δη noise",
-                        num(worst_change)),
+            fmt::format("max |ΔÂ| = {} over 250 cycles of δx = δη = 0 and 250 of δx = 0, δη noise", num(worst_change)),
             "Â unchanged (0)");
 }
 
@@ -248,9 +246,10 @@ void check_finite(const ComponentInfo& info, const Shape& shape, const Options& 
     const char* name;
     double dx, deta;
   };
-  const Case cases[] = {{"huge δx", 1e150, 1.0},   {"tiny δx, large δη", 1e-300, 1e3}, {"huge δη", 1e-3, 1e300},
-                        {"denormal δx", 4.9e-324, 1.0}, {"NaN δη", 1e-3, nan},        {"Inf δx", inf, 1.0},
-                        {"NaN δx", nan, 1.0},          {"normal", 1e-3, 1e-3}};
+  const Case cases[] = {{"huge δx", 1e150, 1.0},  {"tiny δx, large δη", 1e-300, 1e3},
+                        {"huge δη", 1e-3, 1e300}, {"denormal δx", 4.9e-324, 1.0},
+                        {"NaN δη", 1e-3, nan},    {"Inf δx", inf, 1.0},
+                        {"NaN δx", nan, 1.0},     {"normal", 1e-3, 1e-3}};
   std::string broke;
   double t = 0;
   for (const auto& c : cases)
@@ -274,9 +273,9 @@ void check_recovers(const ComponentInfo& info, const Shape& shape, const Options
   std::mt19937_64 rng(opt.seed * 7919 + 11);
   const Setup su = setup(info, shape, rng);
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
-  const Poison poisons[] = {{"NaN δη", 5, false, nan},  {"Inf δη", 5, false, inf},  {"NaN δx", 5, true, nan},
-                            {"Inf δx", 5, true, inf},   {"spike δη +100", 5, false, 100.0},
-                            {"spike δx +1", 5, true, 1.0}};
+  const Poison poisons[] = {{"NaN δη", 5, false, nan},          {"Inf δη", 5, false, inf},
+                            {"NaN δx", 5, true, nan},           {"Inf δx", 5, true, inf},
+                            {"spike δη +100", 5, false, 100.0}, {"spike δx +1", 5, true, 1.0}};
   if (!su.is_static) {
     // Recovery means converging again: an estimator that does not converge
     // on clean input is the converges check's finding, not this one's.
@@ -298,17 +297,18 @@ void check_recovers(const ComponentInfo& info, const Shape& shape, const Options
     const PlantRun run = drive(*est, A, 40.0, 0.0, rng, p);
     ++runs;
     bool ok = run.finite;
-    if (su.is_static) ok = ok && est->jacobian() == A0;
+    if (su.is_static)
+      ok = ok && est->jacobian() == A0;
     else {
       ok = ok && run.time_to_tolerance >= 0;
       worst = std::max(worst, run.final_rel_error);
     }
     if (!ok && failed.empty())
-      failed = fmt::format("after one {} at cycle {}: {}", p.name, p.cycle,
-                           !run.finite          ? std::string("Â became non-finite")
-                           : su.is_static       ? std::string("the static Â changed")
-                                                : "never converged again (final ‖Â − A‖/‖A‖ = " +
-                                                      num(run.final_rel_error) + ")");
+      failed =
+          fmt::format("after one {} at cycle {}: {}", p.name, p.cycle,
+                      !run.finite    ? std::string("Â became non-finite")
+                      : su.is_static ? std::string("the static Â changed")
+                                     : "never converged again (final ‖Â − A‖/‖A‖ = " + num(run.final_rel_error) + ")");
   }
   r.verdict(failed.empty(), "recovers",
             failed.empty()
@@ -414,9 +414,11 @@ void check_no_alloc(const ComponentInfo& info, const Shape& shape, const Options
     est->log_values(log_buffer);
   };
   cycle(0);  // warm-up
-  const AllocationCount n = count_allocations([&] {
-    for (int k = 1; k < cycles; ++k) cycle(k);
-  }, CountedThreads::Calling);
+  const AllocationCount n = count_allocations(
+      [&] {
+        for (int k = 1; k < cycles; ++k) cycle(k);
+      },
+      CountedThreads::Calling);
   asm volatile("" : : "g"(&sink) : "memory");
   report_allocations(r, "no-alloc",
                      fmt::format("{} cycles of update, jacobian, exploring and log_values (NaN and δx = 0 cycles "

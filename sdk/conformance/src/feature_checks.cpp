@@ -169,8 +169,8 @@ std::vector<Config> all_configs(int n, std::mt19937_64& rng) {
   if (n >= 2)
     out.push_back({"near-degenerate", fmt::format("{} points within 1e-6 px", n), jitter(coincident(n), 1e-6, rng)});
   if (n >= 3)
-    out.push_back({"near-degenerate", fmt::format("{} points within 1e-6 px of a line", n),
-                   jitter(collinear(n), 1e-6, rng)});
+    out.push_back(
+        {"near-degenerate", fmt::format("{} points within 1e-6 px of a line", n), jitter(collinear(n), 1e-6, rng)});
   return out;
 }
 
@@ -288,8 +288,8 @@ void check_dimension(const ComponentInfo& info, const Shape& shape, const Option
   }
   std::string refused;
   if (!vs.refused.empty())
-    refused = fmt::format("; {} parameter sets refused by the constructor, e.g. {}", vs.refused.size(),
-                          vs.refused.front());
+    refused =
+        fmt::format("; {} parameter sets refused by the constructor, e.g. {}", vs.refused.size(), vs.refused.front());
   r.verdict(bad.empty() && !vs.built.empty(), "dimension",
             bad.empty() ? fmt::format("dimension() {} over {}; every η and ∂η/∂s entry written{}", dims,
                                       describe_counts(vs), refused)
@@ -312,14 +312,14 @@ void check_finite(const ComponentInfo& info, const Shape& shape, const Options& 
         first = fmt::format("{} ({}) at {}: {}{}", c.family, c.what, v.label, first_non_finite(e),
                             e.status == FeatureStatus::Degenerate ? " (flagged degenerate, still non-finite)" : "");
     }
-  r.verdict(non_finite == 0, "finite",
-            non_finite == 0
-                ? fmt::format("η and ∂η/∂s finite in all {} evaluations: random, coincident, collinear, isotropic "
-                              "and near-degenerate points over {}",
-                              evaluations, describe_counts(vs))
-                : fmt::format("{} of {} evaluations wrote non-finite output; first: {}", non_finite, evaluations,
-                              first),
-            "always finite (degenerate input: a finite fallback, flagged)");
+  r.verdict(
+      non_finite == 0, "finite",
+      non_finite == 0
+          ? fmt::format("η and ∂η/∂s finite in all {} evaluations: random, coincident, collinear, isotropic "
+                        "and near-degenerate points over {}",
+                        evaluations, describe_counts(vs))
+          : fmt::format("{} of {} evaluations wrote non-finite output; first: {}", non_finite, evaluations, first),
+      "always finite (degenerate input: a finite fallback, flagged)");
 }
 
 void check_jacobian(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
@@ -347,8 +347,8 @@ void check_jacobian(const ComponentInfo& info, const Shape& shape, const Options
     return;
   }
   if (compared == 0) {
-    r.skip("jacobian", fmt::format("no finite random configuration to compare ({} non-finite: see finite)",
-                                   non_finite));
+    r.skip("jacobian",
+           fmt::format("no finite random configuration to compare ({} non-finite: see finite)", non_finite));
     return;
   }
   std::string left_out;
@@ -374,8 +374,7 @@ void check_deterministic(const ComponentInfo& info, const Shape& shape, const Op
       eval(*v.f, v.d, random_points(v.n, rng));
       const Eval b = eval(*v.f, v.d, s);
       ++compared;
-      const bool same = a.status == b.status &&
-                        std::memcmp(a.eta.data(), b.eta.data(), sizeof(double) * v.d) == 0 &&
+      const bool same = a.status == b.status && std::memcmp(a.eta.data(), b.eta.data(), sizeof(double) * v.d) == 0 &&
                         std::memcmp(a.jac.data(), b.jac.data(), sizeof(double) * a.jac.size()) == 0;
       if (!same && changed.empty()) changed = v.label;
     }
@@ -417,14 +416,16 @@ void check_degenerate(const ComponentInfo& info, const Shape& shape, const Optio
           std::max({row_error(e.jac, fd.central), row_error(e.jac, fd.forward), row_error(e.jac, fd.backward)});
       if (kink > kJacobianTolerance) {
         if (bad.empty())
-          bad = fmt::format("{} at {} reported Ok, but η has a kink there: forward and backward differences "
-                            "differ by {} (relative); flag it Degenerate",
-                            c.what, v.label, num(kink));
+          bad = fmt::format(
+              "{} at {} reported Ok, but η has a kink there: forward and backward differences "
+              "differ by {} (relative); flag it Degenerate",
+              c.what, v.label, num(kink));
       } else if (jacobian_sound && mismatch > kJacobianTolerance) {
         if (bad.empty())
-          bad = fmt::format("{} at {} reported Ok, but ∂η/∂s is wrong there (error {} against differences); "
-                            "flag it Degenerate or fix ∂η/∂s",
-                            c.what, v.label, num(mismatch));
+          bad = fmt::format(
+              "{} at {} reported Ok, but ∂η/∂s is wrong there (error {} against differences); "
+              "flag it Degenerate or fix ∂η/∂s",
+              c.what, v.label, num(mismatch));
       } else {
         ++smooth;
       }
@@ -454,10 +455,12 @@ void check_no_alloc(const ComponentInfo& info, const Shape& shape, const Options
     Vector log_buffer(static_cast<Eigen::Index>(v.f->log_columns().size()));
     v.f->eval(configs.front().s, eta, jac);  // warm-up: first-use statics
     v.f->log_values(log_buffer);
-    const AllocationCount n = count_allocations([&] {
-      for (const auto& c : configs) v.f->eval(c.s, eta, jac);
-      v.f->log_values(log_buffer);
-    }, CountedThreads::Calling);
+    const AllocationCount n = count_allocations(
+        [&] {
+          for (const auto& c : configs) v.f->eval(c.s, eta, jac);
+          v.f->log_values(log_buffer);
+        },
+        CountedThreads::Calling);
     calls += static_cast<long>(configs.size()) + 1;
     if (n.total() > 0) {
       report_allocations(r, "no-alloc", fmt::format("{} eval calls and log_values at {}", configs.size(), v.label),
@@ -474,19 +477,23 @@ void check_no_alloc(const ComponentInfo& info, const Shape& shape, const Options
 
 std::vector<Check> feature_checks() {
   return {
-      {"dimension", "dimension() is positive and constant, and eval writes every η and ∂η/∂s entry, at every n and "
-                    "parameter set",
+      {"dimension",
+       "dimension() is positive and constant, and eval writes every η and ∂η/∂s entry, at every n and "
+       "parameter set",
        check_dimension},
-      {"finite", "η and ∂η/∂s are finite for random, coincident, collinear, isotropic (regular polygons) and "
-                 "near-degenerate (1e-6 px) points, at every n and parameter set",
+      {"finite",
+       "η and ∂η/∂s are finite for random, coincident, collinear, isotropic (regular polygons) and "
+       "near-degenerate (1e-6 px) points, at every n and parameter set",
        check_finite},
-      {"jacobian", "the analytic ∂η/∂s matches central and one-sided differences in general position, at every n "
-                   "and parameter set",
+      {"jacobian",
+       "the analytic ∂η/∂s matches central and one-sided differences in general position, at every n "
+       "and parameter set",
        check_jacobian},
       {"deterministic", "the same input gives bit-identical output, whatever was evaluated in between",
        check_deterministic},
-      {"degenerate", "coincident and collinear input is flagged Degenerate unless η is smooth there (a kink that a "
-                     "central difference cannot see is caught by one-sided ones)",
+      {"degenerate",
+       "coincident and collinear input is flagged Degenerate unless η is smooth there (a kink that a "
+       "central difference cannot see is caught by one-sided ones)",
        check_degenerate},
       {"no-alloc", "eval and log_values make no heap call (malloc level), for every family, n and parameter set",
        check_no_alloc},

@@ -58,8 +58,7 @@ std::string demangled(const char* name) {
 const char* const kNoThrow = "no exception escapes plugin code ([loop] calls must not throw)";
 
 // The body of the check with exceptions turned into a FAIL of the check.
-void run_guarded(const ComponentInfo& info, const Check& check, const Shape& shape, const Options& opt,
-                 Reporter& r) {
+void run_guarded(const ComponentInfo& info, const Check& check, const Shape& shape, const Options& opt, Reporter& r) {
   try {
     check.run(info, shape, opt, r);
   } catch (const std::exception& e) {
@@ -78,8 +77,10 @@ std::string signal_text(int sig) {
 }  // namespace
 
 void send_note(const std::string& text) {
-  if (g_pipe >= 0) write_all(g_pipe, record('N', {text}));
-  else if (g_local) g_local->notes.push_back(text);
+  if (g_pipe >= 0)
+    write_all(g_pipe, record('N', {text}));
+  else if (g_local)
+    g_local->notes.push_back(text);
 }
 
 IsolatedRun run_isolated(const ComponentInfo& info, const Check& check, const Shape& shape, const Options& opt,
@@ -134,7 +135,8 @@ IsolatedRun run_isolated(const ComponentInfo& info, const Check& check, const Sh
         fields.push_back(rec.substr(at + 1, stop - at - 1));
         at = stop;
       }
-      if (!rec.empty() && rec[0] == 'N' && !fields.empty()) out.notes.push_back(fields[0]);
+      if (!rec.empty() && rec[0] == 'N' && !fields.empty())
+        out.notes.push_back(fields[0]);
       else if (fields.size() == 3) {
         const Outcome o = rec[0] == 'P' ? Outcome::Pass : rec[0] == 'F' ? Outcome::Fail : Outcome::Skip;
         forward(Result{info.name, fields[0], o, fields[1], fields[2]});
@@ -150,10 +152,10 @@ IsolatedRun run_isolated(const ComponentInfo& info, const Check& check, const Sh
   if (WIFSIGNALED(status)) {
     const int sig = WTERMSIG(status);
     if (sig == SIGALRM)
-      forward(Result{info.name, check.name, Outcome::Fail,
-                     fmt::format("did not finish within {} s: plugin code hangs or is far too slow{}",
-                                 opt.check_timeout, after),
-                     "every call returns"});
+      forward(Result{
+          info.name, check.name, Outcome::Fail,
+          fmt::format("did not finish within {} s: plugin code hangs or is far too slow{}", opt.check_timeout, after),
+          "every call returns"});
     else
       forward(Result{info.name, check.name, Outcome::Fail,
                      "plugin code crashed: killed by signal " + signal_text(sig) + after,

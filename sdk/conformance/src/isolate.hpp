@@ -13,7 +13,7 @@
 namespace softservo::conformance::detail {
 
 struct IsolatedRun {
-  std::vector<Result> results;  // as forwarded to the sink
+  std::vector<Result> results;     // as forwarded to the sink
   std::vector<std::string> notes;  // side-channel texts the check sent (send_note)
 };
 

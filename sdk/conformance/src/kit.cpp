@@ -1,7 +1,7 @@
 #include "kit.hpp"
 
-#include "synthetic_images.hpp"
 #include "softservo/conformance/allocation_counter.hpp"
+#include "synthetic_images.hpp"
 
 #include <Eigen/QR>
 
@@ -26,8 +26,8 @@ namespace {
 // A number the spec's bounds accept, preferring 1.
 double in_range_number(const ParamSpec& spec, bool integer) {
   for (double candidate : {1.0, 0.0, 2.0, 10.0, -1.0, 100.0, 0.5, 0.01, 1e3, 1e6, -1e3})
-    if ((!integer || candidate == std::floor(candidate)) && spec.check(integer ? Value(std::int64_t(candidate))
-                                                                               : Value(candidate)).empty())
+    if ((!integer || candidate == std::floor(candidate)) &&
+        spec.check(integer ? Value(std::int64_t(candidate)) : Value(candidate)).empty())
       return candidate;
   return 1.0;
 }
@@ -40,12 +40,18 @@ Value sample_value(const ParamSpec& spec, int m) {
   if (spec.default_value()) return *spec.default_value();
   const int n = array_size(spec, m);
   switch (spec.type()) {
-    case ParamType::Bool: return false;
-    case ParamType::Int: return std::int64_t(in_range_number(spec, true));
-    case ParamType::Double: return in_range_number(spec, false);
-    case ParamType::String: return spec.allowed().empty() ? std::string() : spec.allowed().front();
-    case ParamType::Doubles: return Doubles(static_cast<std::size_t>(n), in_range_number(spec, false));
-    case ParamType::Ints: return Ints(static_cast<std::size_t>(n), std::int64_t(in_range_number(spec, true)));
+    case ParamType::Bool:
+      return false;
+    case ParamType::Int:
+      return std::int64_t(in_range_number(spec, true));
+    case ParamType::Double:
+      return in_range_number(spec, false);
+    case ParamType::String:
+      return spec.allowed().empty() ? std::string() : spec.allowed().front();
+    case ParamType::Doubles:
+      return Doubles(static_cast<std::size_t>(n), in_range_number(spec, false));
+    case ParamType::Ints:
+      return Ints(static_cast<std::size_t>(n), std::int64_t(in_range_number(spec, true)));
     case ParamType::Strings:
       return Strings(1, spec.allowed().empty() ? std::string("x") : spec.allowed().front());
     case ParamType::Matrix: {
@@ -66,11 +72,11 @@ std::pair<Value, std::string> bad_value(const ParamSpec& spec) {
   if (numeric && spec.has_bounds()) {
     // Walk outward from the accepted sample until the spec refuses.
     for (double x : {-1.0, -1e-9, 0.0, -1e3, 1e9, 1e300, -1e300, 1.5, 256.0, 1e5, 2.0})
-      for (const Value& v : {Value(x), Value(std::int64_t(std::llround(std::clamp(x, -1e15, 1e15)))),
-                             Value(Doubles(static_cast<std::size_t>(std::max(1, spec.size())), x)),
-                             Value(Ints(static_cast<std::size_t>(std::max(1, spec.size())),
-                                        std::llround(std::clamp(x, -1e15, 1e15)))),
-                             Value(Rows(1, std::vector<double>(1, x)))}) {
+      for (const Value& v :
+           {Value(x), Value(std::int64_t(std::llround(std::clamp(x, -1e15, 1e15)))),
+            Value(Doubles(static_cast<std::size_t>(std::max(1, spec.size())), x)),
+            Value(Ints(static_cast<std::size_t>(std::max(1, spec.size())), std::llround(std::clamp(x, -1e15, 1e15)))),
+            Value(Rows(1, std::vector<double>(1, x)))}) {
         if (v.index() != sample_value(spec, 1).index()) continue;
         if (!spec.check(v).empty()) return {v, "out of range " + spec.describe_range()};
       }
@@ -84,8 +90,7 @@ std::pair<Value, std::string> bad_value(const ParamSpec& spec) {
                                               : Value(Ints(static_cast<std::size_t>(spec.size() + 1), 0)),
             "wrong size"};
   // Nothing narrower to violate: a value of the wrong type.
-  if (spec.type() == ParamType::String || spec.type() == ParamType::Strings)
-    return {true, "wrong type"};
+  if (spec.type() == ParamType::String || spec.type() == ParamType::Strings) return {true, "wrong type"};
   return {std::string("not-a-" + std::string(softservo::to_string(spec.type()))), "wrong type"};
 }
 
@@ -124,8 +129,7 @@ Params default_params(const ComponentInfo& info, int m, std::vector<std::string>
   return p;
 }
 
-Params configured_params(const ComponentInfo& info, int m, const Options& opt,
-                         std::vector<std::string>* synthesized) {
+Params configured_params(const ComponentInfo& info, int m, const Options& opt, std::vector<std::string>* synthesized) {
   Params p = default_params(info, m, synthesized);
   for (const auto& [key, value] : opt.overrides)
     if (find_param(info, key)) p.set(key, value);
@@ -146,10 +150,14 @@ Bounds bounds_of(const ParamSpec& spec) {
   if (!spec.has_bounds() || !spec.allowed().empty()) return b;
   const std::string t = spec.describe_range();
   try {
-    if (t.rfind(">= ", 0) == 0) b.lo = std::stod(t.substr(3));
-    else if (t.rfind("> ", 0) == 0) b.lo = std::stod(t.substr(2)), b.lo_inclusive = false;
-    else if (t.rfind("<= ", 0) == 0) b.hi = std::stod(t.substr(3));
-    else if (t.rfind("< ", 0) == 0) b.hi = std::stod(t.substr(2)), b.hi_inclusive = false;
+    if (t.rfind(">= ", 0) == 0)
+      b.lo = std::stod(t.substr(3));
+    else if (t.rfind("> ", 0) == 0)
+      b.lo = std::stod(t.substr(2)), b.lo_inclusive = false;
+    else if (t.rfind("<= ", 0) == 0)
+      b.hi = std::stod(t.substr(3));
+    else if (t.rfind("< ", 0) == 0)
+      b.hi = std::stod(t.substr(2)), b.hi_inclusive = false;
     else if (t.size() > 4 && (t.front() == '[' || t.front() == '(')) {
       const auto comma = t.find(", ");
       b.lo = std::stod(t.substr(1, comma - 1));
@@ -206,7 +214,9 @@ std::vector<ParamSet> parameter_sets(const ComponentInfo& info, int m, const Opt
     if (!base.has(spec.name())) continue;  // optional and absent: the component's own default path
     const Value& current = base.values().at(spec.name());
     switch (spec.type()) {
-      case ParamType::Bool: add(spec, !std::get<bool>(current)); break;
+      case ParamType::Bool:
+        add(spec, !std::get<bool>(current));
+        break;
       case ParamType::String:
         for (const auto& choice : spec.allowed()) add(spec, choice);
         break;
@@ -230,7 +240,8 @@ std::vector<ParamSet> parameter_sets(const ComponentInfo& info, int m, const Opt
         break;
       }
       case ParamType::Strings:
-      case ParamType::Matrix: break;  // free-form: the default only
+      case ParamType::Matrix:
+        break;  // free-form: the default only
     }
   }
   return sets;
@@ -242,8 +253,7 @@ bool has_overrides(const ComponentInfo& info, const Options& opt) {
   return false;
 }
 
-Context make_context(const ComponentInfo& info, Params params, int task_dim, int feature_points,
-                     std::uint64_t seed) {
+Context make_context(const ComponentInfo& info, Params params, int task_dim, int feature_points, std::uint64_t seed) {
   Context ctx;
   ctx.params = std::move(params);
   ctx.instance = std::string(softservo::to_string(info.kind)) + " under test";
@@ -269,9 +279,12 @@ std::vector<Shape> shapes_to_try(Kind kind) {
       return s;
     }
     case Kind::Estimator:
-    case Kind::Controller: return {{3, 0}, {2, 0}, {1, 0}, {4, 0}, {6, 0}};
-    case Kind::Observer: return {{2, 0}, {1, 0}, {3, 0}};
-    default: return {{0, 0}};
+    case Kind::Controller:
+      return {{3, 0}, {2, 0}, {1, 0}, {4, 0}, {6, 0}};
+    case Kind::Observer:
+      return {{2, 0}, {1, 0}, {3, 0}};
+    default:
+      return {{0, 0}};
   }
 }
 
@@ -324,14 +337,22 @@ Matrix random_plant(int m, double lo, double hi, std::mt19937_64& rng) {
 
 std::vector<Check> kind_checks(Kind kind) {
   switch (kind) {
-    case Kind::Feature: return feature_checks();
-    case Kind::Estimator: return estimator_checks();
-    case Kind::Controller: return controller_checks();
-    case Kind::Tracker: return tracker_checks();
-    case Kind::Camera: return camera_checks();
-    case Kind::Robot: return robot_checks();
-    case Kind::World: return {};  // a world is exercised through the sim components that share it
-    case Kind::Observer: return observer_checks();
+    case Kind::Feature:
+      return feature_checks();
+    case Kind::Estimator:
+      return estimator_checks();
+    case Kind::Controller:
+      return controller_checks();
+    case Kind::Tracker:
+      return tracker_checks();
+    case Kind::Camera:
+      return camera_checks();
+    case Kind::Robot:
+      return robot_checks();
+    case Kind::World:
+      return {};  // a world is exercised through the sim components that share it
+    case Kind::Observer:
+      return observer_checks();
   }
   return {};
 }
@@ -342,8 +363,8 @@ bool allocation_counter_ready(Reporter& r, const std::string& check) {
   return false;
 }
 
-void report_allocations(Reporter& r, const std::string& check, const std::string& calls, long allocations,
-                        long frees, std::size_t bytes) {
+void report_allocations(Reporter& r, const std::string& check, const std::string& calls, long allocations, long frees,
+                        std::size_t bytes) {
   const bool ok = allocations == 0 && frees == 0;
   r.verdict(ok, check,
             ok ? fmt::format("no heap call in {}", calls)
@@ -358,14 +379,14 @@ void report_acquisition_heap(Reporter& r, const std::string& check, const std::s
   // worker thread of the library starting, a pool reaching its size).
   const bool ok = first.net_bytes <= 0 || second.net_bytes <= 0;
   const long allocations = first.allocations + second.allocations, frees = first.frees + second.frees;
-  r.verdict(ok, check,
-            allocations == 0 && frees == 0
-                ? fmt::format("no heap call in {}", calls)
-                : fmt::format("{} allocations and {} frees in {}; net heap growth {} B, then {} B{}", allocations,
-                              frees, calls, first.net_bytes, second.net_bytes,
-                              ok ? "" : ": the heap grows with the calls"),
-            "[acquire] calls return every heap byte they take: no net growth at the C allocator in at least one "
-            "of two rounds of calls after warm-up; transient allocations inside the wrapped library are allowed");
+  r.verdict(
+      ok, check,
+      allocations == 0 && frees == 0
+          ? fmt::format("no heap call in {}", calls)
+          : fmt::format("{} allocations and {} frees in {}; net heap growth {} B, then {} B{}", allocations, frees,
+                        calls, first.net_bytes, second.net_bytes, ok ? "" : ": the heap grows with the calls"),
+      "[acquire] calls return every heap byte they take: no net growth at the C allocator in at least one "
+      "of two rounds of calls after warm-up; transient allocations inside the wrapped library are allowed");
 }
 
 std::string num(double x) {

@@ -75,8 +75,7 @@ std::vector<ParamSet> parameter_sets(const ComponentInfo& info, int m, const Opt
 // True when the author set a key this component declares.
 bool has_overrides(const ComponentInfo& info, const Options& opt);
 
-Context make_context(const ComponentInfo& info, Params params, int task_dim, int feature_points,
-                     std::uint64_t seed);
+Context make_context(const ComponentInfo& info, Params params, int task_dim, int feature_points, std::uint64_t seed);
 
 // Makes a T from ctx; on failure returns null and sets `error` to the reason.
 template <class T>
@@ -156,8 +155,8 @@ std::vector<Check> lifecycle_checks();
 
 // The no-allocation verdict of a `[loop]` call: SKIP when this process
 // cannot count (sanitized build), else PASS on zero heap calls.
-void report_allocations(Reporter& r, const std::string& check, const std::string& calls,
-                        long allocations, long frees, std::size_t bytes);
+void report_allocations(Reporter& r, const std::string& check, const std::string& calls, long allocations, long frees,
+                        std::size_t bytes);
 // The acquisition rule of Camera::grab and Tracker::track ([acquire],
 // softservo/component.hpp): transient heap calls inside the wrapped library
 // are allowed, a net growth of the heap is not. `first` and `second` count

@@ -27,8 +27,14 @@ struct SyntheticRun {
   Frame frame;
   cv::Mat overlay;
   explicit SyntheticRun(int m_)
-      : m(m_), eta(Vector::Zero(m_)), error(Vector::Zero(m_)), target(Vector::Constant(m_, 100.0)),
-        u(Vector::Zero(m_)), x(Vector::Zero(m_)), p(Vector::Zero(m_)), jacobian(Matrix::Identity(m_, m_)) {
+      : m(m_),
+        eta(Vector::Zero(m_)),
+        error(Vector::Zero(m_)),
+        target(Vector::Constant(m_, 100.0)),
+        u(Vector::Zero(m_)),
+        x(Vector::Zero(m_)),
+        p(Vector::Zero(m_)),
+        jacobian(Matrix::Identity(m_, m_)) {
     frame.image = cv::Mat(480, 640, CV_8UC3, cv::Scalar(200, 200, 200));
     overlay = frame.image.clone();
     cv::circle(overlay, {320, 240}, 8, cv::Scalar(0, 255, 0), 2);
@@ -48,8 +54,20 @@ struct SyntheticRun {
     frame.index = n / 8;  // a 30 fps camera under a 250 Hz loop, roughly
   }
   ObserverView view(long n, RunState state, const char* reason, bool with_images) const {
-    return ObserverView{n * kDt, n,    state, reason, eta, error, target, u, x, jacobian, p,
-                        0.5 * error.squaredNorm(), points, with_images ? &frame : nullptr,
+    return ObserverView{n * kDt,
+                        n,
+                        state,
+                        reason,
+                        eta,
+                        error,
+                        target,
+                        u,
+                        x,
+                        jacobian,
+                        p,
+                        0.5 * error.squaredNorm(),
+                        points,
+                        with_images ? &frame : nullptr,
                         with_images && n % 8 == 0 ? &overlay : nullptr};
   }
 };
@@ -62,9 +80,8 @@ RunState state_at(long n, long cycles) {
 
 std::unique_ptr<Observer> make_observer(const ComponentInfo& info, const Shape& shape, const Options& opt) {
   std::string error;
-  auto o = make_as<Observer>(info, make_context(info, configured_params(info, shape.task_dim, opt), shape.task_dim, 0,
-                                                opt.seed),
-                             error);
+  auto o = make_as<Observer>(
+      info, make_context(info, configured_params(info, shape.task_dim, opt), shape.task_dim, 0, opt.seed), error);
   if (!o) throw Error("does not construct any more: " + error);
   return o;
 }
@@ -142,8 +159,9 @@ void check_no_alloc(const ComponentInfo& info, const Shape& shape, const Options
 
 std::vector<Check> observer_checks() {
   return {
-      {"run", "a whole run of views without frame or overlay (every state, a lost point, both stop reasons) is "
-              "observed without an exception or a crash",
+      {"run",
+       "a whole run of views without frame or overlay (every state, a lost point, both stop reasons) is "
+       "observed without an exception or a crash",
        check_run},
       {"images", "an observer that asks for the frame or the overlay survives views that carry them", check_images},
       {"no-alloc", "on_cycle makes no heap call on the calling thread after warm-up (queue to your own thread)",

@@ -61,8 +61,10 @@ void check_velocity_limit(const ComponentInfo& info, const Shape&, const Options
         spec && (spec->type() == ParamType::Double || spec->type() == ParamType::Doubles)) {
       Params p = defaults;
       limit = 0.5;
-      if (spec->type() == ParamType::Double) p.set("max_velocity", limit);
-      else p.set("max_velocity", Doubles(spec->size() > 0 ? static_cast<std::size_t>(spec->size()) : 1u, limit));
+      if (spec->type() == ParamType::Double)
+        p.set("max_velocity", limit);
+      else
+        p.set("max_velocity", Doubles(spec->size() > 0 ? static_cast<std::size_t>(spec->size()) : 1u, limit));
       limited = started(info, p, opt, error);
       if (!limited) {
         r.fail("velocity-limit", "does not start with max_velocity = 0.5: " + error, "starts");
@@ -91,7 +93,6 @@ void check_velocity_limit(const ComponentInfo& info, const Shape&, const Options
                 fmt::format("reports {}; moves no faster than it", num(limit)));
     }
   }
-
 }
 
 void check_stop(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
@@ -125,7 +126,6 @@ void check_stop(const ComponentInfo& info, const Shape&, const Options& opt, Rep
               "stop() ok, repeatable, and x unchanged afterwards (0)");
     (void)s0;
   }
-
 }
 
 void check_non_finite(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
@@ -151,11 +151,11 @@ void check_non_finite(const ComponentInfo& info, const Shape&, const Options& op
       moved = std::max(moved, d);
     }
     const Status after = robot->stop();
-    r.verdict(accepted.empty() && moved == 0.0 && after.is_ok(), "non-finite",
-              fmt::format("commands with NaN, Inf, −Inf: {}; moved {}; stop() afterwards {}",
-                          accepted.empty() ? "all refused" : "accepted " + accepted, num(moved),
-                          after ? "ok" : "fault"),
-              "refused (fault), x unchanged, stop() still ok");
+    r.verdict(
+        accepted.empty() && moved == 0.0 && after.is_ok(), "non-finite",
+        fmt::format("commands with NaN, Inf, −Inf: {}; moved {}; stop() afterwards {}",
+                    accepted.empty() ? "all refused" : "accepted " + accepted, num(moved), after ? "ok" : "fault"),
+        "refused (fault), x unchanged, stop() still ok");
   }
 }
 
@@ -174,13 +174,15 @@ void check_no_alloc(const ComponentInfo& info, const Shape&, const Options& opt,
   (void)robot->command(u, kDt);  // warm-up
   robot->log_values(log_buffer);
   int refused = 0;
-  const AllocationCount count = count_allocations([&] {
-    for (int k = 0; k < 100; ++k) {
-      robot->read(x);
-      if (!robot->command(k % 2 ? back : u, kDt)) ++refused;
-      robot->log_values(log_buffer);
-    }
-  }, CountedThreads::Calling);
+  const AllocationCount count = count_allocations(
+      [&] {
+        for (int k = 0; k < 100; ++k) {
+          robot->read(x);
+          if (!robot->command(k % 2 ? back : u, kDt)) ++refused;
+          robot->log_values(log_buffer);
+        }
+      },
+      CountedThreads::Calling);
   robot->stop();
   if (refused > 0)
     return r.skip("no-alloc", fmt::format("not measured: {} of 100 commands at {} were refused", refused, num(speed)));

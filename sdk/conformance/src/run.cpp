@@ -14,9 +14,12 @@ namespace softservo::conformance {
 
 const char* to_string(Outcome o) {
   switch (o) {
-    case Outcome::Pass: return "PASS";
-    case Outcome::Fail: return "FAIL";
-    case Outcome::Skip: return "SKIP";
+    case Outcome::Pass:
+      return "PASS";
+    case Outcome::Fail:
+      return "FAIL";
+    case Outcome::Skip:
+      return "SKIP";
   }
   return "?";
 }
@@ -29,9 +32,15 @@ std::string format(const Result& r) {
 
 void Tally::add(const Result& r) {
   switch (r.outcome) {
-    case Outcome::Pass: ++pass; break;
-    case Outcome::Fail: ++fail; break;
-    case Outcome::Skip: ++skip; break;
+    case Outcome::Pass:
+      ++pass;
+      break;
+    case Outcome::Fail:
+      ++fail;
+      break;
+    case Outcome::Skip:
+      ++skip;
+      break;
   }
 }
 
@@ -50,8 +59,10 @@ void check_descriptor(const PluginDescriptor& d, const std::string& library, con
   std::vector<std::string> problems;
   auto text = [&](const char* what, auto& f) {
     auto [s, terminated] = field(f);
-    if (!terminated) problems.push_back(std::string(what) + " is not NUL-terminated");
-    else if (s.empty()) problems.push_back(std::string(what) + " is empty");
+    if (!terminated)
+      problems.push_back(std::string(what) + " is not NUL-terminated");
+    else if (s.empty())
+      problems.push_back(std::string(what) + " is empty");
     return s;
   };
   const auto magic = text("magic", d.magic);
@@ -68,9 +79,10 @@ void check_descriptor(const PluginDescriptor& d, const std::string& library, con
   if (d.eigen_version != SOFTSERVO_EIGEN_VERSION_NUMBER)
     problems.push_back(fmt::format("Eigen {} (this SDK: {})", d.eigen_version, SOFTSERVO_EIGEN_VERSION_NUMBER));
   if (d.eigen_heap != 0 && d.eigen_heap != SOFTSERVO_EIGEN_HEAP_ABI)
-    problems.push_back(fmt::format("Eigen heap ABI {:#x} (this SDK: {:#x}: alignment in the low byte, 0x100 = via "
-                                   "malloc; build with the SDK's -m options and sanitizers)",
-                                   d.eigen_heap, SOFTSERVO_EIGEN_HEAP_ABI));
+    problems.push_back(
+        fmt::format("Eigen heap ABI {:#x} (this SDK: {:#x}: alignment in the low byte, 0x100 = via "
+                    "malloc; build with the SDK's -m options and sanitizers)",
+                    d.eigen_heap, SOFTSERVO_EIGEN_HEAP_ABI));
   const std::string expected = "every field filled, ABI/compiler/Eigen (version and heap) equal to this SDK's";
   const std::string who = library;
   if (problems.empty())
@@ -103,8 +115,8 @@ void construct_check(const ComponentInfo& info, const Shape&, const Options& opt
     }
     if (has_trait(info, "needs-data")) {
       // e.g. least_squares: without identified parameters there is no model to check.
-      r.skip("construct", "needs identified data (trait needs-data): " + built.error +
-                              "; the remaining checks are skipped");
+      r.skip("construct",
+             "needs identified data (trait needs-data): " + built.error + "; the remaining checks are skipped");
       return;
     }
     if (info.kind == Kind::Camera) {
@@ -113,14 +125,15 @@ void construct_check(const ComponentInfo& info, const Shape&, const Options& opt
     }
     r.fail("construct",
            (opt.points > 0 && info.kind == Kind::Feature ? fmt::format("at --points {}: ", opt.points)
-                                                          : std::string("the default config does not construct: ")) +
+                                                         : std::string("the default config does not construct: ")) +
                built.error,
            "constructs from its defaults (required keys given a valid sample value)");
     return;
   }
   if (has_trait(info, "needs-world")) {
-    r.skip("construct", "needs a [world] (trait needs-world): constructs without one, but its checks need a "
-                        "pipeline with a world");
+    r.skip("construct",
+           "needs a [world] (trait needs-world): constructs without one, but its checks need a "
+           "pipeline with a world");
     return;
   }
   const Shape shape = *built.shape;
@@ -167,8 +180,8 @@ std::vector<CheckDescription> list_checks() {
   for (const Check& c : declaration_checks()) out.push_back({"all", c.name, c.proves});
   out.push_back({"all", kConstruct.name, kConstruct.proves});
   for (const Check& c : lifecycle_checks()) out.push_back({"all", c.name, c.proves});
-  for (Kind k : {Kind::Feature, Kind::Estimator, Kind::Controller, Kind::Tracker, Kind::Camera, Kind::Robot,
-                 Kind::Observer})
+  for (Kind k :
+       {Kind::Feature, Kind::Estimator, Kind::Controller, Kind::Tracker, Kind::Camera, Kind::Robot, Kind::Observer})
     for (const Check& c : kind_checks(k)) out.push_back({softservo::to_string(k), c.name, c.proves});
   return out;
 }

@@ -2,11 +2,11 @@
 
 #include "png_writer.hpp"
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <system_error>
-#include <unistd.h>
 
 namespace softservo::conformance::detail {
 
@@ -44,7 +44,7 @@ void TexturedScene::render(cv::Point2d t, double angle, cv::Mat& out) const {
 }
 
 const std::vector<cv::Point2d>& tracker_dots() {
-  static const std::vector<cv::Point2d> dots{{80.3, 70.6}, {160.8, 69.2}, {240.1, 71.4},
+  static const std::vector<cv::Point2d> dots{{80.3, 70.6},  {160.8, 69.2},  {240.1, 71.4},
                                              {79.5, 170.2}, {161.4, 168.7}, {239.6, 170.9}};
   return dots;
 }
@@ -55,8 +55,7 @@ struct FrameFolder {
   std::string path;
   FrameFolder() {
     std::error_code ec;
-    const auto dir = std::filesystem::temp_directory_path(ec) /
-                     ("softservo-conformance-" + std::to_string(::getpid()));
+    const auto dir = std::filesystem::temp_directory_path(ec) / ("softservo-conformance-" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir, ec);
     TexturedScene scene(160, 120, {{40, 40}, {120, 40}, {80, 90}});
     cv::Mat img;

@@ -68,12 +68,14 @@ TrackRun run_sequence(const ComponentInfo& info, const Options& opt, const std::
         dot_of[static_cast<std::size_t>(i)] = static_cast<int>(j);
       }
     }
-    if (best <= 2.0 * kMaxError) ++matched;
-    else dot_of[static_cast<std::size_t>(i)] = -1;
+    if (best <= 2.0 * kMaxError)
+      ++matched;
+    else
+      dot_of[static_cast<std::size_t>(i)] = -1;
   }
   if (matched < 3) {
-    out.failure = fmt::format("init gave {} points, {} of them within {} px of a dot", s.size(), matched,
-                              num(2 * kMaxError));
+    out.failure =
+        fmt::format("init gave {} points, {} of them within {} px of a dot", s.size(), matched, num(2 * kMaxError));
     return out;
   }
   double sum2 = 0.0;
@@ -113,8 +115,8 @@ TrackRun run_sequence(const ComponentInfo& info, const Options& opt, const std::
 }
 
 void report_accuracy(Reporter& r, const std::string& check, const std::string& what, const TrackRun& run) {
-  const std::string expected = fmt::format("every point inside stays valid, max error ≤ {} px, RMS ≤ {} px",
-                                           num(kMaxError), num(kRmsError));
+  const std::string expected =
+      fmt::format("every point inside stays valid, max error ≤ {} px, RMS ≤ {} px", num(kMaxError), num(kRmsError));
   if (!run.failure.empty()) {
     r.fail(check, what + ": " + run.failure, expected);
     return;
@@ -152,8 +154,10 @@ void check_leaves_image(const ComponentInfo& info, const Shape&, const Options& 
   for (int k = 0; k <= 40; ++k) exit_right.push_back({{3.0 * k, 0.0}, 0.0});
   const TrackRun run = run_sequence(info, opt, exit_right);
   const std::string expected = "a point whose true position is outside the image is invalid";
-  if (!run.failure.empty()) r.fail("leaves-image", run.failure, expected);
-  else if (run.outside == 0) r.fail("leaves-image", "no point left the image (kit error)", expected);
+  if (!run.failure.empty())
+    r.fail("leaves-image", run.failure, expected);
+  else if (run.outside == 0)
+    r.fail("leaves-image", "no point left the image (kit error)", expected);
   else
     r.verdict(run.valid_outside == 0, "leaves-image",
               fmt::format("pattern moved 3 px/frame to the right: {} of {} point-frames outside the image reported "

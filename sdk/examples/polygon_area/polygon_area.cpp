@@ -18,9 +18,13 @@ struct Settings {
   static const SettingsSpec<Settings>& spec() {
     static const auto spec = [] {
       SettingsSpec<Settings> s;
-      s.field("orientation", &Settings::orientation).def("screen_ccw").one_of({"screen_ccw", "screen_cw"})
+      s.field("orientation", &Settings::orientation)
+          .def("screen_ccw")
+          .one_of({"screen_ccw", "screen_cw"})
           .doc("vertex order whose area counts positive, as seen on screen (v down)");
-      s.field("flat_ratio", &Settings::flat_ratio).def(1e-6).range(0.0, 0.01)
+      s.field("flat_ratio", &Settings::flat_ratio)
+          .def(1e-6)
+          .range(0.0, 0.01)
           .doc("|area| / perimeter² below this flags the polygon degenerate (collinear or coincident points)");
       return s;
     }();
@@ -36,8 +40,7 @@ PolygonArea::PolygonArea(const Context& ctx) : n_(ctx.feature_points) {
   const auto settings = ctx.params.as<Settings>();
   sign_ = settings.orientation == "screen_ccw" ? -1.0 : 1.0;
   flat_ratio_ = settings.flat_ratio;
-  if (n_ < 3)
-    throw ConfigError("points", "polygon_area needs at least 3 points, got " + std::to_string(n_));
+  if (n_ < 3) throw ConfigError("points", "polygon_area needs at least 3 points, got " + std::to_string(n_));
 }
 
 FeatureStatus PolygonArea::eval(VectorCRef s, VectorRef eta, MatrixRef jac) const {

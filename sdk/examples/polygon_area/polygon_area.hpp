@@ -29,8 +29,8 @@ class PolygonArea final : public softservo::Feature {
 
  private:
   int n_;
-  double sign_;          // +1: counter-clockwise on screen is positive
-  double flat_ratio_;    // |A| / perimeter² below this is degenerate
+  double sign_;        // +1: counter-clockwise on screen is positive
+  double flat_ratio_;  // |A| / perimeter² below this is degenerate
 };
 
 }  // namespace polygon_area

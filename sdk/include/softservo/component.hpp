@@ -41,13 +41,13 @@ class World;
 
 // Everything the host tells a component at construction.
 struct Context {
-  Params params;               // resolved values of the declared parameters
-  std::string instance;        // where it sits in the pipeline, e.g. "features[1]"
-  std::string base_dir;        // directory of the pipeline file (for relative paths)
-  double period = 0.004;       // control period δt, s
-  std::uint64_t seed = 1;      // task seed; derive per-component streams from it
-  World* world = nullptr;      // the [world] of this pipeline, or nullptr; the host keeps it
-                               // alive as long as this component exists (destructor included)
+  Params params;           // resolved values of the declared parameters
+  std::string instance;    // where it sits in the pipeline, e.g. "features[1]"
+  std::string base_dir;    // directory of the pipeline file (for relative paths)
+  double period = 0.004;   // control period δt, s
+  std::uint64_t seed = 1;  // task seed; derive per-component streams from it
+  World* world = nullptr;  // the [world] of this pipeline, or nullptr; the host keeps it
+                           // alive as long as this component exists (destructor included)
   // Features only: how many points the `points` key selects.
   int feature_points = 0;
   // Feature / estimator / controller: m, the task dimension.

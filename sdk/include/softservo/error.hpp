@@ -21,8 +21,7 @@ class Error : public std::runtime_error {
 // it into file:line:column of the offending value.
 class ConfigError : public Error {
  public:
-  ConfigError(std::string key, const std::string& message)
-      : Error(message), key_(std::move(key)) {}
+  ConfigError(std::string key, const std::string& message) : Error(message), key_(std::move(key)) {}
   const std::string& key() const { return key_; }
 
  private:

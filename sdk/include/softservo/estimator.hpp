@@ -9,12 +9,12 @@ namespace softservo {
 // One cycle's observations. δη and δx are raw one-period differences
 // (η(t) − η(t−δt), x(t) − x(t−δt)); filtering them is the estimator's job.
 struct EstimatorInput {
-  double t;          // loop time, s
-  double dt;         // period, s
-  VectorCRef eta;    // η(t), R^m
-  VectorCRef x;      // x(t), R^m
-  VectorCRef deta;   // δη(t), R^m
-  VectorCRef dx;     // δx(t), R^m
+  double t;         // loop time, s
+  double dt;        // period, s
+  VectorCRef eta;   // η(t), R^m
+  VectorCRef x;     // x(t), R^m
+  VectorCRef deta;  // δη(t), R^m
+  VectorCRef dx;    // δx(t), R^m
   // The features' analytic Jacobian ∂η/∂s at this measurement, stacked:
   // m × 2k, each feature's rows at its η block and its columns at the
   // points it uses, zero elsewhere. With the (unknown) ∂s/∂x it gives the

@@ -59,7 +59,7 @@ class RobustSolver {
 
  private:
   bool try_solve_by_lu(VectorCRef y, VectorRef u);  // true: solved, not damped
-  bool solve_by_svd(VectorCRef y, VectorRef u);      // returns solve()'s value
+  bool solve_by_svd(VectorCRef y, VectorRef u);     // returns solve()'s value
   void set_condition(double condition, Path path);
 
   struct Impl;

@@ -52,21 +52,21 @@ const char* to_string(RunState s);
 // One cycle as the loop saw it. Every reference is valid during the call
 // only; copy what you keep. Sizes are fixed for the whole run (m, k).
 struct ObserverView {
-  double t;                 // loop time, s
-  long cycle;               // cycle index n (0, 1, ...); -1 in on_start
+  double t;    // loop time, s
+  long cycle;  // cycle index n (0, 1, ...); -1 in on_start
   RunState state;
   // on_finish: summary.json's stop_reason ("converged", "timeout",
   // "interrupted", "fault: ..."); "" before. Never null.
   const char* stop_reason;
-  VectorCRef eta;           // η, R^m
-  VectorCRef error;         // Δη = η − η*, R^m
-  VectorCRef target;        // η*, R^m
-  VectorCRef u;             // the velocity sent to the robots this cycle, R^m (zero in on_start / on_finish)
-  VectorCRef x;             // the robots' coordinates, R^m
-  MatrixCRef jacobian;      // Â, the estimator's current estimate, m × m
-  VectorCRef p;             // the control law's internal state (eq. 11), R^m
-  double energy;            // H, the law's energy (eq. 13) or its own Lyapunov value
-  const PointSet& points;   // the tracked points s (k points, with validity)
+  VectorCRef eta;          // η, R^m
+  VectorCRef error;        // Δη = η − η*, R^m
+  VectorCRef target;       // η*, R^m
+  VectorCRef u;            // the velocity sent to the robots this cycle, R^m (zero in on_start / on_finish)
+  VectorCRef x;            // the robots' coordinates, R^m
+  MatrixCRef jacobian;     // Â, the estimator's current estimate, m × m
+  VectorCRef p;            // the control law's internal state (eq. 11), R^m
+  double energy;           // H, the law's energy (eq. 13) or its own Lyapunov value
+  const PointSet& points;  // the tracked points s (k points, with validity)
   // The camera's current frame (its index tells a new one from a repeat).
   // Only when wants_frame() (otherwise null); null too without a camera.
   const Frame* frame;

@@ -26,8 +26,8 @@
 #include "softservo/controller.hpp"
 #include "softservo/estimator.hpp"
 #include "softservo/feature.hpp"
-#include "softservo/robot.hpp"
 #include "softservo/observer.hpp"
+#include "softservo/robot.hpp"
 #include "softservo/tracker.hpp"
 #include "softservo/version.hpp"
 #include "softservo/world.hpp"
@@ -42,13 +42,20 @@ namespace softservo {
 
 template <class T>
 constexpr Kind kind_of() {
-  if constexpr (std::is_base_of_v<Camera, T>) return Kind::Camera;
-  else if constexpr (std::is_base_of_v<Tracker, T>) return Kind::Tracker;
-  else if constexpr (std::is_base_of_v<Feature, T>) return Kind::Feature;
-  else if constexpr (std::is_base_of_v<Estimator, T>) return Kind::Estimator;
-  else if constexpr (std::is_base_of_v<Controller, T>) return Kind::Controller;
-  else if constexpr (std::is_base_of_v<Robot, T>) return Kind::Robot;
-  else if constexpr (std::is_base_of_v<Observer, T>) return Kind::Observer;
+  if constexpr (std::is_base_of_v<Camera, T>)
+    return Kind::Camera;
+  else if constexpr (std::is_base_of_v<Tracker, T>)
+    return Kind::Tracker;
+  else if constexpr (std::is_base_of_v<Feature, T>)
+    return Kind::Feature;
+  else if constexpr (std::is_base_of_v<Estimator, T>)
+    return Kind::Estimator;
+  else if constexpr (std::is_base_of_v<Controller, T>)
+    return Kind::Controller;
+  else if constexpr (std::is_base_of_v<Robot, T>)
+    return Kind::Robot;
+  else if constexpr (std::is_base_of_v<Observer, T>)
+    return Kind::Observer;
   else {
     static_assert(std::is_base_of_v<World, T>, "T must derive from one of the component kinds");
     return Kind::World;
@@ -58,8 +65,8 @@ constexpr Kind kind_of() {
 // The description of component class T, which must be constructible from a
 // `const Context&`.
 template <class T>
-ComponentInfo describe(std::string name, std::string version, std::string description,
-                       std::vector<ParamSpec> params, std::vector<std::string> traits = {}) {
+ComponentInfo describe(std::string name, std::string version, std::string description, std::vector<ParamSpec> params,
+                       std::vector<std::string> traits = {}) {
   ComponentInfo info;
   info.kind = kind_of<T>();
   info.name = std::move(name);
@@ -75,18 +82,15 @@ using ComponentList = std::vector<ComponentInfo>;
 
 }  // namespace softservo
 
-#define SOFTSERVO_EIGEN_VERSION_NUMBER \
-  (EIGEN_WORLD_VERSION * 10000u + EIGEN_MAJOR_VERSION * 100u + EIGEN_MINOR_VERSION)
+#define SOFTSERVO_EIGEN_VERSION_NUMBER (EIGEN_WORLD_VERSION * 10000u + EIGEN_MAJOR_VERSION * 100u + EIGEN_MINOR_VERSION)
 
-#define SOFTSERVO_PLUGIN(LIBRARY_NAME, ...)                                                        \
-  extern "C" __attribute__((section(SOFTSERVO_DESCRIPTOR_SECTION), used,                           \
-                            visibility("default"))) const ::softservo::PluginDescriptor            \
-      softservo_plugin_descriptor = {"SOFTSERVO-PLUG1",        SOFTSERVO_ABI_MAJOR,                \
-                                     SOFTSERVO_API_MINOR,      SOFTSERVO_SDK_VERSION,              \
-                                     SOFTSERVO_COMPILER_ID,    SOFTSERVO_EIGEN_VERSION_NUMBER,     \
-                                     SOFTSERVO_EIGEN_HEAP_ABI, #LIBRARY_NAME};                     \
-  extern "C" __attribute__((visibility("default"))) const ::softservo::ComponentList*              \
-  softservo_plugin_components() {                                                                  \
-    static const ::softservo::ComponentList list{__VA_ARGS__};                                     \
-    return &list;                                                                                  \
+#define SOFTSERVO_PLUGIN(LIBRARY_NAME, ...)                                                                           \
+  extern "C" __attribute__((section(SOFTSERVO_DESCRIPTOR_SECTION), used, visibility("default")))                      \
+  const ::softservo::PluginDescriptor softservo_plugin_descriptor = {                                                 \
+      "SOFTSERVO-PLUG1",        SOFTSERVO_ABI_MAJOR,   SOFTSERVO_API_MINOR,                                           \
+      SOFTSERVO_SDK_VERSION,    SOFTSERVO_COMPILER_ID, SOFTSERVO_EIGEN_VERSION_NUMBER,                                \
+      SOFTSERVO_EIGEN_HEAP_ABI, #LIBRARY_NAME};                                                                       \
+  extern "C" __attribute__((visibility("default"))) const ::softservo::ComponentList* softservo_plugin_components() { \
+    static const ::softservo::ComponentList list{__VA_ARGS__};                                                        \
+    return &list;                                                                                                     \
   }

@@ -72,8 +72,8 @@ struct PerCoordinate {
   Vector expand(int m, const std::string& key = "") const {
     if (values.size() == 1) return Vector::Constant(m, values[0]);
     if (static_cast<int>(values.size()) != m)
-      throw ConfigError(key, key + " has " + std::to_string(values.size()) + " entries; needs 1 or m = " +
-                                 std::to_string(m));
+      throw ConfigError(
+          key, key + " has " + std::to_string(values.size()) + " entries; needs 1 or m = " + std::to_string(m));
     return Eigen::Map<const Vector>(values.data(), m);
   }
 };
@@ -93,17 +93,26 @@ constexpr bool is_int_member = std::is_integral_v<T> && !std::is_same_v<T, bool>
 // The ParamSpec a member of type T declares (without optional()).
 template <class T>
 ParamSpec declare(std::string name) {
-  if constexpr (std::is_same_v<T, bool>) return ParamSpec::boolean(std::move(name));
-  else if constexpr (is_int_member<T>) return ParamSpec::integer(std::move(name));
-  else if constexpr (std::is_floating_point_v<T>) return ParamSpec::number(std::move(name));
-  else if constexpr (std::is_same_v<T, std::string>) return ParamSpec::text(std::move(name));
-  else if constexpr (std::is_same_v<T, Doubles>) return ParamSpec::numbers(std::move(name));
-  else if constexpr (std::is_same_v<T, PerCoordinate>) return ParamSpec::numbers(std::move(name)).per_coordinate();
+  if constexpr (std::is_same_v<T, bool>)
+    return ParamSpec::boolean(std::move(name));
+  else if constexpr (is_int_member<T>)
+    return ParamSpec::integer(std::move(name));
+  else if constexpr (std::is_floating_point_v<T>)
+    return ParamSpec::number(std::move(name));
+  else if constexpr (std::is_same_v<T, std::string>)
+    return ParamSpec::text(std::move(name));
+  else if constexpr (std::is_same_v<T, Doubles>)
+    return ParamSpec::numbers(std::move(name));
+  else if constexpr (std::is_same_v<T, PerCoordinate>)
+    return ParamSpec::numbers(std::move(name)).per_coordinate();
   else if constexpr (std::is_same_v<T, Ints> || std::is_same_v<T, std::vector<int>>)
     return ParamSpec::integers(std::move(name));
-  else if constexpr (std::is_same_v<T, Strings>) return ParamSpec::texts(std::move(name));
-  else if constexpr (std::is_same_v<T, Rows>) return ParamSpec::matrix(std::move(name));
-  else static_assert(sizeof(T) == 0, "no ParamType for this settings member type");
+  else if constexpr (std::is_same_v<T, Strings>)
+    return ParamSpec::texts(std::move(name));
+  else if constexpr (std::is_same_v<T, Rows>)
+    return ParamSpec::matrix(std::move(name));
+  else
+    static_assert(sizeof(T) == 0, "no ParamType for this settings member type");
 }
 
 // v as the integer member type T, refused (not wrapped) when it does not fit.
@@ -125,20 +134,30 @@ T narrow(std::int64_t v, const std::string& name) {
 // Reads the value of `name` as T (present: the host filled it in).
 template <class T>
 T read(const Params& p, const std::string& name) {
-  if constexpr (std::is_same_v<T, bool>) return p.get_bool(name);
-  else if constexpr (std::is_same_v<T, std::int64_t>) return p.get_int(name);
-  else if constexpr (is_int_member<T>) return narrow<T>(p.get_int(name), name);
-  else if constexpr (std::is_floating_point_v<T>) return static_cast<T>(p.get_double(name));
-  else if constexpr (std::is_same_v<T, std::string>) return p.get_string(name);
-  else if constexpr (std::is_same_v<T, Doubles>) return p.get_doubles(name);
-  else if constexpr (std::is_same_v<T, PerCoordinate>) return PerCoordinate{p.get_doubles(name)};
-  else if constexpr (std::is_same_v<T, Ints>) return p.get_ints(name);
+  if constexpr (std::is_same_v<T, bool>)
+    return p.get_bool(name);
+  else if constexpr (std::is_same_v<T, std::int64_t>)
+    return p.get_int(name);
+  else if constexpr (is_int_member<T>)
+    return narrow<T>(p.get_int(name), name);
+  else if constexpr (std::is_floating_point_v<T>)
+    return static_cast<T>(p.get_double(name));
+  else if constexpr (std::is_same_v<T, std::string>)
+    return p.get_string(name);
+  else if constexpr (std::is_same_v<T, Doubles>)
+    return p.get_doubles(name);
+  else if constexpr (std::is_same_v<T, PerCoordinate>)
+    return PerCoordinate{p.get_doubles(name)};
+  else if constexpr (std::is_same_v<T, Ints>)
+    return p.get_ints(name);
   else if constexpr (std::is_same_v<T, std::vector<int>>) {
     std::vector<int> out;
     for (auto v : p.get_ints(name)) out.push_back(narrow<int>(v, name));
     return out;
-  } else if constexpr (std::is_same_v<T, Strings>) return p.get_strings(name);
-  else return p.get_matrix(name);  // Rows
+  } else if constexpr (std::is_same_v<T, Strings>)
+    return p.get_strings(name);
+  else
+    return p.get_matrix(name);  // Rows
 }
 
 }  // namespace settings_detail
@@ -156,8 +175,10 @@ class SettingsSpec {
       using U = typename is_optional<T>::type;
       specs_.push_back(declare<U>(name).optional());
       readers_.push_back([member, name](const Params& p, S& s, const std::vector<ParamSpec>&) {
-        if (p.has(name)) s.*member = settings_detail::read<U>(p, name);
-        else s.*member = std::nullopt;
+        if (p.has(name))
+          s.*member = settings_detail::read<U>(p, name);
+        else
+          s.*member = std::nullopt;
       });
     } else {
       specs_.push_back(declare<T>(name));

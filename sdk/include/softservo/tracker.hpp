@@ -9,8 +9,8 @@ namespace softservo {
 // What a tracker may know besides the frame. Vision trackers ignore it;
 // ground-truth and test trackers (which compute s from x) use it.
 struct TrackContext {
-  double t = 0.0;   // loop time, s
-  VectorCRef x;     // current robot coordinates (stacked), R^m
+  double t = 0.0;  // loop time, s
+  VectorCRef x;    // current robot coordinates (stacked), R^m
 };
 
 class Tracker : public Component {

@@ -31,7 +31,7 @@ const Vector& empty_vector();
 // A point that is not valid has unspecified coordinates; nothing downstream
 // may use them (the host never feeds an invalid point to a feature).
 struct PointSet {
-  Vector uv;                       // 2k
+  Vector uv;                        // 2k
   std::vector<std::uint8_t> valid;  // k, 1 = valid
 
   PointSet() = default;

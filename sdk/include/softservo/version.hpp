@@ -21,10 +21,14 @@
 #include <cstdint>
 
 #define SOFTSERVO_ABI_MAJOR 1
-#define SOFTSERVO_API_MINOR 4  // 1: Context::identifying, Identifiable; EstimatorInput feature_jacobian and s, ControlInput feature_jacobian
-                               // 2: stop_requested() (interrupt.hpp), Interrupted
-                               // 3: Kind::Observer (observer.hpp)
-                               // 4: DeferredPixels, PixelFree (deferred_pixels.hpp)
+// The API minors, each adding to the one before (CHANGELOG.md has them too):
+//   1: Context::identifying, Identifiable; EstimatorInput feature_jacobian and s, ControlInput feature_jacobian
+//   2: stop_requested() (interrupt.hpp), Interrupted
+//   3: Kind::Observer (observer.hpp)
+//   4: DeferredPixels, PixelFree (deferred_pixels.hpp)
+#define SOFTSERVO_API_MINOR 4
+// The one version number of softservo: CMake reads it from here for the
+// project, the package and the libraries' file names (cmake/Version.cmake).
 #define SOFTSERVO_SDK_VERSION "0.1.0"
 
 // One string naming the compiler and its major/minor version, e.g. "GNU 12.2".
@@ -60,14 +64,14 @@ inline constexpr char kDescriptorMagic[16] = "SOFTSERVO-PLUG1";
 // Plain data only: fixed-size arrays, no pointers (pointers would need
 // relocation, i.e. loading, before they mean anything).
 struct PluginDescriptor {
-  char magic[16];            // kDescriptorMagic
-  std::uint32_t abi_major;   // SOFTSERVO_ABI_MAJOR at build time
-  std::uint32_t api_minor;   // SOFTSERVO_API_MINOR at build time
-  char sdk_version[16];      // SOFTSERVO_SDK_VERSION at build time
-  char compiler[32];         // SOFTSERVO_COMPILER_ID at build time
+  char magic[16];               // kDescriptorMagic
+  std::uint32_t abi_major;      // SOFTSERVO_ABI_MAJOR at build time
+  std::uint32_t api_minor;      // SOFTSERVO_API_MINOR at build time
+  char sdk_version[16];         // SOFTSERVO_SDK_VERSION at build time
+  char compiler[32];            // SOFTSERVO_COMPILER_ID at build time
   std::uint32_t eigen_version;  // EIGEN_WORLD*10000 + MAJOR*100 + MINOR
   std::uint32_t eigen_heap;     // SOFTSERVO_EIGEN_HEAP_ABI at build time; 0 = not recorded
-  char library[48];          // the library's own name, e.g. "softservo_features"
+  char library[48];             // the library's own name, e.g. "softservo_features"
 };
 static_assert(sizeof(PluginDescriptor) == 128, "descriptor layout is part of the ABI");
 

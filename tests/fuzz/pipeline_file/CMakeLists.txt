@@ -38,7 +38,7 @@ endif()
 
 add_executable(pipeline_file_replay pipeline_file_fuzz.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../replay_main.cpp)
 target_link_libraries(pipeline_file_replay PRIVATE softservo_framework)
-target_compile_options(pipeline_file_replay PRIVATE -Wall -Wextra)
+target_link_libraries(pipeline_file_replay PRIVATE softservo_warnings)
 set_target_properties(pipeline_file_replay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin/tests)
 add_test(NAME pipeline_file_fuzz_regressions
   COMMAND pipeline_file_replay ${CMAKE_CURRENT_SOURCE_DIR}/regressions)

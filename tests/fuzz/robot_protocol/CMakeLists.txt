@@ -23,7 +23,7 @@ endif()
 
 add_executable(robot_protocol_replay robot_protocol_fuzz.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../replay_main.cpp)
 target_include_directories(robot_protocol_replay PRIVATE ${PROJECT_SOURCE_DIR}/plugins/robots/protocol)
-target_compile_options(robot_protocol_replay PRIVATE -Wall -Wextra)
+target_link_libraries(robot_protocol_replay PRIVATE softservo_warnings)
 set_target_properties(robot_protocol_replay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin/tests)
 add_test(NAME robot_protocol_fuzz_regressions
   COMMAND robot_protocol_replay ${CMAKE_CURRENT_SOURCE_DIR}/regressions)

@@ -37,12 +37,12 @@ struct BodyConfig {
   ElementType element = ElementType::Tet4;
   double young_modulus = 1e5;  // Pa
   double poisson_ratio = 0.3;
-  double density = 30.0;                        // kg/m³
-  Eigen::Vector3d gravity{0.0, 0.0, -9.81};     // m/s²
-  std::optional<Face> clamped = Face::XPlus;    // none: no clamped face
-  double clamp_depth = 0.0;                     // m
+  double density = 30.0;                          // kg/m³
+  Eigen::Vector3d gravity{0.0, 0.0, -9.81};       // m/s²
+  std::optional<Face> clamped = Face::XPlus;      // none: no clamped face
+  double clamp_depth = 0.0;                       // m
   std::vector<GraspRegion> grasps{Face::XMinus};  // faces or edges (sim/grasp_region.hpp)
-  double grasp_depth = 0.0125;                  // m
+  double grasp_depth = 0.0125;                    // m
   std::vector<MarkerSpec> markers;
   // A frictionless table plane under the body (sim/contact.hpp); off by default.
   TableConfig table;
@@ -148,14 +148,14 @@ class ElasticBody {
   Eigen::VectorXd prev_eq_;  // 3N: the equilibrium before the last one (secant predictor)
   std::vector<char> constrained_;
   std::vector<Marker> markers_;
-  Eigen::VectorXd rest_;     // 3N
-  Eigen::VectorXd x_;        // 3N
-  Eigen::VectorXd gravity_;  // 3N consistent nodal weights
-  Eigen::VectorXd load_;     // 3N gravity + node loads
-  Eigen::VectorXd solved_load_;     // 3N: the load of the last equilibrium (continuation start)
-  Eigen::VectorXd step_load_;       // 3N: the load of a continuation sub-step
-  Eigen::VectorXd substep_backup_;  // 3N: the last converged continuation sub-step
-  Eigen::VectorXd work_;     // 3N
+  Eigen::VectorXd rest_;                 // 3N
+  Eigen::VectorXd x_;                    // 3N
+  Eigen::VectorXd gravity_;              // 3N consistent nodal weights
+  Eigen::VectorXd load_;                 // 3N gravity + node loads
+  Eigen::VectorXd solved_load_;          // 3N: the load of the last equilibrium (continuation start)
+  Eigen::VectorXd step_load_;            // 3N: the load of a continuation sub-step
+  Eigen::VectorXd substep_backup_;       // 3N: the last converged continuation sub-step
+  Eigen::VectorXd work_;                 // 3N
   std::unique_ptr<TableContact> table_;  // before solver_, which points to it
   std::unique_ptr<QuasiStaticSolver> solver_;
   SolveStats last_stats_;

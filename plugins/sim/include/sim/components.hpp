@@ -21,8 +21,8 @@
 
 #include <array>
 #include <exception>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <random>
 
 namespace sim {
@@ -188,7 +188,7 @@ class SimOracle final : public softservo::Estimator {
   ElasticWorld& world_;
   std::vector<int> points_;  // markers whose ∂s/∂x is computed, in s order
   bool feature_mode_ = false;
-  bool composed_ = false;    // feature mode: Â came from a fitting ∂η/∂s
+  bool composed_ = false;  // feature mode: Â came from a fitting ∂η/∂s
   bool match_by_image_ = false, match_pending_ = false;
   double step_;
   int every_;

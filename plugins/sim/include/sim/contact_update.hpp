@@ -69,12 +69,12 @@ class ContactUpdate {
 
   int n_ = 0, capacity_ = 0;
   double k_ = 0.0;
-  std::vector<char> factor_active_;  // the factorisation's contact flags
+  std::vector<char> factor_active_;      // the factorisation's contact flags
   std::vector<int> set_, previous_set_;  // S, sorted; and S at the update before
-  std::vector<int> slot_;            // dof -> its column of Z, or -1
-  std::vector<int> column_dofs_;     // the dofs whose columns were computed since refactored()
-  Eigen::MatrixXd z_;                // n × capacity: K0⁻¹ e_d per computed dof
-  Eigen::MatrixXd capacitance_;      // capacity²: LU of diag(σ/k) + Z_S
+  std::vector<int> slot_;                // dof -> its column of Z, or -1
+  std::vector<int> column_dofs_;         // the dofs whose columns were computed since refactored()
+  Eigen::MatrixXd z_;                    // n × capacity: K0⁻¹ e_d per computed dof
+  Eigen::MatrixXd capacitance_;          // capacity²: LU of diag(σ/k) + Z_S
   std::vector<int> pivot_;
   Eigen::VectorXd unit_, column_, rhs_;
   bool changed_ = false;

@@ -54,8 +54,8 @@ Eigen::Matrix3d neo_hookean_stress(const Lame& m, const Eigen::Matrix3d& F);
 // Element gradient (f, 3×4: column a = ∂(VΨ)/∂x_a) and, if K != nullptr,
 // element stiffness (12×12, block (a, b) = ∂²(VΨ)/∂x_a∂x_b). Returns false if
 // the element is inverted (J <= 0); f and K are then unspecified.
-bool neo_hookean_element(const Lame& m, const TetRest& t, const Eigen::Matrix3d& F,
-                         Eigen::Matrix<double, 3, 4>& f, Eigen::Matrix<double, 12, 12>* K);
+bool neo_hookean_element(const Lame& m, const TetRest& t, const Eigen::Matrix3d& F, Eigen::Matrix<double, 3, 4>& f,
+                         Eigen::Matrix<double, 12, 12>* K);
 
 // The consistent tangent of one material point, shared by every element:
 // adds w [ μ (g_a·g_b) I + (μ − λ ln J) h_b h_aᵀ + λ h_a h_bᵀ ] (h = F⁻ᵀ g) to

@@ -57,10 +57,10 @@ struct SolidBox {
 };
 
 struct RenderOptions {
-  double texture_ppm = 4000.0;  // texels per metre of the body's surface
-  double marker_radius = 0.002; // m
-  bool color = false;           // BGR (sponge yellow) instead of grey
-  std::uint64_t seed = 1;       // texture and noise patterns
+  double texture_ppm = 4000.0;   // texels per metre of the body's surface
+  double marker_radius = 0.002;  // m
+  bool color = false;            // BGR (sponge yellow) instead of grey
+  std::uint64_t seed = 1;        // texture and noise patterns
   // Draw resting boxes once into a cached layer and restore only what the
   // last frame drew (false: every frame redrawn whole, the plain reference).
   bool cache = true;
@@ -138,10 +138,10 @@ class Renderer {
     int noise_row = -1;                 // first row of the noise window, or -1
   };
   struct FaceTexture {
-    cv::Mat albedo;       // CV_8U
-    cv::Mat marker_alpha; // CV_8U, coverage 0..255
-    cv::Mat marker_id;    // CV_8U, marker index or 255
-    cv::Mat marker_near;  // CV_8U, 1 within two texels of a marker (skip the alpha lookup elsewhere)
+    cv::Mat albedo;        // CV_8U
+    cv::Mat marker_alpha;  // CV_8U, coverage 0..255
+    cv::Mat marker_id;     // CV_8U, marker index or 255
+    cv::Mat marker_near;   // CV_8U, 1 within two texels of a marker (skip the alpha lookup elsewhere)
   };
   void build_textures(const ElasticBody& body);
   void draw_triangle(Layers& into, Band& band, const Vertex& v0, const Vertex& v1, const Vertex& v2, double shade,
@@ -184,10 +184,10 @@ class Renderer {
   static constexpr int kTexturedWork = 4;
   std::unique_ptr<TwoWaySplit> split_;  // threads = 2
   bool layer_valid_ = false;
-  std::vector<SolidBox> last_boxes_;     // the previous frame's boxes
-  std::vector<int> still_frames_;        // per box: frames unchanged
-  std::vector<std::uint8_t> in_layer_;   // per box: drawn into layer_
-  cv::Mat map_x_, map_y_;         // distortion remap (empty if none)
+  std::vector<SolidBox> last_boxes_;    // the previous frame's boxes
+  std::vector<int> still_frames_;       // per box: frames unchanged
+  std::vector<std::uint8_t> in_layer_;  // per box: drawn into layer_
+  cv::Mat map_x_, map_y_;               // distortion remap (empty if none)
   cv::Mat distorted_, noisy_;
   // Sensor noise, split by sign into two 8-bit banks (saturating SIMD adds):
   // W × (H + 97), a frame uses a random window of H rows.

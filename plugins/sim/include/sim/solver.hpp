@@ -80,9 +80,8 @@ struct SolveStats {
 // SimplicialLDLT whose numeric factorisation works in place: Eigen's
 // factorize() builds a temporary (unused without a permutation), which
 // allocates on every call.
-class InPlaceLDLT
-    : public Eigen::SimplicialLDLT<Eigen::SparseMatrix<double, Eigen::ColMajor, int>, Eigen::Upper,
-                                   Eigen::NaturalOrdering<int>> {
+class InPlaceLDLT : public Eigen::SimplicialLDLT<Eigen::SparseMatrix<double, Eigen::ColMajor, int>, Eigen::Upper,
+                                                 Eigen::NaturalOrdering<int>> {
  public:
   // a: upper triangle, already in the order analysed by analyzePattern().
   void factorize_in_place(const Eigen::SparseMatrix<double, Eigen::ColMajor, int>& a) {
@@ -206,21 +205,21 @@ class QuasiStaticSolver {
   SolverOptions options_;
   double force_scale_;
   int n_free_ = 0;
-  std::vector<int> dof_;    // 3N: global dof -> free (permuted) index, or -1
-  std::vector<int> slots_;  // (3n)² per element: index into K_.valuePtr(), or -1
+  std::vector<int> dof_;             // 3N: global dof -> free (permuted) index, or -1
+  std::vector<int> slots_;           // (3n)² per element: index into K_.valuePtr(), or -1
   std::vector<int> diagonal_slots_;  // index into K_.valuePtr() of each diagonal entry
   Eigen::VectorXd K_values_;         // the unshifted assembled tangent (robust solve)
   using SpMat = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
-  SpMat K_;                 // upper triangle of the free-free tangent
+  SpMat K_;  // upper triangle of the free-free tangent
   InPlaceLDLT ldlt_;
   bool tangent_valid_ = false;
   double last_ratio_ = 1.0;
   long factorizations_total_ = 0;
   const TableContact* contact_ = nullptr;
   ContactUpdate contact_update_;
-  std::vector<char> active_;     // per free index: the contact's active set (follow_contact, factorize)
-  double factor_spring_ = 0.0;   // the table's k in the kept factorisation
-  int excused_ = 0;              // consecutive poor steps let pass because the contact set changed
+  std::vector<char> active_;    // per free index: the contact's active set (follow_contact, factorize)
+  double factor_spring_ = 0.0;  // the table's k in the kept factorisation
+  int excused_ = 0;             // consecutive poor steps let pass because the contact set changed
   // Work buffers (sized once).
   Eigen::VectorXd grad_, r_, r_trial_, dx_, x_trial_;
   // kept_gradient(): grad_ is ∂W/∂x at gradient_x_ when gradient_valid_,

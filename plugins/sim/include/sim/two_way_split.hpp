@@ -71,15 +71,15 @@ class TwoWaySplit {
 
   std::mutex mutex_;
   std::condition_variable wake_, done_;
-  bool pending_ = false, stop_ = false;  // under mutex_
-  bool announced_ = false;               // under mutex_: woken by prepare(), a job to wait for
-  long announced_at_ = 0;                // under mutex_: posts_ when prepare() was called
-  std::atomic<long> posts_{0};           // jobs posted so far
+  bool pending_ = false, stop_ = false;         // under mutex_
+  bool announced_ = false;                      // under mutex_: woken by prepare(), a job to wait for
+  long announced_at_ = 0;                       // under mutex_: posts_ when prepare() was called
+  std::atomic<long> posts_{0};                  // jobs posted so far
   std::atomic<int> state_[2] = {kIdle, kIdle};  // of each half
   Half job_ = nullptr;                          // written before state_ = kPosted
   void* context_ = nullptr;
-  std::exception_ptr error_[2];                 // of each half, by whoever ran it
-  bool posted_ = false;                         // caller's: a job not yet waited for
+  std::exception_ptr error_[2];  // of each half, by whoever ran it
+  bool posted_ = false;          // caller's: a job not yet waited for
   int caller_cpu_ = -1;
   long helped_ = 0, alone_ = 0;
   std::thread helper_;  // last: started once the state above exists

@@ -27,9 +27,9 @@
 namespace softservo::conformance {
 
 struct AllocationCount {
-  long allocations = 0;  // malloc, calloc, realloc, posix_memalign, aligned_alloc, memalign, valloc
-  long frees = 0;        // free of a non-null pointer
-  std::size_t bytes = 0; // bytes asked for by the counted allocations
+  long allocations = 0;     // malloc, calloc, realloc, posix_memalign, aligned_alloc, memalign, valloc
+  long frees = 0;           // free of a non-null pointer
+  std::size_t bytes = 0;    // bytes asked for by the counted allocations
   long long net_bytes = 0;  // usable bytes taken minus usable bytes returned (> 0: the heap grew)
   long total() const { return allocations + frees; }
 };

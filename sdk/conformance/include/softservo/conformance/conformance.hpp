@@ -47,8 +47,8 @@ struct Result {
   std::string component;  // component name, or the library for library checks
   std::string check;      // short id, e.g. "jacobian", "velocity-limit"
   Outcome outcome = Outcome::Pass;
-  std::string measured;   // what the kit observed
-  std::string expected;   // what the contract asks (for SKIP: why skipped)
+  std::string measured;  // what the kit observed
+  std::string expected;  // what the contract asks (for SKIP: why skipped)
 };
 
 // "PASS  point  jacobian  max |J − J_fd| = 2e-10 (expected ≤ 1e-6)".
