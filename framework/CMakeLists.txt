@@ -3,7 +3,24 @@
 file(GLOB_RECURSE framework_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(FILTER framework_sources EXCLUDE REGEX ".*/cli/main\\.cpp$")
 list(FILTER framework_sources EXCLUDE REGEX ".*/media/.*")
+# The new-plugin skeletons are templates, not host code: embedded below.
+list(FILTER framework_sources EXCLUDE REGEX ".*/scaffold/templates/.*")
 add_library(softservo_framework STATIC ${framework_sources})
+
+# The skeletons `softservo new-plugin` writes (src/scaffold/templates/, real
+# files with @NAME@ placeholders), compiled into the host as byte arrays, so
+# the installed host needs no data files.
+set(scaffold_dir ${CMAKE_CURRENT_SOURCE_DIR}/src/scaffold/templates)
+file(GLOB_RECURSE scaffold_templates CONFIGURE_DEPENDS LIST_DIRECTORIES false ${scaffold_dir}/*)
+set(scaffold_embedded ${CMAKE_CURRENT_BINARY_DIR}/scaffold_templates.cpp)
+add_custom_command(OUTPUT ${scaffold_embedded}
+  COMMAND ${CMAKE_COMMAND} -DDIR=${scaffold_dir} -DOUTPUT=${scaffold_embedded}
+          -DNAMESPACE=softservo::host::scaffold -DHEADER=scaffold/embedded_files.hpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
+  DEPENDS ${scaffold_templates} ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
+  COMMENT "Embedding the new-plugin skeletons"
+  VERBATIM)
+target_sources(softservo_framework PRIVATE ${scaffold_embedded})
 target_include_directories(softservo_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # OpenCV's core and imgproc only: imgcodecs, videoio and highgui (~240
 # libraries) live in the media module below, never in the host.

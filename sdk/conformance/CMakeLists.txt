@@ -16,6 +16,7 @@ endif()
 
 add_library(softservo_conformance STATIC
   src/run.cpp
+  src/suites.cpp
   src/isolate.cpp
   src/kit.cpp
   src/synthetic_images.cpp

@@ -56,25 +56,9 @@ const char* to_string(RunState s) {
 }
 
 const char* to_string(Kind k) {
-  switch (k) {
-    case Kind::Camera:
-      return "camera";
-    case Kind::Tracker:
-      return "tracker";
-    case Kind::Feature:
-      return "feature";
-    case Kind::Estimator:
-      return "estimator";
-    case Kind::Controller:
-      return "controller";
-    case Kind::Robot:
-      return "robot";
-    case Kind::World:
-      return "world";
-    case Kind::Observer:
-      return "observer";
-  }
-  return "?";
+  // Every name in the table is a NUL-terminated literal.
+  const KindRow* row = find_kind(k);
+  return row ? row->name.data() : "?";
 }
 
 }  // namespace softservo

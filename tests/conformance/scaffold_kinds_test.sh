@@ -11,8 +11,11 @@ WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 P=$WORK/prefix
 "$CMAKE" --install "$BUILD" --prefix "$P" >"$WORK/install.log" || { cat "$WORK/install.log"; exit 1; }
+# The kinds it offers, as its help lists them: KIND:{camera,tracker,...}.
+kinds=$("$P/bin/softservo" new-plugin --help | sed -n 's/.*kind TEXT:{\([a-z_,]*\)}.*/\1/p' | tr ',' ' ')
+[ -n "$kinds" ] || { echo "FAILED: no kinds found in \`softservo new-plugin --help\`"; exit 1; }
 status=0
-for kind in camera tracker feature estimator controller robot observer; do
+for kind in $kinds; do
   dir=$WORK/my_$kind
   "$P/bin/softservo" new-plugin "$kind" "my_$kind" "$dir" >/dev/null
   if ! { "$CMAKE" -S "$dir" -B "$dir/build" -G "$GEN" -DCMAKE_PREFIX_PATH="$P" && "$CMAKE" --build "$dir/build"; } \

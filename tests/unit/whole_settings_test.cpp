@@ -2,6 +2,7 @@
 // tables and every registered component): a per-coordinate key has 1 or m
 // entries, an empty array never lifts a limit, and a table never stands in
 // for a value. Each bad value is refused at its own file:line:col.
+#include "config/component_tables.hpp"
 #include "config/document.hpp"
 #include "config/host_tables.hpp"
 #include "run/pipeline.hpp"
@@ -10,7 +11,6 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
-#include <map>
 #include <sstream>
 
 using namespace softservo;
@@ -129,13 +129,8 @@ std::vector<Declared> every_declaration(const Registry& registry) {
                             {"[[faults]]", "", fault_params()},
                             {"[plugins]", "", plugins_params()},
                             {"[[features]]", "point", feature_host_params()}};
-  for (const auto& c : registry.components()) {
-    static const std::map<Kind, std::string> header{
-        {Kind::Camera, "[camera]"},       {Kind::Tracker, "[tracker]"},       {Kind::Feature, "[[features]]"},
-        {Kind::Estimator, "[estimator]"}, {Kind::Controller, "[controller]"}, {Kind::Robot, "[[robots]]"},
-        {Kind::World, "[world]"},         {Kind::Observer, "[[observers]]"}};
-    out.push_back({header.at(c.info.kind), c.info.name, c.info.params});
-  }
+  for (const auto& c : registry.components())
+    out.push_back({table_header(*find_kind(c.info.kind)), c.info.name, c.info.params});
   return out;
 }
 

@@ -1,6 +1,7 @@
 // `softservo plugins` and `softservo inspect NAME` (after gst-inspect).
 #include "cli/commands.hpp"
 #include "cli/load.hpp"
+#include "config/component_tables.hpp"
 #include "config/host_tables.hpp"
 #include "util/suggest.hpp"
 
@@ -84,9 +85,10 @@ int inspect_command(const CommonOptions& common, const std::string& name) {
   }
   std::cout << "\nParameters:\n";
   print_params(c->info.params);
-  if (c->info.kind == Kind::Feature) {
-    std::cout << "\nKeys every [[features]] table has (read by the host):\n";
-    print_params(feature_host_params());
+  // The host's own keys of the kind's table ([[features]] points and target).
+  if (const KindRow* row = find_kind(c->info.kind); row && !host_keys(row->kind).empty()) {
+    std::cout << "\nKeys every " << table_header(*row) << " table has (read by the host):\n";
+    print_params(host_keys(row->kind));
   }
   return kExitOk;
 }

@@ -1,6 +1,7 @@
 // softservo — the host program. Parses the command line and dispatches.
 #include "cli/commands.hpp"
 #include "cli/stop_signals.hpp"
+#include "scaffold/templates.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -9,6 +10,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <thread>
+#include <vector>
 
 namespace {
 
@@ -16,6 +18,14 @@ namespace {
 std::string one_line(std::string s) {
   std::replace(s.begin(), s.end(), '\n', ' ');
   return s;
+}
+
+// "a, b or c".
+std::string one_of(const std::vector<std::string>& words) {
+  std::string out;
+  for (std::size_t i = 0; i < words.size(); ++i)
+    out += (i == 0 ? "" : i + 1 == words.size() ? " or " : ", ") + words[i];
+  return out;
 }
 
 CLI::App* add_run_command(CLI::App& app, softservo::host::RunCommandOptions& o) {
@@ -112,10 +122,10 @@ int main(int argc, char** argv) {
 
   std::string new_plugin_kind, new_plugin_name, new_plugin_dir;
   auto* new_plugin_cmd = app.add_subcommand("new-plugin", "write a ready-to-build plugin skeleton");
-  new_plugin_cmd
-      ->add_option("kind", new_plugin_kind, "camera, tracker, feature, estimator, controller, robot or observer")
+  const std::vector<std::string> scaffold_kinds = softservo::host::scaffold::kinds();
+  new_plugin_cmd->add_option("kind", new_plugin_kind, one_of(scaffold_kinds))
       ->required()
-      ->check(CLI::IsMember({"camera", "tracker", "feature", "estimator", "controller", "robot", "observer"}));
+      ->check(CLI::IsMember(scaffold_kinds));
   new_plugin_cmd->add_option("name", new_plugin_name, "component name, e.g. myfeat")->required();
   new_plugin_cmd->add_option("dir", new_plugin_dir, "directory to create")->required();
 

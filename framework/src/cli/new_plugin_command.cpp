@@ -1,6 +1,7 @@
 // `softservo new-plugin KIND NAME DIR`: writes a ready-to-build plugin
-// skeleton (CMakeLists.txt, NAME.cpp, README.md) that builds against the
-// installed softservo package, loads, and passes `softservo conformance`.
+// skeleton (CMakeLists.txt, NAME.cpp, README.md: scaffold/templates.hpp)
+// that builds against the installed softservo package, loads, and passes
+// `softservo conformance`.
 #include "cli/commands.hpp"
 #include "scaffold/templates.hpp"
 
@@ -12,13 +13,6 @@
 namespace softservo::host {
 
 namespace {
-
-std::string substitute(std::string text, const std::string& name, const std::string& cls) {
-  for (const auto& [key, value] : {std::pair<std::string, std::string>{"@NAME@", name}, {"@CLASS@", cls}})
-    for (std::size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + value.size()))
-      text.replace(at, key.size(), value);
-  return text;
-}
 
 // my_feat -> MyFeat
 std::string class_name(const std::string& name) {
@@ -39,9 +33,11 @@ std::string class_name(const std::string& name) {
 
 int new_plugin_command(const std::string& kind, const std::string& name, const std::string& dir) {
   namespace fs = std::filesystem;
-  const std::string source = scaffold::component_source(kind);
-  if (source.empty()) {
-    std::cerr << "error: unknown kind '" << kind << "' (camera, tracker, feature, estimator, controller, robot)\n";
+  const std::vector<scaffold::TemplateFile> templates = scaffold::files(kind);
+  if (templates.empty()) {
+    std::string known;
+    for (const auto& k : scaffold::kinds()) known += (known.empty() ? "" : ", ") + k;
+    std::cerr << "error: unknown kind '" << kind << "' (" << known << ")\n";
     return kExitUsage;
   }
   // The name is the component name, the library name and a C identifier.
@@ -61,13 +57,13 @@ int new_plugin_command(const std::string& kind, const std::string& name, const s
     return kExitUsage;
   }
   const std::string cls = class_name(name);
-  const std::pair<std::string, std::string> files[] = {
-      {"CMakeLists.txt", scaffold::cmake_lists()}, {name + ".cpp", source}, {"README.md", scaffold::readme(kind)}};
-  for (const auto& [file, text] : files) {
-    std::ofstream out(fs::path(dir) / file);
-    out << substitute(text, name, cls);
+  for (const auto& t : templates) {
+    const fs::path file = fs::path(dir) / scaffold::substitute(t.path, name, cls, kind);
+    if (file.has_parent_path()) fs::create_directories(file.parent_path(), ec);
+    std::ofstream out(file);
+    out << scaffold::substitute(t.text, name, cls, kind);
     if (!out) {
-      std::cerr << "error: cannot write " << (fs::path(dir) / file).string() << "\n";
+      std::cerr << "error: cannot write " << file.string() << "\n";
       return kExitUsage;
     }
   }

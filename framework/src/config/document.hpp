@@ -1,5 +1,6 @@
-// A pipeline file as parsed TOML, with --set overrides applied, before and
-// after validation against the components it names.
+// A pipeline file as parsed TOML, with --set overrides applied
+// (config/override.hpp), before and after validation against the components
+// it names (config/resolve.hpp).
 #pragma once
 
 #include "config/pipeline_config.hpp"
@@ -41,12 +42,5 @@ class ConfigDocument {
   explicit ConfigDocument(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
-
-// Splits "features[0].target" into {"features", 0}, {"target", -1}.
-struct KeySegment {
-  std::string name;
-  int index = -1;  // array index, or -1
-};
-std::vector<KeySegment> parse_key_path(const std::string& key);
 
 }  // namespace softservo::host

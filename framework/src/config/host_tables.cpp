@@ -255,10 +255,8 @@ FaultSpec fault_spec(const Params& p, const SourceLoc& where) {
 
 const std::vector<TopLevelTable>& top_level_tables() {
   static const std::vector<TopLevelTable> tables{
-      {"task", false, true},    {"world", false, false},    {"camera", false, false},    {"tracker", false, true},
-      {"features", true, true}, {"estimator", false, true}, {"controller", false, true}, {"robots", true, true},
-      {"safety", false, false}, {"plugins", false, false},  {"realtime", false, false},  {"filter", false, false},
-      {"faults", true, false},  {"observers", true, false},
+      {"task", false, true},      {"safety", false, false}, {"plugins", false, false},
+      {"realtime", false, false}, {"filter", false, false}, {"faults", true, false},
   };
   return tables;
 }

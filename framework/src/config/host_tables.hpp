@@ -33,8 +33,9 @@ FaultSpec fault_spec(const Params& p, const SourceLoc& where);
 const std::vector<ParamSpec>& feature_host_params();
 FeatureHostSettings feature_host_settings(const Params& p);
 
-// The top-level tables a pipeline file may have, and whether each is an
-// array of tables.
+// The host's own top-level tables of a pipeline file, and whether each is an
+// array of tables. The component tables ([camera], [[features]], ...) are
+// the kinds' (softservo/kinds.hpp).
 struct TopLevelTable {
   const char* name;
   bool array;

@@ -19,12 +19,8 @@ std::string one_field(const std::string& s) {
 }  // namespace
 
 std::optional<Kind> kind_named(const std::string& name) {
-  // Kinds are numbered from 0 without gaps; to_string answers "?" past the last.
-  for (int i = 0;; ++i) {
-    const std::string k = to_string(static_cast<Kind>(i));
-    if (k == "?") return std::nullopt;
-    if (k == name) return static_cast<Kind>(i);
-  }
+  if (const KindRow* row = find_kind(name)) return row->kind;
+  return std::nullopt;
 }
 
 std::string encode_index(const LibraryIndex& index) {

@@ -132,7 +132,17 @@ OpenedLibrary open_library(const std::string& path) {
   return out;
 }
 
-bool usable(const ComponentInfo& info) { return !info.name.empty() && info.make; }
+// Why the host cannot use a component it was given, or empty: a component
+// needs a name, a factory and a kind of this host's kinds table (a value
+// beyond it comes from a corrupt list, or a newer SDK's kind).
+std::string unusable(const ComponentInfo& info) {
+  if (info.name.empty() || !info.make) return "a component without a name or factory was skipped";
+  if (!find_kind(info.kind))
+    return "component '" + info.name + "' is of kind " + std::to_string(static_cast<int>(info.kind)) +
+           ", which this host does not know; skipped";
+  return {};
+}
+bool usable(const ComponentInfo& info) { return unusable(info).empty(); }
 
 // The index of an opened library. Every description the host would print is
 // read, so that a corrupt list crashes the scanner child, not the host.
@@ -144,8 +154,8 @@ LibraryIndex index_of(const OpenedLibrary& opened) {
   }
   std::size_t touched = 0;
   for (const auto& c : *opened.list) {
-    if (!usable(c)) {
-      index.skipped.push_back("a component without a name or factory was skipped");
+    if (const std::string why = unusable(c); !why.empty()) {
+      index.skipped.push_back(why);
       continue;
     }
     touched += c.name.size() + c.version.size() + c.description.size() + c.traits.size();

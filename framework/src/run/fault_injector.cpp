@@ -10,16 +10,11 @@ namespace softservo::host {
 namespace {
 
 // The components of a pipeline that can make faults themselves, in the order
-// they are asked: the world first (it owns the scene), the robots last.
+// they are asked: the kinds table's, so the world first (it owns the scene).
 std::vector<std::pair<std::string, FaultTarget*>> targets_of(Pipeline& p) {
   std::vector<std::pair<std::string, FaultTarget*>> out;
-  auto add = [&](const std::string& name, Component* c) {
-    if (auto* t = dynamic_cast<FaultTarget*>(c)) out.emplace_back(name, t);
-  };
-  add("world", p.world.get());
-  add("camera", p.camera.get());
-  add("tracker", p.tracker.get());
-  for (auto& r : p.robots) add(r.table, r.robot.get());
+  for (const auto& c : p.components())
+    if (auto* t = dynamic_cast<FaultTarget*>(c.component)) out.emplace_back(c.table, t);
   return out;
 }
 

@@ -53,12 +53,9 @@ LogSchema::LogSchema(const Pipeline& p, int k) {
   add({"limited"}, [](S s, CsvLog& l) { l.push(s.limited ? 1.0 : 0.0); });
   add({"degenerate"}, [](S s, CsvLog& l) { l.push(s.degenerate >= 0 ? 1.0 : 0.0); });
 
-  add_component(p.world.get(), "world");
-  add_component(p.camera.get(), "camera");
-  add_component(p.tracker.get(), "tracker");
-  add_component(p.estimator.get(), "estimator");
-  add_component(p.controller.get(), "controller");
-  for (const auto& rb : p.robots) add_component(rb.robot.get(), rb.table);
+  // Every component's own columns, named after its table, in the kinds
+  // table's order.
+  for (const auto& c : p.components()) add_component(c.component, c.table);
 }
 
 // A component's own columns: asked once for their names, then each row for

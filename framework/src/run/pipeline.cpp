@@ -33,22 +33,45 @@ std::shared_ptr<T> make(const Registry& registry, const ComponentConfig& c, cons
   }
 }
 
-}  // namespace
+// What building one kind needs, and the pipeline built so far.
+struct Builder {
+  const PipelineConfig& cfg;
+  const Registry& registry;
+  BuildPurpose purpose;
+  Pipeline& p;
 
-Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry, BuildPurpose purpose) {
-  Pipeline p;
-  if (cfg.world) p.world = make<World>(registry, *cfg.world, context_for(cfg, *cfg.world, nullptr, 0));
-  World* w = p.world.get();
-  if (cfg.camera) p.camera = make<Camera>(registry, *cfg.camera, context_for(cfg, *cfg.camera, w, 0), p.world);
-  p.tracker = make<Tracker>(registry, cfg.tracker, context_for(cfg, cfg.tracker, w, 0), p.world);
+  // A component of the pipeline's world, with the task dimension m (0 for
+  // the kinds built before m is known).
+  template <class T>
+  std::shared_ptr<T> make_with_world(const ComponentConfig& c, int m) const {
+    return make<T>(registry, c, context_for(cfg, c, p.world.get(), m), p.world);
+  }
+};
 
+// How each kind is built, in the kinds table's order.
+void build_kind(KindTag<World>, Builder& b) {
+  if (b.cfg.world) b.p.world = make<World>(b.registry, *b.cfg.world, context_for(b.cfg, *b.cfg.world, nullptr, 0));
+}
+
+void build_kind(KindTag<Camera>, Builder& b) {
+  if (b.cfg.camera) b.p.camera = b.make_with_world<Camera>(*b.cfg.camera, 0);
+}
+
+void build_kind(KindTag<Tracker>, Builder& b) { b.p.tracker = b.make_with_world<Tracker>(b.cfg.tracker, 0); }
+
+// The features fix m: their blocks' dimensions add up to it. Everything
+// given per coordinate is checked against m here, before anything that
+// needs m is built.
+void build_kind(KindTag<Feature>, Builder& b) {
+  const PipelineConfig& cfg = b.cfg;
+  Pipeline& p = b.p;
   for (const auto& f : cfg.features) {
-    Context ctx = context_for(cfg, f, w, 0);
+    Context ctx = context_for(cfg, f, p.world.get(), 0);
     ctx.feature_points = static_cast<int>(f.points.size());
     FeatureSlot slot;
     slot.table = f.table;
     slot.feature_name = f.plugin;
-    slot.feature = make<Feature>(registry, f, ctx, p.world);
+    slot.feature = make<Feature>(b.registry, f, ctx, p.world);
     slot.points = f.points;
     slot.offset = p.m;
     slot.dim = slot.feature->dimension();
@@ -72,17 +95,28 @@ Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry, Bu
   const auto& tol = cfg.task.tolerance;
   p.tolerance =
       tol.size() == 1 ? Vector(Vector::Constant(p.m, tol[0])) : Vector(Eigen::Map<const Vector>(tol.data(), p.m));
+}
 
-  Context estimator_ctx = context_for(cfg, cfg.estimator, w, p.m);
-  estimator_ctx.identifying = purpose == BuildPurpose::Identify;
-  p.estimator = make<Estimator>(registry, cfg.estimator, estimator_ctx, p.world);
-  p.controller = make<Controller>(registry, cfg.controller, context_for(cfg, cfg.controller, w, p.m), p.world);
+void build_kind(KindTag<Estimator>, Builder& b) {
+  Context ctx = context_for(b.cfg, b.cfg.estimator, b.p.world.get(), b.p.m);
+  ctx.identifying = b.purpose == BuildPurpose::Identify;
+  b.p.estimator = make<Estimator>(b.registry, b.cfg.estimator, ctx, b.p.world);
+}
 
+void build_kind(KindTag<Controller>, Builder& b) {
+  b.p.controller = b.make_with_world<Controller>(b.cfg.controller, b.p.m);
+}
+
+// The robots' DOFs stack into x, which must have m coordinates: the
+// deformation Jacobian is square.
+void build_kind(KindTag<Robot>, Builder& b) {
+  const PipelineConfig& cfg = b.cfg;
+  Pipeline& p = b.p;
   int dofs = 0;
   for (const auto& r : cfg.robots) {
     RobotSlot slot;
     slot.table = r.table;
-    slot.robot = make<Robot>(registry, r, context_for(cfg, r, w, p.m), p.world);
+    slot.robot = b.make_with_world<Robot>(r, p.m);
     slot.offset = dofs;
     slot.dof = slot.robot->dof();
     dofs += slot.dof;
@@ -99,10 +133,50 @@ Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry, Bu
                                                      "] but the features give m = " + std::to_string(p.m) + " [" +
                                                      fdetail + "]; the deformation Jacobian must be square");
   }
-  for (const auto& o : cfg.observers)
-    p.observers.push_back(
-        ObserverSlot{o.table, o.plugin, make<Observer>(registry, o, context_for(cfg, o, w, p.m), p.world)});
+}
+
+void build_kind(KindTag<Observer>, Builder& b) {
+  for (const auto& o : b.cfg.observers)
+    b.p.observers.push_back(ObserverSlot{o.table, o.plugin, b.make_with_world<Observer>(o, b.p.m)});
+}
+
+// The components of each kind, with their tables.
+template <class I>
+void add_single(const std::shared_ptr<I>& c, std::vector<PipelineComponent>& out) {
+  if (c) out.push_back({std::string(KindTag<I>::row.table), c.get()});
+}
+void collect(KindTag<World>, const Pipeline& p, std::vector<PipelineComponent>& out) { add_single(p.world, out); }
+void collect(KindTag<Camera>, const Pipeline& p, std::vector<PipelineComponent>& out) { add_single(p.camera, out); }
+void collect(KindTag<Tracker>, const Pipeline& p, std::vector<PipelineComponent>& out) { add_single(p.tracker, out); }
+void collect(KindTag<Feature>, const Pipeline& p, std::vector<PipelineComponent>& out) {
+  for (const auto& f : p.features) out.push_back({f.table, f.feature.get()});
+}
+void collect(KindTag<Estimator>, const Pipeline& p, std::vector<PipelineComponent>& out) {
+  add_single(p.estimator, out);
+}
+void collect(KindTag<Controller>, const Pipeline& p, std::vector<PipelineComponent>& out) {
+  add_single(p.controller, out);
+}
+void collect(KindTag<Robot>, const Pipeline& p, std::vector<PipelineComponent>& out) {
+  for (const auto& r : p.robots) out.push_back({r.table, r.robot.get()});
+}
+void collect(KindTag<Observer>, const Pipeline& p, std::vector<PipelineComponent>& out) {
+  for (const auto& o : p.observers) out.push_back({o.table, o.observer.get()});
+}
+
+}  // namespace
+
+Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry, BuildPurpose purpose) {
+  Pipeline p;
+  Builder b{cfg, registry, purpose, p};
+  for_each_kind([&](auto tag) { build_kind(tag, b); });
   return p;
+}
+
+std::vector<PipelineComponent> Pipeline::components() const {
+  std::vector<PipelineComponent> out;
+  for_each_kind([&](auto tag) { collect(tag, *this, out); });
+  return out;
 }
 
 void Pipeline::check_points(const PipelineConfig& cfg, int k) const {

@@ -45,6 +45,12 @@ struct ObserverSlot {
   std::shared_ptr<Observer> observer;
 };
 
+// One component of a built pipeline, with the table it was configured in.
+struct PipelineComponent {
+  std::string table;  // "camera", "features[1]", "robots[0]", ...
+  Component* component;
+};
+
 // What a pipeline is built for: a run, or `softservo identify`, which builds
 // the [estimator] with Context::identifying (softservo/identifiable.hpp).
 enum class BuildPurpose { Run, Identify };
@@ -62,11 +68,17 @@ struct Pipeline {
   Vector target;                        // η*, stacked
   Vector tolerance;                     // per coordinate
 
-  // Constructs every component (world first, robots, then observers) and checks: the
-  // feature blocks' dimensions sum to m, the robots' DOFs sum to m, every
-  // target has its block's size, the tolerance has 1 or m entries. Errors
-  // are LocatedError at the offending key, or PluginError.
+  // Constructs every component, kind by kind in the kinds table's order
+  // (softservo/kinds.hpp: the world first, the features before everything
+  // that needs m, the robots, then the observers), and checks: the feature
+  // blocks' dimensions sum to m, the robots' DOFs sum to m, every target
+  // has its block's size, every per-coordinate key has 1 or m entries.
+  // Errors are LocatedError at the offending key, or PluginError.
   static Pipeline build(const PipelineConfig& cfg, const Registry& registry, BuildPurpose purpose = BuildPurpose::Run);
+
+  // Every component, in the kinds table's order (arrays in file order), for
+  // what treats them all alike: their log columns, the faults they make.
+  std::vector<PipelineComponent> components() const;
 
   // After the tracker's init(): every feature's point index is < k.
   void check_points(const PipelineConfig& cfg, int k) const;

@@ -23,6 +23,8 @@ void check_metadata(const ComponentInfo& info, const Shape&, const Options&, Rep
   if (info.description.empty()) missing.push_back("description is empty");
   if (info.description.find('\n') != std::string::npos) missing.push_back("description is not one line");
   if (!info.make) missing.push_back("no factory");
+  if (!find_kind(info.kind))
+    missing.push_back(fmt::format("kind {} is none of this SDK's kinds", static_cast<int>(info.kind)));
   if (missing.empty())
     r.pass("metadata",
            fmt::format("{} {} {}: \"{}\"", softservo::to_string(info.kind), info.name, info.version, info.description),
@@ -43,7 +45,8 @@ void check_parameters(const ComponentInfo& info, const Shape&, const Options&, R
   static const std::regex name_re("[A-Za-z][A-Za-z0-9_]*(\\.[A-Za-z][A-Za-z0-9_]*)*");
   // Keys the host reads itself; a component may not declare them.
   std::vector<std::string> reserved{"plugin"};
-  if (info.kind == Kind::Feature) reserved.insert(reserved.end(), {"points", "target"});
+  if (const KindRow* row = find_kind(info.kind))
+    for (std::string_view key : row->host_keys) reserved.emplace_back(key);
   for (const auto& p : info.params) {
     const std::string& n = p.name();
     if (!std::regex_match(n, name_re)) problems.push_back("'" + n + "': not a valid key");

@@ -271,23 +271,6 @@ std::string Shape::describe() const {
   return "its defaults";
 }
 
-std::vector<Shape> shapes_to_try(Kind kind) {
-  switch (kind) {
-    case Kind::Feature: {
-      std::vector<Shape> s;
-      for (int n = 1; n <= 8; ++n) s.push_back({0, n});
-      return s;
-    }
-    case Kind::Estimator:
-    case Kind::Controller:
-      return {{3, 0}, {2, 0}, {1, 0}, {4, 0}, {6, 0}};
-    case Kind::Observer:
-      return {{2, 0}, {1, 0}, {3, 0}};
-    default:
-      return {{0, 0}};
-  }
-}
-
 Construction find_shape(const ComponentInfo& info, const Options& opt) {
   Construction out;
   std::vector<Shape> shapes = shapes_to_try(info.kind);
@@ -333,28 +316,6 @@ Matrix random_plant(int m, double lo, double hi, std::mt19937_64& rng) {
   Vector sigma(m);
   for (int i = 0; i < m; ++i) sigma(i) = u(rng);
   return random_orthogonal(m, rng) * sigma.asDiagonal() * random_orthogonal(m, rng).transpose();
-}
-
-std::vector<Check> kind_checks(Kind kind) {
-  switch (kind) {
-    case Kind::Feature:
-      return feature_checks();
-    case Kind::Estimator:
-      return estimator_checks();
-    case Kind::Controller:
-      return controller_checks();
-    case Kind::Tracker:
-      return tracker_checks();
-    case Kind::Camera:
-      return camera_checks();
-    case Kind::Robot:
-      return robot_checks();
-    case Kind::World:
-      return {};  // a world is exercised through the sim components that share it
-    case Kind::Observer:
-      return observer_checks();
-  }
-  return {};
 }
 
 bool allocation_counter_ready(Reporter& r, const std::string& check) {

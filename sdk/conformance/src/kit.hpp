@@ -108,6 +108,7 @@ struct Shape {
   int feature_points = 0;
   std::string describe() const;
 };
+// The shapes a component of `kind` is tried at, in order (suites.cpp).
 std::vector<Shape> shapes_to_try(Kind kind);
 
 // The first shape at which the default config constructs, or the last error.
@@ -146,6 +147,8 @@ std::vector<Check> tracker_checks();
 std::vector<Check> camera_checks();
 std::vector<Check> robot_checks();
 std::vector<Check> observer_checks();
+// The checks of `kind` (suites.cpp: one suite per row of softservo/kinds.hpp);
+// none for a value no row has.
 std::vector<Check> kind_checks(Kind kind);
 
 // The checks every kind shares: before construction (declarations only)...

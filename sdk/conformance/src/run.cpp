@@ -180,9 +180,8 @@ std::vector<CheckDescription> list_checks() {
   for (const Check& c : declaration_checks()) out.push_back({"all", c.name, c.proves});
   out.push_back({"all", kConstruct.name, kConstruct.proves});
   for (const Check& c : lifecycle_checks()) out.push_back({"all", c.name, c.proves});
-  for (Kind k :
-       {Kind::Feature, Kind::Estimator, Kind::Controller, Kind::Tracker, Kind::Camera, Kind::Robot, Kind::Observer})
-    for (const Check& c : kind_checks(k)) out.push_back({softservo::to_string(k), c.name, c.proves});
+  for (const KindRow& row : kKinds)
+    for (const Check& c : kind_checks(row.kind)) out.push_back({std::string(row.name), c.name, c.proves});
   return out;
 }
 

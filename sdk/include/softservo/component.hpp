@@ -21,6 +21,7 @@
 //   destruct            — must release everything; never throws.
 #pragma once
 
+#include "softservo/kinds.hpp"
 #include "softservo/params.hpp"
 #include "softservo/types.hpp"
 
@@ -32,12 +33,9 @@
 
 namespace softservo {
 
-// The component kinds. The names are a contract (they are the TOML table
-// names and the first word of `softservo plugins`).
-enum class Kind { Camera, Tracker, Feature, Estimator, Controller, Robot, World, Observer };  // Observer: API minor 3
+// The kind's name (its row of softservo/kinds.hpp: "feature"), or "?" for a
+// value no row has.
 const char* to_string(Kind k);
-
-class World;
 
 // Everything the host tells a component at construction.
 struct Context {

@@ -40,26 +40,24 @@
 
 namespace softservo {
 
+namespace detail {
+
+template <class T, std::size_t... J>
+constexpr Kind kind_of(std::index_sequence<J...>) {
+  constexpr int matches = (0 + ... + (std::is_base_of_v<InterfaceAt<J>, T> ? 1 : 0));
+  static_assert(matches == 1, "T must derive from the interface of exactly one kind (softservo/kinds.hpp)");
+  Kind k{};
+  ((std::is_base_of_v<InterfaceAt<J>, T> ? (k = kKinds[J].kind, 0) : 0), ...);
+  return k;
+}
+
+}  // namespace detail
+
+// The kind of component class T: the row of softservo/kinds.hpp whose
+// interface T derives from.
 template <class T>
 constexpr Kind kind_of() {
-  if constexpr (std::is_base_of_v<Camera, T>)
-    return Kind::Camera;
-  else if constexpr (std::is_base_of_v<Tracker, T>)
-    return Kind::Tracker;
-  else if constexpr (std::is_base_of_v<Feature, T>)
-    return Kind::Feature;
-  else if constexpr (std::is_base_of_v<Estimator, T>)
-    return Kind::Estimator;
-  else if constexpr (std::is_base_of_v<Controller, T>)
-    return Kind::Controller;
-  else if constexpr (std::is_base_of_v<Robot, T>)
-    return Kind::Robot;
-  else if constexpr (std::is_base_of_v<Observer, T>)
-    return Kind::Observer;
-  else {
-    static_assert(std::is_base_of_v<World, T>, "T must derive from one of the component kinds");
-    return Kind::World;
-  }
+  return detail::kind_of<T>(std::make_index_sequence<kKindCount>{});
 }
 
 // The description of component class T, which must be constructible from a
