@@ -51,3 +51,23 @@ add_test(NAME host_depends_on_sdk_only
           -DLINK_CLOSURE=${CMAKE_CURRENT_BINARY_DIR}/host_link_closure.txt
           -P ${CMAKE_CURRENT_SOURCE_DIR}/host_depends_on_sdk_only.cmake)
 set_tests_properties(host_depends_on_sdk_only PROPERTIES LABELS unit TIMEOUT 60)
+
+# The kinds table (softservo/kinds.hpp) is the only list of the component
+# kinds: no other source names three of them as a list, an if-chain or a
+# switch of its own (kinds_listed_once.sh says what counts).
+set(kinds_table ${PROJECT_SOURCE_DIR}/sdk/include/softservo/kinds.hpp)
+set(kinds_scanned sdk framework plugins tools bench tests scripts cmake CMakeLists.txt)
+list(TRANSFORM kinds_scanned PREPEND ${PROJECT_SOURCE_DIR}/)
+add_test(NAME kinds_listed_once
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/kinds_listed_once.sh --skip ${CMAKE_CURRENT_SOURCE_DIR}/kinds_fixture
+          ${kinds_table} ${kinds_scanned})
+set_tests_properties(kinds_listed_once PROPERTIES LABELS unit TIMEOUT 60)
+
+# ...and the check finds such lists: kinds_fixture/ has one of each shape it
+# must report (lists.cpp, lists.sh) and single mentions it must not (clean.cpp).
+set(kinds_fixture ${CMAKE_CURRENT_SOURCE_DIR}/kinds_fixture)
+add_test(NAME kinds_listed_once_finds_lists
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/kinds_listed_once.sh ${kinds_table} ${kinds_fixture})
+set_tests_properties(kinds_listed_once_finds_lists PROPERTIES LABELS unit TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "lists\\.cpp:1: names the kinds .*lists\\.cpp:4: switches .*lists\\.sh:3: names the kinds .*3 place\\(s\\)"
+  FAIL_REGULAR_EXPRESSION "clean\\.cpp")

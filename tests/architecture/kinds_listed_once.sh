@@ -1,5 +1,5 @@
 #!/bin/sh
-# kinds_listed_once.sh KINDS_HPP PATH...
+# kinds_listed_once.sh [--skip DIR] KINDS_HPP PATH...
 #
 # The kinds table (softservo/kinds.hpp) is the only list of the component
 # kinds. Fails, one line per offence, when a source file under PATH (a file
@@ -14,16 +14,23 @@
 # switch or a mapping of the kinds, however far apart.
 #
 # What a consumer does per kind it writes as one overload per interface,
-# f(KindTag<Camera>), reached through for_each_kind / visit_kind.
+# f(KindTag<Camera>), reached through for_each_kind / visit_kind. --skip
+# leaves out a directory (the fixtures that prove the check finds lists).
 set -eu
-[ $# -ge 2 ] || { echo "usage: kinds_listed_once.sh KINDS_HPP PATH..." >&2; exit 2; }
+skip=
+if [ "${1:-}" = --skip ]; then
+  skip=$2
+  shift 2
+fi
+[ $# -ge 2 ] || { echo "usage: kinds_listed_once.sh [--skip DIR] KINDS_HPP PATH..." >&2; exit 2; }
 table=$1
 shift
 [ -f "$table" ] || { echo "kinds_listed_once: $table not found" >&2; exit 2; }
 list=$(mktemp)
 trap 'rm -f "$list"' EXIT
 find "$@" -type f \( -name '*.cpp' -o -name '*.hpp' -o -name '*.h' -o -name '*.cc' -o -name '*.in' \
-  -o -name '*.cmake' -o -name 'CMakeLists.txt' -o -name '*.sh' -o -name '*.py' \) | sort >"$list"
+  -o -name '*.cmake' -o -name 'CMakeLists.txt' -o -name '*.sh' -o -name '*.py' \) |
+  { if [ -n "$skip" ]; then grep -v -F "$skip/"; else cat; fi; } | sort >"$list"
 [ -s "$list" ] || { echo "kinds_listed_once: no source files under $*" >&2; exit 2; }
 
 # The rows: TypedKindRow<Interface>{{Kind::Enumerator, "name", "table", ...

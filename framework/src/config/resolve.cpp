@@ -50,7 +50,10 @@ void check_top_level_tables(toml::table& root, const std::string& file) {
       if (key == tt.name) t = &tt;
     const SourceLoc where = loc_of(v, file);
     if (!t) throw LocatedError(where, "unknown table '" + key + "'" + did_you_mean(key, known));
-    if (t->array && !v.is_array_of_tables())
+    // `observers = []` is an array of no tables (toml++ calls no empty array
+    // one of tables): a required array then says it is empty.
+    const bool empty_array = v.is_array() && v.as_array()->empty();
+    if (t->array && !v.is_array_of_tables() && !empty_array)
       throw LocatedError(where, "'" + key + "' must be an array of tables: write [[" + key + "]]");
     if (!t->array && !v.is_table()) throw LocatedError(where, "'" + key + "' must be a table: write [" + key + "]");
   }

@@ -90,7 +90,7 @@ inline constexpr KeyList kFeatureKeys{kFeatureHostKeyNames, 2};
 // (Positional, not designated, initialisers: plugins may build as C++17.)
 // clang-format off
 inline constexpr std::tuple kKindTable{
-  //          interface      kind              name          table         array  required  host keys      scaffold
+  //           interface    kind              name          table         array  required  host keys      scaffold
   TypedKindRow<World>     {{Kind::World,      "world",      "world",      false, false,    {},            false}},
   TypedKindRow<Camera>    {{Kind::Camera,     "camera",     "camera",     false, false,    {},            true}},
   TypedKindRow<Tracker>   {{Kind::Tracker,    "tracker",    "tracker",    false, true,     {},            true}},

@@ -19,7 +19,10 @@ struct Settings {
     static const auto spec = [] {
       SettingsSpec<Settings> s;
       s.field("gain", &Settings::gain).def(1.0).above(0.0).unit("1/s").doc("λ: convergence rate of Δη");
-      s.field("max_velocity", &Settings::max_velocity).def(0.0).at_least(0.0).unit("x unit/s")
+      // u is a velocity of the robots' coordinates x: declare the unit your
+      // robots use (m/s for a Cartesian hand like the robot skeleton's,
+      // rad/s for joints), so `inspect` and the reports say what it means.
+      s.field("max_velocity", &Settings::max_velocity).def(0.0).at_least(0.0).unit("m/s")
           .doc("largest |u_i|; u is scaled down uniformly above it (0 = none)");
       return s;
     }();

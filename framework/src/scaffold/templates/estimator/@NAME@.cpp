@@ -22,7 +22,9 @@ struct Settings {
     static const auto spec = [] {
       SettingsSpec<Settings> s;
       s.field("gain", &Settings::gain).def(0.05).range_open_closed(0.0, 1.0).doc("Broyden gain Γ");
-      s.field("min_step", &Settings::min_step).def(1e-5).at_least(0.0).unit("x unit")
+      // δx is a step of the robots' coordinates: declare the unit they use
+      // (m for a Cartesian hand like the robot skeleton's, rad for joints).
+      s.field("min_step", &Settings::min_step).def(1e-5).at_least(0.0).unit("m")
           .doc("no update while ‖δx‖ is below this: a smaller step is sensor noise, whose quotient δη/δx "
                "would grow Â without bound (set it above your x noise)");
       return s;
