@@ -116,6 +116,16 @@ TEST_CASE("a descriptor with a missing field fails on descriptor, and nothing is
   CHECK(o.passed == 0);
 }
 
+TEST_CASE("a component of a kind the host does not know fails the library's load; the others are checked") {
+  const Outcome o = conformance("unknown_kind_plugin");
+  INFO(o.output);
+  CHECK(o.exit_code == 1);
+  CHECK(o.failed == std::set<std::string>{"unknown_kind_plugin.so load"});
+  CHECK(o.output.find("component 'test_unknown_kind' is of kind 99, which this host does not know") !=
+        std::string::npos);
+  CHECK(o.passes.count("test_known_kind metadata") == 1);
+}
+
 TEST_CASE("incomplete metadata fails on metadata and parameters only") {
   expect_fails_only("incomplete_metadata_plugin", {"broken_metadata metadata", "broken_metadata parameters"});
 }

@@ -27,9 +27,8 @@ namespace {
 // The interface column reaches kind_of<T>() and KindTag.
 struct SomeFeature : Feature {};
 struct SomeObserver : Observer {};
-static_assert(kind_of<SomeFeature>() == Kind::Feature);
-static_assert(kind_of<SomeObserver>() == Kind::Observer);
-static_assert(KindTag<Robot>::row.table == "robots" && KindTag<Robot>::row.array);
+static_assert(kind_of<SomeFeature>() == KindTag<Feature>::kind);
+static_assert(kind_of<SomeObserver>() == KindTag<Observer>::kind && KindTag<Observer>::row.array);
 static_assert(find_kind(static_cast<Kind>(kKindCount)) == nullptr);
 
 const Registry& registry() {

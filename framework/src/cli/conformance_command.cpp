@@ -126,6 +126,10 @@ int conformance_command(const CommonOptions& common, const ConformanceCommandOpt
         print({label, "load", cf::Outcome::Fail, failure->reason, "loads and lists its components"});
       else
         for (const auto& c : registry.components()) subjects.push_back(&c);
+      // A component the host skips (no name or factory, a kind it does not
+      // know) is never checked below: the library fails to load it.
+      for (const auto& skipped : registry.failures())
+        print({label, "load", cf::Outcome::Fail, skipped.reason, "every component listed is one the host can use"});
       if (tally.fail == 0)
         print({label, "load", cf::Outcome::Pass, fmt::format("{} components exported", subjects.size()),
                "loads and lists its components"});
