@@ -11,7 +11,8 @@ set(SOFTSERVO_HAVE_ROS OFF)
 if(SOFTSERVO_WITH_ROS)
   find_package(PkgConfig QUIET)
   if(PkgConfig_FOUND)
-    pkg_check_modules(SOFTSERVO_ROS1 QUIET IMPORTED_TARGET roscpp cv_bridge std_msgs geometry_msgs sensor_msgs)
+    pkg_check_modules(SOFTSERVO_ROS1 QUIET IMPORTED_TARGET roscpp cv_bridge std_msgs geometry_msgs sensor_msgs
+      visualization_msgs)
   endif()
   find_path(SOFTSERVO_IMAGE_TRANSPORT_INCLUDE image_transport/image_transport.h)
   find_library(SOFTSERVO_IMAGE_TRANSPORT_LIBRARY image_transport)
@@ -23,7 +24,7 @@ if(SOFTSERVO_WITH_ROS)
     add_library(softservo::ros1 ALIAS softservo_ros1)
     message(STATUS "ROS 1 found (roscpp ${SOFTSERVO_ROS1_roscpp_VERSION}): building plugins/ros and softservo-sim-node")
   else()
-    message(STATUS "ROS 1 not found (roscpp, cv_bridge, image_transport, message headers): plugins/ros, "
+    message(STATUS "ROS 1 not found (roscpp, cv_bridge, image_transport, message headers incl. visualization_msgs): plugins/ros, "
                    "softservo-sim-node and the ros tests are not built; scripts/install-deps.sh installs them")
   endif()
 else()

@@ -18,6 +18,13 @@ packages=(
   libroscpp-dev libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev
   libcv-bridge-dev libimage-transport-dev
   python3-roslaunch rosout python3-rostopic python3-rosbag
+  libvisualization-msgs-dev  # ros.telemetry's MarkerArray (rviz) on ROS 1
+  # ROS 2 over DDS (plugins/ros2, softservo-sim-node2, the `ros2` tests): Eclipse Cyclone DDS,
+  # the DDS of rmw_cyclonedds_cpp (its C library and the IDL compiler idlc), and eProsima
+  # Fast DDS, ROS 2's default DDS, with fastddsgen, for the test that a second vendor's
+  # participant sees and drives the cell (cmake/Ros2.cmake).
+  cyclonedds-dev cyclonedds-tools
+  libfastrtps-dev libfastcdr-dev fastddsgen
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,12 +1,13 @@
 #include "ros_node.hpp"
 
+#include "wall_clock.hpp"
+
 #include <softservo/error.hpp>
 #include <softservo/interrupt.hpp>
 
 #include <ros/ros.h>
 
 #include <chrono>
-#include <cmath>
 #include <cstdlib>
 #include <mutex>
 #include <thread>
@@ -36,12 +37,6 @@ std::string master_uri() {
   return ros::master::getURI();
 }
 
-double log_epoch() {
-  static const double epoch =
-      std::floor(std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count());
-  return epoch;
-}
-
 void ensure_node(double master_timeout, const char* who) {
   std::lock_guard<std::mutex> lock(g_mutex);
   if (!ros::isInitialized()) {
@@ -49,7 +44,7 @@ void ensure_node(double master_timeout, const char* who) {
     ros::init(argc, nullptr, "softservo",
               ros::init_options::NoSigintHandler | ros::init_options::AnonymousName | ros::init_options::NoRosout);
   }
-  log_epoch();  // fixed before the first frame or command is logged
+  ros_common::log_epoch();  // fixed before the first frame or command is logged
   if (g_started) return;
   // ros::master::check() answers within its own short XML-RPC timeout;
   // polled so that Ctrl-C is obeyed while the master is awaited.

@@ -25,10 +25,4 @@ void ensure_node(double master_timeout, const char* who);
 // The master URI the node uses (ROS_MASTER_URI, or ROS's default).
 std::string master_uri();
 
-// A whole second of the wall clock (s since the epoch), fixed for the
-// process at its first call. Log columns that carry wall-clock times are
-// written relative to it: the log's 10 significant digits would round an
-// absolute time (1.8e9 s) to the second.
-double log_epoch();
-
 }  // namespace softservo::ros_plugins

@@ -2,7 +2,6 @@
 
 #include "ros_node.hpp"
 
-#include <softservo/error.hpp>
 #include <softservo/settings.hpp>
 
 #include <cv_bridge/cv_bridge.h>
@@ -12,11 +11,9 @@
 #include <std_msgs/Float64.h>
 #include <std_msgs/Float64MultiArray.h>
 #include <std_msgs/String.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <cstring>
 #include <limits>
 
 namespace softservo::ros_plugins {
@@ -24,34 +21,18 @@ namespace softservo::ros_plugins {
 namespace {
 
 struct TelemetrySettings {
-  std::string ns;
-  double rate, master_timeout, linger;
-  bool overlay;
+  ros_common::TelemetrySettings common;
+  double master_timeout;
   static const SettingsSpec<TelemetrySettings>& spec() {
     using S = TelemetrySettings;
     static const auto spec = [] {
       SettingsSpec<S> s;
-      s.field("ns", &S::ns).def("/softservo/telemetry").doc("namespace of the topics (NS/eta, NS/state, ...)");
-      s.field("rate", &S::rate)
-          .def(50.0)
-          .range_open_closed(0.0, 10000.0)
-          .unit("Hz")
-          .doc("most samples per second of loop time (a state change is always sent); ≥ 1/period sends every cycle");
-      s.field("overlay", &S::overlay)
-          .def(false)
-          .doc(
-              "also publish the host's overlay (points, targets, error over the frame) as sensor_msgs/Image on "
-              "NS/overlay, at the camera's frame rate; keeps the camera in the control thread");
+      s.include(&S::common, ros_common::TelemetrySettings::spec());
       s.field("master_timeout", &S::master_timeout)
           .def(5.0)
           .range(0.0, 120.0)
           .unit("s")
           .doc("wait at the run's start for the ROS master (ROS_MASTER_URI); none: this observer is disabled");
-      s.field("linger", &S::linger)
-          .def(0.2)
-          .range(0.0, 5.0)
-          .unit("s")
-          .doc("at the run's end, time given to connected subscribers to receive the final state");
       return s;
     }();
     return spec;
@@ -79,142 +60,66 @@ void fill(std_msgs::Float64MultiArray& m, const Matrix& a) {
     for (unsigned j = 0; j < cols; ++j) m.data[i * cols + j] = a(i, j);
 }
 
+void fill(visualization_msgs::Marker& out, const ros_common::Marker& m, const std_msgs::Header& h) {
+  out.header = h;
+  out.ns = m.ns, out.id = m.id, out.type = m.type, out.action = m.action;
+  out.pose.orientation.w = 1.0;
+  out.scale.x = out.scale.y = out.scale.z = m.scale;
+  out.color.r = m.rgba[0], out.color.g = m.rgba[1], out.color.b = m.rgba[2], out.color.a = m.rgba[3];
+  out.text = m.text;
+  out.points.clear();
+  if (m.type == ros_common::Marker::Text) {
+    if (m.xyz.size() >= 3)
+      out.pose.position.x = m.xyz[0], out.pose.position.y = m.xyz[1], out.pose.position.z = m.xyz[2];
+    return;
+  }
+  for (std::size_t i = 0; i + 2 < m.xyz.size(); i += 3) {
+    geometry_msgs::Point p;
+    p.x = m.xyz[i], p.y = m.xyz[i + 1], p.z = m.xyz[i + 2];
+    out.points.push_back(p);
+  }
+}
+
 }  // namespace
 
 struct RosTelemetry::Link {
   std::unique_ptr<ros::NodeHandle> nh;
   std::unique_ptr<image_transport::ImageTransport> it;
-  ros::Publisher eta, error, target, u, x, p, A, H, t, points, state;
+  ros::Publisher eta, error, target, u, x, p, A, H, t, points, state, markers;
   image_transport::Publisher overlay;
 };
 
 std::vector<ParamSpec> RosTelemetry::params() { return TelemetrySettings::spec().params(); }
 
-RosTelemetry::RosTelemetry(const Context& ctx) {
-  const auto c = ctx.params.as<TelemetrySettings>();
-  ns_ = c.ns;
-  rate_ = c.rate;
-  master_timeout_ = c.master_timeout;
-  linger_ = c.linger;
-  overlay_ = c.overlay;
-  if (ns_.empty()) throw ConfigError("ns", "a namespace is needed, e.g. /softservo/telemetry");
-  while (ns_.size() > 1 && ns_.back() == '/') ns_.pop_back();
-}
+RosTelemetry::RosTelemetry(const Context& ctx)
+    : TelemetryCore(ctx.params.as<TelemetrySettings>().common),
+      master_timeout_(ctx.params.as<TelemetrySettings>().master_timeout) {}
 
 RosTelemetry::~RosTelemetry() { stop_thread(); }  // then the publishers go with link_
 
-void RosTelemetry::stop_thread() {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    quit_ = true;
-  }
-  wake_.notify_all();
-  if (thread_.joinable()) thread_.join();
-}
-
-void RosTelemetry::on_start(const ObserverView& view) {
+void RosTelemetry::connect() {
   ensure_node(master_timeout_, "ros.telemetry");
   link_ = std::make_unique<Link>();
   link_->nh = std::make_unique<ros::NodeHandle>();
   auto& nh = *link_->nh;
-  auto array = [&](const char* name) { return nh.advertise<std_msgs::Float64MultiArray>(ns_ + "/" + name, 10); };
+  auto array = [&](const char* name) { return nh.advertise<std_msgs::Float64MultiArray>(topic(name), 10); };
   link_->eta = array("eta"), link_->error = array("err"), link_->target = array("target");
   link_->u = array("u"), link_->x = array("x"), link_->p = array("p"), link_->A = array("A");
-  link_->H = nh.advertise<std_msgs::Float64>(ns_ + "/H", 10);
-  link_->t = nh.advertise<std_msgs::Float64>(ns_ + "/t", 10);
-  link_->points = nh.advertise<geometry_msgs::PolygonStamped>(ns_ + "/points", 10);
-  link_->state = nh.advertise<std_msgs::String>(ns_ + "/state", 1, /*latch=*/true);
-  if (overlay_) {
+  link_->H = nh.advertise<std_msgs::Float64>(topic("H"), 10);
+  link_->t = nh.advertise<std_msgs::Float64>(topic("t"), 10);
+  link_->points = nh.advertise<geometry_msgs::PolygonStamped>(topic("points"), 10);
+  link_->state = nh.advertise<std_msgs::String>(topic("state"), 1, /*latch=*/true);
+  if (settings().markers.enabled) link_->markers = nh.advertise<visualization_msgs::MarkerArray>(topic("markers"), 10);
+  if (settings().overlay) {
     link_->it = std::make_unique<image_transport::ImageTransport>(nh);
-    link_->overlay = link_->it->advertise(ns_ + "/overlay", 2);
-  }
-  // Every buffer at its run size now, so on_cycle only copies.
-  for (Sample* s : {&mailbox_, &sending_}) {
-    s->eta = view.eta, s->error = view.error, s->target = view.target, s->u = view.u, s->x = view.x, s->p = view.p;
-    s->jacobian = view.jacobian;
-    s->points = view.points;
-    s->state.reserve(256);
-  }
-  started_ = true;
-  thread_ = std::thread([this] { publish_loop(); });
-  copy_into_mailbox(view, to_string(view.state));
-}
-
-void RosTelemetry::copy_into_mailbox(const ObserverView& v, const char* state) {
-  // Eigen and std::vector assignments into buffers of the same size and a
-  // string within its capacity: no allocation.
-  mailbox_.t = v.t, mailbox_.cycle = v.cycle, mailbox_.energy = v.energy;
-  mailbox_.state.assign(state, std::min<std::size_t>(std::strlen(state), mailbox_.state.capacity()));
-  mailbox_.eta = v.eta, mailbox_.error = v.error, mailbox_.target = v.target;
-  mailbox_.u = v.u, mailbox_.x = v.x, mailbox_.p = v.p, mailbox_.jacobian = v.jacobian;
-  mailbox_.points.uv = v.points.uv;
-  mailbox_.points.valid = v.points.valid;
-  if (v.overlay) {
-    v.overlay->copyTo(mailbox_.overlay);  // reuses the buffer once the size is stable
-    mailbox_.has_overlay = true;
-  }
-  fresh_ = true;
-}
-
-void RosTelemetry::on_cycle(const ObserverView& view) {
-  if (!started_) return;
-  const char* state = to_string(view.state);
-  const bool changed = std::strcmp(state, last_state_) != 0;
-  if (!changed && !view.overlay && view.t + 1e-9 < next_t_) return;
-  std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
-  if (!lock.owns_lock()) {  // the publisher is copying the last sample out: skip, never wait
-    ++dropped_;
-    return;
-  }
-  copy_into_mailbox(view, state);
-  lock.unlock();
-  wake_.notify_one();
-  last_state_ = state;
-  if (view.t + 1e-9 >= next_t_) next_t_ = view.t + 1.0 / rate_;
-}
-
-void RosTelemetry::on_finish(const ObserverView& view) {
-  if (!started_) return;
-  {
-    std::unique_lock<std::mutex> lock(mutex_);
-    copy_into_mailbox(view, "");
-    mailbox_.state = view.stop_reason[0] ? view.stop_reason : to_string(view.state);  // whole, however long
-    final_ = true;
-    wake_.notify_one();
-    done_.wait_for(lock, std::chrono::seconds(2), [&] { return final_published_; });
-  }
-  // roscpp sends on its own threads: give connected subscribers the final state.
-  if (link_->state.getNumSubscribers() > 0) std::this_thread::sleep_for(std::chrono::duration<double>(linger_));
-  stop_thread();
-  if (dropped_ > 0) ROS_DEBUG("ros.telemetry: %ld samples dropped (publisher busy)", dropped_);
-}
-
-void RosTelemetry::publish_loop() {
-  std::string last_state;
-  for (;;) {
-    bool is_final = false;
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [&] { return quit_ || fresh_; });
-      if (!fresh_ && quit_) return;
-      // Swap, not copy: the mailbox gets the previous buffers, of the same sizes.
-      std::swap(mailbox_, sending_);
-      mailbox_.has_overlay = false;
-      fresh_ = false;
-      is_final = final_;
-    }
-    const bool changed = sending_.state != last_state;
-    if (changed) last_state = sending_.state;
-    publish(sending_, changed);
-    if (is_final) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      final_published_ = true;
-      done_.notify_all();
-    }
+    link_->overlay = link_->it->advertise(topic("overlay"), 2);
   }
 }
 
-void RosTelemetry::publish(const Sample& s, bool state_changed) {
+bool RosTelemetry::state_subscribed() { return link_ && link_->state.getNumSubscribers() > 0; }
+
+void RosTelemetry::publish(const ros_common::TelemetrySample& s, bool state_changed,
+                           const std::vector<ros_common::Marker>& markers) {
   auto& l = *link_;
   std_msgs::Float64MultiArray m;
   fill(m, s.eta, "eta"), l.eta.publish(m);
@@ -243,7 +148,16 @@ void RosTelemetry::publish(const Sample& s, bool state_changed) {
     st.data = s.state;
     l.state.publish(st);
   }
-  if (s.has_overlay && overlay_) {
+  if (!markers.empty() && l.markers) {
+    std_msgs::Header h;
+    h.stamp = poly.header.stamp;
+    h.frame_id = settings().markers.frame_id;
+    visualization_msgs::MarkerArray array;
+    array.markers.resize(markers.size());
+    for (std::size_t i = 0; i < markers.size(); ++i) fill(array.markers[i], markers[i], h);
+    l.markers.publish(array);
+  }
+  if (s.has_overlay && settings().overlay) {
     std_msgs::Header h;
     h.stamp = poly.header.stamp;
     h.frame_id = "softservo_overlay";

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-using namespace softservo::ros_plugins;
+using namespace softservo::ros_common;
 
 TEST_CASE("axis names: sign prefix, Cartesian index, joint names") {
   const AxisRef a = parse_axis("-rz");

@@ -1,4 +1,5 @@
-// How the task coordinates of `ros.velocity` map onto ROS messages — plain
+// How the task coordinates of `ros.velocity` and `ros2.velocity` map onto
+// ROS messages (the same in ROS 1 and ROS 2) — plain
 // data, no ROS, so it is unit-tested without a master.
 //
 // Each coordinate i names one entry of the robot's interface, with an
@@ -15,7 +16,7 @@
 #include <string>
 #include <vector>
 
-namespace softservo::ros_plugins {
+namespace softservo::ros_common {
 
 struct AxisRef {
   std::string name;    // without the sign
@@ -34,4 +35,4 @@ std::vector<AxisRef> parse_axes(const std::vector<std::string>& texts, bool cart
 // roll, pitch, yaw (rad; Z-Y-X, the ROS convention) of a unit quaternion.
 void quaternion_to_rpy(double qx, double qy, double qz, double qw, double rpy[3]);
 
-}  // namespace softservo::ros_plugins
+}  // namespace softservo::ros_common

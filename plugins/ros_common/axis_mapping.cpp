@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace softservo::ros_plugins {
+namespace softservo::ros_common {
 
 namespace {
 constexpr const char* kCartesian[6] = {"x", "y", "z", "rx", "ry", "rz"};
@@ -39,4 +39,4 @@ void quaternion_to_rpy(double qx, double qy, double qz, double qw, double rpy[3]
   rpy[2] = std::atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz));
 }
 
-}  // namespace softservo::ros_plugins
+}  // namespace softservo::ros_common
