@@ -48,6 +48,7 @@ include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)
 include(sdk/cmake/softservoPlugin.cmake)
 include(cmake/Ros1.cmake)
+include(cmake/Ros2.cmake)
 # In-tree plugin families install themselves into <prefix>/lib/softservo/plugins.
 set(SOFTSERVO_INSTALL_PLUGINS ON)
 

@@ -1,5 +1,6 @@
-// The ROS side of softservo-sim-node: serves the world, camera and robots of
-// a built pipeline over ROS topics, stepping the world in wall time.
+// The ROS 1 side of softservo-sim-node: serves the world, camera and robots
+// of a built pipeline over ROS topics (sim_node_core's world_loop.hpp steps
+// them).
 //
 // Topics (NS = --ns, default /sim; i = index in [[robots]]):
 //   NS/camera/image       sensor_msgs/Image (image_transport), one per rendered
@@ -16,29 +17,14 @@
 //                         [tracker] run on each published frame (u, v in px, NaN =
 //                         invalid; stamp = the frame's): a stand-in for a lab's own
 //                         perception node feeding ros.points
-// A robot whose newest command is older than command_timeout is held at
-// rest (the host died or its link went). A refused command (the sim's own
-// limits) is printed and the robot held; the node keeps serving.
 #pragma once
 
-#include "run/pipeline.hpp"
-
-#include <atomic>
-#include <string>
-#include <vector>
+#include "world_loop.hpp"
 
 namespace softservo::simnode {
 
-struct ServerOptions {
-  std::string ns = "/sim";
-  double command_timeout = 0.1;                // s
-  bool track = false;                          // run the file's tracker here and publish NS/points
-  double period = 0.004;                       // s, the world's step in wall time
-  std::vector<std::vector<std::string>> axes;  // per robot: its `axes` key, or empty
-};
-
 // Runs until `quit` is set. Returns the process exit code.
 // argc/argv: for ros::init (the node's name, remappings NAME:=VALUE).
-int serve(host::Pipeline& p, const ServerOptions& opt, const std::atomic<bool>& quit, int argc, char** argv);
+int serve_ros1(host::Pipeline& p, const ServerOptions& opt, const std::atomic<bool>& quit, int argc, char** argv);
 
 }  // namespace softservo::simnode
