@@ -46,7 +46,7 @@ endfunction()
 if(SOFTSERVO_SANITIZE)
   set(areas plugins unit architecture faults fuzz conformance)
 else()
-  set(areas plugins unit architecture methods sim vision integration realtime faults fuzz conformance lint ros)
+  set(areas plugins unit architecture methods sim vision integration realtime faults fuzz conformance lint ros ros2)
 endif()
 if(SOFTSERVO_BUILD_LONG_TESTS)
   list(APPEND areas experiments sweep identity)  # every test there runs whole tasks

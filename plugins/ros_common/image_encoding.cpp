@@ -60,8 +60,12 @@ bool decode_image(const ImageView& in, const std::string& want, cv::Mat& out, st
   }
   const bool grey = want == "mono8" || (want == "auto" && l.grey_like);
   if (CV_MAT_DEPTH(l.type) == CV_16U) {  // 16 bits: the high byte, then as an 8-bit grey image
-    cv::Mat eight;
-    src.convertTo(eight, CV_8U, 1.0 / 256.0);
+    cv::Mat eight(src.rows, src.cols, CV_8UC1);
+    for (int r = 0; r < src.rows; ++r) {
+      const auto* in = src.ptr<std::uint16_t>(r);
+      auto* o = eight.ptr<std::uint8_t>(r);
+      for (int c = 0; c < src.cols; ++c) o[c] = static_cast<std::uint8_t>(in[c] >> 8);
+    }
     if (grey)
       eight.copyTo(out);
     else
