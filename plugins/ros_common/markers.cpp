@@ -37,6 +37,7 @@ const SettingsSpec<MarkerSettings>& MarkerSettings::spec() {
         .doc("the camera's focal length, to put a pixel on its viewing ray");
     s.field("principal_point", &S::principal_point)
         .def(Doubles{319.5, 239.5})
+        .size(2)
         .doc("the camera's principal point [cx, cy], px");
     return s;
   }();

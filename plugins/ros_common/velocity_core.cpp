@@ -101,7 +101,14 @@ VelocityCore::VelocityCore(const VelocitySettings& s, double period) : s_(s), pe
 VelocityCore::~VelocityCore() { shutdown(); }
 
 void VelocityCore::shutdown() {
-  if (publisher_.joinable()) publish_zero_and_wait();  // a run that never called stop() still leaves the robot at rest
+  bool at_rest;
+  {
+    std::lock_guard<std::mutex> lock(slot_mutex_);
+    at_rest = rest_sent_;
+  }
+  // A run that never called stop() (or commanded after it) still leaves the
+  // robot at rest; after stop() the zero is not sent twice.
+  if (publisher_.joinable() && !at_rest) publish_zero_and_wait();
   {
     std::lock_guard<std::mutex> lock(slot_mutex_);
     quit_ = true;
@@ -163,6 +170,7 @@ long VelocityCore::post(VectorCRef v) {
     slot_ = v;
     seq = ++slot_seq_;
     moving_ = !v.isZero(0.0);
+    rest_sent_ = rest_sent_ && !moving_;
     last_command_ = Clock::now();
     last_post_wall_ = wall_now();
   }
@@ -205,6 +213,10 @@ bool VelocityCore::publish_zero_and_wait() {
   const bool sent = slot_cv_.wait_for(lock, std::chrono::milliseconds(500), [&] { return published_seq_ >= seq; });
   lock.unlock();
   if (sent) link_->flush();  // the zero leaves the process before the caller may exit
+  if (sent) {
+    std::lock_guard<std::mutex> relock(slot_mutex_);
+    rest_sent_ = slot_seq_ == seq;  // nothing posted since
+  }
   return sent;
 }
 

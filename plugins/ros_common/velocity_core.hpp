@@ -127,6 +127,7 @@ class VelocityCore {
   long slot_seq_ = 0;       // posted
   long published_seq_ = 0;  // sent by the publisher thread
   bool moving_ = false;     // the last post was non-zero
+  bool rest_sent_ = false;  // stop()'s zero went out and nothing was posted since
   Clock::time_point last_command_{};
   double last_post_wall_ = 0.0;  // s since the epoch
   bool quit_ = false;

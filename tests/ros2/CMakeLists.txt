@@ -17,3 +17,11 @@ target_include_directories(ros2_test_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} 
 target_link_libraries(ros2_test_harness PRIVATE softservo_warnings)
 softservo_add_test(ros2_components_test SOURCES components_test.cpp LIBRARIES ros2_impl ros2_test_harness opencv_core
   LABELS ros2 TIMEOUT 120)
+# The cell as processes: the node and the host joined only by DDS.
+softservo_add_test(ros2_cell_test SOURCES cell_test.cpp
+  LIBRARIES ros2_impl ros2_test_harness nlohmann_json::nlohmann_json LABELS ros2 TIMEOUT 300)
+# Two busy processes (the node's world, the host's loop), and wall-clock
+# latencies asserted with margins: ctest -j2 runs nothing beside it.
+set_tests_properties(ros2_cell_test PROPERTIES PROCESSORS 2)
+get_property(in_tree_plugins GLOBAL PROPERTY SOFTSERVO_PLUGINS)
+add_dependencies(ros2_cell_test softservo softservo-sim-node2 ${in_tree_plugins})
