@@ -1,10 +1,21 @@
-# Image stamp to published command over loopback ROS (the cell of
-# configs/ros/), printed next to the same pipeline in one process.
-if(NOT SOFTSERVO_HAVE_ROS)
+# Image stamp to published command over loopback ROS 1 and ROS 2 (the cells
+# of configs/ros/ and configs/ros2/), printed next to the same pipeline in
+# one process. Built when either family is.
+if(NOT SOFTSERVO_HAVE_ROS AND NOT SOFTSERVO_HAVE_ROS2)
   return()
 endif()
 softservo_add_bench(bench_ros_latency SOURCES ros_latency.cpp ${PROJECT_SOURCE_DIR}/tests/ros/ros_harness.cpp)
 target_include_directories(bench_ros_latency PRIVATE ${PROJECT_SOURCE_DIR}/tests/ros ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(bench_ros_latency PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(bench_ros_latency PRIVATE SOFTSERVO_BINARY_DIR="${PROJECT_BINARY_DIR}")
-add_dependencies(bench_ros_latency softservo softservo-sim-node)
+add_dependencies(bench_ros_latency softservo)
+if(SOFTSERVO_HAVE_ROS)
+  target_compile_definitions(bench_ros_latency PRIVATE SOFTSERVO_BENCH_ROS1=1)
+  add_dependencies(bench_ros_latency softservo-sim-node)
+endif()
+if(SOFTSERVO_HAVE_ROS2)
+  target_sources(bench_ros_latency PRIVATE ${PROJECT_SOURCE_DIR}/tests/ros2/dds_harness.cpp)
+  target_include_directories(bench_ros_latency PRIVATE ${PROJECT_SOURCE_DIR}/tests/ros2)
+  target_compile_definitions(bench_ros_latency PRIVATE SOFTSERVO_BENCH_ROS2=1)
+  add_dependencies(bench_ros_latency softservo-sim-node2)
+endif()

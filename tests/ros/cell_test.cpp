@@ -138,7 +138,7 @@ TEST_CASE("the cell converges over ROS; its own ros.telemetry publishes while it
        {"/sim/camera/image", "/sim/robots0/pose", "/sim/robots0/cmd_twist", "/softservo/telemetry/eta",
         "/softservo/telemetry/err", "/softservo/telemetry/u", "/softservo/telemetry/A", "/softservo/telemetry/H",
         "/softservo/telemetry/state", "/softservo/telemetry/x", "/softservo/telemetry/p", "/softservo/telemetry/t",
-        "/softservo/telemetry/points", "/softservo/telemetry/overlay"})
+        "/softservo/telemetry/points", "/softservo/telemetry/overlay", "/softservo/telemetry/markers"})
     CHECK_MESSAGE(topics_during.find(t) != std::string::npos, t << " not in: " << topics_during);
   // SIGINT to rosbag's group: its recorder closes the bag (renames
   // camera.bag.active), which may outlast the python wrapper that started it.

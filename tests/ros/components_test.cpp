@@ -17,6 +17,7 @@
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/String.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <algorithm>
 #include <atomic>
@@ -300,6 +301,16 @@ TEST_CASE("ros.telemetry: the view's values on their topics, the state sequence,
                                                              last_err = *m;
                                                              ++errs;
                                                            });
+  std::size_t marker_count = 0, marker_arrays = 0, first_points = 0;
+  std::string marker_frame;
+  auto sub_markers = nh.subscribe<visualization_msgs::MarkerArray>(
+      "/t/telemetry/markers", 10, [&](const visualization_msgs::MarkerArray::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        ++marker_arrays;
+        marker_count = m->markers.size();
+        if (!m->markers.empty())
+          marker_frame = m->markers[0].header.frame_id, first_points = m->markers[0].points.size();
+      });
   auto sub_overlay =
       nh.subscribe<sensor_msgs::Image>("/t/telemetry/overlay", 10, [&](const sensor_msgs::Image::ConstPtr& m) {
         std::lock_guard<std::mutex> lock(mutex);
@@ -307,7 +318,10 @@ TEST_CASE("ros.telemetry: the view's values on their topics, the state sequence,
         overlay_width = m->width;
       });
   Params p;
+  for (const auto& spec : ros_plugins::RosTelemetry::params())
+    if (spec.default_value()) p.set(spec.name(), *spec.default_value());
   p.set("ns", std::string("/t/telemetry"));
+  p.set("image_points", Ints{0});
   p.set("rate", 1000.0);  // every cycle of a 4 ms loop
   p.set("overlay", true);
   p.set("master_timeout", 5.0);
@@ -331,8 +345,9 @@ TEST_CASE("ros.telemetry: the view's values on their topics, the state sequence,
   tel.on_start(view(-1, RunState::Initialising, "", false));
   // Subscribers connect to the new publishers.
   for (double end = now_s() + 5.0;
-       now_s() < end && (sub_err.getNumPublishers() == 0 || sub_overlay.getNumPublishers() == 0 ||
-                         sub_state.getNumPublishers() == 0 || sub_A.getNumPublishers() == 0);)
+       now_s() < end &&
+       (sub_err.getNumPublishers() == 0 || sub_overlay.getNumPublishers() == 0 || sub_state.getNumPublishers() == 0 ||
+        sub_A.getNumPublishers() == 0 || sub_markers.getNumPublishers() == 0);)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   std::vector<double> cycle_us;
@@ -371,4 +386,9 @@ TEST_CASE("ros.telemetry: the view's values on their topics, the state sequence,
   CHECK(states == std::vector<std::string>{"initialising", "controlling", "holding", "converged"});
   CHECK(overlays > 10);
   CHECK(overlay_width == 64);
+  // rviz markers: points, lost, targets, error, text, in the camera's frame.
+  CHECK(marker_arrays > 100);
+  CHECK(marker_count == 5);
+  CHECK(marker_frame == "camera");
+  CHECK(first_points == 3);  // the three tracked points
 }

@@ -97,6 +97,27 @@ TEST_CASE("velocity core: the state maps by axis, commands are refused when stal
   CHECK(link.wait(1.0, true));
   CHECK(core.stop().is_ok());
   CHECK(link.flushes > 0);
+  // After stop()'s zero, the end of the robot's life sends nothing more (a
+  // second zero would be one more write to a link that may be gone).
+  const auto after_stop = link.seen().size();
+  core.shutdown();
+  CHECK(link.seen().size() == after_stop);
+}
+
+TEST_CASE("velocity core: a robot destroyed while moving, without stop(), is sent zero") {
+  auto s = velocity("twist", "pose", {"x"});
+  s.watchdog_periods = 1000;  // 4 s: the zero below is the destructor's, not the watchdog's
+  VelocityCore core(s, 0.004);
+  RecordingLink link;
+  const double pose[6] = {0, 0, 0, 0, 0, 0};
+  core.deliver_cartesian(pose);
+  core.start(link, "test");
+  Vector u(1);
+  u << 0.1;
+  REQUIRE(core.command(u).is_ok());
+  REQUIRE(link.wait(1.0, false));
+  core.shutdown();
+  CHECK(link.wait(0.1, true));
 }
 
 TEST_CASE("velocity core: joints by name into an array by index; the watchdog sends zero when commands stop") {
