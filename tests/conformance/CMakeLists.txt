@@ -13,6 +13,9 @@ foreach(plugin IN LISTS in_tree_plugins)
   if(plugin STREQUAL "softservo_ros")
     continue()  # needs a ROS master and a peer node: tests/ros runs it with both
   endif()
+  if(plugin STREQUAL "softservo_ros2")
+    continue()  # needs DDS peers on a test domain: tests/ros2 (ros2_cell_test) runs it with the sim node
+  endif()
   softservo_add_conformance_test(${plugin} KNOWN_FAILURES ${known_failures_${plugin}})
 endforeach()
 
