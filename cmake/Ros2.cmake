@@ -27,11 +27,12 @@ if(SOFTSERVO_WITH_ROS2)
   find_package(fastrtps CONFIG QUIET)
   find_package(fastcdr CONFIG QUIET)
   find_program(SOFTSERVO_FASTDDSGEN fastddsgen)
-  if(SOFTSERVO_HAVE_ROS2 AND fastrtps_FOUND AND fastcdr_FOUND AND SOFTSERVO_FASTDDSGEN)
+  find_program(SOFTSERVO_JAVA java)  # fastddsgen runs on it
+  if(SOFTSERVO_HAVE_ROS2 AND fastrtps_FOUND AND fastcdr_FOUND AND SOFTSERVO_FASTDDSGEN AND SOFTSERVO_JAVA)
     set(SOFTSERVO_HAVE_FASTDDS ON)
     message(STATUS "Fast DDS found (${fastrtps_VERSION}): the ros2 tests include a Fast DDS peer")
   elseif(SOFTSERVO_HAVE_ROS2)
-    message(STATUS "Fast DDS not found (libfastrtps-dev, libfastcdr-dev, fastddsgen): the ros2 tests run without "
+    message(STATUS "Fast DDS not found (libfastrtps-dev, libfastcdr-dev, fastddsgen, java): the ros2 tests run without "
                    "their second-vendor peer")
   endif()
 else()

@@ -25,6 +25,7 @@ packages=(
   # participant sees and drives the cell (cmake/Ros2.cmake).
   cyclonedds-dev cyclonedds-tools
   libfastrtps-dev libfastcdr-dev fastddsgen
+  default-jre-headless  # fastddsgen is a Java program; its package does not pull a runtime
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -131,7 +131,8 @@ int serve_dds(host::Pipeline& p, const ServerOptions& opt, const std::atomic<boo
     robots = make_ports(p, opt);
     ports = std::make_unique<DdsPorts>(opt, robots, p.camera != nullptr, track);
   } catch (const std::exception& e) {
-    std::cerr << "error: " << kWho << ": " << e.what() << "\n";
+    const std::string what = e.what();  // the endpoints' errors name the program already
+    std::cerr << "error: " << (what.rfind(kWho, 0) == 0 ? "" : std::string(kWho) + ": ") << what << "\n";
     return 2;
   }
   std::cout << kWho << ": serving " << robots.size() << " robot(s)" << (p.camera ? " and a camera" : "")

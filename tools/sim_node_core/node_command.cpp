@@ -3,6 +3,9 @@
 #include "cli/commands.hpp"
 
 #include <softservo/interrupt.hpp>
+#include <softservo/settings.hpp>
+
+#include <optional>
 
 #include <csignal>
 #include <cstdlib>
@@ -17,6 +20,19 @@ extern "C" void on_signal(int) {
   g_quit.store(true);
   softservo::request_stop();
 }
+
+// The one key of a robot the node reads: its `axes`, when it declares them.
+struct RobotAxes {
+  std::optional<Strings> axes;
+  static const SettingsSpec<RobotAxes>& spec() {
+    static const auto spec = [] {
+      SettingsSpec<RobotAxes> s;
+      s.field("axes", &RobotAxes::axes).doc("the robot's task axes, named in its JointState");
+      return s;
+    }();
+    return spec;
+  }
+};
 
 int usage(const char* program, const std::string& why) {
   std::cerr << "error: " << why << "\n"
@@ -74,8 +90,7 @@ int load_node_command(int argc, char** argv, const char* program, NodeCommand& o
     return host::kExitUsage;
   }
   opt.period = out.loaded.config.task.period;
-  for (const auto& r : out.loaded.config.robots)
-    opt.axes.push_back(r.params.has("axes") ? r.params.get_strings("axes") : std::vector<std::string>{});
+  for (const auto& r : out.loaded.config.robots) opt.axes.push_back(r.params.as<RobotAxes>().axes.value_or(Strings{}));
   return -1;
 }
 
