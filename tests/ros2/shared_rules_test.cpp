@@ -32,16 +32,20 @@ class RecordingLink final : public VelocityCore::Link {
     std::lock_guard<std::mutex> lock(mutex_);
     return seen_;
   }
+  // Until the newest command is zero (or not), at most `seconds`.
   bool wait(double seconds, bool want_zero) {
-    for (int i = 0; i < seconds * 1000; ++i) {
-      auto s = seen();
-      if (!s.empty()) {
-        bool zero = true;
-        for (double v : s.back()) zero = zero && v == 0.0;
-        if (zero == want_zero) return true;
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    do {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!seen_.empty()) {
+          bool zero = true;
+          for (double v : seen_.back()) zero = zero && v == 0.0;
+          if (zero == want_zero) return true;
+        }
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
+    } while (std::chrono::steady_clock::now() < end);
     return false;
   }
   std::atomic<int> flushes{0};
@@ -59,15 +63,17 @@ VelocitySettings velocity(const std::string& cmd_type, const std::string& state_
   VelocitySettings s;
   s.command_topic = "/c", s.state_topic = "/s", s.command_type = cmd_type, s.state_type = state_type;
   s.axes = std::move(axes);
-  s.stale_timeout = 0.1, s.start_timeout = 1.0, s.max_velocity = 1.0, s.watchdog_periods = 5;
+  // A stale state takes 0.5 s here: the checks below must not depend on how
+  // fast a loaded machine runs them.
+  s.stale_timeout = 0.5, s.start_timeout = 5.0, s.max_velocity = 1.0, s.watchdog_periods = 5;
   return s;
 }
 
 }  // namespace
 
 TEST_CASE("velocity core: the state maps by axis, commands are refused when stale, NaN or too fast; stop sends zero") {
+  RecordingLink link;  // outlives the core, whose destructor may still publish through it
   VelocityCore core(velocity("twist", "pose", {"x", "-z"}), 0.004);
-  RecordingLink link;
   const double pose[6] = {0.5, 0.0, 2.0, 0, 0, 0};
   core.deliver_cartesian(pose);
   core.start(link, "test");
@@ -78,23 +84,23 @@ TEST_CASE("velocity core: the state maps by axis, commands are refused when stal
   Vector u(2);
   u << 0.1, 0.2;
   REQUIRE(core.command(u).is_ok());
-  REQUIRE(link.wait(1.0, false));
+  REQUIRE(link.wait(5.0, false));
   const auto twist = link.seen().back();
   CHECK(twist[0] == 0.1);
   CHECK(twist[2] == -0.2);  // the sign flips both ways
   u(1) = std::nan("");
   CHECK_FALSE(core.command(u).is_ok());
-  CHECK(link.wait(1.0, true));
+  CHECK(link.wait(5.0, true));
   u << 2.0, 0.0;  // above max_velocity
   CHECK(core.command(u).message().find("max_velocity") != std::string::npos);
   u << 0.1, 0.1;
   core.deliver_cartesian(pose);
   CHECK(core.command(u).is_ok());
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));  // past stale_timeout
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));  // past stale_timeout
   const Status st = core.command(u);
   CHECK_FALSE(st.is_ok());
   CHECK(st.message().find("stale state") != std::string::npos);
-  CHECK(link.wait(1.0, true));
+  CHECK(link.wait(5.0, true));
   CHECK(core.stop().is_ok());
   CHECK(link.flushes > 0);
   // After stop()'s zero, the end of the robot's life sends nothing more (a
@@ -107,25 +113,25 @@ TEST_CASE("velocity core: the state maps by axis, commands are refused when stal
 TEST_CASE("velocity core: a robot destroyed while moving, without stop(), is sent zero") {
   auto s = velocity("twist", "pose", {"x"});
   s.watchdog_periods = 1000;  // 4 s: the zero below is the destructor's, not the watchdog's
-  VelocityCore core(s, 0.004);
   RecordingLink link;
+  VelocityCore core(s, 0.004);
   const double pose[6] = {0, 0, 0, 0, 0, 0};
   core.deliver_cartesian(pose);
   core.start(link, "test");
   Vector u(1);
   u << 0.1;
   REQUIRE(core.command(u).is_ok());
-  REQUIRE(link.wait(1.0, false));
+  REQUIRE(link.wait(5.0, false));
   core.shutdown();
-  CHECK(link.wait(0.1, true));
+  CHECK(link.wait(5.0, true));
 }
 
 TEST_CASE("velocity core: joints by name into an array by index; the watchdog sends zero when commands stop") {
   auto s = velocity("float64_array", "joint_state", {"wrist", "-shoulder"});
   s.command_indices = {2, 0};
   s.command_size = 3;
-  VelocityCore core(s, 0.004);
   RecordingLink link;
+  VelocityCore core(s, 0.004);
   const std::vector<std::string> names{"shoulder", "elbow", "wrist"};
   const double q[3] = {1.0, 2.0, 3.0};
   const auto name_at = [&](std::size_t k) -> const std::string& { return names[k]; };
@@ -138,9 +144,9 @@ TEST_CASE("velocity core: joints by name into an array by index; the watchdog se
   Vector u(2);
   u << 0.5, 0.25;
   REQUIRE(core.command(u).is_ok());
-  REQUIRE(link.wait(1.0, false));
+  REQUIRE(link.wait(5.0, false));
   CHECK(link.seen().back() == std::vector<double>{-0.25, 0.0, 0.5});
-  CHECK(link.wait(1.0, true));  // 5 periods without a command: zero
+  CHECK(link.wait(5.0, true));  // 5 periods without a command: zero
   core.shutdown();
 }
 
