@@ -8,8 +8,9 @@
 // forward-velocity-controller commands converge too; killing the node makes
 // the host stop on a stale-state fault within the stale-state timeout, with
 // zero velocity as its last command; SIGINT and SIGTERM to the host publish
-// zero velocity and leave complete outputs; the conformance suite passes for
-// the ros2 library with the node as its peer.
+// zero velocity and leave complete outputs; ROS_LOCALHOST_ONLY alone (no
+// CYCLONEDDS_URI) joins the two; the conformance suite passes for the ros2
+// library with the node as its peer.
 #include "../command_runner.hpp"
 #include "dds_peers.hpp"
 #include "geometry_msgs.h"
@@ -199,6 +200,33 @@ TEST_CASE("SIGINT and SIGTERM to the host: zero velocity published, complete out
     const long rows = static_cast<long>(std::count(log.begin(), log.end(), '\n')) - 1;
     CHECK(rows == s.value("cycles", -1L));
   }
+}
+
+TEST_CASE("ROS_LOCALHOST_ONLY=1 without CYCLONEDDS_URI (Humble's localhost-only nodes): the cell converges") {
+  // Both processes as a ROS 2 Humble user starts them: no Cyclone
+  // configuration, only ROS_LOCALHOST_ONLY (and this test's domain).
+  const std::string dir = domain().dir() + "/localhost-only";
+  fs::create_directories(dir);
+  const std::vector<std::string> env{"env", "-u", "CYCLONEDDS_URI", "ROS_LOCALHOST_ONLY=1"};
+  auto with_env = [&](std::vector<std::string> argv) {
+    argv.insert(argv.begin(), env.begin(), env.end());
+    return argv;
+  };
+  ChildProcess node(with_env({kBin + "softservo-sim-node2", kVision}), dir + "/node.log");
+  bool serving = false;
+  for (double end = now_s() + 30.0; now_s() < end && node.running() && !serving;) {
+    serving = node.log().find("serving") != std::string::npos;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  REQUIRE_MESSAGE(serving, node.log());
+  ChildProcess host(with_env({kBin + "softservo", "run", kHost, "--clock", "wall", "--out", dir + "/run"}),
+                    dir + "/host.log");
+  const int rc = host.wait(60.0);
+  INFO(host.log());
+  CHECK(rc == 0);
+  const std::string text = read_text(dir + "/run/summary.json");
+  REQUIRE(!text.empty());
+  MESSAGE("localhost-only: converge_time_s = " << nlohmann::json::parse(text)["converge_time_s"]);
 }
 
 TEST_CASE("conformance of the ros2 library with softservo-sim-node2 as the peer") {
