@@ -28,7 +28,8 @@ jobs="${JOBS:-2}"
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
   -DSOFTSERVO_SANITIZE=ON -DSOFTSERVO_BUILD_BENCH=OFF -DSOFTSERVO_BUILD_LONG_TESTS=OFF \
-  -DSOFTSERVO_WITH_ROS=OFF >/dev/null  # the ros tests are behaviour tests (normal build); roscpp is not instrumented
+  -DSOFTSERVO_WITH_ROS=OFF -DSOFTSERVO_WITH_ROS2=OFF \
+  >/dev/null  # the ros and ros2 tests are behaviour tests (normal build); roscpp and Cyclone DDS are not instrumented
 cmake --build "$build" -j "$jobs"
 
 # Every finding is fatal. Stacks are unwound by frame pointer (the build keeps
