@@ -3,6 +3,8 @@
 add_library(softservo_sdk SHARED
   src/interfaces.cpp
   src/interrupt.cpp
+  src/csv.cpp
+  src/process.cpp
   src/params.cpp
   src/linalg.cpp
   src/robust_solver.cpp

@@ -3,3 +3,4 @@ target_compile_definitions(bench_host_cycle PRIVATE SOFTSERVO_PLUGIN_DIR="${SOFT
 softservo_add_bench(bench_startup SOURCES bench_startup.cpp)
 target_compile_definitions(bench_startup PRIVATE SOFTSERVO_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(bench_startup softservo)
+softservo_add_bench(bench_log_read SOURCES bench_log_read.cpp LIBRARIES softservo_framework)

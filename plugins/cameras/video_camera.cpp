@@ -2,6 +2,7 @@
 
 #include <softservo/settings.hpp>
 
+#include <softservo/csv.hpp>
 #include "softservo/error.hpp"
 
 #include <opencv2/imgcodecs.hpp>
@@ -12,7 +13,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 namespace fs = std::filesystem;
 
@@ -96,21 +96,36 @@ void VideoCamera::start() {
   files_.clear(), times_.clear(), indices_.clear(), cache_.clear();
   const fs::path p(path_);
   if (fs::is_directory(p) && fs::exists(p / "index.csv")) {
-    // A recording: index,t,file with a header line.
-    std::ifstream in(p / "index.csv");
-    std::string line;
-    std::getline(in, line);
-    int lineno = 1;
-    while (std::getline(in, line)) {
-      ++lineno;
-      if (line.empty()) continue;
-      std::istringstream ls(line);
-      std::string idx, t, file;
-      if (!std::getline(ls, idx, ',') || !std::getline(ls, t, ',') || !std::getline(ls, file))
-        throw Error("video: " + (p / "index.csv").string() + ":" + std::to_string(lineno) + ": expected index,t,file");
-      indices_.push_back(std::stoll(idx));
-      times_.push_back(std::strtod(t.c_str(), nullptr));
-      files_.push_back((p / file).string());
+    // A recording (`run --record`): a header "index,t,file", then one row
+    // per frame. The columns are found by name, so a hand-made index may
+    // order them as it likes or add its own.
+    const std::string index = (p / "index.csv").string();
+    csv::Reader in(index);
+    if (!in.next()) throw Error("video: " + index + " is empty (a recording's index.csv starts index,t,file)");
+    const std::vector<std::string> header = in.strings();
+    const int col_index = csv::find(header, "index"), col_t = csv::find(header, "t"),
+              col_file = csv::find(header, "file");
+    if (col_index < 0 || col_t < 0 || col_file < 0)
+      throw Error("video: " + in.where() + ": expected the columns index,t,file");
+    const auto needed = static_cast<std::size_t>(std::max({col_index, col_t, col_file}));
+    while (in.next()) {
+      const std::string_view file = in.size() > needed ? in[static_cast<std::size_t>(col_file)] : std::string_view();
+      // A recording stopped by a kill may end in a cut line (no line break):
+      // kept only when it names a frame that is there (a hand-made index may
+      // just lack its last line break).
+      if (!in.terminated() && (file.empty() || !fs::exists(p / std::string(file)))) break;
+      double idx = 0.0, t = 0.0;
+      if (in.size() <= needed || !csv::parse_number(in[static_cast<std::size_t>(col_index)], idx) ||
+          idx != std::floor(idx) || !csv::parse_number(in[static_cast<std::size_t>(col_t)], t) || !std::isfinite(t) ||
+          file.empty())
+        throw Error("video: " + in.where() + ": expected index,t,file (an integer, a time in s, a file name)");
+      // grab() finds a frame by its time: they must not go back.
+      if (!times_.empty() && t < times_.back())
+        throw Error("video: " + in.where() + ": t = " + std::string(in[static_cast<std::size_t>(col_t)]) +
+                    " s is before the previous frame's");
+      indices_.push_back(static_cast<std::int64_t>(idx));
+      times_.push_back(t);
+      files_.push_back((p / std::string(file)).string());
     }
     if (files_.empty()) throw Error("video: recording " + path_ + " holds no frames");
     source_ = Source::Files;

@@ -7,10 +7,7 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <poll.h>
-#include <signal.h>
-#include <spawn.h>
 #include <sys/socket.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <softservo/interrupt.hpp>
@@ -21,14 +18,15 @@
 #include <filesystem>
 #include <limits>
 
-extern char** environ;
-
 namespace softservo::robots {
 
 namespace rp = robot_protocol;
 namespace fs = std::filesystem;
 
 namespace {
+
+// How long a spawned server may take to end after SIGTERM before SIGKILL.
+constexpr double kServerGraceS = 1.0;
 
 struct TcpVelocitySettings {
   std::string host;
@@ -162,15 +160,9 @@ void TcpVelocityRobot::close_all() {
   if (watchdog_.joinable()) watchdog_.join();
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
-  if (server_pid_ > 0) {
-    ::kill(server_pid_, SIGTERM);
-    int status = 0;
-    for (int i = 0; i < 200 && ::waitpid(server_pid_, &status, WNOHANG) == 0; ++i) ::usleep(5000);
-    if (::waitpid(server_pid_, &status, WNOHANG) == 0) {
-      ::kill(server_pid_, SIGKILL);
-      ::waitpid(server_pid_, &status, 0);
-    }
-    server_pid_ = -1;
+  if (server_) {
+    server_->terminate(kServerGraceS);
+    server_.reset();
   }
 }
 
@@ -210,42 +202,33 @@ void TcpVelocityRobot::spawn_server() {
       args.push_back(names[i]);
       args.push_back(exact(server_args_[i]));
     }
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-
-  int out[2];
-  if (::pipe2(out, O_CLOEXEC) != 0) throw Error(std::string("tcp_velocity: pipe: ") + std::strerror(errno));
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_adddup2(&fa, out[1], 1);
-  const int err = posix_spawnp(&server_pid_, path.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  ::close(out[1]);
-  if (err != 0) {
-    ::close(out[0]);
-    server_pid_ = -1;
-    throw Error("tcp_velocity: cannot start " + path + ": " + std::strerror(err));
+  // Its own process group: a Ctrl-C at the terminal reaches the host, which
+  // stops the arm through the driver before it ends the server.
+  ChildOptions o;
+  o.out = ChildStream::capture;
+  o.capture_limit = 4096;
+  try {
+    server_ = ChildProcess::spawn(args, o);
+  } catch (const Error& e) {
+    throw Error(std::string("tcp_velocity: ") + e.what());
   }
   // The server prints "...: listening on 127.0.0.1:PORT" when it accepts.
-  std::string line;
   const auto deadline = Clock::now() + std::chrono::duration<double>(connect_timeout_);
-  while (line.find('\n') == std::string::npos && Clock::now() < deadline) {
-    if (stop_requested()) {
-      ::close(out[0]);
-      throw_if_stop_requested("starting the robot server");
-    }
-    pollfd p{out[0], POLLIN, 0};
-    if (::poll(&p, 1, 50) <= 0) continue;
-    char buf[256];
-    const ssize_t k = ::read(out[0], buf, sizeof buf);
-    if (k <= 0) break;
-    line.append(buf, static_cast<std::size_t>(k));
+  bool ended = false;
+  while (server_->out().find('\n') == std::string::npos && Clock::now() < deadline && !ended) {
+    throw_if_stop_requested("starting the robot server");
+    ended = server_->poll(0.05);
   }
-  ::close(out[0]);
+  const std::string line = server_->out();
+  // Its one line read, the pipe is closed: nobody would drain it during the
+  // run (the server writes nothing else to stdout; its messages go to
+  // stderr, the host's).
+  server_->close_pipes();
   const auto colon = line.rfind(':');
-  if (line.find("listening on") == std::string::npos || colon == std::string::npos)
-    throw Error("tcp_velocity: " + path + " did not report its port within connect_timeout");
+  if (line.find("listening on") == std::string::npos || colon == std::string::npos) {
+    const std::string why = server_->finished() ? " (it ended: " + server_->exit().describe() + ")" : "";
+    throw Error("tcp_velocity: " + path + " did not report its port within connect_timeout" + why);
+  }
   port_ = std::atoi(line.c_str() + colon + 1);
 }
 
@@ -514,11 +497,8 @@ bool TcpVelocityRobot::supports_fault(const char* name) const {
 }
 
 bool TcpVelocityRobot::inject_fault(const char* name, double) {
-  if (!supports_fault(name) || server_pid_ <= 0) return false;
-  ::kill(server_pid_, SIGKILL);
-  int status = 0;
-  ::waitpid(server_pid_, &status, 0);
-  server_pid_ = -1;
+  if (!supports_fault(name) || !server_ || server_->finished()) return false;
+  server_->kill();
   return true;
 }
 

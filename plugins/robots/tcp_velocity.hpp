@@ -31,6 +31,7 @@
 #include "robot_protocol.hpp"
 
 #include <softservo/fault_target.hpp>
+#include <softservo/process.hpp>
 #include <softservo/robot.hpp>
 
 #include <sys/types.h>
@@ -38,6 +39,7 @@
 #include <atomic>
 #include <chrono>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -93,7 +95,7 @@ class TcpVelocityRobot final : public Robot, public FaultTarget {
   // Link state. The socket is written by the control thread and the
   // watchdog thread, hence the mutex (never contended in steady state).
   int fd_ = -1;
-  pid_t server_pid_ = -1;
+  std::optional<ChildProcess> server_;  // the spawned server (spawn = true)
   std::mutex send_mutex_;
   robot_protocol::Decoder decoder_;
   robot_protocol::Message msg_;

@@ -51,3 +51,12 @@ add_test(NAME host_depends_on_sdk_only
           -DLINK_CLOSURE=${CMAKE_CURRENT_BINARY_DIR}/host_link_closure.txt
           -P ${CMAKE_CURRENT_SOURCE_DIR}/host_depends_on_sdk_only.cmake)
 set_tests_properties(host_depends_on_sdk_only PROPERTIES LABELS unit TIMEOUT 60)
+
+# One CSV reader (softservo/csv.hpp), one way to start a child process
+# (softservo/process.hpp) and the log's column names in one table
+# (run/log_columns.cpp): product code has no popen, no fork of its own, no
+# comma splitting by hand, and no reader of log.csv that spells a column.
+add_test(NAME one_reader_one_launcher
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/one_reader_one_launcher.cmake)
+set_tests_properties(one_reader_one_launcher PROPERTIES LABELS unit TIMEOUT 120)

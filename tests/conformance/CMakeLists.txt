@@ -22,6 +22,7 @@ endforeach()
 if(NOT SOFTSERVO_SANITIZE)
   softservo_add_test(conformance_bites_test
     SOURCES bites_test.cpp
+    LIBRARIES softservo::sdk
     LABELS conformance
     TIMEOUT 300)
   target_compile_definitions(conformance_bites_test PRIVATE SOFTSERVO_TEST_PLUGIN_DIR="${SOFTSERVO_TEST_PLUGIN_DIR}")

@@ -61,9 +61,9 @@ RunData run(const std::string& name, const std::string& extra = "", const std::s
 
 // The final pose is x(0) + delta (the pose the target was recorded at).
 void check_pose(const RunData& r, const std::vector<double>& delta) {
-  REQUIRE(r.count("x") == static_cast<int>(delta.size()));
+  REQUIRE(r.size(LogGroup::x) == static_cast<int>(delta.size()));
   for (std::size_t i = 0; i < delta.size(); ++i) {
-    const auto& x = r.col("x" + std::to_string(i));
+    const auto& x = r.col(LogGroup::x, static_cast<int>(i));
     const double moved = x.back() - x.front();
     const double tol = std::abs(delta[i]) > 0.05 ? 0.02 : 0.0015;  // rad for the stage, m for the arm
     CHECK_MESSAGE(std::abs(moved - delta[i]) < tol,
@@ -100,7 +100,7 @@ TEST_CASE("fig08_b1") {
   MESSAGE("B1: initialisation " << m.init_time << " s, ‖Δη‖ " << m.initial_error << " -> " << m.error_at_init_end
                                 << " px at hand-over, converged at " << m.converge_time << " s");
   // The initialisation phase comes first and only once ...
-  const auto& phase = r.col("phase");
+  const auto& phase = r.col(LogGroup::phase);
   REQUIRE(phase.size() > 2);
   CHECK(phase.front() == 0.0);
   bool seen_control = false, back_to_init = false;

@@ -48,6 +48,7 @@ set_tests_properties(fault_stiffness_x2 PROPERTIES TIMEOUT 120 LABELS faults)
 # pipeline it then runs does not use.
 softservo_add_test(corrupt_plugin_tests
   SOURCES test_corrupt_plugins.cpp
+  LIBRARIES softservo::sdk
   LABELS faults TIMEOUT 300)
 target_compile_definitions(corrupt_plugin_tests PRIVATE
   SOFTSERVO_EXE="$<TARGET_FILE:softservo>"

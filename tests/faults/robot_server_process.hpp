@@ -1,6 +1,6 @@
 // softservo-robot-server as a child process of a test, on 127.0.0.1 and the
 // free port it reports, and a raw protocol client for it. The process is
-// always stopped (SIGTERM, then SIGKILL) when the handle goes.
+// always stopped when the handle goes.
 #pragma once
 
 #include "robot_protocol.hpp"
@@ -8,77 +8,59 @@
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
-#include <signal.h>
-#include <spawn.h>
 #include <sys/socket.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
+#include <softservo/process.hpp>
+
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
-
-extern char** environ;
 
 namespace softservo::testing {
 
 inline void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
 
-// A server process started by the test, with the port it reported.
+// A server process started by the test (softservo/process.hpp: its own
+// process group, killed if the test dies), with the port it reported.
 struct ServerProcess {
-  pid_t pid = -1;
+  std::optional<ChildProcess> child;
   int port = 0;
-  ServerProcess() = default;
-  ServerProcess(const ServerProcess&) = delete;
-  ServerProcess& operator=(const ServerProcess&) = delete;
-  ServerProcess(ServerProcess&& o) noexcept : pid(o.pid), port(o.port) { o.pid = -1; }
-  ~ServerProcess() { terminate(); }
-  bool running() const {
-    int status = 0;
-    return pid > 0 && ::waitpid(pid, &status, WNOHANG) == 0;
-  }
+  pid_t pid() const { return child ? child->pid() : -1; }
+  bool running() { return child && !child->poll(); }
   // Waits up to 2 s for the process to exit by itself, then kills it.
   void wait() {
-    if (pid <= 0) return;
-    int status = 0;
-    for (int i = 0; i < 400 && ::waitpid(pid, &status, WNOHANG) == 0; ++i) sleep_s(0.005);
-    if (::waitpid(pid, &status, WNOHANG) == 0) {
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
-    }
-    pid = -1;
+    if (child && !child->poll(2.0)) child->kill();
   }
+  // SIGTERM, then SIGKILL when it has not ended within 2 s.
   void terminate() {
-    if (pid <= 0) return;
-    ::kill(pid, SIGTERM);
-    wait();
+    if (child) child->terminate(2.0);
   }
 };
 
 // Starts `command` (through /bin/sh, exec'd) and reads the port from its
-// first line of output ("...: listening on 127.0.0.1:PORT").
+// first line of output ("...: listening on 127.0.0.1:PORT"), waiting up to 5 s.
 inline ServerProcess run_command_async(const std::string& command) {
   ServerProcess sp;
-  int out[2];
-  if (::pipe(out) != 0) return sp;
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_adddup2(&fa, out[1], 1);
-  posix_spawn_file_actions_addclose(&fa, out[0]);
-  const std::string exec_command = "exec " + command;
-  const char* argv[] = {"/bin/sh", "-c", exec_command.c_str(), nullptr};
-  if (posix_spawn(&sp.pid, "/bin/sh", &fa, nullptr, const_cast<char**>(argv), environ) != 0) sp.pid = -1;
-  posix_spawn_file_actions_destroy(&fa);
-  ::close(out[1]);
-  std::string line;
-  char c;
-  pollfd p{out[0], POLLIN, 0};
-  while (line.find('\n') == std::string::npos && ::poll(&p, 1, 5000) > 0 && ::read(out[0], &c, 1) == 1) line += c;
-  ::close(out[0]);
+  ChildOptions opt;
+  opt.out = ChildStream::capture;
+  try {
+    sp.child = ChildProcess::spawn({"/bin/sh", "-c", "exec " + command}, opt);
+  } catch (const std::exception&) {
+    return sp;
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (sp.child->out().find('\n') == std::string::npos && std::chrono::steady_clock::now() < deadline &&
+         !sp.child->poll(0.05)) {
+  }
+  const std::string line = sp.child->out();
+  sp.child->close_pipes();  // the one line was all: later output goes nowhere (the server ignores SIGPIPE)
   const auto colon = line.rfind(':');
-  if (colon != std::string::npos) sp.port = std::atoi(line.c_str() + colon + 1);
+  if (colon != std::string::npos && line.find('\n') != std::string::npos) sp.port = std::atoi(line.c_str() + colon + 1);
   return sp;
 }
 

@@ -9,13 +9,13 @@
 // signal. A last class makes one [safety] value invalid: every such mutant
 // must be refused, and a sample runs through `softservo run` in virtual
 // time, which must never exit 0.
+#include "../command_runner.hpp"
 #include "config/document.hpp"
 #include "plugin/registry.hpp"
 #include "run/pipeline.hpp"
 
 #include <doctest/doctest.h>
 
-#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -291,20 +291,14 @@ TEST_CASE("a sample of mutants through `softservo validate`: exit code 0 or 2, e
     const std::string text = mutate(seed_texts[static_cast<std::size_t>(i) % seed_texts.size()], rng);
     const std::string file = dir + "/mutant-" + std::to_string(i) + ".toml";
     std::ofstream(file, std::ios::binary) << text;
-    // A hang is a failure too (exit 124), not a stuck test.
-    const std::string cmd =
-        "timeout 60 " + std::string(SOFTSERVO_BINARY_DIR) + "/bin/softservo validate " + file + " 2>&1";
-    std::FILE* pipe = popen(cmd.c_str(), "r");
-    REQUIRE(pipe);
-    std::string out;
-    std::array<char, 4096> buf{};
-    while (std::fgets(buf.data(), static_cast<int>(buf.size()), pipe)) out += buf.data();
-    const int status = pclose(pipe);
+    // A hang is a failure too (timed out), not a stuck test.
+    const auto r = testing::run_argv({std::string(SOFTSERVO_BINARY_DIR) + "/bin/softservo", "validate", file}, 60.0);
+    const std::string& out = r.output;
     CAPTURE(file);
     CAPTURE(out);
-    REQUIRE(WIFEXITED(status));  // no death by a signal
-    const int code = WEXITSTATUS(status);
-    CHECK(code != 124);
+    CHECK(!r.exit.timed_out);
+    REQUIRE(r.exit.signal == 0);  // no death by a signal
+    const int code = r.exit_code;
     CHECK((code == 0 || code == 2));
     const std::string first = out.substr(0, out.find('\n'));
     if (code == 2) CHECK(first.rfind("error: ", 0) == 0);
@@ -403,18 +397,15 @@ TEST_CASE("invalid [safety] values: every mutant is refused at its key, and `sof
     if (i % 3 != 0) continue;
     const std::string file = dir + "/" + name;
     std::ofstream(file, std::ios::binary) << text;
-    const std::string cmd = "timeout 60 " + std::string(SOFTSERVO_BINARY_DIR) + "/bin/softservo run " + file +
-                            " --quiet --set task.duration=0.2 --force --out " + dir + "/run-" + std::to_string(i) +
-                            " 2>&1";
-    std::FILE* pipe = popen(cmd.c_str(), "r");
-    REQUIRE(pipe);
-    std::string out;
-    std::array<char, 4096> buf{};
-    while (std::fgets(buf.data(), static_cast<int>(buf.size()), pipe)) out += buf.data();
-    const int status = pclose(pipe);
+    const auto r =
+        testing::run_argv({std::string(SOFTSERVO_BINARY_DIR) + "/bin/softservo", "run", file, "--quiet", "--set",
+                           "task.duration=0.2", "--force", "--out", dir + "/run-" + std::to_string(i)},
+                          60.0);
+    const std::string& out = r.output;
     CAPTURE(out);
-    REQUIRE(WIFEXITED(status));
-    CHECK(WEXITSTATUS(status) == 2);
+    REQUIRE(r.exit.signal == 0);
+    CHECK(!r.exit.timed_out);
+    CHECK(r.exit_code == 2);
     CHECK(out.rfind("error: " + file + ":", 0) == 0);
     ++ran;
   }

@@ -229,23 +229,19 @@ TEST_CASE("softservo run: SIGINT while tcp_velocity retries connecting ends the 
                               " --set robots[0].connect_attempts=100 --set robots[0].retry_interval=10" +
                               " --set robots[0].connect_timeout=60 > " + log + " 2>&1";
   auto run = run_command_async(command);  // prints nothing on stdout before the run: the read times out
-  REQUIRE(run.pid > 0);
+  REQUIRE(run.pid() > 0);
   sleep_s(0.2);
   REQUIRE(run.running());
-  ::kill(run.pid, SIGINT);
+  run.child->signal(SIGINT);
   const auto t0 = std::chrono::steady_clock::now();
-  int status = 0;
   bool exited = false;
-  while (!(exited = ::waitpid(run.pid, &status, WNOHANG) == run.pid) && seconds_since(t0) < 9.0) sleep_s(0.005);
+  while (!(exited = run.child->poll(0.005)) && seconds_since(t0) < 9.0) {
+  }
   const double took = seconds_since(t0);
-  if (exited)
-    run.pid = -1;
-  else
-    run.terminate();
+  if (!exited) run.terminate();
   MESSAGE("exited " << took << " s after SIGINT");
   REQUIRE(exited);  // within the first retry interval: the wait was interrupted
-  CHECK(WIFEXITED(status));
-  CHECK(WEXITSTATUS(status) == 1);
+  CHECK(run.child->exit().describe() == "exit code 1");
   const std::string output = [&] {
     std::ifstream in(log);
     std::stringstream ss;

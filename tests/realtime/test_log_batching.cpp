@@ -7,8 +7,8 @@
 
 #include <doctest/doctest.h>
 
-#include <sys/wait.h>
-#include <unistd.h>
+#include <softservo/process.hpp>
+
 #include <csignal>
 
 using namespace softservo;
@@ -41,9 +41,7 @@ class KillingRobot final : public Robot {
 std::string run_and_kill(const std::string& name, host::Clock clock, const std::vector<std::string>& overrides,
                          long kill_at) {
   const std::string dir = out_dir(name);
-  const pid_t pid = fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
+  ChildProcess child = ChildProcess::fork([&](int) {
     try {
       auto reg = registry();
       const std::string path = source_path("configs/linear_point_2dof.toml");
@@ -57,12 +55,11 @@ std::string run_and_kill(const std::string& name, host::Clock clock, const std::
       host::run_pipeline(p, cfg, opt);
     } catch (...) {
     }
-    _exit(3);  // only reached when the kill did not happen
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  REQUIRE(WIFSIGNALED(status));
-  CHECK(WTERMSIG(status) == SIGKILL);
+    return 3;  // only reached when the kill did not happen
+  });
+  const ChildExit& e = child.wait();
+  CAPTURE(e.describe());
+  CHECK(e.signal == SIGKILL);
   return dir;
 }
 
@@ -124,7 +121,7 @@ TEST_CASE("SIGKILL loses at most kBufferRows rows of log.csv, and what is left r
     // The rows that are there are the first ones, whole and in order.
     const host::RunData r = host::load_run(dir);
     REQUIRE(static_cast<long>(r.rows()) == lines);
-    const auto& t = r.col("t");
+    const auto& t = r.col(host::LogGroup::t);
     const double dt = c.clock == host::Clock::Wall ? 0.001 : 0.004;
     bool consecutive = true;
     for (std::size_t i = 0; i < t.size(); ++i)

@@ -118,3 +118,57 @@ TEST_CASE("results.csv keeps commas and quotes of TOML values through a write an
   CHECK(*back.rows[0].converge_time_s == 1.25);
   CHECK(!back.rows[0].init_time_s);
 }
+
+TEST_CASE("results.csv keeps line breaks of values, reads CRLF, and refuses a cut or malformed file by line") {
+  ResultsTable t;
+  t.keys = {"task.name"};
+  ResultRow r;
+  r.index = 0;
+  r.id = "g-1";
+  r.group = "g";
+  r.values = {"\"\"\"two\nlines\"\"\""};  // a TOML multi-line string
+  r.stop_reason = "fault: robot, \"x\" out of range";
+  r.command = "softservo run a.toml";
+  t.rows.push_back(r);
+  r.index = 1;
+  r.values = {"\"plain\""};
+  t.rows.push_back(r);
+  const std::string dir = sweeptest::work_dir("csv-lines");
+  write_results_csv(t, dir + "/results.csv");
+  const ResultsTable back = read_results_csv(dir + "/results.csv");
+  REQUIRE(back.rows.size() == 2);
+  CHECK(back.rows[0].values == t.rows[0].values);
+  CHECK(back.rows[0].stop_reason == t.rows[0].stop_reason);
+  CHECK(back.rows[1].index == 1);
+
+  // The same file as a spreadsheet saves it: CRLF line ends.
+  std::string text = sweeptest::read_text(dir + "/results.csv"), crlf;
+  for (const char c : text) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  std::ofstream(dir + "/crlf.csv", std::ios::binary) << crlf;
+  const ResultsTable from_crlf = read_results_csv(dir + "/crlf.csv");
+  REQUIRE(from_crlf.rows.size() == 2);
+  CHECK(from_crlf.rows[1].command == "softservo run a.toml");
+
+  auto error_of = [&](const std::string& name, const std::string& bytes) {
+    std::ofstream(dir + "/" + name, std::ios::binary) << bytes;
+    try {
+      read_results_csv(dir + "/" + name);
+    } catch (const softservo::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string header = text.substr(0, text.find('\n') + 1);
+  CHECK(error_of("cut.csv", text.substr(0, text.size() - 5)).find("cut.csv:4: the last line is cut short") !=
+        std::string::npos);
+  CHECK(error_of("cells.csv", header + "0,a,b\n").find("cells.csv:2: 3 cells, the header has") != std::string::npos);
+  CHECK(error_of("quote.csv", header + "0,\"open\n").find("quote.csv:2: a quoted field is not closed") !=
+        std::string::npos);
+  CHECK(error_of("empty.csv", "").find("empty.csv:1: not a results.csv header") != std::string::npos);
+  CHECK(read_results_csv(dir + "/" +
+                         [&] {
+                           std::ofstream(dir + "/header.csv") << header;
+                           return std::string("header.csv");
+                         }())
+            .rows.empty());
+}

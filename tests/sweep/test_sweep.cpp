@@ -233,7 +233,7 @@ pipeline = ")" + linear_pipeline() + R"("
   CHECK(summary.find(t.rows[1].command) != std::string::npos);
   // The reproducing command does reproduce: the run is killed again.
   auto again = run_command(t.rows[1].command);
-  CHECK(again.exit_code == 128 + 9);  // the shell popen runs reports SIGKILL as 137
+  CHECK(again.exit_code == 128 + 9);  // the shell run_command runs reports SIGKILL as 128 + 9
   // A failed case is run again by the next sweep (it may have been the machine's fault).
   auto rerun = run_command(sweep(study, out, "--jobs 2 --plugin-path " SOFTSERVO_TEST_PLUGIN_DIR));
   CHECK(rerun.output.find("5 cases (3 run, 2 already done)") != std::string::npos);

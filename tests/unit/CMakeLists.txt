@@ -4,3 +4,11 @@ softservo_add_test(host_unit_tests
   LABELS unit)
 target_compile_definitions(host_unit_tests PRIVATE SOFTSERVO_TEST_PLUGIN_DIR="${SOFTSERVO_TEST_PLUGIN_DIR}")
 add_dependencies(host_unit_tests test_plugins conformance_test_plugins softservo softservo_testworld)
+
+# The SDK's CSV reader and child-process helper, on their own (they link the
+# SDK alone, as a plugin does).
+softservo_add_test(csv_reader_tests SOURCES csv_reader_test.cpp LIBRARIES softservo::sdk LABELS unit)
+softservo_add_test(child_process_tests SOURCES child_process_test.cpp LIBRARIES softservo::sdk LABELS unit)
+# log.csv's table of columns, against the contract and a real run.
+softservo_add_test(log_schema_tests SOURCES log_schema_test.cpp LIBRARIES softservo_framework LABELS unit)
+add_dependencies(log_schema_tests test_plugins softservo_testworld)

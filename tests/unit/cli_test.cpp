@@ -12,9 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
+using softservo::ChildProcess;
 using softservo::testing::catches_signal;
 using softservo::testing::host_binary;
 using softservo::testing::read_text;
@@ -83,25 +81,17 @@ TEST_CASE("SIGINT and SIGTERM leave a complete log (batched writes flushed) and 
     CAPTURE(sig);
     const std::string out = std::string(SOFTSERVO_BINARY_DIR) + "/test-runs/cli-interrupted-" + std::to_string(sig);
     std::filesystem::remove_all(out);
-    const pid_t pid = fork();
-    REQUIRE(pid >= 0);
-    if (pid == 0) {
-      // A long run in wall-clock time, so it is surely still running when signalled.
-      execl(host_binary().c_str(), "softservo", "run", source_path("configs/linear_point_2dof.toml").c_str(), "--quiet",
-            "--clock", "wall", "--set", "task.duration=60", "--out", out.c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
+    // A long run in wall-clock time, so it is surely still running when signalled.
+    ChildProcess run = ChildProcess::spawn({host_binary(), "run", source_path("configs/linear_point_2dof.toml"),
+                                            "--quiet", "--clock", "wall", "--set", "task.duration=60", "--out", out});
     // Signal once the run is under way (its log has rows), however loaded the machine is.
     for (int i = 0; i < 600; ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       const std::string so_far = read_text(out + "/log.csv");
       if (std::count(so_far.begin(), so_far.end(), '\n') > 20) break;
     }
-    kill(pid, sig);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    REQUIRE(WIFEXITED(status));
-    CHECK(WEXITSTATUS(status) == 1);
+    run.signal(sig);
+    CHECK(run.wait().describe() == "exit code 1");
     auto summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
     CHECK(summary["stop_reason"] == "interrupted");
     CHECK(summary["converged"] == false);
@@ -194,25 +184,16 @@ TEST_CASE("a signal at the earliest moment the host can catch it still leaves co
     const std::string out = std::string(SOFTSERVO_BINARY_DIR) + "/test-runs/cli-early-signal-" + std::to_string(sig);
     std::filesystem::remove_all(out);
     const auto t0 = std::chrono::steady_clock::now();
-    const pid_t pid = fork();
-    REQUIRE(pid >= 0);
-    if (pid == 0) {
-      execl(host_binary().c_str(), "softservo", "run", source_path("configs/linear_point_2dof.toml").c_str(), "--quiet",
-            "--clock", "wall", "--set", "task.duration=60", "--out", out.c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    while (!catches_signal(pid, SIGINT, host_binary())) {
-      int status = 0;
-      REQUIRE(waitpid(pid, &status, WNOHANG) == 0);  // still starting
+    ChildProcess run = ChildProcess::spawn({host_binary(), "run", source_path("configs/linear_point_2dof.toml"),
+                                            "--quiet", "--clock", "wall", "--set", "task.duration=60", "--out", out});
+    while (!catches_signal(run.pid(), SIGINT, host_binary())) {
+      REQUIRE(!run.poll());  // still starting
       std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     MESSAGE("handler in place " << ms << " ms after fork and exec");
-    kill(pid, sig);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    REQUIRE(WIFEXITED(status));
-    CHECK(WEXITSTATUS(status) == 1);
+    run.signal(sig);
+    CHECK(run.wait().describe() == "exit code 1");
     REQUIRE(std::filesystem::exists(out + "/summary.json"));
     auto summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
     CHECK(summary["stop_reason"] == "interrupted");

@@ -245,3 +245,58 @@ TEST_CASE("report: many runs of several tasks give one trajectory panel per task
   CHECK(has(traj, "set title 'task-c'"));
   CHECK(has(traj, "set xlabel 'Δμ (px)'"));
 }
+
+TEST_CASE("report: an output directory named with a quote, a space, a $ and a ; gets its figures") {
+  // gnuplot is started without a shell and every path in its scripts is
+  // quoted for gnuplot: no character of a directory name is special.
+  const std::string dir = point_run();
+  const std::string out = std::string(SOFTSERVO_BINARY_DIR) + "/test-runs/report it's \"quoted\" $HOME; x";
+  std::filesystem::remove_all(out);
+  write_report({dir}, out);
+  for (const char* png : {"error_trajectory.png", "point_errors.png", "point_flow.png"}) {
+    CAPTURE(png);
+    REQUIRE(std::filesystem::exists(out + "/" + png));
+    CHECK(std::filesystem::file_size(out + "/" + png) > 1000);
+  }
+  CHECK(has(read(out + "/point_errors.gp"), "report it''s \"quoted\" $HOME; x/point_errors.png"));
+}
+
+TEST_CASE("report: a log killed mid-line, with CRLF, quoted names or a header only reads as far as it is whole") {
+  const std::string dir = std::string(SOFTSERVO_BINARY_DIR) + "/test-runs/report-hand-made";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  auto log = [&](const std::string& text) { std::ofstream(dir + "/log.csv", std::ios::binary) << text; };
+  auto error_of = [&]() {
+    try {
+      load_run(dir);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // CRLF, an extra whose name holds a comma (quoted), and a last line the kill cut.
+  log("t,phase,x0,err0,\"robots[0].a,b\"\r\n0,1,0.5,2,7\r\n0.004,1,0.6,1.5,8\r\n0.008,1,0.");
+  RunData r = load_run(dir);
+  CHECK(r.rows() == 2);
+  CHECK(r.col(LogGroup::x, 0) == std::vector<double>{0.5, 0.6});
+  CHECK(r.col(LogGroup::err, 0).back() == 1.5);
+  CHECK(r.col("robots[0].a,b") == std::vector<double>{7, 8});
+  CHECK(r.log.shape().extras == std::vector<std::string>{"robots[0].a,b"});
+  CHECK(r.size(LogGroup::A) == 0);  // an older or smaller log: the group is absent, not an error
+  CHECK(!r.has(LogGroup::degenerate));
+
+  log("t,x0,err0\n");  // a run stopped before its first cycle ended
+  CHECK(load_run(dir).rows() == 0);
+  CHECK_THROWS_WITH_AS(write_report({dir}, dir + "/report"), doctest::Contains("holds no cycle"), Error);
+
+  log("t,x0,err0\n0,1,2\n0.004,abc,2\n");
+  CHECK(has(error_of(), "/log.csv:3: not a number in column 'x0': 'abc'"));
+  log("t,x0,err0\n0,1\n");
+  CHECK(has(error_of(), "/log.csv:2: expected 3 values, found 2"));
+  log("t,x0,x0\n0,1,1\n");
+  CHECK(has(error_of(), "/log.csv:1: the column 'x0' appears twice"));
+  log("");
+  CHECK(has(error_of(), "log.csv is empty"));
+  std::filesystem::remove(dir + "/log.csv");
+  CHECK(has(error_of(), "(is " + dir + " a run directory?)"));
+}

@@ -116,6 +116,46 @@ TEST_CASE("a recording folder is never overwritten") {
   CHECK_THROWS_AS(run::FrameRecorder{dir}, Error);
 }
 
+TEST_CASE("a recording's index.csv: columns by name, CRLF, quoted names, a cut last line, errors by line") {
+  const std::string dir = fresh_dir("index_csv");
+  fs::create_directories(dir);
+  for (const char* name : {"a.png", "b, with comma.png", "c.png"})
+    cv::imwrite(dir + "/" + name, cv::Mat(8, 8, CV_8U, cv::Scalar(name[0])));
+  auto index = [&](const std::string& text) { std::ofstream(dir + "/index.csv", std::ios::binary) << text; };
+  auto frames = [&]() {
+    cameras::VideoCamera cam(context_for(cameras::VideoCamera::params(), {{"path", dir}}));
+    cam.start();
+    return cam.frame_count();
+  };
+  auto error_of = [&]() {
+    try {
+      frames();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  // Columns in another order, an extra one, CRLF, a quoted file name with a comma.
+  index("t,file,index,note\r\n0,a.png,0,x\r\n0.1,\"b, with comma.png\",1,y\r\n");
+  CHECK(frames() == 2);
+  // A kill mid-line leaves a cut last line: the frames before it replay.
+  index("index,t,file\n0,0,a.png\n1,0.1,c.png\n2,0.2,c.p");
+  CHECK(frames() == 2);
+  // A hand-made index without its last line break keeps that frame.
+  index("index,t,file\n0,0,a.png\n1,0.1,c.png");
+  CHECK(frames() == 2);
+  index("index,t,file\n0,0,a.png\n1,zero,c.png\n");
+  CHECK(error_of().find("index.csv:3: expected index,t,file") != std::string::npos);
+  index("index,t,file\n0,0.5,a.png\n1,0.1,c.png\n");
+  CHECK(error_of().find("index.csv:3: t = 0.1 s is before the previous frame's") != std::string::npos);
+  index("frame,time,path\n0,0,a.png\n");
+  CHECK(error_of().find("index.csv:1: expected the columns index,t,file") != std::string::npos);
+  index("index,t,file\n");
+  CHECK(error_of().find("holds no frames") != std::string::npos);
+  index("");
+  CHECK(error_of().find("index.csv is empty") != std::string::npos);
+}
+
 TEST_CASE("image sequences: printf pattern and folder, fps, loop") {
   const std::string dir = fresh_dir("sequence");
   fs::create_directories(dir);

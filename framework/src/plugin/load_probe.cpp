@@ -1,21 +1,17 @@
 #include "plugin/load_probe.hpp"
 
+#include "softservo/process.hpp"
 #include "softservo/version.hpp"
 
-#include <fcntl.h>
-#include <poll.h>
-#include <signal.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
-#include <chrono>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -56,59 +52,6 @@ std::string printable_line(const std::string& text) {
 }
 
 namespace {
-
-std::string signal_name(int sig) {
-  switch (sig) {
-    case SIGSEGV:
-      return "SIGSEGV";
-    case SIGBUS:
-      return "SIGBUS";
-    case SIGILL:
-      return "SIGILL";
-    case SIGTRAP:
-      return "SIGTRAP";
-    case SIGABRT:
-      return "SIGABRT";
-    case SIGFPE:
-      return "SIGFPE";
-    case SIGKILL:
-      return "SIGKILL";
-    default:
-      return "signal " + std::to_string(sig);
-  }
-}
-
-// Reads the child's stderr and findings until both close or the deadline
-// passes. Returns false on the deadline.
-bool read_until(int err_fd, int findings_fd, std::chrono::steady_clock::time_point deadline, std::string& err,
-                std::string& findings) {
-  char buf[4096];
-  pollfd p[2] = {{err_fd, POLLIN, 0}, {findings_fd, POLLIN, 0}};
-  std::string* into[2] = {&err, &findings};
-  const std::size_t cap[2] = {kMaxChildOutput, kMaxFindings};
-  int open_fds = 2;
-  while (open_fds > 0) {
-    const auto left =
-        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-    if (left.count() <= 0) return false;
-    const int ready = ::poll(p, 2, static_cast<int>(left.count()));
-    if (ready < 0 && errno == EINTR) continue;
-    if (ready < 0) return true;
-    if (ready == 0) return false;
-    for (int i = 0; i < 2; ++i) {
-      if (p[i].fd < 0 || p[i].revents == 0) continue;
-      const ssize_t got = ::read(p[i].fd, buf, sizeof buf);
-      if (got < 0 && errno == EINTR) continue;
-      if (got <= 0) {  // EOF: that end is done
-        p[i].fd = -1;
-        --open_fds;
-        continue;
-      }
-      if (into[i]->size() < cap[i]) into[i]->append(buf, static_cast<std::size_t>(got));
-    }
-  }
-  return true;
-}
 
 // Findings hold tabs and line breaks; a cache line may not.
 std::string escape(const std::string& s) {
@@ -204,67 +147,54 @@ void write_cache(const std::string& file, const std::vector<CacheLine>& lines) {
 }  // namespace
 
 ProbeVerdict probe_in_child(const std::function<std::string()>& scan, double timeout_s) {
-  int err_fd[2], findings_fd[2];
-  if (::pipe2(err_fd, O_CLOEXEC) != 0) return {false, std::string("cannot probe: pipe: ") + std::strerror(errno), {}};
-  if (::pipe2(findings_fd, O_CLOEXEC) != 0) {
-    ::close(err_fd[0]);
-    ::close(err_fd[1]);
-    return {false, std::string("cannot probe: pipe: ") + std::strerror(errno), {}};
-  }
-  std::fflush(nullptr);  // nothing buffered is printed twice
-  const pid_t pid = ::fork();
-  if (pid < 0) {
-    for (int fd : {err_fd[0], err_fd[1], findings_fd[0], findings_fd[1]}) ::close(fd);
-    return {false, std::string("cannot probe: fork: ") + std::strerror(errno), {}};
-  }
-  if (pid == 0) {
-    // The child: its stderr goes to the parent, stdout nowhere, its findings
-    // down their own pipe.
-    ::dup2(err_fd[1], STDERR_FILENO);
-    const int null_fd = ::open("/dev/null", O_WRONLY);
-    if (null_fd >= 0) ::dup2(null_fd, STDOUT_FILENO);
+  // The child: its stderr comes to the parent (for the reason of a
+  // failure), stdout goes nowhere (a library may print as it loads), the
+  // findings down the result pipe. Killed at the timeout (a hang).
+  ChildOptions opt;
+  opt.out = ChildStream::null;
+  opt.err = ChildStream::capture;
+  opt.timeout_s = timeout_s;
+  opt.capture_limit = kMaxFindings;
+  const auto body = [&scan](int result_fd) {
     std::string findings;
     try {
       findings = scan();
     } catch (...) {
     }
     for (std::size_t done = 0; done < findings.size();) {
-      const ssize_t put = ::write(findings_fd[1], findings.data() + done, findings.size() - done);
+      const ssize_t put = ::write(result_fd, findings.data() + done, findings.size() - done);
       if (put < 0 && errno == EINTR) continue;
-      if (put <= 0) ::_exit(3);
+      if (put <= 0) return 3;
       done += static_cast<std::size_t>(put);
     }
-    ::close(findings_fd[1]);
+    // Closed before the exit: the parent then knows the findings are whole,
+    // and that a crash after them came at exit.
+    ::close(result_fd);
     // A library's life ends at exit, with its static destructors: a plugin
     // library is never unloaded before (its unique symbols pin it), so the
-    // child exits as a host would, and a library whose destructors crash is
-    // caught here. (No leak check: the child's heap is the parent's.)
+    // child exits as a host would (ForkExit::normal), and a library whose
+    // destructors crash is caught here. (No leak check: the child's heap is
+    // the parent's.)
     in_probe_child = true;
-    std::exit(0);
+    return 0;
+  };
+  std::optional<ChildProcess> child;
+  try {
+    child = ChildProcess::fork(body, opt, ForkExit::normal);
+  } catch (const std::exception& e) {
+    return {false, std::string("cannot probe: ") + e.what(), {}};
   }
-  ::close(err_fd[1]);
-  ::close(findings_fd[1]);
-  std::string output, findings;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  const bool finished =
-      read_until(err_fd[0], findings_fd[0], std::chrono::time_point_cast<std::chrono::steady_clock::duration>(deadline),
-                 output, findings);
-  ::close(err_fd[0]);
-  ::close(findings_fd[0]);
-  if (!finished) ::kill(pid, SIGKILL);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  const std::string said = printable_line(output);
+  const ChildExit& e = child->wait();
+  const std::string said = printable_line(child->err().substr(0, kMaxChildOutput));
   const std::string detail = said.empty() ? "" : ": " + said;
-  if (!finished)
+  if (e.timed_out)
     return {false, "hung while loading (no answer within " + std::to_string(static_cast<int>(timeout_s)) + " s)", {}};
   // Findings arrive before the child exits: with them, the crash came at exit.
+  const std::string& findings = child->result();
   const std::string when = findings.empty() ? "while loading" : "at exit";
-  if (WIFSIGNALED(status)) return {false, "crashed " + when + " (" + signal_name(WTERMSIG(status)) + ")" + detail, {}};
-  if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
-    return {false, "crashed " + when + " (exit " + std::to_string(WEXITSTATUS(status)) + ")" + detail, {}};
-  return {true, {}, std::move(findings)};
+  if (e.signal != 0) return {false, "crashed " + when + " (" + signal_name(e.signal) + ")" + detail, {}};
+  if (e.exit_code != 0) return {false, "crashed " + when + " (exit " + std::to_string(e.exit_code) + ")" + detail, {}};
+  return {true, {}, child->take_result()};
 }
 
 }  // namespace softservo::host

@@ -22,15 +22,26 @@ constexpr std::size_t kMaxPoints = 4000;  // per curve: plenty for a PNG
 
 std::size_t stride_of(std::size_t rows) { return std::max<std::size_t>(1, rows / kMaxPoints); }
 
-// Writes the given columns (t first) to a whitespace-separated file, each
+using Series = std::vector<const std::vector<double>*>;
+
+// t, then `columns` (e.g. every err_i): the series a data file holds.
+Series with_time(const RunData& r, Series columns) {
+  columns.insert(columns.begin(), &r.col(LogGroup::t));
+  return columns;
+}
+Series group_of(const RunData& r, LogGroup g) {
+  Series s;
+  for (int i = 0, n = r.size(g); i < n; ++i) s.push_back(&r.col(g, i));
+  return s;
+}
+
+// Writes the given series (t first) to a whitespace-separated file, each
 // divided by its `scale` (1 when absent) and made absolute on request.
-void write_columns(const RunData& r, const std::vector<std::string>& cols, const std::string& path,
-                   bool absolute = false, const std::vector<double>& scale = {}) {
+void write_columns(const RunData& r, const Series& data, const std::string& path, bool absolute = false,
+                   const std::vector<double>& scale = {}) {
   std::ofstream out(path);
   if (!out) throw Error("cannot write " + path);
   const std::size_t n = r.rows(), step = stride_of(n);
-  std::vector<const std::vector<double>*> data;
-  for (const auto& c : cols) data.push_back(&r.col(c));
   for (std::size_t t = 0; t < n; t += step) {
     for (std::size_t i = 0; i < data.size(); ++i) {
       double v = (*data[i])[t];
@@ -83,11 +94,10 @@ std::string trajectory_plot(const std::vector<const RunData*>& group, const std:
   std::string plots;
   for (const RunData* r : group) {
     const std::string dat = out_dir + "/" + file_stem(r->name) + "_err.dat";
-    const bool phased = r->has("phase");
-    write_columns(
-        *r,
-        phased ? std::vector<std::string>{"t", "err0", "err1", "phase"} : std::vector<std::string>{"t", "err0", "err1"},
-        dat);
+    const bool phased = r->has(LogGroup::phase);
+    Series series = with_time(*r, {&r->col(LogGroup::err, 0), &r->col(LogGroup::err, 1)});
+    if (phased) series.push_back(&r->col(LogGroup::phase));
+    write_columns(*r, series, dat);
     const std::string title = label_by_dir ? std::filesystem::path(r->dir).filename().string() : r->name;
     // The estimator's initialisation motion (phase 0) thin and grey: it is
     // not the control law's path, which is the coloured curve.
@@ -108,7 +118,7 @@ std::string trajectory_plot(const std::vector<const RunData*>& group, const std:
 }  // namespace
 
 bool image_plane(const RunData& r) {
-  if (r.count("err") < 2) return false;
+  if (r.size(LogGroup::err) < 2) return false;
   // (Δη₁, Δη₂) is an image-plane error when both are in px (unknown units:
   // assume so, as before units were recorded).
   return r.eta_units.size() < 2 || (r.eta_units[0] == "px" && r.eta_units[1] == "px");
@@ -173,13 +183,11 @@ std::string plot_error_trajectories(const std::vector<RunData>& runs, const std:
 }
 
 std::string plot_error_magnitudes(const RunData& r, const std::string& out_dir) {
-  const int m = r.count("err");
+  const int m = r.size(LogGroup::err);
   if (m == 0) throw Error(r.dir + ": no error columns");
   const std::string stem = file_stem(r.name);
   const std::string dat = out_dir + "/" + stem + "_abs_err.dat";
-  std::vector<std::string> cols{"t"};
-  for (int i = 0; i < m; ++i) cols.push_back("err" + std::to_string(i));
-  write_columns(r, cols, dat, true);
+  write_columns(r, with_time(r, group_of(r, LogGroup::err)), dat, true);
   const std::string file = stem + "_errors.png";
   const PanelStack stack(m);
   std::string script = png_header(stack.w, stack.h, out_dir + "/" + file);
@@ -204,18 +212,17 @@ std::string plot_error_magnitudes(const RunData& r, const std::string& out_dir) 
 }
 
 std::string plot_normalised_errors(const RunData& r, const std::string& out_dir) {
-  const int m = r.count("err");
+  const int m = r.size(LogGroup::err);
   if (m == 0) throw Error(r.dir + ": no error columns");
   const std::string stem = file_stem(r.name);
   const std::string dat = out_dir + "/" + stem + "_norm_err.dat";
-  std::vector<std::string> cols{"t"};
+  const Series errors = group_of(r, LogGroup::err);
   std::vector<double> scale{1.0};
-  for (int i = 0; i < m; ++i) {
-    cols.push_back("err" + std::to_string(i));
-    const double e0 = std::abs(r.col(cols.back()).front());
+  for (const auto* e : errors) {
+    const double e0 = e->empty() ? 0.0 : std::abs(e->front());
     scale.push_back(e0 > 0 ? e0 : 1.0);  // a coordinate that starts on target is shown unscaled
   }
-  write_columns(r, cols, dat, false, scale);
+  write_columns(r, with_time(r, errors), dat, false, scale);
   const std::string file = stem + "_normalised.png";
   std::string script = png_header(820, 480 + 18 * ((m + 1) / 2), out_dir + "/" + file);
   script += fmt::format("set title '{}: every error coordinate over its initial magnitude' noenhanced\n",
@@ -237,8 +244,8 @@ std::string plot_normalised_errors(const RunData& r, const std::string& out_dir)
 }
 
 std::string plot_flow(const RunData& r, const std::string& out_dir) {
-  const int m = r.count("z");
-  if (m == 0 || r.count("etadot") != m) throw Error(r.dir + ": no flow columns (z, etadot)");
+  const int m = r.size(LogGroup::z);
+  if (m == 0 || r.size(LogGroup::etadot) != m) throw Error(r.dir + ": no flow columns (z, etadot)");
   const std::string stem = file_stem(r.name);
   const std::string dat = out_dir + "/" + stem + "_flow.dat";
   // Means over consecutive windows of kFlowWindow s (the windows of the
@@ -247,16 +254,16 @@ std::string plot_flow(const RunData& r, const std::string& out_dir) {
   {
     std::ofstream out(dat);
     if (!out) throw Error("cannot write " + dat);
-    const auto& t = r.col("t");
+    const auto& t = r.col(LogGroup::t);
     const std::size_t n = r.rows();
     const double dt = n > 1 ? t[1] - t[0] : 1.0;
     const std::size_t w = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(kFlowWindow / dt)));
-    const auto* phase = r.has("phase") ? &r.col("phase") : nullptr;
+    const auto* phase = r.has(LogGroup::phase) ? &r.col(LogGroup::phase) : nullptr;
     for (std::size_t a = 1; a + w <= n; a += w) {
       out << 0.5 * (t[a] + t[a + w - 1]);
       for (int i = 0; i < m; ++i) {
-        const auto& e = r.col("etadot" + std::to_string(i));
-        const auto& z = r.col("z" + std::to_string(i));
+        const auto& e = r.col(LogGroup::etadot, i);
+        const auto& z = r.col(LogGroup::z, i);
         double em = 0.0, zm = 0.0;
         for (std::size_t j = a; j < a + w; ++j) {
           em += e[j];

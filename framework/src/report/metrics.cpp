@@ -5,6 +5,18 @@
 
 namespace softservo::host {
 
+namespace {
+
+// The columns of group g, entries 0..count-1, looked up once (nullptr where
+// the file has none): the loops below run over every row.
+std::vector<const std::vector<double>*> columns_of(const RunData& r, LogGroup g, int count) {
+  std::vector<const std::vector<double>*> out;
+  for (int i = 0; i < count; ++i) out.push_back(r.has(g, i) ? &r.col(g, i) : nullptr);
+  return out;
+}
+
+}  // namespace
+
 RunMetrics compute_metrics(const RunData& r) {
   RunMetrics m;
   m.converged = r.converged;
@@ -12,51 +24,54 @@ RunMetrics compute_metrics(const RunData& r) {
   m.converge_time = r.converge_time;
   const std::size_t n = r.rows();
   if (n == 0) return m;
-  const int dim = r.count("err");
-  for (int i = 0; i < dim; ++i) m.final_error.push_back(r.col("err" + std::to_string(i)).back());
-  const int k = r.count("valid");
+  const int dim = r.size(LogGroup::err);
+  for (int i = 0; i < dim; ++i) m.final_error.push_back(r.col(LogGroup::err, i).back());
+  const int k = r.size(LogGroup::valid);
   for (int j = 0; j < k; ++j) {
-    const auto& u = r.col("s" + std::to_string(2 * j));
-    const auto& v = r.col("s" + std::to_string(2 * j + 1));
-    const auto& ok = r.col("valid" + std::to_string(j));
+    const auto& u = r.col(LogGroup::s, 2 * j);
+    const auto& v = r.col(LogGroup::s, 2 * j + 1);
+    const auto& ok = r.col(LogGroup::valid, j);
     for (std::size_t t = 1; t < n; ++t)
       if (ok[t] > 0.5 && ok[t - 1] > 0.5) m.image_path += std::hypot(u[t] - u[t - 1], v[t] - v[t - 1]);
   }
   // The curve of Figs. 8/10 from the first control-phase row on: the
   // estimator's own initialisation motion (phase 0) is not the law's path.
   std::size_t first = 0;
-  if (r.has("phase")) {
-    const auto& ph = r.col("phase");
+  if (r.has(LogGroup::phase)) {
+    const auto& ph = r.col(LogGroup::phase);
     while (first + 1 < n && ph[first] == 0.0) ++first;
   }
   if (dim >= 2) {
-    const auto& e0 = r.col("err0");
-    const auto& e1 = r.col("err1");
+    const auto& e0 = r.col(LogGroup::err, 0);
+    const auto& e1 = r.col(LogGroup::err, 1);
     for (std::size_t t = first + 1; t < n; ++t) m.error_path += std::hypot(e0[t] - e0[t - 1], e1[t] - e1[t - 1]);
     m.error_chord = std::hypot(e0.back() - e0[first], e1.back() - e1[first]);
   }
-  const int dof = r.count("x");
-  const bool has_phase = r.has("phase");
-  const auto phase = [&](std::size_t t) { return has_phase ? r.col("phase")[t] : 1.0; };
+  const int dof = r.size(LogGroup::x);
+  const bool has_phase = r.has(LogGroup::phase);
+  const auto* phases = has_phase ? &r.col(LogGroup::phase) : nullptr;
+  const auto phase = [&](std::size_t t) { return phases ? (*phases)[t] : 1.0; };
   m.axis_path.assign(static_cast<std::size_t>(dof), 0.0);
   m.axis_peak_speed.assign(static_cast<std::size_t>(dof), 0.0);
   m.axis_peak_u.assign(static_cast<std::size_t>(dof), 0.0);
+  const auto xs = columns_of(r, LogGroup::x, dof), xdots = columns_of(r, LogGroup::xdot, dof),
+             us = columns_of(r, LogGroup::u, dof);
   for (std::size_t t = 0; t < n; ++t) {
     double step = 0.0, speed = 0.0;
     for (int i = 0; i < dof; ++i) {
       const auto a = static_cast<std::size_t>(i);
-      const auto& x = r.col("x" + std::to_string(i));
+      const auto& x = *xs[a];
       if (t > 0) {
         step += std::pow(x[t] - x[t - 1], 2);
         m.axis_path[a] += std::abs(x[t] - x[t - 1]);
       }
-      if (r.has("xdot" + std::to_string(i))) {
-        const double v = r.col("xdot" + std::to_string(i))[t];
+      if (xdots[a]) {
+        const double v = (*xdots[a])[t];
         speed += v * v;
         m.axis_peak_speed[a] = std::max(m.axis_peak_speed[a], std::abs(v));
       }
-      if (r.has("u" + std::to_string(i))) {
-        const double u = std::abs(r.col("u" + std::to_string(i))[t]);
+      if (us[a]) {
+        const double u = std::abs((*us[a])[t]);
         m.peak_u = std::max(m.peak_u, u);
         m.axis_peak_u[a] = std::max(m.axis_peak_u[a], u);
       }
@@ -64,13 +79,14 @@ RunMetrics compute_metrics(const RunData& r) {
     m.task_path += std::sqrt(step);
     m.peak_speed = std::max(m.peak_speed, std::sqrt(speed));
   }
+  const auto errs = columns_of(r, LogGroup::err, dim);
   auto error_norm = [&](std::size_t t) {
     double e = 0.0;
-    for (int i = 0; i < dim; ++i) e += std::pow(r.col("err" + std::to_string(i))[t], 2);
+    for (const auto* c : errs) e += std::pow((*c)[t], 2);
     return std::sqrt(e);
   };
   m.initial_error = error_norm(0);
-  const auto& tcol = r.col("t");
+  const auto& tcol = r.col(LogGroup::t);
   if (has_phase) {
     for (std::size_t t = 0; t < n; ++t)
       if (phase(t) == 0.0) m.init_time += n > 1 ? tcol[1] - tcol[0] : 0.0;
@@ -84,18 +100,17 @@ RunMetrics compute_metrics(const RunData& r) {
   // A constant Â (a `fixed` estimator, or a law that ignores it) estimates
   // nothing: no flow comparison then.
   bool estimated = false;
-  for (int i = 0; i < dim * dim && !estimated && r.has("A00"); ++i) {
-    const std::string c = "A" + std::to_string(i / dim) + std::to_string(i % dim);
-    if (!r.has(c)) break;
-    const auto& a = r.col(c);
-    estimated = std::any_of(a.begin(), a.end(), [&](double v) { return v != a.front(); });
-  }
+  for (int i = 0; i < r.log.shape().m && !estimated; ++i)
+    for (int j = 0; j < r.log.shape().n && !estimated && r.has(LogGroup::A, i, j); ++j) {
+      const auto& a = r.col(LogGroup::A, i, j);
+      estimated = std::any_of(a.begin(), a.end(), [&](double v) { return v != a.front(); });
+    }
   // Windowed flow comparison over stretches of control-phase rows.
-  if (estimated && r.has("z0") && r.has("etadot0") && n > 1) {
+  if (estimated && r.has(LogGroup::z, 0) && r.has(LogGroup::etadot, 0) && n > 1) {
     const double dt = tcol[1] - tcol[0];
     const std::size_t w = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(kFlowWindow / dt)));
-    std::vector<double> zs(static_cast<std::size_t>(dim)), es(static_cast<std::size_t>(dim));
     double num = 0.0, den = 0.0;
+    const auto zcols = columns_of(r, LogGroup::z, dim), ecols = columns_of(r, LogGroup::etadot, dim);
     std::size_t t = 1;
     while (t + w <= n) {
       bool control = true;
@@ -105,9 +120,10 @@ RunMetrics compute_metrics(const RunData& r) {
         continue;
       }
       double dz = 0.0, de = 0.0;
-      for (int i = 0; i < dim; ++i) {
-        const auto& z = r.col("z" + std::to_string(i));
-        const auto& e = r.col("etadot" + std::to_string(i));
+      for (std::size_t i = 0; i < zcols.size(); ++i) {
+        if (!zcols[i] || !ecols[i]) continue;
+        const auto& z = *zcols[i];
+        const auto& e = *ecols[i];
         double zm = 0.0, em = 0.0;
         for (std::size_t j = t; j < t + w; ++j) {
           zm += z[j];

@@ -2,6 +2,7 @@
 
 #include "report/figures.hpp"
 #include "report/metrics.hpp"
+#include "softservo/error.hpp"
 #include "util/unit_format.hpp"
 
 #include <fmt/format.h>
@@ -41,7 +42,7 @@ std::string table(const RunData& r, const RunMetrics& m) {
                      number(m.error_chord > 0 ? m.error_path / m.error_chord : 0.0));
   // In the robots' axis units: one norm when every axis has the same unit,
   // else one value per axis (a norm over m and rad means nothing).
-  const int dof = r.count("x");
+  const int dof = r.size(LogGroup::x);
   bool one_unit = true;
   for (int i = 1; i < dof; ++i) one_unit = one_unit && r.x_unit(i) == r.x_unit(0);
   if (one_unit || dof == 0) {
@@ -71,7 +72,11 @@ std::string table(const RunData& r, const RunMetrics& m) {
 std::string write_report(const std::vector<std::string>& run_dirs, const std::string& out_dir) {
   std::filesystem::create_directories(out_dir);
   std::vector<RunData> runs;
-  for (const auto& d : run_dirs) runs.push_back(load_run(d));
+  for (const auto& d : run_dirs) {
+    runs.push_back(load_run(d));
+    // A header and no row: the run stopped before its first cycle ended.
+    if (runs.back().rows() == 0) throw Error(d + "/log.csv holds no cycle: nothing to report");
+  }
   // Runs of the same task (e.g. one config with several --set) are told apart by directory.
   std::vector<long> same;
   for (const auto& r : runs)
@@ -102,10 +107,10 @@ std::string write_report(const std::vector<std::string>& run_dirs, const std::st
     md += "## " + r.name + "\n\n`" + r.dir + "`\n\n" + table(r, m) + "\n";
     md += "![errors](" + plot_error_magnitudes(r, out_dir) + ")\n\n";
     // Not an image point: all coordinates on one axis, normalised (their units differ).
-    if (!image_plane(r) || r.count("err") > 2)
+    if (!image_plane(r) || r.size(LogGroup::err) > 2)
       md += "![normalised errors](" + plot_normalised_errors(r, out_dir) + ")\n\n";
     // Only where Â was estimated (a constant Â has no flow to compare).
-    if (r.count("z") > 0 && m.flow_nrmse >= 0) md += "![flow](" + plot_flow(r, out_dir) + ")\n\n";
+    if (r.size(LogGroup::z) > 0 && m.flow_nrmse >= 0) md += "![flow](" + plot_flow(r, out_dir) + ")\n\n";
   }
   const std::string path = out_dir + "/report.md";
   std::ofstream(path) << md;

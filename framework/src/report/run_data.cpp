@@ -1,5 +1,6 @@
 #include "report/run_data.hpp"
 
+#include "softservo/csv.hpp"
 #include "softservo/error.hpp"
 #include "util/unit_format.hpp"
 
@@ -8,6 +9,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 namespace softservo::host {
@@ -18,9 +20,28 @@ const std::vector<double>& RunData::col(const std::string& c) const {
   return it->second;
 }
 
-int RunData::count(const std::string& prefix) const {
+bool RunData::has(LogGroup g, int i, int j) const {
+  if (i < 0 || j < 0) return false;
+  if (log_group(g).size == LogSize::m_by_n ? i >= log.shape().m || j >= log.shape().n : i >= log.size(g)) return false;
+  return has(log.name(g, i, j));
+}
+
+const std::vector<double>& RunData::col(LogGroup g, int i, int j) const {
+  if (has(g, i, j)) return col(log.name(g, i, j));
+  const bool matrix = log_group(g).size == LogSize::m_by_n;
+  throw Error(dir + "/log.csv has no column " + log_group(g).prefix + "[" + std::to_string(i) +
+              (matrix ? "," + std::to_string(j) : std::string()) + "]");
+}
+
+int RunData::size(LogGroup g) const {
+  if (log_group(g).size == LogSize::m_by_n) {
+    for (int i = 0; i < log.shape().m; ++i)
+      for (int j = 0; j < log.shape().n; ++j)
+        if (!has(g, i, j)) return 0;
+    return log.size(g);
+  }
   int n = 0;
-  while (has(prefix + std::to_string(n))) ++n;
+  while (has(g, n)) ++n;
   return n;
 }
 
@@ -106,6 +127,42 @@ void read_config(const std::string& dir, RunData& r, bool need_units) {
   }
 }
 
+// log.csv into r.columns and r.data, through the one CSV reader.
+void read_log(const std::string& path, const std::string& dir, RunData& r) {
+  std::optional<csv::Reader> opened;
+  try {
+    opened.emplace(path);
+  } catch (const Error& e) {
+    if (!std::filesystem::exists(path)) throw Error("cannot read " + path + " (is " + dir + " a run directory?)");
+    throw;
+  }
+  csv::Reader& in = *opened;
+  if (!in.next()) throw Error(path + " is empty");
+  r.columns = in.strings();
+  std::vector<std::vector<double>*> cols;
+  for (const auto& c : r.columns) {
+    auto [it, fresh] = r.data.try_emplace(c);
+    if (!fresh) throw Error(in.where() + ": the column '" + c + "' appears twice");
+    cols.push_back(&it->second);
+  }
+  r.log = LogColumns::of_header(r.columns);
+  while (in.next()) {
+    // A last line without its line break was cut short (the run was killed
+    // mid-write, run/csv_log.hpp): the rows before it are the log.
+    if (!in.terminated()) break;
+    if (in.size() != cols.size())
+      throw Error(in.where() + ": expected " + std::to_string(cols.size()) + " values, found " +
+                  std::to_string(in.size()));
+    for (std::size_t i = 0; i < cols.size(); ++i) {
+      double v = 0.0;
+      if (!csv::parse_number(in[i], v))
+        throw Error(in.where() + ": not a number in column '" + r.columns[i] + "': '" +
+                    std::string(in[i].substr(0, 40)) + "'");
+      cols[i]->push_back(v);
+    }
+  }
+}
+
 }  // namespace
 
 RunSummary load_summary(const std::string& dir) {
@@ -138,43 +195,7 @@ RunData load_run(const std::string& dir) {
   r.name = std::filesystem::path(dir).filename().string();
   if (r.name.empty()) r.name = std::filesystem::path(dir).parent_path().filename().string();
   r.task = r.name;
-  const std::string log_path = dir + "/log.csv";
-  std::ifstream log(log_path);
-  if (!log) throw Error("cannot read " + log_path + " (is " + dir + " a run directory?)");
-  std::string line;
-  if (!std::getline(log, line)) throw Error(log_path + " is empty");
-  {
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) r.columns.push_back(c);
-  }
-  std::vector<std::vector<double>*> cols;
-  for (const auto& c : r.columns) cols.push_back(&r.data[c]);
-  long lineno = 1;
-  while (std::getline(log, line)) {
-    ++lineno;
-    if (line.empty()) continue;
-    // A last line without its newline was cut short (the run was killed
-    // mid-write, run/csv_log.hpp): the rows before it are the log.
-    if (log.eof()) break;
-    std::size_t start = 0, i = 0;
-    for (; i < cols.size(); ++i) {
-      const std::size_t comma = line.find(',', start);
-      const std::string cell = line.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-      try {
-        cols[i]->push_back(std::stod(cell));
-      } catch (const std::exception&) {
-        throw Error(log_path + ":" + std::to_string(lineno) + ": not a number in column '" + r.columns[i] + "'");
-      }
-      if (comma == std::string::npos) {
-        ++i;
-        break;
-      }
-      start = comma + 1;
-    }
-    if (i != cols.size())
-      throw Error(log_path + ":" + std::to_string(lineno) + ": expected " + std::to_string(cols.size()) + " values");
-  }
+  read_log(dir + "/log.csv", dir, r);
   if (std::filesystem::exists(dir + "/summary.json")) {
     const RunSummary sum = load_summary(dir);
     if (!sum.task.empty()) r.name = sum.task;
@@ -205,14 +226,14 @@ RunData load_run(const std::string& dir) {
     }
   }
   read_config(dir, r, r.eta_units.empty());
-  if (static_cast<int>(r.eta_units.size()) != r.count("err") ||
-      (!r.eta_kinds.empty() && r.eta_kinds.size() != r.eta_units.size())) {
+  const int m = r.size(LogGroup::err), n = r.size(LogGroup::x);
+  if (static_cast<int>(r.eta_units.size()) != m || (!r.eta_kinds.empty() && r.eta_kinds.size() != r.eta_units.size())) {
     r.eta_kinds.clear();
     r.eta_units.clear();
   }
-  if (static_cast<int>(r.x_units.size()) != r.count("x")) r.x_units.clear();
-  if (r.tolerance.size() == 1) r.tolerance.assign(static_cast<std::size_t>(r.count("err")), r.tolerance.front());
-  if (static_cast<int>(r.tolerance.size()) != r.count("err")) r.tolerance.clear();
+  if (static_cast<int>(r.x_units.size()) != n) r.x_units.clear();
+  if (r.tolerance.size() == 1) r.tolerance.assign(static_cast<std::size_t>(m), r.tolerance.front());
+  if (static_cast<int>(r.tolerance.size()) != m) r.tolerance.clear();
   return r;
 }
 

@@ -1,5 +1,6 @@
 #include "run/csv_log.hpp"
 
+#include "softservo/csv.hpp"
 #include "softservo/error.hpp"
 #include "util/checked_file.hpp"
 
@@ -42,9 +43,9 @@ void CsvLog::open(const std::string& path, const std::vector<std::string>& colum
   if (fd_ < 0) throw OutputError("cannot write " + path + ": " + std::strerror(errno));
   path_ = path;
   columns_ = columns.size();
-  std::string header;
-  for (std::size_t i = 0; i < columns.size(); ++i) header += (i ? "," : "") + columns[i];
-  header += "\n";
+  // A component may name a column with a comma or a quote: quoted then, as
+  // every reader (softservo/csv.hpp) expects.
+  std::string header = csv::join(columns) + "\n";
   if (!write_all(fd_, header.data(), header.size())) {
     const int e = errno;
     ::close(fd_);

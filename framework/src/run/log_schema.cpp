@@ -6,84 +6,93 @@ namespace softservo::host {
 
 namespace {
 
-std::vector<std::string> indexed(const char* prefix, int n) {
-  std::vector<std::string> c;
-  for (int i = 0; i < n; ++i) c.push_back(prefix + std::to_string(i));
-  return c;
-}
-
-std::vector<std::string> row_major(const char* prefix, int m) {
-  std::vector<std::string> c;
-  for (int i = 0; i < m; ++i)
-    for (int j = 0; j < m; ++j) c.push_back(prefix + std::to_string(i) + std::to_string(j));
-  return c;
-}
-
 using S = const CycleSignals&;
+// The values of one host group, in the order of its names.
+LogField writer_of(LogGroup g) {
+  switch (g) {
+    case LogGroup::t:
+      return [](S s, CsvLog& l) { l.push(s.t); };
+    case LogGroup::phase:
+      return [](S s, CsvLog& l) { l.push(static_cast<double>(s.phase)); };
+    case LogGroup::x:
+      return [](S s, CsvLog& l) { l.push(s.x); };
+    case LogGroup::s:
+      return [](S s, CsvLog& l) { l.push(s.s.uv); };
+    case LogGroup::valid:
+      return [](S s, CsvLog& l) {
+        for (auto v : s.s.valid) l.push(v ? 1.0 : 0.0);
+      };
+    case LogGroup::eta:
+      return [](S s, CsvLog& l) { l.push(s.eta); };
+    case LogGroup::err:
+      return [](S s, CsvLog& l) { l.push(s.err); };
+    case LogGroup::u:
+      return [](S s, CsvLog& l) { l.push(s.u_sent); };
+    case LogGroup::p:
+      return [](S s, CsvLog& l) { l.push(s.out.p); };
+    case LogGroup::H:
+      return [](S s, CsvLog& l) { l.push(s.out.energy); };
+    case LogGroup::A:
+      return [](S s, CsvLog& l) {  // row-major, as LogColumns names them
+        for (Eigen::Index i = 0; i < s.A.rows(); ++i)
+          for (Eigen::Index j = 0; j < s.A.cols(); ++j) l.push(s.A(i, j));
+      };
+    case LogGroup::z:
+      return [](S s, CsvLog& l) { l.push(s.z); };
+    case LogGroup::etadot:
+      return [](S s, CsvLog& l) { l.push(s.etadot); };
+    case LogGroup::xdot:
+      return [](S s, CsvLog& l) { l.push(s.xdot); };
+    case LogGroup::cond:
+      return [](S s, CsvLog& l) { l.push(s.condition); };
+    case LogGroup::near_singular:
+      return [](S s, CsvLog& l) { l.push(s.out.near_singular ? 1.0 : 0.0); };
+    case LogGroup::limited:
+      return [](S s, CsvLog& l) { l.push(s.limited ? 1.0 : 0.0); };
+    case LogGroup::degenerate:
+      return [](S s, CsvLog& l) { l.push(s.degenerate >= 0 ? 1.0 : 0.0); };
+    case LogGroup::extra:
+      break;  // the components' own, added by add_component
+  }
+  return {};
+}
 
 }  // namespace
 
-void LogSchema::add(std::vector<std::string> columns, std::function<void(const CycleSignals&, CsvLog&)> write) {
-  fields_.push_back(LogField{std::move(columns), std::move(write)});
-}
-
 LogSchema::LogSchema(const Pipeline& p, int k) {
-  const int m = p.m;
-  add({"t"}, [](S s, CsvLog& l) { l.push(s.t); });
-  add({"phase"}, [](S s, CsvLog& l) { l.push(static_cast<double>(s.phase)); });
-  add(indexed("x", m), [](S s, CsvLog& l) { l.push(s.x); });
-  add(indexed("s", 2 * k), [](S s, CsvLog& l) { l.push(s.s.uv); });
-  add(indexed("valid", k), [](S s, CsvLog& l) {
-    for (auto v : s.s.valid) l.push(v ? 1.0 : 0.0);
-  });
-  add(indexed("eta", m), [](S s, CsvLog& l) { l.push(s.eta); });
-  add(indexed("err", m), [](S s, CsvLog& l) { l.push(s.err); });
-  add(indexed("u", m), [](S s, CsvLog& l) { l.push(s.u_sent); });
-  add(indexed("p", m), [](S s, CsvLog& l) { l.push(s.out.p); });
-  add({"H"}, [](S s, CsvLog& l) { l.push(s.out.energy); });
-  add(row_major("A", m), [](S s, CsvLog& l) {
-    for (Eigen::Index i = 0; i < s.A.rows(); ++i)
-      for (Eigen::Index j = 0; j < s.A.cols(); ++j) l.push(s.A(i, j));
-  });
-  add(indexed("z", m), [](S s, CsvLog& l) { l.push(s.z); });
-  add(indexed("etadot", m), [](S s, CsvLog& l) { l.push(s.etadot); });
-  add(indexed("xdot", m), [](S s, CsvLog& l) { l.push(s.xdot); });
-  add({"cond"}, [](S s, CsvLog& l) { l.push(s.condition); });
-  add({"near_singular"}, [](S s, CsvLog& l) { l.push(s.out.near_singular ? 1.0 : 0.0); });
-  add({"limited"}, [](S s, CsvLog& l) { l.push(s.limited ? 1.0 : 0.0); });
-  add({"degenerate"}, [](S s, CsvLog& l) { l.push(s.degenerate >= 0 ? 1.0 : 0.0); });
-
-  add_component(p.world.get(), "world");
-  add_component(p.camera.get(), "camera");
-  add_component(p.tracker.get(), "tracker");
-  add_component(p.estimator.get(), "estimator");
-  add_component(p.controller.get(), "controller");
-  for (const auto& rb : p.robots) add_component(rb.robot.get(), rb.table);
+  std::vector<std::string> extras;
+  add_component(p.world.get(), "world", extras);
+  add_component(p.camera.get(), "camera", extras);
+  add_component(p.tracker.get(), "tracker", extras);
+  add_component(p.estimator.get(), "estimator", extras);
+  add_component(p.controller.get(), "controller", extras);
+  for (const auto& rb : p.robots) add_component(rb.robot.get(), rb.table, extras);
+  // The components' fields were added first (to learn their names); the
+  // host's come before them in the file.
+  std::vector<LogField> component_fields = std::move(fields_);
+  fields_.clear();
+  columns_ = LogColumns(LogShape{p.m, p.m, k, std::move(extras)});
+  for (const auto& info : log_groups())
+    if (info.group != LogGroup::extra) fields_.push_back(writer_of(info.group));
+  fields_.insert(fields_.end(), component_fields.begin(), component_fields.end());
 }
 
 // A component's own columns: asked once for their names, then each row for
 // their values, through a buffer of that size (no allocation per row).
-void LogSchema::add_component(const Component* c, const std::string& table) {
+void LogSchema::add_component(const Component* c, const std::string& table, std::vector<std::string>& extras) {
   if (!c) return;
   const auto names = c->log_columns();
   if (names.empty()) return;
-  std::vector<std::string> columns;
-  for (const auto& n : names) columns.push_back(table + "." + n);
+  for (const auto& n : names) extras.push_back(table + "." + n);
   auto buffer = std::make_shared<Vector>(Vector::Zero(static_cast<Eigen::Index>(names.size())));
-  add(std::move(columns), [c, buffer](S, CsvLog& l) {
+  fields_.push_back([c, buffer](S, CsvLog& l) {
     c->log_values(*buffer);
     l.push(*buffer);
   });
 }
 
-std::vector<std::string> LogSchema::header() const {
-  std::vector<std::string> h;
-  for (const auto& f : fields_) h.insert(h.end(), f.columns.begin(), f.columns.end());
-  return h;
-}
-
 void LogSchema::write_row(const CycleSignals& sig, CsvLog& log) const {
-  for (const auto& f : fields_) f.write(sig, log);
+  for (const auto& write : fields_) write(sig, log);
   log.end_row();
 }
 

@@ -1,10 +1,12 @@
-// The columns of log.csv, defined once: each field has its header names and
-// the accessor that writes its values, so the header and every row come from
-// the same list and cannot drift apart.
+// log.csv's columns bound to the cycle's signals: the names come from the
+// one table of columns (run/log_columns.hpp), each group with the accessor
+// that writes its values, so the header and every row come from the same
+// list and cannot drift apart.
 #pragma once
 
 #include "run/csv_log.hpp"
 #include "run/cycle_signals.hpp"
+#include "run/log_columns.hpp"
 #include "run/pipeline.hpp"
 
 #include <functional>
@@ -13,27 +15,25 @@
 
 namespace softservo::host {
 
-struct LogField {
-  std::vector<std::string> columns;  // header names; the field writes exactly this many values
-  std::function<void(const CycleSignals&, CsvLog&)> write;
-};
+// Writes one group's values (exactly as many as it has columns).
+using LogField = std::function<void(const CycleSignals&, CsvLog&)>;
 
 class LogSchema {
  public:
-  // The host's columns (t, phase, x0.., s0.., valid0.., eta0.., err0.., u0..,
-  // p0.., H, A00.. row-major, z0.., etadot0.., xdot0.., cond, near_singular,
-  // limited, degenerate), then the extra columns each component asks for, named
-  // "<table>.<name>" (world, camera, tracker, estimator, controller, robots[i]).
+  // Every host group of log_groups() (t, phase, x0.., ...), then the extra
+  // columns each component asks for, named "<table>.<name>" (world, camera,
+  // tracker, estimator, controller, robots[i]).
   LogSchema(const Pipeline& p, int k);
 
-  std::vector<std::string> header() const;
+  const LogColumns& columns() const { return columns_; }
+  std::vector<std::string> header() const { return columns_.names(); }
   // [loop] One row: every field's values, then the end of the line.
   void write_row(const CycleSignals& sig, CsvLog& log) const;
 
  private:
-  void add(std::vector<std::string> columns, std::function<void(const CycleSignals&, CsvLog&)> write);
-  void add_component(const Component* c, const std::string& table);
+  void add_component(const Component* c, const std::string& table, std::vector<std::string>& extras);
 
+  LogColumns columns_;
   std::vector<LogField> fields_;
 };
 

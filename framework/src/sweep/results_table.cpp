@@ -1,8 +1,11 @@
 #include "sweep/results_table.hpp"
 
+#include "softservo/csv.hpp"
 #include "softservo/error.hpp"
 
+#include <algorithm>
 #include <charconv>
+#include <filesystem>
 #include <fstream>
 
 namespace softservo::host {
@@ -21,48 +24,15 @@ std::string number(const std::optional<double>& x) {
   return std::string(buf, end);
 }
 
+// An empty cell is a value the case did not produce.
 std::optional<double> parse_number(const std::string& s, const std::string& where) {
   if (s.empty()) return std::nullopt;
   double x = 0;
-  auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
-  if (ec != std::errc() || end != s.data() + s.size()) throw Error(where + ": '" + s + "' is not a number");
+  if (!csv::parse_number(s, x)) throw Error(where + ": '" + s + "' is not a number");
   return x;
 }
 
 }  // namespace
-
-std::string csv_cell(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
-bool split_csv_record(const std::string& line, std::vector<std::string>& cells) {
-  cells.clear();
-  std::string cur;
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"')
-        cur += '"', ++i;
-      else if (c == '"')
-        quoted = false;
-      else
-        cur += c;
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      cells.push_back(cur);
-      cur.clear();
-    } else if (c != '\r') {
-      cur += c;
-    }
-  }
-  cells.push_back(cur);
-  return !quoted;
-}
 
 void write_results_csv(const ResultsTable& t, const std::string& path) {
   std::ofstream out(path);
@@ -70,8 +40,7 @@ void write_results_csv(const ResultsTable& t, const std::string& path) {
   std::vector<std::string> header = kBefore;
   header.insert(header.end(), t.keys.begin(), t.keys.end());
   header.insert(header.end(), kAfter.begin(), kAfter.end());
-  for (std::size_t i = 0; i < header.size(); ++i) out << (i ? "," : "") << csv_cell(header[i]);
-  out << "\n";
+  out << csv::join(header) << "\n";
   for (const auto& r : t.rows) {
     std::vector<std::string> cells{std::to_string(r.index), r.id, r.group, r.seed};
     for (std::size_t k = 0; k < t.keys.size(); ++k) cells.push_back(k < r.values.size() ? r.values[k] : "");
@@ -79,33 +48,30 @@ void write_results_csv(const ResultsTable& t, const std::string& path) {
                    number(r.init_time_s), number(r.final_error_norm), number(r.wall_time_s),
                    number(r.oracle_converge_time_s), number(r.time_ratio), r.failure, r.command})
       cells.push_back(c);
-    for (std::size_t i = 0; i < cells.size(); ++i) out << (i ? "," : "") << csv_cell(cells[i]);
-    out << "\n";
+    out << csv::join(cells) << "\n";
   }
   if (!out) throw Error("cannot write " + path);
 }
 
 ResultsTable read_results_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error("cannot read " + path + " (is it a study's output directory?)");
+  if (!std::filesystem::exists(path)) throw Error("cannot read " + path + " (is it a study's output directory?)");
+  csv::Reader in(path);
   ResultsTable t;
-  std::string line;
-  std::vector<std::string> header, cells;
-  if (!std::getline(in, line) || !split_csv_record(line, header)) throw Error(path + ":1: not a results.csv header");
+  if (!in.next()) throw Error(path + ":1: not a results.csv header (the file is empty)");
+  const std::vector<std::string> header = in.strings();
   const std::size_t fixed = kBefore.size() + kAfter.size();
   if (header.size() < fixed || !std::equal(kBefore.begin(), kBefore.end(), header.begin()) ||
       !std::equal(kAfter.begin(), kAfter.end(), header.end() - static_cast<long>(kAfter.size())))
-    throw Error(path + ":1: not a results.csv header (expected index,id,group,seed,...,failure,command)");
+    throw Error(in.where() + ": not a results.csv header (expected index,id,group,seed,...,failure,command)");
   t.keys.assign(header.begin() + static_cast<long>(kBefore.size()), header.end() - static_cast<long>(kAfter.size()));
-  long lineno = 1;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.empty()) continue;
-    const std::string where = path + ":" + std::to_string(lineno);
-    if (!split_csv_record(line, cells)) throw Error(where + ": unterminated quote");
-    if (cells.size() != header.size())
-      throw Error(where + ": " + std::to_string(cells.size()) + " cells, the header has " +
-                  std::to_string(header.size()));
+  while (in.next()) {
+    const std::string where = in.where();
+    // The file is written whole, never appended to: a last line without its
+    // line break is a damaged file, not a row to guess at.
+    if (!in.terminated()) throw Error(where + ": the last line is cut short (no line break)");
+    if (in.size() != header.size())
+      throw Error(where + ": " + std::to_string(in.size()) + " cells, the header has " + std::to_string(header.size()));
+    const std::vector<std::string> cells = in.strings();
     ResultRow r;
     std::size_t i = 0;
     const auto index = parse_number(cells[i++], where);

@@ -33,13 +33,10 @@ struct ResultsTable {
   std::vector<ResultRow> rows;    // by index
 };
 
+// Values hold commas, quotes and line breaks (a TOML string, a command): they
+// are quoted as softservo/csv.hpp says, which is how the file is read back.
 void write_results_csv(const ResultsTable& t, const std::string& path);
 // Throws Error naming the file and line of anything malformed.
 ResultsTable read_results_csv(const std::string& path);
-
-// Comma-separated values with RFC 4180 quoting (values hold commas and quotes).
-std::string csv_cell(const std::string& s);
-// Splits one record; false when a quote is unterminated.
-bool split_csv_record(const std::string& line, std::vector<std::string>& cells);
 
 }  // namespace softservo::host

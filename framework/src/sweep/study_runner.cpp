@@ -2,7 +2,7 @@
 
 #include "report/run_data.hpp"
 #include "softservo/error.hpp"
-#include "sweep/child_process.hpp"
+#include "softservo/process.hpp"
 #include "sweep/progress_bar.hpp"
 
 #include <nlohmann/json.hpp>
@@ -55,11 +55,46 @@ std::optional<RunRecord> resumable(const SweepOptions& opt, const PlannedRun& r)
   }
 }
 
-RunRecord finish(const SweepOptions& opt, const PlannedRun& r, const ChildOutcome& o) {
+// Why a case's process failed: "" for a run that ended by itself (exit 0,
+// or 1 for one that did not converge); else "killed by signal 9 (SIGKILL)",
+// "timed out after 30 s", "exit code 2", "cannot start ...".
+std::string failure_of(const ChildExit& o) {
+  if (!o.timed_out && o.signal == 0 && (o.exit_code == 0 || o.exit_code == 1)) return {};
+  return o.describe();
+}
+
+// One case as a child process: stdin from /dev/null, its output to a file,
+// its own process group; past its timeout SIGTERM (a run then writes its
+// outputs, stop reason "interrupted"), and SIGKILL when that has not ended
+// it within kGrace. A case that cannot even start is a failed case, not
+// the study's end.
+constexpr double kGraceS = 3.0;
+struct CaseProcess {
+  std::optional<ChildProcess> child;
+  ChildExit not_started;
+  CaseProcess(const PlannedRun& run, const std::string& output_file) {
+    ChildOptions o;
+    o.out = ChildStream::file;
+    o.err = ChildStream::to_stdout;
+    o.output_file = output_file;
+    o.timeout_s = run.timeout_s;
+    o.grace_s = kGraceS;
+    try {
+      child = ChildProcess::spawn(run.argv, o);
+    } catch (const SpawnError& e) {
+      std::ofstream(output_file) << "error: " << e.what() << "\n";
+      not_started.exit_code = 127;
+    }
+  }
+  bool poll() { return !child || child->poll(); }
+  const ChildExit& outcome() const { return child ? child->exit() : not_started; }
+};
+
+RunRecord finish(const SweepOptions& opt, const PlannedRun& r, const ChildExit& o) {
   const std::string dir = case_dir(opt, r);
   RunRecord rec;
   rec.wall_time_s = o.wall_time_s;
-  rec.failure = o.failure();
+  rec.failure = failure_of(o);
   if (rec.failure.empty()) {
     try {
       rec.summary = load_summary(dir);
@@ -167,7 +202,7 @@ ResultsTable run_study(const Study& study, const StudyPlan& plan, const SweepOpt
 
   struct Running {
     std::size_t run;
-    ChildProcess child;
+    CaseProcess child;
   };
   std::vector<Running> running;
   const auto stop_requested = [&] { return opt.interrupt && opt.interrupt->load(); };
@@ -178,7 +213,7 @@ ResultsTable run_study(const Study& study, const StudyPlan& plan, const SweepOpt
       const std::string dir = case_dir(opt, *runs[i]);
       fs::remove_all(dir);  // no stale outputs of an earlier configuration
       fs::create_directories(dir);
-      running.push_back({i, ChildProcess(runs[i]->argv, dir + "/output.txt", runs[i]->timeout_s)});
+      running.push_back({i, CaseProcess(*runs[i], dir + "/output.txt")});
     }
     if (stop_requested()) {
       tally.interrupted = true;

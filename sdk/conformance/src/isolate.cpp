@@ -1,9 +1,8 @@
 #include "isolate.hpp"
 
+#include <softservo/process.hpp>
+
 #include <cxxabi.h>
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -12,6 +11,7 @@
 #include <cstring>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <typeinfo>
 
 namespace softservo::conformance::detail {
@@ -69,9 +69,8 @@ void run_guarded(const ComponentInfo& info, const Check& check, const Shape& sha
 }
 
 std::string signal_text(int sig) {
-  const char* abbrev = sigabbrev_np(sig);
   const char* desc = strsignal(sig);
-  return fmt::format("SIG{} ({})", abbrev ? abbrev : std::to_string(sig).c_str(), desc ? desc : "unknown");
+  return fmt::format("{} ({})", signal_name(sig), desc ? desc : "unknown");
 }
 
 }  // namespace
@@ -90,42 +89,45 @@ IsolatedRun run_isolated(const ComponentInfo& info, const Check& check, const Sh
     out.results.push_back(r);
     sink(r);
   };
-  std::cout.flush();
-  std::cerr.flush();
-  std::fflush(nullptr);
-  // SOFTSERVO_CONFORMANCE_NO_FORK=1 runs the checks in this process, for a
-  // debugger (a crash then ends the run).
-  const char* no_fork = std::getenv("SOFTSERVO_CONFORMANCE_NO_FORK");
-  int fds[2];
-  const pid_t pid = (no_fork && *no_fork && *no_fork != '0') ? -1 : ::pipe2(fds, O_CLOEXEC) == 0 ? ::fork() : -1;
-  if (pid < 0) {
+  const auto run_here = [&] {
     // No child wanted or to be had: run here, still catching exceptions.
     Reporter r(info, forward);
     g_local = &out;
     run_guarded(info, check, shape, opt, r);
     g_local = nullptr;
     return out;
-  }
-  if (pid == 0) {
-    ::close(fds[0]);
-    g_pipe = fds[1];
-    ::signal(SIGALRM, SIG_DFL);
-    ::alarm(static_cast<unsigned>(opt.check_timeout));
+  };
+  // SOFTSERVO_CONFORMANCE_NO_FORK=1 runs the checks in this process, for a
+  // debugger (a crash then ends the run).
+  const char* no_fork = std::getenv("SOFTSERVO_CONFORMANCE_NO_FORK");
+  if (no_fork && *no_fork && *no_fork != '0') return run_here();
+  std::cout.flush();
+  std::cerr.flush();
+  // The child reports on the result pipe; its stdout and stderr are the
+  // kit's (a plugin that prints is seen). Killed past check_timeout.
+  ChildOptions child_opt;
+  child_opt.null_stdin = false;
+  child_opt.timeout_s = opt.check_timeout;
+  const auto body = [&](int result_fd) {
+    g_pipe = result_fd;
     const Sink to_parent = [](const Result& r) {
       write_all(g_pipe, record(outcome_code(r.outcome), {r.check, r.measured, r.expected}));
     };
     Reporter r(info, to_parent);
     run_guarded(info, check, shape, opt, r);
-    ::_exit(0);  // no atexit handlers, no second flush of the parent's buffers
+    return 0;  // left with _exit: no atexit handlers, no second flush of the parent's buffers
+  };
+  std::optional<ChildProcess> child;
+  try {
+    child = ChildProcess::fork(body, child_opt);
+  } catch (const std::exception&) {
+    return run_here();
   }
-  ::close(fds[1]);
   std::string buffer;
-  char chunk[4096];
-  for (;;) {
-    const ssize_t n = ::read(fds[0], chunk, sizeof chunk);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    buffer.append(chunk, static_cast<std::size_t>(n));
+  // Results are forwarded as they arrive: a check that hangs after its
+  // first results still shows them.
+  const auto take_records = [&] {
+    buffer += child->take_result();
     for (std::size_t end; (end = buffer.find(kRecord)) != std::string::npos; buffer.erase(0, end + 1)) {
       const std::string rec = buffer.substr(0, end);
       std::vector<std::string> fields;
@@ -142,27 +144,24 @@ IsolatedRun run_isolated(const ComponentInfo& info, const Check& check, const Sh
         forward(Result{info.name, fields[0], o, fields[1], fields[2]});
       }
     }
-  }
-  ::close(fds[0]);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
+  };
+  while (!child->poll(0.2)) take_records();
+  take_records();
+  const ChildExit& e = child->exit();
   const std::string after =
       out.results.empty() ? std::string() : fmt::format(" (after {} results of this check)", out.results.size());
-  if (WIFSIGNALED(status)) {
-    const int sig = WTERMSIG(status);
-    if (sig == SIGALRM)
-      forward(Result{
-          info.name, check.name, Outcome::Fail,
-          fmt::format("did not finish within {} s: plugin code hangs or is far too slow{}", opt.check_timeout, after),
-          "every call returns"});
-    else
-      forward(Result{info.name, check.name, Outcome::Fail,
-                     "plugin code crashed: killed by signal " + signal_text(sig) + after,
-                     "plugin code neither crashes nor aborts"});
-  } else if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
+  if (e.timed_out) {
+    forward(Result{
+        info.name, check.name, Outcome::Fail,
+        fmt::format("did not finish within {} s: plugin code hangs or is far too slow{}", opt.check_timeout, after),
+        "every call returns"});
+  } else if (e.signal != 0) {
     forward(Result{info.name, check.name, Outcome::Fail,
-                   fmt::format("the process exited with status {} inside plugin code{}", WEXITSTATUS(status), after),
+                   "plugin code crashed: killed by signal " + signal_text(e.signal) + after,
+                   "plugin code neither crashes nor aborts"});
+  } else if (e.exit_code != 0) {
+    forward(Result{info.name, check.name, Outcome::Fail,
+                   fmt::format("the process exited with status {} inside plugin code{}", e.exit_code, after),
                    "plugin code does not end the process"});
   } else if (out.results.empty()) {
     forward(Result{info.name, check.name, Outcome::Fail,
