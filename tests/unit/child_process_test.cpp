@@ -166,7 +166,14 @@ TEST_CASE("process: terminate, kill and signal reach a running child") {
   CHECK(t.terminate(5.0).signal == SIGTERM);
   CHECK(t.finished());
   CHECK(t.pid() == -1);
-  ChildProcess k = ChildProcess::spawn({"sh", "-c", "trap '' TERM INT; sleep 100"});
+  ChildProcess k = ChildProcess::fork([](int fd) {
+    std::signal(SIGINT, SIG_IGN);
+    std::signal(SIGTERM, SIG_IGN);
+    [[maybe_unused]] const ssize_t w = ::write(fd, "ready", 5);
+    for (;;) ::pause();
+    return 0;
+  });
+  while (k.result().empty()) REQUIRE_FALSE(k.poll(0.05));  // its handlers are in place
   k.signal(SIGINT);
   CHECK_FALSE(k.poll(0.1));  // ignored
   CHECK(k.kill().signal == SIGKILL);
@@ -217,6 +224,7 @@ TEST_CASE("process: a forked body's result, exit code, crash and timeout") {
   ChildProcess threw = ChildProcess::fork([](int) -> int { throw std::runtime_error("escaped"); });
   CHECK(threw.wait().exit_code == 70);
   ChildProcess crashed = ChildProcess::fork([](int) {
+    std::signal(SIGABRT, SIG_DFL);  // the body is a copy of this process: doctest's handler too
     const rlimit no_core{0, 0};
     ::setrlimit(RLIMIT_CORE, &no_core);
     std::raise(SIGABRT);

@@ -173,8 +173,13 @@ TEST_CASE("log schema: the writer's header is the table's, and a run's log reads
   run_pipeline(p, cfg, opt);
   const RunData r = load_run(dir);
   const LogSchema writer(p, r.log.shape().k);
-  CHECK(writer.header() == LogColumns(LogShape{p.m, p.m, r.log.shape().k, {}}).names());
+  // Broyden's own columns come after the host's.
+  const std::vector<std::string> extras{"estimator.flow_error", "estimator.exploring", "estimator.updated",
+                                        "estimator.noise"};
+  CHECK(writer.columns().shape().extras == extras);
+  CHECK(writer.header() == LogColumns(LogShape{p.m, p.m, r.log.shape().k, extras}).names());
   CHECK(r.columns == writer.header());
+  CHECK(r.log.shape().extras == extras);
   CHECK(r.size(LogGroup::err) == 2);
   CHECK(r.size(LogGroup::x) == 2);
   CHECK(r.size(LogGroup::A) == 4);
