@@ -1,8 +1,8 @@
 // Reading a run's log.csv back (report/run_data.hpp's load_run, through the
 // SDK's csv::Reader) against the reader it replaced (std::getline, find(',')
 // and std::stod per cell), on synthetic logs of two shapes: a 2-coordinate
-// point task (31 columns) and a 6-coordinate task with 3 points and an
-// extra (109 columns). Best of three; MB/s and rows/s printed, never asserted.
+// point task (30 columns) and a 6-coordinate task with 3 points and an
+// extra (101 columns). Best of three; MB/s and rows/s printed, never asserted.
 #include "report/run_data.hpp"
 #include "run/log_columns.hpp"
 
