@@ -338,7 +338,7 @@ std::string resolve_program(const std::string& argv0) {
 void child_setup(const Streams& io, const ChildOptions& o, pid_t parent) {
   if (o.own_group) ::setpgid(0, 0);
   if (o.die_with_parent) {
-    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    ::prctl(PR_SET_PDEATHSIG, o.death_signal);
     if (::getppid() != parent) ::_exit(70);  // the parent died before the line above
   }
   if (io.in_null.fd >= 0) ::dup2(io.in_null.fd, 0);

@@ -1,11 +1,8 @@
 #include "ros_harness.hpp"
 
 #include <arpa/inet.h>
-#include <fcntl.h>
 #include <netinet/in.h>
-#include <sys/prctl.h>
 #include <sys/socket.h>
-#include <sys/wait.h>
 #include <unistd.h>
 #include <csignal>
 #include <cstdlib>
@@ -22,67 +19,35 @@ namespace softservo::rostest {
 double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::string& log_path) : log_path_(log_path) {
-  const pid_t parent = ::getpid();
-  pid_ = ::fork();
-  if (pid_ == 0) {
-    ::setpgid(0, 0);
-    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (::getppid() != parent) ::_exit(127);  // the test died before this line
-    const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      ::dup2(fd, 1);
-      ::dup2(fd, 2);
-    }
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    ::execvp(args[0], args.data());
-    ::_exit(127);
+  ::softservo::ChildOptions o;
+  o.out = ::softservo::ChildStream::file;
+  o.err = ::softservo::ChildStream::to_stdout;
+  o.output_file = log_path;
+  o.death_signal = SIGTERM;
+  try {
+    child_.emplace(::softservo::ChildProcess::spawn(argv, o));
+  } catch (const std::exception& e) {
+    std::ofstream(log_path) << e.what() << "\n";
   }
-  if (pid_ > 0) ::setpgid(pid_, pid_);  // also here: no race with signal()
 }
 
 ChildProcess::~ChildProcess() { stop(); }
 
-bool ChildProcess::running() {
-  if (pid_ <= 0) return false;
-  int st = 0;
-  const pid_t r = ::waitpid(pid_, &st, WNOHANG);
-  if (r == pid_) {
-    status_ = st;
-    ::kill(-pid_, SIGKILL);  // grandchildren of an exited child (roscore's rosmaster)
-    pid_ = -1;
-    return false;
-  }
-  return true;
-}
-
 void ChildProcess::signal(int sig) {
-  if (pid_ > 0) ::kill(-pid_, sig);
+  if (child_) child_->signal(sig);
 }
 
 int ChildProcess::wait(double seconds) {
-  const double end = now_s() + seconds;
-  while (running()) {
-    if (now_s() > end) return -1;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  if (WIFEXITED(status_)) return WEXITSTATUS(status_);
-  if (WIFSIGNALED(status_)) return 128 + WTERMSIG(status_);
-  return -1;
+  if (!child_) return 127;
+  if (!child_->poll(seconds)) return -1;
+  const auto& e = child_->exit();
+  return e.signal != 0 ? 128 + e.signal : e.exit_code;
 }
 
 void ChildProcess::stop(double grace) {
-  if (pid_ <= 0) return;
-  const pid_t group = pid_;
-  ::kill(-group, SIGINT);
-  if (wait(grace) == -1 && pid_ > 0) {
-    ::kill(-group, SIGKILL);
-    int st = 0;
-    ::waitpid(pid_, &st, 0);
-    pid_ = -1;
-  }
-  ::kill(-group, SIGKILL);  // whatever of the group is left (rosmaster, rosout)
+  if (!child_ || child_->poll()) return;  // ended: its group was cleared then
+  child_->signal(SIGINT);
+  if (!child_->poll(grace)) child_->kill();
 }
 
 std::string ChildProcess::log() const { return read_text(log_path_); }

@@ -2,28 +2,36 @@
 // 127.0.0.1 with a free port, and child processes (softservo-sim-node, the
 // host) that are always stopped — each child runs in its own process group,
 // which the destructor ends (SIGINT, then SIGKILL), and gets SIGTERM if the
-// test process itself dies (PR_SET_PDEATHSIG), so no roscore outlives a
-// failed or killed test. No ROS header here.
+// test process itself dies (softservo/process.hpp's die_with_parent), so no
+// roscore outlives a failed or killed test. No ROS header here.
 #pragma once
 
 #include "../text_file.hpp"
 
+#include <softservo/process.hpp>
+
 #include <sys/types.h>
+
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace softservo::rostest {
 
+// A child of the test: softservo/process.hpp's, with its output in a log
+// file, SIGTERM when the test dies (roscore then ends rosmaster and rosout),
+// and the rest of its group killed when it ends.
 class ChildProcess {
  public:
-  // Starts argv[0] (PATH searched) with its output in `log_path`.
+  // Starts argv[0] (PATH searched) with its output in `log_path`. A program
+  // that cannot be started is a child that ended with 127, its reason in the log.
   ChildProcess(const std::vector<std::string>& argv, const std::string& log_path);
   ~ChildProcess();
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
 
-  pid_t pid() const { return pid_; }
-  bool running();
+  pid_t pid() const { return child_ ? child_->pid() : -1; }
+  bool running() { return child_ && !child_->poll(); }
   void signal(int sig);  // to the child's process group
   // Waits up to `seconds`; the exit code, 128 + signal, or -1 on timeout.
   int wait(double seconds);
@@ -32,8 +40,7 @@ class ChildProcess {
   std::string log() const;
 
  private:
-  pid_t pid_ = -1;
-  int status_ = -1;
+  std::optional<::softservo::ChildProcess> child_;  // empty: it could not be started
   std::string log_path_;
 };
 

@@ -14,7 +14,7 @@ softservo_add_test(ros2_shared_rules_test SOURCES shared_rules_test.cpp LIBRARIE
 # The components in this process against the test's own DDS peers.
 add_library(ros2_test_harness STATIC dds_harness.cpp ${PROJECT_SOURCE_DIR}/tests/ros/ros_harness.cpp)
 target_include_directories(ros2_test_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/ros)
-target_link_libraries(ros2_test_harness PRIVATE softservo_warnings)
+target_link_libraries(ros2_test_harness PUBLIC softservo::sdk PRIVATE softservo_warnings)
 softservo_add_test(ros2_components_test SOURCES components_test.cpp LIBRARIES ros2_impl ros2_test_harness opencv_core
   LABELS ros2 TIMEOUT 120)
 # The cell as processes: the node and the host joined only by DDS.

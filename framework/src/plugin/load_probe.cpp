@@ -164,7 +164,7 @@ ProbeVerdict probe_in_child(const std::function<std::string()>& scan, double tim
     for (std::size_t done = 0; done < findings.size();) {
       const ssize_t put = ::write(result_fd, findings.data() + done, findings.size() - done);
       if (put < 0 && errno == EINTR) continue;
-      if (put <= 0) return 3;
+      if (put <= 0) ::_exit(3);  // the parent is gone or the pipe broke: no exit handlers
       done += static_cast<std::size_t>(put);
     }
     // Closed before the exit: the parent then knows the findings are whole,

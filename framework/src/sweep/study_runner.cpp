@@ -66,7 +66,7 @@ std::string failure_of(const ChildExit& o) {
 // One case as a child process: stdin from /dev/null, its output to a file,
 // its own process group; past its timeout SIGTERM (a run then writes its
 // outputs, stop reason "interrupted"), and SIGKILL when that has not ended
-// it within kGrace. A case that cannot even start is a failed case, not
+// it within kGraceS. A case that cannot even start is a failed case, not
 // the study's end.
 constexpr double kGraceS = 3.0;
 struct CaseProcess {

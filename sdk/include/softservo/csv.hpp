@@ -48,6 +48,7 @@ class Reader {
   // regular file or is larger than limits.max_file_bytes.
   explicit Reader(const std::string& path, Limits limits = {});
   ~Reader();
+  // A reader moved from holds no record: call next() on the new one.
   Reader(Reader&&) noexcept;
   Reader& operator=(Reader&&) noexcept;
   Reader(const Reader&) = delete;

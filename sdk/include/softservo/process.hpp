@@ -24,6 +24,8 @@
 
 #include <sys/types.h>
 
+#include <csignal>
+
 #include <cstddef>
 #include <functional>
 #include <memory>
@@ -52,10 +54,12 @@ struct ChildOptions {
   // When the child itself has ended, SIGKILL to whatever is left in its
   // group (own_group only): no stray grandchildren.
   bool kill_group_on_exit = true;
-  // Killed (SIGKILL) when the parent dies, so no child outlives a host that
-  // crashed or was killed. Linux ties this to the thread that started the
+  // Sent death_signal when the parent dies, so no child outlives a host
+  // that crashed or was killed (SIGTERM lets a child that has children of
+  // its own end them). Linux ties this to the thread that started the
   // child: start a long-lived child from a thread that lives as long.
   bool die_with_parent = true;
+  int death_signal = SIGKILL;
   std::size_t capture_limit = std::size_t{16} << 20;  // bytes kept per captured stream
   std::vector<std::string> environment;               // "NAME=VALUE", set on top of the parent's
 };
