@@ -71,3 +71,12 @@ add_test(NAME kinds_listed_once_finds_lists
 set_tests_properties(kinds_listed_once_finds_lists PROPERTIES LABELS unit TIMEOUT 60
   PASS_REGULAR_EXPRESSION "lists\\.cpp:1: names the kinds .*lists\\.cpp:4: switches .*lists\\.sh:3: names the kinds .*3 place\\(s\\)"
   FAIL_REGULAR_EXPRESSION "clean\\.cpp")
+
+# One CSV reader (softservo/csv.hpp), one way to start a child process
+# (softservo/process.hpp) and the log's column names in one table
+# (run/log_columns.cpp): product code has no popen, no fork of its own, no
+# comma splitting by hand, and no reader of log.csv that spells a column.
+add_test(NAME one_reader_one_launcher
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/one_reader_one_launcher.cmake)
+set_tests_properties(one_reader_one_launcher PROPERTIES LABELS unit TIMEOUT 120)
