@@ -61,12 +61,9 @@ LogField writer_of(LogGroup g) {
 
 LogSchema::LogSchema(const Pipeline& p, int k) {
   std::vector<std::string> extras;
-  add_component(p.world.get(), "world", extras);
-  add_component(p.camera.get(), "camera", extras);
-  add_component(p.tracker.get(), "tracker", extras);
-  add_component(p.estimator.get(), "estimator", extras);
-  add_component(p.controller.get(), "controller", extras);
-  for (const auto& rb : p.robots) add_component(rb.robot.get(), rb.table, extras);
+  // Every component's own columns, named after its table, in the kinds
+  // table's order.
+  for (const auto& c : p.components()) add_component(c.component, c.table, extras);
   // The components' fields were added first (to learn their names); the
   // host's come before them in the file.
   std::vector<LogField> component_fields = std::move(fields_);
