@@ -26,6 +26,14 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   libfastrtps-dev libfastcdr-dev fastddsgen
   default-jre-headless  # fastddsgen is a Java program; its package does not pull a runtime
+  # The Python package (python/, docs/python.md): pybind11 and the Python headers to build the
+  # module, numpy for the log's arrays, pandas for DataFrames (optional at run time), pytest for
+  # the `python` tests, and nbclient/nbconvert, ipykernel and matplotlib to execute
+  # docs/notebooks/quickstart.ipynb in the tests.
+  pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest
+  python3-matplotlib python3-nbclient jupyter-nbconvert python3-ipykernel
+  bash-completion  # the installed completion of `softservo` (share/bash-completion) and its test
+  help2man         # softservo.1, the man page made from `softservo --help`
 )
 missing=()
 for p in "${packages[@]}"; do

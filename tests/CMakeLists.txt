@@ -48,6 +48,9 @@ if(SOFTSERVO_SANITIZE)
 else()
   set(areas plugins unit architecture methods sim vision integration realtime faults fuzz conformance lint ros ros2)
 endif()
+if(SOFTSERVO_BUILD_PYTHON)
+  list(APPEND areas python)  # the Python package, the notebook, and the host library installed
+endif()
 if(SOFTSERVO_BUILD_LONG_TESTS)
   list(APPEND areas experiments sweep identity)  # every test there runs whole tasks
 endif()

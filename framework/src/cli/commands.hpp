@@ -47,8 +47,9 @@ int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt);
 // Joins the results.csv of shards into out_dir (results, summary, figures).
 int sweep_merge_command(const std::vector<std::string>& dirs, const std::string& out_dir, bool force);
 int validate_command(const CommonOptions& common, const std::string& config, const std::vector<std::string>& overrides);
-int plugins_command(const CommonOptions& common);
-int inspect_command(const CommonOptions& common, const std::string& name);
+// --json: the descriptions as JSON (softservo::to_json), the data the Python package returns.
+int plugins_command(const CommonOptions& common, bool json = false);
+int inspect_command(const CommonOptions& common, const std::string& name, bool json = false);
 struct ConformanceCommandOptions {
   std::string target;                  // library file or component name
   std::uint64_t seed = 1;              // --seed

@@ -2,6 +2,7 @@
 #include "cli/commands.hpp"
 #include "cli/stop_signals.hpp"
 #include "scaffold/templates.hpp"
+#include "softservo/version.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -68,24 +69,14 @@ CLI::App* add_conformance_command(CLI::App& app, softservo::host::ConformanceCom
   return cmd;
 }
 
-}  // namespace
+struct SweepMergeArgs {
+  std::vector<std::string> dirs;
+  std::string out;
+  bool force = false;
+  CLI::App* cmd = nullptr;
+};
 
-int main(int argc, char** argv) {
-  using namespace softservo::host;
-  // First of all (cli/stop_signals.hpp); the commands that never poll for
-  // it get the default action back below.
-  install_stop_signal_handlers();
-  CLI::App app{"softservo: model-free visually servoed deformation control of elastic objects"};
-  app.require_subcommand(1);
-  // Global options may also follow the subcommand: `softservo plugins --plugin-path DIR`.
-  app.fallthrough();
-  CommonOptions common;
-  app.add_option("--plugin-path", common.plugin_paths, "extra plugin directory (searched first; repeatable)");
-
-  RunCommandOptions run;
-  auto* run_cmd = add_run_command(app, run);
-
-  SweepCommandOptions sweep;
+CLI::App* add_sweep_command(CLI::App& app, softservo::host::SweepCommandOptions& sweep, SweepMergeArgs& merge) {
   sweep.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   auto* sweep_cmd = app.add_subcommand("sweep",
                                        "run a study: a pipeline over a grid of overrides, each case "
@@ -96,13 +87,35 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--shard", sweep.shard, "I/N: run only the I-th of N deterministic slices");
   sweep_cmd->add_flag("--dry-run", sweep.dry_run, "check every case and print its command; run nothing");
   sweep_cmd->add_flag("--force", sweep.force, "start afresh: replace an earlier study in --out instead of resuming it");
-  std::vector<std::string> merge_dirs;
-  std::string merge_out;
-  auto* merge_cmd = sweep_cmd->add_subcommand("merge", "join the results of shards of one study");
-  merge_cmd->add_option("dirs", merge_dirs, "the shards' output directories")->required();
-  merge_cmd->add_option("--out", merge_out, "output directory")->required();
-  bool merge_force = false;
-  merge_cmd->add_flag("--force", merge_force, "replace an earlier merge in --out");
+  merge.cmd = sweep_cmd->add_subcommand("merge", "join the results of shards of one study");
+  merge.cmd->add_option("dirs", merge.dirs, "the shards' output directories")->required();
+  merge.cmd->add_option("--out", merge.out, "output directory")->required();
+  merge.cmd->add_flag("--force", merge.force, "replace an earlier merge in --out");
+  return sweep_cmd;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace softservo::host;
+  // First of all (cli/stop_signals.hpp); the commands that never poll for
+  // it get the default action back below.
+  install_stop_signal_handlers();
+  CLI::App app{"softservo: model-free visually servoed deformation control of elastic objects"};
+  app.set_version_flag("--version", std::string("softservo ") + SOFTSERVO_SDK_VERSION);
+  app.require_subcommand(1);
+  // Global options may also follow the subcommand: `softservo plugins --plugin-path DIR`.
+  app.fallthrough();
+  CommonOptions common;
+  app.add_option("--plugin-path", common.plugin_paths, "extra plugin directory (searched first; repeatable)");
+
+  RunCommandOptions run;
+  auto* run_cmd = add_run_command(app, run);
+
+  SweepCommandOptions sweep;
+  SweepMergeArgs merge;
+  auto* sweep_cmd = add_sweep_command(app, sweep, merge);
+  auto* merge_cmd = merge.cmd;
 
   std::string validate_config;
   std::vector<std::string> validate_overrides;
@@ -111,11 +124,15 @@ int main(int argc, char** argv) {
   validate_cmd->add_option("--set", validate_overrides, "override KEY=VALUE (repeatable)");
 
   auto* plugins_cmd = app.add_subcommand("plugins", "list every component: kind, name, version, description");
+  bool plugins_json = false;
+  plugins_cmd->add_flag("--json", plugins_json, "every component with its parameters, as JSON");
 
   std::string inspect_name;
   auto* inspect_cmd = app.add_subcommand("inspect", "describe one component and all its parameters");
   inspect_cmd->add_option("name", inspect_name, "component name (or task, safety, plugins, realtime, faults)")
       ->required();
+  bool inspect_json = false;
+  inspect_cmd->add_flag("--json", inspect_json, "the same, as JSON");
 
   ConformanceCommandOptions conformance;
   auto* conformance_cmd = add_conformance_command(app, conformance);
@@ -155,6 +172,8 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
     // One line that starts with "error:", like every other error; CLI11's
     // own printer gives its bare message.
@@ -168,7 +187,7 @@ int main(int argc, char** argv) {
   if (!*run_cmd && !*sweep_cmd && !*identify_cmd) restore_default_stop_signals();
   try {
     if (*run_cmd) return run_command(common, run);
-    if (*merge_cmd) return sweep_merge_command(merge_dirs, merge_out, merge_force);
+    if (*merge_cmd) return sweep_merge_command(merge.dirs, merge.out, merge.force);
     if (*sweep_cmd) {
       if (sweep.study.empty() || sweep.out_dir.empty()) {
         std::cerr << "error: sweep needs a study file and --out DIR: softservo sweep STUDY.toml --out DIR\n";
@@ -177,8 +196,8 @@ int main(int argc, char** argv) {
       return sweep_command(common, sweep);
     }
     if (*validate_cmd) return validate_command(common, validate_config, validate_overrides);
-    if (*plugins_cmd) return plugins_command(common);
-    if (*inspect_cmd) return inspect_command(common, inspect_name);
+    if (*plugins_cmd) return plugins_command(common, plugins_json);
+    if (*inspect_cmd) return inspect_command(common, inspect_name, inspect_json);
     if (*report_cmd) return report_command(report_runs, report_out, report_force);
     if (*identify_cmd) return identify_command(common, identify_config, identify_overrides, identify_out);
     if (*conformance_cmd) return conformance_command(common, conformance);

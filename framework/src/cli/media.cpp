@@ -2,6 +2,7 @@
 
 #include "media/media_module.hpp"
 #include "softservo/error.hpp"
+#include "util/library_dir.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -24,9 +25,12 @@ std::string printable(const char* text) {
 
 const MediaEntryPoints& entry_points() {
   static const MediaEntryPoints* api = [] {
+    // Next to libsoftservo-host in lib/, or in lib/ beside the bin/ of an
+    // executable the host is linked into.
     std::error_code ec;
-    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    const std::string path = (exe.parent_path().parent_path() / "lib" / "libsoftservo-media.so").string();
+    std::string path = (fs::path(host_code_dir()) / "libsoftservo-media.so").string();
+    if (!fs::is_regular_file(path, ec))
+      path = (fs::path(executable_dir()).parent_path() / "lib" / "libsoftservo-media.so").string();
     void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);  // never closed: see media.hpp
     if (!handle) throw Error("cannot load the media module (images, videos, windows): " + printable(::dlerror()));
     using Entry = const MediaEntryPoints* (*)();

@@ -1,4 +1,5 @@
 // `softservo run CONFIG`: build the pipeline, run it, write the outputs.
+#include "api/run_core.hpp"
 #include "cli/commands.hpp"
 #include "cli/load.hpp"
 #include "cli/media.hpp"
@@ -44,11 +45,12 @@ int run_command(const CommonOptions& common, const RunCommandOptions& opt) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitUsage;
   }
-  RunOptions ro;
-  ro.out_dir = opt.out_dir.empty() ? "runs/" + loaded.config.task.name : opt.out_dir;
-  ro.clock = opt.clock == "wall" ? Clock::Wall : Clock::Virtual;
-  ro.interrupt = &stop_signal_received();
-  ro.quiet = opt.quiet;
+  RunRequest req;
+  req.out_dir = opt.out_dir.empty() ? "runs/" + loaded.config.task.name : opt.out_dir;
+  req.prepare_out_dir = false;  // here, after the recording directory
+  req.clock = opt.clock == "wall" ? Clock::Wall : Clock::Virtual;
+  req.interrupt = &stop_signal_received();
+  req.quiet = opt.quiet;
   std::vector<std::unique_ptr<CycleObserver>> observers;
   RunResult result;
   try {
@@ -56,12 +58,12 @@ int run_command(const CommonOptions& common, const RunCommandOptions& opt) {
     if (!opt.video.empty()) observers.push_back(media::video_observer(loaded.config, opt.video));
     // The recording before --out: it may lie inside it, which then sees it empty.
     if (!opt.record.empty()) prepare_output_dir(opt.record, recording_layout(), opt.force);
-    prepare_output_dir(ro.out_dir, run_layout(), opt.force);
-    if (opt.snapshot) observers.push_back(media::snapshot_observer(loaded.config, ro.out_dir));
+    prepare_output_dir(req.out_dir, run_layout(), opt.force);
+    if (opt.snapshot) observers.push_back(media::snapshot_observer(loaded.config, req.out_dir));
     if (!opt.record.empty()) observers.push_back(media::record_observer(opt.record));
     if (opt.display) observers.push_back(media::display_observer(loaded.config));
-    for (auto& o : observers) ro.observers.push_back(o.get());
-    result = run_pipeline(pipeline, loaded.config, ro);
+    for (auto& o : observers) req.observers.push_back(o.get());
+    result = run_built(pipeline, loaded.config, req).result;
   } catch (const OutputError& e) {  // config.toml: before anything started
     std::cerr << "error: " << e.what() << "; nothing was commanded\n";
     return kExitNotConverged;
@@ -72,7 +74,7 @@ int run_command(const CommonOptions& common, const RunCommandOptions& opt) {
   if (!result.output_error.empty()) {
     // Never "converged" with a cut log or an empty summary: one error line,
     // what the run itself did after it, exit 1.
-    std::cerr << "error: " << result.output_error << "; the run's outputs in " << ro.out_dir << " are incomplete\n";
+    std::cerr << "error: " << result.output_error << "; the run's outputs in " << req.out_dir << " are incomplete\n";
     std::cerr << "the run: " << describe(result) << "\n";
     return kExitNotConverged;
   }
@@ -81,7 +83,7 @@ int run_command(const CommonOptions& common, const RunCommandOptions& opt) {
     // Every file the run wrote into its directory (--video and --record name their own paths).
     std::string files = "config.toml,log.csv,summary.json";
     if (opt.snapshot) files += ",first.png,last.png";
-    std::cout << "outputs: " << ro.out_dir << "/{" << files << "}\n";
+    std::cout << "outputs: " << req.out_dir << "/{" << files << "}\n";
     if (!opt.video.empty()) std::cout << "video: " << opt.video << "\n";
     if (!opt.record.empty()) std::cout << "recording: " << opt.record << "\n";
   }

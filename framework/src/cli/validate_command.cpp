@@ -1,7 +1,7 @@
-// `softservo validate CONFIG`: every check short of running.
+// `softservo validate CONFIG`: every check short of running, through the
+// library (softservo/host.hpp) as any program would.
 #include "cli/commands.hpp"
-#include "cli/load.hpp"
-#include "run/pipeline.hpp"
+#include "softservo/host.hpp"
 
 #include <iostream>
 
@@ -10,13 +10,14 @@ namespace softservo::host {
 int validate_command(const CommonOptions& common, const std::string& config,
                      const std::vector<std::string>& overrides) {
   try {
-    auto loaded = load_pipeline(common, config, overrides);
-    auto pipeline = Pipeline::build(loaded.config, *loaded.registry);
-    const int k = pipeline.tracker->point_count();
-    if (k >= 0) pipeline.check_points(loaded.config, k);
-    std::cout << config << ": ok (m = " << pipeline.m << ", " << pipeline.features.size() << " feature block(s), "
-              << pipeline.robots.size() << " robot(s)"
-              << (k >= 0 ? ", k = " + std::to_string(k) + " points" : std::string(", k known after the first frame"))
+    const softservo::Host host(HostOptions{common.plugin_paths});
+    const softservo::Pipeline pipeline = host.load(config, overrides);
+    for (const auto& w : pipeline.warnings()) std::cerr << w << "\n";
+    const Validation v = pipeline.validate();
+    std::cout << config << ": ok (m = " << v.m << ", " << v.feature_blocks << " feature block(s), " << v.robots
+              << " robot(s)"
+              << (v.points ? ", k = " + std::to_string(*v.points) + " points"
+                           : std::string(", k known after the first frame"))
               << ")\n";
     return kExitOk;
   } catch (const std::exception& e) {

@@ -5,6 +5,7 @@
 #include "plugin/load_probe.hpp"
 #include "softservo/error.hpp"
 #include "softservo/plugin.hpp"
+#include "util/library_dir.hpp"
 #include "util/suggest.hpp"
 
 #define BOOST_DLL_USE_STD_FS 1
@@ -41,9 +42,14 @@ void split_into(const std::string& list, std::vector<std::string>& out) {
 
 std::string default_plugin_dir() {
   std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path dir = exe.parent_path().parent_path() / "lib" / "softservo" / "plugins";
+  // Next to libsoftservo-host (lib/softservo/plugins), whichever program
+  // loaded it; then next to an executable the host is linked into.
+  if (const std::string lib = host_code_dir(); !lib.empty()) {
+    const fs::path dir = fs::path(lib) / "softservo" / "plugins";
+    if (fs::is_directory(dir, ec)) return dir.string();
+  }
+  if (const std::string exe = executable_dir(); !exe.empty()) {
+    const fs::path dir = fs::path(exe).parent_path() / "lib" / "softservo" / "plugins";
     if (fs::is_directory(dir, ec)) return dir.string();
   }
 #ifdef SOFTSERVO_BUILD_PLUGIN_DIR

@@ -16,6 +16,7 @@
 // thread waits for the writer: back-pressure, never a dropped row.
 #pragma once
 
+#include "run/log_row.hpp"
 #include "softservo/types.hpp"
 
 #include <atomic>
@@ -28,7 +29,7 @@
 
 namespace softservo::host {
 
-class CsvLog {
+class CsvLog final : public LogRow {
  public:
   static constexpr std::size_t kBufferRows = 256;  // the ring: the most rows ever unwritten
   static constexpr std::size_t kWakeRows = 32;     // rows that wake the writer early
@@ -47,11 +48,9 @@ class CsvLog {
 
   // [loop] Row building: push() exactly columns() values, then end_row()
   // hands the line to the writer. No allocation after open().
-  void push(double v);
-  void push(VectorCRef v) {
-    for (Eigen::Index i = 0; i < v.size(); ++i) push(v(i));
-  }
-  void end_row();
+  using LogRow::push;
+  void push(double v) override;
+  void end_row() override;
   // Writes every pending row, stops the writer thread and closes the file.
   void close();
 

@@ -11,46 +11,46 @@ using S = const CycleSignals&;
 LogField writer_of(LogGroup g) {
   switch (g) {
     case LogGroup::t:
-      return [](S s, CsvLog& l) { l.push(s.t); };
+      return [](S s, LogRow& l) { l.push(s.t); };
     case LogGroup::phase:
-      return [](S s, CsvLog& l) { l.push(static_cast<double>(s.phase)); };
+      return [](S s, LogRow& l) { l.push(static_cast<double>(s.phase)); };
     case LogGroup::x:
-      return [](S s, CsvLog& l) { l.push(s.x); };
+      return [](S s, LogRow& l) { l.push(s.x); };
     case LogGroup::s:
-      return [](S s, CsvLog& l) { l.push(s.s.uv); };
+      return [](S s, LogRow& l) { l.push(s.s.uv); };
     case LogGroup::valid:
-      return [](S s, CsvLog& l) {
+      return [](S s, LogRow& l) {
         for (auto v : s.s.valid) l.push(v ? 1.0 : 0.0);
       };
     case LogGroup::eta:
-      return [](S s, CsvLog& l) { l.push(s.eta); };
+      return [](S s, LogRow& l) { l.push(s.eta); };
     case LogGroup::err:
-      return [](S s, CsvLog& l) { l.push(s.err); };
+      return [](S s, LogRow& l) { l.push(s.err); };
     case LogGroup::u:
-      return [](S s, CsvLog& l) { l.push(s.u_sent); };
+      return [](S s, LogRow& l) { l.push(s.u_sent); };
     case LogGroup::p:
-      return [](S s, CsvLog& l) { l.push(s.out.p); };
+      return [](S s, LogRow& l) { l.push(s.out.p); };
     case LogGroup::H:
-      return [](S s, CsvLog& l) { l.push(s.out.energy); };
+      return [](S s, LogRow& l) { l.push(s.out.energy); };
     case LogGroup::A:
-      return [](S s, CsvLog& l) {  // row-major, as LogColumns names them
+      return [](S s, LogRow& l) {  // row-major, as LogColumns names them
         for (Eigen::Index i = 0; i < s.A.rows(); ++i)
           for (Eigen::Index j = 0; j < s.A.cols(); ++j) l.push(s.A(i, j));
       };
     case LogGroup::z:
-      return [](S s, CsvLog& l) { l.push(s.z); };
+      return [](S s, LogRow& l) { l.push(s.z); };
     case LogGroup::etadot:
-      return [](S s, CsvLog& l) { l.push(s.etadot); };
+      return [](S s, LogRow& l) { l.push(s.etadot); };
     case LogGroup::xdot:
-      return [](S s, CsvLog& l) { l.push(s.xdot); };
+      return [](S s, LogRow& l) { l.push(s.xdot); };
     case LogGroup::cond:
-      return [](S s, CsvLog& l) { l.push(s.condition); };
+      return [](S s, LogRow& l) { l.push(s.condition); };
     case LogGroup::near_singular:
-      return [](S s, CsvLog& l) { l.push(s.out.near_singular ? 1.0 : 0.0); };
+      return [](S s, LogRow& l) { l.push(s.out.near_singular ? 1.0 : 0.0); };
     case LogGroup::limited:
-      return [](S s, CsvLog& l) { l.push(s.limited ? 1.0 : 0.0); };
+      return [](S s, LogRow& l) { l.push(s.limited ? 1.0 : 0.0); };
     case LogGroup::degenerate:
-      return [](S s, CsvLog& l) { l.push(s.degenerate >= 0 ? 1.0 : 0.0); };
+      return [](S s, LogRow& l) { l.push(s.degenerate >= 0 ? 1.0 : 0.0); };
     case LogGroup::extra:
       break;  // the components' own, added by add_component
   }
@@ -82,13 +82,13 @@ void LogSchema::add_component(const Component* c, const std::string& table, std:
   if (names.empty()) return;
   for (const auto& n : names) extras.push_back(table + "." + n);
   auto buffer = std::make_shared<Vector>(Vector::Zero(static_cast<Eigen::Index>(names.size())));
-  fields_.push_back([c, buffer](S, CsvLog& l) {
+  fields_.push_back([c, buffer](S, LogRow& l) {
     c->log_values(*buffer);
     l.push(*buffer);
   });
 }
 
-void LogSchema::write_row(const CycleSignals& sig, CsvLog& log) const {
+void LogSchema::write_row(const CycleSignals& sig, LogRow& log) const {
   for (const auto& write : fields_) write(sig, log);
   log.end_row();
 }

@@ -4,9 +4,9 @@
 // list and cannot drift apart.
 #pragma once
 
-#include "run/csv_log.hpp"
 #include "run/cycle_signals.hpp"
 #include "run/log_columns.hpp"
+#include "run/log_row.hpp"
 #include "run/pipeline.hpp"
 
 #include <functional>
@@ -16,7 +16,7 @@
 namespace softservo::host {
 
 // Writes one group's values (exactly as many as it has columns).
-using LogField = std::function<void(const CycleSignals&, CsvLog&)>;
+using LogField = std::function<void(const CycleSignals&, LogRow&)>;
 
 class LogSchema {
  public:
@@ -28,7 +28,7 @@ class LogSchema {
   const LogColumns& columns() const { return columns_; }
   std::vector<std::string> header() const { return columns_.names(); }
   // [loop] One row: every field's values, then the end of the line.
-  void write_row(const CycleSignals& sig, CsvLog& log) const;
+  void write_row(const CycleSignals& sig, LogRow& log) const;
 
  private:
   void add_component(const Component* c, const std::string& table, std::vector<std::string>& extras);

@@ -19,7 +19,7 @@ nlohmann::json stats(const TimingStats& s) {
 }
 }  // namespace
 
-void write_summary(const std::string& path, const RunResult& r) {
+std::string summary_json(const RunResult& r) {
   nlohmann::json j;
   j["task"] = r.task;
   j["converged"] = r.converged;
@@ -57,8 +57,10 @@ void write_summary(const std::string& path, const RunResult& r) {
       {"timer_slack_ns", rt.timer_slack_ns >= 0 ? nlohmann::json(rt.timer_slack_ns) : nlohmann::json(nullptr)},
       {"spin_us", rt.spin_us},
       {"acquisition_thread", rt.acquisition_thread}};
-  write_whole_file(path, j.dump(2) + "\n");
+  return j.dump(2) + "\n";
 }
+
+void write_summary(const std::string& path, const RunResult& r) { write_whole_file(path, summary_json(r)); }
 
 std::string describe(const RunResult& r) {
   // Each coordinate at its unit's precision, grouped by unit ("[-0.55 0.69] px  [-0.0003] rad").
