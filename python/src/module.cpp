@@ -116,9 +116,10 @@ py::list read_study(const std::string& dir) {
 void register_errors(py::module_& m) {
   py::module_ errors = py::module_::import("softservo._errors");
   // Held for the interpreter's life (released, never destroyed after it).
-  static PyObject* config_error = errors.attr("ConfigError").release().ptr();
-  static PyObject* plugin_error = errors.attr("PluginError").release().ptr();
-  static PyObject* error = errors.attr("Error").release().ptr();
+  static PyObject* config_error = py::object(errors.attr("ConfigError")).release().ptr();
+  static PyObject* plugin_error = py::object(errors.attr("PluginError")).release().ptr();
+  static PyObject* error = py::object(errors.attr("Error")).release().ptr();
+  m.attr("ConfigError") = py::handle(config_error);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
