@@ -7,8 +7,9 @@
 
 # Debian's interpreter, whose numpy, pandas and pytest the packages provide
 # (a pyenv or venv python3 found first on PATH has none of them).
-if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
-  set(Python_EXECUTABLE /usr/bin/python3)
+# Cached, so that the tests (tests/python) run the same interpreter.
+if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the interpreter the Python package is built for")
 endif()
 set(PYBIND11_FINDPYTHON ON)
 softservo_require(pybind11 pybind11-dev CONFIG)

@@ -8,6 +8,8 @@ set(python_env
   # The plugin scan's cache in the build tree, not the user's home.
   XDG_CACHE_HOME=${PROJECT_BINARY_DIR}/tests/python/cache
   MPLBACKEND=Agg
+  # The notebook's kernel would warn about frozen modules on every start.
+  PYDEVD_DISABLE_FILE_VALIDATION=1
   PYTHONDONTWRITEBYTECODE=1)
 file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
 foreach(test IN LISTS python_tests)
