@@ -22,7 +22,10 @@ add_custom_command(OUTPUT ${scaffold_embedded}
   COMMENT "Embedding the new-plugin skeletons"
   VERBATIM)
 target_sources(softservo_framework PRIVATE ${scaffold_embedded})
-target_include_directories(softservo_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(softservo_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# The library's API (include/softservo/host.hpp) is for the host's own
+# sources and for the users of softservo_host below, not for the tests.
+target_include_directories(softservo_framework PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # OpenCV's core and imgproc only: imgcodecs, videoio and highgui (~240
 # libraries) live in the media module below, never in the host.
 target_link_libraries(softservo_framework PUBLIC softservo::sdk

@@ -8,7 +8,7 @@
 #include "api/run_core.hpp"
 #include "cli/load.hpp"
 #include "run/pipeline.hpp"
-#include "run/run_result.hpp"
+#include "run/summary_json.hpp"
 
 namespace softservo {
 

@@ -1,5 +1,6 @@
 #include "run/run_result.hpp"
 
+#include "run/summary_json.hpp"
 #include "softservo/error.hpp"
 #include "util/checked_file.hpp"
 #include "util/unit_format.hpp"

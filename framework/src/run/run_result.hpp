@@ -50,8 +50,6 @@ struct RunResult {
   std::string output_error;  // the first output not written completely ("cannot write PATH: why")
 };
 
-// The text of summary.json.
-std::string summary_json(const RunResult& r);
 // Writes summary.json. Throws OutputError (util/checked_file.hpp) if any
 // write fails.
 void write_summary(const std::string& path, const RunResult& r);
