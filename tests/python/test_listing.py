@@ -17,7 +17,9 @@ def test_plugins_lists_every_kind_with_parameters():
     by_name = {c["name"]: c for c in listed}
     assert by_name["broyden"]["kind"] == "estimator"
     assert by_name["point"]["kind"] == "feature"
-    assert {"camera", "tracker", "feature", "estimator", "controller", "robot", "world"} <= {c["kind"] for c in listed}
+    # The kinds and names of the program's text listing, line for line.
+    text = subprocess.run([softservo.program(), "plugins"], check=True, capture_output=True, text=True).stdout
+    assert [(c["kind"], c["name"]) for c in listed] == [tuple(line.split()[:2]) for line in text.splitlines()]
     gain = next(p for p in by_name["broyden"]["parameters"] if p["name"] == "gain")
     assert gain["default"] == "0.01" and gain["type"] == "float"
 
