@@ -80,6 +80,7 @@ include(GNUInstallDirs)
 find_program(HELP2MAN_PROGRAM help2man)
 if(HELP2MAN_PROGRAM)
   set(man_dir ${PROJECT_BINARY_DIR}/man)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS man/softservo-help.sh.in)
   file(READ man/softservo-help.sh.in help_stand_in)
   string(REPLACE "@PROGRAM@" "$<TARGET_FILE:softservo>" help_stand_in "${help_stand_in}")
   file(GENERATE OUTPUT ${man_dir}/bin/softservo CONTENT "${help_stand_in}"
