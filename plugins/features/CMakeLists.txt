@@ -5,7 +5,10 @@ add_library(features_impl STATIC
   point_feature.cpp
   distance_feature.cpp
   angle_feature.cpp
-  curvature_feature.cpp)
+  curvature_feature.cpp
+  fourier_contour_feature.cpp
+  moments_feature.cpp
+  centerline_feature.cpp)
 target_include_directories(features_impl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(features_impl PUBLIC softservo::sdk)
 target_link_libraries(features_impl PRIVATE softservo_warnings)

@@ -123,7 +123,11 @@ TEST_CASE("incomplete metadata fails on metadata and parameters only") {
 // The defects a first kit missed: each caught by its own check.
 
 TEST_CASE("a Jacobian right only at the smallest n fails on jacobian only") {
-  expect_fails_only("wrong_jacobian_n3_plugin", {"broken_centroid_n jacobian"}, {"worst at n = 8"});
+  expect_fails_only("wrong_jacobian_n3_plugin", {"broken_centroid_n jacobian"}, {"worst at n = 64"});
+}
+
+TEST_CASE("a Jacobian right up to 8 points, wrong on outlines of more, fails on jacobian only") {
+  expect_fails_only("wrong_jacobian_many_points_plugin", {"broken_fourier_table jacobian"}, {"(n = 7, 8, 13, 32, 64;"});
 }
 
 TEST_CASE("a Jacobian wrong only for a non-default choice fails on jacobian only") {

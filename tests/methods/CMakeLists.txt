@@ -1,5 +1,6 @@
 # The paper's methods: features, estimators, control laws, baselines.
 softservo_add_test(methods_features SOURCES test_features.cpp LIBRARIES features_impl TIMEOUT 60)
+softservo_add_test(methods_contour_features SOURCES test_contour_features.cpp LIBRARIES features_impl TIMEOUT 60)
 softservo_add_test(methods_broyden SOURCES test_broyden.cpp LIBRARIES estimators_impl TIMEOUT 60)
 softservo_add_test(methods_robust_solver SOURCES test_robust_solver.cpp LIBRARIES softservo::sdk TIMEOUT 60)
 softservo_add_test(methods_passivity SOURCES test_passivity_loop.cpp LIBRARIES controllers_impl TIMEOUT 60)

@@ -11,14 +11,18 @@
 #include "estimators/rls_estimator.hpp"
 #include "estimators/sliding_window_estimator.hpp"
 #include "features/angle_feature.hpp"
+#include "features/centerline_feature.hpp"
 #include "features/curvature_feature.hpp"
 #include "features/distance_feature.hpp"
+#include "features/fourier_contour_feature.hpp"
+#include "features/moments_feature.hpp"
 #include "features/point_feature.hpp"
 #include "method_context.hpp"
 
 #include <doctest/doctest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstddef>
 #include <memory>
 
@@ -76,9 +80,18 @@ TEST_CASE("feature eval does not allocate") {
                   2);
   fs.emplace_back(
       std::make_unique<features::CurvatureFeature>(method_context(features::CurvatureFeature::params(), {}, 1, 3)), 3);
+  fs.emplace_back(std::make_unique<features::FourierContourFeature>(
+                      method_context(features::FourierContourFeature::params(), {}, 12, 16)),
+                  16);
+  fs.emplace_back(
+      std::make_unique<features::MomentsFeature>(method_context(features::MomentsFeature::params(), {}, 4, 12)), 12);
+  fs.emplace_back(std::make_unique<features::CenterlineFeature>(method_context(
+                      features::CenterlineFeature::params(), {{"parameter", std::string("chord")}}, 8, 20)),
+                  20);
   for (auto& [f, n] : fs) {
     Vector s = Vector::LinSpaced(2 * n, 10.0, 300.0);
     s(1) += 17.0;
+    for (int k = 3; k < s.size(); k += 2) s(k) += 40.0 * std::sin(0.7 * k);  // not collinear: the main paths
     Vector eta(f->dimension());
     Matrix jac(f->dimension(), 2 * n);
     CHECK(allocations([&](int i) {

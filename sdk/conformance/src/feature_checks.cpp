@@ -1,5 +1,5 @@
 // Feature checks over the feature's real input space: several point counts
-// n (the smallest accepted, the smallest + 1, 5 and 8), parameter sets drawn
+// n (the smallest accepted, the smallest + 1, 5, 8, 13, 32 and 64), parameter sets drawn
 // from the declarations, and the configuration families that break features
 // (random, coincident, collinear, isotropic regular polygons, near-degenerate
 // within 1e-6 px). Checked: every entry written, finite output, analytic
@@ -37,11 +37,15 @@ struct Variants {
   std::vector<int> ns;               // the point counts accepted
 };
 
+// The smallest n and its neighbour (odd and even counts differ for
+// features that pair points up, or sample an outline), then counts a
+// contour gives (13, 32, 64 points): a feature of many points (a Fourier
+// descriptor, a centre line) is checked well past its smallest size.
 std::vector<int> counts_to_try(const Shape& shape, const Options& opt) {
   if (opt.points > 0) return {opt.points};
   const int n0 = shape.feature_points;
   std::vector<int> out{n0};
-  for (int n : {n0 + 1, 5, 8})
+  for (int n : {n0 + 1, 5, 8, 13, 32, 64})
     if (n > out.back()) out.push_back(n);
   return out;
 }

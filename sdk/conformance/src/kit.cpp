@@ -274,8 +274,11 @@ std::string Shape::describe() const {
 std::vector<Shape> shapes_to_try(Kind kind) {
   switch (kind) {
     case Kind::Feature: {
+      // Every small n, then the sizes of outlines: a Fourier descriptor of K
+      // harmonics needs 2K + 1 points at least.
       std::vector<Shape> s;
       for (int n = 1; n <= 8; ++n) s.push_back({0, n});
+      for (int n : {13, 16, 32, 64}) s.push_back({0, n});
       return s;
     }
     case Kind::Estimator:
