@@ -14,10 +14,12 @@ add_library(sim_impl STATIC
   src/camera_model.cpp
   src/renderer.cpp
   src/two_way_split.cpp
+  src/silhouette.cpp
   src/world.cpp
-  src/components.cpp)
+  src/components.cpp
+  src/outline_truth.cpp)
 target_include_directories(sim_impl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sim_impl PUBLIC softservo::sdk Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d Threads::Threads)
+target_link_libraries(sim_impl PUBLIC softservo::sdk outline_geometry Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d Threads::Threads)
 target_link_libraries(sim_impl PRIVATE softservo_warnings)
 # The per-cycle hot paths (element forces and tangents, the rasteriser) at
 # -O3 in optimised builds: at -O2 GCC leaves Eigen's fixed-size 3×3 kernels

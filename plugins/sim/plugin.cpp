@@ -1,5 +1,6 @@
 // The softservo_sim plugin library: the simulated world and its components.
 #include "sim/components.hpp"
+#include "sim/outline_truth.hpp"
 #include "sim/world.hpp"
 
 #include <softservo/plugin.hpp>
@@ -21,6 +22,10 @@ SOFTSERVO_PLUGIN(
     softservo::describe<sim::SimTruth>("sim.truth", "1.0.0",
                                        "ground-truth tracker: exact marker projections of the sim world",
                                        sim::SimTruth::params(), {"needs-world"}),
+    softservo::describe<sim::SimOutline>(
+        "sim.outline", "1.0.0",
+        "ground-truth outline: N points of the body's exact silhouette (or its centre line), ordered as contour",
+        sim::SimOutline::params(), {"needs-world", "outline"}),
     softservo::describe<sim::SimOracle>(
         "sim.oracle", "1.0.0", "exact deformation Jacobian of point features by finite differences of the sim world",
         sim::SimOracle::params(), {"needs-world"}))

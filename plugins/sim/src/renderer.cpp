@@ -59,8 +59,12 @@ Renderer::Renderer(const ElasticBody& body, const PinholeCamera& camera, const R
   const int W = width(), H = height();
   build_textures(body);
 
-  // Backdrop: a matte table, mid grey with a soft large-scale variation.
-  {
+  // Backdrop: a matte table, mid grey with a soft large-scale variation; or
+  // a plain cloth (one grey level: its colour is put in by finish_image).
+  if (options.backdrop == Backdrop::Plain) {
+    background_.create(H, W, CV_8U);
+    background_.setTo(cv::Scalar(std::clamp(options.backdrop_grey, 0, 255)));
+  } else {
     std::mt19937_64 rng(options.seed * 7919 + 17);
     cv::Mat small(std::max(2, H / 40), std::max(2, W / 40), CV_32F);
     std::uniform_real_distribution<float> u(-1.f, 1.f);
@@ -202,7 +206,8 @@ void Renderer::build_textures(const ElasticBody& body) {
 double Renderer::lambert(const Eigen::Vector3d& n) const { return 0.55 + 0.45 * std::max(0.0, n.dot(light_)); }
 
 void Renderer::draw_triangle(Layers& into, Band& band, const Vertex& v0, const Vertex& v1, const Vertex& v2,
-                             double shade, int face, double albedo, const std::vector<std::uint8_t>& hidden) {
+                             double shade, int face, double albedo, const std::vector<std::uint8_t>& hidden,
+                             std::uint8_t solid_material) {
   const int W = width();
   const double area = (v1.p - v0.p).x() * (v2.p - v0.p).y() - (v1.p - v0.p).y() * (v2.p - v0.p).x();
   if (std::abs(area) < 1e-12) return;
@@ -268,7 +273,7 @@ void Renderer::draw_triangle(Layers& into, Band& band, const Vertex& v0, const V
       if (z >= zrow[x]) continue;
       zrow[x] = z;
       if (!textured) {
-        mrow[x] = 2;
+        mrow[x] = solid_material;
         grow[x] = flat;
         continue;
       }
@@ -332,14 +337,19 @@ void Renderer::draw_box(Layers& into, Band& band, const SolidBox& b, const std::
     if (!(Xc.z() > 1e-6)) return;  // crossing the camera plane: not drawn
     v[k] = {{cc.fx * Xc.x() / Xc.z() + cc.cx, cc.fy * Xc.y() / Xc.z() + cc.cy}, Xc.z(), 0, 0};
   }
+  // A support under a plain backdrop is covered by the cloth: its grey
+  // level, unshaded, and backdrop in the material ids (coloured with it).
+  const bool cloth = b.support && options_.backdrop == Backdrop::Plain;
+  const double albedo = cloth ? std::clamp(options_.backdrop_grey, 0, 255) / 255.0 : b.albedo;
+  const std::uint8_t material = cloth ? 0 : 2;
   for (const auto& fc : corner_faces) {
     Eigen::Vector3d nrm = (P[fc[1]] - P[fc[0]]).cross(P[fc[2]] - P[fc[0]]);
     if (nrm.dot(b.pose.translation() - P[fc[0]]) > 0) nrm = -nrm;  // make it outward
     if (nrm.dot(C - P[fc[0]]) <= 0) continue;
     nrm.normalize();
-    const double s = lambert(nrm);
-    draw_triangle(into, band, v[fc[0]], v[fc[1]], v[fc[2]], s, -1, b.albedo, hidden);
-    draw_triangle(into, band, v[fc[0]], v[fc[2]], v[fc[3]], s, -1, b.albedo, hidden);
+    const double s = cloth ? 1.0 : lambert(nrm);
+    draw_triangle(into, band, v[fc[0]], v[fc[1]], v[fc[2]], s, -1, albedo, hidden, material);
+    draw_triangle(into, band, v[fc[0]], v[fc[2]], v[fc[3]], s, -1, albedo, hidden, material);
   }
 }
 
@@ -528,7 +538,10 @@ void Renderer::finish_image(cv::Mat& out) {
     add_sensor_noise(*src, r0, noisy_);
     src = &noisy_;
   }
-  // Colour: tint the body yellow (a cleaning sponge), the rest stays neutral.
+  // Colour: tint the body yellow (a cleaning sponge), the rest stays
+  // neutral; a plain backdrop takes its colour (plus the pixel's noise).
+  const bool cloth = options_.backdrop == Backdrop::Plain;
+  const int level = std::clamp(options_.backdrop_grey, 0, 255);
   for (int r = 0; r < H; ++r) {
     const std::uint8_t* g = src->ptr<std::uint8_t>(r);
     const std::uint8_t* m = work_.material.ptr<std::uint8_t>(r);  // ideal-image ids (close enough under distortion)
@@ -536,7 +549,12 @@ void Renderer::finish_image(cv::Mat& out) {
     for (int c = 0; c < W; ++c) {
       if (m[c] == 1)
         o[c] = cv::Vec3b(static_cast<std::uint8_t>(g[c] * 0.45), static_cast<std::uint8_t>(g[c] * 0.9), g[c]);
-      else
+      else if (cloth && m[c] == 0) {
+        const int noise = g[c] - level;
+        o[c] = cv::Vec3b(cv::saturate_cast<std::uint8_t>(options_.backdrop_color[0] + noise),
+                         cv::saturate_cast<std::uint8_t>(options_.backdrop_color[1] + noise),
+                         cv::saturate_cast<std::uint8_t>(options_.backdrop_color[2] + noise));
+      } else
         o[c] = cv::Vec3b(g[c], g[c], g[c]);
     }
   }

@@ -68,6 +68,10 @@ struct ElasticSettings {
   double camera_intensity_noise;
   double camera_fps;
   bool camera_color;
+  std::string camera_backdrop;
+  int camera_backdrop_grey;
+  softservo::Doubles camera_backdrop_color;
+  bool camera_draw_grippers;
   int camera_render_threads;
   bool log;
 
@@ -246,6 +250,31 @@ struct ElasticSettings {
           .unit("Hz")
           .doc("frame rate of sim.camera; between frames the last one is held");
       s.field("camera.color", &S::camera_color).def(false).doc("render BGR (a yellow sponge) instead of grey");
+      s.field("camera.backdrop", &S::camera_backdrop)
+          .def("table")
+          .one_of({"table", "plain"})
+          .doc(
+              "what is behind the object: table (a softly varying mid-grey table) or plain (a cloth of one "
+              "colour, backdrop_grey / backdrop_color, which also covers the table and the clamping fixture: "
+              "a lab's set-up for segmenting the object's outline)");
+      s.field("camera.backdrop_grey", &S::camera_backdrop_grey)
+          .def(std::int64_t{r.backdrop_grey})
+          .range(0, 255)
+          .unit("grey level")
+          .doc("the plain backdrop's grey level in grey images (the default contrasts with the bright sponge)");
+      s.field("camera.backdrop_color", &S::camera_backdrop_color)
+          .def(
+              softservo::Doubles{double(r.backdrop_color[0]), double(r.backdrop_color[1]), double(r.backdrop_color[2])})
+          .size(3)
+          .range(0, 255)
+          .doc(
+              "the plain backdrop's colour [B, G, R] in colour images (the default: a blue cloth, against "
+              "the yellow sponge and the grey grippers)");
+      s.field("camera.draw_grippers", &S::camera_draw_grippers)
+          .def(true)
+          .doc(
+              "draw the grippers (jaws, gripper bodies, flanges); false shows the object unoccluded (for "
+              "checking a vision path against the true outline)");
       s.field("camera.render_threads", &S::camera_render_threads)
           .def(std::int64_t{r.threads})
           .range(1, 2)
@@ -312,6 +341,11 @@ WorldConfig config_from(const ElasticSettings& p) {
   c.intensity_noise = p.camera_intensity_noise;
   c.fps = p.camera_fps;
   w.render.color = p.camera_color;
+  w.render.backdrop = p.camera_backdrop == "plain" ? Backdrop::Plain : Backdrop::Table;
+  w.render.backdrop_grey = p.camera_backdrop_grey;
+  for (std::size_t i = 0; i < 3 && i < p.camera_backdrop_color.size(); ++i)
+    w.render.backdrop_color[i] = static_cast<int>(std::lround(p.camera_backdrop_color[i]));
+  w.render.grippers = p.camera_draw_grippers;
   w.render.threads = p.camera_render_threads;
   w.render.marker_radius = p.object_marker_radius;
   w.render.texture_ppm = p.object_texture_ppm;
@@ -447,6 +481,7 @@ void ElasticWorld::scene_boxes(std::vector<SolidBox>& out) const {
     b.half = 0.5 * cfg.size + Eigen::Vector3d::Constant(0.008);
     b.half[ax] = th / 2;
     b.albedo = 0.48;
+    b.support = true;
     out.push_back(b);
   }
   // The table: a slab under the object's footprint (with a margin), its top
@@ -458,8 +493,10 @@ void ElasticWorld::scene_boxes(std::vector<SolidBox>& out) const {
                                            table->height() - th / 2);
     b.half = Eigen::Vector3d(0.75 * cfg.size.x(), 0.75 * cfg.size.y(), th / 2);
     b.albedo = 0.35;
+    b.support = true;
     out.push_back(b);
   }
+  if (!config_.render.grippers) return;
   // Gripper jaws on every grasp region, moved with the grasp.
   for (int g = 0; g < body_->grasp_count(); ++g) {
     const auto& box = body_->grasp_box(g);

@@ -42,6 +42,7 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <random>
@@ -50,11 +51,20 @@
 namespace sim {
 
 // A solid box: centre pose in the world, half extents, grey albedo (0..1).
+// A support (the table, the clamping fixture) is covered by the backdrop's
+// cloth when the backdrop is plain (drawn in its colour, as backdrop).
 struct SolidBox {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   Eigen::Vector3d half = Eigen::Vector3d::Constant(0.01);
   double albedo = 0.5;
+  bool support = false;
 };
+
+// What is behind the object: the matte table of the default scene (mid
+// grey, softly varying), or a plain cloth of one colour, the usual lab
+// set-up for segmenting an object from its background (the `contour`
+// tracker). Plain also covers the supports (SolidBox::support).
+enum class Backdrop { Table, Plain };
 
 struct RenderOptions {
   double texture_ppm = 4000.0;   // texels per metre of the body's surface
@@ -67,6 +77,12 @@ struct RenderOptions {
   // 1: draw on the calling thread; 2: two bands of rows at once, one on a
   // helper thread (the same image, about half the wall time).
   int threads = 2;
+  Backdrop backdrop = Backdrop::Table;
+  int backdrop_grey = 25;                          // plain backdrop, grey images
+  std::array<int, 3> backdrop_color{150, 80, 35};  // plain backdrop, colour images (BGR: a blue cloth)
+  // Draw the grippers (jaws, gripper bodies, flanges). false: an unoccluded
+  // view of the object, for checking a vision path against the true outline.
+  bool grippers = true;
 };
 
 class Renderer {
@@ -144,8 +160,10 @@ class Renderer {
     cv::Mat marker_near;   // CV_8U, 1 within two texels of a marker (skip the alpha lookup elsewhere)
   };
   void build_textures(const ElasticBody& body);
+  // face >= 0: the body (textured); else a solid of grey albedo·shade,
+  // written as `solid_material` (2, or 0 for a support under a plain backdrop).
   void draw_triangle(Layers& into, Band& band, const Vertex& v0, const Vertex& v1, const Vertex& v2, double shade,
-                     int face, double albedo, const std::vector<std::uint8_t>& hidden);
+                     int face, double albedo, const std::vector<std::uint8_t>& hidden, std::uint8_t solid_material = 2);
   void draw_body(Layers& into, Band& band, const ElasticBody& body, const std::vector<std::uint8_t>& hidden);
   // After the bands: lens distortion, sensor noise and colour into `out`
   // (a grey undistorted frame is finished inside the bands).

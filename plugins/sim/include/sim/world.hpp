@@ -19,6 +19,7 @@
 #include "sim/body.hpp"
 #include "sim/camera_model.hpp"
 #include "sim/renderer.hpp"
+#include "sim/silhouette.hpp"
 
 #include <softservo/component.hpp>
 #include <softservo/fault_target.hpp>
@@ -111,6 +112,12 @@ class ElasticWorld : public softservo::World, public softservo::FaultTarget {
   void project_markers(Eigen::Ref<Eigen::VectorXd> uv, std::vector<std::uint8_t>& valid) const;
   int marker_count() const { return body_->marker_count(); }
 
+  // The body's true outline in the current image: the outer boundary of
+  // its projection, counter-clockwise on screen (sim/silhouette.hpp),
+  // without the grippers or anything else that may hide part of it. False
+  // when no part of the body faces the camera.
+  bool true_outline(softservo::outline::Points& out) const { return silhouette_.compute(*body_, *camera_, out); }
+
   // Fault injection: marker i is hidden (not drawn, reported invalid) for
   // the next `cycles` calls of advance(); cycles < 0 = until unhidden.
   void hide_marker(int i, int cycles);
@@ -136,6 +143,7 @@ class ElasticWorld : public softservo::World, public softservo::FaultTarget {
   bool started_ = false;
   long cycles_ = 0;
   mutable Eigen::VectorXd force_work_;
+  mutable Silhouette silhouette_;  // scratch of true_outline()
 };
 
 // Why a solve failed, for fault messages: "did not converge: <reason>
