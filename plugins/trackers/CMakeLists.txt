@@ -13,7 +13,10 @@ add_library(trackers_impl STATIC
   initial_points.cpp
   assignment.cpp
   lucas_kanade.cpp
-  markers.cpp)
+  markers.cpp
+  segmentation.cpp
+  iso_contour.cpp
+  contour.cpp)
 target_include_directories(trackers_impl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(trackers_impl PUBLIC softservo::sdk outline_geometry opencv_core opencv_imgproc opencv_video)
 target_link_libraries(trackers_impl PRIVATE softservo_warnings)

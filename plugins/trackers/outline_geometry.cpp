@@ -153,6 +153,43 @@ double Polyline::default_start() const {
   return project(c + Point(t, 0.0));
 }
 
+void Polyline::line_crossings(const Point& o, const Point& d, std::vector<std::pair<double, int>>& out) const {
+  out.clear();
+  for (int i = 0; i < segment_count(); ++i) {
+    const Point a = segment_start(i), ab = segment_end(i) - a;
+    const double denom = cross(d, ab);
+    if (std::fabs(denom) < 1e-15) continue;
+    const Point ao = a - o;
+    const double li = cross(ao, d) / denom;
+    // Half-open on the segment, so a line through a vertex crosses once.
+    if (li >= 0.0 && li < 1.0) out.emplace_back(cross(ao, ab) / denom, i);
+  }
+  std::sort(out.begin(), out.end());
+}
+
+bool Polyline::chord(const Point& o, const Point& d, std::vector<std::pair<double, int>>& scratch, double& t0, int& s0,
+                     double& t1, int& s1) const {
+  line_crossings(o, d, scratch);
+  const std::size_t n = scratch.size();
+  if (n < 2) return false;
+  double best = std::numeric_limits<double>::infinity();
+  bool found = false;
+  // Crossings alternate entering and leaving: pairs (0, 1), (2, 3), ...
+  for (std::size_t k = 0; k + 1 < n; k += 2) {
+    const double a = scratch[k].first, b = scratch[k + 1].first;
+    const double gap = a > 0 ? a : (b < 0 ? -b : 0.0);
+    if (gap < best) {
+      best = gap;
+      t0 = a;
+      s0 = scratch[k].second;
+      t1 = b;
+      s1 = scratch[k + 1].second;
+      found = true;
+    }
+  }
+  return found;
+}
+
 void Polyline::resample(double start, int N, Point* out, int* segments) const {
   if (N <= 0) return;
   const double L = length();
@@ -167,10 +204,13 @@ void Polyline::resample(double start, int N, Point* out, int* segments) const {
 // -------------------------------------------------------------- CentreLine
 
 void CentreLine::reserve(int n) {
+  const auto fine = static_cast<std::size_t>(fine_count(n));
   line_.reserve(static_cast<std::size_t>(n));
-  next_.reserve(static_cast<std::size_t>(n));
   flagged_.reserve(static_cast<std::size_t>(n));
-  scratch_.reserve(static_cast<std::size_t>(n));
+  for (auto* v : {&state_, &fine_, &mid_}) v->reserve(fine);
+  for (auto* v : {&state_flags_, &fine_flags_, &placed_}) v->reserve(fine);
+  scratch_.reserve(fine);
+  crossings_.reserve(256);
 }
 
 bool CentreLine::initialise(const Polyline& outline, int n, const Point& first_end) {
@@ -201,61 +241,160 @@ bool CentreLine::initialise(const Polyline& outline, int n, const Point& first_e
   if (!outline.ray(c, e, t1, s1) || !outline.ray(c, -e, t2, s2)) return false;
   Point a = c + t1 * e, b = c - t2 * e;
   if ((b - first_end).norm() < (a - first_end).norm()) std::swap(a, b);
-  line_.resize(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) line_[static_cast<std::size_t>(i)] = a + (b - a) * (static_cast<double>(i) / (n - 1));
-  flagged_.assign(static_cast<std::size_t>(n), 0);
+  // A first line that already follows a bent rod: the midpoints of the two
+  // sides between the axis' ends (refine() then makes it local).
+  line_.assign(static_cast<std::size_t>(n), Point::Zero());
+  pair_sides(outline, outline.project(a), outline.project(b));
+  state_flags_.assign(state_.size(), 0);
+  output();
   return true;
+}
+
+bool CentreLine::find_end(const Polyline& outline, int end, double band_width, double& position, int& segment) {
+  // The line's direction between 1.5 and 0.5 widths from this end (where
+  // refine() put it on the outline's chords: not the last half width, which
+  // only runs straight to the old end, or a bent end would bend it further),
+  // continued to where it leaves the outline.
+  scratch_.assign(state_, false);
+  const double L = scratch_.length();
+  const double near = std::clamp(0.5 * band_width, 1e-3, 0.25 * L), far = std::clamp(1.5 * band_width, 2e-3, 0.5 * L);
+  const Point from = scratch_.at(end == 0 ? near : L - near);
+  const Point back = scratch_.at(end == 0 ? far : L - far);
+  Point tau = from - back;
+  if (!(tau.norm() > 1e-12)) return false;
+  tau.normalize();
+  double t0 = 0, t1 = 0;
+  int s0 = 0, s1 = 0;
+  if (!outline.chord(from, tau, crossings_, t0, s0, t1, s1) || !(t1 > 0)) return false;
+  position = outline.project(from + t1 * tau);
+  segment = s1;
+  return true;
+}
+
+void CentreLine::pair_sides(const Polyline& outline, double e0, double e1) {
+  // Side A runs counter-clockwise from end 0 to end 1, side B clockwise;
+  // the line is their midpoints at the same fraction of each.
+  const double L = outline.length();
+  const double a_len = std::fmod(e1 - e0 + 2 * L, L), b_len = L - a_len;
+  const int fine = fine_count(static_cast<int>(line_.size()));
+  mid_.resize(static_cast<std::size_t>(fine));
+  for (int k = 0; k < fine; ++k) {
+    const double f = static_cast<double>(k) / (fine - 1);
+    mid_[static_cast<std::size_t>(k)] = 0.5 * (outline.at(e0 + f * a_len) + outline.at(e0 - f * b_len));
+  }
+  respace(mid_, state_);
+}
+
+void CentreLine::respace(const Points& from, Points& to) {
+  scratch_.assign(from, false);
+  const int fine = fine_count(static_cast<int>(line_.size()));
+  to.resize(static_cast<std::size_t>(fine));
+  for (int k = 0; k < fine; ++k) to[static_cast<std::size_t>(k)] = scratch_.at(scratch_.length() * k / (fine - 1));
+}
+
+void CentreLine::output() {
+  scratch_.assign(state_, false);
+  const int n = static_cast<int>(line_.size()), fine = static_cast<int>(state_.size());
+  flagged_.assign(static_cast<std::size_t>(n), 0);
+  for (int i = 0; i < n; ++i) {
+    int seg = 0;
+    line_[static_cast<std::size_t>(i)] = scratch_.at(scratch_.length() * i / (n - 1), &seg);
+    flagged_[static_cast<std::size_t>(i)] = state_flags_[static_cast<std::size_t>(seg)] ||
+                                            state_flags_[static_cast<std::size_t>(std::min(seg + 1, fine - 1))];
+  }
+  flagged_.front() = state_flags_.front();
+  flagged_.back() = state_flags_.back();
+}
+
+double CentreLine::band_width(const Polyline& outline) {
+  scratch_.assign(state_, false);
+  return std::fabs(screen_area(outline.points())) / std::max(scratch_.length(), 1e-9);
 }
 
 double CentreLine::refine(const Polyline& outline, int iterations, double tolerance) {
   const int n = static_cast<int>(line_.size());
   double moved = 0.0;
-  if (n < 2) return moved;
-  flagged_.assign(static_cast<std::size_t>(n), 0);
+  if (n < 2 || state_.size() < 2 || outline.length() <= 0) return moved;
+  const int fine = static_cast<int>(state_.size());
   for (int it = 0; it < iterations; ++it) {
-    next_.assign(line_.begin(), line_.end());
-    std::fill(flagged_.begin(), flagged_.end(), std::uint8_t{0});
-    for (int i = 1; i + 1 < n; ++i) {
-      Point tau = line_[static_cast<std::size_t>(i + 1)] - line_[static_cast<std::size_t>(i - 1)];
+    const double width = band_width(outline);
+    double e0 = 0, e1 = 0;
+    int g0 = 0, g1 = 0;
+    if (!find_end(outline, 0, width, e0, g0) || !find_end(outline, 1, width, e1, g1)) {
+      state_flags_.assign(state_.size(), 1);
+      output();
+      return moved;
+    }
+    // The line through the new ends, sampled finely.
+    const Point E0 = outline.at(e0), E1 = outline.at(e1);
+    mid_.assign(state_.begin(), state_.end());
+    mid_.front() = E0;
+    mid_.back() = E1;
+    respace(mid_, fine_);
+    scratch_.assign(fine_, false);
+    const double len = scratch_.length();
+    fine_flags_.assign(static_cast<std::size_t>(fine), 0);
+    placed_.assign(static_cast<std::size_t>(fine), 0);
+    // More than half a width from both ends, each sample goes to the
+    // midpoint of the outline's chord along the line's normal there; nearer
+    // an end the chord would run into the end's cap, so those samples lie
+    // on the straight line from the end to the first sample placed.
+    mid_.assign(fine_.begin(), fine_.end());
+    int first = -1, last = -1;
+    const double spacing = len / (fine - 1);
+    // The tangent over a width (half each side): smooth enough that
+    // neighbouring normals do not cross inside the band.
+    const int reach = std::max(2, static_cast<int>(std::ceil(0.5 * width / std::max(spacing, 1e-9))));
+    for (int k = 1; k + 1 < fine; ++k) {
+      const double s = spacing * k;
+      if (s < 0.5 * width || len - s < 0.5 * width) continue;
+      const int lo = std::max(0, k - reach), hi = std::min(fine - 1, k + reach);
+      Point tau = fine_[static_cast<std::size_t>(hi)] - fine_[static_cast<std::size_t>(lo)];
       if (!(tau.norm() > 1e-12)) continue;
       tau.normalize();
       const Point nrm(-tau.y(), tau.x());
       double ta = 0, tb = 0;
       int sa = 0, sb = 0;
-      const Point& p = line_[static_cast<std::size_t>(i)];
-      if (outline.ray(p, nrm, ta, sa) && outline.ray(p, -nrm, tb, sb)) {
-        next_[static_cast<std::size_t>(i)] = p + nrm * (0.5 * (ta - tb));
-        flagged_[static_cast<std::size_t>(i)] = outline.segment_flagged(sa) || outline.segment_flagged(sb);
-      } else {
-        flagged_[static_cast<std::size_t>(i)] = 1;
+      const Point& p = fine_[static_cast<std::size_t>(k)];
+      if (!outline.chord(p, nrm, crossings_, ta, sa, tb, sb)) continue;
+      mid_[static_cast<std::size_t>(k)] = p + nrm * (0.5 * (ta + tb));
+      fine_flags_[static_cast<std::size_t>(k)] = outline.segment_flagged(sa) || outline.segment_flagged(sb);
+      placed_[static_cast<std::size_t>(k)] = 1;
+      if (first < 0) first = k;
+      last = k;
+    }
+    mid_.front() = E0;
+    mid_.back() = E1;
+    // An end is only as good as what placed it: its segment of the outline
+    // and the chords within 1.5 widths that gave its direction.
+    fine_flags_.front() = outline.segment_flagged(g0);
+    fine_flags_.back() = outline.segment_flagged(g1);
+    for (int k = 1; k + 1 < fine; ++k) {
+      if (!fine_flags_[static_cast<std::size_t>(k)]) continue;
+      if (spacing * k <= 1.5 * width) fine_flags_.front() = 1;
+      if (len - spacing * k <= 1.5 * width) fine_flags_.back() = 1;
+    }
+    if (first > 0) {
+      const Point A = mid_[static_cast<std::size_t>(first)], B = mid_[static_cast<std::size_t>(last)];
+      for (int k = 1; k < first; ++k) {
+        mid_[static_cast<std::size_t>(k)] = E0 + (A - E0) * (double(k) / first);
+        fine_flags_[static_cast<std::size_t>(k)] = fine_flags_.front() || fine_flags_[static_cast<std::size_t>(first)];
+      }
+      for (int k = last + 1; k + 1 < fine; ++k) {
+        mid_[static_cast<std::size_t>(k)] = B + (E1 - B) * (double(k - last) / (fine - 1 - last));
+        fine_flags_[static_cast<std::size_t>(k)] = fine_flags_.back() || fine_flags_[static_cast<std::size_t>(last)];
       }
     }
-    // The ends: the line continued along its tangent, from the next point in.
-    for (int end = 0; end < 2; ++end) {
-      const int i = end == 0 ? 0 : n - 1, inner = end == 0 ? 1 : n - 2;
-      Point tau = line_[static_cast<std::size_t>(i)] - line_[static_cast<std::size_t>(inner)];
-      if (!(tau.norm() > 1e-12)) continue;
-      tau.normalize();
-      double t = 0;
-      int seg = 0;
-      const Point& from = line_[static_cast<std::size_t>(inner)];
-      if (outline.ray(from, tau, t, seg)) {
-        next_[static_cast<std::size_t>(i)] = from + t * tau;
-        flagged_[static_cast<std::size_t>(i)] = outline.segment_flagged(seg);
-      } else {
-        flagged_[static_cast<std::size_t>(i)] = 1;
-      }
-    }
-    // Equal spacing again (the chords slide the points along the line).
-    scratch_.assign(next_, false);
+    // Equally spaced again; the flags follow their samples' order.
     moved = 0.0;
-    for (int i = 0; i < n; ++i) {
-      const Point q = scratch_.at(scratch_.length() * i / (n - 1));
-      moved = std::max(moved, (q - line_[static_cast<std::size_t>(i)]).norm());
-      line_[static_cast<std::size_t>(i)] = q;
-    }
+    respace(mid_, fine_);
+    for (int k = 0; k < fine; ++k)
+      moved = std::max(moved, (fine_[static_cast<std::size_t>(k)] - state_[static_cast<std::size_t>(k)]).norm());
+    state_.swap(fine_);
+    state_flags_.assign(fine_flags_.begin(), fine_flags_.end());
     if (moved <= tolerance) break;
   }
+  output();
   return moved;
 }
 

@@ -1,4 +1,5 @@
 // The vision trackers' plugin library: its descriptor and component list.
+#include "contour.hpp"
 #include "lucas_kanade.hpp"
 #include "markers.hpp"
 
@@ -12,4 +13,8 @@ SOFTSERVO_PLUGIN(softservo_trackers,
                  softservo::describe<softservo::trackers::MarkerTracker>(
                      "markers", "1.0.0",
                      "dark/bright/coloured dot detector keeping identities by prediction and assignment",
-                     softservo::trackers::MarkerTracker::params()))
+                     softservo::trackers::MarkerTracker::params()),
+                 softservo::describe<softservo::trackers::ContourTracker>(
+                     "contour", "1.0.0",
+                     "N ordered points on an object's outline (or centre line) segmented from a plain backdrop",
+                     softservo::trackers::ContourTracker::params(), {"outline"}))

@@ -67,3 +67,11 @@ if(TARGET softservo AND TARGET softservo_sim AND XVFB_RUN AND XDOTOOL)
             ${PROJECT_SOURCE_DIR}/configs/sim_point_2dof_vision.toml ${PROJECT_BINARY_DIR}/test-runs/pick-window)
   set_tests_properties(vision_pick_window PROPERTIES TIMEOUT 240 LABELS "vision;integration")
 endif()
+
+# The contour tracker on rendered scenes against the simulator's true outline.
+if(TARGET sim_impl)
+  add_library(contour_scenes STATIC contour_scenes.cpp)
+  target_link_libraries(contour_scenes PUBLIC trackers_impl sim_impl opencv_imgcodecs opencv_imgproc)
+  target_link_libraries(contour_scenes PRIVATE softservo_warnings)
+  softservo_add_test(vision_contour SOURCES test_contour.cpp LIBRARIES contour_scenes LABELS vision)
+endif()
