@@ -113,7 +113,8 @@ Params default_params(const ComponentInfo& info, int m, std::vector<std::string>
   // A tracker's starting points, when it takes them: the dots of the
   // synthetic scene the tracker checks render. A tracker that reads x
   // (its points are a mapping of the robots' coordinates) keeps its own.
-  if (info.kind == Kind::Tracker && !has_trait(info, "reads-x")) {
+  // (An outline tracker's points are not dots: its own count and start.)
+  if (info.kind == Kind::Tracker && !has_trait(info, "reads-x") && !has_trait(info, "outline")) {
     // `initial_points` is the name in-tree trackers use; `initial` the one
     // older third-party trackers may still declare.
     for (const char* key : {"initial_points", "initial"})

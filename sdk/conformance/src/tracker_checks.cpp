@@ -1,6 +1,10 @@
 // Tracker checks on synthetic textured images with exact ground truth:
 // sub-pixel accuracy under translation and rotation, and a point that leaves
 // the image reported invalid (never clamped to the border or guessed).
+// Trackers of outlines (trait "outline": their points slide along the
+// object's edge, they are not fixed on it) get a bright shape on a plain
+// backdrop instead, and each valid point is measured against the nearest
+// point of the true outline.
 #include "kit.hpp"
 #include "synthetic_images.hpp"
 
@@ -114,6 +118,72 @@ TrackRun run_sequence(const ComponentInfo& info, const Options& opt, const std::
   return out;
 }
 
+// An outline tracker on the silhouette scene: every valid point against
+// the true outline; a valid point whose nearest outline point is outside
+// the image (it runs along the image's edge, where the object is cut)
+// counts as "valid outside".
+TrackRun run_outline_sequence(const ComponentInfo& info, const Options& opt, const std::vector<Motion>& motions) {
+  TrackRun out;
+  std::string error;
+  auto tracker = make_as<Tracker>(info, make_context(info, tracker_params(info, opt), 0, 0, opt.seed), error);
+  if (!tracker) {
+    out.failure = "does not construct: " + error;
+    return out;
+  }
+  const SilhouetteScene scene(kW, kH);
+  Frame frame;
+  scene.render(motions.front().t, motions.front().angle, frame.image);
+  frame.index = 0;
+  const Vector no_x;
+  PointSet s;
+  try {
+    tracker->init(&frame, TrackContext{0.0, no_x}, s);
+  } catch (const std::exception& e) {
+    out.failure = std::string("init failed: ") + e.what();
+    return out;
+  }
+  if (s.size() < 3) {
+    out.failure = fmt::format("init gave {} points; an outline needs 3 or more", s.size());
+    return out;
+  }
+  double sum2 = 0.0;
+  for (std::size_t k = 0; k < motions.size(); ++k) {
+    if (k > 0) {
+      scene.render(motions[k].t, motions[k].angle, frame.image);
+      frame.t = k * 0.04;
+      frame.index = static_cast<std::int64_t>(k);
+      tracker->track(&frame, TrackContext{frame.t, no_x}, s);
+    }
+    for (int i = 0; i < s.size(); ++i) {
+      bool inside = true;
+      const cv::Point2d p(s.uv(2 * i), s.uv(2 * i + 1));
+      const double err = scene.distance(p, motions[k].t, motions[k].angle, &inside);
+      const bool valid = s.valid[static_cast<std::size_t>(i)] != 0;
+      if (!inside || err > 3.0) {  // not on the visible outline: on the image's edge
+        ++out.outside;
+        if (valid) {
+          ++out.valid_outside;
+          out.worst_outside_error = std::max(out.worst_outside_error, err);
+        }
+        continue;
+      }
+      if (!valid) {
+        ++out.invalid_inside;
+        continue;
+      }
+      out.max_error = std::max(out.max_error, err);
+      sum2 += err * err;
+      ++out.samples;
+    }
+  }
+  out.rms = out.samples ? std::sqrt(sum2 / out.samples) : 0.0;
+  return out;
+}
+
+TrackRun run_any(const ComponentInfo& info, const Options& opt, const std::vector<Motion>& motions) {
+  return has_trait(info, "outline") ? run_outline_sequence(info, opt, motions) : run_sequence(info, opt, motions);
+}
+
 void report_accuracy(Reporter& r, const std::string& check, const std::string& what, const TrackRun& run) {
   const std::string expected =
       fmt::format("every point inside stays valid, max error ≤ {} px, RMS ≤ {} px", num(kMaxError), num(kRmsError));
@@ -138,21 +208,21 @@ std::vector<Motion> translation() {
 
 void check_translation(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
   if (has_trait(info, "reads-x")) return r.skip("translation", kReadsX);
-  report_accuracy(r, "translation", "0.37, 0.23 px/frame for 40 frames", run_sequence(info, opt, translation()));
+  report_accuracy(r, "translation", "0.37, 0.23 px/frame for 40 frames", run_any(info, opt, translation()));
 }
 
 void check_rotation(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
   if (has_trait(info, "reads-x")) return r.skip("rotation", kReadsX);
   std::vector<Motion> rotation;
   for (int k = 0; k <= 40; ++k) rotation.push_back({{0.0, 0.0}, k * 0.4 * M_PI / 180.0});
-  report_accuracy(r, "rotation", "0.4°/frame about the centre for 40 frames", run_sequence(info, opt, rotation));
+  report_accuracy(r, "rotation", "0.4°/frame about the centre for 40 frames", run_any(info, opt, rotation));
 }
 
 void check_leaves_image(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
   if (has_trait(info, "reads-x")) return r.skip("leaves-image", kReadsX);
   std::vector<Motion> exit_right;
   for (int k = 0; k <= 40; ++k) exit_right.push_back({{3.0 * k, 0.0}, 0.0});
-  const TrackRun run = run_sequence(info, opt, exit_right);
+  const TrackRun run = run_any(info, opt, exit_right);
   const std::string expected = "a point whose true position is outside the image is invalid";
   if (!run.failure.empty())
     r.fail("leaves-image", run.failure, expected);
@@ -173,10 +243,18 @@ void check_heap_steady(const ComponentInfo& info, const Shape&, const Options& o
   auto tracker = make_as<Tracker>(info, make_context(info, tracker_params(info, opt), 0, 0, opt.seed), error);
   if (!tracker) return r.fail("heap-steady", "does not construct any more: " + error, "constructs");
   const bool images = !has_trait(info, "reads-x");
+  const bool outline = has_trait(info, "outline");
   const TexturedScene scene(kW, kH, kDots);
+  const SilhouetteScene shape(kW, kH);
+  const auto render = [&](const Motion& m, cv::Mat& img) {
+    if (outline)
+      shape.render(m.t, m.angle, img);
+    else
+      scene.render(m.t, m.angle, img);
+  };
   const auto motions = translation();
   Frame frame;
-  scene.render(motions.front().t, motions.front().angle, frame.image);
+  render(motions.front(), frame.image);
   // A tracker that reads x wants as many coordinates as its mapping has:
   // the first size its init accepts.
   Vector x = Vector::Zero(2);
@@ -195,7 +273,7 @@ void check_heap_steady(const ComponentInfo& info, const Shape&, const Options& o
   AllocationCount half[2];  // the first and the second half of the calls
   int calls = 0;
   for (std::size_t k = 1; k < motions.size(); ++k) {
-    scene.render(motions[k].t, motions[k].angle, frame.image);  // not counted: the camera's work
+    render(motions[k], frame.image);  // not counted: the camera's work
     frame.t = k * 0.04;
     frame.index = static_cast<std::int64_t>(k);
     const TrackContext ctx{frame.t, x};
