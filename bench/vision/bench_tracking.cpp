@@ -4,7 +4,9 @@
 // same window, levels and criteria — one call, and the forward + backward
 // pair of OpenCV's own forward-backward check — and the `markers` tracker.
 // Each plugin configuration is compared with the bare code doing the same
-// LK work. Printed, never asserted.
+// LK work. Then the `contour` tracker on rendered footage (bench_contour.hpp).
+// Printed, never asserted.
+#include "bench_contour.hpp"
 #include "lucas_kanade.hpp"
 #include "markers.hpp"
 
@@ -81,6 +83,7 @@ int main() {
       {"FB-only", {{"refine", std::string("none")}, {"min_similarity", -1.0}, {"reseed", false}}},
       {"min", {{"fb_threshold", 0.0}, {"refine", std::string("none")}, {"min_similarity", -1.0}, {"reseed", false}}},
   };
+  double lk_at_20 = 0.0;
   for (int k : {1, 5, 20}) {
     std::vector<cv::Point2f> init;
     const auto imgs = footage(k, frames, init);
@@ -135,6 +138,7 @@ int main() {
         markers = std::min(markers, run_tracker(tr));
       }
     }
+    if (k == 20) lk_at_20 = plugin[0];
     std::printf("%4d %8.1f %8.1f | %8.1f %8.1f %8.1f %8.1f | %11.3f %11.3f %10.3f %8.3f | %8.1f\n", k, bare, bare_fb,
                 plugin[0], plugin[1], plugin[2], plugin[3], plugin[0] / bare, plugin[0] / bare_fb, plugin[1] / bare,
                 plugin[3] / bare, markers);
@@ -145,5 +149,6 @@ int main() {
       "check, centroid refinement, appearance check); no-FB = fb_threshold 0; FB-only = the check without refinement\n"
       "or appearance; min = everything off. The plugin builds each frame's pyramid once and reuses it as the next\n"
       "frame's previous one; the bare calls build both on every call.\n");
+  print_contour_costs(lk_at_20);
   return 0;
 }

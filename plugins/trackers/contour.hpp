@@ -28,9 +28,11 @@
 //          frame's (least squares over a shift of ±1.5 spacings, refined by
 //          a parabola): no jumps, and no marker on the object;
 //        start = "dot": the outline point nearest a dark dot on the object
-//          (below `dot_threshold` in grey, the one nearest `anchor` at the
-//          first frame, then followed within `dot_gate` px): a material
-//          reference that does not drift; while the dot is unseen, alignment;
+//          (below `dot_threshold` in grey; at the first frame the one
+//          nearest `anchor`, or without one the dot nearest the default
+//          start anywhere on the object; then followed within `dot_gate`
+//          px): a material reference that does not drift; while the dot is
+//          unseen, alignment;
 //      open: the centre line (outline_geometry.hpp), refined from the last
 //      frame's by `iterations` rounds, from the end nearest `anchor`
 //      (default: the end of smaller u) to the other;
@@ -43,9 +45,10 @@
 // A frame with no object (nothing above min_area) leaves every point
 // invalid at its last position; the next good frame resumes.
 //
-// Cost at 640 × 480 (bench_vision_tracking): about a millisecond per frame
-// and no net heap growth; OpenCV's contour search allocates transiently
-// (the [acquire] rule).
+// Cost at 640 × 480 (bench_vision_tracking): about 2 ms per frame for a
+// closed outline, 5 ms for a centre line (5 refinement rounds), whatever N;
+// no net heap growth: OpenCV's contour search allocates and frees within
+// the call (the [acquire] rule), the rest reuses what init() reserved.
 #pragma once
 
 #include "blob_detector.hpp"

@@ -147,7 +147,7 @@ void maybe_write(const std::string& name, const cv::Mat& img) {
   const char* dir = std::getenv("SOFTSERVO_CONTOUR_FIGURES");
   if (!dir || !*dir) return;
   std::filesystem::create_directories(dir);
-  cv::imwrite((std::filesystem::path(dir) / (name + ".png")).string(), img);
+  cv::imwrite((std::filesystem::path(dir) / (name + ".png")).string(), img, {cv::IMWRITE_PNG_COMPRESSION, 9});
 }
 
 }  // namespace contour_test
