@@ -30,7 +30,7 @@ const ComponentList& components_of(const char* file) {
 }
 }  // namespace
 
-TEST_CASE("softservo_trackers exports lucas_kanade and markers") {
+TEST_CASE("softservo_trackers exports lucas_kanade, markers and contour") {
   const ComponentList& list = components_of("softservo_trackers.so");
   std::set<std::string> names;
   for (const auto& c : list) {
@@ -44,7 +44,7 @@ TEST_CASE("softservo_trackers exports lucas_kanade and markers") {
     auto obj = c.make(vision_test::context_for(c.params));
     CHECK(dynamic_cast<Tracker*>(obj.get()) != nullptr);
   }
-  CHECK(names == std::set<std::string>{"lucas_kanade", "markers"});
+  CHECK(names == std::set<std::string>{"lucas_kanade", "markers", "contour"});
 }
 
 TEST_CASE("softservo_cameras exports video and device") {

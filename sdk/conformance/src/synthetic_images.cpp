@@ -67,6 +67,18 @@ void SilhouetteScene::render(cv::Point2d t, double angle, cv::Mat& out) const {
   for (int v = 0; v < h_; ++v) {
     auto* row = out.ptr<cv::Vec3b>(v);
     for (int u = 0; u < w_; ++u) {
+      // Farther than 2 px (radially) from the curve, the pixel is wholly in
+      // or out: only pixels on the outline are sampled.
+      {
+        const double qx = u - c.x - t.x, qy = v - c.y - t.y;
+        const double px = ca * qx + sa * qy, py = -sa * qx + ca * qy;
+        const double gap = std::hypot(px, py) - radius_at(std::atan2(-py, px));
+        if (std::abs(gap) > 2.0) {
+          const auto g = static_cast<unsigned char>(gap < 0 ? 210 : 30);
+          row[u] = cv::Vec3b(g, g, g);
+          continue;
+        }
+      }
       int in = 0;
       for (int j = 0; j < kSub; ++j)
         for (int i = 0; i < kSub; ++i) {
