@@ -109,6 +109,12 @@ FeatureStatus CenterlineFeature::eval(VectorCRef s, VectorRef eta, MatrixRef jac
   bool degenerate = !(total >= min_length_);
   const bool chord = chord_ && !coincident && total > 0.0;
   if (chord_ && !chord) degenerate = true;
+  // Chord parameters move with the direction between consecutive points,
+  // which turns fast where two are close: below 5 % of the mean spacing
+  // their derivative is too steep to trust (flagged; still exact and finite).
+  if (chord)
+    for (int i = 0; i + 1 < N; ++i)
+      if (seg_[i] < kCloseFraction * total / (N - 1)) degenerate = true;
   if (chord) {
     double acc = 0.0;
     t_[0] = 0.0;

@@ -26,8 +26,10 @@
 //
 // Needs N ≥ d + 1. Degenerate (flagged, finite): the polyline shorter than
 // `min_length` (collapsed); with "chord", two consecutive points closer than
-// 1e-9 px (the parameters' derivative is undefined there): the index
-// parameters are used instead.
+// 1e-9 px (the parameters' derivative is undefined there: the index
+// parameters are used instead) or than 5 % of the mean spacing (the
+// parameters turn with the direction between them, too steeply to trust:
+// still the chord parameters and their exact derivative).
 #pragma once
 
 #include <softservo/feature.hpp>
@@ -47,6 +49,7 @@ class CenterlineFeature final : public Feature {
   std::string unit() const override { return "px"; }
 
   static constexpr int kMaxDegree = 7;
+  static constexpr double kCloseFraction = 0.05;
 
  private:
   int n_ = 0;

@@ -1,14 +1,16 @@
 // Feature checks over the feature's real input space: several point counts
-// n (the smallest accepted, the smallest + 1, 5, 8, 13, 32 and 64), parameter sets drawn
-// from the declarations, and the configuration families that break features
-// (random, coincident, collinear, isotropic regular polygons, near-degenerate
-// within 1e-6 px). Checked: every entry written, finite output, analytic
+// n (the smallest accepted, the smallest + 1, 5, 8, 13, 32 and 64),
+// parameter sets drawn from the declarations, and the configuration
+// families that break features (random points and random simple polygons,
+// coincident, collinear, isotropic regular polygons, near-degenerate within
+// 1e-6 px). Checked: every entry written, finite output, analytic
 // ∂η/∂s against central and one-sided differences, determinism, degenerate
 // input flagged unless η is smooth there, and no allocation in eval.
 #include "kit.hpp"
 
 #include "softservo/conformance/allocation_counter.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -123,6 +125,35 @@ Vector random_points(int n, std::mt19937_64& rng) {
   return s;
 }
 
+// A random simple polygon: n points at sorted random angles about
+// (320, 240) on a random smooth closed curve r(φ) = R (1 + Σ_{k≤3} a_k
+// cos(kφ + p_k)), R in 80..160 px, a_k up to 0.15, counter-clockwise on
+// screen — an outline, as a contour tracker gives one. (A cloud of random
+// points is a self-crossing polygon whose signed area nearly cancels at
+// large n, so an outline feature — area, moments, Fourier harmonics —
+// would rightly call it degenerate.)
+Vector random_polygon(int n, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> a(0.0, 2.0 * M_PI), radius(80.0, 160.0), amp(0.0, 0.15);
+  const double R = radius(rng);
+  double ak[3], pk[3];
+  for (int k = 0; k < 3; ++k) {
+    ak[k] = amp(rng);
+    pk[k] = a(rng);
+  }
+  std::vector<double> angles(static_cast<std::size_t>(n));
+  for (auto& x : angles) x = a(rng);
+  std::sort(angles.begin(), angles.end());
+  Vector s(2 * n);
+  for (int i = 0; i < n; ++i) {
+    const double phi = angles[static_cast<std::size_t>(i)];
+    double r = 1.0;
+    for (int k = 0; k < 3; ++k) r += ak[k] * std::cos((k + 1) * phi + pk[k]);
+    s(2 * i) = 320.0 + R * r * std::cos(phi);
+    s(2 * i + 1) = 240.0 - R * r * std::sin(phi);
+  }
+  return s;
+}
+
 Vector coincident(int n) {
   Vector s(2 * n);
   for (int i = 0; i < n; ++i) s.segment<2>(2 * i) << 320.0, 240.0;
@@ -165,6 +196,9 @@ std::vector<Config> degenerate_configs(int n) {
 std::vector<Config> all_configs(int n, std::mt19937_64& rng) {
   std::vector<Config> out;
   for (int k = 0; k < 5; ++k) out.push_back({"random", "random points", random_points(n, rng)});
+  if (n >= 3)
+    for (int k = 0; k < 2; ++k)
+      out.push_back({"random", fmt::format("random simple {}-gon", n), random_polygon(n, rng)});
   for (auto& c : degenerate_configs(n)) out.push_back(std::move(c));
   if (n >= 3) {
     out.push_back({"isotropic", fmt::format("regular {}-gon", n), polygon(n, 0.0)});
@@ -240,7 +274,9 @@ GeneralPosition general_position(const Variant& v, std::uint64_t seed) {
   std::mt19937_64 rng(seed * 31 + static_cast<std::uint64_t>(v.n));
   GeneralPosition g;
   for (int k = 0; k < kRandomSamples; ++k) {
-    const Vector s = random_points(v.n, rng);
+    // Every other sample a simple polygon (n >= 3): general position for an
+    // outline as well as for a cloud of points.
+    const Vector s = v.n >= 3 && k % 2 == 1 ? random_polygon(v.n, rng) : random_points(v.n, rng);
     const Eval e = eval(*v.f, v.d, s);
     if (!e.finite()) {
       ++g.non_finite;
