@@ -92,14 +92,10 @@ CenterlineFeature::CenterlineFeature(const Context& ctx) {
   G_.assign(static_cast<std::size_t>(n_) * kMax * 2, 0.0);
 }
 
-FeatureStatus CenterlineFeature::eval(VectorCRef s, VectorRef eta, MatrixRef jac) const {
-  jac.setZero();
-  eta.setZero();
-  if (!s.allFinite()) return FeatureStatus::Degenerate;
-  const int N = n_, d = degree_, q = d + 1;
+bool CenterlineFeature::parameters(VectorCRef s, bool& chord, double& total) const {
+  const int N = n_;
   const auto pt = [&](int j) { return Eigen::Vector2d(s(2 * j), s(2 * j + 1)); };
-
-  double total = 0.0;
+  total = 0.0;
   bool coincident = false;
   for (int i = 0; i + 1 < N; ++i) {
     seg_[i] = (pt(i + 1) - pt(i)).norm();
@@ -107,7 +103,7 @@ FeatureStatus CenterlineFeature::eval(VectorCRef s, VectorRef eta, MatrixRef jac
     coincident = coincident || seg_[i] < kCoincidentPx;
   }
   bool degenerate = !(total >= min_length_);
-  const bool chord = chord_ && !coincident && total > 0.0;
+  chord = chord_ && !coincident && total > 0.0;
   if (chord_ && !chord) degenerate = true;
   // Chord parameters move with the direction between consecutive points,
   // which turns fast where two are close: below 5 % of the mean spacing
@@ -126,6 +122,44 @@ FeatureStatus CenterlineFeature::eval(VectorCRef s, VectorRef eta, MatrixRef jac
   } else {
     for (int j = 0; j < N; ++j) t_[j] = static_cast<double>(j) / (N - 1);
   }
+  return degenerate;
+}
+
+void CenterlineFeature::add_chord_terms(VectorCRef s, int nf, double total, MatrixRef jac) const {
+  // ∂P/∂ℓ_i = (Σ_{j>i} G_j − Σ_j t_j G_j) / ℓ, then ℓ_i through its two points.
+  const int N = n_, off = fixed_ends_ ? 1 : 0;
+  const auto pt = [&](int j) { return Eigen::Vector2d(s(2 * j), s(2 * j + 1)); };
+  const auto G = [&](int j, int m, int c) { return G_[(static_cast<std::size_t>(j) * kMax + m) * 2 + c]; };
+  Points W = Points::Zero(nf, 2), suffix = Points::Zero(nf, 2);
+  for (int j = 0; j < N; ++j)
+    for (int m = 0; m < nf; ++m)
+      for (int c = 0; c < 2; ++c) W(m, c) += t_[j] * G(j, m, c);
+  for (int i = N - 2; i >= 0; --i) {
+    for (int m = 0; m < nf; ++m)
+      for (int c = 0; c < 2; ++c) suffix(m, c) += G(i + 1, m, c);
+    const Eigen::Vector2d g = (pt(i + 1) - pt(i)) / seg_[i];
+    for (int m = 0; m < nf; ++m)
+      for (int c = 0; c < 2; ++c) {
+        const double h = (suffix(m, c) - W(m, c)) / total;
+        const int row = 2 * (off + m) + c;
+        for (int e = 0; e < 2; ++e) {
+          jac(row, 2 * (i + 1) + e) += h * g(e);
+          jac(row, 2 * i + e) -= h * g(e);
+        }
+      }
+  }
+}
+
+FeatureStatus CenterlineFeature::eval(VectorCRef s, VectorRef eta, MatrixRef jac) const {
+  jac.setZero();
+  eta.setZero();
+  if (!s.allFinite()) return FeatureStatus::Degenerate;
+  const int N = n_, d = degree_, q = d + 1;
+  const auto pt = [&](int j) { return Eigen::Vector2d(s(2 * j), s(2 * j + 1)); };
+
+  double total = 0.0;
+  bool chord = false;
+  const bool degenerate = parameters(s, chord, total);
 
   // The fitted control points: all, or the interior ones with the ends pinned.
   const int off = fixed_ends_ ? 1 : 0;
@@ -189,28 +223,7 @@ FeatureStatus CenterlineFeature::eval(VectorCRef s, VectorRef eta, MatrixRef jac
     for (int m = 0; m < nf; ++m)
       for (int c = 0; c < 2; ++c) G_[(static_cast<std::size_t>(j) * kMax + m) * 2 + c] = g(m, c);
   }
-  if (chord && nf > 0) {
-    // ∂P/∂ℓ_i = (Σ_{j>i} G_j − Σ_j t_j G_j) / ℓ, then ℓ_i through its two points.
-    const auto G = [&](int j, int m, int c) { return G_[(static_cast<std::size_t>(j) * kMax + m) * 2 + c]; };
-    Points W = Points::Zero(nf, 2), suffix = Points::Zero(nf, 2);
-    for (int j = 0; j < N; ++j)
-      for (int m = 0; m < nf; ++m)
-        for (int c = 0; c < 2; ++c) W(m, c) += t_[j] * G(j, m, c);
-    for (int i = N - 2; i >= 0; --i) {
-      for (int m = 0; m < nf; ++m)
-        for (int c = 0; c < 2; ++c) suffix(m, c) += G(i + 1, m, c);
-      const Eigen::Vector2d g = (pt(i + 1) - pt(i)) / seg_[i];
-      for (int m = 0; m < nf; ++m)
-        for (int c = 0; c < 2; ++c) {
-          const double h = (suffix(m, c) - W(m, c)) / total;
-          const int row = 2 * (off + m) + c;
-          for (int e = 0; e < 2; ++e) {
-            jac(row, 2 * (i + 1) + e) += h * g(e);
-            jac(row, 2 * i + e) -= h * g(e);
-          }
-        }
-    }
-  }
+  if (chord && nf > 0) add_chord_terms(s, nf, total, jac);
   return degenerate ? FeatureStatus::Degenerate : FeatureStatus::Ok;
 }
 

@@ -52,6 +52,12 @@ class CenterlineFeature final : public Feature {
   static constexpr double kCloseFraction = 0.05;
 
  private:
+  // Fills seg_ and t_; chord: whether chord parameters are used; total: the
+  // polyline's length. True: degenerate.
+  bool parameters(VectorCRef s, bool& chord, double& total) const;
+  // The chord parameters' share of ∂η/∂s, from G_.
+  void add_chord_terms(VectorCRef s, int nf, double total, MatrixRef jac) const;
+
   int n_ = 0;
   int degree_ = 3;
   bool chord_ = false;

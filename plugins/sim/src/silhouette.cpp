@@ -23,23 +23,37 @@ bool in_triangle(const Point& p, const Point& a, const Point& b, const Point& c)
 
 bool Silhouette::compute(const ElasticBody& body, const PinholeCamera& camera, Points& out) {
   out.clear();
+  project_nodes(body, camera);
+  if (!find_silhouette_edges(body, camera)) return false;
+  split_at_crossings();
+  keep_boundary_pieces();
+  if (!largest_loop(out)) return false;
+  if (camera.has_distortion()) distort(camera, out);
+  return true;
+}
+
+void Silhouette::project_nodes(const ElasticBody& body, const PinholeCamera& camera) {
   const int N = body.node_count();
-  const Eigen::Vector3d C = camera.config().position;
+  const auto& c = camera.config();
   px_.resize(static_cast<std::size_t>(N));
-  std::vector<double> z(static_cast<std::size_t>(N));
+  depth_.resize(static_cast<std::size_t>(N));
   for (int n = 0; n < N; ++n) {
     const Eigen::Vector3d Xc = camera.to_camera(body.position(n));
-    z[static_cast<std::size_t>(n)] = Xc.z();
-    const auto& c = camera.config();
+    depth_[static_cast<std::size_t>(n)] = Xc.z();
     px_[static_cast<std::size_t>(n)] = {c.fx * Xc.x() / Xc.z() + c.cx, c.fy * Xc.y() / Xc.z() + c.cy};
   }
+}
+
+bool Silhouette::find_silhouette_edges(const ElasticBody& body, const PinholeCamera& camera) {
   // The triangles as the renderer draws them, and which face the camera.
+  const int N = body.node_count();
+  const Eigen::Vector3d C = camera.config().position;
   front_.clear();
   edges_.clear();
   const auto key = [N](int a, int b) { return static_cast<long>(std::min(a, b)) * N + std::max(a, b); };
   for (const auto& q : body.mesh().boundary()) {
     bool visible = true;
-    for (int k = 0; k < 4; ++k) visible = visible && z[static_cast<std::size_t>(q.nodes[k])] > 1e-6;
+    for (int k = 0; k < 4; ++k) visible = visible && depth_[static_cast<std::size_t>(q.nodes[k])] > 1e-6;
     if (!visible) continue;  // crossing the camera plane: not drawn
     const int tri[2][3] = {{0, 1, 2}, {0, 2, 3}};
     for (const auto& t : tri) {
@@ -63,8 +77,12 @@ bool Silhouette::compute(const ElasticBody& body, const PinholeCamera& camera, P
       silhouette_.emplace_back(static_cast<int>(edges_[i].first / N), static_cast<int>(edges_[i].first % N));
     i = j;
   }
-  // Split them where they cross (each crossing point is stored once, so the
-  // pieces on either side share its id exactly).
+  return true;
+}
+
+void Silhouette::split_at_crossings() {
+  // Each crossing point is stored once, so the pieces on either side share
+  // its id exactly.
   const std::size_t E = silhouette_.size();
   cuts_.assign(E, {});
   for (std::size_t i = 0; i < E; ++i) {
@@ -87,6 +105,9 @@ bool Silhouette::compute(const ElasticBody& body, const PinholeCamera& camera, P
       cuts_[i].emplace_back(t, id);
       cuts_[j].emplace_back(u, id);
     }
+}
+
+void Silhouette::keep_boundary_pieces() {
   // The pieces on the boundary of the union, oriented with the body's image
   // on their left on screen (counter-clockwise for the outer loop).
   pieces_.clear();
@@ -112,6 +133,9 @@ bool Silhouette::compute(const ElasticBody& body, const PinholeCamera& camera, P
       pieces_.push_back(l ? Piece{a, b} : Piece{b, a});
     }
   }
+}
+
+bool Silhouette::largest_loop(Points& out) {
   // Chain the pieces into loops; keep the largest.
   const std::size_t P = px_.size();
   std::vector<std::vector<int>> leaving(P);
@@ -146,23 +170,23 @@ bool Silhouette::compute(const ElasticBody& body, const PinholeCamera& camera, P
       out.assign(loop_.begin(), loop_.end());
     }
   }
-  if (out.empty()) return false;
-  if (camera.has_distortion()) {
-    // Straight in the ideal image, curved after distortion: 1 px pieces,
-    // each point distorted.
-    loop_.clear();
-    const auto& c = camera.config();
-    for (std::size_t i = 0; i < out.size(); ++i) {
-      const Point a = out[i], b = out[i + 1 == out.size() ? 0 : i + 1];
-      const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm())));
-      for (int s = 0; s < steps; ++s) {
-        const Point p = a + (b - a) * (static_cast<double>(s) / steps);
-        loop_.push_back(camera.distort_to_pixel((p.x() - c.cx) / c.fx, (p.y() - c.cy) / c.fy));
-      }
+  return !out.empty();
+}
+
+void Silhouette::distort(const PinholeCamera& camera, Points& out) {
+  // Straight in the ideal image, curved after distortion: 1 px pieces, each
+  // point distorted.
+  loop_.clear();
+  const auto& c = camera.config();
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const Point a = out[i], b = out[i + 1 == out.size() ? 0 : i + 1];
+    const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm())));
+    for (int s = 0; s < steps; ++s) {
+      const Point p = a + (b - a) * (static_cast<double>(s) / steps);
+      loop_.push_back(camera.distort_to_pixel((p.x() - c.cx) / c.fx, (p.y() - c.cy) / c.fy));
     }
-    out.assign(loop_.begin(), loop_.end());
   }
-  return true;
+  out.assign(loop_.begin(), loop_.end());
 }
 
 }  // namespace sim

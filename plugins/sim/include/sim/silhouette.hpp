@@ -40,13 +40,21 @@ class Silhouette {
   struct Piece {
     int a, b;  // point ids
   };
+  // The steps of compute, in order.
+  void project_nodes(const ElasticBody& body, const PinholeCamera& camera);
+  bool find_silhouette_edges(const ElasticBody& body, const PinholeCamera& camera);  // false: none faces
+  void split_at_crossings();
+  void keep_boundary_pieces();
+  bool largest_loop(softservo::outline::Points& out);  // false: no closed loop
+  void distort(const PinholeCamera& camera, softservo::outline::Points& out);
+
   softservo::outline::Points px_;                          // projected nodes, then crossing points
+  std::vector<double> depth_;                              // nodes' depth in the camera
   std::vector<std::array<int, 3>> front_;                  // facing triangles (node ids)
   std::vector<std::pair<long, int>> edges_;                // (edge key, +1 facing / -1 turned away), sorted
   std::vector<std::pair<int, int>> silhouette_;            // node pairs
   std::vector<std::vector<std::pair<double, int>>> cuts_;  // per silhouette edge: (parameter, point id)
   std::vector<Piece> pieces_;
-  std::vector<int> next_;  // chaining: piece leaving each point
   std::vector<std::uint8_t> used_;
   softservo::outline::Points loop_;
 };
