@@ -20,6 +20,13 @@ option(SOFTSERVO_TSAN "Build with ThreadSanitizer (not together with SOFTSERVO_S
 if(SOFTSERVO_SANITIZE AND SOFTSERVO_TSAN)
   message(FATAL_ERROR "SOFTSERVO_SANITIZE and SOFTSERVO_TSAN exclude each other: use two build trees")
 endif()
+# Both sanitizers own the C allocator: nothing may interpose malloc there (the
+# conformance kit's allocation counter and the tests that count heap calls).
+if(SOFTSERVO_SANITIZE OR SOFTSERVO_TSAN)
+  set(SOFTSERVO_SANITIZER_OWNS_MALLOC ON)
+else()
+  set(SOFTSERVO_SANITIZER_OWNS_MALLOC OFF)
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)

@@ -5,12 +5,13 @@
 # The malloc-level allocation counter (allocation_counter.hpp). Whatever
 # executable links it has its C allocator interposed; the `softservo` host
 # gets it through the kit, the real-time tests link it directly. Under the
-# sanitizers, which own malloc, it is built without the interposer and says so.
+# sanitizers (ASan or TSan), which own malloc, it is built without the
+# interposer and says so.
 add_library(softservo_alloc_counter STATIC src/allocation_counter.cpp)
 target_include_directories(softservo_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(softservo_alloc_counter PUBLIC Eigen3::Eigen)
 target_link_libraries(softservo_alloc_counter PRIVATE softservo_warnings)
-if(SOFTSERVO_SANITIZE)
+if(SOFTSERVO_SANITIZER_OWNS_MALLOC)
   target_compile_definitions(softservo_alloc_counter PRIVATE SOFTSERVO_NO_MALLOC_INTERPOSE)
 endif()
 

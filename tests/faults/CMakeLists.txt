@@ -1,12 +1,21 @@
-# Fault injection, the safety layer and the TCP robot driver.
+# Fault injection and the safety layer, on whole linear (and sponge) runs.
 softservo_add_test(fault_tests
-  SOURCES test_faults.cpp test_tcp_robot.cpp test_tcp_driver_faults.cpp test_robot_server.cpp
-  LIBRARIES softservo_framework robots_impl nlohmann_json::nlohmann_json
+  SOURCES test_faults.cpp
+  LIBRARIES softservo_framework nlohmann_json::nlohmann_json
   LABELS faults TIMEOUT 180)
-target_compile_definitions(fault_tests PRIVATE
+add_dependencies(fault_tests softservo_testworld softservo_features softservo_estimators softservo_controllers)
+
+# The TCP robot driver (its watchdog thread) against softservo-robot-server
+# and fake servers: label `threads` too, so the ThreadSanitizer run
+# (scripts/test-tsan.sh) takes it.
+softservo_add_test(tcp_robot_tests
+  SOURCES test_tcp_robot.cpp test_tcp_driver_faults.cpp test_robot_server.cpp
+  LIBRARIES softservo_framework robots_impl nlohmann_json::nlohmann_json
+  LABELS faults threads TIMEOUT 180)
+target_compile_definitions(tcp_robot_tests PRIVATE
   SOFTSERVO_ROBOT_SERVER="$<TARGET_FILE:softservo-robot-server>")
 # softservo: the SIGINT-while-connecting test runs the binary.
-add_dependencies(fault_tests softservo softservo-robot-server softservo_testworld softservo_features
+add_dependencies(tcp_robot_tests softservo softservo-robot-server softservo_testworld softservo_features
   softservo_estimators softservo_controllers softservo_robots)
 
 # Protocol fuzz: hostile streams against softservo-robot-server, hostile

@@ -15,9 +15,9 @@ if(TARGET softservo_framework AND TARGET softservo_testworld)
     LIBRARIES softservo_framework estimators_impl TIMEOUT 120)
   add_dependencies(methods_identify softservo_features softservo_estimators softservo_controllers softservo_testworld)
 endif()
-# It counts allocations by interposing malloc itself, which AddressSanitizer
+# It counts allocations by interposing malloc itself, which a sanitizer
 # owns in a sanitized build: there the count is the normal build's job.
-if(NOT SOFTSERVO_SANITIZE)
+if(NOT SOFTSERVO_SANITIZER_OWNS_MALLOC)
   softservo_add_test(methods_no_allocation SOURCES test_no_allocation.cpp
     LIBRARIES features_impl estimators_impl controllers_impl TIMEOUT 60)
 endif()

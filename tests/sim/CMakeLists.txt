@@ -1,7 +1,11 @@
 # Simulator tests: mechanics, kinematics, camera/renderer, components.
 softservo_add_test(test_sim_mechanics SOURCES test_mechanics.cpp LIBRARIES sim_impl LABELS sim)
 softservo_add_test(test_sim_kinematics SOURCES test_kinematics.cpp LIBRARIES sim_impl LABELS sim)
-softservo_add_test(test_sim_camera SOURCES test_camera.cpp LIBRARIES sim_impl opencv_imgcodecs opencv_calib3d LABELS sim)
+# Label `threads` (scripts/test-tsan.sh): the renderer's helper thread draws
+# deferred frames (test_sim_camera) and half of every split render
+# (test_sim_render, test_sim_two_way_split).
+softservo_add_test(test_sim_camera SOURCES test_camera.cpp LIBRARIES sim_impl opencv_imgcodecs opencv_calib3d
+  LABELS sim threads)
 softservo_add_test(test_sim_components SOURCES test_components.cpp LIBRARIES sim_impl LABELS sim)
 # The default task through the host program (needs build/bin/softservo and
 # the plugins): four whole simulated runs, a long test.
@@ -17,14 +21,15 @@ if(TARGET softservo)
   softservo_add_test(test_shape_ls_contrast SOURCES test_shape_ls_contrast.cpp
     LIBRARIES nlohmann_json::nlohmann_json Eigen3::Eigen LABELS sim integration TIMEOUT 600 LONG)
 endif()
-# Interposes malloc: not with the sanitizers, which own the allocator.
-if(NOT SOFTSERVO_SANITIZE)
+# Interposes malloc: not with the sanitizers (ASan, TSan), which own the allocator.
+if(NOT SOFTSERVO_SANITIZER_OWNS_MALLOC)
   softservo_add_test(test_sim_noalloc SOURCES test_sim_noalloc.cpp LIBRARIES sim_impl LABELS sim)
 endif()
 softservo_add_test(test_sim_robust_solve SOURCES test_robust_solve.cpp LIBRARIES sim_impl LABELS sim)
 softservo_add_test(test_sim_tet10 SOURCES test_tet10.cpp LIBRARIES sim_impl LABELS sim)
-softservo_add_test(test_sim_render SOURCES test_render_reference.cpp LIBRARIES sim_impl opencv_imgcodecs LABELS sim)
-softservo_add_test(test_sim_two_way_split SOURCES test_two_way_split.cpp LIBRARIES sim_impl LABELS sim)
+softservo_add_test(test_sim_render SOURCES test_render_reference.cpp LIBRARIES sim_impl opencv_imgcodecs
+  LABELS sim threads)
+softservo_add_test(test_sim_two_way_split SOURCES test_two_way_split.cpp LIBRARIES sim_impl LABELS sim threads)
 softservo_add_test(test_sim_solver_reuse SOURCES test_solver_reuse.cpp LIBRARIES sim_impl LABELS sim)
 softservo_add_test(test_sim_contact SOURCES test_contact.cpp LIBRARIES sim_impl LABELS sim)
 softservo_add_test(test_sim_contact_update SOURCES test_contact_update.cpp LIBRARIES sim_impl LABELS sim)

@@ -91,7 +91,8 @@ bool allocation_counter_works() {
 
 const char* allocation_counter_unavailable_reason() {
 #ifdef SOFTSERVO_NO_MALLOC_INTERPOSE
-  return "this build cannot interpose malloc (sanitized: AddressSanitizer owns the allocator); the normal build "
+  return "this build cannot interpose malloc (sanitized: AddressSanitizer or ThreadSanitizer owns the allocator); the "
+         "normal build "
          "counts allocations";
 #else
   return "the interposed malloc did not see an Eigen temporary (VectorXd c = a + b): the allocator is not "
