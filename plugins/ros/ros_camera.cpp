@@ -71,7 +71,7 @@ void RosCamera::start() {
           v.encoding = msg->encoding;
           v.big_endian = msg->is_bigendian != 0;
           v.data = msg->data.data(), v.size = msg->data.size();
-          frames_.deliver(v, msg->header.stamp.toSec(), ros_common::wall_now());
+          frames_.deliver(v, {msg->header.stamp.sec, msg->header.stamp.nsec}, ros_common::wall_now());
         },
         ros::VoidPtr(), image_transport::TransportHints(transport_));
   } catch (const std::exception& e) {

@@ -8,13 +8,14 @@
 #include "camera_core.hpp"
 
 #include <softservo/camera.hpp>
+#include <softservo/input_fault.hpp>
 
 #include <memory>
 #include <string>
 
 namespace softservo::ros_plugins {
 
-class RosCamera final : public Camera {
+class RosCamera final : public Camera, public InputFault {
  public:
   static std::vector<ParamSpec> params();
   explicit RosCamera(const Context& ctx);
@@ -24,6 +25,7 @@ class RosCamera final : public Camera {
   bool grab(double t, Frame& out) override { return frames_.grab(t, out); }
   int width() const override { return frames_.width(); }
   int height() const override { return frames_.height(); }
+  const char* input_fault() const noexcept override { return frames_.input_fault(); }
 
   std::vector<std::string> log_columns() const override { return {"stamp", "age"}; }
   void log_values(VectorRef out) const override { frames_.log_values(out); }

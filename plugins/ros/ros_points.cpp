@@ -1,6 +1,7 @@
 #include "ros_points.hpp"
 
 #include "ros_node.hpp"
+#include "wall_clock.hpp"
 
 #include <softservo/settings.hpp>
 
@@ -57,7 +58,8 @@ void RosPoints::init(const Frame*, const TrackContext&, PointSet& s) {
       topic_, 4,
       [this](const geometry_msgs::PolygonStamped::ConstPtr& m) {
         const auto& p = m->polygon.points;
-        points_.deliver(p.empty() ? nullptr : &p[0].x, p.size(), 3);
+        points_.deliver(p.empty() ? nullptr : &p[0].x, p.size(), 3, {m->header.stamp.sec, m->header.stamp.nsec},
+                        ros_common::wall_now());
       },
       ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
   points_.init("ros.points", s);

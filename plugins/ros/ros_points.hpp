@@ -8,6 +8,7 @@
 #include "points_core.hpp"
 
 #include <softservo/deferred_pixels.hpp>
+#include <softservo/input_fault.hpp>
 #include <softservo/tracker.hpp>
 
 #include <memory>
@@ -15,7 +16,7 @@
 
 namespace softservo::ros_plugins {
 
-class RosPoints final : public Tracker, public PixelFree {
+class RosPoints final : public Tracker, public PixelFree, public InputFault {
  public:
   static std::vector<ParamSpec> params();
   explicit RosPoints(const Context& ctx);
@@ -24,6 +25,7 @@ class RosPoints final : public Tracker, public PixelFree {
   void init(const Frame* first, const TrackContext& ctx, PointSet& s) override;
   void track(const Frame*, const TrackContext&, PointSet& s) override { points_.track(s); }
   int point_count() const override { return points_.point_count(); }
+  const char* input_fault() const noexcept override { return points_.input_fault(); }
 
  private:
   struct Link;

@@ -92,19 +92,19 @@ void RosVelocityRobot::start() {
     link_->sub = link_->nh->subscribe<geometry_msgs::PoseStamped>(
         s.state_topic, 4,
         [this](const geometry_msgs::PoseStamped::ConstPtr& m) {
-          double raw[6] = {m->pose.position.x, m->pose.position.y, m->pose.position.z, 0, 0, 0};
+          const auto& p = m->pose.position;
           const auto& q = m->pose.orientation;
-          ros_common::quaternion_to_rpy(q.x, q.y, q.z, q.w, raw + 3);
-          core_.deliver_cartesian(raw);
+          const double position[3] = {p.x, p.y, p.z}, orientation[4] = {q.x, q.y, q.z, q.w};
+          core_.deliver_pose(position, orientation, {m->header.stamp.sec, m->header.stamp.nsec});
         },
         ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
   } else {
     link_->sub = link_->nh->subscribe<sensor_msgs::JointState>(
         s.state_topic, 4,
         [this](const sensor_msgs::JointState::ConstPtr& m) {
-          core_.deliver_joints(
-              m->name.size(), [&](std::size_t k) -> const std::string& { return m->name[k]; }, m->position.data(),
-              m->position.size());
+          core_.deliver_joints(m->name.size(), [&](std::size_t k) -> const std::string& { return m->name[k]; },
+                               m->position.data(), m->position.size(), m->velocity.size(), m->effort.size(),
+                               {m->header.stamp.sec, m->header.stamp.nsec});
         },
         ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
   }

@@ -86,10 +86,6 @@ void set_stamp(Time& t, double seconds) {
   t.sec = static_cast<std::int32_t>(whole);
   t.nanosec = static_cast<std::uint32_t>((seconds - whole) * 1e9);
 }
-template <class Time>
-double seconds_of(const Time& t) {
-  return static_cast<double>(t.sec) + 1e-9 * static_cast<double>(t.nanosec);
-}
 
 // A sequence field over memory the caller owns (Cyclone never frees it).
 template <class Seq, class T>

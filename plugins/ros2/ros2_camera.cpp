@@ -45,7 +45,7 @@ void Ros2Camera::start() {
         v.encoding = m.encoding ? m.encoding : "";
         v.big_endian = m.is_bigendian != 0;
         v.data = m.data._buffer, v.size = m.data._length;
-        frames_.deliver(v, seconds_of(m.header.stamp), ros_common::wall_now());
+        frames_.deliver(v, {m.header.stamp.sec, m.header.stamp.nanosec}, ros_common::wall_now());
       },
       "ros2.camera");
   frames_.wait_first("ros2.camera");

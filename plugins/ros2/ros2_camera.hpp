@@ -10,6 +10,7 @@
 #include "camera_core.hpp"
 
 #include <softservo/camera.hpp>
+#include <softservo/input_fault.hpp>
 
 #include <memory>
 #include <string>
@@ -18,7 +19,7 @@ namespace softservo::ros2_plugins {
 
 class Subscription;
 
-class Ros2Camera final : public Camera {
+class Ros2Camera final : public Camera, public InputFault {
  public:
   static std::vector<ParamSpec> params();
   explicit Ros2Camera(const Context& ctx);
@@ -28,6 +29,7 @@ class Ros2Camera final : public Camera {
   bool grab(double t, Frame& out) override { return frames_.grab(t, out); }
   int width() const override { return frames_.width(); }
   int height() const override { return frames_.height(); }
+  const char* input_fault() const noexcept override { return frames_.input_fault(); }
 
   std::vector<std::string> log_columns() const override { return {"stamp", "age"}; }
   void log_values(VectorRef out) const override { frames_.log_values(out); }

@@ -3,6 +3,7 @@
 #include "dds_endpoint.hpp"
 #include "geometry_msgs.h"
 #include "ros2_settings.hpp"
+#include "wall_clock.hpp"
 
 namespace softservo::ros2_plugins {
 
@@ -41,8 +42,10 @@ void Ros2Points::init(const Frame*, const TrackContext&, PointSet& s) {
   sub_ = std::make_unique<Subscription>(
       &geometry_msgs_msg_dds__PolygonStamped__desc, topic_, qos_named(qos_),
       [this](const void* sample, const dds_sample_info_t&) {
-        const auto& seq = static_cast<const geometry_msgs_msg_dds__PolygonStamped_*>(sample)->polygon.points;
-        points_.deliver(seq._length ? &seq._buffer[0].x : nullptr, seq._length, 3);
+        const auto& m = *static_cast<const geometry_msgs_msg_dds__PolygonStamped_*>(sample);
+        const auto& seq = m.polygon.points;
+        points_.deliver(seq._length ? &seq._buffer[0].x : nullptr, seq._length, 3,
+                        {m.header.stamp.sec, m.header.stamp.nanosec}, ros_common::wall_now());
       },
       "ros2.points");
   points_.init("ros2.points", s);

@@ -8,6 +8,7 @@
 #include "points_core.hpp"
 
 #include <softservo/deferred_pixels.hpp>
+#include <softservo/input_fault.hpp>
 #include <softservo/tracker.hpp>
 
 #include <memory>
@@ -17,7 +18,7 @@ namespace softservo::ros2_plugins {
 
 class Subscription;
 
-class Ros2Points final : public Tracker, public PixelFree {
+class Ros2Points final : public Tracker, public PixelFree, public InputFault {
  public:
   static std::vector<ParamSpec> params();
   explicit Ros2Points(const Context& ctx);
@@ -26,6 +27,7 @@ class Ros2Points final : public Tracker, public PixelFree {
   void init(const Frame* first, const TrackContext& ctx, PointSet& s) override;
   void track(const Frame*, const TrackContext&, PointSet& s) override { points_.track(s); }
   int point_count() const override { return points_.point_count(); }
+  const char* input_fault() const noexcept override { return points_.input_fault(); }
 
  private:
   std::string topic_, qos_;

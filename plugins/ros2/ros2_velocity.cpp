@@ -42,18 +42,20 @@ class Ros2VelocityRobot::Link final : public ros_common::VelocityCore::Link {
     if (s.state_type == "pose") {
       type = &geometry_msgs_msg_dds__PoseStamped__desc;
       on_state = [&core](const void* sample, const dds_sample_info_t&) {
-        const auto& p = static_cast<const geometry_msgs_msg_dds__PoseStamped_*>(sample)->pose;
-        double raw[6] = {p.position.x, p.position.y, p.position.z, 0, 0, 0};
-        ros_common::quaternion_to_rpy(p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w, raw + 3);
-        core.deliver_cartesian(raw);
+        const auto& m = *static_cast<const geometry_msgs_msg_dds__PoseStamped_*>(sample);
+        const auto& p = m.pose.position;
+        const auto& q = m.pose.orientation;
+        const double position[3] = {p.x, p.y, p.z}, orientation[4] = {q.x, q.y, q.z, q.w};
+        core.deliver_pose(position, orientation, {m.header.stamp.sec, m.header.stamp.nanosec});
       };
     } else {
       type = &sensor_msgs_msg_dds__JointState__desc;
       on_state = [&core](const void* sample, const dds_sample_info_t&) {
         const auto& m = *static_cast<const sensor_msgs_msg_dds__JointState_*>(sample);
-        core.deliver_joints(
-            m.name._length, [&](std::size_t k) { return std::string_view(m.name._buffer[k] ? m.name._buffer[k] : ""); },
-            m.position._buffer, m.position._length);
+        core.deliver_joints(m.name._length,
+                            [&](std::size_t k) { return std::string_view(m.name._buffer[k] ? m.name._buffer[k] : ""); },
+                            m.position._buffer, m.position._length, m.velocity._length, m.effort._length,
+                            {m.header.stamp.sec, m.header.stamp.nanosec});
       };
     }
     sub_ = std::make_unique<Subscription>(type, s.state_topic, qos_named(qos), std::move(on_state), "ros2.velocity");

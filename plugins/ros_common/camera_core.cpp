@@ -30,6 +30,7 @@ const SettingsSpec<CameraSettings>& CameraSettings::spec() {
         .range_open_closed(0.0, 60.0)
         .unit("s")
         .doc("no new frame for this long is a fault; also the wait for the first frame at start()");
+    s.include(&S::stamps, StampRules::spec());
     return s;
   }();
   return spec;
@@ -39,21 +40,21 @@ FrameMailbox::FrameMailbox(const CameraSettings& s) : s_(s), use_header_stamp_(s
   if (s_.topic.empty()) throw ConfigError("topic", "an image topic is needed");
 }
 
-void FrameMailbox::deliver(const ImageView& image, double stamp_s, double receive_s) {
+void FrameMailbox::deliver(const ImageView& image, const Stamp& stamp, double receive_s) {
   std::lock_guard<std::mutex> lock(mutex_);
+  if (!refused_.empty()) return;  // the run stops on the first refusal
   std::string why;
-  if (!decode_image(image, s_.encoding, latest_, why)) {
-    refused_ = why;
-    return;  // no frame: the timeout reports it, with this reason
+  if (use_header_stamp_) why = stamp_refusal(stamp, receive_s, s_.stamps);
+  if (why.empty() && decode_image(image, s_.encoding, latest_, why) && latest_seq_ > 0 &&
+      (latest_.cols != width_ || latest_.rows != height_))
+    why = "image " + std::to_string(latest_.cols) + "x" + std::to_string(latest_.rows) + ", the stream started at " +
+          std::to_string(width_) + "x" + std::to_string(height_);
+  if (!why.empty()) {
+    refused_ = why + " on " + s_.topic;
+    return;
   }
-  latest_stamp_ = use_header_stamp_ && stamp_s > 0 ? stamp_s : receive_s;
-  ++latest_seq_;
-}
-
-void FrameMailbox::deliver(const cv::Mat& image, double stamp_s, double receive_s) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  image.copyTo(latest_);  // same size every time: reuses the buffer
-  latest_stamp_ = use_header_stamp_ && stamp_s > 0 ? stamp_s : receive_s;
+  if (latest_seq_ == 0) width_ = latest_.cols, height_ = latest_.rows;  // the size of the stream
+  latest_stamp_ = use_header_stamp_ && !stamp.none() ? stamp.seconds() : receive_s;
   ++latest_seq_;
 }
 
@@ -62,15 +63,14 @@ void FrameMailbox::wait_first(const char* who) {
   for (;;) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
+      if (!refused_.empty()) throw Error(std::string(who) + ": refused the first message: " + refused_);
       if (latest_seq_ > 0) {
-        width_ = latest_.cols;
-        height_ = latest_.rows;
         last_new_ = Clock::now();
         return;
       }
       if (std::chrono::duration<double>(Clock::now() - t0).count() > s_.timeout)
         throw Error(std::string(who) + ": no image on " + s_.topic + " within timeout (" + std::to_string(s_.timeout) +
-                    " s)" + (refused_.empty() ? "" : "; messages came but were refused: " + refused_));
+                    " s)");
     }
     if (stop_requested()) throw Interrupted(std::string(who) + ": interrupted while waiting for the first frame");
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -79,6 +79,10 @@ void FrameMailbox::wait_first(const char* who) {
 
 bool FrameMailbox::grab(double t, Frame& out) {
   std::lock_guard<std::mutex> lock(mutex_);
+  if (!refused_.empty()) {
+    if (fault_.empty()) fault_ = refused_;  // once: the fault path may allocate
+    return false;
+  }
   if (latest_seq_ != delivered_seq_) {
     latest_.copyTo(out.image);
     delivered_seq_ = latest_seq_;

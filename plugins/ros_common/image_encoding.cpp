@@ -33,20 +33,26 @@ bool layout_of(std::string_view e, Layout& l) {
   return false;
 }
 
-}  // namespace
-
-bool decode_image(const ImageView& in, const std::string& want, cv::Mat& out, std::string& why) {
-  Layout l{};
-  if (!layout_of(in.encoding, l)) {
-    why = "unsupported encoding '" + std::string(in.encoding) + "'";
-    return false;
-  }
+// Why the image's declared layout cannot be its data ("" when it can).
+std::string layout_refusal(const ImageView& in, const Layout& l) {
+  const auto refused = [&in](const std::string& rule) {
+    return "image " + std::to_string(in.width) + "x" + std::to_string(in.height) + " step " + std::to_string(in.step) +
+           " with " + std::to_string(in.size) + " bytes of " + std::string(in.encoding) + ": " + rule;
+  };
+  if (in.width == 0 || in.height == 0) return refused("no pixels");
+  if (in.width > kMaxImageSide || in.height > kMaxImageSide)
+    return refused("larger than " + std::to_string(kMaxImageSide) + " px a side");
   const auto row = static_cast<std::size_t>(in.width) * CV_ELEM_SIZE(l.type);
-  if (in.width == 0 || in.height == 0 || in.step < row || in.size < static_cast<std::size_t>(in.step) * in.height) {
-    why = "image " + std::to_string(in.width) + "x" + std::to_string(in.height) + " step " + std::to_string(in.step) +
-          " with " + std::to_string(in.size) + " bytes of " + std::string(in.encoding);
-    return false;
-  }
+  const auto declared = static_cast<std::size_t>(in.step) * in.height;
+  if (in.step < row) return refused("step shorter than a row (" + std::to_string(row) + " bytes)");
+  if (in.step % CV_ELEM_SIZE1(l.type) != 0) return refused("step not a whole number of channels");
+  if (declared > kMaxImageBytes) return refused("more than " + std::to_string(kMaxImageBytes >> 20) + " MiB");
+  if (in.size != declared) return refused("step x height is " + std::to_string(declared) + " bytes");
+  if (CV_MAT_CN(l.type) == 2 && in.width % 2 != 0) return refused("odd width (yuv422 pairs pixels)");
+  return {};
+}
+
+void convert(const ImageView& in, const Layout& l, const std::string& want, cv::Mat& out) {
   cv::Mat src(static_cast<int>(in.height), static_cast<int>(in.width), l.type, const_cast<std::uint8_t*>(in.data),
               in.step);
   cv::Mat swapped;
@@ -70,13 +76,31 @@ bool decode_image(const ImageView& in, const std::string& want, cv::Mat& out, st
       eight.copyTo(out);
     else
       cv::cvtColor(eight, out, cv::COLOR_GRAY2BGR);
-    return true;
+    return;
   }
   const int code = grey ? l.to_grey : l.to_bgr;
   if (code < 0)
     src.copyTo(out);  // same size every time: reuses out's buffer
   else
     cv::cvtColor(src, out, code);
+}
+
+}  // namespace
+
+bool decode_image(const ImageView& in, const std::string& want, cv::Mat& out, std::string& why) {
+  Layout l{};
+  if (!layout_of(in.encoding, l)) {
+    why = "unsupported encoding '" + std::string(in.encoding) + "'";
+    return false;
+  }
+  if (why = layout_refusal(in, l); !why.empty()) return false;
+  try {
+    convert(in, l, want, out);
+  } catch (const std::exception& e) {  // OpenCV's own checks: never an exception out of a receive thread
+    why = "image " + std::to_string(in.width) + "x" + std::to_string(in.height) + " of " + std::string(in.encoding) +
+          " could not be converted: " + e.what();
+    return false;
+  }
   return true;
 }
 

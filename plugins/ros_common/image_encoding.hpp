@@ -26,11 +26,21 @@ struct ImageView {
   std::size_t size = 0;  // bytes in data
 };
 
+// The largest image accepted: a side of 16384 px, 256 MiB of data (an 8K
+// camera's BGRA frame is 127 MiB). Anything larger is refused before a byte
+// of it is read.
+inline constexpr std::uint32_t kMaxImageSide = 16384;
+inline constexpr std::size_t kMaxImageBytes = std::size_t{256} << 20;
+
 // `want`: "auto" keeps grey images grey (mono8, mono16, 8UC1, 16UC1) and
 // converts every other encoding to BGR; "mono8" and "bgr8" force one.
 // Writes the frame into `out` (its buffer reused when the size is stable)
 // and returns true; false with the reason in `why` for an unknown encoding,
-// a step shorter than a row, or data shorter than step × height.
+// a width or height of 0 or above kMaxImageSide, a step shorter than a row
+// or not a whole number of channels, data of another length than step ×
+// height (the declared size does not match the data) or above
+// kMaxImageBytes, and an odd width for yuv422 (two pixels share a U and a
+// V). Never throws.
 bool decode_image(const ImageView& in, const std::string& want, cv::Mat& out, std::string& why);
 
 // The sensor_msgs/Image encoding of an 8-bit grey or BGR image ("mono8",

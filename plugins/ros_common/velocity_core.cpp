@@ -66,9 +66,18 @@ const SettingsSpec<VelocitySettings>& VelocitySettings::spec() {
         .above(0.0)
         .unit("x units/s")
         .doc("largest |u_i| published; larger commands are refused (zero sent, fault)");
+    s.include(&S::stamps, StampRules::spec());
     return s;
   }();
   return spec;
+}
+
+std::string joint_arrays_refusal(std::size_t names, std::size_t positions, std::size_t velocities,
+                                 std::size_t efforts) {
+  const auto fits = [names](std::size_t n) { return n == names; };
+  if (fits(positions) && (velocities == 0 || fits(velocities)) && (efforts == 0 || fits(efforts))) return {};
+  return "JointState with " + std::to_string(names) + " names, " + std::to_string(positions) + " positions, " +
+         std::to_string(velocities) + " velocities, " + std::to_string(efforts) + " efforts";
 }
 
 VelocityCore::Link::~Link() = default;
@@ -93,6 +102,7 @@ VelocityCore::VelocityCore(const VelocitySettings& s, double period) : s_(s), pe
                         "data index " + std::to_string(k) + " outside 0.." + std::to_string(command_size_ - 1));
     command_indices_.push_back(static_cast<int>(k));
   }
+  for (const auto& a : axes_) reads_rotation_ = reads_rotation_ || a.cartesian >= 3;
   x_ = Vector::Zero(n);
   joints_ = Vector::Zero(n);
   slot_ = Vector::Zero(n);
@@ -123,6 +133,7 @@ void VelocityCore::start(Link& link, const char* who) {
     bool ready = link.has_subscriber();
     {
       std::lock_guard<std::mutex> lock(state_mutex_);
+      if (!refused_.empty()) throw Error(std::string(who) + ": refused the state: " + refused_);
       ready = ready && have_state_;
     }
     if (ready) break;
@@ -146,14 +157,31 @@ void VelocityCore::start(Link& link, const char* who) {
 
 // ---- state (the transport's receive thread) ----
 
-void VelocityCore::deliver_cartesian(const double raw[6]) {
-  std::lock_guard<std::mutex> lock(state_mutex_);
-  for (int i = 0; i < dof(); ++i)
-    joints_(i) = axes_[static_cast<std::size_t>(i)].sign * raw[axes_[static_cast<std::size_t>(i)].cartesian];
-  if (!joints_.allFinite()) return;  // never a NaN into the loop: the state goes stale instead
+void VelocityCore::refuse(std::string why) { refused_ = std::move(why) + " on " + s_.state_topic; }
+
+void VelocityCore::accept_state() {
   x_ = joints_;
   last_state_ = Clock::now();
   have_state_ = true;
+}
+
+void VelocityCore::deliver_pose(const double position[3], const double orientation[4], const Stamp& stamp) {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  if (!refused_.empty()) return;  // the run stops on the first refusal
+  for (int k = 0; k < 7; ++k)
+    if (const double v = k < 3 ? position[k] : orientation[k - 3]; !std::isfinite(v))
+      return refuse(std::string("PoseStamped with a non-finite ") + (k < 3 ? "position" : "orientation"));
+  const double norm = std::sqrt(orientation[0] * orientation[0] + orientation[1] * orientation[1] +
+                                orientation[2] * orientation[2] + orientation[3] * orientation[3]);
+  // Roll, pitch and yaw of anything but a unit quaternion are not the pose's.
+  if (reads_rotation_ && std::abs(norm - 1.0) > 1e-2)
+    return refuse("PoseStamped orientation of norm " + std::to_string(norm) + " (not a unit quaternion)");
+  if (std::string why = stamp_refusal(stamp, wall_now(), s_.stamps); !why.empty()) return refuse(std::move(why));
+  double raw[6] = {position[0], position[1], position[2], 0, 0, 0};
+  quaternion_to_rpy(orientation[0], orientation[1], orientation[2], orientation[3], raw + 3);
+  for (int i = 0; i < dof(); ++i)
+    joints_(i) = axes_[static_cast<std::size_t>(i)].sign * raw[axes_[static_cast<std::size_t>(i)].cartesian];
+  accept_state();
 }
 
 // ---- the loop path: no allocation on the ok path, no throw ----
@@ -187,9 +215,15 @@ Status VelocityCore::command(VectorCRef u) {
                                            : "velocity command above max_velocity refused (zero velocity published)");
   }
   double age;
+  std::string refused;  // empty (no allocation) while every state was accepted
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
+    refused = refused_;
     age = age_s(last_state_);
+  }
+  if (!refused.empty()) {
+    post(Vector::Zero(dof()));
+    return Status::fault("state refused: " + refused + "; zero velocity published");
   }
   if (age > s_.stale_timeout) {
     post(Vector::Zero(dof()));

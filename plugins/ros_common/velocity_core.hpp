@@ -16,6 +16,14 @@
 //     polling the host's stop request (Ctrl-C obeyed before the first cycle);
 //   * a state older than stale_timeout makes command() a fault — zero
 //     velocity published, never the command: the host stops the run;
+//   * so does a state message that is refused: a non-finite position or
+//     orientation, an orientation that is not a unit quaternion (when a
+//     rotational axis is read), JointState arrays of different lengths, a
+//     non-finite position of a joint in `axes`, a stamp that breaks a rule
+//     of input_rules.hpp. The first refusal is kept (the run stops on it);
+//     a JointState that lacks a joint of `axes` is not malformed (several
+//     publishers may share the topic): it is ignored, and the state goes
+//     stale if no complete one comes;
 //   * non-finite or over-limit commands are refused: zero published, fault;
 //   * stop() — every end of a run: converged, timeout, fault, SIGINT,
 //     SIGTERM (the host's handler stops the loop, which calls stop()) —
@@ -28,6 +36,8 @@
 #pragma once
 
 #include "axis_mapping.hpp"
+#include "input_rules.hpp"
+#include "wall_clock.hpp"
 
 #include <softservo/component.hpp>
 #include <softservo/error.hpp>
@@ -44,6 +54,10 @@
 
 namespace softservo::ros_common {
 
+// "" when a JointState's arrays fit its names (positions one per name,
+// velocities and efforts one per name or none), else why not.
+std::string joint_arrays_refusal(std::size_t names, std::size_t positions, std::size_t velocities, std::size_t efforts);
+
 struct VelocitySettings {
   std::string command_topic, command_type, state_topic, state_type, frame_id;
   Strings axes;
@@ -51,6 +65,7 @@ struct VelocitySettings {
   int command_size = 0;
   double stale_timeout = 0.2, start_timeout = 5.0, max_velocity = 0.0;
   int watchdog_periods = 5;
+  StampRules stamps;
   static const SettingsSpec<VelocitySettings>& spec();
 };
 
@@ -87,12 +102,15 @@ class VelocityCore {
   // thread; the family calls it before its link goes.
   void shutdown();
 
-  // The state subscription (any thread): Cartesian raw values (x y z roll
-  // pitch yaw) or joint positions by name; an incomplete or non-finite
-  // state is ignored (the state goes stale rather than wrong).
-  void deliver_cartesian(const double raw[6]);
+  // The state subscription (any thread), with the message's header stamp:
+  // a geometry_msgs/PoseStamped's position and orientation (x y z w), or a
+  // sensor_msgs/JointState's names, positions, and the lengths of its
+  // velocity and effort arrays. A malformed one is refused (above); one
+  // lacking a joint of `axes` is ignored.
+  void deliver_pose(const double position[3], const double orientation[4], const Stamp& stamp);
   template <class NameAt>  // NameAt(k) -> something comparable with std::string
-  void deliver_joints(std::size_t names, NameAt name_at, const double* positions, std::size_t count);
+  void deliver_joints(std::size_t names, NameAt name_at, const double* positions, std::size_t count,
+                      std::size_t velocities, std::size_t efforts, const Stamp& stamp);
 
   // [loop] Robot::read / command / log_values; stop() blocks briefly.
   void read(VectorRef x);
@@ -108,6 +126,10 @@ class VelocityCore {
   long post(VectorCRef v);
   void publisher_loop();
   bool publish_zero_and_wait();
+  // Under state_mutex_: keeps the first refusal of a state message.
+  void refuse(std::string why);
+  // Under state_mutex_: joints_ is a new state.
+  void accept_state();
 
   VelocitySettings s_;
   double period_;
@@ -120,6 +142,8 @@ class VelocityCore {
   Vector x_, joints_;  // joints_: scratch of deliver_joints, sized once
   Clock::time_point last_state_{};
   bool have_state_ = false;
+  bool reads_rotation_ = false;  // an axis is rx, ry or rz: the pose's orientation is used
+  std::string refused_;          // why a state message was refused (the first one); "" while none was
 
   mutable std::mutex slot_mutex_;
   std::condition_variable slot_cv_;
@@ -136,18 +160,22 @@ class VelocityCore {
 };
 
 template <class NameAt>
-void VelocityCore::deliver_joints(std::size_t names, NameAt name_at, const double* positions, std::size_t count) {
+void VelocityCore::deliver_joints(std::size_t names, NameAt name_at, const double* positions, std::size_t count,
+                                  std::size_t velocities, std::size_t efforts, const Stamp& stamp) {
   std::lock_guard<std::mutex> lock(state_mutex_);
+  if (!refused_.empty()) return;  // the run stops on the first refusal
+  if (std::string why = joint_arrays_refusal(names, count, velocities, efforts); !why.empty())
+    return refuse(std::move(why));
+  if (std::string why = stamp_refusal(stamp, wall_now(), s_.stamps); !why.empty()) return refuse(std::move(why));
   for (int i = 0; i < dof(); ++i) {
     const auto& a = axes_[static_cast<std::size_t>(i)];
     std::size_t k = 0;
     while (k < names && !(a.name == name_at(k))) ++k;
-    if (k >= names || k >= count || !std::isfinite(positions[k])) return;  // incomplete: ignored
+    if (k >= names) return;  // another publisher's joints: ignored
+    if (!std::isfinite(positions[k])) return refuse("joint " + a.name + " at " + std::to_string(positions[k]));
     joints_(i) = a.sign * positions[k];
   }
-  x_ = joints_;
-  last_state_ = Clock::now();
-  have_state_ = true;
+  accept_state();
 }
 
 }  // namespace softservo::ros_common

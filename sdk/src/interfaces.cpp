@@ -7,6 +7,7 @@
 #include "softservo/fault_target.hpp"
 #include "softservo/feature.hpp"
 #include "softservo/identifiable.hpp"
+#include "softservo/input_fault.hpp"
 #include "softservo/observer.hpp"
 #include "softservo/robot.hpp"
 #include "softservo/tracker.hpp"
@@ -29,6 +30,7 @@ FaultTarget::~FaultTarget() = default;
 Identifiable::~Identifiable() = default;
 DeferredPixels::~DeferredPixels() = default;
 PixelFree::~PixelFree() = default;
+InputFault::~InputFault() = default;
 
 const Matrix& empty_matrix() {
   static const Matrix m;

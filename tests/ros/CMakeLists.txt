@@ -14,7 +14,11 @@ softservo_add_test(ros_components_test SOURCES ros_harness.cpp components_test.c
   LIBRARIES ros_impl softservo::ros1 opencv_core LABELS ros TIMEOUT 120)
 softservo_add_test(ros_cell_test SOURCES ros_harness.cpp cell_test.cpp
   LIBRARIES ros_impl softservo::ros1 nlohmann_json::nlohmann_json LABELS ros TIMEOUT 240)
-foreach(t ros_components_test ros_cell_test)
+# Malformed input through the roscore: each refused with a fault naming its
+# rule, zero velocity last (ros.camera and ros.points in the host, ros.velocity here).
+softservo_add_test(ros_malformed_input_test SOURCES ros_harness.cpp malformed_input_test.cpp
+  LIBRARIES ros_impl softservo::ros1 nlohmann_json::nlohmann_json LABELS ros TIMEOUT 300)
+foreach(t ros_components_test ros_cell_test ros_malformed_input_test)
   set_target_properties(${t} PROPERTIES CXX_STANDARD 17)
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/plugins/ros)
 endforeach()
@@ -23,3 +27,4 @@ endforeach()
 set_tests_properties(ros_cell_test PROPERTIES PROCESSORS 2)
 get_property(in_tree_plugins GLOBAL PROPERTY SOFTSERVO_PLUGINS)
 add_dependencies(ros_cell_test softservo softservo-sim-node ${in_tree_plugins})
+add_dependencies(ros_malformed_input_test softservo ${in_tree_plugins})

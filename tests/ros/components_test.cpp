@@ -28,6 +28,14 @@ using namespace softservo::rostest;
 
 namespace {
 
+// Every declared default, so that a key a component gains needs no change here.
+Params defaults(const std::vector<ParamSpec>& specs) {
+  Params p;
+  for (const auto& spec : specs)
+    if (spec.default_value()) p.set(spec.name(), *spec.default_value());
+  return p;
+}
+
 Context context(Params p, double period = 0.004) {
   Context c;
   c.params = std::move(p);
@@ -79,7 +87,7 @@ TEST_CASE("ros.camera: frames with their stamp, and no frame within timeout is a
     h.stamp = ros::Time::now() - ros::Duration(0.02);  // taken 20 ms before it was sent
     pub.publish(cv_bridge::CvImage(h, "mono8", img).toImageMsg());
   });
-  Params p;
+  Params p = defaults(ros_plugins::RosCamera::params());
   p.set("topic", std::string("/t/camera"));
   p.set("timeout", 0.3);
   p.set("transport", std::string("raw"));
@@ -120,7 +128,7 @@ namespace {
 
 Params velocity_params(const std::string& cmd, const std::string& state, const std::string& cmd_type,
                        const std::string& state_type, Strings axes) {
-  Params p;
+  Params p = defaults(ros_plugins::RosVelocityRobot::params());
   p.set("command_topic", cmd);
   p.set("command_type", cmd_type);
   p.set("state_topic", state);
@@ -256,7 +264,7 @@ TEST_CASE("ros.points: points by index, NaN invalid, no message within timeout i
     m.polygon.points = {a, b, c};
     pub.publish(m);
   });
-  Params p;
+  Params p = defaults(ros_plugins::RosPoints::params());
   p.set("topic", std::string("/t/points"));
   p.set("count", std::int64_t{0});
   p.set("timeout", 0.2);
@@ -317,9 +325,7 @@ TEST_CASE("ros.telemetry: the view's values on their topics, the state sequence,
         ++overlays;
         overlay_width = m->width;
       });
-  Params p;
-  for (const auto& spec : ros_plugins::RosTelemetry::params())
-    if (spec.default_value()) p.set(spec.name(), *spec.default_value());
+  Params p = defaults(ros_plugins::RosTelemetry::params());
   p.set("ns", std::string("/t/telemetry"));
   p.set("image_points", Ints{0});
   p.set("rate", 1000.0);  // every cycle of a 4 ms loop

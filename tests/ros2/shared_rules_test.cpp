@@ -74,8 +74,8 @@ VelocitySettings velocity(const std::string& cmd_type, const std::string& state_
 TEST_CASE("velocity core: the state maps by axis, commands are refused when stale, NaN or too fast; stop sends zero") {
   RecordingLink link;  // outlives the core, whose destructor may still publish through it
   VelocityCore core(velocity("twist", "pose", {"x", "-z"}), 0.004);
-  const double pose[6] = {0.5, 0.0, 2.0, 0, 0, 0};
-  core.deliver_cartesian(pose);
+  const double position[3] = {0.5, 0.0, 2.0}, orientation[4] = {0, 0, 0, 1};
+  core.deliver_pose(position, orientation, {});
   core.start(link, "test");
   Vector x(2);
   core.read(x);
@@ -94,7 +94,7 @@ TEST_CASE("velocity core: the state maps by axis, commands are refused when stal
   u << 2.0, 0.0;  // above max_velocity
   CHECK(core.command(u).message().find("max_velocity") != std::string::npos);
   u << 0.1, 0.1;
-  core.deliver_cartesian(pose);
+  core.deliver_pose(position, orientation, {});
   CHECK(core.command(u).is_ok());
   std::this_thread::sleep_for(std::chrono::milliseconds(700));  // past stale_timeout
   const Status st = core.command(u);
@@ -115,8 +115,8 @@ TEST_CASE("velocity core: a robot destroyed while moving, without stop(), is sen
   s.watchdog_periods = 1000;  // 4 s: the zero below is the destructor's, not the watchdog's
   RecordingLink link;
   VelocityCore core(s, 0.004);
-  const double pose[6] = {0, 0, 0, 0, 0, 0};
-  core.deliver_cartesian(pose);
+  const double position[3] = {0, 0, 0}, orientation[4] = {0, 0, 0, 1};
+  core.deliver_pose(position, orientation, {});
   core.start(link, "test");
   Vector u(1);
   u << 0.1;
@@ -135,7 +135,7 @@ TEST_CASE("velocity core: joints by name into an array by index; the watchdog se
   const std::vector<std::string> names{"shoulder", "elbow", "wrist"};
   const double q[3] = {1.0, 2.0, 3.0};
   const auto name_at = [&](std::size_t k) -> const std::string& { return names[k]; };
-  core.deliver_joints(names.size(), name_at, q, 3);
+  core.deliver_joints(names.size(), name_at, q, 3, 0, 0, {});
   core.start(link, "test");
   Vector x(2);
   core.read(x);

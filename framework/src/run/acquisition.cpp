@@ -14,7 +14,7 @@ Measurement sized(const PointSet& s0, VectorCRef x0) {
 }  // namespace
 
 Acquisition::Acquisition(Pipeline& p, const PointSet& s0, VectorCRef x0, Frame& frame)
-    : p_(p), frame_(frame), work_(s0), requests_(Request{0.0, x0}), results_(sized(s0, x0)) {}
+    : p_(p), frame_(frame), input_(p), work_(s0), requests_(Request{0.0, x0}), results_(sized(s0, x0)) {}
 
 Acquisition::~Acquisition() { stop(); }
 
@@ -52,9 +52,13 @@ void Acquisition::run() {
     const Request& r = requests_.read();
     Measurement& m = results_.write_slot();
     m.camera_ok = !p_.camera || p_.camera->grab(r.t, frame_);
+    m.refused = input_.camera_refused(m.refusal);
     // The tracker updates its own persistent point set (it may start from
     // the previous points); the slot gets a copy of the same size.
-    if (m.camera_ok) p_.tracker->track(p_.camera ? &frame_ : nullptr, TrackContext{r.t, r.x}, work_);
+    if (m.camera_ok && !m.refused) {
+      p_.tracker->track(p_.camera ? &frame_ : nullptr, TrackContext{r.t, r.x}, work_);
+      m.refused = input_.tracker_refused(m.refusal);
+    }
     m.s.uv = work_.uv;
     std::copy(work_.valid.begin(), work_.valid.end(), m.s.valid.begin());
     m.x = r.x;

@@ -12,6 +12,7 @@
 #pragma once
 
 #include "realtime/triple_buffer.hpp"
+#include "run/input_refusal.hpp"
 #include "run/pipeline.hpp"
 
 #include <atomic>
@@ -25,6 +26,8 @@ struct Measurement {
   double t = 0.0;  // loop time it was asked for
   long seq = 0;    // 1, 2, ... per finished measurement
   bool camera_ok = true;
+  bool refused = false;  // the camera or the tracker refused its input: `refusal` says why
+  RefusalText refusal;
 };
 
 class Acquisition {
@@ -53,6 +56,7 @@ class Acquisition {
 
   Pipeline& p_;
   Frame& frame_;
+  InputWatch input_;
   PointSet work_;  // the tracker's own point set, on the acquisition thread
   rt::TripleBuffer<Request> requests_;
   rt::TripleBuffer<Measurement> results_;

@@ -99,6 +99,7 @@ void ControlCycle::measure() {
     const Measured got =
         source_.measure(sig_.t, sig_.x, faults_.frame_dropped(), MeasurementView{sig_.s, sig_.x_meas, sig_.t_meas});
     if (got == Measured::Failed) return fault(FaultCause::Camera, "camera stream ended or failed");
+    if (got == Measured::Refused) return fault(FaultCause::Input, source_.refusal());
     sig_.fresh = got == Measured::New;
   }
   faults_.at(Probe::Measured, sig_);

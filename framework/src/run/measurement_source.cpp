@@ -25,7 +25,8 @@ class InThreadSource final : public MeasurementSource {
         frame_(frame),
         tracked_(tracked),
         deferred_(dynamic_cast<DeferredPixels*>(p.camera.get())),
-        tracker_reads_pixels_(dynamic_cast<const PixelFree*>(p.tracker.get()) == nullptr) {
+        tracker_reads_pixels_(dynamic_cast<const PixelFree*>(p.tracker.get()) == nullptr),
+        input_(p) {
     if (deferred_) deferred_->defer_pixels(true);
   }
   ~InThreadSource() override {
@@ -36,9 +37,12 @@ class InThreadSource final : public MeasurementSource {
 
   Measured measure(double t, VectorCRef x, bool drop, MeasurementView out) override {
     if (drop) return Measured::None;  // the camera is not even asked
-    if (p_.camera && !p_.camera->grab(t, frame_)) return Measured::Failed;
+    const bool grabbed = !p_.camera || p_.camera->grab(t, frame_);
+    if (input_.camera_refused(refusal_)) return Measured::Refused;
+    if (!grabbed) return Measured::Failed;
     if (deferred_ && tracker_reads_pixels_) deferred_->finish_pixels();
     p_.tracker->track(p_.camera ? &frame_ : nullptr, TrackContext{t, x}, tracked_);
+    if (input_.tracker_refused(refusal_)) return Measured::Refused;
     copy_points(tracked_, out.s);
     out.x = x;
     out.t = t;
@@ -55,6 +59,7 @@ class InThreadSource final : public MeasurementSource {
   PointSet& tracked_;
   DeferredPixels* deferred_;  // the camera, when it can defer its pixels
   bool tracker_reads_pixels_;
+  InputWatch input_;
 };
 
 class ThreadedSource final : public MeasurementSource {
@@ -68,6 +73,10 @@ class ThreadedSource final : public MeasurementSource {
     acquisition_.request(t, x);
     const Measurement* m = acquisition_.take();
     if (!m) return Measured::None;
+    if (m->refused) {
+      refusal_ = m->refusal;
+      return Measured::Refused;
+    }
     if (!m->camera_ok) return Measured::Failed;
     if (drop) return Measured::None;  // taken, and thrown away
     copy_points(m->s, out.s);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "run/acquisition.hpp"
+#include "run/input_refusal.hpp"
 #include "run/pipeline.hpp"
 
 #include <memory>
@@ -18,9 +19,10 @@ struct MeasurementView {
 };
 
 enum class Measured {
-  New,     // `out` holds a new measurement
-  None,    // nothing new this cycle (a slow tracker, or a dropped frame)
-  Failed,  // the camera stream ended or failed
+  New,      // `out` holds a new measurement
+  None,     // nothing new this cycle (a slow tracker, or a dropped frame)
+  Failed,   // the camera stream ended or failed
+  Refused,  // the camera or the tracker refused its input (refusal() says why)
 };
 
 class MeasurementSource {
@@ -35,8 +37,14 @@ class MeasurementSource {
   // The frame the observers may read this cycle, its pixels finished
   // (nullptr: none in this thread). Ask only when someone reads it.
   virtual const Frame* frame() const = 0;
+  // After a Refused measure(): "camera input refused: ..." or "tracker
+  // input refused: ..." (softservo/input_fault.hpp).
+  const char* refusal() const { return refusal_.c_str(); }
   // True when camera and tracker run on a thread of their own (for summary.json).
   virtual bool own_thread() const { return false; }
+
+ protected:
+  RefusalText refusal_;
 };
 
 // Camera and tracker in the control thread. `frame` holds the first frame,

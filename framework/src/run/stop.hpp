@@ -21,6 +21,7 @@ enum class FaultCause {
   None,
   Injection,      // a [[faults]] entry could not be made by its component
   Camera,         // the camera stream ended or failed
+  Input,          // the camera or the tracker refused its input (softservo/input_fault.hpp)
   NonFinite,      // NaN or Inf in x, s, η, Â or u
   Box,            // x or x + u·δt outside the task-space box
   PointsInvalid,  // used points invalid for longer than max_invalid_time
