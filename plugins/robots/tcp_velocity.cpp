@@ -352,17 +352,20 @@ void TcpVelocityRobot::start() {
 
 // ---- the loop path: no allocation, no throw ----
 
-bool TcpVelocityRobot::send(rp::MsgType type, const double* v, int n) {
+bool TcpVelocityRobot::send(rp::MsgType type, const double* v, int n, long* stop_ordinal) {
   std::lock_guard<std::mutex> lock(send_mutex_);
   if (fd_ < 0) return false;
   rp::Message m;
   m.h.type = static_cast<std::uint16_t>(type);
   m.h.count = static_cast<std::uint16_t>(n);
   m.h.seq = ++seq_;
-  m.h.ack = last_state_seq_;
+  m.h.ack = last_state_seq_.load(std::memory_order_relaxed);
   for (int i = 0; i < n; ++i) m.v[static_cast<std::size_t>(i)] = v[i];
   if (type == rp::MsgType::Velocity) last_cmd_seq_ = m.h.seq;
-  if (type == rp::MsgType::Stop) ++stops_sent_;
+  if (type == rp::MsgType::Stop) {
+    ++stops_sent_;
+    if (stop_ordinal) *stop_ordinal = stops_sent_;
+  }
   return rp::send_message(fd_, m, static_cast<int>(std::max(1.0, 1000 * period_)));
 }
 
@@ -403,7 +406,7 @@ bool TcpVelocityRobot::poll_socket() {
           flags_ = flags;
           if (flags & rp::kRefused) refused_ = true;  // sticky until command() reports it
           acked_ = msg_.h.ack;
-          last_state_seq_ = msg_.h.seq;
+          last_state_seq_.store(msg_.h.seq, std::memory_order_relaxed);
           last_state_ = Clock::now();
           if (msg_.type() == rp::MsgType::Stopped) ++stops_confirmed_;
           break;
@@ -469,8 +472,8 @@ Status TcpVelocityRobot::stop() {
   if (down_ || fd_ < 0)
     return Status::fault(std::string("link down (") + down_why_ +
                          "): zero velocity not confirmed; the server stops the arm when its client goes");
-  const long target = stops_sent_ + 1;
-  if (!send(rp::MsgType::Stop, nullptr, 0)) return Status::fault("STOP could not be sent");
+  long target = 0;  // this STOP's place among all sent, the watchdog's included
+  if (!send(rp::MsgType::Stop, nullptr, 0, &target)) return Status::fault("STOP could not be sent");
   const auto deadline = Clock::now() + std::chrono::duration<double>(std::max(read_timeout_, 4 * period_));
   while (Clock::now() < deadline) {
     pollfd p{fd_, POLLIN, 0};

@@ -72,7 +72,10 @@ class TcpVelocityRobot final : public Robot, public FaultTarget {
   // Drains the socket (non-blocking) and keeps the newest state. Returns
   // false when the link is down (down_why_ set).
   bool poll_socket();
-  bool send(robot_protocol::MsgType type, const double* v, int n);
+  // Both threads send (the watchdog its STOPs and heartbeats), one message
+  // at a time under send_mutex_. `stop_ordinal`: for a STOP, which one it
+  // is (1, 2, ...): one STOPPED answers each STOP, in order.
+  bool send(robot_protocol::MsgType type, const double* v, int n, long* stop_ordinal = nullptr);
   // `err`: the errno of the system call that failed, 0 when none did (a
   // protocol fault or a timeout must not carry a stale errno in its text).
   void link_down(const char* why, int err = 0);
@@ -91,16 +94,21 @@ class TcpVelocityRobot final : public Robot, public FaultTarget {
   Doubles server_args_;
 
   // Link state. The socket is written by the control thread and the
-  // watchdog thread, hence the mutex (never contended in steady state).
+  // watchdog thread, hence the mutex (never contended in steady state);
+  // everything else is the control thread's, but for the atomics.
   int fd_ = -1;
   pid_t server_pid_ = -1;
   std::mutex send_mutex_;
   robot_protocol::Decoder decoder_;
   robot_protocol::Message msg_;
-  std::uint32_t seq_ = 0, last_state_seq_ = 0, last_cmd_seq_ = 0, acked_ = 0;
+  std::uint32_t seq_ = 0, last_cmd_seq_ = 0, acked_ = 0;  // seq_: under send_mutex_
+  // The newest STATE's seq, acknowledged by every message sent: the control
+  // thread reads STATEs, both threads send. Nothing else rides on it.
+  std::atomic<std::uint32_t> last_state_seq_{0};
   Vector x_;
   std::uint32_t flags_ = 0;
-  long stops_sent_ = 0, stops_confirmed_ = 0;  // one STOPPED answers each STOP, in order
+  long stops_sent_ = 0;       // under send_mutex_ (the watchdog sends STOPs too)
+  long stops_confirmed_ = 0;  // STOPPEDs read (control thread)
   std::atomic<long> watchdog_trips_{0};
   bool refused_ = false;  // a STATE said the server refused a VELOCITY: the next command() is a fault
   bool down_ = false;
