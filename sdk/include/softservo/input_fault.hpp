@@ -1,7 +1,7 @@
 // softservo/input_fault.hpp — an optional second interface for a camera or a
 // tracker whose input comes from outside the process (a ROS topic, a network
 // stream) and can be refused: a malformed message, an image whose declared
-// size does not match its data, a stamp from the future. Since API minor 5.
+// size does not match its data, a stamp from the future. Since API minor 6.
 //
 //   class MyCamera final : public softservo::Camera, public softservo::InputFault {
 //     const char* input_fault() const noexcept override;  // nullptr while the input is sound
