@@ -47,6 +47,9 @@ rm -rf "$reports"
 mkdir -p "$reports"
 # halt_on_error=0: every report of a run is written, not only the first;
 # exitcode 66 fails the program that had one.
+# OpenCV runs its loops on the calling thread in these test programs
+# (tests/doctest_main.cpp): TSan cannot see how TBB, its backend, orders its
+# workers with the caller.
 export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=0:exitcode=66:second_deadlock_stack=1:log_path=$reports/tsan:suppressions=$PWD/scripts/tsan.supp}"
 status=0
 ctest --test-dir "$build" --output-on-failure -j "$jobs" -L '^threads$' || status=$?

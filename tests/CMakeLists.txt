@@ -11,6 +11,10 @@
 # translation unit of the suite).
 add_library(softservo_doctest_main STATIC doctest_main.cpp)
 target_link_libraries(softservo_doctest_main PUBLIC doctest::doctest)
+if(SOFTSERVO_TSAN)  # OpenCV's loops on the calling thread (doctest_main.cpp says why)
+  target_compile_definitions(softservo_doctest_main PRIVATE SOFTSERVO_OPENCV_SERIAL)
+  target_link_libraries(softservo_doctest_main PUBLIC opencv_core)
+endif()
 
 function(softservo_add_test name)
   cmake_parse_arguments(ARG "LONG" "TIMEOUT" "SOURCES;LIBRARIES;LABELS" ${ARGN})

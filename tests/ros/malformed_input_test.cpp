@@ -120,7 +120,7 @@ struct HostRun {
   ros::Publisher pose_pub;
   CommandRecorder cmds{kMalformedCommands, true};
   Repeater state;
-  std::unique_ptr<ChildProcess> host;
+  std::unique_ptr<rostest::ChildProcess> host;
 
   HostRun(const std::string& name, bool camera)
       : dir(shared_core().dir() + "/malformed/" + name),
@@ -128,9 +128,10 @@ struct HostRun {
         state(100.0, [this] { pose_pub.publish(pose({})); }) {
     fs::create_directories(dir);
     std::ofstream(dir + "/pipeline.toml") << malformed_input_pipeline("ros", camera);
-    host = std::make_unique<ChildProcess>(std::vector<std::string>{kHost, "run", dir + "/pipeline.toml", "--clock",
-                                                                   "wall", "--out", dir + "/run", "--force"},
-                                          dir + "/host.log");
+    host = std::make_unique<rostest::ChildProcess>(
+        std::vector<std::string>{kHost, "run", dir + "/pipeline.toml", "--clock", "wall", "--out", dir + "/run",
+                                 "--force"},
+        dir + "/host.log");
   }
   bool moving() {
     return cmds.wait_for(20.0, [](const auto& s) {

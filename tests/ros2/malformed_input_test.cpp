@@ -96,14 +96,15 @@ struct HostRun {
   Repeater state{100.0, [this] {
                    if (pose_ok) publish_pose(pose, {});
                  }};
-  std::unique_ptr<ChildProcess> host;
+  std::unique_ptr<rostest::ChildProcess> host;
 
   HostRun(const std::string& name, bool camera) : dir(domain().dir() + "/malformed/" + name) {
     fs::create_directories(dir);
     std::ofstream(dir + "/pipeline.toml") << rt::malformed_input_pipeline("ros2", camera);
-    host = std::make_unique<ChildProcess>(std::vector<std::string>{kHost, "run", dir + "/pipeline.toml", "--clock",
-                                                                   "wall", "--out", dir + "/run", "--force"},
-                                          dir + "/host.log");
+    host = std::make_unique<rostest::ChildProcess>(
+        std::vector<std::string>{kHost, "run", dir + "/pipeline.toml", "--clock", "wall", "--out", dir + "/run",
+                                 "--force"},
+        dir + "/host.log");
   }
   // Until the robot has been commanded to move (the run is under way).
   bool moving() {
