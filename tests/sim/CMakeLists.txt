@@ -29,6 +29,7 @@ softservo_add_test(test_sim_robust_solve SOURCES test_robust_solve.cpp LIBRARIES
 softservo_add_test(test_sim_tet10 SOURCES test_tet10.cpp LIBRARIES sim_impl LABELS sim)
 softservo_add_test(test_sim_render SOURCES test_render_reference.cpp LIBRARIES sim_impl opencv_imgcodecs
   LABELS sim threads)
+softservo_add_test(test_sim_true_outline SOURCES test_true_outline.cpp LIBRARIES sim_impl LABELS sim)
 softservo_add_test(test_sim_two_way_split SOURCES test_two_way_split.cpp LIBRARIES sim_impl LABELS sim threads)
 softservo_add_test(test_sim_solver_reuse SOURCES test_solver_reuse.cpp LIBRARIES sim_impl LABELS sim)
 softservo_add_test(test_sim_contact SOURCES test_contact.cpp LIBRARIES sim_impl LABELS sim)
