@@ -4,6 +4,8 @@ add_library(softservo_sdk SHARED
   src/interfaces.cpp
   src/interrupt.cpp
   src/params.cpp
+  src/log.cpp
+  src/lowpass_filter.cpp
   src/linalg.cpp
   src/robust_solver.cpp
   src/pivoted_lu.cpp

@@ -38,10 +38,10 @@
 
 #include "estimators/initial_matrix.hpp"
 #include "estimators/initialisation_phase.hpp"
-#include "estimators/lowpass_filter.hpp"
 #include "estimators/noise_estimator.hpp"
 
 #include <softservo/estimator.hpp>
+#include <softservo/lowpass_filter.hpp>
 #include <softservo/settings.hpp>
 
 #include <string>

@@ -1,6 +1,8 @@
 // Parameter declarations: range descriptions, value checks and rendering.
 #include "softservo/params.hpp"
 
+#include "softservo/settings.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -173,21 +175,9 @@ std::string ParamSpec::check(const Value& v) const {
   return type_error();
 }
 
-double Params::get_double(const std::string& name) const {
-  auto it = values_.find(name);
-  if (it != values_.end())
-    if (auto* i = std::get_if<std::int64_t>(&it->second)) return static_cast<double>(*i);
-  return get<double>(name);
-}
+// The deprecated readers are the settings struct's reader, by name.
+double Params::get_double(const std::string& name) const { return settings_detail::Access::number(*this, name); }
 
-Doubles Params::get_doubles(const std::string& name) const {
-  auto it = values_.find(name);
-  if (it != values_.end()) {
-    if (auto* i = std::get_if<Ints>(&it->second)) return Doubles(i->begin(), i->end());
-    if (auto* d = std::get_if<double>(&it->second)) return Doubles{*d};
-    if (auto* i = std::get_if<std::int64_t>(&it->second)) return Doubles{static_cast<double>(*i)};
-  }
-  return get<Doubles>(name);
-}
+Doubles Params::get_doubles(const std::string& name) const { return settings_detail::Access::numbers(*this, name); }
 
 }  // namespace softservo

@@ -24,6 +24,8 @@ softservo_add_test_plugin(missing_symbol_plugin missing_symbol_plugin.cpp)
 softservo_add_test_plugin(incomplete_descriptor_plugin incomplete_descriptor_plugin.cpp)
 # Observers that record or throw (tests/unit/observer_test.cpp).
 softservo_add_test_plugin(recording_observer_plugin recording_observer_plugin.cpp)
+# An observer that logs through its channel (tests/unit/log_channel_test.cpp).
+softservo_add_test_plugin(logging_plugin logging_plugin.cpp)
 # Each breaks exactly one conformance check (tests/conformance proves it).
 softservo_add_test_plugin(wrong_jacobian_plugin wrong_jacobian_plugin.cpp)
 softservo_add_test_plugin(diverging_estimator_plugin diverging_estimator_plugin.cpp)
@@ -43,4 +45,4 @@ add_custom_target(conformance_test_plugins DEPENDS wrong_jacobian_plugin divergi
   unlimited_controller_plugin unstoppable_robot_plugin incomplete_metadata_plugin ${conformance_bites})
 add_custom_target(test_plugins DEPENDS good_plugin announcing_plugin crashing_at_exit_plugin wrong_abi_plugin
   wrong_eigen_heap_plugin not_a_plugin throwing_factory_plugin throwing_list_plugin missing_symbol_plugin
-  incomplete_descriptor_plugin recording_observer_plugin)
+  incomplete_descriptor_plugin recording_observer_plugin logging_plugin)

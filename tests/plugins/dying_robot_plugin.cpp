@@ -14,17 +14,27 @@ namespace {
 
 using namespace softservo;
 
+struct DyingSettings {
+  int dof = 0;
+  double die_at = 0.0;
+  std::string how;
+  static const SettingsSpec<DyingSettings>& spec() {
+    using S = DyingSettings;
+    static const auto spec = [] {
+      SettingsSpec<S> s;
+      s.field("dof", &S::dof).def(std::int64_t{2}).range(1, 12).doc("task coordinates");
+      s.field("die_at", &S::die_at).def(0.2).at_least(0.0).unit("s").doc("commanded time at which it dies");
+      s.field("how", &S::how).def("kill").one_of({"kill", "abort", "hang"}).doc("how it dies");
+      return s;
+    }();
+    return spec;
+  }
+};
+
 class DyingRobot final : public Robot {
  public:
-  explicit DyingRobot(const Context& ctx)
-      : x_(Vector::Zero(ctx.params.get_int("dof"))),
-        die_at_(ctx.params.get_double("die_at")),
-        how_(ctx.params.get_string("how")) {}
-  static std::vector<ParamSpec> params() {
-    return {ParamSpec::integer("dof").def(std::int64_t{2}).range(1, 12).doc("task coordinates"),
-            ParamSpec::number("die_at").def(0.2).at_least(0.0).unit("s").doc("commanded time at which it dies"),
-            ParamSpec::text("how").def("kill").one_of({"kill", "abort", "hang"}).doc("how it dies")};
-  }
+  explicit DyingRobot(const Context& ctx) : DyingRobot(ctx.params.as<DyingSettings>()) {}
+  explicit DyingRobot(const DyingSettings& s) : x_(Vector::Zero(s.dof)), die_at_(s.die_at), how_(s.how) {}
   int dof() const override { return static_cast<int>(x_.size()); }
   void start() override {}
   void read(VectorRef x) override { x = x_; }
@@ -56,4 +66,4 @@ class DyingRobot final : public Robot {
 SOFTSERVO_PLUGIN(dying_robot_plugin,
                  softservo::describe<DyingRobot>("test.dying", "1.0.0",
                                                  "test robot that is killed, aborts or hangs mid-run",
-                                                 DyingRobot::params()))
+                                                 DyingSettings::spec()))

@@ -7,10 +7,27 @@ namespace {
 
 using namespace softservo;
 
+struct UnlimitedSettings {
+  Doubles max_velocity;
+  static const SettingsSpec<UnlimitedSettings>& spec() {
+    static const auto spec = [] {
+      SettingsSpec<UnlimitedSettings> s;
+      s.field("max_velocity", &UnlimitedSettings::max_velocity)
+          .def(Doubles{0.0})
+          .scalar_ok()
+          .at_least(0.0)
+          .unit("x unit/s")
+          .doc("velocity limit (ignored: the bug)");
+      return s;
+    }();
+    return spec;
+  }
+};
+
 class UnlimitedController final : public Controller {
  public:
   explicit UnlimitedController(const Context& ctx) : solver_(std::max(ctx.task_dim, 1)) {
-    (void)ctx.params.get_doubles("max_velocity");  // read, then ignored: the bug
+    (void)ctx.params.as<UnlimitedSettings>();  // read, then ignored: the bug
   }
   void reset(int m) override {
     solver_.resize(m);
@@ -33,9 +50,4 @@ class UnlimitedController final : public Controller {
 SOFTSERVO_PLUGIN(unlimited_controller_plugin,
                  softservo::describe<UnlimitedController>("broken_unlimited", "1.0.0",
                                                           "IBVS law that ignores its velocity limit",
-                                                          {softservo::ParamSpec::numbers("max_velocity")
-                                                               .def(softservo::Doubles{0.0})
-                                                               .scalar_ok()
-                                                               .at_least(0.0)
-                                                               .unit("x unit/s")
-                                                               .doc("velocity limit (ignored: the bug)")}))
+                                                          UnlimitedSettings::spec()))

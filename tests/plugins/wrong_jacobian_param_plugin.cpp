@@ -8,16 +8,25 @@ namespace {
 
 using namespace softservo;
 
+struct ModeSettings {
+  std::string mode;
+  static const SettingsSpec<ModeSettings>& spec() {
+    static const auto spec = [] {
+      SettingsSpec<ModeSettings> s;
+      s.field("mode", &ModeSettings::mode)
+          .def("difference")
+          .one_of({"difference", "sum"})
+          .doc("difference: η = u1 − u0; sum: η = u1 + u0");
+      return s;
+    }();
+    return spec;
+  }
+};
+
 class ModeFeature final : public Feature {
  public:
-  explicit ModeFeature(const Context& ctx) : sum_(ctx.params.get_string("mode") == "sum") {
+  explicit ModeFeature(const Context& ctx) : sum_(ctx.params.as<ModeSettings>().mode == "sum") {
     if (ctx.feature_points != 2) throw ConfigError("points", "needs exactly 2 points");
-  }
-  static std::vector<ParamSpec> params() {
-    return {ParamSpec::text("mode")
-                .def("difference")
-                .one_of({"difference", "sum"})
-                .doc("difference: η = u1 − u0; sum: η = u1 + u0")};
   }
   int dimension() const override { return 1; }
   FeatureStatus eval(VectorCRef s, VectorRef eta, MatrixRef jac) const override {
@@ -36,4 +45,4 @@ class ModeFeature final : public Feature {
 SOFTSERVO_PLUGIN(wrong_jacobian_param_plugin,
                  softservo::describe<ModeFeature>("broken_mode", "1.0.0",
                                                   "difference or sum of two u coordinates, Jacobian wrong for sum",
-                                                  ModeFeature::params()))
+                                                  ModeSettings::spec()))

@@ -4,3 +4,16 @@ softservo_add_test(host_unit_tests
   LABELS unit)
 target_compile_definitions(host_unit_tests PRIVATE SOFTSERVO_TEST_PLUGIN_DIR="${SOFTSERVO_TEST_PLUGIN_DIR}")
 add_dependencies(host_unit_tests test_plugins conformance_test_plugins softservo softservo_testworld)
+
+# The log channel: messages, threshold, queue, and no heap call from a loop
+# call (its own binary: the allocation counter interposes malloc, which a
+# sanitized build cannot).
+if(NOT SOFTSERVO_SANITIZE)
+  softservo_add_test(log_channel_tests
+    SOURCES log_channel_test.cpp
+    LIBRARIES softservo_framework softservo_alloc_counter
+    LABELS unit)
+  target_compile_definitions(log_channel_tests PRIVATE SOFTSERVO_TEST_PLUGIN_DIR="${SOFTSERVO_TEST_PLUGIN_DIR}")
+  add_dependencies(log_channel_tests test_plugins softservo softservo_testworld softservo_features
+    softservo_estimators softservo_controllers)
+endif()

@@ -65,8 +65,8 @@ TEST_CASE("a good file resolves with defaults filled in") {
   auto cfg = ConfigDocument::parse(kGood, "pipe.toml").resolve(*registry);
   CHECK(cfg.task.period == doctest::Approx(0.004));
   CHECK(cfg.features.at(0).target == std::vector<double>{340.0, 250.0});
-  CHECK(cfg.estimator.params.get_double("gain") == doctest::Approx(0.01));
-  CHECK(cfg.controller.params.get_doubles("damping") == std::vector<double>{5.0});
+  CHECK(cfg.estimator.params.values().at("gain") == Value(0.01));
+  CHECK(cfg.controller.params.values().at("damping") == Value(Doubles{5.0}));
   // The resolved config carries the defaults, so it can be run again as is.
   CHECK(cfg.resolved_toml.find("damping") != std::string::npos);
   auto again = ConfigDocument::parse(cfg.resolved_toml, "resolved.toml").resolve(*registry);
@@ -112,9 +112,9 @@ TEST_CASE("--set overrides: dotted keys, array elements, bare words, errors") {
                  kGood, "pipe.toml",
                  {"tracker.roll_deg=30", "features[0].target=[400, 220]", "estimator.gain=0.5", "task.name=renamed"})
                  .resolve(*registry);
-  CHECK(cfg.tracker.params.get_double("roll_deg") == 30.0);
+  CHECK(cfg.tracker.params.values().at("roll_deg") == Value(std::int64_t{30}));
   CHECK(cfg.features[0].target == std::vector<double>{400.0, 220.0});
-  CHECK(cfg.estimator.params.get_double("gain") == 0.5);
+  CHECK(cfg.estimator.params.values().at("gain") == Value(0.5));
   CHECK(cfg.task.name == "renamed");
   CHECK(error_of(kGood, {"estimator.gain=2"})
             .find("--set estimator.gain=2:1:5: [estimator] (broyden) gain: must be in (0.0, 1.0]") == 0);

@@ -99,7 +99,7 @@ TEST_CASE("[[observers]] resolves like the other component tables") {
     REQUIRE(cfg.observers.size() == 1);
     CHECK(cfg.observers[0].table == "observers[0]");
     CHECK(cfg.observers[0].kind == Kind::Observer);
-    CHECK(cfg.observers[0].params.get_bool("frame") == false);  // default filled
+    CHECK(cfg.observers[0].params.values().at("frame") == Value(false));  // default filled
     CHECK(cfg.resolved_toml.find("[[observers]]") != std::string::npos);
     auto p = Pipeline::build(cfg, registry());
     REQUIRE(p.observers.size() == 1);

@@ -1,6 +1,11 @@
+// ParamSpec's checks and rendering, through the deprecated factories and
+// getters: a plugin written for them must still build, load and read its
+// values (the settings struct is the way now, tests/unit/settings_test.cpp).
 #include "softservo/params.hpp"
 
 #include <doctest/doctest.h>
+
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
 
 using namespace softservo;
 

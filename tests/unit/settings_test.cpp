@@ -111,7 +111,100 @@ TEST_CASE("a per-coordinate value expands to m entries and refuses other counts"
   PerCoordinate two{{1.0, 2.0}};
   CHECK(two.expand(2)(1) == 2.0);
   CHECK_THROWS_AS(two.expand(3, "limit"), ConfigError);
-  auto spec = ParamSpec::numbers("limit").per_coordinate();
+  struct Limit {
+    PerCoordinate limit;
+  };
+  SettingsSpec<Limit> limits;
+  const ParamSpec& spec = limits.field("limit", &Limit::limit);
+  CHECK(spec.per_coordinate());
   CHECK(spec.check(Value(Doubles{})).find("got none") != std::string::npos);
   CHECK(spec.check(Value(Doubles{1.0})).empty());
+}
+
+namespace {
+
+// Defaults written once, as member initialisers (the host's tables do this).
+struct Initialised {
+  double period = 0.004;
+  std::uint64_t seed = 1;
+  int cpu = -1;
+  long slack = 50;
+  bool on = true;
+  std::string name = "task";
+  std::vector<double> tolerance{1.0};
+  PerCoordinate limit{{20.0}};
+  std::vector<int> points{0, 2};
+  Strings paths;
+  Rows eye{{1, 0}, {0, 1}};
+
+  static const SettingsSpec<Initialised>& spec() {
+    using S = Initialised;
+    static const auto s = [] {
+      SettingsSpec<S> s;
+      s.defaulted("period", &S::period).above(0).doc("a");
+      s.defaulted("seed", &S::seed).at_least(0).doc("b");
+      s.defaulted("cpu", &S::cpu).range(-1, 1023).doc("c");
+      s.defaulted("slack", &S::slack).at_least(0).doc("d");
+      s.defaulted("on", &S::on).doc("e");
+      s.defaulted("name", &S::name).doc("f");
+      s.defaulted("tolerance", &S::tolerance).per_coordinate().above(0).doc("g");
+      s.defaulted("limit", &S::limit).above(0).doc("h");
+      s.defaulted("points", &S::points).at_least(0).doc("i");
+      s.defaulted("paths", &S::paths).doc("j");
+      s.defaulted("eye", &S::eye).doc("k");
+      return s;
+    }();
+    return s;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("defaulted() declares the member's initialiser as the default, as the Value its type holds") {
+  const auto& specs = Initialised::spec().params();
+  REQUIRE(specs.size() == 11);
+  for (const auto& spec : specs) CHECK(spec.presence() == ParamSpec::Presence::Defaulted);
+  CHECK(*specs[0].default_value() == Value(0.004));
+  CHECK(*specs[1].default_value() == Value(std::int64_t{1}));
+  CHECK(*specs[2].default_value() == Value(std::int64_t{-1}));
+  CHECK(*specs[3].default_value() == Value(std::int64_t{50}));
+  CHECK(*specs[4].default_value() == Value(true));
+  CHECK(*specs[5].default_value() == Value(std::string("task")));
+  CHECK(*specs[6].default_value() == Value(Doubles{1.0}));
+  CHECK(*specs[7].default_value() == Value(Doubles{20.0}));
+  CHECK(specs[7].per_coordinate());
+  CHECK(*specs[8].default_value() == Value(Ints{0, 2}));
+  CHECK(*specs[9].default_value() == Value(Strings{}));
+  CHECK(*specs[10].default_value() == Value(Rows{{1, 0}, {0, 1}}));
+  // Every default is one the declaration accepts, and reads back as the initialiser.
+  Params p;
+  for (const auto& spec : specs) {
+    CHECK(spec.check(*spec.default_value()).empty());
+    p.set(spec.name(), *spec.default_value());
+  }
+  const auto s = p.as<Initialised>();
+  const Initialised initial;
+  CHECK(s.period == initial.period);
+  CHECK(s.seed == initial.seed);
+  CHECK(s.cpu == initial.cpu);
+  CHECK(s.slack == initial.slack);
+  CHECK(s.name == initial.name);
+  CHECK(s.points == initial.points);
+  CHECK(s.limit.values == initial.limit.values);
+  CHECK(s.eye == initial.eye);
+}
+
+TEST_CASE("the settings reader names the key it cannot read") {
+  Params p;
+  CHECK_THROWS_WITH_AS((void)p.as<Initialised>(), "parameter 'period' has no value", ConfigError);
+  for (const auto& spec : Initialised::spec().params()) p.set(spec.name(), *spec.default_value());
+  p.set("name", 3.0);
+  CHECK_THROWS_WITH_AS((void)p.as<Initialised>(), "parameter 'name' is read with the wrong type", ConfigError);
+  // Integers are numbers, and a single number is an array of one.
+  p.set("name", std::string("x"));
+  p.set("period", std::int64_t{2});
+  p.set("tolerance", 0.5);
+  const auto s = p.as<Initialised>();
+  CHECK(s.period == 2.0);
+  CHECK(s.tolerance == Doubles{0.5});
 }

@@ -256,7 +256,7 @@ TEST_CASE("a deprecated key name warns once with its location and means the new 
   REQUIRE(cfg.warnings.size() == 1);
   CHECK(cfg.warnings[0].find("warning: pipe.toml:" + std::to_string(at) + ":") == 0);
   CHECK(cfg.warnings[0].find("'points' is deprecated; it is now 'initial_points'") != std::string::npos);
-  CHECK(cfg.tracker.params.get_matrix("initial_points") == Rows{{300.0, 200.0}});
+  CHECK(cfg.tracker.params.values().at("initial_points") == Value(Rows{{300.0, 200.0}}));
   CHECK_FALSE(cfg.tracker.params.has("points"));
   CHECK(cfg.resolved_toml.find("initial_points") != std::string::npos);
 
@@ -264,5 +264,5 @@ TEST_CASE("a deprecated key name warns once with its location and means the new 
   const auto both = pipeline("[tracker]", "linear", "points = [[1.0, 2.0]]\ninitial_points = [[3.0, 4.0]]", {}, &at);
   CHECK(error_of(*registry, both).find("give only initial_points") != std::string::npos);
   auto over = ConfigDocument::parse(text, "pipe.toml", {"tracker.initial_points=[[5.0, 6.0]]"}).resolve(*registry);
-  CHECK(over.tracker.params.get_matrix("initial_points") == Rows{{5.0, 6.0}});
+  CHECK(over.tracker.params.values().at("initial_points") == Value(Rows{{5.0, 6.0}}));
 }

@@ -9,6 +9,7 @@
 // serves its robots alone (e.g. `mock`: a peer for ros.velocity's tests).
 #include "cli/commands.hpp"
 #include "cli/load.hpp"
+#include "util/messages.hpp"
 #include "world_server.hpp"
 
 #include <softservo/interrupt.hpp>
@@ -16,7 +17,6 @@
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
-#include <iostream>
 
 namespace {
 
@@ -27,9 +27,10 @@ extern "C" void on_signal(int) {
 }
 
 int usage(const char* why) {
-  std::cerr << "error: " << why << "\n"
-            << "usage: softservo-sim-node CONFIG [--set KEY=VALUE]... [--ns NS] [--command-timeout S] "
-               "[--plugin-path DIR]... [--track] [NAME:=VALUE]...\n";
+  softservo::host::print_error(
+      std::string(why) +
+      "\nusage: softservo-sim-node CONFIG [--set KEY=VALUE]... [--ns NS] [--command-timeout S] "
+      "[--plugin-path DIR]... [--track] [NAME:=VALUE]...");
   return softservo::host::kExitUsage;
 }
 
@@ -81,11 +82,15 @@ int main(int argc, char** argv) {
     loaded = host::load_pipeline(common, config, overrides);
     pipeline = host::Pipeline::build(loaded.config, *loaded.registry);
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    host::print_error(e.what());
     return host::kExitUsage;
   }
   opt.period = loaded.config.task.period;
-  for (const auto& r : loaded.config.robots)
-    opt.axes.push_back(r.params.has("axes") ? r.params.get_strings("axes") : std::vector<std::string>{});
+  for (const auto& r : loaded.config.robots) {
+    // A ros.velocity robot's `axes` (validated as texts by its declaration).
+    const Value* axes = r.params.find("axes");
+    const auto* names = axes ? std::get_if<Strings>(axes) : nullptr;
+    opt.axes.push_back(names ? *names : Strings{});
+  }
   return simnode::serve(pipeline, opt, g_quit, argc, argv);
 }

@@ -1,5 +1,7 @@
 #include "world_server.hpp"
 
+#include "util/messages.hpp"
+
 #include <cv_bridge/cv_bridge.h>
 #include <geometry_msgs/PolygonStamped.h>
 #include <geometry_msgs/PoseStamped.h>
@@ -94,8 +96,8 @@ void command_robots(std::vector<std::unique_ptr<RobotPort>>& ports, double dt, d
     }
     const Status st = r->slot->robot->command(r->applied, dt);
     if (!st) {
-      std::cerr << "softservo-sim-node: " << r->slot->table << " refused a command: " << st.message()
-                << "; held at rest\n";
+      host::print_warning("softservo-sim-node: " + r->slot->table + " refused a command: " + st.message() +
+                          "; held at rest");
       r->slot->robot->stop();
       std::lock_guard<std::mutex> lock(r->mutex);
       r->held = true;
@@ -162,8 +164,8 @@ Vector stacked_x(host::Pipeline& p, const std::vector<std::unique_ptr<RobotPort>
 int serve(host::Pipeline& p, const ServerOptions& opt, const std::atomic<bool>& quit, int argc, char** argv) {
   ros::init(argc, argv, "softservo_sim", ros::init_options::NoSigintHandler);
   if (!ros::master::check()) {
-    std::cerr << "error: softservo-sim-node: no ROS master at " << ros::master::getURI()
-              << " (start roscore, or set ROS_MASTER_URI)\n";
+    host::print_error("softservo-sim-node: no ROS master at " + ros::master::getURI() +
+                      " (start roscore, or set ROS_MASTER_URI)");
     return 2;
   }
   ros::NodeHandle nh;
@@ -184,7 +186,7 @@ int serve(host::Pipeline& p, const ServerOptions& opt, const std::atomic<bool>& 
     }
     if (p.world) p.world->start();
   } catch (const std::exception& e) {
-    std::cerr << "error: softservo-sim-node: " << e.what() << "\n";
+    host::print_error(std::string("softservo-sim-node: ") + e.what());
     return 2;
   }
   image_transport::ImageTransport it(nh);
@@ -213,7 +215,7 @@ int serve(host::Pipeline& p, const ServerOptions& opt, const std::atomic<bool>& 
       command_robots(ports, dt, opt.command_timeout);
       if (p.world)
         if (const Status st = p.world->advance(t, dt); !st) {
-          std::cerr << "error: softservo-sim-node: world: " << st.message() << "\n";
+          host::print_error("softservo-sim-node: world: " + st.message());
           exit_code = 1;
           break;
         }
@@ -231,7 +233,7 @@ int serve(host::Pipeline& p, const ServerOptions& opt, const std::atomic<bool>& 
         try {
           points.publish(p, frame, h, stacked_x(p, ports));
         } catch (const std::exception& e) {  // init: e.g. not the markers it expects
-          std::cerr << "error: softservo-sim-node: --track: " << e.what() << "\n";
+          host::print_error(std::string("softservo-sim-node: --track: ") + e.what());
           exit_code = 2;
           break;
         }

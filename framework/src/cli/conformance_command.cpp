@@ -7,6 +7,7 @@
 #include "cli/load.hpp"
 #include "config/toml_convert.hpp"
 #include "plugin/elf_descriptor.hpp"
+#include "util/messages.hpp"
 #include "util/suggest.hpp"
 
 #include <softservo/conformance/conformance.hpp>
@@ -82,8 +83,7 @@ int conformance_command(const CommonOptions& common, const ConformanceCommandOpt
   if (options.list) return list_checks();
   const std::string& target = options.target;
   if (target.empty()) {
-    std::cerr << "error: conformance needs a plugin library file or a component name (or --list to see the "
-                 "checks)\n";
+    print_error("conformance needs a plugin library file or a component name (or --list to see the checks)");
     return kExitUsage;
   }
   cf::Tally tally;
@@ -109,7 +109,7 @@ int conformance_command(const CommonOptions& common, const ConformanceCommandOpt
   std::string library;
   if (looks_like_file(target)) {
     if (!std::filesystem::exists(target)) {
-      std::cerr << "error: " << target << ": no such file\n";
+      print_error(target + ": no such file");
       return kExitUsage;
     }
     library = target;
@@ -136,13 +136,13 @@ int conformance_command(const CommonOptions& common, const ConformanceCommandOpt
     try {
       c = &loaded->get(target);
     } catch (const std::exception& e) {
-      std::cerr << "error: " << e.what() << "\n";
+      print_error(e.what());
       return kExitUsage;
     }
     library = c->library_path;
     // Load only that library again, so the checks see nothing else.
     if (auto failure = registry.add_library(c->library_path)) {
-      std::cerr << "error: " << failure->message() << "\n";
+      print_error(failure->message());
       return kExitUsage;
     }
     cf::check_descriptor(c->descriptor, std::filesystem::path(library).filename().string(), print);
@@ -152,7 +152,7 @@ int conformance_command(const CommonOptions& common, const ConformanceCommandOpt
   try {
     opt.overrides = parse_overrides(options.overrides, subjects);
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    print_error(e.what());
     return kExitUsage;
   }
   for (const auto* c : subjects) cf::check_component(c->info, opt, print);

@@ -12,8 +12,11 @@
 #include "cli/commands.hpp"
 #include "cli/load.hpp"
 #include "run/loop.hpp"
+#include "util/messages.hpp"
 
 #include "softservo/identifiable.hpp"
+
+#include <fmt/format.h>
 
 #include <iostream>
 
@@ -30,20 +33,20 @@ int identify_command(const CommonOptions& common, const std::string& config, con
     pipeline = Pipeline::build(cfg, *loaded.registry, BuildPurpose::Identify);
     identifiable = dynamic_cast<Identifiable*>(pipeline.estimator.get());
     if (!identifiable) {
-      std::cerr << "error: " << cfg.estimator.where.str() << ": [estimator] \"" << cfg.estimator.plugin
-                << "\" cannot be identified offline (it does not implement softservo::Identifiable); "
-                << "`identify` needs an estimator that does, such as least_squares\n";
+      print_error(cfg.estimator.where.str() + ": [estimator] \"" + cfg.estimator.plugin +
+                  "\" cannot be identified offline (it does not implement softservo::Identifiable); "
+                  "`identify` needs an estimator that does, such as least_squares");
       return kExitUsage;
     }
     const double duration = identifiable->begin_identification();
     if (!(duration > 0.0)) {
-      std::cerr << "error: [estimator] \"" << cfg.estimator.plugin << "\" asked for an identification run of "
-                << duration << " s\n";
+      print_error(
+          fmt::format("[estimator] \"{}\" asked for an identification run of {:g} s", cfg.estimator.plugin, duration));
       return kExitUsage;
     }
     cfg.task.duration = duration;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    print_error(e.what());
     return kExitUsage;
   }
 
@@ -53,17 +56,17 @@ int identify_command(const CommonOptions& common, const std::string& config, con
   try {
     result = run_pipeline(pipeline, loaded.config, ro);
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    print_error(e.what());
     return kExitUsage;
   }
   if (!result.stop.is(StopKind::Timeout)) {  // the testing motion ends by running its full duration
-    std::cerr << "error: testing deformations stopped early: " << result.stop.text() << "\n";
+    print_error("testing deformations stopped early: " + result.stop.text());
     return kExitNotConverged;
   }
   try {
     std::cout << identifiable->finish_identification(out_file) << "\n";
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    print_error(e.what());
     return kExitNotConverged;
   }
   return kExitOk;

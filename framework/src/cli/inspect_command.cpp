@@ -2,6 +2,7 @@
 #include "cli/commands.hpp"
 #include "cli/load.hpp"
 #include "config/host_tables.hpp"
+#include "util/messages.hpp"
 #include "util/suggest.hpp"
 
 #include <fmt/format.h>
@@ -68,7 +69,7 @@ int inspect_command(const CommonOptions& common, const std::string& name) {
   try {
     c = &registry->get(name);
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    print_error(e.what());
     return kExitUsage;
   }
   const auto& d = c->descriptor;

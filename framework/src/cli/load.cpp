@@ -1,6 +1,6 @@
 #include "cli/load.hpp"
 
-#include <iostream>
+#include "util/messages.hpp"
 
 namespace softservo::host {
 
@@ -9,7 +9,7 @@ std::unique_ptr<Registry> load_registry(const CommonOptions& common, const std::
   auto registry = std::make_unique<Registry>();
   for (const auto& dir : plugin_search_path(common.plugin_paths, config_paths)) registry->add_directory(dir);
   if (warn)
-    for (const auto& f : registry->failures()) std::cerr << "warning: skipped " << f.message() << "\n";
+    for (const auto& f : registry->failures()) print_warning("skipped " + f.message());
   return registry;
 }
 
@@ -20,7 +20,7 @@ LoadedPipeline load_pipeline(const CommonOptions& common, const std::string& pat
   out.registry = load_registry(common, doc.plugin_paths(), false);
   out.config = doc.resolve(*out.registry);
   if (print_warnings)
-    for (const auto& w : out.config.warnings) std::cerr << w << "\n";
+    for (const auto& w : out.config.warnings) print_line(w);
   return out;
 }
 

@@ -1,13 +1,13 @@
 // softservo — the host program. Parses the command line and dispatches.
 #include "cli/commands.hpp"
 #include "cli/stop_signals.hpp"
+#include "util/messages.hpp"
 
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cerrno>
 #include <cstdlib>
-#include <iostream>
 #include <thread>
 
 namespace {
@@ -71,6 +71,11 @@ int main(int argc, char** argv) {
   app.fallthrough();
   CommonOptions common;
   app.add_option("--plugin-path", common.plugin_paths, "extra plugin directory (searched first; repeatable)");
+  std::string log_level;
+  app.add_option("--log-level", log_level,
+                 "lowest level of message written on stderr: debug, info (default), warning or error "
+                 "(also SOFTSERVO_LOG_LEVEL)")
+      ->check(CLI::IsMember({"debug", "info", "warning", "error"}));
 
   RunCommandOptions run;
   auto* run_cmd = add_run_command(app, run);
@@ -148,10 +153,11 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // One line that starts with "error:", like every other error; CLI11's
     // own printer gives its bare message.
-    std::cerr << "error: " << one_line(e.what()) << "\n"
-              << "run `softservo --help` for the commands and options\n";
+    print_error(one_line(e.what()) + "\nrun `softservo --help` for the commands and options");
     return kExitUsage;
   }
+
+  apply_log_options(log_level, *run_cmd && run.quiet);
 
   // run, sweep and identify poll the flag (a driver connecting too); the
   // others end at once on Ctrl-C, as they always did.
@@ -161,7 +167,7 @@ int main(int argc, char** argv) {
     if (*merge_cmd) return sweep_merge_command(merge_dirs, merge_out, merge_force);
     if (*sweep_cmd) {
       if (sweep.study.empty() || sweep.out_dir.empty()) {
-        std::cerr << "error: sweep needs a study file and --out DIR: softservo sweep STUDY.toml --out DIR\n";
+        print_error("sweep needs a study file and --out DIR: softservo sweep STUDY.toml --out DIR");
         return kExitUsage;
       }
       return sweep_command(common, sweep);
@@ -174,7 +180,7 @@ int main(int argc, char** argv) {
     if (*conformance_cmd) return conformance_command(common, conformance);
     if (*new_plugin_cmd) return new_plugin_command(new_plugin_kind, new_plugin_name, new_plugin_dir);
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    print_error(e.what());
     return kExitUsage;
   }
   return kExitUsage;

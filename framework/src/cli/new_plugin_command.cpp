@@ -3,6 +3,7 @@
 // installed softservo package, loads, and passes `softservo conformance`.
 #include "cli/commands.hpp"
 #include "scaffold/templates.hpp"
+#include "util/messages.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -41,23 +42,22 @@ int new_plugin_command(const std::string& kind, const std::string& name, const s
   namespace fs = std::filesystem;
   const std::string source = scaffold::component_source(kind);
   if (source.empty()) {
-    std::cerr << "error: unknown kind '" << kind << "' (camera, tracker, feature, estimator, controller, robot)\n";
+    print_error("unknown kind '" + kind + "' (camera, tracker, feature, estimator, controller, robot)");
     return kExitUsage;
   }
   // The name is the component name, the library name and a C identifier.
   if (!std::regex_match(name, std::regex("[a-z][a-z0-9_]*"))) {
-    std::cerr << "error: plugin name '" << name
-              << "' must be lower case letters, digits and _, starting with a letter\n";
+    print_error("plugin name '" + name + "' must be lower case letters, digits and _, starting with a letter");
     return kExitUsage;
   }
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_empty(dir, ec)) {
-    std::cerr << "error: " << dir << " exists and is not empty; choose a new directory\n";
+    print_error(dir + " exists and is not empty; choose a new directory");
     return kExitUsage;
   }
   fs::create_directories(dir, ec);
   if (ec) {
-    std::cerr << "error: cannot create " << dir << ": " << ec.message() << "\n";
+    print_error("cannot create " + dir + ": " + ec.message());
     return kExitUsage;
   }
   const std::string cls = class_name(name);
@@ -67,7 +67,7 @@ int new_plugin_command(const std::string& kind, const std::string& name, const s
     std::ofstream out(fs::path(dir) / file);
     out << substitute(text, name, cls);
     if (!out) {
-      std::cerr << "error: cannot write " << (fs::path(dir) / file).string() << "\n";
+      print_error("cannot write " + (fs::path(dir) / file).string());
       return kExitUsage;
     }
   }

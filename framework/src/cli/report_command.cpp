@@ -1,6 +1,7 @@
 // `softservo report RUN_DIR... --out DIR`.
 #include "cli/commands.hpp"
 #include "report/report.hpp"
+#include "util/messages.hpp"
 #include "util/output_dir.hpp"
 
 #include <iostream>
@@ -14,7 +15,7 @@ int report_command(const std::vector<std::string>& runs, const std::string& out,
     std::cout << "report: " << write_report(runs, dir) << "\n";
     return kExitOk;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    print_error(e.what());
     return kExitUsage;
   }
 }

@@ -6,6 +6,7 @@
 #include "cli/stop_signals.hpp"
 #include "run/loop.hpp"
 #include "util/checked_file.hpp"
+#include "util/messages.hpp"
 #include "util/output_dir.hpp"
 
 #include <atomic>
@@ -29,7 +30,7 @@ int run_command(const CommonOptions& common, const RunCommandOptions& opt) {
     if (opt.pick) {
       const std::optional<std::string> picked = media::pick_initial_points_in_window(loaded.config, pipeline);
       if (!picked) {
-        std::cerr << "error: --pick cancelled; nothing was commanded\n";
+        print_error("--pick cancelled; nothing was commanded");
         return kExitUsage;
       }
       // A fresh pipeline with the picked points, as if they were in the file.
@@ -41,7 +42,7 @@ int run_command(const CommonOptions& common, const RunCommandOptions& opt) {
       pipeline = Pipeline::build(loaded.config, *loaded.registry);
     }
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    print_error(e.what());
     return kExitUsage;
   }
   RunOptions ro;
@@ -63,17 +64,17 @@ int run_command(const CommonOptions& common, const RunCommandOptions& opt) {
     for (auto& o : observers) ro.observers.push_back(o.get());
     result = run_pipeline(pipeline, loaded.config, ro);
   } catch (const OutputError& e) {  // config.toml: before anything started
-    std::cerr << "error: " << e.what() << "; nothing was commanded\n";
+    print_error(std::string(e.what()) + "; nothing was commanded");
     return kExitNotConverged;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    print_error(e.what());
     return kExitUsage;
   }
   if (!result.output_error.empty()) {
     // Never "converged" with a cut log or an empty summary: one error line,
     // what the run itself did after it, exit 1.
-    std::cerr << "error: " << result.output_error << "; the run's outputs in " << ro.out_dir << " are incomplete\n";
-    std::cerr << "the run: " << describe(result) << "\n";
+    print_error(result.output_error + "; the run's outputs in " + ro.out_dir +
+                " are incomplete\nthe run: " + describe(result));
     return kExitNotConverged;
   }
   std::cout << describe(result) << "\n";

@@ -7,6 +7,7 @@
 #include "sweep/case_plan.hpp"
 #include "sweep/study_report.hpp"
 #include "sweep/study_runner.hpp"
+#include "util/messages.hpp"
 #include "util/output_dir.hpp"
 
 #include <fmt/format.h>
@@ -77,11 +78,11 @@ void prepare_study_dir(const std::string& dir, const Study& study, bool force) {
 int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt) {
   int shard = 1, shards = 1;
   if (!parse_shard(opt.shard, shard, shards)) {
-    std::cerr << "error: --shard " << opt.shard << ": expected I/N with 1 <= I <= N, e.g. --shard 2/8\n";
+    print_error("--shard " + opt.shard + ": expected I/N with 1 <= I <= N, e.g. --shard 2/8");
     return kExitUsage;
   }
   if (opt.jobs < 1) {
-    std::cerr << "error: --jobs " << opt.jobs << ": at least 1\n";
+    print_error("--jobs " + std::to_string(opt.jobs) + ": at least 1");
     return kExitUsage;
   }
   install_stop_signal_handlers();  // main() did already; a case interrupted stops the sweep
@@ -93,7 +94,7 @@ int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt) {
     plan = plan_study(study, common, exe, opt.out_dir, shard, shards);
     if (!opt.dry_run) prepare_study_dir(opt.out_dir, study, opt.force);  // before a line of output
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    print_error(e.what());
     return kExitUsage;
   }
   std::cout << fmt::format(
@@ -114,8 +115,10 @@ int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt) {
     write_results_csv(table, opt.out_dir + "/results.csv");
     write_study_info(opt.out_dir, study, shard, shards, tally.cases);
     if (tally.interrupted) {
-      std::cerr << "error: interrupted: " << table.rows.size() << " of " << tally.cases << " cases recorded in "
-                << opt.out_dir << "/results.csv; run the same command again to finish\n";
+      print_error(
+          fmt::format("interrupted: {} of {} cases recorded in {}/results.csv; run the same command again to "
+                      "finish",
+                      table.rows.size(), tally.cases, opt.out_dir));
       return kExitNotConverged;
     }
     const std::string summary = write_study_report(table, study.name, opt.out_dir);
@@ -127,7 +130,7 @@ int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt) {
     std::cout << "outputs: " << opt.out_dir << "/results.csv, " << summary << "\n";
     return kExitOk;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    print_error(e.what());
     return kExitUsage;
   }
 }
@@ -171,8 +174,7 @@ int sweep_merge_command(const std::vector<std::string>& dirs, const std::string&
     }
     std::sort(merged.rows.begin(), merged.rows.end(), [](const auto& a, const auto& b) { return a.index < b.index; });
     if (shards > 0 && static_cast<int>(shards_seen.size()) < shards)
-      std::cerr << fmt::format("warning: {} of {} shards merged; the study is incomplete\n", shards_seen.size(),
-                               shards);
+      print_warning(fmt::format("{} of {} shards merged; the study is incomplete", shards_seen.size(), shards));
     prepare_output_dir(out_dir, study_layout(), force);
     write_results_csv(merged, out_dir + "/results.csv");
     const std::string summary = write_study_report(merged, name.empty() ? "merged" : name, out_dir);
@@ -180,7 +182,7 @@ int sweep_merge_command(const std::vector<std::string>& dirs, const std::string&
                              merged.rows.size(), out_dir, summary);
     return kExitOk;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    print_error(e.what());
     return kExitUsage;
   }
 }

@@ -2,6 +2,7 @@
 #include "cli/commands.hpp"
 #include "cli/load.hpp"
 #include "run/pipeline.hpp"
+#include "util/messages.hpp"
 
 #include <iostream>
 
@@ -20,7 +21,7 @@ int validate_command(const CommonOptions& common, const std::string& config,
               << ")\n";
     return kExitOk;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    print_error(e.what());
     return kExitUsage;
   }
 }

@@ -9,44 +9,38 @@ namespace softservo::host {
 
 namespace {
 
-// Each host table is a settings struct of pipeline_config.hpp, declared once.
+// Each host table is a settings struct of pipeline_config.hpp, declared once:
+// the struct's member initialisers are the defaults (defaulted()), the
+// declarations here their ranges, units and meanings. `softservo inspect
+// TABLE` prints them; docs/architecture.md §4 refers to that page.
 const SettingsSpec<TaskSettings>& task_spec() {
   using S = TaskSettings;
   static const auto spec = [] {
     SettingsSpec<S> s;
-    s.field("name", &S::name).def("task").doc("name of the task, copied to the summary");
-    s.field("period", &S::period)
-        .def(0.004)
-        .range(S::kMinPeriod, 1.0)
-        .unit("s")
-        .doc("control period δt (the paper: 4 ms)");
-    s.field("duration", &S::duration)
-        .def(120.0)
+    s.defaulted("name", &S::name).doc("name of the task, copied to the summary");
+    s.defaulted("period", &S::period).range(S::kMinPeriod, 1.0).unit("s").doc("control period δt (the paper: 4 ms)");
+    s.defaulted("duration", &S::duration)
         .above(0.0)
         .unit("s")
         .doc("give up (stop_reason = \"timeout\") after this much loop time; at most 10^7 periods");
-    s.field("tolerance", &S::tolerance)
-        .def(Doubles{1.0})
+    s.defaulted("tolerance", &S::tolerance)
         .per_coordinate()
         .above(0.0)
         .unit("feature units")
         .doc("per η coordinate (or one for all): |Δη_i| below it counts as reached");
-    s.field("settle", &S::settle)
-        .def(0.5)
+    s.defaulted("settle", &S::settle)
         .at_least(0.0)
         .unit("s")
         .doc(
             "the window over which convergence is judged: its mean |Δη_i| below tolerance, and no sample beyond "
             "tolerance + 4σ of the measured noise (without noise: every |Δη_i| below tolerance this long)");
-    s.field("max_explore_time", &S::max_explore_time)
-        .def(60.0)
+    s.defaulted("max_explore_time", &S::max_explore_time)
         .above(0.0)
         .unit("s")
         .doc(
             "the estimator's initialisation phase (test motions) may last this long; an estimator still exploring "
             "after it stops the run (fault)");
-    s.field("seed", &S::seed)
-        .def(std::int64_t{1})
+    s.defaulted("seed", &S::seed)
         .at_least(0)
         .doc("seed of every random stream (noise, random Â(0)); same seed, same run");
     return s;
@@ -65,13 +59,11 @@ const SettingsSpec<SafetySettings>& safety_spec() {
         .above(0.0)
         .unit("x units/s")
         .doc("per task coordinate (or one for all): |u_i| is clipped to it, direction kept");
-    s.field("max_invalid_time", &S::max_invalid_time)
-        .def(1.0)
+    s.defaulted("max_invalid_time", &S::max_invalid_time)
         .at_least(0.0)
         .unit("s")
         .doc("the robots are held while a used point is invalid; after this long the run stops");
-    s.field("max_condition", &S::max_condition)
-        .def(1e8)
+    s.defaulted("max_condition", &S::max_condition)
         .above(1.0)
         .doc("a condition number of Â above this stops the run (fault)");
     s.field("max_acceleration", &S::max_acceleration)
@@ -99,9 +91,8 @@ const SettingsSpec<FilterSettings>& filter_spec() {
   using S = FilterSettings;
   static const auto spec = [] {
     SettingsSpec<S> s;
-    s.field("enabled", &S::enabled).def(false).doc("low-pass filter the tracked points s before the features");
-    s.field("cutoff_hz", &S::cutoff_hz)
-        .def(0.0)
+    s.defaulted("enabled", &S::enabled).doc("low-pass filter the tracked points s before the features");
+    s.defaulted("cutoff_hz", &S::cutoff_hz)
         .at_least(0.0)
         .unit("Hz")
         .doc("first-order cut-off; 0 = ln2/(2π δt), exactly one period of lag (27.6 Hz at 4 ms)");
@@ -114,32 +105,26 @@ const SettingsSpec<RealtimeSettings>& realtime_spec() {
   using S = RealtimeSettings;
   static const auto spec = [] {
     SettingsSpec<S> s;
-    s.field("priority", &S::priority)
-        .def(std::int64_t{0})
+    s.defaulted("priority", &S::priority)
         .range(0, 99)
         .doc(
             "wall clock: SCHED_FIFO priority of the control thread (0 = normal scheduling); a warning if not "
             "permitted");
-    s.field("cpu", &S::cpu)
-        .def(std::int64_t{-1})
+    s.defaulted("cpu", &S::cpu)
         .range(-1, 1023)
         .doc("wall clock: pin the control thread to this CPU (-1 = any); a warning if not permitted");
-    s.field("lock_memory", &S::lock_memory)
-        .def(false)
+    s.defaulted("lock_memory", &S::lock_memory)
         .doc("wall clock: mlockall() so the loop never waits for a page fault; a warning if not permitted");
-    s.field("acquisition_thread", &S::acquisition_thread)
-        .def(true)
+    s.defaulted("acquisition_thread", &S::acquisition_thread)
         .doc(
             "wall clock: camera and tracker run on their own thread; the loop takes the newest points without waiting");
-    s.field("timer_slack_ns", &S::timer_slack_ns)
-        .def(std::int64_t{1})
+    s.defaulted("timer_slack_ns", &S::timer_slack_ns)
         .range(0, 1'000'000)
         .unit("ns")
         .doc(
             "wall clock: timer slack of the control thread, how late the kernel may wake it (0 = the thread's "
             "default, 50 us on Linux)");
-    s.field("spin_us", &S::spin_us)
-        .def(std::int64_t{0})
+    s.defaulted("spin_us", &S::spin_us)
         .range(0, 1'000'000)
         .unit("us")
         .doc(
@@ -158,14 +143,12 @@ const SettingsSpec<FaultSpec>& fault_settings_spec() {
         .required()
         .one_of({"hide_marker", "drop_frames", "camera_roll", "nan", "stiffness", "kill_robot_server"})
         .doc("what goes wrong (see docs/realtime-and-safety.md)");
-    s.field("at", &S::at).def(1.0).at_least(0.0).unit("s").doc("loop time at which it happens");
-    s.field("cycles", &S::cycles)
-        .def(std::int64_t{1})
+    s.defaulted("at", &S::at).at_least(0.0).unit("s").doc("loop time at which it happens");
+    s.defaulted("cycles", &S::cycles)
         .at_least(-1)
         .doc("hide_marker, drop_frames: for how many control cycles (-1 = to the end of the run)");
-    s.field("points", &S::points).def(Ints{0}).at_least(0).doc("hide_marker: the tracked points to hide");
-    s.field("value", &S::value)
-        .def(0.0)
+    s.defaulted("points", &S::points).at_least(0).doc("hide_marker: the tracked points to hide");
+    s.defaulted("value", &S::value)
         .range(-1e6, 1e6)
         .doc("camera_roll: step of the roll in degrees; stiffness: factor on the Young modulus");
     s.field("center", &S::center)
@@ -173,12 +156,10 @@ const SettingsSpec<FaultSpec>& fault_settings_spec() {
         .size(2)
         .unit("px")
         .doc("camera_roll: the pixel the image turns about (default: the camera's image centre)");
-    s.field("signal", &S::signal)
-        .def("u")
+    s.defaulted("signal", &S::signal)
         .one_of({"x", "s", "eta", "A", "u"})
         .doc("nan: the signal a NaN is written into, once");
-    s.field("robot", &S::robot)
-        .def(std::int64_t{0})
+    s.defaulted("robot", &S::robot)
         .at_least(0)
         .doc("kill_robot_server: index into [[robots]] of the robot whose server dies");
     return s;
@@ -186,15 +167,10 @@ const SettingsSpec<FaultSpec>& fault_settings_spec() {
   return spec;
 }
 
-struct PluginsSettings {
-  Strings paths;
-};
-
 const SettingsSpec<PluginsSettings>& plugins_spec() {
   static const auto spec = [] {
     SettingsSpec<PluginsSettings> s;
-    s.field("paths", &PluginsSettings::paths)
-        .def(Strings{})
+    s.defaulted("paths", &PluginsSettings::paths)
         .doc("extra plugin directories, searched after --plugin-path and SOFTSERVO_PLUGIN_PATH");
     return s;
   }();

@@ -55,6 +55,12 @@ struct FeatureConfig : ComponentConfig {
   std::vector<double> target;  // η* block (host key `target`)
 };
 
+// The host's own tables. Each member's initialiser is its key's default, the
+// one place it is written: config/host_tables.cpp declares the keys over
+// these members (SettingsSpec::defaulted) with their ranges, units and
+// meanings, which `softservo inspect task` (safety, filter, realtime,
+// faults, plugins) prints.
+
 // [task]
 struct TaskSettings {
   // A run has at most kMaxCycles cycles (duration / period): 11 h at 4 ms,
@@ -64,7 +70,7 @@ struct TaskSettings {
   static constexpr double kMinPeriod = 1e-4;
   static constexpr double kMaxCycles = 1e7;
 
-  std::string name;
+  std::string name = "task";
   double period = 0.004;
   double duration = 120.0;
   std::vector<double> tolerance{1.0};  // one per η coordinate, or one for all
@@ -102,14 +108,19 @@ struct FilterSettings {
 // One [[faults]] entry: something that goes wrong on purpose, mid-run.
 struct FaultSpec {
   std::string type;            // hide_marker | drop_frames | camera_roll | nan | stiffness | kill_robot_server
-  double at = 0.0;             // s, loop time at which it happens
+  double at = 1.0;             // s, loop time at which it happens
   int cycles = 1;              // hide_marker / drop_frames: how many cycles (-1: to the end)
-  std::vector<int> points;     // hide_marker: which tracked points
+  std::vector<int> points{0};  // hide_marker: which tracked points
   double value = 0.0;          // camera_roll: degrees; stiffness: factor
   std::vector<double> center;  // camera_roll: pixel it turns about (empty: image centre)
-  std::string signal;          // nan: x | s | eta | A | u
+  std::string signal = "u";    // nan: x | s | eta | A | u
   int robot = 0;               // kill_robot_server: index into [[robots]]
   SourceLoc where;             // the table, for errors found once components exist
+};
+
+// [plugins]
+struct PluginsSettings {
+  Strings paths;  // extra plugin directories
 };
 
 struct PipelineConfig {

@@ -293,9 +293,12 @@ const RegisteredComponent& Registry::get(std::string_view name, std::optional<Ki
 
 std::shared_ptr<Component> Registry::create(const RegisteredComponent& c, const Context& ctx,
                                             std::shared_ptr<const void> keep_alive) const {
+  // Every component gets its log channel named after its table and itself.
+  Context named = ctx;
+  named.log = Logger(ctx.instance, c.info.name);
   std::unique_ptr<Component> obj;
   try {
-    obj = c.info.make(ctx);
+    obj = c.info.make(named);
   } catch (const ConfigError&) {
     throw;
   } catch (const std::exception& e) {

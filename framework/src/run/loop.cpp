@@ -9,6 +9,7 @@
 #include "run/log_schema.hpp"
 #include "run/measurement_source.hpp"
 #include "softservo/error.hpp"
+#include "softservo/log_router.hpp"
 #include "util/checked_file.hpp"
 
 #include <algorithm>
@@ -236,6 +237,7 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
     cycle_us.push_back(compute_us);
     if (wall && compute_us > static_cast<float>(cfg.task.period * 1e6)) ++r.overruns;
     for (auto* o : observers) o->on_cycle(view(sig.u_sent, n));
+    logging::drain();  // what the components logged this cycle (log_router.hpp)
     if (sig.stop.stopped()) break;
     cycle.advance();
     if (sig.stop.stopped()) break;

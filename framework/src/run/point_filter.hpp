@@ -1,8 +1,9 @@
 // point_filter.hpp — optional low-pass filter on the tracked points s
 // (the paper filters its observations before the Broyden update).
 //
-// Each coordinate of each valid point goes through a first-order low-pass
-// (exponential smoothing) run once per control period δt:
+// Each coordinate of each valid point goes through the SDK's first-order
+// low-pass (softservo/lowpass_filter.hpp, the one the estimators use too),
+// run once per control period δt:
 //
 //     y_k = y_{k-1} + α (s_k − y_{k-1}),   α = 1 − exp(−2π f_c δt).
 //
@@ -22,9 +23,8 @@
 // that measurement (no blending with a position from before the loss).
 #pragma once
 
+#include "softservo/lowpass_filter.hpp"
 #include "softservo/types.hpp"
-
-#include <vector>
 
 namespace softservo::run {
 
@@ -37,12 +37,12 @@ class PointFilter {
 
   double period() const { return period_; }
   double cutoff() const { return cutoff_; }
-  double alpha() const { return alpha_; }
+  double alpha() const { return LowPassFilter::alpha_for(cutoff_, period_); }
   // Lag for slowly varying input, in periods and in seconds.
-  double lag_periods() const { return (1.0 - alpha_) / alpha_; }
+  double lag_periods() const { return (1.0 - alpha()) / alpha(); }
   double lag_seconds() const { return lag_periods() * period_; }
   // Frequency (Hz) where the discrete filter's gain is 1/√2.
-  double cutoff_3db() const;
+  double cutoff_3db() const { return filter_.cutoff_3db(); }
 
   // Forgets everything; the next apply() of a valid point starts from it.
   // Sizes the state for k points (may allocate: not in the loop).
@@ -53,9 +53,8 @@ class PointFilter {
   void apply(PointSet& s);
 
  private:
-  double period_, cutoff_, alpha_;
-  Vector state_;                      // 2k
-  std::vector<std::uint8_t> primed_;  // k: state holds a filtered value
+  double period_, cutoff_;
+  LowPassFilter filter_;  // 2k channels: u and v of each point
 };
 
 }  // namespace softservo::run

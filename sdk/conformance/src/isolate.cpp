@@ -1,5 +1,7 @@
 #include "isolate.hpp"
 
+#include <softservo/log_router.hpp>
+
 #include <cxxabi.h>
 #include <fcntl.h>
 #include <signal.h>
@@ -116,7 +118,8 @@ IsolatedRun run_isolated(const ComponentInfo& info, const Check& check, const Sh
     };
     Reporter r(info, to_parent);
     run_guarded(info, check, shape, opt, r);
-    ::_exit(0);  // no atexit handlers, no second flush of the parent's buffers
+    logging::drain();  // what the component logged: _exit runs no static destructor
+    ::_exit(0);        // no atexit handlers, no second flush of the parent's buffers
   }
   ::close(fds[1]);
   std::string buffer;

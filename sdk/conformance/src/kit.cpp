@@ -262,6 +262,7 @@ Context make_context(const ComponentInfo& info, Params params, int task_dim, int
   ctx.seed = seed;
   ctx.task_dim = task_dim;
   ctx.feature_points = feature_points;
+  ctx.log = Logger(ctx.instance, info.name);
   return ctx;
 }
 

@@ -21,6 +21,7 @@
 //   destruct            — must release everything; never throws.
 #pragma once
 
+#include "softservo/log.hpp"
 #include "softservo/params.hpp"
 #include "softservo/types.hpp"
 
@@ -55,6 +56,10 @@ struct Context {
   // [estimator] only: built for `softservo identify` (identifiable.hpp), so
   // the parameters that identification produces may be missing.
   bool identifying = false;
+  // The component's channel to the host's log, prefixed "[INSTANCE] (NAME) "
+  // (softservo/log.hpp; API minor 5). Copy it into the component: its
+  // messages are [loop]-safe.
+  Logger log;
 };
 
 // Base of every component. Not copyable: components own resources.

@@ -86,9 +86,10 @@ void saturate(VectorCRef e, double slope, VectorCRef limit, VectorRef out);
 // (1 = untouched). u must be finite.
 double scale_into_limits(VectorRef u, VectorCRef limit);
 
-// A parameter declared scalar_ok, broadcast to m entries: one value for all
-// coordinates, or exactly m values (else ConfigError naming the key).
-Vector per_coordinate(const Params& p, const std::string& key, int m);
+// Deprecated: a parameter declared scalar_ok, broadcast to m entries (one
+// value for all coordinates, or exactly m values, else ConfigError naming
+// the key). A settings struct's PerCoordinate member does this with expand().
+SOFTSERVO_DEPRECATED_PARAMS Vector per_coordinate(const Params& p, const std::string& key, int m);
 
 // Condition number of a square matrix (allocates: not for the loop).
 double condition_number(MatrixCRef A);

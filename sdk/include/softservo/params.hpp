@@ -1,12 +1,19 @@
-// softservo/params.hpp — how a component declares its parameters, and how it
-// reads the values the host resolved for it.
+// softservo/params.hpp — what one declared parameter is (ParamSpec), and the
+// values the host resolved for a component (Params).
 //
-// A component declares each parameter once (name, type, default, allowed
-// range or set, unit, one-line description). The host uses the declaration to
-// validate the pipeline file (unknown key, wrong type, out of range: an error
-// with file:line:column and a suggestion), to fill in defaults, to print
-// `softservo inspect NAME`, and to write the resolved config. There is no
-// other source of truth.
+// A component declares its parameters with a settings struct
+// (softservo/settings.hpp): each parameter once (name, type, default,
+// allowed range or set, unit, one-line description), bound to the member it
+// is read into. The host uses the declarations to validate the pipeline file
+// (unknown key, wrong type, out of range: an error with file:line:column and
+// a suggestion), to fill in defaults, to print `softservo inspect NAME`, and
+// to write the resolved config. There is no other source of truth.
+//
+// SettingsSpec::field() returns the ParamSpec, whose builder calls (def,
+// range, one_of, unit, doc, ...) are the properties below. The static
+// factories (ParamSpec::number(...)) and the Params::get_* readers are the
+// former way of declaring and reading, by name: deprecated, kept so that
+// plugins written for them still build and load.
 //
 // Names may be dotted ("object.young_modulus"): the dots are TOML sub-tables
 // of the component's table.
@@ -23,6 +30,13 @@
 #include <vector>
 
 namespace softservo {
+
+namespace settings_detail {
+struct Access;
+}
+
+#define SOFTSERVO_DEPRECATED_PARAMS \
+  [[deprecated("declare a settings struct (softservo/settings.hpp) and read it with ctx.params.as<S>()")]]
 
 enum class ParamType {
   Bool,     // true / false
@@ -43,28 +57,26 @@ using Strings = std::vector<std::string>;
 using Rows = std::vector<std::vector<double>>;
 using Value = std::variant<bool, std::int64_t, double, std::string, Doubles, Ints, Strings, Rows>;
 
-// One declared parameter. Built fluently:
-//   ParamSpec::number("gain").def(0.01).range_open_closed(0, 1).doc("Broyden gain Γ (eq. 9)")
+// One declared parameter, as SettingsSpec::field() returns it and refined
+// fluently:
+//   s.field("gain", &S::gain).def(0.01).range_open_closed(0, 1).doc("Broyden gain Γ (eq. 9)")
 class ParamSpec {
  public:
-  static ParamSpec boolean(std::string name) { return ParamSpec(std::move(name), ParamType::Bool); }
-  static ParamSpec integer(std::string name) { return ParamSpec(std::move(name), ParamType::Int); }
-  static ParamSpec number(std::string name) { return ParamSpec(std::move(name), ParamType::Double); }
-  static ParamSpec text(std::string name) { return ParamSpec(std::move(name), ParamType::String); }
-  static ParamSpec numbers(std::string name) { return ParamSpec(std::move(name), ParamType::Doubles); }
-  static ParamSpec integers(std::string name) { return ParamSpec(std::move(name), ParamType::Ints); }
-  static ParamSpec texts(std::string name) { return ParamSpec(std::move(name), ParamType::Strings); }
-  static ParamSpec matrix(std::string name) { return ParamSpec(std::move(name), ParamType::Matrix); }
-  // A former name of parameter `new_name` (declared in the same list). The
-  // host accepts it, prints one `warning:` line with its file:line:col, and
-  // uses the value for `new_name`; giving both is an error. Not listed by
-  // `inspect` and not passed to the component.
-  static ParamSpec deprecated_alias(std::string old_name, std::string new_name) {
-    ParamSpec s(std::move(old_name), ParamType::Bool);
-    s.presence_ = Presence::Optional;
-    s.alias_ = true;
-    s.doc_ = std::move(new_name);
-    return s;
+  // Deprecated: a ParamSpec of a settings struct's member comes from
+  // SettingsSpec::field(), which takes its type from the member.
+  SOFTSERVO_DEPRECATED_PARAMS static ParamSpec boolean(std::string name) { return {std::move(name), ParamType::Bool}; }
+  SOFTSERVO_DEPRECATED_PARAMS static ParamSpec integer(std::string name) { return {std::move(name), ParamType::Int}; }
+  SOFTSERVO_DEPRECATED_PARAMS static ParamSpec number(std::string name) { return {std::move(name), ParamType::Double}; }
+  SOFTSERVO_DEPRECATED_PARAMS static ParamSpec text(std::string name) { return {std::move(name), ParamType::String}; }
+  SOFTSERVO_DEPRECATED_PARAMS static ParamSpec numbers(std::string name) {
+    return {std::move(name), ParamType::Doubles};
+  }
+  SOFTSERVO_DEPRECATED_PARAMS static ParamSpec integers(std::string name) { return {std::move(name), ParamType::Ints}; }
+  SOFTSERVO_DEPRECATED_PARAMS static ParamSpec texts(std::string name) { return {std::move(name), ParamType::Strings}; }
+  SOFTSERVO_DEPRECATED_PARAMS static ParamSpec matrix(std::string name) { return {std::move(name), ParamType::Matrix}; }
+  // Deprecated: SettingsSpec::alias(old_name, new_name) says the same.
+  SOFTSERVO_DEPRECATED_PARAMS static ParamSpec deprecated_alias(std::string old_name, std::string new_name) {
+    return alias(std::move(old_name), std::move(new_name));
   }
 
   // The value used when the pipeline file does not give one.
@@ -144,7 +156,7 @@ class ParamSpec {
   bool scalar_ok() const { return scalar_ok_; }
   bool per_coordinate() const { return per_coordinate_; }
   bool is_alias() const { return alias_; }
-  // The current name, for a deprecated_alias.
+  // The current name, for a former name (SettingsSpec::alias).
   const std::string& alias_of() const { return doc_; }
   bool has_bounds() const { return lo_ != -kInf || hi_ != kInf; }
 
@@ -155,8 +167,20 @@ class ParamSpec {
   std::string check(const Value& v) const;
 
  private:
+  friend struct settings_detail::Access;
   static constexpr double kInf = std::numeric_limits<double>::infinity();
   ParamSpec(std::string name, ParamType type) : name_(std::move(name)), type_(type) {}
+  // A former name of parameter `new_name` (declared in the same list). The
+  // host accepts it, prints one `warning:` line with its file:line:col, and
+  // uses the value for `new_name`; giving both is an error. Not listed by
+  // `inspect` and not passed to the component.
+  static ParamSpec alias(std::string old_name, std::string new_name) {
+    ParamSpec s(std::move(old_name), ParamType::Bool);
+    s.presence_ = Presence::Optional;
+    s.alias_ = true;
+    s.doc_ = std::move(new_name);
+    return s;
+  }
   std::string check_number(double x) const;
 
   std::string name_;
@@ -179,28 +203,36 @@ std::string to_string(const Value& v);
 
 // The resolved values for one component instance: every declared parameter
 // with a default is present; Optional ones may be absent. Values have already
-// been checked against their ParamSpec by the host, so a component may use
-// them directly. Getters throw ConfigError on a name that is absent or of
-// another type (a bug in the component, reported with the name).
+// been checked against their ParamSpec by the host. A component reads them
+// all at once into its settings struct: ctx.params.as<S>().
 class Params {
  public:
-  bool has(const std::string& name) const { return values_.count(name) != 0; }
-  bool get_bool(const std::string& name) const { return get<bool>(name); }
-  std::int64_t get_int(const std::string& name) const { return get<std::int64_t>(name); }
-  double get_double(const std::string& name) const;  // accepts Int values too
-  const std::string& get_string(const std::string& name) const { return get<std::string>(name); }
-  Doubles get_doubles(const std::string& name) const;  // accepts Ints too
-  const Ints& get_ints(const std::string& name) const { return get<Ints>(name); }
-  const Strings& get_strings(const std::string& name) const { return get<Strings>(name); }
-  const Rows& get_matrix(const std::string& name) const { return get<Rows>(name); }
-
   // All values at once, into a settings struct S that declares them with a
   // SettingsSpec (softservo/settings.hpp): S::spec().read(*this).
   template <class S>
   S as() const;
 
+  bool has(const std::string& name) const { return values_.count(name) != 0; }
+  // The value of `name` as the host resolved it, or nullptr.
+  const Value* find(const std::string& name) const {
+    auto it = values_.find(name);
+    return it == values_.end() ? nullptr : &it->second;
+  }
   void set(const std::string& name, Value v) { values_[name] = std::move(v); }
   const std::map<std::string, Value>& values() const { return values_; }
+
+  // Deprecated readers by name; they throw ConfigError on a name that is
+  // absent or of another type (a bug in the component, reported with the name).
+  SOFTSERVO_DEPRECATED_PARAMS bool get_bool(const std::string& name) const { return get<bool>(name); }
+  SOFTSERVO_DEPRECATED_PARAMS std::int64_t get_int(const std::string& name) const { return get<std::int64_t>(name); }
+  SOFTSERVO_DEPRECATED_PARAMS double get_double(const std::string& name) const;  // accepts Int values too
+  SOFTSERVO_DEPRECATED_PARAMS const std::string& get_string(const std::string& name) const {
+    return get<std::string>(name);
+  }
+  SOFTSERVO_DEPRECATED_PARAMS Doubles get_doubles(const std::string& name) const;  // accepts Ints too
+  SOFTSERVO_DEPRECATED_PARAMS const Ints& get_ints(const std::string& name) const { return get<Ints>(name); }
+  SOFTSERVO_DEPRECATED_PARAMS const Strings& get_strings(const std::string& name) const { return get<Strings>(name); }
+  SOFTSERVO_DEPRECATED_PARAMS const Rows& get_matrix(const std::string& name) const { return get<Rows>(name); }
 
  private:
   template <class T>

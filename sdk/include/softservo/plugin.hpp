@@ -3,11 +3,24 @@
 // In exactly one .cpp of the library:
 //
 //   #include <softservo/plugin.hpp>
+//
+//   struct AreaSettings {                  // the parameters, declared once
+//     std::string orientation;
+//     static const softservo::SettingsSpec<AreaSettings>& spec() {
+//       static const auto s = [] {
+//         softservo::SettingsSpec<AreaSettings> s;
+//         s.field("orientation", &AreaSettings::orientation)
+//             .def("ccw").one_of({"ccw", "cw"}).doc("sign convention");
+//         return s;
+//       }();
+//       return s;
+//     }
+//   };
+//   // AreaFeature(const Context& ctx) reads them: ctx.params.as<AreaSettings>()
+//
 //   SOFTSERVO_PLUGIN(my_features,
 //                    softservo::describe<AreaFeature>("area", "1.0.0",
-//                        "area of a polygon of points",
-//                        {softservo::ParamSpec::text("orientation").def("ccw")
-//                             .one_of({"ccw", "cw"}).doc("sign convention")}))
+//                        "area of a polygon of points", AreaSettings::spec()))
 //
 // The macro emits two things:
 //   * a plain-data descriptor in its own ELF section, read by the host from
@@ -28,6 +41,7 @@
 #include "softservo/feature.hpp"
 #include "softservo/observer.hpp"
 #include "softservo/robot.hpp"
+#include "softservo/settings.hpp"
 #include "softservo/tracker.hpp"
 #include "softservo/version.hpp"
 #include "softservo/world.hpp"
@@ -76,6 +90,13 @@ ComponentInfo describe(std::string name, std::string version, std::string descri
   info.traits = std::move(traits);
   info.make = [](const Context& ctx) -> std::unique_ptr<Component> { return std::make_unique<T>(ctx); };
   return info;
+}
+
+// The same, with the parameters of settings struct S (softservo/settings.hpp).
+template <class T, class S>
+ComponentInfo describe(std::string name, std::string version, std::string description, const SettingsSpec<S>& settings,
+                       std::vector<std::string> traits = {}) {
+  return describe<T>(std::move(name), std::move(version), std::move(description), settings.params(), std::move(traits));
 }
 
 using ComponentList = std::vector<ComponentInfo>;

@@ -1,12 +1,13 @@
 // softservo/settings.hpp — parameters declared once, as the members of a
-// plain settings struct.
+// plain settings struct: the one way a component (and the host, for its own
+// tables) declares its parameters and reads their values.
 //
 // Each declaration binds a name to a member; the member's C++ type fixes the
 // ParamType, so the name is written once and a misspelt or mistyped read
 // cannot compile:
 //
 //   struct GainSettings {
-//     double gain = 0;
+//     double gain = 0.01;
 //     std::string initial;
 //     std::optional<Rows> matrix;       // optional key: absent = nullopt
 //     PerCoordinate v_slow;             // 1 or m numbers, checked by the host
@@ -14,7 +15,7 @@
 //     static const SettingsSpec<GainSettings>& spec() {
 //       static const auto s = [] {
 //         SettingsSpec<GainSettings> s;
-//         s.field("gain", &GainSettings::gain).def(0.01).range_open_closed(0, 1).doc("Broyden gain");
+//         s.defaulted("gain", &GainSettings::gain).range_open_closed(0, 1).doc("Broyden gain");
 //         s.field("initial", &GainSettings::initial).def("identity").one_of({"identity", "given"});
 //         s.field("matrix", &GainSettings::matrix).doc("Â(0) when initial = \"given\"");
 //         s.field("v_slow", &GainSettings::v_slow).def(Doubles{0.002}).doc("slow velocity");
@@ -24,8 +25,13 @@
 //     }
 //   };
 //
-//   describe<MyEstimator>("name", "1.0.0", "...", GainSettings::spec().params())
+//   describe<MyEstimator>("name", "1.0.0", "...", GainSettings::spec())
 //   MyEstimator(const Context& ctx) : s_(ctx.params.as<GainSettings>()) {}
+//
+// A default is written once: either in def() (the member's initialiser is
+// then only a placeholder), or as the member's initialiser, which
+// defaulted() declares as the default — for a struct that other code also
+// default-constructs, such as the host's own tables.
 //
 // Member type          ParamType  notes
 //   bool                 Bool
@@ -43,8 +49,7 @@
 //
 // field() returns the ParamSpec, so every other property (default, range,
 // set, unit, doc) is set as in params.hpp. The list params() returns is what
-// the host validates, fills in and prints (`softservo inspect`); the old
-// ParamSpec list + Params::get_* API keeps working beside it.
+// the host validates, fills in and prints (`softservo inspect`).
 #pragma once
 
 #include "softservo/error.hpp"
@@ -90,31 +95,6 @@ struct is_optional<std::optional<T>> : std::true_type {
 template <class T>
 constexpr bool is_int_member = std::is_integral_v<T> && !std::is_same_v<T, bool>;
 
-// The ParamSpec a member of type T declares (without optional()).
-template <class T>
-ParamSpec declare(std::string name) {
-  if constexpr (std::is_same_v<T, bool>)
-    return ParamSpec::boolean(std::move(name));
-  else if constexpr (is_int_member<T>)
-    return ParamSpec::integer(std::move(name));
-  else if constexpr (std::is_floating_point_v<T>)
-    return ParamSpec::number(std::move(name));
-  else if constexpr (std::is_same_v<T, std::string>)
-    return ParamSpec::text(std::move(name));
-  else if constexpr (std::is_same_v<T, Doubles>)
-    return ParamSpec::numbers(std::move(name));
-  else if constexpr (std::is_same_v<T, PerCoordinate>)
-    return ParamSpec::numbers(std::move(name)).per_coordinate();
-  else if constexpr (std::is_same_v<T, Ints> || std::is_same_v<T, std::vector<int>>)
-    return ParamSpec::integers(std::move(name));
-  else if constexpr (std::is_same_v<T, Strings>)
-    return ParamSpec::texts(std::move(name));
-  else if constexpr (std::is_same_v<T, Rows>)
-    return ParamSpec::matrix(std::move(name));
-  else
-    static_assert(sizeof(T) == 0, "no ParamType for this settings member type");
-}
-
 // v as the integer member type T, refused (not wrapped) when it does not fit.
 template <class T>
 T narrow(std::int64_t v, const std::string& name) {
@@ -131,33 +111,109 @@ T narrow(std::int64_t v, const std::string& name) {
   return static_cast<T>(v);
 }
 
+// The one reader of resolved values by name. Throws ConfigError naming the
+// key when it has no value or one of another type (a bug in the component:
+// the host checked every value against its declaration).
+struct Access {
+  static ParamSpec make(std::string name, ParamType type) { return ParamSpec(std::move(name), type); }
+  static ParamSpec alias(std::string old_name, std::string new_name) {
+    return ParamSpec::alias(std::move(old_name), std::move(new_name));
+  }
+
+  template <class V>
+  static const V& get(const Params& p, const std::string& name) {
+    const Value* v = p.find(name);
+    if (!v) throw ConfigError(name, "parameter '" + name + "' has no value");
+    if (auto* x = std::get_if<V>(v)) return *x;
+    throw ConfigError(name, "parameter '" + name + "' is read with the wrong type");
+  }
+  // A number; an integer is accepted.
+  static double number(const Params& p, const std::string& name) {
+    if (const Value* v = p.find(name))
+      if (auto* i = std::get_if<std::int64_t>(v)) return static_cast<double>(*i);
+    return get<double>(p, name);
+  }
+  // An array of numbers; integers, and a single number, are accepted.
+  static Doubles numbers(const Params& p, const std::string& name) {
+    if (const Value* v = p.find(name)) {
+      if (auto* i = std::get_if<Ints>(v)) return Doubles(i->begin(), i->end());
+      if (auto* d = std::get_if<double>(v)) return Doubles{*d};
+      if (auto* i = std::get_if<std::int64_t>(v)) return Doubles{static_cast<double>(*i)};
+    }
+    return get<Doubles>(p, name);
+  }
+};
+
+// The ParamSpec a member of type T declares (without optional()).
+template <class T>
+ParamSpec declare(std::string name) {
+  if constexpr (std::is_same_v<T, bool>)
+    return Access::make(std::move(name), ParamType::Bool);
+  else if constexpr (is_int_member<T>)
+    return Access::make(std::move(name), ParamType::Int);
+  else if constexpr (std::is_floating_point_v<T>)
+    return Access::make(std::move(name), ParamType::Double);
+  else if constexpr (std::is_same_v<T, std::string>)
+    return Access::make(std::move(name), ParamType::String);
+  else if constexpr (std::is_same_v<T, Doubles>)
+    return Access::make(std::move(name), ParamType::Doubles);
+  else if constexpr (std::is_same_v<T, PerCoordinate>)
+    return Access::make(std::move(name), ParamType::Doubles).per_coordinate();
+  else if constexpr (std::is_same_v<T, Ints> || std::is_same_v<T, std::vector<int>>)
+    return Access::make(std::move(name), ParamType::Ints);
+  else if constexpr (std::is_same_v<T, Strings>)
+    return Access::make(std::move(name), ParamType::Strings);
+  else if constexpr (std::is_same_v<T, Rows>)
+    return Access::make(std::move(name), ParamType::Matrix);
+  else
+    static_assert(sizeof(T) == 0, "no ParamType for this settings member type");
+}
+
 // Reads the value of `name` as T (present: the host filled it in).
 template <class T>
 T read(const Params& p, const std::string& name) {
   if constexpr (std::is_same_v<T, bool>)
-    return p.get_bool(name);
+    return Access::get<bool>(p, name);
   else if constexpr (std::is_same_v<T, std::int64_t>)
-    return p.get_int(name);
+    return Access::get<std::int64_t>(p, name);
   else if constexpr (is_int_member<T>)
-    return narrow<T>(p.get_int(name), name);
+    return narrow<T>(Access::get<std::int64_t>(p, name), name);
   else if constexpr (std::is_floating_point_v<T>)
-    return static_cast<T>(p.get_double(name));
+    return static_cast<T>(Access::number(p, name));
   else if constexpr (std::is_same_v<T, std::string>)
-    return p.get_string(name);
+    return Access::get<std::string>(p, name);
   else if constexpr (std::is_same_v<T, Doubles>)
-    return p.get_doubles(name);
+    return Access::numbers(p, name);
   else if constexpr (std::is_same_v<T, PerCoordinate>)
-    return PerCoordinate{p.get_doubles(name)};
+    return PerCoordinate{Access::numbers(p, name)};
   else if constexpr (std::is_same_v<T, Ints>)
-    return p.get_ints(name);
+    return Access::get<Ints>(p, name);
   else if constexpr (std::is_same_v<T, std::vector<int>>) {
     std::vector<int> out;
-    for (auto v : p.get_ints(name)) out.push_back(narrow<int>(v, name));
+    for (auto v : Access::get<Ints>(p, name)) out.push_back(narrow<int>(v, name));
     return out;
   } else if constexpr (std::is_same_v<T, Strings>)
-    return p.get_strings(name);
+    return Access::get<Strings>(p, name);
   else
-    return p.get_matrix(name);  // Rows
+    return Access::get<Rows>(p, name);  // Rows
+}
+
+// A member's value as the Value its declaration holds (defaulted()).
+template <class T>
+Value to_value(const T& v) {
+  if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, std::string> || std::is_same_v<T, Doubles> ||
+                std::is_same_v<T, Ints> || std::is_same_v<T, Strings> || std::is_same_v<T, Rows>)
+    return v;
+  else if constexpr (is_int_member<T>)
+    return static_cast<std::int64_t>(v);
+  else if constexpr (std::is_floating_point_v<T>)
+    return static_cast<double>(v);
+  else if constexpr (std::is_same_v<T, PerCoordinate>)
+    return v.values;
+  else if constexpr (std::is_same_v<T, std::vector<int>>)
+    return Ints(v.begin(), v.end());
+  else
+    static_assert(sizeof(T) == 0, "no Value for this settings member type");
 }
 
 }  // namespace settings_detail
@@ -193,6 +249,17 @@ class SettingsSpec {
     return specs_.back();
   }
 
+  // Declares parameter `name`, read into `member`, with the member's
+  // initial value (its initialiser in S) as the default: the initialiser is
+  // then the one place the default is written.
+  template <class T>
+  ParamSpec& defaulted(std::string name, T S::*member) {
+    static_assert(!settings_detail::is_optional<T>::value,
+                  "an std::optional member starts empty: declare it with field(), and def() if it has a default");
+    const S initial{};
+    return field(std::move(name), member).def(settings_detail::to_value(initial.*member));
+  }
+
   // Declares every parameter of another settings struct, read into the
   // member `part` (parameters several components share, e.g. a tracker's
   // initial points).
@@ -202,10 +269,12 @@ class SettingsSpec {
     readers_.push_back([part, spec](const Params& p, S& s, const std::vector<ParamSpec>&) { s.*part = spec.read(p); });
   }
 
-  // Accepts `old_name` as a deprecated spelling of `new_name` (see
-  // ParamSpec::deprecated_alias).
+  // Accepts `old_name` as a former spelling of `new_name`: the host takes
+  // it with one `warning:` line at its file:line:col and hands the value to
+  // the component as `new_name`; giving both is an error. `inspect` lists
+  // only `new_name`.
   void alias(std::string old_name, std::string new_name) {
-    specs_.push_back(ParamSpec::deprecated_alias(std::move(old_name), std::move(new_name)));
+    specs_.push_back(settings_detail::Access::alias(std::move(old_name), std::move(new_name)));
   }
 
   // The declarations, for describe<T>() (ComponentInfo::params) or a host table.

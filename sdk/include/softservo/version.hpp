@@ -26,7 +26,10 @@
 //   2: stop_requested() (interrupt.hpp), Interrupted
 //   3: Kind::Observer (observer.hpp)
 //   4: DeferredPixels, PixelFree (deferred_pixels.hpp)
-#define SOFTSERVO_API_MINOR 4
+//   5: Logger, Context::log, LogThrottle (log.hpp) and the router (log_router.hpp); LowPassFilter
+//      (lowpass_filter.hpp); SettingsSpec::defaulted, describe() of a SettingsSpec, Params::find
+//      (Context::log is appended after every other member: a plugin of minor <= 4 reads the same layout)
+#define SOFTSERVO_API_MINOR 5
 // The one version number of softservo: CMake reads it from here for the
 // project, the package and the libraries' file names (cmake/Version.cmake).
 #define SOFTSERVO_SDK_VERSION "0.1.0"
