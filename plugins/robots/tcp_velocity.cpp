@@ -131,7 +131,7 @@ void interruptible_sleep(double seconds, const char* during) {
 
 std::vector<ParamSpec> TcpVelocityRobot::params() { return TcpVelocitySettings::spec().params(); }
 
-TcpVelocityRobot::TcpVelocityRobot(const Context& ctx) : base_dir_(ctx.base_dir), period_(ctx.period) {
+TcpVelocityRobot::TcpVelocityRobot(const Context& ctx) : base_dir_(ctx.base_dir), log_(ctx.log), period_(ctx.period) {
   const auto conf = ctx.params.as<TcpVelocitySettings>();
   host_ = conf.host;
   port_ = conf.port;
@@ -301,7 +301,12 @@ void TcpVelocityRobot::connect_with_retries() {
   for (int attempt = 1; attempt <= connect_attempts_; ++attempt) {
     throw_if_stop_requested("connecting");
     if (connect_once(why)) return;
-    if (attempt < connect_attempts_) interruptible_sleep(retry_interval_, "waiting to retry the connection");
+    if (attempt < connect_attempts_) {
+      // An integrator watching start() wait sees why, not a silent pause.
+      log_.info("cannot connect to %s:%d (attempt %d of %d): %s; retrying in %.3g s", host_.c_str(), port_, attempt,
+                connect_attempts_, why.c_str(), retry_interval_);
+      interruptible_sleep(retry_interval_, "waiting to retry the connection");
+    }
   }
   throw Error("tcp_velocity: cannot connect to " + host_ + ":" + std::to_string(port_) + " after " +
               std::to_string(connect_attempts_) + " attempt(s): " + why);

@@ -85,6 +85,7 @@ class TcpVelocityRobot final : public Robot, public FaultTarget {
   int dof_;
   bool spawn_;
   std::string server_path_, base_dir_;
+  Logger log_;  // says why a connection attempt failed while start() retries
   double period_, connect_timeout_, read_timeout_, retry_interval_;
   int connect_attempts_, watchdog_periods_;
   double max_velocity_;

@@ -112,7 +112,7 @@ TEST_CASE("--set overrides: dotted keys, array elements, bare words, errors") {
                  kGood, "pipe.toml",
                  {"tracker.roll_deg=30", "features[0].target=[400, 220]", "estimator.gain=0.5", "task.name=renamed"})
                  .resolve(*registry);
-  CHECK(cfg.tracker.params.values().at("roll_deg") == Value(std::int64_t{30}));
+  CHECK(cfg.tracker.params.values().at("roll_deg") == Value(30.0));
   CHECK(cfg.features[0].target == std::vector<double>{400.0, 220.0});
   CHECK(cfg.estimator.params.values().at("gain") == Value(0.5));
   CHECK(cfg.task.name == "renamed");

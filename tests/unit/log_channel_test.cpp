@@ -165,6 +165,8 @@ TEST_CASE("logging from a loop call does not allocate: formatted, queued, filter
   LogThrottle throttle(3600.0);
   log.warning("warm-up %d", 0);
   out.drained();
+  out.lines.clear();
+  out.lines.reserve(2 * logging::kLogQueueRecords);  // the sink's own vector is not the logger's heap call
   const double value = 2.5;
   const char* name = "eta0";
   const auto queued = cf::count_allocations(

@@ -30,7 +30,7 @@ CLI::App* add_run_command(CLI::App& app, softservo::host::RunCommandOptions& o) 
   cmd->add_flag("--snapshot", o.snapshot, "write PNGs of the first and last frames into the output directory");
   cmd->add_flag("--display", o.display, "show the camera view in a window");
   cmd->add_flag("--pick", o.pick, "click the tracker's initial points on the first camera frame before the run");
-  cmd->add_flag("--quiet", o.quiet, "print only the result line");
+  cmd->add_flag("--quiet", o.quiet, "print only the result line, warnings and errors");
   cmd->add_flag("--force", o.force, "replace an earlier run in --out (and an earlier recording in --record)");
   return cmd;
 }

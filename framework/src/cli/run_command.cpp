@@ -9,6 +9,8 @@
 #include "util/messages.hpp"
 #include "util/output_dir.hpp"
 
+#include "softservo/log_router.hpp"
+
 #include <atomic>
 #include <csignal>
 #include <iostream>
@@ -45,6 +47,8 @@ int run_command(const CommonOptions& common, const RunCommandOptions& opt) {
     print_error(e.what());
     return kExitUsage;
   }
+  // What the components said while they were made, before anything the run prints.
+  logging::drain();
   RunOptions ro;
   ro.out_dir = opt.out_dir.empty() ? "runs/" + loaded.config.task.name : opt.out_dir;
   ro.clock = opt.clock == "wall" ? Clock::Wall : Clock::Virtual;

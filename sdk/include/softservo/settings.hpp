@@ -111,9 +111,11 @@ T narrow(std::int64_t v, const std::string& name) {
   return static_cast<T>(v);
 }
 
-// The one reader of resolved values by name. Throws ConfigError naming the
-// key when it has no value or one of another type (a bug in the component:
-// the host checked every value against its declaration).
+// What this header does by name, and a component only through its settings
+// struct: make the ParamSpec of a member's type, and read a resolved value
+// (the one reader; Params' deprecated get_* call it too). A read throws
+// ConfigError naming the key when it has no value or one of another type (a
+// bug in the declaration: the host checked every value against it).
 struct Access {
   static ParamSpec make(std::string name, ParamType type) { return ParamSpec(std::move(name), type); }
   static ParamSpec alias(std::string old_name, std::string new_name) {
