@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <iostream>
 #include <mutex>
 #include <new>
 #include <string>
@@ -50,9 +51,12 @@ struct Record {
   char text[kLogRecordBytes + 1];  // + the newline the default sink adds
 };
 
+// Through std::cerr, as the host's messages always were: a program (or a
+// test) that redirects its buffer gets them there. One write per line, so
+// the lines of two processes sharing the stream do not mix.
 void write_to_stderr(std::string_view line) {
-  // One write per line, so lines of two processes sharing the stream do not mix.
-  std::fwrite(line.data(), 1, line.size(), stderr);
+  std::cerr.write(line.data(), static_cast<std::streamsize>(line.size()));
+  std::cerr.flush();
 }
 
 class Router {

@@ -6,7 +6,7 @@
 // queued (a bounded queue of kLogQueueRecords records, filled without
 // allocation or locks) and written to the sink, in order, by drain() — which
 // the host calls after each control cycle — by every Logger::write(), and at
-// exit. The default sink is stderr; its threshold starts at
+// exit. The default sink is std::cerr (stderr); the threshold starts at
 // SOFTSERVO_LOG_LEVEL (debug, info, warning or error) when that is set, else
 // info. A forked child starts with an empty queue (the parent still writes
 // what it had queued, once).
@@ -33,8 +33,8 @@ std::optional<LogLevel> parse_level(std::string_view text);
 // Receives each message as one line, level word and prefix included, without
 // its newline. Called by drain() and write(), never concurrently.
 using Sink = std::function<void(LogLevel level, std::string_view line)>;
-// Replaces the sink (an empty one: stderr); returns the previous one, empty
-// for stderr. Set-up only: not while messages are being made.
+// Replaces the sink (an empty one: std::cerr); returns the previous one,
+// empty for std::cerr. Set-up only: not while messages are being made.
 Sink set_sink(Sink sink);
 
 // Writes every queued message to the sink, then, if some were dropped
