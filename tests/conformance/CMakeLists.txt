@@ -13,6 +13,9 @@ foreach(plugin IN LISTS in_tree_plugins)
   if(plugin STREQUAL "softservo_ros")
     continue()  # needs a ROS master and a peer node: tests/ros runs it with both
   endif()
+  if(plugin STREQUAL "softservo_ros2")
+    continue()  # needs DDS peers on a test domain: tests/ros2 (ros2_cell_test) runs it with the sim node
+  endif()
   softservo_add_conformance_test(${plugin} KNOWN_FAILURES ${known_failures_${plugin}})
 endforeach()
 
@@ -22,10 +25,12 @@ endforeach()
 if(NOT SOFTSERVO_SANITIZE)
   softservo_add_test(conformance_bites_test
     SOURCES bites_test.cpp
+    LIBRARIES softservo::sdk
     LABELS conformance
     TIMEOUT 300)
   target_compile_definitions(conformance_bites_test PRIVATE SOFTSERVO_TEST_PLUGIN_DIR="${SOFTSERVO_TEST_PLUGIN_DIR}")
-  add_dependencies(conformance_bites_test softservo conformance_test_plugins good_plugin incomplete_descriptor_plugin)
+  add_dependencies(conformance_bites_test softservo conformance_test_plugins good_plugin incomplete_descriptor_plugin
+    unknown_kind_plugin)
 endif()
 
 # Install into a temporary prefix, then build against it as an outsider.

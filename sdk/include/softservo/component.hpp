@@ -21,6 +21,7 @@
 //   destruct            — must release everything; never throws.
 #pragma once
 
+#include "softservo/kinds.hpp"
 #include "softservo/log.hpp"
 #include "softservo/params.hpp"
 #include "softservo/types.hpp"
@@ -33,12 +34,9 @@
 
 namespace softservo {
 
-// The component kinds. The names are a contract (they are the TOML table
-// names and the first word of `softservo plugins`).
-enum class Kind { Camera, Tracker, Feature, Estimator, Controller, Robot, World, Observer };  // Observer: API minor 3
+// The kind's name (its row of softservo/kinds.hpp: "feature"), or "?" for a
+// value no row has.
 const char* to_string(Kind k);
-
-class World;
 
 // Everything the host tells a component at construction.
 struct Context {
@@ -57,7 +55,7 @@ struct Context {
   // the parameters that identification produces may be missing.
   bool identifying = false;
   // The component's channel to the host's log, prefixed "[INSTANCE] (NAME) "
-  // (softservo/log.hpp; API minor 5). Copy it into the component: its
+  // (softservo/log.hpp; API minor 6). Copy it into the component: its
   // messages are [loop]-safe.
   Logger log;
 };

@@ -1,5 +1,5 @@
 // softservo/log.hpp — the logging channel of components and of the host
-// (API minor 5).
+// (API minor 6).
 //
 // Every component gets a Logger in its Context (`ctx.log`), named after its
 // place in the pipeline and its component name; a message is one line on

@@ -1,5 +1,5 @@
 // softservo/lowpass_filter.hpp — the first-order low-pass filter, on a
-// vector of channels, that every component and the host share (API minor 5).
+// vector of channels, that every component and the host share (API minor 6).
 //
 // Each channel runs once per sample period δt:
 //
