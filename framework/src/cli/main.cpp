@@ -68,6 +68,33 @@ CLI::App* add_conformance_command(CLI::App& app, softservo::host::ConformanceCom
   return cmd;
 }
 
+// `sweep` and its `merge` subcommand, with what they are given.
+struct SweepCli {
+  softservo::host::SweepCommandOptions options;
+  std::vector<std::string> merge_dirs;
+  std::string merge_out;
+  bool merge_force = false;
+  CLI::App* cmd = nullptr;
+  CLI::App* merge_cmd = nullptr;
+};
+
+void add_sweep_command(CLI::App& app, SweepCli& s) {
+  s.options.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  s.cmd = app.add_subcommand("sweep",
+                             "run a study: a pipeline over a grid of overrides, each case "
+                             "in its own process (docs/studies.md)");
+  s.cmd->add_option("study", s.options.study, "study file (TOML)");
+  s.cmd->add_option("--out", s.options.out_dir, "output directory: results.csv, summary.md, figures, cases/");
+  s.cmd->add_option("--jobs,-j", s.options.jobs, "cases run at once (default: the number of cores)");
+  s.cmd->add_option("--shard", s.options.shard, "I/N: run only the I-th of N deterministic slices");
+  s.cmd->add_flag("--dry-run", s.options.dry_run, "check every case and print its command; run nothing");
+  s.cmd->add_flag("--force", s.options.force, "start afresh: replace an earlier study in --out instead of resuming it");
+  s.merge_cmd = s.cmd->add_subcommand("merge", "join the results of shards of one study");
+  s.merge_cmd->add_option("dirs", s.merge_dirs, "the shards' output directories")->required();
+  s.merge_cmd->add_option("--out", s.merge_out, "output directory")->required();
+  s.merge_cmd->add_flag("--force", s.merge_force, "replace an earlier merge in --out");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -90,24 +117,8 @@ int main(int argc, char** argv) {
   RunCommandOptions run;
   auto* run_cmd = add_run_command(app, run);
 
-  SweepCommandOptions sweep;
-  sweep.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  auto* sweep_cmd = app.add_subcommand("sweep",
-                                       "run a study: a pipeline over a grid of overrides, each case "
-                                       "in its own process (docs/studies.md)");
-  sweep_cmd->add_option("study", sweep.study, "study file (TOML)");
-  sweep_cmd->add_option("--out", sweep.out_dir, "output directory: results.csv, summary.md, figures, cases/");
-  sweep_cmd->add_option("--jobs,-j", sweep.jobs, "cases run at once (default: the number of cores)");
-  sweep_cmd->add_option("--shard", sweep.shard, "I/N: run only the I-th of N deterministic slices");
-  sweep_cmd->add_flag("--dry-run", sweep.dry_run, "check every case and print its command; run nothing");
-  sweep_cmd->add_flag("--force", sweep.force, "start afresh: replace an earlier study in --out instead of resuming it");
-  std::vector<std::string> merge_dirs;
-  std::string merge_out;
-  auto* merge_cmd = sweep_cmd->add_subcommand("merge", "join the results of shards of one study");
-  merge_cmd->add_option("dirs", merge_dirs, "the shards' output directories")->required();
-  merge_cmd->add_option("--out", merge_out, "output directory")->required();
-  bool merge_force = false;
-  merge_cmd->add_flag("--force", merge_force, "replace an earlier merge in --out");
+  SweepCli sweep;
+  add_sweep_command(app, sweep);
 
   std::string validate_config;
   std::vector<std::string> validate_overrides;
@@ -171,16 +182,16 @@ int main(int argc, char** argv) {
 
   // run, sweep and identify poll the flag (a driver connecting too); the
   // others end at once on Ctrl-C, as they always did.
-  if (!*run_cmd && !*sweep_cmd && !*identify_cmd) restore_default_stop_signals();
+  if (!*run_cmd && !*sweep.cmd && !*identify_cmd) restore_default_stop_signals();
   try {
     if (*run_cmd) return run_command(common, run);
-    if (*merge_cmd) return sweep_merge_command(merge_dirs, merge_out, merge_force);
-    if (*sweep_cmd) {
-      if (sweep.study.empty() || sweep.out_dir.empty()) {
+    if (*sweep.merge_cmd) return sweep_merge_command(sweep.merge_dirs, sweep.merge_out, sweep.merge_force);
+    if (*sweep.cmd) {
+      if (sweep.options.study.empty() || sweep.options.out_dir.empty()) {
         print_error("sweep needs a study file and --out DIR: softservo sweep STUDY.toml --out DIR");
         return kExitUsage;
       }
-      return sweep_command(common, sweep);
+      return sweep_command(common, sweep.options);
     }
     if (*validate_cmd) return validate_command(common, validate_config, validate_overrides);
     if (*plugins_cmd) return plugins_command(common);
