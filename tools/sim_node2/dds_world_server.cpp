@@ -6,6 +6,8 @@
 #include "sensor_msgs.h"
 #include "std_msgs.h"
 
+#include "util/messages.hpp"
+
 #include <softservo/error.hpp>
 
 #include <cmath>
@@ -132,7 +134,7 @@ int serve_dds(host::Pipeline& p, const ServerOptions& opt, const std::atomic<boo
     ports = std::make_unique<DdsPorts>(opt, robots, p.camera != nullptr, track);
   } catch (const std::exception& e) {
     const std::string what = e.what();  // the endpoints' errors name the program already
-    std::cerr << "error: " << (what.rfind(kWho, 0) == 0 ? "" : std::string(kWho) + ": ") << what << "\n";
+    host::print_error((what.rfind(kWho, 0) == 0 ? "" : std::string(kWho) + ": ") + what);
     return 2;
   }
   std::cout << kWho << ": serving " << robots.size() << " robot(s)" << (p.camera ? " and a camera" : "")

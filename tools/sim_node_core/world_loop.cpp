@@ -1,5 +1,7 @@
 #include "world_loop.hpp"
 
+#include "util/messages.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -43,7 +45,8 @@ void command_robots(std::vector<std::unique_ptr<RobotPort>>& ports, double dt, d
     }
     const Status st = r->slot->robot->command(r->applied, dt);
     if (!st) {
-      std::cerr << program << ": " << r->slot->table << " refused a command: " << st.message() << "; held at rest\n";
+      host::print_warning(std::string(program) + ": " + r->slot->table + " refused a command: " + st.message() +
+                          "; held at rest");
       r->slot->robot->stop();
       std::lock_guard<std::mutex> lock(r->mutex);
       r->held = true;
@@ -98,7 +101,7 @@ int run_world(host::Pipeline& p, const ServerOptions& opt, std::vector<std::uniq
     if (p.camera) p.camera->start();
     if (p.world) p.world->start();
   } catch (const std::exception& e) {
-    std::cerr << "error: " << program << ": " << e.what() << "\n";
+    host::print_error(std::string(program) + ": " + e.what());
     return 2;
   }
   const bool track = opt.track && p.camera;
@@ -120,7 +123,7 @@ int run_world(host::Pipeline& p, const ServerOptions& opt, std::vector<std::uniq
       command_robots(robots, dt, opt.command_timeout, program);
       if (p.world)
         if (const Status st = p.world->advance(t, dt); !st) {
-          std::cerr << "error: " << program << ": world: " << st.message() << "\n";
+          host::print_error(std::string(program) + ": world: " + st.message());
           exit_code = 1;
           break;
         }
@@ -139,7 +142,7 @@ int run_world(host::Pipeline& p, const ServerOptions& opt, std::vector<std::uniq
             p.tracker->track(&frame, ctx, points);
           tracking = true;
         } catch (const std::exception& e) {  // init: e.g. not the markers it expects
-          std::cerr << "error: " << program << ": --track: " << e.what() << "\n";
+          host::print_error(std::string(program) + ": --track: " + e.what());
           exit_code = 2;
           break;
         }

@@ -1,5 +1,6 @@
 #include "isolate.hpp"
 
+#include <softservo/log_router.hpp>
 #include <softservo/process.hpp>
 
 #include <cxxabi.h>
@@ -115,7 +116,8 @@ IsolatedRun run_isolated(const ComponentInfo& info, const Check& check, const Sh
     };
     Reporter r(info, to_parent);
     run_guarded(info, check, shape, opt, r);
-    return 0;  // left with _exit: no atexit handlers, no second flush of the parent's buffers
+    logging::drain();  // what the component logged: the child leaves with _exit, which runs no destructor
+    return 0;          // left with _exit: no atexit handlers, no second flush of the parent's buffers
   };
   std::optional<ChildProcess> child;
   try {
