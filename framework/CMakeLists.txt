@@ -2,26 +2,16 @@
 # Everything but main() is a static library so tests can drive it directly.
 file(GLOB_RECURSE framework_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(FILTER framework_sources EXCLUDE REGEX ".*/cli/main\\.cpp$")
-list(FILTER framework_sources EXCLUDE REGEX ".*/media/.*")
 add_library(softservo_framework STATIC ${framework_sources})
 target_include_directories(softservo_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-# OpenCV's core and imgproc only: imgcodecs, videoio and highgui (~240
-# libraries) live in the media module below, never in the host.
+# OpenCV's core and imgproc only (the overlay is drawn here): imgcodecs,
+# videoio and highgui (~240 libraries) live in the media plugin library
+# (plugins/media), which the host loads only for a pipeline that uses it.
 target_link_libraries(softservo_framework PUBLIC softservo::sdk
   PRIVATE softservo_conformance tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11 Boost::headers
   ${CMAKE_DL_LIBS} Threads::Threads opencv_imgproc)
 target_link_libraries(softservo_framework PRIVATE softservo_warnings)
 
-# libsoftservo-media: images, videos and windows (--video, --snapshot,
-# --record, --display, --pick), loaded by the host with dlopen only when
-# asked for (src/media/media_module.hpp), from lib/ next to bin/.
-file(GLOB media_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/media/*.cpp)
-add_library(softservo_media MODULE ${media_sources})
-set_target_properties(softservo_media PROPERTIES OUTPUT_NAME softservo-media PREFIX lib
-  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib BUILD_RPATH "$ORIGIN" INSTALL_RPATH "$ORIGIN")
-target_link_libraries(softservo_media PRIVATE softservo_framework softservo_conformance tomlplusplus::tomlplusplus
-  fmt::fmt nlohmann_json::nlohmann_json Boost::headers opencv_imgcodecs opencv_imgproc opencv_videoio opencv_highgui)
-target_link_libraries(softservo_media PRIVATE softservo_warnings)
 # Only the registry needs the build tree's plugin directory; keeping this
 # absolute path off every other file lets ccache share them between checkouts.
 set_source_files_properties(src/plugin/registry.cpp PROPERTIES
@@ -29,7 +19,6 @@ set_source_files_properties(src/plugin/registry.cpp PROPERTIES
 
 add_executable(softservo src/cli/main.cpp)
 target_link_libraries(softservo PRIVATE softservo_framework)
-add_dependencies(softservo softservo_media)
 target_link_libraries(softservo PRIVATE softservo_warnings)
 set_target_properties(softservo PROPERTIES BUILD_RPATH "$ORIGIN/../lib" INSTALL_RPATH "$ORIGIN/../lib")
 
@@ -38,4 +27,3 @@ set_target_properties(softservo PROPERTIES BUILD_RPATH "$ORIGIN/../lib" INSTALL_
 # package can run conformance tests with it.
 include(GNUInstallDirs)
 install(TARGETS softservo EXPORT softservoTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT host)
-install(TARGETS softservo_media LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT host)

@@ -1,7 +1,7 @@
 # One folder per plugin family; each builds one MODULE library with
 # softservo_add_plugin() and, where tests need the classes directly, a static
 # "<family>_impl" library the module links.
-foreach(family testworld features estimators controllers trackers cameras robots sim ros)
+foreach(family testworld features estimators controllers trackers cameras media robots sim ros)
   if(family STREQUAL "ros" AND NOT SOFTSERVO_HAVE_ROS)
     continue()  # cmake/Ros1.cmake said why
   endif()

@@ -8,6 +8,7 @@
 #include "softservo/feature.hpp"
 #include "softservo/identifiable.hpp"
 #include "softservo/observer.hpp"
+#include "softservo/pick_window.hpp"
 #include "softservo/robot.hpp"
 #include "softservo/tracker.hpp"
 #include "softservo/world.hpp"
@@ -29,6 +30,7 @@ FaultTarget::~FaultTarget() = default;
 Identifiable::~Identifiable() = default;
 DeferredPixels::~DeferredPixels() = default;
 PixelFree::~PixelFree() = default;
+PickWindow::~PickWindow() = default;
 
 const Matrix& empty_matrix() {
   static const Matrix m;
@@ -54,6 +56,8 @@ const char* to_string(RunState s) {
   }
   return "?";
 }
+
+const char* to_string(Clock c) { return c == Clock::Wall ? "wall" : "virtual"; }
 
 const char* to_string(Kind k) {
   switch (k) {

@@ -51,3 +51,12 @@ add_test(NAME host_depends_on_sdk_only
           -DLINK_CLOSURE=${CMAKE_CURRENT_BINARY_DIR}/host_link_closure.txt
           -P ${CMAKE_CURRENT_SOURCE_DIR}/host_depends_on_sdk_only.cmake)
 set_tests_properties(host_depends_on_sdk_only PROPERTIES LABELS unit TIMEOUT 60)
+
+# One observer concept (softservo::Observer) and one loader (the registry):
+# no trace of the host's old CycleObserver or of a second dlopen path.
+add_test(NAME one_observer_concept
+  COMMAND ${CMAKE_COMMAND}
+          -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DFRAMEWORK_DIR=${PROJECT_SOURCE_DIR}/framework
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/one_observer_concept.cmake)
+set_tests_properties(one_observer_concept PROPERTIES LABELS unit TIMEOUT 60)

@@ -16,6 +16,16 @@ foreach(plugin IN LISTS in_tree_plugins)
   softservo_add_conformance_test(${plugin} KNOWN_FAILURES ${known_failures_${plugin}})
 endforeach()
 
+# media.display opens a window: without a graphical session its checks are
+# skipped (trait needs-display), so the library is checked once more under
+# a virtual X server (the packages xvfb and xauth), where they run.
+find_program(XVFB_RUN xvfb-run)
+if(TARGET softservo_media AND XVFB_RUN)
+  add_test(NAME conformance.softservo_media.display
+    COMMAND ${XVFB_RUN} -a $<TARGET_FILE:softservo> conformance $<TARGET_FILE:softservo_media>)
+  set_tests_properties(conformance.softservo_media.display PROPERTIES LABELS conformance TIMEOUT 300)
+endif()
+
 # The broken plugins throw, abort and crash on purpose inside forked checks;
 # under AddressSanitizer its own signal handling changes what the parent
 # sees, so the bites are proved in the normal build only.

@@ -84,7 +84,7 @@ struct RunOutcome {
 inline RunOutcome run_config(const std::string& config, const std::string& extra,
                              const std::vector<std::string>& overrides, const std::string& name,
                              host::Clock clock = host::Clock::Virtual,
-                             std::vector<host::CycleObserver*> observers = {}) {
+                             std::vector<std::shared_ptr<Observer>> observers = {}) {
   auto reg = registry();
   RunOutcome o;
   const std::string path = source_path(config);
@@ -95,12 +95,15 @@ inline RunOutcome run_config(const std::string& config, const std::string& extra
     o.robots.push_back(rec);
     slot.robot = rec;
   }
+  // Observers of the test's own, after the file's [[observers]].
+  for (auto& observer : observers)
+    p.observers.push_back(
+        host::ObserverSlot{"observers[" + std::to_string(p.observers.size()) + "]", "test", std::move(observer)});
   host::RunOptions opt;
   o.dir = out_dir(name);
   opt.out_dir = o.dir;
   opt.clock = clock;
   opt.quiet = true;
-  opt.observers = std::move(observers);
   o.result = host::run_pipeline(p, o.cfg, opt);
   return o;
 }

@@ -21,12 +21,12 @@ using softservo::conformance::stop_counting_allocations;
 
 namespace {
 
-// Counts from the end of cycle `from` to the end of cycle `to`.
-class Window final : public host::CycleObserver {
+// Counts from the end of cycle `from` to the end of cycle `to` (an observer
+// that wants no frame, so the acquisition thread stays on).
+class Window final : public Observer {
  public:
   Window(long from, long to) : from_(from), to_(to) {}
-  bool needs_frame() const override { return false; }  // keeps the acquisition thread on
-  void on_cycle(const View&) override {
+  void on_cycle(const ObserverView&) override {
     ++n_;
     if (n_ == from_) {
       start_counting_allocations();
@@ -68,33 +68,33 @@ TEST_CASE("the counter sees allocations (so a zero below means something)") {
 }
 
 TEST_CASE("virtual clock: no allocation in 1,000 steady-state cycles (logging on)") {
-  Window w(200, 1200);
+  auto w = std::make_shared<Window>(200, 1200);
   // A tolerance nobody reaches keeps the run going for the whole window.
   auto o = run_config("configs/linear_point_2dof.toml", "", {"task.tolerance=1e-12", "task.duration=6.0"},
-                      "alloc-virtual", host::Clock::Virtual, {&w});
-  REQUIRE(w.done());
-  MESSAGE("virtual clock: " << w.counted() << " allocations in cycles 200..1200");
-  CHECK(w.counted() == 0);
+                      "alloc-virtual", host::Clock::Virtual, {w});
+  REQUIRE(w->done());
+  MESSAGE("virtual clock: " << w->counted() << " allocations in cycles 200..1200");
+  CHECK(w->counted() == 0);
 }
 
 TEST_CASE("safety limits and injected faults on the normal path do not allocate either") {
-  Window w(200, 700);
+  auto w = std::make_shared<Window>(200, 700);
   auto o = run_config("configs/linear_point_2dof.toml",
                       "[[faults]]\ntype = \"hide_marker\"\nat = 1.0\ncycles = 40\n"
                       "[[faults]]\ntype = \"camera_roll\"\nat = 1.5\nvalue = 20.0\ncenter = [320.0, 240.0]\n"
                       "[[faults]]\ntype = \"drop_frames\"\nat = 2.0\ncycles = 10\n",
                       {"task.tolerance=1e-12", "task.duration=4.0", "safety.max_acceleration=500.0",
                        "safety.box_min=-1000.0", "safety.box_max=1000.0"},
-                      "alloc-faults", host::Clock::Virtual, {&w});
-  REQUIRE(w.done());
-  CHECK(w.counted() == 0);
+                      "alloc-faults", host::Clock::Virtual, {w});
+  REQUIRE(w->done());
+  CHECK(w->counted() == 0);
 }
 
 TEST_CASE("wall clock with the acquisition thread: no allocation in 250 steady-state cycles, on any thread") {
-  Window w(100, 350);
+  auto w = std::make_shared<Window>(100, 350);
   auto o = run_config("configs/linear_point_2dof.toml", "", {"task.tolerance=1e-12", "task.duration=1.6"}, "alloc-wall",
-                      host::Clock::Wall, {&w});
-  REQUIRE(w.done());
-  MESSAGE("wall clock: " << w.counted() << " allocations in cycles 100..350");
-  CHECK(w.counted() == 0);
+                      host::Clock::Wall, {w});
+  REQUIRE(w->done());
+  MESSAGE("wall clock: " << w->counted() << " allocations in cycles 100..350");
+  CHECK(w->counted() == 0);
 }

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <atomic>
+#include <chrono>
 #include <thread>
 
 using namespace softservo;
@@ -85,6 +86,29 @@ TEST_CASE("wall clock at 250 Hz: converges, reports compute time, jitter, deadli
                      << r.deadline_misses << ", overruns " << r.overruns);
   const LogCheck c = check_log(o, 2);
   CHECK(c.complete);
+}
+
+TEST_CASE("an observer's time is the cycle's: one that blocks on_cycle shows as overruns, not only deadline misses") {
+  // Blocks 50 ms (12.5 periods) every 25th cycle: each such cycle overruns,
+  // however fast the machine (the sleep is at least 50 ms).
+  struct Blocking final : Observer {
+    void on_cycle(const ObserverView& v) override {
+      if (v.cycle % 25 == 24) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        ++blocked;
+      }
+    }
+    long blocked = 0;
+  };
+  auto blocking = std::make_shared<Blocking>();
+  auto o = run_config("configs/linear_point_2dof.toml", "", {"task.duration=1.0"}, "realtime-blocking-observer",
+                      host::Clock::Wall, {blocking});
+  const auto& r = o.result;
+  MESSAGE(blocking->blocked << " blocking cycles: " << r.overruns << " overruns, " << r.deadline_misses
+                            << " deadline misses, cycle time max " << r.cycle_time_us.max << " us");
+  CHECK(blocking->blocked >= 10);
+  CHECK(r.overruns >= blocking->blocked);
+  CHECK(r.cycle_time_us.max >= 50000.0);
 }
 
 TEST_CASE("real-time requests that are not permitted are warnings, never failures") {

@@ -3,4 +3,4 @@ softservo_add_test(host_unit_tests
   LIBRARIES softservo_framework
   LABELS unit)
 target_compile_definitions(host_unit_tests PRIVATE SOFTSERVO_TEST_PLUGIN_DIR="${SOFTSERVO_TEST_PLUGIN_DIR}")
-add_dependencies(host_unit_tests test_plugins conformance_test_plugins softservo softservo_testworld)
+add_dependencies(host_unit_tests test_plugins conformance_test_plugins softservo softservo_testworld softservo_media)

@@ -143,9 +143,11 @@ TEST_CASE("command-line errors: one 'error:' line, exit 2 (CLI11, --seed -1, a n
   std::filesystem::remove_all(out);
   const auto video = run_command(host_binary() + " run " + cfg + " --quiet --out " + out + " --video " + out + ".txt");
   CHECK(video.exit_code == 2);
-  CHECK(video.output == "error: --video " + out +
-                            ".txt: cannot write a video of that name (use a .avi or .mp4 file "
-                            "name)\n");
+  // Located at the option, naming the [[observers]] table it stands for.
+  CHECK(std::count(video.output.begin(), video.output.end(), '\n') == 1);
+  CHECK(video.output.rfind("error: --video " + out + ".txt:", 0) == 0);
+  CHECK(video.output.find("[observers[0]] (media.video) path: cannot write a video of that name (use a .avi or .mp4 "
+                          "file name)\n") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(out + ".txt"));
   CHECK_FALSE(std::filesystem::exists(out + "/log.csv"));
 }

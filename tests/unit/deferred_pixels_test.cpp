@@ -84,8 +84,9 @@ class ReadingTracker final : public Tracker {
   std::shared_ptr<Tracker> inner_;
 };
 
-struct FrameWatcher final : CycleObserver {
-  void on_cycle(const View& v) override {
+struct FrameWatcher final : Observer {
+  bool wants_frame() const override { return true; }
+  void on_cycle(const ObserverView& v) override {
     ++cycles;
     unfinished += !finished(v.frame);
   }
@@ -132,24 +133,23 @@ TEST_CASE("an observer that wants the frame sees it finished; one that does not 
   for (const bool wants : {true, false}) {
     CAPTURE(wants);
     Setup s;
-    struct NoFrame final : CycleObserver {
-      bool needs_frame() const override { return false; }
-      void on_cycle(const View& v) override { saw_frame += v.frame != nullptr; }
+    struct NoFrame final : Observer {
+      void on_cycle(const ObserverView& v) override { saw_frame += v.frame != nullptr; }
       long saw_frame = 0;
-    } blind;
-    FrameWatcher watcher;
-    RunOptions opt;
+    };
+    auto blind = std::make_shared<NoFrame>();
+    auto watcher = std::make_shared<FrameWatcher>();
     if (wants)
-      opt.observers.push_back(&watcher);
+      s.p.observers.push_back(ObserverSlot{"observers[0]", "test", watcher});
     else
-      opt.observers.push_back(&blind);
-    const RunResult r = run_pipeline(s.p, s.cfg, opt);
+      s.p.observers.push_back(ObserverSlot{"observers[0]", "test", blind});
+    const RunResult r = run_pipeline(s.p, s.cfg, RunOptions{});
     if (wants) {
-      CHECK(watcher.cycles == r.cycles);
-      CHECK(watcher.unfinished == 0);
+      CHECK(watcher->cycles == r.cycles);
+      CHECK(watcher->unfinished == 0);
       CHECK(s.camera->finished_late >= 45);
     } else {
-      CHECK(blind.saw_frame == 0);
+      CHECK(blind->saw_frame == 0);
       CHECK(s.camera->finished_late == 1);
     }
   }

@@ -1,7 +1,7 @@
 # Vision tests: trackers, cameras, recording and replay, the point filter.
-# They link the plugin families' static libraries directly and compile the
-# two framework classes they test (point filter, frame recorder) from source,
-# so they do not wait for the rest of the host.
+# They link the plugin families' static libraries directly (the frame
+# recorder is media_impl's) and compile the framework class they test (the
+# point filter) from source, so they do not wait for the rest of the host.
 add_library(vision_test_support STATIC vision_support.cpp)
 target_include_directories(vision_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vision_test_support PUBLIC softservo::sdk opencv_core opencv_imgproc)
@@ -14,10 +14,17 @@ softservo_add_test(vision_trackers
   LABELS vision)
 
 softservo_add_test(vision_cameras
-  SOURCES test_replay.cpp ${PROJECT_SOURCE_DIR}/framework/src/media/frame_recorder.cpp
-  LIBRARIES cameras_impl trackers_impl vision_test_support opencv_imgcodecs opencv_videoio
+  SOURCES test_replay.cpp
+  LIBRARIES cameras_impl media_impl trackers_impl vision_test_support opencv_imgcodecs opencv_videoio
   LABELS vision)
-target_include_directories(vision_cameras PRIVATE ${PROJECT_SOURCE_DIR}/framework/src)
+
+# The media observers: their picture writer directly, and whole runs with
+# --video, --snapshot, --record through the host.
+if(TARGET softservo AND TARGET softservo_sim)
+  softservo_add_test(vision_media SOURCES test_media.cpp LIBRARIES media_impl LABELS vision integration TIMEOUT 300)
+  add_dependencies(vision_media softservo softservo_media softservo_sim softservo_features softservo_estimators
+    softservo_controllers softservo_trackers softservo_cameras)
+endif()
 
 softservo_add_test(vision_point_filter
   SOURCES test_point_filter.cpp ${framework_run}/point_filter.cpp

@@ -2,8 +2,10 @@
 # The real `run --pick` window, under a virtual X server: xdotool clicks near
 # the dots of the first frame (one wrong click, undone with the right
 # button), presses Enter, and the vision task must start from the dots and
-# converge. Where the dots are comes from a run without --pick (the tracker's
-# own detection), so nothing here hard-codes pixels.
+# converge, watched live in the --display window (both windows are
+# media.display's, on one GUI thread: the pick's before the run, the
+# display's during it). Where the dots are comes from a run without --pick
+# (the tracker's own detection), so nothing here hard-codes pixels.
 #   pick_window_test.sh HOST CONFIG OUT_DIR     (run inside xvfb-run)
 set -euo pipefail
 host=$1 config=$2 out=$3
@@ -18,7 +20,7 @@ first_points() { awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i } NR =
 read -r -a dots <<< "$(first_points "$out/auto")"
 [ "${#dots[@]}" -eq 10 ] || { echo "no reference points"; exit 1; }
 
-"$host" run "$config" --pick --out "$out/picked" > "$out/picked.txt" 2>&1 &
+"$host" run "$config" --pick --display --out "$out/picked" > "$out/picked.txt" 2>&1 &
 pid=$!
 trap 'kill $pid 2>/dev/null || true' EXIT
 win=$(timeout 60 xdotool search --sync --name "pick the initial points" | head -1)
@@ -32,6 +34,7 @@ for i in 0 1 2 3 4; do
         "$(awk -v a="${dots[2*i+1]}" -v b="${offsets[2*i+1]}" 'BEGIN { printf "%.0f", a + b }')" 1
 done
 xdotool key --window "$win" Return
+timeout 60 xdotool search --sync --name '^softservo$' > /dev/null || { echo "no --display window"; exit 1; }
 rc=0
 timeout 120 tail --pid=$pid -f /dev/null || { echo "the run did not end"; exit 1; }
 wait $pid || rc=$?

@@ -134,18 +134,19 @@ TEST_CASE("--pick: clicked points become the tracker's initial points and the vi
   opt.out_dir = std::string(SOFTSERVO_BINARY_DIR) + "/test-runs/vision-pick";
   std::filesystem::remove_all(opt.out_dir);
   opt.quiet = true;
-  struct FirstPoints final : host::CycleObserver {
+  struct FirstPoints final : Observer {
     std::vector<cv::Point2d> pts;
-    void on_start(const View& v) override {
-      for (int i = 0; i < v.s.size(); ++i) pts.emplace_back(v.s.uv(2 * i), v.s.uv(2 * i + 1));
+    void on_start(const ObserverView& v) override {
+      for (int i = 0; i < v.points.size(); ++i) pts.emplace_back(v.points.uv(2 * i), v.points.uv(2 * i + 1));
     }
-    void on_cycle(const View&) override {}
-  } first;
-  opt.observers.push_back(&first);
+    void on_cycle(const ObserverView&) override {}
+  };
+  auto first = std::make_shared<FirstPoints>();
+  p.observers.push_back(host::ObserverSlot{"observers[0]", "test", first});
   const auto result = host::run_pipeline(p, cfg, opt);
   CHECK(result.converged);
-  REQUIRE(first.pts.size() == dots.size());
-  for (std::size_t i = 0; i < dots.size(); ++i) CHECK(cv::norm(first.pts[i] - dots[i]) < 0.3);
+  REQUIRE(first->pts.size() == dots.size());
+  for (std::size_t i = 0; i < dots.size(); ++i) CHECK(cv::norm(first->pts[i] - dots[i]) < 0.3);
   CHECK(read_text(opt.out_dir + "/config.toml").find("initial_points") != std::string::npos);
 }
 

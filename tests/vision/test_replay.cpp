@@ -3,9 +3,9 @@
 // reproduces the live points exactly; image sequences, loops, the end of a
 // stream, and the errors of a missing source or camera.
 #include "device_camera.hpp"
+#include "frame_recorder.hpp"
 #include "lucas_kanade.hpp"
 #include "markers.hpp"
-#include "media/frame_recorder.hpp"
 #include "video_camera.hpp"
 #include "vision_support.hpp"
 
@@ -52,7 +52,7 @@ TEST_CASE("a recorded run replays exactly, and the tracker reproduces the record
     std::vector<Frame> seen;
     std::vector<PointSet> live_s;
     {
-      run::FrameRecorder rec(dir);
+      media::FrameRecorder rec(dir);
       Frame f;
       std::vector<cv::Point2d> truth;
       std::vector<int> drawn;
@@ -112,8 +112,8 @@ TEST_CASE("a recorded run replays exactly, and the tracker reproduces the record
 
 TEST_CASE("a recording folder is never overwritten") {
   const std::string dir = fresh_dir("record_twice");
-  { run::FrameRecorder rec(dir); }
-  CHECK_THROWS_AS(run::FrameRecorder{dir}, Error);
+  { media::FrameRecorder rec(dir); }
+  CHECK_THROWS_AS(media::FrameRecorder{dir}, Error);
 }
 
 TEST_CASE("image sequences: printf pattern and folder, fps, loop") {

@@ -14,8 +14,10 @@ std::unique_ptr<Registry> load_registry(const CommonOptions& common, const std::
 }
 
 LoadedPipeline load_pipeline(const CommonOptions& common, const std::string& path,
-                             const std::vector<std::string>& overrides, bool print_warnings) {
+                             const std::vector<std::string>& overrides, bool print_warnings,
+                             const std::function<void(ConfigDocument&)>& edit) {
   ConfigDocument doc = ConfigDocument::load(path, overrides);
+  if (edit) edit(doc);
   LoadedPipeline out;
   out.registry = load_registry(common, doc.plugin_paths(), false);
   out.config = doc.resolve(*out.registry);

@@ -6,6 +6,7 @@
 #include "config/document.hpp"
 #include "plugin/registry.hpp"
 
+#include <functional>
 #include <memory>
 
 namespace softservo::host {
@@ -20,11 +21,13 @@ struct LoadedPipeline {
   std::unique_ptr<Registry> registry;
   PipelineConfig config;
 };
-// Parses, applies overrides, loads plugins (with the config's [plugins]
-// paths) and resolves; prints the config's warnings (deprecated key names)
-// to stderr unless told not to (a second load of the same file). Throws
-// LocatedError / PluginError.
+// Parses, applies overrides, lets `edit` change the document (append the
+// tables command-line options stand for), loads plugins (with the config's
+// [plugins] paths) and resolves; prints the config's warnings (deprecated
+// key names) to stderr unless told not to (a second load of the same file).
+// Throws LocatedError / PluginError.
 LoadedPipeline load_pipeline(const CommonOptions& common, const std::string& path,
-                             const std::vector<std::string>& overrides, bool print_warnings = true);
+                             const std::vector<std::string>& overrides, bool print_warnings = true,
+                             const std::function<void(ConfigDocument&)>& edit = nullptr);
 
 }  // namespace softservo::host

@@ -1,11 +1,30 @@
 #include "cli/pick_initial_points.hpp"
 
+#include "cli/observer_options.hpp"
+#include "observe/overlay.hpp"
 #include "plugin/registry.hpp"
 #include "softservo/error.hpp"
 
 #include <algorithm>
 
 namespace softservo::host {
+
+std::shared_ptr<PickWindow> open_pick_window(const Registry& registry) {
+  if (!has_graphical_session())
+    throw Error(
+        "--pick needs a graphical session (DISPLAY is not set); give the tracker `initial_points = [[u, v], ...]` "
+        "or let it find the markers in the first frame");
+  const RegisteredComponent& c = registry.get(kPickWindowComponent, Kind::Observer);
+  Context ctx;
+  ctx.instance = "--pick";
+  for (const auto& spec : c.info.params)
+    if (spec.default_value()) ctx.params.set(spec.name(), *spec.default_value());
+  ctx.params.set("title", std::string("softservo: pick the initial points"));
+  auto window = std::dynamic_pointer_cast<PickWindow>(registry.create(c, ctx));
+  if (!window)
+    throw PluginError(c.info.name + " (" + c.library_path + ") is no PickWindow: --pick has no window to show");
+  return window;
+}
 
 int points_to_pick(const Pipeline& p) {
   const int k = p.tracker->point_count();

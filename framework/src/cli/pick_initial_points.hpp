@@ -6,10 +6,20 @@
 #include "observe/point_picker.hpp"
 #include "run/pipeline.hpp"
 
+#include <memory>
 #include <optional>
 #include <string>
 
 namespace softservo::host {
+
+class Registry;
+
+// The window --pick shows the first frame in: the softservo::PickWindow of
+// a media.display component (plugins/media), made from the registry, which
+// loads its library only now, so no window code is ever linked into the
+// host. Throws Error without a graphical session, PluginError when no
+// library offers the component.
+std::shared_ptr<PickWindow> open_pick_window(const Registry& registry);
 
 // How many points the user must pick: the tracker's own count (its `count`
 // or `initial`), else one more than the largest point index a feature uses.

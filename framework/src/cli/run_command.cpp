@@ -1,20 +1,64 @@
 // `softservo run CONFIG`: build the pipeline, run it, write the outputs.
 #include "cli/commands.hpp"
 #include "cli/load.hpp"
-#include "cli/media.hpp"
+#include "cli/observer_options.hpp"
 #include "cli/pick_initial_points.hpp"
 #include "cli/stop_signals.hpp"
 #include "run/loop.hpp"
 #include "util/checked_file.hpp"
 #include "util/output_dir.hpp"
 
-#include <atomic>
-#include <csignal>
 #include <iostream>
-#include <memory>
 #include <optional>
 
 namespace softservo::host {
+
+namespace {
+
+// The pipeline file with the overrides and the tables the observer options
+// stand for (cli/observer_options.hpp), resolved.
+LoadedPipeline load_run_pipeline(const CommonOptions& common, const RunCommandOptions& opt,
+                                 const std::vector<std::string>& overrides, bool print_warnings = true) {
+  return load_pipeline(common, opt.config, overrides, print_warnings,
+                       [&](ConfigDocument& doc) { append_observer_options(doc, opt); });
+}
+
+RunOptions run_options(const RunCommandOptions& opt, const PipelineConfig& cfg) {
+  RunOptions ro;
+  ro.out_dir = opt.out_dir.empty() ? "runs/" + cfg.task.name : opt.out_dir;
+  ro.clock = opt.clock == "wall" ? Clock::Wall : Clock::Virtual;
+  ro.interrupt = &stop_signal_received();
+  ro.quiet = opt.quiet;
+  return ro;
+}
+
+// --pick: the points clicked on the first frame become the tracker's
+// initial points, and the pipeline is built afresh with them, as if they
+// were in the file. False when the user cancelled.
+bool pick_and_rebuild(const CommonOptions& common, const RunCommandOptions& opt, LoadedPipeline& loaded,
+                      Pipeline& pipeline, const RunOptions& ro) {
+  const std::optional<std::string> picked =
+      pick_initial_points(loaded.config, pipeline, *open_pick_window(*loaded.registry));
+  if (!picked) return false;
+  std::cout << "picked: --set '" << *picked << "'\n";
+  auto overrides = opt.overrides;
+  overrides.push_back(*picked);
+  pipeline = Pipeline{};
+  loaded = load_run_pipeline(common, opt, overrides, /*print_warnings=*/false);
+  pipeline = Pipeline::build(loaded.config, *loaded.registry, BuildPurpose::Run, {ro.clock, ro.out_dir});
+  return true;
+}
+
+// Every file the run wrote into its directory (--video and --record name their own paths).
+void print_outputs(const RunCommandOptions& opt, const PipelineConfig& cfg, const std::string& out_dir) {
+  std::string files = "config.toml,log.csv,summary.json";
+  for (const auto& f : observer_files_in(cfg, out_dir)) files += "," + f;
+  std::cout << "outputs: " << out_dir << "/{" << files << "}\n";
+  if (!opt.video.empty()) std::cout << "video: " << opt.video << "\n";
+  if (!opt.record.empty()) std::cout << "recording: " << opt.record << "\n";
+}
+
+}  // namespace
 
 int run_command(const CommonOptions& common, const RunCommandOptions& opt) {
   // main() has installed them already; again here for a caller that is not
@@ -23,44 +67,26 @@ int run_command(const CommonOptions& common, const RunCommandOptions& opt) {
   install_stop_signal_handlers();
   LoadedPipeline loaded;
   Pipeline pipeline;
+  RunOptions ro;
   try {
-    loaded = load_pipeline(common, opt.config, opt.overrides);
-    pipeline = Pipeline::build(loaded.config, *loaded.registry);
-    if (opt.pick) {
-      const std::optional<std::string> picked = media::pick_initial_points_in_window(loaded.config, pipeline);
-      if (!picked) {
-        std::cerr << "error: --pick cancelled; nothing was commanded\n";
-        return kExitUsage;
-      }
-      // A fresh pipeline with the picked points, as if they were in the file.
-      std::cout << "picked: --set '" << *picked << "'\n";
-      auto overrides = opt.overrides;
-      overrides.push_back(*picked);
-      pipeline = Pipeline{};
-      loaded = load_pipeline(common, opt.config, overrides, /*print_warnings=*/false);
-      pipeline = Pipeline::build(loaded.config, *loaded.registry);
+    loaded = load_run_pipeline(common, opt, opt.overrides);
+    ro = run_options(opt, loaded.config);
+    // Every component is built (a media.video checks its file name) before
+    // any earlier output is touched: a bad configuration costs nothing.
+    pipeline = Pipeline::build(loaded.config, *loaded.registry, BuildPurpose::Run, {ro.clock, ro.out_dir});
+    if (opt.pick && !pick_and_rebuild(common, opt, loaded, pipeline, ro)) {
+      std::cerr << "error: --pick cancelled; nothing was commanded\n";
+      return kExitUsage;
     }
+    // The recordings before --out: one may lie inside it, which then sees it empty.
+    prepare_observer_outputs(loaded.config, ro.out_dir, opt.force);
+    prepare_output_dir(ro.out_dir, run_layout(), opt.force);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitUsage;
   }
-  RunOptions ro;
-  ro.out_dir = opt.out_dir.empty() ? "runs/" + loaded.config.task.name : opt.out_dir;
-  ro.clock = opt.clock == "wall" ? Clock::Wall : Clock::Virtual;
-  ro.interrupt = &stop_signal_received();
-  ro.quiet = opt.quiet;
-  std::vector<std::unique_ptr<CycleObserver>> observers;
   RunResult result;
   try {
-    // --video checks its file name first: a bad one must not cost an earlier run.
-    if (!opt.video.empty()) observers.push_back(media::video_observer(loaded.config, opt.video));
-    // The recording before --out: it may lie inside it, which then sees it empty.
-    if (!opt.record.empty()) prepare_output_dir(opt.record, recording_layout(), opt.force);
-    prepare_output_dir(ro.out_dir, run_layout(), opt.force);
-    if (opt.snapshot) observers.push_back(media::snapshot_observer(loaded.config, ro.out_dir));
-    if (!opt.record.empty()) observers.push_back(media::record_observer(opt.record));
-    if (opt.display) observers.push_back(media::display_observer(loaded.config));
-    for (auto& o : observers) ro.observers.push_back(o.get());
     result = run_pipeline(pipeline, loaded.config, ro);
   } catch (const OutputError& e) {  // config.toml: before anything started
     std::cerr << "error: " << e.what() << "; nothing was commanded\n";
@@ -77,14 +103,7 @@ int run_command(const CommonOptions& common, const RunCommandOptions& opt) {
     return kExitNotConverged;
   }
   std::cout << describe(result) << "\n";
-  if (!opt.quiet) {
-    // Every file the run wrote into its directory (--video and --record name their own paths).
-    std::string files = "config.toml,log.csv,summary.json";
-    if (opt.snapshot) files += ",first.png,last.png";
-    std::cout << "outputs: " << ro.out_dir << "/{" << files << "}\n";
-    if (!opt.video.empty()) std::cout << "video: " << opt.video << "\n";
-    if (!opt.record.empty()) std::cout << "recording: " << opt.record << "\n";
-  }
+  if (!opt.quiet) print_outputs(opt, loaded.config, ro.out_dir);
   return result.converged ? kExitOk : kExitNotConverged;
 }
 

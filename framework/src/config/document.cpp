@@ -320,6 +320,29 @@ ConfigDocument ConfigDocument::load(const std::string& path, const std::vector<s
   return parse(ss.str(), path, overrides);
 }
 
+void ConfigDocument::append_table(const std::string& array, const std::vector<std::string>& keys,
+                                  const std::string& origin) {
+  toml::table table;
+  for (const auto& kv : keys) {
+    const std::size_t eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) throw LocatedError(SourceLoc{origin, 0, 0}, "not KEY=VALUE: " + kv);
+    toml::table parsed;
+    try {
+      parsed = toml::parse(kv.substr(0, eq) + " = " + kv.substr(eq + 1), origin);
+    } catch (const toml::parse_error& e) {
+      throw LocatedError(SourceLoc{origin, 0, 0}, "syntax error in " + kv + ": " + std::string(e.description()));
+    }
+    // Moved, not copied: the values keep `origin` as where they are written.
+    for (auto&& [k, v] : parsed) v.visit([&](auto&& value) { table.insert_or_assign(k, std::move(value)); });
+  }
+  toml::node* existing = impl_->root.get(array);
+  if (!existing) existing = impl_->root.insert(array, toml::array{}).first->second.as_array();
+  toml::array* tables = existing ? existing->as_array() : nullptr;
+  if (!tables)
+    throw LocatedError(SourceLoc{origin, 0, 0}, "'" + array + "' in the pipeline file is not [[" + array + "]]");
+  tables->push_back(std::move(table));
+}
+
 std::vector<std::string> ConfigDocument::plugin_paths() const {
   std::vector<std::string> out;
   if (auto* arr = impl_->root["plugins"]["paths"].as_array()) {

@@ -26,6 +26,13 @@ class ConfigDocument {
   ConfigDocument& operator=(ConfigDocument&&) noexcept;
   ~ConfigDocument();
 
+  // Appends one table to the array of tables `array` (created when absent),
+  // after the file's own: a command-line shorthand such as `run --video
+  // FILE`, which stands for an [[observers]] table. Each entry of `keys` is
+  // KEY=VALUE, VALUE a TOML value; errors in them are located at `origin`
+  // (the option as typed, e.g. "--video out.avi"). Throws LocatedError.
+  void append_table(const std::string& array, const std::vector<std::string>& keys, const std::string& origin);
+
   // [plugins] paths, read before the registry is built (they extend its search path).
   std::vector<std::string> plugin_paths() const;
 

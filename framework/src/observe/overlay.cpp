@@ -23,29 +23,31 @@ void put_caption(cv::Mat& img, const std::string& text, double scale) {
 
 bool has_graphical_session() { return std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY"); }
 
-Overlay::Overlay(const PipelineConfig& cfg) {
+Overlay::Overlay(const PipelineConfig& cfg, const Pipeline& p) {
   for (const auto& f : cfg.features)
     if (f.plugin == "point" && f.points.size() == 1 && f.target.size() == 2)
       targets_.push_back({f.points[0], f.target[0], f.target[1]});
+  for (const auto& f : p.features)
+    for (int j = 0; j < f.dim; ++j) units_.push_back(f.feature->unit());
 }
 
-void Overlay::draw(const CycleObserver::View& v, cv::Mat& out) const {
-  if (v.frame && !v.frame->image.empty()) {
-    frame_to_bgr(v.frame->image, out);
+void Overlay::draw(const Frame* frame, const PointSet& s, VectorCRef error, double t, cv::Mat& out) const {
+  if (frame && !frame->image.empty()) {
+    frame_to_bgr(frame->image, out);
   } else {
     out.create(canvas_, CV_8UC3);
     out.setTo(cv::Scalar(255, 255, 255));
   }
   const cv::Scalar green(40, 180, 40), red(30, 30, 220), blue(200, 90, 20);
-  for (const auto& t : targets_) {
-    const cv::Point2d goal(t.u, t.v);
+  for (const auto& target : targets_) {
+    const cv::Point2d goal(target.u, target.v);
     cv::drawMarker(out, goal, red, cv::MARKER_CROSS, 16, 2);
-    if (t.point < v.s.size() && v.s.valid[static_cast<std::size_t>(t.point)])
-      cv::line(out, cv::Point2d(v.s.uv(2 * t.point), v.s.uv(2 * t.point + 1)), goal, blue, 1, cv::LINE_AA);
+    if (target.point < s.size() && s.valid[static_cast<std::size_t>(target.point)])
+      cv::line(out, cv::Point2d(s.uv(2 * target.point), s.uv(2 * target.point + 1)), goal, blue, 1, cv::LINE_AA);
   }
-  for (int j = 0; j < v.s.size(); ++j) {
-    const cv::Point2d p(v.s.uv(2 * j), v.s.uv(2 * j + 1));
-    if (v.s.valid[static_cast<std::size_t>(j)]) {
+  for (int j = 0; j < s.size(); ++j) {
+    const cv::Point2d p(s.uv(2 * j), s.uv(2 * j + 1));
+    if (s.valid[static_cast<std::size_t>(j)]) {
       cv::circle(out, p, 6, green, 2, cv::LINE_AA);
       cv::putText(out, std::to_string(j), p + cv::Point2d(8, -8), cv::FONT_HERSHEY_SIMPLEX, 0.45, green, 1,
                   cv::LINE_AA);
@@ -54,11 +56,8 @@ void Overlay::draw(const CycleObserver::View& v, cv::Mat& out) const {
     }
   }
   // Each coordinate at its unit's precision (an angle error of 0.003 rad is not "0.00").
-  std::vector<double> err(v.error.data(), v.error.data() + v.error.size());
-  std::vector<std::string> units;
-  for (const auto& f : v.pipeline.features)
-    for (int j = 0; j < f.dim; ++j) units.push_back(f.feature->unit());
-  const std::string text = fmt::format("t = {:.2f} s   error = {}", v.t, format_grouped(err, units, 6));
+  const std::vector<double> err(error.data(), error.data() + error.size());
+  const std::string text = fmt::format("t = {:.2f} s   error = {}", t, format_grouped(err, units_, 6));
   put_caption(out, text, 0.55);
 }
 

@@ -2,14 +2,16 @@
 // green rings with their index, invalid ones as red crosses), the target of
 // every `point` feature (red +), the line from each point to its target, and
 // the time and the error as text, each coordinate at its unit's precision.
+// The image observers get it as ObserverView::overlay (observer_set.hpp).
 #pragma once
 
 #include "config/pipeline_config.hpp"
-#include "run/loop.hpp"
+#include "run/pipeline.hpp"
 
 #include <opencv2/core/mat.hpp>
 
 #include <string>
+#include <vector>
 
 namespace softservo::host {
 
@@ -23,9 +25,12 @@ bool has_graphical_session();
 
 class Overlay {
  public:
-  explicit Overlay(const PipelineConfig& cfg);
-  // Writes a BGR image into `out` (the frame, or a blank canvas without a camera).
-  void draw(const CycleObserver::View& v, cv::Mat& out) const;
+  Overlay(const PipelineConfig& cfg, const Pipeline& p);
+  // Writes a BGR image into `out`: `frame` (or, without one, a blank
+  // canvas) with the points s, the targets, loop time t and the error.
+  // OpenCV's drawing allocates as it draws: the host draws only for an
+  // observer that asked for the overlay.
+  void draw(const Frame* frame, const PointSet& s, VectorCRef error, double t, cv::Mat& out) const;
 
  private:
   struct PointTarget {
@@ -33,6 +38,7 @@ class Overlay {
     double u, v;
   };
   std::vector<PointTarget> targets_;
+  std::vector<std::string> units_;  // of each η coordinate
   cv::Size canvas_{640, 480};
 };
 

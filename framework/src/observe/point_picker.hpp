@@ -10,9 +10,14 @@
 //   Enter, Space          accept (only when all k points are placed)
 //   Esc, q, closing it    cancel: the run does not start
 //
-// The picking logic (PointPicker, pick_points) is separate from the window
-// (PickWindow), so tests drive it with scripted events and no display.
+// The picking logic (PointPicker, pick_points) is here, in the host; the
+// window is a softservo::PickWindow (softservo/pick_window.hpp) that a
+// plugin provides (media.display: cli/pick_initial_points.hpp), so tests
+// drive the logic with scripted events and no display, and the host links
+// no window code.
 #pragma once
+
+#include "softservo/pick_window.hpp"
 
 #include <opencv2/core.hpp>
 
@@ -22,12 +27,8 @@
 
 namespace softservo::host {
 
-// What a user did in the picking window.
-struct PickEvent {
-  enum class Kind { None, Click, Undo, Accept, Cancel };
-  Kind kind = Kind::None;
-  cv::Point2d at;  // image pixel, for Click
-};
+using softservo::PickEvent;
+using softservo::PickWindow;
 
 // The state of one picking session: the points so far and how to draw them.
 class PointPicker {
@@ -49,28 +50,6 @@ class PointPicker {
  private:
   int k_;
   std::vector<cv::Point2d> points_;
-};
-
-// The window the user clicks in. show() displays an image; next_event()
-// waits briefly for the next action (Kind::None when there was none).
-class PickWindow {
- public:
-  virtual ~PickWindow() = default;
-  virtual void show(const cv::Mat& image) = 0;
-  virtual PickEvent next_event() = 0;
-};
-
-// An OpenCV HighGUI window. Throws Error when there is no graphical session.
-class HighGuiPickWindow final : public PickWindow {
- public:
-  explicit HighGuiPickWindow(std::string title = "softservo: pick the initial points");
-  ~HighGuiPickWindow() override;
-  void show(const cv::Mat& image) override;
-  PickEvent next_event() override;
-
- private:
-  std::string title_;
-  std::vector<PickEvent> pending_;  // mouse events, filled by the callback
 };
 
 // Runs one picking session on `frame` for k points: the k points in click

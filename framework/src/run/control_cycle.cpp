@@ -13,11 +13,12 @@
 namespace softservo::host {
 
 ControlCycle::ControlCycle(Pipeline& p, const PipelineConfig& cfg, CycleSignals& sig, MeasurementSource& source,
-                           const std::atomic<bool>* interrupt)
+                           CycleRecord record, const std::atomic<bool>* interrupt)
     : p_(p),
       cfg_(cfg),
       sig_(sig),
       source_(source),
+      record_(record),
       interrupt_(interrupt),
       dt_(cfg.task.period),
       judge_(p.tolerance, cfg.task.settle, cfg.task.period),
@@ -67,7 +68,7 @@ void ControlCycle::fault(FaultCause cause, std::string message) {
   if (running()) sig_.stop = Stop::fault(cause, std::move(message));
 }
 
-void ControlCycle::run_stages(long n) {
+void ControlCycle::run(long n) {
   begin(n);
   measure();
   features();
@@ -76,6 +77,8 @@ void ControlCycle::run_stages(long n) {
   guard();
   judge();
   command();
+  record();
+  advance();
 }
 
 // Clock and fault schedule: what goes wrong on purpose this cycle is armed.
@@ -241,8 +244,21 @@ void ControlCycle::command() {
   safety_.sent(sig_.u_sent);
 }
 
+// The cycle as it happened, stopped or not: its log.csv row, then the
+// observers. A log that can no longer be written (disk full) stops the run:
+// its outputs would no longer be what it did.
+void ControlCycle::record() {
+  if (record_.log.is_open()) {
+    record_.schema.write_row(sig_, record_.log);
+    if (!record_.log.ok()) fault(FaultCause::Output, record_.log.write_error());
+  }
+  // The frame only when an observer reads it: asking finishes its pixels.
+  record_.observers.cycle(sig_, record_.observers.reads_frame() ? source_.frame() : nullptr);
+}
+
+// The simulated world (if any) moves on by one period, for the next cycle.
 void ControlCycle::advance() {
-  if (!p_.world) return;
+  if (!running() || !p_.world) return;
   if (const Status st = p_.world->advance(sig_.t, dt_); !st) fault(FaultCause::World, "world: " + st.message());
 }
 

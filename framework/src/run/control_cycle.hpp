@@ -1,13 +1,14 @@
-// One control cycle as the user guide's table (docs/user-guide.md §1):
-//
-//   measure → features → estimate → control → guard → judge → command → record → advance
+// One control cycle, every stage of it: measure, features, estimate,
+// control, guard, judge, command, record (the log row, then the observers)
+// and advance. The stages, what each reads and writes, and what a stop does
+// to the ones after it are the table of docs/architecture.md §1.
 //
 // Each stage is a member function that reads and writes the cycle's signals
 // (run/cycle_signals.hpp). A stage that trips a guard or meets a failure
 // sets `signals.stop`; the stages after it see the stop and do nothing, so
 // no command leaves the host on a cycle that stopped, while `record` still
-// logs the cycle. Faults are injected at the named probe points between the
-// stages (run/fault_injector.hpp).
+// logs the cycle and shows it to the observers. Faults are injected at the
+// named probe points between the stages (run/fault_injector.hpp).
 //
 // Everything a stage needs is allocated in the constructor: no stage
 // allocates or throws on the normal path (messages are formatted only when a
@@ -15,9 +16,12 @@
 #pragma once
 
 #include "config/pipeline_config.hpp"
+#include "observe/observer_set.hpp"
 #include "run/convergence_judge.hpp"
+#include "run/csv_log.hpp"
 #include "run/cycle_signals.hpp"
 #include "run/fault_injector.hpp"
+#include "run/log_schema.hpp"
 #include "run/measurement_source.hpp"
 #include "run/pipeline.hpp"
 #include "run/point_filter.hpp"
@@ -28,12 +32,20 @@
 
 namespace softservo::host {
 
+// Where the record stage puts each cycle: a row of log.csv (when the log
+// is open) and the observers.
+struct CycleRecord {
+  CsvLog& log;
+  const LogSchema& schema;
+  ObserverSet& observers;
+};
+
 class ControlCycle {
  public:
   // Configures the safety layer, the fault schedule and the point filter.
   // `sig` holds the set-up's first measurement (x, s). Throws Error when a
   // fault cannot be made in this pipeline.
-  ControlCycle(Pipeline& p, const PipelineConfig& cfg, CycleSignals& sig, MeasurementSource& source,
+  ControlCycle(Pipeline& p, const PipelineConfig& cfg, CycleSignals& sig, MeasurementSource& source, CycleRecord record,
                const std::atomic<bool>* interrupt);
 
   // Set-up, before the first cycle: η and Δη of the first measurement, then
@@ -41,11 +53,9 @@ class ControlCycle {
   // used point is invalid or η is not finite (nothing commanded yet).
   void prepare();
 
-  // [loop] Cycle n at loop time t = n·δt: the stages in order, up to and
-  // including the command. Returns with sig.stop set when the run ends.
-  void run_stages(long n);
-  // [loop] Moves the simulated world (if any) on by one period.
-  void advance();
+  // [loop] Cycle n at loop time t = n·δt: every stage in order, measure to
+  // advance. Returns with sig.stop set when the run ends.
+  void run(long n);
 
   // The faults armed so far, the time the initialisation phase ended, the
   // time Δη entered the tolerance band for good (converged runs) and the
@@ -64,6 +74,8 @@ class ControlCycle {
   void guard();
   void judge();
   void command();
+  void record();
+  void advance();
 
   enum class FeaturesOut { Ok, InvalidPoint, Degenerate };
   FeaturesOut eval_features();
@@ -74,6 +86,7 @@ class ControlCycle {
   const PipelineConfig& cfg_;
   CycleSignals& sig_;
   MeasurementSource& source_;
+  CycleRecord record_;
   const std::atomic<bool>* interrupt_;
   const double dt_;
   SafetyLayer safety_;

@@ -8,7 +8,7 @@ namespace softservo::host {
 
 namespace {
 
-Context context_for(const PipelineConfig& cfg, const ComponentConfig& c, World* world, int m) {
+Context context_for(const PipelineConfig& cfg, const RunContext& run, const ComponentConfig& c, World* world, int m) {
   Context ctx;
   ctx.params = c.params;
   ctx.instance = c.table;
@@ -17,6 +17,8 @@ Context context_for(const PipelineConfig& cfg, const ComponentConfig& c, World* 
   ctx.seed = cfg.task.seed;
   ctx.world = world;
   ctx.task_dim = m;
+  ctx.clock = run.clock;
+  ctx.out_dir = run.out_dir;
   return ctx;
 }
 
@@ -35,15 +37,16 @@ std::shared_ptr<T> make(const Registry& registry, const ComponentConfig& c, cons
 
 }  // namespace
 
-Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry, BuildPurpose purpose) {
+Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry, BuildPurpose purpose,
+                         const RunContext& run) {
   Pipeline p;
-  if (cfg.world) p.world = make<World>(registry, *cfg.world, context_for(cfg, *cfg.world, nullptr, 0));
+  if (cfg.world) p.world = make<World>(registry, *cfg.world, context_for(cfg, run, *cfg.world, nullptr, 0));
   World* w = p.world.get();
-  if (cfg.camera) p.camera = make<Camera>(registry, *cfg.camera, context_for(cfg, *cfg.camera, w, 0), p.world);
-  p.tracker = make<Tracker>(registry, cfg.tracker, context_for(cfg, cfg.tracker, w, 0), p.world);
+  if (cfg.camera) p.camera = make<Camera>(registry, *cfg.camera, context_for(cfg, run, *cfg.camera, w, 0), p.world);
+  p.tracker = make<Tracker>(registry, cfg.tracker, context_for(cfg, run, cfg.tracker, w, 0), p.world);
 
   for (const auto& f : cfg.features) {
-    Context ctx = context_for(cfg, f, w, 0);
+    Context ctx = context_for(cfg, run, f, w, 0);
     ctx.feature_points = static_cast<int>(f.points.size());
     FeatureSlot slot;
     slot.table = f.table;
@@ -73,16 +76,16 @@ Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry, Bu
   p.tolerance =
       tol.size() == 1 ? Vector(Vector::Constant(p.m, tol[0])) : Vector(Eigen::Map<const Vector>(tol.data(), p.m));
 
-  Context estimator_ctx = context_for(cfg, cfg.estimator, w, p.m);
+  Context estimator_ctx = context_for(cfg, run, cfg.estimator, w, p.m);
   estimator_ctx.identifying = purpose == BuildPurpose::Identify;
   p.estimator = make<Estimator>(registry, cfg.estimator, estimator_ctx, p.world);
-  p.controller = make<Controller>(registry, cfg.controller, context_for(cfg, cfg.controller, w, p.m), p.world);
+  p.controller = make<Controller>(registry, cfg.controller, context_for(cfg, run, cfg.controller, w, p.m), p.world);
 
   int dofs = 0;
   for (const auto& r : cfg.robots) {
     RobotSlot slot;
     slot.table = r.table;
-    slot.robot = make<Robot>(registry, r, context_for(cfg, r, w, p.m), p.world);
+    slot.robot = make<Robot>(registry, r, context_for(cfg, run, r, w, p.m), p.world);
     slot.offset = dofs;
     slot.dof = slot.robot->dof();
     dofs += slot.dof;
@@ -101,7 +104,7 @@ Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry, Bu
   }
   for (const auto& o : cfg.observers)
     p.observers.push_back(
-        ObserverSlot{o.table, o.plugin, make<Observer>(registry, o, context_for(cfg, o, w, p.m), p.world)});
+        ObserverSlot{o.table, o.plugin, make<Observer>(registry, o, context_for(cfg, run, o, w, p.m), p.world)});
   return p;
 }
 

@@ -49,6 +49,13 @@ struct ObserverSlot {
 // the [estimator] with Context::identifying (softservo/identifiable.hpp).
 enum class BuildPurpose { Run, Identify };
 
+// What every component is told of the run it is built for
+// (Context::clock, Context::out_dir).
+struct RunContext {
+  Clock clock = Clock::Virtual;
+  std::string out_dir;  // the run's output directory; empty: the run writes none
+};
+
 struct Pipeline {
   int m = 0;  // task dimension
   std::shared_ptr<World> world;
@@ -58,15 +65,17 @@ struct Pipeline {
   std::shared_ptr<Estimator> estimator;
   std::shared_ptr<Controller> controller;
   std::vector<RobotSlot> robots;
-  std::vector<ObserverSlot> observers;  // [[observers]]; the loop hands each its view (run/loop.hpp)
-  Vector target;                        // η*, stacked
-  Vector tolerance;                     // per coordinate
+  std::vector<ObserverSlot>
+      observers;     // [[observers]]; the record stage hands each its view (observe/observer_set.hpp)
+  Vector target;     // η*, stacked
+  Vector tolerance;  // per coordinate
 
   // Constructs every component (world first, robots, then observers) and checks: the
   // feature blocks' dimensions sum to m, the robots' DOFs sum to m, every
   // target has its block's size, the tolerance has 1 or m entries. Errors
   // are LocatedError at the offending key, or PluginError.
-  static Pipeline build(const PipelineConfig& cfg, const Registry& registry, BuildPurpose purpose = BuildPurpose::Run);
+  static Pipeline build(const PipelineConfig& cfg, const Registry& registry, BuildPurpose purpose = BuildPurpose::Run,
+                        const RunContext& run = {});
 
   // After the tracker's init(): every feature's point index is < k.
   void check_points(const PipelineConfig& cfg, int k) const;

@@ -139,10 +139,11 @@ const OutputLayout& recording_layout() {
 }
 
 const OutputLayout& run_layout() {
-  // report/ is where `softservo report RUN` writes by default.
+  // report/ is where `softservo report RUN` writes by default; video.avi
+  // and frames/ are where media.video and media.record write by default.
   static const OutputLayout l{"run",
-                              {"config.toml", "log.csv", "summary.json", "first.png", "last.png"},
-                              {{"report", &report_layout()}},
+                              {"config.toml", "log.csv", "summary.json", "first.png", "last.png", "video.avi"},
+                              {{"report", &report_layout()}, {"frames", &recording_layout()}},
                               {"output.txt", "case.json"}};
   return l;
 }

@@ -33,9 +33,9 @@ struct OutputLayout {
   std::vector<std::string> kept;
 };
 
-const OutputLayout& run_layout();        // config.toml, log.csv, summary.json, first/last.png, report/
-const OutputLayout& report_layout();     // report.md and its figures (.png, .dat, .gp)
-const OutputLayout& study_layout();      // results.csv, summary.md, study.json, axis_* figures, cases/<id>/
+const OutputLayout& run_layout();     // config.toml, log.csv, summary.json, first/last.png, video.avi, report/, frames/
+const OutputLayout& report_layout();  // report.md and its figures (.png, .dat, .gp)
+const OutputLayout& study_layout();   // results.csv, summary.md, study.json, axis_* figures, cases/<id>/
 const OutputLayout& recording_layout();  // index.csv, frame_*.png
 
 // What a directory holds, relative to a layout (paths relative to it,

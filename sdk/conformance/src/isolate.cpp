@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <typeinfo>
@@ -22,6 +23,28 @@ namespace {
 int g_pipe = -1;
 // Where notes go when a check runs in this process (no child).
 IsolatedRun* g_local = nullptr;
+// The running check's output directory (scratch_output_dir()).
+std::string g_scratch;
+
+// A fresh directory for one check's outputs, removed with its contents at
+// the end of the check (in the parent, after the child is gone).
+class ScratchDir {
+ public:
+  ScratchDir() {
+    std::error_code ec;
+    const std::filesystem::path base = std::filesystem::temp_directory_path(ec);
+    if (ec) return;  // no temporary directory: the check's outputs go to the current one
+    std::string tmpl = (base / "softservo-conformance-XXXXXX").string();
+    if (::mkdtemp(tmpl.data())) g_scratch = tmpl;
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    if (!g_scratch.empty()) std::filesystem::remove_all(g_scratch, ec);
+    g_scratch.clear();
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+};
 
 // Records on the pipe: a type byte (P, F, S = outcome; N = note), fields
 // separated by US, the record ended by RS. Check texts never contain either.
@@ -76,6 +99,8 @@ std::string signal_text(int sig) {
 
 }  // namespace
 
+const std::string& scratch_output_dir() { return g_scratch; }
+
 void send_note(const std::string& text) {
   if (g_pipe >= 0)
     write_all(g_pipe, record('N', {text}));
@@ -86,6 +111,7 @@ void send_note(const std::string& text) {
 IsolatedRun run_isolated(const ComponentInfo& info, const Check& check, const Shape& shape, const Options& opt,
                          const Sink& sink) {
   IsolatedRun out;
+  const ScratchDir scratch;
   const Sink forward = [&](const Result& r) {
     out.results.push_back(r);
     sink(r);

@@ -23,6 +23,12 @@ struct IsolatedRun {
 IsolatedRun run_isolated(const ComponentInfo& info, const Check& check, const Shape& shape, const Options& opt,
                          const Sink& sink);
 
+// The output directory of the check being run (Context::out_dir of the
+// components it makes): a fresh directory under $TMPDIR that run_isolated
+// creates before the check and removes, with whatever the component wrote,
+// after it. Empty outside a check.
+const std::string& scratch_output_dir();
+
 // From inside a check: passes a text to the parent (e.g. the shape the
 // component constructed at). Ignored outside a child.
 void send_note(const std::string& text);

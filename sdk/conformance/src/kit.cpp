@@ -1,5 +1,7 @@
 #include "kit.hpp"
 
+#include "isolate.hpp"
+
 #include "softservo/conformance/allocation_counter.hpp"
 #include "synthetic_images.hpp"
 
@@ -262,6 +264,8 @@ Context make_context(const ComponentInfo& info, Params params, int task_dim, int
   ctx.seed = seed;
   ctx.task_dim = task_dim;
   ctx.feature_points = feature_points;
+  ctx.clock = Clock::Virtual;
+  ctx.out_dir = scratch_output_dir();
   return ctx;
 }
 

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <optional>
 
@@ -121,6 +122,12 @@ void construct_check(const ComponentInfo& info, const Shape&, const Options& opt
     }
     if (info.kind == Kind::Camera) {
       r.skip("construct", "skipped: source absent (" + built.error + "); the camera checks need a working source");
+      return;
+    }
+    if (has_trait(info, "needs-display") && !std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) {
+      // e.g. media.display: a window needs a graphical session to open in.
+      r.skip("construct", "needs a graphical session (trait needs-display; DISPLAY is not set): " + built.error +
+                              "; run the checks under one, e.g. xvfb-run");
       return;
     }
     r.fail("construct",

@@ -39,6 +39,14 @@ const char* to_string(Kind k);
 
 class World;
 
+// How the run's loop time relates to real time (`softservo run --clock`).
+// Since API minor 5.
+enum class Clock {
+  Virtual,  // loop time advances one period per cycle, as fast as the CPU allows: no deadline exists
+  Wall,     // one cycle per period of real time: a late cycle misses its deadline
+};
+const char* to_string(Clock c);  // "virtual", "wall"
+
 // Everything the host tells a component at construction.
 struct Context {
   Params params;           // resolved values of the declared parameters
@@ -55,6 +63,16 @@ struct Context {
   // [estimator] only: built for `softservo identify` (identifiable.hpp), so
   // the parameters that identification produces may be missing.
   bool identifying = false;
+  // Since API minor 5 (after every older field, so a plugin built for an
+  // older minor reads the fields it knows where they always were):
+  // the run's clock. In virtual time a component may wait for its own work
+  // (an observer for its writer) without costing the run anything but wall
+  // time; in wall-clock time it must not.
+  Clock clock = Clock::Virtual;
+  // The directory the run writes its outputs into (`run --out`); empty when
+  // it writes none (`validate`, a run without files). A component that
+  // writes files of its own resolves a relative path against it.
+  std::string out_dir;
 };
 
 // Base of every component. Not copyable: components own resources.

@@ -4,34 +4,46 @@
 //
 // An observer is declared in the pipeline file as an `[[observers]]` table
 // (`plugin = "..."` plus its parameters), any number of them, and runs in
-// file order after the host's own observers (--video, --display, ...).
+// file order. The options `run --video`, `--snapshot`, `--record` and
+// `--display` append such tables (the `media.*` observers) after the
+// file's own.
 //
 // Threading and real time:
-//   * Every hook is called from the control thread, after this cycle's
-//     command was sent to the robots and its log row written: a slow
-//     observer delays the next cycle, never the command of this one.
+//   * Every hook is called from the control thread, in the cycle's record
+//     stage: after this cycle's command was sent to the robots and its log
+//     row written, before the simulated world advances. A slow observer
+//     delays the next cycle, never the command of this one, and its time
+//     counts in the cycle's (summary.json's cycle_time_us and overruns).
 //   * on_cycle() is a [loop] call (component.hpp): it must be quick (well
 //     under the period), must not block on I/O or a lock another thread can
 //     hold for long, and must not allocate on its steady path (after the
 //     first cycle, and once the sizes of frame / overlay are stable). Work
-//     that is slow or allocates (serialising, publishing, writing a file)
-//     belongs on the observer's own thread, fed through a bounded buffer
-//     preallocated in on_start(); when that buffer is full, drop the sample.
+//     that is slow or allocates (serialising, publishing, encoding, writing a
+//     file) belongs on the observer's own thread, fed through a bounded
+//     buffer preallocated in on_start(). When that buffer is full:
+//       - in wall-clock time (Context::clock == Clock::Wall) drop the sample
+//         and count it: waiting would make the cycle late;
+//       - in virtual time (Clock::Virtual) the observer may instead wait for
+//         room: no deadline exists, the wait costs wall time only, and a
+//         recording of a simulated run then loses nothing.
 //     Conformance checks no-alloc on the calling thread only.
 //   * on_start() and on_finish() may allocate and block briefly (connect,
-//     flush). on_start() runs after the robots started and before the first
-//     command; on_finish() after every robot was brought to rest.
+//     flush, write a file). on_start() runs after the robots started and
+//     before the first command; on_finish() after every robot was brought
+//     to rest.
 //
 // Failure: an observer is never allowed to endanger the robot. An exception
 // out of any hook disables that observer for the rest of the run: the host
 // prints one line `warning: [observers[i]] (NAME) disabled: WHAT` on stderr
 // and gives it no further call (not even on_finish); the run and the other
 // observers go on (the way a failed ros2_control broadcaster or a GStreamer
-// tee branch leave the controllers running). Nothing an observer does
-// changes the run's outcome, its log or summary.json. A constructor that
-// throws is a configuration error, as for every kind, before anything runs.
+// tee branch leave the controllers running). Throwing is also how an
+// observer whose own output failed (a full disk) says so. Nothing an
+// observer does changes the run's outcome, its log or summary.json. A
+// constructor that throws is a configuration error, as for every kind,
+// before anything runs.
 //
-// Since API minor 3.
+// Since API minor 3; minor 5 adds the overlay in on_start and on_finish.
 #pragma once
 
 #include "softservo/camera.hpp"
@@ -72,8 +84,11 @@ struct ObserverView {
   const Frame* frame;
   // The host's overlay (tracked points, targets, time and error drawn over
   // the frame, or over a blank canvas without a camera), BGR 8-bit. Only
-  // when wants_overlay(), and only on cycles with a new camera frame
-  // (without a camera, 30 times per second of loop time); null otherwise.
+  // when wants_overlay(): in on_start and on_finish (the first and the last
+  // picture of the run, API minor 5), and in on_cycle only on cycles with a
+  // new camera frame (without a camera, 30 times per second of loop time);
+  // null otherwise. One image drawn once per cycle for every observer that
+  // asks: all of them show the same moments.
   const cv::Mat* overlay;
 };
 

@@ -26,7 +26,9 @@
 //   2: stop_requested() (interrupt.hpp), Interrupted
 //   3: Kind::Observer (observer.hpp)
 //   4: DeferredPixels, PixelFree (deferred_pixels.hpp)
-#define SOFTSERVO_API_MINOR 4
+//   5: Context::clock and Context::out_dir; PickWindow (pick_window.hpp); an observer that wants the
+//      overlay gets it in on_start and on_finish too
+#define SOFTSERVO_API_MINOR 5
 // The one version number of softservo: CMake reads it from here for the
 // project, the package and the libraries' file names (cmake/Version.cmake).
 #define SOFTSERVO_SDK_VERSION "0.1.0"

@@ -1,6 +1,6 @@
-#include "media/frame_recorder.hpp"
+#include "frame_recorder.hpp"
 
-#include "softservo/error.hpp"
+#include <softservo/error.hpp>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -10,7 +10,7 @@
 
 namespace fs = std::filesystem;
 
-namespace softservo::run {
+namespace softservo::media {
 
 FrameRecorder::FrameRecorder(const std::string& dir) : dir_(dir) {
   std::error_code ec;
@@ -65,4 +65,4 @@ bool FrameRecorder::record(const Frame& f) {
   return true;
 }
 
-}  // namespace softservo::run
+}  // namespace softservo::media

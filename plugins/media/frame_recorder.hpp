@@ -1,6 +1,6 @@
-// frame_recorder.hpp — saves the frames a pipeline saw (`run --record DIR`)
-// so that the `video` camera can replay them and a session can be
-// re-tracked offline.
+// frame_recorder.hpp — saves the frames a pipeline saw (media.record,
+// `run --record DIR`) so that the `video` camera can replay them and a
+// session can be re-tracked offline.
 //
 // Layout of DIR (the `video` camera reads exactly this):
 //   DIR/frame_000000.png, frame_000001.png, ...   lossless, grey or BGR as seen
@@ -11,17 +11,17 @@
 // than the loop) are skipped by index.
 //
 // record() encodes and writes a PNG (a few ms at 640×480): it is not
-// real-time safe. The host calls it outside the timed part of the cycle, or
-// accepts the cost while recording.
+// real-time safe, and media.record (record_observer.hpp) calls it on its
+// writer thread only.
 #pragma once
 
-#include "softservo/camera.hpp"
+#include <softservo/camera.hpp>
 
 #include <cstdint>
 #include <fstream>
 #include <string>
 
-namespace softservo::run {
+namespace softservo::media {
 
 class FrameRecorder {
  public:
@@ -51,4 +51,4 @@ class FrameRecorder {
   std::string error_;
 };
 
-}  // namespace softservo::run
+}  // namespace softservo::media
