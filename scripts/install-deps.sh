@@ -9,6 +9,7 @@ packages=(
   gnuplot-nox
   clang-tidy clang-format  # scripts/check-function-length.sh, scripts/check-format.sh (the ctests function_length, format)
   xvfb xauth xdotool  # a virtual X server and clicks, for the test of the --pick window
+  libxcb1-dev         # media.display tries the X connection itself: Qt aborts the process when it fails
   slurm-wlm munge     # a single-node Slurm on 127.0.0.1, for the test of a study as a job array
   clang-14 libclang-rt-14-dev  # libFuzzer and its sanitizer runtimes (scripts/fuzz.sh)
   # ROS 1 (plugins/ros, softservo-sim-node, the `ros` tests): the C++ client and the

@@ -1,11 +1,11 @@
 #include "display_observer.hpp"
 
+#include "display_server.hpp"
+
 #include <softservo/error.hpp>
 #include <softservo/settings.hpp>
 
 #include <opencv2/highgui.hpp>
-
-#include <cstdlib>
 
 namespace softservo::media {
 
@@ -22,8 +22,6 @@ struct DisplaySettings {
     return spec;
   }
 };
-
-bool has_graphical_session() { return std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY"); }
 
 extern "C" void on_pick_mouse(int event, int x, int y, int, void* user) {
   auto* pending = static_cast<std::vector<PickEvent>*>(user);
@@ -53,10 +51,9 @@ PickEvent key_event(int key) {
 std::vector<ParamSpec> DisplayObserver::params() { return DisplaySettings::spec().params(); }
 
 DisplayObserver::DisplayObserver(const Context& ctx) : title_(ctx.params.as<DisplaySettings>().title) {
-  if (!has_graphical_session())
-    throw Error(
-        "media.display needs a graphical session (DISPLAY is not set); write a video (media.video, "
-        "--video FILE) or snapshots (media.snapshot, --snapshot) instead");
+  if (const std::string why = display_unreachable(); !why.empty())
+    throw Error("media.display needs a graphical session (" + why +
+                "); write a video (media.video, --video FILE) or snapshots (media.snapshot, --snapshot) instead");
 }
 
 DisplayObserver::~DisplayObserver() {
@@ -118,8 +115,9 @@ void DisplayObserver::pump() {
   {
     std::lock_guard<std::mutex> lock(mailbox_mutex_);
     if (fresh_) {
-      // A swap, not a copy: the mailbox gets the buffer shown before, of the same size.
-      cv::swap(mailbox_, showing_);
+      // Copied, not swapped: the mailbox keeps its buffer, so the control
+      // thread's next copy into it never allocates.
+      mailbox_.copyTo(showing_);
       fresh_ = false;
       new_picture = true;
     }

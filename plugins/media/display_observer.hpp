@@ -4,7 +4,7 @@
 //
 // Every HighGUI call runs on the library's GUI thread (gui_thread.hpp).
 // on_cycle only copies a new overlay into a mailbox (newest wins; a cycle
-// that finds the GUI thread taking the last one skips, never waits: a
+// that finds the GUI thread copying the last one out skips, never waits: a
 // window is for watching, so losing a picture is fine in either clock); the
 // GUI thread shows it and handles the window's events between pictures.
 #pragma once

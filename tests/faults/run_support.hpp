@@ -89,7 +89,12 @@ inline RunOutcome run_config(const std::string& config, const std::string& extra
   RunOutcome o;
   const std::string path = source_path(config);
   o.cfg = host::ConfigDocument::parse(read_text(path) + "\n" + extra, path, overrides).resolve(*reg);
-  auto p = host::Pipeline::build(o.cfg, *reg);
+  host::RunOptions opt;
+  o.dir = out_dir(name);
+  opt.out_dir = o.dir;
+  opt.clock = clock;
+  opt.quiet = true;
+  auto p = host::Pipeline::build(o.cfg, *reg, host::BuildPurpose::Run, host::run_context(opt));
   for (auto& slot : p.robots) {
     auto rec = std::make_shared<RecordingRobot>(slot.robot);
     o.robots.push_back(rec);
@@ -99,11 +104,6 @@ inline RunOutcome run_config(const std::string& config, const std::string& extra
   for (auto& observer : observers)
     p.observers.push_back(
         host::ObserverSlot{"observers[" + std::to_string(p.observers.size()) + "]", "test", std::move(observer)});
-  host::RunOptions opt;
-  o.dir = out_dir(name);
-  opt.out_dir = o.dir;
-  opt.clock = clock;
-  opt.quiet = true;
   o.result = host::run_pipeline(p, o.cfg, opt);
   return o;
 }

@@ -45,7 +45,7 @@ bool pick_and_rebuild(const CommonOptions& common, const RunCommandOptions& opt,
   overrides.push_back(*picked);
   pipeline = Pipeline{};
   loaded = load_run_pipeline(common, opt, overrides, /*print_warnings=*/false);
-  pipeline = Pipeline::build(loaded.config, *loaded.registry, BuildPurpose::Run, {ro.clock, ro.out_dir});
+  pipeline = Pipeline::build(loaded.config, *loaded.registry, BuildPurpose::Run, run_context(ro));
   return true;
 }
 
@@ -73,7 +73,7 @@ int run_command(const CommonOptions& common, const RunCommandOptions& opt) {
     ro = run_options(opt, loaded.config);
     // Every component is built (a media.video checks its file name) before
     // any earlier output is touched: a bad configuration costs nothing.
-    pipeline = Pipeline::build(loaded.config, *loaded.registry, BuildPurpose::Run, {ro.clock, ro.out_dir});
+    pipeline = Pipeline::build(loaded.config, *loaded.registry, BuildPurpose::Run, run_context(ro));
     if (opt.pick && !pick_and_rebuild(common, opt, loaded, pipeline, ro)) {
       std::cerr << "error: --pick cancelled; nothing was commanded\n";
       return kExitUsage;

@@ -21,7 +21,13 @@ void put_caption(cv::Mat& img, const std::string& text, double scale) {
   cv::putText(img, text, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
 }
 
-bool has_graphical_session() { return std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY"); }
+bool has_graphical_session() {
+  const auto set = [](const char* name) {
+    const char* value = std::getenv(name);
+    return value && *value;  // DISPLAY= (empty) is no display
+  };
+  return set("DISPLAY") || set("WAYLAND_DISPLAY");
+}
 
 Overlay::Overlay(const PipelineConfig& cfg, const Pipeline& p) {
   for (const auto& f : cfg.features)

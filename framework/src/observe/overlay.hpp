@@ -20,7 +20,7 @@ namespace softservo::host {
 void frame_to_bgr(const cv::Mat& frame, cv::Mat& out);
 // One line of white text outlined in black at the top left, readable on any image.
 void put_caption(cv::Mat& img, const std::string& text, double scale);
-// True when a window can be opened (DISPLAY or WAYLAND_DISPLAY is set).
+// True when a window can be opened (DISPLAY or WAYLAND_DISPLAY is set and not empty).
 bool has_graphical_session();
 
 class Overlay {

@@ -25,6 +25,10 @@ struct RunOptions {
   bool quiet = false;
 };
 
+// What the pipeline's components are told of the run (Context::clock,
+// Context::out_dir): build the pipeline with the options it will run with.
+inline RunContext run_context(const RunOptions& opt) { return RunContext{opt.clock, opt.out_dir}; }
+
 // Runs the pipeline to its stop; the pipeline's observers (p.observers) see
 // every cycle. Never throws once the first cycle has run: a failure becomes
 // a fault stop with the robots stopped and the log complete. Set-up failures

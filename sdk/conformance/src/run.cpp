@@ -7,7 +7,6 @@
 #include <Eigen/Core>
 
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <optional>
 
@@ -124,9 +123,9 @@ void construct_check(const ComponentInfo& info, const Shape&, const Options& opt
       r.skip("construct", "skipped: source absent (" + built.error + "); the camera checks need a working source");
       return;
     }
-    if (has_trait(info, "needs-display") && !std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) {
+    if (has_trait(info, "needs-display")) {
       // e.g. media.display: a window needs a graphical session to open in.
-      r.skip("construct", "needs a graphical session (trait needs-display; DISPLAY is not set): " + built.error +
+      r.skip("construct", "needs a graphical session (trait needs-display): " + built.error +
                               "; run the checks under one, e.g. xvfb-run");
       return;
     }
