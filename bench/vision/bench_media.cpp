@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <thread>
 #include <vector>
 
 using namespace softservo;
@@ -32,24 +33,26 @@ cv::Mat scene(int i) {
   return img;
 }
 
-// Pushes `n` pictures (virtual time: nothing dropped) and reports the push
-// times and the writer's rate.
+// Pushes `n` pictures (virtual time: nothing dropped) and reports the time
+// of a push that finds room and the writer's rate.
 void run(const char* what, const PictureWriter::Sink& sink, int n) {
   std::vector<cv::Mat> pictures;
   for (int i = 0; i < 16; ++i) pictures.push_back(scene(i));
   PictureWriter writer(16, Clock::Virtual);
   writer.start(sink);
-  std::vector<double> push_us;
+  // The first push sizes the slots (on_start's, in a run); then the ring
+  // drains, and the next 16 pushes find room: the copy alone.
+  writer.push(pictures[0], 0, 0.0);
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  std::vector<double> copies;
   const auto t0 = SteadyClock::now();
-  for (int i = 0; i < n; ++i) {
+  for (int i = 1; i <= n; ++i) {
     const auto p0 = SteadyClock::now();
     writer.push(pictures[static_cast<std::size_t>(i) % pictures.size()], i, i / 30.0);
-    push_us.push_back(std::chrono::duration<double, std::micro>(SteadyClock::now() - p0).count());
+    if (i <= 15) copies.push_back(std::chrono::duration<double, std::micro>(SteadyClock::now() - p0).count());
   }
   writer.finish();
   const double s = std::chrono::duration<double>(SteadyClock::now() - t0).count();
-  // The first 16 pushes find room: the copy alone; later ones wait for the encoder.
-  std::vector<double> copies(push_us.begin(), push_us.begin() + 16);
   std::sort(copies.begin(), copies.end());
   std::printf("%-34s push (copy into a slot) median %6.1f us, max %6.1f us; writer %6.1f pictures/s\n", what,
               copies[copies.size() / 2], copies.back(), n / s);

@@ -21,7 +21,12 @@ void PictureWriter::start(Sink sink) {
 }
 
 void PictureWriter::size_slots(const cv::Mat& like) {
-  for (auto& slot : slots_) slot.image.create(like.size(), like.type());
+  // Written once here, so the pages are mapped now (the first push is
+  // on_start's, which may take its time) and not by later copies in the loop.
+  for (auto& slot : slots_) {
+    slot.image.create(like.size(), like.type());
+    slot.image.setTo(cv::Scalar::all(0));
+  }
   sized_ = true;
 }
 

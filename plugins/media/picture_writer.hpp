@@ -53,9 +53,10 @@ class PictureWriter {
   // Starts the writer thread (on_start).
   void start(Sink sink);
   // [loop] Copies `image` into a free slot for the writer. The first push
-  // sizes every slot like `image` (later pushes of the same size and type
-  // allocate nothing). Full ring: waits (virtual time) or drops (wall
-  // clock), see above. Returns false once the writer has failed.
+  // (make it on_start's) sizes every slot like `image` and maps its memory;
+  // later pushes of the same size and type allocate nothing. Full ring:
+  // waits (virtual time) or drops (wall clock), see above. Returns false
+  // once the writer has failed.
   bool push(const cv::Mat& image, std::int64_t index, double t);
   // Waits until every picture pushed is written, then stops the thread.
   void finish();
