@@ -333,7 +333,10 @@ void ConfigDocument::append_table(const std::string& array, const std::vector<st
       throw LocatedError(SourceLoc{origin, 0, 0}, "syntax error in " + kv + ": " + std::string(e.description()));
     }
     // Moved, not copied: the values keep `origin` as where they are written.
-    for (auto&& [k, v] : parsed) v.visit([&](auto&& value) { table.insert_or_assign(k, std::move(value)); });
+    for (auto&& entry : parsed) {
+      const toml::key& key = entry.first;  // named, not a structured binding: lambdas capture it
+      entry.second.visit([&](auto&& value) { table.insert_or_assign(key, std::move(value)); });
+    }
   }
   toml::node* existing = impl_->root.get(array);
   if (!existing) existing = impl_->root.insert(array, toml::array{}).first->second.as_array();

@@ -17,7 +17,10 @@ void frame_to_bgr(const cv::Mat& frame, cv::Mat& out) {
 }
 
 void put_caption(cv::Mat& img, const std::string& text, double scale) {
-  cv::putText(img, text, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
+  // The black outline without anti-aliasing: under the anti-aliased white
+  // text it looks the same, and a 3 px anti-aliased stroke cost 1.6 ms of
+  // the 1.9 ms an overlay took (370 us this way), in the control thread.
+  cv::putText(img, text, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 3, cv::LINE_8);
   cv::putText(img, text, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
 }
 
