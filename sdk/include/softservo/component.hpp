@@ -40,7 +40,7 @@ const char* to_string(Kind k);
 class World;
 
 // How the run's loop time relates to real time (`softservo run --clock`).
-// Since API minor 5.
+// Since API minor 6.
 enum class Clock {
   Virtual,  // loop time advances one period per cycle, as fast as the CPU allows: no deadline exists
   Wall,     // one cycle per period of real time: a late cycle misses its deadline
@@ -63,7 +63,7 @@ struct Context {
   // [estimator] only: built for `softservo identify` (identifiable.hpp), so
   // the parameters that identification produces may be missing.
   bool identifying = false;
-  // Since API minor 5 (after every older field, so a plugin built for an
+  // Since API minor 6 (after every older field, so a plugin built for an
   // older minor reads the fields it knows where they always were):
   // the run's clock. In virtual time a component may wait for its own work
   // (an observer for its writer) without costing the run anything but wall

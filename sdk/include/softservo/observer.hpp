@@ -43,7 +43,7 @@
 // constructor that throws is a configuration error, as for every kind,
 // before anything runs.
 //
-// Since API minor 3; minor 5 adds the overlay in on_start and on_finish.
+// Since API minor 3; minor 6 adds the overlay in on_start and on_finish.
 #pragma once
 
 #include "softservo/camera.hpp"
@@ -85,7 +85,7 @@ struct ObserverView {
   // The host's overlay (tracked points, targets, time and error drawn over
   // the frame, or over a blank canvas without a camera), BGR 8-bit. Only
   // when wants_overlay(): in on_start and on_finish (the first and the last
-  // picture of the run, API minor 5), and in on_cycle only on cycles with a
+  // picture of the run, API minor 6), and in on_cycle only on cycles with a
   // new camera frame (without a camera, 30 times per second of loop time);
   // null otherwise. One image drawn once per cycle for every observer that
   // asks: all of them show the same moments.

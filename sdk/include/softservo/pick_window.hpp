@@ -15,7 +15,7 @@
 //   Accept  start the run, once every point is placed (Enter, Space)
 //   Cancel  do not start the run (Esc, q, the window closed)
 //
-// Since API minor 5.
+// Since API minor 6.
 #pragma once
 
 #include <opencv2/core/mat.hpp>
