@@ -2,7 +2,6 @@
 # Everything but main() is a static library so tests can drive it directly.
 file(GLOB_RECURSE framework_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(FILTER framework_sources EXCLUDE REGEX ".*/cli/main\\.cpp$")
-list(FILTER framework_sources EXCLUDE REGEX ".*/media/.*")
 list(FILTER framework_sources EXCLUDE REGEX ".*/api/library\\.cpp$")  # the shared library's own, below
 # The new-plugin skeletons are templates, not host code: embedded below.
 list(FILTER framework_sources EXCLUDE REGEX ".*/scaffold/templates/.*")
@@ -26,23 +25,14 @@ target_include_directories(softservo_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 # The library's API (include/softservo/host.hpp) is for the host's own
 # sources and for the users of softservo_host below, not for the tests.
 target_include_directories(softservo_framework PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-# OpenCV's core and imgproc only: imgcodecs, videoio and highgui (~240
-# libraries) live in the media module below, never in the host.
+# OpenCV's core and imgproc only (the overlay is drawn here): imgcodecs,
+# videoio and highgui (~240 libraries) live in the media plugin library
+# (plugins/media), which the host loads only for a pipeline that uses it.
 target_link_libraries(softservo_framework PUBLIC softservo::sdk
   PRIVATE softservo_conformance tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11 Boost::headers
   ${CMAKE_DL_LIBS} Threads::Threads opencv_imgproc)
 target_link_libraries(softservo_framework PRIVATE softservo_warnings)
 
-# libsoftservo-media: images, videos and windows (--video, --snapshot,
-# --record, --display, --pick), loaded by the host with dlopen only when
-# asked for (src/media/media_module.hpp), from lib/ next to bin/.
-file(GLOB media_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/media/*.cpp)
-add_library(softservo_media MODULE ${media_sources})
-set_target_properties(softservo_media PROPERTIES OUTPUT_NAME softservo-media PREFIX lib
-  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib BUILD_RPATH "$ORIGIN" INSTALL_RPATH "$ORIGIN")
-target_link_libraries(softservo_media PRIVATE softservo_framework softservo_conformance tomlplusplus::tomlplusplus
-  fmt::fmt nlohmann_json::nlohmann_json Boost::headers opencv_imgcodecs opencv_imgproc opencv_videoio opencv_highgui)
-target_link_libraries(softservo_media PRIVATE softservo_warnings)
 # Only the registry needs the build tree's plugin directory; keeping this
 # absolute path off every other file lets ccache share them between checkouts.
 set_source_files_properties(src/plugin/registry.cpp PROPERTIES
@@ -70,7 +60,6 @@ set_target_properties(softservo_host PROPERTIES OUTPUT_NAME softservo-host EXPOR
 add_executable(softservo src/cli/main.cpp)
 target_link_libraries(softservo PRIVATE softservo_host CLI11::CLI11)
 target_include_directories(softservo PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-add_dependencies(softservo softservo_media)
 target_link_libraries(softservo PRIVATE softservo_warnings)
 set_target_properties(softservo PROPERTIES BUILD_RPATH "$ORIGIN/../lib" INSTALL_RPATH "$ORIGIN/../lib")
 
@@ -102,7 +91,6 @@ install(FILES completion/softservo DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-com
 # ../lib/softservo/plugins; exported as softservo::softservo so an installed
 # package can run conformance tests with it.
 install(TARGETS softservo EXPORT softservoTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT host)
-install(TARGETS softservo_media LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT host)
 install(TARGETS softservo_host EXPORT softservoTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT host NAMELINK_COMPONENT host)
 install(FILES include/softservo/host.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/softservo COMPONENT host)

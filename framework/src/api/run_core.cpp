@@ -1,19 +1,23 @@
 #include "api/run_core.hpp"
 
-#include "api/record_observer.hpp"
 #include "util/output_dir.hpp"
 
-#include <cmath>
-#include <memory>
-#include <optional>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
 
 namespace softservo::host {
 
 namespace {
-long planned_rows(const PipelineConfig& cfg) {
-  const double rows = std::ceil(cfg.task.duration / cfg.task.period) + 1;
-  return rows < 1e7 ? static_cast<long>(rows) : 10'000'000L;
+
+// A private directory for a run that keeps no files of its own.
+std::string temporary_run_dir() {
+  const char* tmp = std::getenv("TMPDIR");
+  std::string pattern = std::string(tmp && *tmp ? tmp : "/tmp") + "/softservo-run.XXXXXX";
+  if (!::mkdtemp(pattern.data())) throw Error("cannot make a temporary directory for the run's log");
+  return pattern;
 }
+
 }  // namespace
 
 RunOutcome run_resolved(const PipelineConfig& cfg, const Registry& registry, const RunRequest& req) {
@@ -24,20 +28,21 @@ RunOutcome run_resolved(const PipelineConfig& cfg, const Registry& registry, con
 
 RunOutcome run_built(Pipeline& pipeline, const PipelineConfig& cfg, const RunRequest& req) {
   if (!req.out_dir.empty() && req.prepare_out_dir) prepare_output_dir(req.out_dir, run_layout(), req.force);
+  const bool temporary = req.record && req.out_dir.empty();
   RunOptions ro;
-  ro.out_dir = req.out_dir;
+  ro.out_dir = temporary ? temporary_run_dir() : req.out_dir;
   ro.clock = req.clock;
   ro.interrupt = req.interrupt;
   ro.quiet = req.quiet;
-  ro.observers = req.observers;
-  std::optional<RecordObserver> record;
-  if (req.record) ro.observers.push_back(&record.emplace(planned_rows(cfg)));
   RunOutcome out;
-  out.result = run_pipeline(pipeline, cfg, ro);
-  if (record) {
-    const RunUnits& u = out.result.units;
-    out.record = record->take(LogUnits{u.eta_units, u.x_units});
+  try {
+    out.result = run_pipeline(pipeline, cfg, ro);
+    if (req.record) out.record = softservo::read_run(ro.out_dir).record;
+  } catch (...) {
+    if (temporary) std::filesystem::remove_all(ro.out_dir);
+    throw;
   }
+  if (temporary) std::filesystem::remove_all(ro.out_dir);
   return out;
 }
 

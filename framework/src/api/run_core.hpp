@@ -1,8 +1,7 @@
-// The one way the host runs a resolved pipeline: the output directory
-// prepared, the components built, the loop run (run/loop.hpp) with the
-// caller's observers and, when asked, the in-memory record. softservo::
-// Pipeline::run (the library) and `softservo run` (the program, which adds
-// its media observers) both come here.
+// How the library runs a resolved pipeline: the components built, the
+// output directory prepared, the loop run (run/loop.hpp) and, when asked,
+// the per-cycle record read back from the run's log.csv (a run without an
+// output directory runs into a private temporary one, removed after).
 #pragma once
 
 #include "config/pipeline_config.hpp"
@@ -24,9 +23,8 @@ struct RunRequest {
   bool prepare_out_dir = true;
   Clock clock = Clock::Virtual;
   bool quiet = false;
-  bool record = false;  // keep every cycle in memory
+  bool record = false;  // return every cycle (log.csv's values)
   const std::atomic<bool>* interrupt = nullptr;
-  std::vector<CycleObserver*> observers;  // not owned; before the pipeline's own
 };
 
 struct RunOutcome {

@@ -5,6 +5,7 @@
 #include "cli/commands.hpp"
 #include "config/component_tables.hpp"
 #include "softservo/host.hpp"
+#include "util/messages.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -59,7 +60,7 @@ int plugins_command(const CommonOptions& common, bool json) {
   const softservo::Host host(HostOptions{common.plugin_paths});
   const auto components = host.plugins();
   // A skipped library is a warning, not a failed listing.
-  for (const auto& w : host.warnings()) std::cerr << "warning: " << w << "\n";
+  for (const auto& w : host.warnings()) print_warning(w);
   if (json) {
     std::cout << to_json(components);
     return kExitOk;
@@ -75,7 +76,7 @@ int inspect_command(const CommonOptions& common, const std::string& name, bool j
   try {
     c = host.inspect(name);
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    print_error(e.what());
     return kExitUsage;
   }
   if (json) {

@@ -2,6 +2,7 @@
 // library (softservo/host.hpp) as any program would.
 #include "cli/commands.hpp"
 #include "softservo/host.hpp"
+#include "util/messages.hpp"
 
 #include <iostream>
 
@@ -12,7 +13,7 @@ int validate_command(const CommonOptions& common, const std::string& config,
   try {
     const softservo::Host host(HostOptions{common.plugin_paths});
     const softservo::Pipeline pipeline = host.load(config, overrides);
-    for (const auto& w : pipeline.warnings()) std::cerr << w << "\n";
+    for (const auto& w : pipeline.warnings()) print_line(w);
     const Validation v = pipeline.validate();
     std::cout << config << ": ok (m = " << v.m << ", " << v.feature_blocks << " feature block(s), " << v.robots
               << " robot(s)"
@@ -21,7 +22,7 @@ int validate_command(const CommonOptions& common, const std::string& config,
               << ")\n";
     return kExitOk;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    print_error(e.what());
     return kExitUsage;
   }
 }

@@ -27,7 +27,13 @@
 //   3: Kind::Observer (observer.hpp)
 //   4: DeferredPixels, PixelFree (deferred_pixels.hpp)
 //   5: csv::Reader (csv.hpp), ChildProcess (process.hpp)
-#define SOFTSERVO_API_MINOR 5
+//   6: InputFault (input_fault.hpp)
+//   7: Logger, Context::log, LogThrottle (log.hpp) and the router (log_router.hpp); LowPassFilter
+//      (lowpass_filter.hpp); SettingsSpec::defaulted, describe() of a SettingsSpec, Params::find
+//      (Context::log is appended after every other member: a plugin of minor <= 6 reads the same layout)
+//   8: Context::clock and Context::out_dir; PickWindow (pick_window.hpp); an observer that wants the
+//      overlay gets it in on_start and on_finish too
+#define SOFTSERVO_API_MINOR 8
 // The one version number of softservo: CMake reads it from here for the
 // project, the package and the libraries' file names (cmake/Version.cmake).
 #define SOFTSERVO_SDK_VERSION "0.1.0"
