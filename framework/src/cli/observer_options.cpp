@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <system_error>
+#include <variant>
 
 namespace softservo::host {
 
@@ -41,12 +42,25 @@ void append_observer_options(ConfigDocument& doc, const RunCommandOptions& opt) 
   if (opt.display) doc.append_table("observers", {"plugin=\"media.display\""}, "--display");
 }
 
+namespace {
+
+// A media observer's text parameter as the host resolved it (every one the
+// host reads here has a default or is required, so it is always there).
+const std::string& text_param(const Params& params, const std::string& name) {
+  const Value* v = params.find(name);
+  const auto* text = v ? std::get_if<std::string>(v) : nullptr;
+  if (!text) throw ConfigError(name, "parameter '" + name + "' is not a text value");
+  return *text;
+}
+
+}  // namespace
+
 void prepare_observer_outputs(const PipelineConfig& cfg, const std::string& out_dir, bool force) {
   for (const auto& o : cfg.observers) {
     if (o.plugin == "media.record") {
-      prepare_output_dir(output_path(out_dir, o.params.get_string("dir")), recording_layout(), force);
+      prepare_output_dir(output_path(out_dir, text_param(o.params, "dir")), recording_layout(), force);
     } else if (o.plugin == "media.video") {
-      const std::string path = output_path(out_dir, o.params.get_string("path"));
+      const std::string path = output_path(out_dir, text_param(o.params, "path"));
       const fs::path parent = fs::path(path).parent_path();
       std::error_code ec;
       if (!parent.empty()) fs::create_directories(parent, ec);
@@ -64,7 +78,7 @@ std::vector<std::string> observer_files_in(const PipelineConfig& cfg, const std:
            (fs::path(out_dir) / name).lexically_normal();
   };
   for (const auto& o : cfg.observers)
-    if (o.plugin == "media.snapshot" && in_run_dir(o.params.get_string("dir"), "first.png"))
+    if (o.plugin == "media.snapshot" && in_run_dir(text_param(o.params, "dir"), "first.png"))
       files.insert(files.end(), {"first.png", "last.png"});
   return files;
 }
