@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,17 +35,24 @@ struct RunCommandOptions {
 int run_command(const CommonOptions& common, const RunCommandOptions& opt);
 
 struct SweepCommandOptions {
-  std::string study;     // the study file (TOML)
-  std::string out_dir;   // DIR: results.csv, summary.md, figures, cases/<id>/
-  int jobs = 1;          // cases run at once
-  std::string shard;     // "I/N": run every N-th case from the I-th; empty: all
-  bool dry_run = false;  // check every case and list the commands, run nothing
-  bool force = false;    // replace an earlier study in --out instead of resuming it or refusing
+  std::string study;    // the study file (TOML)
+  std::string out_dir;  // DIR: results.csv, summary.md, figures, cases/<id>/
+  // As typed, parsed strictly by the command (none: not given).
+  std::optional<std::string> jobs;   // cases run at once, 1 to 4096
+  std::optional<std::string> shard;  // "I/N": run every N-th case from the I-th; none: all
+  int default_jobs = 1;              // without --jobs: the number of cores
+  bool dry_run = false;              // check every case and list the commands, run nothing
+  bool force = false;                // replace an earlier study in --out instead of resuming it or refusing
 };
 // Exit 0 when every case of the study (shard) has a result, crashed or not;
-// 1 when interrupted; 2 on a bad study file or a case that fails its check.
+// 1 when interrupted or when an output could not be written (the study then
+// resumes when run again); 2 on a bad study file, bad --jobs or --shard, or
+// a case that fails its check.
 int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt);
 // Joins the results.csv of shards into out_dir (results, summary, figures).
+// Exit 0; 1 when a shard is missing or incomplete (merged and said) or an
+// output could not be written; 2 on an input that is not a shard of the
+// study or an --out that is, holds or lies inside an input.
 int sweep_merge_command(const std::vector<std::string>& dirs, const std::string& out_dir, bool force);
 int validate_command(const CommonOptions& common, const std::string& config, const std::vector<std::string>& overrides);
 int plugins_command(const CommonOptions& common);

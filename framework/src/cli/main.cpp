@@ -2,11 +2,13 @@
 #include "cli/commands.hpp"
 #include "cli/stop_signals.hpp"
 #include "scaffold/templates.hpp"
+#include "util/checked_file.hpp"
 
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cerrno>
+#include <csignal>
 #include <cstdlib>
 #include <iostream>
 #include <thread>
@@ -75,6 +77,12 @@ int main(int argc, char** argv) {
   // First of all (cli/stop_signals.hpp); the commands that never poll for
   // it get the default action back below.
   install_stop_signal_handlers();
+  // A file-size limit (`ulimit -f`) would kill the process at the write
+  // that crosses it, with no error line and outputs cut short; ignored, the
+  // write fails with EFBIG and is reported as any failed write is:
+  // "error: cannot write PATH: File too large", outputs complete, exit 1.
+  // (Inherited across exec: the sweep's cases and gnuplot behave alike.)
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"softservo: model-free visually servoed deformation control of elastic objects"};
   app.require_subcommand(1);
   // Global options may also follow the subcommand: `softservo plugins --plugin-path DIR`.
@@ -86,14 +94,15 @@ int main(int argc, char** argv) {
   auto* run_cmd = add_run_command(app, run);
 
   SweepCommandOptions sweep;
-  sweep.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  sweep.default_jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::string sweep_jobs, sweep_shard;
   auto* sweep_cmd = app.add_subcommand("sweep",
                                        "run a study: a pipeline over a grid of overrides, each case "
                                        "in its own process (docs/studies.md)");
   sweep_cmd->add_option("study", sweep.study, "study file (TOML)");
   sweep_cmd->add_option("--out", sweep.out_dir, "output directory: results.csv, summary.md, figures, cases/");
-  sweep_cmd->add_option("--jobs,-j", sweep.jobs, "cases run at once (default: the number of cores)");
-  sweep_cmd->add_option("--shard", sweep.shard, "I/N: run only the I-th of N deterministic slices");
+  auto* jobs_opt = sweep_cmd->add_option("--jobs,-j", sweep_jobs, "cases run at once (default: the number of cores)");
+  auto* shard_opt = sweep_cmd->add_option("--shard", sweep_shard, "I/N: run only the I-th of N deterministic slices");
   sweep_cmd->add_flag("--dry-run", sweep.dry_run, "check every case and print its command; run nothing");
   sweep_cmd->add_flag("--force", sweep.force, "start afresh: replace an earlier study in --out instead of resuming it");
   std::vector<std::string> merge_dirs;
@@ -174,6 +183,9 @@ int main(int argc, char** argv) {
         std::cerr << "error: sweep needs a study file and --out DIR: softservo sweep STUDY.toml --out DIR\n";
         return kExitUsage;
       }
+      // Given (even as ""): parsed strictly by the command.
+      if (jobs_opt->count() > 0) sweep.jobs = sweep_jobs;
+      if (shard_opt->count() > 0) sweep.shard = sweep_shard;
       return sweep_command(common, sweep);
     }
     if (*validate_cmd) return validate_command(common, validate_config, validate_overrides);
@@ -183,6 +195,9 @@ int main(int argc, char** argv) {
     if (*identify_cmd) return identify_command(common, identify_config, identify_overrides, identify_out);
     if (*conformance_cmd) return conformance_command(common, conformance);
     if (*new_plugin_cmd) return new_plugin_command(new_plugin_kind, new_plugin_name, new_plugin_dir);
+  } catch (const OutputError& e) {
+    std::cerr << "error: " << e.what() << "\n";  // cannot write PATH: reason
+    return kExitNotConverged;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitUsage;

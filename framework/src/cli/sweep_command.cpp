@@ -1,25 +1,20 @@
-// `softservo sweep STUDY.toml --out DIR` and `softservo sweep merge DIR...
-// --out DIR`: robustness studies, on one machine or as shards of a cluster
-// job array (docs/studies.md).
+// `softservo sweep STUDY.toml --out DIR`: a robustness study, on one machine
+// or as one shard of a cluster job array (docs/studies.md). The merge of
+// shards is cli/sweep_merge_command.cpp.
 #include "cli/commands.hpp"
 #include "cli/stop_signals.hpp"
 #include "softservo/error.hpp"
 #include "sweep/case_plan.hpp"
+#include "sweep/study_info.hpp"
 #include "sweep/study_report.hpp"
 #include "sweep/study_runner.hpp"
+#include "util/checked_file.hpp"
 #include "util/output_dir.hpp"
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
-#include <algorithm>
-#include <atomic>
-#include <csignal>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <map>
-#include <set>
 
 #include <unistd.h>
 
@@ -29,31 +24,38 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// "I/N" with 1 <= I <= N.
-bool parse_shard(const std::string& s, int& shard, int& shards) {
-  if (s.empty()) return shard = shards = 1, true;
-  const auto slash = s.find('/');
-  if (slash == std::string::npos) return false;
-  try {
-    std::size_t a = 0, b = 0;
-    shard = std::stoi(s.substr(0, slash), &a);
-    shards = std::stoi(s.substr(slash + 1), &b);
-    if (a != slash || b != s.size() - slash - 1) return false;
-  } catch (const std::exception&) {
-    return false;
-  }
-  return shards >= 1 && shard >= 1 && shard <= shards;
+// The most cases a sweep runs at once: more would only thrash the machine.
+constexpr int kMaxJobs = 4096;
+
+// A count written as plain decimal digits: no sign, space, hex or suffix
+// ("0x10", " 1", "+1", "" are refused, not read as something else).
+bool parse_count(const std::string& s, int max, int& value) {
+  if (s.empty() || s.size() > 9 || s.find_first_not_of("0123456789") != std::string::npos) return false;
+  value = std::stoi(s);
+  return value >= 1 && value <= max;
 }
 
-// Which study and shard a directory holds, for merge's checks.
-void write_study_info(const std::string& dir, const Study& study, int shard, int shards, int cases) {
-  nlohmann::json j{{"name", study.name},
-                   {"study", study.path},
-                   {"shard", shard},
-                   {"shards", shards},
-                   {"cases_in_study", study.cases.size()},
-                   {"cases_in_shard", cases}};
-  std::ofstream(dir + "/study.json") << j.dump(2) << "\n";
+// "I/N" with 1 <= I <= N, both plain decimal.
+bool parse_shard(const std::string& s, int& shard, int& shards) {
+  const auto slash = s.find('/');
+  return slash != std::string::npos && parse_count(s.substr(0, slash), 1 << 30, shard) &&
+         parse_count(s.substr(slash + 1), 1 << 30, shards) && shard <= shards;
+}
+
+// --shard and --jobs, strictly; 0 when both are good, else the exit code.
+int parse_sweep_numbers(const SweepCommandOptions& opt, int& shard, int& shards, int& jobs) {
+  shard = shards = 1;
+  if (opt.shard && !parse_shard(*opt.shard, shard, shards)) {
+    std::cerr << "error: --shard '" << *opt.shard << "': expected I/N with 1 <= I <= N, e.g. --shard 2/8\n";
+    return kExitUsage;
+  }
+  jobs = opt.default_jobs;
+  if (opt.jobs && !parse_count(*opt.jobs, kMaxJobs, jobs)) {
+    std::cerr << "error: --jobs '" << *opt.jobs << "': expected a whole number from 1 to " << kMaxJobs
+              << ", e.g. --jobs 4\n";
+    return kExitUsage;
+  }
+  return 0;
 }
 
 // An earlier sweep of the same study in `dir` is resumed: its finished
@@ -62,28 +64,59 @@ void write_study_info(const std::string& dir, const Study& study, int shard, int
 // the same study, removes the earlier study's own files and starts afresh.
 void prepare_study_dir(const std::string& dir, const Study& study, bool force) {
   if (force) return prepare_output_dir(dir, study_layout(), true);
-  std::ifstream info(dir + "/study.json");
+  std::optional<StudyInfo> info;
+  try {
+    info = read_study_info(dir);
+  } catch (const std::exception& e) {
+    throw Error(std::string(e.what()) + "; --force replaces the study in " + dir + ", or choose another directory");
+  }
   if (!info) return;  // new, or a sweep killed before it wrote study.json: its cases resume by hash
-  const auto j = nlohmann::json::parse(info, nullptr, false);
-  const std::string earlier = j.is_discarded() ? std::string() : j.value("study", "");
   std::error_code ec1, ec2;
-  if (!earlier.empty() && fs::weakly_canonical(earlier, ec1) == fs::weakly_canonical(study.path, ec2)) return;
-  throw Error(dir + " holds an earlier study" + (earlier.empty() ? "" : " of " + earlier) +
+  if (!info->study.empty() && fs::weakly_canonical(info->study, ec1) == fs::weakly_canonical(study.path, ec2)) return;
+  throw Error(dir + " holds an earlier study" + (info->study.empty() ? "" : " of " + info->study) +
               " (study.json); --force replaces it, or choose another directory");
+}
+
+// Runs the planned cases and writes the study's outputs. study.json comes
+// first, so that a sweep stopped by anything (a full disk included) is
+// known as this study's and resumes when run again.
+int run_planned(const Study& study, const StudyPlan& plan, const SweepCommandOptions& opt, int shard, int shards,
+                int jobs) {
+  write_study_info(opt.out_dir, {study.name, study.path, shard, shards, static_cast<long long>(study.cases.size()),
+                                 static_cast<long long>(plan.cases.size())});
+  SweepOptions so;
+  so.out_dir = opt.out_dir;
+  so.jobs = jobs;
+  so.progress = ::isatty(2) == 1;
+  so.interrupt = &stop_signal_received();
+  SweepTally tally;
+  const ResultsTable table = run_study(study, plan, so, tally);
+  write_results_csv(table, opt.out_dir + "/results.csv");
+  if (tally.interrupted) {
+    std::cerr << "error: interrupted: " << table.rows.size() << " of " << tally.cases << " cases recorded in "
+              << opt.out_dir << "/results.csv; run the same command again to finish\n";
+    return kExitNotConverged;
+  }
+  const std::string summary = write_study_report(table, study.name, opt.out_dir);
+  if (tally.unwritten > 0) {
+    std::cerr << "error: " << tally.first_unwritten << " (" << tally.unwritten << " of " << tally.cases
+              << " cases could not write their outputs; make room and run the same command again to run them)\n";
+    return kExitNotConverged;
+  }
+  std::cout << fmt::format(
+      "sweep {}: {} cases ({} run, {} already done), {} converged, {} did not, {} failed; "
+      "oracle twins: {} ({} run)\n",
+      study.name, tally.cases, tally.ran, tally.skipped, tally.converged, tally.cases - tally.converged - tally.failed,
+      tally.failed, tally.twins, tally.twins_ran);
+  std::cout << "outputs: " << opt.out_dir << "/results.csv, " << summary << "\n";
+  return kExitOk;
 }
 
 }  // namespace
 
 int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt) {
-  int shard = 1, shards = 1;
-  if (!parse_shard(opt.shard, shard, shards)) {
-    std::cerr << "error: --shard " << opt.shard << ": expected I/N with 1 <= I <= N, e.g. --shard 2/8\n";
-    return kExitUsage;
-  }
-  if (opt.jobs < 1) {
-    std::cerr << "error: --jobs " << opt.jobs << ": at least 1\n";
-    return kExitUsage;
-  }
+  int shard = 1, shards = 1, jobs = 1;
+  if (const int bad = parse_sweep_numbers(opt, shard, shards, jobs)) return bad;
   install_stop_signal_handlers();  // main() did already; a case interrupted stops the sweep
   Study study;
   StudyPlan plan;
@@ -104,81 +137,12 @@ int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt) {
     return kExitOk;
   }
   try {
-    SweepOptions so;
-    so.out_dir = opt.out_dir;
-    so.jobs = opt.jobs;
-    so.progress = ::isatty(2) == 1;
-    so.interrupt = &stop_signal_received();
-    SweepTally tally;
-    const ResultsTable table = run_study(study, plan, so, tally);
-    write_results_csv(table, opt.out_dir + "/results.csv");
-    write_study_info(opt.out_dir, study, shard, shards, tally.cases);
-    if (tally.interrupted) {
-      std::cerr << "error: interrupted: " << table.rows.size() << " of " << tally.cases << " cases recorded in "
-                << opt.out_dir << "/results.csv; run the same command again to finish\n";
-      return kExitNotConverged;
-    }
-    const std::string summary = write_study_report(table, study.name, opt.out_dir);
-    std::cout << fmt::format(
-        "sweep {}: {} cases ({} run, {} already done), {} converged, {} did not, {} failed; "
-        "oracle twins: {} ({} run)\n",
-        study.name, tally.cases, tally.ran, tally.skipped, tally.converged,
-        tally.cases - tally.converged - tally.failed, tally.failed, tally.twins, tally.twins_ran);
-    std::cout << "outputs: " << opt.out_dir << "/results.csv, " << summary << "\n";
-    return kExitOk;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kExitUsage;
-  }
-}
-
-int sweep_merge_command(const std::vector<std::string>& dirs, const std::string& out_dir, bool force) {
-  try {
-    ResultsTable merged;
-    std::map<int, std::string> id_of, from;
-    std::string name;
-    std::set<int> shards_seen;
-    int shards = 0;
-    for (std::size_t d = 0; d < dirs.size(); ++d) {
-      const std::string path = dirs[d] + "/results.csv";
-      ResultsTable t = read_results_csv(path);
-      if (d == 0)
-        merged.keys = t.keys;
-      else if (t.keys != merged.keys)
-        throw Error(path + " varies other keys than " + dirs[0] + "/results.csv: not shards of one study");
-      if (std::ifstream info(dirs[d] + "/study.json"); info) {
-        const auto j = nlohmann::json::parse(info, nullptr, false);
-        if (!j.is_discarded()) {
-          const std::string n = j.value("name", "");
-          if (!name.empty() && n != name)
-            throw Error(dirs[d] + " holds study '" + n + "', " + dirs[0] + " study '" + name + "'");
-          name = n;
-          shards_seen.insert(j.value("shard", 1));
-          shards = std::max(shards, j.value("shards", 1));
-        }
-      }
-      for (auto& r : t.rows) {
-        auto [it, fresh] = id_of.try_emplace(r.index, r.id);
-        if (!fresh) {
-          if (it->second != r.id)
-            throw Error(path + ": case " + std::to_string(r.index) + " is " + r.id + " here but " + it->second +
-                        " in " + from[r.index] + ": not shards of one study");
-          continue;  // the same case in two shards: keep the first
-        }
-        from[r.index] = path;
-        merged.rows.push_back(std::move(r));
-      }
-    }
-    std::sort(merged.rows.begin(), merged.rows.end(), [](const auto& a, const auto& b) { return a.index < b.index; });
-    if (shards > 0 && static_cast<int>(shards_seen.size()) < shards)
-      std::cerr << fmt::format("warning: {} of {} shards merged; the study is incomplete\n", shards_seen.size(),
-                               shards);
-    prepare_output_dir(out_dir, study_layout(), force);
-    write_results_csv(merged, out_dir + "/results.csv");
-    const std::string summary = write_study_report(merged, name.empty() ? "merged" : name, out_dir);
-    std::cout << fmt::format("merged {} directories: {} cases; outputs: {}/results.csv, {}\n", dirs.size(),
-                             merged.rows.size(), out_dir, summary);
-    return kExitOk;
+    return run_planned(study, plan, opt, shard, shards, jobs);
+  } catch (const OutputError& e) {
+    // What finished is recorded case by case: the same command resumes it.
+    std::cerr << "error: " << e.what() << " (the cases finished so far are kept: make room and run the same "
+              << "command again to resume)\n";
+    return kExitNotConverged;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitUsage;

@@ -3,11 +3,9 @@
 #include "config/key_depth.hpp"
 #include "config/override.hpp"
 #include "config/resolve.hpp"
+#include "util/checked_file.hpp"
 
 #include <toml++/toml.h>
-
-#include <fstream>
-#include <sstream>
 
 namespace softservo::host {
 
@@ -38,11 +36,9 @@ ConfigDocument ConfigDocument::parse(const std::string& text, const std::string&
 }
 
 ConfigDocument ConfigDocument::load(const std::string& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw LocatedError(SourceLoc{path, 0, 0}, "cannot read the pipeline file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse(ss.str(), path, overrides);
+  ReadResult r = try_read_regular_file(path, kMaxPipelineFileBytes, "a pipeline file");
+  if (!r.reason.empty()) throw LocatedError(SourceLoc{path, 0, 0}, "cannot read the pipeline file: " + r.reason);
+  return parse(r.text, path, overrides);
 }
 
 std::vector<std::string> ConfigDocument::plugin_paths() const { return plugin_paths_of(impl_->root, impl_->path); }

@@ -2,17 +2,20 @@
 
 #include "softservo/process.hpp"
 #include "softservo/version.hpp"
+#include "util/checked_file.hpp"
 
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <optional>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 namespace softservo::host {
@@ -26,7 +29,7 @@ constexpr std::size_t kMaxChildOutput = 4096;
 constexpr std::size_t kMaxFindings = 1 << 20;
 // The first line of the cache file: a file in another format is ignored and
 // rewritten. The number counts changes of format or of what a scan tries.
-constexpr const char* kCacheHeader = "# softservo plugin-probe 4";
+constexpr const char* kCacheHeader = "# softservo plugin-probe 5";
 // Each line says which host judged it: a host of another SDK (whose scan may
 // judge differently) neither uses it nor drops it, so that two installed
 // versions share one cache without rescanning each other's libraries.
@@ -82,18 +85,28 @@ std::string unescape(const std::string& s) {
   return out;
 }
 
+// What identifies the file a verdict was given for: not its path, size and
+// mtime alone (a library swapped in with the same size and a restored
+// mtime, as `cp -p` or `rsync -t` leave it, would inherit a safe verdict),
+// but also the inode it is and when that inode last changed (ctime, which
+// no user can set): a new file, or any write to this one, is a new stamp.
 struct FileStamp {
-  long long size = -1, mtime_ns = -1;
+  long long size = -1, mtime_ns = -1, ctime_ns = -1;
+  unsigned long long dev = 0, ino = 0;
+  bool operator==(const FileStamp&) const = default;
 };
 
 FileStamp stamp_of(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) return {};
   return {static_cast<long long>(st.st_size),
-          static_cast<long long>(st.st_mtim.tv_sec) * 1'000'000'000LL + st.st_mtim.tv_nsec};
+          static_cast<long long>(st.st_mtim.tv_sec) * 1'000'000'000LL + st.st_mtim.tv_nsec,
+          static_cast<long long>(st.st_ctim.tv_sec) * 1'000'000'000LL + st.st_ctim.tv_nsec,
+          static_cast<unsigned long long>(st.st_dev), static_cast<unsigned long long>(st.st_ino)};
 }
 
-// One line per library and host: path, size, mtime, host, verdict, reason, findings.
+// One line per library and host: path, its stamp (size, mtime, ctime, device,
+// inode), host, verdict, reason, findings.
 struct CacheLine {
   std::string path;
   FileStamp lib;
@@ -102,9 +115,23 @@ struct CacheLine {
   std::string reason, findings;
 };
 
+// A cache file that is not a regular file (a FIFO, /dev/zero, a link to
+// /dev/full) is neither read nor replaced: reading could block or never
+// end, and the user put it there. Said once.
+bool usable_cache_file(const std::string& file) {
+  struct stat st {};
+  if (::lstat(file.c_str(), &st) != 0 || S_ISREG(st.st_mode)) return true;
+  static bool said = false;
+  if (!std::exchange(said, true))
+    std::fprintf(stderr, "warning: plugin probe cache %s is not a regular file: not used\n", file.c_str());
+  return false;
+}
+
 std::vector<CacheLine> read_cache(const std::string& file) {
   std::vector<CacheLine> lines;
-  std::ifstream in(file);
+  if (!usable_cache_file(file)) return lines;
+  // Bounded (a cache larger than the cap is ignored and rewritten).
+  std::istringstream in(try_read_regular_file(file, kMaxProbeCacheBytes, "a probe cache").text);
   std::string row;
   if (!std::getline(in, row) || row != kCacheHeader) return lines;
   while (std::getline(in, row)) {
@@ -112,7 +139,7 @@ std::vector<CacheLine> read_cache(const std::string& file) {
     CacheLine l;
     std::string safe, findings;
     if (!std::getline(cols, l.path, '\t')) continue;
-    if (!(cols >> l.lib.size >> l.lib.mtime_ns >> l.host >> safe)) continue;
+    if (!(cols >> l.lib.size >> l.lib.mtime_ns >> l.lib.ctime_ns >> l.lib.dev >> l.lib.ino >> l.host >> safe)) continue;
     cols.get();
     if (!std::getline(cols, l.reason, '\t')) continue;
     std::getline(cols, findings);
@@ -126,6 +153,7 @@ std::vector<CacheLine> read_cache(const std::string& file) {
 // Written to a temporary file and renamed: concurrent commands never see a
 // half-written cache (the last writer wins; a lost line is probed again).
 void write_cache(const std::string& file, const std::vector<CacheLine>& lines) {
+  if (!usable_cache_file(file)) return;
   std::error_code ec;
   fs::create_directories(fs::path(file).parent_path(), ec);
   const std::string tmp = file + "." + std::to_string(::getpid()) + ".tmp";
@@ -133,8 +161,9 @@ void write_cache(const std::string& file, const std::vector<CacheLine>& lines) {
     std::ofstream out(tmp);
     out << kCacheHeader << '\n';
     for (const auto& l : lines)
-      out << l.path << '\t' << l.lib.size << ' ' << l.lib.mtime_ns << ' ' << l.host << ' '
-          << (l.safe ? "safe" : "unsafe") << '\t' << l.reason << '\t' << escape(l.findings) << '\n';
+      out << l.path << '\t' << l.lib.size << ' ' << l.lib.mtime_ns << ' ' << l.lib.ctime_ns << ' ' << l.lib.dev << ' '
+          << l.lib.ino << ' ' << l.host << ' ' << (l.safe ? "safe" : "unsafe") << '\t' << l.reason << '\t'
+          << escape(l.findings) << '\n';
     if (!out) {
       fs::remove(tmp, ec);
       return;
@@ -233,8 +262,7 @@ ProbeVerdict probe_library(const std::string& path, const std::function<std::str
     cached_file = file;
   }
   for (const auto& l : cache)
-    if (l.path == path && l.host == kHostStamp && l.lib.size == lib.size && l.lib.mtime_ns == lib.mtime_ns &&
-        (!l.safe || usable(l.findings)))
+    if (l.path == path && l.host == kHostStamp && l.lib == lib && lib.size >= 0 && (!l.safe || usable(l.findings)))
       return {l.safe, l.reason, l.findings};
   const ProbeVerdict v = probe_in_child(scan, kProbeTimeoutS);
   if (file.empty()) return v;

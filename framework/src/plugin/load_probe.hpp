@@ -8,8 +8,10 @@
 // The child also reports what it found in the library (its findings: the
 // component index of plugin/library_index.hpp), so the host need not load a
 // library to know what it holds. Verdicts and findings are cached by the
-// library's path, size and mtime, so a command pays the fork only for a
-// library not seen since it last changed. (A library whose own dependencies
+// library's path and its file's identity (device, inode, size, mtime and
+// ctime: a library swapped in with the same size and mtime is a new
+// inode or a new ctime), so a command pays the fork only for a library not
+// seen since it last changed. (A library whose own dependencies
 // are later replaced keeps its verdict until it is rebuilt or touched.)
 #pragma once
 

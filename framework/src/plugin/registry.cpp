@@ -281,12 +281,19 @@ const RegisteredComponent& Registry::get(std::string_view name, std::optional<Ki
   const bool other_kind = e && kind && e->kind != *kind;
   const RegisteredComponent* c = other_kind ? nullptr : find_locked(name);
   if (c && (!kind || c->info.kind == *kind)) return *c;
-  // Not found: the names a suggestion may come from.
+  // Not found: the names a suggestion may come from (never the name
+  // itself: "did you mean 'phantom'?" for 'phantom' helps no one).
   std::vector<std::string> names;
   for (const auto& i : index_)
-    if (!kind || i.kind == *kind) names.push_back(i.name);
+    if ((!kind || i.kind == *kind) && i.name != name) names.push_back(i.name);
   std::string msg;
-  if (other_kind)
+  if (e && !other_kind)
+    // The index (a probe's findings) named it, its library did not make it
+    // when loaded: a stale or tampered cache, or a library that lists
+    // components it does not export.
+    msg = std::string("unknown ") + (kind ? to_string(*kind) : "component") + " '" + std::string(name) +
+          "': " + libraries_[e->library].path + " listed it but did not provide it when loaded";
+  else if (other_kind)
     msg = "'" + std::string(name) + "' is " + with_article(to_string(e->kind)) + ", not " +
           with_article(to_string(*kind));
   else

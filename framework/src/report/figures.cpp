@@ -11,8 +11,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
+#include <sstream>
 
 namespace softservo::host {
 
@@ -39,8 +39,7 @@ Series group_of(const RunData& r, LogGroup g) {
 // divided by its `scale` (1 when absent) and made absolute on request.
 void write_columns(const RunData& r, const Series& data, const std::string& path, bool absolute = false,
                    const std::vector<double>& scale = {}) {
-  std::ofstream out(path);
-  if (!out) throw Error("cannot write " + path);
+  std::ostringstream out;
   const std::size_t n = r.rows(), step = stride_of(n);
   for (std::size_t t = 0; t < n; t += step) {
     for (std::size_t i = 0; i < data.size(); ++i) {
@@ -50,6 +49,7 @@ void write_columns(const RunData& r, const Series& data, const std::string& path
     }
     out << "\n";
   }
+  write_figure_data(path, out.str());
 }
 
 // A stack of `m` panels sharing the time axis, `h` px high in all: fixed
@@ -178,7 +178,7 @@ std::string plot_error_trajectories(const std::vector<RunData>& runs, const std:
     }
     script += "unset multiplot\n";
   }
-  run_gnuplot(script, out_dir + "/" + file_stem(std::filesystem::path(file).stem().string()) + ".gp");
+  run_gnuplot(script, out_dir + "/" + file_stem(std::filesystem::path(file).stem().string()) + ".gp", png);
   return file;
 }
 
@@ -207,7 +207,7 @@ std::string plot_error_magnitudes(const RunData& r, const std::string& out_dir) 
     script += "\n";
   }
   script += "unset multiplot\n";
-  run_gnuplot(script, out_dir + "/" + stem + "_errors.gp");
+  run_gnuplot(script, out_dir + "/" + stem + "_errors.gp", out_dir + "/" + file);
   return file;
 }
 
@@ -239,7 +239,7 @@ std::string plot_normalised_errors(const RunData& r, const std::string& out_dir)
                          unit.empty() ? "" : " " + gnuplot_quote(unit));
   }
   script += "plot " + plots + "\n";
-  run_gnuplot(script, out_dir + "/" + stem + "_normalised.gp");
+  run_gnuplot(script, out_dir + "/" + stem + "_normalised.gp", out_dir + "/" + file);
   return file;
 }
 
@@ -252,8 +252,7 @@ std::string plot_flow(const RunData& r, const std::string& out_dir) {
   // report's flow NRMSE): one-period differences of a camera slower than the
   // loop are mostly zeros and jumps; the mean over a window is the flow.
   {
-    std::ofstream out(dat);
-    if (!out) throw Error("cannot write " + dat);
+    std::ostringstream out;
     const auto& t = r.col(LogGroup::t);
     const std::size_t n = r.rows();
     const double dt = n > 1 ? t[1] - t[0] : 1.0;
@@ -273,6 +272,7 @@ std::string plot_flow(const RunData& r, const std::string& out_dir) {
       }
       out << " " << (phase ? (*phase)[a] : 1.0) << "\n";
     }
+    write_figure_data(dat, out.str());
   }
   const std::string file = stem + "_flow.png";
   const PanelStack stack(m);
@@ -294,7 +294,7 @@ std::string plot_flow(const RunData& r, const std::string& out_dir) {
         i == 0 ? "title 'estimated z'" : "notitle");
   }
   script += "unset multiplot\n";
-  run_gnuplot(script, out_dir + "/" + stem + "_flow.gp");
+  run_gnuplot(script, out_dir + "/" + stem + "_flow.gp", out_dir + "/" + file);
   return file;
 }
 

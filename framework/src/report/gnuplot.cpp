@@ -2,25 +2,45 @@
 
 #include "softservo/error.hpp"
 #include "softservo/process.hpp"
+#include "util/checked_file.hpp"
+#include "util/output_dir.hpp"
 
 #include <fmt/format.h>
 
 #include <cerrno>
-#include <fstream>
+
+#include <sys/stat.h>
 
 namespace softservo::host {
 
 namespace {
 // A figure takes gnuplot well under a second; one that takes this long is stuck.
 constexpr double kGnuplotTimeoutS = 120.0;
+
+// gnuplot's output as one line: the reason must be on the error's first line.
+std::string one_line(const std::string& text) {
+  std::string out;
+  for (char c : text.substr(0, 300)) {
+    if (c == '\n' || c == '\r') {
+      if (!out.empty() && out.back() != ' ') out += "; ";
+    } else {
+      out += (c >= 0x20 && c < 0x7f) ? c : '?';
+    }
+  }
+  while (!out.empty() && (out.back() == ' ' || out.back() == ';')) out.pop_back();
+  return out;
+}
+
 }  // namespace
 
-void run_gnuplot(const std::string& script, const std::string& script_path) {
-  {
-    std::ofstream out(script_path);
-    if (!out) throw Error("cannot write " + script_path);
-    out << script;
-  }
+void write_figure_data(const std::string& path, const std::string& text) {
+  record_output(path);
+  write_whole_file(path, text);
+}
+
+void run_gnuplot(const std::string& script, const std::string& script_path, const std::string& png_path) {
+  write_figure_data(script_path, script);
+  record_output(png_path);
   // The script's path as one argument, no shell: any character a directory
   // name may hold (a quote, a space, a `$`) reaches gnuplot as it is.
   ChildOptions opt;
@@ -34,10 +54,16 @@ void run_gnuplot(const std::string& script, const std::string& script_path) {
     r = run_process({"gnuplot", script_path.rfind('-', 0) == 0 ? "./" + script_path : script_path}, opt);
   } catch (const SpawnError& e) {
     if (e.error_number() == ENOENT) throw Error("gnuplot is not installed (apt-get install gnuplot-nox)");
-    throw Error(e.what());
+    throw Error(std::string("cannot start gnuplot: ") + e.what());
   }
   if (!r.exit.success())
-    throw Error("gnuplot failed on " + script_path + " (" + r.exit.describe() + "): " + r.out.substr(0, 300));
+    throw Error("gnuplot failed on " + script_path + " (" + r.exit.describe() + "): " + one_line(r.out));
+  // pngcairo may end with exit 0 after a write that failed.
+  struct stat st {};
+  const bool exists = ::stat(png_path.c_str(), &st) == 0;
+  if (!exists || st.st_size == 0)
+    throw OutputError("cannot write " + png_path + ": gnuplot left it " + (exists ? "empty" : "missing") +
+                      " (is the disk full?)" + (r.out.empty() ? "" : ": " + one_line(r.out)));
 }
 
 std::string png_header(int w, int h, const std::string& png) {

@@ -3,6 +3,7 @@
 #include "report/figures.hpp"
 #include "report/metrics.hpp"
 #include "softservo/error.hpp"
+#include "util/checked_file.hpp"
 #include "util/unit_format.hpp"
 
 #include <fmt/format.h>
@@ -113,7 +114,7 @@ std::string write_report(const std::vector<std::string>& run_dirs, const std::st
     if (r.size(LogGroup::z) > 0 && m.flow_nrmse >= 0) md += "![flow](" + plot_flow(r, out_dir) + ")\n\n";
   }
   const std::string path = out_dir + "/report.md";
-  std::ofstream(path) << md;
+  write_whole_file(path, md);
   return path;
 }
 

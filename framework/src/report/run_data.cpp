@@ -2,6 +2,7 @@
 
 #include "softservo/csv.hpp"
 #include "softservo/error.hpp"
+#include "util/checked_file.hpp"
 #include "util/unit_format.hpp"
 
 #include <toml++/toml.h>
@@ -71,7 +72,9 @@ namespace {
 void read_config(const std::string& dir, RunData& r, bool need_units) {
   toml::table cfg;
   try {
-    cfg = toml::parse_file(dir + "/config.toml");
+    const ReadResult file = try_read_regular_file(dir + "/config.toml", kMaxPipelineFileBytes, "a config.toml");
+    if (!file.reason.empty()) return;  // the figures need no tolerance; units fall back
+    cfg = toml::parse(file.text, dir + "/config.toml");
   } catch (const std::exception&) {
     return;
   }
@@ -167,11 +170,10 @@ void read_log(const std::string& path, const std::string& dir, RunData& r) {
 
 RunSummary load_summary(const std::string& dir) {
   const std::string path = dir + "/summary.json";
-  std::ifstream in(path);
-  if (!in) throw Error("cannot read " + path);
+  const std::string text = read_regular_file(path, kMaxRecordFileBytes, "a summary.json");
   RunSummary r;
   try {
-    const auto j = nlohmann::json::parse(in);
+    const auto j = nlohmann::json::parse(text);
     auto num = [&](const char* key, double& out) {
       if (j.contains(key) && j[key].is_number()) out = j[key];
     };
@@ -206,10 +208,7 @@ RunData load_run(const std::string& dir) {
     r.wall_time = sum.wall_time;
     r.init_time = sum.init_time;
     r.final_error_norm = sum.final_error_norm;
-    std::ifstream sj(dir + "/summary.json");
-    std::stringstream ss;
-    ss << sj.rdbuf();
-    r.summary_json = ss.str();
+    r.summary_json = read_regular_file(dir + "/summary.json", kMaxRecordFileBytes, "a summary.json");
     try {
       auto j = nlohmann::json::parse(r.summary_json);
       if (!sum.task.empty()) r.task = sum.task;

@@ -104,7 +104,7 @@ StudyPlan plan_study(const Study& study, const CommonOptions& common, const std:
       // gain, say) share one twin run.
       auto [it, fresh] = twin_by_hash.try_emplace(twin.config_hash, static_cast<int>(plan.twins.size()));
       if (fresh) {
-        planner.set_out(twin, study.groups[c.group].name + "-oracle-" + twin.config_hash.substr(0, 8));
+        planner.set_out(twin, study.groups[c.group].name + "-oracle-" + twin.config_hash);
         plan.twins.push_back(std::move(twin));
       }
       pc.twin = it->second;

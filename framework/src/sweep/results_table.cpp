@@ -2,11 +2,12 @@
 
 #include "softservo/csv.hpp"
 #include "softservo/error.hpp"
+#include "util/checked_file.hpp"
 
 #include <algorithm>
 #include <charconv>
 #include <filesystem>
-#include <fstream>
+#include <sstream>
 
 namespace softservo::host {
 
@@ -35,8 +36,7 @@ std::optional<double> parse_number(const std::string& s, const std::string& wher
 }  // namespace
 
 void write_results_csv(const ResultsTable& t, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw Error("cannot write " + path);
+  std::ostringstream out;
   std::vector<std::string> header = kBefore;
   header.insert(header.end(), t.keys.begin(), t.keys.end());
   header.insert(header.end(), kAfter.begin(), kAfter.end());
@@ -50,7 +50,8 @@ void write_results_csv(const ResultsTable& t, const std::string& path) {
       cells.push_back(c);
     out << csv::join(cells) << "\n";
   }
-  if (!out) throw Error("cannot write " + path);
+  // Whole or not at all: a merge or a resumed sweep never reads a cut file.
+  replace_file_atomically(path, out.str());
 }
 
 ResultsTable read_results_csv(const std::string& path) {

@@ -2,6 +2,7 @@
 
 #include "sweep/fnv_hash.hpp"
 #include "sweep/toml_text.hpp"
+#include "util/checked_file.hpp"
 #include "util/suggest.hpp"
 
 #include <toml++/toml.h>
@@ -9,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <set>
 
 namespace softservo::host {
@@ -171,6 +173,103 @@ std::vector<std::vector<StudyOverride>> grid_of(const StudyGroup& g) {
   }
 }
 
+// How many cases a group asks for, without making them: its grid (the
+// product of its axes' lengths) and its explicit cases, each once per seed.
+// Saturates at kMaxStudyCases + 1, so no product overflows.
+std::uint64_t cases_of(const StudyGroup& g, std::size_t study_seeds) {
+  constexpr std::uint64_t over = kMaxStudyCases + 1;
+  std::uint64_t grid = g.axes.empty() ? 0 : 1;
+  for (const auto& a : g.axes) grid = std::min(over, grid * a.values.size());
+  std::uint64_t variants = std::min(over, grid + g.cases.size());
+  if (variants == 0) variants = 1;
+  const std::uint64_t seeds = std::max<std::uint64_t>(1, g.seeds.empty() ? study_seeds : g.seeds.size());
+  return std::min(over, variants * seeds);
+}
+
+// Before anything is expanded: a 1 KB file can ask for 10^7 cases.
+void check_study_size(const Study& s) {
+  std::uint64_t total = 0;
+  for (const auto& g : s.groups) {
+    const std::uint64_t n = cases_of(g, s.seeds.size());
+    total = std::min<std::uint64_t>(kMaxStudyCases + 1, total + n);
+    if (total > kMaxStudyCases)
+      throw LocatedError(g.where, "the study asks for more than " + std::to_string(kMaxStudyCases) + " cases (group '" +
+                                      g.name + "' alone for " + (n > kMaxStudyCases ? "more" : std::to_string(n)) +
+                                      "): split it into several studies, or vary fewer values at once");
+  }
+}
+
+// A case's id: its group and 16 hex digits of a hash of its values and seed.
+// Two distinct cases whose hashes collide (about once in 10^10 studies of
+// 10^5 cases) are told apart by a suffix; the same values and seed twice is
+// an error.
+std::string unique_id(const StudyGroup& g, const StudyCase& c, std::map<std::string, std::string>& identity_of) {
+  std::string identity;
+  for (const auto& o : c.varied) identity += o.text() + "\n";
+  if (c.seed) identity += "seed=" + std::to_string(*c.seed) + "\n";
+  const std::string base = g.name + "-" + hex64(stable_hash(identity));
+  std::string id = base;
+  for (int k = 2;; ++k) {
+    auto [it, fresh] = identity_of.try_emplace(id, identity);
+    if (fresh) return id;
+    if (it->second == identity)
+      throw LocatedError(c.where,
+                         "case " + id + " of group '" + g.name + "' is listed twice (the same values and seed)");
+    id = base + "-" + std::to_string(k);
+  }
+}
+
+// The variants of a group: the grid then the explicit cases (a group with
+// neither is one case: its pipeline with its `set`), with where each is written.
+std::vector<std::pair<std::vector<StudyOverride>, SourceLoc>> variants_of(const StudyGroup& g) {
+  std::vector<std::pair<std::vector<StudyOverride>, SourceLoc>> out;
+  for (auto& v : grid_of(g)) {
+    const SourceLoc where = v.front().where;
+    out.emplace_back(std::move(v), where);
+  }
+  for (std::size_t c = 0; c < g.cases.size(); ++c) out.emplace_back(g.cases[c], g.case_where[c]);
+  if (out.empty()) out.emplace_back(std::vector<StudyOverride>{}, g.where);
+  return out;
+}
+
+StudyCase make_case(const Study& s, std::size_t gi, const std::pair<std::vector<StudyOverride>, SourceLoc>& variant,
+                    const std::optional<std::int64_t>& seed) {
+  const StudyGroup& g = s.groups[gi];
+  StudyCase c;
+  c.index = static_cast<int>(s.cases.size());
+  c.group = gi;
+  c.varied = variant.first;
+  c.seed = seed;
+  c.where = variant.second;
+  c.overrides = g.set;
+  c.overrides.insert(c.overrides.end(), c.varied.begin(), c.varied.end());
+  if (seed) c.overrides.push_back({"task.seed", std::to_string(*seed), c.where});
+  if (!g.oracle.empty()) {
+    c.oracle_overrides = c.overrides;
+    c.oracle_overrides.insert(c.oracle_overrides.end(), g.oracle.begin(), g.oracle.end());
+  }
+  return c;
+}
+
+// Per group, every variant once per seed.
+void expand_cases(Study& s) {
+  std::map<std::string, std::string> identity_of;
+  for (std::size_t gi = 0; gi < s.groups.size(); ++gi) {
+    const auto& g = s.groups[gi];
+    std::vector<std::optional<std::int64_t>> seeds;
+    for (auto x : g.seeds.empty() ? s.seeds : g.seeds) seeds.emplace_back(x);
+    if (seeds.empty()) seeds.emplace_back();
+    for (const auto& variant : variants_of(g))
+      for (const auto& seed : seeds) {
+        StudyCase c = make_case(s, gi, variant, seed);
+        c.id = unique_id(g, c, identity_of);
+        for (const auto& o : c.varied)
+          if (std::find(s.columns.begin(), s.columns.end(), o.key) == s.columns.end()) s.columns.push_back(o.key);
+        s.cases.push_back(std::move(c));
+      }
+  }
+}
+
 }  // namespace
 
 bool in_shard(int index, int shard, int shards) { return index % shards == shard - 1; }
@@ -180,7 +279,9 @@ Study load_study(const std::string& path) {
   s.path = path;
   toml::table root;
   try {
-    root = toml::parse_file(path);
+    const ReadResult file = try_read_regular_file(path, kMaxPipelineFileBytes, "a study file");
+    if (!file.reason.empty()) throw LocatedError(SourceLoc{path, 0, 0}, "cannot read the study file: " + file.reason);
+    root = toml::parse(file.text, path);
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
     if (b.line == 0)
@@ -209,52 +310,8 @@ Study load_study(const std::string& path) {
       throw LocatedError(s.groups.back().where, "group name '" + s.groups.back().name + "' is used twice");
   }
 
-  // The cases: per group, the grid then the explicit cases (a group with
-  // neither is one case: its pipeline with its `set`), each once per seed.
-  std::set<std::string> ids;
-  for (std::size_t gi = 0; gi < s.groups.size(); ++gi) {
-    const auto& g = s.groups[gi];
-    auto variants = grid_of(g);
-    std::vector<SourceLoc> where;
-    for (const auto& v : variants) where.push_back(v.front().where);
-    for (std::size_t c = 0; c < g.cases.size(); ++c) {
-      variants.push_back(g.cases[c]);
-      where.push_back(g.case_where[c]);
-    }
-    if (variants.empty()) {
-      variants.emplace_back();
-      where.push_back(g.where);
-    }
-    std::vector<std::optional<std::int64_t>> seeds;
-    for (auto x : g.seeds.empty() ? s.seeds : g.seeds) seeds.emplace_back(x);
-    if (seeds.empty()) seeds.emplace_back();
-    for (std::size_t v = 0; v < variants.size(); ++v)
-      for (const auto& seed : seeds) {
-        StudyCase c;
-        c.index = static_cast<int>(s.cases.size());
-        c.group = gi;
-        c.varied = variants[v];
-        c.seed = seed;
-        c.where = where[v];
-        c.overrides = g.set;
-        c.overrides.insert(c.overrides.end(), c.varied.begin(), c.varied.end());
-        if (seed) c.overrides.push_back({"task.seed", std::to_string(*seed), c.where});
-        if (!g.oracle.empty()) {
-          c.oracle_overrides = c.overrides;
-          c.oracle_overrides.insert(c.oracle_overrides.end(), g.oracle.begin(), g.oracle.end());
-        }
-        std::string identity;
-        for (const auto& o : c.varied) identity += o.text() + "\n";
-        if (seed) identity += "seed=" + std::to_string(*seed) + "\n";
-        c.id = g.name + "-" + hex64(stable_hash(identity)).substr(0, 8);
-        if (!ids.insert(c.id).second)
-          throw LocatedError(c.where,
-                             "case " + c.id + " of group '" + g.name + "' is listed twice (the same values and seed)");
-        for (const auto& o : c.varied)
-          if (std::find(s.columns.begin(), s.columns.end(), o.key) == s.columns.end()) s.columns.push_back(o.key);
-        s.cases.push_back(std::move(c));
-      }
-  }
+  check_study_size(s);
+  expand_cases(s);
   return s;
 }
 

@@ -61,7 +61,7 @@ struct StudyGroup {
 // One run the study asks for.
 struct StudyCase {
   int index = 0;                      // position in the study (stable: shards and merges order by it)
-  std::string id;                     // "<group>-<8 hex>": from the group and the case's overrides and seed
+  std::string id;                     // "<group>-<16 hex>": from the group and the case's overrides and seed
   std::size_t group = 0;              // index into Study::groups
   std::vector<StudyOverride> varied;  // the case's own values (axes or explicit)
   std::optional<std::int64_t> seed;
@@ -82,8 +82,13 @@ struct Study {
   std::vector<StudyCase> cases;      // grid then explicit cases, group by group, each per seed
 };
 
-// Reads and checks the study file and expands its cases. Throws
-// LocatedError. (The cases' pipelines are checked by plan_study().)
+// The most cases a study may ask for, checked before any is made (a grid
+// of a few axes multiplies fast: 10 axes of 5 values are 10^7 cases).
+inline constexpr std::uint64_t kMaxStudyCases = 1'000'000;
+
+// Reads and checks the study file (a regular file of at most
+// kMaxPipelineFileBytes, util/checked_file.hpp) and expands its cases.
+// Throws LocatedError. (The cases' pipelines are checked by plan_study().)
 Study load_study(const std::string& path);
 
 // Which of `count` cases shard `shard` of `shards` runs (1-based): every

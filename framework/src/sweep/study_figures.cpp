@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <fstream>
+#include <sstream>
 #include <vector>
 
 namespace softservo::host {
@@ -83,8 +83,7 @@ std::string plot_axis(const AxisStats& a, const std::string& out_dir) {
   {
     // One row per value: the label, then per group the rate (%) and the
     // median converge time ('?' where there is none).
-    std::ofstream out(dat);
-    if (!out) throw Error("cannot write " + dat);
+    std::ostringstream out;
     const auto names = labels(a.values);
     for (std::size_t i = 0; i < a.values.size(); ++i) {
       const std::string& v = a.values[i];
@@ -96,6 +95,7 @@ std::string plot_axis(const AxisStats& a, const std::string& out_dir) {
       }
       out << "\n";
     }
+    write_figure_data(dat, out.str());
   }
   const std::string file = stem + ".png";
   const int n = static_cast<int>(a.values.size());
@@ -140,7 +140,7 @@ std::string plot_axis(const AxisStats& a, const std::string& out_dir) {
   script += "set xlabel '" + gnuplot_quote(a.key) + "' noenhanced\n";
   script += panel(true, "median converge time (s)", "[0:*]");
   script += "unset multiplot\n";
-  run_gnuplot(script, out_dir + "/" + stem + ".gp");
+  run_gnuplot(script, out_dir + "/" + stem + ".gp", out_dir + "/" + file);
   return file;
 }
 

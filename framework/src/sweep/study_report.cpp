@@ -4,10 +4,9 @@
 #include "sweep/axis_stats.hpp"
 #include "sweep/study_figures.hpp"
 #include "sweep/toml_text.hpp"
+#include "util/checked_file.hpp"
 
 #include <fmt/format.h>
-
-#include <fstream>
 
 namespace softservo::host {
 
@@ -65,9 +64,7 @@ std::string write_study_report(const ResultsTable& t, const std::string& title, 
   for (const auto& r : t.rows)
     if (!r.converged && r.failure.empty()) list_case(r, r.stop_reason);
   const std::string path = out_dir + "/summary.md";
-  std::ofstream out(path);
-  if (!out) throw Error("cannot write " + path);
-  out << md;
+  replace_file_atomically(path, md);
   return path;
 }
 

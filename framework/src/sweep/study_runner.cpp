@@ -4,6 +4,7 @@
 #include "softservo/error.hpp"
 #include "softservo/process.hpp"
 #include "sweep/progress_bar.hpp"
+#include "util/checked_file.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -27,6 +28,12 @@ struct RunRecord {
   std::optional<RunSummary> summary;
 };
 
+void make_directory(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw OutputError("cannot write " + dir + ": " + ec.message());
+}
+
 std::string case_dir(const SweepOptions& opt, const PlannedRun& r) { return opt.out_dir + "/cases/" + r.id; }
 
 // The first "error: ..." line a failed child printed, for the failure reason.
@@ -41,10 +48,10 @@ std::string first_error_line(const std::string& output_file) {
 // A finished earlier run of the same resolved pipeline: reused as it is.
 std::optional<RunRecord> resumable(const SweepOptions& opt, const PlannedRun& r) {
   const std::string dir = case_dir(opt, r);
-  std::ifstream in(dir + "/case.json");
-  if (!in) return std::nullopt;
+  const ReadResult file = try_read_regular_file(dir + "/case.json", kMaxRecordFileBytes, "a case.json");
+  if (!file.reason.empty()) return std::nullopt;
   try {
-    const auto j = nlohmann::json::parse(in);
+    const auto j = nlohmann::json::parse(file.text);
     if (j.value("config_hash", "") != r.config_hash || !j.value("failure", "").empty()) return std::nullopt;
     RunRecord rec;
     rec.wall_time_s = j.value("wall_time_s", 0.0);
@@ -90,6 +97,11 @@ struct CaseProcess {
   const ChildExit& outcome() const { return child ? child->exit() : not_started; }
 };
 
+// A run that could not write its outputs (a full disk, a file-size limit)
+// ended by itself, but its result is not one: it is a failure, so that a
+// resumed sweep runs it again once there is room.
+bool could_not_write(const std::string& text) { return text.find("cannot write ") != std::string::npos; }
+
 RunRecord finish(const SweepOptions& opt, const PlannedRun& r, const ChildExit& o) {
   const std::string dir = case_dir(opt, r);
   RunRecord rec;
@@ -98,16 +110,19 @@ RunRecord finish(const SweepOptions& opt, const PlannedRun& r, const ChildExit& 
   if (rec.failure.empty()) {
     try {
       rec.summary = load_summary(dir);
+      if (could_not_write(rec.summary->stop_reason)) rec.failure = rec.summary->stop_reason;
     } catch (const std::exception& e) {
       rec.failure = "exit code " + std::to_string(o.exit_code) + " without a readable summary.json";
     }
-  } else if (o.exit_code >= 0 && !o.timed_out) {
-    if (auto why = first_error_line(dir + "/output.txt"); !why.empty()) rec.failure += ": " + why;
   }
-  nlohmann::json j{
+  if (!rec.failure.empty() && o.exit_code >= 0 && !o.timed_out)
+    if (auto why = first_error_line(dir + "/output.txt"); !why.empty()) rec.failure += ": " + why;
+  const nlohmann::json j{
       {"id", r.id},         {"config_hash", r.config_hash}, {"command", r.command()}, {"exit_code", o.exit_code},
       {"signal", o.signal}, {"timed_out", o.timed_out},     {"failure", rec.failure}, {"wall_time_s", o.wall_time_s}};
-  std::ofstream(dir + "/case.json") << j.dump(2) << "\n";
+  // Whole or not at all: a case.json cut by a full disk would be read as
+  // a finished case by the next sweep. OutputError ends the sweep.
+  replace_file_atomically(dir + "/case.json", j.dump(2) + "\n");
   return rec;
 }
 
@@ -156,6 +171,7 @@ ResultsTable results_of(const Study& study, const StudyPlan& plan, const std::ve
     table.rows.push_back(std::move(row));
   }
   for (const auto& r : table.rows) {
+    if (could_not_write(r.failure) && tally.unwritten++ == 0) tally.first_unwritten = r.id + ": " + r.failure;
     if (!r.failure.empty())
       ++tally.failed;
     else if (r.converged)
@@ -176,7 +192,7 @@ ResultsTable run_study(const Study& study, const StudyPlan& plan, const SweepOpt
   tally.cases = static_cast<int>(n_cases);
   tally.twins = static_cast<int>(plan.twins.size());
 
-  fs::create_directories(opt.out_dir + "/cases");
+  make_directory(opt.out_dir + "/cases");
   std::deque<std::size_t> queue;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (auto rec = resumable(opt, *runs[i]))
@@ -211,8 +227,9 @@ ResultsTable run_study(const Study& study, const StudyPlan& plan, const SweepOpt
       const std::size_t i = queue.front();
       queue.pop_front();
       const std::string dir = case_dir(opt, *runs[i]);
-      fs::remove_all(dir);  // no stale outputs of an earlier configuration
-      fs::create_directories(dir);
+      std::error_code ec;
+      fs::remove_all(dir, ec);  // no stale outputs of an earlier configuration
+      make_directory(dir);
       running.push_back({i, CaseProcess(*runs[i], dir + "/output.txt")});
     }
     if (stop_requested()) {

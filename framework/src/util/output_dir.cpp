@@ -1,10 +1,17 @@
 #include "util/output_dir.hpp"
 
 #include "softservo/error.hpp"
+#include "util/checked_file.hpp"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
+#include <set>
 #include <system_error>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 namespace softservo::host {
 
@@ -39,12 +46,35 @@ bool holds_no_file(const fs::path& dir) {
   return !ec;
 }
 
+// The names the manifest of `dir` lists (none when it has none, or when it
+// is not a regular file of sane size: then no pattern-named file is own).
+std::set<std::string> manifest_of(const fs::path& dir) {
+  std::set<std::string> names;
+  const ReadResult r = try_read_regular_file((dir / kOutputManifest).string(), kMaxRecordFileBytes, "a manifest");
+  std::size_t at = 0;
+  while (r.reason.empty() && at < r.text.size()) {
+    const std::size_t end = std::min(r.text.find('\n', at), r.text.size());
+    if (end > at) names.insert(r.text.substr(at, end - at));
+    at = end + 1;
+  }
+  return names;
+}
+
+// Own: a fixed name of the layout, or a pattern's name the manifest lists.
+bool own_name(const std::string& name, const OutputLayout& layout, const std::set<std::string>& manifest) {
+  if (name == kOutputManifest) return true;
+  for (const auto& p : layout.files)
+    if (matches(name, p) && (p.find('*') == std::string::npos || manifest.count(name))) return true;
+  return false;
+}
+
 void collect(const fs::path& dir, const std::string& prefix, const OutputLayout& layout, OutputDirContents& c) {
   std::error_code ec;
   std::vector<fs::directory_entry> entries;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) entries.push_back(*it);
   if (ec) throw Error("cannot read directory " + dir.string() + ": " + ec.message());
   std::sort(entries.begin(), entries.end());
+  const std::set<std::string> manifest = manifest_of(dir);
   for (const auto& e : entries) {
     const std::string name = e.path().filename().string();
     std::error_code tec;
@@ -61,7 +91,7 @@ void collect(const fs::path& dir, const std::string& prefix, const OutputLayout&
     // FIFO or device named log.csv is not softservo's.
     const bool plain = e.is_regular_file(tec);  // a link to a file counts (and is removed as a link)
     if (plain && any_match(name, layout.kept)) continue;
-    if (plain && any_match(name, layout.files))
+    if (plain && own_name(name, layout, manifest))
       c.own.push_back(prefix + name);
     else
       c.foreign.push_back(prefix + name);
@@ -95,6 +125,20 @@ void remove_own(const fs::path& dir, const OutputDirContents& c) {
 }
 
 }  // namespace
+
+void record_output(const std::string& path) {
+  const fs::path p(path);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  const std::string manifest = (dir / kOutputManifest).string();
+  const std::string line = p.filename().string() + "\n";
+  const int fd = ::open(manifest.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (fd < 0) throw OutputError("cannot write " + manifest + ": " + std::strerror(errno));
+  const ssize_t k = ::write(fd, line.data(), line.size());
+  const int e = k < 0 ? errno : EIO;
+  const bool whole = k == static_cast<ssize_t>(line.size());
+  if (::close(fd) != 0 || !whole)
+    throw OutputError("cannot write " + manifest + ": " + std::strerror(whole ? errno : e));
+}
 
 OutputDirContents inspect_output_dir(const std::string& dir, const OutputLayout& layout) {
   OutputDirContents c;
@@ -149,14 +193,15 @@ const OutputLayout& run_layout() {
 
 const OutputLayout& study_layout() {
   // A case's directory: its run, the child's output and the sweep's record of it.
-  static const OutputLayout case_dir{
-      "case",
-      {"config.toml", "log.csv", "summary.json", "first.png", "last.png", "output.txt", "case.json"},
-      {{"report", &report_layout()}},
-      {}};
+  static const OutputLayout case_dir{"case",
+                                     {"config.toml", "log.csv", "summary.json", "first.png", "last.png", "output.txt",
+                                      "case.json", "case.json.partial"},
+                                     {{"report", &report_layout()}},
+                                     {}};
   static const OutputLayout cases{"cases", {}, {{"*", &case_dir}}, {}};
   static const OutputLayout l{"study",
-                              {"results.csv", "summary.md", "study.json", "axis_*.png", "axis_*.dat", "axis_*.gp"},
+                              {"results.csv", "summary.md", "study.json", "results.csv.partial", "summary.md.partial",
+                               "study.json.partial", "axis_*.png", "axis_*.dat", "axis_*.gp"},
                               {{"cases", &cases}},
                               {}};
   return l;

@@ -9,6 +9,12 @@
 // - with --force exactly the earlier output's own files are removed: never
 //   a file softservo did not write. A directory that also holds other files
 //   is refused even with --force, so no user directory is ever emptied.
+//
+// What is "own" is decided by name for the fixed names a command writes
+// (log.csv, results.csv), and by the directory's manifest for the names a
+// pattern stands for (a report's figures, a study's axis_* files): each is
+// listed in DIR/.softservo-outputs before it is written (record_output), so
+// a `notes.png` the user put next to a report is never taken for a figure.
 #pragma once
 
 #include <string>
@@ -45,6 +51,14 @@ struct OutputDirContents {
   std::vector<std::string> own;      // files of an earlier output of this kind
   std::vector<std::string> foreign;  // anything else (not an empty directory)
 };
+// The manifest of a directory's pattern-named outputs.
+inline constexpr const char* kOutputManifest = ".softservo-outputs";
+
+// Lists `path`'s file name in the manifest of its directory; called before
+// the file is created, so an output cut short by a crash or a full disk is
+// still known as softservo's. Throws OutputError (util/checked_file.hpp).
+void record_output(const std::string& path);
+
 OutputDirContents inspect_output_dir(const std::string& dir, const OutputLayout& layout);
 
 // Makes `dir` ready for a new output (the rule above); creates it when
