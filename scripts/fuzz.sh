@@ -2,14 +2,15 @@
 # Runs one libFuzzer target of tests/fuzz/ for FUZZ_SECONDS seconds (default
 # 60), with AddressSanitizer and UndefinedBehaviorSanitizer, starting from
 # its kept regression inputs (and, for pipeline_file, every pipeline file in
-# configs/ as seeds). Builds it first in its own small tree
+# configs/ as seeds; for study_file, every study in configs/studies/). The
+# fuzzer runs in the project root, where study files find their pipelines. Builds it first in its own small tree
 # (build-fuzz-TARGET/, or $2) with clang from Debian (scripts/install-deps.sh
 # installs clang-14 and libclang-rt-14-dev). Exit 0: no finding. Otherwise
 # the failing input is left in the build tree and its path printed: keep it
 # in tests/fuzz/TARGET/regressions/ so that the ctest
 # TARGET_fuzz_regressions replays it from then on.
 #
-#   scripts/fuzz.sh robot_protocol|pipeline_file [BUILD_DIR]
+#   scripts/fuzz.sh robot_protocol|pipeline_file|study_file [BUILD_DIR]
 #   FUZZ_SECONDS=600 scripts/fuzz.sh pipeline_file
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -33,6 +34,9 @@ mkdir -p "$corpus" "$build/findings"
 cp -n "tests/fuzz/$target/regressions/"* "$corpus/" 2>/dev/null || true
 if [ "$target" = pipeline_file ]; then  # the ready pipelines as seeds
   find configs -name '*.toml' | while read -r f; do cp -n "$f" "$corpus/seed-${f//\//-}"; done
+fi
+if [ "$target" = study_file ]; then  # the ready studies as seeds
+  find configs/studies -name '*.toml' | while read -r f; do cp -n "$f" "$corpus/seed-${f//\//-}"; done
 fi
 echo "fuzzing $target for ${seconds} s"
 # -rss_limit_mb: a huge input must be refused, not grown into; -timeout: a

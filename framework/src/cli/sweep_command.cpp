@@ -82,6 +82,9 @@ void prepare_study_dir(const std::string& dir, const Study& study, bool force) {
 // known as this study's and resumes when run again.
 int run_planned(const Study& study, const StudyPlan& plan, const SweepCommandOptions& opt, int shard, int shards,
                 int jobs) {
+  std::error_code ec;
+  fs::create_directories(opt.out_dir, ec);
+  if (ec) throw OutputError("cannot write " + opt.out_dir + ": " + ec.message());
   write_study_info(opt.out_dir, {study.name, study.path, shard, shards, static_cast<long long>(study.cases.size()),
                                  static_cast<long long>(plan.cases.size())});
   SweepOptions so;

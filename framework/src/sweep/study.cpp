@@ -1,5 +1,6 @@
 #include "sweep/study.hpp"
 
+#include "config/key_depth.hpp"
 #include "sweep/fnv_hash.hpp"
 #include "sweep/toml_text.hpp"
 #include "util/checked_file.hpp"
@@ -275,17 +276,21 @@ void expand_cases(Study& s) {
 bool in_shard(int index, int shard, int shards) { return index % shards == shard - 1; }
 
 Study load_study(const std::string& path) {
+  const ReadResult file = try_read_regular_file(path, kMaxPipelineFileBytes, "a study file");
+  if (!file.reason.empty()) throw LocatedError(SourceLoc{path, 0, 0}, "cannot read the study file: " + file.reason);
+  return parse_study(file.text, path);
+}
+
+Study parse_study(const std::string& text, const std::string& path) {
   Study s;
   s.path = path;
+  // The pipeline file's nesting cap: toml++ recurses once per level.
+  check_key_depth(text, path);
   toml::table root;
   try {
-    const ReadResult file = try_read_regular_file(path, kMaxPipelineFileBytes, "a study file");
-    if (!file.reason.empty()) throw LocatedError(SourceLoc{path, 0, 0}, "cannot read the study file: " + file.reason);
-    root = toml::parse(file.text, path);
+    root = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
-    if (b.line == 0)
-      throw LocatedError(SourceLoc{path, 0, 0}, "cannot read the study file: " + std::string(e.description()));
     throw LocatedError(SourceLoc{path, static_cast<int>(b.line), static_cast<int>(b.column)},
                        "syntax error: " + std::string(e.description()));
   }

@@ -90,6 +90,9 @@ inline constexpr std::uint64_t kMaxStudyCases = 1'000'000;
 // kMaxPipelineFileBytes, util/checked_file.hpp) and expands its cases.
 // Throws LocatedError. (The cases' pipelines are checked by plan_study().)
 Study load_study(const std::string& path);
+// The same from the file's text (`path` names it in messages and is what
+// the groups' pipelines are relative to).
+Study parse_study(const std::string& text, const std::string& path);
 
 // Which of `count` cases shard `shard` of `shards` runs (1-based): every
 // shards-th case, so shards get similar mixtures of the axes.
