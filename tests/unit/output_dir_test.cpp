@@ -7,6 +7,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -47,6 +48,8 @@ TEST_CASE("output dir: an earlier run is refused without --force and removed fil
   const fs::path d = fresh_dir("unit-earlier");
   for (const char* f : {"config.toml", "log.csv", "summary.json", "first.png", "report/report.md", "report/a.png"})
     touch(d / f);
+  // A report's figure is its own by the report's manifest, not by its name.
+  softservo::host::record_output((d / "report" / "a.png").string());
   try {
     prepare_output_dir(d.string(), softservo::host::run_layout(), false);
     FAIL("an earlier run was not refused");
@@ -85,6 +88,59 @@ TEST_CASE("output dir: --force never removes a file softservo did not write") {
   fs::create_symlink("/dev/null", l / "log.csv");
   CHECK_NOTHROW(prepare_output_dir(l.string(), softservo::host::run_layout(), true));
   CHECK(fs::is_symlink(l / "log.csv"));
+}
+
+TEST_CASE("output dir: a file a pattern names is own only when the manifest lists it") {
+  using softservo::host::record_output;
+  using softservo::host::report_layout;
+  using softservo::host::study_layout;
+  for (const auto* layout : {&report_layout(), &study_layout()}) {
+    const fs::path d = fresh_dir("manifest-" + layout->what);
+    const std::string figure = layout == &report_layout() ? "errors.png" : "axis_gain.png";
+    const std::string users = layout == &report_layout() ? "holiday.png" : "axis_notes.png";
+    touch(d / (layout == &report_layout() ? "report.md" : "results.csv"));
+    record_output((d / figure).string());
+    touch(d / figure);
+    touch(d / users);  // the user's, though the pattern matches it
+    CAPTURE(layout->what);
+    const auto c = softservo::host::inspect_output_dir(d.string(), *layout);
+    CHECK(std::find(c.own.begin(), c.own.end(), figure) != c.own.end());
+    CHECK(std::find(c.foreign.begin(), c.foreign.end(), users) != c.foreign.end());
+    try {
+      prepare_output_dir(d.string(), *layout, true);
+      FAIL("a file softservo did not write was not refused");
+    } catch (const softservo::Error& e) {
+      CHECK(std::string(e.what()).find("files softservo did not write (" + users + ")") != std::string::npos);
+    }
+    CHECK(fs::exists(d / users));
+    CHECK(fs::exists(d / figure));
+    fs::remove(d / users);
+    prepare_output_dir(d.string(), *layout, true);
+    CHECK(fs::is_empty(d));  // the figures, the fixed names and the manifest itself
+  }
+  // A recording's frames have the recorder's fixed form.
+  const fs::path r = fresh_dir("manifest-recording");
+  for (const char* f : {"index.csv", "frame_000000.png", "frame_000001.png"}) touch(r / f);
+  touch(r / "frame_mine.png");
+  const auto c = softservo::host::inspect_output_dir(r.string(), softservo::host::recording_layout());
+  CHECK(c.own.size() == 3);
+  CHECK(c.foreign == std::vector<std::string>{"frame_mine.png"});
+}
+
+TEST_CASE("softservo report --force never removes a .png it did not write") {
+  const std::string cfg = source_path("configs/linear_point_2dof.toml");
+  const fs::path out = fresh_dir("cli-report-foreign");
+  REQUIRE(run_command(host_binary() + " run " + cfg + " --quiet --out " + out.string()).exit_code == 0);
+  const std::string report = host_binary() + " report " + out.string();
+  REQUIRE(run_command(report).exit_code == 0);
+  touch(out / "report" / "photo.png");
+  const auto refused = run_command(report + " --force");
+  CHECK(refused.exit_code == 2);
+  CHECK(first_line(refused.output).find("files softservo did not write (photo.png)") != std::string::npos);
+  CHECK(fs::exists(out / "report" / "photo.png"));
+  CHECK(fs::exists(out / "report" / "report.md"));
+  fs::remove(out / "report" / "photo.png");
+  CHECK(run_command(report + " --force").exit_code == 0);
 }
 
 TEST_CASE("output dir: a path that is a file is refused") {

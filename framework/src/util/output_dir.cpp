@@ -4,10 +4,12 @@
 #include "util/checked_file.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <set>
+#include <string_view>
 #include <system_error>
 
 #include <fcntl.h>
@@ -19,13 +21,21 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A name against a pattern with at most one '*'.
+// A name against a pattern: '#' is one decimal digit, and at most one '*'
+// stands for any text.
+bool same_chars(std::string_view name, std::string_view pattern) {
+  if (name.size() != pattern.size()) return false;
+  for (std::size_t i = 0; i < name.size(); ++i)
+    if (pattern[i] == '#' ? !std::isdigit(static_cast<unsigned char>(name[i])) : name[i] != pattern[i]) return false;
+  return true;
+}
+
 bool matches(const std::string& name, const std::string& pattern) {
   const auto star = pattern.find('*');
-  if (star == std::string::npos) return name == pattern;
+  if (star == std::string::npos) return same_chars(name, pattern);
   const std::string head = pattern.substr(0, star), tail = pattern.substr(star + 1);
-  return name.size() >= head.size() + tail.size() && name.compare(0, head.size(), head) == 0 &&
-         name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+  return name.size() >= head.size() + tail.size() && same_chars(std::string_view(name).substr(0, head.size()), head) &&
+         same_chars(std::string_view(name).substr(name.size() - tail.size()), tail);
 }
 
 bool any_match(const std::string& name, const std::vector<std::string>& patterns) {
@@ -178,7 +188,8 @@ const OutputLayout& report_layout() {
 }
 
 const OutputLayout& recording_layout() {
-  static const OutputLayout l{"recording", {"index.csv", "frame_*.png"}, {}, {}};
+  // The recorder's own numbering (media/frame_recorder.cpp): a fixed form, not a glob.
+  static const OutputLayout l{"recording", {"index.csv", "frame_######.png"}, {}, {}};
   return l;
 }
 

@@ -22,8 +22,9 @@
 
 namespace softservo::host {
 
-// What one kind of output directory holds: the names it writes (exact, or
-// one '*' standing for any text) and its own subdirectories, each with its
+// What one kind of output directory holds: the names it writes (exact, with
+// '#' for one digit, or one '*' standing for any text: such a name is own
+// only when the directory's manifest lists it) and its own subdirectories, each with its
 // own layout. An empty subdirectory is never counted as a file.
 struct OutputLayout {
   std::string what;                // "run", "report", "study", "recording"
@@ -42,7 +43,7 @@ struct OutputLayout {
 const OutputLayout& run_layout();        // config.toml, log.csv, summary.json, first/last.png, report/
 const OutputLayout& report_layout();     // report.md and its figures (.png, .dat, .gp)
 const OutputLayout& study_layout();      // results.csv, summary.md, study.json, axis_* figures, cases/<id>/
-const OutputLayout& recording_layout();  // index.csv, frame_*.png
+const OutputLayout& recording_layout();  // index.csv, frame_NNNNNN.png
 
 // What a directory holds, relative to a layout (paths relative to it,
 // subdirectories with a trailing '/').
