@@ -8,6 +8,9 @@
 
 #include <doctest/doctest.h>
 
+#include <sys/stat.h>
+
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -186,7 +189,8 @@ TEST_CASE("the host process loads only the libraries its pipeline uses, also fro
   // Another SDK's verdict on the same file is neither used nor dropped: two
   // installed hosts share one cache.
   const fs::path cache = dir / "cache" / "softservo" / "plugin-probe.tsv";
-  std::ofstream(cache, std::ios::app) << lib.string() << "\t" << fs::file_size(lib) << " 0 9.9.9/9.9 unsafe\tother\t\n";
+  std::ofstream(cache, std::ios::app) << lib.string() << "\t" << fs::file_size(lib)
+                                      << " 0 0 0 0 9.9.9/9.9 unsafe\tother\t\n";
   r = softservo::testing::run_command(validate + " --set 'features[0].plugin=\"test_announcing\"'");
   CHECK_MESSAGE(r.exit_code == 0, r.output);
   CHECK(loads() == 5);  // the host itself: its own verdict is cached
@@ -197,4 +201,76 @@ TEST_CASE("the host process loads only the libraries its pipeline uses, also fro
   std::ifstream in(cache);
   const std::string text((std::istreambuf_iterator<char>(in)), {});
   CHECK(text.find("9.9.9/9.9 unsafe\tother") != std::string::npos);
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// `from`'s bytes, padded with zeros to `size` (an ELF file ends where its
+// section table says; what follows is never read).
+void write_padded(const fs::path& from, const fs::path& to, std::uintmax_t size) {
+  std::ifstream in(from, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  bytes.resize(static_cast<std::size_t>(size), '\0');
+  std::ofstream(to, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+}  // namespace
+
+TEST_CASE("the probe cache is not fooled by a library swapped in with the same size and mtime") {
+  const fs::path dir = fs::path(SOFTSERVO_BINARY_DIR) / "test-runs" / "probe-swap";
+  const fs::path good = test_plugin("good_plugin"), bad = test_plugin("crashing_at_exit_plugin");
+  const std::uintmax_t size = std::max(fs::file_size(good), fs::file_size(bad));
+  for (const bool in_place : {false, true}) {
+    CAPTURE(in_place);
+    fs::remove_all(dir);
+    fs::create_directories(dir / "plugins");
+    const fs::path lib = dir / "plugins" / "swapped.so";
+    write_padded(good, lib, size);
+    const std::string plugins = "XDG_CACHE_HOME=" + (dir / "cache").string() + " SOFTSERVO_PLUGIN_PROBE=on " +
+                                softservo::testing::host_binary() + " plugins --plugin-path " +
+                                (dir / "plugins").string() + " 2>&1";
+    auto r = softservo::testing::run_command(plugins);
+    REQUIRE_MESSAGE(r.exit_code == 0, r.output);
+    REQUIRE(r.output.find("warning: skipped") == std::string::npos);  // judged safe, and cached
+    const auto mtime = fs::last_write_time(lib);
+    if (in_place) {
+      write_padded(bad, lib, size);  // the same inode: its ctime changes
+    } else {
+      write_padded(bad, dir / "plugins" / "new.tmp", size);  // a new inode, renamed over it
+      fs::rename(dir / "plugins" / "new.tmp", lib);
+    }
+    fs::last_write_time(lib, mtime);
+    REQUIRE(fs::file_size(lib) == size);
+    r = softservo::testing::run_command(plugins);
+    INFO(r.output);
+    CHECK(r.exit_code == 0);  // not SIGSEGV: probed again, and skipped
+    CHECK(r.output.find("crashed at exit") != std::string::npos);
+  }
+}
+
+TEST_CASE("the probe cache as a FIFO, /dev/zero or /dev/full is not used, and nothing hangs") {
+  const fs::path dir = fs::path(SOFTSERVO_BINARY_DIR) / "test-runs" / "probe-special";
+  for (const std::string special : {"fifo", "/dev/zero", "/dev/full"}) {
+    CAPTURE(special);
+    fs::remove_all(dir);
+    fs::create_directories(dir / "cache" / "softservo");
+    const fs::path cache = dir / "cache" / "softservo" / "plugin-probe.tsv";
+    if (special == "fifo")
+      REQUIRE(::mkfifo(cache.c_str(), 0644) == 0);
+    else
+      fs::create_symlink(special, cache);
+    const auto r = softservo::testing::run_argv(
+        {"/bin/sh", "-c",
+         "XDG_CACHE_HOME=" + (dir / "cache").string() + " SOFTSERVO_PLUGIN_PROBE=on " +
+             softservo::testing::host_binary() + " plugins --plugin-path " + SOFTSERVO_TEST_PLUGIN_DIR + " 2>&1"},
+        60);
+    INFO(r.output);
+    CHECK(!r.exit.timed_out);
+    CHECK(r.exit_code == 0);
+    CHECK(r.output.find("warning: plugin probe cache " + cache.string() + " is not a regular file: not used") !=
+          std::string::npos);
+    CHECK(!fs::is_regular_file(fs::symlink_status(cache)));  // left as the user made it
+  }
 }
