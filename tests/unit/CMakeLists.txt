@@ -1,5 +1,5 @@
 softservo_add_test(host_unit_tests
-  SOURCES convergence_test.cpp deferred_pixels_test.cpp observer_test.cpp suggest_test.cpp params_test.cpp settings_test.cpp whole_settings_test.cpp loader_test.cpp config_test.cpp loop_test.cpp cli_test.cpp report_test.cpp output_dir_test.cpp kinds_test.cpp
+  SOURCES convergence_test.cpp deferred_pixels_test.cpp observer_test.cpp suggest_test.cpp params_test.cpp settings_test.cpp whole_settings_test.cpp loader_test.cpp config_test.cpp loop_test.cpp cli_test.cpp report_test.cpp output_dir_test.cpp kinds_test.cpp input_files_test.cpp
   LIBRARIES softservo_framework
   LABELS unit)
 target_compile_definitions(host_unit_tests PRIVATE SOFTSERVO_TEST_PLUGIN_DIR="${SOFTSERVO_TEST_PLUGIN_DIR}")
