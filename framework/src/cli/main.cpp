@@ -30,6 +30,50 @@ std::string one_of(const std::vector<std::string>& words) {
   return out;
 }
 
+// A file-size limit (`ulimit -f`) would kill the process at the write that
+// crosses it, with no error line and outputs cut short; ignored, the write
+// fails with EFBIG and is reported as any failed write is: "error: cannot
+// write PATH: File too large", outputs complete, exit 1. (Inherited across
+// exec: the sweep's cases and gnuplot behave alike.)
+void ignore_file_size_signal() { std::signal(SIGXFSZ, SIG_IGN); }
+
+// `sweep` and `sweep merge`, with --jobs and --shard kept as typed: the
+// command parses them strictly (CLI11 would take "0x10" and " 1").
+struct SweepCli {
+  softservo::host::SweepCommandOptions opt;
+  std::string jobs, shard;
+  CLI::Option *jobs_option = nullptr, *shard_option = nullptr;
+  std::vector<std::string> merge_dirs;
+  std::string merge_out;
+  bool merge_force = false;
+  CLI::App *cmd = nullptr, *merge = nullptr;
+
+  // The options with --jobs and --shard where given (even as "").
+  softservo::host::SweepCommandOptions given() const {
+    softservo::host::SweepCommandOptions o = opt;
+    if (jobs_option->count() > 0) o.jobs = jobs;
+    if (shard_option->count() > 0) o.shard = shard;
+    return o;
+  }
+};
+
+void add_sweep_command(CLI::App& app, SweepCli& s) {
+  s.opt.default_jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  s.cmd = app.add_subcommand("sweep",
+                             "run a study: a pipeline over a grid of overrides, each case "
+                             "in its own process (docs/studies.md)");
+  s.cmd->add_option("study", s.opt.study, "study file (TOML)");
+  s.cmd->add_option("--out", s.opt.out_dir, "output directory: results.csv, summary.md, figures, cases/");
+  s.jobs_option = s.cmd->add_option("--jobs,-j", s.jobs, "cases run at once (default: the number of cores)");
+  s.shard_option = s.cmd->add_option("--shard", s.shard, "I/N: run only the I-th of N deterministic slices");
+  s.cmd->add_flag("--dry-run", s.opt.dry_run, "check every case and print its command; run nothing");
+  s.cmd->add_flag("--force", s.opt.force, "start afresh: replace an earlier study in --out instead of resuming it");
+  s.merge = s.cmd->add_subcommand("merge", "join the results of shards of one study");
+  s.merge->add_option("dirs", s.merge_dirs, "the shards' output directories")->required();
+  s.merge->add_option("--out", s.merge_out, "output directory")->required();
+  s.merge->add_flag("--force", s.merge_force, "replace an earlier merge in --out");
+}
+
 CLI::App* add_run_command(CLI::App& app, softservo::host::RunCommandOptions& o) {
   auto* cmd = app.add_subcommand("run", "run a pipeline until it converges, times out or faults");
   cmd->add_option("config", o.config, "pipeline file (TOML)")->required();
@@ -77,12 +121,7 @@ int main(int argc, char** argv) {
   // First of all (cli/stop_signals.hpp); the commands that never poll for
   // it get the default action back below.
   install_stop_signal_handlers();
-  // A file-size limit (`ulimit -f`) would kill the process at the write
-  // that crosses it, with no error line and outputs cut short; ignored, the
-  // write fails with EFBIG and is reported as any failed write is:
-  // "error: cannot write PATH: File too large", outputs complete, exit 1.
-  // (Inherited across exec: the sweep's cases and gnuplot behave alike.)
-  std::signal(SIGXFSZ, SIG_IGN);
+  ignore_file_size_signal();
   CLI::App app{"softservo: model-free visually servoed deformation control of elastic objects"};
   app.require_subcommand(1);
   // Global options may also follow the subcommand: `softservo plugins --plugin-path DIR`.
@@ -93,25 +132,10 @@ int main(int argc, char** argv) {
   RunCommandOptions run;
   auto* run_cmd = add_run_command(app, run);
 
-  SweepCommandOptions sweep;
-  sweep.default_jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::string sweep_jobs, sweep_shard;
-  auto* sweep_cmd = app.add_subcommand("sweep",
-                                       "run a study: a pipeline over a grid of overrides, each case "
-                                       "in its own process (docs/studies.md)");
-  sweep_cmd->add_option("study", sweep.study, "study file (TOML)");
-  sweep_cmd->add_option("--out", sweep.out_dir, "output directory: results.csv, summary.md, figures, cases/");
-  auto* jobs_opt = sweep_cmd->add_option("--jobs,-j", sweep_jobs, "cases run at once (default: the number of cores)");
-  auto* shard_opt = sweep_cmd->add_option("--shard", sweep_shard, "I/N: run only the I-th of N deterministic slices");
-  sweep_cmd->add_flag("--dry-run", sweep.dry_run, "check every case and print its command; run nothing");
-  sweep_cmd->add_flag("--force", sweep.force, "start afresh: replace an earlier study in --out instead of resuming it");
-  std::vector<std::string> merge_dirs;
-  std::string merge_out;
-  auto* merge_cmd = sweep_cmd->add_subcommand("merge", "join the results of shards of one study");
-  merge_cmd->add_option("dirs", merge_dirs, "the shards' output directories")->required();
-  merge_cmd->add_option("--out", merge_out, "output directory")->required();
-  bool merge_force = false;
-  merge_cmd->add_flag("--force", merge_force, "replace an earlier merge in --out");
+  SweepCli sweep;
+  add_sweep_command(app, sweep);
+  auto* sweep_cmd = sweep.cmd;
+  auto* merge_cmd = sweep.merge;
 
   std::string validate_config;
   std::vector<std::string> validate_overrides;
@@ -177,16 +201,13 @@ int main(int argc, char** argv) {
   if (!*run_cmd && !*sweep_cmd && !*identify_cmd) restore_default_stop_signals();
   try {
     if (*run_cmd) return run_command(common, run);
-    if (*merge_cmd) return sweep_merge_command(merge_dirs, merge_out, merge_force);
+    if (*merge_cmd) return sweep_merge_command(sweep.merge_dirs, sweep.merge_out, sweep.merge_force);
     if (*sweep_cmd) {
-      if (sweep.study.empty() || sweep.out_dir.empty()) {
+      if (sweep.opt.study.empty() || sweep.opt.out_dir.empty()) {
         std::cerr << "error: sweep needs a study file and --out DIR: softservo sweep STUDY.toml --out DIR\n";
         return kExitUsage;
       }
-      // Given (even as ""): parsed strictly by the command.
-      if (jobs_opt->count() > 0) sweep.jobs = sweep_jobs;
-      if (shard_opt->count() > 0) sweep.shard = sweep_shard;
-      return sweep_command(common, sweep);
+      return sweep_command(common, sweep.given());
     }
     if (*validate_cmd) return validate_command(common, validate_config, validate_overrides);
     if (*plugins_cmd) return plugins_command(common);
