@@ -1,5 +1,7 @@
 #include "world_server.hpp"
 
+#include "util/messages.hpp"
+
 #include <cv_bridge/cv_bridge.h>
 #include <geometry_msgs/PolygonStamped.h>
 #include <geometry_msgs/PoseStamped.h>
@@ -101,8 +103,8 @@ class RosPorts final : public WorldPorts {
 int serve_ros1(host::Pipeline& p, const ServerOptions& opt, const std::atomic<bool>& quit, int argc, char** argv) {
   ros::init(argc, argv, "softservo_sim", ros::init_options::NoSigintHandler);
   if (!ros::master::check()) {
-    std::cerr << "error: softservo-sim-node: no ROS master at " << ros::master::getURI()
-              << " (start roscore, or set ROS_MASTER_URI)\n";
+    host::print_error("softservo-sim-node: no ROS master at " + ros::master::getURI() +
+                      " (start roscore, or set ROS_MASTER_URI)");
     return 2;
   }
   ros::NodeHandle nh;
@@ -114,7 +116,7 @@ int serve_ros1(host::Pipeline& p, const ServerOptions& opt, const std::atomic<bo
     try {
       robots = make_ports(p, opt);
     } catch (const std::exception& e) {
-      std::cerr << "error: softservo-sim-node: " << e.what() << "\n";
+      host::print_error(std::string("softservo-sim-node: ") + e.what());
       return 2;
     }
     const bool track = opt.track && p.camera;

@@ -1,6 +1,7 @@
 #include "node_command.hpp"
 
 #include "cli/commands.hpp"
+#include "util/messages.hpp"
 
 #include <softservo/interrupt.hpp>
 #include <softservo/settings.hpp>
@@ -9,7 +10,6 @@
 
 #include <csignal>
 #include <cstdlib>
-#include <iostream>
 
 namespace softservo::simnode {
 
@@ -35,10 +35,9 @@ struct RobotAxes {
 };
 
 int usage(const char* program, const std::string& why) {
-  std::cerr << "error: " << why << "\n"
-            << "usage: " << program
-            << " CONFIG [--set KEY=VALUE]... [--ns NS] [--command-timeout S] [--plugin-path DIR]... [--track] "
-               "[NAME:=VALUE]...\n";
+  host::print_error(why + "\nusage: " + program +
+                    " CONFIG [--set KEY=VALUE]... [--ns NS] [--command-timeout S] [--plugin-path DIR]... [--track] "
+                    "[NAME:=VALUE]...");
   return host::kExitUsage;
 }
 
@@ -86,7 +85,7 @@ int load_node_command(int argc, char** argv, const char* program, NodeCommand& o
     out.loaded = host::load_pipeline(common, config, overrides);
     out.pipeline = host::Pipeline::build(out.loaded.config, *out.loaded.registry);
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    host::print_error(e.what());
     return host::kExitUsage;
   }
   opt.period = out.loaded.config.task.period;

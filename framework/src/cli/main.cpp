@@ -3,6 +3,7 @@
 #include "cli/stop_signals.hpp"
 #include "scaffold/templates.hpp"
 #include "util/checked_file.hpp"
+#include "util/messages.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -10,7 +11,6 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdlib>
-#include <iostream>
 #include <thread>
 #include <vector>
 
@@ -30,50 +30,6 @@ std::string one_of(const std::vector<std::string>& words) {
   return out;
 }
 
-// A file-size limit (`ulimit -f`) would kill the process at the write that
-// crosses it, with no error line and outputs cut short; ignored, the write
-// fails with EFBIG and is reported as any failed write is: "error: cannot
-// write PATH: File too large", outputs complete, exit 1. (Inherited across
-// exec: the sweep's cases and gnuplot behave alike.)
-void ignore_file_size_signal() { std::signal(SIGXFSZ, SIG_IGN); }
-
-// `sweep` and `sweep merge`, with --jobs and --shard kept as typed: the
-// command parses them strictly (CLI11 would take "0x10" and " 1").
-struct SweepCli {
-  softservo::host::SweepCommandOptions opt;
-  std::string jobs, shard;
-  CLI::Option *jobs_option = nullptr, *shard_option = nullptr;
-  std::vector<std::string> merge_dirs;
-  std::string merge_out;
-  bool merge_force = false;
-  CLI::App *cmd = nullptr, *merge = nullptr;
-
-  // The options with --jobs and --shard where given (even as "").
-  softservo::host::SweepCommandOptions given() const {
-    softservo::host::SweepCommandOptions o = opt;
-    if (jobs_option->count() > 0) o.jobs = jobs;
-    if (shard_option->count() > 0) o.shard = shard;
-    return o;
-  }
-};
-
-void add_sweep_command(CLI::App& app, SweepCli& s) {
-  s.opt.default_jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  s.cmd = app.add_subcommand("sweep",
-                             "run a study: a pipeline over a grid of overrides, each case "
-                             "in its own process (docs/studies.md)");
-  s.cmd->add_option("study", s.opt.study, "study file (TOML)");
-  s.cmd->add_option("--out", s.opt.out_dir, "output directory: results.csv, summary.md, figures, cases/");
-  s.jobs_option = s.cmd->add_option("--jobs,-j", s.jobs, "cases run at once (default: the number of cores)");
-  s.shard_option = s.cmd->add_option("--shard", s.shard, "I/N: run only the I-th of N deterministic slices");
-  s.cmd->add_flag("--dry-run", s.opt.dry_run, "check every case and print its command; run nothing");
-  s.cmd->add_flag("--force", s.opt.force, "start afresh: replace an earlier study in --out instead of resuming it");
-  s.merge = s.cmd->add_subcommand("merge", "join the results of shards of one study");
-  s.merge->add_option("dirs", s.merge_dirs, "the shards' output directories")->required();
-  s.merge->add_option("--out", s.merge_out, "output directory")->required();
-  s.merge->add_flag("--force", s.merge_force, "replace an earlier merge in --out");
-}
-
 CLI::App* add_run_command(CLI::App& app, softservo::host::RunCommandOptions& o) {
   auto* cmd = app.add_subcommand("run", "run a pipeline until it converges, times out or faults");
   cmd->add_option("config", o.config, "pipeline file (TOML)")->required();
@@ -86,7 +42,7 @@ CLI::App* add_run_command(CLI::App& app, softservo::host::RunCommandOptions& o) 
   cmd->add_flag("--snapshot", o.snapshot, "write PNGs of the first and last frames into the output directory");
   cmd->add_flag("--display", o.display, "show the camera view in a window");
   cmd->add_flag("--pick", o.pick, "click the tracker's initial points on the first camera frame before the run");
-  cmd->add_flag("--quiet", o.quiet, "print only the result line");
+  cmd->add_flag("--quiet", o.quiet, "print only the result line, warnings and errors");
   cmd->add_flag("--force", o.force, "replace an earlier run in --out (and an earlier recording in --record)");
   return cmd;
 }
@@ -114,6 +70,52 @@ CLI::App* add_conformance_command(CLI::App& app, softservo::host::ConformanceCom
   return cmd;
 }
 
+// A file-size limit (`ulimit -f`) would kill the process at the write that
+// crosses it, with no error line and outputs cut short; ignored, the write
+// fails with EFBIG and is reported as any failed write is: "error: cannot
+// write PATH: File too large", outputs complete, exit 1. (Inherited across
+// exec: the sweep's cases and gnuplot behave alike.)
+void ignore_file_size_signal() { std::signal(SIGXFSZ, SIG_IGN); }
+
+// `sweep` and its `merge` subcommand, with what they are given.
+// --jobs and --shard are kept as typed: the command parses them strictly
+// (CLI11 would take "0x10" and " 1").
+struct SweepCli {
+  softservo::host::SweepCommandOptions options;
+  std::string jobs, shard;
+  CLI::Option *jobs_option = nullptr, *shard_option = nullptr;
+  std::vector<std::string> merge_dirs;
+  std::string merge_out;
+  bool merge_force = false;
+  CLI::App* cmd = nullptr;
+  CLI::App* merge_cmd = nullptr;
+
+  // The options with --jobs and --shard where given (even as "").
+  softservo::host::SweepCommandOptions given() const {
+    softservo::host::SweepCommandOptions o = options;
+    if (jobs_option->count() > 0) o.jobs = jobs;
+    if (shard_option->count() > 0) o.shard = shard;
+    return o;
+  }
+};
+
+void add_sweep_command(CLI::App& app, SweepCli& s) {
+  s.options.default_jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  s.cmd = app.add_subcommand("sweep",
+                             "run a study: a pipeline over a grid of overrides, each case "
+                             "in its own process (docs/studies.md)");
+  s.cmd->add_option("study", s.options.study, "study file (TOML)");
+  s.cmd->add_option("--out", s.options.out_dir, "output directory: results.csv, summary.md, figures, cases/");
+  s.jobs_option = s.cmd->add_option("--jobs,-j", s.jobs, "cases run at once (default: the number of cores)");
+  s.shard_option = s.cmd->add_option("--shard", s.shard, "I/N: run only the I-th of N deterministic slices");
+  s.cmd->add_flag("--dry-run", s.options.dry_run, "check every case and print its command; run nothing");
+  s.cmd->add_flag("--force", s.options.force, "start afresh: replace an earlier study in --out instead of resuming it");
+  s.merge_cmd = s.cmd->add_subcommand("merge", "join the results of shards of one study");
+  s.merge_cmd->add_option("dirs", s.merge_dirs, "the shards' output directories")->required();
+  s.merge_cmd->add_option("--out", s.merge_out, "output directory")->required();
+  s.merge_cmd->add_flag("--force", s.merge_force, "replace an earlier merge in --out");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -128,14 +130,17 @@ int main(int argc, char** argv) {
   app.fallthrough();
   CommonOptions common;
   app.add_option("--plugin-path", common.plugin_paths, "extra plugin directory (searched first; repeatable)");
+  std::string log_level;
+  app.add_option("--log-level", log_level,
+                 "lowest level of message written on stderr: debug, info (default), warning or error "
+                 "(also SOFTSERVO_LOG_LEVEL)")
+      ->check(CLI::IsMember({"debug", "info", "warning", "error"}));
 
   RunCommandOptions run;
   auto* run_cmd = add_run_command(app, run);
 
   SweepCli sweep;
   add_sweep_command(app, sweep);
-  auto* sweep_cmd = sweep.cmd;
-  auto* merge_cmd = sweep.merge;
 
   std::string validate_config;
   std::vector<std::string> validate_overrides;
@@ -191,20 +196,21 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // One line that starts with "error:", like every other error; CLI11's
     // own printer gives its bare message.
-    std::cerr << "error: " << one_line(e.what()) << "\n"
-              << "run `softservo --help` for the commands and options\n";
+    print_error(one_line(e.what()) + "\nrun `softservo --help` for the commands and options");
     return kExitUsage;
   }
 
+  apply_log_options(log_level, *run_cmd && run.quiet);
+
   // run, sweep and identify poll the flag (a driver connecting too); the
   // others end at once on Ctrl-C, as they always did.
-  if (!*run_cmd && !*sweep_cmd && !*identify_cmd) restore_default_stop_signals();
+  if (!*run_cmd && !*sweep.cmd && !*identify_cmd) restore_default_stop_signals();
   try {
     if (*run_cmd) return run_command(common, run);
-    if (*merge_cmd) return sweep_merge_command(sweep.merge_dirs, sweep.merge_out, sweep.merge_force);
-    if (*sweep_cmd) {
-      if (sweep.opt.study.empty() || sweep.opt.out_dir.empty()) {
-        std::cerr << "error: sweep needs a study file and --out DIR: softservo sweep STUDY.toml --out DIR\n";
+    if (*sweep.merge_cmd) return sweep_merge_command(sweep.merge_dirs, sweep.merge_out, sweep.merge_force);
+    if (*sweep.cmd) {
+      if (sweep.options.study.empty() || sweep.options.out_dir.empty()) {
+        print_error("sweep needs a study file and --out DIR: softservo sweep STUDY.toml --out DIR");
         return kExitUsage;
       }
       return sweep_command(common, sweep.given());
@@ -217,10 +223,10 @@ int main(int argc, char** argv) {
     if (*conformance_cmd) return conformance_command(common, conformance);
     if (*new_plugin_cmd) return new_plugin_command(new_plugin_kind, new_plugin_name, new_plugin_dir);
   } catch (const OutputError& e) {
-    std::cerr << "error: " << e.what() << "\n";  // cannot write PATH: reason
+    print_error(e.what());  // cannot write PATH: reason
     return kExitNotConverged;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    print_error(e.what());
     return kExitUsage;
   }
   return kExitUsage;

@@ -4,6 +4,7 @@
 // `softservo conformance`.
 #include "cli/commands.hpp"
 #include "scaffold/templates.hpp"
+#include "util/messages.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -37,23 +38,22 @@ int new_plugin_command(const std::string& kind, const std::string& name, const s
   if (templates.empty()) {
     std::string known;
     for (const auto& k : scaffold::kinds()) known += (known.empty() ? "" : ", ") + k;
-    std::cerr << "error: unknown kind '" << kind << "' (" << known << ")\n";
+    print_error("unknown kind '" + kind + "' (" + known + ")");
     return kExitUsage;
   }
   // The name is the component name, the library name and a C identifier.
   if (!std::regex_match(name, std::regex("[a-z][a-z0-9_]*"))) {
-    std::cerr << "error: plugin name '" << name
-              << "' must be lower case letters, digits and _, starting with a letter\n";
+    print_error("plugin name '" + name + "' must be lower case letters, digits and _, starting with a letter");
     return kExitUsage;
   }
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_empty(dir, ec)) {
-    std::cerr << "error: " << dir << " exists and is not empty; choose a new directory\n";
+    print_error(dir + " exists and is not empty; choose a new directory");
     return kExitUsage;
   }
   fs::create_directories(dir, ec);
   if (ec) {
-    std::cerr << "error: cannot create " << dir << ": " << ec.message() << "\n";
+    print_error("cannot create " + dir + ": " + ec.message());
     return kExitUsage;
   }
   const std::string cls = class_name(name);
@@ -63,7 +63,7 @@ int new_plugin_command(const std::string& kind, const std::string& name, const s
     std::ofstream out(file);
     out << scaffold::substitute(t.text, name, cls, kind);
     if (!out) {
-      std::cerr << "error: cannot write " << file.string() << "\n";
+      print_error("cannot write " + file.string());
       return kExitUsage;
     }
   }

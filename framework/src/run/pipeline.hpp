@@ -55,6 +55,13 @@ struct PipelineComponent {
 // the [estimator] with Context::identifying (softservo/identifiable.hpp).
 enum class BuildPurpose { Run, Identify };
 
+// What every component is told of the run it is built for
+// (Context::clock, Context::out_dir).
+struct RunContext {
+  Clock clock = Clock::Virtual;
+  std::string out_dir;  // the run's output directory; empty: the run writes none
+};
+
 struct Pipeline {
   int m = 0;  // task dimension
   std::shared_ptr<World> world;
@@ -64,9 +71,10 @@ struct Pipeline {
   std::shared_ptr<Estimator> estimator;
   std::shared_ptr<Controller> controller;
   std::vector<RobotSlot> robots;
-  std::vector<ObserverSlot> observers;  // [[observers]]; the loop hands each its view (run/loop.hpp)
-  Vector target;                        // η*, stacked
-  Vector tolerance;                     // per coordinate
+  std::vector<ObserverSlot>
+      observers;     // [[observers]]; the record stage hands each its view (observe/observer_set.hpp)
+  Vector target;     // η*, stacked
+  Vector tolerance;  // per coordinate
 
   // Constructs every component, kind by kind in the kinds table's order
   // (softservo/kinds.hpp: the world first, the features before everything
@@ -74,7 +82,8 @@ struct Pipeline {
   // blocks' dimensions sum to m, the robots' DOFs sum to m, every target
   // has its block's size, every per-coordinate key has 1 or m entries.
   // Errors are LocatedError at the offending key, or PluginError.
-  static Pipeline build(const PipelineConfig& cfg, const Registry& registry, BuildPurpose purpose = BuildPurpose::Run);
+  static Pipeline build(const PipelineConfig& cfg, const Registry& registry, BuildPurpose purpose = BuildPurpose::Run,
+                        const RunContext& run = {});
 
   // Every component, in the kinds table's order (arrays in file order), for
   // what treats them all alike: their log columns, the faults they make.

@@ -1,5 +1,7 @@
 #include "kit.hpp"
 
+#include "isolate.hpp"
+
 #include "softservo/conformance/allocation_counter.hpp"
 #include "synthetic_images.hpp"
 
@@ -113,7 +115,8 @@ Params default_params(const ComponentInfo& info, int m, std::vector<std::string>
   // A tracker's starting points, when it takes them: the dots of the
   // synthetic scene the tracker checks render. A tracker that reads x
   // (its points are a mapping of the robots' coordinates) keeps its own.
-  if (info.kind == Kind::Tracker && !has_trait(info, "reads-x")) {
+  // (An outline tracker's points are not dots: its own count and start.)
+  if (info.kind == Kind::Tracker && !has_trait(info, "reads-x") && !has_trait(info, "outline")) {
     // `initial_points` is the name in-tree trackers use; `initial` the one
     // older third-party trackers may still declare.
     for (const char* key : {"initial_points", "initial"})
@@ -262,6 +265,9 @@ Context make_context(const ComponentInfo& info, Params params, int task_dim, int
   ctx.seed = seed;
   ctx.task_dim = task_dim;
   ctx.feature_points = feature_points;
+  ctx.log = Logger(ctx.instance, info.name);
+  ctx.clock = Clock::Virtual;
+  ctx.out_dir = scratch_output_dir();
   return ctx;
 }
 

@@ -123,6 +123,12 @@ void construct_check(const ComponentInfo& info, const Shape&, const Options& opt
       r.skip("construct", "skipped: source absent (" + built.error + "); the camera checks need a working source");
       return;
     }
+    if (has_trait(info, "needs-display")) {
+      // e.g. media.display: a window needs a graphical session to open in.
+      r.skip("construct", "needs a graphical session (trait needs-display): " + built.error +
+                              "; run the checks under one, e.g. xvfb-run");
+      return;
+    }
     r.fail("construct",
            (opt.points > 0 && info.kind == Kind::Feature ? fmt::format("at --points {}: ", opt.points)
                                                          : std::string("the default config does not construct: ")) +

@@ -23,8 +23,11 @@ Suite suite(KindTag<World>) { return {{}, kNoShape}; }
 Suite suite(KindTag<Camera>) { return {camera_checks(), kNoShape}; }
 Suite suite(KindTag<Tracker>) { return {tracker_checks(), kNoShape}; }
 Suite suite(KindTag<Feature>) {
+  // Every small n, then the sizes of outlines: a Fourier descriptor of K
+  // harmonics needs 2K + 1 points at least.
   std::vector<Shape> points;
   for (int n = 1; n <= 8; ++n) points.push_back({0, n});
+  for (int n : {13, 16, 32, 64}) points.push_back({0, n});
   return {feature_checks(), points};
 }
 Suite suite(KindTag<Estimator>) { return {estimator_checks(), kTaskDims}; }

@@ -22,6 +22,7 @@
 #pragma once
 
 #include "softservo/kinds.hpp"
+#include "softservo/log.hpp"
 #include "softservo/params.hpp"
 #include "softservo/types.hpp"
 
@@ -36,6 +37,14 @@ namespace softservo {
 // The kind's name (its row of softservo/kinds.hpp: "feature"), or "?" for a
 // value no row has.
 const char* to_string(Kind k);
+
+// How the run's loop time relates to real time (`softservo run --clock`).
+// Since API minor 8.
+enum class Clock {
+  Virtual,  // loop time advances one period per cycle, as fast as the CPU allows: no deadline exists
+  Wall,     // one cycle per period of real time: a late cycle misses its deadline
+};
+const char* to_string(Clock c);  // "virtual", "wall"
 
 // Everything the host tells a component at construction.
 struct Context {
@@ -53,6 +62,20 @@ struct Context {
   // [estimator] only: built for `softservo identify` (identifiable.hpp), so
   // the parameters that identification produces may be missing.
   bool identifying = false;
+  // The component's channel to the host's log, prefixed "[INSTANCE] (NAME) "
+  // (softservo/log.hpp; API minor 7). Copy it into the component: its
+  // messages are [loop]-safe.
+  Logger log;
+  // Since API minor 8 (after every older field, so a plugin built for an
+  // older minor reads the fields it knows where they always were):
+  // the run's clock. In virtual time a component may wait for its own work
+  // (an observer for its writer) without costing the run anything but wall
+  // time; in wall-clock time it must not.
+  Clock clock = Clock::Virtual;
+  // The directory the run writes its outputs into (`run --out`); empty when
+  // it writes none (`validate`, a run without files). A component that
+  // writes files of its own resolves a relative path against it.
+  std::string out_dir;
 };
 
 // Base of every component. Not copyable: components own resources.
