@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <system_error>
+#include <variant>
 
 namespace softservo::host {
 
@@ -41,14 +42,18 @@ void append_observer_options(ConfigDocument& doc, const RunCommandOptions& opt) 
   if (opt.display) doc.append_table("observers", {"plugin=\"media.display\""}, "--display");
 }
 
-// A string parameter the resolver filled in (the media observers declare
-// their paths with defaults); "" when absent. Read by name without the
-// deprecated Params::get_string.
-std::string text_param(const Params& params, const std::string& name) {
+namespace {
+
+// A media observer's text parameter as the host resolved it (every one the
+// host reads here has a default or is required, so it is always there).
+const std::string& text_param(const Params& params, const std::string& name) {
   const Value* v = params.find(name);
   const auto* text = v ? std::get_if<std::string>(v) : nullptr;
-  return text ? *text : std::string();
+  if (!text) throw ConfigError(name, "parameter '" + name + "' is not a text value");
+  return *text;
 }
+
+}  // namespace
 
 void prepare_observer_outputs(const PipelineConfig& cfg, const std::string& out_dir, bool force) {
   for (const auto& o : cfg.observers) {
