@@ -2,6 +2,7 @@
 #include "cli/commands.hpp"
 #include "cli/stop_signals.hpp"
 #include "scaffold/templates.hpp"
+#include "softservo/version.hpp"
 #include "util/checked_file.hpp"
 #include "util/messages.hpp"
 
@@ -125,6 +126,7 @@ int main(int argc, char** argv) {
   install_stop_signal_handlers();
   ignore_file_size_signal();
   CLI::App app{"softservo: model-free visually servoed deformation control of elastic objects"};
+  app.set_version_flag("--version", std::string("softservo ") + SOFTSERVO_SDK_VERSION);
   app.require_subcommand(1);
   // Global options may also follow the subcommand: `softservo plugins --plugin-path DIR`.
   app.fallthrough();
@@ -148,12 +150,14 @@ int main(int argc, char** argv) {
   validate_cmd->add_option("config", validate_config, "pipeline file (TOML)")->required();
   validate_cmd->add_option("--set", validate_overrides, "override KEY=VALUE (repeatable)");
 
+  bool plugins_json = false, inspect_json = false;
   auto* plugins_cmd = app.add_subcommand("plugins", "list every component: kind, name, version, description");
-
+  plugins_cmd->add_flag("--json", plugins_json, "every component with its parameters, as JSON");
   std::string inspect_name;
   auto* inspect_cmd = app.add_subcommand("inspect", "describe one component and all its parameters");
   inspect_cmd->add_option("name", inspect_name, "component name (or task, safety, plugins, realtime, faults)")
       ->required();
+  inspect_cmd->add_flag("--json", inspect_json, "the same, as JSON");
 
   ConformanceCommandOptions conformance;
   auto* conformance_cmd = add_conformance_command(app, conformance);
@@ -193,6 +197,8 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
     // One line that starts with "error:", like every other error; CLI11's
     // own printer gives its bare message.
@@ -216,8 +222,8 @@ int main(int argc, char** argv) {
       return sweep_command(common, sweep.given());
     }
     if (*validate_cmd) return validate_command(common, validate_config, validate_overrides);
-    if (*plugins_cmd) return plugins_command(common);
-    if (*inspect_cmd) return inspect_command(common, inspect_name);
+    if (*plugins_cmd) return plugins_command(common, plugins_json);
+    if (*inspect_cmd) return inspect_command(common, inspect_name, inspect_json);
     if (*report_cmd) return report_command(report_runs, report_out, report_force);
     if (*identify_cmd) return identify_command(common, identify_config, identify_overrides, identify_out);
     if (*conformance_cmd) return conformance_command(common, conformance);
