@@ -25,9 +25,13 @@ add_library(softservo_conformance STATIC
   src/feature_checks.cpp
   src/estimator_checks.cpp
   src/controller_checks.cpp
+  src/controller_exact_checks.cpp
   src/tracker_checks.cpp
   src/camera_checks.cpp
   src/robot_checks.cpp
+  src/robot_support.cpp
+  src/robot_peer_checks.cpp
+  src/peer.cpp
   src/observer_checks.cpp)
 target_include_directories(softservo_conformance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(softservo_conformance PUBLIC softservo::sdk softservo_alloc_counter

@@ -9,13 +9,25 @@
 // dropped.
 //
 // It listens on 127.0.0.1 unless another address is given explicitly with
-// --host. One client at a time; a client that disconnects, or sends nothing
-// for --timeout seconds, leaves the arm at rest.
+// --host, or on a UNIX socket with --socket PATH. One client at a time; a
+// client that disconnects, or sends nothing for --timeout seconds, leaves
+// the arm at rest.
 //
 //   softservo-robot-server [--host 127.0.0.1] [--port 30100 | 0 = any free]
-//       [--dof 2] [--period 0.004] [--max-velocity V] [--max-acceleration A]
-//       [--initial x0,x1,..] [--limit L] [--timeout 1.0]
-//       [--handshake-timeout 1.0] [--once]
+//       [--socket PATH] [--dof 2] [--period 0.004] [--max-velocity V]
+//       [--max-acceleration A] [--initial x0,x1,..] [--limit L]
+//       [--timeout 1.0] [--handshake-timeout 1.0] [--once] [--report]
+//       [--die-after S] [--hang-after S] [--late S] [--lag S]
+//
+// It is also the reference fake peer of `softservo conformance --peer`:
+// strict where a robot must be (STOP is obeyed at once, commands over the
+// limits are refused, a silent client is dropped) and, on request,
+// adversarial: --die-after S kills itself (SIGKILL) S s after a HELLO,
+// --hang-after S goes silent (connected, reading and sending nothing),
+// --late S answers the HELLO S s late, --lag S sends a STATE only every S s.
+// --report prints `command u0 u1 ...` for each VELOCITY applied and `stop`
+// for each STOP on stdout (what the conformance check quiet-after-stop
+// reads).
 //
 // Every option is checked (limits > 0, whole numbers where counts are
 // meant, every --initial field a number inside --limit); a bad one is one
@@ -31,12 +43,15 @@
 #include <netinet/tcp.h>
 #include <signal.h>
 #include <sys/ioctl.h>
+#include <sys/un.h>
 #include <time.h>
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
@@ -57,6 +72,9 @@ struct Options {
   double timeout = 1.0;            // s without a complete message after HELLO
   double handshake_timeout = 1.0;  // s from connecting to a complete HELLO
   bool once = false;
+  std::string socket_path;                                    // a UNIX socket instead of TCP
+  bool report = false;                                        // `command ...` / `stop` lines on stdout
+  double die_after = -1, hang_after = -1, late = 0, lag = 0;  // adversarial modes (< 0 / 0: off)
   // A client that does not take its STATE within one period (a full socket
   // buffer) is dropped instead of stalling the arm's clock.
   int send_timeout_ms() const { return std::max(1, static_cast<int>(period * 1000)); }
@@ -135,6 +153,18 @@ Options parse(int argc, char** argv) {
       o.handshake_timeout = number(value(), "--handshake-timeout");
     else if (a == "--once")
       o.once = true;
+    else if (a == "--socket")
+      o.socket_path = value();
+    else if (a == "--report")
+      o.report = true;
+    else if (a == "--die-after")
+      o.die_after = number(value(), "--die-after");
+    else if (a == "--hang-after")
+      o.hang_after = number(value(), "--hang-after");
+    else if (a == "--late")
+      o.late = number(value(), "--late");
+    else if (a == "--lag")
+      o.lag = number(value(), "--lag");
     else if (a == "--initial") {
       // Every field is a number: "," or "1,,2" is an error, not zeros.
       const std::string s = value();
@@ -154,6 +184,9 @@ Options parse(int argc, char** argv) {
   if (!(o.period > 0 && o.period <= rp::kMaxHelloPeriod)) usage("--period must be in (0, 1] s");
   if (!(o.timeout > 0 && o.timeout <= 3600)) usage("--timeout must be in (0, 3600] s");
   if (!(o.handshake_timeout > 0 && o.handshake_timeout <= 3600)) usage("--handshake-timeout must be in (0, 3600] s");
+  for (double t : {o.late, o.lag})
+    if (!(t >= 0 && t <= 3600)) usage("--late and --lag must be in [0, 3600] s");
+  if (o.socket_path.size() >= sizeof(sockaddr_un{}.sun_path)) usage("--socket path too long");
   if (have_initial && o.initial.size() != 1 && static_cast<int>(o.initial.size()) != o.dof)
     usage("--initial needs 1 or dof values");
   for (double x0 : o.initial)
@@ -203,6 +236,8 @@ struct Client {
   long idle_periods = 0;  // periods since the last VELOCITY
   double connected_at = 0.0;
   double last_message = 0.0;  // time of the last *complete* message: dribbled bytes do not count
+  double hello_at = -1.0;     // time of its HELLO (the adversarial modes count from it)
+  double last_state = 0.0;    // time of the last STATE sent
 };
 
 bool send(Client& c, rp::MsgType type, const Arm& arm, const Options& o) {
@@ -268,7 +303,12 @@ bool handle(Client& c, Arm& arm, const Options& o, const rp::Message& m) {
         return false;
       }
       c.hello = true;
+      c.hello_at = now_s();
       c.watchdog_periods = static_cast<int>(m.v[1]);
+      if (o.late > 0) {
+        const timespec late{static_cast<time_t>(o.late), static_cast<long>((o.late - std::floor(o.late)) * 1e9)};
+        nanosleep(&late, nullptr);  // --late: the answer comes late
+      }
       rp::Message w;
       w.h.type = static_cast<std::uint16_t>(rp::MsgType::Welcome);
       w.h.seq = ++c.seq;
@@ -289,6 +329,12 @@ bool handle(Client& c, Arm& arm, const Options& o, const rp::Message& m) {
         return true;
       }
       for (int i = 0; i < dof; ++i) arm.cmd[i] = m.v[i];
+      if (o.report) {
+        std::printf("command");
+        for (int i = 0; i < dof; ++i) std::printf(" %.17g", m.v[i]);
+        std::printf("\n");
+        std::fflush(stdout);
+      }
       arm.flags &= ~(rp::kRefused | rp::kWatchdog);
       arm.applied_seq = m.h.seq;
       c.idle_periods = 0;
@@ -297,6 +343,10 @@ bool handle(Client& c, Arm& arm, const Options& o, const rp::Message& m) {
     case rp::MsgType::Stop:
       if (m.h.count != 0) break;
       arm.stop();
+      if (o.report) {
+        std::printf("stop\n");
+        std::fflush(stdout);
+      }
       return send(c, rp::MsgType::Stopped, arm, o);
     case rp::MsgType::Heartbeat:
       if (m.h.count != 0) break;
@@ -306,6 +356,56 @@ bool handle(Client& c, Arm& arm, const Options& o, const rp::Message& m) {
   }
   error_and_close(c, arm, rp::kBadHello, "message out of protocol");
   return false;
+}
+
+// The listening socket on HOST:PORT, announced on stdout; -1 on failure.
+int listen_tcp(const Options& o) {
+  const int lfd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  int one = 1;
+  setsockopt(lfd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(o.port));
+  if (inet_pton(AF_INET, o.host.c_str(), &addr.sin_addr) != 1) usage("--host must be an IPv4 address");
+  if (::bind(lfd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 || ::listen(lfd, 1) != 0) {
+    std::fprintf(stderr, "softservo-robot-server: cannot listen on %s:%d: %s\n", o.host.c_str(), o.port,
+                 std::strerror(errno));
+    return -1;
+  }
+  socklen_t len = sizeof addr;
+  getsockname(lfd, reinterpret_cast<sockaddr*>(&addr), &len);
+  std::printf("softservo-robot-server: listening on %s:%d\n", o.host.c_str(), ntohs(addr.sin_port));
+  std::fflush(stdout);
+  return lfd;
+}
+
+// The listening UNIX socket at --socket (a stale socket file replaced),
+// announced on stdout; -1 on failure.
+int listen_unix(const Options& o) {
+  const int lfd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  std::memcpy(addr.sun_path, o.socket_path.c_str(), o.socket_path.size() + 1);
+  ::unlink(o.socket_path.c_str());
+  if (::bind(lfd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 || ::listen(lfd, 1) != 0) {
+    std::fprintf(stderr, "softservo-robot-server: cannot listen on %s: %s\n", o.socket_path.c_str(),
+                 std::strerror(errno));
+    return -1;
+  }
+  std::printf("softservo-robot-server: listening on %s\n", o.socket_path.c_str());
+  std::fflush(stdout);
+  return lfd;
+}
+
+// --die-after and --hang-after, counted from the client's HELLO.
+void play_adversary(const Options& o, const Client& c, double now) {
+  if (c.hello_at < 0) return;
+  if (o.die_after >= 0 && now - c.hello_at > o.die_after) std::raise(SIGKILL);
+  if (o.hang_after >= 0 && now - c.hello_at > o.hang_after) {
+    std::fprintf(stderr, "softservo-robot-server: --hang-after: silent from now on\n");
+    while (!g_quit) pause();  // connected, reading and sending nothing, until SIGTERM / SIGINT
+    std::exit(0);
+  }
 }
 
 }  // namespace
@@ -323,26 +423,13 @@ int main(int argc, char** argv) {
   arm.v.assign(arm.x.size(), 0.0);
   arm.cmd.assign(arm.x.size(), 0.0);
 
-  const int lfd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  const int lfd = o.socket_path.empty() ? listen_tcp(o) : listen_unix(o);
+  if (lfd < 0) return 1;
   int one = 1;
-  setsockopt(lfd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<std::uint16_t>(o.port));
-  if (inet_pton(AF_INET, o.host.c_str(), &addr.sin_addr) != 1) usage("--host must be an IPv4 address");
-  if (::bind(lfd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 || ::listen(lfd, 1) != 0) {
-    std::fprintf(stderr, "softservo-robot-server: cannot listen on %s:%d: %s\n", o.host.c_str(), o.port,
-                 std::strerror(errno));
-    return 1;
-  }
-  socklen_t len = sizeof addr;
-  getsockname(lfd, reinterpret_cast<sockaddr*>(&addr), &len);
-  std::printf("softservo-robot-server: listening on %s:%d\n", o.host.c_str(), ntohs(addr.sin_port));
-  std::fflush(stdout);
 
   Client c;
   bool served = false;
-  double next_tick = now_s() + o.period;
+  double next_tick = now_s() + o.period, last_step = now_s();
   while (!g_quit) {
     // Wait for input until the next tick.
     pollfd fds[2] = {{lfd, POLLIN, 0}, {c.fd, POLLIN, 0}};
@@ -386,7 +473,7 @@ int main(int argc, char** argv) {
       if (nfd >= 0 && c.fd >= 0)
         ::close(nfd);  // one client at a time
       else if (nfd >= 0) {
-        setsockopt(nfd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+        if (o.socket_path.empty()) setsockopt(nfd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
         c = Client{};
         c.fd = nfd;
         c.connected_at = c.last_message = now_s();
@@ -398,7 +485,11 @@ int main(int argc, char** argv) {
     // One tick: integrate, watchdog, report.
     next_tick += o.period;
     if (next_tick < now) next_tick = now + o.period;  // fell behind: do not burst
-    arm.step(o, o.period);
+    // The time that really passed (a late tick on a loaded machine moves
+    // the arm as far as the real one would), at most 25 periods at once.
+    arm.step(o, std::min(now - last_step, 25 * o.period));
+    last_step = now;
+    play_adversary(o, c, now);
     if (c.fd >= 0 && !c.hello && now - c.connected_at > o.handshake_timeout) {
       // Connected but no complete HELLO (silent, or dribbling bytes): the
       // one client slot must not be held forever.
@@ -410,15 +501,19 @@ int main(int argc, char** argv) {
       }
       if (now - c.last_message > o.timeout) {
         error_and_close(c, arm, rp::kTimeout, "no complete message for longer than --timeout");
-      } else if (unread_bytes(c) > o.max_unread_bytes()) {
+      } else if (o.socket_path.empty() && unread_bytes(c) > o.max_unread_bytes()) {
+        // (TCP only: a UNIX socket's queue counts each message's buffer
+        // overhead, hundreds of bytes; there a full buffer is the test.)
         close_client(c, arm, "the client does not read its STATEs");
-      } else if (!send(c, rp::MsgType::State, arm, o)) {
-        close_client(c, arm, "send failed (the client does not read)");
+      } else if (now - c.last_state >= o.lag) {
+        c.last_state = now;
+        if (!send(c, rp::MsgType::State, arm, o)) close_client(c, arm, "send failed (the client does not read)");
       }
     }
     if (o.once && served && c.fd < 0) break;
   }
   if (c.fd >= 0) close_client(c, arm, "server exiting");
   ::close(lfd);
+  if (!o.socket_path.empty()) ::unlink(o.socket_path.c_str());
   return 0;
 }

@@ -12,6 +12,8 @@ namespace softservo::host {
 constexpr int kExitOk = 0;
 constexpr int kExitNotConverged = 1;
 constexpr int kExitUsage = 2;
+// conformance: no check of a component's kind ran (every one skipped).
+constexpr int kExitUntested = 3;
 
 struct CommonOptions {
   std::vector<std::string> plugin_paths;  // --plugin-path
@@ -58,8 +60,15 @@ struct ConformanceCommandOptions {
   // --known-failure COMPONENT:CHECK: a failure the author knows of and
   // tracks; printed as KNOWN with its measurement, not counted as failed.
   std::vector<std::string> known_failures;
+  // --peer "CMD ...": the robot drivers' peer (a fake robot, a bridge),
+  // started for each robot check.
+  std::string peer;
+  // --untested-ok COMPONENT: an UNTESTED verdict expected for it (a sim
+  // component made only with a [world]): shown, not counted.
+  std::vector<std::string> untested_ok;
 };
-// Exit 1 on any failed check (conformance_command.cpp).
+// Exit 1 on any failed check, 3 when nothing failed but a component went
+// untested (conformance_command.cpp).
 int conformance_command(const CommonOptions& common, const ConformanceCommandOptions& opt);
 // Writes a ready-to-build plugin skeleton of `kind` into `dir` (new_plugin_command.cpp).
 int new_plugin_command(const std::string& kind, const std::string& name, const std::string& dir);

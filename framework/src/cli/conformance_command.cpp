@@ -2,7 +2,9 @@
 // (sdk/conformance) on every component a plugin library exports, or on one
 // component found by name on the plugin search path. One line per check and
 // always the summary line; exit 0 when nothing failed, 1 on any FAIL, 2 when
-// the target is not found or a --set is bad. `--list` prints the checks.
+// the target is not found or a --set is bad, 3 when nothing failed but a
+// component went untested (every check of its kind skipped). `--list` prints
+// the checks.
 #include "cli/commands.hpp"
 #include "cli/load.hpp"
 #include "config/toml_convert.hpp"
@@ -97,12 +99,23 @@ int conformance_command(const CommonOptions& common, const ConformanceCommandOpt
       tally.add(cf::Result{r.component, r.check, cf::Outcome::Skip, r.measured, r.expected});
       return;
     }
+    if (r.outcome == cf::Outcome::Untested &&
+        std::find(options.untested_ok.begin(), options.untested_ok.end(), r.component) != options.untested_ok.end()) {
+      std::cout << cf::format(r) << " (expected: --untested-ok)" << std::endl;
+      return;
+    }
     tally.add(r);
     std::cout << cf::format(r) << std::endl;
   };
   cf::Options opt;
   opt.seed = options.seed;
   opt.points = options.points;
+  try {
+    opt.peer = cf::split_command(options.peer);
+  } catch (const std::exception& e) {
+    std::cerr << "error: --peer: " << e.what() << "\n";
+    return kExitUsage;
+  }
 
   Registry registry;
   std::vector<const RegisteredComponent*> subjects;
@@ -161,9 +174,10 @@ int conformance_command(const CommonOptions& common, const ConformanceCommandOpt
   }
   for (const auto* c : subjects) cf::check_component(c->info, opt, print);
 
-  std::cout << fmt::format("conformance: {} passed, {} failed, {} skipped — {}\n", tally.pass, tally.fail, tally.skip,
-                           library);
-  return tally.fail == 0 ? kExitOk : kExitNotConverged;
+  std::cout << fmt::format("conformance: {} passed, {} failed, {} skipped{} — {}\n", tally.pass, tally.fail, tally.skip,
+                           tally.untested ? fmt::format(", {} untested", tally.untested) : std::string(), library);
+  if (tally.fail > 0) return kExitNotConverged;
+  return tally.untested > 0 ? kExitUntested : kExitOk;
 }
 
 }  // namespace softservo::host

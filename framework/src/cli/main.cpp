@@ -64,6 +64,13 @@ CLI::App* add_conformance_command(CLI::App& app, softservo::host::ConformanceCom
   cmd->add_option("--points", o.points, "check features only at this many points")->check(CLI::Range(1, 1000));
   cmd->add_option("--known-failure", o.known_failures,
                   "COMPONENT:CHECK known to fail (tracked): reported as KNOWN, not counted (repeatable)");
+  cmd->add_option("--peer", o.peer,
+                  "robots: the driver's peer as one command line, started for each robot check ({dir}: its "
+                  "directory, the driver's base_dir), e.g. \"softservo-robot-server --socket {dir}/robot.sock "
+                  "--report\"");
+  cmd->add_option(
+      "--untested-ok", o.untested_ok,
+      "COMPONENT expected to go untested (every check of its kind skipped): shown, not counted (repeatable)");
   cmd->add_flag("--list", o.list, "print every check and what it proves, then exit");
   return cmd;
 }

@@ -185,7 +185,8 @@ void check_deferred_pixels(const ComponentInfo& info, const Shape&, const Option
 
 std::vector<Check> camera_checks() {
   return {
-      {"frames", "frames are 8-bit grey or BGR images of the declared size", check_frames},
+      {"frames", "frames are 8-bit grey or BGR images of the declared size", check_frames, "timestamps",
+       "at least 2 distinct frames, time strictly increasing with the index"},
       {"heap-steady",
        "grab and log_values return every heap byte they take once the frame size is stable ([acquire]: malloc "
        "level, no net growth)",

@@ -2,6 +2,7 @@
 // exact Â, H non-increasing for passive laws, boundedness under a bounded
 // disturbance, the law's own velocity limit, and finite output on a
 // near-singular Â.
+#include "controller_exact_checks.hpp"
 #include "kit.hpp"
 
 #include "softservo/conformance/allocation_counter.hpp"
@@ -208,10 +209,12 @@ void check_velocity_limit(const ComponentInfo& info, const Shape& shape, const O
              "constructs with a limit and moves");
     } else {
       const LoopRun run = simulate(*limited_law, A, A, e0, 10.0, 0.0);
-      r.verdict(run.finite && run.max_u <= limit * (1 + 1e-9), "velocity-limit",
-                fmt::format("max_velocity = {} (¼ of the unlimited peak {}): max |u_i| = {}", num(limit),
-                            num(free_run.max_u), run.finite ? num(run.max_u) : "non-finite"),
-                "≤ max_velocity");
+      const LimitTrials trials = velocity_limit_trials(info, *spec, su.defaults, m, opt);
+      r.verdict(run.finite && run.max_u <= limit && trials.error.empty() && trials.over == 0, "velocity-limit",
+                fmt::format("max_velocity = {} (¼ of the unlimited peak {}): max |u_i| = {}; {}", num(limit),
+                            num(free_run.max_u), run.finite ? num(run.max_u) : "non-finite", describe(trials)),
+                "|u_i| ≤ max_velocity, compared exactly as the host's guard does (softservo::scale_into_limits "
+                "clamps the product's last ulp)");
     }
   } else {
     r.skip("velocity-limit",
@@ -301,8 +304,12 @@ std::vector<Check> controller_checks() {
        check_converges},
       {"passive", "(trait passive) the energy H never increases with an exact Â", check_passive},
       {"bounded-disturbance", "a bounded disturbance keeps the error bounded", check_bounded_disturbance},
-      {"velocity-limit", "the law's own max_velocity is never exceeded", check_velocity_limit},
+      {"velocity-limit",
+       "the law's own max_velocity is never exceeded, by one ulp either, over 300 random limits and peaks",
+       check_velocity_limit},
       {"near-singular", "u, p and H stay finite for singular, rank-deficient, zero and tiny Â", check_near_singular},
+      {"deterministic", "bit-identical u, p and H for the same inputs after reset() and in a second instance",
+       check_controller_deterministic},
       {"no-alloc", "update and log_values make no heap call (malloc level), singular Â included", check_no_alloc},
   };
 }

@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
+#include <system_error>
 
 namespace softservo::conformance::detail {
 
@@ -257,7 +259,11 @@ Context make_context(const ComponentInfo& info, Params params, int task_dim, int
   Context ctx;
   ctx.params = std::move(params);
   ctx.instance = std::string(softservo::to_string(info.kind)) + " under test";
-  ctx.base_dir = ".";
+  // Relative paths a component reads resolve against the directory the kit
+  // runs in (a robot given a peer: the peer's directory, robot_support.cpp).
+  std::error_code ec;
+  ctx.base_dir = std::filesystem::current_path(ec).string();
+  if (ec) ctx.base_dir = ".";
   ctx.period = 0.004;
   ctx.seed = seed;
   ctx.task_dim = task_dim;

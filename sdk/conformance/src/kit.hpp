@@ -130,13 +130,16 @@ std::string num(double x);  // compact: 3 significant digits, 1.2e-05 style for 
 
 // One check: its id, what passing it proves (for --list), and its body.
 // Each runs in its own child process (isolate.hpp); `shape` is where the
-// component constructed. A body may emit more than one result only under its
-// own name.
+// component constructed. A body emits results under its own name, and under
+// `also` when it judges a second point from the same measurement (camera
+// frames and their timestamps): --list shows both.
 using CheckFn = void (*)(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r);
 struct Check {
   const char* name;
   const char* proves;
   CheckFn run;
+  const char* also = nullptr;
+  const char* also_proves = nullptr;
 };
 
 // The per-kind checks (one file each), in the order they run.
@@ -146,6 +149,8 @@ std::vector<Check> controller_checks();
 std::vector<Check> tracker_checks();
 std::vector<Check> camera_checks();
 std::vector<Check> robot_checks();
+// The robot checks that need the author's peer (robot_peer_checks.cpp).
+std::vector<Check> robot_peer_checks();
 std::vector<Check> observer_checks();
 // The checks of `kind` (suites.cpp: one suite per row of softservo/kinds.hpp);
 // none for a value no row has.

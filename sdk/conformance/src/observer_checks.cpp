@@ -8,7 +8,10 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <vector>
 
 namespace softservo::conformance::detail {
 
@@ -155,6 +158,57 @@ void check_no_alloc(const ComponentInfo& info, const Shape& shape, const Options
                      c.allocations, c.frees, c.bytes);
 }
 
+// The time budget of one on_cycle: the trait on-cycle-budget=SECONDS, else
+// a tenth of the period.
+double cycle_budget(const ComponentInfo& info, std::string& how) {
+  for (const auto& t : info.traits)
+    if (t.rfind("on-cycle-budget=", 0) == 0) {
+      try {
+        const double b = std::stod(t.substr(16));
+        if (b > 0) {
+          how = "trait on-cycle-budget=" + t.substr(16);
+          return b;
+        }
+      } catch (const std::exception&) {
+      }
+    }
+  how = fmt::format("a tenth of the {} ms period (no on-cycle-budget trait)", num(kDt * 1e3));
+  return 0.1 * kDt;
+}
+
+void check_time_budget(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
+  using Clock = std::chrono::steady_clock;
+  auto o = make_observer(info, shape, opt);
+  const bool images = o->wants_frame() || o->wants_overlay();
+  std::string how;
+  const double budget = cycle_budget(info, how);
+  SyntheticRun run(task_dim(shape));
+  run.step(0);
+  o->on_start(run.view(-1, RunState::Initialising, "", images));
+  // 500 calls, or as many as 3 s allow (an observer that blocks for long).
+  std::vector<double> took;
+  took.reserve(500);
+  const auto begin = Clock::now();
+  for (long n = 0; n < 500 && std::chrono::duration<double>(Clock::now() - begin).count() < 3.0; ++n) {
+    run.step(n);
+    const auto t0 = Clock::now();
+    o->on_cycle(run.view(n, state_at(n, 500), "", images));
+    took.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+  }
+  o->on_finish(run.view(static_cast<long>(took.size()) - 1, RunState::Stopped, "converged", images));
+  double sum = 0;
+  for (double t : took) sum += t;
+  const double mean = sum / static_cast<double>(took.size());
+  std::sort(took.begin(), took.end());
+  const double median = took[took.size() / 2], worst = took.back();
+  // Median and mean: one preemption of a loaded machine moves neither much,
+  // an observer that blocks on every call (or on every tenth) moves both.
+  r.verdict(median <= budget && mean <= budget, "time-budget",
+            fmt::format("{} on_cycle calls: median {} ms, mean {} ms, max {} ms", took.size(), num(median * 1e3),
+                        num(mean * 1e3), num(worst * 1e3)),
+            fmt::format("median and mean ≤ {} ms ({}): the cycle waits for every observer", num(budget * 1e3), how));
+}
+
 }  // namespace
 
 std::vector<Check> observer_checks() {
@@ -166,6 +220,10 @@ std::vector<Check> observer_checks() {
       {"images", "an observer that asks for the frame or the overlay survives views that carry them", check_images},
       {"no-alloc", "on_cycle makes no heap call on the calling thread after warm-up (queue to your own thread)",
        check_no_alloc},
+      {"time-budget",
+       "on_cycle's median and mean time stay within the declared budget (trait on-cycle-budget=S; default a tenth "
+       "of the period)",
+       check_time_budget},
   };
 }
 

@@ -1,6 +1,6 @@
 // Robot checks: DOF, the velocity limit, stop() bringing it to rest, and
 // NaN / Inf commands refused with the robot held still.
-#include "kit.hpp"
+#include "robot_support.hpp"
 
 #include "softservo/conformance/allocation_counter.hpp"
 
@@ -13,20 +13,7 @@ namespace softservo::conformance::detail {
 
 namespace {
 
-constexpr double kDt = 0.004;
-
-std::unique_ptr<Robot> started(const ComponentInfo& info, const Params& p, const Options& opt, std::string& error) {
-  auto ctx = make_context(info, p, 0, 0, opt.seed);
-  auto robot = make_as<Robot>(info, ctx, error);
-  if (!robot) return nullptr;
-  try {
-    robot->start();
-  } catch (const std::exception& e) {
-    error = std::string("start() failed: ") + e.what();
-    return nullptr;
-  }
-  return robot;
-}
+constexpr double kDt = kRobotDt;
 
 void check_dof(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
   std::string error;
@@ -56,7 +43,7 @@ void check_velocity_limit(const ComponentInfo& info, const Shape&, const Options
   // above it must be refused or executed no faster than the limit.
   {
     double limit = robot->max_velocity();
-    std::unique_ptr<Robot> limited;
+    RobotUnderTest limited;
     if (const ParamSpec* spec = find_param(info, "max_velocity");
         spec && (spec->type() == ParamType::Double || spec->type() == ParamType::Doubles)) {
       Params p = defaults;
@@ -73,7 +60,7 @@ void check_velocity_limit(const ComponentInfo& info, const Shape&, const Options
     const bool limited_failed = find_param(info, "max_velocity") && !limited &&
                                 (find_param(info, "max_velocity")->type() == ParamType::Double ||
                                  find_param(info, "max_velocity")->type() == ParamType::Doubles);
-    Robot* rb = limited_failed ? nullptr : limited ? limited.get() : robot.get();
+    Robot* rb = limited_failed ? nullptr : limited ? limited.robot.get() : robot.robot.get();
     if (limited_failed) {
       // reported above
     } else if (!std::isfinite(limit)) {

@@ -20,12 +20,15 @@ const char* to_string(Outcome o) {
       return "FAIL";
     case Outcome::Skip:
       return "SKIP";
+    case Outcome::Untested:
+      return "UNTESTED";
   }
   return "?";
 }
 
 std::string format(const Result& r) {
   if (r.outcome == Outcome::Skip) return fmt::format("SKIP  {:<18} {:<16} {}", r.component, r.check, r.expected);
+  if (r.outcome == Outcome::Untested) return fmt::format("UNTESTED  {:<18} {}", r.component, r.expected);
   return fmt::format("{}  {:<18} {:<16} {} (expected: {})", to_string(r.outcome), r.component, r.check, r.measured,
                      r.expected);
 }
@@ -40,6 +43,9 @@ void Tally::add(const Result& r) {
       break;
     case Outcome::Skip:
       ++skip;
+      break;
+    case Outcome::Untested:
+      ++untested;
       break;
   }
 }
@@ -153,6 +159,37 @@ const Check kConstruct{"construct", "the component constructs from its declared 
 
 }  // namespace
 
+namespace {
+
+// Forwards results to `sink` and remembers whether a check of the kind
+// produced a verdict (PASS or FAIL), and the first reason one was skipped.
+struct KindVerdicts {
+  const Sink& sink;
+  bool judged = false;
+  std::string first_skip;
+  Sink forward() {
+    return [this](const Result& r) {
+      if (r.outcome == Outcome::Pass || r.outcome == Outcome::Fail) judged = true;
+      if (r.outcome == Outcome::Skip && first_skip.empty()) first_skip = r.check + ": " + r.expected;
+      sink(r);
+    };
+  }
+};
+
+// The UNTESTED line of a component none of whose kind's checks judged it.
+void report_untested(const ComponentInfo& info, const std::string& why, const Sink& sink) {
+  sink(Result{info.name, "untested", Outcome::Untested, "",
+              fmt::format("no {} check ran — {}; nothing of the {} contract was seen", softservo::to_string(info.kind),
+                          why, softservo::to_string(info.kind))});
+}
+
+// The skip of a peer-fed component: nothing the kit can give it drives it.
+bool skipped_for_peer(const ComponentInfo& info, const Options& opt) {
+  return has_trait(info, "needs-peer") && !(info.kind == Kind::Robot && !opt.peer.empty());
+}
+
+}  // namespace
+
 void check_component(const ComponentInfo& info, const Options& opt, const Sink& sink) {
   for (const Check& c : declaration_checks()) run_isolated(info, c, Shape{}, opt, sink);
   const IsolatedRun built = run_isolated(info, kConstruct, Shape{}, opt, sink);
@@ -161,18 +198,30 @@ void check_component(const ComponentInfo& info, const Options& opt, const Sink& 
     Shape s;
     if (std::sscanf(note.c_str(), "shape %d %d", &s.task_dim, &s.feature_points) == 2) shape = s;
   }
-  if (!shape) return;  // construct failed or was skipped, with its reason
-  for (const Check& c : lifecycle_checks()) run_isolated(info, c, *shape, opt, sink);
-  if (has_trait(info, "needs-peer")) {
-    // Its data comes from another process (a ROS topic): the kit's own
-    // images and plants cannot drive it. Construction and leaks were real.
-    for (const Check& c : kind_checks(info.kind))
-      sink(Result{info.name, c.name, Outcome::Skip, "",
-                  "needs a live peer (trait needs-peer): its input comes from another process, not from the kit; "
-                  "run it against its peer"});
+  const std::vector<Check> checks = kind_checks(info.kind);
+  if (!shape) {
+    // construct failed (a FAIL already) or was skipped, with its reason.
+    for (const Result& r : built.results)
+      if (r.outcome == Outcome::Skip && !checks.empty()) report_untested(info, "construct: " + r.expected, sink);
     return;
   }
-  for (const Check& c : kind_checks(info.kind)) run_isolated(info, c, *shape, opt, sink);
+  for (const Check& c : lifecycle_checks()) run_isolated(info, c, *shape, opt, sink);
+  if (skipped_for_peer(info, opt)) {
+    // Its data comes from another process (a ROS topic): the kit's own
+    // images and plants cannot drive it. Construction and leaks were real.
+    for (const Check& c : checks)
+      sink(Result{info.name, c.name, Outcome::Skip, "",
+                  "needs a live peer (trait needs-peer): its input comes from another process, not from the kit; "
+                  "run it against its peer" +
+                      std::string(info.kind == Kind::Robot ? " (conformance --peer \"CMD ...\")" : "")});
+    if (!checks.empty()) report_untested(info, "it needs a live peer (trait needs-peer)", sink);
+    return;
+  }
+  KindVerdicts verdicts{sink, false, {}};
+  const Sink counted = verdicts.forward();
+  for (const Check& c : checks) run_isolated(info, c, *shape, opt, counted);
+  if (!checks.empty() && !verdicts.judged)
+    report_untested(info, "every one was skipped (" + verdicts.first_skip + ")", sink);
 }
 
 std::vector<CheckDescription> list_checks() {
@@ -180,8 +229,12 @@ std::vector<CheckDescription> list_checks() {
   for (const Check& c : declaration_checks()) out.push_back({"all", c.name, c.proves});
   out.push_back({"all", kConstruct.name, kConstruct.proves});
   for (const Check& c : lifecycle_checks()) out.push_back({"all", c.name, c.proves});
+  out.push_back({"all", "untested", "(a verdict, not a check) no check of the component's kind ran: exit code 3"});
   for (const KindRow& row : kKinds)
-    for (const Check& c : kind_checks(row.kind)) out.push_back({std::string(row.name), c.name, c.proves});
+    for (const Check& c : kind_checks(row.kind)) {
+      out.push_back({std::string(row.name), c.name, c.proves});
+      if (c.also) out.push_back({std::string(row.name), c.also, c.also_proves});
+    }
   return out;
 }
 

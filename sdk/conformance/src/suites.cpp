@@ -29,7 +29,11 @@ Suite suite(KindTag<Feature>) {
 }
 Suite suite(KindTag<Estimator>) { return {estimator_checks(), kTaskDims}; }
 Suite suite(KindTag<Controller>) { return {controller_checks(), kTaskDims}; }
-Suite suite(KindTag<Robot>) { return {robot_checks(), kNoShape}; }
+Suite suite(KindTag<Robot>) {
+  std::vector<Check> checks = robot_checks();
+  for (const Check& c : robot_peer_checks()) checks.push_back(c);
+  return {checks, kNoShape};
+}
 Suite suite(KindTag<Observer>) { return {observer_checks(), {{2, 0}, {1, 0}, {3, 0}}}; }
 
 Suite suite_of(Kind kind) {

@@ -25,7 +25,10 @@
 //                  "converges to A" becomes "Â stays as configured";
 //   "needs-peer"   its input comes from another process (e.g. ros.points: a
 //                  topic), not from anything the kit can feed it: construct
-//                  and leaks run, the kind's checks are skipped;
+//                  and leaks run, the kind's checks are skipped — except for
+//                  a robot given a peer (Options::peer), which gets them all;
+//   "follow-tolerance=F"  (robot) the relative error by which x may miss the
+//                  integral of accepted commands (check `follows`; default 0.2);
 //   "reads-x"      (tracker) computes s from x, not from images, so the
 //                  image checks do not apply.
 #pragma once
@@ -40,7 +43,9 @@
 
 namespace softservo::conformance {
 
-enum class Outcome { Pass, Fail, Skip };
+// Untested: every check of the component's kind was skipped (or it could
+// not be built), so nothing of its contract was seen; the CLI exits nonzero.
+enum class Outcome { Pass, Fail, Skip, Untested };
 const char* to_string(Outcome o);
 
 struct Result {
@@ -70,6 +75,16 @@ struct Options {
   int points = 0;
   // Seconds a single check may run before it is stopped and failed.
   int check_timeout = 300;
+  // Robots: the author's peer — a fake robot or the bridge to a real one —
+  // as an argv (`conformance --peer "CMD ..."`). Each robot check starts it
+  // afresh in a new directory, waits for its first line on stdout (its
+  // "ready"), then builds the driver with Context::base_dir = that
+  // directory; `{dir}` in an argument is replaced by it (also in the
+  // peer's environment as SOFTSERVO_PEER_DIR). The checks kill (SIGKILL)
+  // and stop (SIGSTOP) its process group to play a peer that dies or hangs.
+  // Empty: no peer; the checks that need one are skipped.
+  std::vector<std::string> peer;
+  double peer_ready_timeout = 10.0;  // s to wait for the peer's first line
 };
 
 // One check of the kit, for `softservo conformance --list`.
@@ -87,9 +102,15 @@ void check_descriptor(const PluginDescriptor& d, const std::string& library, con
 // Runs the common checks and the checks of info.kind on one component.
 void check_component(const ComponentInfo& info, const Options& opt, const Sink& sink);
 
+// A peer command line as `--peer` takes it ("softservo-robot-server --socket
+// '{dir}/robot.sock'") → its words: split at blanks; single and double
+// quotes group; a backslash escapes one character. No shell runs it. Throws
+// Error on an unclosed quote.
+std::vector<std::string> split_command(const std::string& text);
+
 // Counts outcomes (for the summary line and the exit code).
 struct Tally {
-  int pass = 0, fail = 0, skip = 0;
+  int pass = 0, fail = 0, skip = 0, untested = 0;
   void add(const Result& r);
 };
 

@@ -1,0 +1,44 @@
+// Conformance must fail this law on `velocity-limit` only: u = −λ Â⁻¹ Δη
+// scaled down by L / max|u_i| when it is over its limit L, without the final
+// clamp — the product rounds one ulp above L in a few percent of cases,
+// which a limit and a peak that are powers of two can never show.
+#include <softservo/linalg.hpp>
+#include <softservo/plugin.hpp>
+
+namespace {
+
+using namespace softservo;
+
+class UnclampedController final : public Controller {
+ public:
+  explicit UnclampedController(const Context& ctx)
+      : solver_(std::max(ctx.task_dim, 1)), limit_(ctx.params.get_double("max_velocity")) {}
+  void reset(int m) override {
+    solver_.resize(m);
+    y_ = Vector::Zero(m);
+  }
+  void update(const ControlInput& in, ControlOutput& out) override {
+    y_ = -1.0 * in.error;
+    out.near_singular = solver_.solve(in.jacobian, y_, out.u);
+    const double peak = out.u.cwiseAbs().maxCoeff();
+    if (limit_ > 0 && peak > limit_) out.u *= limit_ / peak;  // the bug: no clamp of the product
+    out.p.setZero();
+    out.energy = 0.5 * in.error.squaredNorm();
+  }
+
+ private:
+  RobustSolver solver_;
+  double limit_;
+  Vector y_;
+};
+
+}  // namespace
+
+SOFTSERVO_PLUGIN(unclamped_controller_plugin,
+                 softservo::describe<UnclampedController>("broken_unclamped", "1.0.0",
+                                                          "IBVS law whose rescaled u can round over its limit",
+                                                          {softservo::ParamSpec::number("max_velocity")
+                                                               .def(0.0)
+                                                               .at_least(0.0)
+                                                               .unit("m/s")
+                                                               .doc("velocity limit per coordinate (0: none)")}))
