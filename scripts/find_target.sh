@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Finds a physically reachable target η* for an experiment: deforms the
+# Finds a physically reachable target η* for an experiment (the same as
+# `softservo find-target CONFIG V T`): deforms the
 # simulated object to a known configuration x* = x(0) + v·T with a fixed
 # velocity command v held for T seconds, and prints the features measured
 # there (by the experiment's own camera, tracker and features).
@@ -29,31 +30,6 @@ if [[ $# -gt 0 && $1 != --* ]]; then
   build=$1
   shift
 fi
-exe=$build/bin/softservo
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
-fps=${FPS:-250}  # = 1 / task.period for the paper's 4 ms
-"$exe" run "$config" --quiet --out "$out" \
-  --set estimator.explore='"slow_motion"' \
-  --set estimator.explore_frequency=0 \
-  --set "estimator.v_slow=$v" \
-  --set estimator.small_error=1e-12 \
-  --set "estimator.explore_timeout=$T" \
-  --set "task.duration=$T" \
-  --set safety.max_condition=1e300 \
-  --set "world.camera.fps=$fps" "$@" >/dev/null || true
-grep -q '"stop_reason": *"timeout"' "$out/summary.json" || {
-  echo "error: the probe run did not run to its end:" >&2
-  cat "$out/summary.json" >&2
-  exit 1
-}
-awk -F, '
-  NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
-  NR == 2 { for (j = 0; ("x" j) in col; ++j) x0[j] = $col["x" j] }
-  { last = $0 }
-  END {
-    n = split(last, f, ",")
-    printf "x(0) = ["; for (j = 0; ("x" j) in col; ++j) printf "%s%.6g", (j ? ", " : ""), x0[j]; print "]"
-    printf "x(T) = ["; for (j = 0; ("x" j) in col; ++j) printf "%s%.6g", (j ? ", " : ""), f[col["x" j]]; print "]"
-    printf "eta(T) = ["; for (j = 0; ("eta" j) in col; ++j) printf "%s%.6g", (j ? ", " : ""), f[col["eta" j]]; print "]"
-  }' "$out/log.csv"
+# The work is the host's `softservo find-target` (also in an installed
+# prefix); this script keeps the build-tree spelling.
+exec "$build/bin/softservo" find-target "$config" "$v" "$T" "$@"

@@ -15,6 +15,10 @@ target_include_directories(softservo_sdk PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(softservo_sdk PUBLIC Eigen3::Eigen opencv_core)
+# The SDK headers are C++20 (std::span, concepts, designated initialisers):
+# every target that links softservo::sdk, a plugin built out of tree
+# included, compiles as C++20 at least without saying so itself.
+target_compile_features(softservo_sdk PUBLIC cxx_std_20)
 target_link_libraries(softservo_sdk PRIVATE softservo_warnings)
 # A sanitized SDK needs sanitized plugins: they share its sanitizer runtime,
 # and AddressSanitizer changes Eigen's heap ABI (the host refuses a plugin

@@ -8,6 +8,7 @@
 #include <netinet/tcp.h>
 #include <poll.h>
 #include <sys/socket.h>
+#include <sys/un.h>
 #include <unistd.h>
 
 #include <softservo/interrupt.hpp>
@@ -37,6 +38,7 @@ struct TcpVelocitySettings {
   Doubles server_args;
   double connect_timeout;
   double read_timeout;
+  std::string socket;
   int connect_attempts;
   double retry_interval;
   int watchdog_periods;
@@ -53,6 +55,11 @@ struct TcpVelocitySettings {
           .def(std::int64_t{rp::kDefaultPort})
           .range(0, 65535)
           .doc("TCP port of the robot server (ignored with spawn = true: the spawned server picks a free one)");
+      s.field("socket", &S::socket)
+          .def("")
+          .doc(
+              "a UNIX socket of the robot server instead of host:port (relative: to the pipeline's directory), "
+              "e.g. a bridge on this machine");
       s.field("dof", &S::dof)
           .def(std::int64_t{2})
           .range(1, 32)
@@ -133,6 +140,13 @@ TcpVelocityRobot::TcpVelocityRobot(const Context& ctx) : base_dir_(ctx.base_dir)
   const auto conf = ctx.params.as<TcpVelocitySettings>();
   host_ = conf.host;
   port_ = conf.port;
+  if (!conf.socket.empty())
+    socket_ = std::filesystem::path(conf.socket).is_absolute()
+                  ? conf.socket
+                  : (std::filesystem::path(ctx.base_dir) / conf.socket).string();
+  if (socket_.size() >= sizeof(sockaddr_un{}.sun_path)) throw ConfigError("socket", "path too long for a UNIX socket");
+  if (!socket_.empty() && conf.spawn)
+    throw ConfigError("socket", "not with spawn = true (the spawned server is on TCP)");
   dof_ = conf.dof;
   spawn_ = conf.spawn;
   server_path_ = conf.server_path;
@@ -147,7 +161,7 @@ TcpVelocityRobot::TcpVelocityRobot(const Context& ctx) : base_dir_(ctx.base_dir)
   if (inet_pton(AF_INET, host_.c_str(), &a) != 1)
     throw ConfigError("host", "must be an IPv4 address, got '" + host_ + "'");
   if (spawn_) host_ = "127.0.0.1";  // a spawned server is always local
-  if (!spawn_ && port_ == 0) throw ConfigError("port", "port 0 only makes sense with spawn = true");
+  if (!spawn_ && socket_.empty() && port_ == 0) throw ConfigError("port", "port 0 only makes sense with spawn = true");
   const Doubles args = conf.server_args;
   if (args.size() > 3) throw ConfigError("server_args", "at most 3 values: max velocity, max acceleration, limit");
   server_args_ = args;
@@ -232,8 +246,10 @@ void TcpVelocityRobot::spawn_server() {
   port_ = std::atoi(line.c_str() + colon + 1);
 }
 
+std::string TcpVelocityRobot::where() const { return socket_.empty() ? host_ + ":" + std::to_string(port_) : socket_; }
+
 bool TcpVelocityRobot::connect_once(std::string& why) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
+  const int fd = ::socket(socket_.empty() ? AF_INET : AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
   if (fd < 0) {
     why = std::strerror(errno);
     return false;
@@ -242,7 +258,11 @@ bool TcpVelocityRobot::connect_once(std::string& why) {
   addr.sin_family = AF_INET;
   addr.sin_port = htons(static_cast<std::uint16_t>(port_));
   inet_pton(AF_INET, host_.c_str(), &addr.sin_addr);
-  int rc = ::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
+  sockaddr_un local{};
+  local.sun_family = AF_UNIX;
+  std::memcpy(local.sun_path, socket_.c_str(), socket_.size() + 1);
+  int rc = socket_.empty() ? ::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr)
+                           : ::connect(fd, reinterpret_cast<sockaddr*>(&local), sizeof local);
   if (rc != 0 && errno == EINPROGRESS) {
     // Waited in 20 ms slices: connect_timeout may be a minute, Ctrl-C must
     // be obeyed at once.
@@ -274,7 +294,7 @@ bool TcpVelocityRobot::connect_once(std::string& why) {
     return false;
   }
   int one = 1;
-  setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+  if (socket_.empty()) setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
   fd_ = fd;
   return true;
 }
@@ -286,8 +306,8 @@ void TcpVelocityRobot::connect_with_retries() {
     if (connect_once(why)) return;
     if (attempt < connect_attempts_) interruptible_sleep(retry_interval_, "waiting to retry the connection");
   }
-  throw Error("tcp_velocity: cannot connect to " + host_ + ":" + std::to_string(port_) + " after " +
-              std::to_string(connect_attempts_) + " attempt(s): " + why);
+  throw Error("tcp_velocity: cannot connect to " + where() + " after " + std::to_string(connect_attempts_) +
+              " attempt(s): " + why);
 }
 
 void TcpVelocityRobot::handshake() {
@@ -322,7 +342,7 @@ void TcpVelocityRobot::handshake() {
     last_state_ = Clock::now();
     return;
   }
-  throw Error("tcp_velocity: no WELCOME from " + host_ + ":" + std::to_string(port_) + " within connect_timeout");
+  throw Error("tcp_velocity: no WELCOME from " + where() + " within connect_timeout");
 }
 
 void TcpVelocityRobot::start() {

@@ -28,7 +28,7 @@
 // then kills that process.
 #pragma once
 
-#include "robot_protocol.hpp"
+#include <softservo/robot_protocol.hpp>
 
 #include <softservo/fault_target.hpp>
 #include <softservo/process.hpp>
@@ -70,6 +70,7 @@ class TcpVelocityRobot final : public Robot, public FaultTarget {
   void spawn_server();
   void connect_with_retries();
   bool connect_once(std::string& why);
+  std::string where() const;  // "HOST:PORT" or the socket's path, for messages
   void handshake();
   // Drains the socket (non-blocking) and keeps the newest state. Returns
   // false when the link is down (down_why_ set).
@@ -84,6 +85,7 @@ class TcpVelocityRobot final : public Robot, public FaultTarget {
   // Parameters.
   std::string host_;
   int port_;
+  std::string socket_;  // a UNIX socket instead of host:port
   int dof_;
   bool spawn_;
   std::string server_path_, base_dir_;

@@ -11,10 +11,16 @@
 # SOFTSERVO_INSTALL_PLUGINS (ON inside the softservo tree, unset for
 # out-of-tree users, who install their plugin where they like).
 #
-# softservo_add_conformance_test(NAME [TARGET target])
+# softservo_add_conformance_test(NAME [TARGET target] [PEER "CMD ..."]
+#                                [UNTESTED_OK component...] [KNOWN_FAILURES component:check...])
 #
 # Registers `softservo conformance <the library of NAME>` with CTest as test
-# conformance.NAME: it fails when any check fails (see the plugin guide).
+# conformance.NAME: it fails when any check fails, and when a component goes
+# untested — every check of its kind skipped (a robot driver without its
+# peer) — unless it is named in UNTESTED_OK. PEER is the robot drivers' peer
+# command line (`conformance --peer`), e.g.
+#   PEER "softservo-robot-server --socket {dir}/robot.sock --report"
+# (see the plugin guide).
 #
 # Every plugin target is recorded in the global property SOFTSERVO_PLUGINS.
 function(softservo_add_plugin name)
@@ -57,7 +63,7 @@ function(softservo_add_plugin name)
 endfunction()
 
 function(softservo_add_conformance_test name)
-  cmake_parse_arguments(ARG "" "TARGET" "KNOWN_FAILURES" ${ARGN})
+  cmake_parse_arguments(ARG "" "TARGET;PEER" "KNOWN_FAILURES;UNTESTED_OK" ${ARGN})
   if(NOT ARG_TARGET)
     set(ARG_TARGET ${name})
   endif()
@@ -73,6 +79,21 @@ function(softservo_add_conformance_test name)
   foreach(k IN LISTS ARG_KNOWN_FAILURES)
     list(APPEND known --known-failure ${k})
   endforeach()
+  foreach(u IN LISTS ARG_UNTESTED_OK)
+    list(APPEND known --untested-ok ${u})
+  endforeach()
+  if(ARG_PEER)
+    # The reference peer by its name: the installed (or in-tree) program,
+    # whatever PATH the test runs with.
+    set(peer "${ARG_PEER}")
+    foreach(server softservo::robot-server softservo-robot-server)
+      if(TARGET ${server} AND peer MATCHES "^softservo-robot-server( |$)")
+        string(REGEX REPLACE "^softservo-robot-server" "$<TARGET_FILE:${server}>" peer "${peer}")
+        break()
+      endif()
+    endforeach()
+    list(APPEND known --peer "${peer}")
+  endif()
   add_test(NAME conformance.${name} COMMAND $<TARGET_FILE:${host}> conformance $<TARGET_FILE:${ARG_TARGET}> ${known})
   set_tests_properties(conformance.${name} PROPERTIES LABELS conformance TIMEOUT 300)
 endfunction()

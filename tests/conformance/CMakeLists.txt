@@ -29,7 +29,8 @@ if(NOT SOFTSERVO_SANITIZE)
     LABELS conformance
     TIMEOUT 300)
   target_compile_definitions(conformance_bites_test PRIVATE SOFTSERVO_TEST_PLUGIN_DIR="${SOFTSERVO_TEST_PLUGIN_DIR}")
-  add_dependencies(conformance_bites_test softservo conformance_test_plugins good_plugin incomplete_descriptor_plugin
+  add_dependencies(conformance_bites_test softservo softservo-robot-server conformance_test_plugins good_plugin
+    incomplete_descriptor_plugin
     unknown_kind_plugin)
 endif()
 

@@ -29,9 +29,11 @@ struct Outcome {
   std::string output;
 };
 
-// Runs conformance on a test plugin; collects the FAIL lines' checks.
-Outcome conformance(const std::string& plugin) {
-  const auto r = run_command(host_binary() + " conformance " + SOFTSERVO_TEST_PLUGIN_DIR + "/" + plugin + ".so");
+// Runs conformance on a test plugin (with `extra` arguments); collects the
+// FAIL lines' checks.
+Outcome conformance(const std::string& plugin, const std::string& extra = "") {
+  const auto r =
+      run_command(host_binary() + " conformance " + SOFTSERVO_TEST_PLUGIN_DIR + "/" + plugin + ".so" + extra);
   Outcome o;
   o.exit_code = r.exit_code;
   o.output = r.output;
@@ -239,12 +241,92 @@ TEST_CASE("exceptions and aborts in eval are FAIL lines of the checks that met t
   CHECK(o.output.find("conformance: ") != std::string::npos);
 }
 
-TEST_CASE("--list prints every check with what it proves") {
+// The reference fake peer, on a UNIX socket in the directory the kit gives
+// each robot check, reporting what it receives.
+const std::string kPeer = std::string(" --peer '") + SOFTSERVO_BINARY_DIR +
+                          "/bin/softservo-robot-server --socket {dir}/robot.sock --report --max-velocity 1'";
+
+TEST_CASE("robot drivers against the reference peer: each defect fails exactly its own check, a sound one passes") {
+  const Outcome o = conformance("peer_robot_plugin", kPeer);
+  expect_fails_only("peer_robot_plugin", o,
+                    {"broken_no_timeout peer-timeout", "broken_stale stale-state", "broken_unfollowing follows",
+                     "broken_deaf_start start-interrupt", "broken_chatty quiet-after-stop"},
+                    {"a call had not returned after", "its state reported as fresh", "moved 0 along it",
+                     "after the stop request", "after it"});
+  for (const char* check : {"dof", "velocity-limit", "stop", "non-finite", "peer-timeout", "stale-state", "follows",
+                            "start-interrupt", "quiet-after-stop"})
+    CHECK_MESSAGE(o.passes.count(std::string("peer_sound ") + check), check);
+}
+
+TEST_CASE("without a peer, a peer driver's checks are skipped and the verdict is UNTESTED, exit 3") {
+  const Outcome o = conformance("peer_robot_plugin");
+  INFO(o.output);
+  CHECK(o.exit_code == 3);
+  CHECK(o.failed.empty());
+  CHECK(o.output.find("UNTESTED  peer_sound") != std::string::npos);
+  CHECK(o.output.find("6 untested") != std::string::npos);
+  CHECK(o.skips.count("peer_sound peer-timeout"));
+  CHECK(o.output.find("--peer") != std::string::npos);  // the SKIP says how to give one
+  // --untested-ok: shown, not counted.
+  const auto ok = run_command(host_binary() + " conformance " + SOFTSERVO_TEST_PLUGIN_DIR +
+                              "/peer_robot_plugin.so --untested-ok peer_sound --untested-ok broken_no_timeout "
+                              "--untested-ok broken_stale --untested-ok broken_unfollowing --untested-ok "
+                              "broken_deaf_start --untested-ok broken_chatty");
+  CHECK(ok.exit_code == 0);
+  CHECK(ok.output.find("(expected: --untested-ok)") != std::string::npos);
+}
+
+TEST_CASE("a peer that does not start is a SKIP with the reason; a bad --peer is a usage error") {
+  const Outcome missing = conformance("peer_robot_plugin", " --peer 'no-such-peer-program --x'");
+  INFO(missing.output);
+  CHECK(missing.exit_code == 3);
+  CHECK(missing.output.find("the peer does not start") != std::string::npos);
+  const auto unclosed = run_command(host_binary() + " conformance " + SOFTSERVO_TEST_PLUGIN_DIR +
+                                    "/peer_robot_plugin.so --peer \"softservo-robot-server '--socket\"");
+  CHECK(unclosed.exit_code == 2);
+  CHECK(unclosed.output.find("error: --peer: unclosed") != std::string::npos);
+}
+
+TEST_CASE("a controller timed by the wall clock fails on deterministic only") {
+  expect_fails_only("wall_clock_controller_plugin", {"broken_wall_clock deterministic"},
+                    {"the same inputs gave another output"});
+}
+
+TEST_CASE("a controller that rescales u without the final clamp fails on velocity-limit only") {
+  expect_fails_only("unclamped_controller_plugin", {"broken_unclamped velocity-limit"}, {"1 ulp over"});
+}
+
+TEST_CASE("an observer that blocks 50 ms in on_cycle fails on time-budget only") {
+  expect_fails_only("slow_observer_plugin", {"broken_slow_observer time-budget"}, {"median 5"});
+}
+
+TEST_CASE("--list prints every check of every kind with what it proves, and every check a run reports") {
   const auto r = run_command(host_binary() + " conformance --list");
   INFO(r.output);
   CHECK(r.exit_code == 0);
-  for (const char* check : {"jacobian", "degenerate", "no-alloc", "recovers", "exploring-ends", "bounded-noise"})
-    CHECK(r.output.find(check) != std::string::npos);
+  std::set<std::string> listed;
+  std::istringstream in(r.output);
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream words(line);
+    std::string kind, check;
+    words >> kind >> check;
+    listed.insert(check);
+  }
+  for (const char* check : {"jacobian", "degenerate", "no-alloc", "recovers", "exploring-ends", "bounded-noise",
+                            "timestamps", "deterministic", "time-budget", "peer-timeout", "stale-state", "follows",
+                            "start-interrupt", "quiet-after-stop"})
+    CHECK_MESSAGE(listed.count(check), check);
+  // Every check name a run prints is one --list knows (a check that reports
+  // a second name, as camera frames does with timestamps, lists it).
+  for (const char* plugin : {"good_plugin", "deferred_camera_plugin", "allocating_observer_plugin",
+                             "unlimited_controller_plugin", "diverging_estimator_plugin", "wrong_jacobian_plugin"}) {
+    const Outcome o = conformance(plugin);
+    for (const auto* set : {&o.passes, &o.failed, &o.skips})
+      for (const auto& entry : *set) {
+        const std::string check = entry.substr(entry.find(' ') + 1);
+        CHECK_MESSAGE(listed.count(check), plugin << ": " << check);
+      }
+  }
 }
 
 TEST_CASE("--set and --points check the author's own configuration") {

@@ -7,7 +7,7 @@
 // finish() or the destructor.
 #pragma once
 
-#include "robot_protocol.hpp"
+#include <softservo/robot_protocol.hpp>
 
 #include <arpa/inet.h>
 #include <netinet/in.h>

@@ -3,7 +3,7 @@
 // always stopped when the handle goes.
 #pragma once
 
-#include "robot_protocol.hpp"
+#include <softservo/robot_protocol.hpp>
 
 #include <arpa/inet.h>
 #include <netinet/in.h>

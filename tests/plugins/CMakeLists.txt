@@ -42,7 +42,6 @@ endforeach()
 # Robot drivers against the reference fake peer, one per peer check of
 # conformance (the sound one and five defects).
 softservo_add_test_plugin(peer_robot_plugin peer_robot_plugin.cpp)
-target_include_directories(peer_robot_plugin PRIVATE ${PROJECT_SOURCE_DIR}/plugins/robots/protocol)
 # A controller timed by the wall clock, one that rescales u without the
 # final clamp, an observer that blocks in on_cycle.
 set(conformance_bites_new wall_clock_controller_plugin unclamped_controller_plugin slow_observer_plugin)

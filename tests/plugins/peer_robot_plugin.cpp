@@ -16,7 +16,7 @@
 #include <softservo/interrupt.hpp>
 #include <softservo/plugin.hpp>
 
-#include "robot_protocol.hpp"
+#include <softservo/robot_protocol.hpp>
 
 #include <sys/socket.h>
 #include <sys/un.h>

@@ -37,5 +37,5 @@ SOFTSERVO_PLUGIN(unlimited_controller_plugin,
                                                                .def(softservo::Doubles{0.0})
                                                                .scalar_ok()
                                                                .at_least(0.0)
-                                                               .unit("x unit/s")
+                                                               .unit("m/s")
                                                                .doc("velocity limit (ignored: the bug)")}))

@@ -35,7 +35,7 @@
 //
 // Prints "softservo-robot-server: listening on HOST:PORT" on stdout once it
 // accepts connections (the driver reads it when it spawns the server).
-#include "robot_protocol.hpp"
+#include <softservo/robot_protocol.hpp>
 
 #include <arpa/inet.h>
 #include <linux/sockios.h>

@@ -51,6 +51,13 @@ int sweep_merge_command(const std::vector<std::string>& dirs, const std::string&
 int validate_command(const CommonOptions& common, const std::string& config, const std::vector<std::string>& overrides);
 int plugins_command(const CommonOptions& common);
 int inspect_command(const CommonOptions& common, const std::string& name);
+// The first measurement of a pipeline — dimensions, the tracked points s,
+// each block's η beside its target — with nothing commanded (probe_command.cpp).
+int probe_command(const CommonOptions& common, const std::string& config, const std::vector<std::string>& overrides);
+// A reachable target: the simulated object deformed by a fixed velocity v
+// held for T s, then x and η printed there (find_target_command.cpp).
+int find_target_command(const CommonOptions& common, const std::string& config, const std::string& velocity,
+                        double seconds, const std::vector<std::string>& overrides);
 struct ConformanceCommandOptions {
   std::string target;                  // library file or component name
   std::uint64_t seed = 1;              // --seed

@@ -124,6 +124,25 @@ int main(int argc, char** argv) {
   inspect_cmd->add_option("name", inspect_name, "component name (or task, safety, plugins, realtime, faults)")
       ->required();
 
+  std::string probe_config;
+  std::vector<std::string> probe_overrides;
+  auto* probe_cmd = app.add_subcommand("probe",
+                                       "print a pipeline's first measurement: m, k, the tracked points s and each "
+                                       "block's η beside its target (nothing is commanded)");
+  probe_cmd->add_option("config", probe_config, "pipeline file (TOML)")->required();
+  probe_cmd->add_option("--set", probe_overrides, "override KEY=VALUE (repeatable)");
+
+  std::string target_config, target_velocity;
+  double target_seconds = 0;
+  std::vector<std::string> target_overrides;
+  auto* target_cmd = app.add_subcommand("find-target",
+                                        "a reachable η*: hold a velocity V for T s on the simulated object "
+                                        "(broyden's slow motion), print x(0), x(T) and η(T)");
+  target_cmd->add_option("config", target_config, "pipeline file with [estimator] plugin = \"broyden\"")->required();
+  target_cmd->add_option("velocity", target_velocity, "V, one entry per x coordinate, e.g. \"[0.01, 0]\"")->required();
+  target_cmd->add_option("seconds", target_seconds, "T, s")->required()->check(CLI::PositiveNumber);
+  target_cmd->add_option("--set", target_overrides, "override KEY=VALUE (repeatable)");
+
   ConformanceCommandOptions conformance;
   auto* conformance_cmd = add_conformance_command(app, conformance);
 
@@ -186,6 +205,9 @@ int main(int argc, char** argv) {
     if (*validate_cmd) return validate_command(common, validate_config, validate_overrides);
     if (*plugins_cmd) return plugins_command(common);
     if (*inspect_cmd) return inspect_command(common, inspect_name);
+    if (*probe_cmd) return probe_command(common, probe_config, probe_overrides);
+    if (*target_cmd)
+      return find_target_command(common, target_config, target_velocity, target_seconds, target_overrides);
     if (*report_cmd) return report_command(report_runs, report_out, report_force);
     if (*identify_cmd) return identify_command(common, identify_config, identify_overrides, identify_out);
     if (*conformance_cmd) return conformance_command(common, conformance);

@@ -14,7 +14,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
     message(FATAL_ERROR "libFuzzer needs clang (configure with -DCMAKE_CXX_COMPILER=clang++), not ${CMAKE_CXX_COMPILER_ID}")
   endif()
   add_executable(robot_protocol_fuzzer robot_protocol_fuzz.cpp)
-  target_include_directories(robot_protocol_fuzzer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../../plugins/robots/protocol)
+  target_include_directories(robot_protocol_fuzzer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../../sdk/include)
   target_compile_options(robot_protocol_fuzzer PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined
     -fno-sanitize-recover=all -Wall -Wextra)
   target_link_options(robot_protocol_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
@@ -22,7 +22,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
 endif()
 
 add_executable(robot_protocol_replay robot_protocol_fuzz.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../replay_main.cpp)
-target_include_directories(robot_protocol_replay PRIVATE ${PROJECT_SOURCE_DIR}/plugins/robots/protocol)
+target_include_directories(robot_protocol_replay PRIVATE ${PROJECT_SOURCE_DIR}/sdk/include)
 target_link_libraries(robot_protocol_replay PRIVATE softservo_warnings)
 set_target_properties(robot_protocol_replay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin/tests)
 add_test(NAME robot_protocol_fuzz_regressions

@@ -1,5 +1,5 @@
 // libFuzzer target: the robot protocol decoder and the message checks both
-// sides run on what they receive (plugins/robots/protocol/robot_protocol.hpp).
+// sides run on what they receive (sdk/include/softservo/robot_protocol.hpp).
 //
 // The input is a byte stream as it could arrive on the socket. Its first
 // byte picks how the stream is cut into recv() chunks, so a message split at
@@ -8,7 +8,7 @@
 // undefined behaviour (the sanitizers), count <= 64 for every message, the
 // buffer never overruns, a corrupt stream stays corrupt, and a message a
 // check accepts really holds the promised values (finite, integral flags).
-#include "robot_protocol.hpp"
+#include <softservo/robot_protocol.hpp>
 
 #include <algorithm>
 #include <cmath>

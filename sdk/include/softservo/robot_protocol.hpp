@@ -1,6 +1,9 @@
-// The softservo robot protocol (docs/robot-protocol.md), version 1: framing,
-// message types and the few socket helpers the `tcp_velocity` driver and the
-// `softservo-robot-server` reference server share. Header-only, POSIX.
+// softservo/robot_protocol.hpp — the softservo robot protocol
+// (docs/robot-protocol.md), version 1: framing, message types and the few
+// socket helpers the `tcp_velocity` driver, the `softservo-robot-server`
+// reference server (the fake peer of `conformance --peer`) and an
+// out-of-tree driver or bridge share. Header-only, POSIX; it depends on
+// nothing else of the SDK.
 //
 // Every message is a 16-byte header followed by `count` IEEE-754 binary64
 // values, all little-endian:
