@@ -11,7 +11,7 @@
 # SOFTSERVO_INSTALL_PLUGINS (ON inside the softservo tree, unset for
 # out-of-tree users, who install their plugin where they like).
 #
-# softservo_add_conformance_test(NAME [TARGET target] [PEER "CMD ..."]
+# softservo_add_conformance_test(NAME [TARGET target] [PEER "CMD ..."] [SET key=value...]
 #                                [UNTESTED_OK component...] [KNOWN_FAILURES component:check...])
 #
 # Registers `softservo conformance <the library of NAME>` with CTest as test
@@ -20,6 +20,7 @@
 # peer) — unless it is named in UNTESTED_OK. PEER is the robot drivers' peer
 # command line (`conformance --peer`), e.g.
 #   PEER "softservo-robot-server --socket {dir}/robot.sock --report"
+# SET passes `conformance --set key=value` (the driver's socket, say).
 # (see the plugin guide).
 #
 # Every plugin target is recorded in the global property SOFTSERVO_PLUGINS.
@@ -63,7 +64,7 @@ function(softservo_add_plugin name)
 endfunction()
 
 function(softservo_add_conformance_test name)
-  cmake_parse_arguments(ARG "" "TARGET;PEER" "KNOWN_FAILURES;UNTESTED_OK" ${ARGN})
+  cmake_parse_arguments(ARG "" "TARGET;PEER" "KNOWN_FAILURES;UNTESTED_OK;SET" ${ARGN})
   if(NOT ARG_TARGET)
     set(ARG_TARGET ${name})
   endif()
@@ -78,6 +79,9 @@ function(softservo_add_conformance_test name)
   set(known)
   foreach(k IN LISTS ARG_KNOWN_FAILURES)
     list(APPEND known --known-failure ${k})
+  endforeach()
+  foreach(s IN LISTS ARG_SET)
+    list(APPEND known --set ${s})
   endforeach()
   foreach(u IN LISTS ARG_UNTESTED_OK)
     list(APPEND known --untested-ok ${u})

@@ -8,6 +8,16 @@
 #   bound of the online estimators; lucas_kanade:no-alloc and
 #   video:no-alloc until cameras and trackers got the [acquire] rule (their
 #   check is heap-steady, softservo/component.hpp).
+# Untested on purpose (every check of their kind skipped, shown as UNTESTED):
+#   the sim components other than the world are made only inside a pipeline
+#   with a [world] (tests/sim runs them there); `device` needs a V4L2 camera,
+#   which a build machine does not have.
+set(untested_ok_softservo_sim sim.arm sim.rotary sim.camera sim.truth sim.oracle)
+set(untested_ok_softservo_cameras device)
+# tcp_velocity is checked against the reference fake peer on a UNIX socket
+# in the directory the kit gives each robot check.
+set(peer_softservo_robots "softservo-robot-server --socket {dir}/robot.sock --report")
+set(set_softservo_robots socket=robot.sock)
 get_property(in_tree_plugins GLOBAL PROPERTY SOFTSERVO_PLUGINS)
 foreach(plugin IN LISTS in_tree_plugins)
   if(plugin STREQUAL "softservo_ros")
@@ -16,7 +26,8 @@ foreach(plugin IN LISTS in_tree_plugins)
   if(plugin STREQUAL "softservo_ros2")
     continue()  # needs DDS peers on a test domain: tests/ros2 (ros2_cell_test) runs it with the sim node
   endif()
-  softservo_add_conformance_test(${plugin} KNOWN_FAILURES ${known_failures_${plugin}})
+  softservo_add_conformance_test(${plugin} KNOWN_FAILURES ${known_failures_${plugin}}
+    UNTESTED_OK ${untested_ok_${plugin}} PEER ${peer_${plugin}} SET ${set_${plugin}})
 endforeach()
 
 # The broken plugins throw, abort and crash on purpose inside forked checks;

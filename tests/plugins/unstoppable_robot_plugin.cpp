@@ -27,8 +27,8 @@ class UnstoppableRobot final : public Robot {
     // A refused command holds the robot at rest, as the contract asks.
     if (!u.allFinite()) return v_.setZero(), Status::fault("non-finite command refused");
     if (u.cwiseAbs().maxCoeff() > 0.2) return v_.setZero(), Status::fault("command above 0.2 refused");
-    v_ = u;
-    x_ += u * dt;
+    v_ = u;  // held until the next command, as the hardware does
+    (void)dt;
     return Status::ok();
   }
   Status stop() override { return Status::ok(); }  // the bug: v_ keeps its value

@@ -1,8 +1,9 @@
 // Robot checks against the author's peer (Options::peer): a peer that dies
 // or hangs is a fault within the driver's declared timeout, a silent peer's
-// last state is not passed off as fresh, x follows the accepted commands,
-// start() gives up within 100 ms of a stop request, and nothing is
-// commanded after stop(). Without a peer each is a SKIP saying so.
+// last state is not passed off as fresh, start() gives up within 100 ms of
+// a stop request, and nothing is commanded after stop(). Without a peer
+// each is a SKIP saying so. And, peer or not: x follows the accepted
+// commands.
 #include "robot_support.hpp"
 
 #include <softservo/interrupt.hpp>
@@ -28,8 +29,11 @@ struct Rig {
   std::string timeout_how;
 };
 
-bool make_rig(const ComponentInfo& info, const Options& opt, Reporter& r, const char* check, Rig& rig) {
-  if (opt.peer.empty()) {
+// `needs_peer`: the check plays with the peer (kills, stops, reads it);
+// without, it drives the robot alone (an in-process simulator has no peer).
+bool make_rig(const ComponentInfo& info, const Options& opt, Reporter& r, const char* check, Rig& rig,
+              bool needs_peer = true) {
+  if (needs_peer && opt.peer.empty()) {
     r.skip(check,
            "needs a peer: conformance --peer \"CMD ...\" (e.g. softservo-robot-server --socket {dir}/robot.sock)");
     return false;
@@ -38,7 +42,9 @@ bool make_rig(const ComponentInfo& info, const Options& opt, Reporter& r, const 
   rig.params = configured_params(info, 0, opt);
   rig.rut = started(info, rig.params, opt, error);
   if (!rig.rut) {
-    r.skip(check, "skipped: does not start against the peer (" + error + ")");
+    r.skip(check,
+           std::string(opt.peer.empty() ? "skipped: device absent (" : "skipped: does not start against the peer (") +
+               error + ")");
     return false;
   }
   rig.n = rig.rut->dof();
@@ -215,7 +221,7 @@ std::string judge_leg(const Leg& l, double tol) {
 void check_follows(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
   const char* check = "follows";
   Rig rig;
-  if (!make_rig(info, opt, r, check, rig)) return;
+  if (!make_rig(info, opt, r, check, rig, false)) return;
   const double tol = follow_tolerance(info), bound = with_margin(rig.timeout);
   const double speed = std::isfinite(rig.rut->max_velocity()) ? 0.5 * rig.rut->max_velocity() : 0.05;
   const std::string expected = fmt::format(
@@ -340,8 +346,7 @@ std::vector<Check> robot_peer_checks() {
        "(with --peer) a silent peer's last state is not reported as fresh: command() faults within "
        "read_timeout",
        check_stale_state},
-      {"follows", "(with --peer) x follows accepted commands, direction and magnitude, within follow-tolerance",
-       check_follows},
+      {"follows", "x follows accepted commands, direction and magnitude, within follow-tolerance", check_follows},
       {"start-interrupt", "(with --peer) start() waiting for a silent peer returns within 100 ms of a stop request",
        check_start_interrupt},
       {"quiet-after-stop", "(with a reporting peer) no motion command goes out after stop()", check_quiet_after_stop},
