@@ -324,7 +324,7 @@ TEST_CASE("--list prints every check of every kind with what it proves, and ever
     for (const auto* set : {&o.passes, &o.failed, &o.skips})
       for (const auto& entry : *set) {
         const std::string check = entry.substr(entry.find(' ') + 1);
-        CHECK_MESSAGE(listed.count(check), plugin << ": " << check);
+        CHECK_MESSAGE(listed.count(check), std::string(plugin) << ": " << check);
       }
   }
 }

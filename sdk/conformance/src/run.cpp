@@ -226,6 +226,9 @@ void check_component(const ComponentInfo& info, const Options& opt, const Sink& 
 
 std::vector<CheckDescription> list_checks() {
   std::vector<CheckDescription> out;
+  out.push_back({"library", "descriptor",
+                 "every descriptor field filled; ABI, compiler and Eigen (version and heap) equal to the host's"});
+  out.push_back({"library", "load", "the library loads and every component it lists is one the host can use"});
   for (const Check& c : declaration_checks()) out.push_back({"all", c.name, c.proves});
   out.push_back({"all", kConstruct.name, kConstruct.proves});
   for (const Check& c : lifecycle_checks()) out.push_back({"all", c.name, c.proves});
