@@ -23,11 +23,11 @@ install(FILES
 
 # The documentation and the example plugin, so an installed prefix is enough
 # to start: the guides under share/doc/softservo/ (the plugin guide first),
-# the polygon_area example's sources under share/softservo/examples/.
+# the polygon_area and socket_robot examples' sources under share/softservo/examples/.
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT doc)
 file(GLOB softservo_guides ${PROJECT_SOURCE_DIR}/docs/*.md)
 list(FILTER softservo_guides EXCLUDE REGEX ".*\\.in\\.md$")  # templates the experiments script fills
 install(FILES ${softservo_guides} DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT doc)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/figures DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT doc)
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/sdk/examples/polygon_area
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/sdk/examples/polygon_area ${PROJECT_SOURCE_DIR}/sdk/examples/socket_robot
   DESTINATION ${CMAKE_INSTALL_DATADIR}/softservo/examples COMPONENT sdk)

@@ -30,6 +30,13 @@ foreach(plugin IN LISTS in_tree_plugins)
     UNTESTED_OK ${untested_ok_${plugin}} PEER ${peer_${plugin}} SET ${set_${plugin}})
 endforeach()
 
+# The SDK's example robot driver passes with the reference peer; the same
+# ctest without a peer goes UNTESTED (every robot check skipped), and fails.
+softservo_add_conformance_test(socket_robot_example TARGET socket_robot
+  PEER "softservo-robot-server --socket {dir}/robot.sock --report")
+softservo_add_conformance_test(socket_robot_without_peer TARGET socket_robot)
+set_tests_properties(conformance.socket_robot_without_peer PROPERTIES WILL_FAIL TRUE)
+
 # The broken plugins throw, abort and crash on purpose inside forked checks;
 # under AddressSanitizer its own signal handling changes what the parent
 # sees, so the bites are proved in the normal build only.

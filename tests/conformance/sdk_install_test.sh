@@ -2,7 +2,9 @@
 # The SDK as a third party sees it: install softservo into a fresh prefix,
 # build sdk/examples/polygon_area against it with plain find_package, prove
 # it with `softservo conformance` and its own ctest, run it in a pipeline
-# that must converge, then scaffold a feature with `softservo new-plugin`,
+# that must converge; build sdk/examples/socket_robot and pass its ctest
+# against the installed reference peer, and see the same ctest without the
+# peer fail (UNTESTED); then scaffold a feature with `softservo new-plugin`,
 # build it the same way and see `softservo plugins` list it.
 #
 # usage: sdk_install_test.sh BUILD_DIR SOURCE_DIR   (CMAKE, CMAKE_GENERATOR from the environment)
@@ -26,7 +28,9 @@ for f in bin/softservo include/softservo/plugin.hpp lib/libsoftservo-sdk.so \
          lib/cmake/softservo/softservoTargets.cmake lib/cmake/softservo/softservoPlugin.cmake \
          lib/softservo/plugins/softservo_testworld.so share/doc/softservo/plugin-guide.md \
          share/doc/softservo/user-guide.md share/doc/softservo/README.md \
-         share/softservo/examples/polygon_area/CMakeLists.txt share/softservo/examples/polygon_area/polygon_area.cpp; do
+         share/softservo/examples/polygon_area/CMakeLists.txt share/softservo/examples/polygon_area/polygon_area.cpp \
+         share/softservo/examples/socket_robot/socket_robot.cpp bin/softservo-robot-server \
+         include/softservo/robot_protocol.hpp; do
   [ -e "$P/$f" ] || fail "$f not installed"
 done
 # RPATHs: the host and every plugin resolve the SDK inside the prefix.
@@ -52,6 +56,31 @@ step "the example in a pipeline"
   --out "$WORK/run" --quiet || fail "the polygon_area pipeline did not converge"
 grep -q '"converged": *true' "$WORK/run/summary.json" || fail "summary.json does not say converged"
 cat "$WORK/run/summary.json" | head -c 400; echo
+
+step "the robot example against the installed reference peer"
+"$CMAKE" -S "$P/share/softservo/examples/socket_robot" -B "$WORK/robot" -G "$GEN" -DCMAKE_PREFIX_PATH="$P" \
+  -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF >"$WORK/robot.log" \
+  && "$CMAKE" --build "$WORK/robot" >>"$WORK/robot.log" || { cat "$WORK/robot.log"; fail "build the robot example"; }
+"$CTEST" --test-dir "$WORK/robot" --output-on-failure >"$WORK/robot-ctest.log" \
+  || { cat "$WORK/robot-ctest.log"; fail "socket_robot does not pass with its peer"; }
+grep -q 'conformance.socket_robot .*Passed' "$WORK/robot-ctest.log" \
+  || { cat "$WORK/robot-ctest.log"; fail "its conformance test did not run"; }
+# The same ctest without the peer: every robot check skips, and it fails.
+mkdir -p "$WORK/nopeer"
+cat >"$WORK/nopeer/CMakeLists.txt" <<EOF
+cmake_minimum_required(VERSION 3.25)
+project(nopeer LANGUAGES CXX)
+find_package(softservo 0.1 REQUIRED)
+softservo_add_plugin(socket_robot SOURCES $P/share/softservo/examples/socket_robot/socket_robot.cpp)
+enable_testing()
+softservo_add_conformance_test(socket_robot)
+EOF
+"$CMAKE" -S "$WORK/nopeer" -B "$WORK/nopeer/build" -G "$GEN" -DCMAKE_PREFIX_PATH="$P" >"$WORK/nopeer.log" \
+  && "$CMAKE" --build "$WORK/nopeer/build" >>"$WORK/nopeer.log" || { cat "$WORK/nopeer.log"; fail "build without peer"; }
+if "$CTEST" --test-dir "$WORK/nopeer/build" --output-on-failure >"$WORK/nopeer-ctest.log"; then
+  cat "$WORK/nopeer-ctest.log"; fail "a conformance ctest whose every robot check skips passed"
+fi
+grep -q 'UNTESTED  socket_robot' "$WORK/nopeer-ctest.log" || { cat "$WORK/nopeer-ctest.log"; fail "no UNTESTED line"; }
 
 step "new-plugin feature myfeat"
 "$P/bin/softservo" new-plugin feature myfeat "$WORK/myfeat" || fail "new-plugin"

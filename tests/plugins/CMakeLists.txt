@@ -42,6 +42,9 @@ endforeach()
 # Robot drivers against the reference fake peer, one per peer check of
 # conformance (the sound one and five defects).
 softservo_add_test_plugin(peer_robot_plugin peer_robot_plugin.cpp)
+# The SDK's example robot driver (sdk/examples/socket_robot), built in tree
+# too: tests/conformance checks it against the reference peer.
+softservo_add_test_plugin(socket_robot ${PROJECT_SOURCE_DIR}/sdk/examples/socket_robot/socket_robot.cpp)
 # A controller timed by the wall clock, one that rescales u without the
 # final clamp, an observer that blocks in on_cycle.
 set(conformance_bites_new wall_clock_controller_plugin unclamped_controller_plugin slow_observer_plugin)
@@ -52,7 +55,7 @@ endforeach()
 softservo_add_test_plugin(dying_robot_plugin dying_robot_plugin.cpp)
 add_custom_target(conformance_test_plugins DEPENDS wrong_jacobian_plugin diverging_estimator_plugin
   unlimited_controller_plugin unstoppable_robot_plugin incomplete_metadata_plugin ${conformance_bites}
-  peer_robot_plugin ${conformance_bites_new})
+  peer_robot_plugin socket_robot ${conformance_bites_new})
 add_custom_target(test_plugins DEPENDS good_plugin announcing_plugin crashing_at_exit_plugin wrong_abi_plugin
   wrong_eigen_heap_plugin not_a_plugin throwing_factory_plugin throwing_list_plugin missing_symbol_plugin
   incomplete_descriptor_plugin recording_observer_plugin unknown_kind_plugin)
