@@ -15,10 +15,14 @@ target_include_directories(softservo_sdk PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(softservo_sdk PUBLIC Eigen3::Eigen opencv_core)
-# The SDK headers are C++20 (std::span, concepts, designated initialisers):
-# every target that links softservo::sdk, a plugin built out of tree
-# included, compiles as C++20 at least without saying so itself.
-target_compile_features(softservo_sdk PUBLIC cxx_std_20)
+# Plugins are built as C++20 (the plugin guide's requirement): the
+# installed softservo::sdk carries cxx_std_20 to every target that links it,
+# so an out-of-tree plugin needs no CMAKE_CXX_STANDARD of its own. In this
+# tree CMAKE_CXX_STANDARD says 20 already, and the ROS 1 family's own
+# translation units stay C++17 (its generated message headers do not build
+# as C++20; the SDK headers are valid C++17).
+target_compile_features(softservo_sdk PRIVATE cxx_std_20)
+set_property(TARGET softservo_sdk APPEND PROPERTY INTERFACE_COMPILE_FEATURES $<INSTALL_INTERFACE:cxx_std_20>)
 target_link_libraries(softservo_sdk PRIVATE softservo_warnings)
 # A sanitized SDK needs sanitized plugins: they share its sanitizer runtime,
 # and AddressSanitizer changes Eigen's heap ABI (the host refuses a plugin

@@ -61,6 +61,9 @@ step "the robot example against the installed reference peer"
 "$CMAKE" -S "$P/share/softservo/examples/socket_robot" -B "$WORK/robot" -G "$GEN" -DCMAKE_PREFIX_PATH="$P" \
   -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF >"$WORK/robot.log" \
   && "$CMAKE" --build "$WORK/robot" >>"$WORK/robot.log" || { cat "$WORK/robot.log"; fail "build the robot example"; }
+# C++20 comes with softservo::sdk: the example sets no standard of its own.
+grep -rqE -- '-std=(gnu|c)\+\+(20|2a)' "$WORK/robot/build.ninja" "$WORK/robot/CMakeFiles" 2>/dev/null \
+  || fail "softservo::sdk does not carry C++20 to the plugin it builds"
 "$CTEST" --test-dir "$WORK/robot" --output-on-failure >"$WORK/robot-ctest.log" \
   || { cat "$WORK/robot-ctest.log"; fail "socket_robot does not pass with its peer"; }
 grep -q 'conformance.socket_robot .*Passed' "$WORK/robot-ctest.log" \

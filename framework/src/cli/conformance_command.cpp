@@ -78,18 +78,10 @@ std::map<std::string, Value> parse_overrides(const std::vector<std::string>& ove
   return out;
 }
 
-}  // namespace
-
-int conformance_command(const CommonOptions& common, const ConformanceCommandOptions& options) {
-  if (options.list) return list_checks();
-  const std::string& target = options.target;
-  if (target.empty()) {
-    std::cerr << "error: conformance needs a plugin library file or a component name (or --list to see the "
-                 "checks)\n";
-    return kExitUsage;
-  }
-  cf::Tally tally;
-  const cf::Sink print = [&](const cf::Result& r) {
+// Prints each result as it comes and counts it; a known failure is shown as
+// KNOWN and counted as skipped, an expected UNTESTED is shown and not counted.
+cf::Sink printer(const ConformanceCommandOptions& options, cf::Tally& tally) {
+  return [&options, &tally](const cf::Result& r) {
     const bool known =
         r.outcome == cf::Outcome::Fail && std::find(options.known_failures.begin(), options.known_failures.end(),
                                                     r.component + ":" + r.check) != options.known_failures.end();
@@ -107,6 +99,20 @@ int conformance_command(const CommonOptions& common, const ConformanceCommandOpt
     tally.add(r);
     std::cout << cf::format(r) << std::endl;
   };
+}
+
+}  // namespace
+
+int conformance_command(const CommonOptions& common, const ConformanceCommandOptions& options) {
+  if (options.list) return list_checks();
+  const std::string& target = options.target;
+  if (target.empty()) {
+    std::cerr << "error: conformance needs a plugin library file or a component name (or --list to see the "
+                 "checks)\n";
+    return kExitUsage;
+  }
+  cf::Tally tally;
+  const cf::Sink print = printer(options, tally);
   cf::Options opt;
   opt.seed = options.seed;
   opt.points = options.points;
