@@ -204,3 +204,30 @@ TEST_CASE("a signal at the earliest moment the host can catch it still leaves co
     CHECK(std::count(log.begin(), log.end(), '\n') - 1 == summary["cycles"].get<long>());
   }
 }
+
+TEST_CASE("probe prints the first measurement: dimensions, every tracked point, each block's η and target") {
+  const std::string cfg = source_path("configs/sim_point_2dof.toml");
+  const auto r = run_command(host_binary() + " probe " + cfg);
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  for (const char* text : {"m = 2 task coordinates, k = 5 tracked points", "features[0] (point): n = 1 points [2]",
+                           "robots[0] (sim.arm): x[0..1] (2 DOF)",
+                           "s (first frame, px):", "η (first frame):", "target [329.3, 212.1]", "x (robots) = ["})
+    CHECK_MESSAGE(r.output.find(text) != std::string::npos, text);
+  // --set reaches the pipeline; a misspelt key is the usual one-line error.
+  const auto moved = run_command(host_binary() + " probe " + cfg + " --set 'features[0].points=[4]'");
+  CHECK(moved.output.find("n = 1 points [4]") != std::string::npos);
+  const auto typo = run_command(host_binary() + " probe " + cfg + " --set estimator.gian=0.1");
+  CHECK(typo.exit_code == 2);
+  CHECK(typo.output.find("did you mean 'gain'?") != std::string::npos);
+}
+
+TEST_CASE("find-target holds a velocity on the simulated object and prints x(0), x(T) and η(T)") {
+  const std::string cfg = source_path("configs/sim_point_2dof.toml");
+  const auto r = run_command(host_binary() + " find-target " + cfg + " '[0.01, 0.0]' 0.2");
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  for (const char* text : {"x(0) = [", "x(T) = [", "eta(T) = ["})
+    CHECK_MESSAGE(r.output.find(text) != std::string::npos, text);
+  CHECK(run_command(host_binary() + " find-target " + cfg + " '[0.01, 0.0]' -1").exit_code == 2);
+}

@@ -148,9 +148,11 @@ void check_peer_timeout(const ComponentInfo& info, const Shape&, const Options& 
   dies.rut.robot->stop();
   if (!make_rig(info, opt, r, check, hangs)) return;
   WatchedCalls hang_calls;
-  const bool warm = command_for(hangs, hang_calls, kWarmCycles, bound);
+  (void)command_for(hangs, hang_calls, kWarmCycles, bound);  // a refusal here still leaves the hang to watch
+  if (hang_calls.stuck())
+    return hangs.rut.abandon(), r.fail(check, "a call blocked before the peer was touched", expected);
   hangs.rut.peer->freeze();
-  const AfterLoss h = warm ? command_after_loss(hangs, hang_calls, bound, bound + 0.5) : AfterLoss{};
+  const AfterLoss h = command_after_loss(hangs, hang_calls, bound, bound + 0.5);
   if (h.blocked || hang_calls.stuck()) {
     hangs.rut.abandon();
     return r.fail(check, fmt::format("peer stopped (SIGSTOP): a call had not returned after {} s", num(h.longest_call)),
