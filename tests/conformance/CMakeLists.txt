@@ -12,7 +12,7 @@
 #   the sim components other than the world are made only inside a pipeline
 #   with a [world] (tests/sim runs them there); `device` needs a V4L2 camera,
 #   which a build machine does not have.
-set(untested_ok_softservo_sim sim.arm sim.rotary sim.camera sim.truth sim.oracle)
+set(untested_ok_softservo_sim sim.arm sim.rotary sim.camera sim.truth sim.outline sim.oracle)
 set(untested_ok_softservo_cameras device)
 # tcp_velocity is checked against the reference fake peer on a UNIX socket
 # in the directory the kit gives each robot check.
@@ -45,7 +45,7 @@ if(NOT SOFTSERVO_SANITIZE)
     SOURCES bites_test.cpp
     LIBRARIES softservo::sdk
     LABELS conformance
-    TIMEOUT 300)
+    TIMEOUT 900)  # 290 s on a loaded 2-core machine: the robot drivers' peer checks, a 50 ms observer
   target_compile_definitions(conformance_bites_test PRIVATE SOFTSERVO_TEST_PLUGIN_DIR="${SOFTSERVO_TEST_PLUGIN_DIR}")
   add_dependencies(conformance_bites_test softservo softservo-robot-server conformance_test_plugins good_plugin
     incomplete_descriptor_plugin
