@@ -84,23 +84,26 @@ struct RunOutcome {
 inline RunOutcome run_config(const std::string& config, const std::string& extra,
                              const std::vector<std::string>& overrides, const std::string& name,
                              host::Clock clock = host::Clock::Virtual,
-                             std::vector<host::CycleObserver*> observers = {}) {
+                             std::vector<std::shared_ptr<Observer>> observers = {}) {
   auto reg = registry();
   RunOutcome o;
   const std::string path = source_path(config);
   o.cfg = host::ConfigDocument::parse(read_text(path) + "\n" + extra, path, overrides).resolve(*reg);
-  auto p = host::Pipeline::build(o.cfg, *reg);
-  for (auto& slot : p.robots) {
-    auto rec = std::make_shared<RecordingRobot>(slot.robot);
-    o.robots.push_back(rec);
-    slot.robot = rec;
-  }
   host::RunOptions opt;
   o.dir = out_dir(name);
   opt.out_dir = o.dir;
   opt.clock = clock;
   opt.quiet = true;
-  opt.observers = std::move(observers);
+  auto p = host::Pipeline::build(o.cfg, *reg, host::BuildPurpose::Run, host::run_context(opt));
+  for (auto& slot : p.robots) {
+    auto rec = std::make_shared<RecordingRobot>(slot.robot);
+    o.robots.push_back(rec);
+    slot.robot = rec;
+  }
+  // Observers of the test's own, after the file's [[observers]].
+  for (auto& observer : observers)
+    p.observers.push_back(
+        host::ObserverSlot{"observers[" + std::to_string(p.observers.size()) + "]", "test", std::move(observer)});
   o.result = host::run_pipeline(p, o.cfg, opt);
   return o;
 }

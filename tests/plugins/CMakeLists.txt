@@ -26,6 +26,8 @@ softservo_add_test_plugin(incomplete_descriptor_plugin incomplete_descriptor_plu
 softservo_add_test_plugin(unknown_kind_plugin unknown_kind_plugin.cpp)
 # Observers that record or throw (tests/unit/observer_test.cpp).
 softservo_add_test_plugin(recording_observer_plugin recording_observer_plugin.cpp)
+# An observer that logs through its channel (tests/unit/log_channel_test.cpp).
+softservo_add_test_plugin(logging_plugin logging_plugin.cpp)
 # Each breaks exactly one conformance check (tests/conformance proves it).
 softservo_add_test_plugin(wrong_jacobian_plugin wrong_jacobian_plugin.cpp)
 softservo_add_test_plugin(diverging_estimator_plugin diverging_estimator_plugin.cpp)
@@ -58,4 +60,4 @@ add_custom_target(conformance_test_plugins DEPENDS wrong_jacobian_plugin divergi
   peer_robot_plugin socket_robot ${conformance_bites_new})
 add_custom_target(test_plugins DEPENDS good_plugin announcing_plugin crashing_at_exit_plugin wrong_abi_plugin
   wrong_eigen_heap_plugin not_a_plugin throwing_factory_plugin throwing_list_plugin missing_symbol_plugin
-  incomplete_descriptor_plugin recording_observer_plugin unknown_kind_plugin)
+  incomplete_descriptor_plugin recording_observer_plugin unknown_kind_plugin logging_plugin)

@@ -15,6 +15,7 @@
 //                       keeps streaming (zeros) after stop() (quiet-after-stop)
 #include <softservo/interrupt.hpp>
 #include <softservo/plugin.hpp>
+#include <softservo/settings.hpp>
 
 #include <softservo/robot_protocol.hpp>
 
@@ -40,20 +41,33 @@ enum class Defect { none, no_timeout, stale, unfollowing, deaf_start, chatty };
 constexpr int kDof = 2;
 constexpr double kMaxVelocity = 0.5;
 
-std::vector<ParamSpec> peer_params() {
-  return {ParamSpec::text("socket").def("robot.sock").doc("the peer's UNIX socket, relative to the pipeline directory"),
-          ParamSpec::number("read_timeout")
-              .def(0.3)
-              .range(0.01, 10.0)
-              .unit("s")
-              .doc("no STATE for this long is a link fault")};
-}
+struct PeerSettings {
+  std::string socket;
+  double read_timeout = 0.3;
+  static const SettingsSpec<PeerSettings>& spec() {
+    static const auto spec = [] {
+      SettingsSpec<PeerSettings> s;
+      s.field("socket", &PeerSettings::socket)
+          .def("robot.sock")
+          .doc("the peer's UNIX socket, relative to the pipeline directory");
+      s.field("read_timeout", &PeerSettings::read_timeout)
+          .def(0.3)
+          .range(0.01, 10.0)
+          .unit("s")
+          .doc("no STATE for this long is a link fault");
+      return s;
+    }();
+    return spec;
+  }
+};
+
+std::vector<ParamSpec> peer_params() { return PeerSettings::spec().params(); }
 
 class PeerRobot : public Robot {
  public:
   PeerRobot(const Context& ctx, Defect defect)
-      : path_((std::filesystem::path(ctx.base_dir) / ctx.params.get_string("socket")).string()),
-        timeout_(ctx.params.get_double("read_timeout")),
+      : path_((std::filesystem::path(ctx.base_dir) / ctx.params.as<PeerSettings>().socket).string()),
+        timeout_(ctx.params.as<PeerSettings>().read_timeout),
         defect_(defect),
         x_(Vector::Zero(kDof)),
         stream_u_(Vector::Zero(kDof)) {}

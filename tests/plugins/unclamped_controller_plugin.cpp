@@ -4,15 +4,32 @@
 // which a limit and a peak that are powers of two can never show.
 #include <softservo/linalg.hpp>
 #include <softservo/plugin.hpp>
+#include <softservo/settings.hpp>
 
 namespace {
 
 using namespace softservo;
 
+struct UnclampedSettings {
+  double max_velocity = 0.0;
+  static const SettingsSpec<UnclampedSettings>& spec() {
+    static const auto spec = [] {
+      SettingsSpec<UnclampedSettings> s;
+      s.field("max_velocity", &UnclampedSettings::max_velocity)
+          .def(0.0)
+          .at_least(0.0)
+          .unit("m/s")
+          .doc("velocity limit per coordinate (0: none)");
+      return s;
+    }();
+    return spec;
+  }
+};
+
 class UnclampedController final : public Controller {
  public:
   explicit UnclampedController(const Context& ctx)
-      : solver_(std::max(ctx.task_dim, 1)), limit_(ctx.params.get_double("max_velocity")) {}
+      : solver_(std::max(ctx.task_dim, 1)), limit_(ctx.params.as<UnclampedSettings>().max_velocity) {}
   void reset(int m) override {
     solver_.resize(m);
     y_ = Vector::Zero(m);
@@ -37,8 +54,4 @@ class UnclampedController final : public Controller {
 SOFTSERVO_PLUGIN(unclamped_controller_plugin,
                  softservo::describe<UnclampedController>("broken_unclamped", "1.0.0",
                                                           "IBVS law whose rescaled u can round over its limit",
-                                                          {softservo::ParamSpec::number("max_velocity")
-                                                               .def(0.0)
-                                                               .at_least(0.0)
-                                                               .unit("m/s")
-                                                               .doc("velocity limit per coordinate (0: none)")}))
+                                                          UnclampedSettings::spec().params()))

@@ -2,13 +2,13 @@
 #include "cli/commands.hpp"
 #include "cli/stop_signals.hpp"
 #include "scaffold/templates.hpp"
+#include "util/messages.hpp"
 
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cerrno>
 #include <cstdlib>
-#include <iostream>
 #include <thread>
 #include <vector>
 
@@ -40,7 +40,7 @@ CLI::App* add_run_command(CLI::App& app, softservo::host::RunCommandOptions& o) 
   cmd->add_flag("--snapshot", o.snapshot, "write PNGs of the first and last frames into the output directory");
   cmd->add_flag("--display", o.display, "show the camera view in a window");
   cmd->add_flag("--pick", o.pick, "click the tracker's initial points on the first camera frame before the run");
-  cmd->add_flag("--quiet", o.quiet, "print only the result line");
+  cmd->add_flag("--quiet", o.quiet, "print only the result line, warnings and errors");
   cmd->add_flag("--force", o.force, "replace an earlier run in --out (and an earlier recording in --record)");
   return cmd;
 }
@@ -75,6 +75,33 @@ CLI::App* add_conformance_command(CLI::App& app, softservo::host::ConformanceCom
   return cmd;
 }
 
+// `sweep` and its `merge` subcommand, with what they are given.
+struct SweepCli {
+  softservo::host::SweepCommandOptions options;
+  std::vector<std::string> merge_dirs;
+  std::string merge_out;
+  bool merge_force = false;
+  CLI::App* cmd = nullptr;
+  CLI::App* merge_cmd = nullptr;
+};
+
+void add_sweep_command(CLI::App& app, SweepCli& s) {
+  s.options.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  s.cmd = app.add_subcommand("sweep",
+                             "run a study: a pipeline over a grid of overrides, each case "
+                             "in its own process (docs/studies.md)");
+  s.cmd->add_option("study", s.options.study, "study file (TOML)");
+  s.cmd->add_option("--out", s.options.out_dir, "output directory: results.csv, summary.md, figures, cases/");
+  s.cmd->add_option("--jobs,-j", s.options.jobs, "cases run at once (default: the number of cores)");
+  s.cmd->add_option("--shard", s.options.shard, "I/N: run only the I-th of N deterministic slices");
+  s.cmd->add_flag("--dry-run", s.options.dry_run, "check every case and print its command; run nothing");
+  s.cmd->add_flag("--force", s.options.force, "start afresh: replace an earlier study in --out instead of resuming it");
+  s.merge_cmd = s.cmd->add_subcommand("merge", "join the results of shards of one study");
+  s.merge_cmd->add_option("dirs", s.merge_dirs, "the shards' output directories")->required();
+  s.merge_cmd->add_option("--out", s.merge_out, "output directory")->required();
+  s.merge_cmd->add_flag("--force", s.merge_force, "replace an earlier merge in --out");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -88,28 +115,17 @@ int main(int argc, char** argv) {
   app.fallthrough();
   CommonOptions common;
   app.add_option("--plugin-path", common.plugin_paths, "extra plugin directory (searched first; repeatable)");
+  std::string log_level;
+  app.add_option("--log-level", log_level,
+                 "lowest level of message written on stderr: debug, info (default), warning or error "
+                 "(also SOFTSERVO_LOG_LEVEL)")
+      ->check(CLI::IsMember({"debug", "info", "warning", "error"}));
 
   RunCommandOptions run;
   auto* run_cmd = add_run_command(app, run);
 
-  SweepCommandOptions sweep;
-  sweep.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  auto* sweep_cmd = app.add_subcommand("sweep",
-                                       "run a study: a pipeline over a grid of overrides, each case "
-                                       "in its own process (docs/studies.md)");
-  sweep_cmd->add_option("study", sweep.study, "study file (TOML)");
-  sweep_cmd->add_option("--out", sweep.out_dir, "output directory: results.csv, summary.md, figures, cases/");
-  sweep_cmd->add_option("--jobs,-j", sweep.jobs, "cases run at once (default: the number of cores)");
-  sweep_cmd->add_option("--shard", sweep.shard, "I/N: run only the I-th of N deterministic slices");
-  sweep_cmd->add_flag("--dry-run", sweep.dry_run, "check every case and print its command; run nothing");
-  sweep_cmd->add_flag("--force", sweep.force, "start afresh: replace an earlier study in --out instead of resuming it");
-  std::vector<std::string> merge_dirs;
-  std::string merge_out;
-  auto* merge_cmd = sweep_cmd->add_subcommand("merge", "join the results of shards of one study");
-  merge_cmd->add_option("dirs", merge_dirs, "the shards' output directories")->required();
-  merge_cmd->add_option("--out", merge_out, "output directory")->required();
-  bool merge_force = false;
-  merge_cmd->add_flag("--force", merge_force, "replace an earlier merge in --out");
+  SweepCli sweep;
+  add_sweep_command(app, sweep);
 
   std::string validate_config;
   std::vector<std::string> validate_overrides;
@@ -184,23 +200,24 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // One line that starts with "error:", like every other error; CLI11's
     // own printer gives its bare message.
-    std::cerr << "error: " << one_line(e.what()) << "\n"
-              << "run `softservo --help` for the commands and options\n";
+    print_error(one_line(e.what()) + "\nrun `softservo --help` for the commands and options");
     return kExitUsage;
   }
 
+  apply_log_options(log_level, *run_cmd && run.quiet);
+
   // run, sweep and identify poll the flag (a driver connecting too); the
   // others end at once on Ctrl-C, as they always did.
-  if (!*run_cmd && !*sweep_cmd && !*identify_cmd) restore_default_stop_signals();
+  if (!*run_cmd && !*sweep.cmd && !*identify_cmd) restore_default_stop_signals();
   try {
     if (*run_cmd) return run_command(common, run);
-    if (*merge_cmd) return sweep_merge_command(merge_dirs, merge_out, merge_force);
-    if (*sweep_cmd) {
-      if (sweep.study.empty() || sweep.out_dir.empty()) {
-        std::cerr << "error: sweep needs a study file and --out DIR: softservo sweep STUDY.toml --out DIR\n";
+    if (*sweep.merge_cmd) return sweep_merge_command(sweep.merge_dirs, sweep.merge_out, sweep.merge_force);
+    if (*sweep.cmd) {
+      if (sweep.options.study.empty() || sweep.options.out_dir.empty()) {
+        print_error("sweep needs a study file and --out DIR: softservo sweep STUDY.toml --out DIR");
         return kExitUsage;
       }
-      return sweep_command(common, sweep);
+      return sweep_command(common, sweep.options);
     }
     if (*validate_cmd) return validate_command(common, validate_config, validate_overrides);
     if (*plugins_cmd) return plugins_command(common);
@@ -213,7 +230,7 @@ int main(int argc, char** argv) {
     if (*conformance_cmd) return conformance_command(common, conformance);
     if (*new_plugin_cmd) return new_plugin_command(new_plugin_kind, new_plugin_name, new_plugin_dir);
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    print_error(e.what());
     return kExitUsage;
   }
   return kExitUsage;

@@ -8,7 +8,7 @@ namespace softservo::host {
 
 namespace {
 
-Context context_for(const PipelineConfig& cfg, const ComponentConfig& c, World* world, int m) {
+Context context_for(const PipelineConfig& cfg, const RunContext& run, const ComponentConfig& c, World* world, int m) {
   Context ctx;
   ctx.params = c.params;
   ctx.instance = c.table;
@@ -17,6 +17,8 @@ Context context_for(const PipelineConfig& cfg, const ComponentConfig& c, World* 
   ctx.seed = cfg.task.seed;
   ctx.world = world;
   ctx.task_dim = m;
+  ctx.clock = run.clock;
+  ctx.out_dir = run.out_dir;
   return ctx;
 }
 
@@ -38,19 +40,21 @@ struct Builder {
   const PipelineConfig& cfg;
   const Registry& registry;
   BuildPurpose purpose;
+  const RunContext& run;
   Pipeline& p;
 
   // A component of the pipeline's world, with the task dimension m (0 for
   // the kinds built before m is known).
   template <class T>
   std::shared_ptr<T> make_with_world(const ComponentConfig& c, int m) const {
-    return make<T>(registry, c, context_for(cfg, c, p.world.get(), m), p.world);
+    return make<T>(registry, c, context_for(cfg, run, c, p.world.get(), m), p.world);
   }
 };
 
 // How each kind is built, in the kinds table's order.
 void build_kind(KindTag<World>, Builder& b) {
-  if (b.cfg.world) b.p.world = make<World>(b.registry, *b.cfg.world, context_for(b.cfg, *b.cfg.world, nullptr, 0));
+  if (b.cfg.world)
+    b.p.world = make<World>(b.registry, *b.cfg.world, context_for(b.cfg, b.run, *b.cfg.world, nullptr, 0));
 }
 
 void build_kind(KindTag<Camera>, Builder& b) {
@@ -66,7 +70,7 @@ void build_kind(KindTag<Feature>, Builder& b) {
   const PipelineConfig& cfg = b.cfg;
   Pipeline& p = b.p;
   for (const auto& f : cfg.features) {
-    Context ctx = context_for(cfg, f, p.world.get(), 0);
+    Context ctx = context_for(cfg, b.run, f, p.world.get(), 0);
     ctx.feature_points = static_cast<int>(f.points.size());
     FeatureSlot slot;
     slot.table = f.table;
@@ -98,7 +102,7 @@ void build_kind(KindTag<Feature>, Builder& b) {
 }
 
 void build_kind(KindTag<Estimator>, Builder& b) {
-  Context ctx = context_for(b.cfg, b.cfg.estimator, b.p.world.get(), b.p.m);
+  Context ctx = context_for(b.cfg, b.run, b.cfg.estimator, b.p.world.get(), b.p.m);
   ctx.identifying = b.purpose == BuildPurpose::Identify;
   b.p.estimator = make<Estimator>(b.registry, b.cfg.estimator, ctx, b.p.world);
 }
@@ -166,9 +170,10 @@ void collect(KindTag<Observer>, const Pipeline& p, std::vector<PipelineComponent
 
 }  // namespace
 
-Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry, BuildPurpose purpose) {
+Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry, BuildPurpose purpose,
+                         const RunContext& run) {
   Pipeline p;
-  Builder b{cfg, registry, purpose, p};
+  Builder b{cfg, registry, purpose, run, p};
   for_each_kind([&](auto tag) { build_kind(tag, b); });
   return p;
 }

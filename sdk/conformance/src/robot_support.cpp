@@ -104,9 +104,11 @@ bool WatchedCalls::wait(double seconds) {
 
 double declared_timeout(const ComponentInfo& info, const Params& p, std::string& how) {
   for (const char* key : {"read_timeout", "timeout"})
-    if (const ParamSpec* s = find_param(info, key); s && s->type() == ParamType::Double && p.has(key)) {
-      how = fmt::format("{} = {} s", key, num(p.get_double(key)));
-      return p.get_double(key);
+    if (const ParamSpec* s = find_param(info, key); s && s->type() == ParamType::Double && p.find(key)) {
+      if (const auto* v = std::get_if<double>(p.find(key))) {
+        how = fmt::format("{} = {} s", key, num(*v));
+        return *v;
+      }
     }
   how = "1 s assumed: declares no read_timeout";
   return 1.0;
