@@ -13,6 +13,14 @@ namespace softservo::host {
 
 namespace {
 
+// A text parameter of a media observer as the host resolved it ("" when
+// absent): the host reads it without the components' settings structs.
+std::string text_param(const Params& p, const char* key) {
+  const Value* v = p.find(key);
+  const auto* text = v ? std::get_if<std::string>(v) : nullptr;
+  return text ? *text : std::string();
+}
+
 namespace fs = std::filesystem;
 
 std::string quoted(const std::string& text) { return toml_text(toml::value<std::string>(text)); }
@@ -44,9 +52,9 @@ void append_observer_options(ConfigDocument& doc, const RunCommandOptions& opt) 
 void prepare_observer_outputs(const PipelineConfig& cfg, const std::string& out_dir, bool force) {
   for (const auto& o : cfg.observers) {
     if (o.plugin == "media.record") {
-      prepare_output_dir(output_path(out_dir, o.params.get_string("dir")), recording_layout(), force);
+      prepare_output_dir(output_path(out_dir, text_param(o.params, "dir")), recording_layout(), force);
     } else if (o.plugin == "media.video") {
-      const std::string path = output_path(out_dir, o.params.get_string("path"));
+      const std::string path = output_path(out_dir, text_param(o.params, "path"));
       const fs::path parent = fs::path(path).parent_path();
       std::error_code ec;
       if (!parent.empty()) fs::create_directories(parent, ec);
@@ -64,7 +72,7 @@ std::vector<std::string> observer_files_in(const PipelineConfig& cfg, const std:
            (fs::path(out_dir) / name).lexically_normal();
   };
   for (const auto& o : cfg.observers)
-    if (o.plugin == "media.snapshot" && in_run_dir(o.params.get_string("dir"), "first.png"))
+    if (o.plugin == "media.snapshot" && in_run_dir(text_param(o.params, "dir"), "first.png"))
       files.insert(files.end(), {"first.png", "last.png"});
   return files;
 }
