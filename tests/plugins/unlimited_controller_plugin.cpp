@@ -16,7 +16,7 @@ struct UnlimitedSettings {
           .def(Doubles{0.0})
           .scalar_ok()
           .at_least(0.0)
-          .unit("x unit/s")
+          .unit("m/s")
           .doc("velocity limit (ignored: the bug)");
       return s;
     }();

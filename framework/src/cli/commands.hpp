@@ -13,6 +13,8 @@ namespace softservo::host {
 constexpr int kExitOk = 0;
 constexpr int kExitNotConverged = 1;
 constexpr int kExitUsage = 2;
+// conformance: no check of a component's kind ran (every one skipped).
+constexpr int kExitUntested = 3;
 
 struct CommonOptions {
   std::vector<std::string> plugin_paths;  // --plugin-path
@@ -58,6 +60,13 @@ int validate_command(const CommonOptions& common, const std::string& config, con
 // --json: the descriptions as JSON (softservo::to_json), the data the Python package returns.
 int plugins_command(const CommonOptions& common, bool json = false);
 int inspect_command(const CommonOptions& common, const std::string& name, bool json = false);
+// The first measurement of a pipeline — dimensions, the tracked points s,
+// each block's η beside its target — with nothing commanded (probe_command.cpp).
+int probe_command(const CommonOptions& common, const std::string& config, const std::vector<std::string>& overrides);
+// A reachable target: the simulated object deformed by a fixed velocity v
+// held for T s, then x and η printed there (find_target_command.cpp).
+int find_target_command(const CommonOptions& common, const std::string& config, const std::string& velocity,
+                        double seconds, const std::vector<std::string>& overrides);
 struct ConformanceCommandOptions {
   std::string target;                  // library file or component name
   std::uint64_t seed = 1;              // --seed
@@ -67,8 +76,15 @@ struct ConformanceCommandOptions {
   // --known-failure COMPONENT:CHECK: a failure the author knows of and
   // tracks; printed as KNOWN with its measurement, not counted as failed.
   std::vector<std::string> known_failures;
+  // --peer "CMD ...": the robot drivers' peer (a fake robot, a bridge),
+  // started for each robot check.
+  std::string peer;
+  // --untested-ok COMPONENT: an UNTESTED verdict expected for it (a sim
+  // component made only with a [world]): shown, not counted.
+  std::vector<std::string> untested_ok;
 };
-// Exit 1 on any failed check (conformance_command.cpp).
+// Exit 1 on any failed check, 3 when nothing failed but a component went
+// untested (conformance_command.cpp).
 int conformance_command(const CommonOptions& common, const ConformanceCommandOptions& opt);
 // Writes a ready-to-build plugin skeleton of `kind` into `dir` (new_plugin_command.cpp).
 int new_plugin_command(const std::string& kind, const std::string& name, const std::string& dir);

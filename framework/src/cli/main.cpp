@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdlib>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -67,6 +68,13 @@ CLI::App* add_conformance_command(CLI::App& app, softservo::host::ConformanceCom
   cmd->add_option("--points", o.points, "check features only at this many points")->check(CLI::Range(1, 1000));
   cmd->add_option("--known-failure", o.known_failures,
                   "COMPONENT:CHECK known to fail (tracked): reported as KNOWN, not counted (repeatable)");
+  cmd->add_option("--peer", o.peer,
+                  "robots: the driver's peer as one command line, started for each robot check ({dir}: its "
+                  "directory, the driver's base_dir), e.g. \"softservo-robot-server --socket {dir}/robot.sock "
+                  "--report\"");
+  cmd->add_option(
+      "--untested-ok", o.untested_ok,
+      "COMPONENT expected to go untested (every check of its kind skipped): shown, not counted (repeatable)");
   cmd->add_flag("--list", o.list, "print every check and what it proves, then exit");
   return cmd;
 }
@@ -117,6 +125,54 @@ void add_sweep_command(CLI::App& app, SweepCli& s) {
   s.merge_cmd->add_flag("--force", s.merge_force, "replace an earlier merge in --out");
 }
 
+// `probe` and `find-target`, the plugin author's tools, with what they are given.
+struct AuthorToolsCli {
+  std::string probe_config;
+  std::vector<std::string> probe_overrides;
+  std::string target_config, target_velocity;
+  double target_seconds = 0;
+  std::vector<std::string> target_overrides;
+  CLI::App* probe_cmd = nullptr;
+  CLI::App* target_cmd = nullptr;
+};
+
+void add_author_tools(CLI::App& app, AuthorToolsCli& t) {
+  t.probe_cmd = app.add_subcommand("probe",
+                                   "print a pipeline's first measurement: m, k, the tracked points s and each "
+                                   "block's η beside its target (nothing is commanded)");
+  t.probe_cmd->add_option("config", t.probe_config, "pipeline file (TOML)")->required();
+  t.probe_cmd->add_option("--set", t.probe_overrides, "override KEY=VALUE (repeatable)");
+  t.target_cmd = app.add_subcommand("find-target",
+                                    "a reachable η*: hold a velocity V for T s on the simulated object "
+                                    "(broyden's slow motion), print x(0), x(T) and η(T)");
+  t.target_cmd->add_option("config", t.target_config, "pipeline file with [estimator] plugin = \"broyden\"")
+      ->required();
+  t.target_cmd->add_option("velocity", t.target_velocity, "V, one entry per x coordinate, e.g. \"[0.01, 0]\"")
+      ->required();
+  t.target_cmd->add_option("seconds", t.target_seconds, "T, s")->required()->check(CLI::PositiveNumber);
+  t.target_cmd->add_option("--set", t.target_overrides, "override KEY=VALUE (repeatable)");
+}
+
+// Parses the command line into the options app's commands were given; the
+// code to exit with when it asked for help or the version, or was wrong.
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // One line that starts with "error:", like every other error; CLI11's
+    // own printer gives its bare message.
+    softservo::host::print_error(one_line(e.what()) + "\nrun `softservo --help` for the commands and options");
+    return softservo::host::kExitUsage;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -159,6 +215,9 @@ int main(int argc, char** argv) {
       ->required();
   inspect_cmd->add_flag("--json", inspect_json, "the same, as JSON");
 
+  AuthorToolsCli tools;
+  add_author_tools(app, tools);
+
   ConformanceCommandOptions conformance;
   auto* conformance_cmd = add_conformance_command(app, conformance);
 
@@ -191,20 +250,7 @@ int main(int argc, char** argv) {
   identify_cmd->add_option("--out", identify_out, "parameter file to write (the estimator's `file`)")->required();
   identify_cmd->add_option("--set", identify_overrides, "override KEY=VALUE (repeatable)");
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    // One line that starts with "error:", like every other error; CLI11's
-    // own printer gives its bare message.
-    print_error(one_line(e.what()) + "\nrun `softservo --help` for the commands and options");
-    return kExitUsage;
-  }
+  if (const std::optional<int> exit_code = parse_command_line(app, argc, argv)) return *exit_code;
 
   apply_log_options(log_level, *run_cmd && run.quiet);
 
@@ -224,6 +270,10 @@ int main(int argc, char** argv) {
     if (*validate_cmd) return validate_command(common, validate_config, validate_overrides);
     if (*plugins_cmd) return plugins_command(common, plugins_json);
     if (*inspect_cmd) return inspect_command(common, inspect_name, inspect_json);
+    if (*tools.probe_cmd) return probe_command(common, tools.probe_config, tools.probe_overrides);
+    if (*tools.target_cmd)
+      return find_target_command(common, tools.target_config, tools.target_velocity, tools.target_seconds,
+                                 tools.target_overrides);
     if (*report_cmd) return report_command(report_runs, report_out, report_force);
     if (*identify_cmd) return identify_command(common, identify_config, identify_overrides, identify_out);
     if (*conformance_cmd) return conformance_command(common, conformance);

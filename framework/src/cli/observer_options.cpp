@@ -14,6 +14,14 @@ namespace softservo::host {
 
 namespace {
 
+// A text parameter of a media observer as the host resolved it ("" when
+// absent): the host reads it without the components' settings structs.
+std::string text_param(const Params& p, const char* key) {
+  const Value* v = p.find(key);
+  const auto* text = v ? std::get_if<std::string>(v) : nullptr;
+  return text ? *text : std::string();
+}
+
 namespace fs = std::filesystem;
 
 std::string quoted(const std::string& text) { return toml_text(toml::value<std::string>(text)); }
