@@ -7,7 +7,7 @@ packages=(
   libeigen3-dev libopencv-dev libboost-dev libtomlplusplus-dev libfmt-dev
   doctest-dev libcli11-dev nlohmann-json3-dev
   gnuplot-nox
-  clang-tidy clang-format  # scripts/check-function-length.sh, scripts/check-format.sh (the ctests function_length, format)
+  clang-tidy clang-format  # scripts/check-tidy.sh, scripts/check-format.sh (the ctests tidy, format)
   xvfb xauth xdotool  # a virtual X server and clicks, for the test of the --pick window
   slurm-wlm munge     # a single-node Slurm on 127.0.0.1, for the test of a study as a job array
   clang-14 libclang-rt-14-dev  # libFuzzer and its sanitizer runtimes (scripts/fuzz.sh)

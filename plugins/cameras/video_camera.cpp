@@ -95,65 +95,14 @@ void read_file(const std::string& name, std::vector<unsigned char>& bytes) {
 void VideoCamera::start() {
   files_.clear(), times_.clear(), indices_.clear(), cache_.clear();
   const fs::path p(path_);
-  if (fs::is_directory(p) && fs::exists(p / "index.csv")) {
-    // A recording (`run --record`): a header "index,t,file", then one row
-    // per frame. The columns are found by name, so a hand-made index may
-    // order them as it likes or add its own.
-    const std::string index = (p / "index.csv").string();
-    csv::Reader in(index);
-    if (!in.next()) throw Error("video: " + index + " is empty (a recording's index.csv starts index,t,file)");
-    const std::vector<std::string> header = in.strings();
-    const int col_index = csv::find(header, "index"), col_t = csv::find(header, "t"),
-              col_file = csv::find(header, "file");
-    if (col_index < 0 || col_t < 0 || col_file < 0)
-      throw Error("video: " + in.where() + ": expected the columns index,t,file");
-    const auto needed = static_cast<std::size_t>(std::max({col_index, col_t, col_file}));
-    while (in.next()) {
-      const std::string_view file = in.size() > needed ? in[static_cast<std::size_t>(col_file)] : std::string_view();
-      // A recording stopped by a kill may end in a cut line (no line break):
-      // kept only when it names a frame that is there (a hand-made index may
-      // just lack its last line break).
-      if (!in.terminated() && (file.empty() || !fs::exists(p / std::string(file)))) break;
-      double idx = 0.0, t = 0.0;
-      if (in.size() <= needed || !csv::parse_number(in[static_cast<std::size_t>(col_index)], idx) ||
-          idx != std::floor(idx) || !csv::parse_number(in[static_cast<std::size_t>(col_t)], t) || !std::isfinite(t) ||
-          file.empty())
-        throw Error("video: " + in.where() + ": expected index,t,file (an integer, a time in s, a file name)");
-      // grab() finds a frame by its time: they must not go back.
-      if (!times_.empty() && t < times_.back())
-        throw Error("video: " + in.where() + ": t = " + std::string(in[static_cast<std::size_t>(col_t)]) +
-                    " s is before the previous frame's");
-      indices_.push_back(static_cast<std::int64_t>(idx));
-      times_.push_back(t);
-      files_.push_back((p / std::string(file)).string());
-    }
-    if (files_.empty()) throw Error("video: recording " + path_ + " holds no frames");
-    source_ = Source::Files;
-  } else if (fs::is_directory(p)) {
-    for (const auto& e : fs::directory_iterator(p))
-      if (e.is_regular_file() && is_image(e.path())) files_.push_back(e.path().string());
-    std::sort(files_.begin(), files_.end());
-    if (files_.empty()) throw Error("video: no image files in folder " + path_);
-    source_ = Source::Files;
-  } else if (path_.find('%') != std::string::npos) {
-    long n = fs::exists(format_pattern(path_, 0)) ? 0 : 1;
-    for (; fs::exists(format_pattern(path_, n)); ++n) files_.push_back(format_pattern(path_, n));
-    if (files_.empty()) throw Error("video: no file matches pattern " + path_ + " (tried numbers 0 and 1)");
-    source_ = Source::Files;
-  } else {
-    if (!fs::exists(p)) throw Error("video: no such file " + path_);
-    if (!capture_.open(path_)) throw Error("video: OpenCV cannot open " + path_ + " as a video");
-    source_ = Source::Video;
-    if (fps_ <= 0) fps_ = capture_.get(cv::CAP_PROP_FPS);
-    if (!(fps_ > 0)) fps_ = 30.0;
-    // The frame count of some containers is an estimate: count by decoding.
-    std::int64_t n = 0;
-    while (capture_.grab()) ++n;
-    if (n == 0) throw Error("video: " + path_ + " has no frames");
-    capture_.release();
-    capture_.open(path_);
-    for (std::int64_t i = 0; i < n; ++i) times_.push_back(static_cast<double>(i) / fps_);
-  }
+  if (fs::is_directory(p) && fs::exists(p / "index.csv"))
+    open_recording(p);
+  else if (fs::is_directory(p))
+    open_folder(p);
+  else if (path_.find('%') != std::string::npos)
+    open_pattern();
+  else
+    open_video();
   if (source_ == Source::Files && indices_.empty()) {
     if (fps_ <= 0) fps_ = 30.0;
     for (std::size_t i = 0; i < files_.size(); ++i) times_.push_back(static_cast<double>(i) / fps_);
@@ -167,18 +116,87 @@ void VideoCamera::start() {
 
   decoded_ = -1;
   loaded_ = -1;
-  if (preload_) {
-    cache_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!load(static_cast<std::int64_t>(i)))
-        throw Error("video: cannot decode frame " + std::to_string(i) + " of " + path_);
-      cache_[i] = current_.clone();
-    }
-    loaded_ = -1;
-  }
+  if (preload_) preload_frames();
   if (!load(0)) throw Error("video: cannot decode the first frame of " + path_);
   width_ = current_.cols;
   height_ = current_.rows;
+}
+
+void VideoCamera::open_recording(const fs::path& p) {
+  // A recording (`run --record`): a header "index,t,file", then one row
+  // per frame. The columns are found by name, so a hand-made index may
+  // order them as it likes or add its own.
+  const std::string index = (p / "index.csv").string();
+  csv::Reader in(index);
+  if (!in.next()) throw Error("video: " + index + " is empty (a recording's index.csv starts index,t,file)");
+  const std::vector<std::string> header = in.strings();
+  const int col_index = csv::find(header, "index"), col_t = csv::find(header, "t"),
+            col_file = csv::find(header, "file");
+  if (col_index < 0 || col_t < 0 || col_file < 0)
+    throw Error("video: " + in.where() + ": expected the columns index,t,file");
+  const auto needed = static_cast<std::size_t>(std::max({col_index, col_t, col_file}));
+  while (in.next()) {
+    const std::string_view file = in.size() > needed ? in[static_cast<std::size_t>(col_file)] : std::string_view();
+    // A recording stopped by a kill may end in a cut line (no line break):
+    // kept only when it names a frame that is there (a hand-made index may
+    // just lack its last line break).
+    if (!in.terminated() && (file.empty() || !fs::exists(p / std::string(file)))) break;
+    double idx = 0.0, t = 0.0;
+    if (in.size() <= needed || !csv::parse_number(in[static_cast<std::size_t>(col_index)], idx) ||
+        idx != std::floor(idx) || !csv::parse_number(in[static_cast<std::size_t>(col_t)], t) || !std::isfinite(t) ||
+        file.empty())
+      throw Error("video: " + in.where() + ": expected index,t,file (an integer, a time in s, a file name)");
+    // grab() finds a frame by its time: they must not go back.
+    if (!times_.empty() && t < times_.back())
+      throw Error("video: " + in.where() + ": t = " + std::string(in[static_cast<std::size_t>(col_t)]) +
+                  " s is before the previous frame's");
+    indices_.push_back(static_cast<std::int64_t>(idx));
+    times_.push_back(t);
+    files_.push_back((p / std::string(file)).string());
+  }
+  if (files_.empty()) throw Error("video: recording " + path_ + " holds no frames");
+  source_ = Source::Files;
+}
+
+void VideoCamera::open_folder(const fs::path& p) {
+  for (const auto& e : fs::directory_iterator(p))
+    if (e.is_regular_file() && is_image(e.path())) files_.push_back(e.path().string());
+  std::sort(files_.begin(), files_.end());
+  if (files_.empty()) throw Error("video: no image files in folder " + path_);
+  source_ = Source::Files;
+}
+
+void VideoCamera::open_pattern() {
+  long n = fs::exists(format_pattern(path_, 0)) ? 0 : 1;
+  for (; fs::exists(format_pattern(path_, n)); ++n) files_.push_back(format_pattern(path_, n));
+  if (files_.empty()) throw Error("video: no file matches pattern " + path_ + " (tried numbers 0 and 1)");
+  source_ = Source::Files;
+}
+
+void VideoCamera::open_video() {
+  if (!fs::exists(fs::path(path_))) throw Error("video: no such file " + path_);
+  if (!capture_.open(path_)) throw Error("video: OpenCV cannot open " + path_ + " as a video");
+  source_ = Source::Video;
+  if (fps_ <= 0) fps_ = capture_.get(cv::CAP_PROP_FPS);
+  if (!(fps_ > 0)) fps_ = 30.0;
+  // The frame count of some containers is an estimate: count by decoding.
+  std::int64_t n = 0;
+  while (capture_.grab()) ++n;
+  if (n == 0) throw Error("video: " + path_ + " has no frames");
+  capture_.release();
+  capture_.open(path_);
+  for (std::int64_t i = 0; i < n; ++i) times_.push_back(static_cast<double>(i) / fps_);
+}
+
+void VideoCamera::preload_frames() {
+  const std::size_t n = times_.size();
+  cache_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!load(static_cast<std::int64_t>(i)))
+      throw Error("video: cannot decode frame " + std::to_string(i) + " of " + path_);
+    cache_[i] = current_.clone();
+  }
+  loaded_ = -1;
 }
 
 bool VideoCamera::load(std::int64_t i) {

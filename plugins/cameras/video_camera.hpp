@@ -22,6 +22,7 @@
 
 #include <opencv2/videoio.hpp>
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,13 @@ class VideoCamera : public Camera {
 
  private:
   bool load(std::int64_t i);  // makes current_ frame i of the pass
+  // start()'s sources: each fills files_ (and times_, indices_ where the
+  // source has them) and sets source_.
+  void open_recording(const std::filesystem::path& dir);  // a folder with index.csv
+  void open_folder(const std::filesystem::path& dir);     // a folder of images, by name
+  void open_pattern();                                    // a printf pattern, from 0 or 1
+  void open_video();                                      // a video file OpenCV decodes
+  void preload_frames();                                  // cache_: every frame decoded once
 
   std::string path_;
   double fps_;

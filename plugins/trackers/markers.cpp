@@ -9,6 +9,12 @@
 
 namespace softservo::trackers {
 
+namespace {
+// The cost of a point-dot pair outside the point's gate: finite, as the
+// assignment needs, and far above any squared distance within an image.
+constexpr double kForbidden = 1e12;
+}  // namespace
+
 const SettingsSpec<MarkerSettings>& MarkerSettings::spec() {
   using S = MarkerSettings;
   static const auto spec = [] {
@@ -92,6 +98,15 @@ void MarkerTracker::track(const Frame* frame, const TrackContext&, PointSet& s) 
   if (!frame || frame->image.empty() || frame->index == last_index_) return;
   const std::int64_t index = frame->index;
   last_index_ = index;
+  predict(index);
+  detect_near_predictions(frame->image);
+  select_candidates();
+  assign();
+  update_tracks(index);
+  publish(s);
+}
+
+void MarkerTracker::predict(std::int64_t index) {
   const int k = point_count();
   for (int i = 0; i < k; ++i) {
     const Track& t = tracks_[i];
@@ -99,14 +114,18 @@ void MarkerTracker::track(const Frame* frame, const TrackContext&, PointSet& s) 
     pred_[i] = t.pos + t.vel * dn;
     gates_[i] = std::min(gate_ + gate_growth_ * t.lost, max_gate_);
   }
+}
+
+void MarkerTracker::detect_near_predictions(const cv::Mat& image) {
   // Dots are searched for only around the predictions. Windows of nearby
   // points overlap and find the same dot twice: keep one copy.
   blobs_.clear();
+  const int k = point_count();
   for (int i = 0; i < k; ++i) {
     const int h = static_cast<int>(std::ceil(gates_[i] + search_margin_));
     const std::size_t before = blobs_.size();
-    detector_.detect(frame->image, cv::Rect(cvFloor(pred_[i].x) - h, cvFloor(pred_[i].y) - h, 2 * h + 2, 2 * h + 2),
-                     blobs_, true);
+    detector_.detect(image, cv::Rect(cvFloor(pred_[i].x) - h, cvFloor(pred_[i].y) - h, 2 * h + 2, 2 * h + 2), blobs_,
+                     true);
     std::size_t w = before;
     for (std::size_t j = before; j < blobs_.size(); ++j) {
       bool dup = false;
@@ -116,8 +135,12 @@ void MarkerTracker::track(const Frame* frame, const TrackContext&, PointSet& s) 
     }
     blobs_.resize(w);
   }
+}
+
+void MarkerTracker::select_candidates() {
   // Only dots inside some gate take part: keeps the assignment small.
   candidates_.clear();
+  const int k = point_count();
   for (int j = 0; j < static_cast<int>(blobs_.size()); ++j)
     for (int i = 0; i < k; ++i) {
       const double du = blobs_[j].u - pred_[i].x, dv = blobs_[j].v - pred_[i].y;
@@ -126,6 +149,9 @@ void MarkerTracker::track(const Frame* frame, const TrackContext&, PointSet& s) 
         break;
       }
     }
+}
+
+void MarkerTracker::assign() {
   // Columns: the candidates, then one "unseen" column per point. Leaving a
   // point unseen costs the same for every point and more than any match in
   // a gate, so the assignment first matches as many points as it can, then
@@ -133,11 +159,11 @@ void MarkerTracker::track(const Frame* frame, const TrackContext&, PointSet& s) 
   // gate would let a long-lost point with a wide gate take a dot from the
   // nearby point that owns it.) Out-of-gate pairs are forbidden by a large
   // finite cost.
+  const int k = point_count();
   const int n = static_cast<int>(candidates_.size());
   const int m = n + k;
-  const double forbidden = 1e12;
   const double unseen = max_gate_ * max_gate_ + 1.0;
-  cost_.assign(static_cast<std::size_t>(k) * m, forbidden);
+  cost_.assign(static_cast<std::size_t>(k) * m, kForbidden);
   for (int i = 0; i < k; ++i) {
     const double g2 = gates_[i] * gates_[i];
     for (int c = 0; c < n; ++c) {
@@ -149,11 +175,16 @@ void MarkerTracker::track(const Frame* frame, const TrackContext&, PointSet& s) 
     cost_[i * m + n + i] = unseen;
   }
   assignment_.solve(cost_.data(), k, m, match_.data());
+}
 
+void MarkerTracker::update_tracks(std::int64_t index) {
+  const int k = point_count();
+  const int n = static_cast<int>(candidates_.size());
+  const int m = n + k;
   for (int i = 0; i < k; ++i) {
     Track& t = tracks_[i];
     const int c = match_[i];
-    if (c < n && cost_[i * m + c] < forbidden) {
+    if (c < n && cost_[i * m + c] < kForbidden) {
       const Blob& b = blobs_[candidates_[c]];
       const cv::Point2d q(b.u, b.v);
       if (t.seen >= 0 && t.lost == 0 && index > t.seen)
@@ -169,7 +200,6 @@ void MarkerTracker::track(const Frame* frame, const TrackContext&, PointSet& s) 
       ++t.lost;
     }
   }
-  publish(s);
 }
 
 void MarkerTracker::publish(PointSet& s) const {

@@ -58,6 +58,12 @@ class MarkerTracker : public Tracker {
     int lost = 0;            // new frames since last seen
     bool valid = false;
   };
+  // The steps of track(), in order.
+  void predict(std::int64_t index);                    // pred_ and gates_ from each track's motion
+  void detect_near_predictions(const cv::Mat& image);  // blobs_, without duplicates
+  void select_candidates();                            // the blobs inside some gate
+  void assign();                                       // match_: each point's candidate or its unseen column
+  void update_tracks(std::int64_t index);              // tracks_ from match_
   void publish(PointSet& s) const;
 
   MarkerSettings settings_;

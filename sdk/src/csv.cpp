@@ -131,8 +131,62 @@ bool Reader::fill() {
   }
 }
 
+bool Reader::take(char c, Scan& st, bool& quoted_any) {
+  switch (st) {
+    case Scan::field_start:
+      if (c == '"') {
+        st = Scan::quoted;
+        quoted_any = true;
+        break;
+      }
+      st = Scan::unquoted;
+      [[fallthrough]];
+    case Scan::unquoted:
+      if (c == ',') {
+        ends_.push_back(text_.size());
+        st = Scan::field_start;
+      } else if (c == '\n') {
+        if (!text_.empty() && text_.back() == '\r' && (ends_.empty() ? text_.size() : text_.size() - ends_.back()) > 0)
+          text_.pop_back();  // CRLF: the CR belongs to the line break
+        ends_.push_back(text_.size());
+        ++next_line_;
+        return true;
+      } else {
+        text_ += c;
+      }
+      break;
+    case Scan::quoted:
+      if (c == '"') {
+        st = Scan::closed;
+      } else {
+        text_ += c;
+        if (c == '\n') ++next_line_;
+      }
+      break;
+    case Scan::closed:
+    case Scan::closed_cr:
+      if (c == '"' && st == Scan::closed) {  // "" inside a quoted field: one quote
+        text_ += '"';
+        st = Scan::quoted;
+      } else if (c == ',' && st == Scan::closed) {
+        ends_.push_back(text_.size());
+        st = Scan::field_start;
+      } else if (c == '\n') {
+        ends_.push_back(text_.size());
+        ++next_line_;
+        return true;
+      } else if (c == '\r' && st == Scan::closed) {
+        st = Scan::closed_cr;
+      } else {
+        throw Error(where() + ": field " + std::to_string(ends_.size() + 1) +
+                    " has text after its closing quote (a quote inside a quoted field is written \"\")");
+      }
+      break;
+  }
+  return false;
+}
+
 bool Reader::next() {
-  enum class State { field_start, unquoted, quoted, closed, closed_cr };
   for (;;) {
     text_.clear();
     ends_.clear();
@@ -142,12 +196,12 @@ bool Reader::next() {
     bool quoted_any = false;
     bool at_end = false;
     std::size_t bytes = 0;
-    State st = State::field_start;
+    Scan st = Scan::field_start;
     for (bool done = false; !done;) {
       if (begin_ == end_ && !fill()) {
         at_end = true;
-        if (st == State::field_start && ends_.empty() && text_.empty() && bytes == 0) return false;
-        if (st == State::quoted) throw Error(where() + ": a quoted field is not closed before the end of the file");
+        if (st == Scan::field_start && ends_.empty() && text_.empty() && bytes == 0) return false;
+        if (st == Scan::quoted) throw Error(where() + ": a quoted field is not closed before the end of the file");
         terminated_ = false;
         ends_.push_back(text_.size());
         break;
@@ -156,60 +210,10 @@ bool Reader::next() {
       const char* p = buf_.get() + begin_;
       const char* const stop = buf_.get() + end_;
       while (p < stop) {
-        const char c = *p++;
-        switch (st) {
-          case State::field_start:
-            if (c == '"') {
-              st = State::quoted;
-              quoted_any = true;
-              break;
-            }
-            st = State::unquoted;
-            [[fallthrough]];
-          case State::unquoted:
-            if (c == ',') {
-              ends_.push_back(text_.size());
-              st = State::field_start;
-            } else if (c == '\n') {
-              if (!text_.empty() && text_.back() == '\r' &&
-                  (ends_.empty() ? text_.size() : text_.size() - ends_.back()) > 0)
-                text_.pop_back();  // CRLF: the CR belongs to the line break
-              ends_.push_back(text_.size());
-              ++next_line_;
-              done = true;
-            } else {
-              text_ += c;
-            }
-            break;
-          case State::quoted:
-            if (c == '"') {
-              st = State::closed;
-            } else {
-              text_ += c;
-              if (c == '\n') ++next_line_;
-            }
-            break;
-          case State::closed:
-          case State::closed_cr:
-            if (c == '"' && st == State::closed) {  // "" inside a quoted field: one quote
-              text_ += '"';
-              st = State::quoted;
-            } else if (c == ',' && st == State::closed) {
-              ends_.push_back(text_.size());
-              st = State::field_start;
-            } else if (c == '\n') {
-              ends_.push_back(text_.size());
-              ++next_line_;
-              done = true;
-            } else if (c == '\r' && st == State::closed) {
-              st = State::closed_cr;
-            } else {
-              throw Error(where() + ": field " + std::to_string(ends_.size() + 1) +
-                          " has text after its closing quote (a quote inside a quoted field is written \"\")");
-            }
-            break;
+        if (take(*p++, st, quoted_any)) {
+          done = true;
+          break;
         }
-        if (done) break;
       }
       bytes += static_cast<std::size_t>(p - (buf_.get() + begin_));
       begin_ = static_cast<std::size_t>(p - buf_.get());

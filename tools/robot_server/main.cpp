@@ -308,21 +308,20 @@ bool handle(Client& c, Arm& arm, const Options& o, const rp::Message& m) {
   return false;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const Options o = parse(argc, argv);
-  signal(SIGINT, on_signal);
-  signal(SIGTERM, on_signal);
-  signal(SIGPIPE, SIG_IGN);
-
+// The arm at rest where --initial puts it (one value for every joint, or one each).
+Arm initial_arm(const Options& o) {
   Arm arm;
   arm.x.assign(static_cast<std::size_t>(o.dof), 0.0);
   for (int i = 0; i < o.dof; ++i)
     if (!o.initial.empty()) arm.x[i] = o.initial.size() == 1 ? o.initial[0] : o.initial[i];
   arm.v.assign(arm.x.size(), 0.0);
   arm.cmd.assign(arm.x.size(), 0.0);
+  return arm;
+}
 
+// The listening socket on --host:--port, announced on stdout (with the port
+// the system chose for --port 0); -1 when it cannot listen.
+int listen_on(const Options& o) {
   const int lfd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
   int one = 1;
   setsockopt(lfd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
@@ -333,12 +332,97 @@ int main(int argc, char** argv) {
   if (::bind(lfd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 || ::listen(lfd, 1) != 0) {
     std::fprintf(stderr, "softservo-robot-server: cannot listen on %s:%d: %s\n", o.host.c_str(), o.port,
                  std::strerror(errno));
-    return 1;
+    return -1;
   }
   socklen_t len = sizeof addr;
   getsockname(lfd, reinterpret_cast<sockaddr*>(&addr), &len);
   std::printf("softservo-robot-server: listening on %s:%d\n", o.host.c_str(), ntohs(addr.sin_port));
   std::fflush(stdout);
+  return lfd;
+}
+
+// Reads what the client sent and handles every complete message; false when
+// the client is gone (hung up, broke the protocol, or was closed).
+bool serve_input(Client& c, Arm& arm, const Options& o) {
+  // A bounded number of reads per wake-up: a client that floods the
+  // socket cannot keep the arm's clock from ticking.
+  for (int reads = 0; reads < 16; ++reads) {
+    const ssize_t k = rp::receive_available(c.fd, c.decoder);
+    if (k == -2) break;
+    if (k <= 0) {
+      close_client(c, arm, k == 0 ? "disconnected" : std::strerror(errno));
+      return false;
+    }
+    rp::Message m;
+    rp::Decoder::Result r;
+    bool alive = true;
+    while (alive && (r = c.decoder.next(m)) == rp::Decoder::Result::Message) {
+      c.last_message = now_s();
+      alive = handle(c, arm, o, m);
+    }
+    if (alive && r == rp::Decoder::Result::Bad) {
+      error_and_close(c, arm, rp::kBadMagic, "bad framing");
+      alive = false;
+    } else if (alive && r == rp::Decoder::Result::TooLong) {
+      error_and_close(c, arm, rp::kTooLong, "message longer than 64 values");
+      alive = false;
+    }
+    if (!alive) return false;
+  }
+  return true;
+}
+
+// Takes a waiting connection as the client, or closes it when the one client
+// slot is held; true when it became the client.
+bool accept_client(int lfd, Client& c) {
+  const int nfd = ::accept4(lfd, nullptr, nullptr, SOCK_CLOEXEC);
+  if (nfd >= 0 && c.fd >= 0) {
+    ::close(nfd);  // one client at a time
+    return false;
+  }
+  if (nfd < 0) return false;
+  int one = 1;
+  setsockopt(nfd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+  c = Client{};
+  c.fd = nfd;
+  c.connected_at = c.last_message = now_s();
+  return true;
+}
+
+// One tick of the arm's clock: integrate, then the client's handshake
+// timeout and watchdog, then its STATE.
+void tick(Client& c, Arm& arm, const Options& o, double now) {
+  arm.step(o, o.period);
+  if (c.fd >= 0 && !c.hello && now - c.connected_at > o.handshake_timeout) {
+    // Connected but no complete HELLO (silent, or dribbling bytes): the
+    // one client slot must not be held forever.
+    error_and_close(c, arm, rp::kTimeout, "no HELLO within --handshake-timeout");
+  } else if (c.fd >= 0 && c.hello) {
+    if (++c.idle_periods > c.watchdog_periods && (arm.flags & rp::kMoving)) {
+      arm.stop();
+      arm.flags |= rp::kWatchdog;
+    }
+    if (now - c.last_message > o.timeout) {
+      error_and_close(c, arm, rp::kTimeout, "no complete message for longer than --timeout");
+    } else if (unread_bytes(c) > o.max_unread_bytes()) {
+      close_client(c, arm, "the client does not read its STATEs");
+    } else if (!send(c, rp::MsgType::State, arm, o)) {
+      close_client(c, arm, "send failed (the client does not read)");
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = parse(argc, argv);
+  signal(SIGINT, on_signal);
+  signal(SIGTERM, on_signal);
+  signal(SIGPIPE, SIG_IGN);
+
+  Arm arm = initial_arm(o);
+  const int lfd = listen_on(o);
+  if (lfd < 0) return 1;
 
   Client c;
   bool served = false;
@@ -353,69 +437,14 @@ int main(int argc, char** argv) {
     // The current client first: one that has just hung up frees the slot
     // before a connection that arrived in the same wake-up is judged.
     if (c.fd >= 0 && ready > 0 && (fds[1].revents & (POLLIN | POLLHUP | POLLERR))) {
-      bool alive = true;
-      // A bounded number of reads per wake-up: a client that floods the
-      // socket cannot keep the arm's clock from ticking.
-      for (int reads = 0; reads < 16; ++reads) {
-        const ssize_t k = rp::receive_available(c.fd, c.decoder);
-        if (k == -2) break;
-        if (k <= 0) {
-          close_client(c, arm, k == 0 ? "disconnected" : std::strerror(errno));
-          alive = false;
-          break;
-        }
-        rp::Message m;
-        rp::Decoder::Result r;
-        while (alive && (r = c.decoder.next(m)) == rp::Decoder::Result::Message) {
-          c.last_message = now_s();
-          alive = handle(c, arm, o, m);
-        }
-        if (alive && r == rp::Decoder::Result::Bad) {
-          error_and_close(c, arm, rp::kBadMagic, "bad framing");
-          alive = false;
-        } else if (alive && r == rp::Decoder::Result::TooLong) {
-          error_and_close(c, arm, rp::kTooLong, "message longer than 64 values");
-          alive = false;
-        }
-        if (!alive) break;
-      }
-      if (!alive && o.once) break;
+      if (!serve_input(c, arm, o) && o.once) break;
     }
-    if (ready > 0 && (fds[0].revents & POLLIN)) {
-      const int nfd = ::accept4(lfd, nullptr, nullptr, SOCK_CLOEXEC);
-      if (nfd >= 0 && c.fd >= 0)
-        ::close(nfd);  // one client at a time
-      else if (nfd >= 0) {
-        setsockopt(nfd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
-        c = Client{};
-        c.fd = nfd;
-        c.connected_at = c.last_message = now_s();
-        served = true;
-      }
-    }
+    if (ready > 0 && (fds[0].revents & POLLIN) && accept_client(lfd, c)) served = true;
     const double now = now_s();
     if (now < next_tick) continue;
-    // One tick: integrate, watchdog, report.
     next_tick += o.period;
     if (next_tick < now) next_tick = now + o.period;  // fell behind: do not burst
-    arm.step(o, o.period);
-    if (c.fd >= 0 && !c.hello && now - c.connected_at > o.handshake_timeout) {
-      // Connected but no complete HELLO (silent, or dribbling bytes): the
-      // one client slot must not be held forever.
-      error_and_close(c, arm, rp::kTimeout, "no HELLO within --handshake-timeout");
-    } else if (c.fd >= 0 && c.hello) {
-      if (++c.idle_periods > c.watchdog_periods && (arm.flags & rp::kMoving)) {
-        arm.stop();
-        arm.flags |= rp::kWatchdog;
-      }
-      if (now - c.last_message > o.timeout) {
-        error_and_close(c, arm, rp::kTimeout, "no complete message for longer than --timeout");
-      } else if (unread_bytes(c) > o.max_unread_bytes()) {
-        close_client(c, arm, "the client does not read its STATEs");
-      } else if (!send(c, rp::MsgType::State, arm, o)) {
-        close_client(c, arm, "send failed (the client does not read)");
-      }
-    }
+    tick(c, arm, o, now);
     if (o.once && served && c.fd < 0) break;
   }
   if (c.fd >= 0) close_client(c, arm, "server exiting");

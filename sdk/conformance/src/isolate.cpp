@@ -73,6 +73,44 @@ std::string signal_text(int sig) {
   return fmt::format("{} ({})", signal_name(sig), desc ? desc : "unknown");
 }
 
+// The fields of one record from the child: after its one-letter code, each
+// field follows a kField.
+std::vector<std::string> record_fields(const std::string& rec) {
+  std::vector<std::string> fields;
+  for (std::size_t at = 1; at < rec.size() && rec[at] == kField;) {
+    const std::size_t next = rec.find(kField, at + 1);
+    const std::size_t stop = next == std::string::npos ? rec.size() : next;
+    fields.push_back(rec.substr(at + 1, stop - at - 1));
+    at = stop;
+  }
+  return fields;
+}
+
+// A FAIL of the check when the child did not end as a check does (it hung,
+// crashed, exited inside plugin code or reported nothing); nothing when it did.
+void report_abnormal_end(const ComponentInfo& info, const Check& check, const Options& opt, const ChildExit& e,
+                         std::size_t results, const Sink& forward) {
+  const std::string after = results == 0 ? std::string() : fmt::format(" (after {} results of this check)", results);
+  if (e.timed_out) {
+    forward(Result{
+        info.name, check.name, Outcome::Fail,
+        fmt::format("did not finish within {} s: plugin code hangs or is far too slow{}", opt.check_timeout, after),
+        "every call returns"});
+  } else if (e.signal != 0) {
+    forward(Result{info.name, check.name, Outcome::Fail,
+                   "plugin code crashed: killed by signal " + signal_text(e.signal) + after,
+                   "plugin code neither crashes nor aborts"});
+  } else if (e.exit_code != 0) {
+    forward(Result{info.name, check.name, Outcome::Fail,
+                   fmt::format("the process exited with status {} inside plugin code{}", e.exit_code, after),
+                   "plugin code does not end the process"});
+  } else if (results == 0) {
+    forward(Result{info.name, check.name, Outcome::Fail,
+                   "the check reported nothing (plugin code ended the process with status 0?)",
+                   "one result per check"});
+  }
+}
+
 }  // namespace
 
 void send_note(const std::string& text) {
@@ -130,13 +168,7 @@ IsolatedRun run_isolated(const ComponentInfo& info, const Check& check, const Sh
     buffer += child->take_result();
     for (std::size_t end; (end = buffer.find(kRecord)) != std::string::npos; buffer.erase(0, end + 1)) {
       const std::string rec = buffer.substr(0, end);
-      std::vector<std::string> fields;
-      for (std::size_t at = 1; at < rec.size() && rec[at] == kField;) {
-        const std::size_t next = rec.find(kField, at + 1);
-        const std::size_t stop = next == std::string::npos ? rec.size() : next;
-        fields.push_back(rec.substr(at + 1, stop - at - 1));
-        at = stop;
-      }
+      const std::vector<std::string> fields = record_fields(rec);
       if (!rec.empty() && rec[0] == 'N' && !fields.empty())
         out.notes.push_back(fields[0]);
       else if (fields.size() == 3) {
@@ -147,27 +179,7 @@ IsolatedRun run_isolated(const ComponentInfo& info, const Check& check, const Sh
   };
   while (!child->poll(0.2)) take_records();
   take_records();
-  const ChildExit& e = child->exit();
-  const std::string after =
-      out.results.empty() ? std::string() : fmt::format(" (after {} results of this check)", out.results.size());
-  if (e.timed_out) {
-    forward(Result{
-        info.name, check.name, Outcome::Fail,
-        fmt::format("did not finish within {} s: plugin code hangs or is far too slow{}", opt.check_timeout, after),
-        "every call returns"});
-  } else if (e.signal != 0) {
-    forward(Result{info.name, check.name, Outcome::Fail,
-                   "plugin code crashed: killed by signal " + signal_text(e.signal) + after,
-                   "plugin code neither crashes nor aborts"});
-  } else if (e.exit_code != 0) {
-    forward(Result{info.name, check.name, Outcome::Fail,
-                   fmt::format("the process exited with status {} inside plugin code{}", e.exit_code, after),
-                   "plugin code does not end the process"});
-  } else if (out.results.empty()) {
-    forward(Result{info.name, check.name, Outcome::Fail,
-                   "the check reported nothing (plugin code ended the process with status 0?)",
-                   "one result per check"});
-  }
+  report_abnormal_end(info, check, opt, child->exit(), out.results.size(), forward);
   return out;
 }
 

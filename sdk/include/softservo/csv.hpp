@@ -74,7 +74,12 @@ class Reader {
   const std::string& path() const { return path_; }
 
  private:
+  // Where the byte scanner is within a record.
+  enum class Scan : unsigned char { field_start, unquoted, quoted, closed, closed_cr };
+
   bool fill();  // reads more of the file into buf_; false at its end
+  // One byte of the record into text_/ends_; true when it ends the record.
+  bool take(char c, Scan& st, bool& quoted_any);
 
   std::string path_;
   Limits limits_;
