@@ -311,6 +311,31 @@ double CentreLine::band_width(const Polyline& outline) {
   return std::fabs(screen_area(outline.points())) / std::max(scratch_.length(), 1e-9);
 }
 
+void CentreLine::place_on_chords(const Polyline& outline, int fine, double width, double len, int& first, int& last) {
+  const double spacing = len / (fine - 1);
+  // The tangent over a width (half each side): smooth enough that
+  // neighbouring normals do not cross inside the band.
+  const int reach = std::max(2, static_cast<int>(std::ceil(0.5 * width / std::max(spacing, 1e-9))));
+  for (int k = 1; k + 1 < fine; ++k) {
+    const double s = spacing * k;
+    if (s < 0.5 * width || len - s < 0.5 * width) continue;
+    const int lo = std::max(0, k - reach), hi = std::min(fine - 1, k + reach);
+    Point tau = fine_[static_cast<std::size_t>(hi)] - fine_[static_cast<std::size_t>(lo)];
+    if (!(tau.norm() > 1e-12)) continue;
+    tau.normalize();
+    const Point nrm(-tau.y(), tau.x());
+    double ta = 0, tb = 0;
+    int sa = 0, sb = 0;
+    const Point& p = fine_[static_cast<std::size_t>(k)];
+    if (!outline.chord(p, nrm, crossings_, ta, sa, tb, sb)) continue;
+    mid_[static_cast<std::size_t>(k)] = p + nrm * (0.5 * (ta + tb));
+    fine_flags_[static_cast<std::size_t>(k)] = outline.segment_flagged(sa) || outline.segment_flagged(sb);
+    placed_[static_cast<std::size_t>(k)] = 1;
+    if (first < 0) first = k;
+    last = k;
+  }
+}
+
 double CentreLine::refine(const Polyline& outline, int iterations, double tolerance) {
   const int n = static_cast<int>(line_.size());
   double moved = 0.0;
@@ -341,28 +366,8 @@ double CentreLine::refine(const Polyline& outline, int iterations, double tolera
     // on the straight line from the end to the first sample placed.
     mid_.assign(fine_.begin(), fine_.end());
     int first = -1, last = -1;
+    place_on_chords(outline, fine, width, len, first, last);
     const double spacing = len / (fine - 1);
-    // The tangent over a width (half each side): smooth enough that
-    // neighbouring normals do not cross inside the band.
-    const int reach = std::max(2, static_cast<int>(std::ceil(0.5 * width / std::max(spacing, 1e-9))));
-    for (int k = 1; k + 1 < fine; ++k) {
-      const double s = spacing * k;
-      if (s < 0.5 * width || len - s < 0.5 * width) continue;
-      const int lo = std::max(0, k - reach), hi = std::min(fine - 1, k + reach);
-      Point tau = fine_[static_cast<std::size_t>(hi)] - fine_[static_cast<std::size_t>(lo)];
-      if (!(tau.norm() > 1e-12)) continue;
-      tau.normalize();
-      const Point nrm(-tau.y(), tau.x());
-      double ta = 0, tb = 0;
-      int sa = 0, sb = 0;
-      const Point& p = fine_[static_cast<std::size_t>(k)];
-      if (!outline.chord(p, nrm, crossings_, ta, sa, tb, sb)) continue;
-      mid_[static_cast<std::size_t>(k)] = p + nrm * (0.5 * (ta + tb));
-      fine_flags_[static_cast<std::size_t>(k)] = outline.segment_flagged(sa) || outline.segment_flagged(sb);
-      placed_[static_cast<std::size_t>(k)] = 1;
-      if (first < 0) first = k;
-      last = k;
-    }
     mid_.front() = E0;
     mid_.back() = E1;
     // An end is only as good as what placed it: its segment of the outline

@@ -150,6 +150,12 @@ class CentreLine {
   void output();
   // The band's mean width: its area over the line's length.
   double band_width(const Polyline& outline);
+  // One refinement's inner samples of fine_ (`fine` of them, a line `len`
+  // long) on the
+  // midpoints of the outline's chords along their normals, into mid_,
+  // fine_flags_ and placed_; `first` and `last` the first and last placed
+  // (-1 when none was).
+  void place_on_chords(const Polyline& outline, int fine, double width, double len, int& first, int& last);
   // The line is followed at a resolution of its own (4 samples per output
   // point, at least 96), so a few output points do not coarsen it.
   static int fine_count(int n) { return std::max(4 * n, 96); }

@@ -323,7 +323,7 @@ std::string resolve_program(const std::string& argv0) {
   for (std::size_t from = 0;;) {
     const std::size_t colon = path.find(':', from);
     const std::string dir = path.substr(from, colon == std::string::npos ? std::string::npos : colon - from);
-    const std::string candidate = (dir.empty() ? std::string(".") : dir) + "/" + argv0;
+    std::string candidate = (dir.empty() ? std::string(".") : dir) + "/" + argv0;
     struct stat st {};
     if (::stat(candidate.c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::access(candidate.c_str(), X_OK) == 0)
       return candidate;
@@ -356,10 +356,12 @@ ChildProcess ChildProcess::spawn(const std::vector<std::string>& argv, const Chi
   const std::string program = resolve_program(argv.front());
   Streams io(options, false);
   std::vector<char*> args;
+  args.reserve(argv.size() + 1);
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   std::vector<std::string> env_text = merged_environment(options.environment);
   std::vector<char*> env;
+  env.reserve(env_text.size() + 1);
   for (auto& e : env_text) env.push_back(e.data());
   env.push_back(nullptr);
   // exec's failure comes back on this pipe (closed by a successful exec).

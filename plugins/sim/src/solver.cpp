@@ -78,7 +78,7 @@ void QuasiStaticSolver::setup(const std::vector<Rest>& elements, const std::vect
   constexpr int n = ElementKernel<Rest>::kNodes, m = 3 * n;
   if (static_cast<int>(constrained.size()) != node_count_) throw std::invalid_argument("constraint flags: wrong size");
   // Natural numbering of the free dofs.
-  dof_.assign(static_cast<std::size_t>(3 * node_count_), -1);
+  dof_.assign(3 * static_cast<std::size_t>(node_count_), -1);
   for (int k = 0; k < node_count_; ++k)
     if (!constrained[k])
       for (int i = 0; i < 3; ++i) dof_[3 * k + i] = n_free_++;
