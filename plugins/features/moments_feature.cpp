@@ -101,6 +101,28 @@ void add_edge_derivative(double xa, double ya, double xb, double yb, bool first,
   dy.uv += puv_y * w + puv * wy;
 }
 
+// The outline's edge sums (twice the signed area, and the first and second
+// moments' numerators) over the closed polygon of s's N points, each taken
+// relative to the first point.
+Sums polygon_sums(VectorCRef s, int N) {
+  const double u0 = s(0), v0 = s(1);
+  const auto X = [&](int j) { return s(2 * j) - u0; };
+  const auto Y = [&](int j) { return s(2 * j + 1) - v0; };
+  Sums S;
+  for (int a = 0; a < N; ++a) {
+    const int b = a + 1 == N ? 0 : a + 1;
+    const double xa = X(a), ya = Y(a), xb = X(b), yb = Y(b);
+    const double w = xb * ya - xa * yb;
+    S.A += w;
+    S.u += (xa + xb) * w;
+    S.v += (ya + yb) * w;
+    S.uu += (xa * xa + xa * xb + xb * xb) * w;
+    S.vv += (ya * ya + ya * yb + yb * yb) * w;
+    S.uv += (xa * yb + 2 * xa * ya + 2 * xb * yb + xb * ya) * w;
+  }
+  return S;
+}
+
 double wrap_pi(double a) {
   // into (−π, π]
   a = std::remainder(a, 2.0 * M_PI);
@@ -143,6 +165,31 @@ std::string MomentsFeature::unit() const {
   return u;
 }
 
+void MomentsFeature::eval_without_area(VectorCRef s, VectorRef eta, MatrixRef jac) const {
+  // The area's own derivative still holds (½ ∂S_A) with no area to divide by.
+  const int N = n_;
+  const double u0 = s(0), v0 = s(1);
+  const auto X = [&](int j) { return s(2 * j) - u0; };
+  const auto Y = [&](int j) { return s(2 * j + 1) - v0; };
+  if (row_area_ >= 0)
+    for (int i = 0; i < N; ++i) {
+      const int p = i == 0 ? N - 1 : i - 1, q = i + 1 == N ? 0 : i + 1;
+      jac(row_area_, 2 * i) = 0.5 * (Y(p) - Y(q));
+      jac(row_area_, 2 * i + 1) = 0.5 * (X(q) - X(p));
+    }
+  if (row_centroid_ >= 0) {
+    double mu = 0, mv = 0;
+    for (int i = 0; i < N; ++i) {
+      mu += s(2 * i);
+      mv += s(2 * i + 1);
+      jac(row_centroid_, 2 * i) = 1.0 / N;
+      jac(row_centroid_ + 1, 2 * i + 1) = 1.0 / N;
+    }
+    eta(row_centroid_) = mu / N;
+    eta(row_centroid_ + 1) = mv / N;
+  }
+}
+
 FeatureStatus MomentsFeature::eval(VectorCRef s, VectorRef eta, MatrixRef jac) const {
   jac.setZero();
   eta.setZero();
@@ -155,42 +202,13 @@ FeatureStatus MomentsFeature::eval(VectorCRef s, VectorRef eta, MatrixRef jac) c
   const double u0 = s(0), v0 = s(1);
   const auto X = [&](int j) { return s(2 * j) - u0; };
   const auto Y = [&](int j) { return s(2 * j + 1) - v0; };
-  Sums S;
-  for (int a = 0; a < N; ++a) {
-    const int b = a + 1 == N ? 0 : a + 1;
-    const double xa = X(a), ya = Y(a), xb = X(b), yb = Y(b);
-    const double w = xb * ya - xa * yb;
-    S.A += w;
-    S.u += (xa + xb) * w;
-    S.v += (ya + yb) * w;
-    S.uu += (xa * xa + xa * xb + xb * xb) * w;
-    S.vv += (ya * ya + ya * yb + yb * yb) * w;
-    S.uv += (xa * yb + 2 * xa * ya + 2 * xb * yb + xb * ya) * w;
-  }
+  const Sums S = polygon_sums(s, N);
   const double area = 0.5 * S.A;
   if (row_area_ >= 0) eta(row_area_) = area;
   bool degenerate = false;
 
   if (!(std::fabs(area) > min_area_)) {
-    // No area to divide by: the area's own derivative still holds (½ ∂S_A),
-    // the centroid is the mean point, θ = θ0.
-    if (row_area_ >= 0)
-      for (int i = 0; i < N; ++i) {
-        const int p = i == 0 ? N - 1 : i - 1, q = i + 1 == N ? 0 : i + 1;
-        jac(row_area_, 2 * i) = 0.5 * (Y(p) - Y(q));
-        jac(row_area_, 2 * i + 1) = 0.5 * (X(q) - X(p));
-      }
-    if (row_centroid_ >= 0) {
-      double mu = 0, mv = 0;
-      for (int i = 0; i < N; ++i) {
-        mu += s(2 * i);
-        mv += s(2 * i + 1);
-        jac(row_centroid_, 2 * i) = 1.0 / N;
-        jac(row_centroid_ + 1, 2 * i + 1) = 1.0 / N;
-      }
-      eta(row_centroid_) = mu / N;
-      eta(row_centroid_ + 1) = mv / N;
-    }
+    eval_without_area(s, eta, jac);
     return FeatureStatus::Degenerate;
   }
 

@@ -50,6 +50,10 @@ class MomentsFeature final : public Feature {
   std::string unit() const override;
 
  private:
+  // eval() for an outline without area to divide by (|area| <= min_area):
+  // the area's own derivative, the centroid as the mean point, θ = θ0.
+  void eval_without_area(VectorCRef s, VectorRef eta, MatrixRef jac) const;
+
   int n_ = 0;
   int dim_ = 0;
   int row_area_ = -1, row_centroid_ = -1, row_orientation_ = -1;
