@@ -3,7 +3,10 @@
 # the checks of the repository's .clang-tidy (bug patterns, needless copies,
 # missing overrides, functions over 80 lines, ...).
 #
-#   scripts/check-tidy.sh [BUILD_DIR]
+#   scripts/check-tidy.sh [BUILD_DIR] [FILE...]
+#
+# With FILEs (sources of those trees, as listed in the database) only those
+# units are linted: a quick look at what one changed.
 #
 # It runs clang-tidy on every translation unit of those trees listed in
 # BUILD_DIR/compile_commands.json (default build/; generated sources under
@@ -29,6 +32,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 src=$(pwd)
 build=${1:-build}
+shift $(($# > 0 ? 1 : 0))
 jobs=${JOBS:-2}
 allow=scripts/tidy-long-functions.txt
 
@@ -40,14 +44,14 @@ command -v clang-tidy >/dev/null ||
 [[ $jobs =~ ^[1-9][0-9]*$ ]] || { echo "error: JOBS must be a positive integer, got '$jobs'" >&2; exit 2; }
 
 trees="framework|sdk|plugins|tools"
-mapfile -t units < <(python3 - "$build/compile_commands.json" "$src" <<'PY'
+mapfile -t units < <(python3 - "$build/compile_commands.json" "$src" "$@" <<'PY'
 import json, os, sys
-db, src = sys.argv[1], sys.argv[2]
+db, src, only = sys.argv[1], sys.argv[2], {os.path.normpath(f) for f in sys.argv[3:]}
 seen = set()
 for e in json.load(open(db)):
     f = os.path.normpath(os.path.join(e.get("directory", ""), e["file"]))
     rel = os.path.relpath(f, src)
-    if rel.split(os.sep)[0] in ("framework", "sdk", "plugins", "tools") and rel not in seen:
+    if rel.split(os.sep)[0] in ("framework", "sdk", "plugins", "tools") and rel not in seen and (not only or rel in only):
         seen.add(rel)
         print(rel)
 PY
@@ -68,9 +72,10 @@ printf '%s\n' "${units[@]}" |
      echo "exit status $?" >>"$log"' \
     _ {} "$build" "$logs" "^$src/($trees)/"
 
-python3 - "$logs" "$src" "$allow" "${#units[@]}" <<'PY'
+python3 - "$logs" "$src" "$allow" "$#" "${units[@]}" <<'PY'
 import glob, os, re, sys
-logs, src, allow_path, count = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
+logs, src, allow_path, subset, units = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4] != "0", sys.argv[5:]
+count = len(units)
 diag = re.compile(r"^(.+?):(\d+):(\d+): (warning|error): (.*?)(?: \[([\w.,-]+)\])?$")
 size_note = re.compile(r"^.+?:\d+:\d+: note: (\d+) lines including .*\(threshold (\d+)\)")
 fatal = re.compile(r"^(?:\S+: )?(?:fatal )?error: (.*)")
@@ -126,7 +131,8 @@ for (f, ln, name), (n, limit) in sorted(long_functions.items()):
         print(f"{f}:{ln}: readability-function-size: {name}: {n} lines (limit {limit})")
         failed += 1
 for key, still_over in allowed.items():
-    if not still_over:
+    # Linting a few units says nothing of an entry in a file not among them.
+    if not still_over and (not subset or key.rsplit(":", 1)[0] in units):
         print(f"{allow_path}: {key} is no longer over the limit: remove its entry")
         failed += 1
 print(f"{failed} finding(s) in framework/, sdk/, plugins/ and tools/ ({count} translation units)")
