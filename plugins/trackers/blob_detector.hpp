@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace softservo::trackers {
@@ -40,7 +41,7 @@ struct Blob {
 
 class BlobDetector {
  public:
-  explicit BlobDetector(BlobOptions opt = {}) : opt_(opt) {}
+  explicit BlobDetector(BlobOptions opt = {}) : opt_(std::move(opt)) {}
 
   // Sizes the buffers for images of this size and at most max_blobs results.
   void reserve(int width, int height, int max_blobs = 512);

@@ -33,7 +33,7 @@ void make_counter_clockwise(Points& poly, std::vector<std::uint8_t>* flags) {
 Point area_centroid(const Points& poly) {
   const std::size_t n = poly.size();
   if (n == 0) return Point::Zero();
-  const Point o = poly.front();  // about the first vertex: no cancellation
+  const Point& o = poly.front();  // about the first vertex: no cancellation
   double A = 0, cu = 0, cv = 0;
   Point mean = Point::Zero();
   for (std::size_t j = 0; j < n; ++j) {
@@ -218,7 +218,7 @@ bool CentreLine::initialise(const Polyline& outline, int n, const Point& first_e
   const Points& P = outline.points();
   const std::size_t m = P.size();
   if (m < 3 || n < 2) return false;
-  const Point o = P.front();  // moments about the first vertex: no cancellation
+  const Point& o = P.front();  // moments about the first vertex: no cancellation
   double A = 0, cu = 0, cv = 0, uu = 0, vv = 0, uv = 0;
   for (std::size_t j = 0; j < m; ++j) {
     const Point a = P[j] - o, b = P[j + 1 == m ? 0 : j + 1] - o;

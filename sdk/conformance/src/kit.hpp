@@ -91,7 +91,7 @@ std::unique_ptr<T> make_as(const ComponentInfo& info, const Context& ctx, std::s
       error = "factory made an object of another kind";
       return nullptr;
     }
-    obj.release();
+    static_cast<void>(obj.release());  // typed, the same object, is its owner now
     return std::unique_ptr<T>(typed);
   } catch (const std::exception& e) {
     error = e.what();
