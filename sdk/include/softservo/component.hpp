@@ -90,9 +90,7 @@ class Component {
   // asked once before the first cycle; values are written every cycle into a
   // buffer of that many entries. [loop] for log_values.
   virtual std::vector<std::string> log_columns() const { return {}; }
-  // VectorRef is a writable view, passed by value as Eigen's Ref is meant to
-  // be; the default writes nothing through it.
-  virtual void log_values(VectorRef /*out*/) const {}  // NOLINT(performance-unnecessary-value-param)
+  virtual void log_values(VectorRef /*out*/) const {}
 };
 
 // The description a library exports for each component. Built with

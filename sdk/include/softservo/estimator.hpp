@@ -45,9 +45,7 @@ class Estimator : public Component {
   // control law's output — e.g. slow motion v_slow, or test motions along
   // each axis. Returns false once Â is good enough, and for estimators that
   // need no initialisation.
-  // (VectorRef is a writable view, passed by value as Eigen's Ref is meant
-  // to be; the default writes nothing through it.)
-  virtual bool exploring(VectorRef /*u*/) { return false; }  // NOLINT(performance-unnecessary-value-param)
+  virtual bool exploring(VectorRef /*u*/) { return false; }
 };
 
 }  // namespace softservo
