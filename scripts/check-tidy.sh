@@ -19,9 +19,10 @@
 #   sdk/src/csv.cpp:134:14: readability-function-size: next: 93 lines (limit 80)
 #
 # A function over the line limit that is listed in
-# scripts/tidy-long-functions.txt (path:function) is printed as "allowed"
-# and does not fail the check; an entry that is no longer over the limit
-# does, so the list only shrinks.
+# scripts/tidy-long-functions.txt (path:function), or a finding of a check
+# listed there for its file (path:check-name), is printed as "allowed" and
+# does not fail the check; an entry that no longer matches anything does,
+# so the list only shrinks.
 #
 # Exit 0: no finding; 1: some; 2: clang-tidy is missing, there is no
 # compilation database, or a file did not parse (a check that cannot read the
@@ -120,8 +121,13 @@ if unparsed:
 
 failed = 0
 for (f, ln, col, check), msg in sorted(findings.items()):
-    print(f"{f}:{ln}:{col}: {check}: {msg}")
-    failed += 1
+    key = f"{f}:{check}"
+    if key in allowed:
+        allowed[key] = True
+        print(f"{f}:{ln}:{col}: allowed: {check}: {msg} ({allow_path})")
+    else:
+        print(f"{f}:{ln}:{col}: {check}: {msg}")
+        failed += 1
 for (f, ln, name), (n, limit) in sorted(long_functions.items()):
     key = f"{f}:{name}"
     if key in allowed:
@@ -133,7 +139,7 @@ for (f, ln, name), (n, limit) in sorted(long_functions.items()):
 for key, still_over in allowed.items():
     # Linting a few units says nothing of an entry in a file not among them.
     if not still_over and (not subset or key.rsplit(":", 1)[0] in units):
-        print(f"{allow_path}: {key} is no longer over the limit: remove its entry")
+        print(f"{allow_path}: {key} is no longer found: remove its entry")
         failed += 1
 print(f"{failed} finding(s) in framework/, sdk/, plugins/ and tools/ ({count} translation units)")
 sys.exit(1 if failed else 0)

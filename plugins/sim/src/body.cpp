@@ -44,7 +44,7 @@ ElasticBody::ElasticBody(const BodyConfig& config)
       c += mesh_.rest()[n];
       box.extend(mesh_.rest()[n]);
     }
-    grasp_center_.push_back(c / static_cast<double>(nodes.size()));
+    grasp_center_.emplace_back(c / static_cast<double>(nodes.size()));
     grasp_box_.push_back(box);
     grasp_nodes_.push_back(std::move(nodes));
   }

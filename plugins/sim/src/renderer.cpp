@@ -36,7 +36,9 @@ struct Texels {
 
 // The nearest texel index, clamped: std::lround without the library call
 // (for t >= 0, floor(t + 0.5); below 0 both clamp to 0).
-inline int nearest_index(double t, int n) { return std::clamp(static_cast<int>(t + 0.5), 0, n - 1); }
+inline int nearest_index(double t, int n) {
+  return std::clamp(static_cast<int>(t + 0.5), 0, n - 1);  // NOLINT(bugprone-incorrect-roundings): see above
+}
 
 // The columns [lo, hi] of row y where an edge function w(x) = a x + k may be
 // >= 0, widened by a pixel (the per-pixel test decides; this only skips the
