@@ -2,12 +2,14 @@
 #include "cli/commands.hpp"
 #include "cli/stop_signals.hpp"
 #include "scaffold/templates.hpp"
+#include "util/checked_file.hpp"
 #include "util/messages.hpp"
 
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cerrno>
+#include <csignal>
 #include <cstdlib>
 #include <thread>
 #include <vector>
@@ -68,25 +70,44 @@ CLI::App* add_conformance_command(CLI::App& app, softservo::host::ConformanceCom
   return cmd;
 }
 
+// A file-size limit (`ulimit -f`) would kill the process at the write that
+// crosses it, with no error line and outputs cut short; ignored, the write
+// fails with EFBIG and is reported as any failed write is: "error: cannot
+// write PATH: File too large", outputs complete, exit 1. (Inherited across
+// exec: the sweep's cases and gnuplot behave alike.)
+void ignore_file_size_signal() { std::signal(SIGXFSZ, SIG_IGN); }
+
 // `sweep` and its `merge` subcommand, with what they are given.
+// --jobs and --shard are kept as typed: the command parses them strictly
+// (CLI11 would take "0x10" and " 1").
 struct SweepCli {
   softservo::host::SweepCommandOptions options;
+  std::string jobs, shard;
+  CLI::Option *jobs_option = nullptr, *shard_option = nullptr;
   std::vector<std::string> merge_dirs;
   std::string merge_out;
   bool merge_force = false;
   CLI::App* cmd = nullptr;
   CLI::App* merge_cmd = nullptr;
+
+  // The options with --jobs and --shard where given (even as "").
+  softservo::host::SweepCommandOptions given() const {
+    softservo::host::SweepCommandOptions o = options;
+    if (jobs_option->count() > 0) o.jobs = jobs;
+    if (shard_option->count() > 0) o.shard = shard;
+    return o;
+  }
 };
 
 void add_sweep_command(CLI::App& app, SweepCli& s) {
-  s.options.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  s.options.default_jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   s.cmd = app.add_subcommand("sweep",
                              "run a study: a pipeline over a grid of overrides, each case "
                              "in its own process (docs/studies.md)");
   s.cmd->add_option("study", s.options.study, "study file (TOML)");
   s.cmd->add_option("--out", s.options.out_dir, "output directory: results.csv, summary.md, figures, cases/");
-  s.cmd->add_option("--jobs,-j", s.options.jobs, "cases run at once (default: the number of cores)");
-  s.cmd->add_option("--shard", s.options.shard, "I/N: run only the I-th of N deterministic slices");
+  s.jobs_option = s.cmd->add_option("--jobs,-j", s.jobs, "cases run at once (default: the number of cores)");
+  s.shard_option = s.cmd->add_option("--shard", s.shard, "I/N: run only the I-th of N deterministic slices");
   s.cmd->add_flag("--dry-run", s.options.dry_run, "check every case and print its command; run nothing");
   s.cmd->add_flag("--force", s.options.force, "start afresh: replace an earlier study in --out instead of resuming it");
   s.merge_cmd = s.cmd->add_subcommand("merge", "join the results of shards of one study");
@@ -102,6 +123,7 @@ int main(int argc, char** argv) {
   // First of all (cli/stop_signals.hpp); the commands that never poll for
   // it get the default action back below.
   install_stop_signal_handlers();
+  ignore_file_size_signal();
   CLI::App app{"softservo: model-free visually servoed deformation control of elastic objects"};
   app.require_subcommand(1);
   // Global options may also follow the subcommand: `softservo plugins --plugin-path DIR`.
@@ -191,7 +213,7 @@ int main(int argc, char** argv) {
         print_error("sweep needs a study file and --out DIR: softservo sweep STUDY.toml --out DIR");
         return kExitUsage;
       }
-      return sweep_command(common, sweep.options);
+      return sweep_command(common, sweep.given());
     }
     if (*validate_cmd) return validate_command(common, validate_config, validate_overrides);
     if (*plugins_cmd) return plugins_command(common);
@@ -200,6 +222,9 @@ int main(int argc, char** argv) {
     if (*identify_cmd) return identify_command(common, identify_config, identify_overrides, identify_out);
     if (*conformance_cmd) return conformance_command(common, conformance);
     if (*new_plugin_cmd) return new_plugin_command(new_plugin_kind, new_plugin_name, new_plugin_dir);
+  } catch (const OutputError& e) {
+    print_error(e.what());  // cannot write PATH: reason
+    return kExitNotConverged;
   } catch (const std::exception& e) {
     print_error(e.what());
     return kExitUsage;
