@@ -11,7 +11,11 @@
 # Untested on purpose (every check of their kind skipped, shown as UNTESTED):
 #   the sim components other than the world are made only inside a pipeline
 #   with a [world] (tests/sim runs them there); `device` needs a V4L2 camera,
-#   which a build machine does not have.
+#   which a build machine does not have; least_squares constructs only from
+#   identified data (trait needs-data; tests/methods test_least_squares runs
+#   it); media.display needs a graphical session (checked below under xvfb).
+set(untested_ok_softservo_estimators least_squares)
+set(untested_ok_softservo_media media.display)
 set(untested_ok_softservo_sim sim.arm sim.rotary sim.camera sim.truth sim.outline sim.oracle)
 set(untested_ok_softservo_cameras device)
 # tcp_velocity is checked against the reference fake peer on a UNIX socket

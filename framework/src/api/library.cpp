@@ -4,7 +4,7 @@
 #include "softservo/host.hpp"
 #include "softservo/version.hpp"
 
-#include "util/library_dir.hpp"
+#include "plugin/library_dir.hpp"
 
 #include <filesystem>
 

@@ -1,11 +1,11 @@
 #include "plugin/registry.hpp"
 
 #include "plugin/elf_descriptor.hpp"
+#include "plugin/library_dir.hpp"
 #include "plugin/library_index.hpp"
 #include "plugin/load_probe.hpp"
 #include "softservo/error.hpp"
 #include "softservo/plugin.hpp"
-#include "util/library_dir.hpp"
 #include "util/suggest.hpp"
 
 #define BOOST_DLL_USE_STD_FS 1

@@ -81,10 +81,14 @@ RunState state_at(long n, long cycles) {
   return RunState::Holding;
 }
 
-std::unique_ptr<Observer> make_observer(const ComponentInfo& info, const Shape& shape, const Options& opt) {
+// `clock`: a virtual-time run lets an observer wait for its own work (a
+// writer's full buffer), a wall-clock run does not (softservo::Clock).
+std::unique_ptr<Observer> make_observer(const ComponentInfo& info, const Shape& shape, const Options& opt,
+                                        softservo::Clock clock = softservo::Clock::Virtual) {
   std::string error;
-  auto o = make_as<Observer>(
-      info, make_context(info, configured_params(info, shape.task_dim, opt), shape.task_dim, 0, opt.seed), error);
+  Context ctx = make_context(info, configured_params(info, shape.task_dim, opt), shape.task_dim, 0, opt.seed);
+  ctx.clock = clock;
+  auto o = make_as<Observer>(info, ctx, error);
   if (!o) throw Error("does not construct any more: " + error);
   return o;
 }
@@ -178,7 +182,8 @@ double cycle_budget(const ComponentInfo& info, std::string& how) {
 
 void check_time_budget(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
   using Clock = std::chrono::steady_clock;
-  auto o = make_observer(info, shape, opt);
+  // The budget holds where there is a deadline: in a wall-clock run.
+  auto o = make_observer(info, shape, opt, softservo::Clock::Wall);
   const bool images = o->wants_frame() || o->wants_overlay();
   std::string how;
   const double budget = cycle_budget(info, how);

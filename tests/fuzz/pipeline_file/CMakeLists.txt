@@ -25,7 +25,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   find_package(Threads REQUIRED)
   file(GLOB reader_sources ${root}/framework/src/config/*.cpp ${root}/framework/src/plugin/*.cpp
     ${root}/framework/src/util/suggest.cpp ${root}/framework/src/util/checked_file.cpp
-    ${root}/framework/src/util/library_dir.cpp ${root}/sdk/src/*.cpp)
+    ${root}/framework/src/plugin/library_dir.cpp ${root}/sdk/src/*.cpp)
   add_executable(pipeline_file_fuzzer pipeline_file_fuzz.cpp ${reader_sources})
   target_include_directories(pipeline_file_fuzzer PRIVATE ${root}/framework/src ${root}/sdk/include ${root}/sdk/src)
   target_compile_definitions(pipeline_file_fuzzer PRIVATE SOFTSERVO_BUILD_PLUGIN_DIR="")

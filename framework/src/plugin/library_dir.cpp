@@ -1,4 +1,4 @@
-#include "util/library_dir.hpp"
+#include "plugin/library_dir.hpp"
 
 #include <filesystem>
 

@@ -1,6 +1,6 @@
 // Where the host's own code was loaded from. The host runs inside the
 // `softservo` program, a program that links libsoftservo-host, or a Python
-// interpreter: its plugins (lib/softservo/plugins), its media module and its
+// interpreter: its plugins (lib/softservo/plugins) and its
 // program (bin/softservo) are found next to the library, not next to
 // whatever executable the process started as.
 #pragma once
