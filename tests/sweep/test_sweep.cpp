@@ -287,7 +287,7 @@ TEST_CASE("an invalid study exits 2 with file:line:col before any case runs") {
           ":2:1: unknown key 'seed' in [study]; did you mean 'seeds'?");
   auto shard = run_command(sweep(write_study("shard", head), out, "--shard 4/3"));
   CHECK(shard.exit_code == 2);
-  CHECK(shard.output.find("error: --shard 4/3") != std::string::npos);
+  CHECK(shard.output.find("error: --shard '4/3': expected I/N") != std::string::npos);
 }
 
 // The same study into its DIR resumes; another study
