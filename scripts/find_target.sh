@@ -15,11 +15,14 @@
 # Prints x(0), x(T) and η(T); copy η(T) into the features' `target`.
 # With several [[robots]], v has one entry per coordinate of x, the robots'
 # axes in the order of their tables (configs/shape/beam_two_grippers.toml).
+# v has n entries (the robot coordinates) and η(T) has m (the feature
+# values), m ≥ n: with more feature values than axes, η(T) is a target the
+# robots can reach, which a hand-picked η* of m values generally is not.
 # Further --set overrides go to the probe run as well (e.g. another material:
 # tests/sim/test_shape_tasks.cpp probes through this script).
 set -euo pipefail
 if [[ $# -lt 3 ]]; then
-  sed -n '2,20p' "$0"
+  sed -n '2,22p' "$0"
   exit 2
 fi
 config=$1 v=$2 T=$3

@@ -84,9 +84,11 @@ std::vector<ParamSpec> HiraiWadaController::params() { return HiraiWadaSettings:
 HiraiWadaController::HiraiWadaController(const Context& ctx) {
   const auto c = ctx.params.as<HiraiWadaSettings>();
   gain_ = c.gain;
-  limit_ = VelocityLimit(c.limits.max_velocity.expand(std::max(ctx.task_dim, 0), "max_velocity"));
-  solver_ = RobustSolver(ctx.task_dim, c.limits.max_condition);
-  effort_ = Vector::Zero(ctx.task_dim);
+  const int m = ctx.task_dim, n = ctx.robot_coordinates();
+  limit_ = VelocityLimit(c.limits.max_velocity.expand(std::max(n, 0), "max_velocity"));
+  if (m <= 0 || n <= 0 || n > m) throw ConfigError("gain", "hirai_wada needs 0 < n ≤ m");
+  solver_ = RobustSolver(m, n, c.limits.max_condition);
+  effort_ = Vector::Zero(m);
   LatticeSpec spec;
   spec.columns = static_cast<int>(c.cells.at(0)) + 1;
   spec.rows = static_cast<int>(c.cells.at(1)) + 1;
@@ -95,9 +97,10 @@ HiraiWadaController::HiraiWadaController(const Context& ctx) {
   spec.fixed = c.fixed_nodes;
   spec.grasped = c.grasped_nodes;
   spec.positioned = c.positioned_nodes;
-  const int m = ctx.task_dim;
-  if (2 * static_cast<int>(spec.grasped.size()) != m)
-    throw ConfigError("grasped_nodes", "hirai_wada: 2 × grasped_nodes must equal m = " + std::to_string(m));
+  // The model maps the grasped nodes' motion (the robots' n coordinates) to
+  // the positioned nodes' (the m values of η): 2P × 2G, m ≥ n.
+  if (2 * static_cast<int>(spec.grasped.size()) != n)
+    throw ConfigError("grasped_nodes", "hirai_wada: 2 × grasped_nodes must equal the robots' n = " + std::to_string(n));
   if (2 * static_cast<int>(spec.positioned.size()) != m)
     throw ConfigError("positioned_nodes", "hirai_wada: 2 × positioned_nodes must equal m = " + std::to_string(m));
   Matrix object;
@@ -114,8 +117,8 @@ HiraiWadaController::HiraiWadaController(const Context& ctx) {
   S << std::cos(roll), -std::sin(roll), std::sin(roll), std::cos(roll);
   if (c.camera_flip_v) S.col(1) *= -1.0;
   S *= c.camera_scale;
-  jacobian_.resize(m, m);
-  for (int i = 0; i < m / 2; ++i) jacobian_.block(2 * i, 0, 2, m) = S * object.block(2 * i, 0, 2, m);
+  jacobian_.resize(m, n);
+  for (int i = 0; i < m / 2; ++i) jacobian_.block(2 * i, 0, 2, n) = S * object.block(2 * i, 0, 2, n);
   if (condition_number(jacobian_) > c.limits.max_condition)
     throw ConfigError("positioned_nodes",
                       "hirai_wada: the model Jacobian is (nearly) singular for these nodes: the grasped "

@@ -15,9 +15,11 @@
 //                  (lattice_model.hpp).
 //   camera model:  fixed, calibrated: δs = S δp with
 //                  S = camera_scale · R(camera_roll_deg) · diag(1, ±1).
-//   Jacobian:      J = (I ⊗ S) J_obj, m × m, computed once.
+//   Jacobian:      J = (I ⊗ S) J_obj, m × n (2 per positioned node by 2 per
+//                  grasped node), computed once.
 //   law:           u = −λ J⁻¹ Δη, the velocity form of the iterative update
-//                  x_{k+1} = x_k − λ δt J⁻¹ (η_k − η*).
+//                  x_{k+1} = x_k − λ δt J⁻¹ (η_k − η*); with more positioned
+//                  than grasped nodes (m > n), J⁺, the damped least squares.
 //
 // The estimator's Â is ignored by design. When the real camera differs from
 // the model (e.g. rolled by 30°: the paper's HW2), the closed loop becomes

@@ -34,11 +34,12 @@ std::vector<ParamSpec> IbvsController::params() { return IbvsSettings::spec().pa
 
 IbvsController::IbvsController(const Context& ctx) {
   const auto s = ctx.params.as<IbvsSettings>();
-  const int m = ctx.task_dim;
+  const int m = ctx.task_dim, n = ctx.robot_coordinates();
   gain_ = s.gain;
-  limit_ = VelocityLimit(s.limits.max_velocity.expand(std::max(m, 0), "max_velocity"));
+  limit_ = VelocityLimit(s.limits.max_velocity.expand(std::max(n, 0), "max_velocity"));
   if (m <= 0) throw ConfigError("gain", "ibvs needs the task dimension m > 0");
-  solver_ = RobustSolver(m, s.limits.max_condition);
+  if (n <= 0 || n > m) throw ConfigError("gain", "ibvs needs 0 < n ≤ m robot coordinates");
+  solver_ = RobustSolver(m, n, s.limits.max_condition);
   effort_ = Vector::Zero(m);
 }
 

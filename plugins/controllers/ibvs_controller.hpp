@@ -1,5 +1,6 @@
 // Controller `ibvs` — the traditional static visual-servoing law
-//   u = −λ Â⁻¹ Δη
+//   u = −λ Â⁻¹ Δη   (m > n: −λ Â⁺ Δη, the damped least-squares pseudo-inverse;
+//                    with the exact Â, d/dt ½‖Δη‖² = −λ‖P Δη‖², P = Â Â⁺)
 // the comparison of the paper's Remark 4: it is only the static term of
 // (17), so it has no smoothing state p and passes measurement noise
 // straight to the robot. With the exact Â, Δη̇ = −λΔη: every coordinate

@@ -9,9 +9,10 @@ const SettingsSpec<LawLimits>& LawLimits::spec() {
     s.field("max_velocity", &S::max_velocity)
         .def(Doubles{0.0})
         .at_least(0.0)
+        .per_robot_coordinate()
         .unit("x unit/s")
         .doc(
-            "velocity limit, one value or one per coordinate: when any |u_i| exceeds its limit, u is "
+            "velocity limit, one value or one per robot coordinate: when any |u_i| exceeds its limit, u is "
             "scaled down uniformly (direction kept); 0 = no limit of the law's own");
     s.field("max_condition", &S::max_condition)
         .def(1e4)

@@ -10,7 +10,7 @@ namespace softservo::controllers {
 
 // The limits every law has: a law's settings include() them last.
 struct LawLimits {
-  PerCoordinate max_velocity;  // |u_i| limit, one for all or one per coordinate; 0 = none
+  PerCoordinate max_velocity;  // |u_i| limit, one for all or one per robot coordinate (n); 0 = none
   double max_condition = 1e4;  // RobustSolver's condition threshold
   static const SettingsSpec<LawLimits>& spec();
 };

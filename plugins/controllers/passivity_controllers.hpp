@@ -7,6 +7,10 @@
 //
 //   u = Â⁻¹ p,   ṗ = −∂U/∂η(Δη) − C p,   ∂U/∂η = sat(slope·Δη) (29)
 //
+// With more feature values than robot axes (m > n) Â⁻¹ is the damped
+// least-squares Â⁺ and the force is projected onto range(Â)
+// (passivity_law.hpp, docs/methods.md).
+//
 // The closed loop is the Hamiltonian system (12) with energy
 // H = U + ½‖p‖² (13) and dH/dt = −pᵀCp ≤ 0 (14). With an inexact Â it
 // has no robustness margin: use `robust_passivity` then.
@@ -38,7 +42,8 @@ template <bool Robust>
 class PassivityBasedController final : public Controller {
  public:
   explicit PassivityBasedController(const Context& ctx)
-      : law_(read_passivity_gains(ctx.params, ctx.task_dim, Robust), ctx.task_dim) {}
+      : law_(read_passivity_gains(ctx.params, ctx.task_dim, ctx.robot_coordinates(), Robust), ctx.task_dim,
+             ctx.robot_coordinates()) {}
   static std::vector<ParamSpec> params() { return PassivitySettings::spec(Robust).params(); }
 
   void reset(int m) override { law_.reset(m); }

@@ -18,6 +18,17 @@
 //   H⁺ − H ≤ −δt·(min C − slope·δt/2)·‖p⁺‖² − ½‖p⁺ − p‖²,
 // so H never increases whenever slope·δt < 2·min C (paper: 0.012 < 10).
 //
+// More feature values than robot axes (Â m × n, m > n; docs/methods.md):
+// Â⁻¹ becomes the damped least-squares Â⁺ and the potential's force is
+// projected onto what the robots can move, P = Â Â⁺:
+//
+//   ṗ = −P ∂U/∂η(Δη) − C p,   u = Â⁺ (p − c ∂U/∂η(Δη)),
+//
+// for which dH/dt = −c‖P ∂U/∂η‖² − pᵀCp + ∂U/∂η·d still (P is symmetric,
+// whatever the damping), H is the same function of p ∈ R^m and Δη. P ∂U/∂η
+// is computed as Â (Â⁺ ∂U/∂η), never as a matrix. At m = n, P = I exactly
+// and is not computed: the square law is the one above, bit for bit.
+//
 // Â⁻¹ is never a raw inverse: RobustSolver (LU where Â is provably well
 // conditioned, else SVD damped below σ_max/max_condition). The velocity limit scales u uniformly by κ and scales
 // p by the same κ (anti-windup: p never stores a velocity the robot was not
@@ -37,14 +48,16 @@ struct PassivityGains {
   double iss_gain = 0;  // c ≥ 0 (0 = the plain law 10)
   double slope = 3.0;
   Vector limit;         // r, m entries
-  Vector max_velocity;  // m entries, 0 = none
+  Vector max_velocity;  // n entries, 0 = none
   double max_condition = 1e4;
 };
 
 class PassivityLaw {
  public:
   PassivityLaw() = default;
-  PassivityLaw(const PassivityGains& gains, int m);
+  // m feature values, n ≤ m robot coordinates.
+  PassivityLaw(const PassivityGains& gains, int m, int n);
+  PassivityLaw(const PassivityGains& gains, int m) : PassivityLaw(gains, m, m) {}
 
   void reset(int m);
   // [loop]
@@ -57,16 +70,21 @@ class PassivityLaw {
 
  private:
   void resize(int m);
+  // [loop] p⁺ with the projected force, and u = Â⁺(p⁺ − c∇U), for m > n.
+  void update_least_squares(const ControlInput& in, ControlOutput& out);
 
   PassivityGains gains_;
+  int n_ = 0;
   SaturatedPotential potential_;
   VelocityLimit limit_;
   RobustSolver solver_;
   Vector p_, grad_, effort_;
+  Vector reach_, projected_;  // m > n only: Â⁺∇U (n) and P∇U = Â Â⁺∇U (m)
 };
 
 // Reads the shared parameters (damping, slope, limit, max_velocity,
-// max_condition and, when `with_iss_gain`, iss_gain) for task dimension m.
-PassivityGains read_passivity_gains(const Params& p, int m, bool with_iss_gain);
+// max_condition and, when `with_iss_gain`, iss_gain) for task dimension m
+// and robot dimension n.
+PassivityGains read_passivity_gains(const Params& p, int m, int n, bool with_iss_gain);
 
 }  // namespace softservo::controllers

@@ -1,4 +1,5 @@
-// The static law u = −λ J⁻¹ Δη (the paper's Remark 4 "traditional" design):
+// The static law u = −λ J⁻¹ Δη (the paper's Remark 4 "traditional" design;
+// J⁺, the damped least-squares pseudo-inverse, for an m × n J with m > n):
 // no internal state (p = 0), energy H = ½‖Δη‖². ibvs uses it with J = Â,
 // hirai_wada with J from its fixed lattice-and-camera model.
 #pragma once

@@ -87,7 +87,7 @@ EnsembleEstimator::EnsembleEstimator(const Context& ctx) {
     member_log_size_.push_back(static_cast<int>(members_.back()->log_columns().size()));
   }
   average_.assign(members_.size(), 0.0);
-  scratch_u_ = Vector::Zero(ctx.task_dim);
+  scratch_u_ = Vector::Zero(ctx.robot_coordinates());  // an exploration command: one per robot coordinate
 }
 
 void EnsembleEstimator::reset(VectorCRef eta0, VectorCRef x0) {

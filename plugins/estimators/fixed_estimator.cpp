@@ -16,7 +16,9 @@ struct FixedSettings {
       s.field("matrix", &FixedSettings::matrix)
           .required()
           .unit("η unit / x unit")
-          .doc("the constant Jacobian Â: m rows of m numbers, row-major (row i = ∂η_i/∂x)");
+          .doc(
+              "the constant Jacobian Â: m rows (feature values) of n numbers (robot coordinates), row-major (row i = "
+              "∂η_i/∂x)");
       return s;
     }();
     return spec;
@@ -28,7 +30,7 @@ struct FixedSettings {
 std::vector<ParamSpec> FixedEstimator::params() { return FixedSettings::spec().params(); }
 
 FixedEstimator::FixedEstimator(const Context& ctx)
-    : A_(matrix_from_rows(ctx.params.as<FixedSettings>().matrix, ctx.task_dim, ctx.task_dim, "matrix")) {
+    : A_(matrix_from_rows(ctx.params.as<FixedSettings>().matrix, ctx.task_dim, ctx.robot_coordinates(), "matrix")) {
   if (!A_.allFinite()) throw ConfigError("matrix", "matrix must be finite");
 }
 

@@ -4,12 +4,11 @@
 
 namespace softservo::estimators {
 
-IdentificationRecorder::IdentificationRecorder(const Vector& amplitude, double frequency_hz, double duration_s,
+IdentificationRecorder::IdentificationRecorder(int m, const Vector& amplitude, double frequency_hz, double duration_s,
                                                double period)
     : motion_(amplitude, frequency_hz) {
-  const auto m = amplitude.size();
   const auto capacity = static_cast<Eigen::Index>(std::ceil(duration_s / period)) + 16;
-  xs_.resize(m, capacity);
+  xs_.resize(amplitude.size(), capacity);
   etas_.resize(m, capacity);
 }
 

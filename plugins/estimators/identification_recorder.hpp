@@ -19,7 +19,8 @@ namespace softservo::estimators {
 class IdentificationRecorder {
  public:
   // amplitude: m entries; the run lasts duration_s at the given period.
-  IdentificationRecorder(const Vector& amplitude, double frequency_hz, double duration_s, double period);
+  // m feature values; `amplitude` has one entry per robot coordinate (n).
+  IdentificationRecorder(int m, const Vector& amplitude, double frequency_hz, double duration_s, double period);
 
   // The start is the first sample (when finite); restarts the motion.
   void start(VectorCRef eta0, VectorCRef x0);

@@ -24,10 +24,10 @@ struct InitialMatrixSettings {
   bool given() const { return initial == "given"; }
 };
 
-// Â(0) for a task of dimension m; throws ConfigError on a missing or
+// Â(0), m × n (feature values × robot coordinates); throws ConfigError on a missing or
 // mis-shaped `matrix`. `stream_tag` separates the random streams of
 // different estimators that share a seed.
-Matrix initial_matrix(const InitialMatrixSettings& s, int m, std::uint64_t seed,
+Matrix initial_matrix(const InitialMatrixSettings& s, int m, int n, std::uint64_t seed,
                       std::uint64_t stream_tag = 0xB7D0'1DE5ull);
 
 }  // namespace softservo::estimators

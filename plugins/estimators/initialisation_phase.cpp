@@ -21,9 +21,10 @@ const SettingsSpec<InitialisationSettings>& InitialisationSettings::spec() {
             "at each end, Â from central differences (B2)");
     s.field("v_slow", &S::v_slow)
         .def(Doubles{0.002})
+        .per_robot_coordinate()
         .unit("x unit/s")
         .doc(
-            "slow_motion: slow exploration velocity v_slow, one value or one per coordinate (test "
+            "slow_motion: slow exploration velocity v_slow, one value or one per robot coordinate (test "
             "motions take their speed from test_time since broyden 1.1.0)");
     s.field("explore_frequency", &S::explore_frequency)
         .def(0.2)
@@ -50,8 +51,9 @@ const SettingsSpec<InitialisationSettings>& InitialisationSettings::spec() {
     s.field("test_step", &S::test_step)
         .def(Doubles{0.002})
         .above(0.0)
+        .per_robot_coordinate()
         .unit("x unit")
-        .doc("test_motions: amplitude of the ± move along each axis, one value or one per coordinate");
+        .doc("test_motions: amplitude of the ± move along each axis, one value or one per robot coordinate");
     s.field("test_time", &S::test_time)
         .def(0.7)
         .range_open_closed(0.0, 60.0)
@@ -73,11 +75,11 @@ const SettingsSpec<InitialisationSettings>& InitialisationSettings::spec() {
   return spec;
 }
 
-InitialisationPhase::InitialisationPhase(const InitialisationSettings& s, int m, double min_step)
-    : m_(m), min_step_(std::max(min_step, 1e-300)) {
+InitialisationPhase::InitialisationPhase(const InitialisationSettings& s, int m, int n, double min_step)
+    : n_(n), min_step_(std::max(min_step, 1e-300)) {
   kind_ = s.explore == "slow_motion" ? Kind::SlowMotion : s.explore == "test_motions" ? Kind::TestMotions : Kind::None;
-  v_slow_ = s.v_slow.expand(m_, "v_slow");
-  test_step_ = s.test_step.expand(m_, "test_step");
+  v_slow_ = s.v_slow.expand(n_, "v_slow");
+  test_step_ = s.test_step.expand(n_, "test_step");
   explore_frequency_ = s.explore_frequency;
   small_error_ = s.small_error;
   explore_hold_ = s.explore_hold;
@@ -89,10 +91,10 @@ InitialisationPhase::InitialisationPhase(const InitialisationSettings& s, int m,
                                        std::to_string(test_hold_) + " s), or no time is left to move");
   // four step lengths per axis: out to +step, across to −step, back to the start
   test_speed_ = (4.0 / (test_time_ - 2.0 * test_hold_)) * test_step_.cwiseAbs();
-  x_start_ = Vector::Zero(m_);
-  eta_plus_ = Vector::Zero(m_);
-  eta_minus_ = Vector::Zero(m_);
-  eta_sum_ = Vector::Zero(m_);
+  x_start_ = Vector::Zero(n_);
+  eta_plus_ = Vector::Zero(m);
+  eta_minus_ = Vector::Zero(m);
+  eta_sum_ = Vector::Zero(m);
 }
 
 void InitialisationPhase::reset(VectorCRef x0) {
@@ -203,7 +205,7 @@ bool InitialisationPhase::observe_test_motions(const EstimatorInput& in, Matrix&
         x_minus_ = x_sum_ / held_;
         const double span = x_plus_ - x_minus_;
         if (std::fabs(span) >= min_step_) A.col(axis_) = (eta_plus_ - eta_minus_) / span;
-        if (axis_ + 1 < m_) {  // home while the next axis goes out
+        if (axis_ + 1 < n_) {  // home while the next axis goes out
           returning_axis_ = axis_;
           ++axis_;
           x_start_(axis_) = in.x(axis_);
@@ -225,7 +227,7 @@ bool InitialisationPhase::observe_test_motions(const EstimatorInput& in, Matrix&
     returning_axis_ = -1;
     start_leg(Leg::Plus, in.t);
     x_start_ = in.x;
-    if (axis_ >= m_) return finish();
+    if (axis_ >= n_) return finish();
   }
   return false;
 }
@@ -235,7 +237,7 @@ bool InitialisationPhase::command(VectorRef u) const {
   u.setZero();
   if (kind_ == Kind::SlowMotion) {
     const double tau = start_t_ < 0.0 ? 0.0 : t_now_ - start_t_;
-    for (int i = 0; i < m_; ++i) {
+    for (int i = 0; i < n_; ++i) {
       const double shape =
           explore_frequency_ > 0.0 ? std::cos(2.0 * M_PI * explore_frequency_ * (1.0 + 0.5 * i) * tau) : 1.0;
       u(i) = v_slow_(i) * shape;

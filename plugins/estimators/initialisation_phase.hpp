@@ -20,9 +20,9 @@
 //     +test_step, hold `test_hold` s, move to −test_step, hold, move back to
 //     the start. Axis j's way back overlaps axis j+1's way out (both at
 //     the same speed, so they arrive together, and j+1's hold starts only
-//     once j is home): m axes take m·(3 step lengths + 2 holds) + 1 step
+//     once j is home): n axes take n·(3 step lengths + 2 holds) + 1 step
 //     length, where `test_time` (4 step lengths + 2 holds, the speed's
-//     reference) would take m·test_time in sequence. Column j of Â is the central
+//     reference) would take n·test_time in sequence. Column j of Â is the central
 //     difference (η(+) − η(−)) / (x_j(+) − x_j(−)), each end point the mean
 //     over the second half of its hold: the object has settled, a 30 fps
 //     camera has delivered a frame of the stopped object, and the noise
@@ -58,9 +58,10 @@ class InitialisationPhase {
  public:
   enum class Kind { None, SlowMotion, TestMotions };
 
-  // Throws ConfigError on inconsistent values. min_step: the smallest
-  // central-difference span that gives a column.
-  InitialisationPhase(const InitialisationSettings& s, int m, double min_step);
+  // m feature values, n robot axes (the test motions move each of the n,
+  // the columns of Â are m long). Throws ConfigError on inconsistent
+  // values. min_step: the smallest central-difference span that gives a column.
+  InitialisationPhase(const InitialisationSettings& s, int m, int n, double min_step);
 
   void reset(VectorCRef x0);
   bool active() const { return active_; }
@@ -85,7 +86,7 @@ class InitialisationPhase {
   void start_leg(Leg next, double t);
   bool finish();
 
-  int m_;
+  int n_;  // robot axes
   double min_step_;
   Kind kind_ = Kind::None;
   Vector v_slow_, test_step_, test_speed_;

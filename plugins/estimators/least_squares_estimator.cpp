@@ -23,7 +23,7 @@ struct LeastSquaresSettings {
   static const SettingsSpec<LeastSquaresSettings>& spec();
 };
 
-PolynomialRegressor read_regressor(const Rows& rows, int m) {
+PolynomialRegressor read_regressor(const Rows& rows, int m, int n) {
   std::vector<std::vector<int>> degrees;
   for (const auto& row : rows) {
     std::vector<int> r;
@@ -35,6 +35,11 @@ PolynomialRegressor read_regressor(const Rows& rows, int m) {
   }
   if (static_cast<int>(degrees.size()) != m)
     throw ConfigError("degrees", "degrees must have m = " + std::to_string(m) + " rows (one per η coordinate)");
+  for (const auto& row : degrees)
+    if (static_cast<int>(row.size()) != n)
+      throw ConfigError("degrees", "degrees must have n = " + std::to_string(n) +
+                                       " entries per row (one per robot coordinate), got " +
+                                       std::to_string(row.size()));
   try {
     return PolynomialRegressor(std::move(degrees));
   } catch (const ConfigError&) {
@@ -46,11 +51,11 @@ PolynomialRegressor read_regressor(const Rows& rows, int m) {
 
 }  // namespace
 
-IdentifySettings identify_settings(const Params& p, int m) {
+IdentifySettings identify_settings(const Params& p, int m, int n) {
   const auto c = p.as<LeastSquaresSettings>();
   IdentifySettings s;
-  s.regressor = read_regressor(c.degrees, m);
-  s.amplitude = c.identify_amplitude.expand(m, "identify_amplitude");
+  s.regressor = read_regressor(c.degrees, m, n);
+  s.amplitude = c.identify_amplitude.expand(n, "identify_amplitude");
   s.frequency_hz = c.identify_frequency;
   s.duration_s = c.identify_duration;
   s.fit.regularisation = c.regularisation;
@@ -65,7 +70,7 @@ const SettingsSpec<LeastSquaresSettings>& LeastSquaresSettings::spec() {
         .required()
         .range(0, 12)
         .doc(
-            "regressor W(x) of eq. (5): row i, column j = highest power of x_j in the polynomial "
+            "regressor W(x) of eq. (5), m rows of n: row i, column j = highest power of x_j in the polynomial "
             "of η_i (each row also has a constant); eq. (30) is [[3, 2], [2, 3]]");
     s.field("file", &S::file)
         .doc("b̂ written by `softservo identify CONFIG --out FILE` (relative to the pipeline file)");
@@ -77,10 +82,11 @@ const SettingsSpec<LeastSquaresSettings>& LeastSquaresSettings::spec() {
     s.field("identify_amplitude", &S::identify_amplitude)
         .def(Doubles{0.005})
         .above(0.0)
+        .per_robot_coordinate()
         .unit("x unit")
         .doc(
             "identify: half-width of the testing-deformation box around the start, one value or "
-            "one per coordinate");
+            "one per robot coordinate");
     s.field("identify_frequency", &S::identify_frequency)
         .def(0.1)
         .above(0.0)
@@ -105,11 +111,11 @@ const SettingsSpec<LeastSquaresSettings>& LeastSquaresSettings::spec() {
 std::vector<ParamSpec> LeastSquaresEstimator::params() { return LeastSquaresSettings::spec().params(); }
 
 LeastSquaresEstimator::LeastSquaresEstimator(const Context& ctx)
-    : identify_(identify_settings(ctx.params, ctx.task_dim)), period_(ctx.period) {
+    : identify_(identify_settings(ctx.params, ctx.task_dim, ctx.robot_coordinates())), period_(ctx.period) {
   const auto c = ctx.params.as<LeastSquaresSettings>();
-  const int m = ctx.task_dim;
+  const int m = ctx.task_dim, n = ctx.robot_coordinates();
   regressor_ = identify_.regressor;
-  A_ = Matrix::Zero(m, m);
+  A_ = Matrix::Zero(m, n);
   if (ctx.identifying) {  // b̂ is what the run will produce: `file` may not exist yet
     b_ = Vector::Zero(regressor_.parameter_count());
     return;
@@ -139,7 +145,7 @@ LeastSquaresEstimator::LeastSquaresEstimator(const Context& ctx)
     b_ = file.parameters;
   }
   if (!b_.allFinite()) throw ConfigError("parameters", "parameters must be finite");
-  regressor_.jacobian(Vector::Zero(m), b_, A_);
+  regressor_.jacobian(Vector::Zero(n), b_, A_);
 }
 
 void LeastSquaresEstimator::reset(VectorCRef eta0, VectorCRef x0) {
@@ -165,7 +171,8 @@ bool LeastSquaresEstimator::exploring(VectorRef u) {
 }
 
 double LeastSquaresEstimator::begin_identification() {
-  recorder_.emplace(identify_.amplitude, identify_.frequency_hz, identify_.duration_s, period_);
+  recorder_.emplace(identify_.regressor.task_dim(), identify_.amplitude, identify_.frequency_hz, identify_.duration_s,
+                    period_);
   A_.setIdentity();
   return identify_.duration_s;
 }

@@ -41,9 +41,10 @@ struct IdentifySettings {
   double duration_s = 40.0;
   FitOptions fit;
 };
-// Reads the settings from least_squares's resolved parameters (m = task dim).
+// Reads the settings from least_squares's resolved parameters (m feature
+// values, n robot coordinates).
 // Throws ConfigError naming the key.
-IdentifySettings identify_settings(const Params& params, int m);
+IdentifySettings identify_settings(const Params& params, int m, int n);
 
 class LeastSquaresEstimator final : public Estimator, public Identifiable {
  public:

@@ -12,7 +12,7 @@ namespace softservo::estimators {
 
 FitResult fit_least_squares(const PolynomialRegressor& regressor, const IdentificationData& data,
                             const FitOptions& options) {
-  const int m = regressor.task_dim(), l = regressor.parameter_count();
+  const int m = regressor.task_dim(), n = regressor.robot_dim(), l = regressor.parameter_count();
   const int N = static_cast<int>(data.size());
   if (N == 0) throw Error("least squares: no samples");
   Matrix W(static_cast<Eigen::Index>(m) * N, l);
@@ -20,8 +20,9 @@ FitResult fit_least_squares(const PolynomialRegressor& regressor, const Identifi
   for (int k = 0; k < N; ++k) {
     const Vector& x = data.xs()[k];
     const Vector& e = data.etas()[k];
-    if (x.size() != m || e.size() != m)
-      throw Error("least squares: sample " + std::to_string(k) + " has the wrong size (m = " + std::to_string(m) + ")");
+    if (x.size() != n || e.size() != m)
+      throw Error("least squares: sample " + std::to_string(k) + " has the wrong size (m = " + std::to_string(m) +
+                  ", n = " + std::to_string(n) + ")");
     if (!x.allFinite() || !e.allFinite()) throw Error("least squares: sample " + std::to_string(k) + " is not finite");
     regressor.regressor(x, W.block(static_cast<Eigen::Index>(m) * k, 0, m, l));
     eta.segment(static_cast<Eigen::Index>(m) * k, m) = e;

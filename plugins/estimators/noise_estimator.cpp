@@ -17,13 +17,15 @@ constexpr double kSmoothness = 0.1;
 constexpr double kGapWeight = 0.05;
 }  // namespace
 
-void NoiseEstimator::configure(int size, int window) {
+void NoiseEstimator::configure(int size, int x_size, int window) {
   size_ = size;
   window_ = std::max(window, 3);
   samples_.assign(static_cast<std::size_t>(window_) * static_cast<std::size_t>(size_), 0.0);
   scratch_.assign(static_cast<std::size_t>(window_), 0.0);
-  last_eta_ = last_x_ = d_eta_ = d_x_ = explained_ = sigma_ = Vector::Zero(size_);
-  rate_eta_ = rate_x_ = Matrix::Zero(size_, 3);
+  last_eta_ = d_eta_ = explained_ = sigma_ = Vector::Zero(size_);
+  last_x_ = d_x_ = Vector::Zero(x_size);
+  rate_eta_ = Matrix::Zero(size_, 3);
+  rate_x_ = Matrix::Zero(x_size, 3);
   clear();
 }
 

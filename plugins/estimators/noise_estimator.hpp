@@ -39,7 +39,9 @@ namespace softservo::estimators {
 class NoiseEstimator {
  public:
   // May allocate: the ring buffer of `window` samples per coordinate.
-  void configure(int size, int window);
+  // size: η's m entries; x_size: x's n; window: samples kept.
+  void configure(int size, int x_size, int window);
+  void configure(int size, int window) { configure(size, size, window); }
   void clear();
 
   // [loop] Feeds one cycle's η, raw δη, x and the current estimate Â (no
@@ -78,7 +80,7 @@ class NoiseEstimator {
   std::vector<double> scratch_;  // window_, for the median
   int count_ = 0, head_ = 0;
   Vector last_eta_, last_x_;
-  Matrix rate_eta_, rate_x_;  // size_ × 3: the last three rates, newest first
+  Matrix rate_eta_, rate_x_;  // m × 3 and n × 3: the last three rates, newest first
   Vector d_eta_, d_x_, explained_;
   int fresh_seen_ = 0, rates_ = 0, fresh_count_ = 0;
   int cycles_since_fresh_ = 0;

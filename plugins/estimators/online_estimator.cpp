@@ -15,6 +15,10 @@ constexpr int kNoiseSamples = 8;
 
 int checked_dim(const Context& ctx, const std::string& name) {
   if (ctx.task_dim <= 0) throw ConfigError("initial", name + " needs the task dimension m > 0");
+  if (ctx.robot_coordinates() > ctx.task_dim)
+    throw ConfigError("initial",
+                      name + " needs n ≤ m robot coordinates, got n = " + std::to_string(ctx.robot_coordinates()) +
+                          " for m = " + std::to_string(ctx.task_dim));
   return ctx.task_dim;
 }
 
@@ -75,14 +79,15 @@ const SettingsSpec<OnlineSettings>& OnlineSettings::spec() {
 
 OnlineEstimator::OnlineEstimator(const Context& ctx, const OnlineSettings& s, const std::string& name)
     : m_(checked_dim(ctx, name)),
+      n_(ctx.robot_coordinates()),
       period_(ctx.period),
       min_step_(s.min_step),
       dead_zone_(s.dead_zone),
       max_norm_given_(s.max_norm),
       secant_cycles_max_(std::max(1, static_cast<int>(std::lround(s.secant_horizon / ctx.period)))),
       initial_given_(s.initial.given()),
-      A0_(estimators::initial_matrix(s.initial, m_, ctx.seed)),
-      phase_(s.phase, m_, min_step_) {
+      A0_(estimators::initial_matrix(s.initial, m_, n_, ctx.seed)),
+      phase_(s.phase, m_, n_, min_step_) {
   A_ = A0_;
   predicted_ = Vector::Zero(m_);
   flow_ = Vector::Zero(m_);
@@ -91,8 +96,8 @@ OnlineEstimator::OnlineEstimator(const Context& ctx, const OnlineSettings& s, co
   predicted_secant_ = Vector::Zero(m_);
   flow_average_ = Vector::Zero(m_);
   deta_filter_.configure(m_, s.filter_cutoff, period_);
-  dx_filter_.configure(m_, s.filter_cutoff, period_);
-  noise_.configure(m_, s.noise_window);
+  dx_filter_.configure(n_, s.filter_cutoff, period_);
+  noise_.configure(m_, n_, s.noise_window);
 }
 
 void OnlineEstimator::reset(VectorCRef /*eta0*/, VectorCRef x0) {

@@ -96,7 +96,8 @@ class OnlineEstimator : public Estimator {
   virtual std::vector<std::string> rule_log_columns() const { return {}; }
   virtual void rule_log_values(VectorRef /*out*/) const {}
 
-  int m_;
+  int m_;  // feature values: Â's rows
+  int n_;  // robot coordinates: Â's columns, δx's entries
   double period_;
   Matrix A_;
 

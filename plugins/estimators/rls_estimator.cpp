@@ -27,7 +27,7 @@ const SettingsSpec<RlsOptions>& RlsOptions::spec() {
         .above(0.0)
         .doc(
             "initial covariance P(0) = covariance·I of the normalised regressor (large = trust "
-            "Â(0) little), and the wind-up cap: trace P ≤ m·covariance");
+            "Â(0) little), and the wind-up cap: trace P ≤ n·covariance (n robot coordinates)");
     s.include(&S::online, OnlineSettings::spec());
     return s;
   }();
@@ -40,11 +40,12 @@ RlsEstimator::RlsEstimator(const Context& ctx) : RlsEstimator(ctx, ctx.params.as
 
 RlsEstimator::RlsEstimator(const Context& ctx, const RlsOptions& c)
     : OnlineEstimator(ctx, c.online, "rls"), lambda_(c.forgetting), p0_(c.covariance) {
-  P_ = p0_ * Matrix::Identity(m_, m_);
-  phi_ = y_ = Pphi_ = k_ = e_ = Ak_ = Vector::Zero(m_);
+  P_ = p0_ * Matrix::Identity(n_, n_);
+  phi_ = Pphi_ = k_ = Vector::Zero(n_);
+  y_ = e_ = Ak_ = Vector::Zero(m_);
 }
 
-void RlsEstimator::restart() { P_ = p0_ * Matrix::Identity(m_, m_); }
+void RlsEstimator::restart() { P_ = p0_ * Matrix::Identity(n_, n_); }
 
 RuleStep RlsEstimator::correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm, int /*cycles*/) {
   const double step = dx_f.norm();
@@ -65,10 +66,10 @@ RuleStep RlsEstimator::correct(VectorCRef deta_f, VectorCRef dx_f, double max_no
   A_.noalias() += e_ * k_.transpose();
   P_.noalias() -= k_ * Pphi_.transpose();
   P_ /= lambda_;
-  for (int i = 0; i < m_; ++i)  // keep P symmetric against rounding (in place, no temporary)
-    for (int j = i + 1; j < m_; ++j) P_(i, j) = P_(j, i) = 0.5 * (P_(i, j) + P_(j, i));
+  for (int i = 0; i < n_; ++i)  // keep P symmetric against rounding (in place, no temporary)
+    for (int j = i + 1; j < n_; ++j) P_(i, j) = P_(j, i) = 0.5 * (P_(i, j) + P_(j, i));
   RuleStep result = RuleStep::Updated;
-  const double cap = m_ * p0_;
+  const double cap = n_ * p0_;                   // P is n × n: one regressor entry per robot coordinate
   if (const double tr = P_.trace(); tr > cap) {  // wind-up
     P_ *= cap / tr;
     result = RuleStep::Bounded;

@@ -36,12 +36,19 @@ SlidingWindowEstimator::SlidingWindowEstimator(const Context& ctx)
     : SlidingWindowEstimator(ctx, ctx.params.as<SlidingWindowOptions>()) {}
 
 SlidingWindowEstimator::SlidingWindowEstimator(const Context& ctx, const SlidingWindowOptions& c)
-    : OnlineEstimator(ctx, c.online, "sliding_window"), window_(c.window), mu_(c.regularisation), llt_(ctx.task_dim) {
-  phis_ = Matrix::Zero(m_, window_);
+    : OnlineEstimator(ctx, c.online, "sliding_window"),
+      window_(c.window),
+      mu_(c.regularisation),
+      llt_(ctx.robot_coordinates()) {
+  // φ = δx/‖δx‖ ∈ R^n, y = δη/‖δx‖ ∈ R^m: Σ y φᵀ is m × n, Σ φ φᵀ and M are n × n.
+  phis_ = Matrix::Zero(n_, window_);
   ys_ = Matrix::Zero(m_, window_);
-  S_yphi_ = S_phiphi_ = M_ = B_ = Matrix::Zero(m_, m_);
-  phi_ = y_ = Vector::Zero(m_);
-  llt_.compute(Matrix::Identity(m_, m_));  // sizes its storage before the loop
+  S_yphi_ = Matrix::Zero(m_, n_);
+  S_phiphi_ = M_ = Matrix::Zero(n_, n_);
+  B_ = Matrix::Zero(n_, m_);
+  phi_ = Vector::Zero(n_);
+  y_ = Vector::Zero(m_);
+  llt_.compute(Matrix::Identity(n_, n_));  // sizes its storage before the loop
 }
 
 void SlidingWindowEstimator::restart() {

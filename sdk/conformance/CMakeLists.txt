@@ -25,6 +25,9 @@ add_library(softservo_conformance STATIC
   src/feature_checks.cpp
   src/estimator_checks.cpp
   src/controller_checks.cpp
+  src/controller_loop.cpp
+  src/controller_tall_checks.cpp
+  src/estimator_tall_checks.cpp
   src/tracker_checks.cpp
   src/camera_checks.cpp
   src/robot_checks.cpp

@@ -49,6 +49,10 @@ struct RobustSolver::Impl {
   detail::TightTwoNormBound tight_bound;
   explicit Impl(int m)
       : svd(m, m, Eigen::ComputeFullU | Eigen::ComputeFullV), tmp(m), work(m, m), lu(m), tight_bound(m) {}
+  // m × n, m > n: the thin SVD (U is m × n), no LU.
+  Impl(int m, int n)
+      : svd(m, n, Eigen::ComputeThinU | Eigen::ComputeThinV), tmp(n), work(m, n), lu(1), tight_bound(1) {}
+  bool square() const { return work.rows() == work.cols(); }
 
   // Whether cond₂(work) ≤ limit is proven from the LU of work.
   bool provably_conditioned(double limit) {
@@ -64,11 +68,14 @@ struct RobustSolver::Impl {
 
 RobustSolver::RobustSolver(int m, double max_condition)
     : impl_(std::make_unique<Impl>(m)), max_condition_(max_condition) {}
+RobustSolver::RobustSolver(int m, int n, double max_condition)
+    : impl_(m == n ? std::make_unique<Impl>(m) : std::make_unique<Impl>(m, n)), max_condition_(max_condition) {}
 RobustSolver::~RobustSolver() = default;
 RobustSolver::RobustSolver(RobustSolver&&) noexcept = default;
 RobustSolver& RobustSolver::operator=(RobustSolver&&) noexcept = default;
 
 void RobustSolver::resize(int m) { impl_ = std::make_unique<Impl>(m); }
+void RobustSolver::resize(int m, int n) { impl_ = m == n ? std::make_unique<Impl>(m) : std::make_unique<Impl>(m, n); }
 
 bool RobustSolver::solve(MatrixCRef A, VectorCRef y, VectorRef u) {
   if (!A.allFinite() || !y.allFinite()) {
@@ -76,8 +83,17 @@ bool RobustSolver::solve(MatrixCRef A, VectorCRef y, VectorRef u) {
     set_condition(kInf, Path::none);
     return true;
   }
+  // A Â, y or u of another size than the solver was made for (a square
+  // solver handed an m × n Â) is refused, not resized: resizing allocates,
+  // and the SVD's products would not fit.
+  if (A.rows() != impl_->work.rows() || A.cols() != impl_->work.cols() || y.size() != A.rows() ||
+      u.size() != A.cols()) {
+    u.setZero();
+    set_condition(kInf, Path::none);
+    return true;
+  }
   impl_->work = A;  // same size as at construction/resize: no allocation
-  if (method_ == Method::automatic && try_solve_by_lu(y, u)) return false;
+  if (method_ == Method::automatic && impl_->square() && try_solve_by_lu(y, u)) return false;
   return solve_by_svd(y, u);
 }
 

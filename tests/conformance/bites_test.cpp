@@ -95,12 +95,28 @@ TEST_CASE("a feature with a wrong Jacobian fails on jacobian only") {
   expect_fails_only("wrong_jacobian_plugin", {"broken_jacobian jacobian"});
 }
 
-TEST_CASE("an estimator that diverges fails on converges only") {
-  expect_fails_only("diverging_estimator_plugin", {"broken_diverging converges"});
+// Wrong at every shape: the square check and its m > n twin.
+TEST_CASE("an estimator that diverges fails on converges and tall-converges only") {
+  expect_fails_only("diverging_estimator_plugin", {"broken_diverging converges", "broken_diverging tall-converges"});
 }
 
-TEST_CASE("a controller that ignores its limit fails on velocity-limit only") {
-  expect_fails_only("unlimited_controller_plugin", {"broken_unlimited velocity-limit"});
+TEST_CASE("a controller that ignores its limit fails on velocity-limit and tall-velocity-limit only") {
+  expect_fails_only("unlimited_controller_plugin",
+                    {"broken_unlimited velocity-limit", "broken_unlimited tall-velocity-limit"});
+}
+
+TEST_CASE("laws right at m = n and wrong at m > n each fail their own tall check only") {
+  expect_fails_only("tall_law_bites_plugin",
+                    {"broken_tall_slow tall-converges", "broken_tall_energy tall-passive",
+                     "broken_tall_unlimited tall-velocity-limit", "broken_tall_normal tall-near-singular"},
+                    {"non-finite output for rank-deficient"});
+}
+
+TEST_CASE("estimators right at m = n and wrong at m > n each fail their own tall check only") {
+  expect_fails_only(
+      "tall_estimator_bites_plugin",
+      {"broken_tall_stuck tall-converges", "broken_tall_unguarded tall-finite", "broken_tall_explorer tall-exploring"},
+      {"wrote past u's n entries"});
 }
 
 TEST_CASE("a robot that ignores stop fails on stop only") {

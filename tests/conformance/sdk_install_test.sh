@@ -2,8 +2,9 @@
 # The SDK as a third party sees it: install softservo into a fresh prefix,
 # build sdk/examples/polygon_area against it with plain find_package, prove
 # it with `softservo conformance` and its own ctest, run it in a pipeline
-# that must converge, then scaffold a feature with `softservo new-plugin`,
-# build it the same way and see `softservo plugins` list it.
+# that must converge (and in one with more feature values than robot axes:
+# pipeline_two_axes.toml), then scaffold a feature with `softservo
+# new-plugin`, build it the same way and see `softservo plugins` list it.
 #
 # usage: sdk_install_test.sh BUILD_DIR SOURCE_DIR   (CMAKE, CMAKE_GENERATOR from the environment)
 set -eu
@@ -52,6 +53,13 @@ step "the example in a pipeline"
   --out "$WORK/run" --quiet || fail "the polygon_area pipeline did not converge"
 grep -q '"converged": *true' "$WORK/run/summary.json" || fail "summary.json does not say converged"
 cat "$WORK/run/summary.json" | head -c 400; echo
+
+step "the example with more feature values than robot axes (m = 3, n = 2)"
+"$P/bin/softservo" --plugin-path "$WORK/example" run "$P/share/softservo/examples/polygon_area/pipeline_two_axes.toml" \
+  --out "$WORK/run2" --quiet || fail "the polygon_area pipeline on two axes did not converge"
+grep -q '"converged": *true' "$WORK/run2/summary.json" || fail "summary.json (two axes) does not say converged"
+grep -q '"m": *3' "$WORK/run2/summary.json" && grep -q '"n": *2' "$WORK/run2/summary.json" \
+  || fail "summary.json (two axes) does not say m = 3, n = 2"
 
 step "new-plugin feature myfeat"
 "$P/bin/softservo" new-plugin feature myfeat "$WORK/myfeat" || fail "new-plugin"

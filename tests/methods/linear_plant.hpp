@@ -47,4 +47,23 @@ inline Matrix random_jacobian(int m, std::uint64_t seed, double lo = 0.5, double
   return Q1 * sigma.asDiagonal() * Q2.transpose();
 }
 
+// An m × n matrix (m ≥ n) with its n singular values in [lo, hi]: full
+// column rank, for the tasks with more feature values than robot axes.
+inline Matrix random_tall_jacobian(int m, int n, std::uint64_t seed, double lo = 0.5, double hi = 2.0) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> s(lo, hi);
+  Matrix G(m, n), H(n, n);
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < n; ++j) G(i, j) = g(rng);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) H(i, j) = g(rng);
+  Eigen::HouseholderQR<Matrix> qg(G), qh(H);
+  const Matrix Q1 = qg.householderQ() * Matrix::Identity(m, n);  // thin: m × n, orthonormal columns
+  const Matrix Q2 = qh.householderQ();
+  Vector sigma(n);
+  for (int i = 0; i < n; ++i) sigma(i) = s(rng);
+  return Q1 * sigma.asDiagonal() * Q2.transpose();
+}
+
 }  // namespace softservo::testing

@@ -12,7 +12,7 @@ using namespace softservo;
 class DivergingEstimator final : public Estimator {
  public:
   explicit DivergingEstimator(const Context& ctx)
-      : A_(Matrix::Identity(ctx.task_dim, ctx.task_dim)), innovation_(Vector::Zero(ctx.task_dim)) {
+      : A_(Matrix::Identity(ctx.task_dim, ctx.robot_coordinates())), innovation_(Vector::Zero(ctx.task_dim)) {
     if (ctx.task_dim < 1) throw ConfigError("", "needs the task dimension");
   }
   void reset(VectorCRef, VectorCRef) override { A_.setIdentity(); }

@@ -20,9 +20,10 @@ class TestBroyden final : public Estimator {
  public:
   explicit TestBroyden(const Context& ctx)
       : m_(ctx.task_dim),
-        A_(Matrix::Identity(m_, m_)),
+        n_(ctx.robot_coordinates()),
+        A_(Matrix::Identity(m_, n_)),
         deta_f_(Vector::Zero(m_)),
-        dx_f_(Vector::Zero(m_)),
+        dx_f_(Vector::Zero(n_)),
         innovation_(Vector::Zero(m_)) {
     if (m_ < 1) throw ConfigError("", "needs the task dimension");
   }
@@ -58,13 +59,13 @@ class TestBroyden final : public Estimator {
   const Matrix& jacobian() const override { return A_; }
   bool exploring(VectorRef u) override {
     if (Defect != BroydenDefect::EndlessExploring) return false;
-    for (int i = 0; i < m_; ++i) u(i) = 0.002 * std::cos(2 * M_PI * 0.2 * (1 + 0.5 * i) * t_);
+    for (int i = 0; i < n_; ++i) u(i) = 0.002 * std::cos(2 * M_PI * 0.2 * (1 + 0.5 * i) * t_);
     return true;  // the defect: never hands over
   }
 
  private:
   static constexpr double kGain = 0.05, kKeep = 0.5, kMinStep = 1e-5, kMaxJump = 20.0;
-  int m_;
+  int m_, n_;  // feature values, robot coordinates: Â is m × n
   Matrix A_;
   Vector deta_f_, dx_f_, innovation_;
   double t_ = 0.0;

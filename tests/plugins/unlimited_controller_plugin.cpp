@@ -9,11 +9,11 @@ using namespace softservo;
 
 class UnlimitedController final : public Controller {
  public:
-  explicit UnlimitedController(const Context& ctx) : solver_(std::max(ctx.task_dim, 1)) {
+  explicit UnlimitedController(const Context& ctx) : n_(std::max(ctx.robot_coordinates(), 1)), solver_(1) {
     (void)ctx.params.get_doubles("max_velocity");  // read, then ignored: the bug
   }
   void reset(int m) override {
-    solver_.resize(m);
+    solver_.resize(m, n_);
     y_ = Vector::Zero(m);
   }
   void update(const ControlInput& in, ControlOutput& out) override {
@@ -24,6 +24,7 @@ class UnlimitedController final : public Controller {
   }
 
  private:
+  int n_;
   RobustSolver solver_;
   Vector y_;
 };

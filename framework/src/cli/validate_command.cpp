@@ -14,8 +14,8 @@ int validate_command(const CommonOptions& common, const std::string& config,
     auto pipeline = Pipeline::build(loaded.config, *loaded.registry);
     const int k = pipeline.tracker->point_count();
     if (k >= 0) pipeline.check_points(loaded.config, k);
-    std::cout << config << ": ok (m = " << pipeline.m << ", " << pipeline.features.size() << " feature block(s), "
-              << pipeline.robots.size() << " robot(s)"
+    std::cout << config << ": ok (m = " << pipeline.m << ", n = " << pipeline.n << ", " << pipeline.features.size()
+              << " feature block(s), " << pipeline.robots.size() << " robot(s)"
               << (k >= 0 ? ", k = " + std::to_string(k) + " points" : std::string(", k known after the first frame"))
               << ")\n";
     return kExitOk;

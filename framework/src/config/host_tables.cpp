@@ -61,10 +61,10 @@ const SettingsSpec<SafetySettings>& safety_spec() {
     SettingsSpec<S> s;
     s.field("max_velocity", &S::max_velocity)
         .optional()
-        .per_coordinate()
+        .per_robot_coordinate()
         .above(0.0)
         .unit("x units/s")
-        .doc("per task coordinate (or one for all): |u_i| is clipped to it, direction kept");
+        .doc("per robot coordinate (or one for all): |u_i| is clipped to it, direction kept");
     s.field("max_invalid_time", &S::max_invalid_time)
         .def(1.0)
         .at_least(0.0)
@@ -76,20 +76,24 @@ const SettingsSpec<SafetySettings>& safety_spec() {
         .doc("a condition number of Â above this stops the run (fault)");
     s.field("max_acceleration", &S::max_acceleration)
         .optional()
-        .per_coordinate()
+        .per_robot_coordinate()
         .above(0.0)
         .unit("x units/s²")
-        .doc("per task coordinate (or one for all): the change of u per period is limited to it × δt");
+        .doc("per robot coordinate (or one for all): the change of u per period is limited to it × δt");
     s.field("box_min", &S::box_min)
         .optional()
-        .per_coordinate()
+        .per_robot_coordinate()
         .unit("x units")
-        .doc("task-space box, lower corner: a command that would take x below it within one period is a fault");
+        .doc(
+            "box of the robot coordinates x, lower corner: a command that would take x below it within one period is a "
+            "fault");
     s.field("box_max", &S::box_max)
         .optional()
-        .per_coordinate()
+        .per_robot_coordinate()
         .unit("x units")
-        .doc("task-space box, upper corner: a command that would take x above it within one period is a fault");
+        .doc(
+            "box of the robot coordinates x, upper corner: a command that would take x above it within one period is a "
+            "fault");
     return s;
   }();
   return spec;

@@ -21,10 +21,10 @@ ControlCycle::ControlCycle(Pipeline& p, const PipelineConfig& cfg, CycleSignals&
       interrupt_(interrupt),
       dt_(cfg.task.period),
       judge_(p.tolerance, cfg.task.settle, cfg.task.period),
-      u_explore_(Vector::Zero(p.m)),
-      zero_(Vector::Zero(p.m)) {
+      u_explore_(Vector::Zero(p.n)),
+      zero_(Vector::Zero(p.n)) {
   const int k = sig.s.size();
-  safety_.configure(cfg.safety, p.m, p.robots, dt_);
+  safety_.configure(cfg.safety, p.m, p.n, p.robots, dt_);
   faults_.configure(cfg.faults, p, k);
   if (cfg.filter.enabled) {
     point_filter_.emplace(dt_, cfg.filter.cutoff_hz);

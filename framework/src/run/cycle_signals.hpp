@@ -1,5 +1,5 @@
 // The signals of one control cycle, allocated once before the first cycle
-// (sizes m and k are fixed by then) and overwritten in place every cycle, so
+// (sizes m, n and k are fixed by then) and overwritten in place every cycle, so
 // the stages exchange data without allocating. Names follow the paper.
 #pragma once
 
@@ -13,14 +13,15 @@ namespace softservo::host {
 enum class Phase { Explore = 0, Control = 1, Hold = 2 };
 
 struct CycleSignals {
-  CycleSignals(int m, int k);
+  // m feature values, n robot coordinates, k tracked points.
+  CycleSignals(int m, int n, int k);
 
   // ---- clock ----
   long n = 0;      // cycle index
   double t = 0.0;  // loop time n·δt, s
 
   // ---- measure ----
-  Vector x;             // robots' coordinates now, R^m
+  Vector x;             // robots' coordinates now, R^n
   PointSet s;           // the measured points (after injected faults and the filter), k
   bool fresh = false;   // s is a new measurement this cycle
   Vector x_meas;        // the x the points were taken at
@@ -35,9 +36,9 @@ struct CycleSignals {
   double invalid_time = 0.0;  // s the used points have been invalid (or degenerate) in a row
 
   // ---- estimate ----
-  Vector deta, dx;         // δη, δx of the last estimator update (zero on a cycle without one)
-  Vector etadot, xdot;     // measured flow δη/span and rate δx/span
-  Matrix A;                // Â after this cycle's update (and injected faults)
+  Vector deta, dx;         // δη (R^m), δx (R^n) of the last estimator update (zero on a cycle without one)
+  Vector etadot, xdot;     // measured flow δη/span (R^m) and rate δx/span (R^n)
+  Matrix A;                // Â after this cycle's update (and injected faults), m × n
   Vector z;                // estimated flow Â·ẋ (eq. 31)
   double condition = 1.0;  // cond(Â), from the guard
 
@@ -50,20 +51,20 @@ struct CycleSignals {
   Stop stop;  // set by the first stage that stops the run
 };
 
-inline CycleSignals::CycleSignals(int m, int k)
-    : x(Vector::Zero(m)),
+inline CycleSignals::CycleSignals(int m, int n, int k)
+    : x(Vector::Zero(n)),
       s(k),
-      x_meas(Vector::Zero(m)),
+      x_meas(Vector::Zero(n)),
       eta(Vector::Zero(m)),
       feature_jacobian(Matrix::Zero(m, 2 * k)),
       err(Vector::Zero(m)),
       deta(Vector::Zero(m)),
-      dx(Vector::Zero(m)),
+      dx(Vector::Zero(n)),
       etadot(Vector::Zero(m)),
-      xdot(Vector::Zero(m)),
-      A(Matrix::Zero(m, m)),
+      xdot(Vector::Zero(n)),
+      A(Matrix::Zero(m, n)),
       z(Vector::Zero(m)),
-      out(m),
-      u_sent(Vector::Zero(m)) {}
+      out(m, n),
+      u_sent(Vector::Zero(n)) {}
 
 }  // namespace softservo::host

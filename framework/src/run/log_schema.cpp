@@ -68,7 +68,7 @@ LogSchema::LogSchema(const Pipeline& p, int k) {
   // host's come before them in the file.
   std::vector<LogField> component_fields = std::move(fields_);
   fields_.clear();
-  columns_ = LogColumns(LogShape{p.m, p.m, k, std::move(extras)});
+  columns_ = LogColumns(LogShape{p.m, p.n, k, std::move(extras)});
   for (const auto& info : log_groups())
     if (info.group != LogGroup::extra) fields_.push_back(writer_of(info.group));
   fields_.insert(fields_.end(), component_fields.begin(), component_fields.end());

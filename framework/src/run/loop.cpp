@@ -70,7 +70,7 @@ FirstMeasurement start_and_measure(Pipeline& p, const PipelineConfig& cfg) {
   }
   if (p.world) p.world->start();
   FirstMeasurement first;
-  first.x = Vector::Zero(p.m);
+  first.x = Vector::Zero(p.n);
   for (auto& rb : p.robots) rb.robot->read(first.x.segment(rb.offset, rb.dof));
   if (p.camera && !p.camera->grab(0.0, first.frame))
     throw LocatedError(cfg.camera ? cfg.camera->where : SourceLoc{cfg.path, 1, 1},
@@ -141,6 +141,8 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
   const bool wall = opt.clock == Clock::Wall;
   RunResult r;
   r.task = cfg.task.name;
+  r.m = p.m;
+  r.n = p.n;
   r.clock = wall ? "wall" : "virtual";
   r.units = run_units(cfg, p);
   const auto wall_start = SteadyClock::now();
@@ -167,7 +169,7 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
     components.push_back(std::make_unique<ComponentObserver>(slot, cfg));
     observers.push_back(components.back().get());
   }
-  CycleSignals sig(p.m, first.tracked.size());
+  CycleSignals sig(p.m, p.n, first.tracked.size());
   sig.x = first.x;
   sig.x_meas = first.x;
   sig.s = first.tracked;
@@ -200,7 +202,7 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
                                  cfg.realtime.spin_us,
                                  source->own_thread()};
   }
-  const Vector zero = Vector::Zero(p.m);
+  const Vector zero = Vector::Zero(p.n);
   std::string stop_reason;  // filled at the stop, for on_finish
   // The frame (its pixels finished: source->frame()) only when an observer reads it.
   const bool frame_read = std::any_of(observers.begin(), observers.end(), [](auto* o) { return o->needs_frame(); });

@@ -8,7 +8,7 @@ namespace softservo::host {
 
 namespace {
 
-Context context_for(const PipelineConfig& cfg, const ComponentConfig& c, World* world, int m) {
+Context context_for(const PipelineConfig& cfg, const ComponentConfig& c, World* world, int m, int n = 0) {
   Context ctx;
   ctx.params = c.params;
   ctx.instance = c.table;
@@ -17,15 +17,27 @@ Context context_for(const PipelineConfig& cfg, const ComponentConfig& c, World* 
   ctx.seed = cfg.task.seed;
   ctx.world = world;
   ctx.task_dim = m;
+  ctx.robot_dim = n;
   return ctx;
 }
 
 // Makes the component, turning a ConfigError into file:line:col of its key.
 // A component given the world keeps it alive (sim components use it until
 // they are destroyed, and a caller may hold a robot longer than the pipeline).
+//
+// A plugin built before API minor 6 knew only square Â: its estimator,
+// controller or observer would size x and u by m. It is refused for m ≠ n
+// (it keeps running every m = n task unchanged).
 template <class T>
 std::shared_ptr<T> make(const Registry& registry, const ComponentConfig& c, const Context& ctx,
                         const std::shared_ptr<World>& world = nullptr) {
+  constexpr std::uint32_t kFirstMinorWithRobotDim = 6;
+  if (ctx.robot_dim > 0 && ctx.robot_dim != ctx.task_dim && c.component->descriptor.api_minor < kFirstMinorWithRobotDim)
+    throw LocatedError(
+        c.where, "[" + c.table + "] (" + c.plugin + ") was built for SDK API minor " +
+                     std::to_string(c.component->descriptor.api_minor) +
+                     ", which knows only square Jacobians (m = n); this task has m = " + std::to_string(ctx.task_dim) +
+                     " > n = " + std::to_string(ctx.robot_dim) + ": rebuild the plugin against this SDK");
   try {
     return registry.create_as<T>(*c.component, ctx, world);
   } catch (const ConfigError& e) {
@@ -40,11 +52,11 @@ struct Builder {
   BuildPurpose purpose;
   Pipeline& p;
 
-  // A component of the pipeline's world, with the task dimension m (0 for
-  // the kinds built before m is known).
+  // A component of the pipeline's world, with the task dimension m and the
+  // robot dimension n (0 for the kinds built before they are known).
   template <class T>
-  std::shared_ptr<T> make_with_world(const ComponentConfig& c, int m) const {
-    return make<T>(registry, c, context_for(cfg, c, p.world.get(), m), p.world);
+  std::shared_ptr<T> make_with_world(const ComponentConfig& c, int m, int n = 0) const {
+    return make<T>(registry, c, context_for(cfg, c, p.world.get(), m, n), p.world);
   }
 };
 
@@ -90,54 +102,63 @@ void build_kind(KindTag<Feature>, Builder& b) {
   for (std::size_t i = 0; i < cfg.features.size(); ++i)
     for (int j = 0; j < p.features[i].dim; ++j) p.target(p.features[i].offset + j) = cfg.features[i].target[j];
 
-  check_per_coordinate(cfg, p.m);
-  check_safety_limits(cfg, p.m);
+  check_per_coordinate(cfg, p.m, 0);
   const auto& tol = cfg.task.tolerance;
   p.tolerance =
       tol.size() == 1 ? Vector(Vector::Constant(p.m, tol[0])) : Vector(Eigen::Map<const Vector>(tol.data(), p.m));
 }
 
-void build_kind(KindTag<Estimator>, Builder& b) {
-  Context ctx = context_for(b.cfg, b.cfg.estimator, b.p.world.get(), b.p.m);
-  ctx.identifying = b.purpose == BuildPurpose::Identify;
-  b.p.estimator = make<Estimator>(b.registry, b.cfg.estimator, ctx, b.p.world);
-}
-
-void build_kind(KindTag<Controller>, Builder& b) {
-  b.p.controller = b.make_with_world<Controller>(b.cfg.controller, b.p.m);
-}
-
-// The robots' DOFs stack into x, which must have m coordinates: the
-// deformation Jacobian is square.
-void build_kind(KindTag<Robot>, Builder& b) {
+// The robots' DOFs stack into x: n coordinates, n ≤ m. The estimator and
+// the controller need n, so the robots are made just before them (their
+// place in the kinds table only orders their log columns and listings).
+void build_robots(Builder& b) {
   const PipelineConfig& cfg = b.cfg;
   Pipeline& p = b.p;
-  int dofs = 0;
+  if (!p.robots.empty() || cfg.robots.empty()) return;
   for (const auto& r : cfg.robots) {
     RobotSlot slot;
     slot.table = r.table;
     slot.robot = b.make_with_world<Robot>(r, p.m);
-    slot.offset = dofs;
+    slot.offset = p.n;
     slot.dof = slot.robot->dof();
-    dofs += slot.dof;
+    p.n += slot.dof;
     p.robots.push_back(std::move(slot));
   }
-  if (dofs != p.m) {
+  if (p.n > p.m || p.n <= 0) {
     std::string detail;
     for (const auto& r : p.robots)
       detail += (detail.empty() ? "" : " + ") + std::to_string(r.dof) + " (" + r.table + ")";
     std::string fdetail;
     for (const auto& f : p.features)
       fdetail += (fdetail.empty() ? "" : " + ") + std::to_string(f.dim) + " (" + f.table + ")";
-    throw LocatedError(cfg.robots.front().where, "the robots give " + std::to_string(dofs) + " DOF [" + detail +
-                                                     "] but the features give m = " + std::to_string(p.m) + " [" +
-                                                     fdetail + "]; the deformation Jacobian must be square");
+    const std::string why = p.n <= 0 ? "the robots must have at least one coordinate"
+                                     : "more robot axes than feature values (a redundant robot) is not supported";
+    throw LocatedError(cfg.robots.front().where, "the features give m = " + std::to_string(p.m) +
+                                                     " values but the robots have n = " + std::to_string(p.n) +
+                                                     " coordinates; " + why + " (features: " + fdetail +
+                                                     "; robots: " + detail + ")");
   }
+  check_per_coordinate(cfg, p.m, p.n);
+  check_safety_limits(cfg, p.n);
 }
+
+void build_kind(KindTag<Estimator>, Builder& b) {
+  build_robots(b);
+  Context ctx = context_for(b.cfg, b.cfg.estimator, b.p.world.get(), b.p.m, b.p.n);
+  ctx.identifying = b.purpose == BuildPurpose::Identify;
+  b.p.estimator = make<Estimator>(b.registry, b.cfg.estimator, ctx, b.p.world);
+}
+
+void build_kind(KindTag<Controller>, Builder& b) {
+  build_robots(b);
+  b.p.controller = b.make_with_world<Controller>(b.cfg.controller, b.p.m, b.p.n);
+}
+
+void build_kind(KindTag<Robot>, Builder& b) { build_robots(b); }
 
 void build_kind(KindTag<Observer>, Builder& b) {
   for (const auto& o : b.cfg.observers)
-    b.p.observers.push_back(ObserverSlot{o.table, o.plugin, b.make_with_world<Observer>(o, b.p.m)});
+    b.p.observers.push_back(ObserverSlot{o.table, o.plugin, b.make_with_world<Observer>(o, b.p.m, b.p.n)});
 }
 
 // The components of each kind, with their tables.

@@ -56,7 +56,8 @@ struct PipelineComponent {
 enum class BuildPurpose { Run, Identify };
 
 struct Pipeline {
-  int m = 0;  // task dimension
+  int m = 0;  // task dimension: feature values, η ∈ R^m
+  int n = 0;  // robot dimension: the robots' DOFs, x ∈ R^n, n ≤ m
   std::shared_ptr<World> world;
   std::shared_ptr<Camera> camera;
   std::shared_ptr<Tracker> tracker;
@@ -70,9 +71,11 @@ struct Pipeline {
 
   // Constructs every component, kind by kind in the kinds table's order
   // (softservo/kinds.hpp: the world first, the features before everything
-  // that needs m, the robots, then the observers), and checks: the feature
-  // blocks' dimensions sum to m, the robots' DOFs sum to m, every target
-  // has its block's size, every per-coordinate key has 1 or m entries.
+  // that needs m, then the robots — made just before the estimator, which
+  // needs their n —, the observers last), and checks: the feature blocks'
+  // dimensions sum to m, the robots' DOFs sum to n ≤ m, every target has
+  // its block's size, every per-coordinate key has 1 or m (robot keys: n)
+  // entries.
   // Errors are LocatedError at the offending key, or PluginError.
   static Pipeline build(const PipelineConfig& cfg, const Registry& registry, BuildPurpose purpose = BuildPurpose::Run);
 

@@ -22,6 +22,8 @@ nlohmann::json stats(const TimingStats& s) {
 void write_summary(const std::string& path, const RunResult& r) {
   nlohmann::json j;
   j["task"] = r.task;
+  j["m"] = r.m;
+  j["n"] = r.n;
   j["converged"] = r.converged;
   j["stop_reason"] = r.stop.text();
   j["time_s"] = number(r.time_s);

@@ -27,6 +27,8 @@ struct RealtimeApplied {
 
 struct RunResult {
   std::string task;
+  int m = 0;                              // feature values (η, Δη)
+  int n = 0;                              // robot coordinates (x, u)
   bool converged = false;                 // stop.kind == StopKind::Converged
   Stop stop;                              // why it ended; summary.json's stop_reason is stop.text()
   double time_s = 0.0;                    // loop time at the stop

@@ -22,7 +22,7 @@ Vector per_coordinate(const char* key, const std::vector<double>& v, int m, doub
   if (v.empty()) return Vector::Constant(m, fill);
   if (v.size() == 1) return Vector::Constant(m, v[0]);
   if (static_cast<int>(v.size()) != m)
-    throw Error(fmt::format("[safety] {} has {} values; needs 1 or m = {}", key, v.size(), m));
+    throw Error(fmt::format("[safety] {} has {} values; needs 1 or n = {}", key, v.size(), m));
   return Eigen::Map<const Vector>(v.data(), m);
 }
 }  // namespace
@@ -43,20 +43,21 @@ std::string format_vector(VectorCRef v) {
   return s + "]";
 }
 
-void SafetyLayer::configure(const SafetySettings& s, int m, const std::vector<RobotSlot>& robots, double dt) {
-  vmax_ = per_coordinate("max_velocity", s.max_velocity, m, kInf);
+void SafetyLayer::configure(const SafetySettings& s, int m, int n, const std::vector<RobotSlot>& robots, double dt) {
+  vmax_ = per_coordinate("max_velocity", s.max_velocity, n, kInf);
   for (const auto& r : robots) {
     const double rv = r.robot->max_velocity();
     for (int j = 0; j < r.dof; ++j) vmax_(r.offset + j) = std::min(vmax_(r.offset + j), rv);
   }
-  amax_ = per_coordinate("max_acceleration", s.max_acceleration, m, kInf);
-  box_min_ = per_coordinate("box_min", s.box_min, m, -kInf);
-  box_max_ = per_coordinate("box_max", s.box_max, m, kInf);
-  last_u_ = Vector::Zero(m);
+  amax_ = per_coordinate("max_acceleration", s.max_acceleration, n, kInf);
+  box_min_ = per_coordinate("box_min", s.box_min, n, -kInf);
+  box_max_ = per_coordinate("box_max", s.box_max, n, kInf);
+  last_u_ = Vector::Zero(n);
   dt_ = dt;
   max_condition_ = s.max_condition;
-  svd_->svd = Eigen::JacobiSVD<Matrix>(m, m);
-  svd_->input = Matrix::Zero(m, m);
+  // cond(Â) of an m × n Â: σ_max/σ_min over its n singular values.
+  svd_->svd = Eigen::JacobiSVD<Matrix>(m, n);
+  svd_->input = Matrix::Zero(m, n);
 }
 
 Status SafetyLayer::check_finite(const char* name, VectorCRef v) const {

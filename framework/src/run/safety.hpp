@@ -31,8 +31,14 @@ class SafetyLayer {
   ~SafetyLayer();
 
   // Per-coordinate velocity limit: the smaller of [safety] max_velocity and
-  // each robot's own max_velocity(). Allocates everything the loop needs.
-  void configure(const SafetySettings& s, int m, const std::vector<RobotSlot>& robots, double dt = 0.004);
+  // each robot's own max_velocity(). m feature values, n robot coordinates
+  // (the limits and the box have n entries; Â is m × n). Allocates
+  // everything the loop needs.
+  void configure(const SafetySettings& s, int m, int n, const std::vector<RobotSlot>& robots, double dt = 0.004);
+  // A square task, m = n.
+  void configure(const SafetySettings& s, int m, const std::vector<RobotSlot>& robots, double dt = 0.004) {
+    configure(s, m, m, robots, dt);
+  }
 
   // [loop] Fault "non-finite <name>, <name> = [..]" when v has a NaN or Inf.
   Status check_finite(const char* name, VectorCRef v) const;

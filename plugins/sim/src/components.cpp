@@ -509,7 +509,8 @@ void SimTruth::track(const softservo::Frame*, const softservo::TrackContext&, so
 
 std::vector<ParamSpec> SimOracle::params() { return OracleSettings::spec().params(); }
 
-SimOracle::SimOracle(const softservo::Context& ctx) : world_(world_of(ctx, "sim.oracle")), task_dim_(ctx.task_dim) {
+SimOracle::SimOracle(const softservo::Context& ctx)
+    : world_(world_of(ctx, "sim.oracle")), task_dim_(ctx.task_dim), robot_dim_(ctx.robot_coordinates()) {
   const auto conf = ctx.params.as<OracleSettings>();
   feature_mode_ = !conf.points.has_value();
   if (!feature_mode_ && conf.markers)
@@ -545,11 +546,14 @@ SimOracle::SimOracle(const softservo::Context& ctx) : world_(world_of(ctx, "sim.
   if (feature_mode_ && task_dim_ <= 0)
     throw ConfigError("points", "sim.oracle without points needs the task dimension m > 0");
   const int m = feature_mode_ ? task_dim_ : rows;
+  // ∂s/∂x has one column per robot coordinate: n of them (m where the host
+  // did not say, as before API minor 6).
+  const int n = robot_dim_ > 0 ? robot_dim_ : m;
   probe_ = std::make_unique<ElasticBody>(world_.body().config());
-  J_.setZero(rows, m);
-  J_keep_.setZero(rows, m);
-  A_.setZero(m, m);
-  A_next_.setZero(m, m);
+  J_.setZero(rows, n);
+  J_keep_.setZero(rows, n);
+  A_.setZero(m, n);
+  A_next_.setZero(m, n);
   s_plus_.setZero(rows);
   s_minus_.setZero(rows);
 }
@@ -563,14 +567,14 @@ void SimOracle::project_points(Eigen::Ref<Eigen::VectorXd> s) const {
 }
 
 bool SimOracle::evaluate() {
-  const int m = static_cast<int>(J_.cols());
+  const int n = static_cast<int>(J_.cols());
   if (probe_->config().young_modulus != world_.body().config().young_modulus)  // a stiffness fault
     probe_->set_young_modulus(world_.body().config().young_modulus);
   bool ok = true;
   int col = 0;
   for (auto* d : world_.drivers()) {
     for (int j = 0; j < d->driver_dof(); ++j, ++col) {
-      if (col >= m) return false;
+      if (col >= n) return false;
       for (int sign = 0; sign < 2; ++sign) {
         probe_->copy_state_from(world_.body());
         std::fill(delta_.begin(), delta_.end(), 0.0);
@@ -583,7 +587,7 @@ bool SimOracle::evaluate() {
     }
   }
   if (!feature_mode_) A_ = J_;  // same size: no allocation
-  return ok && col == m;
+  return ok && col == n;
 }
 
 void SimOracle::match_markers(softservo::VectorCRef s) {
@@ -612,10 +616,10 @@ bool SimOracle::compose(softservo::MatrixCRef F) {
 }
 
 void SimOracle::reset(softservo::VectorCRef, softservo::VectorCRef) {
-  const int m = static_cast<int>(J_.cols());
-  if (world_.total_dof() != m)
+  const int n = static_cast<int>(J_.cols());
+  if (world_.total_dof() != n)
     throw softservo::Error("sim.oracle: the robots have " + std::to_string(world_.total_dof()) +
-                           " coordinates but the task has " + std::to_string(m));
+                           " coordinates but the task has n = " + std::to_string(n));
   std::size_t maxdof = 1;
   for (auto* d : world_.drivers()) maxdof = std::max(maxdof, static_cast<std::size_t>(d->driver_dof()));
   delta_.assign(maxdof, 0.0);

@@ -253,7 +253,8 @@ bool has_overrides(const ComponentInfo& info, const Options& opt) {
   return false;
 }
 
-Context make_context(const ComponentInfo& info, Params params, int task_dim, int feature_points, std::uint64_t seed) {
+Context make_context(const ComponentInfo& info, Params params, int task_dim, int feature_points, std::uint64_t seed,
+                     int robot_dim) {
   Context ctx;
   ctx.params = std::move(params);
   ctx.instance = std::string(softservo::to_string(info.kind)) + " under test";
@@ -262,6 +263,7 @@ Context make_context(const ComponentInfo& info, Params params, int task_dim, int
   ctx.seed = seed;
   ctx.task_dim = task_dim;
   ctx.feature_points = feature_points;
+  ctx.robot_dim = robot_dim;
   return ctx;
 }
 
@@ -316,6 +318,19 @@ Matrix random_plant(int m, double lo, double hi, std::mt19937_64& rng) {
   Vector sigma(m);
   for (int i = 0; i < m; ++i) sigma(i) = u(rng);
   return random_orthogonal(m, rng) * sigma.asDiagonal() * random_orthogonal(m, rng).transpose();
+}
+
+Matrix random_plant(int m, int n, double lo, double hi, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(lo, hi);
+  Vector sigma(n);
+  for (int i = 0; i < n; ++i) sigma(i) = u(rng);
+  const Matrix U = random_orthogonal(m, rng).leftCols(n);
+  return U * sigma.asDiagonal() * random_orthogonal(n, rng).transpose();
+}
+
+const std::vector<std::pair<int, int>>& tall_shapes() {
+  static const std::vector<std::pair<int, int>> shapes{{3, 1}, {4, 2}, {6, 2}, {5, 3}};
+  return shapes;
 }
 
 bool allocation_counter_ready(Reporter& r, const std::string& check) {

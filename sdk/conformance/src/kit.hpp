@@ -75,7 +75,9 @@ std::vector<ParamSet> parameter_sets(const ComponentInfo& info, int m, const Opt
 // True when the author set a key this component declares.
 bool has_overrides(const ComponentInfo& info, const Options& opt);
 
-Context make_context(const ComponentInfo& info, Params params, int task_dim, int feature_points, std::uint64_t seed);
+// robot_dim 0: n = m (a square task).
+Context make_context(const ComponentInfo& info, Params params, int task_dim, int feature_points, std::uint64_t seed,
+                     int robot_dim = 0);
 
 // Makes a T from ctx; on failure returns null and sets `error` to the reason.
 template <class T>
@@ -125,6 +127,11 @@ bool needs_world(const ComponentInfo& info, const std::string& construction_erro
 Matrix random_orthogonal(int m, std::mt19937_64& rng);
 // U diag(σ) Vᵀ with σ uniform in [lo, hi].
 Matrix random_plant(int m, double lo, double hi, std::mt19937_64& rng);
+// The same m × n (m ≥ n): U with n orthonormal columns, σ uniform in [lo, hi].
+Matrix random_plant(int m, int n, double lo, double hi, std::mt19937_64& rng);
+// The shapes (m, n), m > n, every estimator and control law is also tried
+// at, besides its square one: a value per axis and up to three per axis.
+const std::vector<std::pair<int, int>>& tall_shapes();
 
 std::string num(double x);  // compact: 3 significant digits, 1.2e-05 style for small
 
@@ -143,6 +150,8 @@ struct Check {
 std::vector<Check> feature_checks();
 std::vector<Check> estimator_checks();
 std::vector<Check> controller_checks();
+std::vector<Check> controller_tall_checks();  // m > n
+std::vector<Check> estimator_tall_checks();   // m > n
 std::vector<Check> tracker_checks();
 std::vector<Check> camera_checks();
 std::vector<Check> robot_checks();

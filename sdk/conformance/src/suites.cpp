@@ -27,8 +27,14 @@ Suite suite(KindTag<Feature>) {
   for (int n = 1; n <= 8; ++n) points.push_back({0, n});
   return {feature_checks(), points};
 }
-Suite suite(KindTag<Estimator>) { return {estimator_checks(), kTaskDims}; }
-Suite suite(KindTag<Controller>) { return {controller_checks(), kTaskDims}; }
+// Estimators and control laws: the square checks at the shape found, then
+// the same at m > n (kit.hpp's tall_shapes()).
+std::vector<Check> joined(std::vector<Check> a, const std::vector<Check>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+Suite suite(KindTag<Estimator>) { return {joined(estimator_checks(), estimator_tall_checks()), kTaskDims}; }
+Suite suite(KindTag<Controller>) { return {joined(controller_checks(), controller_tall_checks()), kTaskDims}; }
 Suite suite(KindTag<Robot>) { return {robot_checks(), kNoShape}; }
 Suite suite(KindTag<Observer>) { return {observer_checks(), {{2, 0}, {1, 0}, {3, 0}}}; }
 

@@ -48,11 +48,20 @@ struct Context {
                            // alive as long as this component exists (destructor included)
   // Features only: how many points the `points` key selects.
   int feature_points = 0;
-  // Feature / estimator / controller: m, the task dimension.
+  // Feature / estimator / controller: m, the task dimension (how many
+  // feature values η has).
   int task_dim = 0;
   // [estimator] only: built for `softservo identify` (identifiable.hpp), so
   // the parameters that identification produces may be missing.
   bool identifying = false;
+  // Estimator / controller / observer: n, the robot dimension (how many
+  // coordinates x and u have; the robots' DOFs summed). Â is m × n with
+  // m ≥ n. 0 from a host older than API minor 6, which only ran m = n: read
+  // it through robot_coordinates(). Since API minor 6.
+  int robot_dim = 0;
+
+  // n, or m where the host did not say (API minor < 6: Â was square).
+  int robot_coordinates() const { return robot_dim > 0 ? robot_dim : task_dim; }
 };
 
 // Base of every component. Not copyable: components own resources.

@@ -6,15 +6,18 @@
 
 namespace softservo {
 
+// m feature values, n robot coordinates, m ≥ n (Context::task_dim,
+// Context::robot_dim): Â is m × n.
+//
 // One cycle's observations. δη and δx are raw one-period differences
 // (η(t) − η(t−δt), x(t) − x(t−δt)); filtering them is the estimator's job.
 struct EstimatorInput {
   double t;         // loop time, s
   double dt;        // period, s
   VectorCRef eta;   // η(t), R^m
-  VectorCRef x;     // x(t), R^m
+  VectorCRef x;     // x(t), R^n
   VectorCRef deta;  // δη(t), R^m
-  VectorCRef dx;    // δx(t), R^m
+  VectorCRef dx;    // δx(t), R^n
   // The features' analytic Jacobian ∂η/∂s at this measurement, stacked:
   // m × 2k, each feature's rows at its η block and its columns at the
   // points it uses, zero elsewhere. With the (unknown) ∂s/∂x it gives the
@@ -37,13 +40,13 @@ class Estimator : public Component {
   // whatever the input (skip the update instead). No allocation, no throw.
   virtual void update(const EstimatorInput& in) = 0;
 
-  // [loop] The current estimate, m × m.
+  // [loop] The current estimate, m × n.
   virtual const Matrix& jacobian() const = 0;
 
   // [loop] The estimator's initialisation phase (the paper's Appendix): while
-  // it returns true, the host commands `u` (written here, R^m) instead of the
+  // it returns true, the host commands `u` (written here, R^n) instead of the
   // control law's output — e.g. slow motion v_slow, or test motions along
-  // each axis. Returns false once Â is good enough, and for estimators that
+  // each of the n axes. Returns false once Â is good enough, and for estimators that
   // need no initialisation.
   virtual bool exploring(VectorRef /*u*/) { return false; }
 };

@@ -9,7 +9,9 @@
 
 namespace softservo {
 
-// Solves Â u = y for square Â. Singular values below
+// Solves Â u = y for square Â, and in the least-squares sense for an m × n Â
+// with m > n (u = Â⁺ y, the minimum of ‖Â u − y‖; API minor 6). Singular
+// values below
 // σ_max / max_condition are damped (Tikhonov: σ / (σ² + λ²) with
 // λ = σ_max / max_condition) instead of inverted, so a near-singular Â
 // gives a bounded u. A non-finite or zero Â gives u = 0.
@@ -23,7 +25,9 @@ namespace softservo {
 // clear of it — it falls back to the damped SVD. The fast path is taken only
 // where the SVD would not have damped, so the return value is the same as
 // with the SVD alone, and u agrees with it to rounding (order
-// cond₂(Â) · 1e-16, relative).
+// cond₂(Â) · 1e-16, relative). A non-square Â always takes the damped SVD
+// (thin: U is m × n), so Â Â⁺ — damped or not — is symmetric, which the
+// passivity laws' energy balance at m > n relies on (docs/methods.md).
 //
 // Construct (and resize) outside the loop: solve() reuses its buffers and
 // does not allocate.
@@ -37,18 +41,22 @@ class RobustSolver {
   enum class Path { none, lu, svd };
 
   explicit RobustSolver(int m = 1, double max_condition = 1e4);
+  // For an m × n Â (m ≥ n; m = n is the square solver above). Since API minor 6.
+  RobustSolver(int m, int n, double max_condition);
   ~RobustSolver();
   RobustSolver(RobustSolver&&) noexcept;
   RobustSolver& operator=(RobustSolver&&) noexcept;
 
   void resize(int m);
+  void resize(int m, int n);  // since API minor 6
   void set_max_condition(double k) { max_condition_ = k; }
   double max_condition() const { return max_condition_; }
   void set_method(Method method) { method_ = method; }
   Method method() const { return method_; }
 
   // [loop] Returns true when damping was applied (Â near singular, or not
-  // finite). u must have Â's size.
+  // finite). Â is m × n as constructed, y has m entries, u has n; any other
+  // size gives u = 0 (and true) instead of a resize.
   bool solve(MatrixCRef A, VectorCRef y, VectorRef u);
   Path last_path() const { return last_path_; }
 
@@ -90,7 +98,9 @@ double scale_into_limits(VectorRef u, VectorCRef limit);
 // coordinates, or exactly m values (else ConfigError naming the key).
 Vector per_coordinate(const Params& p, const std::string& key, int m);
 
-// Condition number of a square matrix (allocates: not for the loop).
+// Condition number σ_max / σ_min of a matrix, over its min(rows, cols)
+// singular values: for the m × n Â of m > n, of its n (allocates: not for
+// the loop).
 double condition_number(MatrixCRef A);
 
 }  // namespace softservo

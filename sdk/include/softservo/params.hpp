@@ -122,6 +122,15 @@ class ParamSpec {
     per_coordinate_ = true;
     return *this;
   }
+  // Doubles only: one entry per robot coordinate (x, u: n of them), or a
+  // single one for all (implies per_coordinate; the host checks 1 or n once
+  // the robots have fixed n). Without it a per_coordinate value counts task
+  // coordinates (m). Since API minor 6.
+  ParamSpec& per_robot_coordinate() {
+    per_coordinate();
+    robot_coordinate_ = true;
+    return *this;
+  }
   ParamSpec& unit(std::string u) {
     unit_ = std::move(u);
     return *this;
@@ -143,6 +152,7 @@ class ParamSpec {
   int size() const { return size_; }
   bool scalar_ok() const { return scalar_ok_; }
   bool per_coordinate() const { return per_coordinate_; }
+  bool per_robot_coordinate() const { return robot_coordinate_; }
   bool is_alias() const { return alias_; }
   // The current name, for a deprecated_alias.
   const std::string& alias_of() const { return doc_; }
@@ -168,8 +178,9 @@ class ParamSpec {
   Strings allowed_;
   int size_ = -1;
   bool scalar_ok_ = false;
-  bool per_coordinate_ = false;  // (in scalar_ok_'s padding: the layout is unchanged)
-  bool alias_ = false;           // (likewise; doc_ holds the current name)
+  bool per_coordinate_ = false;    // (in scalar_ok_'s padding: the layout is unchanged)
+  bool alias_ = false;             // (likewise; doc_ holds the current name)
+  bool robot_coordinate_ = false;  // (likewise)
   std::string unit_;
   std::string doc_;
 };

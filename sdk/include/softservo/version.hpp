@@ -27,7 +27,11 @@
 //   3: Kind::Observer (observer.hpp)
 //   4: DeferredPixels, PixelFree (deferred_pixels.hpp)
 //   5: csv::Reader (csv.hpp), ChildProcess (process.hpp)
-#define SOFTSERVO_API_MINOR 5
+//   6: m feature values, n ≤ m robot coordinates: Context::robot_dim and
+//      robot_coordinates(), ControlOutput(m, n), RobustSolver(m, n, ...) for
+//      the least-squares Â⁺, ParamSpec::per_robot_coordinate(). A plugin of
+//      an older minor assumes Â square: the host gives it only m = n tasks.
+#define SOFTSERVO_API_MINOR 6
 // The one version number of softservo: CMake reads it from here for the
 // project, the package and the libraries' file names (cmake/Version.cmake).
 #define SOFTSERVO_SDK_VERSION "0.1.0"

@@ -193,6 +193,7 @@ class SimOracle final : public softservo::Estimator {
   double step_;
   int every_;
   int task_dim_;
+  int robot_dim_;  // n, the columns of Â
   long cycle_ = 0;
   std::unique_ptr<ElasticBody> probe_;  // the oracle's own copy: the world is never touched
   softservo::Matrix J_, J_keep_;        // ∂s/∂x of points_ (2·points × m)

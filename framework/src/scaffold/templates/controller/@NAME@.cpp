@@ -34,11 +34,13 @@ class @CLASS@ final : public Controller {
  public:
   explicit @CLASS@(const Context& ctx) : @CLASS@(ctx, ctx.params.as<Settings>()) {}
   @CLASS@(const Context& ctx, const Settings& s)
-      : gain_(s.gain), max_velocity_(s.max_velocity), solver_(std::max(ctx.task_dim, 1)) {}
+      : gain_(s.gain), max_velocity_(s.max_velocity), n_(std::max(ctx.robot_coordinates(), 1)) {}
   static std::vector<ParamSpec> params() { return Settings::spec().params(); }
 
+  // m feature values; the n robot coordinates came with the Context. With
+  // m > n the solver gives the least-squares u = Â⁺ y.
   void reset(int m) override {
-    solver_.resize(m);
+    solver_.resize(m, n_);
     y_ = Vector::Zero(m);
   }
 
@@ -60,6 +62,7 @@ class @CLASS@ final : public Controller {
 
  private:
   double gain_, max_velocity_;
+  int n_;
   RobustSolver solver_;
   Vector y_;
 };

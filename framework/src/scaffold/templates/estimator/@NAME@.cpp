@@ -36,14 +36,16 @@ struct Settings {
 class @CLASS@ final : public Estimator {
  public:
   explicit @CLASS@(const Context& ctx) : @CLASS@(ctx, ctx.params.as<Settings>()) {}
-  @CLASS@(const Context& ctx, const Settings& s) : m_(ctx.task_dim), gain_(s.gain), min_step_(s.min_step) {
+  // Â is m × n: m feature values (η) by n robot coordinates (x), m ≥ n.
+  @CLASS@(const Context& ctx, const Settings& s)
+      : m_(ctx.task_dim), n_(ctx.robot_coordinates()), gain_(s.gain), min_step_(s.min_step) {
     if (m_ < 1) throw ConfigError("gain", "@NAME@ needs the task dimension m");
-    A_ = Matrix::Identity(m_, m_);
+    A_ = Matrix::Identity(m_, n_);
     innovation_ = Vector::Zero(m_);  // scratch for update(): [loop] calls must not allocate
   }
   static std::vector<ParamSpec> params() { return Settings::spec().params(); }
 
-  void reset(VectorCRef /*eta0*/, VectorCRef /*x0*/) override { A_ = Matrix::Identity(m_, m_); }
+  void reset(VectorCRef /*eta0*/, VectorCRef /*x0*/) override { A_ = Matrix::Identity(m_, n_); }
 
   // [loop] Must leave Â finite whatever the input.
   void update(const EstimatorInput& in) override {
@@ -66,7 +68,7 @@ class @CLASS@ final : public Estimator {
   const Matrix& jacobian() const override { return A_; }
 
  private:
-  int m_;
+  int m_, n_;
   double gain_, min_step_;
   Matrix A_;
   Vector innovation_;
