@@ -97,7 +97,10 @@ TEST_CASE("unknown plugin names are located and get a suggestion") {
 TEST_CASE("dimension checks: targets, robots' DOFs, tolerance, point indices") {
   CHECK(error_of(with("target = [340.0, 250.0]", "target = [340.0]"))
             .find("[features[0]] target has 1 values, but point has dimension 2") != std::string::npos);
-  CHECK(error_of(with("dof = 2", "dof = 3")).find("the robots give 3 DOF") != std::string::npos);
+  // more robot axes than feature values (m = 2 < n = 3)
+  CHECK(error_of(with("dof = 2", "dof = 3"))
+            .find("the features give m = 2 values but the robots have n = 3 coordinates; more robot axes than "
+                  "feature values (a redundant robot) is not supported") != std::string::npos);
   CHECK(error_of(with("tolerance = 1.0", "tolerance = [1.0, 1.0, 1.0]")).find("tolerance has 3 values") !=
         std::string::npos);
   auto registry = softservo::testing::build_registry();

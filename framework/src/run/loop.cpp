@@ -135,16 +135,22 @@ void write_summary_into(const std::string& dir, RunResult& r) {
   }
 }
 
-}  // namespace
-
-RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions& opt) {
-  const bool wall = opt.clock == Clock::Wall;
+// What a result says of the run before it starts: its task, dimensions, clock and units.
+RunResult result_of(const Pipeline& p, const PipelineConfig& cfg, bool wall) {
   RunResult r;
   r.task = cfg.task.name;
   r.m = p.m;
   r.n = p.n;
   r.clock = wall ? "wall" : "virtual";
   r.units = run_units(cfg, p);
+  return r;
+}
+
+}  // namespace
+
+RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions& opt) {
+  const bool wall = opt.clock == Clock::Wall;
+  RunResult r = result_of(p, cfg, wall);
   const auto wall_start = SteadyClock::now();
 
   // ---- set-up: may throw (nothing has been commanded yet) ----
