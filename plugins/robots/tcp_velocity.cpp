@@ -129,7 +129,7 @@ void interruptible_sleep(double seconds, const char* during) {
 
 std::vector<ParamSpec> TcpVelocityRobot::params() { return TcpVelocitySettings::spec().params(); }
 
-TcpVelocityRobot::TcpVelocityRobot(const Context& ctx) : base_dir_(ctx.base_dir), period_(ctx.period) {
+TcpVelocityRobot::TcpVelocityRobot(const Context& ctx) : base_dir_(ctx.base_dir), log_(ctx.log), period_(ctx.period) {
   const auto conf = ctx.params.as<TcpVelocitySettings>();
   host_ = conf.host;
   port_ = conf.port;
@@ -284,7 +284,12 @@ void TcpVelocityRobot::connect_with_retries() {
   for (int attempt = 1; attempt <= connect_attempts_; ++attempt) {
     throw_if_stop_requested("connecting");
     if (connect_once(why)) return;
-    if (attempt < connect_attempts_) interruptible_sleep(retry_interval_, "waiting to retry the connection");
+    if (attempt < connect_attempts_) {
+      // An integrator watching start() wait sees why, not a silent pause.
+      log_.info("cannot connect to %s:%d (attempt %d of %d): %s; retrying in %.3g s", host_.c_str(), port_, attempt,
+                connect_attempts_, why.c_str(), retry_interval_);
+      interruptible_sleep(retry_interval_, "waiting to retry the connection");
+    }
   }
   throw Error("tcp_velocity: cannot connect to " + host_ + ":" + std::to_string(port_) + " after " +
               std::to_string(connect_attempts_) + " attempt(s): " + why);
@@ -335,17 +340,20 @@ void TcpVelocityRobot::start() {
 
 // ---- the loop path: no allocation, no throw ----
 
-bool TcpVelocityRobot::send(rp::MsgType type, const double* v, int n) {
+bool TcpVelocityRobot::send(rp::MsgType type, const double* v, int n, long* stop_ordinal) {
   std::lock_guard<std::mutex> lock(send_mutex_);
   if (fd_ < 0) return false;
   rp::Message m;
   m.h.type = static_cast<std::uint16_t>(type);
   m.h.count = static_cast<std::uint16_t>(n);
   m.h.seq = ++seq_;
-  m.h.ack = last_state_seq_;
+  m.h.ack = last_state_seq_.load(std::memory_order_relaxed);
   for (int i = 0; i < n; ++i) m.v[static_cast<std::size_t>(i)] = v[i];
   if (type == rp::MsgType::Velocity) last_cmd_seq_ = m.h.seq;
-  if (type == rp::MsgType::Stop) ++stops_sent_;
+  if (type == rp::MsgType::Stop) {
+    ++stops_sent_;
+    if (stop_ordinal) *stop_ordinal = stops_sent_;
+  }
   return rp::send_message(fd_, m, static_cast<int>(std::max(1.0, 1000 * period_)));
 }
 
@@ -386,7 +394,7 @@ bool TcpVelocityRobot::poll_socket() {
           flags_ = flags;
           if (flags & rp::kRefused) refused_ = true;  // sticky until command() reports it
           acked_ = msg_.h.ack;
-          last_state_seq_ = msg_.h.seq;
+          last_state_seq_.store(msg_.h.seq, std::memory_order_relaxed);
           last_state_ = Clock::now();
           if (msg_.type() == rp::MsgType::Stopped) ++stops_confirmed_;
           break;
@@ -452,8 +460,8 @@ Status TcpVelocityRobot::stop() {
   if (down_ || fd_ < 0)
     return Status::fault(std::string("link down (") + down_why_ +
                          "): zero velocity not confirmed; the server stops the arm when its client goes");
-  const long target = stops_sent_ + 1;
-  if (!send(rp::MsgType::Stop, nullptr, 0)) return Status::fault("STOP could not be sent");
+  long target = 0;  // this STOP's place among all sent, the watchdog's included
+  if (!send(rp::MsgType::Stop, nullptr, 0, &target)) return Status::fault("STOP could not be sent");
   const auto deadline = Clock::now() + std::chrono::duration<double>(std::max(read_timeout_, 4 * period_));
   while (Clock::now() < deadline) {
     pollfd p{fd_, POLLIN, 0};

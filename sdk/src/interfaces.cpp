@@ -7,7 +7,9 @@
 #include "softservo/fault_target.hpp"
 #include "softservo/feature.hpp"
 #include "softservo/identifiable.hpp"
+#include "softservo/input_fault.hpp"
 #include "softservo/observer.hpp"
+#include "softservo/pick_window.hpp"
 #include "softservo/robot.hpp"
 #include "softservo/tracker.hpp"
 #include "softservo/world.hpp"
@@ -29,6 +31,8 @@ FaultTarget::~FaultTarget() = default;
 Identifiable::~Identifiable() = default;
 DeferredPixels::~DeferredPixels() = default;
 PixelFree::~PixelFree() = default;
+InputFault::~InputFault() = default;
+PickWindow::~PickWindow() = default;
 
 const Matrix& empty_matrix() {
   static const Matrix m;
@@ -54,6 +58,8 @@ const char* to_string(RunState s) {
   }
   return "?";
 }
+
+const char* to_string(Clock c) { return c == Clock::Wall ? "wall" : "virtual"; }
 
 const char* to_string(Kind k) {
   // Every name in the table is a NUL-terminated literal.

@@ -1,5 +1,6 @@
 # The paper's methods: features, estimators, control laws, baselines.
 softservo_add_test(methods_features SOURCES test_features.cpp LIBRARIES features_impl TIMEOUT 60)
+softservo_add_test(methods_contour_features SOURCES test_contour_features.cpp LIBRARIES features_impl TIMEOUT 60)
 softservo_add_test(methods_broyden SOURCES test_broyden.cpp LIBRARIES estimators_impl TIMEOUT 60)
 softservo_add_test(methods_robust_solver SOURCES test_robust_solver.cpp LIBRARIES softservo::sdk TIMEOUT 60)
 softservo_add_test(methods_passivity SOURCES test_passivity_loop.cpp LIBRARIES controllers_impl TIMEOUT 60)
@@ -21,9 +22,9 @@ if(TARGET softservo_framework AND TARGET softservo_testworld)
   add_dependencies(methods_more_values_host softservo_features softservo_estimators softservo_controllers
     softservo_testworld)
 endif()
-# It counts allocations by interposing malloc itself, which AddressSanitizer
+# It counts allocations by interposing malloc itself, which a sanitizer
 # owns in a sanitized build: there the count is the normal build's job.
-if(NOT SOFTSERVO_SANITIZE)
+if(NOT SOFTSERVO_SANITIZER_OWNS_MALLOC)
   softservo_add_test(methods_no_allocation SOURCES test_no_allocation.cpp
     LIBRARIES features_impl estimators_impl controllers_impl TIMEOUT 60)
 endif()

@@ -10,6 +10,7 @@
 //                          inverse of ÂᵀÂ: non-finite on a rank-deficient Â: tall-near-singular
 #include <softservo/linalg.hpp>
 #include <softservo/plugin.hpp>
+#include <softservo/settings.hpp>
 
 #include <Eigen/LU>
 
@@ -19,25 +20,31 @@ using namespace softservo;
 
 enum class TallDefect { Slow, Energy, Unlimited, Normal };
 
-ParamSpec max_velocity_param() {
-  return ParamSpec::numbers("max_velocity")
-      .def(Doubles{0.0})
-      .per_robot_coordinate()
-      .at_least(0.0)
-      .unit("x unit/s")
-      .doc("velocity limit per robot axis, u scaled uniformly above it; 0 = none");
-}
+struct TallLawSettings {
+  PerCoordinate max_velocity;
+  static const SettingsSpec<TallLawSettings>& spec() {
+    static const auto spec = [] {
+      SettingsSpec<TallLawSettings> s;
+      s.field("max_velocity", &TallLawSettings::max_velocity)
+          .def(Doubles{0.0})
+          .per_robot_coordinate()
+          .at_least(0.0)
+          .unit("x unit/s")
+          .doc("velocity limit per robot axis, u scaled uniformly above it; 0 = none");
+      return s;
+    }();
+    return spec;
+  }
+};
 
 template <TallDefect Defect>
 class TallLaw final : public Controller {
  public:
   explicit TallLaw(const Context& ctx) : n_(std::max(ctx.robot_coordinates(), 1)) {
-    const Doubles v = ctx.params.get_doubles("max_velocity");
+    const Vector v = ctx.params.as<TallLawSettings>().max_velocity.expand(n_, "max_velocity");
     limit_ = Vector::Constant(n_, std::numeric_limits<double>::infinity());
-    for (int j = 0; j < n_; ++j) {
-      const double l = v.size() == 1 ? v[0] : v[static_cast<std::size_t>(j)];
-      if (l > 0) limit_(j) = l;
-    }
+    for (int j = 0; j < n_; ++j)
+      if (v(j) > 0) limit_(j) = v(j);
   }
   void reset(int m) override {
     m_ = m;
@@ -91,7 +98,7 @@ class TallLaw final : public Controller {
 
 template <TallDefect D>
 ComponentInfo law(const char* name, const char* what, std::vector<std::string> traits = {}) {
-  ComponentInfo info = describe<TallLaw<D>>(name, "1.0.0", what, {max_velocity_param()});
+  ComponentInfo info = describe<TallLaw<D>>(name, "1.0.0", what, TallLawSettings::spec());
   info.traits = std::move(traits);
   return info;
 }

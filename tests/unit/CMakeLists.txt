@@ -3,7 +3,7 @@ softservo_add_test(host_unit_tests
   LIBRARIES softservo_framework
   LABELS unit)
 target_compile_definitions(host_unit_tests PRIVATE SOFTSERVO_TEST_PLUGIN_DIR="${SOFTSERVO_TEST_PLUGIN_DIR}")
-add_dependencies(host_unit_tests test_plugins conformance_test_plugins softservo softservo_testworld)
+add_dependencies(host_unit_tests test_plugins conformance_test_plugins softservo softservo_testworld softservo_media)
 
 # The SDK's CSV reader and child-process helper, on their own (they link the
 # SDK alone, as a plugin does).
@@ -12,3 +12,15 @@ softservo_add_test(child_process_tests SOURCES child_process_test.cpp LIBRARIES 
 # log.csv's table of columns, against the contract and a real run.
 softservo_add_test(log_schema_tests SOURCES log_schema_test.cpp LIBRARIES softservo_framework LABELS unit)
 add_dependencies(log_schema_tests test_plugins softservo_testworld)
+# The log channel: messages, threshold, queue, and no heap call from a loop
+# call (its own binary: the allocation counter interposes malloc, which a
+# sanitized build cannot).
+if(NOT SOFTSERVO_SANITIZE)
+  softservo_add_test(log_channel_tests
+    SOURCES log_channel_test.cpp
+    LIBRARIES softservo_framework softservo_alloc_counter
+    LABELS unit)
+  target_compile_definitions(log_channel_tests PRIVATE SOFTSERVO_TEST_PLUGIN_DIR="${SOFTSERVO_TEST_PLUGIN_DIR}")
+  add_dependencies(log_channel_tests test_plugins softservo softservo_testworld softservo_features
+    softservo_estimators softservo_controllers)
+endif()

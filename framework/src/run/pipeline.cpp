@@ -8,7 +8,8 @@ namespace softservo::host {
 
 namespace {
 
-Context context_for(const PipelineConfig& cfg, const ComponentConfig& c, World* world, int m, int n = 0) {
+Context context_for(const PipelineConfig& cfg, const RunContext& run, const ComponentConfig& c, World* world, int m,
+                    int n = 0) {
   Context ctx;
   ctx.params = c.params;
   ctx.instance = c.table;
@@ -17,6 +18,8 @@ Context context_for(const PipelineConfig& cfg, const ComponentConfig& c, World* 
   ctx.seed = cfg.task.seed;
   ctx.world = world;
   ctx.task_dim = m;
+  ctx.clock = run.clock;
+  ctx.out_dir = run.out_dir;
   ctx.robot_dim = n;
   return ctx;
 }
@@ -25,13 +28,13 @@ Context context_for(const PipelineConfig& cfg, const ComponentConfig& c, World* 
 // A component given the world keeps it alive (sim components use it until
 // they are destroyed, and a caller may hold a robot longer than the pipeline).
 //
-// A plugin built before API minor 6 knew only square Â: its estimator,
+// A plugin built before API minor 9 knew only square Â: its estimator,
 // controller or observer would size x and u by m. It is refused for m ≠ n
 // (it keeps running every m = n task unchanged).
 template <class T>
 std::shared_ptr<T> make(const Registry& registry, const ComponentConfig& c, const Context& ctx,
                         const std::shared_ptr<World>& world = nullptr) {
-  constexpr std::uint32_t kFirstMinorWithRobotDim = 6;
+  constexpr std::uint32_t kFirstMinorWithRobotDim = 9;
   if (ctx.robot_dim > 0 && ctx.robot_dim != ctx.task_dim && c.component->descriptor.api_minor < kFirstMinorWithRobotDim)
     throw LocatedError(
         c.where, "[" + c.table + "] (" + c.plugin + ") was built for SDK API minor " +
@@ -50,19 +53,21 @@ struct Builder {
   const PipelineConfig& cfg;
   const Registry& registry;
   BuildPurpose purpose;
+  const RunContext& run;
   Pipeline& p;
 
   // A component of the pipeline's world, with the task dimension m and the
   // robot dimension n (0 for the kinds built before they are known).
   template <class T>
   std::shared_ptr<T> make_with_world(const ComponentConfig& c, int m, int n = 0) const {
-    return make<T>(registry, c, context_for(cfg, c, p.world.get(), m, n), p.world);
+    return make<T>(registry, c, context_for(cfg, run, c, p.world.get(), m, n), p.world);
   }
 };
 
 // How each kind is built, in the kinds table's order.
 void build_kind(KindTag<World>, Builder& b) {
-  if (b.cfg.world) b.p.world = make<World>(b.registry, *b.cfg.world, context_for(b.cfg, *b.cfg.world, nullptr, 0));
+  if (b.cfg.world)
+    b.p.world = make<World>(b.registry, *b.cfg.world, context_for(b.cfg, b.run, *b.cfg.world, nullptr, 0));
 }
 
 void build_kind(KindTag<Camera>, Builder& b) {
@@ -78,7 +83,7 @@ void build_kind(KindTag<Feature>, Builder& b) {
   const PipelineConfig& cfg = b.cfg;
   Pipeline& p = b.p;
   for (const auto& f : cfg.features) {
-    Context ctx = context_for(cfg, f, p.world.get(), 0);
+    Context ctx = context_for(cfg, b.run, f, p.world.get(), 0);
     ctx.feature_points = static_cast<int>(f.points.size());
     FeatureSlot slot;
     slot.table = f.table;
@@ -144,7 +149,7 @@ void build_robots(Builder& b) {
 
 void build_kind(KindTag<Estimator>, Builder& b) {
   build_robots(b);
-  Context ctx = context_for(b.cfg, b.cfg.estimator, b.p.world.get(), b.p.m, b.p.n);
+  Context ctx = context_for(b.cfg, b.run, b.cfg.estimator, b.p.world.get(), b.p.m, b.p.n);
   ctx.identifying = b.purpose == BuildPurpose::Identify;
   b.p.estimator = make<Estimator>(b.registry, b.cfg.estimator, ctx, b.p.world);
 }
@@ -187,9 +192,10 @@ void collect(KindTag<Observer>, const Pipeline& p, std::vector<PipelineComponent
 
 }  // namespace
 
-Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry, BuildPurpose purpose) {
+Pipeline Pipeline::build(const PipelineConfig& cfg, const Registry& registry, BuildPurpose purpose,
+                         const RunContext& run) {
   Pipeline p;
-  Builder b{cfg, registry, purpose, p};
+  Builder b{cfg, registry, purpose, run, p};
   for_each_kind([&](auto tag) { build_kind(tag, b); });
   return p;
 }

@@ -547,7 +547,7 @@ SimOracle::SimOracle(const softservo::Context& ctx)
     throw ConfigError("points", "sim.oracle without points needs the task dimension m > 0");
   const int m = feature_mode_ ? task_dim_ : rows;
   // ∂s/∂x has one column per robot coordinate: n of them (m where the host
-  // did not say, as before API minor 6).
+  // did not say, as before API minor 9).
   const int n = robot_dim_ > 0 ? robot_dim_ : m;
   probe_ = std::make_unique<ElasticBody>(world_.body().config());
   J_.setZero(rows, n);

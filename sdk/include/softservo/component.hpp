@@ -22,6 +22,7 @@
 #pragma once
 
 #include "softservo/kinds.hpp"
+#include "softservo/log.hpp"
 #include "softservo/params.hpp"
 #include "softservo/types.hpp"
 
@@ -36,6 +37,14 @@ namespace softservo {
 // The kind's name (its row of softservo/kinds.hpp: "feature"), or "?" for a
 // value no row has.
 const char* to_string(Kind k);
+
+// How the run's loop time relates to real time (`softservo run --clock`).
+// Since API minor 8.
+enum class Clock {
+  Virtual,  // loop time advances one period per cycle, as fast as the CPU allows: no deadline exists
+  Wall,     // one cycle per period of real time: a late cycle misses its deadline
+};
+const char* to_string(Clock c);  // "virtual", "wall"
 
 // Everything the host tells a component at construction.
 struct Context {
@@ -54,13 +63,29 @@ struct Context {
   // [estimator] only: built for `softservo identify` (identifiable.hpp), so
   // the parameters that identification produces may be missing.
   bool identifying = false;
-  // Estimator / controller / observer: n, the robot dimension (how many
+  // The component's channel to the host's log, prefixed "[INSTANCE] (NAME) "
+  // (softservo/log.hpp; API minor 7). Copy it into the component: its
+  // messages are [loop]-safe.
+  Logger log;
+  // Since API minor 8 (after every older field, so a plugin built for an
+  // older minor reads the fields it knows where they always were):
+  // the run's clock. In virtual time a component may wait for its own work
+  // (an observer for its writer) without costing the run anything but wall
+  // time; in wall-clock time it must not.
+  Clock clock = Clock::Virtual;
+  // The directory the run writes its outputs into (`run --out`); empty when
+  // it writes none (`validate`, a run without files). A component that
+  // writes files of its own resolves a relative path against it.
+  std::string out_dir;
+
+  // Since API minor 9 (after Context::out_dir, for the same reason):
+  // estimator / controller / observer: n, the robot dimension (how many
   // coordinates x and u have; the robots' DOFs summed). Â is m × n with
-  // m ≥ n. 0 from a host older than API minor 6, which only ran m = n: read
-  // it through robot_coordinates(). Since API minor 6.
+  // m ≥ n. 0 from a host older than API minor 9, which only ran m = n: read
+  // it through robot_coordinates().
   int robot_dim = 0;
 
-  // n, or m where the host did not say (API minor < 6: Â was square).
+  // n, or m where the host did not say (API minor < 9: Â was square).
   int robot_coordinates() const { return robot_dim > 0 ? robot_dim : task_dim; }
 };
 

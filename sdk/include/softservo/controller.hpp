@@ -29,7 +29,7 @@ struct ControlOutput {
   double energy = 0.0;         // H(Δη, p) (eq. 13), or the law's own Lyapunov value
   bool near_singular = false;  // Â was inverted with damping this cycle
   explicit ControlOutput(int m = 0) : u(Vector::Zero(m)), p(Vector::Zero(m)) {}
-  // m feature values, n robot coordinates. Since API minor 6.
+  // m feature values, n robot coordinates. Since API minor 9.
   ControlOutput(int m, int n) : u(Vector::Zero(n)), p(Vector::Zero(m)) {}
 };
 

@@ -10,7 +10,7 @@
 namespace softservo {
 
 // Solves Â u = y for square Â, and in the least-squares sense for an m × n Â
-// with m > n (u = Â⁺ y, the minimum of ‖Â u − y‖; API minor 6). Singular
+// with m > n (u = Â⁺ y, the minimum of ‖Â u − y‖; API minor 9). Singular
 // values below
 // σ_max / max_condition are damped (Tikhonov: σ / (σ² + λ²) with
 // λ = σ_max / max_condition) instead of inverted, so a near-singular Â
@@ -41,14 +41,14 @@ class RobustSolver {
   enum class Path { none, lu, svd };
 
   explicit RobustSolver(int m = 1, double max_condition = 1e4);
-  // For an m × n Â (m ≥ n; m = n is the square solver above). Since API minor 6.
+  // For an m × n Â (m ≥ n; m = n is the square solver above). Since API minor 9.
   RobustSolver(int m, int n, double max_condition);
   ~RobustSolver();
   RobustSolver(RobustSolver&&) noexcept;
   RobustSolver& operator=(RobustSolver&&) noexcept;
 
   void resize(int m);
-  void resize(int m, int n);  // since API minor 6
+  void resize(int m, int n);  // since API minor 9
   void set_max_condition(double k) { max_condition_ = k; }
   double max_condition() const { return max_condition_; }
   void set_method(Method method) { method_ = method; }
@@ -94,9 +94,10 @@ void saturate(VectorCRef e, double slope, VectorCRef limit, VectorRef out);
 // (1 = untouched). u must be finite.
 double scale_into_limits(VectorRef u, VectorCRef limit);
 
-// A parameter declared scalar_ok, broadcast to m entries: one value for all
-// coordinates, or exactly m values (else ConfigError naming the key).
-Vector per_coordinate(const Params& p, const std::string& key, int m);
+// Deprecated: a parameter declared scalar_ok, broadcast to m entries (one
+// value for all coordinates, or exactly m values, else ConfigError naming
+// the key). A settings struct's PerCoordinate member does this with expand().
+SOFTSERVO_DEPRECATED_PARAMS Vector per_coordinate(const Params& p, const std::string& key, int m);
 
 // Condition number σ_max / σ_min of a matrix, over its min(rows, cols)
 // singular values: for the m × n Â of m > n, of its n (allocates: not for

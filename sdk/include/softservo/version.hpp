@@ -27,11 +27,18 @@
 //   3: Kind::Observer (observer.hpp)
 //   4: DeferredPixels, PixelFree (deferred_pixels.hpp)
 //   5: csv::Reader (csv.hpp), ChildProcess (process.hpp)
-//   6: m feature values, n ≤ m robot coordinates: Context::robot_dim and
+//   6: InputFault (input_fault.hpp)
+//   7: Logger, Context::log, LogThrottle (log.hpp) and the router (log_router.hpp); LowPassFilter
+//      (lowpass_filter.hpp); SettingsSpec::defaulted, describe() of a SettingsSpec, Params::find
+//      (Context::log is appended after every other member: a plugin of minor <= 6 reads the same layout)
+//   8: Context::clock and Context::out_dir; PickWindow (pick_window.hpp); an observer that wants the
+//      overlay gets it in on_start and on_finish too
+//   9: m feature values, n ≤ m robot coordinates: Context::robot_dim and
 //      robot_coordinates(), ControlOutput(m, n), RobustSolver(m, n, ...) for
 //      the least-squares Â⁺, ParamSpec::per_robot_coordinate(). A plugin of
 //      an older minor assumes Â square: the host gives it only m = n tasks.
-#define SOFTSERVO_API_MINOR 6
+//      (Context::robot_dim is appended after Context::out_dir.)
+#define SOFTSERVO_API_MINOR 9
 // The one version number of softservo: CMake reads it from here for the
 // project, the package and the libraries' file names (cmake/Version.cmake).
 #define SOFTSERVO_SDK_VERSION "0.1.0"
