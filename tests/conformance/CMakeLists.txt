@@ -8,6 +8,16 @@
 #   bound of the online estimators; lucas_kanade:no-alloc and
 #   video:no-alloc until cameras and trackers got the [acquire] rule (their
 #   check is heap-steady, softservo/component.hpp).
+# Untested on purpose (every check of their kind skipped, shown as UNTESTED):
+#   the sim components other than the world are made only inside a pipeline
+#   with a [world] (tests/sim runs them there); `device` needs a V4L2 camera,
+#   which a build machine does not have.
+set(untested_ok_softservo_sim sim.arm sim.rotary sim.camera sim.truth sim.outline sim.oracle)
+set(untested_ok_softservo_cameras device)
+# tcp_velocity is checked against the reference fake peer on a UNIX socket
+# in the directory the kit gives each robot check.
+set(peer_softservo_robots "softservo-robot-server --socket {dir}/robot.sock --report")
+set(set_softservo_robots socket=robot.sock)
 get_property(in_tree_plugins GLOBAL PROPERTY SOFTSERVO_PLUGINS)
 foreach(plugin IN LISTS in_tree_plugins)
   if(plugin STREQUAL "softservo_ros")
@@ -16,8 +26,16 @@ foreach(plugin IN LISTS in_tree_plugins)
   if(plugin STREQUAL "softservo_ros2")
     continue()  # needs DDS peers on a test domain: tests/ros2 (ros2_cell_test) runs it with the sim node
   endif()
-  softservo_add_conformance_test(${plugin} KNOWN_FAILURES ${known_failures_${plugin}})
+  softservo_add_conformance_test(${plugin} KNOWN_FAILURES ${known_failures_${plugin}}
+    UNTESTED_OK ${untested_ok_${plugin}} PEER ${peer_${plugin}} SET ${set_${plugin}})
 endforeach()
+
+# The SDK's example robot driver passes with the reference peer; the same
+# ctest without a peer goes UNTESTED (every robot check skipped), and fails.
+softservo_add_conformance_test(socket_robot_example TARGET socket_robot
+  PEER "softservo-robot-server --socket {dir}/robot.sock --report")
+softservo_add_conformance_test(socket_robot_without_peer TARGET socket_robot)
+set_tests_properties(conformance.socket_robot_without_peer PROPERTIES WILL_FAIL TRUE)
 
 # media.display opens a window: without a graphical session its checks are
 # skipped (trait needs-display), so the library is checked once more under
@@ -37,9 +55,10 @@ if(NOT SOFTSERVO_SANITIZE)
     SOURCES bites_test.cpp
     LIBRARIES softservo::sdk
     LABELS conformance
-    TIMEOUT 300)
+    TIMEOUT 900)  # 290 s on a loaded 2-core machine: the robot drivers' peer checks, a 50 ms observer
   target_compile_definitions(conformance_bites_test PRIVATE SOFTSERVO_TEST_PLUGIN_DIR="${SOFTSERVO_TEST_PLUGIN_DIR}")
-  add_dependencies(conformance_bites_test softservo conformance_test_plugins good_plugin incomplete_descriptor_plugin
+  add_dependencies(conformance_bites_test softservo softservo-robot-server conformance_test_plugins good_plugin
+    incomplete_descriptor_plugin
     unknown_kind_plugin)
 endif()
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,8 @@ namespace softservo::host {
 constexpr int kExitOk = 0;
 constexpr int kExitNotConverged = 1;
 constexpr int kExitUsage = 2;
+// conformance: no check of a component's kind ran (every one skipped).
+constexpr int kExitUntested = 3;
 
 struct CommonOptions {
   std::vector<std::string> plugin_paths;  // --plugin-path
@@ -34,21 +37,36 @@ struct RunCommandOptions {
 int run_command(const CommonOptions& common, const RunCommandOptions& opt);
 
 struct SweepCommandOptions {
-  std::string study;     // the study file (TOML)
-  std::string out_dir;   // DIR: results.csv, summary.md, figures, cases/<id>/
-  int jobs = 1;          // cases run at once
-  std::string shard;     // "I/N": run every N-th case from the I-th; empty: all
-  bool dry_run = false;  // check every case and list the commands, run nothing
-  bool force = false;    // replace an earlier study in --out instead of resuming it or refusing
+  std::string study;    // the study file (TOML)
+  std::string out_dir;  // DIR: results.csv, summary.md, figures, cases/<id>/
+  // As typed, parsed strictly by the command (none: not given).
+  std::optional<std::string> jobs;   // cases run at once, 1 to 4096
+  std::optional<std::string> shard;  // "I/N": run every N-th case from the I-th; none: all
+  int default_jobs = 1;              // without --jobs: the number of cores
+  bool dry_run = false;              // check every case and list the commands, run nothing
+  bool force = false;                // replace an earlier study in --out instead of resuming it or refusing
 };
 // Exit 0 when every case of the study (shard) has a result, crashed or not;
-// 1 when interrupted; 2 on a bad study file or a case that fails its check.
+// 1 when interrupted or when an output could not be written (the study then
+// resumes when run again); 2 on a bad study file, bad --jobs or --shard, or
+// a case that fails its check.
 int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt);
 // Joins the results.csv of shards into out_dir (results, summary, figures).
+// Exit 0; 1 when a shard is missing or incomplete (merged and said) or an
+// output could not be written; 2 on an input that is not a shard of the
+// study or an --out that is, holds or lies inside an input.
 int sweep_merge_command(const std::vector<std::string>& dirs, const std::string& out_dir, bool force);
 int validate_command(const CommonOptions& common, const std::string& config, const std::vector<std::string>& overrides);
-int plugins_command(const CommonOptions& common);
-int inspect_command(const CommonOptions& common, const std::string& name);
+// --json: the descriptions as JSON (softservo::to_json), the data the Python package returns.
+int plugins_command(const CommonOptions& common, bool json = false);
+int inspect_command(const CommonOptions& common, const std::string& name, bool json = false);
+// The first measurement of a pipeline — dimensions, the tracked points s,
+// each block's η beside its target — with nothing commanded (probe_command.cpp).
+int probe_command(const CommonOptions& common, const std::string& config, const std::vector<std::string>& overrides);
+// A reachable target: the simulated object deformed by a fixed velocity v
+// held for T s, then x and η printed there (find_target_command.cpp).
+int find_target_command(const CommonOptions& common, const std::string& config, const std::string& velocity,
+                        double seconds, const std::vector<std::string>& overrides);
 struct ConformanceCommandOptions {
   std::string target;                  // library file or component name
   std::uint64_t seed = 1;              // --seed
@@ -58,8 +76,15 @@ struct ConformanceCommandOptions {
   // --known-failure COMPONENT:CHECK: a failure the author knows of and
   // tracks; printed as KNOWN with its measurement, not counted as failed.
   std::vector<std::string> known_failures;
+  // --peer "CMD ...": the robot drivers' peer (a fake robot, a bridge),
+  // started for each robot check.
+  std::string peer;
+  // --untested-ok COMPONENT: an UNTESTED verdict expected for it (a sim
+  // component made only with a [world]): shown, not counted.
+  std::vector<std::string> untested_ok;
 };
-// Exit 1 on any failed check (conformance_command.cpp).
+// Exit 1 on any failed check, 3 when nothing failed but a component went
+// untested (conformance_command.cpp).
 int conformance_command(const CommonOptions& common, const ConformanceCommandOptions& opt);
 // Writes a ready-to-build plugin skeleton of `kind` into `dir` (new_plugin_command.cpp).
 int new_plugin_command(const std::string& kind, const std::string& name, const std::string& dir);

@@ -2,13 +2,17 @@
 #include "cli/commands.hpp"
 #include "cli/stop_signals.hpp"
 #include "scaffold/templates.hpp"
+#include "softservo/version.hpp"
+#include "util/checked_file.hpp"
 #include "util/messages.hpp"
 
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cerrno>
+#include <csignal>
 #include <cstdlib>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -64,35 +68,109 @@ CLI::App* add_conformance_command(CLI::App& app, softservo::host::ConformanceCom
   cmd->add_option("--points", o.points, "check features only at this many points")->check(CLI::Range(1, 1000));
   cmd->add_option("--known-failure", o.known_failures,
                   "COMPONENT:CHECK known to fail (tracked): reported as KNOWN, not counted (repeatable)");
+  cmd->add_option("--peer", o.peer,
+                  "robots: the driver's peer as one command line, started for each robot check ({dir}: its "
+                  "directory, the driver's base_dir), e.g. \"softservo-robot-server --socket {dir}/robot.sock "
+                  "--report\"");
+  cmd->add_option(
+      "--untested-ok", o.untested_ok,
+      "COMPONENT expected to go untested (every check of its kind skipped): shown, not counted (repeatable)");
   cmd->add_flag("--list", o.list, "print every check and what it proves, then exit");
   return cmd;
 }
 
+// A file-size limit (`ulimit -f`) would kill the process at the write that
+// crosses it, with no error line and outputs cut short; ignored, the write
+// fails with EFBIG and is reported as any failed write is: "error: cannot
+// write PATH: File too large", outputs complete, exit 1. (Inherited across
+// exec: the sweep's cases and gnuplot behave alike.)
+void ignore_file_size_signal() { std::signal(SIGXFSZ, SIG_IGN); }
+
 // `sweep` and its `merge` subcommand, with what they are given.
+// --jobs and --shard are kept as typed: the command parses them strictly
+// (CLI11 would take "0x10" and " 1").
 struct SweepCli {
   softservo::host::SweepCommandOptions options;
+  std::string jobs, shard;
+  CLI::Option *jobs_option = nullptr, *shard_option = nullptr;
   std::vector<std::string> merge_dirs;
   std::string merge_out;
   bool merge_force = false;
   CLI::App* cmd = nullptr;
   CLI::App* merge_cmd = nullptr;
+
+  // The options with --jobs and --shard where given (even as "").
+  softservo::host::SweepCommandOptions given() const {
+    softservo::host::SweepCommandOptions o = options;
+    if (jobs_option->count() > 0) o.jobs = jobs;
+    if (shard_option->count() > 0) o.shard = shard;
+    return o;
+  }
 };
 
 void add_sweep_command(CLI::App& app, SweepCli& s) {
-  s.options.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  s.options.default_jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   s.cmd = app.add_subcommand("sweep",
                              "run a study: a pipeline over a grid of overrides, each case "
                              "in its own process (docs/studies.md)");
   s.cmd->add_option("study", s.options.study, "study file (TOML)");
   s.cmd->add_option("--out", s.options.out_dir, "output directory: results.csv, summary.md, figures, cases/");
-  s.cmd->add_option("--jobs,-j", s.options.jobs, "cases run at once (default: the number of cores)");
-  s.cmd->add_option("--shard", s.options.shard, "I/N: run only the I-th of N deterministic slices");
+  s.jobs_option = s.cmd->add_option("--jobs,-j", s.jobs, "cases run at once (default: the number of cores)");
+  s.shard_option = s.cmd->add_option("--shard", s.shard, "I/N: run only the I-th of N deterministic slices");
   s.cmd->add_flag("--dry-run", s.options.dry_run, "check every case and print its command; run nothing");
   s.cmd->add_flag("--force", s.options.force, "start afresh: replace an earlier study in --out instead of resuming it");
   s.merge_cmd = s.cmd->add_subcommand("merge", "join the results of shards of one study");
   s.merge_cmd->add_option("dirs", s.merge_dirs, "the shards' output directories")->required();
   s.merge_cmd->add_option("--out", s.merge_out, "output directory")->required();
   s.merge_cmd->add_flag("--force", s.merge_force, "replace an earlier merge in --out");
+}
+
+// `probe` and `find-target`, the plugin author's tools, with what they are given.
+struct AuthorToolsCli {
+  std::string probe_config;
+  std::vector<std::string> probe_overrides;
+  std::string target_config, target_velocity;
+  double target_seconds = 0;
+  std::vector<std::string> target_overrides;
+  CLI::App* probe_cmd = nullptr;
+  CLI::App* target_cmd = nullptr;
+};
+
+void add_author_tools(CLI::App& app, AuthorToolsCli& t) {
+  t.probe_cmd = app.add_subcommand("probe",
+                                   "print a pipeline's first measurement: m, k, the tracked points s and each "
+                                   "block's η beside its target (nothing is commanded)");
+  t.probe_cmd->add_option("config", t.probe_config, "pipeline file (TOML)")->required();
+  t.probe_cmd->add_option("--set", t.probe_overrides, "override KEY=VALUE (repeatable)");
+  t.target_cmd = app.add_subcommand("find-target",
+                                    "a reachable η*: hold a velocity V for T s on the simulated object "
+                                    "(broyden's slow motion), print x(0), x(T) and η(T)");
+  t.target_cmd->add_option("config", t.target_config, "pipeline file with [estimator] plugin = \"broyden\"")
+      ->required();
+  t.target_cmd->add_option("velocity", t.target_velocity, "V, one entry per x coordinate, e.g. \"[0.01, 0]\"")
+      ->required();
+  t.target_cmd->add_option("seconds", t.target_seconds, "T, s")->required()->check(CLI::PositiveNumber);
+  t.target_cmd->add_option("--set", t.target_overrides, "override KEY=VALUE (repeatable)");
+}
+
+// Parses the command line into the options app's commands were given; the
+// code to exit with when it asked for help or the version, or was wrong.
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // One line that starts with "error:", like every other error; CLI11's
+    // own printer gives its bare message.
+    softservo::host::print_error(one_line(e.what()) + "\nrun `softservo --help` for the commands and options");
+    return softservo::host::kExitUsage;
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -102,7 +180,9 @@ int main(int argc, char** argv) {
   // First of all (cli/stop_signals.hpp); the commands that never poll for
   // it get the default action back below.
   install_stop_signal_handlers();
+  ignore_file_size_signal();
   CLI::App app{"softservo: model-free visually servoed deformation control of elastic objects"};
+  app.set_version_flag("--version", std::string("softservo ") + SOFTSERVO_SDK_VERSION);
   app.require_subcommand(1);
   // Global options may also follow the subcommand: `softservo plugins --plugin-path DIR`.
   app.fallthrough();
@@ -126,12 +206,17 @@ int main(int argc, char** argv) {
   validate_cmd->add_option("config", validate_config, "pipeline file (TOML)")->required();
   validate_cmd->add_option("--set", validate_overrides, "override KEY=VALUE (repeatable)");
 
+  bool plugins_json = false, inspect_json = false;
   auto* plugins_cmd = app.add_subcommand("plugins", "list every component: kind, name, version, description");
-
+  plugins_cmd->add_flag("--json", plugins_json, "every component with its parameters, as JSON");
   std::string inspect_name;
   auto* inspect_cmd = app.add_subcommand("inspect", "describe one component and all its parameters");
   inspect_cmd->add_option("name", inspect_name, "component name (or task, safety, plugins, realtime, faults)")
       ->required();
+  inspect_cmd->add_flag("--json", inspect_json, "the same, as JSON");
+
+  AuthorToolsCli tools;
+  add_author_tools(app, tools);
 
   ConformanceCommandOptions conformance;
   auto* conformance_cmd = add_conformance_command(app, conformance);
@@ -165,18 +250,7 @@ int main(int argc, char** argv) {
   identify_cmd->add_option("--out", identify_out, "parameter file to write (the estimator's `file`)")->required();
   identify_cmd->add_option("--set", identify_overrides, "override KEY=VALUE (repeatable)");
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    // One line that starts with "error:", like every other error; CLI11's
-    // own printer gives its bare message.
-    print_error(one_line(e.what()) + "\nrun `softservo --help` for the commands and options");
-    return kExitUsage;
-  }
+  if (const std::optional<int> exit_code = parse_command_line(app, argc, argv)) return *exit_code;
 
   apply_log_options(log_level, *run_cmd && run.quiet);
 
@@ -191,15 +265,22 @@ int main(int argc, char** argv) {
         print_error("sweep needs a study file and --out DIR: softservo sweep STUDY.toml --out DIR");
         return kExitUsage;
       }
-      return sweep_command(common, sweep.options);
+      return sweep_command(common, sweep.given());
     }
     if (*validate_cmd) return validate_command(common, validate_config, validate_overrides);
-    if (*plugins_cmd) return plugins_command(common);
-    if (*inspect_cmd) return inspect_command(common, inspect_name);
+    if (*plugins_cmd) return plugins_command(common, plugins_json);
+    if (*inspect_cmd) return inspect_command(common, inspect_name, inspect_json);
+    if (*tools.probe_cmd) return probe_command(common, tools.probe_config, tools.probe_overrides);
+    if (*tools.target_cmd)
+      return find_target_command(common, tools.target_config, tools.target_velocity, tools.target_seconds,
+                                 tools.target_overrides);
     if (*report_cmd) return report_command(report_runs, report_out, report_force);
     if (*identify_cmd) return identify_command(common, identify_config, identify_overrides, identify_out);
     if (*conformance_cmd) return conformance_command(common, conformance);
     if (*new_plugin_cmd) return new_plugin_command(new_plugin_kind, new_plugin_name, new_plugin_dir);
+  } catch (const OutputError& e) {
+    print_error(e.what());  // cannot write PATH: reason
+    return kExitNotConverged;
   } catch (const std::exception& e) {
     print_error(e.what());
     return kExitUsage;

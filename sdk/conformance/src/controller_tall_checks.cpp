@@ -122,6 +122,7 @@ void check_tall_velocity_limit(const ComponentInfo& info, const Shape&, const Op
     return;
   }
   double worst = 0.0;  // max |u_i| / limit_i
+  bool over = false;   // some |u_i| > limit_i
   std::string broke;
   for (auto& c : s.cases) {
     const Matrix& A = c.plants.front();
@@ -145,17 +146,21 @@ void check_tall_velocity_limit(const ComponentInfo& info, const Shape&, const Op
     for (int k = 0; k < 2500; ++k) {
       law->update(ControlInput{k * kDt, kDt, eta, eta, x, A}, out);
       if (!out.u.allFinite()) break;
-      for (int j = 0; j < c.n; ++j) worst = std::max(worst, std::abs(out.u(j)) / limits[static_cast<std::size_t>(j)]);
+      for (int j = 0; j < c.n; ++j) {
+        const double limit = limits[static_cast<std::size_t>(j)];
+        worst = std::max(worst, std::abs(out.u(j)) / limit);
+        over = over || std::abs(out.u(j)) > limit;  // exactly as the host's guard compares
+      }
       eta += A * out.u * kDt;
       x += out.u * kDt;
     }
   }
-  r.verdict(broke.empty() && worst <= 1 + 1e-9, "tall-velocity-limit",
+  r.verdict(broke.empty() && !over, "tall-velocity-limit",
             broke.empty() ? fmt::format("(m, n) = {}, max_velocity one per robot axis (0.2, 0.3, … of the "
                                         "unlimited peak): max |u_j|/limit_j = {}",
                                         shapes_text(s), num(worst))
                           : broke,
-            "≤ 1 on every axis");
+            "≤ 1 on every axis: |u_j| ≤ limit_j, compared exactly as the host's guard does");
 }
 
 // Rank-deficient (two axes that move η alike), zero and tiny m × n Â.

@@ -38,7 +38,7 @@ std::vector<Check> joined(std::vector<Check> a, const std::vector<Check>& b) {
 }
 Suite suite(KindTag<Estimator>) { return {joined(estimator_checks(), estimator_tall_checks()), kTaskDims}; }
 Suite suite(KindTag<Controller>) { return {joined(controller_checks(), controller_tall_checks()), kTaskDims}; }
-Suite suite(KindTag<Robot>) { return {robot_checks(), kNoShape}; }
+Suite suite(KindTag<Robot>) { return {joined(robot_checks(), robot_peer_checks()), kNoShape}; }
 Suite suite(KindTag<Observer>) { return {observer_checks(), {{2, 0}, {1, 0}, {3, 0}}}; }
 
 Suite suite_of(Kind kind) {
