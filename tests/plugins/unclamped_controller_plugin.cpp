@@ -29,9 +29,9 @@ struct UnclampedSettings {
 class UnclampedController final : public Controller {
  public:
   explicit UnclampedController(const Context& ctx)
-      : solver_(std::max(ctx.task_dim, 1)), limit_(ctx.params.as<UnclampedSettings>().max_velocity) {}
+      : n_(std::max(ctx.robot_coordinates(), 1)), solver_(1), limit_(ctx.params.as<UnclampedSettings>().max_velocity) {}
   void reset(int m) override {
-    solver_.resize(m);
+    solver_.resize(m, n_);
     y_ = Vector::Zero(m);
   }
   void update(const ControlInput& in, ControlOutput& out) override {
@@ -44,6 +44,7 @@ class UnclampedController final : public Controller {
   }
 
  private:
+  int n_;
   RobustSolver solver_;
   double limit_;
   Vector y_;

@@ -14,9 +14,9 @@ using Clock = std::chrono::steady_clock;
 
 class WallClockController final : public Controller {
  public:
-  explicit WallClockController(const Context& ctx) : solver_(std::max(ctx.task_dim, 1)) {}
+  explicit WallClockController(const Context& ctx) : n_(std::max(ctx.robot_coordinates(), 1)), solver_(1) {}
   void reset(int m) override {
-    solver_.resize(m);
+    solver_.resize(m, n_);
     y_ = Vector::Zero(m);
     integral_ = Vector::Zero(m);
     last_ = Clock::now();
@@ -34,6 +34,7 @@ class WallClockController final : public Controller {
   }
 
  private:
+  int n_;
   RobustSolver solver_;
   Vector y_, integral_;
   Clock::time_point last_;
