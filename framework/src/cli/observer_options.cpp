@@ -50,19 +50,6 @@ void append_observer_options(ConfigDocument& doc, const RunCommandOptions& opt) 
   if (opt.display) doc.append_table("observers", {"plugin=\"media.display\""}, "--display");
 }
 
-namespace {
-
-// A media observer's text parameter as the host resolved it (every one the
-// host reads here has a default or is required, so it is always there).
-const std::string& text_param(const Params& params, const std::string& name) {
-  const Value* v = params.find(name);
-  const auto* text = v ? std::get_if<std::string>(v) : nullptr;
-  if (!text) throw ConfigError(name, "parameter '" + name + "' is not a text value");
-  return *text;
-}
-
-}  // namespace
-
 void prepare_observer_outputs(const PipelineConfig& cfg, const std::string& out_dir, bool force) {
   for (const auto& o : cfg.observers) {
     if (o.plugin == "media.record") {
