@@ -146,7 +146,7 @@ def load_run(path):
 
 
 def validate(config, set=None, plugin_path=None):
-    """Every check short of running: a dict (task, m, feature_blocks, robots, points, warnings).
+    """Every check short of running: a dict (task, m, n, feature_blocks, robots, points, warnings).
 
     Raises ConfigError (file, line, column, message) or PluginError."""
     return _softservo.validate(_os.fspath(config), _overrides(set), _paths(plugin_path))

@@ -50,8 +50,8 @@ py::dict validate(const std::string& config, const std::vector<std::string>& ove
     warnings = pipeline.warnings();
     task = pipeline.task_name();
   }
-  return py::dict("task"_a = task, "m"_a = v.m, "feature_blocks"_a = v.feature_blocks, "robots"_a = v.robots,
-                  "points"_a = v.points, "warnings"_a = warnings);
+  return py::dict("task"_a = task, "m"_a = v.m, "n"_a = v.n, "feature_blocks"_a = v.feature_blocks,
+                  "robots"_a = v.robots, "points"_a = v.points, "warnings"_a = warnings);
 }
 
 py::dict result_dict(softservo::RunResult&& r) {

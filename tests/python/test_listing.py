@@ -47,5 +47,5 @@ def test_inspect_of_a_host_table():
 
 def test_validate_gives_the_sizes(default_task):
     v = softservo.validate(default_task)
-    assert (v["m"], v["feature_blocks"], v["robots"]) == (2, 1, 1)
+    assert (v["m"], v["n"], v["feature_blocks"], v["robots"]) == (2, 2, 1, 1)
     assert v["task"] == "sim-point-2dof"

@@ -116,7 +116,8 @@ struct RunSettings {
 
 // What validate() found: the sizes the pipeline agreed on.
 struct Validation {
-  int m = 0;                  // task coordinates
+  int m = 0;                  // task coordinates (feature values)
+  int n = 0;                  // robot coordinates (the robots' DOFs summed), n ≤ m
   int feature_blocks = 0;     // [[features]] tables
   int robots = 0;             // [[robots]] tables
   std::optional<int> points;  // k, when the tracker knows it before the first frame

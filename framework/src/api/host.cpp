@@ -72,6 +72,7 @@ Validation Pipeline::validate() const {
     const auto built = host::Pipeline::build(cfg, *impl_->loaded.registry);
     Validation v;
     v.m = built.m;
+    v.n = built.n;
     v.feature_blocks = static_cast<int>(built.features.size());
     v.robots = static_cast<int>(built.robots.size());
     if (const int k = built.tracker->point_count(); k >= 0) {

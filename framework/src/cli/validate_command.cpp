@@ -15,8 +15,8 @@ int validate_command(const CommonOptions& common, const std::string& config,
     const softservo::Pipeline pipeline = host.load(config, overrides);
     for (const auto& w : pipeline.warnings()) print_line(w);
     const Validation v = pipeline.validate();
-    std::cout << config << ": ok (m = " << v.m << ", " << v.feature_blocks << " feature block(s), " << v.robots
-              << " robot(s)"
+    std::cout << config << ": ok (m = " << v.m << ", n = " << v.n << ", " << v.feature_blocks << " feature block(s), "
+              << v.robots << " robot(s)"
               << (v.points ? ", k = " + std::to_string(*v.points) + " points"
                            : std::string(", k known after the first frame"))
               << ")\n";

@@ -34,7 +34,7 @@ void ObserverSet::guarded(Entry& e, const char* hook, Call&& call) {
   }
 }
 
-ObserverSet::ObserverSet(const Pipeline& p, const PipelineConfig& cfg) : target_(p.target), zero_(Vector::Zero(p.m)) {
+ObserverSet::ObserverSet(const Pipeline& p, const PipelineConfig& cfg) : target_(p.target), zero_(Vector::Zero(p.n)) {
   bool overlay = false;
   for (const auto& slot : p.observers) {
     Entry e{slot.observer, "[" + slot.table + "] (" + slot.plugin + ")"};

@@ -37,6 +37,8 @@ long planned_cycles(const PipelineConfig& cfg) {
 RunResult empty_result(const Pipeline& p, const PipelineConfig& cfg, const RunOptions& opt) {
   RunResult r;
   r.task = cfg.task.name;
+  r.m = p.m;
+  r.n = p.n;
   r.clock = to_string(opt.clock);
   r.units = run_units(cfg, p);
   r.final_error = Vector::Zero(p.m);
@@ -67,7 +69,7 @@ std::optional<FirstMeasurement> start_and_measure(Pipeline& p, const PipelineCon
   }
   if (p.world) p.world->start();
   FirstMeasurement first;
-  first.x = Vector::Zero(p.m);
+  first.x = Vector::Zero(p.n);
   for (auto& rb : p.robots) rb.robot->read(first.x.segment(rb.offset, rb.dof));
   if (p.camera && !p.camera->grab(0.0, first.frame))
     throw LocatedError(cfg.camera ? cfg.camera->where : SourceLoc{cfg.path, 1, 1},
@@ -80,7 +82,7 @@ std::optional<FirstMeasurement> start_and_measure(Pipeline& p, const PipelineCon
 }
 
 CycleSignals first_signals(const Pipeline& p, const FirstMeasurement& first) {
-  CycleSignals sig(p.m, first.tracked.size());
+  CycleSignals sig(p.m, p.n, first.tracked.size());
   sig.x = first.x;
   sig.x_meas = first.x;
   sig.s = first.tracked;

@@ -30,13 +30,15 @@ Suite suite(KindTag<Feature>) {
   for (int n : {13, 16, 32, 64}) points.push_back({0, n});
   return {feature_checks(), points};
 }
-Suite suite(KindTag<Estimator>) { return {estimator_checks(), kTaskDims}; }
-Suite suite(KindTag<Controller>) { return {controller_checks(), kTaskDims}; }
-Suite suite(KindTag<Robot>) {
-  std::vector<Check> checks = robot_checks();
-  for (const Check& c : robot_peer_checks()) checks.push_back(c);
-  return {checks, kNoShape};
+// Estimators and control laws: the square checks at the shape found, then
+// the same at m > n (kit.hpp's tall_shapes()).
+std::vector<Check> joined(std::vector<Check> a, const std::vector<Check>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
 }
+Suite suite(KindTag<Estimator>) { return {joined(estimator_checks(), estimator_tall_checks()), kTaskDims}; }
+Suite suite(KindTag<Controller>) { return {joined(controller_checks(), controller_tall_checks()), kTaskDims}; }
+Suite suite(KindTag<Robot>) { return {joined(robot_checks(), robot_peer_checks()), kNoShape}; }
 Suite suite(KindTag<Observer>) { return {observer_checks(), {{2, 0}, {1, 0}, {3, 0}}}; }
 
 Suite suite_of(Kind kind) {

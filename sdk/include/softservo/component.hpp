@@ -57,7 +57,8 @@ struct Context {
                            // alive as long as this component exists (destructor included)
   // Features only: how many points the `points` key selects.
   int feature_points = 0;
-  // Feature / estimator / controller: m, the task dimension.
+  // Feature / estimator / controller: m, the task dimension (how many
+  // feature values η has).
   int task_dim = 0;
   // [estimator] only: built for `softservo identify` (identifiable.hpp), so
   // the parameters that identification produces may be missing.
@@ -76,6 +77,16 @@ struct Context {
   // it writes none (`validate`, a run without files). A component that
   // writes files of its own resolves a relative path against it.
   std::string out_dir;
+
+  // Since API minor 9 (after Context::out_dir, for the same reason):
+  // estimator / controller / observer: n, the robot dimension (how many
+  // coordinates x and u have; the robots' DOFs summed). Â is m × n with
+  // m ≥ n. 0 from a host older than API minor 9, which only ran m = n: read
+  // it through robot_coordinates().
+  int robot_dim = 0;
+
+  // n, or m where the host did not say (API minor < 9: Â was square).
+  int robot_coordinates() const { return robot_dim > 0 ? robot_dim : task_dim; }
 };
 
 // Base of every component. Not copyable: components own resources.
