@@ -78,7 +78,7 @@ void CsvLog::push(double v) {
   } else {
     const char* text = std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
     const std::size_t n = std::strlen(text);
-    std::memcpy(at, text, n);
+    std::memcpy(at, text, n);  // NOLINT(bugprone-not-null-terminated-result): a field of the row, not a C string
     used_ += n;
   }
   ++pushed_;

@@ -36,7 +36,7 @@ class CsvLog final : public LogRow {
   static constexpr int kWritePeriodMs = 20;        // the writer writes at least this often
 
   CsvLog() = default;
-  ~CsvLog();
+  ~CsvLog() override;
   CsvLog(const CsvLog&) = delete;
   CsvLog& operator=(const CsvLog&) = delete;
 

@@ -82,7 +82,7 @@ void LogSchema::add_component(const Component* c, const std::string& table, std:
   if (names.empty()) return;
   for (const auto& n : names) extras.push_back(table + "." + n);
   auto buffer = std::make_shared<Vector>(Vector::Zero(static_cast<Eigen::Index>(names.size())));
-  fields_.push_back([c, buffer](S, LogRow& l) {
+  fields_.emplace_back([c, buffer](S, LogRow& l) {
     c->log_values(*buffer);
     l.push(*buffer);
   });
