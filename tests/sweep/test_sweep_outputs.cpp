@@ -72,11 +72,10 @@ TEST_CASE("a sweep that cannot write exits 1 naming the file, and the same comma
 }
 
 TEST_CASE("merge refuses an --out that is, holds or lies inside an input, and checks what it reads") {
+  // A rerun starts from nothing: the merges' outputs of an earlier run would be refused as earlier studies.
+  fs::remove_all(work_dir("merge-checks"));
   const std::string study = small_study("merge-checks");
   const std::string base = work_dir("merge-checks");
-  // A rerun starts from nothing: the merges' outputs of an earlier run would be refused as earlier studies.
-  fs::remove_all(base);
-  fs::create_directories(base);
   const std::string a = base + "/a", b = base + "/b";
   for (const auto& [dir, shard] : {std::pair{a, "1/2"}, std::pair{b, "2/2"}}) {
     fs::remove_all(dir);
