@@ -35,6 +35,7 @@ packages=(
   python3-matplotlib python3-nbclient jupyter-nbconvert python3-ipykernel
   bash-completion  # the installed completion of `softservo` (share/bash-completion) and its test
   help2man         # softservo.1, the man page made from `softservo --help`
+  man-db           # `man -l softservo.1` in host_install_test (a minimal Debian has no man)
 )
 missing=()
 for p in "${packages[@]}"; do
