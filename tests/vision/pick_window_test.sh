@@ -6,6 +6,8 @@
 # media.display's, on one GUI thread: the pick's before the run, the
 # display's during it). Where the dots are comes from a run without --pick
 # (the tracker's own detection), so nothing here hard-codes pixels.
+# The picked run keeps the wall clock, so that its display window stays up
+# long enough (5 s, not 0.3) for xdotool to see it.
 #   pick_window_test.sh HOST CONFIG OUT_DIR     (run inside xvfb-run)
 set -euo pipefail
 host=$1 config=$2 out=$3
@@ -20,7 +22,7 @@ first_points() { awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i } NR =
 read -r -a dots <<< "$(first_points "$out/auto")"
 [ "${#dots[@]}" -eq 10 ] || { echo "no reference points"; exit 1; }
 
-"$host" run "$config" --pick --display --out "$out/picked" > "$out/picked.txt" 2>&1 &
+"$host" run "$config" --pick --display --clock wall --out "$out/picked" > "$out/picked.txt" 2>&1 &
 pid=$!
 trap 'kill $pid 2>/dev/null || true' EXIT
 win=$(timeout 60 xdotool search --sync --name "pick the initial points" | head -1)
