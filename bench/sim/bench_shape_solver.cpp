@@ -6,8 +6,13 @@
 // residual; fitted over 200 lift steps), and how many iterations and
 // refactorisations a whole run takes per cycle (its world.log columns).
 // Their sum is the solver's share of a cycle; a 20× real-time goal gives
-// period / 20 for the whole cycle. Printed, never asserted; compare the
-// ratios within one run.
+// period / 20 for the whole cycle. The whole runs are timed twice: wall
+// clock, and the CPU time of the loop thread alone (what a cycle costs the
+// loop when the second core is free for the helpers: the camera's renders
+// and, with solver.refactor = "background", the refactorisations); on a
+// shared machine the second is the steadier. Arguments are --set overrides
+// applied to every task (e.g. world.solver.refactor=background). Printed,
+// never asserted; compare the ratios within one run.
 #include "config/document.hpp"
 #include "plugin/registry.hpp"
 #include "report/run_data.hpp"
@@ -23,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include <time.h>
 #include <unistd.h>
 
 using namespace softservo::host;
@@ -40,8 +46,9 @@ struct PerCycle {
   long cycles = 0;
   double iterations = 0, factorisations = 0;
 };
-PerCycle counts_per_cycle(const Registry& registry, const std::string& path) {
-  auto logged = ConfigDocument::load(path, {"world.log=true"}).resolve(registry);
+PerCycle counts_per_cycle(const Registry& registry, const std::string& path, std::vector<std::string> sets) {
+  sets.emplace_back("world.log=true");
+  auto logged = ConfigDocument::load(path, sets).resolve(registry);
   const auto dir = std::filesystem::temp_directory_path() / ("bench_shape_solver_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   PerCycle c;
@@ -61,15 +68,28 @@ PerCycle counts_per_cycle(const Registry& registry, const std::string& path) {
   return c;
 }
 
-// Wall time per cycle of an unlogged run, best of 3 (the least disturbed).
-double best_wall_per_cycle_us(const Registry& registry, const PipelineConfig& cfg) {
-  double best = 1e300;
+double thread_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Wall time and the loop thread's CPU time per cycle of an unlogged run,
+// each the best of 3 (the least disturbed).
+struct CycleCost {
+  double wall_us = 1e300, cpu_us = 1e300;
+};
+CycleCost best_per_cycle_us(const Registry& registry, const PipelineConfig& cfg) {
+  CycleCost best;
   for (int k = 0; k < 3; ++k) {
     auto p = Pipeline::build(cfg, registry);
     RunOptions opt;
     opt.quiet = true;
+    const double cpu0 = thread_cpu_s();
     const auto r = run_pipeline(p, cfg, opt);
-    best = std::min(best, 1e6 * r.wall_time_s / r.cycles);
+    const double cpu = thread_cpu_s() - cpu0;
+    best.wall_us = std::min(best.wall_us, 1e6 * r.wall_time_s / r.cycles);
+    best.cpu_us = std::min(best.cpu_us, 1e6 * cpu / r.cycles);
   }
   return best;
 }
@@ -81,6 +101,11 @@ struct Kernels {
   double iteration_us = 0;      // one Newton iteration (back-substitution, contact correction, residual)
   std::size_t steps = 0;        // lift steps that kept the factorisation
   double iterations_per_step = 0;
+  // The 200 lift steps whole (refactorisations included): loop-thread CPU
+  // and wall per step, factorisations, those handed over from the
+  // background, and those of them the loop thread computed itself.
+  double lift_cpu_us = 0, lift_wall_us = 0;
+  long lift_factorisations = 0, lift_handovers = 0, lift_alone = 0;
 };
 Kernels time_kernels(sim::ElasticBody& body) {
   Kernels k;
@@ -95,6 +120,11 @@ Kernels time_kernels(sim::ElasticBody& body) {
   // refactorised are left out.
   body.solve();  // a fresh factorisation at x0 (is_stable drops it)
   std::vector<double> its, us;
+  const long handovers0 = body.solver().handovers(), alone0 = body.solver().background_alone();
+  const long total0 = body.solver().factorizations_total();
+  const double cpu0 = thread_cpu_s();
+  a = SteadyClock::now();
+  const auto lift0 = a;
   for (int i = 1; i <= 200; ++i) {
     Eigen::Isometry3d T = body.grasp_motion(0);
     T.translation().z() += 2e-5;
@@ -106,6 +136,11 @@ Kernels time_kernels(sim::ElasticBody& body) {
     its.push_back(st.iterations);
     us.push_back(t);
   }
+  k.lift_cpu_us = 1e6 * (thread_cpu_s() - cpu0) / 200;
+  k.lift_wall_us = since_us(lift0) / 200;
+  k.lift_factorisations = body.solver().factorizations_total() - total0;
+  k.lift_handovers = body.solver().handovers() - handovers0;
+  k.lift_alone = body.solver().background_alone() - alone0;
   const double n = std::max<double>(1, its.size());
   double mean_its = 0, mean_us = 0, cov = 0, var = 0;
   for (std::size_t i = 0; i < its.size(); ++i) {
@@ -125,15 +160,15 @@ Kernels time_kernels(sim::ElasticBody& body) {
   return k;
 }
 
-void shape_task(const Registry& registry, const std::string& config) {
+void shape_task(const Registry& registry, const std::string& config, const std::vector<std::string>& sets) {
   const std::string path = std::string(SOFTSERVO_SOURCE_DIR) + "/" + config;
-  const PerCycle c = counts_per_cycle(registry, path);
+  const PerCycle c = counts_per_cycle(registry, path, sets);
   if (c.cycles == 0) {
     std::printf("%s: the logged run took no cycle\n", config.c_str());
     return;
   }
-  auto cfg = ConfigDocument::load(path).resolve(registry);
-  const double wall_us = best_wall_per_cycle_us(registry, cfg);
+  auto cfg = ConfigDocument::load(path, sets).resolve(registry);
+  const CycleCost cost = best_per_cycle_us(registry, cfg);
   softservo::Context ctx;
   ctx.params = cfg.world->params;
   sim::ElasticWorld w(ctx);
@@ -151,24 +186,31 @@ void shape_task(const Registry& registry, const std::string& config) {
       "kept the factorisation, %.2f iterations each)\n",
       k.factorisation_us, k.step_us, k.iteration_us, k.steps, k.iterations_per_step);
   std::printf(
+      "  the 200 lift steps whole: %6.1f us CPU of the loop thread, %6.1f us wall per step; %ld factorisations, "
+      "%ld handed over from the background (%ld of them computed by the loop thread: the helper was late)\n",
+      k.lift_cpu_us, k.lift_wall_us, k.lift_factorisations, k.lift_handovers, k.lift_alone);
+  std::printf(
       "  per cycle (%ld cycles): %.2f iterations, %.4f refactorisations -> solver %6.1f us "
-      "(%5.1f us stepping and iterating, %5.1f us refactorising)\n",
+      "(%5.1f us stepping and iterating, %5.1f us refactorising: on the helper thread with "
+      "solver.refactor = background)\n",
       c.cycles, c.iterations, c.factorisations, solver_us, stepping_us, refactorising_us);
   std::printf(
-      "  whole cycle %6.1f us wall (best of 3, %.1fx real time); 20x allows %5.1f us: the solver alone is %.2fx "
-      "that\n",
-      wall_us, period_us / wall_us, period_us / 20, solver_us / (period_us / 20));
+      "  whole cycle %6.1f us wall (best of 3, %.1fx real time), loop thread %6.1f us CPU (%.1fx real time); 20x "
+      "allows %5.1f us: the solver alone is %.2fx that (its share of the loop thread's CPU %.0f %%)\n",
+      cost.wall_us, period_us / cost.wall_us, cost.cpu_us, period_us / cost.cpu_us, period_us / 20,
+      solver_us / (period_us / 20), 100.0 * std::min(1.0, solver_us / cost.cpu_us));
 }
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  const std::vector<std::string> sets(argv + 1, argv + argc);
   Registry registry;
   registry.add_directory(SOFTSERVO_PLUGIN_DIR);
   for (const char* config : {"configs/shape/beam_s_bend.toml", "configs/shape/beam_two_grippers.toml",
                              "configs/shape/plate_edge_lift.toml", "configs/shape/plate_corner_lift.toml"})
     try {
-      shape_task(registry, config);
+      shape_task(registry, config, sets);
     } catch (const std::exception& e) {
       std::printf("%s: failed: %s\n", config, e.what());
     }

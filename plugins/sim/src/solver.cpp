@@ -73,52 +73,81 @@ QuasiStaticSolver::QuasiStaticSolver(std::vector<Tet10Rest> tets, Lame material,
   setup(tets10_, constrained);
 }
 
+QuasiStaticSolver::~QuasiStaticSolver() { drop_background(); }
+
 template <class Rest>
 void QuasiStaticSolver::setup(const std::vector<Rest>& elements, const std::vector<char>& constrained) {
-  constexpr int n = ElementKernel<Rest>::kNodes, m = 3 * n;
   if (static_cast<int>(constrained.size()) != node_count_) throw std::invalid_argument("constraint flags: wrong size");
-  // Natural numbering of the free dofs.
+  number_free_dofs(constrained);
+  order_unknowns(elements);
+  K_ = tangent_pattern(elements, true);
+  std::fill(K_.valuePtr(), K_.valuePtr() + K_.nonZeros(), 0.0);
+  map_element_slots(elements);
+  for (auto& factor : factors_) {
+    factor.analyzePattern(K_);
+    if (factor.info() != Eigen::Success) throw std::invalid_argument("tangent pattern analysis failed");
+  }
+  // Upper triangle, sorted rows: each column's last entry is its diagonal
+  // (always present: a free dof couples with itself).
+  diagonal_slots_.resize(static_cast<std::size_t>(n_free_));
+  for (int c = 0; c < n_free_; ++c) diagonal_slots_[c] = K_.outerIndexPtr()[c + 1] - 1;
+  K_values_.setZero(K_.nonZeros());
+  index_node_elements(elements);
+  size_work_buffers(elements.size(), 3 * ElementKernel<Rest>::kNodes);
+  if (background()) {
+    K_job_ = K_;
+    x_job_.setZero(3 * node_count_);
+    helper_ = std::make_unique<TwoWaySplit>();
+  }
+}
+
+void QuasiStaticSolver::number_free_dofs(const std::vector<char>& constrained) {
+  // Natural numbering of the free dofs (order_unknowns permutes it).
   dof_.assign(3 * static_cast<std::size_t>(node_count_), -1);
   for (int k = 0; k < node_count_; ++k)
     if (!constrained[k])
       for (int i = 0; i < 3; ++i) dof_[3 * k + i] = n_free_++;
   if (n_free_ == 0) throw std::invalid_argument("the body has no free node");
+}
 
-  auto build_pattern = [&](bool upper_only) {
-    std::vector<Eigen::Triplet<double, int>> trip;
-    trip.reserve(elements.size() * m * m);
-    for (const auto& t : elements)
-      for (int a = 0; a < n; ++a)
-        for (int b = 0; b < n; ++b)
-          for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) {
-              const int r = dof_[3 * t.nodes[a] + i], c = dof_[3 * t.nodes[b] + j];
-              if (r < 0 || c < 0 || (upper_only && r > c)) continue;
-              trip.emplace_back(r, c, 1.0);
-            }
-    SpMat A(n_free_, n_free_);
-    A.setFromTriplets(trip.begin(), trip.end());
-    A.makeCompressed();
-    return A;
-  };
+template <class Rest>
+QuasiStaticSolver::SpMat QuasiStaticSolver::tangent_pattern(const std::vector<Rest>& elements, bool upper_only) const {
+  constexpr int n = ElementKernel<Rest>::kNodes, m = 3 * n;
+  std::vector<Eigen::Triplet<double, int>> trip;
+  trip.reserve(elements.size() * m * m);
+  for (const auto& t : elements)
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b)
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) {
+            const int r = dof_[3 * t.nodes[a] + i], c = dof_[3 * t.nodes[b] + j];
+            if (r < 0 || c < 0 || (upper_only && r > c)) continue;
+            trip.emplace_back(r, c, 1.0);
+          }
+  SpMat A(n_free_, n_free_);
+  A.setFromTriplets(trip.begin(), trip.end());
+  A.makeCompressed();
+  return A;
+}
 
-  // Fill-reducing ordering of the unknowns, applied once to the numbering so
-  // that the factorisation itself needs no permutation (and no copy).
-  {
-    const SpMat full = build_pattern(false);
-    Eigen::AMDOrdering<int> amd;
-    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> pinv;
-    amd(full, pinv);
-    if (pinv.size() == n_free_) {
-      const Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> p = pinv.inverse();
-      for (auto& d : dof_)
-        if (d >= 0) d = p.indices()[d];
-    }
-  }
-  K_ = build_pattern(true);
-  std::fill(K_.valuePtr(), K_.valuePtr() + K_.nonZeros(), 0.0);
+template <class Rest>
+void QuasiStaticSolver::order_unknowns(const std::vector<Rest>& elements) {
+  // A fill-reducing ordering (AMD), applied once to the numbering so that
+  // the factorisation itself needs no permutation (and no copy).
+  const SpMat full = tangent_pattern(elements, false);
+  Eigen::AMDOrdering<int> amd;
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> pinv;
+  amd(full, pinv);
+  if (pinv.size() != n_free_) return;
+  const Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> p = pinv.inverse();
+  for (auto& d : dof_)
+    if (d >= 0) d = p.indices()[d];
+}
 
+template <class Rest>
+void QuasiStaticSolver::map_element_slots(const std::vector<Rest>& elements) {
   // Where each element stiffness entry lands in K_.
+  constexpr int n = ElementKernel<Rest>::kNodes, m = 3 * n;
   slots_.assign(elements.size() * m * m, -1);
   for (std::size_t e = 0; e < elements.size(); ++e) {
     const auto& t = elements[e];
@@ -134,30 +163,27 @@ void QuasiStaticSolver::setup(const std::vector<Rest>& elements, const std::vect
             slots_[e * m * m + (3 * a + i) * m + (3 * b + j)] = static_cast<int>(it - K_.innerIndexPtr());
           }
   }
-  ldlt_.analyzePattern(K_);
-  if (ldlt_.info() != Eigen::Success) throw std::invalid_argument("tangent pattern analysis failed");
-  // Upper triangle, sorted rows: each column's last entry is its diagonal
-  // (always present: a free dof couples with itself).
-  diagonal_slots_.resize(static_cast<std::size_t>(n_free_));
-  for (int c = 0; c < n_free_; ++c) diagonal_slots_[c] = K_.outerIndexPtr()[c + 1] - 1;
-  K_values_.setZero(K_.nonZeros());
+}
 
+template <class Rest>
+void QuasiStaticSolver::index_node_elements(const std::vector<Rest>& elements) {
   // Which elements use each node (kept_gradient re-evaluates those of the nodes that moved).
+  constexpr int n = ElementKernel<Rest>::kNodes;
   node_elements_start_.assign(static_cast<std::size_t>(node_count_) + 1, 0);
   for (const auto& t : elements)
     for (int a = 0; a < n; ++a) ++node_elements_start_[static_cast<std::size_t>(t.nodes[a]) + 1];
   for (int k = 0; k < node_count_; ++k) node_elements_start_[k + 1] += node_elements_start_[k];
   node_elements_.resize(static_cast<std::size_t>(node_elements_start_.back()));
-  {
-    std::vector<int> fill(node_elements_start_.begin(), node_elements_start_.end() - 1);
-    for (std::size_t e = 0; e < elements.size(); ++e)
-      for (int a = 0; a < n; ++a) node_elements_[fill[elements[e].nodes[a]]++] = static_cast<int>(e);
-  }
-  element_forces_.assign(elements.size() * m, 0.0);
-  element_marked_.assign(elements.size(), 0);
-  moved_elements_.reserve(elements.size());
-  gradient_x_.setZero(3 * node_count_);
+  std::vector<int> fill(node_elements_start_.begin(), node_elements_start_.end() - 1);
+  for (std::size_t e = 0; e < elements.size(); ++e)
+    for (int a = 0; a < n; ++a) node_elements_[fill[elements[e].nodes[a]]++] = static_cast<int>(e);
+}
 
+void QuasiStaticSolver::size_work_buffers(std::size_t element_count, int element_dofs) {
+  element_forces_.assign(element_count * static_cast<std::size_t>(element_dofs), 0.0);
+  element_marked_.assign(element_count, 0);
+  moved_elements_.reserve(element_count);
+  gradient_x_.setZero(3 * node_count_);
   grad_.setZero(3 * node_count_);
   r_.setZero(n_free_);
   r_trial_.setZero(n_free_);
@@ -241,10 +267,10 @@ double QuasiStaticSolver::energy_of(const std::vector<Rest>& elements, const Eig
 }
 
 template <class Rest>
-bool QuasiStaticSolver::assemble(const std::vector<Rest>& elements, const Eigen::VectorXd& x) {
+bool QuasiStaticSolver::assemble(const std::vector<Rest>& elements, const Eigen::VectorXd& x, SpMat& K) const {
   constexpr int n = ElementKernel<Rest>::kNodes, m = 3 * n;
-  double* v = K_.valuePtr();
-  std::fill(v, v + K_.nonZeros(), 0.0);
+  double* v = K.valuePtr();
+  std::fill(v, v + K.nonZeros(), 0.0);
   std::array<Eigen::Vector3d, n> xe;
   Eigen::Matrix<double, 3, n> f;
   Eigen::Matrix<double, m, m> Ke;
@@ -287,22 +313,34 @@ double QuasiStaticSolver::residual(const Eigen::VectorXd& x, const Eigen::Vector
 }
 
 void QuasiStaticSolver::set_contact(const TableContact* contact) {
+  drop_background();  // it reads the contact
   contact_ = contact;
   tangent_valid_ = false;
   contact_update_.reserve(contact ? n_free_ : 0, contact ? options_.contact_rank : 0);
   active_.assign(contact ? static_cast<std::size_t>(n_free_) : 0, 0);
+  active_job_.assign(active_.size(), 0);
+}
+
+bool QuasiStaticSolver::assemble_tangent(const Eigen::VectorXd& x, SpMat& K) const {
+  if (!(tets10_.empty() ? assemble(tets_, x, K) : assemble(tets10_, x, K))) return false;
+  if (contact_) contact_->add_tangent(x, dof_, diagonal_slots_, K.valuePtr());
+  return true;
+}
+
+void QuasiStaticSolver::restart_contact_correction(double k) {
+  factor_spring_ = k;
+  contact_update_.refactored(factor_spring_, active_);
 }
 
 bool QuasiStaticSolver::factorize(const Eigen::VectorXd& x) {
-  if (!(tets10_.empty() ? assemble(tets_, x) : assemble(tets10_, x))) return false;
-  if (contact_) contact_->add_tangent(x, dof_, diagonal_slots_, K_.valuePtr());
-  ldlt_.factorize_in_place(K_);
+  if (job_posted_) job_superseded_ = true;  // this one is fresher than the job's
+  if (!assemble_tangent(x, K_)) return false;
+  ldlt_->factorize_in_place(K_);
   ++factorizations_total_;
-  tangent_valid_ = ldlt_.info() == Eigen::Success;
+  tangent_valid_ = ldlt_->info() == Eigen::Success;
   if (tangent_valid_ && corrects_contact()) {  // the correction starts again from this active set
     contact_->mark_active(x, dof_, active_);
-    factor_spring_ = contact_->spring();
-    contact_update_.refactored(factor_spring_, active_);
+    restart_contact_correction(contact_->spring());
   }
   return tangent_valid_;
 }
@@ -310,17 +348,91 @@ bool QuasiStaticSolver::factorize(const Eigen::VectorXd& x) {
 bool QuasiStaticSolver::follow_contact(const Eigen::VectorXd& x) {
   if (contact_->spring() != factor_spring_) return false;  // every contact diagonal is off: refactorise
   contact_->mark_active(x, dof_, active_);
-  return contact_update_.update(active_, ldlt_);
+  return contact_update_.update(active_, *ldlt_);
 }
 
 void QuasiStaticSolver::newton_direction() {
-  dx_ = ldlt_.solve(r_);
+  dx_ = ldlt_->solve(r_);
   if (corrects_contact()) contact_update_.correct(dx_);
   dx_ = -dx_;
 }
 
+bool QuasiStaticSolver::refresh_tangent(const Eigen::VectorXd& x, SolveStats& st) {
+  // A fresh tangent at x and the Newton direction through it; false (with
+  // the failure noted) if it cannot be factorised.
+  if (!factorize(x)) {
+    st.failure = "the tangent could not be factorised";
+    return false;
+  }
+  ++st.factorizations;
+  excused_ = 0;
+  newton_direction();
+  return true;
+}
+
+bool QuasiStaticSolver::wants_refresh(const Eigen::VectorXd& x) {
+  if (options_.tangent == Tangent::Always || !tangent_valid_) return true;
+  bool contact_moved = false;  // the active set at x differs from the one at the last iterate
+  if (corrects_contact()) {
+    if (!follow_contact(x)) return true;
+    contact_moved = contact_update_.changed();
+  }
+  if (last_ratio_ <= options_.refresh_ratio) return false;
+  // A step that contracted badly asks for a fresh tangent, unless nodes
+  // touched or left the table in it: a kink of the penalty that no tangent
+  // foresees, which the corrected one now includes. A few such steps in a
+  // row: the elastic part is stale too.
+  if (contact_moved && excused_ < kMaxExcused) {
+    ++excused_;
+    return false;
+  }
+  // In the background the fresher tangent is on its way (or is started
+  // now): the steps go on with the kept one until it is handed over.
+  if (background()) {
+    if (!job_posted_) start_background(x);
+    return false;
+  }
+  return true;
+}
+
+bool QuasiStaticSolver::line_search(Eigen::VectorXd& x, const Eigen::VectorXd& f_ext, double& rnorm, bool fresh,
+                                    SolveStats& st, bool& failed) {
+  // Backtracking from the full step while the residual does not decrease;
+  // a direction through a stale tangent is first retried through a fresher
+  // one (the background's if one is on its way, else a refactorisation).
+  double alpha = 1.0;
+  for (int ls = 0; ls < 30; ++ls) {
+    x_trial_ = x;
+    for (int g = 0; g < 3 * node_count_; ++g)
+      if (const int d = dof_[g]; d >= 0) x_trial_[g] += alpha * dx_[d];
+    const double trial = residual(x_trial_, f_ext, r_trial_);
+    if (trial < rnorm) {
+      last_ratio_ = trial / rnorm;
+      x.swap(x_trial_);
+      r_.swap(r_trial_);
+      rnorm = trial;
+      return true;
+    }
+    if (!fresh) {
+      if (job_posted_ && hand_over(st) && (!corrects_contact() || follow_contact(x))) {
+        newton_direction();
+      } else if (!refresh_tangent(x, st)) {
+        failed = true;
+        return false;
+      }
+      fresh = true;
+      alpha = 1.0;
+      continue;
+    }
+    alpha *= 0.5;
+  }
+  return false;
+}
+
 SolveStats QuasiStaticSolver::solve(Eigen::VectorXd& x, const Eigen::VectorXd& f_ext) {
   SolveStats st;
+  ++steps_;
+  if (job_posted_ && steps_ >= job_due_) hand_over(st);
   const double tol = absolute_tolerance();
   double rnorm = residual(x, f_ext, r_);
   st.residual = rnorm;
@@ -328,73 +440,19 @@ SolveStats QuasiStaticSolver::solve(Eigen::VectorXd& x, const Eigen::VectorXd& f
     st.failure = "an element is inverted at the start of the step";
     return st;
   }
-  auto step_to = [&](double alpha) {
-    x_trial_ = x;
-    for (int g = 0; g < 3 * node_count_; ++g)
-      if (const int d = dof_[g]; d >= 0) x_trial_[g] += alpha * dx_[d];
-  };
-  // A fresh tangent at x and the Newton direction through it; false (with
-  // the failure noted) if it cannot be factorised.
-  auto refresh_tangent = [&] {
-    if (!factorize(x)) {
-      st.failure = "the tangent could not be factorised";
-      return false;
-    }
-    ++st.factorizations;
-    excused_ = 0;
-    newton_direction();
-    return true;
-  };
   for (int it = 0; it < options_.max_iterations; ++it) {
-    if (rnorm <= tol) {
-      st.converged = true;
-      break;
-    }
-    bool refresh = options_.tangent == Tangent::Always || !tangent_valid_;
-    bool contact_moved = false;  // the active set at x differs from the one at the last iterate
-    if (!refresh && corrects_contact()) {
-      refresh = !follow_contact(x);
-      contact_moved = contact_update_.changed();
-    }
-    // A step that contracted badly asks for a fresh tangent, unless nodes
-    // touched or left the table in it: a kink of the penalty that no tangent
-    // foresees, which the corrected one now includes. A few such steps in a
-    // row: the elastic part is stale too.
-    if (!refresh && last_ratio_ > options_.refresh_ratio) {
-      if (contact_moved && excused_ < kMaxExcused)
-        ++excused_;
-      else
-        refresh = true;
-    }
-    if (refresh && !refresh_tangent()) return st;
+    if (rnorm <= tol) break;
+    const bool refresh = wants_refresh(x);
+    if (refresh && !refresh_tangent(x, st)) return st;
     if (!refresh) newton_direction();
-    bool fresh = refresh;  // the direction comes from a tangent at x
-    double alpha = 1.0, trial = std::numeric_limits<double>::infinity();
-    bool accepted = false;
-    for (int ls = 0; ls < 30; ++ls) {
-      step_to(alpha);
-      trial = residual(x_trial_, f_ext, r_trial_);
-      if (trial < rnorm) {
-        accepted = true;
-        break;
-      }
-      if (!fresh) {  // a stale tangent: refresh it and retry a full step
-        if (!refresh_tangent()) return st;
-        fresh = true;
-        alpha = 1.0;
-        continue;
-      }
-      alpha *= 0.5;
-    }
-    if (!accepted) {
-      st.failure = "the line search found no smaller residual";
+    bool failed = false;
+    if (!line_search(x, f_ext, rnorm, refresh, st, failed)) {
+      if (!failed) st.failure = "the line search found no smaller residual";
       break;
     }
-    last_ratio_ = trial / rnorm;
     if (last_ratio_ <= options_.refresh_ratio) excused_ = 0;
-    x.swap(x_trial_);
-    r_.swap(r_trial_);
-    rnorm = trial;
+    // An ageing tangent: its successor is factorised in the background from here.
+    if (background() && !job_posted_ && last_ratio_ > options_.prefetch_ratio) start_background(x);
     ++st.iterations;
     st.residual = rnorm;
   }

@@ -14,7 +14,7 @@ double QuasiStaticSolver::potential(const Eigen::VectorXd& x, const Eigen::Vecto
 }
 
 bool QuasiStaticSolver::is_stable(const Eigen::VectorXd& x) {
-  const bool ok = factorize(x) && ldlt_.min_pivot() > 0;
+  const bool ok = factorize(x) && ldlt_->min_pivot() > 0;
   tangent_valid_ = false;  // factorised at x, which need not be the next solve's start
   return ok;
 }
@@ -27,10 +27,10 @@ bool QuasiStaticSolver::factorize_shifted(double shift) {
     for (int k : diagonal_slots_) dmax = std::max(dmax, std::abs(v[k]));
     for (int k : diagonal_slots_) v[k] += shift * dmax;
   }
-  ldlt_.factorize_in_place(K_);
+  ldlt_->factorize_in_place(K_);
   ++factorizations_total_;
   // LDLᵀ without pivoting: positive definite iff every pivot is positive.
-  return ldlt_.info() == Eigen::Success && ldlt_.min_pivot() > 0;
+  return ldlt_->info() == Eigen::Success && ldlt_->min_pivot() > 0;
 }
 
 SolveStats QuasiStaticSolver::solve_robust(Eigen::VectorXd& x, const Eigen::VectorXd& f_ext) {
@@ -55,7 +55,7 @@ SolveStats QuasiStaticSolver::solve_robust(Eigen::VectorXd& x, const Eigen::Vect
     std::copy(K_.valuePtr(), K_.valuePtr() + K_.nonZeros(), K_values_.data());
     // Unstable (indefinite) tangent: shift it until it is positive definite,
     // which turns the Newton step into a descent direction of the energy.
-    bool definite = ldlt_.info() == Eigen::Success && ldlt_.min_pivot() > 0;
+    bool definite = ldlt_->info() == Eigen::Success && ldlt_->min_pivot() > 0;
     for (double shift = 1e-6; !definite && shift <= 1e3; shift *= 10) {
       definite = factorize_shifted(shift);
       ++st.factorizations;
@@ -65,7 +65,7 @@ SolveStats QuasiStaticSolver::solve_robust(Eigen::VectorXd& x, const Eigen::Vect
       st.failure = "no positive definite shift of the tangent was found";
       return st;
     }
-    dx_ = ldlt_.solve(r_);
+    dx_ = ldlt_->solve(r_);
     dx_ = -dx_;
     const double slope = r_.dot(dx_);  // directional derivative of the potential (< 0)
     double alpha = 1.0, trial = std::numeric_limits<double>::infinity();
