@@ -86,6 +86,9 @@ void QuasiStaticSolver::setup(const std::vector<Rest>& elements, const std::vect
   for (auto& factor : factors_) {
     factor.analyzePattern(K_);
     if (factor.info() != Eigen::Success) throw std::invalid_argument("tangent pattern analysis failed");
+    // A first numeric factorisation sizes D (Eigen allocates it there, not in
+    // analyzePattern): of the zero matrix, which fails, but not in the loop.
+    factor.factorize_in_place(K_);
   }
   // Upper triangle, sorted rows: each column's last entry is its diagonal
   // (always present: a free dof couples with itself).

@@ -60,17 +60,16 @@ struct SolverOptions {
   // change the ratio test catches, as without the correction.
   int contact_rank = 64;
   // Adaptive: where refreshed factorisations are computed. Background: a step
-  // whose iteration contracts the residual by less than prefetch_ratio (an
-  // ageing tangent) starts a factorisation at its iterate on a helper
-  // thread; the steps go on with the kept one, and the new one replaces it
-  // at the start of the handover_steps-th solve() after (waiting for it if it
-  // is late), or earlier in a step that cannot go on without a fresher
-  // tangent (its stale step found no smaller residual). Each point depends
-  // only on the numbers and on the count of solve() calls, never on the
-  // threads' timing: the results are the same bits on a loaded machine.
+  // whose iteration leaves more than prefetch_ratio of the residual (an
+  // ageing tangent; refresh_ratio's value is where the inline solver would
+  // refactorise) starts a factorisation at its iterate on a helper thread; the steps go on with the kept one, and the
+  // new one replaces it at the start of the handover_steps-th solve() after (waiting for it if it is late), or earlier
+  // in a step that cannot go on without a fresher tangent (its stale step found no smaller residual). Each point
+  // depends only on the numbers and on the count of solve() calls, never on the threads' timing: the results are the
+  // same bits on a loaded machine.
   Refactor refactor = Refactor::Inline;
   int handover_steps = 8;
-  double prefetch_ratio = 0.01;
+  double prefetch_ratio = 0.05;
 };
 
 struct SolveStats {
