@@ -64,9 +64,11 @@ int inspect_command(const CommonOptions& common, const std::string& name, bool j
 // each block's η beside its target — with nothing commanded (probe_command.cpp).
 int probe_command(const CommonOptions& common, const std::string& config, const std::vector<std::string>& overrides);
 // A reachable target: the simulated object deformed by a fixed velocity v
-// held for T s, then x and η printed there (find_target_command.cpp).
+// held for T s, then x and η printed there (find_target_command.cpp). With
+// `keep_dir` the probe run's outputs are kept there (its log.csv holds the
+// tracked points s(T): a contour target's outline, for figures).
 int find_target_command(const CommonOptions& common, const std::string& config, const std::string& velocity,
-                        double seconds, const std::vector<std::string>& overrides);
+                        double seconds, const std::vector<std::string>& overrides, const std::string& keep_dir = "");
 struct ConformanceCommandOptions {
   std::string target;                  // library file or component name
   std::uint64_t seed = 1;              // --seed

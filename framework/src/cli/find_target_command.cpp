@@ -9,7 +9,10 @@
 // lifted for the probe run). The camera renders every cycle (fps 250, or
 // $FPS: 1 / task.period for the paper's 4 ms) so the last frame shows the
 // last pose. With several [[robots]], V has one entry per coordinate of x,
-// the robots' axes in the order of their tables.
+// the robots' axes in the order of their tables. `--out DIR` keeps the
+// probe run there (a run's outputs: log.csv with the tracked points s(T), the
+// outline a contour target was recorded from); without it the run goes to a
+// temporary directory that is removed.
 #include "cli/commands.hpp"
 
 #include <softservo/csv.hpp>
@@ -88,13 +91,23 @@ void print_result(const std::string& log) {
 }  // namespace
 
 int find_target_command(const CommonOptions& common, const std::string& config, const std::string& velocity,
-                        double seconds, const std::vector<std::string>& overrides) {
-  std::string out = (std::filesystem::temp_directory_path() / "softservo-find-target-XXXXXX").string();
-  if (!::mkdtemp(out.data())) {
-    std::cerr << "error: cannot make a directory for the probe run in " << out << "\n";
+                        double seconds, const std::vector<std::string>& overrides, const std::string& keep_dir) {
+  std::string out = keep_dir;
+  std::error_code ec;
+  if (!keep_dir.empty() && std::filesystem::exists(keep_dir, ec) && !std::filesystem::is_empty(keep_dir, ec)) {
+    // Its summary.json would be read as this probe's: never mix two runs.
+    std::cerr << "error: " << keep_dir << " is not empty: find-target --out needs a new or empty directory\n";
     return kExitUsage;
   }
+  if (out.empty()) {
+    out = (std::filesystem::temp_directory_path() / "softservo-find-target-XXXXXX").string();
+    if (!::mkdtemp(out.data())) {
+      std::cerr << "error: cannot make a directory for the probe run in " << out << "\n";
+      return kExitUsage;
+    }
+  }
   const auto cleanup = [&] {
+    if (!keep_dir.empty()) return;  // asked for: the probe run stays
     std::error_code ec;
     std::filesystem::remove_all(out, ec);
   };

@@ -132,6 +132,7 @@ struct AuthorToolsCli {
   std::string target_config, target_velocity;
   double target_seconds = 0;
   std::vector<std::string> target_overrides;
+  std::string target_out;
   CLI::App* probe_cmd = nullptr;
   CLI::App* target_cmd = nullptr;
 };
@@ -151,6 +152,8 @@ void add_author_tools(CLI::App& app, AuthorToolsCli& t) {
       ->required();
   t.target_cmd->add_option("seconds", t.target_seconds, "T, s")->required()->check(CLI::PositiveNumber);
   t.target_cmd->add_option("--set", t.target_overrides, "override KEY=VALUE (repeatable)");
+  t.target_cmd->add_option("--out", t.target_out,
+                           "keep the probe run's outputs in this directory (log.csv, summary.json: s(T) too)");
 }
 
 // Parses the command line into the options app's commands were given; the
@@ -273,7 +276,7 @@ int main(int argc, char** argv) {
     if (*tools.probe_cmd) return probe_command(common, tools.probe_config, tools.probe_overrides);
     if (*tools.target_cmd)
       return find_target_command(common, tools.target_config, tools.target_velocity, tools.target_seconds,
-                                 tools.target_overrides);
+                                 tools.target_overrides, tools.target_out);
     if (*report_cmd) return report_command(report_runs, report_out, report_force);
     if (*identify_cmd) return identify_command(common, identify_config, identify_overrides, identify_out);
     if (*conformance_cmd) return conformance_command(common, conformance);

@@ -68,7 +68,7 @@ PointSet first_measurement(Pipeline& p, const PipelineConfig& cfg, Vector& x) {
   if (p.camera) p.camera->start();
   for (auto& rb : p.robots) rb.robot->start();
   if (p.world) p.world->start();
-  x = Vector::Zero(p.m);
+  x = Vector::Zero(p.n);  // the robots' coordinates: n of them, fewer than m when m > n
   for (auto& rb : p.robots) rb.robot->read(x.segment(rb.offset, rb.dof));
   Frame frame;
   if (p.camera && !p.camera->grab(0.0, frame)) throw Error("[camera] gave no first frame");
