@@ -17,6 +17,14 @@ if(TARGET softservo)
   softservo_add_test(test_shape_tasks SOURCES test_shape_tasks.cpp
     LIBRARIES nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus Eigen3::Eigen LABELS sim integration TIMEOUT 600
     LONG)
+  # Each configs/shape/contour_* task (m > n): its target re-recorded, the task,
+  # three noise seeds, a rolled camera's target and the task under it: whole
+  # runs, one test per task.
+  foreach(task sponge_squeeze beam_s_bend sheet_corner_lift)
+    softservo_add_test(test_contour_${task} SOURCES test_contour_${task}.cpp
+      LIBRARIES nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus Eigen3::Eigen LABELS sim integration
+      TIMEOUT 900 LONG)
+  endforeach()
   # Every configs/shape/*_ls.toml against its Broyden sibling: whole runs, ~20 s.
   softservo_add_test(test_shape_ls_contrast SOURCES test_shape_ls_contrast.cpp
     LIBRARIES nlohmann_json::nlohmann_json Eigen3::Eigen LABELS sim integration TIMEOUT 600 LONG)
