@@ -5,6 +5,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -224,6 +225,18 @@ TEST_CASE("probe prints the first measurement: dimensions, every tracked point, 
   CHECK(typo.output.find("did you mean 'gain'?") != std::string::npos);
 }
 
+TEST_CASE("probe of a task with more feature values than robot axes prints x with the robots' n coordinates") {
+  // m = 12 Fourier values, n = 2 robot coordinates: x has 2 entries, not 12.
+  const auto r = run_command(host_binary() + " probe " + source_path("configs/shape/contour_sponge_squeeze.toml"));
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK(r.output.find("m = 12 task coordinates, k = 32 tracked points") != std::string::npos);
+  const auto at = r.output.find("x (robots) = [");
+  REQUIRE(at != std::string::npos);
+  const std::string x = r.output.substr(at, r.output.find(']', at) - at);
+  CHECK(std::count(x.begin(), x.end(), ',') == 1);
+}
+
 TEST_CASE("find-target holds a velocity on the simulated object and prints x(0), x(T) and η(T)") {
   const std::string cfg = source_path("configs/sim_point_2dof.toml");
   const auto r = run_command(host_binary() + " find-target " + cfg + " '[0.01, 0.0]' 0.2");
@@ -232,4 +245,20 @@ TEST_CASE("find-target holds a velocity on the simulated object and prints x(0),
   for (const char* text : {"x(0) = [", "x(T) = [", "eta(T) = ["})
     CHECK_MESSAGE(r.output.find(text) != std::string::npos, text);
   CHECK(run_command(host_binary() + " find-target " + cfg + " '[0.01, 0.0]' -1").exit_code == 2);
+}
+
+TEST_CASE("find-target --out keeps the probe run, and refuses a directory that holds another output") {
+  const std::string cfg = source_path("configs/sim_point_2dof.toml");
+  const std::string out = std::string(SOFTSERVO_BINARY_DIR) + "/test-runs/cli-find-target-out";
+  std::filesystem::remove_all(out);
+  const auto r = run_command(host_binary() + " find-target " + cfg + " '[0.01, 0.0]' 0.2 --out " + out);
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK(r.output.find("eta(T) = [") != std::string::npos);
+  CHECK(std::filesystem::exists(out + "/log.csv"));
+  CHECK(read_text(out + "/summary.json").find("\"stop_reason\": \"timeout\"") != std::string::npos);
+  // Again into the same directory: its summary would be read as the new probe's.
+  const auto again = run_command(host_binary() + " find-target " + cfg + " '[0.01, 0.0]' 0.2 --out " + out);
+  CHECK(again.exit_code == 2);
+  CHECK(again.output.find("is not empty") != std::string::npos);
 }
