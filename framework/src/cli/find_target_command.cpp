@@ -2,7 +2,8 @@
 // reachable target η* for a simulated task. The object is deformed to a
 // known configuration x* = x(0) + V·T by a fixed velocity V held for T
 // seconds — broyden's initialisation phase with a constant v_slow that never
-// hands over, in a run that stops at T — and the features measured there
+// hands over (neither by its flow criterion nor by its timeout), in a run
+// that stops at T — and the features measured there
 // (by the task's own camera, tracker and features) are printed: x(0), x(T)
 // and η(T), to copy into the features' `target`. So CONFIG must use
 // [estimator] plugin = "broyden"; its Â is not used (the condition guard is
@@ -44,8 +45,13 @@ ChildExit probe_run(const CommonOptions& common, const std::string& config, cons
   for (const std::string& set :
        {std::string("estimator.explore=\"slow_motion\""), std::string("estimator.explore_frequency=0"),
         "estimator.v_slow=" + v, std::string("estimator.small_error=1e-12"), "estimator.explore_timeout=" + t,
-        "task.duration=" + t, std::string("safety.max_condition=1e300"),
-        std::string("world.camera.fps=") + (fps && *fps ? fps : "250")})
+        // The phase also ends once the flow error has stayed below
+        // small_error plus the measured noise's flow for explore_hold: with
+        // a noisy tracker (a contour's jitter) that bound is not tiny, and
+        // the probe handed over to the law part-way. A hold longer than
+        // the run keeps the command fixed to the end.
+        "estimator.explore_hold=" + fmt::format("{}", 2 * seconds + 1), "task.duration=" + t,
+        std::string("safety.max_condition=1e300"), std::string("world.camera.fps=") + (fps && *fps ? fps : "250")})
     argv.insert(argv.end(), {"--set", set});
   for (const auto& set : overrides) argv.insert(argv.end(), {"--set", set});
   return run_process(argv, capture_both()).exit;
