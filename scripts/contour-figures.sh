@@ -46,9 +46,9 @@ for config in configs/shape/contour_*.toml; do
   seconds=${probe##* }
   shape=closed
   grep -q '^outline *= *"open"' "$config" && shape=open
-  echo "== $name: probe [$velocity] for $seconds s, then the task"
+  echo "== $name: probe $velocity for $seconds s, then the task"
   rm -rf "$runs/${name}_target" "$runs/$name" "$runs/${name}_frames"
-  FPS=30 "$exe" find-target "$config" "[$velocity]" "$seconds" --out "$runs/${name}_target" >/dev/null
+  FPS=30 "$exe" find-target "$config" "$velocity" "$seconds" --out "$runs/${name}_target" >/dev/null
   "$exe" run "$config" --quiet --record "$runs/${name}_frames" --out "$runs/$name" ||
     echo "$name: exit status $? (did not converge)"
   outline "$runs/${name}_target/log.csv" last "$shape" >"$runs/$name.target.dat"

@@ -16,7 +16,8 @@
 #    copies its summary and figures into docs/figures/robustness/;
 #    The shape tasks (configs/shape) run too and get one report, "shape"
 #    (each narrow-LS variant X_ls.toml identified first), plus the
-#    Broyden-against-LS table and figures of scripts/shape-ls-figures.sh.
+#    Broyden-against-LS table and figures of scripts/shape-ls-figures.sh,
+#    and the contour tasks' outline figures (scripts/contour-figures.sh).
 # 5. writes docs/experiments.md: the narrative below, then each report, then
 #    the robustness study's summary when docs/figures/robustness/ has one.
 # With SOFTSERVO_PAPER=0 the paper's runs and reports (steps 1-3 for
@@ -85,6 +86,9 @@ if [[ $paper == 1 ]]; then
 fi
 report shape "${shapes[@]}"
 scripts/shape-ls-figures.sh "$runs" > docs/figures/shape/ls_contrast.md
+# the contour tasks' start and end outlines over the camera image (reruns
+# each contour task with --record, and its target's probe)
+scripts/contour-figures.sh "$build" "$runs/contour"
 
 if [[ ${SOFTSERVO_ROBUSTNESS:-0} == 1 ]]; then
   echo "== robustness study (configs/studies/robustness.toml)"
@@ -134,6 +138,7 @@ section() { cat "docs/figures/$1/report.md"; }
   echo "### Generated tables and figures"
   echo
   section shape
+  sed -n '/^<!-- narrative: contour -->$/,/^<!-- end -->$/p' docs/experiments.in.md | sed '1d;$d'
   sed -n '/^<!-- narrative: outro -->$/,/^<!-- end -->$/p' docs/experiments.in.md | sed '1d;$d'
 } > docs/experiments.md
 echo "wrote docs/experiments.md"
