@@ -4,8 +4,9 @@
 # the tracked outline (green) and the target outline (magenta, dashed) drawn
 # over it, into docs/figures/contour_tasks/<task>.png.
 #
-#   scripts/contour-figures.sh [BUILD_DIR] [RUNS_DIR]     (default: build, runs/contour)
+#   scripts/contour-figures.sh [BUILD_DIR] [RUNS_DIR] [TASK...]   (default: build, runs/contour, every task)
 #
+# (TASK: a config's name, contour_beam_s_bend; only those are made again.)
 # The target outline is the tracked outline s(T) of the probe run the
 # target was recorded from: each config's header names its command,
 # `softservo find-target CONFIG V T`, which this script runs again with
@@ -16,6 +17,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
 runs=${2:-runs/contour}
+shift $(( $# < 2 ? $# : 2 ))
 exe=$build/bin/softservo
 [[ -x $exe ]] || { echo "error: $exe not found (build first)" >&2; exit 2; }
 out=docs/figures/contour_tasks
@@ -38,7 +40,14 @@ outline() {  # LOG first|last closed|open
     }' "$1"
 }
 
-for config in configs/shape/contour_*.toml; do
+configs=()
+if [[ $# -gt 0 ]]; then
+  for task in "$@"; do configs+=("configs/shape/$task.toml"); done
+else
+  configs=(configs/shape/contour_*.toml)
+fi
+for config in "${configs[@]}"; do
+  [[ -f $config ]] || { echo "error: $config not found" >&2; exit 2; }
   name=$(basename "$config" .toml)
   probe=$(grep -o 'softservo find-target [^ ]* "[^"]*" [0-9.]*' "$config" | head -n 1) ||
     { echo "error: $config names no find-target command in its header" >&2; exit 2; }
