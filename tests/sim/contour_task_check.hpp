@@ -45,11 +45,18 @@ inline void print_outcome(const std::string& what, const nlohmann::json& s) {
               s.value("wall_time_s", -1.0));
 }
 
-// x(end) − x(0) of a run, m.
+// x(end) − x(0) of a run, m; and its last Â is m × n (m > n), finite.
 inline Eigen::VectorXd moved(const std::string& dir) {
   const auto log = simtest::read_log(dir);
   REQUIRE(log.size() > 1);
-  return simtest::robot_x(log.back()) - simtest::robot_x(log.front());
+  const Eigen::VectorXd x0 = simtest::robot_x(log.front()), x1 = simtest::robot_x(log.back());
+  const Eigen::MatrixXd A = simtest::jacobian(log.back());
+  const auto summary = nlohmann::json::parse(std::ifstream(dir + "/summary.json"));
+  CHECK(A.rows() == summary.value("m", -1));
+  CHECK(A.cols() == x0.size());
+  CHECK(A.rows() > A.cols());
+  CHECK(A.allFinite());
+  return x1 - x0;
 }
 
 // Runs the task with `sets`, checks it converged and ended within 2 mm of

@@ -35,10 +35,12 @@ inline std::vector<LogRow> read_log(const std::string& dir) {
   return rows;
 }
 
-// The matrix logged as columns A<i><j> (row i, column j): its size is read
-// from the columns there are, so any m × n the log holds.
+// The matrix logged as columns A<i><j> (row i, column j; A<i>_<j> when m or
+// n exceeds 10, as log.csv names them): its size is read from the columns
+// there are, so any m × n the log holds.
 inline Eigen::MatrixXd jacobian(const LogRow& row) {
-  const auto column = [](int i, int j) { return "A" + std::to_string(i) + std::to_string(j); };
+  const std::string sep = row.count("A0_0") ? "_" : "";
+  const auto column = [&](int i, int j) { return "A" + std::to_string(i) + sep + std::to_string(j); };
   int m = 0, n = 0;
   while (row.count(column(m, 0))) ++m;
   while (row.count(column(0, n))) ++n;
