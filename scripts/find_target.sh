@@ -9,7 +9,7 @@
 #
 # The fixed command is the broyden estimator's initialisation phase with a
 # constant v_slow (explore = "slow_motion", explore_frequency = 0) that never
-# hands over (small_error tiny, explore_timeout = T) and a run that stops at
+# hands over (small_error tiny, explore_hold longer than the run, explore_timeout = T) and a run that stops at
 # T; so CONFIG must use [estimator] plugin = "broyden" (its Â is not used:
 # the condition guard is lifted for the probe). The camera renders
 # every cycle (fps = 1/period) so the last frame shows the last pose.
