@@ -207,8 +207,10 @@ int main(int argc, char** argv) {
   const std::vector<std::string> sets(argv + 1, argv + argc);
   Registry registry;
   registry.add_directory(SOFTSERVO_PLUGIN_DIR);
-  for (const char* config : {"configs/shape/beam_s_bend.toml", "configs/shape/beam_two_grippers.toml",
-                             "configs/shape/plate_edge_lift.toml", "configs/shape/plate_corner_lift.toml"})
+  for (const char* config :
+       {"configs/shape/beam_s_bend.toml", "configs/shape/beam_two_grippers.toml", "configs/shape/plate_edge_lift.toml",
+        "configs/shape/plate_corner_lift.toml", "configs/shape/contour_beam_s_bend.toml",
+        "configs/shape/contour_sheet_corner_lift.toml", "configs/shape/contour_sponge_squeeze.toml"})
     try {
       shape_task(registry, config, sets);
     } catch (const std::exception& e) {

@@ -247,8 +247,10 @@ int main() {
   task("task: as above, tangent=always", {{"solver.tangent", std::string("always")}}, Frames::Deferred, 5000);
   // Whole pipelines through the host: the default task (goal 50x) and every shape task (goal 20x).
   host_run("configs/sim_point_2dof.toml", 5);
-  for (const char* shape : {"configs/shape/beam_s_bend.toml", "configs/shape/beam_two_grippers.toml",
-                            "configs/shape/plate_edge_lift.toml", "configs/shape/plate_corner_lift.toml"})
+  for (const char* shape :
+       {"configs/shape/beam_s_bend.toml", "configs/shape/beam_two_grippers.toml", "configs/shape/plate_edge_lift.toml",
+        "configs/shape/plate_corner_lift.toml", "configs/shape/contour_beam_s_bend.toml",
+        "configs/shape/contour_sheet_corner_lift.toml", "configs/shape/contour_sponge_squeeze.toml"})
     host_run(shape, 3);
   return 0;
 }
