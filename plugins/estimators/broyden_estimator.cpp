@@ -54,13 +54,18 @@ BroydenEstimator::BroydenEstimator(const Context& ctx, const BroydenOptions& c)
   innovation_ = Vector::Zero(m_);
 }
 
-RuleStep BroydenEstimator::correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm, int cycles) {
+RuleStep BroydenEstimator::correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm, int cycles, double weight) {
   settings_.max_norm = max_norm;
   // A secant over k cycles stands for k per-cycle steps along about the same
   // δx, which would shrink the innovation along it by (1 − Γ)^k; but it is
   // one noisy pair, not k, so it counts for at most kMaxSecantCycles of them
   // (with the full (1 − Γ)^k, fig15b's small angle rows went ill-conditioned).
-  settings_.gain = 1.0 - std::pow(1.0 - gain_, std::clamp(cycles, 1, kMaxSecantCycles));
+  // A secant the dead zone held back for its whole horizon comes with its SNR
+  // weight w < 1 instead (snr_weight.hpp): the weight, not the cap, is then
+  // what keeps one noisy pair from setting Â, so it counts for w × all its k
+  // steps. (w = 1: the capped rule above, bit for bit.)
+  const int steps = weight == 1.0 ? std::clamp(cycles, 1, kMaxSecantCycles) : std::max(cycles, 1);
+  settings_.gain = weight * (1.0 - std::pow(1.0 - gain_, steps));
   switch (broyden_update(A_, deta_f, dx_f, settings_, innovation_)) {
     case BroydenStep::Updated:
       return RuleStep::Updated;

@@ -25,7 +25,7 @@ class BroydenEstimator final : public OnlineEstimator {
 
  private:
   BroydenEstimator(const Context& ctx, const BroydenOptions& options);
-  RuleStep correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm, int cycles) override;
+  RuleStep correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm, int cycles, double weight) override;
 
   BroydenSettings settings_;
   double gain_;  // Γ of one cycle

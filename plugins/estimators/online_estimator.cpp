@@ -1,5 +1,7 @@
 #include "estimators/online_estimator.hpp"
 
+#include "estimators/snr_weight.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -56,7 +58,8 @@ const SettingsSpec<OnlineSettings>& OnlineSettings::spec() {
         .unit("s")
         .doc(
             "under noise, pairs the dead zone refuses are summed into one secant over up to "
-            "this long, applied once it clears the dead zone; 0 = refused pairs are dropped");
+            "this long, applied once it clears the dead zone, or at the end of it with the weight "
+            "(signal / (dead_zone × noise))² (docs/methods.md); 0 = refused pairs are dropped");
     s.field("noise_window", &S::noise_window)
         .def(std::int64_t{250})
         .range(8, 100000)
@@ -114,9 +117,21 @@ void OnlineEstimator::reset(VectorCRef /*eta0*/, VectorCRef x0) {
               : initial_given_ && phase_.kind() == InitialisationPhase::Kind::None ? 10.0 * A0_.norm()
                                                                                    : 0.0;
   last_step_ = RuleStep::Skipped;
+  last_weight_ = 0.0;
   clear_secant();
   flow_average_.setZero();
   restart();
+}
+
+bool OnlineEstimator::relearn(VectorCRef /*eta*/, VectorCRef x) {
+  if (phase_.kind() == InitialisationPhase::Kind::None) return false;
+  // What the rule has gathered belongs to the estimate that stopped
+  // predicting the motion: it starts afresh from what the phase measures.
+  phase_.reset(x);
+  clear_secant();
+  flow_average_.setZero();
+  restart();
+  return true;
 }
 
 void OnlineEstimator::clear_secant() {
@@ -181,7 +196,10 @@ void OnlineEstimator::correct_from_secant(const Vector& deta_f, const Vector& dx
     clear_secant();
     return;
   }
-  if (secant_cycles_ >= secant_cycles_max_) clear_secant();  // too old: the plant may have moved on
+  if (secant_cycles_ >= secant_cycles_max_) {  // too old: the plant may have moved on
+    correct_weighted(slow_motion);
+    clear_secant();
+  }
   secant_deta_ += deta_f;
   secant_dx_ += dx_f;
   ++secant_cycles_;
@@ -195,12 +213,27 @@ void OnlineEstimator::correct_from_secant(const Vector& deta_f, const Vector& dx
   const bool below_noise = !slow_motion && dead_zone_ > 0.0 && noise > 0.0 && excitation < dead_zone_ * noise;
   const bool noise_unknown = dead_zone_ > 0.0 && (!noise_.measured() || noise_.fresh_samples() < kNoiseSamples);
   if (below_noise || noise_unknown) return;
-  last_step_ = correct(secant_deta_, secant_dx_, max_norm_, secant_cycles_);
+  last_weight_ = 1.0;
+  last_step_ = correct(secant_deta_, secant_dx_, max_norm_, secant_cycles_, 1.0);
   clear_secant();
 }
 
+void OnlineEstimator::correct_weighted(bool slow_motion) {
+  // Only a secant the dead zone held back for its whole horizon comes here;
+  // without noise (or before it is measured) nothing was held back.
+  if (slow_motion || dead_zone_ <= 0.0 || !noise_.measured() || noise_.fresh_samples() < kNoiseSamples) return;
+  const double step = secant_dx_.norm();
+  const double noise = secant_cycles_ == 1 ? noise_norm_ : std::max(noise_norm_, level_noise_);
+  if (!(step >= min_step_ && step > 0.0) || !(noise > 0.0)) return;
+  predicted_secant_.noalias() = A_ * secant_dx_;
+  const double w = snr_weight(secant_deta_.norm(), predicted_secant_.norm(), noise, dead_zone_);
+  if (!(w > 0.0)) return;
+  last_weight_ = w;
+  last_step_ = correct(secant_deta_, secant_dx_, max_norm_, secant_cycles_, w);
+}
+
 std::vector<std::string> OnlineEstimator::log_columns() const {
-  std::vector<std::string> names{"flow_error", "exploring", "updated", "noise"};
+  std::vector<std::string> names{"flow_error", "exploring", "updated", "noise", "weight"};
   for (auto& n : rule_log_columns()) names.push_back(n);
   return names;
 }
@@ -210,7 +243,8 @@ void OnlineEstimator::log_values(VectorRef out) const {
   out(1) = phase_.active() ? 1.0 : 0.0;
   out(2) = last_step_ == RuleStep::Updated ? 1.0 : last_step_ == RuleStep::Bounded ? 2.0 : 0.0;
   out(3) = noise_norm_;
-  if (out.size() > 4) rule_log_values(out.tail(out.size() - 4));
+  out(4) = last_weight_;
+  if (out.size() > 5) rule_log_values(out.tail(out.size() - 5));
 }
 
 }  // namespace softservo::estimators

@@ -19,6 +19,14 @@
 //     cycles. Near the target, where one cycle's flow is far below a pixel,
 //     the estimate keeps learning instead of freezing at Â(0). A sum older
 //     than `secant_horizon` s is dropped (the plant may have changed).
+//     A secant that reaches `secant_horizon` without clearing the dead zone
+//     is not dropped either but applied with a weight, its signal-to-noise
+//     ratio squared: w = (S / (dead_zone · ν))², S the part of its
+//     excitation the noise does not explain (snr_weight.hpp). A pair that
+//     clears the dead zone, and every pair without noise, has w = 1: the
+//     rule applies it as before; a weak one moves Â by w of a full step, so
+//     a slow, noisy motion still teaches Â over many horizons instead of
+//     never (docs/methods.md, "Learning under noise").
 //     With the dead zone on, no rule gets a pair before the noise has been
 //     measured on 8 fresh samples: the very first δη could be pure noise over a tiny δx
 //     (a 30 fps camera's first frame: 1 px over 8 µm moved Broyden's Â 10 %
@@ -33,7 +41,8 @@
 //
 // Log columns: flow_error (η units/s), exploring (1 while the initialisation
 // runs), updated (1 = the rule applied, 2 = applied but bounded, 0 = skipped),
-// noise (ν, η units), then the rule's own columns.
+// noise (ν, η units), weight (the SNR weight of the last pair applied), then
+// the rule's own columns.
 #pragma once
 
 #include "estimators/initial_matrix.hpp"
@@ -67,12 +76,16 @@ struct OnlineSettings {
 // What one application of an update rule did.
 enum class RuleStep { Updated, Bounded, Skipped };
 
-class OnlineEstimator : public Estimator {
+class OnlineEstimator : public Estimator, public Relearnable {
  public:
   void reset(VectorCRef eta0, VectorCRef x0) final;
   void update(const EstimatorInput& in) final;
   const Matrix& jacobian() const final { return A_; }
   bool exploring(VectorRef u) final { return phase_.command(u); }
+  // [loop] The initialisation phase again, about the current x (the test
+  // motions, or slow motion); Â is kept until it overwrites it. False when
+  // no initialisation phase is configured.
+  bool relearn(VectorCRef eta, VectorCRef x) final;
   std::vector<std::string> log_columns() const final;
   void log_values(VectorRef out) const final;
 
@@ -88,9 +101,11 @@ class OnlineEstimator : public Estimator {
 
   // [loop] The rule: corrects A_ from one informative, filtered pair that
   // spans `cycles` loop cycles (1, or more for a secant accumulated under
-  // noise). It must not take ‖A_‖_F above max_norm (> 0; 0 = no bound), no
-  // allocation.
-  virtual RuleStep correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm, int cycles) = 0;
+  // noise), weighted by `weight` ∈ (0, 1]: 1 = a full step (every pair
+  // without noise, and every one that clears the dead zone), less for a
+  // secant whose signal the noise blurs (snr_weight.hpp). It must not take
+  // ‖A_‖_F above max_norm (> 0; 0 = no bound), no allocation.
+  virtual RuleStep correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm, int cycles, double weight) = 0;
   // Called by reset() after A_ = Â(0): the rule clears its own state.
   virtual void restart() {}
   virtual std::vector<std::string> rule_log_columns() const { return {}; }
@@ -107,6 +122,9 @@ class OnlineEstimator : public Estimator {
   // Adds this cycle's filtered pair to the secant and hands the sum to the
   // rule once it clears the dead zone.
   void correct_from_secant(const Vector& deta_f, const Vector& dx_f, bool slow_motion);
+  // The secant at the end of its horizon, below the dead zone: applied with
+  // its SNR weight (snr_weight.hpp).
+  void correct_weighted(bool slow_motion);
 
   double min_step_, dead_zone_, max_norm_given_;
   int secant_cycles_max_;
@@ -125,6 +143,7 @@ class OnlineEstimator : public Estimator {
   double level_noise_ = 0.0;   // noise of a difference of two filtered levels of η (a secant, an average)
   double first_weight_ = 1.0;  // weight of the filter's first sample in δη_f
   RuleStep last_step_ = RuleStep::Skipped;
+  double last_weight_ = 0.0;  // the weight of the last pair the rule got (logged)
 };
 
 }  // namespace softservo::estimators

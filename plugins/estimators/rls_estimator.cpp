@@ -47,12 +47,17 @@ RlsEstimator::RlsEstimator(const Context& ctx, const RlsOptions& c)
 
 void RlsEstimator::restart() { P_ = p0_ * Matrix::Identity(n_, n_); }
 
-RuleStep RlsEstimator::correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm, int /*cycles*/) {
+RuleStep RlsEstimator::correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm, int /*cycles*/, double weight) {
+  // Weighted least squares: a sample of weight w counts as w samples — its
+  // gain k = w P φ / (λ_w + w φᵀ P φ) — and forgets as much, λ_w = λ^w.
+  // w = 1 is the plain rule (both exactly).
+  const double lambda = weight == 1.0 ? lambda_ : std::pow(lambda_, weight);
   const double step = dx_f.norm();
   phi_ = dx_f / step;
   y_ = deta_f / step;
   Pphi_.noalias() = P_ * phi_;
-  const double denom = lambda_ + phi_.dot(Pphi_);
+  if (weight != 1.0) Pphi_ *= weight;
+  const double denom = lambda + phi_.dot(Pphi_);
   if (!(denom > 0.0) || !std::isfinite(denom)) return RuleStep::Skipped;
   k_ = Pphi_ / denom;
   e_ = y_;
@@ -64,8 +69,9 @@ RuleStep RlsEstimator::correct(VectorCRef deta_f, VectorCRef dx_f, double max_no
     if (n * n + 2.0 * e_.dot(Ak_) + e_.squaredNorm() * k_.squaredNorm() > max_norm * max_norm) return RuleStep::Skipped;
   }
   A_.noalias() += e_ * k_.transpose();
+  if (weight != 1.0) Pphi_ /= weight;  // P φ again: P ← (P − k φᵀ P) / λ_w
   P_.noalias() -= k_ * Pphi_.transpose();
-  P_ /= lambda_;
+  P_ /= lambda;
   for (int i = 0; i < n_; ++i)  // keep P symmetric against rounding (in place, no temporary)
     for (int j = i + 1; j < n_; ++j) P_(i, j) = P_(j, i) = 0.5 * (P_(i, j) + P_(j, i));
   RuleStep result = RuleStep::Updated;

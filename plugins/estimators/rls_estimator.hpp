@@ -41,7 +41,7 @@ class RlsEstimator final : public OnlineEstimator {
  private:
   RlsEstimator(const Context& ctx, const RlsOptions& options);
   // A secant over several cycles is one sample: memory counts samples.
-  RuleStep correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm, int cycles) override;
+  RuleStep correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm, int cycles, double weight) override;
   void restart() override;
   std::vector<std::string> rule_log_columns() const override { return {"rls_trace"}; }
   void rule_log_values(VectorRef out) const override { out(0) = P_.trace() / m_; }

@@ -1,5 +1,7 @@
 #include "estimators/sliding_window_estimator.hpp"
 
+#include <cmath>
+
 namespace softservo::estimators {
 
 // The rule's keys (window, regularisation), then the shared ones.
@@ -63,8 +65,11 @@ void SlidingWindowEstimator::recompute_sums() {
   since_recompute_ = 0;
 }
 
-RuleStep SlidingWindowEstimator::correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm, int /*cycles*/) {
-  const double step = dx_f.norm();
+RuleStep SlidingWindowEstimator::correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm, int /*cycles*/,
+                                         double weight) {
+  // Weighted least squares: the sample enters the sums with weight w, as
+  // √w φ and √w y (w = 1: the plain rule, exactly).
+  const double step = weight == 1.0 ? dx_f.norm() : dx_f.norm() / std::sqrt(weight);
   phi_ = dx_f / step;
   y_ = deta_f / step;
   if (count_ == window_) {  // the oldest sample leaves the window

@@ -37,7 +37,7 @@ class SlidingWindowEstimator final : public OnlineEstimator {
  private:
   SlidingWindowEstimator(const Context& ctx, const SlidingWindowOptions& options);
   // A secant over several cycles is one sample: memory counts samples.
-  RuleStep correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm, int cycles) override;
+  RuleStep correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm, int cycles, double weight) override;
   void restart() override;
   void recompute_sums();
   std::vector<std::string> rule_log_columns() const override { return {"window_fill"}; }

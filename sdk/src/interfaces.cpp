@@ -29,6 +29,7 @@ World::~World() = default;
 Observer::~Observer() = default;
 FaultTarget::~FaultTarget() = default;
 Identifiable::~Identifiable() = default;
+Relearnable::~Relearnable() = default;
 DeferredPixels::~DeferredPixels() = default;
 PixelFree::~PixelFree() = default;
 InputFault::~InputFault() = default;

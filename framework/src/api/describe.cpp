@@ -43,7 +43,8 @@ std::vector<ParameterDescription> describe_params(const std::vector<ParamSpec>& 
 const std::vector<std::pair<std::string, const std::vector<ParamSpec>*>>& host_tables() {
   static const std::vector<std::pair<std::string, const std::vector<ParamSpec>*>> tables{
       {"task", &task_params()},         {"safety", &safety_params()}, {"plugins", &plugins_params()},
-      {"realtime", &realtime_params()}, {"faults", &fault_params()},  {"filter", &filter_params()}};
+      {"realtime", &realtime_params()}, {"faults", &fault_params()},  {"filter", &filter_params()},
+      {"progress", &progress_params()}};
   return tables;
 }
 

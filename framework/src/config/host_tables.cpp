@@ -86,6 +86,12 @@ const SettingsSpec<SafetySettings>& safety_spec() {
         .doc(
             "box of the robot coordinates x, upper corner: a command that would take x above it within one period is a "
             "fault");
+    s.defaulted("explore_speed_factor", &S::explore_speed_factor)
+        .at_least(0.0)
+        .doc(
+            "in the control phase ‖u‖ is at most this × the largest ‖u‖ of the estimator's initialisation phase "
+            "(its test motions), direction kept: a near-singular Â cannot drive faster than the motions it was "
+            "learned from; 0 = off, and no bound for an estimator without that phase");
     return s;
   }();
   return spec;
@@ -100,6 +106,44 @@ const SettingsSpec<FilterSettings>& filter_spec() {
         .at_least(0.0)
         .unit("Hz")
         .doc("first-order cut-off; 0 = ln2/(2π δt), exactly one period of lag (27.6 Hz at 4 ms)");
+    return s;
+  }();
+  return spec;
+}
+
+const SettingsSpec<ProgressSettings>& progress_spec() {
+  using S = ProgressSettings;
+  static const auto spec = [] {
+    SettingsSpec<S> s;
+    s.defaulted("enabled", &S::enabled)
+        .doc("watch whether the commanded motion reduces the error as Â predicts, and act when it does not");
+    s.defaulted("window", &S::window)
+        .above(0.0)
+        .unit("s")
+        .doc(
+            "control-phase time judged at once: the change of η Â predicted (Σ Â δx) against the measured one, by "
+            "their least-squares slope over the window's samples");
+    s.defaulted("max_ratio", &S::max_ratio)
+        .above(1.0)
+        .doc(
+            "a window whose measured change is more than this factor larger or smaller than predicted is bad (an "
+            "opposite sign always is)");
+    s.defaulted("min_signal", &S::min_signal)
+        .at_least(0.0)
+        .doc(
+            "a window is judged only when its predicted change exceeds this × the noise of η (the slope's noise is "
+            "then below 1/min_signal)");
+    s.defaulted("patience", &S::patience)
+        .range(1, 1000)
+        .doc(
+            "bad windows in a row, the error not decreasing, before the monitor acts: it asks the estimator to "
+            "learn Â again (its test motions) and lowers the gain");
+    s.defaulted("max_actions", &S::max_actions)
+        .range(0, 100)
+        .doc("actions before the run stops on the fault \"no progress\" (robots held)");
+    s.defaulted("gain_factor", &S::gain_factor)
+        .range_open_closed(0.0, 1.0)
+        .doc("each action multiplies the control law's command by this (1 = the gain is never lowered)");
     return s;
   }();
   return spec;
@@ -201,6 +245,7 @@ const std::vector<ParamSpec>& task_params() { return task_spec().params(); }
 const std::vector<ParamSpec>& safety_params() { return safety_spec().params(); }
 const std::vector<ParamSpec>& filter_params() { return filter_spec().params(); }
 const std::vector<ParamSpec>& realtime_params() { return realtime_spec().params(); }
+const std::vector<ParamSpec>& progress_params() { return progress_spec().params(); }
 const std::vector<ParamSpec>& fault_params() { return fault_settings_spec().params(); }
 const std::vector<ParamSpec>& plugins_params() { return plugins_spec().params(); }
 const std::vector<ParamSpec>& feature_host_params() { return feature_host_spec().params(); }
@@ -221,6 +266,7 @@ TaskSettings task_settings(const Params& p) {
 SafetySettings safety_settings(const Params& p) { return safety_spec().read(p); }
 FilterSettings filter_settings(const Params& p) { return filter_spec().read(p); }
 RealtimeSettings realtime_settings(const Params& p) { return realtime_spec().read(p); }
+ProgressSettings progress_settings(const Params& p) { return progress_spec().read(p); }
 FeatureHostSettings feature_host_settings(const Params& p) { return feature_host_spec().read(p); }
 
 FaultSpec fault_spec(const Params& p, const SourceLoc& where) {
@@ -235,8 +281,8 @@ FaultSpec fault_spec(const Params& p, const SourceLoc& where) {
 
 const std::vector<TopLevelTable>& top_level_tables() {
   static const std::vector<TopLevelTable> tables{
-      {"task", false, true},      {"safety", false, false}, {"plugins", false, false},
-      {"realtime", false, false}, {"filter", false, false}, {"faults", true, false},
+      {"task", false, true},    {"safety", false, false}, {"plugins", false, false},  {"realtime", false, false},
+      {"filter", false, false}, {"faults", true, false},  {"progress", false, false},
   };
   return tables;
 }

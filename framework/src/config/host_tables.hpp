@@ -15,6 +15,7 @@ const std::vector<ParamSpec>& task_params();
 const std::vector<ParamSpec>& safety_params();
 const std::vector<ParamSpec>& plugins_params();
 const std::vector<ParamSpec>& realtime_params();
+const std::vector<ParamSpec>& progress_params();
 const std::vector<ParamSpec>& filter_params();
 // One [[faults]] element.
 const std::vector<ParamSpec>& fault_params();
@@ -28,6 +29,7 @@ TaskSettings task_settings(const Params& p);
 SafetySettings safety_settings(const Params& p);
 FilterSettings filter_settings(const Params& p);
 RealtimeSettings realtime_settings(const Params& p);
+ProgressSettings progress_settings(const Params& p);
 FaultSpec fault_spec(const Params& p, const SourceLoc& where);
 // Keys every [[features]] table has besides its plugin's: points, target.
 const std::vector<ParamSpec>& feature_host_params();

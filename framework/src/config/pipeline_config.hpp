@@ -86,6 +86,19 @@ struct SafetySettings {
   double max_condition = 1e8;            // condition number of Â beyond which the run stops
   std::vector<double> max_acceleration;  // per task coordinate, or one for all; empty = none
   std::vector<double> box_min, box_max;  // task-space box on x, per coordinate or one for all; empty = none
+  double explore_speed_factor = 3.0;  // control: ‖u‖ ≤ this × the largest ‖u‖ of the test motions; 0 = off
+};
+
+// [progress] — the progress monitor (run/progress_monitor.hpp): does the
+// commanded motion reduce the error as Â predicts?
+struct ProgressSettings {
+  bool enabled = true;
+  double window = 1.0;       // s of control phase judged at once
+  double max_ratio = 10.0;   // measured / predicted change of η outside [1/max_ratio, max_ratio]: a bad window
+  double min_signal = 4.0;   // judged only when the prediction exceeds this × the noise of the change
+  int patience = 2;          // bad windows in a row before acting
+  int max_actions = 3;       // actions (relearn, lower gain) before the fault
+  double gain_factor = 0.5;  // each action multiplies the law's command by this
 };
 
 // [realtime] — how the wall-clock loop asks the OS for determinism.
@@ -130,6 +143,7 @@ struct PipelineConfig {
   SafetySettings safety;
   RealtimeSettings realtime;
   FilterSettings filter;
+  ProgressSettings progress;
   std::vector<FaultSpec> faults;
   std::vector<std::string> plugin_paths;  // [plugins] paths
   std::optional<ComponentConfig> world;

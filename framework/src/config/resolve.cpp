@@ -114,6 +114,7 @@ PipelineConfig resolve_pipeline(toml::table& root, const std::string& file, cons
                                    static_cast<long>(std::max(1.0, cfg.task.period * 1e6 / 10))));
   }
   cfg.filter = host_table("filter", filter_params(), filter_settings);
+  cfg.progress = host_table("progress", progress_params(), progress_settings);
   if (auto* faults = root["faults"].as_array())
     for (std::size_t i = 0; i < faults->size(); ++i) {
       auto& t = *faults->get(i)->as_table();

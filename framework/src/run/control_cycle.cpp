@@ -31,6 +31,8 @@ ControlCycle::ControlCycle(Pipeline& p, const PipelineConfig& cfg, CycleSignals&
     point_filter_.emplace(dt_, cfg.filter.cutoff_hz);
     point_filter_->reset(k);
   }
+  relearnable_ = dynamic_cast<Relearnable*>(p.estimator.get());
+  progress_.configure(cfg.progress, p.tolerance, dt_, relearnable_ != nullptr);
 }
 
 void ControlCycle::prepare() {
@@ -87,6 +89,7 @@ void ControlCycle::begin(long n) {
   sig_.t = static_cast<double>(n) * dt_;
   sig_.phase = Phase::Control;
   sig_.limited = false;
+  sig_.progress = 0;
   sig_.out.u.setZero();
   sig_.fresh = n == 0;  // the first measurement is the set-up's
   std::string why;
@@ -194,14 +197,49 @@ void ControlCycle::control() {
     }
   } else if (p_.estimator->exploring(u_explore_)) {
     sig_.phase = Phase::Explore;
-    if (sig_.t >= cfg_.task.max_explore_time)
+    // Each initialisation phase, the first or a relearning, has max_explore_time.
+    if (sig_.t - explore_start_ >= cfg_.task.max_explore_time)
       return fault(FaultCause::Exploration, fmt::format("the estimator still explores after max_explore_time {:.3f} s",
                                                         cfg_.task.max_explore_time));
     sig_.out.u = u_explore_;
-    init_time_ = sig_.t + dt_;
+    explore_speed_ = std::max(explore_speed_, u_explore_.norm());
+    if (!controlled_) init_time_ = sig_.t + dt_;
+    progress_.pause();
   } else {
-    p_.controller->update(ControlInput{sig_.t, dt_, sig_.err, sig_.eta, sig_.x, sig_.A, sig_.feature_jacobian},
-                          sig_.out);
+    control_law();
+  }
+}
+
+void ControlCycle::control_law() {
+  controlled_ = true;
+  p_.controller->update(ControlInput{sig_.t, dt_, sig_.err, sig_.eta, sig_.x, sig_.A, sig_.feature_jacobian}, sig_.out);
+  watch_progress();
+  if (!running()) return;
+  if (progress_.gain_scale() != 1.0) sig_.out.u *= progress_.gain_scale();
+  // A near-singular Â may ask for any speed: no faster than the motions it was learned from, times the factor.
+  const double bound = cfg_.safety.explore_speed_factor * explore_speed_;
+  if (bound > 0.0) {
+    const double speed = sig_.out.u.norm();
+    if (speed > bound) {
+      sig_.out.u *= bound / speed;
+      sig_.limited = true;
+    }
+  }
+}
+
+// The progress monitor (run/progress_monitor.hpp) judges the cycle; its
+// action takes effect from this cycle on: the estimator relearns (its test
+// motions start on the next cycle: this one holds), the gain is lowered, or
+// the run stops with the robots held.
+void ControlCycle::watch_progress() {
+  const ProgressAction a =
+      progress_.observe(sig_.t, sig_.A, sig_.dx, sig_.deta, sig_.eta, sig_.err, sig_.fresh && sig_.valid);
+  sig_.progress = static_cast<int>(a);
+  if (a == ProgressAction::Fault) return fault(FaultCause::Progress, progress_.fault_message());
+  if ((a == ProgressAction::Relearn || a == ProgressAction::RelearnLowerGain) && relearnable_ &&
+      relearnable_->relearn(sig_.eta, sig_.x)) {
+    explore_start_ = sig_.t + dt_;
+    sig_.out.u.setZero();
   }
 }
 

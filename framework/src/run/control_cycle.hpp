@@ -25,6 +25,7 @@
 #include "run/measurement_source.hpp"
 #include "run/pipeline.hpp"
 #include "run/point_filter.hpp"
+#include "run/progress_monitor.hpp"
 #include "run/safety.hpp"
 
 #include <atomic>
@@ -64,6 +65,7 @@ class ControlCycle {
   double init_time() const { return init_time_; }
   std::optional<double> converge_time() const { return entered_; }
   const ConvergenceJudge& judge() const { return judge_; }
+  const ProgressMonitor& progress() const { return progress_; }
 
  private:
   void begin(long n);
@@ -80,6 +82,9 @@ class ControlCycle {
   enum class FeaturesOut { Ok, InvalidPoint, Degenerate };
   FeaturesOut eval_features();
   void fault(FaultCause cause, std::string message);
+  // The control law's u, then what the progress monitor makes of the cycle.
+  void control_law();
+  void watch_progress();
   bool running() const { return !sig_.stop.stopped(); }
 
   Pipeline& p_;
@@ -93,12 +98,17 @@ class ControlCycle {
   FaultInjector faults_;
   std::optional<run::PointFilter> point_filter_;
   ConvergenceJudge judge_;
+  ProgressMonitor progress_;
+  Relearnable* relearnable_ = nullptr;  // the estimator's, when it has that interface
 
   // The last pair the estimator saw: δη and δx always span the same two instants.
   Vector eta_prev_, x_meas_prev_;
   double t_meas_prev_ = 0.0;
   Vector u_explore_, zero_;
   double init_time_ = 0.0;
+  double explore_start_ = 0.0;  // loop time the current initialisation phase began
+  bool controlled_ = false;     // the control phase has begun (a later exploration is a relearning)
+  double explore_speed_ = 0.0;  // the largest ‖u‖ the initialisation phase commanded
   std::optional<double> entered_;
 };
 

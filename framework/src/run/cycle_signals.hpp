@@ -45,7 +45,8 @@ struct CycleSignals {
   // ---- control, guard, command ----
   Phase phase = Phase::Control;
   ControlOutput out;     // the law's (or the exploration's) u, with p, H, near_singular
-  bool limited = false;  // the safety layer changed u
+  bool limited = false;  // the safety layer (or the bound from the test motions' speed) changed u
+  int progress = 0;      // the progress monitor's action this cycle (run/progress_monitor.hpp), 0 = none
   Vector u_sent;         // what reached the robots: out.u, or zero on a stop
 
   Stop stop;  // set by the first stage that stops the run

@@ -29,6 +29,8 @@ const std::vector<LogGroupInfo>& log_groups() {
       {LogGroup::limited, "limited", LogSize::one, LogUnit::none, "1 when the guard limited u"},
       {LogGroup::degenerate, "degenerate", LogSize::one, LogUnit::none,
        "1 when a feature flagged its input degenerate (the robots are held)"},
+      {LogGroup::progress, "progress", LogSize::one, LogUnit::none,
+       "the progress monitor's action: 0 none, 1 relearn, 2 lower gain, 3 both, 4 fault"},
       {LogGroup::extra, "", LogSize::extras, LogUnit::declared, "a column a component asks for (<owner>.<name>)"},
   };
   return groups;

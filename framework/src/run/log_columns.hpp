@@ -36,6 +36,7 @@ enum class LogGroup {
   near_singular,  // the law's near-singular flag
   limited,        // the guard limited u
   degenerate,     // a feature flagged its input degenerate
+  progress,       // the progress monitor's action this cycle
   extra,          // "<owner>.<name>": columns a component asks for
 };
 

@@ -213,6 +213,9 @@ void stop_robots(Pipeline& p, const Loop& loop, RunResult& r) {
   if (judge.noise_known()) r.noise = judge.noise();
   r.noise_window_s = judge.window_s();
   r.faults_injected = loop.cycle.faults().fired();
+  const ProgressMonitor& progress = loop.cycle.progress();
+  for (const auto& e : progress.events()) r.progress_actions.push_back({e.t, to_string(e.action)});
+  r.progress_gain_scale = progress.gain_scale();
 }
 
 // The threads joined and log.csv closed (every row written, or the reason

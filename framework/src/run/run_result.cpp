@@ -40,6 +40,9 @@ std::string summary_json(const RunResult& r) {
   j["overruns"] = r.overruns;
   j["faults_injected"] = r.faults_injected;
   j["init_time_s"] = number(r.init_time_s);
+  j["progress"] = {{"actions", nlohmann::json::array()}, {"gain_scale", number(r.progress_gain_scale)}};
+  for (const auto& a : r.progress_actions)
+    j["progress"]["actions"].push_back({{"t", number(a.t)}, {"action", a.action}});
   if (r.noise) {
     j["noise"] = nlohmann::json::array();
     for (Eigen::Index i = 0; i < r.noise->size(); ++i) j["noise"].push_back(number((*r.noise)(i)));

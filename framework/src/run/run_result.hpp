@@ -7,6 +7,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace softservo::host {
 
@@ -40,9 +41,15 @@ struct RunResult {
   TimingStats cycle_time_us;  // compute time of one cycle
   TimingStats jitter_us;      // |actual − planned| cycle start (wall clock)
   long deadline_misses = 0;
-  long overruns = 0;            // wall clock: cycles whose compute time exceeded the period
-  int faults_injected = 0;      // [[faults]] entries that fired
-  double init_time_s = 0.0;     // time spent in the estimator's initialisation phase (≤ time_s)
+  long overruns = 0;        // wall clock: cycles whose compute time exceeded the period
+  int faults_injected = 0;  // [[faults]] entries that fired
+  struct ProgressAction {
+    double t = 0.0;      // loop time of the action
+    std::string action;  // "relearn", "lower_gain", "relearn+lower_gain", "fault"
+  };
+  std::vector<ProgressAction> progress_actions;  // what the progress monitor did, in order
+  double progress_gain_scale = 1.0;              // the factor it left on the law's command
+  double init_time_s = 0.0;                      // time spent in the estimator's initialisation phase (≤ time_s)
   std::optional<Vector> noise;  // σ of each η coordinate over the last settle window (none: no full window)
   double noise_window_s = 0.0;  // that window's length
   std::string clock = "virtual";

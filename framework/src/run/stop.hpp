@@ -31,6 +31,7 @@ enum class FaultCause {
   World,          // the simulated world could not advance
   Exploration,    // the estimator still explored after task.max_explore_time
   Output,         // log.csv could not be written (disk full, ...): the outputs would not be the run
+  Progress,       // the control phase stopped making progress and the monitor's actions did not help
 };
 
 struct Stop {

@@ -51,4 +51,25 @@ class Estimator : public Component {
   virtual bool exploring(VectorRef /*u*/) { return false; }
 };
 
+// An optional second interface of an estimator (since API minor
+// SOFTSERVO_API_MINOR_RELEARN, version.hpp): the host's progress monitor
+// asks it to learn Â again when the commanded motion stops reducing the
+// error as Â predicts (docs/user-guide.md, "Progress"). The host reaches it
+// by dynamic_cast, as Identifiable; an estimator without it — every plugin
+// built before that minor — is never asked, and the monitor lowers the gain
+// instead.
+//
+//   class MyEstimator final : public softservo::Estimator, public softservo::Relearnable { ... };
+class Relearnable {
+ public:
+  virtual ~Relearnable();
+
+  // [loop] Start learning Â again at the current η and x: re-run the
+  // initialisation phase (test motions about x: exploring() is true again
+  // and commands them), or forget what it has learned and re-estimate.
+  // Returns false when it cannot (no initialisation phase configured): the
+  // host then does not count it as done. No allocation, no throw.
+  virtual bool relearn(VectorCRef eta, VectorCRef x) = 0;
+};
+
 }  // namespace softservo

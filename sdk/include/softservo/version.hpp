@@ -38,7 +38,13 @@
 //      the least-squares Â⁺, ParamSpec::per_robot_coordinate(). A plugin of
 //      an older minor assumes Â square: the host gives it only m = n tasks.
 //      (Context::robot_dim is appended after Context::out_dir.)
-#define SOFTSERVO_API_MINOR 9
+//  10: Relearnable (estimator.hpp), the second interface the host's progress
+//      monitor asks an estimator to learn Â again through (dynamic_cast; an
+//      older estimator lacks it and is never asked)
+// The minor each addition came with, named once here: a later addition that
+// lands first renumbers only these lines.
+#define SOFTSERVO_API_MINOR_RELEARN 10
+#define SOFTSERVO_API_MINOR 10
 // The one version number of softservo: CMake reads it from here for the
 // project, the package and the libraries' file names (cmake/Version.cmake).
 #define SOFTSERVO_SDK_VERSION "0.1.0"
