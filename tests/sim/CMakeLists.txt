@@ -17,6 +17,11 @@ if(TARGET softservo)
   softservo_add_test(test_shape_tasks SOURCES test_shape_tasks.cpp
     LIBRARIES nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus Eigen3::Eigen LABELS sim integration TIMEOUT 600
     LONG)
+  # The progress monitor, learning under noise and the command bound: a frozen
+  # wrong estimate, then noisy runs of beam_s_bend, fig15a, beam_two_grippers.
+  softservo_add_test(test_progress SOURCES test_progress.cpp
+    LIBRARIES softservo::sdk nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus LABELS sim integration TIMEOUT 900
+    LONG)
   # Every configs/shape/*_ls.toml against its Broyden sibling: whole runs, ~20 s.
   softservo_add_test(test_shape_ls_contrast SOURCES test_shape_ls_contrast.cpp
     LIBRARIES nlohmann_json::nlohmann_json Eigen3::Eigen LABELS sim integration TIMEOUT 600 LONG)

@@ -122,13 +122,10 @@ struct Declared {
 };
 
 std::vector<Declared> every_declaration(const Registry& registry) {
-  std::vector<Declared> out{{"[task]", "", task_params()},
-                            {"[safety]", "", safety_params()},
-                            {"[filter]", "", filter_params()},
-                            {"[realtime]", "", realtime_params()},
-                            {"[[faults]]", "", fault_params()},
-                            {"[plugins]", "", plugins_params()},
-                            {"[[features]]", "point", feature_host_params()}};
+  std::vector<Declared> out{{"[task]", "", task_params()},         {"[safety]", "", safety_params()},
+                            {"[filter]", "", filter_params()},     {"[realtime]", "", realtime_params()},
+                            {"[progress]", "", progress_params()}, {"[[faults]]", "", fault_params()},
+                            {"[plugins]", "", plugins_params()},   {"[[features]]", "point", feature_host_params()}};
   for (const auto& c : registry.components())
     out.push_back({table_header(*find_kind(c.info.kind)), c.info.name, c.info.params});
   return out;

@@ -1,0 +1,162 @@
+// Control that notices when it makes no progress, estimators that keep
+// learning under noise, and the command bound from the test motions' speed,
+// end to end through the host program in virtual time:
+//   * a frozen wrong estimate (`fixed`, one wrong sign) ends in the fault
+//     "no progress" with the robots held and a complete log;
+//   * noisy runs of the shipped tasks converge: beam_s_bend at 1 px over 10
+//     seeds, fig15a and beam_two_grippers at 2 px, rls and sliding_window
+//     on beam_s_bend at 0.5 px;
+//   * no run commands more than its bound: ‖u‖ of the control phase at most
+//     explore_speed_factor × the largest ‖u‖ of the test motions.
+#include "host_task_run.hpp"
+
+#include <doctest/doctest.h>
+
+#include <softservo/csv.hpp>
+
+#include <toml++/toml.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+const std::string kOut = std::string(SOFTSERVO_BINARY_DIR) + "/test_progress";
+const std::string kConfigs = std::string(SOFTSERVO_SOURCE_DIR) + "/configs/";
+
+// The config with `edit` applied to its parsed table, written next to the outputs.
+template <class Edit>
+std::string variant(const std::string& config, const std::string& name, Edit edit) {
+  auto cfg = toml::parse_file(kConfigs + config);
+  edit(cfg);
+  std::filesystem::create_directories(kOut);
+  const std::string path = kOut + "/" + name + ".toml";
+  std::ofstream(path) << cfg << "\n";
+  return path;
+}
+
+struct LogStats {
+  long rows = 0;
+  double explore_speed = 0.0, control_speed = 0.0;  // largest ‖u‖ of each phase
+  double last_speed = -1.0;                         // ‖u‖ of the last row
+  double last_progress = 0.0;
+};
+
+LogStats read_log(const std::string& dir) {
+  softservo::csv::Reader r(dir + "/log.csv");
+  REQUIRE(r.next());
+  const std::vector<std::string> header = r.strings();
+  std::vector<std::size_t> u;
+  std::size_t phase = 0, progress = 0;
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    if (header[i].size() > 1 && header[i][0] == 'u' && std::isdigit(static_cast<unsigned char>(header[i][1])))
+      u.push_back(i);
+    if (header[i] == "phase") phase = i;
+    if (header[i] == "progress") progress = i;
+  }
+  REQUIRE(!u.empty());
+  REQUIRE(progress > 0);
+  LogStats s;
+  while (r.next()) {
+    const std::vector<std::string> row = r.strings();
+    REQUIRE(row.size() == header.size());
+    double n2 = 0.0;
+    for (auto i : u) n2 += std::stod(row[i]) * std::stod(row[i]);
+    const double speed = std::sqrt(n2);
+    const int ph = std::stoi(row[phase]);
+    if (ph == 0) s.explore_speed = std::max(s.explore_speed, speed);
+    if (ph == 1) s.control_speed = std::max(s.control_speed, speed);
+    s.last_speed = speed;
+    s.last_progress = std::stod(row[progress]);
+    ++s.rows;
+  }
+  return s;
+}
+
+// Runs a task, checks its command bound and returns its summary.
+nlohmann::json run(const std::string& config, const std::string& name, const std::string& sets,
+                   bool must_converge = true) {
+  const std::string out = kOut + "/" + name;
+  auto s = simtest::run_task(config, out, sets + " --quiet", must_converge);
+  const LogStats log = read_log(out);
+  CHECK(log.rows == s.value("cycles", -1L));
+  if (log.explore_speed > 0.0) CHECK(log.control_speed <= 3.0 * log.explore_speed * (1.0 + 1e-9));
+  MESSAGE(name << ": " << s.value("stop_reason", std::string()) << " at " << s.value("time_s", -1.0) << " s, "
+               << s["progress"].dump() << ", max ‖u‖ control " << log.control_speed << " explore "
+               << log.explore_speed);
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("a frozen wrong estimate ends in the fault 'no progress', robots held, the log complete") {
+  // sim_point_2dof's plant has A00 ≈ +1229 px/m: the fixed Â says −1229, so
+  // the law drives x the wrong way for ever.
+  const std::string cfg = variant("sim_point_2dof.toml", "frozen_wrong", [](toml::table& t) {
+    t.insert_or_assign("estimator",
+                       toml::table{{"plugin", "fixed"},
+                                   {"matrix", toml::array{toml::array{-1229.0, 0.0}, toml::array{0.0, -1057.0}}}});
+  });
+  const std::string out = kOut + "/frozen_wrong";
+  const auto s = simtest::run_task(cfg, out, "--quiet", false);
+  const std::string reason = s.value("stop_reason", std::string());
+  CHECK(reason.rfind("fault: no progress:", 0) == 0);
+  CHECK(s.value("robots_stopped", false));
+  CHECK(s.value("time_s", 1e9) < 30.0);
+  REQUIRE(s["progress"]["actions"].size() >= 2);
+  CHECK(s["progress"]["actions"].back()["action"] == "fault");
+  CHECK(s["progress"]["gain_scale"].get<double>() < 1.0);
+  const LogStats log = read_log(out);
+  CHECK(log.rows == s.value("cycles", -1L));
+  CHECK(log.last_speed == 0.0);  // nothing sent on the stopping cycle
+  CHECK(log.last_progress == 4.0);
+
+  // Off, the same run goes on until its points leave the view or its time is up: no "no progress".
+  const auto off =
+      simtest::run_task(cfg, out + "_off", "--set progress.enabled=false --set task.duration=20 --quiet", false);
+  CHECK(off.value("stop_reason", std::string()).find("no progress") == std::string::npos);
+}
+
+TEST_CASE("beam_s_bend at 1 px converges over 10 seeds") {
+  int converged = 0;
+  for (int seed = 1; seed <= 10; ++seed) {
+    const auto s =
+        run(kConfigs + "shape/beam_s_bend.toml", "beam_s_bend_1px_" + std::to_string(seed),
+            "--set world.camera.noise_px=1 --set task.duration=60 --set task.seed=" + std::to_string(seed), false);
+    converged += s.value("converged", false) ? 1 : 0;
+  }
+  CHECK(converged == 10);
+}
+
+TEST_CASE("fig15a and beam_two_grippers at 2 px converge") {
+  for (int seed = 1; seed <= 2; ++seed) {
+    const std::string n = std::to_string(seed);
+    CHECK(run(kConfigs + "paper/fig15a.toml", "fig15a_2px_" + n,
+              "--set world.camera.noise_px=2 --set task.duration=60 --set task.seed=" + n, false)
+              .value("converged", false));
+    CHECK(run(kConfigs + "shape/beam_two_grippers.toml", "beam_two_grippers_2px_" + n,
+              "--set world.camera.noise_px=2 --set task.duration=60 --set task.seed=" + n, false)
+              .value("converged", false));
+  }
+}
+
+TEST_CASE("rls and sliding_window on beam_s_bend at 0.5 px converge") {
+  for (const char* estimator : {"rls", "sliding_window"}) {
+    const std::string cfg =
+        variant("shape/beam_s_bend.toml", std::string("beam_s_bend_") + estimator, [&](toml::table& t) {
+          auto* e = t["estimator"].as_table();
+          e->insert_or_assign("plugin", estimator);
+          e->erase("gain");  // Broyden's Γ
+        });
+    for (int seed = 1; seed <= 2; ++seed)
+      CHECK(run(cfg, std::string(estimator) + "_05px_" + std::to_string(seed),
+                "--set world.camera.noise_px=0.5 --set task.duration=60 --set task.seed=" + std::to_string(seed), false)
+                .value("converged", false));
+  }
+}
