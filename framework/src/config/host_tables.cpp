@@ -133,6 +133,11 @@ const SettingsSpec<ProgressSettings>& progress_spec() {
         .doc(
             "a window is judged only when its predicted change exceeds this × the noise of η (the slope's noise is "
             "then below 1/min_signal)");
+    s.defaulted("min_decrease", &S::min_decrease)
+        .range(0.0, 1.0)
+        .doc(
+            "a window whose mean error (in tolerances) fell by this fraction of the window before's made progress and "
+            "is never bad, whatever Â predicted");
     s.defaulted("patience", &S::patience)
         .range(1, 1000)
         .doc(

@@ -93,11 +93,13 @@ struct SafetySettings {
 // commanded motion reduce the error as Â predicts?
 struct ProgressSettings {
   bool enabled = true;
-  double window = 1.0;       // s of control phase judged at once
-  double max_ratio = 10.0;   // measured / predicted change of η outside [1/max_ratio, max_ratio]: a bad window
-  double min_signal = 4.0;   // judged only when the prediction exceeds this × the noise of the change
-  int patience = 2;          // bad windows in a row before acting
-  int max_actions = 3;       // actions (relearn, lower gain) before the fault
+  double window = 1.0;      // s of control phase judged at once
+  double max_ratio = 10.0;  // measured / predicted change of η outside [1/max_ratio, max_ratio]: a bad window
+  double min_signal = 2.0;  // judged only when the prediction exceeds this × the noise of η
+  double min_decrease =
+      0.0;              // a window whose mean error fell by more than this fraction of the one before made progress
+  int patience = 2;     // bad windows in a row before acting
+  int max_actions = 3;  // actions (relearn, lower gain) before the fault
   double gain_factor = 0.5;  // each action multiplies the law's command by this
 };
 

@@ -236,10 +236,14 @@ void ControlCycle::watch_progress() {
       progress_.observe(sig_.t, sig_.A, sig_.dx, sig_.deta, sig_.eta, sig_.err, sig_.fresh && sig_.valid);
   sig_.progress = static_cast<int>(a);
   if (a == ProgressAction::Fault) return fault(FaultCause::Progress, progress_.fault_message());
-  if ((a == ProgressAction::Relearn || a == ProgressAction::RelearnLowerGain) && relearnable_ &&
-      relearnable_->relearn(sig_.eta, sig_.x)) {
-    explore_start_ = sig_.t + dt_;
-    sig_.out.u.setZero();
+  if (a == ProgressAction::Relearn || a == ProgressAction::RelearnLowerGain) {
+    if (relearnable_ && relearnable_->relearn(sig_.eta, sig_.x)) {
+      explore_start_ = sig_.t + dt_;
+      sig_.out.u.setZero();
+    } else {
+      progress_.relearn_refused();
+      sig_.progress = static_cast<int>(ProgressAction::LowerGain);
+    }
   }
 }
 

@@ -83,6 +83,12 @@ ProgressAction ProgressMonitor::observe(double t, MatrixCRef A, VectorCRef dx, V
   return a;
 }
 
+void ProgressMonitor::relearn_refused() {
+  if (events_.empty() || events_.back().action != ProgressAction::Relearn) return;
+  gain_scale_ *= s_.gain_factor;
+  events_.back().action = ProgressAction::LowerGain;
+}
+
 bool ProgressMonitor::judge_window() {
   if (samples_ < 3 || d2_count_ < 1) return false;
   const double n = samples_;
@@ -94,8 +100,8 @@ bool ProgressMonitor::judge_window() {
   last_error_end_ = error;
   // Near the target the error is what the noise and the tolerance allow: nothing to judge.
   if (error <= 2.0 * std::sqrt(static_cast<double>(tol_.size()))) return false;
-  // The error came down: progress, whatever Â predicted.
-  if (error < before) return false;
+  // The error came down (by more than min_decrease of itself): progress, whatever Â predicted.
+  if (error < (1.0 - s_.min_decrease) * before) return false;
   // D_k = β P_k + noise over the window's samples: the least-squares slope β (with an intercept:
   // the window's first η is as noisy as any) is "measured / predicted" along the prediction, and
   // its noise is σ / √S_pp, so the window says something once √S_pp > min_signal · σ.
@@ -115,7 +121,8 @@ std::string ProgressMonitor::fault_message() const {
       done += fmt::format("{}{} at {:.2f} s", done.empty() ? "" : ", ", to_string(e.action), e.t);
   return fmt::format(
       "no progress: the commanded motion does not change η as Â predicts (over {:g} s: measured/predicted {:.3g}, "
-      "outside [{:.3g}, {:.3g}]) and the mean error grew from {:.3g} to {:.3g} tolerances, after {} action{} ({})",
+      "outside [{:.3g}, {:.3g}]) and the mean error did not come down ({:.3g}, then {:.3g} tolerances), after {} "
+      "action{} ({})",
       s_.window, last_slope_, 1.0 / s_.max_ratio, s_.max_ratio, last_error_start_, last_error_end_, actions_,
       actions_ == 1 ? "" : "s", done.empty() ? "none" : done);
 }

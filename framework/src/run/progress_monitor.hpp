@@ -54,6 +54,10 @@ class ProgressMonitor {
   // window starts again.
   void pause();
 
+  // [loop] The estimator could not relearn (no initialisation phase): the
+  // action lowers the gain instead.
+  void relearn_refused();
+
   // The factor on the law's command (1 until the gain is lowered).
   double gain_scale() const { return gain_scale_; }
   // One action, or the fault, and the window that caused it.
