@@ -61,11 +61,8 @@ RuleStep BroydenEstimator::correct(VectorCRef deta_f, VectorCRef dx_f, double ma
   // one noisy pair, not k, so it counts for at most kMaxSecantCycles of them
   // (with the full (1 − Γ)^k, fig15b's small angle rows went ill-conditioned).
   // A secant the dead zone held back for its whole horizon comes with its SNR
-  // weight w < 1 instead (snr_weight.hpp): the weight, not the cap, is then
-  // what keeps one noisy pair from setting Â, so it counts for w × all its k
-  // steps. (w = 1: the capped rule above, bit for bit.)
-  const int steps = weight == 1.0 ? std::clamp(cycles, 1, kMaxSecantCycles) : std::max(cycles, 1);
-  settings_.gain = weight * (1.0 - std::pow(1.0 - gain_, steps));
+  // weight w < 1 (snr_weight.hpp): w of that step. (w = 1: unchanged, bit for bit.)
+  settings_.gain = weight * (1.0 - std::pow(1.0 - gain_, std::clamp(cycles, 1, kMaxSecantCycles)));
   switch (broyden_update(A_, deta_f, dx_f, settings_, innovation_)) {
     case BroydenStep::Updated:
       return RuleStep::Updated;

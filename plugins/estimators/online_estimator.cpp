@@ -220,13 +220,15 @@ void OnlineEstimator::correct_from_secant(const Vector& deta_f, const Vector& dx
 
 void OnlineEstimator::correct_weighted(bool slow_motion) {
   // Only a secant the dead zone held back for its whole horizon comes here;
-  // without noise (or before it is measured) nothing was held back.
+  // without noise (or before it is measured) nothing was held back. A
+  // one-cycle "secant" (secant_horizon = 0) is one noisy pair: dropped, as before.
+  if (secant_cycles_ < 2) return;
   if (slow_motion || dead_zone_ <= 0.0 || !noise_.measured() || noise_.fresh_samples() < kNoiseSamples) return;
   const double step = secant_dx_.norm();
   const double noise = secant_cycles_ == 1 ? noise_norm_ : std::max(noise_norm_, level_noise_);
   if (!(step >= min_step_ && step > 0.0) || !(noise > 0.0)) return;
   predicted_secant_.noalias() = A_ * secant_dx_;
-  const double w = snr_weight(secant_deta_.norm(), predicted_secant_.norm(), noise, dead_zone_);
+  const double w = snr_weight(predicted_secant_.norm(), noise, dead_zone_);
   if (!(w > 0.0)) return;
   last_weight_ = w;
   last_step_ = correct(secant_deta_, secant_dx_, max_norm_, secant_cycles_, w);
