@@ -48,9 +48,11 @@ RlsEstimator::RlsEstimator(const Context& ctx, const RlsOptions& c)
 void RlsEstimator::restart() { P_ = p0_ * Matrix::Identity(n_, n_); }
 
 RuleStep RlsEstimator::correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm, int /*cycles*/, double weight) {
-  // Weighted least squares: a sample of weight w counts as w samples — its
-  // gain k = w P φ / (λ_w + w φᵀ P φ) — and forgets as much, λ_w = λ^w.
-  // w = 1 is the plain rule (both exactly).
+  // A secant below the dead zone (w < 1) is not used: weighted least squares
+  // (gain w P φ / (λ^w + w φᵀ P φ)) lets one weak, noisy sample move Â far
+  // while P is still large — at rest under 1 px, ‖Â‖ grew 5.4× in 60 s
+  // (methods_online_estimators); Broyden's bounded step takes such pairs.
+  if (weight < 1.0) return RuleStep::Skipped;
   const double lambda = weight == 1.0 ? lambda_ : std::pow(lambda_, weight);
   const double step = dx_f.norm();
   phi_ = dx_f / step;
