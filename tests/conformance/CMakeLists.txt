@@ -18,6 +18,12 @@ set(untested_ok_softservo_estimators least_squares)
 set(untested_ok_softservo_media media.display)
 set(untested_ok_softservo_sim sim.arm sim.rotary sim.camera sim.truth sim.outline sim.oracle)
 set(untested_ok_softservo_cameras device)
+# Under AddressSanitizer the allocation-counting checks skip (ASan owns
+# malloc), and the testworld's `linear` tracker, which computes s from x and
+# so skips every image check, has no other check left.
+if(SOFTSERVO_SANITIZE)
+  set(untested_ok_softservo_testworld linear)
+endif()
 # tcp_velocity is checked against the reference fake peer on a UNIX socket
 # in the directory the kit gives each robot check.
 set(peer_softservo_robots "softservo-robot-server --socket {dir}/robot.sock --report")
