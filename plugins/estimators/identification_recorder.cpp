@@ -1,5 +1,7 @@
 #include "estimators/identification_recorder.hpp"
 
+#include <softservo/angles.hpp>
+
 #include <cmath>
 
 namespace softservo::estimators {
@@ -28,6 +30,10 @@ void IdentificationRecorder::record(const EstimatorInput& in) {
   if (count_ >= xs_.cols() || !in.x.allFinite() || !in.eta.allFinite()) return;
   xs_.col(count_) = in.x;
   etas_.col(count_) = in.eta;
+  if (count_ > 0)
+    for (Eigen::Index i = 0; i < periods_.size() && i < in.eta.size(); ++i)
+      if (periods_(i) > 0.0)
+        etas_(i, count_) = etas_(i, count_ - 1) + wrapped_difference(in.eta(i), etas_(i, count_ - 1), periods_(i));
   ++count_;
 }
 

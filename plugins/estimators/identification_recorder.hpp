@@ -22,6 +22,10 @@ class IdentificationRecorder {
   // m feature values; `amplitude` has one entry per robot coordinate (n).
   IdentificationRecorder(int m, const Vector& amplitude, double frequency_hz, double duration_s, double period);
 
+  // The period of each η coordinate (Context::eta_periods; empty: none is an
+  // angle): an angle is recorded unwrapped, continuous across its seam, so
+  // the fit sees the motion and not a 2π jump.
+  void set_periods(VectorCRef periods) { periods_ = periods; }
   // The start is the first sample (when finite); restarts the motion.
   void start(VectorCRef eta0, VectorCRef x0);
   // [loop] One cycle's observation; non-finite samples are skipped.
@@ -35,6 +39,7 @@ class IdentificationRecorder {
  private:
   IdentificationMotion motion_;
   Matrix xs_, etas_;
+  Vector periods_;
   int count_ = 0;
   double t0_ = -1.0, t_ = 0.0;
 };

@@ -1,5 +1,6 @@
 #include "estimators/initialisation_phase.hpp"
 
+#include <softservo/angles.hpp>
 #include <softservo/linalg.hpp>
 
 #include <algorithm>
@@ -95,6 +96,7 @@ InitialisationPhase::InitialisationPhase(const InitialisationSettings& s, int m,
   eta_plus_ = Vector::Zero(m);
   eta_minus_ = Vector::Zero(m);
   eta_sum_ = Vector::Zero(m);
+  eta_ref_ = Vector::Zero(m);
 }
 
 void InitialisationPhase::reset(VectorCRef x0) {
@@ -106,6 +108,19 @@ void InitialisationPhase::reset(VectorCRef x0) {
   returning_axis_ = -1;
   start_leg(Leg::Plus, 0.0);
   x_start_ = x0;
+}
+
+void InitialisationPhase::add_held(VectorCRef eta) {
+  if (held_ == 0) eta_ref_ = eta;
+  for (Eigen::Index i = 0; i < eta.size(); ++i)
+    eta_sum_(i) +=
+        i < periods_.size() && periods_(i) > 0.0 ? wrapped_difference(eta(i), eta_ref_(i), periods_(i)) : eta(i);
+}
+
+void InitialisationPhase::mean_held(Vector& out) const {
+  out = eta_sum_ / held_;
+  for (Eigen::Index i = 0; i < out.size(); ++i)
+    if (i < periods_.size() && periods_(i) > 0.0) out(i) += eta_ref_(i);
 }
 
 bool InitialisationPhase::finish() {
@@ -158,7 +173,7 @@ bool InitialisationPhase::observe_test_motions(const EstimatorInput& in, Matrix&
   // an end point's η: the mean over the hold's second half
   const auto accumulate = [&] {
     if (in.t - leg_start_t_ >= 0.5 * test_hold_) {
-      eta_sum_ += in.eta;
+      add_held(in.eta);
       x_sum_ += in.x(axis_);
       ++held_;
     }
@@ -182,7 +197,7 @@ bool InitialisationPhase::observe_test_motions(const EstimatorInput& in, Matrix&
     case Leg::HoldPlus:
       accumulate();
       if (hold_done()) {
-        eta_plus_ = eta_sum_ / held_;
+        mean_held(eta_plus_);
         x_plus_ = x_sum_ / held_;
         start_leg(Leg::Minus, in.t);
       }
@@ -201,10 +216,13 @@ bool InitialisationPhase::observe_test_motions(const EstimatorInput& in, Matrix&
     case Leg::HoldMinus:
       accumulate();
       if (hold_done()) {
-        eta_minus_ = eta_sum_ / held_;
+        mean_held(eta_minus_);
         x_minus_ = x_sum_ / held_;
         const double span = x_plus_ - x_minus_;
-        if (std::fabs(span) >= min_step_) A.col(axis_) = (eta_plus_ - eta_minus_) / span;
+        if (std::fabs(span) >= min_step_) {
+          wrapped_difference(eta_plus_, eta_minus_, periods_, eta_sum_);
+          A.col(axis_) = eta_sum_ / span;
+        }
         if (axis_ + 1 < n_) {  // home while the next axis goes out
           returning_axis_ = axis_;
           ++axis_;

@@ -64,6 +64,10 @@ class InitialisationPhase {
   InitialisationPhase(const InitialisationSettings& s, int m, int n, double min_step);
 
   void reset(VectorCRef x0);
+  // The period of each η coordinate (Context::eta_periods; empty: none is
+  // an angle): the test motions' ends are averaged and differenced the short
+  // way round an angle's seam.
+  void set_periods(VectorCRef periods) { periods_ = periods; }
   bool active() const { return active_; }
   Kind kind() const { return kind_; }
   // True while the test motions run: the estimator must not update Â.
@@ -85,6 +89,8 @@ class InitialisationPhase {
   bool observe_test_motions(const EstimatorInput& in, Matrix& A);
   void start_leg(Leg next, double t);
   bool finish();
+  void add_held(VectorCRef eta);      // one hold sample into eta_sum_
+  void mean_held(Vector& out) const;  // their mean
 
   int n_;  // robot axes
   double min_step_;
@@ -101,6 +107,7 @@ class InitialisationPhase {
   Leg leg_ = Leg::Plus;
   double leg_start_t_ = 0.0;
   Vector x_start_, eta_plus_, eta_minus_, eta_sum_;
+  Vector periods_, eta_ref_;  // eta_ref_: the hold's first sample, which an angle is summed about
   double x_plus_ = 0.0, x_minus_ = 0.0, x_sum_ = 0.0;
   int held_ = 0;  // cycles summed in eta_sum_
 };

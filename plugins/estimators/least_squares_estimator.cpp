@@ -111,7 +111,9 @@ const SettingsSpec<LeastSquaresSettings>& LeastSquaresSettings::spec() {
 std::vector<ParamSpec> LeastSquaresEstimator::params() { return LeastSquaresSettings::spec().params(); }
 
 LeastSquaresEstimator::LeastSquaresEstimator(const Context& ctx)
-    : identify_(identify_settings(ctx.params, ctx.task_dim, ctx.robot_coordinates())), period_(ctx.period) {
+    : identify_(identify_settings(ctx.params, ctx.task_dim, ctx.robot_coordinates())),
+      period_(ctx.period),
+      eta_periods_(ctx.eta_periods) {
   const auto c = ctx.params.as<LeastSquaresSettings>();
   const int m = ctx.task_dim, n = ctx.robot_coordinates();
   regressor_ = identify_.regressor;
@@ -173,6 +175,7 @@ bool LeastSquaresEstimator::exploring(VectorRef u) {
 double LeastSquaresEstimator::begin_identification() {
   recorder_.emplace(identify_.regressor.task_dim(), identify_.amplitude, identify_.frequency_hz, identify_.duration_s,
                     period_);
+  recorder_->set_periods(eta_periods_);
   A_.setIdentity();
   return identify_.duration_s;
 }

@@ -66,6 +66,7 @@ class LeastSquaresEstimator final : public Estimator, public Identifiable {
   PolynomialRegressor regressor_;
   IdentifySettings identify_;
   double period_;
+  Vector eta_periods_;                              // Context::eta_periods, for the recorder
   Vector b_;                                        // zero while identifying without a model yet
   Matrix A_;                                        // identity while identifying: never used for control, only logged
   std::optional<IdentificationRecorder> recorder_;  // engaged by begin_identification()

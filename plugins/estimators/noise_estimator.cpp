@@ -1,5 +1,7 @@
 #include "estimators/noise_estimator.hpp"
 
+#include <softservo/angles.hpp>
+
 #include <algorithm>
 #include <cmath>
 
@@ -48,7 +50,8 @@ void NoiseEstimator::feed(VectorCRef eta, VectorCRef deta, VectorCRef x, const M
     // shift the rate history and add the newest
     rate_eta_.col(2) = rate_eta_.col(1);
     rate_eta_.col(1) = rate_eta_.col(0);
-    rate_eta_.col(0) = (eta - last_eta_) / gap;
+    wrapped_difference(eta, last_eta_, periods_, rate_eta_.col(0));
+    rate_eta_.col(0) /= gap;
     rate_x_.col(2) = rate_x_.col(1);
     rate_x_.col(1) = rate_x_.col(0);
     rate_x_.col(0) = (x - last_x_) / gap;

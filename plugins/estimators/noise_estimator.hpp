@@ -43,6 +43,9 @@ class NoiseEstimator {
   void configure(int size, int x_size, int window);
   void configure(int size, int window) { configure(size, size, window); }
   void clear();
+  // The period of each η coordinate (Context::eta_periods; empty: none is
+  // an angle): successive η are differenced the short way round a seam.
+  void set_periods(VectorCRef periods) { periods_ = periods; }
 
   // [loop] Feeds one cycle's η, raw δη, x and the current estimate Â (no
   // allocation).
@@ -80,6 +83,7 @@ class NoiseEstimator {
   std::vector<double> scratch_;  // window_, for the median
   int count_ = 0, head_ = 0;
   Vector last_eta_, last_x_;
+  Vector periods_;
   Matrix rate_eta_, rate_x_;  // m × 3 and n × 3: the last three rates, newest first
   Vector d_eta_, d_x_, explained_;
   int fresh_seen_ = 0, rates_ = 0, fresh_count_ = 0;

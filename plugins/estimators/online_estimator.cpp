@@ -98,6 +98,8 @@ OnlineEstimator::OnlineEstimator(const Context& ctx, const OnlineSettings& s, co
   deta_filter_.configure(m_, s.filter_cutoff, period_);
   dx_filter_.configure(n_, s.filter_cutoff, period_);
   noise_.configure(m_, n_, s.noise_window);
+  noise_.set_periods(ctx.eta_periods);
+  phase_.set_periods(ctx.eta_periods);
 }
 
 void OnlineEstimator::reset(VectorCRef /*eta0*/, VectorCRef x0) {

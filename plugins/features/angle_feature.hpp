@@ -22,19 +22,26 @@
 // the line's expected direction. Use arccos to reproduce the paper exactly,
 // with lines that stay strictly on one side of i.
 //
+// Angle coordinates (softservo/angles.hpp): the atan2 variant declares its
+// value an angle of period 2π, so the host takes η − η* the short way round
+// when the line crosses ±π (a camera rolled by 170° puts a horizontal line
+// there). arccos's [0, π] has no seam and declares none.
+//
 // Degenerate: coincident points (l undefined): θ = 0, ∂θ/∂s = 0, flagged.
 // arccos within 1e-9 rad of its kink: θ exact, the one-sided (c > 0)
 // derivative, flagged.
 #pragma once
 
+#include <softservo/angles.hpp>
 #include <softservo/feature.hpp>
 #include <softservo/params.hpp>
 
+#include <cmath>
 #include <vector>
 
 namespace softservo::features {
 
-class AngleFeature final : public Feature {
+class AngleFeature final : public Feature, public AngleCoordinates {
  public:
   explicit AngleFeature(const Context& ctx);
   static std::vector<ParamSpec> params();
@@ -42,6 +49,7 @@ class AngleFeature final : public Feature {
   int dimension() const override { return 1; }
   FeatureStatus eval(VectorCRef s, VectorRef eta, MatrixRef jac) const override;
   std::string unit() const override { return "rad"; }
+  double period(int) const noexcept override { return signed_ ? 2.0 * M_PI : 0.0; }
 
  private:
   bool signed_ = false;

@@ -15,7 +15,9 @@
 // measured from +u towards +v (clockwise on screen, as `angle`'s atan2
 // variant). θ is defined modulo π; it is returned in (θ₀ − π/2, θ₀ + π/2],
 // θ₀ = `axis_deg`, so choose θ₀ near the object's expected axis: θ only
-// wraps half a turn away from it.
+// wraps half a turn away from it. The orientation row declares period π
+// (softservo/angles.hpp), so the host takes θ − θ* the short way round
+// across that seam.
 //
 // `components` picks the rows, in this order: "area" (1), "centroid" (2),
 // "orientation" (1). ∂η/∂s is analytic, by the chain rule through the sums
@@ -32,14 +34,16 @@
 // orientation.
 #pragma once
 
+#include <softservo/angles.hpp>
 #include <softservo/feature.hpp>
 #include <softservo/params.hpp>
 
+#include <cmath>
 #include <vector>
 
 namespace softservo::features {
 
-class MomentsFeature final : public Feature {
+class MomentsFeature final : public Feature, public AngleCoordinates {
  public:
   explicit MomentsFeature(const Context& ctx);
   static std::vector<ParamSpec> params();
@@ -48,6 +52,8 @@ class MomentsFeature final : public Feature {
   FeatureStatus eval(VectorCRef s, VectorRef eta, MatrixRef jac) const override;
   // Mixed units: px² (area), px (centroid), rad (orientation).
   std::string unit() const override;
+  // π for the orientation row (an axis: θ and θ + π are the same), 0 for the others.
+  double period(int i) const noexcept override { return i == row_orientation_ ? M_PI : 0.0; }
 
  private:
   // eval() for an outline without area to divide by (|area| <= min_area):

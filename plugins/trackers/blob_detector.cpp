@@ -122,6 +122,7 @@ int BlobDetector::detect(const cv::Mat& image, cv::Rect roi, std::vector<Blob>& 
       stack_[top++] = y * W + x;
       visited_.at<std::uint8_t>(y, x) = 1;
       double m0 = 0, mu = 0, mv = 0;
+      double su = 0, sv = 0, suu = 0, svv = 0, suv = 0;  // unweighted, about the seed pixel: the shape
       int area = 0, x0 = x, x1 = x, y0 = y, y1 = y;
       while (top > 0) {
         const int idx = stack_[--top];
@@ -131,6 +132,8 @@ int BlobDetector::detect(const cv::Mat& image, cv::Rect roi, std::vector<Blob>& 
         mu += w * px;
         mv += w * py;
         ++area;
+        const double du = px - x, dv = py - y;
+        su += du, sv += dv, suu += du * du, svv += dv * dv, suv += du * dv;
         x0 = std::min(x0, px), x1 = std::max(x1, px);
         y0 = std::min(y0, py), y1 = std::max(y1, py);
         const int nx[4] = {px - 1, px + 1, px, px};
@@ -154,6 +157,12 @@ int BlobDetector::detect(const cv::Mat& image, cv::Rect roi, std::vector<Blob>& 
       if (cut) continue;
       if (static_cast<int>(out.size()) >= max_blobs_) return static_cast<int>(out.size());
       Blob b{mu / m0, mv / m0, area};
+      {  // elongation: √(λmax / λmin) of the pixels' covariance; 1 for a disc, whatever the roll
+        const double a = area, cu = su / a, cv = sv / a;
+        const double cuu = suu / a - cu * cu + 1.0 / 12, cvv = svv / a - cv * cv + 1.0 / 12, cuv = suv / a - cu * cv;
+        const double mean = 0.5 * (cuu + cvv), dev = std::sqrt(0.25 * (cuu - cvv) * (cuu - cvv) + cuv * cuv);
+        b.elongation = std::sqrt((mean + dev) / std::max(mean - dev, 1e-12));
+      }
       refine_centroid(image, cv::Rect(x0, y0, bw, bh), b);
       out.push_back(b);
     }

@@ -37,6 +37,9 @@ struct BlobOptions {
 struct Blob {
   double u = 0, v = 0;  // response-weighted centroid, px (pixel centres at integers)
   int area = 0;         // px
+  // √(λmax / λmin) of the pixels' second moments: 1 for a disc, larger for
+  // an ellipse or a streak; unchanged by the camera's roll.
+  double elongation = 1.0;
 };
 
 class BlobDetector {

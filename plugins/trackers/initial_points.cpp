@@ -48,6 +48,13 @@ const SettingsSpec<InitialPointSettings>& InitialPointSettings::spec() {
         .doc(
             "order of dots found in the first frame: rows = top to bottom then left to right (reading order), "
             "columns = left to right then top to bottom, u or v = by that coordinate only");
+    s.field("keep", &S::keep)
+        .def("all")
+        .one_of({"all", "roundest"})
+        .doc(
+            "which dots found in the first frame start (no initial_points): all = every one (count, when "
+            "given, must match), roundest = the `count` closest to a disc, so that specks of texture and "
+            "streaks found with the markers are left out at any camera roll");
     s.field("row_tolerance", &S::row_tolerance)
         .def(20.0)
         .at_least(0)
@@ -132,6 +139,12 @@ std::vector<cv::Point2d> initial_points(const InitialPointSettings& s, const Blo
   found.reserve(512);
   detector.reserve(image.cols, image.rows, 512);
   detector.detect(image, {}, found);
+  if (s.keep == "roundest") {
+    if (!s.count) throw ConfigError("keep", who + ": keep = \"roundest\" needs `count`, the number of markers");
+    std::stable_sort(found.begin(), found.end(),
+                     [](const Blob& a, const Blob& b) { return a.elongation < b.elongation; });
+    if (static_cast<int>(found.size()) > *s.count) found.resize(static_cast<std::size_t>(*s.count));
+  }
   for (const auto& b : found) pts.emplace_back(b.u, b.v);
   if (pts.empty())
     throw Error(who + ": found no markers in the first frame (polarity " + blobs.polarity + ", threshold " +

@@ -7,6 +7,12 @@
 //               most `row_tolerance` px form one row (reading order);
 //   "columns" — left to right, then top to bottom, same grouping on u;
 //   "u"       — by u only;  "v" — by v only.
+// When the first frame shows more dots than `count` (a dark speck of
+// texture, a gap at a gripper), `keep = "roundest"` keeps the `count` dots
+// closest to a disc (the smallest elongation, blob_detector.hpp) — which a
+// printed marker is, at any camera roll — instead of failing. That is what
+// lets a task start on its markers wherever the camera puts them, rather
+// than on fixed pixels that a rolled camera moves onto plain texture.
 #pragma once
 
 #include "blob_detector.hpp"
@@ -31,6 +37,7 @@ struct InitialPointSettings {
   std::optional<Rows> initial_points;  // [[u, v], ...] px; absent = found in the first frame
   std::optional<int> count;
   std::string order;
+  std::string keep;  // "all" or "roundest" (with count): which of the found dots start
   double row_tolerance = 20.0;
   static const SettingsSpec<InitialPointSettings>& spec();
 };

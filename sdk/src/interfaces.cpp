@@ -1,5 +1,6 @@
 // Out-of-line virtual destructors: they anchor each interface's vtable and
 // type information in the SDK library, so host and plugins agree on them.
+#include "softservo/angles.hpp"
 #include "softservo/camera.hpp"
 #include "softservo/controller.hpp"
 #include "softservo/deferred_pixels.hpp"
@@ -33,6 +34,7 @@ DeferredPixels::~DeferredPixels() = default;
 PixelFree::~PixelFree() = default;
 InputFault::~InputFault() = default;
 PickWindow::~PickWindow() = default;
+AngleCoordinates::~AngleCoordinates() = default;
 
 const Matrix& empty_matrix() {
   static const Matrix m;

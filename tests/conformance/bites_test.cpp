@@ -167,6 +167,21 @@ TEST_CASE("NaN on an isotropic point set fails on finite only") {
                     {"isotropic (regular 4-gon) at n = 4, defaults: η[0] = nan"});
 }
 
+TEST_CASE("an angle declared period 2π but returned in degrees fails on angles only") {
+  expect_fails_only("degree_angle_plugin", {"broken_degree_angle angles"},
+                    {"declared an angle of period 2π: outside (−π, π]"});
+}
+
+TEST_CASE("the shipped features that declare angles pass angles") {
+  // angle (atan2 variant: 2π) and moments (orientation: π) declare angle
+  // coordinates; each must pass the check, not skip it.
+  for (const char* name : {"angle", "moments"}) {
+    const auto r = run_command(host_binary() + " conformance " + name);
+    INFO(name << " output:\n" << r.output);
+    CHECK(r.output.find(std::string("PASS  ") + name + "  angles") != std::string::npos);
+  }
+}
+
 TEST_CASE("a kink left unflagged at coincident points fails on degenerate only") {
   expect_fails_only("unflagged_kink_plugin", {"broken_kink degenerate"}, {"has a kink there"});
 }

@@ -17,6 +17,9 @@ if(TARGET softservo)
   softservo_add_test(test_shape_tasks SOURCES test_shape_tasks.cpp
     LIBRARIES nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus Eigen3::Eigen LABELS sim integration TIMEOUT 600
     LONG)
+  # Start-up under a rolled camera: the beam at 170°, the plates at 90°, fig15a at 45° with noise; whole runs.
+  softservo_add_test(test_rolled_startup SOURCES test_rolled_startup.cpp
+    LIBRARIES nlohmann_json::nlohmann_json LABELS sim integration TIMEOUT 900 LONG)
   # Every configs/shape/*_ls.toml against its Broyden sibling: whole runs, ~20 s.
   softservo_add_test(test_shape_ls_contrast SOURCES test_shape_ls_contrast.cpp
     LIBRARIES nlohmann_json::nlohmann_json Eigen3::Eigen LABELS sim integration TIMEOUT 600 LONG)

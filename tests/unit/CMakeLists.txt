@@ -9,6 +9,8 @@ add_dependencies(host_unit_tests test_plugins conformance_test_plugins softservo
 # SDK alone, as a plugin does).
 softservo_add_test(csv_reader_tests SOURCES csv_reader_test.cpp LIBRARIES softservo::sdk LABELS unit)
 softservo_add_test(child_process_tests SOURCES child_process_test.cpp LIBRARIES softservo::sdk LABELS unit)
+# The wrapped difference of angle coordinates (softservo/angles.hpp), as a plugin sees it.
+softservo_add_test(angles_tests SOURCES angles_test.cpp LIBRARIES softservo::sdk LABELS unit)
 # log.csv's table of columns, against the contract and a real run.
 softservo_add_test(log_schema_tests SOURCES log_schema_test.cpp LIBRARIES softservo_framework LABELS unit)
 add_dependencies(log_schema_tests test_plugins softservo_testworld)

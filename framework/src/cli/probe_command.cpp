@@ -8,6 +8,7 @@
 #include "cli/load.hpp"
 #include "run/pipeline.hpp"
 
+#include <softservo/angles.hpp>
 #include <softservo/interrupt.hpp>
 
 #include <fmt/format.h>
@@ -58,8 +59,10 @@ void print_features(Pipeline& p, const PointSet& s) {
     Vector eta(f.dim);
     const FeatureStatus st = f.feature->eval(f.s_local, eta, f.jac);
     const Vector target = p.target.segment(f.offset, f.dim);
+    Vector error(f.dim);  // an angle's error the short way round, as the run takes it
+    wrapped_difference(eta, target, p.periods.segment(f.offset, f.dim), error);
     std::cout << fmt::format("  {:<12} η = {}  target {}  Δη = {}{}\n", f.table, numbers(eta), numbers(target),
-                             numbers(eta - target), st == FeatureStatus::Degenerate ? "  (degenerate)" : "");
+                             numbers(error), st == FeatureStatus::Degenerate ? "  (degenerate)" : "");
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include "config/source_location.hpp"
 
+#include "softservo/angles.hpp"
 #include "softservo/error.hpp"
 #include "softservo/interrupt.hpp"
 
@@ -59,7 +60,7 @@ void ControlCycle::prepare() {
                                                  ") returned a non-finite value on the first frame");
   p_.estimator->reset(sig_.eta, sig_.x);
   p_.controller->reset(p_.m);
-  sig_.err = sig_.eta - p_.target;
+  wrapped_difference(sig_.eta, p_.target, p_.periods, sig_.err);  // an angle's error the short way round
   eta_prev_ = sig_.eta;
   x_meas_prev_ = sig_.x_meas;
 }
@@ -144,7 +145,7 @@ void ControlCycle::features() {
   }
   faults_.at(Probe::Featured, sig_);
   if (Status st = safety_.check_finite("eta", sig_.eta); !st) return fault(FaultCause::NonFinite, st.message());
-  sig_.err = sig_.eta - p_.target;
+  wrapped_difference(sig_.eta, p_.target, p_.periods, sig_.err);  // an angle's error the short way round
   sig_.invalid_time = 0.0;
 }
 
@@ -152,7 +153,7 @@ void ControlCycle::features() {
 void ControlCycle::estimate() {
   if (!running()) return;
   if (sig_.valid && sig_.fresh && sig_.n > 0) {
-    sig_.deta = sig_.eta - eta_prev_;
+    wrapped_difference(sig_.eta, eta_prev_, p_.periods, sig_.deta);  // a step across an angle's seam is small
     sig_.dx = sig_.x_meas - x_meas_prev_;
     const double span = std::max(sig_.t_meas - t_meas_prev_, dt_);
     sig_.etadot = sig_.deta / span;
@@ -169,9 +170,13 @@ void ControlCycle::estimate() {
   sig_.A = p_.estimator->jacobian();
   faults_.at(Probe::Estimated, sig_);
   sig_.z.noalias() = sig_.A * sig_.xdot;
-  const Status st = safety_.check_jacobian(sig_.A);
+  Status st = safety_.check_jacobian(sig_.A);
   sig_.condition = safety_.last_condition();
-  if (!st) fault(sig_.A.allFinite() ? FaultCause::Jacobian : FaultCause::NonFinite, st.message());
+  if (!st && !sig_.A.allFinite()) return fault(FaultCause::NonFinite, st.message());
+  // cond(Â) is judged by the control stage, which knows whether Â is
+  // complete: during the initialisation phase's test motions it is half
+  // built (one column per finished axis) and drives nothing.
+  conditioning_ = std::move(st);
 }
 
 // u: hold while points are invalid, the estimator's exploration while it
@@ -180,6 +185,7 @@ void ControlCycle::control() {
   if (!running()) return;
   if (!sig_.valid) {
     sig_.phase = Phase::Hold;
+    if (!conditioning_ && !exploring_) return fault(FaultCause::Jacobian, conditioning_.message());
     if (sig_.invalid_time > cfg_.safety.max_invalid_time && sig_.degenerate >= 0) {
       const auto& f = p_.features[static_cast<std::size_t>(sig_.degenerate)];
       fault(FaultCause::Degenerate,
@@ -194,12 +200,15 @@ void ControlCycle::control() {
     }
   } else if (p_.estimator->exploring(u_explore_)) {
     sig_.phase = Phase::Explore;
+    exploring_ = true;
     if (sig_.t >= cfg_.task.max_explore_time)
       return fault(FaultCause::Exploration, fmt::format("the estimator still explores after max_explore_time {:.3f} s",
                                                         cfg_.task.max_explore_time));
     sig_.out.u = u_explore_;
     init_time_ = sig_.t + dt_;
   } else {
+    exploring_ = false;
+    if (!conditioning_) return fault(FaultCause::Jacobian, conditioning_.message());
     p_.controller->update(ControlInput{sig_.t, dt_, sig_.err, sig_.eta, sig_.x, sig_.A, sig_.feature_jacobian},
                           sig_.out);
   }

@@ -100,6 +100,10 @@ class ControlCycle {
   Vector u_explore_, zero_;
   double init_time_ = 0.0;
   std::optional<double> entered_;
+  // This cycle's verdict on cond(Â), and whether the estimator was still in
+  // its initialisation phase when last asked: a half-built Â is not judged.
+  Status conditioning_;
+  bool exploring_ = false;
 };
 
 }  // namespace softservo::host

@@ -4,6 +4,10 @@
 #include "config/safety_limits_check.hpp"
 #include "plugin/registry.hpp"
 
+#include "softservo/angles.hpp"
+
+#include <cmath>
+
 namespace softservo::host {
 
 namespace {
@@ -22,6 +26,29 @@ Context context_for(const PipelineConfig& cfg, const RunContext& run, const Comp
   ctx.out_dir = run.out_dir;
   ctx.robot_dim = n;
   return ctx;
+}
+
+// The estimator, controller and observers (the kinds built with n) learn
+// which η coordinates are angles, for the differences of η they take.
+Context context_for(const PipelineConfig& cfg, const RunContext& run, const ComponentConfig& c, World* world,
+                    const Pipeline& p) {
+  Context ctx = context_for(cfg, run, c, world, p.m, p.n);
+  ctx.eta_periods = p.periods;
+  return ctx;
+}
+
+// The periods a feature declares for its block (softservo/angles.hpp), or
+// zeros for one that declares none (every feature built before that minor).
+void read_periods(const FeatureSlot& slot, const ComponentConfig& f, Vector& periods) {
+  const auto* angles = dynamic_cast<const AngleCoordinates*>(slot.feature.get());
+  for (int j = 0; j < slot.dim; ++j) {
+    const double period = angles ? angles->period(j) : 0.0;
+    if (!std::isfinite(period) || period < 0.0)
+      throw LocatedError(f.where, "[" + f.table + "] (" + f.plugin + ") declares period " + std::to_string(period) +
+                                      " for its coordinate " + std::to_string(j) +
+                                      "; a period is 0 (no angle) or positive (2π for an angle)");
+    periods(slot.offset + j) = period;
+  }
 }
 
 // Makes the component, turning a ConfigError into file:line:col of its key.
@@ -59,8 +86,13 @@ struct Builder {
   // A component of the pipeline's world, with the task dimension m and the
   // robot dimension n (0 for the kinds built before they are known).
   template <class T>
-  std::shared_ptr<T> make_with_world(const ComponentConfig& c, int m, int n = 0) const {
-    return make<T>(registry, c, context_for(cfg, run, c, p.world.get(), m, n), p.world);
+  std::shared_ptr<T> make_with_world(const ComponentConfig& c, int m) const {
+    return make<T>(registry, c, context_for(cfg, run, c, p.world.get(), m), p.world);
+  }
+  // One that needs m, n and the periods of η (estimator, controller, observers).
+  template <class T>
+  std::shared_ptr<T> make_for_task(const ComponentConfig& c) const {
+    return make<T>(registry, c, context_for(cfg, run, c, p.world.get(), p), p.world);
   }
 };
 
@@ -104,8 +136,11 @@ void build_kind(KindTag<Feature>, Builder& b) {
     p.features.push_back(std::move(slot));
   }
   p.target.resize(p.m);
-  for (std::size_t i = 0; i < cfg.features.size(); ++i)
+  p.periods = Vector::Zero(p.m);
+  for (std::size_t i = 0; i < cfg.features.size(); ++i) {
     for (int j = 0; j < p.features[i].dim; ++j) p.target(p.features[i].offset + j) = cfg.features[i].target[j];
+    read_periods(p.features[i], cfg.features[i], p.periods);
+  }
 
   check_per_coordinate(cfg, p.m, 0);
   const auto& tol = cfg.task.tolerance;
@@ -149,21 +184,21 @@ void build_robots(Builder& b) {
 
 void build_kind(KindTag<Estimator>, Builder& b) {
   build_robots(b);
-  Context ctx = context_for(b.cfg, b.run, b.cfg.estimator, b.p.world.get(), b.p.m, b.p.n);
+  Context ctx = context_for(b.cfg, b.run, b.cfg.estimator, b.p.world.get(), b.p);
   ctx.identifying = b.purpose == BuildPurpose::Identify;
   b.p.estimator = make<Estimator>(b.registry, b.cfg.estimator, ctx, b.p.world);
 }
 
 void build_kind(KindTag<Controller>, Builder& b) {
   build_robots(b);
-  b.p.controller = b.make_with_world<Controller>(b.cfg.controller, b.p.m, b.p.n);
+  b.p.controller = b.make_for_task<Controller>(b.cfg.controller);
 }
 
 void build_kind(KindTag<Robot>, Builder& b) { build_robots(b); }
 
 void build_kind(KindTag<Observer>, Builder& b) {
   for (const auto& o : b.cfg.observers)
-    b.p.observers.push_back(ObserverSlot{o.table, o.plugin, b.make_with_world<Observer>(o, b.p.m, b.p.n)});
+    b.p.observers.push_back(ObserverSlot{o.table, o.plugin, b.make_for_task<Observer>(o)});
 }
 
 // The components of each kind, with their tables.

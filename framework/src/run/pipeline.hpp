@@ -76,6 +76,10 @@ struct Pipeline {
       observers;     // [[observers]]; the record stage hands each its view (observe/observer_set.hpp)
   Vector target;     // η*, stacked
   Vector tolerance;  // per coordinate
+  // Per η coordinate, the period its feature declares (softservo/angles.hpp:
+  // 2π for an angle, π for an axis orientation, 0 for an ordinary value):
+  // every difference of η the host takes is wrapped by it.
+  Vector periods;
 
   // Constructs every component, kind by kind in the kinds table's order
   // (softservo/kinds.hpp: the world first, the features before everything

@@ -5,9 +5,11 @@
 // coincident, collinear, isotropic regular polygons, near-degenerate within
 // 1e-6 px). Checked: every entry written, finite output, analytic
 // ∂η/∂s against central and one-sided differences, determinism, degenerate
-// input flagged unless η is smooth there, and no allocation in eval.
+// input flagged unless η is smooth there, declared angle coordinates inside
+// one period, and no allocation in eval.
 #include "kit.hpp"
 
+#include "softservo/angles.hpp"
 #include "softservo/conformance/allocation_counter.hpp"
 
 #include <algorithm>
@@ -219,9 +221,24 @@ struct Differences {
   Matrix central, forward, backward;
 };
 
+// The periods the feature declares (softservo/angles.hpp), zeros if none.
+Vector declared_periods(const Feature& f, int d) {
+  Vector periods = Vector::Zero(d);
+  if (const auto* angles = dynamic_cast<const AngleCoordinates*>(&f))
+    for (int i = 0; i < d; ++i) periods(i) = angles->period(i);
+  return periods;
+}
+
 Differences differences(const Feature& f, int d, const Vector& s) {
   Differences out{Matrix(d, s.size()), Matrix(d, s.size()), Matrix(d, s.size())};
   const Vector eta0 = eval(f, d, s).eta;
+  // An angle differenced across its seam is the short way round, as the host takes it.
+  const Vector periods = declared_periods(f, d);
+  const auto diff = [&](const Vector& a, const Vector& b) {
+    Vector out_d(d);
+    wrapped_difference(a, b, periods, out_d);
+    return out_d;
+  };
   Vector p = s;
   for (int j = 0; j < s.size(); ++j) {
     p(j) = s(j) + kCentralStep;
@@ -233,9 +250,9 @@ Differences differences(const Feature& f, int d, const Vector& s) {
     p(j) = s(j) - kOneSidedStep;
     const Vector bm = eval(f, d, p).eta;
     p(j) = s(j);
-    out.central.col(j) = (cp - cm) / (2 * kCentralStep);
-    out.forward.col(j) = (fp - eta0) / kOneSidedStep;
-    out.backward.col(j) = (eta0 - bm) / kOneSidedStep;
+    out.central.col(j) = diff(cp, cm) / (2 * kCentralStep);
+    out.forward.col(j) = diff(fp, eta0) / kOneSidedStep;
+    out.backward.col(j) = diff(eta0, bm) / kOneSidedStep;
   }
   return out;
 }
@@ -483,6 +500,54 @@ void check_degenerate(const ComponentInfo& info, const Shape& shape, const Optio
             expected);
 }
 
+// A coordinate declared an angle of period P must stay inside one period,
+// or the host's wrapped difference (softservo/angles.hpp) misreads it: every
+// value over every family within a window of width P, and for P = 2π the
+// window (−π, π] itself. A period is finite and not negative.
+void check_angles(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
+  const Variants vs = make_variants(info, shape, opt);
+  std::mt19937_64 rng(opt.seed + 29);
+  int declared = 0, evaluations = 0;
+  std::string bad;
+  for (const auto& v : vs.built) {
+    if (!bad.empty()) break;
+    const auto* angles = dynamic_cast<const AngleCoordinates*>(v.f.get());
+    if (!angles) continue;
+    const Vector periods = declared_periods(*v.f, v.d);
+    for (int i = 0; i < v.d && bad.empty(); ++i)
+      if (!std::isfinite(periods(i)) || periods(i) < 0.0)
+        bad = fmt::format("η[{}] declares period {} at {}: a period is 0 or positive", i, num(periods(i)), v.label);
+    if (!bad.empty()) break;
+    if ((periods.array() > 0.0).any()) ++declared;
+    Vector lo = Vector::Constant(v.d, std::numeric_limits<double>::infinity()), hi = -lo;
+    std::vector<Config> configs = all_configs(v.n, rng);
+    for (int k = 0; k < kRandomSamples; ++k) configs.push_back({"random", "random points", random_points(v.n, rng)});
+    for (const auto& c : configs) {
+      const Eval e = eval(*v.f, v.d, c.s);
+      ++evaluations;
+      for (int i = 0; i < v.d && bad.empty(); ++i) {
+        const double P = periods(i), eta = e.eta(i);
+        if (!(P > 0.0) || !std::isfinite(eta)) continue;
+        lo(i) = std::min(lo(i), eta);
+        hi(i) = std::max(hi(i), eta);
+        if (std::fabs(P - 2.0 * M_PI) < 1e-12 && !(eta > -M_PI && eta <= M_PI))
+          bad = fmt::format("η[{}] = {} for {} ({}) at {}, declared an angle of period 2π: outside (−π, π]", i,
+                            num(eta), c.family, c.what, v.label);
+        else if (hi(i) - lo(i) > P * (1.0 + 1e-12))
+          bad = fmt::format("η[{}] spans [{}, {}] at {}, more than its declared period {}", i, num(lo(i)), num(hi(i)),
+                            v.label, num(P));
+      }
+      if (!bad.empty()) break;
+    }
+  }
+  if (!bad.empty()) return r.fail("angles", bad, "a declared angle coordinate stays inside one period");
+  if (declared == 0) return r.skip("angles", "not applicable: declares no angle coordinates (softservo/angles.hpp)");
+  r.pass("angles",
+         fmt::format("declared angle coordinates inside one period in {} evaluations over {}", evaluations,
+                     describe_counts(vs)),
+         "a declared angle coordinate stays inside one period");
+}
+
 void check_no_alloc(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
   if (!allocation_counter_ready(r, "no-alloc")) return;
   const Variants vs = make_variants(info, shape, opt);
@@ -535,6 +600,10 @@ std::vector<Check> feature_checks() {
        "coincident and collinear input is flagged Degenerate unless η is smooth there (a kink that a "
        "central difference cannot see is caught by one-sided ones)",
        check_degenerate},
+      {"angles",
+       "a coordinate declared an angle (softservo/angles.hpp) stays inside one period: (−π, π] for 2π, a window "
+       "of width P for period P, over every family, n and parameter set",
+       check_angles},
       {"no-alloc", "eval and log_values make no heap call (malloc level), for every family, n and parameter set",
        check_no_alloc},
   };

@@ -85,6 +85,15 @@ struct Context {
   // it through robot_coordinates().
   int robot_dim = 0;
 
+  // Since the API minor of angle coordinates (version.hpp; after
+  // Context::robot_dim, for the same reason): estimator / controller /
+  // observer: the period of each of the m coordinates of η — 2π for an angle,
+  // π for an axis orientation, 0 for an ordinary value (softservo/angles.hpp).
+  // A difference of two η values a component takes itself is
+  // wrapped_difference(a, b, eta_periods). Empty from an older host, and for
+  // the other kinds: then no coordinate is an angle.
+  Vector eta_periods;
+
   // n, or m where the host did not say (API minor < 9: Â was square).
   int robot_coordinates() const { return robot_dim > 0 ? robot_dim : task_dim; }
 };

@@ -38,7 +38,9 @@
 //      the least-squares Â⁺, ParamSpec::per_robot_coordinate(). A plugin of
 //      an older minor assumes Â square: the host gives it only m = n tasks.
 //      (Context::robot_dim is appended after Context::out_dir.)
-#define SOFTSERVO_API_MINOR 9
+//  10: angle coordinates: AngleCoordinates, wrapped_difference() (angles.hpp), Context::eta_periods
+//      (appended after Context::robot_dim). A feature of an older minor declares no angles.
+#define SOFTSERVO_API_MINOR 10
 // The one version number of softservo: CMake reads it from here for the
 // project, the package and the libraries' file names (cmake/Version.cmake).
 #define SOFTSERVO_SDK_VERSION "0.1.0"
