@@ -14,9 +14,13 @@
 #    the robustness study configs/studies/robustness.toml with `softservo
 #    sweep` into runs/robustness (resumable: an interrupted run continues) and
 #    copies its summary and figures into docs/figures/robustness/;
+#    with SOFTSERVO_SHAPE_ROBUSTNESS=1 (10-15 minutes at --jobs 2), the
+#    shape study configs/studies/shape_robustness.toml likewise, into
+#    runs/shape_robustness and docs/figures/shape_robustness/;
 #    The shape tasks (configs/shape) run too and get one report, "shape"
 #    (each narrow-LS variant X_ls.toml identified first), plus the
-#    Broyden-against-LS table and figures of scripts/shape-ls-figures.sh.
+#    Broyden-against-LS table and figures of scripts/shape-ls-figures.sh
+#    (SOFTSERVO_SHAPE=0 skips them and reuses their committed report).
 # 5. writes docs/experiments.md: the narrative below, then each report, then
 #    the robustness study's summary when docs/figures/robustness/ has one.
 # With SOFTSERVO_PAPER=0 the paper's runs and reports (steps 1-3 for
@@ -42,6 +46,8 @@ if [[ $paper == 1 ]]; then
     '"$1" run "configs/paper/$3.toml" --quiet --force --out "$2/$3"' _ "$exe" "$runs" {}
 fi
 
+shape=${SOFTSERVO_SHAPE:-1}
+if [[ $shape == 1 ]]; then
 echo "== shape tasks (configs/shape): identify each narrow-LS variant, then run every task"
 for ls in configs/shape/*_ls.toml; do
   "$exe" identify "$ls" --out "${ls%.toml}.params.toml"
@@ -51,6 +57,7 @@ for f in configs/shape/*.toml; do [[ $f == *.params.toml ]] || shapes+=("$(basen
 # (the narrow-LS variants are meant to fail: their non-zero exit is reported, not fatal)
 printf '%s\n' "${shapes[@]}" | xargs -P 2 -I{} sh -c \
   '"$1" run "configs/shape/$3.toml" --quiet --force --out "$2/$3" || echo "$3: exit status $? (did not converge)"' _ "$exe" "$runs" {}
+fi
 
 if [[ $paper == 1 ]]; then
   echo "== LS identified over a narrow box (a quarter of the way to the target)"
@@ -83,20 +90,24 @@ if [[ $paper == 1 ]]; then
   report fig15a fig15a
   report fig15b fig15b
 fi
-report shape "${shapes[@]}"
-scripts/shape-ls-figures.sh "$runs" > docs/figures/shape/ls_contrast.md
-
-if [[ ${SOFTSERVO_ROBUSTNESS:-0} == 1 ]]; then
-  echo "== robustness study (configs/studies/robustness.toml)"
-  "$exe" sweep configs/studies/robustness.toml --out runs/robustness
-  rm -rf docs/figures/robustness
-  mkdir -p docs/figures/robustness
-  cp runs/robustness/*.png docs/figures/robustness/
-  # images relative to docs/, headings one level down, commands relative to the repository
-  sed -e "s#](\([^)]*\.png\))#](figures/robustness/\1)#" -e 's/^## /#### /' \
-    -e 's/^# Study: .*/### Generated tables and figures/' -e "s#$PWD/##g" \
-    runs/robustness/summary.md > docs/figures/robustness/summary.md
+if [[ $shape == 1 ]]; then
+  report shape "${shapes[@]}"
+  scripts/shape-ls-figures.sh "$runs" > docs/figures/shape/ls_contrast.md
 fi
+
+study() {  # study NAME: configs/studies/NAME.toml into runs/NAME, its summary into docs/figures/NAME/
+  echo "== study configs/studies/$1.toml"
+  "$exe" sweep "configs/studies/$1.toml" --out "runs/$1" --jobs 2
+  rm -rf "docs/figures/$1"
+  mkdir -p "docs/figures/$1"
+  cp "runs/$1"/*.png "docs/figures/$1/"
+  # images relative to docs/, headings one level down, commands relative to the repository
+  sed -e "s#](\([^)]*\.png\))#](figures/$1/\1)#" -e 's/^## /#### /' \
+    -e 's/^# Study: .*/### Generated tables and figures/' -e "s#$PWD/##g" \
+    "runs/$1/summary.md" > "docs/figures/$1/summary.md"
+}
+if [[ ${SOFTSERVO_ROBUSTNESS:-0} == 1 ]]; then study robustness; fi
+if [[ ${SOFTSERVO_SHAPE_ROBUSTNESS:-0} == 1 ]]; then study shape_robustness; fi
 
 echo "== docs/experiments.md"
 section() { cat "docs/figures/$1/report.md"; }
@@ -109,11 +120,13 @@ section() { cat "docs/figures/$1/report.md"; }
     echo
     section "$fig"
   done
-  if [[ -f docs/figures/robustness/summary.md ]]; then
-    sed -n '/^<!-- narrative: robustness -->$/,/^<!-- end -->$/p' docs/experiments.in.md | sed '1d;$d'
-    echo
-    cat docs/figures/robustness/summary.md
-  fi
+  for name in robustness shape_robustness; do
+    if [[ -f docs/figures/$name/summary.md ]]; then
+      sed -n "/^<!-- narrative: $name -->\$/,/^<!-- end -->\$/p" docs/experiments.in.md | sed '1d;$d'
+      echo
+      cat "docs/figures/$name/summary.md"
+    fi
+  done
   # the estimator comparison (scripts/compare-estimators.sh makes its table)
   sed -n '/^<!-- narrative: estimators -->$/,/^<!-- end -->$/p' docs/experiments.in.md | sed '1d;$d'
   if [[ -f docs/figures/estimators/table.md ]]; then

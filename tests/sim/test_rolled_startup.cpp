@@ -3,7 +3,7 @@
 // initialisation phase builds Â one column at a time past the condition
 // guard's bound (the plates at 90°), and a task whose tracker has to find
 // its markers wherever the roll puts them (fig15a at 45°, 1 px of noise,
-// several noise draws). Each converged as at roll 0° once the cause was
+// several noise draws; its targets turned with the camera). Each converged as at roll 0° once the cause was
 // fixed, and each failed before: the beam chased the long way round for 60 s,
 // the plates stopped on "ill-conditioned Jacobian estimate" during the test
 // motions, fig15a lost a point started on plain texture within 1 s.
@@ -24,6 +24,14 @@ std::string config(const std::string& name) { return std::string(SOFTSERVO_SOURC
 
 nlohmann::json run(const std::string& cfg, const std::string& name, const std::string& sets) {
   return simtest::run_task(config(cfg), kOut + "/" + name, sets + " --quiet", false);
+}
+
+// A pixel target of the unrolled camera, turned with the camera by roll_deg
+// about its principal point (319.5, 239.5): the same physical pose.
+std::string rolled_target(double u, double v, double roll_deg) {
+  const double r = roll_deg * M_PI / 180.0, du = u - 319.5, dv = v - 239.5;
+  return "[" + std::to_string(319.5 + std::cos(r) * du + std::sin(r) * dv) + ", " +
+         std::to_string(239.5 - std::sin(r) * du + std::cos(r) * dv) + "]";
 }
 
 void check_converged(const nlohmann::json& s) {
@@ -55,11 +63,16 @@ TEST_CASE("both plate tasks at a camera roll of 90° converge: the guard judges 
 }
 
 TEST_CASE("fig15a at a camera roll of 45° with 1 px of noise converges, over several noise draws") {
+  // The targets turned with the camera (the pose of Fig. 15(a)); the tracker
+  // finds its two dots wherever the roll put them.
+  const std::string targets = " --set 'features[0].target=" + rolled_target(314.03, 203.53, 45.0) + "'" +
+                              " --set 'features[1].target=" + rolled_target(377.82, 265.36, 45.0) + "'";
   for (const int seed : {1, 2, 3}) {
     CAPTURE(seed);
     const auto s =
         run("paper/fig15a.toml", "fig15a_roll45_seed" + std::to_string(seed),
-            "--set world.camera.roll_deg=45 --set world.camera.noise_px=1 --set task.seed=" + std::to_string(seed));
+            "--set world.camera.roll_deg=45 --set world.camera.noise_px=1 --set task.seed=" + std::to_string(seed) +
+                targets);
     check_converged(s);
   }
 }
