@@ -178,7 +178,15 @@ TEST_CASE("the shipped features that declare angles pass angles") {
   for (const char* name : {"angle", "moments"}) {
     const auto r = run_command(host_binary() + " conformance " + name);
     INFO(name << " output:\n" << r.output);
-    CHECK(r.output.find(std::string("PASS  ") + name + "  angles") != std::string::npos);
+    std::istringstream in(r.output);
+    bool passed = false;
+    for (std::string line; std::getline(in, line);) {
+      std::istringstream words(line);
+      std::string verdict, component, check;
+      words >> verdict >> component >> check;
+      passed = passed || (verdict == "PASS" && component == name && check == "angles");
+    }
+    CHECK(passed);
   }
 }
 
