@@ -110,18 +110,22 @@ void InitialisationPhase::reset(VectorCRef x0) {
   x_start_ = x0;
 }
 
+// An angle's sample is taken on the reference's side of the seam (the
+// reference plus the short way to it); off the seam that is the sample
+// itself, so the mean is the plain one, bit for bit.
 void InitialisationPhase::add_held(VectorCRef eta) {
   if (held_ == 0) eta_ref_ = eta;
-  for (Eigen::Index i = 0; i < eta.size(); ++i)
-    eta_sum_(i) +=
-        i < periods_.size() && periods_(i) > 0.0 ? wrapped_difference(eta(i), eta_ref_(i), periods_(i)) : eta(i);
+  for (Eigen::Index i = 0; i < eta.size(); ++i) {
+    double value = eta(i);
+    if (i < periods_.size() && periods_(i) > 0.0) {
+      const double short_way = wrapped_difference(eta(i), eta_ref_(i), periods_(i));
+      if (short_way != eta(i) - eta_ref_(i)) value = eta_ref_(i) + short_way;
+    }
+    eta_sum_(i) += value;
+  }
 }
 
-void InitialisationPhase::mean_held(Vector& out) const {
-  out = eta_sum_ / held_;
-  for (Eigen::Index i = 0; i < out.size(); ++i)
-    if (i < periods_.size() && periods_(i) > 0.0) out(i) += eta_ref_(i);
-}
+void InitialisationPhase::mean_held(Vector& out) const { out = eta_sum_ / held_; }
 
 bool InitialisationPhase::finish() {
   active_ = false;
