@@ -19,7 +19,8 @@
 #    runs/shape_robustness and docs/figures/shape_robustness/;
 #    The shape tasks (configs/shape) run too and get one report, "shape"
 #    (each narrow-LS variant X_ls.toml identified first), plus the
-#    Broyden-against-LS table and figures of scripts/shape-ls-figures.sh
+#    Broyden-against-LS table and figures of scripts/shape-ls-figures.sh,
+#    and the contour tasks' outline figures (scripts/contour-figures.sh)
 #    (SOFTSERVO_SHAPE=0 skips them and reuses their committed report).
 # 5. writes docs/experiments.md: the narrative below, then each report, then
 #    the robustness study's summary when docs/figures/robustness/ has one.
@@ -93,6 +94,9 @@ fi
 if [[ $shape == 1 ]]; then
   report shape "${shapes[@]}"
   scripts/shape-ls-figures.sh "$runs" > docs/figures/shape/ls_contrast.md
+  # the contour tasks' start and end outlines over the camera image (reruns
+  # each contour task with --record, and its target's probe)
+  scripts/contour-figures.sh "$build" "$runs/contour"
 fi
 
 study() {  # study NAME: configs/studies/NAME.toml into runs/NAME, its summary into docs/figures/NAME/
@@ -147,6 +151,7 @@ section() { cat "docs/figures/$1/report.md"; }
   echo "### Generated tables and figures"
   echo
   section shape
+  sed -n '/^<!-- narrative: contour -->$/,/^<!-- end -->$/p' docs/experiments.in.md | sed '1d;$d'
   sed -n '/^<!-- narrative: outro -->$/,/^<!-- end -->$/p' docs/experiments.in.md | sed '1d;$d'
 } > docs/experiments.md
 echo "wrote docs/experiments.md"

@@ -20,6 +20,14 @@ if(TARGET softservo)
   # Start-up under a rolled camera: the beam at 170°, the plates at 90°, fig15a at 45° with noise; whole runs.
   softservo_add_test(test_rolled_startup SOURCES test_rolled_startup.cpp
     LIBRARIES nlohmann_json::nlohmann_json LABELS sim integration TIMEOUT 900 LONG)
+  # Each configs/shape/contour_* task (m > n): its target re-recorded, the task,
+  # three noise seeds, a rolled camera's target and the task under it: whole
+  # runs, one test per task.
+  foreach(task sponge_squeeze beam_s_bend sheet_corner_lift)
+    softservo_add_test(test_contour_${task} SOURCES test_contour_${task}.cpp
+      LIBRARIES nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus Eigen3::Eigen LABELS sim integration
+      TIMEOUT 900 LONG)
+  endforeach()
   # Every configs/shape/*_ls.toml against its Broyden sibling: whole runs, ~20 s.
   softservo_add_test(test_shape_ls_contrast SOURCES test_shape_ls_contrast.cpp
     LIBRARIES nlohmann_json::nlohmann_json Eigen3::Eigen LABELS sim integration TIMEOUT 600 LONG)

@@ -2,14 +2,18 @@
 // reachable target η* for a simulated task. The object is deformed to a
 // known configuration x* = x(0) + V·T by a fixed velocity V held for T
 // seconds — broyden's initialisation phase with a constant v_slow that never
-// hands over, in a run that stops at T — and the features measured there
+// hands over (neither by its flow criterion nor by its timeout), in a run
+// that stops at T — and the features measured there
 // (by the task's own camera, tracker and features) are printed: x(0), x(T)
 // and η(T), to copy into the features' `target`. So CONFIG must use
 // [estimator] plugin = "broyden"; its Â is not used (the condition guard is
 // lifted for the probe run). The camera renders every cycle (fps 250, or
 // $FPS: 1 / task.period for the paper's 4 ms) so the last frame shows the
 // last pose. With several [[robots]], V has one entry per coordinate of x,
-// the robots' axes in the order of their tables.
+// the robots' axes in the order of their tables. `--out DIR` keeps the
+// probe run there (a run's outputs: log.csv with the tracked points s(T), the
+// outline a contour target was recorded from); without it the run goes to a
+// temporary directory that is removed.
 #include "cli/commands.hpp"
 
 #include <softservo/csv.hpp>
@@ -41,8 +45,13 @@ ChildExit probe_run(const CommonOptions& common, const std::string& config, cons
   for (const std::string& set :
        {std::string("estimator.explore=\"slow_motion\""), std::string("estimator.explore_frequency=0"),
         "estimator.v_slow=" + v, std::string("estimator.small_error=1e-12"), "estimator.explore_timeout=" + t,
-        "task.duration=" + t, std::string("safety.max_condition=1e300"),
-        std::string("world.camera.fps=") + (fps && *fps ? fps : "250")})
+        // The phase also ends once the flow error has stayed below
+        // small_error plus the measured noise's flow for explore_hold: with
+        // a noisy tracker (a contour's jitter) that bound is not tiny, and
+        // the probe handed over to the law part-way. A hold longer than
+        // the run keeps the command fixed to the end.
+        "estimator.explore_hold=" + fmt::format("{}", 2 * seconds + 1), "task.duration=" + t,
+        std::string("safety.max_condition=1e300"), std::string("world.camera.fps=") + (fps && *fps ? fps : "250")})
     argv.insert(argv.end(), {"--set", set});
   for (const auto& set : overrides) argv.insert(argv.end(), {"--set", set});
   return run_process(argv, capture_both()).exit;
@@ -88,13 +97,23 @@ void print_result(const std::string& log) {
 }  // namespace
 
 int find_target_command(const CommonOptions& common, const std::string& config, const std::string& velocity,
-                        double seconds, const std::vector<std::string>& overrides) {
-  std::string out = (std::filesystem::temp_directory_path() / "softservo-find-target-XXXXXX").string();
-  if (!::mkdtemp(out.data())) {
-    std::cerr << "error: cannot make a directory for the probe run in " << out << "\n";
+                        double seconds, const std::vector<std::string>& overrides, const std::string& keep_dir) {
+  std::string out = keep_dir;
+  std::error_code ec;
+  if (!keep_dir.empty() && std::filesystem::exists(keep_dir, ec) && !std::filesystem::is_empty(keep_dir, ec)) {
+    // Its summary.json would be read as this probe's: never mix two runs.
+    std::cerr << "error: " << keep_dir << " is not empty: find-target --out needs a new or empty directory\n";
     return kExitUsage;
   }
+  if (out.empty()) {
+    out = (std::filesystem::temp_directory_path() / "softservo-find-target-XXXXXX").string();
+    if (!::mkdtemp(out.data())) {
+      std::cerr << "error: cannot make a directory for the probe run in " << out << "\n";
+      return kExitUsage;
+    }
+  }
   const auto cleanup = [&] {
+    if (!keep_dir.empty()) return;  // asked for: the probe run stays
     std::error_code ec;
     std::filesystem::remove_all(out, ec);
   };
