@@ -22,6 +22,9 @@ if(TARGET softservo)
   softservo_add_test(test_progress SOURCES test_progress.cpp
     LIBRARIES softservo::sdk nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus LABELS sim integration TIMEOUT 900
     LONG)
+  # Start-up under a rolled camera: the beam at 170°, the plates at 90°, fig15a at 45° with noise; whole runs.
+  softservo_add_test(test_rolled_startup SOURCES test_rolled_startup.cpp
+    LIBRARIES nlohmann_json::nlohmann_json LABELS sim integration TIMEOUT 900 LONG)
   # Each configs/shape/contour_* task (m > n): its target re-recorded, the task,
   # three noise seeds, a rolled camera's target and the task under it: whole
   # runs, one test per task.

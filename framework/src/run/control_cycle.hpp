@@ -110,6 +110,10 @@ class ControlCycle {
   bool controlled_ = false;     // the control phase has begun (a later exploration is a relearning)
   double explore_speed_ = 0.0;  // the largest ‖u‖ the initialisation phase commanded
   std::optional<double> entered_;
+  // This cycle's verdict on cond(Â), and whether the estimator was still in
+  // its initialisation phase when last asked: a half-built Â is not judged.
+  Status conditioning_;
+  bool exploring_ = false;
 };
 
 }  // namespace softservo::host

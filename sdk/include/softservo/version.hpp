@@ -41,10 +41,12 @@
 //  10: Relearnable (estimator.hpp), the second interface the host's progress
 //      monitor asks an estimator to learn Â again through (dynamic_cast; an
 //      older estimator lacks it and is never asked)
-// The minor each addition came with, named once here: a later addition that
-// lands first renumbers only these lines.
+//  11: angle coordinates: AngleCoordinates, wrapped_difference() (angles.hpp), Context::eta_periods
+//      (appended after Context::robot_dim). A feature of an older minor declares no angles.
+// The minor each optional interface came with, for a plugin that tests for it.
 #define SOFTSERVO_API_MINOR_RELEARN 10
-#define SOFTSERVO_API_MINOR 10
+#define SOFTSERVO_API_MINOR_ANGLES 11
+#define SOFTSERVO_API_MINOR 11
 // The one version number of softservo: CMake reads it from here for the
 // project, the package and the libraries' file names (cmake/Version.cmake).
 #define SOFTSERVO_SDK_VERSION "0.1.0"
