@@ -26,9 +26,15 @@
 // With spawn = true the driver starts its own server on 127.0.0.1 with an
 // ephemeral port (tests, demos) and owns it; the fault `kill_robot_server`
 // then kills that process.
+//
+// The driver is three parts: the server launcher (robot_server_launcher.hpp),
+// the link — socket, handshake, framing, the newest STATE
+// (robot_link.hpp) — and this class, which holds the policy: limits,
+// retries, refusals, STOP and the watchdog.
 #pragma once
 
-#include <softservo/robot_protocol.hpp>
+#include "robot_link.hpp"
+#include "robot_server_launcher.hpp"
 
 #include <softservo/fault_target.hpp>
 #include <softservo/process.hpp>
@@ -38,7 +44,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
@@ -69,26 +74,11 @@ class TcpVelocityRobot final : public Robot, public FaultTarget {
   using Clock = std::chrono::steady_clock;
   void spawn_server();
   void connect_with_retries();
-  bool connect_once(std::string& why);
-  std::string where() const;  // "HOST:PORT" or the socket's path, for messages
-  void handshake();
-  // Drains the socket (non-blocking) and keeps the newest state. Returns
-  // false when the link is down (down_why_ set).
-  bool poll_socket();
-  // Both threads send (the watchdog its STOPs and heartbeats), one message
-  // at a time under send_mutex_. `stop_ordinal`: for a STOP, which one it
-  // is (1, 2, ...): one STOPPED answers each STOP, in order.
-  bool send(robot_protocol::MsgType type, const double* v, int n, long* stop_ordinal = nullptr);
-  // `err`: the errno of the system call that failed, 0 when none did (a
-  // protocol fault or a timeout must not carry a stale errno in its text).
-  void link_down(const char* why, int err = 0);
   void watchdog_loop();
   void close_all();
 
   // Parameters.
-  std::string host_;
-  int port_;
-  std::string socket_;  // a UNIX socket instead of host:port
+  RobotEndpoint endpoint_;  // the port of a spawned server is known after spawn_server()
   int dof_;
   bool spawn_;
   std::string server_path_, base_dir_;
@@ -98,28 +88,11 @@ class TcpVelocityRobot final : public Robot, public FaultTarget {
   double max_velocity_;
   Doubles server_args_;
 
-  // Link state. The socket is written by the control thread and the
-  // watchdog thread, hence the mutex (never contended in steady state);
-  // everything else is the control thread's, but for the atomics.
-  int fd_ = -1;
+  // The link is the control thread's; the watchdog thread sends through
+  // it too (RobotLink::send is thread-safe). Built in the constructor.
+  std::optional<RobotLink> link_;
   std::optional<ChildProcess> server_;  // the spawned server (spawn = true)
-  std::mutex send_mutex_;
-  robot_protocol::Decoder decoder_;
-  robot_protocol::Message msg_;
-  std::uint32_t seq_ = 0, last_cmd_seq_ = 0, acked_ = 0;  // seq_: under send_mutex_
-  // The newest STATE's seq, acknowledged by every message sent: the control
-  // thread reads STATEs, both threads send. Nothing else rides on it.
-  std::atomic<std::uint32_t> last_state_seq_{0};
-  Vector x_;
-  std::uint32_t flags_ = 0;
-  long stops_sent_ = 0;       // under send_mutex_ (the watchdog sends STOPs too)
-  long stops_confirmed_ = 0;  // STOPPEDs read (control thread)
   std::atomic<long> watchdog_trips_{0};
-  bool refused_ = false;  // a STATE said the server refused a VELOCITY: the next command() is a fault
-  bool down_ = false;
-  const char* down_why_ = "";  // static strings only: no allocation on the loop path
-  int down_errno_ = 0;
-  Clock::time_point last_state_;
   std::atomic<long long> last_command_ns_{0};
   std::atomic<bool> quit_{false}, commanding_{false};
   std::thread watchdog_;

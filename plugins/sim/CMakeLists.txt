@@ -16,7 +16,11 @@ add_library(sim_impl STATIC
   src/two_way_split.cpp
   src/silhouette.cpp
   src/world.cpp
-  src/components.cpp
+  src/arm.cpp
+  src/rotary.cpp
+  src/camera.cpp
+  src/truth.cpp
+  src/oracle.cpp
   src/outline_truth.cpp)
 target_include_directories(sim_impl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sim_impl PUBLIC softservo::sdk outline_geometry Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d Threads::Threads)

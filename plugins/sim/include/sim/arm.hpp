@@ -1,0 +1,63 @@
+// sim/arm.hpp — sim.arm, a robot: the 6-DOF TX-60 arm holding a grasp;
+// x = the chosen axes of its tool point (m). It finds the world through
+// Context::world (world_of()).
+#pragma once
+
+#include "sim/kinematics.hpp"
+#include "sim/world.hpp"
+
+#include <softservo/robot.hpp>
+
+#include <string>
+#include <vector>
+
+namespace sim {
+
+class SimArm final : public softservo::Robot, public GraspDriver {
+ public:
+  static std::vector<softservo::ParamSpec> params();
+  explicit SimArm(const softservo::Context& ctx);
+  ~SimArm() override;
+
+  int dof() const override { return static_cast<int>(axes_.size()); }
+  void start() override {}
+  void read(softservo::VectorRef x) override;
+  // Resolved-rate control: the commanded axes of the tool point follow u,
+  // the other position axes and the orientation are held, through the
+  // damped pseudo-inverse of the 6×6 Jacobian. Joint rates above the joint
+  // speed limits are scaled down together; a step that would leave a joint
+  // limit is refused (fault, arm held).
+  softservo::Status command(softservo::VectorCRef u, double dt) override;
+  softservo::Status stop() override;
+  double max_velocity() const override { return max_speed_; }
+  std::vector<std::string> log_columns() const override;
+  void log_values(softservo::VectorRef out) const override;
+
+  int grasp_index() const override { return grasp_; }
+  int driver_dof() const override { return dof(); }
+  Eigen::Isometry3d grasp_motion(const double* delta) const override;
+  void add_gripper_boxes(std::vector<SolidBox>& out) const override;
+
+  const Vector6d& joints() const { return q_; }
+  const Vector6d& joint_rates() const { return qd_; }
+  const ArmKinematics& kinematics() const { return kin_; }
+  const Eigen::Isometry3d& tool_pose() const { return T_; }
+  int saturations() const { return saturations_; }
+
+ private:
+  ElasticWorld& world_;
+  ArmKinematics kin_;
+  std::vector<int> axes_;
+  int grasp_;
+  double max_speed_, damping_, singular_eps_, hold_gain_;
+  bool log_;
+  Vector6d q_ = Vector6d::Zero(), qd_ = Vector6d::Zero();
+  Eigen::Isometry3d T0_, T_;
+  Eigen::Vector3d p_des_;
+  Eigen::Matrix3d R_des_;
+  double sigma_min_ = 0.0;
+  double shaft_from_ = 0.0;
+  int saturations_ = 0;
+};
+
+}  // namespace sim
