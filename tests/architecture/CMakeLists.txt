@@ -94,3 +94,10 @@ add_test(NAME one_reader_one_launcher
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/one_reader_one_launcher.cmake)
 set_tests_properties(one_reader_one_launcher PROPERTIES LABELS unit TIMEOUT 120)
+
+# One naming scheme for C++ test sources: test_<subject>.cpp.
+add_test(NAME test_file_names
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/test_file_names.cmake)
+set_tests_properties(test_file_names PROPERTIES LABELS unit TIMEOUT 60)
+

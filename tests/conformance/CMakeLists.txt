@@ -56,7 +56,7 @@ endif()
 # sees, so the bites are proved in the normal build only.
 if(NOT SOFTSERVO_SANITIZE)
   softservo_add_test(conformance_bites_test
-    SOURCES bites_test.cpp
+    SOURCES test_bites.cpp
     LIBRARIES softservo::sdk
     LABELS conformance
     TIMEOUT 900)  # 290 s on a loaded 2-core machine: the robot drivers' peer checks, a 50 ms observer

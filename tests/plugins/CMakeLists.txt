@@ -22,11 +22,11 @@ softservo_add_test_plugin(throwing_factory_plugin throwing_factory_plugin.cpp)
 softservo_add_test_plugin(throwing_list_plugin throwing_list_plugin.cpp)
 softservo_add_test_plugin(missing_symbol_plugin missing_symbol_plugin.cpp)
 softservo_add_test_plugin(incomplete_descriptor_plugin incomplete_descriptor_plugin.cpp)
-# A component of a kind the host has no row for (tests/unit/kinds_test.cpp).
+# A component of a kind the host has no row for (tests/unit/test_kinds.cpp).
 softservo_add_test_plugin(unknown_kind_plugin unknown_kind_plugin.cpp)
-# Observers that record or throw (tests/unit/observer_test.cpp).
+# Observers that record or throw (tests/unit/test_observer.cpp).
 softservo_add_test_plugin(recording_observer_plugin recording_observer_plugin.cpp)
-# An observer that logs through its channel (tests/unit/log_channel_test.cpp).
+# An observer that logs through its channel (tests/unit/test_log_channel.cpp).
 softservo_add_test_plugin(logging_plugin logging_plugin.cpp)
 # Each breaks exactly one conformance check (tests/conformance proves it).
 softservo_add_test_plugin(wrong_jacobian_plugin wrong_jacobian_plugin.cpp)

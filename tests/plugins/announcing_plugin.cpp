@@ -1,6 +1,6 @@
 // A valid feature plugin that announces every process it is loaded into: it
 // appends that process's pid to $SOFTSERVO_TEST_LOAD_LOG when its static
-// constructors run. tests/unit/loader_test.cpp proves with it that the host
+// constructors run. tests/unit/test_loader.cpp proves with it that the host
 // loads a library only when the pipeline uses one of its components (the
 // scanner child's load is the only other line).
 #include "test_feature.hpp"

@@ -1,5 +1,5 @@
 // An observer that speaks through its log channel (softservo/log.hpp), for
-// the tests of the channel (tests/unit/log_channel_test.cpp): one info line
+// the tests of the channel (tests/unit/test_log_channel.cpp): one info line
 // when made, then, from on_cycle — a [loop] call — one warning and one debug
 // line at cycle `at`, and `flood` warnings at once at that cycle (more than
 // the queue holds, to be dropped and counted).

@@ -2,7 +2,7 @@
 // `softservo-robot-server --socket {dir}/robot.sock --report` — over a UNIX
 // socket in the robot protocol (docs/robot-protocol.md): one sound driver,
 // and one per defect the peer checks of conformance exist for, each failing
-// exactly its own check (tests/conformance/bites_test.cpp):
+// exactly its own check (tests/conformance/test_bites.cpp):
 //
 //   broken_no_timeout   waits for a STATE after each command with no
 //                       timeout: a dead or hanging peer hangs the run (peer-timeout)

@@ -1,4 +1,4 @@
-// Observers for the host's tests (tests/unit/observer_test.cpp):
+// Observers for the host's tests (tests/unit/test_observer.cpp):
 //   test.recorder          writes every view it is handed to `path`, one
 //                          line per hook, so a test can compare what the
 //                          observer saw with log.csv;

@@ -1,6 +1,6 @@
 // Estimators that are right at m = n and each wrong in one way at m > n
 // (more feature values than robot axes): conformance must fail each on
-// exactly the tall check named after it (tests/conformance/bites_test.cpp).
+// exactly the tall check named after it (tests/conformance/test_bites.cpp).
 //
 //   broken_tall_stuck     never updates Â unless it is square: tall-converges
 //   broken_tall_unguarded drops its finiteness guard at m > n: tall-finite

@@ -1,6 +1,6 @@
 // Control laws that are right at m = n and each wrong in one way at m > n
 // (more feature values than robot axes): conformance must fail each on
-// exactly the tall check named after it (tests/conformance/bites_test.cpp).
+// exactly the tall check named after it (tests/conformance/test_bites.cpp).
 //
 //   broken_tall_slow       u = −λ Â⁺ Δη with λ 1000 × too small at m > n: tall-converges
 //   broken_tall_energy     the passivity law with the force not projected,

@@ -10,13 +10,13 @@ endif()
 
 # The components in this process (fault paths and their latency, axis
 # mapping), then the cell as processes. ROS headers: C++17 (cmake/Ros1.cmake).
-softservo_add_test(ros_components_test SOURCES ros_harness.cpp components_test.cpp axis_mapping_test.cpp
+softservo_add_test(ros_components_test SOURCES ros_harness.cpp test_components.cpp test_axis_mapping.cpp
   LIBRARIES ros_impl softservo::ros1 opencv_core LABELS ros TIMEOUT 120)
-softservo_add_test(ros_cell_test SOURCES ros_harness.cpp cell_test.cpp
+softservo_add_test(ros_cell_test SOURCES ros_harness.cpp test_cell.cpp
   LIBRARIES ros_impl softservo::ros1 nlohmann_json::nlohmann_json LABELS ros TIMEOUT 240)
 # Malformed input through the roscore: each refused with a fault naming its
 # rule, zero velocity last (ros.camera and ros.points in the host, ros.velocity here).
-softservo_add_test(ros_malformed_input_test SOURCES ros_harness.cpp malformed_input_test.cpp
+softservo_add_test(ros_malformed_input_test SOURCES ros_harness.cpp test_malformed_input.cpp
   LIBRARIES ros_impl softservo::ros1 nlohmann_json::nlohmann_json LABELS ros TIMEOUT 300)
 foreach(t ros_components_test ros_cell_test ros_malformed_input_test)
   set_target_properties(${t} PROPERTIES CXX_STANDARD 17)

@@ -13,20 +13,20 @@ endif()
 # between threads (the velocity core's publisher, the telemetry core's,
 # deliveries from a receive thread) run through recording links: label
 # `threads` (scripts/test-tsan.sh), where no uninstrumented DDS is involved.
-softservo_add_test(ros2_shared_rules_test SOURCES shared_rules_test.cpp input_rules_test.cpp hand_over_test.cpp LIBRARIES ros2_impl LABELS ros2 threads
+softservo_add_test(ros2_shared_rules_test SOURCES test_shared_rules.cpp test_input_rules.cpp test_hand_over.cpp LIBRARIES ros2_impl LABELS ros2 threads
   TIMEOUT 60)
 # The components in this process against the test's own DDS peers.
 add_library(ros2_test_harness STATIC dds_harness.cpp ${PROJECT_SOURCE_DIR}/tests/ros/ros_harness.cpp)
 target_include_directories(ros2_test_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/ros)
 target_link_libraries(ros2_test_harness PUBLIC softservo::sdk PRIVATE softservo_warnings)
-softservo_add_test(ros2_components_test SOURCES components_test.cpp LIBRARIES ros2_impl ros2_test_harness opencv_core
+softservo_add_test(ros2_components_test SOURCES test_components.cpp LIBRARIES ros2_impl ros2_test_harness opencv_core
   LABELS ros2 TIMEOUT 120)
 # Malformed input over DDS: each refused with a fault naming its rule, zero
 # velocity last (ros2.camera and ros2.points in the host, ros2.velocity here).
-softservo_add_test(ros2_malformed_input_test SOURCES malformed_input_test.cpp
+softservo_add_test(ros2_malformed_input_test SOURCES test_malformed_input.cpp
   LIBRARIES ros2_impl ros2_test_harness nlohmann_json::nlohmann_json LABELS ros2 TIMEOUT 300)
 # The cell as processes: the node and the host joined only by DDS.
-softservo_add_test(ros2_cell_test SOURCES cell_test.cpp
+softservo_add_test(ros2_cell_test SOURCES test_cell.cpp
   LIBRARIES ros2_impl ros2_test_harness nlohmann_json::nlohmann_json LABELS ros2 TIMEOUT 300)
 # Two busy processes (the node's world, the host's loop), and wall-clock
 # latencies asserted with margins: ctest -j2 runs nothing beside it.
@@ -57,7 +57,7 @@ if(SOFTSERVO_HAVE_FASTDDS)
   add_library(ros2_fastdds_types STATIC ${fastdds_sources})
   target_include_directories(ros2_fastdds_types SYSTEM PUBLIC ${gen})
   target_link_libraries(ros2_fastdds_types PUBLIC fastrtps fastcdr)
-  softservo_add_test(ros2_fastdds_test SOURCES fastdds_test.cpp fastdds_peer.cpp
+  softservo_add_test(ros2_fastdds_test SOURCES test_fastdds.cpp fastdds_peer.cpp
     LIBRARIES ros2_fastdds_types ros2_test_harness nlohmann_json::nlohmann_json opencv_core opencv_imgproc
     LABELS ros2 TIMEOUT 180)
   set_tests_properties(ros2_fastdds_test PROPERTIES PROCESSORS 2)

@@ -1,5 +1,5 @@
 softservo_add_test(host_unit_tests
-  SOURCES convergence_test.cpp deferred_pixels_test.cpp observer_test.cpp suggest_test.cpp params_test.cpp settings_test.cpp whole_settings_test.cpp loader_test.cpp config_test.cpp loop_test.cpp cli_test.cpp report_test.cpp output_dir_test.cpp kinds_test.cpp input_files_test.cpp
+  SOURCES test_convergence.cpp test_deferred_pixels.cpp test_observer.cpp test_suggest.cpp test_params.cpp test_settings.cpp test_whole_settings.cpp test_loader.cpp test_config.cpp test_loop.cpp test_cli.cpp test_report.cpp test_output_dir.cpp test_kinds.cpp test_input_files.cpp
   LIBRARIES softservo_framework
   LABELS unit)
 target_compile_definitions(host_unit_tests PRIVATE SOFTSERVO_TEST_PLUGIN_DIR="${SOFTSERVO_TEST_PLUGIN_DIR}")
@@ -7,17 +7,17 @@ add_dependencies(host_unit_tests test_plugins conformance_test_plugins softservo
 
 # The SDK's CSV reader and child-process helper, on their own (they link the
 # SDK alone, as a plugin does).
-softservo_add_test(csv_reader_tests SOURCES csv_reader_test.cpp LIBRARIES softservo::sdk LABELS unit)
-softservo_add_test(child_process_tests SOURCES child_process_test.cpp LIBRARIES softservo::sdk LABELS unit)
+softservo_add_test(csv_reader_tests SOURCES test_csv_reader.cpp LIBRARIES softservo::sdk LABELS unit)
+softservo_add_test(child_process_tests SOURCES test_child_process.cpp LIBRARIES softservo::sdk LABELS unit)
 # log.csv's table of columns, against the contract and a real run.
-softservo_add_test(log_schema_tests SOURCES log_schema_test.cpp LIBRARIES softservo_framework LABELS unit)
+softservo_add_test(log_schema_tests SOURCES test_log_schema.cpp LIBRARIES softservo_framework LABELS unit)
 add_dependencies(log_schema_tests test_plugins softservo_testworld)
 # The log channel: messages, threshold, queue, and no heap call from a loop
 # call (its own binary: the allocation counter interposes malloc, which a
 # sanitized build cannot).
 if(NOT SOFTSERVO_SANITIZE)
   softservo_add_test(log_channel_tests
-    SOURCES log_channel_test.cpp
+    SOURCES test_log_channel.cpp
     LIBRARIES softservo_framework softservo_alloc_counter
     LABELS unit)
   target_compile_definitions(log_channel_tests PRIVATE SOFTSERVO_TEST_PLUGIN_DIR="${SOFTSERVO_TEST_PLUGIN_DIR}")

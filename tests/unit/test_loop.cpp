@@ -1,6 +1,6 @@
 // End-to-end runs of the linear test world in virtual time.
-#include "run/loop.hpp"
 #include "config/document.hpp"
+#include "run/loop.hpp"
 #include "test_support.hpp"
 
 #include <doctest/doctest.h>

@@ -1,6 +1,6 @@
 // ParamSpec's checks and rendering, through the deprecated factories and
 // getters: a plugin written for them must still build, load and read its
-// values (the settings struct is the way now, tests/unit/settings_test.cpp).
+// values (the settings struct is the way now, tests/unit/test_settings.cpp).
 #include "softservo/params.hpp"
 
 #include <doctest/doctest.h>

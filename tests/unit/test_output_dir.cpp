@@ -2,8 +2,8 @@
 // second run into the same --out silently overwrote the first and left its
 // stale files. Now it is refused unless --force, and --force removes only
 // softservo's own files.
-#include "util/output_dir.hpp"
 #include "test_support.hpp"
+#include "util/output_dir.hpp"
 
 #include <doctest/doctest.h>
 

@@ -3,9 +3,9 @@
 // readers recover the shape from a header; m and n are kept apart (Â with m
 // rows and n columns, x and u with n, η and its kin with m); names stay
 // unique beyond ten coordinates; every column has its unit.
-#include "run/log_schema.hpp"
 #include "report/run_data.hpp"
 #include "run/log_columns.hpp"
+#include "run/log_schema.hpp"
 #include "test_support.hpp"
 
 #include "config/document.hpp"

@@ -6,9 +6,9 @@
 // a child process): the run stops with that fault in summary.json.
 // ros.velocity's malformed states are checked in this process (command() is
 // the host's robot call: its fault is the stop reason's text) and once
-// through the host. The same cases as tests/ros2/malformed_input_test.cpp.
-#include "malformed_input.hpp"
+// through the host. The same cases as tests/ros2/test_malformed_input.cpp.
 #include "image_encoding.hpp"
+#include "malformed_input.hpp"
 #include "ros_observer.hpp"
 #include "ros_velocity.hpp"
 

@@ -2,8 +2,8 @@
 // task that mixes px and rad: every axis of every gnuplot script carries the
 // unit of what it shows, the equal-aspect image-plane plot is drawn only for
 // px-px coordinates, and the tables give speeds in the robots' units.
-#include "report/report.hpp"
 #include "config/document.hpp"
+#include "report/report.hpp"
 #include "report/run_data.hpp"
 #include "run/loop.hpp"
 #include "test_support.hpp"

@@ -5,9 +5,9 @@
 // input_fault(), every point invalid with input_fault(), command() a fault
 // with zero published). tests/ros and tests/ros2 publish the same messages
 // through the real transports.
-#include "input_rules.hpp"
 #include "camera_core.hpp"
 #include "image_encoding.hpp"
+#include "input_rules.hpp"
 #include "points_core.hpp"
 #include "velocity_core.hpp"
 #include "wall_clock.hpp"

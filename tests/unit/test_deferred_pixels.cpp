@@ -3,9 +3,9 @@
 // runs the loop, finishes the pixels before every reader (a tracker that is
 // not PixelFree, an observer that wants the frame), and never waits when
 // nobody reads them.
-#include "softservo/deferred_pixels.hpp"
 #include "config/document.hpp"
 #include "run/loop.hpp"
+#include "softservo/deferred_pixels.hpp"
 #include "test_support.hpp"
 
 #include <doctest/doctest.h>
