@@ -101,3 +101,8 @@ add_test(NAME test_file_names
           -P ${CMAKE_CURRENT_SOURCE_DIR}/test_file_names.cmake)
 set_tests_properties(test_file_names PROPERTIES LABELS unit TIMEOUT 60)
 
+# The host's messages through one printer (util/messages.hpp).
+add_test(NAME one_message_printer
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/one_message_printer.cmake)
+set_tests_properties(one_message_printer PROPERTIES LABELS unit TIMEOUT 60)

@@ -274,3 +274,42 @@ TEST_CASE("the probe cache as a FIFO, /dev/zero or /dev/full is not used, and no
     CHECK(!fs::is_regular_file(fs::symlink_status(cache)));  // left as the user made it
   }
 }
+
+// A probe cache that lists a component its library does not provide (a
+// stale or tampered index): the error names the library and says so, and
+// never suggests the very name that was asked for.
+TEST_CASE("a component the probe cache lists but its library lacks is named with that library") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(SOFTSERVO_BINARY_DIR) / "test-runs" / "poisoned-index";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "plugins");
+  fs::copy_file(test_plugin("announcing_plugin"), dir / "plugins" / "announcing_plugin.so");
+  const std::string env = "XDG_CACHE_HOME=" + (dir / "cache").string() + " SOFTSERVO_PLUGIN_PROBE=on ";
+  const std::string validate = env + softservo::testing::host_binary() + " validate " +
+                               softservo::testing::source_path("configs/linear_point_2dof.toml") + " --plugin-path " +
+                               (dir / "plugins").string();
+  auto r = softservo::testing::run_command(validate);  // writes the cache
+  REQUIRE_MESSAGE(r.exit_code == 0, r.output);
+  const fs::path cache = dir / "cache" / "softservo" / "plugin-probe.tsv";
+  const fs::path lib = fs::weakly_canonical(dir / "plugins" / "announcing_plugin.so");
+  std::string text;
+  {
+    std::ifstream in(cache);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  // The library's findings end its line, each ending in an (escaped) newline: one more.
+  const auto row = text.find(lib.string() + "\t");
+  REQUIRE(row != std::string::npos);
+  const auto end = text.find('\n', row);
+  REQUIRE(end != std::string::npos);
+  text.insert(end, "component\\tfeature\\tphantom\\n");
+  std::ofstream(cache, std::ios::trunc) << text;
+
+  r = softservo::testing::run_command(validate + " --set 'features[0].plugin=\"phantom\"'");
+  CHECK(r.exit_code != 0);
+  const std::string first = r.output.substr(0, r.output.find('\n'));
+  CHECK_MESSAGE(first.find("unknown feature 'phantom': " + lib.string() +
+                           " listed it but did not provide it when loaded") != std::string::npos,
+                r.output);
+  CHECK_MESSAGE(r.output.find("did you mean 'phantom'") == std::string::npos, r.output);
+}

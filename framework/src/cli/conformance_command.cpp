@@ -119,7 +119,7 @@ int conformance_command(const CommonOptions& common, const ConformanceCommandOpt
   try {
     opt.peer = cf::split_command(options.peer);
   } catch (const std::exception& e) {
-    std::cerr << "error: --peer: " << e.what() << "\n";
+    print_error(std::string("--peer: ") + e.what());
     return kExitUsage;
   }
 

@@ -11,6 +11,7 @@
 // last pose. With several [[robots]], V has one entry per coordinate of x,
 // the robots' axes in the order of their tables.
 #include "cli/commands.hpp"
+#include "util/messages.hpp"
 
 #include <softservo/csv.hpp>
 #include <softservo/error.hpp>
@@ -91,7 +92,7 @@ int find_target_command(const CommonOptions& common, const std::string& config, 
                         double seconds, const std::vector<std::string>& overrides) {
   std::string out = (std::filesystem::temp_directory_path() / "softservo-find-target-XXXXXX").string();
   if (!::mkdtemp(out.data())) {
-    std::cerr << "error: cannot make a directory for the probe run in " << out << "\n";
+    print_error("cannot make a directory for the probe run in " + out);
     return kExitUsage;
   }
   const auto cleanup = [&] {
@@ -102,13 +103,13 @@ int find_target_command(const CommonOptions& common, const std::string& config, 
     const ChildExit run = probe_run(common, config, velocity, seconds, overrides, out);
     const std::string summary = read_text(out + "/summary.json");
     if (!std::regex_search(summary, std::regex("\"stop_reason\": *\"timeout\""))) {
-      std::cerr << "error: the probe run did not run to its end (" << run.describe() << "):\n" << summary << "\n";
+      print_error("the probe run did not run to its end (" + run.describe() + "):\n" + summary);
       cleanup();
       return kExitNotConverged;
     }
     print_result(out + "/log.csv");
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    print_error(e.what());
     cleanup();
     return kExitUsage;
   }

@@ -173,6 +173,146 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
   return std::nullopt;
 }
 
+// `validate`, `plugins` and `inspect`: questions about pipelines and
+// components, with what they are given.
+struct QueriesCli {
+  std::string validate_config;
+  std::vector<std::string> validate_overrides;
+  bool plugins_json = false, inspect_json = false;
+  std::string inspect_name;
+  CLI::App* validate_cmd = nullptr;
+  CLI::App* plugins_cmd = nullptr;
+  CLI::App* inspect_cmd = nullptr;
+};
+
+void add_queries(CLI::App& app, QueriesCli& q) {
+  q.validate_cmd = app.add_subcommand("validate", "check a pipeline file without running it");
+  q.validate_cmd->add_option("config", q.validate_config, "pipeline file (TOML)")->required();
+  q.validate_cmd->add_option("--set", q.validate_overrides, "override KEY=VALUE (repeatable)");
+  q.plugins_cmd = app.add_subcommand("plugins", "list every component: kind, name, version, description");
+  q.plugins_cmd->add_flag("--json", q.plugins_json, "every component with its parameters, as JSON");
+  q.inspect_cmd = app.add_subcommand("inspect", "describe one component and all its parameters");
+  q.inspect_cmd->add_option("name", q.inspect_name, "component name (or task, safety, plugins, realtime, faults)")
+      ->required();
+  q.inspect_cmd->add_flag("--json", q.inspect_json, "the same, as JSON");
+}
+
+// `new-plugin`, with what it is given.
+struct NewPluginCli {
+  std::string kind, name, dir;
+  CLI::App* cmd = nullptr;
+};
+
+void add_new_plugin_command(CLI::App& app, NewPluginCli& n) {
+  n.cmd = app.add_subcommand("new-plugin", "write a ready-to-build plugin skeleton");
+  const std::vector<std::string> scaffold_kinds = softservo::host::scaffold::kinds();
+  n.cmd->add_option("kind", n.kind, one_of(scaffold_kinds))->required()->check(CLI::IsMember(scaffold_kinds));
+  n.cmd->add_option("name", n.name, "component name, e.g. myfeat")->required();
+  n.cmd->add_option("dir", n.dir, "directory to create")->required();
+}
+
+// `report`, with what it is given.
+struct ReportCli {
+  std::vector<std::string> runs;
+  std::string out;
+  bool force = false;
+  CLI::App* cmd = nullptr;
+};
+
+void add_report_command(CLI::App& app, ReportCli& r) {
+  r.cmd = app.add_subcommand("report", "PNG figures and a markdown summary of runs");
+  r.cmd->add_option("runs", r.runs, "run directories")->required();
+  r.cmd->add_option("--out", r.out, "output directory");
+  r.cmd->add_flag("--force", r.force, "replace an earlier report in --out");
+}
+
+// `identify`, with what it is given.
+struct IdentifyCli {
+  std::string config, out;
+  std::vector<std::string> overrides;
+  CLI::App* cmd = nullptr;
+};
+
+void add_identify_command(CLI::App& app, IdentifyCli& i) {
+  i.cmd = app.add_subcommand("identify",
+                             "identify the model of a pipeline's [estimator] offline from "
+                             "testing deformations (e.g. least_squares, eqs. 5-8)");
+  i.cmd
+      ->add_option("config", i.config,
+                   "pipeline file whose [estimator] can be identified (e.g. plugin = \"least_squares\")")
+      ->required();
+  i.cmd->add_option("--out", i.out, "parameter file to write (the estimator's `file`)")->required();
+  i.cmd->add_option("--set", i.overrides, "override KEY=VALUE (repeatable)");
+}
+
+// Every command with what it was given: the command line, parsed.
+struct CommandLine {
+  explicit CommandLine(CLI::App& app);
+  CommandLine(const CommandLine&) = delete;  // app holds pointers into it
+  CommandLine& operator=(const CommandLine&) = delete;
+
+  softservo::host::CommonOptions common;
+  std::string log_level;
+  softservo::host::RunCommandOptions run;
+  CLI::App* run_cmd = nullptr;
+  SweepCli sweep;
+  QueriesCli queries;
+  AuthorToolsCli tools;
+  softservo::host::ConformanceCommandOptions conformance;
+  CLI::App* conformance_cmd = nullptr;
+  NewPluginCli new_plugin;
+  ReportCli report;
+  IdentifyCli identify;
+};
+
+// Declares the global options and the commands, in the order --help lists them.
+CommandLine::CommandLine(CLI::App& app) {
+  app.set_version_flag("--version", std::string("softservo ") + SOFTSERVO_SDK_VERSION);
+  app.require_subcommand(1);
+  // Global options may also follow the subcommand: `softservo plugins --plugin-path DIR`.
+  app.fallthrough();
+  app.add_option("--plugin-path", common.plugin_paths, "extra plugin directory (searched first; repeatable)");
+  app.add_option("--log-level", log_level,
+                 "lowest level of message written on stderr: debug, info (default), warning or error "
+                 "(also SOFTSERVO_LOG_LEVEL)")
+      ->check(CLI::IsMember({"debug", "info", "warning", "error"}));
+  run_cmd = add_run_command(app, run);
+  add_sweep_command(app, sweep);
+  add_queries(app, queries);
+  add_author_tools(app, tools);
+  conformance_cmd = add_conformance_command(app, conformance);
+  add_new_plugin_command(app, new_plugin);
+  add_report_command(app, report);
+  add_identify_command(app, identify);
+}
+
+// Runs the one command the line names; its exit code.
+int dispatch(const CommandLine& c) {
+  using namespace softservo::host;
+  if (*c.run_cmd) return run_command(c.common, c.run);
+  if (*c.sweep.merge_cmd) return sweep_merge_command(c.sweep.merge_dirs, c.sweep.merge_out, c.sweep.merge_force);
+  if (*c.sweep.cmd) {
+    if (c.sweep.options.study.empty() || c.sweep.options.out_dir.empty()) {
+      print_error("sweep needs a study file and --out DIR: softservo sweep STUDY.toml --out DIR");
+      return kExitUsage;
+    }
+    return sweep_command(c.common, c.sweep.given());
+  }
+  const QueriesCli& q = c.queries;
+  if (*q.validate_cmd) return validate_command(c.common, q.validate_config, q.validate_overrides);
+  if (*q.plugins_cmd) return plugins_command(c.common, q.plugins_json);
+  if (*q.inspect_cmd) return inspect_command(c.common, q.inspect_name, q.inspect_json);
+  const AuthorToolsCli& t = c.tools;
+  if (*t.probe_cmd) return probe_command(c.common, t.probe_config, t.probe_overrides);
+  if (*t.target_cmd)
+    return find_target_command(c.common, t.target_config, t.target_velocity, t.target_seconds, t.target_overrides);
+  if (*c.report.cmd) return report_command(c.report.runs, c.report.out, c.report.force);
+  if (*c.identify.cmd) return identify_command(c.common, c.identify.config, c.identify.overrides, c.identify.out);
+  if (*c.conformance_cmd) return conformance_command(c.common, c.conformance);
+  if (*c.new_plugin.cmd) return new_plugin_command(c.new_plugin.kind, c.new_plugin.name, c.new_plugin.dir);
+  return kExitUsage;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -182,102 +322,16 @@ int main(int argc, char** argv) {
   install_stop_signal_handlers();
   ignore_file_size_signal();
   CLI::App app{"softservo: model-free visually servoed deformation control of elastic objects"};
-  app.set_version_flag("--version", std::string("softservo ") + SOFTSERVO_SDK_VERSION);
-  app.require_subcommand(1);
-  // Global options may also follow the subcommand: `softservo plugins --plugin-path DIR`.
-  app.fallthrough();
-  CommonOptions common;
-  app.add_option("--plugin-path", common.plugin_paths, "extra plugin directory (searched first; repeatable)");
-  std::string log_level;
-  app.add_option("--log-level", log_level,
-                 "lowest level of message written on stderr: debug, info (default), warning or error "
-                 "(also SOFTSERVO_LOG_LEVEL)")
-      ->check(CLI::IsMember({"debug", "info", "warning", "error"}));
-
-  RunCommandOptions run;
-  auto* run_cmd = add_run_command(app, run);
-
-  SweepCli sweep;
-  add_sweep_command(app, sweep);
-
-  std::string validate_config;
-  std::vector<std::string> validate_overrides;
-  auto* validate_cmd = app.add_subcommand("validate", "check a pipeline file without running it");
-  validate_cmd->add_option("config", validate_config, "pipeline file (TOML)")->required();
-  validate_cmd->add_option("--set", validate_overrides, "override KEY=VALUE (repeatable)");
-
-  bool plugins_json = false, inspect_json = false;
-  auto* plugins_cmd = app.add_subcommand("plugins", "list every component: kind, name, version, description");
-  plugins_cmd->add_flag("--json", plugins_json, "every component with its parameters, as JSON");
-  std::string inspect_name;
-  auto* inspect_cmd = app.add_subcommand("inspect", "describe one component and all its parameters");
-  inspect_cmd->add_option("name", inspect_name, "component name (or task, safety, plugins, realtime, faults)")
-      ->required();
-  inspect_cmd->add_flag("--json", inspect_json, "the same, as JSON");
-
-  AuthorToolsCli tools;
-  add_author_tools(app, tools);
-
-  ConformanceCommandOptions conformance;
-  auto* conformance_cmd = add_conformance_command(app, conformance);
-
-  std::string new_plugin_kind, new_plugin_name, new_plugin_dir;
-  auto* new_plugin_cmd = app.add_subcommand("new-plugin", "write a ready-to-build plugin skeleton");
-  const std::vector<std::string> scaffold_kinds = softservo::host::scaffold::kinds();
-  new_plugin_cmd->add_option("kind", new_plugin_kind, one_of(scaffold_kinds))
-      ->required()
-      ->check(CLI::IsMember(scaffold_kinds));
-  new_plugin_cmd->add_option("name", new_plugin_name, "component name, e.g. myfeat")->required();
-  new_plugin_cmd->add_option("dir", new_plugin_dir, "directory to create")->required();
-
-  std::vector<std::string> report_runs;
-  std::string report_out;
-  auto* report_cmd = app.add_subcommand("report", "PNG figures and a markdown summary of runs");
-  report_cmd->add_option("runs", report_runs, "run directories")->required();
-  report_cmd->add_option("--out", report_out, "output directory");
-  bool report_force = false;
-  report_cmd->add_flag("--force", report_force, "replace an earlier report in --out");
-
-  std::string identify_config, identify_out;
-  std::vector<std::string> identify_overrides;
-  auto* identify_cmd = app.add_subcommand("identify",
-                                          "identify the model of a pipeline's [estimator] offline from "
-                                          "testing deformations (e.g. least_squares, eqs. 5-8)");
-  identify_cmd
-      ->add_option("config", identify_config,
-                   "pipeline file whose [estimator] can be identified (e.g. plugin = \"least_squares\")")
-      ->required();
-  identify_cmd->add_option("--out", identify_out, "parameter file to write (the estimator's `file`)")->required();
-  identify_cmd->add_option("--set", identify_overrides, "override KEY=VALUE (repeatable)");
-
+  CommandLine line(app);  // CLI11 writes into it as it parses
   if (const std::optional<int> exit_code = parse_command_line(app, argc, argv)) return *exit_code;
 
-  apply_log_options(log_level, *run_cmd && run.quiet);
+  apply_log_options(line.log_level, *line.run_cmd && line.run.quiet);
 
   // run, sweep and identify poll the flag (a driver connecting too); the
   // others end at once on Ctrl-C, as they always did.
-  if (!*run_cmd && !*sweep.cmd && !*identify_cmd) restore_default_stop_signals();
+  if (!*line.run_cmd && !*line.sweep.cmd && !*line.identify.cmd) restore_default_stop_signals();
   try {
-    if (*run_cmd) return run_command(common, run);
-    if (*sweep.merge_cmd) return sweep_merge_command(sweep.merge_dirs, sweep.merge_out, sweep.merge_force);
-    if (*sweep.cmd) {
-      if (sweep.options.study.empty() || sweep.options.out_dir.empty()) {
-        print_error("sweep needs a study file and --out DIR: softservo sweep STUDY.toml --out DIR");
-        return kExitUsage;
-      }
-      return sweep_command(common, sweep.given());
-    }
-    if (*validate_cmd) return validate_command(common, validate_config, validate_overrides);
-    if (*plugins_cmd) return plugins_command(common, plugins_json);
-    if (*inspect_cmd) return inspect_command(common, inspect_name, inspect_json);
-    if (*tools.probe_cmd) return probe_command(common, tools.probe_config, tools.probe_overrides);
-    if (*tools.target_cmd)
-      return find_target_command(common, tools.target_config, tools.target_velocity, tools.target_seconds,
-                                 tools.target_overrides);
-    if (*report_cmd) return report_command(report_runs, report_out, report_force);
-    if (*identify_cmd) return identify_command(common, identify_config, identify_overrides, identify_out);
-    if (*conformance_cmd) return conformance_command(common, conformance);
-    if (*new_plugin_cmd) return new_plugin_command(new_plugin_kind, new_plugin_name, new_plugin_dir);
+    return dispatch(line);
   } catch (const OutputError& e) {
     print_error(e.what());  // cannot write PATH: reason
     return kExitNotConverged;
@@ -285,5 +339,4 @@ int main(int argc, char** argv) {
     print_error(e.what());
     return kExitUsage;
   }
-  return kExitUsage;
 }

@@ -7,6 +7,7 @@
 #include "cli/commands.hpp"
 #include "cli/load.hpp"
 #include "run/pipeline.hpp"
+#include "util/messages.hpp"
 
 #include <softservo/interrupt.hpp>
 
@@ -98,7 +99,7 @@ int probe_command(const CommonOptions& common, const std::string& config, const 
   } catch (const std::exception& e) {
     if (pipeline)
       for (auto& rb : pipeline->robots) rb.robot->stop();
-    std::cerr << "error: " << e.what() << "\n";
+    print_error(e.what());
     return kExitUsage;
   }
 }

@@ -9,6 +9,7 @@
 #include "sweep/study_report.hpp"
 #include "sweep/study_runner.hpp"
 #include "util/checked_file.hpp"
+#include "util/messages.hpp"
 #include "util/output_dir.hpp"
 
 #include <fmt/format.h>
@@ -46,13 +47,12 @@ bool parse_shard(const std::string& s, int& shard, int& shards) {
 int parse_sweep_numbers(const SweepCommandOptions& opt, int& shard, int& shards, int& jobs) {
   shard = shards = 1;
   if (opt.shard && !parse_shard(*opt.shard, shard, shards)) {
-    std::cerr << "error: --shard '" << *opt.shard << "': expected I/N with 1 <= I <= N, e.g. --shard 2/8\n";
+    print_error("--shard '" + *opt.shard + "': expected I/N with 1 <= I <= N, e.g. --shard 2/8");
     return kExitUsage;
   }
   jobs = opt.default_jobs;
   if (opt.jobs && !parse_count(*opt.jobs, kMaxJobs, jobs)) {
-    std::cerr << "error: --jobs '" << *opt.jobs << "': expected a whole number from 1 to " << kMaxJobs
-              << ", e.g. --jobs 4\n";
+    print_error(fmt::format("--jobs '{}': expected a whole number from 1 to {}, e.g. --jobs 4", *opt.jobs, kMaxJobs));
     return kExitUsage;
   }
   return 0;
@@ -96,14 +96,16 @@ int run_planned(const Study& study, const StudyPlan& plan, const SweepCommandOpt
   const ResultsTable table = run_study(study, plan, so, tally);
   write_results_csv(table, opt.out_dir + "/results.csv");
   if (tally.interrupted) {
-    std::cerr << "error: interrupted: " << table.rows.size() << " of " << tally.cases << " cases recorded in "
-              << opt.out_dir << "/results.csv; run the same command again to finish\n";
+    print_error(
+        fmt::format("interrupted: {} of {} cases recorded in {}/results.csv; run the same command again to finish",
+                    table.rows.size(), tally.cases, opt.out_dir));
     return kExitNotConverged;
   }
   const std::string summary = write_study_report(table, study.name, opt.out_dir);
   if (tally.unwritten > 0) {
-    std::cerr << "error: " << tally.first_unwritten << " (" << tally.unwritten << " of " << tally.cases
-              << " cases could not write their outputs; make room and run the same command again to run them)\n";
+    print_error(fmt::format(
+        "{} ({} of {} cases could not write their outputs; make room and run the same command again to run them)",
+        tally.first_unwritten, tally.unwritten, tally.cases));
     return kExitNotConverged;
   }
   std::cout << fmt::format(
@@ -129,7 +131,7 @@ int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt) {
     plan = plan_study(study, common, exe, opt.out_dir, shard, shards);
     if (!opt.dry_run) prepare_study_dir(opt.out_dir, study, opt.force);  // before a line of output
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    print_error(e.what());
     return kExitUsage;
   }
   std::cout << fmt::format(
@@ -143,11 +145,11 @@ int sweep_command(const CommonOptions& common, const SweepCommandOptions& opt) {
     return run_planned(study, plan, opt, shard, shards, jobs);
   } catch (const OutputError& e) {
     // What finished is recorded case by case: the same command resumes it.
-    std::cerr << "error: " << e.what() << " (the cases finished so far are kept: make room and run the same "
-              << "command again to resume)\n";
+    print_error(std::string(e.what()) +
+                " (the cases finished so far are kept: make room and run the same command again to resume)");
     return kExitNotConverged;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    print_error(e.what());
     return kExitUsage;
   }
 }

@@ -14,6 +14,7 @@
 #include "sweep/study_info.hpp"
 #include "sweep/study_report.hpp"
 #include "util/checked_file.hpp"
+#include "util/messages.hpp"
 #include "util/output_dir.hpp"
 
 #include <fmt/format.h>
@@ -75,7 +76,7 @@ bool check_shards(const std::vector<Shard>& shards) {
     if (s.table.keys != first.table.keys)
       throw Error(s.dir + "/results.csv varies other keys than " + first.dir + "/results.csv: not shards of one study");
     if (!s.info) {
-      std::cerr << "warning: " << s.dir << " has no study.json: whether it is whole cannot be checked\n";
+      print_warning(s.dir + " has no study.json: whether it is whole cannot be checked");
       continue;
     }
     for (const auto& o : shards)
@@ -87,8 +88,8 @@ bool check_shards(const std::vector<Shard>& shards) {
                     " shards): not shards of one study");
     const long long rows = static_cast<long long>(s.table.rows.size());
     if (s.info->cases_in_shard >= 0 && rows < s.info->cases_in_shard) {
-      std::cerr << fmt::format("warning: {} is incomplete: {} of its {} cases in its results.csv\n", s.dir, rows,
-                               s.info->cases_in_shard);
+      print_warning(
+          fmt::format("{} is incomplete: {} of its {} cases in its results.csv", s.dir, rows, s.info->cases_in_shard));
       whole = false;
     }
   }
@@ -128,8 +129,8 @@ bool all_shards_present(const std::vector<Shard>& shards) {
   std::string missing;
   for (int i = 1; i <= expected; ++i)
     if (!seen.count(i)) missing += (missing.empty() ? "" : ", ") + std::to_string(i);
-  std::cerr << fmt::format("warning: {} of {} shards merged (missing: {}); the study is incomplete\n", seen.size(),
-                           expected, missing);
+  print_warning(
+      fmt::format("{} of {} shards merged (missing: {}); the study is incomplete", seen.size(), expected, missing));
   return false;
 }
 
@@ -153,10 +154,10 @@ int sweep_merge_command(const std::vector<std::string>& dirs, const std::string&
                              merged.rows.size(), out_dir, summary);
     return whole && complete ? kExitOk : kExitNotConverged;
   } catch (const OutputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    print_error(e.what());
     return kExitNotConverged;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    print_error(e.what());
     return kExitUsage;
   }
 }

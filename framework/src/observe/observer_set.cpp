@@ -1,7 +1,7 @@
 #include "observe/observer_set.hpp"
+#include "util/messages.hpp"
 
 #include <exception>
-#include <iostream>
 
 namespace softservo::host {
 
@@ -24,12 +24,11 @@ void ObserverSet::guarded(Entry& e, const char* hook, Call&& call) {
     call();
   } catch (const std::exception& ex) {
     const std::string what = ex.what();
-    std::cerr << "warning: " << e.name << " disabled: " << hook << " threw: " << what.substr(0, what.find('\n'))
-              << "; the run goes on without it\n";
+    print_warning(e.name + " disabled: " + hook + " threw: " + what.substr(0, what.find('\n')) +
+                  "; the run goes on without it");
     e.disabled = true;
   } catch (...) {
-    std::cerr << "warning: " << e.name << " disabled: " << hook
-              << " threw a non-standard exception; the run goes on without it\n";
+    print_warning(e.name + " disabled: " + hook + " threw a non-standard exception; the run goes on without it");
     e.disabled = true;
   }
 }

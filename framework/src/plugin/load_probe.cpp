@@ -3,6 +3,7 @@
 #include "softservo/process.hpp"
 #include "softservo/version.hpp"
 #include "util/checked_file.hpp"
+#include "util/messages.hpp"
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -122,8 +123,7 @@ bool usable_cache_file(const std::string& file) {
   struct stat st {};
   if (::lstat(file.c_str(), &st) != 0 || S_ISREG(st.st_mode)) return true;
   static bool said = false;
-  if (!std::exchange(said, true))
-    std::fprintf(stderr, "warning: plugin probe cache %s is not a regular file: not used\n", file.c_str());
+  if (!std::exchange(said, true)) print_warning("plugin probe cache " + file + " is not a regular file: not used");
   return false;
 }
 

@@ -12,11 +12,11 @@
 #include "softservo/error.hpp"
 #include "softservo/log_router.hpp"
 #include "util/checked_file.hpp"
+#include "util/messages.hpp"
 
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <iostream>
 #include <memory>
 #include <optional>
 
@@ -97,8 +97,8 @@ std::unique_ptr<MeasurementSource> choose_source(Pipeline& p, const PipelineConf
   if (opt.clock == Clock::Wall && cfg.realtime.acquisition_thread) {
     if (!p.world && !observers_read_frame) return make_threaded_source(p, first.frame, first.tracked, first.x);
     if (!opt.quiet)
-      std::cerr << "note: camera and tracker run in the control thread ("
-                << (p.world ? "a simulated world is stepped by the loop" : "an observer reads every frame") << ")\n";
+      print_note(std::string("camera and tracker run in the control thread (") +
+                 (p.world ? "a simulated world is stepped by the loop" : "an observer reads every frame") + ")");
   }
   return make_in_thread_source(p, first.frame, first.tracked);
 }
@@ -145,7 +145,7 @@ rt::Applied apply_realtime(const PipelineConfig& cfg, const RunOptions& opt, con
                            RunResult& r) {
   if (opt.clock != Clock::Wall) return {};
   rt::Applied realtime = rt::apply_to_this_thread(cfg.realtime);
-  for (const auto& w : realtime.warnings) std::cerr << w << "\n";
+  for (const auto& w : realtime.warnings) print_line(w);
   rt::prefault_stack();
   r.realtime = RealtimeApplied{realtime.fifo ? cfg.realtime.priority : 0,
                                realtime.pinned ? cfg.realtime.cpu : -1,
@@ -263,7 +263,7 @@ RunResult run_pipeline(Pipeline& p, const PipelineConfig& cfg, const RunOptions&
   loop->observers.finish(loop->sig, loop->observed_frame(), r.stop.text());
   pacing.report(r);
   r = completed(std::move(r), opt, wall_start);
-  if (const std::string w = noise_warning(r, p.tolerance); !w.empty() && !opt.quiet) std::cerr << w << "\n";
+  if (const std::string w = noise_warning(r, p.tolerance); !w.empty() && !opt.quiet) print_line(w);
   return r;
 }
 

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -182,9 +183,124 @@ ResultsTable results_of(const Study& study, const StudyPlan& plan, const std::ve
 
 }  // namespace
 
+namespace {
+
+// The progress of a study's runs as its bar shows it: done (this time or
+// an earlier one), converged, failed, and ran this time.
+struct StudyProgress {
+  ProgressBar bar;
+  int done = 0, converged = 0, failed = 0, ran = 0;
+  std::chrono::steady_clock::time_point last_draw = std::chrono::steady_clock::now();
+
+  StudyProgress(int total, bool enabled) : bar(total, enabled) {}
+  void count(const RunRecord& r) {
+    if (!r.failure.empty())
+      ++failed;
+    else if (r.summary && r.summary->converged)
+      ++converged;
+  }
+  // Redrawn on every finished run, and each second for the ETA.
+  void draw(bool any_finished) {
+    if (!any_finished && std::chrono::steady_clock::now() - last_draw <= std::chrono::seconds(1)) return;
+    bar.update(done, converged, failed, ran);
+    last_draw = std::chrono::steady_clock::now();
+  }
+};
+
+// Runs the queued runs `opt.jobs` at a time until all are over or the user
+// interrupts (then every running case is killed), filling `records`.
+class CaseScheduler {
+ public:
+  CaseScheduler(const std::vector<const PlannedRun*>& runs, std::size_t n_cases, const SweepOptions& opt,
+                std::vector<std::optional<RunRecord>>& records, SweepTally& tally, StudyProgress& progress)
+      : runs_(runs), n_cases_(n_cases), opt_(opt), records_(records), tally_(tally), progress_(progress) {}
+
+  void run(std::deque<std::size_t> queue) {
+    queue_ = std::move(queue);
+    while ((!queue_.empty() && !stop_requested()) || !running_.empty()) {
+      start_ready();
+      if (stop_requested()) {
+        tally_.interrupted = true;
+        running_.clear();  // each ChildProcess kills its process group
+        break;
+      }
+      const bool any = reap_finished();
+      progress_.draw(any);
+      if (!any) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+
+  bool stop_requested() const { return opt_.interrupt && opt_.interrupt->load(); }
+
+ private:
+  struct Running {
+    std::size_t run;
+    CaseProcess child;
+  };
+
+  void start_ready() {
+    while (!stop_requested() && !queue_.empty() && static_cast<int>(running_.size()) < std::max(1, opt_.jobs)) {
+      const std::size_t i = queue_.front();
+      queue_.pop_front();
+      const std::string dir = case_dir(opt_, *runs_[i]);
+      std::error_code ec;
+      fs::remove_all(dir, ec);  // no stale outputs of an earlier configuration
+      make_directory(dir);
+      running_.push_back({i, CaseProcess(*runs_[i], dir + "/output.txt")});
+    }
+  }
+
+  // True when a run ended.
+  bool reap_finished() {
+    bool any = false;
+    for (auto it = running_.begin(); it != running_.end();) {
+      if (!it->child.poll()) {
+        ++it;
+        continue;
+      }
+      records_[it->run] = finish(opt_, *runs_[it->run], it->child.outcome());
+      progress_.count(*records_[it->run]);
+      ++progress_.done;
+      ++progress_.ran;
+      if (it->run < n_cases_)
+        ++tally_.ran;
+      else
+        ++tally_.twins_ran;
+      it = running_.erase(it);
+      any = true;
+    }
+    return any;
+  }
+
+  const std::vector<const PlannedRun*>& runs_;
+  std::size_t n_cases_;
+  const SweepOptions& opt_;
+  std::vector<std::optional<RunRecord>>& records_;
+  SweepTally& tally_;
+  StudyProgress& progress_;
+  std::deque<std::size_t> queue_;
+  std::vector<Running> running_;
+};
+
+// Takes over every run an earlier sweep finished; the others, queued.
+std::deque<std::size_t> resume_or_queue(const SweepOptions& opt, const std::vector<const PlannedRun*>& runs,
+                                        std::vector<std::optional<RunRecord>>& records) {
+  std::deque<std::size_t> queue;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (auto rec = resumable(opt, *runs[i]))
+      records[i] = std::move(rec);
+    else
+      queue.push_back(i);
+  }
+  return queue;
+}
+
+}  // namespace
+
 ResultsTable run_study(const Study& study, const StudyPlan& plan, const SweepOptions& opt, SweepTally& tally) {
   // Cases first, then the twins; one record per run.
   std::vector<const PlannedRun*> runs;
+  runs.reserve(plan.cases.size() + plan.twins.size());
   for (const auto& c : plan.cases) runs.push_back(&c.run);
   for (const auto& t : plan.twins) runs.push_back(&t);
   std::vector<std::optional<RunRecord>> records(runs.size());
@@ -193,77 +309,22 @@ ResultsTable run_study(const Study& study, const StudyPlan& plan, const SweepOpt
   tally.twins = static_cast<int>(plan.twins.size());
 
   make_directory(opt.out_dir + "/cases");
-  std::deque<std::size_t> queue;
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    if (auto rec = resumable(opt, *runs[i]))
-      records[i] = std::move(rec);
-    else
-      queue.push_back(i);
-  }
+  std::deque<std::size_t> queue = resume_or_queue(opt, runs, records);
   tally.skipped = static_cast<int>(std::count_if(records.begin(), records.begin() + static_cast<long>(n_cases),
                                                  [](const auto& r) { return r.has_value(); }));
 
-  ProgressBar bar(static_cast<int>(runs.size()), opt.progress);
-  int done = static_cast<int>(runs.size() - queue.size()), converged = 0, failed = 0, ran = 0;
-  auto count = [&](const RunRecord& r) {
-    if (!r.failure.empty())
-      ++failed;
-    else if (r.summary && r.summary->converged)
-      ++converged;
-  };
+  StudyProgress progress(static_cast<int>(runs.size()), opt.progress);
+  progress.done = static_cast<int>(runs.size() - queue.size());
   for (const auto& r : records)
-    if (r) count(*r);
-  bar.update(done, converged, failed, ran);
-  auto last_draw = std::chrono::steady_clock::now();
+    if (r) progress.count(*r);
+  progress.bar.update(progress.done, progress.converged, progress.failed, progress.ran);
 
-  struct Running {
-    std::size_t run;
-    CaseProcess child;
-  };
-  std::vector<Running> running;
-  const auto stop_requested = [&] { return opt.interrupt && opt.interrupt->load(); };
-  while ((!queue.empty() && !stop_requested()) || !running.empty()) {
-    while (!stop_requested() && !queue.empty() && static_cast<int>(running.size()) < std::max(1, opt.jobs)) {
-      const std::size_t i = queue.front();
-      queue.pop_front();
-      const std::string dir = case_dir(opt, *runs[i]);
-      std::error_code ec;
-      fs::remove_all(dir, ec);  // no stale outputs of an earlier configuration
-      make_directory(dir);
-      running.push_back({i, CaseProcess(*runs[i], dir + "/output.txt")});
-    }
-    if (stop_requested()) {
-      tally.interrupted = true;
-      running.clear();  // each ChildProcess kills its process group
-      break;
-    }
-    bool any = false;
-    for (auto it = running.begin(); it != running.end();) {
-      if (!it->child.poll()) {
-        ++it;
-        continue;
-      }
-      records[it->run] = finish(opt, *runs[it->run], it->child.outcome());
-      count(*records[it->run]);
-      ++done;
-      ++ran;
-      if (it->run < n_cases)
-        ++tally.ran;
-      else
-        ++tally.twins_ran;
-      it = running.erase(it);
-      any = true;
-    }
-    // Redrawn on every finished run, and each second for the ETA.
-    if (any || std::chrono::steady_clock::now() - last_draw > std::chrono::seconds(1)) {
-      bar.update(done, converged, failed, ran);
-      last_draw = std::chrono::steady_clock::now();
-    }
-    if (!any) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  bar.finish();
+  CaseScheduler scheduler(runs, n_cases, opt, records, tally, progress);
+  scheduler.run(std::move(queue));
+  progress.bar.finish();
   // Interrupted with runs not done (also before the first started).
-  if (stop_requested() && std::any_of(records.begin(), records.end(), [](const auto& r) { return !r.has_value(); }))
+  if (scheduler.stop_requested() &&
+      std::any_of(records.begin(), records.end(), [](const auto& r) { return !r.has_value(); }))
     tally.interrupted = true;
 
   return results_of(study, plan, records, tally);
