@@ -36,7 +36,9 @@ LatticeModel::LatticeModel(const LatticeSpec& spec) : spec_(spec) {
     if (contains(spec.fixed, g)) throw Error("lattice node " + std::to_string(g) + " is both fixed and grasped");
   if (spec.grasped.empty() || spec.positioned.empty()) throw Error("lattice needs grasped and positioned nodes");
 
-  auto pos = [&](int node) { return Eigen::Vector2d((node % C) * spec.spacing, (node / C) * spec.spacing); };
+  auto pos = [&](int node) {
+    return Eigen::Vector2d((node % C) * spec.spacing, static_cast<double>(node / C) * spec.spacing);
+  };
   Matrix K = Matrix::Zero(2 * N, 2 * N);
   for (int r = 0; r < R; ++r)
     for (int c = 0; c < C; ++c) {

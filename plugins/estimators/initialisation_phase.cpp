@@ -148,77 +148,77 @@ void InitialisationPhase::start_leg(Leg next, double t) {
   held_ = 0;
 }
 
-bool InitialisationPhase::observe_test_motions(const EstimatorInput& in, Matrix& A) {
+void InitialisationPhase::reach_end(const EstimatorInput& in, Leg hold, Leg next, Vector& eta_end, double& x_end) {
+  if (test_hold_ > 0.0) {
+    start_leg(hold, in.t);
+  } else {  // no hold: this cycle's η is the end point
+    eta_end = in.eta;
+    x_end = in.x(axis_);
+    start_leg(next, in.t);
+  }
+}
+
+bool InitialisationPhase::hold(const EstimatorInput& in) {
+  if (in.t - leg_start_t_ >= 0.5 * test_hold_) {
+    eta_sum_ += in.eta;
+    x_sum_ += in.x(axis_);
+    ++held_;
+  }
+  return held_ > 0 && in.t - leg_start_t_ >= test_hold_ * (1.0 - 1e-9);
+}
+
+void InitialisationPhase::close_axis(const EstimatorInput& in, Matrix& A) {
+  const double span = x_plus_ - x_minus_;
+  if (std::fabs(span) >= min_step_) A.col(axis_) = (eta_plus_ - eta_minus_) / span;
+  if (axis_ + 1 < n_) {  // home while the next axis goes out
+    returning_axis_ = axis_;
+    ++axis_;
+    x_start_(axis_) = in.x(axis_);
+    start_leg(Leg::Plus, in.t);
+  } else {
+    start_leg(Leg::Back, in.t);
+  }
+}
+
+bool InitialisationPhase::step_leg(const EstimatorInput& in, Matrix& A) {
   const double step = std::fabs(test_step_(axis_));
   const double d = in.x(axis_) - x_start_(axis_);
-  const double speed = test_speed_(axis_);
-  const double leg_duration = leg_ == Leg::Minus                       ? 2.0 * step / speed
-                              : leg_ == Leg::Plus || leg_ == Leg::Back ? step / speed
-                                                                       : test_hold_;
-  // an end point's η: the mean over the hold's second half
-  const auto accumulate = [&] {
-    if (in.t - leg_start_t_ >= 0.5 * test_hold_) {
-      eta_sum_ += in.eta;
-      x_sum_ += in.x(axis_);
-      ++held_;
-    }
-  };
-  const auto hold_done = [&] { return held_ > 0 && in.t - leg_start_t_ >= test_hold_ * (1.0 - 1e-9); };
-  bool next_axis = false;
-  // the previous axis is home (overshoot by one cycle, as every leg's end)
-  if (returning_axis_ >= 0 && in.x(returning_axis_) - x_start_(returning_axis_) >= 0.0) returning_axis_ = -1;
   switch (leg_) {
     case Leg::Plus:
-      if (d >= step && returning_axis_ < 0) {
-        if (test_hold_ > 0.0) {
-          start_leg(Leg::HoldPlus, in.t);
-        } else {  // no hold: this cycle's η is the end point
-          eta_plus_ = in.eta;
-          x_plus_ = in.x(axis_);
-          start_leg(Leg::Minus, in.t);
-        }
-      }
+      if (d >= step && returning_axis_ < 0) reach_end(in, Leg::HoldPlus, Leg::Minus, eta_plus_, x_plus_);
       break;
     case Leg::HoldPlus:
-      accumulate();
-      if (hold_done()) {
+      if (hold(in)) {
         eta_plus_ = eta_sum_ / held_;
         x_plus_ = x_sum_ / held_;
         start_leg(Leg::Minus, in.t);
       }
       break;
     case Leg::Minus:
-      if (d <= -step) {
-        if (test_hold_ > 0.0) {
-          start_leg(Leg::HoldMinus, in.t);
-        } else {
-          eta_minus_ = in.eta;
-          x_minus_ = in.x(axis_);
-          start_leg(Leg::Back, in.t);
-        }
-      }
+      if (d <= -step) reach_end(in, Leg::HoldMinus, Leg::Back, eta_minus_, x_minus_);
       break;
     case Leg::HoldMinus:
-      accumulate();
-      if (hold_done()) {
+      if (hold(in)) {
         eta_minus_ = eta_sum_ / held_;
         x_minus_ = x_sum_ / held_;
-        const double span = x_plus_ - x_minus_;
-        if (std::fabs(span) >= min_step_) A.col(axis_) = (eta_plus_ - eta_minus_) / span;
-        if (axis_ + 1 < n_) {  // home while the next axis goes out
-          returning_axis_ = axis_;
-          ++axis_;
-          x_start_(axis_) = in.x(axis_);
-          start_leg(Leg::Plus, in.t);
-        } else {
-          start_leg(Leg::Back, in.t);
-        }
+        close_axis(in, A);
       }
       break;
     case Leg::Back:  // the last axis: home, then hand over
-      if (d >= 0.0) next_axis = true;
-      break;
+      return d >= 0.0;
   }
+  return false;
+}
+
+bool InitialisationPhase::observe_test_motions(const EstimatorInput& in, Matrix& A) {
+  const double step = std::fabs(test_step_(axis_));
+  const double speed = test_speed_(axis_);
+  const double leg_duration = leg_ == Leg::Minus                       ? 2.0 * step / speed
+                              : leg_ == Leg::Plus || leg_ == Leg::Back ? step / speed
+                                                                       : test_hold_;
+  // the previous axis is home (overshoot by one cycle, as every leg's end)
+  if (returning_axis_ >= 0 && in.x(returning_axis_) - x_start_(returning_axis_) >= 0.0) returning_axis_ = -1;
+  bool next_axis = step_leg(in, A);
   // A robot that does not follow (blocked, limited) must not stall the run:
   // keep this column of Â(0) and go on.
   if (in.t - leg_start_t_ > 5.0 * leg_duration + 1.0) next_axis = true;

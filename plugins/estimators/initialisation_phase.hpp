@@ -83,6 +83,16 @@ class InitialisationPhase {
   enum class Leg { Plus, HoldPlus, Minus, HoldMinus, Back };
   bool observe_slow_motion(const EstimatorInput& in, double flow_error, double noise_flow, bool moving);
   bool observe_test_motions(const EstimatorInput& in, Matrix& A);
+  // One cycle of the current leg of the test motions; true when the axis is
+  // done (its last leg home).
+  bool step_leg(const EstimatorInput& in, Matrix& A);
+  // An end point of a leg reached: held (the mean η over the hold's second
+  // half) or, without a hold, this cycle's η.
+  void reach_end(const EstimatorInput& in, Leg hold, Leg next, Vector& eta_end, double& x_end);
+  // Adds this cycle to the mean of a hold's second half; true when the hold is over.
+  bool hold(const EstimatorInput& in);
+  // The hold at −step is over: Â(0)'s column of this axis, then the next axis.
+  void close_axis(const EstimatorInput& in, Matrix& A);
   void start_leg(Leg next, double t);
   bool finish();
 

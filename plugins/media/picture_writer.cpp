@@ -77,7 +77,7 @@ void PictureWriter::writer_main() {
   }
 }
 
-void PictureWriter::fail(std::string why) {
+void PictureWriter::fail(const std::string& why) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     // OpenCV's own messages span lines: the first says it.

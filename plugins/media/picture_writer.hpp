@@ -69,7 +69,7 @@ class PictureWriter {
 
  private:
   void writer_main();
-  void fail(std::string why);
+  void fail(const std::string& why);
   void size_slots(const cv::Mat& like);
 
   std::vector<Picture> slots_;

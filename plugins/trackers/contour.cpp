@@ -14,114 +14,142 @@ namespace softservo::trackers {
 
 using outline::Point;
 
+namespace {
+
+// What is traced: how many points, a closed outline or a centre line, in which channel.
+void declare_outline(SettingsSpec<ContourSettings>& s) {
+  using S = ContourSettings;
+  s.field("count", &S::count).def(std::int64_t{64}).range(3, 4096).doc("N: points on the outline (or centre line)");
+  s.field("outline", &S::outline)
+      .def("closed")
+      .one_of({"closed", "open"})
+      .doc(
+          "closed: the object's outline, counter-clockwise on screen, equally spaced by arc length; open: its "
+          "centre line (a rod, a beam), end to end");
+  s.field("channel", &S::channel)
+      .def("grey")
+      .one_of({"grey", "red", "green", "blue", "yellow_blue", "red_green"})
+      .doc(
+          "the image channel segmented: grey, one colour, or an opponent colour (yellow_blue = 128 + (R+G)/2 - "
+          "B: a yellow object on a blue cloth with grey grippers between; red_green = 128 + (R-G)/2)");
+}
+
+// How the object is told from the backdrop: the mask, cleaned and of a least size.
+void declare_segmentation(SettingsSpec<ContourSettings>& s) {
+  using S = ContourSettings;
+  s.field("segment", &S::segment)
+      .def("otsu")
+      .one_of({"otsu", "threshold"})
+      .doc(
+          "otsu: the threshold is Otsu's split of the first frame's histogram, kept for the run; threshold: "
+          "`threshold` (give it when occluders are in view: Otsu's two classes would put them with the object)");
+  s.field("threshold", &S::threshold)
+      .def(std::int64_t{128})
+      .range(0, 255)
+      .doc("the object's threshold in the channel with segment = \"threshold\"");
+  s.field("polarity", &S::polarity)
+      .def("bright")
+      .one_of({"bright", "dark"})
+      .doc("bright: the object is above the threshold (a light object on a dark backdrop); dark: below it");
+  s.field("backdrop_level", &S::backdrop_level)
+      .optional()
+      .range(0, 255)
+      .doc("the backdrop's level in the channel; absent: the median of the first frame's non-object pixels");
+  s.field("backdrop_tolerance", &S::backdrop_tolerance)
+      .def(25.0)
+      .range(0, 255)
+      .doc(
+          "a pixel within this of the backdrop level is backdrop; one neither object nor backdrop is an "
+          "occluder (a gripper, an arm)");
+  s.field("open_px", &S::open_px)
+      .def(std::int64_t{3})
+      .range(0, 31)
+      .unit("px")
+      .doc("square opening of the mask (removes specks smaller than this; 0 or 1: none)");
+  s.field("close_px", &S::close_px)
+      .def(std::int64_t{5})
+      .range(0, 31)
+      .unit("px")
+      .doc("square closing of the mask (fills pores and dots narrower than this at the edge; 0 or 1: none)");
+  s.field("min_area", &S::min_area)
+      .def(std::int64_t{200})
+      .range(1, 100000000)
+      .unit("px")
+      .doc("the object must cover at least this many pixels; a frame without one leaves every point invalid");
+}
+
+// The outline on the mask, and which of its points are valid (occluders, the image edge).
+void declare_edges(SettingsSpec<ContourSettings>& s) {
+  using S = ContourSettings;
+  s.field("smooth", &S::smooth)
+      .def(1.0)
+      .range(0, 10)
+      .unit("px")
+      .doc(
+          "σ of the Gaussian on the object's mask whose 0.5 iso-line is the outline (averages the pixel "
+          "staircase; rounds corners by about σ)");
+  s.field("probe", &S::probe)
+      .def(3.0)
+      .range(0.5, 50)
+      .unit("px")
+      .doc(
+          "each outline point looks this far outwards: backdrop (or the object) there means the object's own "
+          "edge, anything else an occluder");
+  s.field("occlusion", &S::occlusion)
+      .def("invalid")
+      .one_of({"invalid", "bridge"})
+      .doc(
+          "invalid: points on an occluded stretch are invalid; bridge: the stretch is replaced by the straight "
+          "chord between its visible ends and its points are valid (for grippers rigidly holding the object)");
+  s.field("border", &S::border)
+      .def(std::int64_t{3})
+      .range(0, 1000)
+      .unit("px")
+      .doc("points within this of the image edge are invalid (the object is cut by the image there)");
+}
+
+// Where the points start along the outline, frame after frame; the centre line's refinement.
+void declare_ordering(SettingsSpec<ContourSettings>& s) {
+  using S = ContourSettings;
+  s.field("start", &S::start)
+      .def("alignment")
+      .one_of({"alignment", "dot"})
+      .doc(
+          "closed outlines: alignment: the start moves with the outline (best match to the last frame's "
+          "points); dot: the outline point nearest a dark dot painted on the object (no drift)");
+  s.field("anchor", &S::anchor)
+      .optional()
+      .size(2)
+      .unit("px")
+      .doc(
+          "[u, v] in the first frame: closed: the start is the outline point nearest it (start = \"dot\": the "
+          "dot nearest it); open: the first end is the one nearer to it. Absent: the point right of the "
+          "centroid (closed), the end of smaller u (open)");
+  s.field("dot_threshold", &S::dot_threshold)
+      .def(std::int64_t{70})
+      .range(1, 255)
+      .doc("start = \"dot\": a dot pixel is darker than this (grey level)");
+  s.field("dot_gate", &S::dot_gate)
+      .def(15.0)
+      .above(0)
+      .unit("px")
+      .doc("start = \"dot\": the dot is looked for within this of where it was (4x this at the first frame)");
+  s.field("iterations", &S::iterations)
+      .def(std::int64_t{5})
+      .range(1, 1000)
+      .doc("open outlines: rounds of centre-line refinement per frame (from the last frame's line)");
+}
+
+}  // namespace
+
 const SettingsSpec<ContourSettings>& ContourSettings::spec() {
   using S = ContourSettings;
   static const auto spec = [] {
     SettingsSpec<S> s;
-    s.field("count", &S::count).def(std::int64_t{64}).range(3, 4096).doc("N: points on the outline (or centre line)");
-    s.field("outline", &S::outline)
-        .def("closed")
-        .one_of({"closed", "open"})
-        .doc(
-            "closed: the object's outline, counter-clockwise on screen, equally spaced by arc length; open: its "
-            "centre line (a rod, a beam), end to end");
-    s.field("channel", &S::channel)
-        .def("grey")
-        .one_of({"grey", "red", "green", "blue", "yellow_blue", "red_green"})
-        .doc(
-            "the image channel segmented: grey, one colour, or an opponent colour (yellow_blue = 128 + (R+G)/2 - "
-            "B: a yellow object on a blue cloth with grey grippers between; red_green = 128 + (R-G)/2)");
-    s.field("segment", &S::segment)
-        .def("otsu")
-        .one_of({"otsu", "threshold"})
-        .doc(
-            "otsu: the threshold is Otsu's split of the first frame's histogram, kept for the run; threshold: "
-            "`threshold` (give it when occluders are in view: Otsu's two classes would put them with the object)");
-    s.field("threshold", &S::threshold)
-        .def(std::int64_t{128})
-        .range(0, 255)
-        .doc("the object's threshold in the channel with segment = \"threshold\"");
-    s.field("polarity", &S::polarity)
-        .def("bright")
-        .one_of({"bright", "dark"})
-        .doc("bright: the object is above the threshold (a light object on a dark backdrop); dark: below it");
-    s.field("backdrop_level", &S::backdrop_level)
-        .optional()
-        .range(0, 255)
-        .doc("the backdrop's level in the channel; absent: the median of the first frame's non-object pixels");
-    s.field("backdrop_tolerance", &S::backdrop_tolerance)
-        .def(25.0)
-        .range(0, 255)
-        .doc(
-            "a pixel within this of the backdrop level is backdrop; one neither object nor backdrop is an "
-            "occluder (a gripper, an arm)");
-    s.field("open_px", &S::open_px)
-        .def(std::int64_t{3})
-        .range(0, 31)
-        .unit("px")
-        .doc("square opening of the mask (removes specks smaller than this; 0 or 1: none)");
-    s.field("close_px", &S::close_px)
-        .def(std::int64_t{5})
-        .range(0, 31)
-        .unit("px")
-        .doc("square closing of the mask (fills pores and dots narrower than this at the edge; 0 or 1: none)");
-    s.field("min_area", &S::min_area)
-        .def(std::int64_t{200})
-        .range(1, 100000000)
-        .unit("px")
-        .doc("the object must cover at least this many pixels; a frame without one leaves every point invalid");
-    s.field("smooth", &S::smooth)
-        .def(1.0)
-        .range(0, 10)
-        .unit("px")
-        .doc(
-            "σ of the Gaussian on the object's mask whose 0.5 iso-line is the outline (averages the pixel "
-            "staircase; rounds corners by about σ)");
-    s.field("probe", &S::probe)
-        .def(3.0)
-        .range(0.5, 50)
-        .unit("px")
-        .doc(
-            "each outline point looks this far outwards: backdrop (or the object) there means the object's own "
-            "edge, anything else an occluder");
-    s.field("occlusion", &S::occlusion)
-        .def("invalid")
-        .one_of({"invalid", "bridge"})
-        .doc(
-            "invalid: points on an occluded stretch are invalid; bridge: the stretch is replaced by the straight "
-            "chord between its visible ends and its points are valid (for grippers rigidly holding the object)");
-    s.field("border", &S::border)
-        .def(std::int64_t{3})
-        .range(0, 1000)
-        .unit("px")
-        .doc("points within this of the image edge are invalid (the object is cut by the image there)");
-    s.field("start", &S::start)
-        .def("alignment")
-        .one_of({"alignment", "dot"})
-        .doc(
-            "closed outlines: alignment: the start moves with the outline (best match to the last frame's "
-            "points); dot: the outline point nearest a dark dot painted on the object (no drift)");
-    s.field("anchor", &S::anchor)
-        .optional()
-        .size(2)
-        .unit("px")
-        .doc(
-            "[u, v] in the first frame: closed: the start is the outline point nearest it (start = \"dot\": the "
-            "dot nearest it); open: the first end is the one nearer to it. Absent: the point right of the "
-            "centroid (closed), the end of smaller u (open)");
-    s.field("dot_threshold", &S::dot_threshold)
-        .def(std::int64_t{70})
-        .range(1, 255)
-        .doc("start = \"dot\": a dot pixel is darker than this (grey level)");
-    s.field("dot_gate", &S::dot_gate)
-        .def(15.0)
-        .above(0)
-        .unit("px")
-        .doc("start = \"dot\": the dot is looked for within this of where it was (4x this at the first frame)");
-    s.field("iterations", &S::iterations)
-        .def(std::int64_t{5})
-        .range(1, 1000)
-        .doc("open outlines: rounds of centre-line refinement per frame (from the last frame's line)");
+    declare_outline(s);
+    declare_segmentation(s);
+    declare_edges(s);
+    declare_ordering(s);
     return s;
   }();
   return spec;

@@ -12,93 +12,121 @@
 
 namespace softservo::trackers {
 
+namespace {
+
+// The pyramidal Lucas–Kanade step and the checks of its answer.
+void declare_optical_flow(SettingsSpec<LucasKanadeSettings>& s) {
+  using S = LucasKanadeSettings;
+  s.field("window", &S::window)
+      .def(21)
+      .range(3, 101)
+      .unit("px")
+      .doc("side of the LK search window at each pyramid level (odd)");
+  s.field("levels", &S::levels).def(3).range(0, 8).doc("pyramid levels above the full image (0 = no pyramid)");
+  s.field("max_iterations", &S::max_iterations).def(30).range(1, 1000).doc("LK iterations per level at most");
+  s.field("epsilon", &S::epsilon)
+      .def(0.01)
+      .above(0)
+      .unit("px")
+      .doc("LK stops iterating when the update is smaller than this");
+  s.field("min_eigenvalue", &S::min_eigenvalue)
+      .def(1e-4)
+      .at_least(0)
+      .doc(
+          "a point whose window's spatial-gradient matrix has a smaller minimum eigenvalue (normalised by "
+          "the window area, as OpenCV does) is untrackable: invalid");
+  s.field("max_error", &S::max_error)
+      .def(30.0)
+      .at_least(0)
+      .unit("grey level")
+      .doc("largest mean absolute difference between the windows in consecutive frames; 0 disables");
+  s.field("fb_threshold", &S::fb_threshold)
+      .def(0.5)
+      .at_least(0)
+      .unit("px")
+      .doc(
+          "forward-backward check: tracked back to the previous frame, a point must land within this of "
+          "where it started; 0 disables (and halves the LK cost)");
+}
+
+// The sub-pixel refinement of LK's answer.
+void declare_refinement(SettingsSpec<LucasKanadeSettings>& s) {
+  using S = LucasKanadeSettings;
+  s.field("refine", &S::refine)
+      .def("centroid")
+      .one_of({"none", "corner", "centroid"})
+      .doc(
+          "sub-pixel refinement of the LK result: corner = cv::cornerSubPix (for corner-like features: "
+          "on round dots it is unstable), centroid = the weighted centroid of the dot under the point "
+          "(for marker dots; a point with no dot under it keeps LK's answer); both remove the slow drift "
+          "of frame-to-frame LK");
+  s.field("refine_every_frame", &S::refine_every_frame)
+      .def(true)
+      .doc("refine every tracked point each frame; false = the initial points only");
+  s.field("subpix_window", &S::subpix_window)
+      .def(8)
+      .range(1, 50)
+      .unit("px")
+      .doc(
+          "half-side of the refinement window (cornerSubPix's window, or the area searched for the dot); "
+          "make it at least the dot radius + 2");
+}
+
+// The appearance check: each point's patch against its reference, and the image border.
+void declare_appearance(SettingsSpec<LucasKanadeSettings>& s) {
+  using S = LucasKanadeSettings;
+  s.field("template_size", &S::template_size)
+      .def(15)
+      .range(5, 101)
+      .unit("px")
+      .doc("side of the patch kept at init for the appearance check");
+  s.field("min_similarity", &S::min_similarity)
+      .def(0.8)
+      .range(-1, 1)
+      .doc(
+          "normalised cross-correlation of a point's patch with its reference patch below which the point is "
+          "invalid (occluded, lost); -1 disables");
+  s.field("template_update", &S::template_update)
+      .def(0.2)
+      .range(0, 1)
+      .doc(
+          "each frame a point passes, its reference patch moves this fraction towards the current patch, so "
+          "slow changes of appearance (foreshortening, shading) pass and abrupt ones (occlusion) do not; "
+          "0 = keep the init patch");
+  s.field("border", &S::border)
+      .def(8)
+      .range(0, 1000)
+      .unit("px")
+      .doc(
+          "a point closer than this to the image edge is invalid (never clamped); at least template_size/2 "
+          "is checked");
+}
+
+// Finding a lost point again, the initial points and the dot detector.
+void declare_recovery(SettingsSpec<LucasKanadeSettings>& s) {
+  using S = LucasKanadeSettings;
+  s.field("reseed", &S::reseed)
+      .def(true)
+      .doc("look for a lost point's dot near its last good position each frame and resume from it");
+  s.field("reseed_radius", &S::reseed_radius)
+      .def(25.0)
+      .above(0)
+      .unit("px")
+      .doc("how far from its last good position a lost point's dot may be found");
+  s.include(&S::points, InitialPointSettings::spec());
+  s.include(&S::blobs, BlobSettings::spec());
+}
+
+}  // namespace
+
 const SettingsSpec<LucasKanadeSettings>& LucasKanadeSettings::spec() {
   using S = LucasKanadeSettings;
   static const auto spec = [] {
     SettingsSpec<S> s;
-    s.field("window", &S::window)
-        .def(21)
-        .range(3, 101)
-        .unit("px")
-        .doc("side of the LK search window at each pyramid level (odd)");
-    s.field("levels", &S::levels).def(3).range(0, 8).doc("pyramid levels above the full image (0 = no pyramid)");
-    s.field("max_iterations", &S::max_iterations).def(30).range(1, 1000).doc("LK iterations per level at most");
-    s.field("epsilon", &S::epsilon)
-        .def(0.01)
-        .above(0)
-        .unit("px")
-        .doc("LK stops iterating when the update is smaller than this");
-    s.field("min_eigenvalue", &S::min_eigenvalue)
-        .def(1e-4)
-        .at_least(0)
-        .doc(
-            "a point whose window's spatial-gradient matrix has a smaller minimum eigenvalue (normalised by "
-            "the window area, as OpenCV does) is untrackable: invalid");
-    s.field("max_error", &S::max_error)
-        .def(30.0)
-        .at_least(0)
-        .unit("grey level")
-        .doc("largest mean absolute difference between the windows in consecutive frames; 0 disables");
-    s.field("fb_threshold", &S::fb_threshold)
-        .def(0.5)
-        .at_least(0)
-        .unit("px")
-        .doc(
-            "forward-backward check: tracked back to the previous frame, a point must land within this of "
-            "where it started; 0 disables (and halves the LK cost)");
-    s.field("refine", &S::refine)
-        .def("centroid")
-        .one_of({"none", "corner", "centroid"})
-        .doc(
-            "sub-pixel refinement of the LK result: corner = cv::cornerSubPix (for corner-like features: "
-            "on round dots it is unstable), centroid = the weighted centroid of the dot under the point "
-            "(for marker dots; a point with no dot under it keeps LK's answer); both remove the slow drift "
-            "of frame-to-frame LK");
-    s.field("refine_every_frame", &S::refine_every_frame)
-        .def(true)
-        .doc("refine every tracked point each frame; false = the initial points only");
-    s.field("subpix_window", &S::subpix_window)
-        .def(8)
-        .range(1, 50)
-        .unit("px")
-        .doc(
-            "half-side of the refinement window (cornerSubPix's window, or the area searched for the dot); "
-            "make it at least the dot radius + 2");
-    s.field("template_size", &S::template_size)
-        .def(15)
-        .range(5, 101)
-        .unit("px")
-        .doc("side of the patch kept at init for the appearance check");
-    s.field("min_similarity", &S::min_similarity)
-        .def(0.8)
-        .range(-1, 1)
-        .doc(
-            "normalised cross-correlation of a point's patch with its reference patch below which the point is "
-            "invalid (occluded, lost); -1 disables");
-    s.field("template_update", &S::template_update)
-        .def(0.2)
-        .range(0, 1)
-        .doc(
-            "each frame a point passes, its reference patch moves this fraction towards the current patch, so "
-            "slow changes of appearance (foreshortening, shading) pass and abrupt ones (occlusion) do not; "
-            "0 = keep the init patch");
-    s.field("border", &S::border)
-        .def(8)
-        .range(0, 1000)
-        .unit("px")
-        .doc(
-            "a point closer than this to the image edge is invalid (never clamped); at least template_size/2 "
-            "is checked");
-    s.field("reseed", &S::reseed)
-        .def(true)
-        .doc("look for a lost point's dot near its last good position each frame and resume from it");
-    s.field("reseed_radius", &S::reseed_radius)
-        .def(25.0)
-        .above(0)
-        .unit("px")
-        .doc("how far from its last good position a lost point's dot may be found");
-    s.include(&S::points, InitialPointSettings::spec());
-    s.include(&S::blobs, BlobSettings::spec());
+    declare_optical_flow(s);
+    declare_refinement(s);
+    declare_appearance(s);
+    declare_recovery(s);
     return s;
   }();
   return spec;

@@ -408,6 +408,91 @@ void play_adversary(const Options& o, const Client& c, double now) {
   }
 }
 
+// The arm at rest at --initial (one value for every axis, or one each).
+Arm initial_arm(const Options& o) {
+  Arm arm;
+  arm.x.assign(static_cast<std::size_t>(o.dof), 0.0);
+  for (int i = 0; i < o.dof; ++i)
+    if (!o.initial.empty()) arm.x[i] = o.initial.size() == 1 ? o.initial[0] : o.initial[i];
+  arm.v.assign(arm.x.size(), 0.0);
+  arm.cmd.assign(arm.x.size(), 0.0);
+  return arm;
+}
+
+// Reads what the client sent and handles each message; false when the
+// client is gone (it hung up, or was closed for what it sent).
+bool read_client(Client& c, Arm& arm, const Options& o) {
+  // A bounded number of reads per wake-up: a client that floods the
+  // socket cannot keep the arm's clock from ticking.
+  for (int reads = 0; reads < 16; ++reads) {
+    const ssize_t k = rp::receive_available(c.fd, c.decoder);
+    if (k == -2) break;
+    if (k <= 0) {
+      close_client(c, arm, k == 0 ? "disconnected" : std::strerror(errno));
+      return false;
+    }
+    bool alive = true;
+    rp::Message m;
+    rp::Decoder::Result r;
+    while (alive && (r = c.decoder.next(m)) == rp::Decoder::Result::Message) {
+      c.last_message = now_s();
+      alive = handle(c, arm, o, m);
+    }
+    if (!alive) return false;
+    if (r == rp::Decoder::Result::Bad) {
+      error_and_close(c, arm, rp::kBadMagic, "bad framing");
+      return false;
+    }
+    if (r == rp::Decoder::Result::TooLong) {
+      error_and_close(c, arm, rp::kTooLong, "message longer than 64 values");
+      return false;
+    }
+  }
+  return true;
+}
+
+// Takes a new connection when the one client slot is free (and refuses it
+// otherwise); true when a client was taken.
+bool accept_client(int lfd, Client& c, const Options& o) {
+  const int nfd = ::accept4(lfd, nullptr, nullptr, SOCK_CLOEXEC);
+  if (nfd < 0) return false;
+  if (c.fd >= 0) {
+    ::close(nfd);  // one client at a time
+    return false;
+  }
+  int one = 1;
+  if (o.socket_path.empty()) setsockopt(nfd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+  c = Client{};
+  c.fd = nfd;
+  c.connected_at = c.last_message = now_s();
+  return true;
+}
+
+// The client's side of one tick: the handshake's deadline, the watchdog,
+// the timeouts, and the STATE it is due.
+void tick_client(Client& c, Arm& arm, const Options& o, double now) {
+  if (c.fd >= 0 && !c.hello && now - c.connected_at > o.handshake_timeout) {
+    // Connected but no complete HELLO (silent, or dribbling bytes): the
+    // one client slot must not be held forever.
+    error_and_close(c, arm, rp::kTimeout, "no HELLO within --handshake-timeout");
+  } else if (c.fd >= 0 && c.hello) {
+    if (++c.idle_periods > c.watchdog_periods && (arm.flags & rp::kMoving)) {
+      arm.stop();
+      arm.flags |= rp::kWatchdog;
+    }
+    if (now - c.last_message > o.timeout) {
+      error_and_close(c, arm, rp::kTimeout, "no complete message for longer than --timeout");
+    } else if (o.socket_path.empty() && unread_bytes(c) > o.max_unread_bytes()) {
+      // (TCP only: a UNIX socket's queue counts each message's buffer
+      // overhead, hundreds of bytes; there a full buffer is the test.)
+      close_client(c, arm, "the client does not read its STATEs");
+    } else if (now - c.last_state >= o.lag) {
+      c.last_state = now;
+      if (!send(c, rp::MsgType::State, arm, o)) close_client(c, arm, "send failed (the client does not read)");
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -416,16 +501,9 @@ int main(int argc, char** argv) {
   signal(SIGTERM, on_signal);
   signal(SIGPIPE, SIG_IGN);
 
-  Arm arm;
-  arm.x.assign(static_cast<std::size_t>(o.dof), 0.0);
-  for (int i = 0; i < o.dof; ++i)
-    if (!o.initial.empty()) arm.x[i] = o.initial.size() == 1 ? o.initial[0] : o.initial[i];
-  arm.v.assign(arm.x.size(), 0.0);
-  arm.cmd.assign(arm.x.size(), 0.0);
-
+  Arm arm = initial_arm(o);
   const int lfd = o.socket_path.empty() ? listen_tcp(o) : listen_unix(o);
   if (lfd < 0) return 1;
-  int one = 1;
 
   Client c;
   bool served = false;
@@ -439,47 +517,9 @@ int main(int argc, char** argv) {
     if (ready < 0 && errno != EINTR) break;
     // The current client first: one that has just hung up frees the slot
     // before a connection that arrived in the same wake-up is judged.
-    if (c.fd >= 0 && ready > 0 && (fds[1].revents & (POLLIN | POLLHUP | POLLERR))) {
-      bool alive = true;
-      // A bounded number of reads per wake-up: a client that floods the
-      // socket cannot keep the arm's clock from ticking.
-      for (int reads = 0; reads < 16; ++reads) {
-        const ssize_t k = rp::receive_available(c.fd, c.decoder);
-        if (k == -2) break;
-        if (k <= 0) {
-          close_client(c, arm, k == 0 ? "disconnected" : std::strerror(errno));
-          alive = false;
-          break;
-        }
-        rp::Message m;
-        rp::Decoder::Result r;
-        while (alive && (r = c.decoder.next(m)) == rp::Decoder::Result::Message) {
-          c.last_message = now_s();
-          alive = handle(c, arm, o, m);
-        }
-        if (alive && r == rp::Decoder::Result::Bad) {
-          error_and_close(c, arm, rp::kBadMagic, "bad framing");
-          alive = false;
-        } else if (alive && r == rp::Decoder::Result::TooLong) {
-          error_and_close(c, arm, rp::kTooLong, "message longer than 64 values");
-          alive = false;
-        }
-        if (!alive) break;
-      }
-      if (!alive && o.once) break;
-    }
-    if (ready > 0 && (fds[0].revents & POLLIN)) {
-      const int nfd = ::accept4(lfd, nullptr, nullptr, SOCK_CLOEXEC);
-      if (nfd >= 0 && c.fd >= 0)
-        ::close(nfd);  // one client at a time
-      else if (nfd >= 0) {
-        if (o.socket_path.empty()) setsockopt(nfd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
-        c = Client{};
-        c.fd = nfd;
-        c.connected_at = c.last_message = now_s();
-        served = true;
-      }
-    }
+    if (c.fd >= 0 && ready > 0 && (fds[1].revents & (POLLIN | POLLHUP | POLLERR)))
+      if (!read_client(c, arm, o) && o.once) break;
+    if (ready > 0 && (fds[0].revents & POLLIN) && accept_client(lfd, c, o)) served = true;
     const double now = now_s();
     if (now < next_tick) continue;
     // One tick: integrate, watchdog, report.
@@ -490,26 +530,7 @@ int main(int argc, char** argv) {
     arm.step(o, std::min(now - last_step, 25 * o.period));
     last_step = now;
     play_adversary(o, c, now);
-    if (c.fd >= 0 && !c.hello && now - c.connected_at > o.handshake_timeout) {
-      // Connected but no complete HELLO (silent, or dribbling bytes): the
-      // one client slot must not be held forever.
-      error_and_close(c, arm, rp::kTimeout, "no HELLO within --handshake-timeout");
-    } else if (c.fd >= 0 && c.hello) {
-      if (++c.idle_periods > c.watchdog_periods && (arm.flags & rp::kMoving)) {
-        arm.stop();
-        arm.flags |= rp::kWatchdog;
-      }
-      if (now - c.last_message > o.timeout) {
-        error_and_close(c, arm, rp::kTimeout, "no complete message for longer than --timeout");
-      } else if (o.socket_path.empty() && unread_bytes(c) > o.max_unread_bytes()) {
-        // (TCP only: a UNIX socket's queue counts each message's buffer
-        // overhead, hundreds of bytes; there a full buffer is the test.)
-        close_client(c, arm, "the client does not read its STATEs");
-      } else if (now - c.last_state >= o.lag) {
-        c.last_state = now;
-        if (!send(c, rp::MsgType::State, arm, o)) close_client(c, arm, "send failed (the client does not read)");
-      }
-    }
+    tick_client(c, arm, o, now);
     if (o.once && served && c.fd < 0) break;
   }
   if (c.fd >= 0) close_client(c, arm, "server exiting");

@@ -60,11 +60,11 @@ int load_node_command(int argc, char** argv, const char* program, NodeCommand& o
       if (i + 1 >= argc) return usage(program, a + " needs a value");
       const char* v = argv[++i];
       if (a == "--set")
-        overrides.push_back(v);
+        overrides.emplace_back(v);
       else if (a == "--ns")
         opt.ns = v;
       else if (a == "--plugin-path")
-        common.plugin_paths.push_back(v);
+        common.plugin_paths.emplace_back(v);
       else
         opt.command_timeout = std::atof(v);
     } else if (a == "--track") {

@@ -140,6 +140,7 @@ int sweep_merge_command(const std::vector<std::string>& dirs, const std::string&
   try {
     refuse_out_among_inputs(dirs, out_dir);
     std::vector<Shard> shards;
+    shards.reserve(dirs.size());
     for (const auto& d : dirs) shards.push_back({d, read_results_csv(d + "/results.csv"), read_study_info(d)});
     const bool whole = check_shards(shards);
     const bool complete = all_shards_present(shards);

@@ -56,7 +56,9 @@ void ConfigDocument::append_table(const std::string& array, const std::vector<st
     // Moved, not copied: the values keep `origin` as where they are written.
     for (auto&& entry : parsed) {
       const toml::key& key = entry.first;  // named, not a structured binding: lambdas capture it
-      entry.second.visit([&](auto&& value) { table.insert_or_assign(key, std::move(value)); });
+      std::move(entry.second).visit([&](auto&& value) {
+        table.insert_or_assign(key, std::forward<decltype(value)>(value));
+      });
     }
   }
   toml::node* existing = impl_->root.get(array);

@@ -63,9 +63,9 @@ void apply_override(toml::table& root, const std::string& text) {
     auto* arr = table->get(last.name) ? table->get(last.name)->as_array() : nullptr;
     if (!arr || static_cast<std::size_t>(last.index) >= arr->size())
       throw LocatedError(where, "'" + last.name + "[" + std::to_string(last.index) + "]' does not exist");
-    value->visit([&](auto&& v) { arr->replace(arr->cbegin() + last.index, std::move(v)); });
+    std::move(*value).visit([&](auto&& v) { arr->replace(arr->cbegin() + last.index, std::forward<decltype(v)>(v)); });
   } else {
-    value->visit([&](auto&& v) { table->insert_or_assign(last.name, std::move(v)); });
+    std::move(*value).visit([&](auto&& v) { table->insert_or_assign(last.name, std::forward<decltype(v)>(v)); });
   }
 }
 

@@ -42,6 +42,7 @@ std::vector<TopLevel> top_level() {
 void check_top_level_tables(toml::table& root, const std::string& file) {
   const std::vector<TopLevel> tables = top_level();
   std::vector<std::string> known;
+  known.reserve(tables.size());
   for (const auto& t : tables) known.push_back(t.name);
   for (auto&& [k, v] : root) {
     const std::string key(k.str());

@@ -264,7 +264,7 @@ ProbeVerdict probe_library(const std::string& path, const std::function<std::str
   for (const auto& l : cache)
     if (l.path == path && l.host == kHostStamp && l.lib == lib && lib.size >= 0 && (!l.safe || usable(l.findings)))
       return {l.safe, l.reason, l.findings};
-  const ProbeVerdict v = probe_in_child(scan, kProbeTimeoutS);
+  ProbeVerdict v = probe_in_child(scan, kProbeTimeoutS);
   if (file.empty()) return v;
   // Read again just before writing: what other commands stored since this
   // one started is kept (the window for a lost line is one rename).

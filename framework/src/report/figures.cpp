@@ -188,7 +188,7 @@ std::string plot_error_magnitudes(const RunData& r, const std::string& out_dir) 
   const std::string stem = file_stem(r.name);
   const std::string dat = out_dir + "/" + stem + "_abs_err.dat";
   write_columns(r, with_time(r, group_of(r, LogGroup::err)), dat, true);
-  const std::string file = stem + "_errors.png";
+  std::string file = stem + "_errors.png";
   const PanelStack stack(m);
   std::string script = png_header(stack.w, stack.h, out_dir + "/" + file);
   script += stack.begin(r.name + ": magnitude of the error coordinates");
@@ -223,7 +223,7 @@ std::string plot_normalised_errors(const RunData& r, const std::string& out_dir)
     scale.push_back(e0 > 0 ? e0 : 1.0);  // a coordinate that starts on target is shown unscaled
   }
   write_columns(r, with_time(r, errors), dat, false, scale);
-  const std::string file = stem + "_normalised.png";
+  std::string file = stem + "_normalised.png";
   std::string script = png_header(820, 480 + 18 * ((m + 1) / 2), out_dir + "/" + file);
   script += fmt::format("set title '{}: every error coordinate over its initial magnitude' noenhanced\n",
                         gnuplot_quote(r.name));
@@ -274,7 +274,7 @@ std::string plot_flow(const RunData& r, const std::string& out_dir) {
     }
     write_figure_data(dat, out.str());
   }
-  const std::string file = stem + "_flow.png";
+  std::string file = stem + "_flow.png";
   const PanelStack stack(m);
   std::string script = png_header(stack.w, stack.h, out_dir + "/" + file);
   script += stack.begin(fmt::format("{}: measured flow dη/dt and estimated flow z = Â dx/dt (eq. 31), {:g} s means",

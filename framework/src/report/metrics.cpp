@@ -11,6 +11,7 @@ namespace {
 // the file has none): the loops below run over every row.
 std::vector<const std::vector<double>*> columns_of(const RunData& r, LogGroup g, int count) {
   std::vector<const std::vector<double>*> out;
+  out.reserve(static_cast<std::size_t>(std::max(count, 0)));
   for (int i = 0; i < count; ++i) out.push_back(r.has(g, i) ? &r.col(g, i) : nullptr);
   return out;
 }

@@ -80,6 +80,7 @@ std::string write_report(const std::vector<std::string>& run_dirs, const std::st
   }
   // Runs of the same task (e.g. one config with several --set) are told apart by directory.
   std::vector<long> same;
+  same.reserve(runs.size());
   for (const auto& r : runs)
     same.push_back(std::count_if(runs.begin(), runs.end(), [&](const RunData& o) { return o.name == r.name; }));
   for (std::size_t i = 0; i < runs.size(); ++i)
@@ -113,7 +114,7 @@ std::string write_report(const std::vector<std::string>& run_dirs, const std::st
     // Only where Â was estimated (a constant Â has no flow to compare).
     if (r.size(LogGroup::z) > 0 && m.flow_nrmse >= 0) md += "![flow](" + plot_flow(r, out_dir) + ")\n\n";
   }
-  const std::string path = out_dir + "/report.md";
+  std::string path = out_dir + "/report.md";
   write_whole_file(path, md);
   return path;
 }

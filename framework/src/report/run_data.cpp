@@ -93,7 +93,7 @@ void read_config(const std::string& dir, RunData& r, bool need_units) {
         r.x_units.clear();
         break;
       }
-      for (std::size_t i = 0; i < dof; ++i) r.x_units.push_back(plugin == "sim.arm" ? "m" : "rad");
+      for (std::size_t i = 0; i < dof; ++i) r.x_units.emplace_back(plugin == "sim.arm" ? "m" : "rad");
     }
   try {
     const auto* features = cfg["features"].as_array();

@@ -1,6 +1,7 @@
 #include "run/cycle_timer.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace softservo::host {
 
@@ -19,7 +20,8 @@ TimingStats timing_stats(std::vector<float>& samples) {
   TimingStats s;
   if (samples.empty()) return s;
   auto at = [&](double q) {
-    const std::size_t k = std::min(samples.size() - 1, static_cast<std::size_t>(q * (samples.size() - 1) + 0.5));
+    const std::size_t k = std::min(samples.size() - 1,
+                                   static_cast<std::size_t>(std::lround(q * static_cast<double>(samples.size() - 1))));
     std::nth_element(samples.begin(), samples.begin() + static_cast<long>(k), samples.end());
     return static_cast<double>(samples[k]);
   };

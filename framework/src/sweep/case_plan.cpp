@@ -30,13 +30,14 @@ std::string absolute(const std::string& p) { return std::filesystem::absolute(p)
 
 class Planner {
  public:
-  Planner(const Study& study, const CommonOptions& common, std::string exe, std::string out_dir)
+  Planner(const Study& study, const CommonOptions& common, std::string exe, const std::string& out_dir)
       : study_(study), common_(common), exe_(std::move(exe)), cases_dir_(absolute(out_dir) + "/cases") {}
 
   // Resolves and builds one pipeline; errors come back at the study's place.
   PlannedRun plan(const StudyCase& c, const std::vector<StudyOverride>& overrides, const std::string& what) {
     const StudyGroup& g = study_.groups[c.group];
     std::vector<std::string> texts;
+    texts.reserve(overrides.size());
     for (const auto& o : overrides) texts.push_back(o.text());
     PlannedRun run;
     try {

@@ -2,13 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <string>
 
 namespace softservo::host {
 
 namespace {
 std::string duration(double s) {
-  const long t = static_cast<long>(s + 0.5);
+  const long t = std::lround(s);
   if (t >= 3600) return fmt::format("{}h{:02}m", t / 3600, t / 60 % 60);
   return fmt::format("{}m{:02}s", t / 60, t % 60);
 }

@@ -44,9 +44,9 @@ void write_results_csv(const ResultsTable& t, const std::string& path) {
   for (const auto& r : t.rows) {
     std::vector<std::string> cells{std::to_string(r.index), r.id, r.group, r.seed};
     for (std::size_t k = 0; k < t.keys.size(); ++k) cells.push_back(k < r.values.size() ? r.values[k] : "");
-    for (auto c : {std::string(r.converged ? "true" : "false"), r.stop_reason, number(r.converge_time_s),
-                   number(r.init_time_s), number(r.final_error_norm), number(r.wall_time_s),
-                   number(r.oracle_converge_time_s), number(r.time_ratio), r.failure, r.command})
+    for (const auto& c : {std::string(r.converged ? "true" : "false"), r.stop_reason, number(r.converge_time_s),
+                          number(r.init_time_s), number(r.final_error_norm), number(r.wall_time_s),
+                          number(r.oracle_converge_time_s), number(r.time_ratio), r.failure, r.command})
       cells.push_back(c);
     out << csv::join(cells) << "\n";
   }
@@ -82,7 +82,7 @@ ResultsTable read_results_csv(const std::string& path) {
     r.group = cells[i++];
     r.seed = cells[i++];
     for (std::size_t k = 0; k < t.keys.size(); ++k) r.values.push_back(cells[i++]);
-    const std::string conv = cells[i++];
+    const std::string& conv = cells[i++];
     if (conv != "true" && conv != "false") throw Error(where + ": converged must be true or false");
     r.converged = conv == "true";
     r.stop_reason = cells[i++];

@@ -68,6 +68,7 @@ std::vector<StudyOverride> overrides_of(const toml::node& n, const std::string& 
   std::vector<std::pair<std::string, const toml::node*>> flat;
   flatten(as_table(n, what, file), "", file, flat);
   std::vector<StudyOverride> out;
+  out.reserve(flat.size());
   for (auto& [k, v] : flat) out.push_back({k, toml_text(*v), loc_of(*v, file)});
   return out;
 }

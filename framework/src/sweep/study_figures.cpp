@@ -52,6 +52,7 @@ std::vector<std::string> table_items(const std::string& v) {
 // five keys that vary in one is labelled by that one).
 std::vector<std::string> labels(const std::vector<std::string>& values) {
   std::vector<std::vector<std::string>> items;
+  items.reserve(values.size());
   for (const auto& v : values) items.push_back(table_items(v));
   std::vector<std::string> out;
   for (std::size_t i = 0; i < values.size(); ++i) {
@@ -97,7 +98,7 @@ std::string plot_axis(const AxisStats& a, const std::string& out_dir) {
     }
     write_figure_data(dat, out.str());
   }
-  const std::string file = stem + ".png";
+  std::string file = stem + ".png";
   const int n = static_cast<int>(a.values.size());
   std::string script =
       png_header(std::max(640, 160 + 70 * n * static_cast<int>(a.groups.size())), 720, out_dir + "/" + file);

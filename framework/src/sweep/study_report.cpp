@@ -63,7 +63,7 @@ std::string write_study_report(const ResultsTable& t, const std::string& title, 
   if (n - converged - failed == 0) md += "None.\n";
   for (const auto& r : t.rows)
     if (!r.converged && r.failure.empty()) list_case(r, r.stop_reason);
-  const std::string path = out_dir + "/summary.md";
+  std::string path = out_dir + "/summary.md";
   replace_file_atomically(path, md);
   return path;
 }

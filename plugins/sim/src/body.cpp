@@ -19,10 +19,18 @@ std::vector<MarkerSpec> default_markers() {
 
 ElasticBody::ElasticBody(const BodyConfig& config)
     : config_(config), mesh_(config.origin, config.size, config.cells, config.element) {
-  const int N = mesh_.node_count();
   if (!(config.young_modulus > 0)) throw std::invalid_argument("Young's modulus must be positive");
   if (!(config.poisson_ratio >= 0 && config.poisson_ratio < 0.5))
     throw std::invalid_argument("Poisson's ratio must be in [0, 0.5)");
+  const std::vector<int> owner = claim_regions();
+  init_state();
+  place_markers();
+  build_elements(owner);
+}
+
+std::vector<int> ElasticBody::claim_regions() {
+  const BodyConfig& config = config_;
+  const int N = mesh_.node_count();
   std::vector<int> owner(static_cast<std::size_t>(N), -2);  // -2 free, -1 clamped, g grasp
   if (config.clamped) {
     clamped_nodes_ = mesh_.select(*config.clamped, config.clamp_depth);
@@ -52,7 +60,11 @@ ElasticBody::ElasticBody(const BodyConfig& config)
   solved_motion_ = target_motion_ = grasp_motion_;
   if (clamped_nodes_.empty() && grasp_nodes_.empty())
     throw std::invalid_argument("the object needs a clamped face or at least one grasp (it would float freely)");
+  return owner;
+}
 
+void ElasticBody::init_state() {
+  const int N = mesh_.node_count();
   rest_.resize(3 * N);
   for (int n = 0; n < N; ++n) rest_.segment<3>(3 * n) = mesh_.rest()[n];
   x_ = rest_;
@@ -62,27 +74,10 @@ ElasticBody::ElasticBody(const BodyConfig& config)
   work_.setZero(3 * N);
   solved_load_.setZero(3 * N);  // the rest shape is the equilibrium without loads
   step_load_.setZero(3 * N);
+}
 
-  // Elements, gravity as consistent nodal loads (linear tets: a quarter of
-  // each tet's weight per node; quadratic: tet10_load_shares()).
-  std::vector<TetRest> tets;
-  std::vector<Tet10Rest> tets10;
-  gravity_.setZero(3 * N);
-  if (config.element == ElementType::Tet4) {
-    tets = rest_elements<TetRest>(mesh_, mesh_.tets());
-    for (const auto& e : tets) {
-      const Eigen::Vector3d w = config.density * e.volume * config.gravity / 4.0;
-      for (int a = 0; a < 4; ++a) gravity_.segment<3>(3 * e.nodes[a]) += w;
-    }
-  } else {
-    tets10 = rest_elements<Tet10Rest>(mesh_, mesh_.tets10());
-    for (const auto& e : tets10) {
-      const Eigen::Vector3d w = config.density * e.volume * config.gravity;
-      for (int a = 0; a < 10; ++a) gravity_.segment<3>(3 * e.nodes[a]) += tet10_load_shares()[a] * w;
-    }
-  }
-  load_ = gravity_;
-
+void ElasticBody::place_markers() {
+  const BodyConfig& config = config_;
   // Markers: find the boundary quad of the face that contains (a, b), then
   // the triangle of its diagonal split (0-1-2 / 0-2-3) and the weights.
   for (std::size_t i = 0; i < config.markers.size(); ++i) {
@@ -118,6 +113,30 @@ ElasticBody::ElasticBody(const BodyConfig& config)
     }
     if (!found) throw std::invalid_argument("marker " + std::to_string(i) + " is not on its face");
   }
+}
+
+void ElasticBody::build_elements(const std::vector<int>& owner) {
+  const BodyConfig& config = config_;
+  const int N = mesh_.node_count();
+  // Elements, gravity as consistent nodal loads (linear tets: a quarter of
+  // each tet's weight per node; quadratic: tet10_load_shares()).
+  std::vector<TetRest> tets;
+  std::vector<Tet10Rest> tets10;
+  gravity_.setZero(3 * N);
+  if (config.element == ElementType::Tet4) {
+    tets = rest_elements<TetRest>(mesh_, mesh_.tets());
+    for (const auto& e : tets) {
+      const Eigen::Vector3d w = config.density * e.volume * config.gravity / 4.0;
+      for (int a = 0; a < 4; ++a) gravity_.segment<3>(3 * e.nodes[a]) += w;
+    }
+  } else {
+    tets10 = rest_elements<Tet10Rest>(mesh_, mesh_.tets10());
+    for (const auto& e : tets10) {
+      const Eigen::Vector3d w = config.density * e.volume * config.gravity;
+      for (int a = 0; a < 10; ++a) gravity_.segment<3>(3 * e.nodes[a]) += tet10_load_shares()[a] * w;
+    }
+  }
+  load_ = gravity_;
 
   std::vector<char> constrained(static_cast<std::size_t>(N), 0);
   for (int n = 0; n < N; ++n) constrained[n] = owner[n] != -2;

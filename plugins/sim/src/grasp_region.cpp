@@ -30,6 +30,7 @@ int GraspRegion::jaw_axis() const {
 const std::vector<std::string>& grasp_region_names() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> n;
+    n.reserve(2 * kFaceCount);
     for (int f = 0; f < kFaceCount; ++f) n.emplace_back(face_name(static_cast<Face>(f)));
     for (int a = 0; a < kFaceCount; ++a)
       for (int b = 0; b < kFaceCount; ++b)

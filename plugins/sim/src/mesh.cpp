@@ -57,7 +57,7 @@ BlockMesh::BlockMesh(const Eigen::Vector3d& origin, const Eigen::Vector3d& size,
     if (cells[a] < 1) throw std::invalid_argument("cell counts must be >= 1");
   }
   const int nx = cells[0], ny = cells[1], nz = cells[2];
-  rest_.reserve(static_cast<std::size_t>((nx + 1) * (ny + 1) * (nz + 1)));
+  rest_.reserve(static_cast<std::size_t>(nx + 1) * (ny + 1) * (nz + 1));
   for (int k = 0; k <= nz; ++k)
     for (int j = 0; j <= ny; ++j)
       for (int i = 0; i <= nx; ++i)
@@ -67,7 +67,7 @@ BlockMesh::BlockMesh(const Eigen::Vector3d& origin, const Eigen::Vector3d& size,
   // Kuhn split: for each permutation (a, b, c) of the axes, the path
   // v0 -> v0+e_a -> v0+e_a+e_b -> v0+e_a+e_b+e_c is one tetrahedron.
   static const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-  tets_.reserve(static_cast<std::size_t>(6 * nx * ny * nz));
+  tets_.reserve(std::size_t{6} * nx * ny * nz);
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i)
@@ -95,7 +95,7 @@ BlockMesh::BlockMesh(const Eigen::Vector3d& origin, const Eigen::Vector3d& size,
     for (auto& [key, n] : midedge_) {
       const int a = static_cast<int>(key >> 31), b = static_cast<int>(key & ((1L << 31) - 1));
       n = node_count();
-      rest_.push_back(0.5 * (rest_[a] + rest_[b]));
+      rest_.emplace_back(0.5 * (rest_[a] + rest_[b]));
     }
     tets10_.reserve(tets_.size());
     for (const auto& t : tets_) {

@@ -75,220 +75,233 @@ struct ElasticSettings {
   int camera_render_threads;
   bool log;
 
-  static const softservo::SettingsSpec<ElasticSettings>& spec() {
-    using S = ElasticSettings;
-    static const auto spec = [] {
-      const BodyConfig b;
-      const CameraConfig c;
-      const RenderOptions r;
-      softservo::Rows markers;
-      for (const auto& m : default_markers()) markers.push_back({m.a, m.b});
-      softservo::SettingsSpec<S> s;
-      s.field("object.size", &S::object_size)
-          .def(softservo::Doubles{b.size.x(), b.size.y(), b.size.z()})
-          .size(3)
-          .bounds(0, false, 10, true)
-          .unit("m")
-          .doc("block dimensions along x, y, z (a cleaning sponge by default)");
-      s.field("object.origin", &S::object_origin)
-          .def(softservo::Doubles{b.origin.x(), b.origin.y(), b.origin.z()})
-          .size(3)
-          .unit("m")
-          .doc("world position of the block's minimum corner at rest");
-      s.field("object.cells", &S::object_cells)
-          .def(softservo::Ints{b.cells[0], b.cells[1], b.cells[2]})
-          .size(3)
-          .range(1, 200)
-          .doc("mesh resolution: hexahedral cells along x, y, z (each split into 6 tetrahedra)");
-      s.field("object.element", &S::object_element)
-          .def("tet4")
-          .one_of({"tet4", "tet10"})
-          .doc(
-              "finite element: tet4 (linear, 4 nodes) or tet10 (quadratic, 10 nodes: bends without locking on "
-              "coarse meshes, about 7x the nodes of the same cells)");
-      s.field("object.young_modulus", &S::object_young_modulus)
-          .def(b.young_modulus)
-          .above(0)
-          .unit("Pa")
-          .doc("Young's modulus E of the neo-Hookean material");
-      s.field("object.poisson_ratio", &S::object_poisson_ratio)
-          .def(b.poisson_ratio)
-          .bounds(0, true, 0.49, true)
-          .doc("Poisson's ratio ν of the material");
-      s.field("object.density", &S::object_density)
-          .def(b.density)
-          .at_least(0)
-          .unit("kg/m^3")
-          .doc("mass density (loads the body with its weight under `gravity`)");
-      s.field("object.clamped", &S::object_clamped)
-          .def("x+")
-          .one_of({"none", "x-", "x+", "y-", "y+", "z-", "z+"})
-          .doc("face held fixed (resting against a fixture), or none");
-      s.field("object.clamp_depth", &S::object_clamp_depth)
-          .def(b.clamp_depth)
-          .at_least(0)
-          .unit("m")
-          .doc("nodes within this distance of the clamped face are clamped too");
-      s.field("object.grasps", &S::object_grasps)
-          .def(softservo::Strings{"x-"})
-          .one_of(grasp_region_names())
-          .doc(
-              "regions grasped by end effectors, one per entry, robots name theirs by index: a face (x-, x+, y-, "
-              "y+, z-, z+) or an edge of two faces in axis order (x-y-, x-y+, ..., y+z+; a corner of a thin "
-              "sheet)");
-      s.field("object.grasp_depth", &S::object_grasp_depth)
-          .def(b.grasp_depth)
-          .at_least(0)
-          .unit("m")
-          .doc("nodes within this distance of a grasped face move rigidly with the gripper");
-      s.field("object.marker_face", &S::object_marker_face)
-          .def("z+")
-          .one_of(kFaces)
-          .doc("face the markers are painted on");
-      s.field("object.markers", &S::object_markers)
-          .def(markers)
-          .range(0, 1)
-          .doc(
-              "marker positions on marker_face, rows [a, b] as fractions of the face (x faces: y,z; y faces: "
-              "x,z; z faces: x,y)");
-      s.field("object.marker_radius", &S::object_marker_radius)
-          .def(r.marker_radius)
-          .bounds(0, false, 0.05, true)
-          .unit("m")
-          .doc("radius of the dark marker dots");
-      s.field("object.texture_ppm", &S::object_texture_ppm)
-          .def(r.texture_ppm)
-          .range(200, 20000)
-          .unit("1/m")
-          .doc("texels per metre of the procedural sponge texture");
-      s.field("gravity", &S::gravity)
-          .def(softservo::Doubles{b.gravity.x(), b.gravity.y(), b.gravity.z()})
-          .size(3)
-          .unit("m/s^2")
-          .doc("gravitational acceleration");
-      s.field("table.enabled", &S::table_enabled)
-          .def(b.table.enabled)
-          .doc(
-              "a frictionless table plane z = table.height under the object (penalty contact in the "
-              "quasi-static solve; drawn as a grey slab)");
-      s.field("table.height", &S::table_height)
-          .def(b.table.height)
-          .range(-10, 10)
-          .unit("m")
-          .doc("world z of the table's top; the object should rest on or above it at rest");
-      s.field("table.stiffness", &S::table_stiffness)
-          .def(b.table.stiffness)
-          .range(1, 1e6)
-          .doc(
-              "penalty spring per node in units of E*h (Young's modulus times the smallest cell edge): a node "
-              "under a nodal force f sinks f / (stiffness E h) into the table");
-      s.field("solver.tolerance", &S::solver_tolerance)
-          .def(b.solver.tolerance)
-          .bounds(0, false, 1e-2, true)
-          .doc("Newton stops when max |residual| <= tolerance * E * h^2 (h: smallest cell edge)");
-      s.field("solver.max_iterations", &S::solver_max_iterations)
-          .def(std::int64_t{b.solver.max_iterations})
-          .range(1, 1000)
-          .doc("Newton iterations per step before the step is a fault");
-      s.field("solver.tangent", &S::solver_tangent)
-          .def("adaptive")
-          .one_of({"adaptive", "always"})
-          .doc(
-              "adaptive: reuse the factorised tangent while it converges fast (modified Newton); always: "
-              "refactorise every iteration (plain Newton)");
-      s.field("camera.width", &S::camera_width)
-          .def(std::int64_t{c.width})
-          .range(16, 8192)
-          .unit("px")
-          .doc("image width");
-      s.field("camera.height", &S::camera_height)
-          .def(std::int64_t{c.height})
-          .range(16, 8192)
-          .unit("px")
-          .doc("image height");
-      s.field("camera.fx", &S::camera_fx).def(c.fx).above(0).unit("px").doc("focal length along u");
-      s.field("camera.fy", &S::camera_fy).def(c.fy).above(0).unit("px").doc("focal length along v");
-      s.field("camera.cx", &S::camera_cx).def(c.cx).range(-1e4, 1e4).unit("px").doc("principal point u");
-      s.field("camera.cy", &S::camera_cy).def(c.cy).range(-1e4, 1e4).unit("px").doc("principal point v");
-      s.field("camera.distortion", &S::camera_distortion)
-          .def(softservo::Doubles{0, 0, 0, 0, 0})
-          .size(5)
-          .range(-10, 10)
-          .doc("OpenCV distortion [k1, k2, p1, p2, k3]");
-      s.field("camera.position", &S::camera_position)
-          .def(softservo::Doubles{c.position.x(), c.position.y(), c.position.z()})
-          .size(3)
-          .unit("m")
-          .doc("camera centre in the world");
-      s.field("camera.look_at", &S::camera_look_at)
-          .def(softservo::Doubles{c.look_at.x(), c.look_at.y(), c.look_at.z()})
-          .size(3)
-          .unit("m")
-          .doc("point on the optical axis");
-      s.field("camera.up", &S::camera_up)
-          .def(softservo::Doubles{c.up.x(), c.up.y(), c.up.z()})
-          .size(3)
-          .doc("world direction that appears up in the image (before roll)");
-      s.field("camera.roll_deg", &S::camera_roll_deg)
-          .def(c.roll_deg)
-          .range(-180, 180)
-          .unit("deg")
-          .doc("rotation of the camera about its optical axis");
-      s.field("camera.noise_px", &S::camera_noise_px)
-          .def(c.noise_px)
-          .range(0, 20)
-          .unit("px")
-          .doc("sigma of Gaussian noise on image positions (sim.truth points, rendered vertices)");
-      s.field("camera.intensity_noise", &S::camera_intensity_noise)
-          .def(c.intensity_noise)
-          .range(0, 50)
-          .unit("grey levels")
-          .doc("sigma of Gaussian sensor noise added to rendered images");
-      s.field("camera.fps", &S::camera_fps)
-          .def(c.fps)
-          .bounds(0, false, 10000, true)
-          .unit("Hz")
-          .doc("frame rate of sim.camera; between frames the last one is held");
-      s.field("camera.color", &S::camera_color).def(false).doc("render BGR (a yellow sponge) instead of grey");
-      s.field("camera.backdrop", &S::camera_backdrop)
-          .def("table")
-          .one_of({"table", "plain"})
-          .doc(
-              "what is behind the object: table (a softly varying mid-grey table) or plain (a cloth of one "
-              "colour, backdrop_grey / backdrop_color, which also covers the table and the clamping fixture: "
-              "a lab's set-up for segmenting the object's outline)");
-      s.field("camera.backdrop_grey", &S::camera_backdrop_grey)
-          .def(std::int64_t{r.backdrop_grey})
-          .range(0, 255)
-          .unit("grey level")
-          .doc("the plain backdrop's grey level in grey images (the default contrasts with the bright sponge)");
-      s.field("camera.backdrop_color", &S::camera_backdrop_color)
-          .def(
-              softservo::Doubles{double(r.backdrop_color[0]), double(r.backdrop_color[1]), double(r.backdrop_color[2])})
-          .size(3)
-          .range(0, 255)
-          .doc(
-              "the plain backdrop's colour [B, G, R] in colour images (the default: a blue cloth, against "
-              "the yellow sponge and the grey grippers)");
-      s.field("camera.draw_grippers", &S::camera_draw_grippers)
-          .def(true)
-          .doc(
-              "draw the grippers (jaws, gripper bodies, flanges); false shows the object unoccluded (for "
-              "checking a vision path against the true outline)");
-      s.field("camera.render_threads", &S::camera_render_threads)
-          .def(std::int64_t{r.threads})
-          .range(1, 2)
-          .doc(
-              "threads a render uses: 2 draws on a helper thread too (two bands of rows at once, or, in a host "
-              "run, the whole frame while the loop steps on; the same image), 1 keeps it on the loop's thread");
-      s.field("log", &S::log)
-          .def(false)
-          .doc("add per-cycle log columns: Newton iterations, residual, displacement summary, grasp forces");
-      return s;
-    }();
-    return spec;
-  }
+  static const softservo::SettingsSpec<ElasticSettings>& spec();
 };
+
+// The elastic block: its size, mesh, material, clamps, grasps and markers.
+void declare_object(softservo::SettingsSpec<ElasticSettings>& s) {
+  using S = ElasticSettings;
+  const BodyConfig b;
+  const RenderOptions r;
+  softservo::Rows markers;
+  for (const auto& m : default_markers()) markers.push_back({m.a, m.b});
+  s.field("object.size", &S::object_size)
+      .def(softservo::Doubles{b.size.x(), b.size.y(), b.size.z()})
+      .size(3)
+      .bounds(0, false, 10, true)
+      .unit("m")
+      .doc("block dimensions along x, y, z (a cleaning sponge by default)");
+  s.field("object.origin", &S::object_origin)
+      .def(softservo::Doubles{b.origin.x(), b.origin.y(), b.origin.z()})
+      .size(3)
+      .unit("m")
+      .doc("world position of the block's minimum corner at rest");
+  s.field("object.cells", &S::object_cells)
+      .def(softservo::Ints{b.cells[0], b.cells[1], b.cells[2]})
+      .size(3)
+      .range(1, 200)
+      .doc("mesh resolution: hexahedral cells along x, y, z (each split into 6 tetrahedra)");
+  s.field("object.element", &S::object_element)
+      .def("tet4")
+      .one_of({"tet4", "tet10"})
+      .doc(
+          "finite element: tet4 (linear, 4 nodes) or tet10 (quadratic, 10 nodes: bends without locking on "
+          "coarse meshes, about 7x the nodes of the same cells)");
+  s.field("object.young_modulus", &S::object_young_modulus)
+      .def(b.young_modulus)
+      .above(0)
+      .unit("Pa")
+      .doc("Young's modulus E of the neo-Hookean material");
+  s.field("object.poisson_ratio", &S::object_poisson_ratio)
+      .def(b.poisson_ratio)
+      .bounds(0, true, 0.49, true)
+      .doc("Poisson's ratio ν of the material");
+  s.field("object.density", &S::object_density)
+      .def(b.density)
+      .at_least(0)
+      .unit("kg/m^3")
+      .doc("mass density (loads the body with its weight under `gravity`)");
+  s.field("object.clamped", &S::object_clamped)
+      .def("x+")
+      .one_of({"none", "x-", "x+", "y-", "y+", "z-", "z+"})
+      .doc("face held fixed (resting against a fixture), or none");
+  s.field("object.clamp_depth", &S::object_clamp_depth)
+      .def(b.clamp_depth)
+      .at_least(0)
+      .unit("m")
+      .doc("nodes within this distance of the clamped face are clamped too");
+  s.field("object.grasps", &S::object_grasps)
+      .def(softservo::Strings{"x-"})
+      .one_of(grasp_region_names())
+      .doc(
+          "regions grasped by end effectors, one per entry, robots name theirs by index: a face (x-, x+, y-, "
+          "y+, z-, z+) or an edge of two faces in axis order (x-y-, x-y+, ..., y+z+; a corner of a thin "
+          "sheet)");
+  s.field("object.grasp_depth", &S::object_grasp_depth)
+      .def(b.grasp_depth)
+      .at_least(0)
+      .unit("m")
+      .doc("nodes within this distance of a grasped face move rigidly with the gripper");
+  s.field("object.marker_face", &S::object_marker_face).def("z+").one_of(kFaces).doc("face the markers are painted on");
+  s.field("object.markers", &S::object_markers)
+      .def(markers)
+      .range(0, 1)
+      .doc(
+          "marker positions on marker_face, rows [a, b] as fractions of the face (x faces: y,z; y faces: "
+          "x,z; z faces: x,y)");
+  s.field("object.marker_radius", &S::object_marker_radius)
+      .def(r.marker_radius)
+      .bounds(0, false, 0.05, true)
+      .unit("m")
+      .doc("radius of the dark marker dots");
+  s.field("object.texture_ppm", &S::object_texture_ppm)
+      .def(r.texture_ppm)
+      .range(200, 20000)
+      .unit("1/m")
+      .doc("texels per metre of the procedural sponge texture");
+}
+
+// Gravity, the table under the block and the quasi-static solver.
+void declare_scene(softservo::SettingsSpec<ElasticSettings>& s) {
+  using S = ElasticSettings;
+  const BodyConfig b;
+  s.field("gravity", &S::gravity)
+      .def(softservo::Doubles{b.gravity.x(), b.gravity.y(), b.gravity.z()})
+      .size(3)
+      .unit("m/s^2")
+      .doc("gravitational acceleration");
+  s.field("table.enabled", &S::table_enabled)
+      .def(b.table.enabled)
+      .doc(
+          "a frictionless table plane z = table.height under the object (penalty contact in the "
+          "quasi-static solve; drawn as a grey slab)");
+  s.field("table.height", &S::table_height)
+      .def(b.table.height)
+      .range(-10, 10)
+      .unit("m")
+      .doc("world z of the table's top; the object should rest on or above it at rest");
+  s.field("table.stiffness", &S::table_stiffness)
+      .def(b.table.stiffness)
+      .range(1, 1e6)
+      .doc(
+          "penalty spring per node in units of E*h (Young's modulus times the smallest cell edge): a node "
+          "under a nodal force f sinks f / (stiffness E h) into the table");
+  s.field("solver.tolerance", &S::solver_tolerance)
+      .def(b.solver.tolerance)
+      .bounds(0, false, 1e-2, true)
+      .doc("Newton stops when max |residual| <= tolerance * E * h^2 (h: smallest cell edge)");
+  s.field("solver.max_iterations", &S::solver_max_iterations)
+      .def(std::int64_t{b.solver.max_iterations})
+      .range(1, 1000)
+      .doc("Newton iterations per step before the step is a fault");
+  s.field("solver.tangent", &S::solver_tangent)
+      .def("adaptive")
+      .one_of({"adaptive", "always"})
+      .doc(
+          "adaptive: reuse the factorised tangent while it converges fast (modified Newton); always: "
+          "refactorise every iteration (plain Newton)");
+}
+
+// The camera: intrinsics, pose, noise, frame rate and what it renders.
+void declare_camera(softservo::SettingsSpec<ElasticSettings>& s) {
+  using S = ElasticSettings;
+  const CameraConfig c;
+  const RenderOptions r;
+  s.field("camera.width", &S::camera_width).def(std::int64_t{c.width}).range(16, 8192).unit("px").doc("image width");
+  s.field("camera.height", &S::camera_height)
+      .def(std::int64_t{c.height})
+      .range(16, 8192)
+      .unit("px")
+      .doc("image height");
+  s.field("camera.fx", &S::camera_fx).def(c.fx).above(0).unit("px").doc("focal length along u");
+  s.field("camera.fy", &S::camera_fy).def(c.fy).above(0).unit("px").doc("focal length along v");
+  s.field("camera.cx", &S::camera_cx).def(c.cx).range(-1e4, 1e4).unit("px").doc("principal point u");
+  s.field("camera.cy", &S::camera_cy).def(c.cy).range(-1e4, 1e4).unit("px").doc("principal point v");
+  s.field("camera.distortion", &S::camera_distortion)
+      .def(softservo::Doubles{0, 0, 0, 0, 0})
+      .size(5)
+      .range(-10, 10)
+      .doc("OpenCV distortion [k1, k2, p1, p2, k3]");
+  s.field("camera.position", &S::camera_position)
+      .def(softservo::Doubles{c.position.x(), c.position.y(), c.position.z()})
+      .size(3)
+      .unit("m")
+      .doc("camera centre in the world");
+  s.field("camera.look_at", &S::camera_look_at)
+      .def(softservo::Doubles{c.look_at.x(), c.look_at.y(), c.look_at.z()})
+      .size(3)
+      .unit("m")
+      .doc("point on the optical axis");
+  s.field("camera.up", &S::camera_up)
+      .def(softservo::Doubles{c.up.x(), c.up.y(), c.up.z()})
+      .size(3)
+      .doc("world direction that appears up in the image (before roll)");
+  s.field("camera.roll_deg", &S::camera_roll_deg)
+      .def(c.roll_deg)
+      .range(-180, 180)
+      .unit("deg")
+      .doc("rotation of the camera about its optical axis");
+  s.field("camera.noise_px", &S::camera_noise_px)
+      .def(c.noise_px)
+      .range(0, 20)
+      .unit("px")
+      .doc("sigma of Gaussian noise on image positions (sim.truth points, rendered vertices)");
+  s.field("camera.intensity_noise", &S::camera_intensity_noise)
+      .def(c.intensity_noise)
+      .range(0, 50)
+      .unit("grey levels")
+      .doc("sigma of Gaussian sensor noise added to rendered images");
+  s.field("camera.fps", &S::camera_fps)
+      .def(c.fps)
+      .bounds(0, false, 10000, true)
+      .unit("Hz")
+      .doc("frame rate of sim.camera; between frames the last one is held");
+  s.field("camera.color", &S::camera_color).def(false).doc("render BGR (a yellow sponge) instead of grey");
+  s.field("camera.backdrop", &S::camera_backdrop)
+      .def("table")
+      .one_of({"table", "plain"})
+      .doc(
+          "what is behind the object: table (a softly varying mid-grey table) or plain (a cloth of one "
+          "colour, backdrop_grey / backdrop_color, which also covers the table and the clamping fixture: "
+          "a lab's set-up for segmenting the object's outline)");
+  s.field("camera.backdrop_grey", &S::camera_backdrop_grey)
+      .def(std::int64_t{r.backdrop_grey})
+      .range(0, 255)
+      .unit("grey level")
+      .doc("the plain backdrop's grey level in grey images (the default contrasts with the bright sponge)");
+  s.field("camera.backdrop_color", &S::camera_backdrop_color)
+      .def(softservo::Doubles{double(r.backdrop_color[0]), double(r.backdrop_color[1]), double(r.backdrop_color[2])})
+      .size(3)
+      .range(0, 255)
+      .doc(
+          "the plain backdrop's colour [B, G, R] in colour images (the default: a blue cloth, against "
+          "the yellow sponge and the grey grippers)");
+  s.field("camera.draw_grippers", &S::camera_draw_grippers)
+      .def(true)
+      .doc(
+          "draw the grippers (jaws, gripper bodies, flanges); false shows the object unoccluded (for "
+          "checking a vision path against the true outline)");
+  s.field("camera.render_threads", &S::camera_render_threads)
+      .def(std::int64_t{r.threads})
+      .range(1, 2)
+      .doc(
+          "threads a render uses: 2 draws on a helper thread too (two bands of rows at once, or, in a host "
+          "run, the whole frame while the loop steps on; the same image), 1 keeps it on the loop's thread");
+  s.field("log", &S::log)
+      .def(false)
+      .doc("add per-cycle log columns: Newton iterations, residual, displacement summary, grasp forces");
+}
+
+const softservo::SettingsSpec<ElasticSettings>& ElasticSettings::spec() {
+  static const auto spec = [] {
+    softservo::SettingsSpec<ElasticSettings> s;
+    declare_object(s);
+    declare_scene(s);
+    declare_camera(s);
+    return s;
+  }();
+  return spec;
+}
 
 WorldConfig config_from(const ElasticSettings& p) {
   WorldConfig w;

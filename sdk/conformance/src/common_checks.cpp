@@ -20,9 +20,9 @@ void check_metadata(const ComponentInfo& info, const Shape&, const Options&, Rep
   if (!std::regex_match(info.name, name_re)) missing.push_back("name '" + info.name + "' is not [a-z][a-z0-9_.-]*");
   if (!std::regex_match(info.version, semver_re))
     missing.push_back("version '" + info.version + "' is not semantic (MAJOR.MINOR.PATCH)");
-  if (info.description.empty()) missing.push_back("description is empty");
-  if (info.description.find('\n') != std::string::npos) missing.push_back("description is not one line");
-  if (!info.make) missing.push_back("no factory");
+  if (info.description.empty()) missing.emplace_back("description is empty");
+  if (info.description.find('\n') != std::string::npos) missing.emplace_back("description is not one line");
+  if (!info.make) missing.emplace_back("no factory");
   if (!find_kind(info.kind))
     missing.push_back(fmt::format("kind {} is none of this SDK's kinds", static_cast<int>(info.kind)));
   if (missing.empty())

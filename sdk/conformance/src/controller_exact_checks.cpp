@@ -1,7 +1,9 @@
 #include "controller_exact_checks.hpp"
 
+#include <bit>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <thread>
 
@@ -111,7 +113,8 @@ Trace closed_loop(Controller& law, const Matrix& A, const Vector& e0, bool pause
 long first_difference(const Trace& a, const Trace& b) {
   if (a.values.size() != b.values.size()) return 0;
   for (std::size_t i = 0; i < a.values.size(); ++i)
-    if (std::memcmp(&a.values[i], &b.values[i], sizeof(double)) != 0) return static_cast<long>(i);
+    if (std::bit_cast<std::uint64_t>(a.values[i]) != std::bit_cast<std::uint64_t>(b.values[i]))
+      return static_cast<long>(i);
   return -1;
 }
 

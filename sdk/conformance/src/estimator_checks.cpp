@@ -391,17 +391,17 @@ void check_no_alloc(const ComponentInfo& info, const Shape& shape, const Options
     Vector x(m);
     for (int i = 0; i < m; ++i) x(i) = 0.01 * std::sin(2 * M_PI * (0.4 + 0.27 * i) * k * kDt + i);
     xs.push_back(x);
-    etas.push_back(A * x);
+    etas.emplace_back(A * x);
   }
   std::vector<Vector> dxs, detas;
   for (int k = 1; k <= cycles; ++k) {
-    dxs.push_back(xs[k] - xs[k - 1]);
-    detas.push_back(etas[k] - etas[k - 1]);
+    dxs.emplace_back(xs[k] - xs[k - 1]);
+    detas.emplace_back(etas[k] - etas[k - 1]);
   }
   // Hostile cycles too: the skip path must not allocate either.
   for (int k = 0; k < 3; ++k) {
-    detas[static_cast<std::size_t>(300 + k)](0) = std::numeric_limits<double>::quiet_NaN();
-    dxs[static_cast<std::size_t>(400 + k)](0) = 0.0 * dxs[0](0);
+    detas[300 + static_cast<std::size_t>(k)](0) = std::numeric_limits<double>::quiet_NaN();
+    dxs[400 + static_cast<std::size_t>(k)](0) = 0.0 * dxs[0](0);
   }
   dxs[500].setZero();
   Vector u(m), log_buffer(static_cast<Eigen::Index>(est->log_columns().size()));

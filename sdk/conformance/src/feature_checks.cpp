@@ -195,6 +195,7 @@ std::vector<Config> degenerate_configs(int n) {
 // Every family, for the checks that hold everywhere (finite, no allocation).
 std::vector<Config> all_configs(int n, std::mt19937_64& rng) {
   std::vector<Config> out;
+  out.reserve(16);  // the families below, the degenerate ones included
   for (int k = 0; k < 5; ++k) out.push_back({"random", "random points", random_points(n, rng)});
   if (n >= 3)
     for (int k = 0; k < 2; ++k)

@@ -31,6 +31,7 @@ std::unique_ptr<Peer> Peer::start(const std::vector<std::string>& argv, double r
   std::unique_ptr<Peer> p(new Peer());
   p->dir_ = fresh_directory();
   std::vector<std::string> args;
+  args.reserve(argv.size());
   for (const auto& a : argv) args.push_back(replace_all(a, "{dir}", p->dir_));
   ChildOptions o = capture_both();
   // SOFTSERVO_CONFORMANCE_PEER_STDERR=1: the peer's stderr on the kit's own,

@@ -90,7 +90,7 @@ void check_descriptor(const PluginDescriptor& d, const std::string& library, con
                     "malloc; build with the SDK's -m options and sanitizers)",
                     d.eigen_heap, SOFTSERVO_EIGEN_HEAP_ABI));
   const std::string expected = "every field filled, ABI/compiler/Eigen (version and heap) equal to this SDK's";
-  const std::string who = library;
+  const std::string& who = library;
   if (problems.empty())
     sink(Result{who, "descriptor", Outcome::Pass,
                 fmt::format("{}: SDK {}, ABI {}.{}, {}, Eigen {}", lib, sdk, d.abi_major, d.api_minor, compiler,

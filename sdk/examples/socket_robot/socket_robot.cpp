@@ -166,7 +166,7 @@ class SocketRobot final : public Robot {
         return;
       }
       if (in_.type() == rp::MsgType::Welcome && !rp::check_welcome(in_, conf_.dof)) {
-        for (int i = 0; i < conf_.dof; ++i) x_(i) = in_.v[static_cast<std::size_t>(3 + i)];
+        for (int i = 0; i < conf_.dof; ++i) x_(i) = in_.v[3 + static_cast<std::size_t>(i)];
         welcomed_ = true;
       } else if ((in_.type() == rp::MsgType::State || in_.type() == rp::MsgType::Stopped) &&
                  !rp::check_state(in_, conf_.dof, flags)) {

@@ -132,6 +132,13 @@ class ElasticBody {
   const TableContact* table() const { return table_.get(); }
 
  private:
+  // The constructor's steps, in order. The clamped and grasp regions: for
+  // each node -2 (free), -1 (clamped) or its grasp.
+  std::vector<int> claim_regions();
+  void init_state();
+  void place_markers();
+  // Elements, gravity as nodal loads, the solver and the table.
+  void build_elements(const std::vector<int>& owner);
   void place_constrained();
   Marker surface_point(Face face, const std::array<int, 3>& tri, const Eigen::Vector3d& w,
                        const Eigen::Vector3d& rest) const;
