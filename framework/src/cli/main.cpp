@@ -132,6 +132,7 @@ struct AuthorToolsCli {
   std::string target_config, target_velocity;
   double target_seconds = 0;
   std::vector<std::string> target_overrides;
+  std::string target_out;
   CLI::App* probe_cmd = nullptr;
   CLI::App* target_cmd = nullptr;
 };
@@ -151,6 +152,8 @@ void add_author_tools(CLI::App& app, AuthorToolsCli& t) {
       ->required();
   t.target_cmd->add_option("seconds", t.target_seconds, "T, s")->required()->check(CLI::PositiveNumber);
   t.target_cmd->add_option("--set", t.target_overrides, "override KEY=VALUE (repeatable)");
+  t.target_cmd->add_option("--out", t.target_out,
+                           "keep the probe run's outputs in this directory (log.csv, summary.json: s(T) too)");
 }
 
 // Parses the command line into the options app's commands were given; the
@@ -305,7 +308,8 @@ int dispatch(const CommandLine& c) {
   const AuthorToolsCli& t = c.tools;
   if (*t.probe_cmd) return probe_command(c.common, t.probe_config, t.probe_overrides);
   if (*t.target_cmd)
-    return find_target_command(c.common, t.target_config, t.target_velocity, t.target_seconds, t.target_overrides);
+    return find_target_command(c.common, t.target_config, t.target_velocity, t.target_seconds, t.target_overrides,
+                               t.target_out);
   if (*c.report.cmd) return report_command(c.report.runs, c.report.out, c.report.force);
   if (*c.identify.cmd) return identify_command(c.common, c.identify.config, c.identify.overrides, c.identify.out);
   if (*c.conformance_cmd) return conformance_command(c.common, c.conformance);
