@@ -37,7 +37,8 @@ LatticeModel::LatticeModel(const LatticeSpec& spec) : spec_(spec) {
   if (spec.grasped.empty() || spec.positioned.empty()) throw Error("lattice needs grasped and positioned nodes");
 
   auto pos = [&](int node) {
-    return Eigen::Vector2d((node % C) * spec.spacing, static_cast<double>(node / C) * spec.spacing);
+    const int row = node / C, col = node % C;  // row-major node numbering
+    return Eigen::Vector2d(col * spec.spacing, row * spec.spacing);
   };
   Matrix K = Matrix::Zero(2 * N, 2 * N);
   for (int r = 0; r < R; ++r)

@@ -202,11 +202,10 @@ void declare_scene(softservo::SettingsSpec<ElasticSettings>& s) {
           "refactorise every iteration (plain Newton)");
 }
 
-// The camera: intrinsics, pose, noise, frame rate and what it renders.
+// The camera: its intrinsics and pose.
 void declare_camera(softservo::SettingsSpec<ElasticSettings>& s) {
   using S = ElasticSettings;
   const CameraConfig c;
-  const RenderOptions r;
   s.field("camera.width", &S::camera_width).def(std::int64_t{c.width}).range(16, 8192).unit("px").doc("image width");
   s.field("camera.height", &S::camera_height)
       .def(std::int64_t{c.height})
@@ -241,6 +240,13 @@ void declare_camera(softservo::SettingsSpec<ElasticSettings>& s) {
       .range(-180, 180)
       .unit("deg")
       .doc("rotation of the camera about its optical axis");
+}
+
+// What the camera's images hold: noise, frame rate, colour, backdrop, the grippers.
+void declare_camera_image(softservo::SettingsSpec<ElasticSettings>& s) {
+  using S = ElasticSettings;
+  const CameraConfig c;
+  const RenderOptions r;
   s.field("camera.noise_px", &S::camera_noise_px)
       .def(c.noise_px)
       .range(0, 20)
@@ -298,6 +304,7 @@ const softservo::SettingsSpec<ElasticSettings>& ElasticSettings::spec() {
     declare_object(s);
     declare_scene(s);
     declare_camera(s);
+    declare_camera_image(s);
     return s;
   }();
   return spec;
