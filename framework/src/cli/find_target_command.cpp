@@ -15,6 +15,7 @@
 // outline a contour target was recorded from); without it the run goes to a
 // temporary directory that is removed.
 #include "cli/commands.hpp"
+#include "util/messages.hpp"
 
 #include <softservo/csv.hpp>
 #include <softservo/error.hpp>
@@ -102,13 +103,13 @@ int find_target_command(const CommonOptions& common, const std::string& config, 
   std::error_code ec;
   if (!keep_dir.empty() && std::filesystem::exists(keep_dir, ec) && !std::filesystem::is_empty(keep_dir, ec)) {
     // Its summary.json would be read as this probe's: never mix two runs.
-    std::cerr << "error: " << keep_dir << " is not empty: find-target --out needs a new or empty directory\n";
+    print_error(keep_dir + " is not empty: find-target --out needs a new or empty directory");
     return kExitUsage;
   }
   if (out.empty()) {
     out = (std::filesystem::temp_directory_path() / "softservo-find-target-XXXXXX").string();
     if (!::mkdtemp(out.data())) {
-      std::cerr << "error: cannot make a directory for the probe run in " << out << "\n";
+      print_error("cannot make a directory for the probe run in " + out);
       return kExitUsage;
     }
   }
@@ -121,13 +122,13 @@ int find_target_command(const CommonOptions& common, const std::string& config, 
     const ChildExit run = probe_run(common, config, velocity, seconds, overrides, out);
     const std::string summary = read_text(out + "/summary.json");
     if (!std::regex_search(summary, std::regex("\"stop_reason\": *\"timeout\""))) {
-      std::cerr << "error: the probe run did not run to its end (" << run.describe() << "):\n" << summary << "\n";
+      print_error("the probe run did not run to its end (" + run.describe() + "):\n" + summary);
       cleanup();
       return kExitNotConverged;
     }
     print_result(out + "/log.csv");
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    print_error(e.what());
     cleanup();
     return kExitUsage;
   }
