@@ -234,11 +234,27 @@ void ContourTracker::track(const Frame* frame, const TrackContext&, PointSet& s)
 
 bool ContourTracker::find_outline(const cv::Mat& image) {
   seg_.segment(image);
-  // The object: the external contour holding the last outline's centroid
-  // (while big enough), else the largest. (OpenCV's contour search
-  // allocates; everything it allocates is freed here.)
+  // OpenCV's contour search allocates; everything it allocates is freed here.
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(seg_.mask(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  const int best = pick_object(contours);
+  if (best < 0) return false;
+  if (!trace_object(contours, best)) return false;
+  flag_vertices();
+  centroid_ = outline::area_centroid(traced_);
+  if (bridge_) {
+    bridge_occlusions();
+  } else {
+    chord_.assign(traced_.size(), 0);
+    outline_.assign(traced_, true, &flags_);
+  }
+  perimeter_ = outline_.length();
+  return outline_.length() > 0;
+}
+
+// The object: the external contour holding the last outline's centroid
+// (while big enough), else the largest; -1 when none is big enough.
+int ContourTracker::pick_object(const std::vector<std::vector<cv::Point>>& contours) const {
   int best = -1, holding = -1;
   double best_size = 0;
   const cv::Point2f last(static_cast<float>(centroid_.x()), static_cast<float>(centroid_.y()));
@@ -254,10 +270,12 @@ bool ContourTracker::find_outline(const cv::Mat& image) {
     }
     if (have_points_ && holding < 0 && cv::pointPolygonTest(c, last, false) >= 0) holding = i;
   }
-  if (holding >= 0) best = holding;
-  if (best < 0) return false;
+  return holding >= 0 ? holding : best;
+}
 
-  // The object alone, filled, blurred, in a window around it.
+// The object alone, filled, blurred, in a window around it; its outer
+// iso-line at 0.5 into traced_, counter-clockwise.
+bool ContourTracker::trace_object(const std::vector<std::vector<cv::Point>>& contours, int best) {
   const double sigma = settings_.smooth;
   const int margin = static_cast<int>(std::ceil(3 * sigma)) + 2;
   const cv::Rect box = cv::boundingRect(contours[static_cast<std::size_t>(best)]);
@@ -277,8 +295,11 @@ bool ContourTracker::find_outline(const cv::Mat& image) {
   const int seed_row = box.y + box.height / 2 - roi.y;
   if (!trace_outer_iso_line(blurred, 0.5f, seed_row, Point(roi.x, roi.y), max_vertices_, traced_)) return false;
   outline::make_counter_clockwise(traced_);
+  return true;
+}
 
-  // Occlusion and the image's edge, vertex by vertex.
+// Occlusion and the image's edge, vertex by vertex, into flags_.
+void ContourTracker::flag_vertices() {
   const std::size_t M = traced_.size();
   flags_.assign(M, 0);
   const double b = settings_.border;
@@ -300,7 +321,7 @@ bool ContourTracker::find_outline(const cv::Mat& image) {
   }
   // The blur still feels an occluder probe + 2σ px along the outline from
   // where it touches: spread the flag that far both ways.
-  const double reach = settings_.probe + 2 * sigma;
+  const double reach = settings_.probe + 2 * settings_.smooth;
   bridged_flags_.assign(flags_.begin(), flags_.end());  // (scratch: the flags before spreading)
   for (std::size_t i = 0; i < M; ++i) {
     if (!(bridged_flags_[i] & kOccluded)) continue;
@@ -316,15 +337,6 @@ bool ContourTracker::find_outline(const cv::Mat& image) {
       }
     }
   }
-  centroid_ = outline::area_centroid(traced_);
-  if (bridge_) {
-    bridge_occlusions();
-  } else {
-    chord_.assign(M, 0);
-    outline_.assign(traced_, true, &flags_);
-  }
-  perimeter_ = outline_.length();
-  return outline_.length() > 0;
 }
 
 void ContourTracker::bridge_occlusions() {

@@ -116,7 +116,10 @@ class ContourTracker : public Tracker {
 
  private:
   bool find_outline(const cv::Mat& image);  // steps 1-4; false: no object
-  void bridge_occlusions();                 // occlusion = "bridge"
+  int pick_object(const std::vector<std::vector<cv::Point>>& contours) const;
+  bool trace_object(const std::vector<std::vector<cv::Point>>& contours, int best);
+  void flag_vertices();
+  void bridge_occlusions();  // occlusion = "bridge"
   double alignment_start(const outline::Polyline& p) const;
   bool find_dot(const cv::Mat& image, const outline::Point& near, double gate, outline::Point& dot);
   void sample(const cv::Mat& image, bool first);  // step 5-6 into points_, valid_

@@ -302,7 +302,9 @@ TEST_CASE("robot drivers against the reference peer: each defect fails exactly i
 }
 
 TEST_CASE("without a peer, a peer driver's checks are skipped and the verdict is UNTESTED, exit 3") {
-  const Outcome o = conformance("peer_robot_plugin");
+  // Without a peer every start() fails; a short connect window keeps the
+  // 6 drivers x 7 start()s from waiting 2 s each.
+  const Outcome o = conformance("peer_robot_plugin", " --set connect_timeout=0.05");
   INFO(o.output);
   CHECK(o.exit_code == 3);
   CHECK(o.failed.empty());
@@ -311,10 +313,11 @@ TEST_CASE("without a peer, a peer driver's checks are skipped and the verdict is
   CHECK(o.skips.count("peer_sound peer-timeout"));
   CHECK(o.output.find("--peer") != std::string::npos);  // the SKIP says how to give one
   // --untested-ok: shown, not counted.
-  const auto ok = run_command(host_binary() + " conformance " + SOFTSERVO_TEST_PLUGIN_DIR +
-                              "/peer_robot_plugin.so --untested-ok peer_sound --untested-ok broken_no_timeout "
-                              "--untested-ok broken_stale --untested-ok broken_unfollowing --untested-ok "
-                              "broken_deaf_start --untested-ok broken_chatty");
+  const auto ok = run_command(
+      host_binary() + " conformance " + SOFTSERVO_TEST_PLUGIN_DIR +
+      "/peer_robot_plugin.so --set connect_timeout=0.05 --untested-ok peer_sound --untested-ok broken_no_timeout "
+      "--untested-ok broken_stale --untested-ok broken_unfollowing --untested-ok "
+      "broken_deaf_start --untested-ok broken_chatty");
   CHECK(ok.exit_code == 0);
   CHECK(ok.output.find("(expected: --untested-ok)") != std::string::npos);
 }

@@ -44,6 +44,7 @@ constexpr double kMaxVelocity = 0.5;
 struct PeerSettings {
   std::string socket;
   double read_timeout = 0.3;
+  double connect_timeout = 2.0;
   static const SettingsSpec<PeerSettings>& spec() {
     static const auto spec = [] {
       SettingsSpec<PeerSettings> s;
@@ -55,6 +56,11 @@ struct PeerSettings {
           .range(0.01, 10.0)
           .unit("s")
           .doc("no STATE for this long is a link fault");
+      s.field("connect_timeout", &PeerSettings::connect_timeout)
+          .def(2.0)
+          .range(0.01, 10.0)
+          .unit("s")
+          .doc("how long start() retries connecting while the peer comes up");
       return s;
     }();
     return spec;
@@ -68,6 +74,7 @@ class PeerRobot : public Robot {
   PeerRobot(const Context& ctx, Defect defect)
       : path_((std::filesystem::path(ctx.base_dir) / ctx.params.as<PeerSettings>().socket).string()),
         timeout_(ctx.params.as<PeerSettings>().read_timeout),
+        connect_timeout_(ctx.params.as<PeerSettings>().connect_timeout),
         defect_(defect),
         x_(Vector::Zero(kDof)),
         stream_u_(Vector::Zero(kDof)) {}
@@ -142,7 +149,8 @@ class PeerRobot : public Robot {
       ::close(fd_);
       fd_ = -1;
       if (defect_ != Defect::deaf_start && stop_requested()) throw Interrupted("start() interrupted");
-      if (Clock::now() - t0 > std::chrono::seconds(2)) throw Error("cannot connect to " + path_);
+      if (Clock::now() - t0 > std::chrono::duration<double>(connect_timeout_))
+        throw Error("cannot connect to " + path_);
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
@@ -209,6 +217,7 @@ class PeerRobot : public Robot {
 
   std::string path_;
   double timeout_;
+  double connect_timeout_;
   Defect defect_;
   int fd_ = -1;
   rp::Decoder decoder_;

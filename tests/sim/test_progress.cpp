@@ -6,8 +6,9 @@
 //   * noisy runs of the shipped tasks converge: fig15a and beam_two_grippers
 //     at 2 px, rls on beam_s_bend at 0.5 px (the cases that do not yet are
 //     listed at the end);
-//   * no run commands more than its bound: ‖u‖ of the control phase at most
-//     explore_speed_factor × the largest ‖u‖ of the test motions.
+//   * no run commands more than its bound: ‖u‖ of the control phase, where
+//     cond(Â) ≥ explore_speed_condition, at most explore_speed_factor × the
+//     largest ‖u‖ of the test motions.
 #include "host_task_run.hpp"
 
 #include <doctest/doctest.h>
@@ -43,8 +44,9 @@ std::string variant(const std::string& config, const std::string& name, Edit edi
 
 struct LogStats {
   long rows = 0;
-  double explore_speed = 0.0, control_speed = 0.0;  // largest ‖u‖ of each phase
-  double last_speed = -1.0;                         // ‖u‖ of the last row
+  double explore_speed = 0.0;  // largest ‖u‖ of the test motions
+  double control_speed = 0.0;  // ... of the control phase where cond(Â) ≥ 100 (explore_speed_condition)
+  double last_speed = -1.0;    // ‖u‖ of the last row
   double last_progress = 0.0;
 };
 
@@ -53,15 +55,17 @@ LogStats read_log(const std::string& dir) {
   REQUIRE(r.next());
   const std::vector<std::string> header = r.strings();
   std::vector<std::size_t> u;
-  std::size_t phase = 0, progress = 0;
+  std::size_t phase = 0, progress = 0, cond = 0;
   for (std::size_t i = 0; i < header.size(); ++i) {
     if (header[i].size() > 1 && header[i][0] == 'u' && std::isdigit(static_cast<unsigned char>(header[i][1])))
       u.push_back(i);
     if (header[i] == "phase") phase = i;
     if (header[i] == "progress") progress = i;
+    if (header[i] == "cond") cond = i;
   }
   REQUIRE(!u.empty());
   REQUIRE(progress > 0);
+  REQUIRE(cond > 0);
   LogStats s;
   long short_rows = 0;
   while (r.next()) {
@@ -75,7 +79,7 @@ LogStats read_log(const std::string& dir) {
     const double speed = std::sqrt(n2);
     const int ph = std::stoi(row[phase]);
     if (ph == 0) s.explore_speed = std::max(s.explore_speed, speed);
-    if (ph == 1) s.control_speed = std::max(s.control_speed, speed);
+    if (ph == 1 && std::stod(row[cond]) >= 100.0) s.control_speed = std::max(s.control_speed, speed);
     s.last_speed = speed;
     s.last_progress = std::stod(row[progress]);
     ++s.rows;

@@ -92,6 +92,11 @@ const SettingsSpec<SafetySettings>& safety_spec() {
             "in the control phase ‖u‖ is at most this × the largest ‖u‖ of the estimator's initialisation phase "
             "(its test motions), direction kept: a near-singular Â cannot drive faster than the motions it was "
             "learned from; 0 = off, and no bound for an estimator without that phase");
+    s.defaulted("explore_speed_condition", &S::explore_speed_condition)
+        .at_least(1.0)
+        .doc(
+            "explore_speed_factor bounds u on the cycles whose cond(Â) is at least this (a well-conditioned Â "
+            "drives at the law's own speed)");
     return s;
   }();
   return spec;

@@ -87,6 +87,7 @@ struct SafetySettings {
   std::vector<double> max_acceleration;  // per task coordinate, or one for all; empty = none
   std::vector<double> box_min, box_max;  // task-space box on x, per coordinate or one for all; empty = none
   double explore_speed_factor = 3.0;  // control: ‖u‖ ≤ this × the largest ‖u‖ of the test motions; 0 = off
+  double explore_speed_condition = 100.0;  // ...on the cycles whose cond(Â) is at least this
 };
 
 // [progress] — the progress monitor (run/progress_monitor.hpp): does the

@@ -227,7 +227,7 @@ void ControlCycle::control_law() {
   if (progress_.gain_scale() != 1.0) sig_.out.u *= progress_.gain_scale();
   // A near-singular Â may ask for any speed: no faster than the motions it was learned from, times the factor.
   const double bound = cfg_.safety.explore_speed_factor * explore_speed_;
-  if (bound > 0.0) {
+  if (bound > 0.0 && sig_.condition >= cfg_.safety.explore_speed_condition) {
     const double speed = sig_.out.u.norm();
     if (speed > bound) {
       sig_.out.u *= bound / speed;
