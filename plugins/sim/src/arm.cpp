@@ -140,11 +140,8 @@ SimArm::SimArm(const softservo::Context& ctx) : world_(world_of(ctx, "sim.arm"))
   hold_gain_ = conf.hold_gain;
   log_ = conf.log;
 
+  check_grasp_exists(world_, grasp_, "sim.arm");
   auto& body = world_.body();
-  if (grasp_ >= body.grasp_count())
-    throw ConfigError("grasp", "sim.arm: grasp " + std::to_string(grasp_) +
-                                   " does not exist (world.object.grasps has " + std::to_string(body.grasp_count()) +
-                                   ")");
   // Initial pose: tool at the grasp centre, pointing down, x along world x.
   Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
   target.linear() << 1, 0, 0, 0, -1, 0, 0, 0, -1;

@@ -73,11 +73,9 @@ std::vector<ParamSpec> SimRotary::params() { return RotarySettings::spec().param
 SimRotary::SimRotary(const softservo::Context& ctx) : world_(world_of(ctx, "sim.rotary")) {
   const auto conf = ctx.params.as<RotarySettings>();
   grasp_ = conf.grasp;
+  check_grasp_exists(world_, grasp_, "sim.rotary",
+                     "; a two-robot setup needs grasps = [\"x-\", \"x+\"] and clamped = \"none\"");
   auto& body = world_.body();
-  if (grasp_ >= body.grasp_count())
-    throw ConfigError("grasp", "sim.rotary: grasp " + std::to_string(grasp_) +
-                                   " does not exist (world.object.grasps has " + std::to_string(body.grasp_count()) +
-                                   "; a two-robot setup needs grasps = [\"x-\", \"x+\"] and clamped = \"none\")");
   axis_ = vec3(conf.rotation_axis, "rotation_axis");
   if (axis_.norm() < 1e-12) throw ConfigError("rotation_axis", "sim.rotary: rotation_axis must not be zero");
   axis_.normalize();

@@ -636,4 +636,12 @@ ElasticWorld& world_of(const softservo::Context& ctx, const char* component) {
   return *w;
 }
 
+void check_grasp_exists(const ElasticWorld& world, int grasp, const char* component, const std::string& hint) {
+  const int count = world.body().grasp_count();
+  if (grasp >= count)
+    throw softservo::ConfigError("grasp", std::string(component) + ": grasp " + std::to_string(grasp) +
+                                              " does not exist (world.object.grasps has " + std::to_string(count) +
+                                              hint + ")");
+}
+
 }  // namespace sim

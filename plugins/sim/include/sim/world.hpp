@@ -154,6 +154,10 @@ std::string failure_text(const SolveStats& st);
 // softservo::Error if the pipeline has no [world] or it is not sim.elastic.
 ElasticWorld& world_of(const softservo::Context& ctx, const char* component);
 
+// Throws the `grasp` key's ConfigError when the body has no grasp region
+// `grasp` (-1, not attached, always exists); `hint` ends the message.
+void check_grasp_exists(const ElasticWorld& world, int grasp, const char* component, const std::string& hint = "");
+
 // Default values of a component's parameters (for tests and tools that build
 // components without the host).
 softservo::Params default_params(const std::vector<softservo::ParamSpec>& specs);
