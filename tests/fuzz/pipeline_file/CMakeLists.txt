@@ -2,7 +2,7 @@
 #
 # Configured on its own (scripts/fuzz.sh pipeline_file, clang only): builds
 # pipeline_file_fuzzer from the reader's sources (framework/src/config, the
-# registry it resolves against, the SDK's parameter code) with
+# registry it resolves against with its messages, the SDK's parameter code) with
 # -fsanitize=fuzzer,address,undefined. Inside the project: builds
 # pipeline_file_replay (the same target with a plain main, against the
 # framework library) and replays every file in regressions/ as the ctest
@@ -25,7 +25,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   find_package(Threads REQUIRED)
   file(GLOB reader_sources ${root}/framework/src/config/*.cpp ${root}/framework/src/plugin/*.cpp
     ${root}/framework/src/util/suggest.cpp ${root}/framework/src/util/checked_file.cpp
-    ${root}/framework/src/plugin/library_dir.cpp ${root}/sdk/src/*.cpp)
+    ${root}/framework/src/util/messages.cpp ${root}/sdk/src/*.cpp)
   add_executable(pipeline_file_fuzzer pipeline_file_fuzz.cpp ${reader_sources})
   target_include_directories(pipeline_file_fuzzer PRIVATE ${root}/framework/src ${root}/sdk/include ${root}/sdk/src)
   target_compile_definitions(pipeline_file_fuzzer PRIVATE SOFTSERVO_BUILD_PLUGIN_DIR="")
