@@ -48,20 +48,29 @@ RlsEstimator::RlsEstimator(const Context& ctx, const RlsOptions& c)
 void RlsEstimator::restart() { P_ = p0_ * Matrix::Identity(n_, n_); }
 
 RuleStep RlsEstimator::correct(VectorCRef deta_f, VectorCRef dx_f, double max_norm, int /*cycles*/, double weight) {
-  // A secant below the dead zone (w < 1) is not used: weighted least squares
-  // (gain w P φ / (λ^w + w φᵀ P φ)) lets one weak, noisy sample move Â far
-  // while P is still large — at rest under 1 px, ‖Â‖ grew 5.4× in 60 s
-  // (methods_online_estimators); Broyden's bounded step takes such pairs.
-  if (weight < 1.0) return RuleStep::Skipped;
+  // A secant below the dead zone (w < 1, snr_weight.hpp) takes w of the
+  // full step, and its information counts w of a sample:
+  //
+  //   k = P φ / (λ + φᵀ P φ),  Â ← Â + w (y − Â φ) kᵀ,  P ← (P − w k φᵀ P) / λ^w
+  //
+  // Textbook weighted least squares (gain w P φ / (λ + w φᵀ P φ)) is not
+  // this: while P is large its gain stays near a full step for any w, so one
+  // weak pair of mostly noise set Â — at rest under 1 px ‖Â‖ grew 5.4× in
+  // 60 s (methods_online_estimators). The fractional step moves Â by at most
+  // w of the error along φ, like Broyden's w Γ: the noise it carries in is
+  // ∝ w ν/‖δx‖ = S²/(k² ν ‖δx‖), which falls with S faster than its signal
+  // w S/‖δx‖. P shrinks by w of the full reduction (still positive: w ≤ 1)
+  // and forgets λ^w, so memory still counts full samples' worth.
+  if (!(weight > 0.0)) return RuleStep::Skipped;
   const double lambda = weight == 1.0 ? lambda_ : std::pow(lambda_, weight);
   const double step = dx_f.norm();
   phi_ = dx_f / step;
   y_ = deta_f / step;
   Pphi_.noalias() = P_ * phi_;
-  if (weight != 1.0) Pphi_ *= weight;
-  const double denom = lambda + phi_.dot(Pphi_);
+  const double denom = lambda_ + phi_.dot(Pphi_);
   if (!(denom > 0.0) || !std::isfinite(denom)) return RuleStep::Skipped;
   k_ = Pphi_ / denom;
+  if (weight != 1.0) k_ *= weight;
   e_ = y_;
   e_.noalias() -= A_ * phi_;
   if (max_norm > 0.0) {
@@ -71,8 +80,7 @@ RuleStep RlsEstimator::correct(VectorCRef deta_f, VectorCRef dx_f, double max_no
     if (n * n + 2.0 * e_.dot(Ak_) + e_.squaredNorm() * k_.squaredNorm() > max_norm * max_norm) return RuleStep::Skipped;
   }
   A_.noalias() += e_ * k_.transpose();
-  if (weight != 1.0) Pphi_ /= weight;  // P φ again: P ← (P − k φᵀ P) / λ_w
-  P_.noalias() -= k_ * Pphi_.transpose();
+  P_.noalias() -= k_ * Pphi_.transpose();  // k already carries w
   P_ /= lambda;
   for (int i = 0; i < n_; ++i)  // keep P symmetric against rounding (in place, no temporary)
     for (int j = i + 1; j < n_; ++j) P_(i, j) = P_(j, i) = 0.5 * (P_(i, j) + P_(j, i));

@@ -13,6 +13,9 @@
 // One P serves all m rows: they share the regressor φ. λ (`forgetting`)
 // sets the memory, about 1/(1 − λ) informative samples.
 //
+// Under noise a secant below the dead zone (SNR weight w < 1) takes w of
+// the full step and counts w of a sample (rls_estimator.cpp).
+//
 // Wind-up protection: with forgetting, a direction δx does not excite sees
 // its P grow by 1/λ per sample without bound, and the next excitation throws
 // Â far off. Three guards: the noise-aware dead zone skips uninformative
