@@ -44,7 +44,7 @@ TEST_CASE("log schema: the header of docs/architecture.md §6, in its order") {
   const LogColumns c(LogShape{2, 2, 1, {"world.force"}});
   CHECK(join(c.names()) ==
         "t,phase,x0,x1,s0,s1,valid0,eta0,eta1,err0,err1,u0,u1,p0,p1,H,A00,A01,A10,A11,z0,z1,etadot0,etadot1,"
-        "xdot0,xdot1,cond,near_singular,limited,degenerate,progress,world.force");
+        "xdot0,xdot1,cond,near_singular,limited,degenerate,progress,dither,world.force");
   // The table is in the enumeration's order, one row per group.
   const auto& groups = log_groups();
   for (std::size_t i = 0; i < groups.size(); ++i) CHECK(static_cast<std::size_t>(groups[i].group) == i);
@@ -107,10 +107,10 @@ TEST_CASE("log schema: every name is unique, also beyond ten coordinates (A1_11 
     const LogColumns c(shape);
     const auto names = c.names();
     CHECK(std::set<std::string>(names.begin(), names.end()).size() == names.size());
-    // 8 single columns (t, phase, H, cond, near_singular, limited, degenerate, progress), x, u, ẋ, s, valid,
+    // 9 single columns (t, phase, H, cond, near_singular, limited, degenerate, progress, dither), x, u, ẋ, s, valid,
     // the five of η's size, Â, the extras.
     CHECK(static_cast<int>(names.size()) ==
-          8 + 3 * shape.n + 3 * shape.k + 5 * shape.m + shape.m * shape.n + static_cast<int>(shape.extras.size()));
+          9 + 3 * shape.n + 3 * shape.k + 5 * shape.m + shape.m * shape.n + static_cast<int>(shape.extras.size()));
     const LogColumns back = LogColumns::of_header(names);
     CHECK(back.shape().m == shape.m);
     CHECK(back.shape().n == shape.n);

@@ -154,6 +154,20 @@ const SettingsSpec<ProgressSettings>& progress_spec() {
     s.defaulted("gain_factor", &S::gain_factor)
         .range_open_closed(0.0, 1.0)
         .doc("each action multiplies the control law's command by this (1 = the gain is never lowered)");
+    s.defaulted("dither", &S::dither)
+        .range(0.0, 1.0)
+        .doc(
+            "persistent excitation under noise: a sinusoid added to the law's command, per coordinate this × the "
+            "largest |u| of the test motions, where the law moves that coordinate slower; 0 = off");
+    s.defaulted("dither_frequency", &S::dither_frequency)
+        .above(0.0)
+        .unit("Hz")
+        .doc("the dither's frequency: robot coordinate i at this × (1 + i/2)");
+    s.defaulted("dither_noise", &S::dither_noise)
+        .at_least(0.0)
+        .doc(
+            "the dither runs only while the noise of η (median of second differences of fresh samples) exceeds "
+            "this many tolerances: without noise the motion alone teaches Â");
     return s;
   }();
   return spec;

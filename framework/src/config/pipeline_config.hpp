@@ -102,6 +102,10 @@ struct ProgressSettings {
   int patience = 2;     // bad windows in a row before acting
   int max_actions = 3;  // actions (relearn, lower gain) before the fault
   double gain_factor = 0.5;  // each action multiplies the law's command by this
+  // Persistent excitation under noise (run/dither.hpp).
+  double dither = 0.3;             // amplitude per coordinate: this × the test motions' largest |u_i|; 0 = off
+  double dither_frequency = 0.25;  // Hz, coordinate i at f (1 + i/2)
+  double dither_noise = 0.25;      // on while the noise of η exceeds this many tolerances
 };
 
 // [realtime] — how the wall-clock loop asks the OS for determinism.

@@ -34,6 +34,7 @@ ControlCycle::ControlCycle(Pipeline& p, const PipelineConfig& cfg, CycleSignals&
   }
   relearnable_ = dynamic_cast<Relearnable*>(p.estimator.get());
   progress_.configure(cfg.progress, p.tolerance, dt_, relearnable_ != nullptr);
+  dither_.configure(cfg.progress, p.tolerance, p.periods, dt_, p.n);
 }
 
 void ControlCycle::prepare() {
@@ -91,6 +92,7 @@ void ControlCycle::begin(long n) {
   sig_.phase = Phase::Control;
   sig_.limited = false;
   sig_.progress = 0;
+  sig_.dither = 0.0;
   sig_.out.u.setZero();
   sig_.fresh = n == 0;  // the first measurement is the set-up's
   std::string why;
@@ -163,6 +165,7 @@ void ControlCycle::estimate() {
     sig_.xdot = sig_.dx / span;
     p_.estimator->update(
         EstimatorInput{sig_.t, span, sig_.eta, sig_.x_meas, sig_.deta, sig_.dx, sig_.feature_jacobian, sig_.s.uv});
+    dither_.observe(sig_.eta);
     eta_prev_ = sig_.eta;
     x_meas_prev_ = sig_.x_meas;
     t_meas_prev_ = sig_.t_meas;
@@ -188,6 +191,7 @@ void ControlCycle::control() {
   if (!running()) return;
   if (!sig_.valid) {
     sig_.phase = Phase::Hold;
+    dither_.pause();
     if (!conditioning_ && !exploring_) return fault(FaultCause::Jacobian, conditioning_.message());
     if (sig_.invalid_time > cfg_.safety.max_invalid_time && sig_.degenerate >= 0) {
       const auto& f = p_.features[static_cast<std::size_t>(sig_.degenerate)];
@@ -210,6 +214,8 @@ void ControlCycle::control() {
                                                         cfg_.task.max_explore_time));
     sig_.out.u = u_explore_;
     explore_speed_ = std::max(explore_speed_, u_explore_.norm());
+    dither_.explored(u_explore_);
+    dither_.pause();
     if (!controlled_) init_time_ = sig_.t + dt_;
     progress_.pause();
   } else {
@@ -225,6 +231,9 @@ void ControlCycle::control_law() {
   watch_progress();
   if (!running()) return;
   if (progress_.gain_scale() != 1.0) sig_.out.u *= progress_.gain_scale();
+  // Where the law's motion leaves a direction unexcited under noise (run/dither.hpp).
+  dither_.apply(sig_.t, sig_.err, sig_.out.u);
+  sig_.dither = dither_.last();
   // A near-singular Â may ask for any speed: no faster than the motions it was learned from, times the factor.
   const double bound = cfg_.safety.explore_speed_factor * explore_speed_;
   if (bound > 0.0 && sig_.condition >= cfg_.safety.explore_speed_condition) {

@@ -20,6 +20,7 @@
 #include "run/convergence_judge.hpp"
 #include "run/csv_log.hpp"
 #include "run/cycle_signals.hpp"
+#include "run/dither.hpp"
 #include "run/fault_injector.hpp"
 #include "run/log_schema.hpp"
 #include "run/measurement_source.hpp"
@@ -99,6 +100,7 @@ class ControlCycle {
   std::optional<run::PointFilter> point_filter_;
   ConvergenceJudge judge_;
   ProgressMonitor progress_;
+  Dither dither_;
   Relearnable* relearnable_ = nullptr;  // the estimator's, when it has that interface
 
   // The last pair the estimator saw: δη and δx always span the same two instants.

@@ -46,6 +46,7 @@ struct CycleSignals {
   Phase phase = Phase::Control;
   ControlOutput out;     // the law's (or the exploration's) u, with p, H, near_singular
   bool limited = false;  // the safety layer (or the bound from the test motions' speed) changed u
+  double dither = 0.0;   // ‖d‖ of the dither added to the law's command (run/dither.hpp), 0 = none
   int progress = 0;      // the progress monitor's action this cycle (run/progress_monitor.hpp), 0 = none
   Vector u_sent;         // what reached the robots: out.u, or zero on a stop
 

@@ -31,6 +31,8 @@ const std::vector<LogGroupInfo>& log_groups() {
        "1 when a feature flagged its input degenerate (the robots are held)"},
       {LogGroup::progress, "progress", LogSize::one, LogUnit::none,
        "the progress monitor's action: 0 none, 1 relearn, 2 lower gain, 3 both, 4 fault"},
+      {LogGroup::dither, "dither", LogSize::one, LogUnit::x_rate,
+       "‖d‖ of the dither added to the law's command under noise (0 = none)"},
       {LogGroup::extra, "", LogSize::extras, LogUnit::declared, "a column a component asks for (<owner>.<name>)"},
   };
   return groups;

@@ -37,6 +37,7 @@ enum class LogGroup {
   limited,        // the guard limited u
   degenerate,     // a feature flagged its input degenerate
   progress,       // the progress monitor's action this cycle
+  dither,         // ‖d‖ of the dither added to the law's command
   extra,          // "<owner>.<name>": columns a component asks for
 };
 

@@ -53,6 +53,8 @@ LogField writer_of(LogGroup g) {
       return [](S s, LogRow& l) { l.push(s.degenerate >= 0 ? 1.0 : 0.0); };
     case LogGroup::progress:
       return [](S s, LogRow& l) { l.push(static_cast<double>(s.progress)); };
+    case LogGroup::dither:
+      return [](S s, LogRow& l) { l.push(s.dither); };
     case LogGroup::extra:
       break;  // the components' own, added by add_component
   }
