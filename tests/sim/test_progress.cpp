@@ -4,8 +4,12 @@
 //   * a frozen wrong estimate (`fixed`, one wrong sign) ends in the fault
 //     "no progress" with the robots held and a complete log;
 //   * noisy runs of the shipped tasks converge: fig15a and beam_two_grippers
-//     at 2 px, rls on beam_s_bend at 0.5 px (the cases that do not yet are
-//     listed at the end);
+//     at 2 px, rls and sliding_window on beam_s_bend at 0.5 px (the cases
+//     that do not yet are listed at the end);
+//   * the dither (run/dither.hpp) never runs without noise, and stays within
+//     its amplitude under noise;
+//   * a plate task under a camera rolled 170°, its pixel target turned with
+//     the camera, converges to the pose of the unrolled task;
 //   * no run commands more than its bound: ‖u‖ of the control phase, where
 //     cond(Â) ≥ explore_speed_condition, at most explore_speed_factor × the
 //     largest ‖u‖ of the test motions.
@@ -48,6 +52,8 @@ struct LogStats {
   double control_speed = 0.0;  // ... of the control phase where cond(Â) ≥ 100 (explore_speed_condition)
   double last_speed = -1.0;    // ‖u‖ of the last row
   double last_progress = 0.0;
+  double dither = 0.0;  // largest ‖d‖ of the dither
+  int n = 0;            // robot coordinates
 };
 
 LogStats read_log(const std::string& dir) {
@@ -55,18 +61,21 @@ LogStats read_log(const std::string& dir) {
   REQUIRE(r.next());
   const std::vector<std::string> header = r.strings();
   std::vector<std::size_t> u;
-  std::size_t phase = 0, progress = 0, cond = 0;
+  std::size_t phase = 0, progress = 0, cond = 0, dither = 0;
   for (std::size_t i = 0; i < header.size(); ++i) {
     if (header[i].size() > 1 && header[i][0] == 'u' && std::isdigit(static_cast<unsigned char>(header[i][1])))
       u.push_back(i);
     if (header[i] == "phase") phase = i;
     if (header[i] == "progress") progress = i;
     if (header[i] == "cond") cond = i;
+    if (header[i] == "dither") dither = i;
   }
   REQUIRE(!u.empty());
   REQUIRE(progress > 0);
   REQUIRE(cond > 0);
+  REQUIRE(dither > 0);
   LogStats s;
+  s.n = static_cast<int>(u.size());
   long short_rows = 0;
   while (r.next()) {
     const std::vector<std::string> row = r.strings();
@@ -82,6 +91,7 @@ LogStats read_log(const std::string& dir) {
     if (ph == 1 && std::stod(row[cond]) >= 100.0) s.control_speed = std::max(s.control_speed, speed);
     s.last_speed = speed;
     s.last_progress = std::stod(row[progress]);
+    s.dither = std::max(s.dither, std::stod(row[dither]));
     ++s.rows;
   }
   CHECK(short_rows == 0);
@@ -96,6 +106,10 @@ nlohmann::json run(const std::string& config, const std::string& name, const std
   const LogStats log = read_log(out);
   CHECK(log.rows == s.value("cycles", -1L));
   if (log.explore_speed > 0.0) CHECK(log.control_speed <= 3.0 * log.explore_speed * (1.0 + 1e-9));
+  // The dither: none without noise; under noise at most 0.3 (progress.dither) of the test motions' largest
+  // |u_i| per coordinate, so ‖d‖ ≤ 0.3 · √n · the largest ‖u‖ of the test motions.
+  if (sets.find("noise_px") == std::string::npos) CHECK(log.dither == 0.0);
+  CHECK(log.dither <= 0.3 * std::sqrt(static_cast<double>(log.n)) * log.explore_speed * (1.0 + 1e-9));
   MESSAGE(name << ": " << s.value("stop_reason", std::string()) << " at " << s.value("time_s", -1.0) << " s, "
                << s["progress"].dump() << ", max ‖u‖ control " << log.control_speed << " explore "
                << log.explore_speed);
@@ -151,9 +165,47 @@ TEST_CASE("fig15a and beam_two_grippers at 2 px converge (and rls at 0.5 px, see
             .value("converged", false));
 }
 
+TEST_CASE("beam_s_bend at 0.5 px, seed 1: rls and sliding_window converge") {
+  // Both failed on the parent commits: rls dropped every secant below the dead zone (it now takes w of
+  // its step, rls_estimator.cpp), sliding_window drove the beam's end up until a marker left the view
+  // at 23.5 s (the dither excites the coordinate the law leaves still).
+  for (const std::string kind : {"rls", "sliding_window"}) {
+    CAPTURE(kind);
+    const std::string cfg = variant("shape/beam_s_bend.toml", "beam_s_bend_" + kind, [&](toml::table& t) {
+      auto* e = t["estimator"].as_table();
+      e->insert_or_assign("plugin", kind);
+      e->erase("gain");  // Broyden's Γ
+    });
+    CHECK(
+        run(cfg, kind + "_05px_1", "--set world.camera.noise_px=0.5 --set task.duration=45").value("converged", false));
+  }
+}
+
+TEST_CASE("plate_edge_lift under a camera rolled 170°, its target turned with it, ends at the unrolled pose") {
+  // The study's rolled plate cases (configs/studies/shape_robustness.toml): the pixel target turned about
+  // the principal point asks for the same shape; unturned, it asked for a pose the grasp does not reach.
+  const std::string cfg = kConfigs + "shape/plate_edge_lift.toml";
+  const auto flat = run(cfg, "plate_edge_lift_roll0", "--set task.duration=30");
+  const auto rolled = run(cfg, "plate_edge_lift_roll170",
+                          "--set task.duration=30 --set world.camera.roll_deg=170 "
+                          "--set \"features[0].target=[383.871, 274.859]\"");
+  REQUIRE(flat.value("converged", false));
+  REQUIRE(rolled.value("converged", false));
+  softservo::csv::Reader a(kOut + "/plate_edge_lift_roll0/log.csv"), b(kOut + "/plate_edge_lift_roll170/log.csv");
+  std::vector<std::string> last_a, last_b;
+  while (a.next()) last_a = a.strings();
+  while (b.next()) last_b = b.strings();
+  for (std::size_t j : {std::size_t{2}, std::size_t{3}})                  // x0, x1 (after t, phase)
+    CHECK(std::abs(std::stod(last_a[j]) - std::stod(last_b[j])) < 5e-4);  // m
+}
+
 // Not yet converging, so not asserted here (a case that could not fail
 // would only cost the suite minutes): beam_s_bend at 1 px, seeds 3 and 8 of
-// 1-10 (the early Â is 2-3x too small, the arm overshoots in z past a fold
-// of the feature map, and a relearning there measures the other side of it),
-// sliding_window on beam_s_bend at 0.5 px seed 1, rls there seed 1, and
-// beam_two_grippers at 2 px seed 2.
+// 1-10 (the test motions' Â has the wrong sign of det — at rest the
+// x column, ~[0.39, -0.15] per m, is below the noise of a ±6 mm central
+// difference at 1 px — so the law lifts z to 0.373 m, past a fold of the
+// feature map, until marker 8 leaves the view at 20.1 and 23.3 s; the
+// dither, larger test steps (±12, ±24 mm) and a weight from the measured
+// change did not save them), and beam_two_grippers at 2 px seed 2 (the x+
+// gripper follows its command at 2.4 mm/s of 60-100 mm/s, the x- end goes
+// 290 mm down, marker 0 leaves the view at 27.5 s).
