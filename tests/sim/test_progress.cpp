@@ -166,9 +166,10 @@ TEST_CASE("fig15a and beam_two_grippers at 2 px converge (and rls at 0.5 px, see
 }
 
 TEST_CASE("beam_s_bend at 0.5 px, seed 1: rls and sliding_window converge") {
-  // Both failed on the parent commits: rls dropped every secant below the dead zone (it now takes w of
-  // its step, rls_estimator.cpp), sliding_window drove the beam's end up until a marker left the view
-  // at 23.5 s (the dither excites the coordinate the law leaves still).
+  // rls dropped every secant below the dead zone and took 39.3 s (it now takes w of its step,
+  // rls_estimator.cpp: 21.7 s; the duration of 35 s fails the old rule); sliding_window drove the
+  // beam's end up until a marker left the view at 23.5 s (the dither, on where the error stalls,
+  // excites the coordinate the law leaves still: 30.8 s).
   for (const std::string kind : {"rls", "sliding_window"}) {
     CAPTURE(kind);
     const std::string cfg = variant("shape/beam_s_bend.toml", "beam_s_bend_" + kind, [&](toml::table& t) {
@@ -177,7 +178,7 @@ TEST_CASE("beam_s_bend at 0.5 px, seed 1: rls and sliding_window converge") {
       e->erase("gain");  // Broyden's Γ
     });
     CHECK(
-        run(cfg, kind + "_05px_1", "--set world.camera.noise_px=0.5 --set task.duration=45").value("converged", false));
+        run(cfg, kind + "_05px_1", "--set world.camera.noise_px=0.5 --set task.duration=35").value("converged", false));
   }
 }
 

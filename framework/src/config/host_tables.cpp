@@ -168,6 +168,11 @@ const SettingsSpec<ProgressSettings>& progress_spec() {
         .doc(
             "the dither runs only while the noise of η (median of second differences of fresh samples) exceeds "
             "this many tolerances: without noise the motion alone teaches Â");
+    s.defaulted("dither_stall", &S::dither_stall)
+        .range(0.0, 1.0)
+        .doc(
+            "... and while the run stalls: the mean error of a progress window fell by less than this fraction of "
+            "the window before's (a run that converges briskly gets no dither)");
     return s;
   }();
   return spec;

@@ -106,6 +106,7 @@ struct ProgressSettings {
   double dither = 0.3;             // amplitude per coordinate: this × the test motions' largest |u_i|; 0 = off
   double dither_frequency = 0.25;  // Hz, coordinate i at f (1 + i/2)
   double dither_noise = 0.25;      // on while the noise of η exceeds this many tolerances
+  double dither_stall = 0.1;       // ... and a window's mean error fell by less than this fraction
 };
 
 // [realtime] — how the wall-clock loop asks the OS for determinism.

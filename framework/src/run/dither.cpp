@@ -16,6 +16,9 @@ void Dither::configure(const ProgressSettings& s, const Vector& tolerance, const
   amplitude_ = s.enabled ? s.dither : 0.0;
   frequency_ = s.dither_frequency;
   noise_gate_ = s.dither_noise;
+  stall_ = s.dither_stall;
+  window_cycles_ = std::max(1, static_cast<int>(std::lround(s.window / dt)));
+  ramp_rate_ = 1.0 / s.window;
   dt_ = dt;
   tol_ = tolerance;
   periods_ = periods;
@@ -24,6 +27,7 @@ void Dither::configure(const ProgressSettings& s, const Vector& tolerance, const
   ring_.fill(0.0);
   fresh_ = 0;
   noise_ = last_ = 0.0;
+  pause();
 }
 
 void Dither::explored(VectorCRef u) { peak_ = peak_.cwiseMax(u.cwiseAbs()); }
@@ -47,11 +51,19 @@ void Dither::observe(VectorCRef eta) {
 void Dither::apply(double t, VectorCRef err, VectorRef u) {
   last_ = 0.0;
   if (!(amplitude_ > 0.0) || !(frequency_ > 0.0)) return;
-  const double ramp = std::min(1.0, frequency_ * dt_);  // a full ramp per 1/f s
+  const double ramp = std::min(1.0, ramp_rate_ * dt_);  // a full ramp per window
   const double beta = 1.0 - std::exp(-frequency_ * dt_);
   const double distance = err.cwiseQuotient(tol_).norm();  // in tolerances
   const double near = std::clamp(0.5 * (distance - 2.0), 0.0, 1.0);
-  const bool noisy = noise_ > noise_gate_;
+  error_sum_ += distance;
+  if (++cycles_ >= window_cycles_) {
+    const double error = error_sum_ / cycles_;
+    stalled_ = previous_error_ > 0.0 && error > (1.0 - stall_) * previous_error_;
+    previous_error_ = error;
+    error_sum_ = 0.0;
+    cycles_ = 0;
+  }
+  const bool noisy = noise_ > noise_gate_ && stalled_;
   for (Eigen::Index i = 0; i < u.size(); ++i) {
     law_speed_(i) += beta * (std::abs(u(i)) - law_speed_(i));
     const double a = amplitude_ * peak_(i);
@@ -69,6 +81,10 @@ void Dither::pause() {
   envelope_.setZero();
   law_speed_.setZero();
   last_ = 0.0;
+  error_sum_ = 0.0;
+  previous_error_ = -1.0;
+  cycles_ = 0;
+  stalled_ = false;
 }
 
 }  // namespace softservo::host

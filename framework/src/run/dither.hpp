@@ -13,7 +13,7 @@
 //
 // (distinct frequencies, so the coordinates are excited independently, as
 // slow motion's turning does). Its envelope g_i ∈ [0, 1] follows, at one
-// ramp per 1/f s (no jump in u):
+// full ramp per `window` s (no jump in u):
 //   * 0 while the noise of η is below `dither_noise` tolerances: without
 //     noise the motion alone teaches Â, and a converging noise-free run is
 //     the same, bit for bit. The noise is the median of the second
@@ -21,6 +21,12 @@
 //     law takes over), in tolerances;
 //   * 1 − |ū_i|/a_i, ū_i the law's own |u_i| low-passed over 1/f: a
 //     coordinate the law already moves faster needs none;
+//   * 0 while the run makes progress: the mean error of a `window` (the
+//     progress monitor's, 1 s) fell by `dither_stall` (10 %) or more from
+//     the window before's. A noisy run that converges briskly (12-33 % a
+//     second: rls and sliding_window on beam_s_bend at 0.5 px) is left as
+//     it is; one whose error creeps down at 1-3 % a second while a
+//     coordinate stays unexcited (sliding_window, seed 1) is not;
 //   * faded out within 2–4 tolerances of the target, where Â no longer
 //     steers anything.
 // The dither goes through the same bounds as the law's command (the
@@ -62,6 +68,11 @@ class Dither {
   std::array<double, kSamples> ring_{}, sorted_{};
   int fresh_ = 0;
   double noise_ = 0.0, last_ = 0.0;
+  // The stall judgement: the mean error (tolerances) of each window against the one before.
+  double stall_ = 0.0, error_sum_ = 0.0, previous_error_ = -1.0;
+  int window_cycles_ = 1, cycles_ = 0;
+  double ramp_rate_ = 1.0;  // envelope change per second
+  bool stalled_ = false;
 };
 
 }  // namespace softservo::host
