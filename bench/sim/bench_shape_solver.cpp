@@ -11,7 +11,8 @@
 // loop when the second core is free for the helpers: the camera's renders
 // and, with solver.refactor = "background", the refactorisations); on a
 // shared machine the second is the steadier. Arguments are --set overrides
-// applied to every task (e.g. world.solver.refactor=background). Printed,
+// applied to every task (e.g. world.solver.refactor=background); arguments ending in .toml
+// pick the tasks. Printed,
 // never asserted; compare the ratios within one run.
 #include "config/document.hpp"
 #include "plugin/registry.hpp"
@@ -97,6 +98,7 @@ CycleCost best_per_cycle_us(const Registry& registry, const PipelineConfig& cfg)
 // The solver's kernels on a task's body at its start.
 struct Kernels {
   double factorisation_us = 0;  // one refactorisation: assembly and LDLᵀ
+  double gradient_us = 0;       // one evaluation of every element's forces (a residual's main part)
   double step_us = 0;           // what every step costs (constrained nodes placed, prediction, its residual)
   double iteration_us = 0;      // one Newton iteration (back-substitution, contact correction, residual)
   std::size_t steps = 0;        // lift steps that kept the factorisation
@@ -114,6 +116,11 @@ Kernels time_kernels(sim::ElasticBody& body) {
   auto a = SteadyClock::now();
   for (int i = 0; i < kFactorisations; ++i) body.solver().is_stable(x0);
   k.factorisation_us = since_us(a) / kFactorisations;
+  Eigen::VectorXd g(x0.size());
+  constexpr int kGradients = 50;
+  a = SteadyClock::now();
+  for (int i = 0; i < kGradients; ++i) body.solver().energy_gradient(x0, g);
+  k.gradient_us = since_us(a) / kGradients;
   // A step through a kept factorisation as step + iteration · iterations
   // (least squares): the first grasp lifted 20 µm a step (5 mm/s at 4 ms)
   // for 200 steps from the start, as a controller moves it; the steps that
@@ -182,9 +189,10 @@ void shape_task(const Registry& registry, const std::string& config, const std::
   const auto& solver = w.body().solver();
   std::printf("%s: %d free dofs, L %ld non-zeros\n", config.c_str(), solver.free_dofs(), solver.factor_nonzeros());
   std::printf(
-      "  one refactorisation %7.0f us; a step %5.1f us + %5.1f us per Newton iteration (%zu lift steps of 200 "
+      "  one refactorisation %7.0f us; all the elements' forces %5.1f us; a step %5.1f us + %5.1f us per Newton "
+      "iteration (%zu lift steps of 200 "
       "kept the factorisation, %.2f iterations each)\n",
-      k.factorisation_us, k.step_us, k.iteration_us, k.steps, k.iterations_per_step);
+      k.factorisation_us, k.gradient_us, k.step_us, k.iteration_us, k.steps, k.iterations_per_step);
   std::printf(
       "  the 200 lift steps whole: %6.1f us CPU of the loop thread, %6.1f us wall per step; %ld factorisations, "
       "%ld handed over from the background (%ld of them computed by the loop thread: the helper was late)\n",
@@ -204,17 +212,23 @@ void shape_task(const Registry& registry, const std::string& config, const std::
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::vector<std::string> sets(argv + 1, argv + argc);
+  // Arguments naming a .toml pick the tasks (default: every shape task); the others are --set overrides.
+  std::vector<std::string> sets, configs;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    (a.ends_with(".toml") ? configs : sets).push_back(a);
+  }
+  if (configs.empty())
+    configs = {"configs/shape/beam_s_bend.toml",           "configs/shape/beam_two_grippers.toml",
+               "configs/shape/plate_edge_lift.toml",       "configs/shape/plate_corner_lift.toml",
+               "configs/shape/contour_beam_s_bend.toml",   "configs/shape/contour_sheet_corner_lift.toml",
+               "configs/shape/contour_sponge_squeeze.toml"};
   Registry registry;
   registry.add_directory(SOFTSERVO_PLUGIN_DIR);
-  for (const char* config :
-       {"configs/shape/beam_s_bend.toml", "configs/shape/beam_two_grippers.toml", "configs/shape/plate_edge_lift.toml",
-        "configs/shape/plate_corner_lift.toml", "configs/shape/contour_beam_s_bend.toml",
-        "configs/shape/contour_sheet_corner_lift.toml", "configs/shape/contour_sponge_squeeze.toml"})
-    try {
+  for (const std::string& config : configs) try {
       shape_task(registry, config, sets);
     } catch (const std::exception& e) {
-      std::printf("%s: failed: %s\n", config, e.what());
+      std::printf("%s: failed: %s\n", config.c_str(), e.what());
     }
   return 0;
 }
