@@ -97,7 +97,6 @@ void QuasiStaticSolver::setup(const std::vector<Rest>& elements, const std::vect
   K_values_.setZero(K_.nonZeros());
   index_node_elements(elements);
   size_work_buffers(elements.size(), 3 * ElementKernel<Rest>::kNodes);
-  size_secant_pairs();
   if (background()) {
     K_job_ = K_;
     x_job_.setZero(3 * node_count_);
@@ -341,7 +340,6 @@ bool QuasiStaticSolver::factorize(const Eigen::VectorXd& x) {
   if (!assemble_tangent(x, K_)) return false;
   ldlt_->factorize_in_place(K_);
   ++factorizations_total_;
-  forget_secant_pairs();  // they corrected the factorisation just replaced
   tangent_valid_ = ldlt_->info() == Eigen::Success;
   if (tangent_valid_ && corrects_contact()) {  // the correction starts again from this active set
     contact_->mark_active(x, dof_, active_);
@@ -356,16 +354,7 @@ bool QuasiStaticSolver::follow_contact(const Eigen::VectorXd& x) {
   return contact_update_.update(active_, *ldlt_);
 }
 
-void QuasiStaticSolver::apply_kept_inverse() {
-  dx_ = ldlt_->solve(dx_);
-  if (corrects_contact()) contact_update_.correct(dx_);
-}
-
 void QuasiStaticSolver::newton_direction() {
-  if (secant_count_ > 0) {
-    secant_direction();
-    return;
-  }
   dx_ = ldlt_->solve(r_);
   if (corrects_contact()) contact_update_.correct(dx_);
   dx_ = -dx_;
@@ -390,10 +379,6 @@ bool QuasiStaticSolver::wants_refresh(const Eigen::VectorXd& x) {
   if (corrects_contact()) {
     if (!follow_contact(x)) return true;
     contact_moved = contact_update_.changed();
-    // The pairs across a change of the contact set hold the table's kink
-    // (k on the dofs that touched or left), which the correction of the
-    // kept factorisation now carries itself: they would count it twice.
-    if (contact_moved) forget_secant_pairs();
   }
   if (last_ratio_ <= options_.refresh_ratio) return false;
   // A step that contracted badly asks for a fresh tangent, unless nodes
@@ -425,7 +410,6 @@ bool QuasiStaticSolver::line_search(Eigen::VectorXd& x, const Eigen::VectorXd& f
       if (const int d = dof_[g]; d >= 0) x_trial_[g] += alpha * dx_[d];
     const double trial = residual(x_trial_, f_ext, r_trial_);
     if (trial < rnorm) {
-      record_secant_pair(alpha);
       last_ratio_ = trial / rnorm;
       x.swap(x_trial_);
       r_.swap(r_trial_);

@@ -44,7 +44,6 @@ bool QuasiStaticSolver::hand_over(SolveStats& st) {
     return false;
   }
   ldlt_ = spare_factor();
-  forget_secant_pairs();
   ++factorizations_total_;
   ++handovers_;
   ++st.factorizations;

@@ -55,7 +55,6 @@ struct ElasticSettings {
   std::string solver_tangent;
   std::string solver_refactor;
   int solver_handover_steps;
-  int solver_secant_pairs;
   int camera_width;
   int camera_height;
   double camera_fx;
@@ -209,12 +208,6 @@ void declare_solver(softservo::SettingsSpec<ElasticSettings>& s) {
       .doc(
           "adaptive: reuse the factorised tangent while it converges fast (modified Newton); always: "
           "refactorise every iteration (plain Newton)");
-  s.field("solver.secant_pairs", &S::solver_secant_pairs)
-      .def(std::int64_t{b.solver.secant_pairs})
-      .range(0, 64)
-      .doc(
-          "adaptive: the last accepted steps whose residual changes correct the kept factorisation's inverse "
-          "(L-BFGS), so that an ageing tangent converges fast for longer; 0: plain modified Newton");
   s.field("solver.refactor", &S::solver_refactor)
       .def("inline")
       .one_of({"inline", "background"})
@@ -375,7 +368,6 @@ WorldConfig config_from(const ElasticSettings& p) {
   b.solver.tangent = p.solver_tangent == "always" ? Tangent::Always : Tangent::Adaptive;
   b.solver.refactor = p.solver_refactor == "background" ? Refactor::Background : Refactor::Inline;
   b.solver.handover_steps = static_cast<int>(p.solver_handover_steps);
-  b.solver.secant_pairs = p.solver_secant_pairs;
   auto& c = w.camera;
   c.width = p.camera_width;
   c.height = p.camera_height;

@@ -68,13 +68,6 @@ struct SolverOptions {
   // depends only on the numbers and on the count of solve() calls, never on the threads' timing: the results are the
   // same bits on a loaded machine.
   Refactor refactor = Refactor::Inline;
-  // Adaptive: the most secant pairs (s = an accepted step, y = the change of
-  // the residual along it) kept to correct the stale factorisation's inverse
-  // by L-BFGS (solver_secant.cpp): the direction is −H r with H the kept
-  // LDLᵀ's inverse updated by the last secant_pairs pairs, so an ageing
-  // tangent still contracts the residual fast and is refactorised later.
-  // The pairs are dropped at every refactorisation. 0: plain modified Newton.
-  int secant_pairs = 0;
   int handover_steps = 8;
   double prefetch_ratio = 0.05;
 };
@@ -248,18 +241,8 @@ class QuasiStaticSolver {
   // Brings the correction to the active set at x; false if the factorisation
   // must be refreshed instead (too many changes, or a changed spring).
   bool follow_contact(const Eigen::VectorXd& x);
-  // dx_ = −K⁻¹ r_ through the kept factorisation and the contact correction,
-  // or −H r_ with H that inverse updated by the secant pairs (if any).
+  // dx_ = −K⁻¹ r_ through the kept factorisation and the contact correction.
   void newton_direction();
-  // dx_ = K⁻¹ dx_ (in place) through the kept factorisation and the contact correction.
-  void apply_kept_inverse();
-  // Secant pairs (solver_secant.cpp): sized at setup; a pair from the step
-  // x → x + step whose residual went from r_ to r_trial_, kept if its
-  // curvature sᵀy is positive; forgotten at a refactorisation.
-  void size_secant_pairs();
-  void record_secant_pair(double alpha);
-  void forget_secant_pairs() { secant_count_ = 0; }
-  void secant_direction();
   // Shared by both element types (solver.cpp).
   template <class Rest>
   void setup(const std::vector<Rest>& elements, const std::vector<char>& constrained);
@@ -317,13 +300,6 @@ class QuasiStaticSolver {
   std::vector<int> node_elements_start_, node_elements_;  // node -> the elements using it (CSR)
   std::vector<char> element_marked_;
   std::vector<int> moved_elements_;
-  // Secant pairs: column j of secant_s_ / secant_y_ is a step and its
-  // residual change, 1 / (sᵀy) in secant_rho_; a ring of secant_count_ pairs
-  // whose newest is at secant_newest_. secant_alpha_, secant_q_: the two-loop
-  // recursion's work.
-  Eigen::MatrixXd secant_s_, secant_y_;
-  Eigen::VectorXd secant_rho_, secant_alpha_, secant_q_;
-  int secant_count_ = 0, secant_newest_ = -1;
   // Background refactorisation: the job's input (x_job_), tangent values
   // (K_job_), result and contact state; when it is due (steps_ counts
   // solve() calls); whether a factorisation made inline since its start
