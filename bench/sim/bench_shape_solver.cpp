@@ -8,10 +8,9 @@
 // Their sum is the solver's share of a cycle; a 20× real-time goal gives
 // period / 20 for the whole cycle. The whole runs are timed twice: wall
 // clock, and the CPU time of the loop thread alone (what a cycle costs the
-// loop when the second core is free for the helpers: the camera's renders
-// and, with solver.refactor = "background", the refactorisations); on a
-// shared machine the second is the steadier. Arguments are --set overrides
-// applied to every task (e.g. world.solver.refactor=background); arguments ending in .toml
+// loop when the second core is free for the camera's renders); on a shared
+// machine the second is the steadier. Arguments are --set overrides
+// applied to every task (e.g. world.solver.tangent=always); arguments ending in .toml
 // pick the tasks. Printed,
 // never asserted; compare the ratios within one run.
 #include "config/document.hpp"
@@ -40,6 +39,10 @@ namespace {
 double since_us(SteadyClock::time_point a) {
   return std::chrono::duration<double, std::micro>(SteadyClock::now() - a).count();
 }
+
+double thread_cpu_s();
+// CPU time of this thread since t0 (thread_cpu_s()), µs.
+double cpu_since_us(double t0) { return 1e6 * (thread_cpu_s() - t0); }
 
 // A whole run's Newton iterations and refactorisations per cycle, from a
 // logged run (not timed: the log's grasp forces cost a gradient per cycle).
@@ -95,7 +98,8 @@ CycleCost best_per_cycle_us(const Registry& registry, const PipelineConfig& cfg)
   return best;
 }
 
-// The solver's kernels on a task's body at its start.
+// The solver's kernels on a task's body at its start, as the loop thread's
+// CPU time (on a shared machine wall clock counts the other jobs' time).
 struct Kernels {
   double factorisation_us = 0;  // one refactorisation: assembly and LDLᵀ
   double gradient_us = 0;       // one evaluation of every element's forces (a residual's main part)
@@ -104,41 +108,38 @@ struct Kernels {
   std::size_t steps = 0;        // lift steps that kept the factorisation
   double iterations_per_step = 0;
   // The 200 lift steps whole (refactorisations included): loop-thread CPU
-  // and wall per step, factorisations, those handed over from the
-  // background, and those of them the loop thread computed itself.
+  // and wall per step, and their factorisations.
   double lift_cpu_us = 0, lift_wall_us = 0;
-  long lift_factorisations = 0, lift_handovers = 0, lift_alone = 0;
+  long lift_factorisations = 0;
 };
 Kernels time_kernels(sim::ElasticBody& body) {
   Kernels k;
   const Eigen::VectorXd x0 = body.positions();
   constexpr int kFactorisations = 10;
-  auto a = SteadyClock::now();
+  double c0 = thread_cpu_s();
   for (int i = 0; i < kFactorisations; ++i) body.solver().is_stable(x0);
-  k.factorisation_us = since_us(a) / kFactorisations;
+  k.factorisation_us = cpu_since_us(c0) / kFactorisations;
   Eigen::VectorXd g(x0.size());
   constexpr int kGradients = 50;
-  a = SteadyClock::now();
+  c0 = thread_cpu_s();
   for (int i = 0; i < kGradients; ++i) body.solver().energy_gradient(x0, g);
-  k.gradient_us = since_us(a) / kGradients;
+  k.gradient_us = cpu_since_us(c0) / kGradients;
   // A step through a kept factorisation as step + iteration · iterations
   // (least squares): the first grasp lifted 20 µm a step (5 mm/s at 4 ms)
   // for 200 steps from the start, as a controller moves it; the steps that
   // refactorised are left out.
   body.solve();  // a fresh factorisation at x0 (is_stable drops it)
   std::vector<double> its, us;
-  const long handovers0 = body.solver().handovers(), alone0 = body.solver().background_alone();
   const long total0 = body.solver().factorizations_total();
   const double cpu0 = thread_cpu_s();
-  a = SteadyClock::now();
-  const auto lift0 = a;
+  const auto lift0 = SteadyClock::now();
   for (int i = 1; i <= 200; ++i) {
     Eigen::Isometry3d T = body.grasp_motion(0);
     T.translation().z() += 2e-5;
     body.set_grasp_motion(0, T);
-    a = SteadyClock::now();
+    const double t0 = thread_cpu_s();
     const sim::SolveStats st = body.solve();
-    const double t = since_us(a);
+    const double t = cpu_since_us(t0);
     if (st.factorizations > 0 || !st.converged) continue;
     its.push_back(st.iterations);
     us.push_back(t);
@@ -146,8 +147,6 @@ Kernels time_kernels(sim::ElasticBody& body) {
   k.lift_cpu_us = 1e6 * (thread_cpu_s() - cpu0) / 200;
   k.lift_wall_us = since_us(lift0) / 200;
   k.lift_factorisations = body.solver().factorizations_total() - total0;
-  k.lift_handovers = body.solver().handovers() - handovers0;
-  k.lift_alone = body.solver().background_alone() - alone0;
   const double n = std::max<double>(1, its.size());
   double mean_its = 0, mean_us = 0, cov = 0, var = 0;
   for (std::size_t i = 0; i < its.size(); ++i) {
@@ -194,13 +193,11 @@ void shape_task(const Registry& registry, const std::string& config, const std::
       "kept the factorisation, %.2f iterations each)\n",
       k.factorisation_us, k.gradient_us, k.step_us, k.iteration_us, k.steps, k.iterations_per_step);
   std::printf(
-      "  the 200 lift steps whole: %6.1f us CPU of the loop thread, %6.1f us wall per step; %ld factorisations, "
-      "%ld handed over from the background (%ld of them computed by the loop thread: the helper was late)\n",
-      k.lift_cpu_us, k.lift_wall_us, k.lift_factorisations, k.lift_handovers, k.lift_alone);
+      "  the 200 lift steps whole: %6.1f us CPU of the loop thread, %6.1f us wall per step; %ld factorisations\n",
+      k.lift_cpu_us, k.lift_wall_us, k.lift_factorisations);
   std::printf(
       "  per cycle (%ld cycles): %.2f iterations, %.4f refactorisations -> solver %6.1f us "
-      "(%5.1f us stepping and iterating, %5.1f us refactorising: on the helper thread with "
-      "solver.refactor = background)\n",
+      "(%5.1f us stepping and iterating, %5.1f us refactorising)\n",
       c.cycles, c.iterations, c.factorisations, solver_us, stepping_us, refactorising_us);
   std::printf(
       "  whole cycle %6.1f us wall (best of 3, %.1fx real time), loop thread %6.1f us CPU (%.1fx real time); 20x "

@@ -6,7 +6,6 @@ add_library(sim_impl STATIC
   src/tet10.cpp
   src/solver.cpp
   src/solver_robust.cpp
-  src/solver_background.cpp
   src/contact.cpp
   src/contact_update.cpp
   src/grasp_region.cpp
@@ -31,7 +30,7 @@ target_link_libraries(sim_impl PRIVATE softservo_warnings)
 # as out-of-line calls. Without -ffast-math (and without FMA in the baseline
 # x86-64 target) the results are the same bits.
 if(NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
-  set_source_files_properties(src/material.cpp src/tet10.cpp src/solver.cpp src/solver_background.cpp src/renderer.cpp
+  set_source_files_properties(src/material.cpp src/tet10.cpp src/solver.cpp src/renderer.cpp
                               PROPERTIES COMPILE_OPTIONS -O3)
 endif()
 

@@ -51,8 +51,3 @@ softservo_add_test(test_sim_solver_reuse SOURCES test_solver_reuse.cpp LIBRARIES
 softservo_add_test(test_sim_contact SOURCES test_contact.cpp LIBRARIES sim_impl LABELS sim)
 softservo_add_test(test_sim_contact_update SOURCES test_contact_update.cpp LIBRARIES sim_impl LABELS sim)
 softservo_add_test(test_sim_grasp_region SOURCES test_grasp_region.cpp LIBRARIES sim_impl LABELS sim)
-# Background refactorisation on the solver's helper thread: the same bits under load (label `threads`: TSan).
-if(TARGET softservo)
-  softservo_add_test(test_sim_solver_background SOURCES test_solver_background.cpp
-    LIBRARIES sim_impl nlohmann_json::nlohmann_json LABELS sim threads integration TIMEOUT 600)
-endif()

@@ -135,25 +135,3 @@ TEST_CASE(
   CHECK(body.table()->contact_count(body.positions()) < touching);
   CHECK(allocations.load() == 0);
 }
-
-TEST_CASE("the same with the refactorisations in the background (helper thread included) does not allocate") {
-  BodyConfig config = simtest::peeling_sheet();
-  config.solver.refactor = Refactor::Background;
-  config.solver.handover_steps = 3;
-  ElasticBody body(config);
-  REQUIRE(body.solve().converged);
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  const long handovers = body.solver().handovers();
-  allocations = 0;
-  counting = true;  // process-wide: the helper's assembly and factorisation count too
-  bool converged = true;
-  for (int k = 1; k <= 40; ++k) {
-    T.translation().z() = 0.00025 * k;
-    body.set_grasp_motion(0, T);
-    converged = converged && body.solve().converged;
-  }
-  counting = false;
-  CHECK(converged);
-  CHECK(body.solver().handovers() > handovers);  // the background route was taken
-  CHECK(allocations.load() == 0);
-}

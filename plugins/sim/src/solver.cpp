@@ -73,8 +73,6 @@ QuasiStaticSolver::QuasiStaticSolver(std::vector<Tet10Rest> tets, Lame material,
   setup(tets10_, constrained);
 }
 
-QuasiStaticSolver::~QuasiStaticSolver() { drop_background(); }
-
 template <class Rest>
 void QuasiStaticSolver::setup(const std::vector<Rest>& elements, const std::vector<char>& constrained) {
   if (static_cast<int>(constrained.size()) != node_count_) throw std::invalid_argument("constraint flags: wrong size");
@@ -83,13 +81,11 @@ void QuasiStaticSolver::setup(const std::vector<Rest>& elements, const std::vect
   K_ = tangent_pattern(elements, true);
   std::fill(K_.valuePtr(), K_.valuePtr() + K_.nonZeros(), 0.0);
   map_element_slots(elements);
-  for (auto& factor : factors_) {
-    factor.analyzePattern(K_);
-    if (factor.info() != Eigen::Success) throw std::invalid_argument("tangent pattern analysis failed");
-    // A first numeric factorisation sizes D (Eigen allocates it there, not in
-    // analyzePattern): of the zero matrix, which fails, but not in the loop.
-    factor.factorize_in_place(K_);
-  }
+  factor_.analyzePattern(K_);
+  if (factor_.info() != Eigen::Success) throw std::invalid_argument("tangent pattern analysis failed");
+  // A first numeric factorisation sizes D (Eigen allocates it there, not in
+  // analyzePattern): of the zero matrix, which fails, but not in the loop.
+  factor_.factorize_in_place(K_);
   // Upper triangle, sorted rows: each column's last entry is its diagonal
   // (always present: a free dof couples with itself).
   diagonal_slots_.resize(static_cast<std::size_t>(n_free_));
@@ -97,11 +93,6 @@ void QuasiStaticSolver::setup(const std::vector<Rest>& elements, const std::vect
   K_values_.setZero(K_.nonZeros());
   index_node_elements(elements);
   size_work_buffers(elements.size(), 3 * ElementKernel<Rest>::kNodes);
-  if (background()) {
-    K_job_ = K_;
-    x_job_.setZero(3 * node_count_);
-    helper_ = std::make_unique<TwoWaySplit>();
-  }
 }
 
 void QuasiStaticSolver::number_free_dofs(const std::vector<char>& constrained) {
@@ -316,12 +307,10 @@ double QuasiStaticSolver::residual(const Eigen::VectorXd& x, const Eigen::Vector
 }
 
 void QuasiStaticSolver::set_contact(const TableContact* contact) {
-  drop_background();  // it reads the contact
   contact_ = contact;
   tangent_valid_ = false;
   contact_update_.reserve(contact ? n_free_ : 0, contact ? options_.contact_rank : 0);
   active_.assign(contact ? static_cast<std::size_t>(n_free_) : 0, 0);
-  active_job_.assign(active_.size(), 0);
 }
 
 bool QuasiStaticSolver::assemble_tangent(const Eigen::VectorXd& x, SpMat& K) const {
@@ -336,7 +325,6 @@ void QuasiStaticSolver::restart_contact_correction(double k) {
 }
 
 bool QuasiStaticSolver::factorize(const Eigen::VectorXd& x) {
-  if (job_posted_) job_superseded_ = true;  // this one is fresher than the job's
   if (!assemble_tangent(x, K_)) return false;
   ldlt_->factorize_in_place(K_);
   ++factorizations_total_;
@@ -389,20 +377,13 @@ bool QuasiStaticSolver::wants_refresh(const Eigen::VectorXd& x) {
     ++excused_;
     return false;
   }
-  // In the background the fresher tangent is on its way (or is started
-  // now): the steps go on with the kept one until it is handed over.
-  if (background()) {
-    if (!job_posted_) start_background(x);
-    return false;
-  }
   return true;
 }
 
 bool QuasiStaticSolver::line_search(Eigen::VectorXd& x, const Eigen::VectorXd& f_ext, double& rnorm, bool fresh,
                                     SolveStats& st, bool& failed) {
   // Backtracking from the full step while the residual does not decrease;
-  // a direction through a stale tangent is first retried through a fresher
-  // one (the background's if one is on its way, else a refactorisation).
+  // a direction through a stale tangent is first retried through a fresh one.
   double alpha = 1.0;
   for (int ls = 0; ls < 30; ++ls) {
     x_trial_ = x;
@@ -417,9 +398,7 @@ bool QuasiStaticSolver::line_search(Eigen::VectorXd& x, const Eigen::VectorXd& f
       return true;
     }
     if (!fresh) {
-      if (job_posted_ && hand_over(st) && (!corrects_contact() || follow_contact(x))) {
-        newton_direction();
-      } else if (!refresh_tangent(x, st)) {
+      if (!refresh_tangent(x, st)) {
         failed = true;
         return false;
       }
@@ -434,8 +413,6 @@ bool QuasiStaticSolver::line_search(Eigen::VectorXd& x, const Eigen::VectorXd& f
 
 SolveStats QuasiStaticSolver::solve(Eigen::VectorXd& x, const Eigen::VectorXd& f_ext) {
   SolveStats st;
-  ++steps_;
-  if (job_posted_ && steps_ >= job_due_) hand_over(st);
   const double tol = absolute_tolerance();
   double rnorm = residual(x, f_ext, r_);
   st.residual = rnorm;
@@ -454,8 +431,6 @@ SolveStats QuasiStaticSolver::solve(Eigen::VectorXd& x, const Eigen::VectorXd& f
       break;
     }
     if (last_ratio_ <= options_.refresh_ratio) excused_ = 0;
-    // An ageing tangent: its successor is factorised in the background from here.
-    if (background() && !job_posted_ && last_ratio_ > options_.prefetch_ratio) start_background(x);
     ++st.iterations;
     st.residual = rnorm;
   }

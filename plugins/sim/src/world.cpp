@@ -53,8 +53,6 @@ struct ElasticSettings {
   double solver_tolerance;
   int solver_max_iterations;
   std::string solver_tangent;
-  std::string solver_refactor;
-  int solver_handover_steps;
   int camera_width;
   int camera_height;
   double camera_fx;
@@ -208,19 +206,6 @@ void declare_solver(softservo::SettingsSpec<ElasticSettings>& s) {
       .doc(
           "adaptive: reuse the factorised tangent while it converges fast (modified Newton); always: "
           "refactorise every iteration (plain Newton)");
-  s.field("solver.refactor", &S::solver_refactor)
-      .def("inline")
-      .one_of({"inline", "background"})
-      .doc(
-          "adaptive: where a refreshed tangent is factorised. inline: in the step that asks for it; background: "
-          "on a helper thread (the second core) while the steps go on with the kept tangent, handed over "
-          "solver.handover_steps steps later; the same inputs give the same results either way");
-  s.field("solver.handover_steps", &S::solver_handover_steps)
-      .def(std::int64_t{b.solver.handover_steps})
-      .range(1, 1000)
-      .doc(
-          "background: the steps a factorisation has to be computed before the solve waits for it (longer: "
-          "a staler tangent, fewer waits)");
 }
 
 // The camera: its intrinsics and pose.
@@ -366,8 +351,6 @@ WorldConfig config_from(const ElasticSettings& p) {
   b.solver.tolerance = p.solver_tolerance;
   b.solver.max_iterations = p.solver_max_iterations;
   b.solver.tangent = p.solver_tangent == "always" ? Tangent::Always : Tangent::Adaptive;
-  b.solver.refactor = p.solver_refactor == "background" ? Refactor::Background : Refactor::Inline;
-  b.solver.handover_steps = static_cast<int>(p.solver_handover_steps);
   auto& c = w.camera;
   c.width = p.camera_width;
   c.height = p.camera_height;

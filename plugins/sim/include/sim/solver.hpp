@@ -17,11 +17,7 @@
 // (modified Newton) and refreshed when it does not; Tangent::Always is plain
 // Newton. With a table, the kept factorisation follows the contact's active
 // set by a low-rank correction (sim/contact_update.hpp) instead of being
-// refactorised for it. With Refactor::Background the refreshed
-// factorisations are computed on a helper thread (the second core) while the
-// steps go on with the kept one, and handed over at a step fixed by the step
-// count, so the same inputs give the same bits however the threads run
-// (sim/solver.cpp, "background refactorisation"). solve() does not allocate. solve_robust() is the
+// refactorised for it. solve() does not allocate. solve_robust() is the
 // slower, careful variant ElasticBody's continuation uses for the steps
 // solve() cannot take.
 #pragma once
@@ -30,20 +26,15 @@
 #include "sim/contact_update.hpp"
 #include "sim/material.hpp"
 #include "sim/tet10.hpp"
-#include "sim/two_way_split.hpp"
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
-#include <memory>
 #include <vector>
 
 namespace sim {
 
 enum class Tangent { Adaptive, Always };
-// Where solve() computes a refreshed tangent's factorisation (Adaptive only):
-// in the step that asks for it, or on a helper thread ahead of that step.
-enum class Refactor { Inline, Background };
 
 struct SolverOptions {
   // Converged when max |r_i| <= tolerance · force_scale (force_scale is
@@ -59,17 +50,6 @@ struct SolverOptions {
   // the low-rank correction, sim/contact_update.hpp); 0 refactorises on any
   // change the ratio test catches, as without the correction.
   int contact_rank = 64;
-  // Adaptive: where refreshed factorisations are computed. Background: a step
-  // whose iteration leaves more than prefetch_ratio of the residual (an
-  // ageing tangent; refresh_ratio's value is where the inline solver would
-  // refactorise) starts a factorisation at its iterate on a helper thread; the steps go on with the kept one, and the
-  // new one replaces it at the start of the handover_steps-th solve() after (waiting for it if it is late), or earlier
-  // in a step that cannot go on without a fresher tangent (its stale step found no smaller residual). Each point
-  // depends only on the numbers and on the count of solve() calls, never on the threads' timing: the results are the
-  // same bits on a loaded machine.
-  Refactor refactor = Refactor::Inline;
-  int handover_steps = 8;
-  double prefetch_ratio = 0.05;
 };
 
 struct SolveStats {
@@ -120,10 +100,6 @@ class QuasiStaticSolver {
   // The same with quadratic tetrahedra (sim/tet10.hpp).
   QuasiStaticSolver(std::vector<Tet10Rest> tets, Lame material, int node_count, const std::vector<char>& constrained,
                     SolverOptions options, double force_scale);
-  ~QuasiStaticSolver();
-  // A background factorisation holds pointers into the solver.
-  QuasiStaticSolver(const QuasiStaticSolver&) = delete;
-  QuasiStaticSolver& operator=(const QuasiStaticSolver&) = delete;
 
   // [loop] Moves the free nodes of x (3N, node-major) to equilibrium under
   // f_ext (3N); constrained entries of x are left as given. On failure
@@ -162,7 +138,6 @@ class QuasiStaticSolver {
   // Change the material (e.g. a stiffness fault); the tangent is refreshed
   // at the next solve.
   void set_material(Lame m, double force_scale) {
-    drop_background();  // it reads the material
     material_ = m;
     force_scale_ = force_scale;
     tangent_valid_ = false;
@@ -183,13 +158,6 @@ class QuasiStaticSolver {
   const std::vector<TetRest>& tets() const { return tets_; }
   const std::vector<Tet10Rest>& tets10() const { return tets10_; }
   long factorizations_total() const { return factorizations_total_; }
-  // Background factorisations handed over (included in factorizations_total),
-  // and those dropped because a fresher one was made inline meanwhile.
-  long handovers() const { return handovers_; }
-  long background_dropped() const { return background_dropped_; }
-  // Background factorisations the loop thread computed itself at the
-  // hand-over because the helper had not started them (its core was busy).
-  long background_alone() const { return helper_ ? helper_->alone() : 0; }
   // Non-zeros of the factor L (fill-in diagnostics; valid after a factorisation).
   long factor_nonzeros() const { return static_cast<long>(ldlt_->matrixL().nestedExpression().nonZeros()); }
 
@@ -200,8 +168,7 @@ class QuasiStaticSolver {
   double residual(const Eigen::VectorXd& x, const Eigen::VectorXd& f_ext, Eigen::VectorXd& r);
   bool factorize(const Eigen::VectorXd& x);
   // The tangent at x (elements and contact) into the values of K, which has
-  // K_'s pattern. False if an element is inverted. Also run by the helper
-  // thread: reads only the elements, the material and the contact.
+  // K_'s pattern. False if an element is inverted.
   bool assemble_tangent(const Eigen::VectorXd& x, SpMat& K) const;
   // The contact correction starts again from the active set `active` of a
   // factorisation just made with the spring k.
@@ -223,16 +190,6 @@ class QuasiStaticSolver {
   bool line_search(Eigen::VectorXd& x, const Eigen::VectorXd& f_ext, double& rnorm, bool fresh, SolveStats& st,
                    bool& failed);
   bool refresh_tangent(const Eigen::VectorXd& x, SolveStats& st);
-  // Background refactorisation (solver_background.cpp). start_background:
-  // a factorisation at x on the helper, due handover_steps solves from now.
-  // hand_over: waits for it and makes it the kept one; false if it failed or
-  // a fresher one was made inline since it started. drop_background: waits
-  // for it and forgets it.
-  bool background() const { return options_.refactor == Refactor::Background && options_.tangent == Tangent::Adaptive; }
-  void start_background(const Eigen::VectorXd& x);
-  bool hand_over(SolveStats& st);
-  void drop_background();
-  static void background_job(void* solver, int half);
   // Whether solve() keeps the factorisation's contact part current by the
   // low-rank correction.
   bool corrects_contact() const {
@@ -277,11 +234,8 @@ class QuasiStaticSolver {
   std::vector<int> diagonal_slots_;  // index into K_.valuePtr() of each diagonal entry
   Eigen::VectorXd K_values_;         // the unshifted assembled tangent (robust solve)
   SpMat K_;                          // upper triangle of the free-free tangent
-  // Two factorisations of K_'s pattern: the kept one (*ldlt_) and the one a
-  // background job writes (the other).
-  InPlaceLDLT factors_[2];
-  InPlaceLDLT* ldlt_ = &factors_[0];
-  InPlaceLDLT* spare_factor() { return ldlt_ == &factors_[0] ? &factors_[1] : &factors_[0]; }
+  InPlaceLDLT factor_;               // the kept factorisation of K_'s pattern
+  InPlaceLDLT* ldlt_ = &factor_;
   bool tangent_valid_ = false;
   double last_ratio_ = 1.0;
   long factorizations_total_ = 0;
@@ -300,18 +254,6 @@ class QuasiStaticSolver {
   std::vector<int> node_elements_start_, node_elements_;  // node -> the elements using it (CSR)
   std::vector<char> element_marked_;
   std::vector<int> moved_elements_;
-  // Background refactorisation: the job's input (x_job_), tangent values
-  // (K_job_), result and contact state; when it is due (steps_ counts
-  // solve() calls); whether a factorisation made inline since its start
-  // makes it stale.
-  Eigen::VectorXd x_job_;
-  SpMat K_job_;
-  std::vector<char> active_job_;
-  double spring_job_ = 0.0;
-  bool job_ok_ = false, job_posted_ = false, job_superseded_ = false;
-  long steps_ = 0, job_due_ = 0;
-  long handovers_ = 0, background_dropped_ = 0;
-  std::unique_ptr<TwoWaySplit> helper_;  // last: stopped (its job waited for) before the buffers above go
 };
 
 }  // namespace sim
