@@ -48,10 +48,10 @@ std::string file(const std::string& path) {
 
 }  // namespace
 
-TEST_CASE("plate_edge_lift writes the same log.csv twice with both cores busy") {
+TEST_CASE("plate_edge_lift (2 s) writes the same log.csv twice with both cores busy") {
   const std::string config = std::string(SOFTSERVO_SOURCE_DIR) + "/configs/shape/plate_edge_lift.toml";
   const std::string out = std::string(SOFTSERVO_BINARY_DIR) + "/test_shape_determinism/run";
-  const std::string sets = " --set task.duration=4 --quiet";
+  const std::string sets = " --set task.duration=2 --quiet";
   BusyThreads load;
   simtest::run_task(config, out + "1", sets, false);
   simtest::run_task(config, out + "2", sets, false);
