@@ -51,8 +51,10 @@ softservo_add_test(test_sim_solver_reuse SOURCES test_solver_reuse.cpp LIBRARIES
 softservo_add_test(test_sim_contact SOURCES test_contact.cpp LIBRARIES sim_impl LABELS sim)
 softservo_add_test(test_sim_contact_update SOURCES test_contact_update.cpp LIBRARIES sim_impl LABELS sim)
 softservo_add_test(test_sim_grasp_region SOURCES test_grasp_region.cpp LIBRARIES sim_impl LABELS sim)
-# A shape task's log.csv byte-identical twice with both cores busy (label `threads`: TSan).
+# A shape task's log.csv byte-identical twice with both cores busy. Not labelled
+# `threads`: the busy threads are the test's own, the solver runs on the loop's
+# thread alone, so ThreadSanitizer would have nothing of ours to watch.
 if(TARGET softservo)
   softservo_add_test(test_sim_shape_determinism SOURCES test_shape_determinism.cpp
-    LIBRARIES sim_impl LABELS sim threads integration TIMEOUT 600)
+    LIBRARIES sim_impl LABELS sim integration TIMEOUT 600)
 endif()
