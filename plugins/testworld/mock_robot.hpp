@@ -4,10 +4,12 @@
 #pragma once
 
 #include "softservo/robot.hpp"
+#include "softservo/params.hpp"
+#include "softservo/workspace.hpp"
 
 namespace softservo::testworld {
 
-class MockRobot final : public Robot {
+class MockRobot final : public Robot, public Workspace {
  public:
   explicit MockRobot(const Context& ctx);
   static std::vector<ParamSpec> params();
@@ -18,6 +20,11 @@ class MockRobot final : public Robot {
   Status command(VectorCRef u, double dt) override;
   Status stop() override;
   double max_velocity() const override { return max_velocity_; }
+  // [workspace_min, workspace_max] (±infinity by default: no bound).
+  void workspace(VectorRef lo, VectorRef hi) const noexcept override {
+    lo = lo_;
+    hi = hi_;
+  }
 
   std::vector<std::string> log_columns() const override;
   // No extra columns (log_columns() is empty), so nothing to write: writing
@@ -26,7 +33,10 @@ class MockRobot final : public Robot {
 
  private:
   Vector x_;
+  static Vector per_dof(const Doubles& v, int n, const char* key);
+
   Vector v_;  // last accepted velocity (zero after stop)
+  Vector lo_, hi_;  // the workspace
   double max_velocity_;
   long commands_ = 0;
 };

@@ -13,6 +13,7 @@
 #include "softservo/pick_window.hpp"
 #include "softservo/robot.hpp"
 #include "softservo/tracker.hpp"
+#include "softservo/workspace.hpp"
 #include "softservo/world.hpp"
 
 #include <limits>
@@ -36,6 +37,7 @@ PixelFree::~PixelFree() = default;
 InputFault::~InputFault() = default;
 PickWindow::~PickWindow() = default;
 AngleCoordinates::~AngleCoordinates() = default;
+Workspace::~Workspace() = default;
 
 const Matrix& empty_matrix() {
   static const Matrix m;

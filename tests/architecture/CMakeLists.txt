@@ -106,3 +106,12 @@ add_test(NAME one_message_printer
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/one_message_printer.cmake)
 set_tests_properties(one_message_printer PROPERTIES LABELS unit TIMEOUT 60)
+
+# Every shipped pipeline states its robots' velocity limit and workspace box
+# in [safety] (validate only: read, resolved and built, nothing runs).
+softservo_add_test(shipped_configs_state_limits
+  SOURCES test_config_limits.cpp
+  LIBRARIES softservo_framework tomlplusplus::tomlplusplus
+  LABELS unit TIMEOUT 120)
+get_property(config_limit_plugins GLOBAL PROPERTY SOFTSERVO_PLUGINS)
+add_dependencies(shipped_configs_state_limits ${config_limit_plugins})

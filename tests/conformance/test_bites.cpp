@@ -125,6 +125,10 @@ TEST_CASE("a robot that ignores stop fails on stop only") {
   expect_fails_only("unstoppable_robot_plugin", {"broken_unstoppable stop"});
 }
 
+TEST_CASE("a robot that leaves the workspace it declares fails on workspace only") {
+  expect_fails_only("escaping_robot_plugin", {"broken_escaping workspace"});
+}
+
 TEST_CASE("a descriptor with a missing field fails on descriptor, and nothing is loaded") {
   const Outcome o = conformance("incomplete_descriptor_plugin");
   INFO(o.output);

@@ -38,7 +38,7 @@ softservo_add_test_plugin(incomplete_metadata_plugin incomplete_metadata_plugin.
 set(conformance_bites wrong_jacobian_n3_plugin wrong_jacobian_param_plugin wrong_jacobian_many_points_plugin nan_isotropic_plugin
   unflagged_kink_plugin allocating_feature_plugin poisoned_estimator_plugin endless_exploring_plugin
   throwing_feature_plugin leaky_camera_plugin leaky_feature_plugin allocating_observer_plugin deferred_camera_plugin
-  tall_law_bites_plugin tall_estimator_bites_plugin degree_angle_plugin)
+  tall_law_bites_plugin tall_estimator_bites_plugin degree_angle_plugin escaping_robot_plugin)
 foreach(bite IN LISTS conformance_bites)
   softservo_add_test_plugin(${bite} ${bite}.cpp)
 endforeach()

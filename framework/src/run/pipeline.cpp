@@ -3,8 +3,10 @@
 #include "config/per_coordinate_check.hpp"
 #include "config/safety_limits_check.hpp"
 #include "plugin/registry.hpp"
+#include "run/robot_limits.hpp"
 
 #include "softservo/angles.hpp"
+#include "util/messages.hpp"
 
 #include <cmath>
 
@@ -180,6 +182,7 @@ void build_robots(Builder& b) {
   }
   check_per_coordinate(cfg, p.m, p.n);
   check_safety_limits(cfg, p.n);
+  for (const auto& w : unbounded_robots(cfg, p)) print_warning(w);
 }
 
 void build_kind(KindTag<Estimator>, Builder& b) {

@@ -2,6 +2,7 @@
 
 #include "run/pipeline.hpp"
 #include "softservo/linalg.hpp"
+#include "softservo/workspace.hpp"
 
 #include <fmt/format.h>
 #include <Eigen/SVD>
@@ -37,6 +38,15 @@ struct SafetyLayer::Svd {
 SafetyLayer::SafetyLayer() : svd_(std::make_unique<Svd>()) {}
 SafetyLayer::~SafetyLayer() = default;
 
+bool declared_workspace(const Robot& robot, VectorRef lo, VectorRef hi) {
+  const auto* w = dynamic_cast<const Workspace*>(&robot);
+  if (!w) return false;
+  lo.setConstant(-kInf);
+  hi.setConstant(kInf);
+  w->workspace(lo, hi);
+  return true;
+}
+
 std::string format_vector(VectorCRef v) {
   std::string s = "[";
   for (Eigen::Index i = 0; i < v.size(); ++i) s += fmt::format("{}{:.6g}", i ? ", " : "", v(i));
@@ -52,6 +62,16 @@ void SafetyLayer::configure(const SafetySettings& s, int m, int n, const std::ve
   amax_ = per_coordinate("max_acceleration", s.max_acceleration, n, kInf);
   box_min_ = per_coordinate("box_min", s.box_min, n, -kInf);
   box_max_ = per_coordinate("box_max", s.box_max, n, kInf);
+  // The box is also what each robot declares of its own workspace
+  // (softservo/workspace.hpp): the pipeline's box can narrow it, never widen it.
+  for (const auto& r : robots) {
+    Vector lo(r.dof), hi(r.dof);
+    if (!declared_workspace(*r.robot, lo, hi)) continue;
+    for (int j = 0; j < r.dof; ++j) {
+      box_min_(r.offset + j) = std::max(box_min_(r.offset + j), lo(j));
+      box_max_(r.offset + j) = std::min(box_max_(r.offset + j), hi(j));
+    }
+  }
   last_u_ = Vector::Zero(n);
   dt_ = dt;
   max_condition_ = s.max_condition;

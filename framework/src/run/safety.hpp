@@ -17,6 +17,7 @@
 #pragma once
 
 #include "config/pipeline_config.hpp"
+#include "softservo/robot.hpp"
 #include "softservo/types.hpp"
 
 #include <memory>
@@ -31,7 +32,9 @@ class SafetyLayer {
   ~SafetyLayer();
 
   // Per-coordinate velocity limit: the smaller of [safety] max_velocity and
-  // each robot's own max_velocity(). m feature values, n robot coordinates
+  // each robot's own max_velocity(). The box: [safety] box_min/box_max
+  // intersected with each robot's declared workspace (declared_workspace()).
+  // m feature values, n robot coordinates
   // (the limits and the box have n entries; Â is m × n). Allocates
   // everything the loop needs.
   void configure(const SafetySettings& s, int m, int n, const std::vector<RobotSlot>& robots, double dt = 0.004);
@@ -73,6 +76,11 @@ class SafetyLayer {
   double max_condition_ = 1e8;
   double last_condition_ = 1.0;
 };
+
+// The box a robot declares it stays inside (softservo/workspace.hpp), dof()
+// entries each, ±infinity where it declares no bound; false when the robot
+// does not implement Workspace (lo and hi are then left as they were).
+bool declared_workspace(const Robot& robot, VectorRef lo, VectorRef hi);
 
 // "[1.5, nan]" for fault messages (allocates: only on the fault path).
 std::string format_vector(VectorCRef v);

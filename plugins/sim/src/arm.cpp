@@ -157,12 +157,26 @@ SimArm::SimArm(const softservo::Context& ctx) : world_(world_of(ctx, "sim.arm"))
     throw softservo::Error(buf);
   }
   T0_ = T_ = kin_.forward(q_);
+  // A bound on the tool point's distance from the shoulder (joint 2's axis
+  // sits d0 above the base): every link length and offset after it, and the tool.
+  double reach = g.tool_offset;
+  for (int i = 0; i < 6; ++i) reach += std::abs(g.a[static_cast<std::size_t>(i)]) + (i > 0 ? std::abs(g.d[static_cast<std::size_t>(i)]) : 0.0);
+  const Eigen::Vector3d shoulder = g.base * Eigen::Vector3d(0, 0, g.d[0]);
+  reach_lo_ = shoulder.array() - reach;
+  reach_hi_ = shoulder.array() + reach;
   p_des_ = T_.translation();
   R_des_ = T_.linear();
   world_.attach(this);
 }
 
 SimArm::~SimArm() { world_.detach(this); }
+
+void SimArm::workspace(softservo::VectorRef lo, softservo::VectorRef hi) const noexcept {
+  for (std::size_t i = 0; i < axes_.size(); ++i) {
+    lo[static_cast<Eigen::Index>(i)] = reach_lo_[axes_[i]];
+    hi[static_cast<Eigen::Index>(i)] = reach_hi_[axes_[i]];
+  }
+}
 
 void SimArm::read(softservo::VectorRef x) {
   for (std::size_t i = 0; i < axes_.size(); ++i) x[static_cast<Eigen::Index>(i)] = T_.translation()[axes_[i]];

@@ -1,8 +1,9 @@
-// Robot checks: DOF, the velocity limit, stop() bringing it to rest, and
-// NaN / Inf commands refused with the robot held still.
+// Robot checks: DOF, the velocity limit, the declared workspace, stop()
+// bringing it to rest, and NaN / Inf commands refused with the robot held still.
 #include "robot_support.hpp"
 
 #include "softservo/conformance/allocation_counter.hpp"
+#include "softservo/workspace.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -14,6 +15,12 @@ namespace softservo::conformance::detail {
 namespace {
 
 constexpr double kDt = kRobotDt;
+
+std::string vec(const Vector& v) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v(i));
+  return s + "]";
+}
 
 void check_dof(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
   std::string error;
@@ -80,6 +87,52 @@ void check_velocity_limit(const ComponentInfo& info, const Shape&, const Options
                 fmt::format("reports {}; moves no faster than it", num(limit)));
     }
   }
+}
+
+// A declared workspace (softservo/workspace.hpp) is honest: well formed,
+// the same when asked again, holding the robot's start, and x still inside
+// it after commands that push towards each corner in turn (refused or
+// executed, x must not leave).
+void check_workspace(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
+  std::string error;
+  auto robot = started(info, configured_params(info, 0, opt), opt, error);
+  if (!robot) return r.skip("workspace", "skipped: device absent (" + error + ")");
+  const int n = robot->dof();
+  if (n <= 0) return r.skip("workspace", "not applicable: dof() = " + std::to_string(n) + " (see dof)");
+  const auto* ws = dynamic_cast<const Workspace*>(robot.robot.get());
+  if (!ws) return r.skip("workspace", "not applicable: declares no workspace (softservo/workspace.hpp)");
+  const double inf = std::numeric_limits<double>::infinity();
+  Vector lo = Vector::Constant(n, -inf), hi = Vector::Constant(n, inf), lo2 = lo, hi2 = hi;
+  ws->workspace(lo, hi);
+  ws->workspace(lo2, hi2);
+  bool formed = true;
+  for (int i = 0; i < n; ++i) formed = formed && !std::isnan(lo(i)) && !std::isnan(hi(i)) && lo(i) <= hi(i);
+  const bool constant = lo == lo2 && hi == hi2;
+  auto inside = [&](const Vector& x) {
+    for (int i = 0; i < n; ++i)
+      if (!(lo(i) <= x(i) && x(i) <= hi(i))) return false;
+    return true;
+  };
+  Vector x(n);
+  robot->read(x);
+  const bool start_inside = inside(x);
+  // Push towards the upper, then the lower corner, 20 periods each.
+  const double speed = std::isfinite(robot->max_velocity()) ? 0.5 * robot->max_velocity() : 0.05;
+  bool stayed = true;
+  for (const double sign : {1.0, -1.0}) {
+    const Vector u = Vector::Constant(n, sign * speed);
+    for (int k = 0; k < 20 && stayed; ++k) {
+      if (!robot->command(u, kDt)) break;
+      robot->read(x);
+      stayed = inside(x);
+    }
+  }
+  robot->stop();
+  r.verdict(formed && constant && start_inside && stayed, "workspace",
+            fmt::format("lo = {}, hi = {}: {}, {}; x at start {} it, after commands towards its corners {}",
+                        vec(lo), vec(hi), formed ? "well formed" : "not lo ≤ hi", constant ? "constant" : "changed",
+                        start_inside ? "inside" : "outside", stayed ? "inside" : "outside (x = " + vec(x) + ")"),
+            "lo ≤ hi, constant, x inside from the start and after every command");
 }
 
 void check_stop(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
@@ -183,6 +236,7 @@ std::vector<Check> robot_checks() {
   return {
       {"dof", "dof() is positive and constant, read() fills finite coordinates", check_dof},
       {"velocity-limit", "max_velocity() is reported and never exceeded", check_velocity_limit},
+      {"workspace", "a declared workspace holds the robot from the start and after commands", check_workspace},
       {"stop", "stop() brings the robot to rest, repeatably", check_stop},
       {"non-finite", "NaN / Inf commands are refused and the robot does not move", check_non_finite},
       {"no-alloc", "read, command (ok path) and log_values make no heap call (malloc level)", check_no_alloc},

@@ -43,10 +43,13 @@
 //      older estimator lacks it and is never asked)
 //  11: angle coordinates: AngleCoordinates, wrapped_difference() (angles.hpp), Context::eta_periods
 //      (appended after Context::robot_dim). A feature of an older minor declares no angles.
+//  12: workspace: Workspace (workspace.hpp), the second interface through which a robot declares
+//      the box its coordinates stay inside (dynamic_cast; a robot of an older minor declares none)
 // The minor each optional interface came with, for a plugin that tests for it.
 #define SOFTSERVO_API_MINOR_RELEARN 10
 #define SOFTSERVO_API_MINOR_ANGLES 11
-#define SOFTSERVO_API_MINOR 11
+#define SOFTSERVO_API_MINOR_WORKSPACE 12
+#define SOFTSERVO_API_MINOR 12
 // The one version number of softservo: CMake reads it from here for the
 // project, the package and the libraries' file names (cmake/Version.cmake).
 #define SOFTSERVO_SDK_VERSION "0.1.0"

@@ -7,13 +7,14 @@
 #include "sim/world.hpp"
 
 #include <softservo/robot.hpp>
+#include <softservo/workspace.hpp>
 
 #include <string>
 #include <vector>
 
 namespace sim {
 
-class SimArm final : public softservo::Robot, public GraspDriver {
+class SimArm final : public softservo::Robot, public softservo::Workspace, public GraspDriver {
  public:
   static std::vector<softservo::ParamSpec> params();
   explicit SimArm(const softservo::Context& ctx);
@@ -30,6 +31,10 @@ class SimArm final : public softservo::Robot, public GraspDriver {
   softservo::Status command(softservo::VectorCRef u, double dt) override;
   softservo::Status stop() override;
   double max_velocity() const override { return max_speed_; }
+  // The box around the shoulder that holds every tool point the arm can
+  // reach (its links' lengths plus the tool offset), on the exposed axes:
+  // no command can take the tool outside it.
+  void workspace(softservo::VectorRef lo, softservo::VectorRef hi) const noexcept override;
   std::vector<std::string> log_columns() const override;
   void log_values(softservo::VectorRef out) const override;
 
@@ -55,6 +60,7 @@ class SimArm final : public softservo::Robot, public GraspDriver {
   Eigen::Isometry3d T0_, T_;
   Eigen::Vector3d p_des_;
   Eigen::Matrix3d R_des_;
+  Eigen::Vector3d reach_lo_, reach_hi_;  // workspace(), world frame
   double sigma_min_ = 0.0;
   double shaft_from_ = 0.0;
   int saturations_ = 0;

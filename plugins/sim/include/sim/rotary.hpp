@@ -6,12 +6,13 @@
 #include "sim/world.hpp"
 
 #include <softservo/robot.hpp>
+#include <softservo/workspace.hpp>
 
 #include <vector>
 
 namespace sim {
 
-class SimRotary final : public softservo::Robot, public GraspDriver {
+class SimRotary final : public softservo::Robot, public softservo::Workspace, public GraspDriver {
  public:
   static std::vector<softservo::ParamSpec> params();
   explicit SimRotary(const softservo::Context& ctx);
@@ -23,6 +24,11 @@ class SimRotary final : public softservo::Robot, public GraspDriver {
   softservo::Status command(softservo::VectorCRef u, double dt) override;
   softservo::Status stop() override { return softservo::Status::ok(); }
   double max_velocity() const override { return max_rate_; }
+  // Its angle limits [min_deg, max_deg]: command() refuses a step beyond them.
+  void workspace(softservo::VectorRef lo, softservo::VectorRef hi) const noexcept override {
+    lo[0] = min_;
+    hi[0] = max_;
+  }
 
   int grasp_index() const override { return grasp_; }
   int driver_dof() const override { return 1; }
