@@ -4,8 +4,8 @@
 # One executable, one ctest entry per group of test cases, so that each has
 # its own timeout and they run in parallel: the study-running cases start
 # dozens of `softservo run` processes (about a second of CPU each).
-add_executable(sweep_tests test_study_file.cpp test_sweep.cpp test_sweep_outputs.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../doctest_main.cpp)
-target_link_libraries(sweep_tests PRIVATE doctest::doctest softservo_framework)
+add_executable(sweep_tests test_study_file.cpp test_sweep.cpp test_sweep_outputs.cpp test_study_limits.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../doctest_main.cpp)
+target_link_libraries(sweep_tests PRIVATE doctest::doctest softservo_framework tomlplusplus::tomlplusplus)
 target_link_libraries(sweep_tests PRIVATE softservo_warnings)
 target_compile_definitions(sweep_tests PRIVATE
   SOFTSERVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -15,11 +15,15 @@ target_compile_definitions(sweep_tests PRIVATE
 set_target_properties(sweep_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin/tests)
 add_dependencies(sweep_tests softservo softservo_testworld softservo_features softservo_estimators softservo_controllers
   dying_robot_plugin)
+if(TARGET softservo_sim)  # the study-limits case runs shape tasks
+  add_dependencies(sweep_tests softservo_sim softservo_trackers softservo_cameras)
+endif()
 foreach(part IN ITEMS "files|a group*,shards partition*,study file errors*,results.csv keeps*"
                       "fifty|a 50-case study*" "shards|shards 1/3*" "failures|a case killed*"
                       "oracle|an oracle twin*" "invalid|an invalid study*" "owner|an output directory of another study*"
                       "cannot_write|a sweep that cannot write*" "merge_checks|merge refuses*"
-                      "strict|sweep: special files*,case ids:*,a study's size*")
+                      "strict|sweep: special files*,case ids:*,a study's size*"
+                      "limits|the limits reader*,a shape robustness study stays inside*")
   string(REPLACE "|" ";" part "${part}")
   list(GET part 0 name)
   list(GET part 1 filter)
