@@ -72,8 +72,8 @@ MockRobot::MockRobot(const Context& ctx) {
 
 Vector MockRobot::per_dof(const Doubles& v, int n, const char* key) {
   if (v.empty() || (v.size() != 1 && static_cast<int>(v.size()) != n))
-    throw ConfigError(key, std::string("needs 1 or ") + std::to_string(n) + " values (dof), got " +
-                               std::to_string(v.size()));
+    throw ConfigError(
+        key, std::string("needs 1 or ") + std::to_string(n) + " values (dof), got " + std::to_string(v.size()));
   Vector out(n);
   for (int i = 0; i < n; ++i) out(i) = v.size() == 1 ? v[0] : v[static_cast<std::size_t>(i)];
   return out;

@@ -3,8 +3,8 @@
 // dynamics), like ros2_control's mock hardware.
 #pragma once
 
-#include "softservo/robot.hpp"
 #include "softservo/params.hpp"
+#include "softservo/robot.hpp"
 #include "softservo/workspace.hpp"
 
 namespace softservo::testworld {
@@ -35,7 +35,7 @@ class MockRobot final : public Robot, public Workspace {
   Vector x_;
   static Vector per_dof(const Doubles& v, int n, const char* key);
 
-  Vector v_;  // last accepted velocity (zero after stop)
+  Vector v_;        // last accepted velocity (zero after stop)
   Vector lo_, hi_;  // the workspace
   double max_velocity_;
   long commands_ = 0;

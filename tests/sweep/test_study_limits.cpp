@@ -3,7 +3,7 @@
 // [safety] max_velocity, x against box_min/box_max, as its config.toml
 // states them) checks a study's outputs. The ctest runs a short study of the
 // shape_robustness study's hardest cases (configs/studies/shape_robustness.toml:
-// 2 px of noise, a camera rolled 90° and 170°, cut to 8 s) and reads every
+// 2 px of noise, a camera rolled 90° and 170°, cut short) and reads every
 // case; pointed at a whole study's output it reads every case there:
 //
 //   SOFTSERVO_STUDY_DIR=runs/shape_robustness build/bin/tests/sweep_tests --test-case='*study stays inside*'
@@ -71,8 +71,8 @@ std::string violations(const std::vector<std::string>& header, const std::vector
       const double outside = std::max(lim.lo[k] - x, x - lim.hi[k]);
       if (outside > 0.0 && outside > worst_x) {
         worst_x = outside;
-        out << "t = " << r[static_cast<std::size_t>(t)] << ": x" << i << " = " << x << " outside [" << lim.lo[k]
-            << ", " << lim.hi[k] << "]; ";
+        out << "t = " << r[static_cast<std::size_t>(t)] << ": x" << i << " = " << x << " outside [" << lim.lo[k] << ", "
+            << lim.hi[k] << "]; ";
       }
     }
   }
@@ -108,6 +108,18 @@ RunRead read_run_dir(const fs::path& dir) {
   return r;
 }
 
+// The largest |u_i| / max_velocity_i over the run (how close it came).
+double peak_ratio(const RunRead& r) {
+  double peak = 0.0;
+  for (int i = 0; i < r.n; ++i) {
+    const auto it = std::find(r.header.begin(), r.header.end(), "u" + std::to_string(i));
+    if (it == r.header.end()) continue;
+    const auto c = static_cast<std::size_t>(it - r.header.begin());
+    for (const auto& row : r.rows) peak = std::max(peak, std::abs(row[c]) / r.limits.vmax[static_cast<std::size_t>(i)]);
+  }
+  return peak;
+}
+
 // Every case of a study's output directory: its name and what it broke.
 int check_study(const fs::path& out) {
   int cases = 0;
@@ -120,6 +132,7 @@ int check_study(const fs::path& out) {
     CHECK(r.limits.vmax.size() == static_cast<std::size_t>(r.n));
     const std::string what = violations(r.header, r.rows, r.limits);
     CHECK_MESSAGE(what.empty(), name << ": " << what);
+    MESSAGE(name << ": peak |u_i| / max_velocity_i = " << peak_ratio(r));
     ++cases;
   }
   return cases;
@@ -148,8 +161,9 @@ TEST_CASE("a shape robustness study stays inside every velocity limit and worksp
     return;
   }
   const std::string shape = std::string(SOFTSERVO_SOURCE_DIR) + "/configs/shape/";
-  // The study's hardest cases (its axes), each cut to 8 s: test motions and
-  // the first seconds of control, where a near-singular Â drove fastest.
+  // The study's hardest cases (its axes), cut short (20 s, the plate 12 s):
+  // test motions and the first seconds of control, where a near-singular Â
+  // drove fastest.
   const std::string study = sweeptest::write_study("study_limits", R"([study]
 name = "study_limits"
 timeout_s = 300
@@ -157,25 +171,33 @@ timeout_s = 300
 [[groups]]
 name     = "beam_two_grippers"
 pipeline = ")" + shape + R"(beam_two_grippers.toml"
-set      = { "task.duration" = 8.0 }
+set      = { "task.duration" = 20.0 }
 axes     = { "world.camera.noise_px" = [2.0] }
+
+[[groups]]
+name     = "beam_two_grippers-roll"
+pipeline = ")" + shape + R"(beam_two_grippers.toml"
+set      = { "task.duration" = 20.0 }
+[[groups.cases]]
+"world.camera.roll_deg" = 170.0
+"features[0].target"    = [3.045257]
 
 [[groups]]
 name     = "beam_s_bend"
 pipeline = ")" + shape + R"(beam_s_bend.toml"
-set      = { "task.duration" = 8.0 }
+set      = { "task.duration" = 20.0 }
 axes     = { "world.camera.noise_px" = [2.0] }
 
 [[groups]]
 name     = "plate_corner_lift"
 pipeline = ")" + shape + R"(plate_corner_lift.toml"
-set      = { "task.duration" = 8.0 }
+set      = { "task.duration" = 12.0 }
 axes     = { "world.camera.roll_deg" = [90.0] }
 )");
   const std::string out = sweeptest::work_dir("study_limits") + "/out";
-  const auto r = softservo::testing::run_command(sweeptest::host() + " sweep " + study + " --out " + out +
-                                                 " --jobs 2 --force");
+  const auto r =
+      softservo::testing::run_command(sweeptest::host() + " sweep " + study + " --out " + out + " --jobs 2 --force");
   INFO(r.output);
   REQUIRE(fs::exists(fs::path(out) / "results.csv"));
-  CHECK(check_study(out) == 3);
+  CHECK(check_study(out) == 4);
 }

@@ -160,7 +160,8 @@ SimArm::SimArm(const softservo::Context& ctx) : world_(world_of(ctx, "sim.arm"))
   // A bound on the tool point's distance from the shoulder (joint 2's axis
   // sits d0 above the base): every link length and offset after it, and the tool.
   double reach = g.tool_offset;
-  for (int i = 0; i < 6; ++i) reach += std::abs(g.a[static_cast<std::size_t>(i)]) + (i > 0 ? std::abs(g.d[static_cast<std::size_t>(i)]) : 0.0);
+  for (int i = 0; i < 6; ++i)
+    reach += std::abs(g.a[static_cast<std::size_t>(i)]) + (i > 0 ? std::abs(g.d[static_cast<std::size_t>(i)]) : 0.0);
   const Eigen::Vector3d shoulder = g.base * Eigen::Vector3d(0, 0, g.d[0]);
   reach_lo_ = shoulder.array() - reach;
   reach_hi_ = shoulder.array() + reach;

@@ -129,8 +129,8 @@ void check_workspace(const ComponentInfo& info, const Shape&, const Options& opt
   }
   robot->stop();
   r.verdict(formed && constant && start_inside && stayed, "workspace",
-            fmt::format("lo = {}, hi = {}: {}, {}; x at start {} it, after commands towards its corners {}",
-                        vec(lo), vec(hi), formed ? "well formed" : "not lo ≤ hi", constant ? "constant" : "changed",
+            fmt::format("lo = {}, hi = {}: {}, {}; x at start {} it, after commands towards its corners {}", vec(lo),
+                        vec(hi), formed ? "well formed" : "not lo ≤ hi", constant ? "constant" : "changed",
                         start_inside ? "inside" : "outside", stayed ? "inside" : "outside (x = " + vec(x) + ")"),
             "lo ≤ hi, constant, x inside from the start and after every command");
 }
