@@ -361,14 +361,22 @@ constexpr SafetyMutant kInvalidSafety[] = {
 };
 
 // The linear seed with one [safety] key set to `value` (replaced where the
-// seed has it, added after the header otherwise).
+// seed has it, added after the header otherwise); a value that goes on to set
+// a second key ("[10.0, 10.0]\nbox_max = [0.0, 0.0]") replaces that one too,
+// since the seed states its box (a key twice would be another error).
 std::string with_safety(std::string text, const SafetyMutant& m) {
-  const std::string line = std::string(m.key) + " = " + m.value;
-  const std::string key = std::string("\n") + m.key + " ";
-  if (const auto at = text.find(key, text.find("[safety]")); at != std::string::npos)
-    text.replace(at + 1, text.find('\n', at + 1) - at - 1, line);
-  else
-    text.replace(text.find("[safety]"), 8, "[safety]\n" + line);
+  std::string lines = std::string(m.key) + " = " + m.value;
+  std::size_t start = 0;
+  while (start < lines.size()) {
+    const std::size_t end = std::min(lines.find('\n', start), lines.size());
+    const std::string line = lines.substr(start, end - start);
+    const std::string key = "\n" + line.substr(0, line.find(' ')) + " ";
+    if (const auto at = text.find(key, text.find("[safety]")); at != std::string::npos)
+      text.replace(at + 1, text.find('\n', at + 1) - at - 1, line);
+    else
+      text.replace(text.find("[safety]"), 8, "[safety]\n" + line);
+    start = end + 1;
+  }
   return text;
 }
 
