@@ -226,6 +226,8 @@ void ControlCycle::control_law() {
   if (!running()) return;
   if (progress_.gain_scale() != 1.0) sig_.out.u *= progress_.gain_scale();
   // A near-singular Â may ask for any speed: no faster than the motions it was learned from, times the factor.
+  // Judged from the host's cond(Â), not the law's near_singular flag: that flag says where the law damped its
+  // inverse (its max_condition, 1e4), and a third party's law may not set it (docs/architecture.md §7).
   const double bound = cfg_.safety.explore_speed_factor * explore_speed_;
   if (bound > 0.0 && sig_.condition >= cfg_.safety.explore_speed_condition) {
     const double speed = sig_.out.u.norm();
