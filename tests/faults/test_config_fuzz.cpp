@@ -300,7 +300,12 @@ TEST_CASE("a sample of mutants through `softservo validate`: exit code 0 or 2, e
     REQUIRE(r.exit.signal == 0);  // no death by a signal
     const int code = r.exit_code;
     CHECK((code == 0 || code == 2));
-    const std::string first = out.substr(0, out.find('\n'));
+    // Warnings may come first (a mutant that drops [safety] max_velocity names
+    // its unbounded robot); the verdict is the first other line.
+    std::size_t from = 0;
+    while (out.compare(from, 9, "warning: ") == 0 && out.find('\n', from) != std::string::npos)
+      from = out.find('\n', from) + 1;
+    const std::string first = out.substr(from, out.find('\n', from) - from);
     if (code == 2) CHECK(first.rfind("error: ", 0) == 0);
     if (code == 0) CHECK(first.find(": ok") != std::string::npos);
     CHECK(code == (validate(text, file, reg).ok ? 0 : 2));
