@@ -7,3 +7,5 @@ endif()
 # The solver's share of a shape task's cycle, from its kernels and their counts per cycle.
 softservo_add_bench(bench_shape_solver SOURCES bench_shape_solver.cpp LIBRARIES sim_impl softservo_framework)
 target_compile_definitions(bench_shape_solver PRIVATE SOFTSERVO_PLUGIN_DIR="${SOFTSERVO_PLUGIN_OUTPUT_DIR}")
+# The renderer alone: frames per second of the default task's render.
+softservo_add_bench(bench_render SOURCES bench_render.cpp LIBRARIES sim_impl)

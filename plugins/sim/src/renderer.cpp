@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <utility>
 
 namespace sim {
@@ -53,6 +54,20 @@ inline void clip_span(double a, double k, int& lo, int& hi) {
   else if (k < 0)
     hi = lo - 1;
 }
+
+// A value q that is affine in the pixel (x, y): q(x, y) = ax x + ay y + k,
+// from its values q0, q1, q2 at the vertices through the barycentric
+// weights w0 = a0 x + b0 y + c0, w1 = a1 x + b1 y + c1, w2 = 1 - w0 - w1.
+// 1/z and the texel coordinates times 1/z are: one multiply-add each per
+// pixel instead of the weighted sums, and few enough live values to stay in
+// registers.
+struct Affine {
+  double ax, ay, k;
+  Affine(double q0, double q1, double q2, double a0, double b0, double c0, double a1, double b1, double c1)
+      : ax(a0 * (q0 - q2) + a1 * (q1 - q2)),
+        ay(b0 * (q0 - q2) + b1 * (q1 - q2)),
+        k(c0 * (q0 - q2) + c1 * (q1 - q2) + q2) {}
+};
 
 }  // namespace
 
@@ -207,22 +222,29 @@ void Renderer::build_textures(const ElasticBody& body) {
 
 double Renderer::lambert(const Eigen::Vector3d& n) const { return 0.55 + 0.45 * std::max(0.0, n.dot(light_)); }
 
-void Renderer::draw_triangle(Layers& into, Band& band, const Vertex& v0, const Vertex& v1, const Vertex& v2,
-                             double shade, int face, double albedo, const std::vector<std::uint8_t>& hidden,
-                             std::uint8_t solid_material) {
+// What the rasteriser's loop reads of one triangle, set up once per
+// triangle: its clipped bounding box, the edge functions and the affine
+// forms of 1/z and the texel coordinates (see draw_triangle).
+struct Renderer::Triangle {
+  int x0, x1, y0, y1;             // bounding box within the band, inclusive
+  double a0, b0, c0, a1, b1, c1;  // w0 = a0 x + b0 y + c0, w1 likewise; w2 = 1 - w0 - w1
+  Affine iz, ta, tb;              // 1/z, ta/z, tb/z
+};
+
+std::optional<Renderer::Triangle> Renderer::setup_triangle(const Band& band, const Vertex& v0, const Vertex& v1,
+                                                           const Vertex& v2) const {
   const int W = width();
   const double area = (v1.p - v0.p).x() * (v2.p - v0.p).y() - (v1.p - v0.p).y() * (v2.p - v0.p).x();
-  if (std::abs(area) < 1e-12) return;
+  if (std::abs(area) < 1e-12) return std::nullopt;
   const double minx = std::min({v0.p.x(), v1.p.x(), v2.p.x()}), maxx = std::max({v0.p.x(), v1.p.x(), v2.p.x()});
   const double miny = std::min({v0.p.y(), v1.p.y(), v2.p.y()}), maxy = std::max({v0.p.y(), v1.p.y(), v2.p.y()});
   // (bounds tested in double first: a vertex far outside must not overflow int)
-  if (maxx < 0 || maxy < band.y0 || minx > W - 1 || miny > band.y1 - 1) return;
+  if (maxx < 0 || maxy < band.y0 || minx > W - 1 || miny > band.y1 - 1) return std::nullopt;
   const int x0 = std::max(0, static_cast<int>(std::ceil(minx))),
             x1 = std::min(W - 1, static_cast<int>(std::floor(maxx)));
   const int y0 = std::max(band.y0, static_cast<int>(std::ceil(miny)));
   const int y1 = std::min(band.y1 - 1, static_cast<int>(std::floor(maxy)));
-  if (x0 > x1 || y0 > y1) return;
-  band.touched |= cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+  if (x0 > x1 || y0 > y1) return std::nullopt;
   const double inv_area = 1.0 / area;
   const double iz0 = 1.0 / v0.z, iz1 = 1.0 / v1.z, iz2 = 1.0 / v2.z;
   // Edge functions w_i(x, y) = a_i x + b_i y + c_i (barycentric coordinates,
@@ -231,32 +253,47 @@ void Renderer::draw_triangle(Layers& into, Band& band, const Vertex& v0, const V
   const double c0 = (v1.p.x() * v2.p.y() - v2.p.x() * v1.p.y()) * inv_area;
   const double a1 = (v2.p.y() - v0.p.y()) * inv_area, b1 = (v0.p.x() - v2.p.x()) * inv_area;
   const double c1 = (v2.p.x() * v0.p.y() - v0.p.x() * v2.p.y()) * inv_area;
+  return Triangle{x0,
+                  x1,
+                  y0,
+                  y1,
+                  a0,
+                  b0,
+                  c0,
+                  a1,
+                  b1,
+                  c1,
+                  Affine(iz0, iz1, iz2, a0, b0, c0, a1, b1, c1),
+                  Affine(iz0 * v0.ta, iz1 * v1.ta, iz2 * v2.ta, a0, b0, c0, a1, b1, c1),
+                  Affine(iz0 * v0.tb, iz1 * v1.tb, iz2 * v2.tb, a0, b0, c0, a1, b1, c1)};
+}
+
+void Renderer::draw_triangle(Layers& into, Band& band, const Vertex& v0, const Vertex& v1, const Vertex& v2,
+                             double shade, int face, double albedo, const std::vector<std::uint8_t>& hidden,
+                             std::uint8_t solid_material) {
+  const std::optional<Triangle> tri = setup_triangle(band, v0, v1, v2);
+  if (!tri) return;
+  band.touched |= cv::Rect(tri->x0, tri->y0, tri->x1 - tri->x0 + 1, tri->y1 - tri->y0 + 1);
+  fill_triangle(into, *tri, shade, face, albedo, hidden, solid_material);
+}
+
+// The per-pixel loop. Every value it reads is a local copy (the triangle is
+// taken by value): the 8-bit stores may alias anything reached through a
+// reference or a member, which would reload it on every pixel.
+void Renderer::fill_triangle(Layers& into, const Triangle tri, double shade, int face, double albedo,
+                             const std::vector<std::uint8_t>& hidden, std::uint8_t solid_material) {
+  const double a0 = tri.a0, b0 = tri.b0, c0 = tri.c0, a1 = tri.a1, b1 = tri.b1, c1 = tri.c1;
+  const Affine IZ = tri.iz, TA = tri.ta, TB = tri.tb;
   const bool textured = face >= 0;
   const FaceTexture* tex = textured ? &tex_[face] : &tex_[0];
   const Texels albedo_tx(tex->albedo), alpha_tx(tex->marker_alpha), id_tx(tex->marker_id), near_tx(tex->marker_near);
   const std::uint8_t flat = cv::saturate_cast<std::uint8_t>(255.0 * albedo * shade);  // a solid's grey
   const int hidden_n = static_cast<int>(hidden.size());
   const std::uint8_t* hidden_flag = hidden.data();
-  // 1/z and the texel coordinates times 1/z are affine in the pixel (x, y):
-  // q(x, y) = q_x x + q_y y + q_1, from the vertex values through the
-  // barycentric weights. One multiply-add each per pixel instead of the
-  // weighted sums, and few enough live values to stay in registers (the
-  // 8-bit stores below may alias anything reached through a reference, so
-  // everything the loop reads is a local).
-  struct Affine {
-    double ax, ay, k;
-    Affine(double q0, double q1, double q2, double a0, double b0, double c0, double a1, double b1, double c1)
-        : ax(a0 * (q0 - q2) + a1 * (q1 - q2)),
-          ay(b0 * (q0 - q2) + b1 * (q1 - q2)),
-          k(c0 * (q0 - q2) + c1 * (q1 - q2) + q2) {}
-  };
-  const Affine IZ(iz0, iz1, iz2, a0, b0, c0, a1, b1, c1);
-  const Affine TA(iz0 * v0.ta, iz1 * v1.ta, iz2 * v2.ta, a0, b0, c0, a1, b1, c1);
-  const Affine TB(iz0 * v0.tb, iz1 * v1.tb, iz2 * v2.tb, a0, b0, c0, a1, b1, c1);
   const double iz_x = IZ.ax, ta_x = TA.ax, tb_x = TB.ax;
-  for (int y = y0; y <= y1; ++y) {
+  for (int y = tri.y0; y <= tri.y1; ++y) {
     const double k0 = b0 * y + c0, k1 = b1 * y + c1;
-    int xs = x0, xe = x1;
+    int xs = tri.x0, xe = tri.x1;
     clip_span(a0, k0, xs, xe);
     clip_span(a1, k1, xs, xe);
     clip_span(-(a0 + a1), 1.0 - k0 - k1, xs, xe);

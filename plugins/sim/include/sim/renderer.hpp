@@ -45,6 +45,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -164,6 +165,12 @@ class Renderer {
   // written as `solid_material` (2, or 0 for a support under a plain backdrop).
   void draw_triangle(Layers& into, Band& band, const Vertex& v0, const Vertex& v1, const Vertex& v2, double shade,
                      int face, double albedo, const std::vector<std::uint8_t>& hidden, std::uint8_t solid_material = 2);
+  // draw_triangle in two parts: what is computed once per triangle (nothing
+  // when it is degenerate or outside the band), then the rows and pixels.
+  struct Triangle;
+  std::optional<Triangle> setup_triangle(const Band& band, const Vertex& v0, const Vertex& v1, const Vertex& v2) const;
+  void fill_triangle(Layers& into, Triangle tri, double shade, int face, double albedo,
+                     const std::vector<std::uint8_t>& hidden, std::uint8_t solid_material);
   void draw_body(Layers& into, Band& band, const ElasticBody& body, const std::vector<std::uint8_t>& hidden);
   // After the bands: lens distortion, sensor noise and colour into `out`
   // (a grey undistorted frame is finished inside the bands).
