@@ -1,6 +1,7 @@
 #include "contour.hpp"
 
 #include "iso_contour.hpp"
+#include "settings_groups.hpp"
 
 #include "softservo/error.hpp"
 
@@ -143,15 +144,8 @@ void declare_ordering(SettingsSpec<ContourSettings>& s) {
 }  // namespace
 
 const SettingsSpec<ContourSettings>& ContourSettings::spec() {
-  using S = ContourSettings;
-  static const auto spec = [] {
-    SettingsSpec<S> s;
-    declare_outline(s);
-    declare_segmentation(s);
-    declare_edges(s);
-    declare_ordering(s);
-    return s;
-  }();
+  static const auto spec =
+      spec_of_groups<ContourSettings>({declare_outline, declare_segmentation, declare_edges, declare_ordering});
   return spec;
 }
 

@@ -1,6 +1,7 @@
 #include "lucas_kanade.hpp"
 
 #include "initial_points.hpp"
+#include "settings_groups.hpp"
 
 #include "softservo/error.hpp"
 
@@ -120,15 +121,8 @@ void declare_recovery(SettingsSpec<LucasKanadeSettings>& s) {
 }  // namespace
 
 const SettingsSpec<LucasKanadeSettings>& LucasKanadeSettings::spec() {
-  using S = LucasKanadeSettings;
-  static const auto spec = [] {
-    SettingsSpec<S> s;
-    declare_optical_flow(s);
-    declare_refinement(s);
-    declare_appearance(s);
-    declare_recovery(s);
-    return s;
-  }();
+  static const auto spec = spec_of_groups<LucasKanadeSettings>(
+      {declare_optical_flow, declare_refinement, declare_appearance, declare_recovery});
   return spec;
 }
 
