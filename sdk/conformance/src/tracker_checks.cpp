@@ -37,18 +37,32 @@ struct TrackRun {
 // default_params() already gives `initial` / `count` the scene's dots.
 Params tracker_params(const ComponentInfo& info, const Options& opt) { return configured_params(info, 0, opt); }
 
-TrackRun run_sequence(const ComponentInfo& info, const Options& opt, const std::vector<Motion>& motions) {
+// Where a tracked point's truth is in one frame: not judged (near the
+// image's border, or matched to no dot), outside the image, or inside it,
+// with the point's error against it.
+struct Truth {
+  enum Where { Ignored, Outside, Inside } where;
+  double error;
+};
+
+// One run of a tracker over a synthetic scene, the part both scenes share:
+// constructs the tracker, inits it on motions[0]'s frame, asks `accept`
+// whether the init's points can be judged (a failure, or empty), then tracks
+// every later frame and tallies `judge`'s truth of every point of frames
+// first_judged and on. render(motion, image) draws a frame; judge(k, i, s)
+// is point i's truth in frame k.
+template <class Render, class Accept, class Judge>
+TrackRun run_scene(const ComponentInfo& info, const Options& opt, const std::vector<Motion>& motions,
+                   std::size_t first_judged, const Render& render, const Accept& accept, const Judge& judge) {
   TrackRun out;
   std::string error;
-  auto ctx = make_context(info, tracker_params(info, opt), 0, 0, opt.seed);
-  auto tracker = make_as<Tracker>(info, ctx, error);
+  auto tracker = make_as<Tracker>(info, make_context(info, tracker_params(info, opt), 0, 0, opt.seed), error);
   if (!tracker) {
     out.failure = "does not construct: " + error;
     return out;
   }
-  const TexturedScene scene(kW, kH, kDots);
   Frame frame;
-  scene.render(motions.front().t, motions.front().angle, frame.image);
+  render(motions.front(), frame.image);
   frame.t = 0.0;
   frame.index = 0;
   const Vector no_x;
@@ -59,58 +73,35 @@ TrackRun run_sequence(const ComponentInfo& info, const Options& opt, const std::
     out.failure = std::string("init failed: ") + e.what();
     return out;
   }
-  // Which dot each tracked point is: the nearest at init.
-  std::vector<int> dot_of(static_cast<std::size_t>(s.size()), -1);
-  int matched = 0;
-  for (int i = 0; i < s.size(); ++i) {
-    double best = 1e9;
-    for (std::size_t j = 0; j < kDots.size(); ++j) {
-      const cv::Point2d q = scene.dot(j, motions.front().t, motions.front().angle);
-      const double dist = std::hypot(s.uv(2 * i) - q.x, s.uv(2 * i + 1) - q.y);
-      if (dist < best) {
-        best = dist;
-        dot_of[static_cast<std::size_t>(i)] = static_cast<int>(j);
-      }
-    }
-    if (best <= 2.0 * kMaxError)
-      ++matched;
-    else
-      dot_of[static_cast<std::size_t>(i)] = -1;
-  }
-  if (matched < 3) {
-    out.failure =
-        fmt::format("init gave {} points, {} of them within {} px of a dot", s.size(), matched, num(2 * kMaxError));
-    return out;
-  }
+  out.failure = accept(s);
+  if (!out.failure.empty()) return out;
   double sum2 = 0.0;
-  for (std::size_t k = 1; k < motions.size(); ++k) {
-    scene.render(motions[k].t, motions[k].angle, frame.image);
-    frame.t = k * 0.04;
-    frame.index = static_cast<std::int64_t>(k);
-    tracker->track(&frame, TrackContext{frame.t, no_x}, s);
+  for (std::size_t k = 0; k < motions.size(); ++k) {
+    if (k > 0) {
+      render(motions[k], frame.image);
+      frame.t = static_cast<double>(k) * 0.04;
+      frame.index = static_cast<std::int64_t>(k);
+      tracker->track(&frame, TrackContext{frame.t, no_x}, s);
+    }
+    if (k < first_judged) continue;
     for (int i = 0; i < s.size(); ++i) {
-      const int j = dot_of[static_cast<std::size_t>(i)];
-      if (j < 0) continue;
-      const cv::Point2d q = scene.dot(static_cast<std::size_t>(j), motions[k].t, motions[k].angle);
-      const bool outside = q.x < -3 || q.y < -3 || q.x > kW + 2 || q.y > kH + 2;
-      const bool inside = q.x > 12 && q.y > 12 && q.x < kW - 13 && q.y < kH - 13;
+      const Truth truth = judge(k, i, s);
       const bool valid = s.valid[static_cast<std::size_t>(i)] != 0;
-      const double err = std::hypot(s.uv(2 * i) - q.x, s.uv(2 * i + 1) - q.y);
-      if (outside) {
+      if (truth.where == Truth::Ignored) continue;
+      if (truth.where == Truth::Outside) {
         ++out.outside;
         if (valid) {
           ++out.valid_outside;
-          out.worst_outside_error = std::max(out.worst_outside_error, err);
+          out.worst_outside_error = std::max(out.worst_outside_error, truth.error);
         }
         continue;
       }
-      if (!inside) continue;  // partly visible near the border: either answer is fine
       if (!valid) {
         ++out.invalid_inside;
         continue;
       }
-      out.max_error = std::max(out.max_error, err);
-      sum2 += err * err;
+      out.max_error = std::max(out.max_error, truth.error);
+      sum2 += truth.error * truth.error;
       ++out.samples;
     }
   }
@@ -118,66 +109,66 @@ TrackRun run_sequence(const ComponentInfo& info, const Options& opt, const std::
   return out;
 }
 
-// An outline tracker on the silhouette scene: every valid point against
-// the true outline; a valid point whose nearest outline point is outside
-// the image (it runs along the image's edge, where the object is cut)
-// counts as "valid outside".
-TrackRun run_outline_sequence(const ComponentInfo& info, const Options& opt, const std::vector<Motion>& motions) {
-  TrackRun out;
-  std::string error;
-  auto tracker = make_as<Tracker>(info, make_context(info, tracker_params(info, opt), 0, 0, opt.seed), error);
-  if (!tracker) {
-    out.failure = "does not construct: " + error;
-    return out;
-  }
-  const SilhouetteScene scene(kW, kH);
-  Frame frame;
-  scene.render(motions.front().t, motions.front().angle, frame.image);
-  frame.index = 0;
-  const Vector no_x;
-  PointSet s;
-  try {
-    tracker->init(&frame, TrackContext{0.0, no_x}, s);
-  } catch (const std::exception& e) {
-    out.failure = std::string("init failed: ") + e.what();
-    return out;
-  }
-  if (s.size() < 3) {
-    out.failure = fmt::format("init gave {} points; an outline needs 3 or more", s.size());
-    return out;
-  }
-  double sum2 = 0.0;
-  for (std::size_t k = 0; k < motions.size(); ++k) {
-    if (k > 0) {
-      scene.render(motions[k].t, motions[k].angle, frame.image);
-      frame.t = k * 0.04;
-      frame.index = static_cast<std::int64_t>(k);
-      tracker->track(&frame, TrackContext{frame.t, no_x}, s);
-    }
+// A point tracker on the textured scene: each point is the dot nearest it
+// at init (3 or more must be within 2 px of one), judged in every later
+// frame against that dot; a dot near the image's border is not judged.
+TrackRun run_sequence(const ComponentInfo& info, const Options& opt, const std::vector<Motion>& motions) {
+  const TexturedScene scene(kW, kH, kDots);
+  std::vector<int> dot_of;  // which dot each tracked point is, or -1
+  const auto render = [&](const Motion& m, cv::Mat& image) { scene.render(m.t, m.angle, image); };
+  const auto accept = [&](const PointSet& s) -> std::string {
+    dot_of.assign(static_cast<std::size_t>(s.size()), -1);
+    int matched = 0;
     for (int i = 0; i < s.size(); ++i) {
-      bool inside = true;
-      const cv::Point2d p(s.uv(2 * i), s.uv(2 * i + 1));
-      const double err = scene.distance(p, motions[k].t, motions[k].angle, &inside);
-      const bool valid = s.valid[static_cast<std::size_t>(i)] != 0;
-      if (!inside || err > 3.0) {  // not on the visible outline: on the image's edge
-        ++out.outside;
-        if (valid) {
-          ++out.valid_outside;
-          out.worst_outside_error = std::max(out.worst_outside_error, err);
+      double best = 1e9;
+      for (std::size_t j = 0; j < kDots.size(); ++j) {
+        const cv::Point2d q = scene.dot(j, motions.front().t, motions.front().angle);
+        const double dist = std::hypot(s.uv(2 * i) - q.x, s.uv(2 * i + 1) - q.y);
+        if (dist < best) {
+          best = dist;
+          dot_of[static_cast<std::size_t>(i)] = static_cast<int>(j);
         }
-        continue;
       }
-      if (!valid) {
-        ++out.invalid_inside;
-        continue;
-      }
-      out.max_error = std::max(out.max_error, err);
-      sum2 += err * err;
-      ++out.samples;
+      if (best <= 2.0 * kMaxError)
+        ++matched;
+      else
+        dot_of[static_cast<std::size_t>(i)] = -1;
     }
-  }
-  out.rms = out.samples ? std::sqrt(sum2 / out.samples) : 0.0;
-  return out;
+    if (matched >= 3) return {};
+    return fmt::format("init gave {} points, {} of them within {} px of a dot", s.size(), matched, num(2 * kMaxError));
+  };
+  const auto judge = [&](std::size_t k, int i, const PointSet& s) -> Truth {
+    const int j = dot_of[static_cast<std::size_t>(i)];
+    if (j < 0) return {Truth::Ignored, 0.0};
+    const cv::Point2d q = scene.dot(static_cast<std::size_t>(j), motions[k].t, motions[k].angle);
+    const bool outside = q.x < -3 || q.y < -3 || q.x > kW + 2 || q.y > kH + 2;
+    const bool inside = q.x > 12 && q.y > 12 && q.x < kW - 13 && q.y < kH - 13;
+    const double err = std::hypot(s.uv(2 * i) - q.x, s.uv(2 * i + 1) - q.y);
+    if (outside) return {Truth::Outside, err};
+    return {inside ? Truth::Inside : Truth::Ignored, err};  // partly visible near the border: either answer is fine
+  };
+  return run_scene(info, opt, motions, 1, render, accept, judge);
+}
+
+// An outline tracker on the silhouette scene: every valid point against
+// the true outline, from the first frame on; a valid point whose nearest
+// outline point is outside the image (it runs along the image's edge,
+// where the object is cut) counts as "valid outside".
+TrackRun run_outline_sequence(const ComponentInfo& info, const Options& opt, const std::vector<Motion>& motions) {
+  const SilhouetteScene scene(kW, kH);
+  const auto render = [&](const Motion& m, cv::Mat& image) { scene.render(m.t, m.angle, image); };
+  const auto accept = [](const PointSet& s) -> std::string {
+    if (s.size() >= 3) return {};
+    return fmt::format("init gave {} points; an outline needs 3 or more", s.size());
+  };
+  const auto judge = [&](std::size_t k, int i, const PointSet& s) -> Truth {
+    bool inside = true;
+    const cv::Point2d p(s.uv(2 * i), s.uv(2 * i + 1));
+    const double err = scene.distance(p, motions[k].t, motions[k].angle, &inside);
+    // Not on the visible outline: on the image's edge.
+    return {!inside || err > 3.0 ? Truth::Outside : Truth::Inside, err};
+  };
+  return run_scene(info, opt, motions, 0, render, accept, judge);
 }
 
 TrackRun run_any(const ComponentInfo& info, const Options& opt, const std::vector<Motion>& motions) {
