@@ -9,6 +9,7 @@
 #pragma once
 
 #include "host_task_run.hpp"
+#include "printed_run.hpp"
 #include "shape_task_log.hpp"
 
 #include <doctest/doctest.h>
@@ -21,15 +22,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
-#include <sstream>
 #include <string>
 #include <vector>
-
-#include <sys/wait.h>
 
 namespace contour_task {
 
@@ -37,12 +33,6 @@ inline std::string out_dir() { return std::string(SOFTSERVO_BINARY_DIR) + "/test
 
 inline std::string config_path(const std::string& name) {
   return std::string(SOFTSERVO_SOURCE_DIR) + "/configs/shape/" + name + ".toml";
-}
-
-inline void print_outcome(const std::string& what, const nlohmann::json& s) {
-  std::printf("%s: converged=%d converge_time=%s final_error_norm=%.4f wall=%.2fs\n", what.c_str(),
-              s.value("converged", false), s["converge_time_s"].dump().c_str(), s.value("final_error_norm", -1.0),
-              s.value("wall_time_s", -1.0));
 }
 
 // x(end) − x(0) of a run, m; and its last Â is m × n (m > n), finite.
@@ -65,7 +55,7 @@ inline nlohmann::json converges_at(const std::string& name, const std::string& t
                                    const Eigen::VectorXd& recorded) {
   const std::string dir = out_dir() + "/" + name + tag;
   const auto s = simtest::run_task(config_path(name), dir, sets + " --quiet");
-  print_outcome(name + tag, s);
+  simtest::print_outcome(name + tag, s);
   CHECK_MESSAGE(s.value("converged", false), name << tag << " did not converge: " << s["stop_reason"]);
   const Eigen::VectorXd d = moved(dir);
   REQUIRE(d.size() == recorded.size());
@@ -80,22 +70,9 @@ inline nlohmann::json converges_at(const std::string& name, const std::string& t
 inline std::vector<double> find_target(const std::string& name, const std::string& velocity, double seconds,
                                        const std::string& sets) {
   std::filesystem::create_directories(out_dir());
-  const std::string printed = out_dir() + "/" + name + "_find_target.txt";
   const std::string cmd = "FPS=30 '" + std::string(SOFTSERVO_BINARY_DIR) + "/bin/softservo' find-target '" +
-                          config_path(name) + "' '" + velocity + "' " + std::to_string(seconds) + " " + sets + " > '" +
-                          printed + "' 2>&1";
-  INFO(cmd);
-  const int rc = std::system(cmd.c_str());
-  REQUIRE(WIFEXITED(rc));
-  REQUIRE(WEXITSTATUS(rc) == 0);
-  std::ifstream f(printed);
-  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  const auto at = text.find("eta(T) = [");
-  REQUIRE_MESSAGE(at != std::string::npos, text);
-  std::istringstream in(text.substr(at + 10, text.find(']', at) - at - 10));
-  std::vector<double> eta;
-  for (std::string item; std::getline(in, item, ',');) eta.push_back(std::stod(item));
-  return eta;
+                          config_path(name) + "' '" + velocity + "' " + std::to_string(seconds) + " " + sets;
+  return simtest::printed_vector(simtest::printed_by(cmd, out_dir() + "/" + name + "_find_target.txt"), "eta(T)");
 }
 
 // `--set 'features[i].target=[...]'` for every block, η cut by the sizes of

@@ -8,6 +8,7 @@
 // at the same gripper pose a 4× stiffer sheet moves the dot by
 // many times the task's tolerance, and the task still converges at 4E.
 #include "host_task_run.hpp"
+#include "printed_run.hpp"
 #include "shape_task_log.hpp"
 
 #include <doctest/doctest.h>
@@ -21,12 +22,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
-#include <sstream>
 #include <string>
 #include <vector>
-
-#include <sys/wait.h>
 
 namespace {
 
@@ -48,12 +45,6 @@ std::string oracle_twin(const std::string& config, const std::string& name) {
   return path;
 }
 
-void print_outcome(const std::string& what, const nlohmann::json& s) {
-  std::printf("%s: converged=%d converge_time=%s final_error_norm=%.4f noise=%s wall=%.2fs\n", what.c_str(),
-              s.value("converged", false), s["converge_time_s"].dump().c_str(), s.value("final_error_norm", -1.0),
-              s["noise"].dump().c_str(), s.value("wall_time_s", -1.0));
-}
-
 // Runs configs/shape/<name>.toml and checks what the file's header states:
 // it converges at the pose its target was recorded at, x(0) + `recorded`
 // (m), within 2 mm, also under a 30° camera roll and 0.5 px of noise (and
@@ -63,7 +54,7 @@ void check_shape_task(const std::string& name, const Eigen::VectorXd& recorded,
                       const std::vector<std::string>& also_converges_with = {}) {
   const std::string config = std::string(SOFTSERVO_SOURCE_DIR) + "/configs/shape/" + name + ".toml";
   const auto s = run(config, name);
-  print_outcome(name, s);
+  simtest::print_outcome(name, s);
   CHECK(s.value("converged", false));
   // The run ends at the recorded pose, not at another pose with the same shape.
   const auto log = simtest::read_log(kOut + "/" + name);
@@ -98,14 +89,14 @@ void check_shape_task(const std::string& name, const Eigen::VectorXd& recorded,
   // Also under the paper's uncertain (rolled) camera and
   // with image noise (converged by the noise-aware rule, docs/user-guide.md).
   const auto r = run(config, name + "_roll30", "--set world.camera.roll_deg=30");
-  print_outcome(name + " roll 30", r);
+  simtest::print_outcome(name + " roll 30", r);
   CHECK(r.value("converged", false));
   const auto n = run(config, name + "_noise05", "--set world.camera.noise_px=0.5");
-  print_outcome(name + " noise 0.5 px", n);
+  simtest::print_outcome(name + " noise 0.5 px", n);
   CHECK(n.value("converged", false));
   for (std::size_t k = 0; k < also_converges_with.size(); ++k) {
     const auto v = run(config, name + "_also" + std::to_string(k), "--set " + also_converges_with[k]);
-    print_outcome(name + " " + also_converges_with[k], v);
+    simtest::print_outcome(name + " " + also_converges_with[k], v);
     CHECK(v.value("converged", false));
   }
 }
@@ -116,28 +107,13 @@ void check_shape_task(const std::string& name, const Eigen::VectorXd& recorded,
 struct Probe {
   std::vector<double> x, eta;
 };
-std::vector<double> printed_vector(const std::string& text, const std::string& name) {
-  const auto at = text.find(name + " = [");
-  REQUIRE_MESSAGE(at != std::string::npos, "find_target.sh printed no " << name << ":\n" << text);
-  std::istringstream in(text.substr(at + name.size() + 4, text.find(']', at) - at - name.size() - 4));
-  std::vector<double> v;
-  for (std::string item; std::getline(in, item, ',');) v.push_back(std::stod(item));
-  return v;
-}
 Probe probe(const std::string& config, const std::string& name, const std::string& v, double T,
             const std::string& sets = "") {
   std::filesystem::create_directories(kOut);
-  const std::string printed = kOut + "/" + name + ".txt";
   const std::string cmd = "FPS=30 bash '" + std::string(SOFTSERVO_SOURCE_DIR) + "/scripts/find_target.sh' '" + config +
-                          "' '" + v + "' " + std::to_string(T) + " '" + SOFTSERVO_BINARY_DIR + "' " + sets + " > '" +
-                          printed + "' 2>&1";
-  INFO(cmd);
-  const int rc = std::system(cmd.c_str());
-  REQUIRE(WIFEXITED(rc));
-  REQUIRE(WEXITSTATUS(rc) == 0);
-  std::ifstream f(printed);
-  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  return {printed_vector(text, "x(T)"), printed_vector(text, "eta(T)")};
+                          "' '" + v + "' " + std::to_string(T) + " '" + SOFTSERVO_BINARY_DIR + "' " + sets;
+  const std::string text = simtest::printed_by(cmd, kOut + "/" + name + ".txt");
+  return {simtest::printed_vector(text, "x(T)"), simtest::printed_vector(text, "eta(T)")};
 }
 
 // The first feature's target, as the config file states it.
