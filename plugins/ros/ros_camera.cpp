@@ -47,7 +47,7 @@ struct RosCamera::Link {
 
 std::vector<ParamSpec> RosCamera::params() { return CameraSettings::spec().params(); }
 
-RosCamera::RosCamera(const Context& ctx) : common_(ctx.params.as<CameraSettings>().common), frames_(common_) {
+RosCamera::RosCamera(const Context& ctx) : MailboxCamera(ctx.params.as<CameraSettings>().common) {
   const auto conf = ctx.params.as<CameraSettings>();
   transport_ = conf.transport;
   master_timeout_ = conf.master_timeout;
@@ -64,20 +64,20 @@ void RosCamera::start() {
   link_->it = std::make_unique<image_transport::ImageTransport>(*link_->nh);
   try {
     link_->sub = link_->it->subscribe(
-        common_.topic, 2,
+        common().topic, 2,
         [this](const sensor_msgs::ImageConstPtr& msg) {
           ros_common::ImageView v;
           v.width = msg->width, v.height = msg->height, v.step = msg->step;
           v.encoding = msg->encoding;
           v.big_endian = msg->is_bigendian != 0;
           v.data = msg->data.data(), v.size = msg->data.size();
-          frames_.deliver(v, {msg->header.stamp.sec, msg->header.stamp.nsec}, ros_common::wall_now());
+          frames().deliver(v, {msg->header.stamp.sec, msg->header.stamp.nsec}, ros_common::wall_now());
         },
         ros::VoidPtr(), image_transport::TransportHints(transport_));
   } catch (const std::exception& e) {
-    throw Error("ros.camera: cannot subscribe to " + common_.topic + " (" + transport_ + "): " + e.what());
+    throw Error("ros.camera: cannot subscribe to " + common().topic + " (" + transport_ + "): " + e.what());
   }
-  frames_.wait_first("ros.camera");
+  frames().wait_first("ros.camera");
 }
 
 }  // namespace softservo::ros_plugins

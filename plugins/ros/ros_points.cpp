@@ -41,9 +41,8 @@ struct RosPoints::Link {
 std::vector<ParamSpec> RosPoints::params() { return PointsSettings::spec().params(); }
 
 RosPoints::RosPoints(const Context& ctx)
-    : topic_(ctx.params.as<PointsSettings>().common.topic),
-      master_timeout_(ctx.params.as<PointsSettings>().master_timeout),
-      points_(ctx.params.as<PointsSettings>().common) {}
+    : MailboxPoints(ctx.params.as<PointsSettings>().common),
+      master_timeout_(ctx.params.as<PointsSettings>().master_timeout) {}
 
 RosPoints::~RosPoints() {
   if (link_) link_->sub.shutdown();
@@ -55,14 +54,14 @@ void RosPoints::init(const Frame*, const TrackContext&, PointSet& s) {
   link_->nh = std::make_unique<ros::NodeHandle>();
   static_assert(sizeof(geometry_msgs::Point32) == 3 * sizeof(float), "Point32 is x, y, z floats");
   link_->sub = link_->nh->subscribe<geometry_msgs::PolygonStamped>(
-      topic_, 4,
+      topic(), 4,
       [this](const geometry_msgs::PolygonStamped::ConstPtr& m) {
         const auto& p = m->polygon.points;
-        points_.deliver(p.empty() ? nullptr : &p[0].x, p.size(), 3, {m->header.stamp.sec, m->header.stamp.nsec},
-                        ros_common::wall_now());
+        points().deliver(p.empty() ? nullptr : &p[0].x, p.size(), 3, {m->header.stamp.sec, m->header.stamp.nsec},
+                         ros_common::wall_now());
       },
       ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
-  points_.init("ros.points", s);
+  points().init("ros.points", s);
 }
 
 }  // namespace softservo::ros_plugins

@@ -71,17 +71,17 @@ class RosVelocityRobot::Link final : public ros_common::VelocityCore::Link {
 std::vector<ParamSpec> RosVelocityRobot::params() { return VelocitySettings::spec().params(); }
 
 RosVelocityRobot::RosVelocityRobot(const Context& ctx)
-    : master_timeout_(ctx.params.as<VelocitySettings>().master_timeout),
-      core_(ctx.params.as<VelocitySettings>().common, ctx.period) {}
+    : CoreVelocityRobot(ctx.params.as<VelocitySettings>().common, ctx.period),
+      master_timeout_(ctx.params.as<VelocitySettings>().master_timeout) {}
 
 RosVelocityRobot::~RosVelocityRobot() {
-  core_.shutdown();  // zero published, publisher thread gone: the link is no longer used
+  core().shutdown();  // zero published, publisher thread gone: the link is no longer used
   if (link_) link_->sub.shutdown();
 }
 
 void RosVelocityRobot::start() {
   ensure_node(master_timeout_, "ros.velocity");
-  const auto& s = core_.settings();
+  const auto& s = core().settings();
   link_ = std::make_unique<Link>(s);
   link_->nh = std::make_unique<ros::NodeHandle>();
   if (s.command_type == "twist")
@@ -95,20 +95,20 @@ void RosVelocityRobot::start() {
           const auto& p = m->pose.position;
           const auto& q = m->pose.orientation;
           const double position[3] = {p.x, p.y, p.z}, orientation[4] = {q.x, q.y, q.z, q.w};
-          core_.deliver_pose(position, orientation, {m->header.stamp.sec, m->header.stamp.nsec});
+          core().deliver_pose(position, orientation, {m->header.stamp.sec, m->header.stamp.nsec});
         },
         ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
   } else {
     link_->sub = link_->nh->subscribe<sensor_msgs::JointState>(
         s.state_topic, 4,
         [this](const sensor_msgs::JointState::ConstPtr& m) {
-          core_.deliver_joints(m->name.size(), [&](std::size_t k) -> const std::string& { return m->name[k]; },
-                               m->position.data(), m->position.size(), m->velocity.size(), m->effort.size(),
-                               {m->header.stamp.sec, m->header.stamp.nsec});
+          core().deliver_joints(m->name.size(), [&](std::size_t k) -> const std::string& { return m->name[k]; },
+                                m->position.data(), m->position.size(), m->velocity.size(), m->effort.size(),
+                                {m->header.stamp.sec, m->header.stamp.nsec});
         },
         ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
   }
-  core_.start(*link_, "ros.velocity");
+  core().start(*link_, "ros.velocity");
 }
 
 }  // namespace softservo::ros_plugins

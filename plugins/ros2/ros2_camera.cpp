@@ -29,15 +29,15 @@ struct CameraSettings {
 std::vector<ParamSpec> Ros2Camera::params() { return CameraSettings::spec().params(); }
 
 Ros2Camera::Ros2Camera(const Context& ctx)
-    : common_(ctx.params.as<CameraSettings>().common), qos_(ctx.params.as<CameraSettings>().qos), frames_(common_) {
-  check_topic("topic", common_.topic);
+    : MailboxCamera(ctx.params.as<CameraSettings>().common), qos_(ctx.params.as<CameraSettings>().qos) {
+  check_topic("topic", common().topic);
 }
 
 Ros2Camera::~Ros2Camera() = default;  // the subscription goes first: no callback after
 
 void Ros2Camera::start() {
   sub_ = std::make_unique<Subscription>(
-      &sensor_msgs_msg_dds__Image__desc, common_.topic, qos_named(qos_),
+      &sensor_msgs_msg_dds__Image__desc, common().topic, qos_named(qos_),
       [this](const void* sample, const dds_sample_info_t&) {
         const auto& m = *static_cast<const sensor_msgs_msg_dds__Image_*>(sample);
         ros_common::ImageView v;
@@ -45,10 +45,10 @@ void Ros2Camera::start() {
         v.encoding = m.encoding ? m.encoding : "";
         v.big_endian = m.is_bigendian != 0;
         v.data = m.data._buffer, v.size = m.data._length;
-        frames_.deliver(v, {m.header.stamp.sec, m.header.stamp.nanosec}, ros_common::wall_now());
+        frames().deliver(v, {m.header.stamp.sec, m.header.stamp.nanosec}, ros_common::wall_now());
       },
       "ros2.camera");
-  frames_.wait_first("ros2.camera");
+  frames().wait_first("ros2.camera");
 }
 
 }  // namespace softservo::ros2_plugins

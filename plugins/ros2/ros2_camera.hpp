@@ -4,13 +4,10 @@
 // both best-effort and reliable image publishers). The rules — the header
 // stamp as frame time, no frame within `timeout` a fault, the newest frame
 // kept — are ros_common's FrameMailbox (camera_core.hpp), the same as
-// `ros.camera`'s.
+// `ros.camera`'s: ros_common's MailboxCamera; this class subscribes.
 #pragma once
 
-#include "camera_core.hpp"
-
-#include <softservo/camera.hpp>
-#include <softservo/input_fault.hpp>
+#include "mailbox_camera.hpp"
 
 #include <memory>
 #include <string>
@@ -19,26 +16,17 @@ namespace softservo::ros2_plugins {
 
 class Subscription;
 
-class Ros2Camera final : public Camera, public InputFault {
+class Ros2Camera final : public ros_common::MailboxCamera {
  public:
   static std::vector<ParamSpec> params();
   explicit Ros2Camera(const Context& ctx);
   ~Ros2Camera() override;
 
   void start() override;
-  bool grab(double t, Frame& out) override { return frames_.grab(t, out); }
-  int width() const override { return frames_.width(); }
-  int height() const override { return frames_.height(); }
-  const char* input_fault() const noexcept override { return frames_.input_fault(); }
-
-  std::vector<std::string> log_columns() const override { return {"stamp", "age"}; }
-  void log_values(VectorRef out) const override { frames_.log_values(out); }
 
  private:
-  ros_common::CameraSettings common_;
   std::string qos_;
-  ros_common::FrameMailbox frames_;
-  std::unique_ptr<Subscription> sub_;
+  std::unique_ptr<Subscription> sub_;  // destroyed before the mailbox: no callback after
 };
 
 }  // namespace softservo::ros2_plugins

@@ -5,11 +5,7 @@
 // ignored.
 #pragma once
 
-#include "points_core.hpp"
-
-#include <softservo/deferred_pixels.hpp>
-#include <softservo/input_fault.hpp>
-#include <softservo/tracker.hpp>
+#include "mailbox_points.hpp"
 
 #include <memory>
 #include <string>
@@ -18,21 +14,17 @@ namespace softservo::ros2_plugins {
 
 class Subscription;
 
-class Ros2Points final : public Tracker, public PixelFree, public InputFault {
+class Ros2Points final : public ros_common::MailboxPoints {
  public:
   static std::vector<ParamSpec> params();
   explicit Ros2Points(const Context& ctx);
   ~Ros2Points() override;
 
   void init(const Frame* first, const TrackContext& ctx, PointSet& s) override;
-  void track(const Frame*, const TrackContext&, PointSet& s) override { points_.track(s); }
-  int point_count() const override { return points_.point_count(); }
-  const char* input_fault() const noexcept override { return points_.input_fault(); }
 
  private:
-  std::string topic_, qos_;
-  ros_common::PointsMailbox points_;
-  std::unique_ptr<Subscription> sub_;
+  std::string qos_;
+  std::unique_ptr<Subscription> sub_;  // destroyed before the mailbox: no callback after
 };
 
 }  // namespace softservo::ros2_plugins

@@ -85,18 +85,19 @@ class Ros2VelocityRobot::Link final : public ros_common::VelocityCore::Link {
 std::vector<ParamSpec> Ros2VelocityRobot::params() { return VelocitySettings::spec().params(); }
 
 Ros2VelocityRobot::Ros2VelocityRobot(const Context& ctx)
-    : qos_(ctx.params.as<VelocitySettings>().qos), core_(ctx.params.as<VelocitySettings>().common, ctx.period) {
-  check_topic("command_topic", core_.settings().command_topic);
-  check_topic("state_topic", core_.settings().state_topic);
+    : CoreVelocityRobot(ctx.params.as<VelocitySettings>().common, ctx.period),
+      qos_(ctx.params.as<VelocitySettings>().qos) {
+  check_topic("command_topic", core().settings().command_topic);
+  check_topic("state_topic", core().settings().state_topic);
 }
 
 Ros2VelocityRobot::~Ros2VelocityRobot() {
-  core_.shutdown();  // zero published, publisher thread gone: then the link goes
+  core().shutdown();  // zero published, publisher thread gone: then the link goes
 }
 
 void Ros2VelocityRobot::start() {
-  link_ = std::make_unique<Link>(core_.settings(), qos_, core_);
-  core_.start(*link_, "ros2.velocity");
+  link_ = std::make_unique<Link>(core().settings(), qos_, core());
+  core().start(*link_, "ros2.velocity");
 }
 
 }  // namespace softservo::ros2_plugins
