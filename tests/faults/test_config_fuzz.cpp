@@ -300,7 +300,12 @@ TEST_CASE("a sample of mutants through `softservo validate`: exit code 0 or 2, e
     REQUIRE(r.exit.signal == 0);  // no death by a signal
     const int code = r.exit_code;
     CHECK((code == 0 || code == 2));
-    const std::string first = out.substr(0, out.find('\n'));
+    // Warnings may come first (a mutant that drops [safety] max_velocity names
+    // its unbounded robot); the verdict is the first other line.
+    std::size_t from = 0;
+    while (out.compare(from, 9, "warning: ") == 0 && out.find('\n', from) != std::string::npos)
+      from = out.find('\n', from) + 1;
+    const std::string first = out.substr(from, out.find('\n', from) - from);
     if (code == 2) CHECK(first.rfind("error: ", 0) == 0);
     if (code == 0) CHECK(first.find(": ok") != std::string::npos);
     CHECK(code == (validate(text, file, reg).ok ? 0 : 2));
@@ -361,14 +366,22 @@ constexpr SafetyMutant kInvalidSafety[] = {
 };
 
 // The linear seed with one [safety] key set to `value` (replaced where the
-// seed has it, added after the header otherwise).
+// seed has it, added after the header otherwise); a value that goes on to set
+// a second key ("[10.0, 10.0]\nbox_max = [0.0, 0.0]") replaces that one too,
+// since the seed states its box (a key twice would be another error).
 std::string with_safety(std::string text, const SafetyMutant& m) {
-  const std::string line = std::string(m.key) + " = " + m.value;
-  const std::string key = std::string("\n") + m.key + " ";
-  if (const auto at = text.find(key, text.find("[safety]")); at != std::string::npos)
-    text.replace(at + 1, text.find('\n', at + 1) - at - 1, line);
-  else
-    text.replace(text.find("[safety]"), 8, "[safety]\n" + line);
+  std::string lines = std::string(m.key) + " = " + m.value;
+  std::size_t start = 0;
+  while (start < lines.size()) {
+    const std::size_t end = std::min(lines.find('\n', start), lines.size());
+    const std::string line = lines.substr(start, end - start);
+    const std::string key = "\n" + line.substr(0, line.find(' ')) + " ";
+    if (const auto at = text.find(key, text.find("[safety]")); at != std::string::npos)
+      text.replace(at + 1, text.find('\n', at + 1) - at - 1, line);
+    else
+      text.replace(text.find("[safety]"), 8, "[safety]\n" + line);
+    start = end + 1;
+  }
   return text;
 }
 
