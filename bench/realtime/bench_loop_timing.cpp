@@ -58,10 +58,10 @@ double quantile(std::vector<double> v, double q) {
 }
 
 // The platform floor: nothing but sleeping to absolute deadlines, the way
-// the softservo loop does (rt::sleep_until), timed the same way.
+// the softservo loop does (softservo::host::rt::sleep_until), timed the same way.
 Figures bare_loop(double hz, long slack_ns, long spin_us, double seconds) {
-  const long before = rt::timer_slack_ns();
-  rt::set_timer_slack_ns(slack_ns);  // 0: the thread's default
+  const long before = softservo::host::rt::timer_slack_ns();
+  softservo::host::rt::set_timer_slack_ns(slack_ns);  // 0: the thread's default
   const long period_ns = std::lround(1e9 / hz);
   const long cycles = std::lround(seconds * hz);
   std::vector<double> late;
@@ -71,16 +71,16 @@ Figures bare_loop(double hz, long slack_ns, long spin_us, double seconds) {
   timespec next{};
   clock_gettime(CLOCK_MONOTONIC, &next);
   for (long n = 0; n < cycles; ++n) {
-    rt::sleep_until(next, spin_us * 1000L);
+    softservo::host::rt::sleep_until(next, spin_us * 1000L);
     timespec now{};
     clock_gettime(CLOCK_MONOTONIC, &now);
-    late.push_back(std::abs(rt::seconds(now) - rt::seconds(next)) * 1e6);
-    next = rt::add_ns(next, period_ns);
+    late.push_back(std::abs(softservo::host::rt::seconds(now) - softservo::host::rt::seconds(next)) * 1e6);
+    next = softservo::host::rt::add_ns(next, period_ns);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   Figures f{quantile(late, 0.5), quantile(late, 0.99), *std::max_element(late.begin(), late.end()),
             100.0 * (process_cpu_s() - cpu0) / wall};
-  rt::set_timer_slack_ns(before);
+  softservo::host::rt::set_timer_slack_ns(before);
   return f;
 }
 
@@ -109,7 +109,7 @@ int main(int argc, char** argv) {
   text << in.rdbuf();
 
   fmt::print("wall-clock loop vs the platform floor (bare clock_nanosleep loop), {:.0f} s per row\n", seconds);
-  fmt::print("default timer slack of this thread: {} ns\n", rt::timer_slack_ns());
+  fmt::print("default timer slack of this thread: {} ns\n", softservo::host::rt::timer_slack_ns());
   fmt::print("{:>7} {:>7} | {:>23} | {:>6} | {:>6} | {:<31} | {}\n", "rate", "cycles", "jitter us (med/p99/max)", "CPU",
              "p99/fl", "compute us (med/p99/max) miss ovr", "what");
 

@@ -13,7 +13,7 @@
 #include <ctime>
 #include <utility>
 
-using namespace sim;
+using namespace softservo::sim;
 using Clock = std::chrono::steady_clock;
 
 namespace {

@@ -112,7 +112,7 @@ struct Kernels {
   double lift_cpu_us = 0, lift_wall_us = 0;
   long lift_factorisations = 0;
 };
-Kernels time_kernels(sim::ElasticBody& body) {
+Kernels time_kernels(softservo::sim::ElasticBody& body) {
   Kernels k;
   const Eigen::VectorXd x0 = body.positions();
   constexpr int kFactorisations = 10;
@@ -138,7 +138,7 @@ Kernels time_kernels(sim::ElasticBody& body) {
     T.translation().z() += 2e-5;
     body.set_grasp_motion(0, T);
     const double t0 = thread_cpu_s();
-    const sim::SolveStats st = body.solve();
+    const softservo::sim::SolveStats st = body.solve();
     const double t = cpu_since_us(t0);
     if (st.factorizations > 0 || !st.converged) continue;
     its.push_back(st.iterations);
@@ -177,7 +177,7 @@ void shape_task(const Registry& registry, const std::string& config, const std::
   const CycleCost cost = best_per_cycle_us(registry, cfg);
   softservo::Context ctx;
   ctx.params = cfg.world->params;
-  sim::ElasticWorld w(ctx);
+  softservo::sim::ElasticWorld w(ctx);
   w.start();
   const Kernels k = time_kernels(w.body());
 

@@ -21,7 +21,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-using namespace sim;
+using namespace softservo::sim;
 using Clock = std::chrono::steady_clock;
 
 // CPU time of this thread, s: what the simulation costs on one core even

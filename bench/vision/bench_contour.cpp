@@ -22,27 +22,27 @@ namespace {
 // of the beam bent into an S and back (colour: a yellow object on a blue
 // cloth, grey grippers), rendered once: the renderer's time is not counted.
 std::vector<cv::Mat> footage(bool beam, int frames) {
-  sim::WorldConfig w;
+  softservo::sim::WorldConfig w;
   auto& b = w.body;
   b.markers.clear();
   if (beam) {
     b.size = {0.30, 0.03, 0.03};
     b.origin = {0.30, -0.015, 0.20};
     b.cells = {10, 1, 1};
-    b.element = sim::ElementType::Tet10;
-    b.clamped = sim::Face::XMinus;
-    b.grasps = {sim::Face::XPlus};
+    b.element = softservo::sim::ElementType::Tet10;
+    b.clamped = softservo::sim::Face::XMinus;
+    b.grasps = {softservo::sim::Face::XPlus};
     b.grasp_depth = 0.015;
     w.camera.position = {0.45, -0.55, 0.50};
     w.camera.look_at = {0.45, 0.0, 0.20};
   } else {
     b.clamped.reset();
-    b.grasps = {sim::Face::XMinus, sim::Face::XPlus};
+    b.grasps = {softservo::sim::Face::XMinus, softservo::sim::Face::XPlus};
   }
   w.render.color = true;
-  w.render.backdrop = sim::Backdrop::Plain;
+  w.render.backdrop = softservo::sim::Backdrop::Plain;
   w.render.threads = 1;
-  sim::ElasticWorld world(w, 1);
+  softservo::sim::ElasticWorld world(w, 1);
   world.start();
   std::vector<cv::Mat> out;
   for (int n = 0; n < frames; ++n) {

@@ -10,7 +10,7 @@
 #include <softservo/plugin.hpp>
 
 using softservo::describe;
-using namespace softservo::ros_plugins;
+using namespace softservo::ros;
 
 SOFTSERVO_PLUGIN(
     softservo_ros,

@@ -9,7 +9,7 @@
 #include <image_transport/image_transport.h>
 #include <ros/ros.h>
 
-namespace softservo::ros_plugins {
+namespace softservo::ros {
 
 namespace {
 
@@ -40,7 +40,7 @@ struct CameraSettings {
 }  // namespace
 
 struct RosCamera::Link {
-  std::unique_ptr<ros::NodeHandle> nh;
+  std::unique_ptr<::ros::NodeHandle> nh;
   std::unique_ptr<image_transport::ImageTransport> it;
   image_transport::Subscriber sub;
 };
@@ -60,7 +60,7 @@ RosCamera::~RosCamera() {
 void RosCamera::start() {
   ensure_node(master_timeout_, "ros.camera");
   link_ = std::make_unique<Link>();
-  link_->nh = std::make_unique<ros::NodeHandle>();
+  link_->nh = std::make_unique<::ros::NodeHandle>();
   link_->it = std::make_unique<image_transport::ImageTransport>(*link_->nh);
   try {
     link_->sub = link_->it->subscribe(
@@ -73,11 +73,11 @@ void RosCamera::start() {
           v.data = msg->data.data(), v.size = msg->data.size();
           frames().deliver(v, {msg->header.stamp.sec, msg->header.stamp.nsec}, ros_common::wall_now());
         },
-        ros::VoidPtr(), image_transport::TransportHints(transport_));
+        ::ros::VoidPtr(), image_transport::TransportHints(transport_));
   } catch (const std::exception& e) {
     throw Error("ros.camera: cannot subscribe to " + common().topic + " (" + transport_ + "): " + e.what());
   }
   frames().wait_first("ros.camera");
 }
 
-}  // namespace softservo::ros_plugins
+}  // namespace softservo::ros

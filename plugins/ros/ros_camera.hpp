@@ -11,7 +11,7 @@
 #include <memory>
 #include <string>
 
-namespace softservo::ros_plugins {
+namespace softservo::ros {
 
 class RosCamera final : public ros_common::MailboxCamera {
  public:
@@ -28,4 +28,4 @@ class RosCamera final : public ros_common::MailboxCamera {
   double master_timeout_;
 };
 
-}  // namespace softservo::ros_plugins
+}  // namespace softservo::ros

@@ -8,7 +8,7 @@
 #include <geometry_msgs/PolygonStamped.h>
 #include <ros/ros.h>
 
-namespace softservo::ros_plugins {
+namespace softservo::ros {
 
 namespace {
 
@@ -34,8 +34,8 @@ struct PointsSettings {
 }  // namespace
 
 struct RosPoints::Link {
-  std::unique_ptr<ros::NodeHandle> nh;
-  ros::Subscriber sub;
+  std::unique_ptr<::ros::NodeHandle> nh;
+  ::ros::Subscriber sub;
 };
 
 std::vector<ParamSpec> RosPoints::params() { return PointsSettings::spec().params(); }
@@ -51,7 +51,7 @@ RosPoints::~RosPoints() {
 void RosPoints::init(const Frame*, const TrackContext&, PointSet& s) {
   ensure_node(master_timeout_, "ros.points");
   link_ = std::make_unique<Link>();
-  link_->nh = std::make_unique<ros::NodeHandle>();
+  link_->nh = std::make_unique<::ros::NodeHandle>();
   static_assert(sizeof(geometry_msgs::Point32) == 3 * sizeof(float), "Point32 is x, y, z floats");
   link_->sub = link_->nh->subscribe<geometry_msgs::PolygonStamped>(
       topic(), 4,
@@ -60,8 +60,8 @@ void RosPoints::init(const Frame*, const TrackContext&, PointSet& s) {
         points().deliver(p.empty() ? nullptr : &p[0].x, p.size(), 3, {m->header.stamp.sec, m->header.stamp.nsec},
                          ros_common::wall_now());
       },
-      ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+      ::ros::VoidConstPtr(), ::ros::TransportHints().tcpNoDelay());
   points().init("ros.points", s);
 }
 
-}  // namespace softservo::ros_plugins
+}  // namespace softservo::ros

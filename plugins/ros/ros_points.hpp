@@ -11,7 +11,7 @@
 #include <memory>
 #include <string>
 
-namespace softservo::ros_plugins {
+namespace softservo::ros {
 
 class RosPoints final : public ros_common::MailboxPoints {
  public:
@@ -27,4 +27,4 @@ class RosPoints final : public ros_common::MailboxPoints {
   double master_timeout_;
 };
 
-}  // namespace softservo::ros_plugins
+}  // namespace softservo::ros

@@ -16,7 +16,7 @@
 #include <algorithm>
 #include <limits>
 
-namespace softservo::ros_plugins {
+namespace softservo::ros {
 
 namespace {
 
@@ -83,9 +83,9 @@ void fill(visualization_msgs::Marker& out, const ros_common::Marker& m, const st
 }  // namespace
 
 struct RosTelemetry::Link {
-  std::unique_ptr<ros::NodeHandle> nh;
+  std::unique_ptr<::ros::NodeHandle> nh;
   std::unique_ptr<image_transport::ImageTransport> it;
-  ros::Publisher eta, error, target, u, x, p, A, H, t, points, state, markers;
+  ::ros::Publisher eta, error, target, u, x, p, A, H, t, points, state, markers;
   image_transport::Publisher overlay;
 };
 
@@ -100,7 +100,7 @@ RosTelemetry::~RosTelemetry() { stop_thread(); }  // then the publishers go with
 void RosTelemetry::connect() {
   ensure_node(master_timeout_, "ros.telemetry");
   link_ = std::make_unique<Link>();
-  link_->nh = std::make_unique<ros::NodeHandle>();
+  link_->nh = std::make_unique<::ros::NodeHandle>();
   auto& nh = *link_->nh;
   auto array = [&](const char* name) { return nh.advertise<std_msgs::Float64MultiArray>(topic(name), 10); };
   link_->eta = array("eta"), link_->error = array("err"), link_->target = array("target");
@@ -133,7 +133,7 @@ void RosTelemetry::publish(const ros_common::TelemetrySample& s, bool state_chan
   f.data = s.energy, l.H.publish(f);
   f.data = s.t, l.t.publish(f);
   geometry_msgs::PolygonStamped poly;
-  poly.header.stamp = ros::Time::now();
+  poly.header.stamp = ::ros::Time::now();
   poly.header.seq = static_cast<std::uint32_t>(std::max(0L, s.cycle));
   for (int i = 0; i < s.points.size(); ++i) {
     geometry_msgs::Point32 q;
@@ -165,4 +165,4 @@ void RosTelemetry::publish(const ros_common::TelemetrySample& s, bool state_chan
   }
 }
 
-}  // namespace softservo::ros_plugins
+}  // namespace softservo::ros

@@ -15,7 +15,7 @@
 
 #include <memory>
 
-namespace softservo::ros_plugins {
+namespace softservo::ros {
 
 class RosTelemetry final : public ros_common::TelemetryCore {
  public:
@@ -34,4 +34,4 @@ class RosTelemetry final : public ros_common::TelemetryCore {
   double master_timeout_;
 };
 
-}  // namespace softservo::ros_plugins
+}  // namespace softservo::ros

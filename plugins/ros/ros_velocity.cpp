@@ -12,7 +12,7 @@
 
 #include <thread>
 
-namespace softservo::ros_plugins {
+namespace softservo::ros {
 
 namespace {
 
@@ -41,7 +41,7 @@ class RosVelocityRobot::Link final : public ros_common::VelocityCore::Link {
  public:
   explicit Link(const ros_common::VelocitySettings& s) : frame_id_(s.frame_id) {}
   void send_twist(const double c[6]) override {
-    twist_.header.stamp = ros::Time::now();
+    twist_.header.stamp = ::ros::Time::now();
     twist_.header.frame_id = frame_id_;
     twist_.twist.linear.x = c[0], twist_.twist.linear.y = c[1], twist_.twist.linear.z = c[2];
     twist_.twist.angular.x = c[3], twist_.twist.angular.y = c[4], twist_.twist.angular.z = c[5];
@@ -58,9 +58,9 @@ class RosVelocityRobot::Link final : public ros_common::VelocityCore::Link {
     if (pub.getNumSubscribers() > 0) std::this_thread::sleep_for(std::chrono::milliseconds(30));
   }
 
-  std::unique_ptr<ros::NodeHandle> nh;
-  ros::Publisher pub;
-  ros::Subscriber sub;
+  std::unique_ptr<::ros::NodeHandle> nh;
+  ::ros::Publisher pub;
+  ::ros::Subscriber sub;
 
  private:
   std::string frame_id_;
@@ -83,7 +83,7 @@ void RosVelocityRobot::start() {
   ensure_node(master_timeout_, "ros.velocity");
   const auto& s = core().settings();
   link_ = std::make_unique<Link>(s);
-  link_->nh = std::make_unique<ros::NodeHandle>();
+  link_->nh = std::make_unique<::ros::NodeHandle>();
   if (s.command_type == "twist")
     link_->pub = link_->nh->advertise<geometry_msgs::TwistStamped>(s.command_topic, 4);
   else
@@ -97,7 +97,7 @@ void RosVelocityRobot::start() {
           const double position[3] = {p.x, p.y, p.z}, orientation[4] = {q.x, q.y, q.z, q.w};
           core().deliver_pose(position, orientation, {m->header.stamp.sec, m->header.stamp.nsec});
         },
-        ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+        ::ros::VoidConstPtr(), ::ros::TransportHints().tcpNoDelay());
   } else {
     link_->sub = link_->nh->subscribe<sensor_msgs::JointState>(
         s.state_topic, 4,
@@ -106,9 +106,9 @@ void RosVelocityRobot::start() {
                                 m->position.data(), m->position.size(), m->velocity.size(), m->effort.size(),
                                 {m->header.stamp.sec, m->header.stamp.nsec});
         },
-        ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+        ::ros::VoidConstPtr(), ::ros::TransportHints().tcpNoDelay());
   }
   core().start(*link_, "ros.velocity");
 }
 
-}  // namespace softservo::ros_plugins
+}  // namespace softservo::ros

@@ -10,7 +10,7 @@
 
 #include <memory>
 
-namespace softservo::ros_plugins {
+namespace softservo::ros {
 
 class RosVelocityRobot final : public ros_common::CoreVelocityRobot {
  public:
@@ -26,4 +26,4 @@ class RosVelocityRobot final : public ros_common::CoreVelocityRobot {
   std::unique_ptr<Link> link_;
 };
 
-}  // namespace softservo::ros_plugins
+}  // namespace softservo::ros

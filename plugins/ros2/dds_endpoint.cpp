@@ -9,7 +9,7 @@
 #include <mutex>
 #include <stdexcept>
 
-namespace softservo::ros2_plugins {
+namespace softservo::ros2 {
 
 namespace {
 
@@ -173,4 +173,4 @@ void Subscription::on_data(dds_entity_t reader, void* self) {
   }
 }
 
-}  // namespace softservo::ros2_plugins
+}  // namespace softservo::ros2

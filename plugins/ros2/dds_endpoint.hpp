@@ -28,7 +28,7 @@
 #include <functional>
 #include <string>
 
-namespace softservo::ros2_plugins {
+namespace softservo::ros2 {
 
 enum class Qos { Default, SensorData, Latched };
 
@@ -95,4 +95,4 @@ void view(Seq& seq, T* data, std::size_t n) {
   seq._release = false;
 }
 
-}  // namespace softservo::ros2_plugins
+}  // namespace softservo::ros2

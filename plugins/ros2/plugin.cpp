@@ -11,7 +11,7 @@
 #include <softservo/plugin.hpp>
 
 using softservo::describe;
-using namespace softservo::ros2_plugins;
+using namespace softservo::ros2;
 
 SOFTSERVO_PLUGIN(
     softservo_ros2,

@@ -5,7 +5,7 @@
 #include "sensor_msgs.h"
 #include "wall_clock.hpp"
 
-namespace softservo::ros2_plugins {
+namespace softservo::ros2 {
 
 namespace {
 
@@ -51,4 +51,4 @@ void Ros2Camera::start() {
   frames().wait_first("ros2.camera");
 }
 
-}  // namespace softservo::ros2_plugins
+}  // namespace softservo::ros2

@@ -12,7 +12,7 @@
 #include <memory>
 #include <string>
 
-namespace softservo::ros2_plugins {
+namespace softservo::ros2 {
 
 class Subscription;
 
@@ -29,4 +29,4 @@ class Ros2Camera final : public ros_common::MailboxCamera {
   std::unique_ptr<Subscription> sub_;  // destroyed before the mailbox: no callback after
 };
 
-}  // namespace softservo::ros2_plugins
+}  // namespace softservo::ros2

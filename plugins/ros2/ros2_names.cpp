@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
-namespace softservo::ros2_plugins {
+namespace softservo::ros2 {
 
 std::string topic_name_error(const std::string& name) {
   if (name.empty()) return "a topic name is needed";
@@ -46,4 +46,4 @@ std::uint32_t ros_domain_id(const char* env_value) {
   return static_cast<std::uint32_t>(v);
 }
 
-}  // namespace softservo::ros2_plugins
+}  // namespace softservo::ros2

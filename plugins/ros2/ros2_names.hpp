@@ -15,7 +15,7 @@
 #include <cstdint>
 #include <string>
 
-namespace softservo::ros2_plugins {
+namespace softservo::ros2 {
 
 // "" when `name` is a valid ROS 2 topic name, else why not (the rules of
 // rcl's name validation: only letters, digits, '_' and '/'; no "//", no
@@ -33,4 +33,4 @@ std::string dds_type(const std::string& ros_type);
 // in 0..232 (the largest domain a DDS port mapping allows).
 std::uint32_t ros_domain_id(const char* env_value);
 
-}  // namespace softservo::ros2_plugins
+}  // namespace softservo::ros2

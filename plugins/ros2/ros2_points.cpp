@@ -5,7 +5,7 @@
 #include "ros2_settings.hpp"
 #include "wall_clock.hpp"
 
-namespace softservo::ros2_plugins {
+namespace softservo::ros2 {
 
 namespace {
 
@@ -49,4 +49,4 @@ void Ros2Points::init(const Frame*, const TrackContext&, PointSet& s) {
   points().init("ros2.points", s);
 }
 
-}  // namespace softservo::ros2_plugins
+}  // namespace softservo::ros2

@@ -10,7 +10,7 @@
 #include <memory>
 #include <string>
 
-namespace softservo::ros2_plugins {
+namespace softservo::ros2 {
 
 class Subscription;
 
@@ -27,4 +27,4 @@ class Ros2Points final : public ros_common::MailboxPoints {
   std::unique_ptr<Subscription> sub_;  // destroyed before the mailbox: no callback after
 };
 
-}  // namespace softservo::ros2_plugins
+}  // namespace softservo::ros2

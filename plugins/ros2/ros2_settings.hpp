@@ -5,7 +5,7 @@
 
 #include <string>
 
-namespace softservo::ros2_plugins {
+namespace softservo::ros2 {
 
 // `qos` of a subscribing part: which of ROS 2's profiles it subscribes with
 // (dds_endpoint.hpp). `fallback` is the part's default.
@@ -22,4 +22,4 @@ ParamSpec& declare_qos(SettingsSpec<S>& s, std::string S::*member, const char* f
 // Rejects a topic that is not a valid ROS 2 name, at the key's line.
 void check_topic(const std::string& key, const std::string& topic);
 
-}  // namespace softservo::ros2_plugins
+}  // namespace softservo::ros2

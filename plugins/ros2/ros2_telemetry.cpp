@@ -13,7 +13,7 @@
 
 #include <limits>
 
-namespace softservo::ros2_plugins {
+namespace softservo::ros2 {
 
 namespace {
 
@@ -178,4 +178,4 @@ void Ros2Telemetry::publish(const ros_common::TelemetrySample& s, bool state_cha
   }
 }
 
-}  // namespace softservo::ros2_plugins
+}  // namespace softservo::ros2

@@ -16,7 +16,7 @@
 
 #include <memory>
 
-namespace softservo::ros2_plugins {
+namespace softservo::ros2 {
 
 class Ros2Telemetry final : public ros_common::TelemetryCore {
  public:
@@ -34,4 +34,4 @@ class Ros2Telemetry final : public ros_common::TelemetryCore {
   std::unique_ptr<Link> link_;
 };
 
-}  // namespace softservo::ros2_plugins
+}  // namespace softservo::ros2

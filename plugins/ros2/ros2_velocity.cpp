@@ -9,7 +9,7 @@
 
 #include <string_view>
 
-namespace softservo::ros2_plugins {
+namespace softservo::ros2 {
 
 namespace {
 
@@ -100,4 +100,4 @@ void Ros2VelocityRobot::start() {
   core().start(*link_, "ros2.velocity");
 }
 
-}  // namespace softservo::ros2_plugins
+}  // namespace softservo::ros2

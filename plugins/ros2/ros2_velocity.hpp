@@ -13,7 +13,7 @@
 
 #include <memory>
 
-namespace softservo::ros2_plugins {
+namespace softservo::ros2 {
 
 class Ros2VelocityRobot final : public ros_common::CoreVelocityRobot {
  public:
@@ -29,4 +29,4 @@ class Ros2VelocityRobot final : public ros_common::CoreVelocityRobot {
   std::unique_ptr<Link> link_;
 };
 
-}  // namespace softservo::ros2_plugins
+}  // namespace softservo::ros2

@@ -7,25 +7,25 @@
 
 SOFTSERVO_PLUGIN(
     softservo_sim,
-    softservo::describe<sim::ElasticWorld>(
+    softservo::describe<softservo::sim::ElasticWorld>(
         "sim.elastic", "1.0.0", "simulated scene: neo-Hookean FEM block (quasi-static Newton), grasps, markers, camera",
-        sim::ElasticWorld::params(), {"simulator"}),
-    softservo::describe<sim::SimArm>("sim.arm", "1.0.0",
-                                     "simulated 6-DOF Staubli TX-60 arm, resolved-rate control of its tool point",
-                                     sim::SimArm::params(), {"needs-world"}),
-    softservo::describe<sim::SimRotary>("sim.rotary", "1.0.0",
-                                        "simulated 1-DOF rotary stage holding one end of the object",
-                                        sim::SimRotary::params(), {"needs-world"}),
-    softservo::describe<sim::SimCamera>("sim.camera", "1.0.0",
-                                        "renders the simulated world (textured, z-buffered, 8-bit)",
-                                        sim::SimCamera::params(), {"needs-world"}),
-    softservo::describe<sim::SimTruth>("sim.truth", "1.0.0",
-                                       "ground-truth tracker: exact marker projections of the sim world",
-                                       sim::SimTruth::params(), {"needs-world"}),
-    softservo::describe<sim::SimOutline>(
+        softservo::sim::ElasticWorld::params(), {"simulator"}),
+    softservo::describe<softservo::sim::SimArm>(
+        "sim.arm", "1.0.0", "simulated 6-DOF Staubli TX-60 arm, resolved-rate control of its tool point",
+        softservo::sim::SimArm::params(), {"needs-world"}),
+    softservo::describe<softservo::sim::SimRotary>("sim.rotary", "1.0.0",
+                                                   "simulated 1-DOF rotary stage holding one end of the object",
+                                                   softservo::sim::SimRotary::params(), {"needs-world"}),
+    softservo::describe<softservo::sim::SimCamera>("sim.camera", "1.0.0",
+                                                   "renders the simulated world (textured, z-buffered, 8-bit)",
+                                                   softservo::sim::SimCamera::params(), {"needs-world"}),
+    softservo::describe<softservo::sim::SimTruth>("sim.truth", "1.0.0",
+                                                  "ground-truth tracker: exact marker projections of the sim world",
+                                                  softservo::sim::SimTruth::params(), {"needs-world"}),
+    softservo::describe<softservo::sim::SimOutline>(
         "sim.outline", "1.0.0",
         "ground-truth outline: N points of the body's exact silhouette (or its centre line), ordered as contour",
-        sim::SimOutline::params(), {"needs-world", "outline"}),
-    softservo::describe<sim::SimOracle>(
+        softservo::sim::SimOutline::params(), {"needs-world", "outline"}),
+    softservo::describe<softservo::sim::SimOracle>(
         "sim.oracle", "1.0.0", "exact deformation Jacobian of point features by finite differences of the sim world",
-        sim::SimOracle::params(), {"needs-world"}))
+        softservo::sim::SimOracle::params(), {"needs-world"}))

@@ -35,7 +35,7 @@ double scale_into_limits(VectorRef u, VectorCRef limit) {
 }
 
 Vector per_coordinate(const Params& p, const std::string& key, int m) {
-  const Doubles v = settings_detail::Access::numbers(p, key);
+  const Doubles v = detail::Access::numbers(p, key);
   if (v.size() == 1) return Vector::Constant(m, v[0]);
   if (static_cast<int>(v.size()) != m)
     throw ConfigError(key,

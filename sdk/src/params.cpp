@@ -176,8 +176,8 @@ std::string ParamSpec::check(const Value& v) const {
 }
 
 // The deprecated readers are the settings struct's reader, by name.
-double Params::get_double(const std::string& name) const { return settings_detail::Access::number(*this, name); }
+double Params::get_double(const std::string& name) const { return detail::Access::number(*this, name); }
 
-Doubles Params::get_doubles(const std::string& name) const { return settings_detail::Access::numbers(*this, name); }
+Doubles Params::get_doubles(const std::string& name) const { return detail::Access::numbers(*this, name); }
 
 }  // namespace softservo

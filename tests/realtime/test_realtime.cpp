@@ -24,7 +24,7 @@ TEST_CASE("triple buffer: the consumer only ever sees whole, newer values") {
   struct Pair {
     long a = 0, b = 0;
   };
-  rt::TripleBuffer<Pair> buf(Pair{});
+  softservo::host::rt::TripleBuffer<Pair> buf(Pair{});
   std::atomic<bool> done{false};
   std::thread producer([&] {
     for (long i = 1; i <= 200000; ++i) {

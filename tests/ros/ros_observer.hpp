@@ -31,8 +31,8 @@ class CommandRecorder {
     }
   };
   CommandRecorder(const std::string& topic, bool twist) {
-    ros_plugins::ensure_node(10.0, "test");
-    ros::NodeHandle nh;
+    softservo::ros::ensure_node(10.0, "test");
+    ::ros::NodeHandle nh;
     if (twist)
       sub_ =
           nh.subscribe<geometry_msgs::TwistStamped>(topic, 100, [this](const geometry_msgs::TwistStamped::ConstPtr& m) {
@@ -64,7 +64,7 @@ class CommandRecorder {
     std::lock_guard<std::mutex> lock(mutex_);
     seen_.push_back({now_s(), std::move(v)});
   }
-  ros::Subscriber sub_;
+  ::ros::Subscriber sub_;
   std::mutex mutex_;
   std::vector<Seen> seen_;
 };

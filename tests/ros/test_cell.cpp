@@ -82,7 +82,7 @@ bool ready() {
     MESSAGE("roscore did not start: " << shared_core().log());
     return false;
   }
-  softservo::ros_plugins::ensure_node(10.0, "test");
+  softservo::ros::ensure_node(10.0, "test");
   return true;
 }
 
@@ -93,17 +93,17 @@ TEST_CASE("the cell converges over ROS; its own ros.telemetry publishes while it
   Cell cell("converge");
   REQUIRE_MESSAGE(cell.node_ready(), cell.node->log());
   // The run's telemetry, as rqt_plot would see it.
-  ros::NodeHandle nh;
+  ::ros::NodeHandle nh;
   std::mutex mutex;
   std::vector<double> H;
   std::vector<std::string> states;
   std::string topics_during;
-  ros::Subscriber h_sub =
+  ::ros::Subscriber h_sub =
       nh.subscribe<std_msgs::Float64>("/softservo/telemetry/H", 100, [&](const std_msgs::Float64::ConstPtr& m) {
         std::lock_guard<std::mutex> lock(mutex);
         H.push_back(m->data);
       });
-  ros::Subscriber state_sub =
+  ::ros::Subscriber state_sub =
       nh.subscribe<std_msgs::String>("/softservo/telemetry/state", 10, [&](const std_msgs::String::ConstPtr& m) {
         std::lock_guard<std::mutex> lock(mutex);
         states.push_back(m->data);
@@ -112,7 +112,7 @@ TEST_CASE("the cell converges over ROS; its own ros.telemetry publishes while it
   long overlays = 0;
   unsigned overlay_width = 0, overlay_height = 0;
   std::string overlay_encoding;
-  ros::Subscriber overlay_sub =
+  ::ros::Subscriber overlay_sub =
       nh.subscribe<sensor_msgs::Image>("/softservo/telemetry/overlay", 10, [&](const sensor_msgs::Image::ConstPtr& m) {
         std::lock_guard<std::mutex> lock(mutex);
         ++overlays;

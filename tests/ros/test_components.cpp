@@ -70,7 +70,7 @@ bool ready() {
     MESSAGE("roscore did not start: " << shared_core().log());
     return false;
   }
-  ros_plugins::ensure_node(10.0, "test");
+  softservo::ros::ensure_node(10.0, "test");
   return true;
 }
 
@@ -78,23 +78,23 @@ bool ready() {
 
 TEST_CASE("ros.camera: frames with their stamp, and no frame within timeout is a fault") {
   REQUIRE(ready());
-  ros::NodeHandle nh;
+  ::ros::NodeHandle nh;
   image_transport::ImageTransport it(nh);
   image_transport::Publisher pub = it.advertise("/t/camera", 2);
   const cv::Mat img(48, 64, CV_8UC1, cv::Scalar(90));
   Repeater cam(30.0, [&] {
     std_msgs::Header h;
-    h.stamp = ros::Time::now() - ros::Duration(0.02);  // taken 20 ms before it was sent
+    h.stamp = ::ros::Time::now() - ::ros::Duration(0.02);  // taken 20 ms before it was sent
     pub.publish(cv_bridge::CvImage(h, "mono8", img).toImageMsg());
   });
-  Params p = defaults(ros_plugins::RosCamera::params());
+  Params p = defaults(softservo::ros::RosCamera::params());
   p.set("topic", std::string("/t/camera"));
   p.set("timeout", 0.3);
   p.set("transport", std::string("raw"));
   p.set("encoding", std::string("auto"));
   p.set("stamp", std::string("header"));
   p.set("master_timeout", 5.0);
-  ros_plugins::RosCamera camera(context(p));
+  softservo::ros::RosCamera camera(context(p));
   camera.start();
   CHECK(camera.width() == 64);
   CHECK(camera.height() == 48);
@@ -128,7 +128,7 @@ namespace {
 
 Params velocity_params(const std::string& cmd, const std::string& state, const std::string& cmd_type,
                        const std::string& state_type, Strings axes) {
-  Params p = defaults(ros_plugins::RosVelocityRobot::params());
+  Params p = defaults(softservo::ros::RosVelocityRobot::params());
   p.set("command_topic", cmd);
   p.set("command_type", cmd_type);
   p.set("state_topic", state);
@@ -149,8 +149,8 @@ Params velocity_params(const std::string& cmd, const std::string& state, const s
 
 TEST_CASE("ros.velocity (twist, pose): stale state is a fault with zero velocity published; NaN refused") {
   REQUIRE(ready());
-  ros::NodeHandle nh;
-  ros::Publisher pose = nh.advertise<geometry_msgs::PoseStamped>("/t/pose", 4);
+  ::ros::NodeHandle nh;
+  ::ros::Publisher pose = nh.advertise<geometry_msgs::PoseStamped>("/t/pose", 4);
   CommandRecorder cmds("/t/cmd_vel", true);
   Repeater state(100.0, [&] {
     geometry_msgs::PoseStamped m;
@@ -160,7 +160,7 @@ TEST_CASE("ros.velocity (twist, pose): stale state is a fault with zero velocity
     m.pose.orientation.w = 1.0;
     pose.publish(m);
   });
-  ros_plugins::RosVelocityRobot robot(
+  softservo::ros::RosVelocityRobot robot(
       context(velocity_params("/t/cmd_vel", "/t/pose", "twist", "pose", {"x", "-y", "z"})));
   robot.start();
   Vector x(3);
@@ -203,8 +203,8 @@ TEST_CASE("ros.velocity (twist, pose): stale state is a fault with zero velocity
 
 TEST_CASE("ros.velocity (float64_array, joint_state): joints by name, data by index, watchdog") {
   REQUIRE(ready());
-  ros::NodeHandle nh;
-  ros::Publisher joints = nh.advertise<sensor_msgs::JointState>("/t/joint_states", 4);
+  ::ros::NodeHandle nh;
+  ::ros::Publisher joints = nh.advertise<sensor_msgs::JointState>("/t/joint_states", 4);
   CommandRecorder cmds("/t/group_velocity/command", false);
   Repeater state(100.0, [&] {
     sensor_msgs::JointState m;
@@ -216,7 +216,7 @@ TEST_CASE("ros.velocity (float64_array, joint_state): joints by name, data by in
                              {"wrist", "-shoulder"});
   p.set("command_indices", Ints{2, 0});
   p.set("command_size", std::int64_t{3});
-  ros_plugins::RosVelocityRobot robot(context(p));
+  softservo::ros::RosVelocityRobot robot(context(p));
   robot.start();
   Vector x(2);
   robot.read(x);
@@ -243,7 +243,7 @@ TEST_CASE("ros.velocity: start() without state is an error naming the topic") {
   REQUIRE(ready());
   Params p = velocity_params("/t/nobody/cmd", "/t/nobody/pose", "twist", "pose", {"x"});
   p.set("start_timeout", 0.3);
-  ros_plugins::RosVelocityRobot robot(context(p));
+  softservo::ros::RosVelocityRobot robot(context(p));
   try {
     robot.start();
     FAIL("start() did not throw");
@@ -255,8 +255,8 @@ TEST_CASE("ros.velocity: start() without state is an error naming the topic") {
 
 TEST_CASE("ros.points: points by index, NaN invalid, no message within timeout invalidates all") {
   REQUIRE(ready());
-  ros::NodeHandle nh;
-  ros::Publisher pub = nh.advertise<geometry_msgs::PolygonStamped>("/t/points", 4);
+  ::ros::NodeHandle nh;
+  ::ros::Publisher pub = nh.advertise<geometry_msgs::PolygonStamped>("/t/points", 4);
   Repeater perception(50.0, [&] {
     geometry_msgs::PolygonStamped m;
     geometry_msgs::Point32 a, b, c;
@@ -264,12 +264,12 @@ TEST_CASE("ros.points: points by index, NaN invalid, no message within timeout i
     m.polygon.points = {a, b, c};
     pub.publish(m);
   });
-  Params p = defaults(ros_plugins::RosPoints::params());
+  Params p = defaults(softservo::ros::RosPoints::params());
   p.set("topic", std::string("/t/points"));
   p.set("count", std::int64_t{0});
   p.set("timeout", 0.2);
   p.set("master_timeout", 5.0);
-  ros_plugins::RosPoints tracker(context(p));
+  softservo::ros::RosPoints tracker(context(p));
   CHECK(tracker.point_count() == -1);
   PointSet s;
   tracker.init(nullptr, TrackContext{0.0, empty_vector()}, s);
@@ -288,7 +288,7 @@ TEST_CASE("ros.points: points by index, NaN invalid, no message within timeout i
 
 TEST_CASE("ros.telemetry: the view's values on their topics, the state sequence, the overlay; on_cycle never waits") {
   REQUIRE(ready());
-  ros::NodeHandle nh;
+  ::ros::NodeHandle nh;
   std::mutex mutex;
   std::vector<std::string> states;
   std_msgs::Float64MultiArray last_A, last_err;
@@ -325,14 +325,14 @@ TEST_CASE("ros.telemetry: the view's values on their topics, the state sequence,
         ++overlays;
         overlay_width = m->width;
       });
-  Params p = defaults(ros_plugins::RosTelemetry::params());
+  Params p = defaults(softservo::ros::RosTelemetry::params());
   p.set("ns", std::string("/t/telemetry"));
   p.set("image_points", Ints{0});
   p.set("rate", 1000.0);  // every cycle of a 4 ms loop
   p.set("overlay", true);
   p.set("master_timeout", 5.0);
   p.set("linger", 0.3);
-  ros_plugins::RosTelemetry tel(context(p));
+  softservo::ros::RosTelemetry tel(context(p));
   CHECK(tel.wants_overlay());
   CHECK_FALSE(tel.wants_frame());
 

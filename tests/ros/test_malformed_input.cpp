@@ -61,12 +61,12 @@ bool ready() {
     MESSAGE("roscore did not start: " << shared_core().log());
     return false;
   }
-  ros_plugins::ensure_node(10.0, "test");
+  softservo::ros::ensure_node(10.0, "test");
   return true;
 }
 
 // A header stamp `offset` s from now.
-ros::Time stamp_in(double offset) { return ros::Time::now() + ros::Duration(offset); }
+::ros::Time stamp_in(double offset) { return ::ros::Time::now() + ::ros::Duration(offset); }
 
 struct ImageSpec {
   std::uint32_t width = 64, height = 48, step = 64;
@@ -117,14 +117,14 @@ const std::vector<std::array<float, 2>> kGoodPoints{{300, 200}, {310, 210}, {320
 // The host, its robot on the test's topics, and what it commanded.
 struct HostRun {
   std::string dir;
-  ros::Publisher pose_pub;
+  ::ros::Publisher pose_pub;
   CommandRecorder cmds{kMalformedCommands, true};
   Repeater state;
   std::unique_ptr<rostest::ChildProcess> host;
 
   HostRun(const std::string& name, bool camera)
       : dir(shared_core().dir() + "/malformed/" + name),
-        pose_pub(ros::NodeHandle().advertise<geometry_msgs::PoseStamped>(kMalformedPose, 4)),
+        pose_pub(::ros::NodeHandle().advertise<geometry_msgs::PoseStamped>(kMalformedPose, 4)),
         state(100.0, [this] { pose_pub.publish(pose({})); }) {
     fs::create_directories(dir);
     std::ofstream(dir + "/pipeline.toml") << malformed_input_pipeline("ros", camera);
@@ -181,7 +181,7 @@ TEST_CASE("ros.camera in the host: each malformed image stops the run on a fault
       {"future", {64, 48, 64, "mono8", 64 * 48, 5.0}, "in the future (max_stamp_lead 0.1 s)"},
       {"old", {64, 48, 64, "mono8", 64 * 48, -5.0}, "s old (max_stamp_age 1 s)"},
   };
-  ros::Publisher camera = ros::NodeHandle().advertise<sensor_msgs::Image>(kMalformedCamera, 4);
+  ::ros::Publisher camera = ::ros::NodeHandle().advertise<sensor_msgs::Image>(kMalformedCamera, 4);
   for (const Case& c : cases) {
     const std::string name = c.name;
     CAPTURE(name);
@@ -210,7 +210,7 @@ TEST_CASE("ros.points in the host: each malformed message stops the run on a fau
       {"future", kGoodPoints, 5.0, "in the future"},
       {"old", kGoodPoints, -5.0, "s old"},
   };
-  ros::Publisher points = ros::NodeHandle().advertise<geometry_msgs::PolygonStamped>(kMalformedPoints, 4);
+  ::ros::Publisher points = ::ros::NodeHandle().advertise<geometry_msgs::PolygonStamped>(kMalformedPoints, 4);
   for (const Case& c : cases) {
     const std::string name = c.name;
     CAPTURE(name);
@@ -226,7 +226,7 @@ TEST_CASE("ros.points in the host: each malformed message stops the run on a fau
 
 TEST_CASE("ros.velocity in the host: a malformed state stops the run on the robot's fault, zero velocity last") {
   REQUIRE(ready());
-  ros::Publisher points = ros::NodeHandle().advertise<geometry_msgs::PolygonStamped>(kMalformedPoints, 4);
+  ::ros::Publisher points = ::ros::NodeHandle().advertise<geometry_msgs::PolygonStamped>(kMalformedPoints, 4);
   Repeater perception(50.0, [&] { points.publish(polygon(kGoodPoints, 0.0)); });
   HostRun run("velocity-nan", false);
   REQUIRE(run.moving());
@@ -243,7 +243,7 @@ TEST_CASE("ros.velocity: each malformed state is refused by command() with the r
   REQUIRE(ready());
   const auto context = [](Strings axes, const std::string& state_type) {
     Context c;
-    for (const auto& s : ros_plugins::RosVelocityRobot::params())
+    for (const auto& s : softservo::ros::RosVelocityRobot::params())
       if (s.default_value()) c.params.set(s.name(), *s.default_value());
     const bool joints = state_type == "joint_state";
     c.params.set("command_topic", std::string(joints ? "/v/commands" : "/v/cmd_vel"));
@@ -255,7 +255,7 @@ TEST_CASE("ros.velocity: each malformed state is refused by command() with the r
     c.period = 0.004;
     return c;
   };
-  const auto run_case = [](ros_plugins::RosVelocityRobot& robot, CommandRecorder& cmds, Repeater& good,
+  const auto run_case = [](softservo::ros::RosVelocityRobot& robot, CommandRecorder& cmds, Repeater& good,
                            const std::function<void()>& publish_bad, const char* reason, const char* topic) {
     robot.start();
     Vector u(2);
@@ -278,7 +278,7 @@ TEST_CASE("ros.velocity: each malformed state is refused by command() with the r
   };
   const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
   {
-    ros::Publisher pub = ros::NodeHandle().advertise<geometry_msgs::PoseStamped>("/v/pose", 4);
+    ::ros::Publisher pub = ::ros::NodeHandle().advertise<geometry_msgs::PoseStamped>("/v/pose", 4);
     CommandRecorder cmds("/v/cmd_vel", true);
     struct Case {
       const char* name;
@@ -297,12 +297,12 @@ TEST_CASE("ros.velocity: each malformed state is refused by command() with the r
       const std::string name = c.name;
       CAPTURE(name);
       Repeater good(100.0, [&] { pub.publish(pose({})); });
-      ros_plugins::RosVelocityRobot robot(context({"x", "rz"}, "pose"));
+      softservo::ros::RosVelocityRobot robot(context({"x", "rz"}, "pose"));
       run_case(
           robot, cmds, good, [&] { pub.publish(pose(c.pose)); }, c.reason, "/v/pose");
     }
   }
-  ros::Publisher pub = ros::NodeHandle().advertise<sensor_msgs::JointState>("/v/joint_states", 4);
+  ::ros::Publisher pub = ::ros::NodeHandle().advertise<sensor_msgs::JointState>("/v/joint_states", 4);
   CommandRecorder cmds("/v/commands", false);
   struct JointCase {
     const char* name;
@@ -331,7 +331,7 @@ TEST_CASE("ros.velocity: each malformed state is refused by command() with the r
     const std::string name = c.name;
     CAPTURE(name);
     Repeater good(100.0, [&] { pub.publish(joints(nullptr)); });
-    ros_plugins::RosVelocityRobot robot(context({"shoulder", "elbow"}, "joint_state"));
+    softservo::ros::RosVelocityRobot robot(context({"shoulder", "elbow"}, "joint_state"));
     run_case(
         robot, cmds, good, [&] { pub.publish(joints(&c)); }, c.reason, "/v/joint_states");
   }

@@ -44,7 +44,7 @@ class Recorder {
     double t;
     T v;
   };
-  Recorder(const dds_topic_descriptor_t* type, const std::string& topic, ros2_plugins::Qos qos,
+  Recorder(const dds_topic_descriptor_t* type, const std::string& topic, softservo::ros2::Qos qos,
            std::function<T(const void*)> convert)
       : sub_(
             type, topic, qos,
@@ -72,7 +72,7 @@ class Recorder {
  private:
   std::mutex mutex_;
   std::vector<Seen> seen_;
-  ros2_plugins::Subscription sub_;
+  softservo::ros2::Subscription sub_;
 };
 
 inline bool all_zero(const std::vector<double>& v) {

@@ -26,7 +26,7 @@
 #include <filesystem>
 
 using namespace softservo::ros2test;
-using softservo::ros2_plugins::Qos;
+using softservo::ros2::Qos;
 namespace fs = std::filesystem;
 
 namespace {

@@ -22,8 +22,8 @@
 
 using namespace softservo;
 using namespace softservo::ros2test;
-using softservo::ros2_plugins::Publication;
-using softservo::ros2_plugins::Qos;
+using softservo::ros2::Publication;
+using softservo::ros2::Qos;
 
 namespace {
 
@@ -49,14 +49,14 @@ TEST_CASE("ros2.camera: frames with their stamp (sensor-data QoS), and no frame 
   char enc[] = "mono8", frame[] = "cam";
   Repeater cam(30.0, [&] {
     sensor_msgs_msg_dds__Image_ m{};
-    ros2_plugins::set_stamp(m.header.stamp, wall() - 0.02);  // taken 20 ms before it was sent
+    softservo::ros2::set_stamp(m.header.stamp, wall() - 0.02);  // taken 20 ms before it was sent
     m.header.frame_id = frame;
     m.width = 64, m.height = 48, m.step = 64, m.encoding = enc;
-    ros2_plugins::view(m.data, pixels.data(), pixels.size());
+    softservo::ros2::view(m.data, pixels.data(), pixels.size());
     pub.write(&m);
   });
-  ros2_plugins::Ros2Camera camera(
-      context(ros2_plugins::Ros2Camera::params(), {{"topic", std::string("/t/camera")}, {"timeout", 0.3}}));
+  softservo::ros2::Ros2Camera camera(
+      context(softservo::ros2::Ros2Camera::params(), {{"topic", std::string("/t/camera")}, {"timeout", 0.3}}));
   camera.start();
   CHECK(camera.width() == 64);
   CHECK(camera.height() == 48);
@@ -88,8 +88,8 @@ TEST_CASE("ros2.camera: frames with their stamp (sensor-data QoS), and no frame 
 
 TEST_CASE("ros2.camera: no publisher is an error naming the topic") {
   ready();
-  ros2_plugins::Ros2Camera camera(
-      context(ros2_plugins::Ros2Camera::params(), {{"topic", std::string("/t/nobody")}, {"timeout", 0.2}}));
+  softservo::ros2::Ros2Camera camera(
+      context(softservo::ros2::Ros2Camera::params(), {{"topic", std::string("/t/nobody")}, {"timeout", 0.2}}));
   CHECK_THROWS_WITH(camera.start(), doctest::Contains("/t/nobody"));
 }
 
@@ -120,11 +120,11 @@ TEST_CASE("ros2.velocity (twist, pose): stale state is a fault with zero velocit
     m.pose.orientation.w = 1.0;
     pose.write(&m);
   });
-  ros2_plugins::Ros2VelocityRobot robot(
-      context(ros2_plugins::Ros2VelocityRobot::params(), {{"command_topic", std::string("/t/cmd_vel")},
-                                                          {"state_topic", std::string("/t/pose")},
-                                                          {"axes", Strings{"x", "-y", "z"}},
-                                                          {"max_velocity", 1.0}}));
+  softservo::ros2::Ros2VelocityRobot robot(
+      context(softservo::ros2::Ros2VelocityRobot::params(), {{"command_topic", std::string("/t/cmd_vel")},
+                                                             {"state_topic", std::string("/t/pose")},
+                                                             {"axes", Strings{"x", "-y", "z"}},
+                                                             {"max_velocity", 1.0}}));
   robot.start();
   Vector x(3);
   robot.read(x);
@@ -174,18 +174,18 @@ TEST_CASE("ros2.velocity (float64_array, joint_state): joints by name, data by i
     double q[3] = {1.0, 2.0, 3.0};
     sensor_msgs_msg_dds__JointState_ m{};
     m.header.frame_id = empty;
-    ros2_plugins::view(m.name, names, 3);
-    ros2_plugins::view(m.position, q, 3);
+    softservo::ros2::view(m.name, names, 3);
+    softservo::ros2::view(m.position, q, 3);
     joints.write(&m);
   });
-  ros2_plugins::Ros2VelocityRobot robot(context(ros2_plugins::Ros2VelocityRobot::params(),
-                                                {{"command_topic", std::string("/t/forward_velocity/commands")},
-                                                 {"command_type", std::string("float64_array")},
-                                                 {"state_topic", std::string("/t/joint_states")},
-                                                 {"state_type", std::string("joint_state")},
-                                                 {"axes", Strings{"wrist", "-shoulder"}},
-                                                 {"command_indices", Ints{2, 0}},
-                                                 {"command_size", std::int64_t{3}}}));
+  softservo::ros2::Ros2VelocityRobot robot(context(softservo::ros2::Ros2VelocityRobot::params(),
+                                                   {{"command_topic", std::string("/t/forward_velocity/commands")},
+                                                    {"command_type", std::string("float64_array")},
+                                                    {"state_topic", std::string("/t/joint_states")},
+                                                    {"state_type", std::string("joint_state")},
+                                                    {"axes", Strings{"wrist", "-shoulder"}},
+                                                    {"command_indices", Ints{2, 0}},
+                                                    {"command_size", std::int64_t{3}}}));
   robot.start();
   Vector x(2);
   robot.read(x);
@@ -205,15 +205,15 @@ TEST_CASE("ros2.velocity (float64_array, joint_state): joints by name, data by i
 
 TEST_CASE("ros2.velocity: start() without state is an error naming the topic; a bad topic name a config error") {
   ready();
-  ros2_plugins::Ros2VelocityRobot robot(
-      context(ros2_plugins::Ros2VelocityRobot::params(), {{"command_topic", std::string("/t/nobody/cmd")},
-                                                          {"state_topic", std::string("/t/nobody/pose")},
-                                                          {"axes", Strings{"x"}},
-                                                          {"start_timeout", 0.3}}));
+  softservo::ros2::Ros2VelocityRobot robot(
+      context(softservo::ros2::Ros2VelocityRobot::params(), {{"command_topic", std::string("/t/nobody/cmd")},
+                                                             {"state_topic", std::string("/t/nobody/pose")},
+                                                             {"axes", Strings{"x"}},
+                                                             {"start_timeout", 0.3}}));
   CHECK_THROWS_WITH(robot.start(), doctest::Contains("/t/nobody/pose"));
   CHECK(robot.stop().is_ok());  // never commanded
-  CHECK_THROWS_AS(ros2_plugins::Ros2VelocityRobot(context(ros2_plugins::Ros2VelocityRobot::params(),
-                                                          {{"command_topic", std::string("/t/bad-name")}})),
+  CHECK_THROWS_AS(softservo::ros2::Ros2VelocityRobot(context(softservo::ros2::Ros2VelocityRobot::params(),
+                                                             {{"command_topic", std::string("/t/bad-name")}})),
                   ConfigError);
 }
 
@@ -225,11 +225,11 @@ TEST_CASE("ros2.points: points by index, NaN invalid, no message within timeout 
     geometry_msgs_msg_dds__PolygonStamped_ m{};
     char empty[] = "";
     m.header.frame_id = empty;
-    ros2_plugins::view(m.polygon.points, p, 3);
+    softservo::ros2::view(m.polygon.points, p, 3);
     pub.write(&m);
   });
-  ros2_plugins::Ros2Points tracker(
-      context(ros2_plugins::Ros2Points::params(), {{"topic", std::string("/t/points")}, {"timeout", 0.2}}));
+  softservo::ros2::Ros2Points tracker(
+      context(softservo::ros2::Ros2Points::params(), {{"topic", std::string("/t/points")}, {"timeout", 0.2}}));
   CHECK(tracker.point_count() == -1);
   PointSet s;
   tracker.init(nullptr, TrackContext{0.0, empty_vector()}, s);
@@ -272,11 +272,12 @@ TEST_CASE("ros2.telemetry: the view's values on their topics, markers, the overl
   auto text = [](const void* s) { return std::string(static_cast<const std_msgs_msg_dds__String_*>(s)->data); };
   auto states = std::make_unique<Recorder<std::string>>(&std_msgs_msg_dds__String__desc, "/t/telemetry/state",
                                                         Qos::Default, text);
-  ros2_plugins::Ros2Telemetry tel(context(ros2_plugins::Ros2Telemetry::params(), {{"ns", std::string("/t/telemetry")},
-                                                                                  {"rate", 1000.0},
-                                                                                  {"overlay", true},
-                                                                                  {"image_points", Ints{0}},
-                                                                                  {"linger", 0.3}}));
+  softservo::ros2::Ros2Telemetry tel(
+      context(softservo::ros2::Ros2Telemetry::params(), {{"ns", std::string("/t/telemetry")},
+                                                         {"rate", 1000.0},
+                                                         {"overlay", true},
+                                                         {"image_points", Ints{0}},
+                                                         {"linger", 0.3}}));
   CHECK(tel.wants_overlay());
   const int m = 2;
   Vector eta = Vector::Constant(m, 5.0), e = Vector::Constant(m, 1.0), target = Vector::Constant(m, 4.0);

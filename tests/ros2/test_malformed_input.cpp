@@ -24,8 +24,8 @@
 
 using namespace softservo;
 using namespace softservo::ros2test;
-using softservo::ros2_plugins::Publication;
-using softservo::ros2_plugins::Qos;
+using softservo::ros2::Publication;
+using softservo::ros2::Qos;
 namespace fs = std::filesystem;
 namespace rt = softservo::rostest;
 
@@ -51,22 +51,22 @@ struct ImageSpec {
 void publish_image(Publication& pub, const ImageSpec& spec) {
   static std::vector<std::uint8_t> pixels(64 * 48 * 4, 90);
   sensor_msgs_msg_dds__Image_ m{};
-  ros2_plugins::set_stamp(m.header.stamp, wall() + spec.stamp_offset);
+  softservo::ros2::set_stamp(m.header.stamp, wall() + spec.stamp_offset);
   char frame[] = "camera";
   m.header.frame_id = frame;
   std::string encoding = spec.encoding;
   m.width = spec.width, m.height = spec.height, m.step = spec.step;
   m.encoding = encoding.data();
-  ros2_plugins::view(m.data, pixels.data(), std::min(spec.bytes, pixels.size()));
+  softservo::ros2::view(m.data, pixels.data(), std::min(spec.bytes, pixels.size()));
   pub.write(&m);
 }
 
 void publish_points(Publication& pub, std::vector<geometry_msgs_msg_dds__Point32_> p, double stamp_offset) {
   geometry_msgs_msg_dds__PolygonStamped_ m{};
-  ros2_plugins::set_stamp(m.header.stamp, wall() + stamp_offset);
+  softservo::ros2::set_stamp(m.header.stamp, wall() + stamp_offset);
   char empty[] = "";
   m.header.frame_id = empty;
-  ros2_plugins::view(m.polygon.points, p.data(), p.size());
+  softservo::ros2::view(m.polygon.points, p.data(), p.size());
   pub.write(&m);
 }
 
@@ -78,7 +78,7 @@ struct PoseSpec {
 
 void publish_pose(Publication& pub, const PoseSpec& spec) {
   geometry_msgs_msg_dds__PoseStamped_ m{};
-  ros2_plugins::set_stamp(m.header.stamp, wall() + spec.stamp_offset);
+  softservo::ros2::set_stamp(m.header.stamp, wall() + spec.stamp_offset);
   char frame[] = "base";
   m.header.frame_id = frame;
   m.pose.position = {spec.position[0], spec.position[1], spec.position[2]};
@@ -230,7 +230,7 @@ TEST_CASE("ros2.velocity: each malformed state is refused by command() with the 
   ready();
   const auto context = [](Strings axes, const char* state_type) {
     Context c;
-    for (const auto& s : ros2_plugins::Ros2VelocityRobot::params())
+    for (const auto& s : softservo::ros2::Ros2VelocityRobot::params())
       if (s.default_value()) c.params.set(s.name(), *s.default_value());
     const bool joints = std::string(state_type) == "joint_state";
     c.params.set("command_topic", std::string(joints ? "/v/commands" : "/v/cmd_vel"));
@@ -267,7 +267,7 @@ TEST_CASE("ros2.velocity: each malformed state is refused by command() with the 
       Repeater state(100.0, [&] {
         if (good) publish_pose(pose, {});
       });
-      ros2_plugins::Ros2VelocityRobot robot(context({"x", "rz"}, "pose"));
+      softservo::ros2::Ros2VelocityRobot robot(context({"x", "rz"}, "pose"));
       robot.start();
       Vector u(2);
       u << 0.1, 0.1;
@@ -312,12 +312,12 @@ TEST_CASE("ros2.velocity: each malformed state is refused by command() with the 
     char* names[2] = {a, b};
     double q[3] = {c ? c->first_position : 1.0, 2.0, 3.0}, v[3] = {0, 0, 0}, e[3] = {0, 0, 0};
     sensor_msgs_msg_dds__JointState_ m{};
-    ros2_plugins::set_stamp(m.header.stamp, wall() + (c ? c->stamp_offset : 0.0));
+    softservo::ros2::set_stamp(m.header.stamp, wall() + (c ? c->stamp_offset : 0.0));
     m.header.frame_id = empty;
-    ros2_plugins::view(m.name, names, 2);
-    ros2_plugins::view(m.position, q, c ? c->positions : 2);
-    ros2_plugins::view(m.velocity, v, c ? c->velocities : 0);
-    ros2_plugins::view(m.effort, e, c ? c->efforts : 0);
+    softservo::ros2::view(m.name, names, 2);
+    softservo::ros2::view(m.position, q, c ? c->positions : 2);
+    softservo::ros2::view(m.velocity, v, c ? c->velocities : 0);
+    softservo::ros2::view(m.effort, e, c ? c->efforts : 0);
     joints.write(&m);
   };
   for (const JointCase& c : cases) {
@@ -327,7 +327,7 @@ TEST_CASE("ros2.velocity: each malformed state is refused by command() with the 
     Repeater state(100.0, [&] {
       if (good) publish_joints(nullptr);
     });
-    ros2_plugins::Ros2VelocityRobot robot(context({"shoulder", "elbow"}, "joint_state"));
+    softservo::ros2::Ros2VelocityRobot robot(context({"shoulder", "elbow"}, "joint_state"));
     robot.start();
     Vector u(2);
     u << 0.1, 0.1;

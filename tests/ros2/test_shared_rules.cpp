@@ -214,7 +214,7 @@ TEST_CASE("markers: pixels on their viewing ray in the camera frame; targets and
 }
 
 TEST_CASE("ROS 2 names: rt/ topics, dds_ types, name rules, ROS_DOMAIN_ID") {
-  using namespace softservo::ros2_plugins;
+  using namespace softservo::ros2;
   CHECK(dds_topic("/sim/camera/image") == "rt/sim/camera/image");
   CHECK(dds_topic("chatter") == "rt/chatter");
   CHECK(dds_type("sensor_msgs/msg/Image") == "sensor_msgs::msg::dds_::Image_");

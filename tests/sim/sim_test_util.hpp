@@ -21,7 +21,7 @@ inline softservo::Context context(const std::vector<softservo::ParamSpec>& specs
                                   std::initializer_list<std::pair<const char*, softservo::Value>> set = {},
                                   softservo::World* world = nullptr, int task_dim = 0) {
   softservo::Context c;
-  c.params = sim::default_params(specs);
+  c.params = softservo::sim::default_params(specs);
   for (const auto& [k, v] : set) c.params.set(k, v);
   c.world = world;
   c.task_dim = task_dim;
@@ -32,8 +32,8 @@ inline softservo::Context context(const std::vector<softservo::ParamSpec>& specs
 // A 120 × 60 × 3 mm tet10 sheet (16 × 2 × 1 cells) lying on a table at
 // z = 0.20, held at its x- face only (no clamp, no markers): lifting the
 // grasp peels it off step by step, so the contact set changes.
-inline sim::BodyConfig peeling_sheet() {
-  using namespace sim;
+inline softservo::sim::BodyConfig peeling_sheet() {
+  using namespace softservo::sim;
   BodyConfig c;
   c.origin = {0.40, -0.03, 0.20};
   c.size = {0.12, 0.06, 0.003};
@@ -50,9 +50,9 @@ inline sim::BodyConfig peeling_sheet() {
   return c;
 }
 
-inline std::unique_ptr<sim::ElasticWorld> world(
+inline std::unique_ptr<softservo::sim::ElasticWorld> world(
     std::initializer_list<std::pair<const char*, softservo::Value>> set = {}) {
-  return std::make_unique<sim::ElasticWorld>(context(sim::ElasticWorld::params(), set));
+  return std::make_unique<softservo::sim::ElasticWorld>(context(softservo::sim::ElasticWorld::params(), set));
 }
 
 // Tip deflection of a clamped bar (clamped at x-, load P along -z spread
@@ -62,9 +62,9 @@ inline std::unique_ptr<sim::ElasticWorld> world(
 // nodes, none on the corners). Mean over the tip face's nodes. Optionally
 // reports the free dofs and the solve time.
 inline double cantilever_tip(std::array<int, 3> cells, double L, double h, double E, double nu, double P,
-                             sim::ElementType element = sim::ElementType::Tet4, int* dofs = nullptr,
-                             double* seconds = nullptr) {
-  using namespace sim;
+                             softservo::sim::ElementType element = softservo::sim::ElementType::Tet4,
+                             int* dofs = nullptr, double* seconds = nullptr) {
+  using namespace softservo::sim;
   BodyConfig c;
   c.origin = Eigen::Vector3d::Zero();
   c.size = {L, h, h};

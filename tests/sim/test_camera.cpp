@@ -15,7 +15,7 @@
 #include <memory>
 #include <utility>
 
-using namespace sim;
+using namespace softservo::sim;
 
 namespace {
 

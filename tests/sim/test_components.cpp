@@ -5,7 +5,7 @@
 
 #include <cstring>
 
-using namespace sim;
+using namespace softservo::sim;
 
 TEST_CASE("every parameter is documented; contract keys exist") {
   for (const auto* specs : {new auto(ElasticWorld::params()), new auto(SimArm::params()), new auto(SimRotary::params()),

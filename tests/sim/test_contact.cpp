@@ -10,7 +10,7 @@
 
 #include <cmath>
 
-using namespace sim;
+using namespace softservo::sim;
 
 namespace {
 

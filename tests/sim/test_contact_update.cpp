@@ -15,7 +15,7 @@
 #include <random>
 #include <vector>
 
-using namespace sim;
+using namespace softservo::sim;
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include <set>
 #include <stdexcept>
 
-using namespace sim;
+using namespace softservo::sim;
 
 TEST_CASE("grasp region names: 6 faces and 12 edges, each parsed back to itself") {
   const auto& names = grasp_region_names();

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
-using namespace sim;
+using namespace softservo::sim;
 
 TEST_CASE("TX-60 forward kinematics: straight up at q = 0") {
   ArmKinematics k;

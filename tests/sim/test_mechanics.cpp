@@ -14,7 +14,7 @@
 #include <cstring>
 #include <ctime>
 
-using namespace sim;
+using namespace softservo::sim;
 
 TEST_CASE("Lamé constants from E and nu") {
   const Lame l = Lame::from_young_poisson(1e5, 0.25);

@@ -23,7 +23,7 @@
 #include <cstdlib>
 #include <string>
 
-using namespace sim;
+using namespace softservo::sim;
 
 namespace {
 

@@ -12,7 +12,7 @@
 #include <cstdio>
 #include <limits>
 
-using namespace sim;
+using namespace softservo::sim;
 
 namespace {
 

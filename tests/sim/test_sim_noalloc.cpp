@@ -42,7 +42,7 @@ extern "C" void* realloc(void* p, std::size_t n) {
   return __libc_realloc(p, n);
 }
 
-using namespace sim;
+using namespace softservo::sim;
 
 TEST_CASE("the counter sees allocations") {
   counting = true;

@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <random>
 
-using namespace sim;
+using namespace softservo::sim;
 
 TEST_CASE("the kept gradient equals a full evaluation after moves of a few nodes, of all nodes, and of none") {
   BlockMesh mesh(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.1, 0.06, 0.03), {8, 5, 3});

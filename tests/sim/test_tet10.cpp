@@ -11,7 +11,7 @@
 #include <cmath>
 #include <cstdio>
 
-using namespace sim;
+using namespace softservo::sim;
 
 TEST_CASE("tet10: shape functions, load shares and the element gradient and tangent vs finite differences") {
   const std::array<Eigen::Vector3d, 4> X{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0.1, 0),

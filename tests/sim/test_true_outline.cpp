@@ -16,7 +16,7 @@
 #include <cmath>
 #include <memory>
 
-using namespace sim;
+using namespace softservo::sim;
 using softservo::outline::Point;
 using softservo::outline::Points;
 

@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <thread>
 
-using sim::TwoWaySplit;
+using softservo::sim::TwoWaySplit;
 
 namespace {
 

@@ -12,38 +12,38 @@ namespace contour_test {
 using softservo::outline::Point;
 using softservo::outline::Points;
 
-std::unique_ptr<sim::ElasticWorld> make_world(const SceneOptions& o) {
-  sim::WorldConfig w;
+std::unique_ptr<softservo::sim::ElasticWorld> make_world(const SceneOptions& o) {
+  softservo::sim::WorldConfig w;
   auto& b = w.body;
   b.markers.clear();
   if (o.beam) {
     b.size = {0.30, 0.03, 0.03};
     b.origin = {0.30, -0.015, 0.20};
     b.cells = {10, 1, 1};
-    b.element = sim::ElementType::Tet10;
-    b.clamped = sim::Face::XMinus;
-    b.grasps = {sim::Face::XPlus};
+    b.element = softservo::sim::ElementType::Tet10;
+    b.clamped = softservo::sim::Face::XMinus;
+    b.grasps = {softservo::sim::Face::XPlus};
     b.grasp_depth = 0.015;
     w.camera.position = {0.45, -0.55, 0.50};
     w.camera.look_at = {0.45, 0.0, 0.20};
   } else {
     b.clamped.reset();
-    b.grasps = {sim::Face::XMinus, sim::Face::XPlus};
-    if (o.dot) b.markers = {{sim::Face::ZPlus, 0.5, 0.95}};  // 3 mm from the top face's back edge
+    b.grasps = {softservo::sim::Face::XMinus, softservo::sim::Face::XPlus};
+    if (o.dot) b.markers = {{softservo::sim::Face::ZPlus, 0.5, 0.95}};  // 3 mm from the top face's back edge
   }
   w.camera.roll_deg = o.roll_deg;
   w.camera.noise_px = o.noise_px;
   w.camera.intensity_noise = o.intensity_noise;
   w.render.color = o.color;
-  w.render.backdrop = sim::Backdrop::Plain;
+  w.render.backdrop = softservo::sim::Backdrop::Plain;
   w.render.grippers = o.grippers;
   w.render.threads = 1;
-  auto world = std::make_unique<sim::ElasticWorld>(w, 3);
+  auto world = std::make_unique<softservo::sim::ElasticWorld>(w, 3);
   world->start();
   return world;
 }
 
-void deform(sim::ElasticWorld& w, const SceneOptions& o, double a) {
+void deform(softservo::sim::ElasticWorld& w, const SceneOptions& o, double a) {
   auto& body = w.body();
   if (o.beam) {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();

@@ -33,12 +33,12 @@ struct SceneOptions {
 // The world of a scene: the sponge held at both ends (x- and x+) by two
 // grippers, or the beam of configs/shape/beam_s_bend.toml, in front of the
 // plain backdrop.
-std::unique_ptr<sim::ElasticWorld> make_world(const SceneOptions& o);
+std::unique_ptr<softservo::sim::ElasticWorld> make_world(const SceneOptions& o);
 
 // Moves the grasps by a fraction `amount` (0 = rest, 1 = the test's largest
 // deformation) of a squeeze with a lift and a twist (sponge), or of an
 // S-bend (beam), and solves.
-void deform(sim::ElasticWorld& w, const SceneOptions& o, double amount);
+void deform(softservo::sim::ElasticWorld& w, const SceneOptions& o, double amount);
 
 // A Context with the declared defaults of `specs`, then `overrides`.
 softservo::Context context(const std::vector<softservo::ParamSpec>& specs,

@@ -35,9 +35,9 @@ using softservo::trackers::ContourTracker;
 namespace {
 
 struct Run {
-  std::unique_ptr<sim::ElasticWorld> world;
+  std::unique_ptr<softservo::sim::ElasticWorld> world;
   std::unique_ptr<ContourTracker> tracker;
-  std::unique_ptr<sim::SimOutline> truth;
+  std::unique_ptr<softservo::sim::SimOutline> truth;
   PointSet s, t;
   softservo::Frame frame;
   Points outline;
@@ -69,7 +69,8 @@ Run start(const SceneOptions& o, std::map<std::string, softservo::Value> tracker
       std::make_unique<ContourTracker>(context(ContourTracker::params(), tracker_settings(o, std::move(tracker))));
   if (o.beam) truth["outline"] = std::string("open");
   if (!truth.count("count")) truth["count"] = std::int64_t{r.tracker->point_count()};
-  r.truth = std::make_unique<sim::SimOutline>(context(sim::SimOutline::params(), truth, r.world.get()));
+  r.truth =
+      std::make_unique<softservo::sim::SimOutline>(context(softservo::sim::SimOutline::params(), truth, r.world.get()));
   r.frame.index = -1;
   step(r, o, 0.0, true);
   return r;

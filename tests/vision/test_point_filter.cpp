@@ -8,7 +8,7 @@
 #include <numbers>
 
 using softservo::PointSet;
-using softservo::run::PointFilter;
+using softservo::host::PointFilter;
 
 namespace {
 // Feeds a ramp of slope 1 px per period into one coordinate and returns how

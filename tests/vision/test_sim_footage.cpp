@@ -32,10 +32,10 @@ struct SimFootage {
 
 SimFootage render_sim(int frames, int hide_marker = -1, int hide_from = 0, int hide_frames = 0, double slide = 0.0,
                       double cx_shift = 0.0) {
-  sim::WorldConfig cfg;
+  softservo::sim::WorldConfig cfg;
   cfg.camera.noise_px = 0.2;
   cfg.camera.cx += cx_shift;  // moves the scene in the image (a camera looking further right)
-  sim::ElasticWorld w(cfg, 3);
+  softservo::sim::ElasticWorld w(cfg, 3);
   w.start();
   SimFootage out;
   const int k = w.marker_count();

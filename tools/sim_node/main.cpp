@@ -10,7 +10,7 @@
 #include "world_server.hpp"
 
 int main(int argc, char** argv) {
-  using namespace softservo::simnode;
+  using namespace softservo::sim_node;
   const auto& quit = install_quit_handlers();
   NodeCommand node;
   if (const int rc = load_node_command(argc, argv, "softservo-sim-node", node); rc >= 0) return rc;

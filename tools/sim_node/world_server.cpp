@@ -14,14 +14,14 @@
 #include <cmath>
 #include <iostream>
 
-namespace softservo::simnode {
+namespace softservo::sim_node {
 
 namespace {
 
 class RosPorts final : public WorldPorts {
  public:
-  RosPorts(ros::NodeHandle& nh, const ServerOptions& opt, std::vector<std::unique_ptr<RobotPort>>& robots, bool camera,
-           bool track)
+  RosPorts(::ros::NodeHandle& nh, const ServerOptions& opt, std::vector<std::unique_ptr<RobotPort>>& robots,
+           bool camera, bool track)
       : it_(nh) {
     for (auto& r : robots) {
       const std::string base = opt.ns + "/robots" + std::to_string(r->index);
@@ -36,20 +36,20 @@ class RosPorts final : public WorldPorts {
                                    m->twist.angular.x, m->twist.angular.y, m->twist.angular.z};
             port->take_twist(all);
           },
-          ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+          ::ros::VoidConstPtr(), ::ros::TransportHints().tcpNoDelay());
       ro.array = nh.subscribe<std_msgs::Float64MultiArray>(
           base + "/command", 8,
           [port](const std_msgs::Float64MultiArray::ConstPtr& m) {
             port->take(m->data.data(), static_cast<int>(m->data.size()));
           },
-          ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+          ::ros::VoidConstPtr(), ::ros::TransportHints().tcpNoDelay());
     }
     if (camera) image_ = it_.advertise(opt.ns + "/camera/image", 2);
     if (track) points_ = nh.advertise<geometry_msgs::PolygonStamped>(opt.ns + "/points", 4);
   }
 
   void publish_frame(const Frame& frame, double stamp) override {
-    header_.stamp = ros::Time(stamp);
+    header_.stamp = ::ros::Time(stamp);
     header_.frame_id = "camera";
     header_.seq = static_cast<std::uint32_t>(frame.index);
     image_.publish(
@@ -70,7 +70,7 @@ class RosPorts final : public WorldPorts {
   void publish_state(RobotPort& r, double stamp) override {
     Robot& ro = robots_[static_cast<std::size_t>(r.index)];
     sensor_msgs::JointState js;
-    js.header.stamp = ros::Time(stamp);
+    js.header.stamp = ::ros::Time(stamp);
     js.name = r.names;
     js.position.assign(r.x.data(), r.x.data() + r.x.size());
     js.velocity.assign(r.applied.data(), r.applied.data() + r.applied.size());
@@ -84,31 +84,31 @@ class RosPorts final : public WorldPorts {
     for (int i = 0; i < r.x.size(); ++i) *xyz[r.linear[static_cast<std::size_t>(i)]] = r.x(i);
     ro.pose.publish(pose);
   }
-  bool ok() override { return ros::ok(); }
+  bool ok() override { return ::ros::ok(); }
 
  private:
   struct Robot {
-    ros::Subscriber twist, array;
-    ros::Publisher state, pose;
+    ::ros::Subscriber twist, array;
+    ::ros::Publisher state, pose;
   };
   std::vector<Robot> robots_;  // by RobotPort::index
   image_transport::ImageTransport it_;
   image_transport::Publisher image_;
-  ros::Publisher points_;
+  ::ros::Publisher points_;
   std_msgs::Header header_;
 };
 
 }  // namespace
 
 int serve_ros1(host::Pipeline& p, const ServerOptions& opt, const std::atomic<bool>& quit, int argc, char** argv) {
-  ros::init(argc, argv, "softservo_sim", ros::init_options::NoSigintHandler);
-  if (!ros::master::check()) {
-    host::print_error("softservo-sim-node: no ROS master at " + ros::master::getURI() +
+  ::ros::init(argc, argv, "softservo_sim", ::ros::init_options::NoSigintHandler);
+  if (!::ros::master::check()) {
+    host::print_error("softservo-sim-node: no ROS master at " + ::ros::master::getURI() +
                       " (start roscore, or set ROS_MASTER_URI)");
     return 2;
   }
-  ros::NodeHandle nh;
-  ros::AsyncSpinner spinner(1);
+  ::ros::NodeHandle nh;
+  ::ros::AsyncSpinner spinner(1);
   spinner.start();
   int rc = 2;
   {
@@ -122,13 +122,13 @@ int serve_ros1(host::Pipeline& p, const ServerOptions& opt, const std::atomic<bo
     const bool track = opt.track && p.camera;
     RosPorts ports(nh, opt, robots, p.camera != nullptr, track);
     std::cout << "softservo-sim-node: serving " << robots.size() << " robot(s)" << (p.camera ? " and a camera" : "")
-              << (track ? " and its tracked points" : "") << " on " << opt.ns << " (master " << ros::master::getURI()
+              << (track ? " and its tracked points" : "") << " on " << opt.ns << " (master " << ::ros::master::getURI()
               << ")" << std::endl;
     rc = run_world(p, opt, robots, ports, quit, "softservo-sim-node");
   }
   spinner.stop();
-  ros::shutdown();
+  ::ros::shutdown();
   return rc;
 }
 
-}  // namespace softservo::simnode
+}  // namespace softservo::sim_node

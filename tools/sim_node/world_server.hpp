@@ -21,10 +21,10 @@
 
 #include "world_loop.hpp"
 
-namespace softservo::simnode {
+namespace softservo::sim_node {
 
 // Runs until `quit` is set. Returns the process exit code.
-// argc/argv: for ros::init (the node's name, remappings NAME:=VALUE).
+// argc/argv: for ::ros::init (the node's name, remappings NAME:=VALUE).
 int serve_ros1(host::Pipeline& p, const ServerOptions& opt, const std::atomic<bool>& quit, int argc, char** argv);
 
-}  // namespace softservo::simnode
+}  // namespace softservo::sim_node

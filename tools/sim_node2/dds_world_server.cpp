@@ -14,11 +14,11 @@
 #include <iostream>
 #include <limits>
 
-namespace softservo::simnode {
+namespace softservo::sim_node {
 
 namespace {
 
-using namespace softservo::ros2_plugins;
+using namespace softservo::ros2;
 const char* const kWho = "softservo-sim-node2";
 
 class DdsPorts final : public WorldPorts {
@@ -145,4 +145,4 @@ int serve_dds(host::Pipeline& p, const ServerOptions& opt, const std::atomic<boo
   return rc;
 }
 
-}  // namespace softservo::simnode
+}  // namespace softservo::sim_node

@@ -18,9 +18,9 @@
 
 #include "world_loop.hpp"
 
-namespace softservo::simnode {
+namespace softservo::sim_node {
 
 // Runs until `quit` is set. Returns the process exit code.
 int serve_dds(host::Pipeline& p, const ServerOptions& opt, const std::atomic<bool>& quit);
 
-}  // namespace softservo::simnode
+}  // namespace softservo::sim_node

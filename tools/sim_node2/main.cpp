@@ -11,7 +11,7 @@
 #include "node_command.hpp"
 
 int main(int argc, char** argv) {
-  using namespace softservo::simnode;
+  using namespace softservo::sim_node;
   const auto& quit = install_quit_handlers();
   NodeCommand node;
   if (const int rc = load_node_command(argc, argv, "softservo-sim-node2", node); rc >= 0) return rc;

@@ -11,7 +11,7 @@
 #include <csignal>
 #include <cstdlib>
 
-namespace softservo::simnode {
+namespace softservo::sim_node {
 
 namespace {
 
@@ -93,4 +93,4 @@ int load_node_command(int argc, char** argv, const char* program, NodeCommand& o
   return -1;
 }
 
-}  // namespace softservo::simnode
+}  // namespace softservo::sim_node

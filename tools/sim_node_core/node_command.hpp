@@ -11,7 +11,7 @@
 #include "cli/load.hpp"
 #include "world_loop.hpp"
 
-namespace softservo::simnode {
+namespace softservo::sim_node {
 
 struct NodeCommand {
   host::LoadedPipeline loaded;
@@ -26,4 +26,4 @@ int load_node_command(int argc, char** argv, const char* program, NodeCommand& o
 // SIGINT and SIGTERM set the returned flag (and the host's stop request).
 const std::atomic<bool>& install_quit_handlers();
 
-}  // namespace softservo::simnode
+}  // namespace softservo::sim_node

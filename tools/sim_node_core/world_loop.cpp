@@ -7,7 +7,7 @@
 #include <iostream>
 #include <thread>
 
-namespace softservo::simnode {
+namespace softservo::sim_node {
 
 namespace {
 
@@ -163,4 +163,4 @@ int run_world(host::Pipeline& p, const ServerOptions& opt, std::vector<std::uniq
   return exit_code;
 }
 
-}  // namespace softservo::simnode
+}  // namespace softservo::sim_node

@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-namespace softservo::simnode {
+namespace softservo::sim_node {
 
 struct ServerOptions {
   std::string ns = "/sim";
@@ -73,4 +73,4 @@ std::vector<std::unique_ptr<RobotPort>> make_ports(host::Pipeline& p, const Serv
 int run_world(host::Pipeline& p, const ServerOptions& opt, std::vector<std::unique_ptr<RobotPort>>& robots,
               WorldPorts& ports, const std::atomic<bool>& quit, const char* program);
 
-}  // namespace softservo::simnode
+}  // namespace softservo::sim_node

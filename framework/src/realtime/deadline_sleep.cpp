@@ -6,7 +6,7 @@
 #include <immintrin.h>
 #endif
 
-namespace softservo::rt {
+namespace softservo::host::rt {
 
 namespace {
 
@@ -53,4 +53,4 @@ void sleep_until(const timespec& deadline, long spin_ns) {
   }
 }
 
-}  // namespace softservo::rt
+}  // namespace softservo::host::rt

@@ -10,7 +10,7 @@
 
 #include <ctime>
 
-namespace softservo::rt {
+namespace softservo::host::rt {
 
 // Returns when CLOCK_MONOTONIC has reached `deadline`. spin_ns <= 0: a plain
 // clock_nanosleep (TIMER_ABSTIME, restarted after a signal).
@@ -24,4 +24,4 @@ inline double seconds(const timespec& t) {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-}  // namespace softservo::rt
+}  // namespace softservo::host::rt

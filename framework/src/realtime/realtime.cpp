@@ -11,7 +11,7 @@
 #include <cerrno>
 #include <cstring>
 
-namespace softservo::rt {
+namespace softservo::host::rt {
 
 Applied apply_to_this_thread(const host::RealtimeSettings& s) {
   Applied a;
@@ -72,4 +72,4 @@ void prefault_stack(std::size_t bytes) {
   static_cast<void>(buf[0]);  // a volatile read: the stores above are kept
 }
 
-}  // namespace softservo::rt
+}  // namespace softservo::host::rt

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace softservo::rt {
+namespace softservo::host::rt {
 
 struct Applied {
   bool fifo = false, locked = false, pinned = false;
@@ -34,4 +34,4 @@ void release(const Applied& a);
 // (with mlockall they then stay so).
 void prefault_stack(std::size_t bytes = 256 * 1024);
 
-}  // namespace softservo::rt
+}  // namespace softservo::host::rt

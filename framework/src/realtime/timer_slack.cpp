@@ -2,7 +2,7 @@
 
 #include <sys/prctl.h>
 
-namespace softservo::rt {
+namespace softservo::host::rt {
 
 long timer_slack_ns() {
   const int v = prctl(PR_GET_TIMERSLACK, 0, 0, 0, 0);
@@ -15,4 +15,4 @@ long set_timer_slack_ns(long ns) {
   return timer_slack_ns();
 }
 
-}  // namespace softservo::rt
+}  // namespace softservo::host::rt

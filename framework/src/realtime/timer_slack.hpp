@@ -4,7 +4,7 @@
 // slack is added to every wake-up, so the wall-clock loop asks for 1 ns.
 #pragma once
 
-namespace softservo::rt {
+namespace softservo::host::rt {
 
 // The calling thread's timer slack in ns (-1 when it cannot be read).
 long timer_slack_ns();
@@ -14,4 +14,4 @@ long timer_slack_ns();
 // thread's default slack (the value it inherited when it was created).
 long set_timer_slack_ns(long ns);
 
-}  // namespace softservo::rt
+}  // namespace softservo::host::rt

@@ -9,7 +9,7 @@
 #include <atomic>
 #include <cstdint>
 
-namespace softservo::rt {
+namespace softservo::host::rt {
 
 template <class T>
 class TripleBuffer {
@@ -42,4 +42,4 @@ class TripleBuffer {
   std::atomic<std::uint8_t> shared_{2};
 };
 
-}  // namespace softservo::rt
+}  // namespace softservo::host::rt

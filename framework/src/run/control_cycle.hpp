@@ -97,7 +97,7 @@ class ControlCycle {
   const double dt_;
   SafetyLayer safety_;
   FaultInjector faults_;
-  std::optional<run::PointFilter> point_filter_;
+  std::optional<PointFilter> point_filter_;
   ConvergenceJudge judge_;
   ProgressMonitor progress_;
   Dither dither_;

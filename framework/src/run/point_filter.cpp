@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace softservo::run {
+namespace softservo::host {
 
 double PointFilter::default_cutoff(double period) { return std::log(2.0) / (2.0 * std::numbers::pi * period); }
 
@@ -30,4 +30,4 @@ void PointFilter::apply(PointSet& s) {
   }
 }
 
-}  // namespace softservo::run
+}  // namespace softservo::host

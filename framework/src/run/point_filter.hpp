@@ -26,7 +26,7 @@
 #include "softservo/lowpass_filter.hpp"
 #include "softservo/types.hpp"
 
-namespace softservo::run {
+namespace softservo::host {
 
 class PointFilter {
  public:
@@ -57,4 +57,4 @@ class PointFilter {
   LowPassFilter filter_;  // 2k channels: u and v of each point
 };
 
-}  // namespace softservo::run
+}  // namespace softservo::host

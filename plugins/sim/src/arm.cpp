@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <string>
 
-namespace sim {
+namespace softservo::sim {
 
 using detail::kDeg;
 using detail::to_doubles;
@@ -264,4 +264,4 @@ void SimArm::add_gripper_boxes(std::vector<SolidBox>& out) const {
   out.push_back(f);
 }
 
-}  // namespace sim
+}  // namespace softservo::sim

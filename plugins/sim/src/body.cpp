@@ -7,7 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace sim {
+namespace softservo::sim {
 
 std::vector<MarkerSpec> default_markers() {
   return {{Face::ZPlus, 0.20, 0.5},
@@ -347,4 +347,4 @@ void ElasticBody::displacement_summary(double& max_disp, double& mean_disp) cons
   mean_disp = sum / node_count();
 }
 
-}  // namespace sim
+}  // namespace softservo::sim

@@ -4,7 +4,7 @@
 #include <exception>
 #include <utility>
 
-namespace sim {
+namespace softservo::sim {
 
 using softservo::ParamSpec;
 
@@ -54,4 +54,4 @@ void SimCamera::finish_pixels() noexcept {
   }
 }
 
-}  // namespace sim
+}  // namespace softservo::sim

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace sim {
+namespace softservo::sim {
 
 PinholeCamera::PinholeCamera(const CameraConfig& c) : c_(c) {
   if (c.width < 1 || c.height < 1 || !(c.fx > 0) || !(c.fy > 0))
@@ -55,4 +55,4 @@ bool PinholeCamera::project_ideal(const Eigen::Vector3d& Xw, Eigen::Vector2d& uv
   return true;
 }
 
-}  // namespace sim
+}  // namespace softservo::sim

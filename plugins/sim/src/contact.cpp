@@ -3,7 +3,7 @@
 
 #include <algorithm>
 
-namespace sim {
+namespace softservo::sim {
 
 namespace {
 // Calls f(i) for the index i of every node's z in x (3N, node-major).
@@ -60,4 +60,4 @@ double TableContact::max_penetration(const Eigen::VectorXd& x) const {
   return m;
 }
 
-}  // namespace sim
+}  // namespace softservo::sim

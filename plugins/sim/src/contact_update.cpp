@@ -5,7 +5,7 @@
 #include <cmath>
 #include <utility>
 
-namespace sim {
+namespace softservo::sim {
 
 void ContactUpdate::reserve(int n, int capacity) {
   n_ = n;
@@ -113,4 +113,4 @@ void ContactUpdate::correct(Eigen::VectorXd& y) {
     y.noalias() -= rhs_[j] * z_.col(slot_[static_cast<std::size_t>(set_[static_cast<std::size_t>(j)])]);
 }
 
-}  // namespace sim
+}  // namespace softservo::sim

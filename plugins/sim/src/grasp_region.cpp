@@ -5,7 +5,7 @@
 #include <iterator>
 #include <stdexcept>
 
-namespace sim {
+namespace softservo::sim {
 
 GraspRegion::GraspRegion(Face a, Face b) {
   if (face_axis(a) == face_axis(b))
@@ -71,4 +71,4 @@ std::vector<int> select_region(const BlockMesh& mesh, const GraspRegion& r, doub
   return both;
 }
 
-}  // namespace sim
+}  // namespace softservo::sim

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-namespace sim {
+namespace softservo::sim {
 
 namespace {
 constexpr double deg = M_PI / 180.0;
@@ -103,4 +103,4 @@ bool ArmKinematics::inverse(const Eigen::Isometry3d& target, const Vector6d& see
          orientation_error(target.linear(), T.linear()).norm() < 1e-9 && within_limits(q);
 }
 
-}  // namespace sim
+}  // namespace softservo::sim

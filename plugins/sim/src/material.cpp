@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-namespace sim {
+namespace softservo::sim {
 
 TetRest TetRest::make(const std::array<int, 4>& nodes, const std::array<Eigen::Vector3d, 4>& X) {
   TetRest t;
@@ -52,4 +52,4 @@ bool neo_hookean_element(const Lame& m, const TetRest& t, const Eigen::Matrix3d&
   return true;
 }
 
-}  // namespace sim
+}  // namespace softservo::sim

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace sim {
+namespace softservo::sim {
 
 Face parse_face(const std::string& name) {
   static const char* names[kFaceCount] = {"x-", "x+", "y-", "y+", "z-", "z+"};
@@ -154,4 +154,4 @@ std::vector<int> BlockMesh::select(Face face, double depth) const {
   return out;
 }
 
-}  // namespace sim
+}  // namespace softservo::sim

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace sim {
+namespace softservo::sim {
 
 using softservo::ConfigError;
 using softservo::ParamSpec;
@@ -207,4 +207,4 @@ void SimOracle::log_values(softservo::VectorRef out) const {
   if (feature_mode_) out(0) = composed_ ? 1.0 : 0.0;
 }
 
-}  // namespace sim
+}  // namespace softservo::sim

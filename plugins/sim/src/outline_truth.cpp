@@ -6,7 +6,7 @@
 
 #include <string>
 
-namespace sim {
+namespace softservo::sim {
 
 using softservo::ConfigError;
 using softservo::ParamSpec;
@@ -107,4 +107,4 @@ void SimOutline::track(const softservo::Frame*, const softservo::TrackContext&, 
   }
 }
 
-}  // namespace sim
+}  // namespace softservo::sim

@@ -10,7 +10,7 @@
 #include <optional>
 #include <utility>
 
-namespace sim {
+namespace softservo::sim {
 
 namespace {
 
@@ -599,4 +599,4 @@ void Renderer::finish_image(cv::Mat& out) {
   }
 }
 
-}  // namespace sim
+}  // namespace softservo::sim

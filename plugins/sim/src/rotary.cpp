@@ -11,7 +11,7 @@
 #include <optional>
 #include <string>
 
-namespace sim {
+namespace softservo::sim {
 
 using detail::kDeg;
 using detail::vec3;
@@ -130,4 +130,4 @@ void SimRotary::add_gripper_boxes(std::vector<SolidBox>& out) const {
   out.push_back(b);
 }
 
-}  // namespace sim
+}  // namespace softservo::sim

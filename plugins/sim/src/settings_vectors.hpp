@@ -10,7 +10,7 @@
 #include <cmath>
 #include <string>
 
-namespace sim::detail {
+namespace softservo::sim::detail {
 
 inline constexpr double kDeg = M_PI / 180.0;
 
@@ -32,4 +32,4 @@ inline Eigen::Vector3d vec3(const softservo::Doubles& v, const std::string& key)
   return {v[0], v[1], v[2]};
 }
 
-}  // namespace sim::detail
+}  // namespace softservo::sim::detail

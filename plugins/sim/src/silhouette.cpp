@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace sim {
+namespace softservo::sim {
 
 using softservo::outline::Point;
 using softservo::outline::Points;
@@ -189,4 +189,4 @@ void Silhouette::distort(const PinholeCamera& camera, Points& out) {
   out.assign(loop_.begin(), loop_.end());
 }
 
-}  // namespace sim
+}  // namespace softservo::sim

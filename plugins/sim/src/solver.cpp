@@ -8,7 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
-namespace sim {
+namespace softservo::sim {
 
 namespace {
 
@@ -438,4 +438,4 @@ SolveStats QuasiStaticSolver::solve(Eigen::VectorXd& x, const Eigen::VectorXd& f
   return st;
 }
 
-}  // namespace sim
+}  // namespace softservo::sim

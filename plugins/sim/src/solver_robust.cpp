@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-namespace sim {
+namespace softservo::sim {
 
 double QuasiStaticSolver::potential(const Eigen::VectorXd& x, const Eigen::VectorXd& f_ext) const {
   const double w = energy(x);
@@ -102,4 +102,4 @@ SolveStats QuasiStaticSolver::solve_robust(Eigen::VectorXd& x, const Eigen::Vect
   return st;
 }
 
-}  // namespace sim
+}  // namespace softservo::sim

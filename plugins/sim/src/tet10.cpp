@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-namespace sim {
+namespace softservo::sim {
 
 namespace {
 // 4-point Gauss rule on the tetrahedron: barycentric (a, b, b, b) and its
@@ -107,4 +107,4 @@ bool tet10_element(const Lame& m, const Tet10Rest& t, const std::array<Eigen::Ve
   return true;
 }
 
-}  // namespace sim
+}  // namespace softservo::sim

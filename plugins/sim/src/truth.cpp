@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-namespace sim {
+namespace softservo::sim {
 
 using softservo::ParamSpec;
 using softservo::SettingsSpec;
@@ -50,4 +50,4 @@ void SimTruth::track(const softservo::Frame*, const softservo::TrackContext&, so
     for (Eigen::Index i = 0; i < s.uv.size(); ++i) s.uv[i] += noise_ * normal_(rng_);
 }
 
-}  // namespace sim
+}  // namespace softservo::sim

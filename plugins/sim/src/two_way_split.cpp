@@ -8,7 +8,7 @@
 #include <chrono>
 #include <utility>
 
-namespace sim {
+namespace softservo::sim {
 
 namespace {
 // Spins this long for the helper's half before sleeping on the condition:
@@ -150,4 +150,4 @@ void TwoWaySplit::wait() {
     if (error) std::rethrow_exception(std::exchange(error, nullptr));
 }
 
-}  // namespace sim
+}  // namespace softservo::sim

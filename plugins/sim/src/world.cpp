@@ -10,7 +10,7 @@
 #include <cstring>
 #include <stdexcept>
 
-namespace sim {
+namespace softservo::sim {
 
 using softservo::ConfigError;
 using softservo::ParamSpec;
@@ -627,4 +627,4 @@ void check_grasp_exists(const ElasticWorld& world, int grasp, const char* compon
                                               hint + ")");
 }
 
-}  // namespace sim
+}  // namespace softservo::sim

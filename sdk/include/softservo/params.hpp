@@ -31,7 +31,7 @@
 
 namespace softservo {
 
-namespace settings_detail {
+namespace detail {
 struct Access;
 }
 
@@ -177,7 +177,7 @@ class ParamSpec {
   std::string check(const Value& v) const;
 
  private:
-  friend struct settings_detail::Access;
+  friend struct detail::Access;
   static constexpr double kInf = std::numeric_limits<double>::infinity();
   ParamSpec(std::string name, ParamType type) : name_(std::move(name)), type_(type) {}
   // A former name of parameter `new_name` (declared in the same list). The

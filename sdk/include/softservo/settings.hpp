@@ -83,7 +83,7 @@ struct PerCoordinate {
   }
 };
 
-namespace settings_detail {
+namespace detail {
 
 template <class T>
 struct is_optional : std::false_type {};
@@ -218,7 +218,7 @@ Value to_value(const T& v) {
     static_assert(sizeof(T) == 0, "no Value for this settings member type");
 }
 
-}  // namespace settings_detail
+}  // namespace detail
 
 // The declarations of settings struct S, in the order `inspect` lists them.
 template <class S>
@@ -228,13 +228,13 @@ class SettingsSpec {
   // is declared optional(); give it a def() and it is always present.
   template <class T>
   ParamSpec& field(std::string name, T S::*member) {
-    using namespace settings_detail;
+    using namespace detail;
     if constexpr (is_optional<T>::value) {
       using U = typename is_optional<T>::type;
       specs_.push_back(declare<U>(name).optional());
       readers_.push_back([member, name](const Params& p, S& s, const std::vector<ParamSpec>&) {
         if (p.has(name))
-          s.*member = settings_detail::read<U>(p, name);
+          s.*member = detail::read<U>(p, name);
         else
           s.*member = std::nullopt;
       });
@@ -245,7 +245,7 @@ class SettingsSpec {
       const std::size_t index = specs_.size() - 1;
       readers_.push_back([member, name, index](const Params& p, S& s, const std::vector<ParamSpec>& specs) {
         if (!p.has(name) && specs[index].presence() == ParamSpec::Presence::Optional) return;
-        s.*member = settings_detail::read<T>(p, name);
+        s.*member = detail::read<T>(p, name);
       });
     }
     return specs_.back();
@@ -256,10 +256,10 @@ class SettingsSpec {
   // then the one place the default is written.
   template <class T>
   ParamSpec& defaulted(std::string name, T S::*member) {
-    static_assert(!settings_detail::is_optional<T>::value,
+    static_assert(!detail::is_optional<T>::value,
                   "an std::optional member starts empty: declare it with field(), and def() if it has a default");
     const S initial{};
-    return field(std::move(name), member).def(settings_detail::to_value(initial.*member));
+    return field(std::move(name), member).def(detail::to_value(initial.*member));
   }
 
   // Declares every parameter of another settings struct, read into the
@@ -276,7 +276,7 @@ class SettingsSpec {
   // the component as `new_name`; giving both is an error. `inspect` lists
   // only `new_name`.
   void alias(std::string old_name, std::string new_name) {
-    specs_.push_back(settings_detail::Access::alias(std::move(old_name), std::move(new_name)));
+    specs_.push_back(detail::Access::alias(std::move(old_name), std::move(new_name)));
   }
 
   // The declarations, for describe<T>() (ComponentInfo::params) or a host table.

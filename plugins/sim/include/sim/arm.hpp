@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace sim {
+namespace softservo::sim {
 
 class SimArm final : public softservo::Robot, public softservo::Workspace, public GraspDriver {
  public:
@@ -66,4 +66,4 @@ class SimArm final : public softservo::Robot, public softservo::Workspace, publi
   int saturations_ = 0;
 };
 
-}  // namespace sim
+}  // namespace softservo::sim

@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-namespace sim {
+namespace softservo::sim {
 
 struct MarkerSpec {
   Face face = Face::ZPlus;
@@ -172,4 +172,4 @@ class ElasticBody {
 // face at 20 %, 35 %, 50 %, 65 % and 80 % of its length.
 std::vector<MarkerSpec> default_markers();
 
-}  // namespace sim
+}  // namespace softservo::sim

@@ -13,7 +13,7 @@
 #include <exception>
 #include <vector>
 
-namespace sim {
+namespace softservo::sim {
 
 class SimCamera final : public softservo::Camera, public softservo::DeferredPixels {
  public:
@@ -49,4 +49,4 @@ class SimCamera final : public softservo::Camera, public softservo::DeferredPixe
   std::exception_ptr failed_;  // of a deferred drawing, for the next grab
 };
 
-}  // namespace sim
+}  // namespace softservo::sim

@@ -16,7 +16,7 @@
 
 #include <array>
 
-namespace sim {
+namespace softservo::sim {
 
 struct CameraConfig {
   int width = 640, height = 480;
@@ -60,4 +60,4 @@ class PinholeCamera {
   Eigen::Vector3d t_;
 };
 
-}  // namespace sim
+}  // namespace softservo::sim

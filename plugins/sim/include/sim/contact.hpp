@@ -16,7 +16,7 @@
 
 #include <vector>
 
-namespace sim {
+namespace softservo::sim {
 
 struct TableConfig {
   bool enabled = false;
@@ -65,4 +65,4 @@ class TableContact {
   double height_, k_;
 };
 
-}  // namespace sim
+}  // namespace softservo::sim

@@ -27,7 +27,7 @@
 
 #include <vector>
 
-namespace sim {
+namespace softservo::sim {
 
 class ContactUpdate {
  public:
@@ -81,4 +81,4 @@ class ContactUpdate {
   bool valid_ = false;  // refactored() since reserve() and since the last failed update()
 };
 
-}  // namespace sim
+}  // namespace softservo::sim

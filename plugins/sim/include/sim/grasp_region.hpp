@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace sim {
+namespace softservo::sim {
 
 struct GraspRegion {
   Face face = Face::XMinus;
@@ -41,4 +41,4 @@ const std::vector<std::string>& grasp_region_names();
 // The nodes of the region (sorted).
 std::vector<int> select_region(const BlockMesh& mesh, const GraspRegion& r, double depth);
 
-}  // namespace sim
+}  // namespace softservo::sim

@@ -20,7 +20,7 @@
 
 #include <array>
 
-namespace sim {
+namespace softservo::sim {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
@@ -70,4 +70,4 @@ Eigen::Vector3d orientation_error(const Eigen::Matrix3d& R_target, const Eigen::
 double damped_pseudo_inverse_solve(const Matrix6d& J, const Vector6d& twist, double lambda_max, double epsilon,
                                    Vector6d& qd);
 
-}  // namespace sim
+}  // namespace softservo::sim

@@ -17,7 +17,7 @@
 
 #include <array>
 
-namespace sim {
+namespace softservo::sim {
 
 struct Lame {
   double mu = 0.0, lambda = 0.0;
@@ -84,4 +84,4 @@ void add_neo_hookean_tangent(const Lame& m, double w, double lnJ, const Eigen::M
     }
 }
 
-}  // namespace sim
+}  // namespace softservo::sim

@@ -15,7 +15,7 @@
 #include <utility>
 #include <vector>
 
-namespace sim {
+namespace softservo::sim {
 
 // The six faces of a block: x-, x+, y-, y+, z-, z+ (outward normal ±axis).
 enum class Face : int { XMinus = 0, XPlus, YMinus, YPlus, ZMinus, ZPlus };
@@ -90,4 +90,4 @@ class BlockMesh {
   std::vector<std::pair<long, int>> midedge_;  // (edge key, node), sorted by key
 };
 
-}  // namespace sim
+}  // namespace softservo::sim

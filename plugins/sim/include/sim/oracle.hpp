@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace sim {
+namespace softservo::sim {
 
 // Two modes, by whether `points` is given:
 //   * points = [i, ...]: η is those markers' image positions (point
@@ -68,4 +68,4 @@ class SimOracle final : public softservo::Estimator {
   std::vector<double> delta_;
 };
 
-}  // namespace sim
+}  // namespace softservo::sim

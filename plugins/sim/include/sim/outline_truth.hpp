@@ -23,7 +23,7 @@
 #include <softservo/deferred_pixels.hpp>
 #include <softservo/tracker.hpp>
 
-namespace sim {
+namespace softservo::sim {
 
 class SimOutline final : public softservo::Tracker, public softservo::PixelFree {
  public:
@@ -46,4 +46,4 @@ class SimOutline final : public softservo::Tracker, public softservo::PixelFree 
   Eigen::VectorXd marker_uv_;
 };
 
-}  // namespace sim
+}  // namespace softservo::sim

@@ -49,7 +49,7 @@
 #include <random>
 #include <vector>
 
-namespace sim {
+namespace softservo::sim {
 
 // A solid box: centre pose in the world, half extents, grey albedo (0..1).
 // A support (the table, the clamping fixture) is covered by the backdrop's
@@ -228,4 +228,4 @@ class Renderer {
   Eigen::Vector3d light_;
 };
 
-}  // namespace sim
+}  // namespace softservo::sim

@@ -10,7 +10,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace sim {
+namespace softservo::sim {
 
 // Rest::make(nodes, corners) of each element of `elements` (a BlockMesh's
 // tets() for TetRest, tets10() for Tet10Rest): its first four nodes are the
@@ -27,4 +27,4 @@ std::vector<Rest> rest_elements(const BlockMesh& mesh, const std::vector<std::ar
   return out;
 }
 
-}  // namespace sim
+}  // namespace softservo::sim

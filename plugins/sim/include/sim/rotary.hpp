@@ -10,7 +10,7 @@
 
 #include <vector>
 
-namespace sim {
+namespace softservo::sim {
 
 class SimRotary final : public softservo::Robot, public softservo::Workspace, public GraspDriver {
  public:
@@ -43,4 +43,4 @@ class SimRotary final : public softservo::Robot, public softservo::Workspace, pu
   double theta0_, theta_, min_, max_, max_rate_;
 };
 
-}  // namespace sim
+}  // namespace softservo::sim

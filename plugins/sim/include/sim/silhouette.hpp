@@ -28,7 +28,7 @@
 #include <utility>
 #include <vector>
 
-namespace sim {
+namespace softservo::sim {
 
 class Silhouette {
  public:
@@ -59,4 +59,4 @@ class Silhouette {
   softservo::outline::Points loop_;
 };
 
-}  // namespace sim
+}  // namespace softservo::sim

@@ -32,7 +32,7 @@
 
 #include <vector>
 
-namespace sim {
+namespace softservo::sim {
 
 enum class Tangent { Adaptive, Always };
 
@@ -256,4 +256,4 @@ class QuasiStaticSolver {
   std::vector<int> moved_elements_;
 };
 
-}  // namespace sim
+}  // namespace softservo::sim

@@ -24,7 +24,7 @@
 
 #include <array>
 
-namespace sim {
+namespace softservo::sim {
 
 inline constexpr int kTet10QuadraturePoints = 4;
 // The corner pair of each mid-edge node 4..9.
@@ -55,4 +55,4 @@ bool tet10_element(const Lame& m, const Tet10Rest& t, const std::array<Eigen::Ve
 // Shape function values at barycentric coordinates L (sum 1).
 Eigen::Matrix<double, 10, 1> tet10_shape(const Eigen::Vector4d& L);
 
-}  // namespace sim
+}  // namespace softservo::sim

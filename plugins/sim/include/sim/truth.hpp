@@ -11,7 +11,7 @@
 #include <random>
 #include <vector>
 
-namespace sim {
+namespace softservo::sim {
 
 class SimTruth final : public softservo::Tracker, public softservo::PixelFree {
  public:
@@ -28,4 +28,4 @@ class SimTruth final : public softservo::Tracker, public softservo::PixelFree {
   std::normal_distribution<double> normal_{0.0, 1.0};
 };
 
-}  // namespace sim
+}  // namespace softservo::sim

@@ -27,7 +27,7 @@
 #include <mutex>
 #include <thread>
 
-namespace sim {
+namespace softservo::sim {
 
 class TwoWaySplit {
  public:
@@ -85,4 +85,4 @@ class TwoWaySplit {
   std::thread helper_;  // last: started once the state above exists
 };
 
-}  // namespace sim
+}  // namespace softservo::sim

@@ -10,7 +10,7 @@
 // quasi-static equilibrium (warm-started from the last one).
 //
 // The class is usable without the host (tests, the vision helpers' footage):
-//   sim::ElasticWorld w(sim::WorldConfig{});      // defaults
+//   softservo::sim::ElasticWorld w(softservo::sim::WorldConfig{});      // defaults
 //   w.start();                                     // initial equilibrium
 //   w.body().set_grasp_motion(0, T); w.body().solve();
 //   w.render(image);  w.project_markers(uv, valid);
@@ -30,7 +30,7 @@
 #include <string>
 #include <vector>
 
-namespace sim {
+namespace softservo::sim {
 
 // A sim robot that moves a grasp of the body (sim.arm, sim.rotary).
 class GraspDriver {
@@ -162,4 +162,4 @@ void check_grasp_exists(const ElasticWorld& world, int grasp, const char* compon
 // components without the host).
 softservo::Params default_params(const std::vector<softservo::ParamSpec>& specs);
 
-}  // namespace sim
+}  // namespace softservo::sim
