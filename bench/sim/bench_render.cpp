@@ -5,6 +5,7 @@
 // the rasteriser can be run one after the other and compared.
 #include "sim/components.hpp"
 #include "sim/world.hpp"
+#include "sim_bench.hpp"
 
 #include <opencv2/core/mat.hpp>
 
@@ -14,29 +15,16 @@
 #include <utility>
 
 using namespace softservo::sim;
+using softservo::sim::bench_support::component_context;
+using softservo::sim::bench_support::thread_cpu_s;
 using Clock = std::chrono::steady_clock;
 
 namespace {
 
-// CPU time of this thread, s (the machine is shared: wall time alone is noisy).
-double cpu_now() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-softservo::Context ctx(const std::vector<softservo::ParamSpec>& specs, softservo::World* w,
-                       std::initializer_list<std::pair<const char*, softservo::Value>> set = {}) {
-  softservo::Context c;
-  c.params = default_params(specs);
-  for (const auto& [k, v] : set) c.params.set(k, v);
-  c.world = w;
-  return c;
-}
-
 void bench(const char* what, bool color, std::int64_t threads, int frames) {
-  ElasticWorld w(ctx(ElasticWorld::params(), nullptr, {{"camera.color", color}, {"camera.render_threads", threads}}));
-  SimArm arm(ctx(SimArm::params(), &w));
+  ElasticWorld w(component_context(ElasticWorld::params(), nullptr,
+                                   {{"camera.color", color}, {"camera.render_threads", threads}}));
+  SimArm arm(component_context(SimArm::params(), &w));
   w.start();
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.translation() = Eigen::Vector3d(0.003, 0.0025, 0);
@@ -45,10 +33,10 @@ void bench(const char* what, bool color, std::int64_t threads, int frames) {
   cv::Mat img;
   w.render(img);  // first frame: the cached layer of resting boxes
   const auto a = Clock::now();
-  const double c0 = cpu_now();
+  const double c0 = thread_cpu_s();
   for (int k = 0; k < frames; ++k) w.render(img);
   const double wall = std::chrono::duration<double>(Clock::now() - a).count();
-  const double cpu = cpu_now() - c0;
+  const double cpu = thread_cpu_s() - c0;
   std::printf("render %dx%d %-22s %7.1f frames/s wall, %7.1f frames/s of this thread's CPU\n", img.cols, img.rows, what,
               frames / wall, frames / cpu);
 }

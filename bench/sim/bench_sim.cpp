@@ -5,6 +5,7 @@
 // wall time) of the default task and of configs/shape/beam_s_bend.toml.
 #include "sim/components.hpp"
 #include "sim/world.hpp"
+#include "sim_bench.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -22,26 +23,11 @@
 #include <unistd.h>
 
 using namespace softservo::sim;
+using softservo::sim::bench_support::component_context;
+using softservo::sim::bench_support::thread_cpu_s;
 using Clock = std::chrono::steady_clock;
 
-// CPU time of this thread, s: what the simulation costs on one core even
-// when the machine is shared (wall-clock time is printed too).
-static double cpu_now() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 namespace {
-
-softservo::Context ctx(const std::vector<softservo::ParamSpec>& specs, softservo::World* w,
-                       std::initializer_list<std::pair<const char*, softservo::Value>> set = {}) {
-  softservo::Context c;
-  c.params = default_params(specs);
-  for (const auto& [k, v] : set) c.params.set(k, v);
-  c.world = w;
-  return c;
-}
 
 struct Stats {
   double median, p99, mean;
@@ -65,11 +51,11 @@ enum class Frames { None, Finished, Deferred };
 
 void task(const char* label, std::initializer_list<std::pair<const char*, softservo::Value>> world_set, Frames frames,
           int cycles) {
-  ElasticWorld w(ctx(ElasticWorld::params(), nullptr, world_set));
-  SimArm arm(ctx(SimArm::params(), &w));
-  SimTruth truth(ctx(SimTruth::params(), &w));
+  ElasticWorld w(component_context(ElasticWorld::params(), nullptr, world_set));
+  SimArm arm(component_context(SimArm::params(), &w));
+  SimTruth truth(component_context(SimTruth::params(), &w));
   std::unique_ptr<SimCamera> cam;
-  if (frames != Frames::None) cam = std::make_unique<SimCamera>(ctx(SimCamera::params(), &w));
+  if (frames != Frames::None) cam = std::make_unique<SimCamera>(component_context(SimCamera::params(), &w));
   w.start();
   if (cam) cam->defer_pixels(frames == Frames::Deferred);
   softservo::PointSet s;
@@ -81,7 +67,7 @@ void task(const char* label, std::initializer_list<std::pair<const char*, softse
   step_us.reserve(static_cast<std::size_t>(cycles));
   int iters = 0, facts = 0;
   const auto t0 = Clock::now();
-  const double c0 = cpu_now();
+  const double c0 = thread_cpu_s();
   for (int k = 0; k < cycles; ++k) {
     const auto a = Clock::now();
     arm.read(x);
@@ -96,7 +82,7 @@ void task(const char* label, std::initializer_list<std::pair<const char*, softse
     step_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
   }
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  const double cpu = cpu_now() - c0;
+  const double cpu = thread_cpu_s() - c0;
   const Stats st = stats(step_us);
   std::printf(
       "%-44s %6d cycles: wall %7.1f us/cycle median, %7.1f p99; CPU %7.1f us/cycle mean; %.2f Newton "
@@ -151,7 +137,7 @@ int main() {
   // `steps` such steps of a started world: wall-clock stats, and the mean CPU time in us.
   auto time_steps = [](ElasticWorld& w, int steps, double& cpu_us) {
     std::vector<double> us;
-    const double c0 = cpu_now();
+    const double c0 = thread_cpu_s();
     for (int k = 1; k <= steps; ++k) {
       Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
       T.translation() = Eigen::Vector3d(4e-5 * k * 0.25, 4e-5 * k * 0.3, 0);
@@ -160,11 +146,11 @@ int main() {
       w.body().solve();
       us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
     }
-    cpu_us = 1e6 * (cpu_now() - c0) / steps;
+    cpu_us = 1e6 * (thread_cpu_s() - c0) / steps;
     return stats(us);
   };
   for (const char* tangent : {"adaptive", "always"}) {
-    ElasticWorld w(ctx(ElasticWorld::params(), nullptr, {{"solver.tangent", std::string(tangent)}}));
+    ElasticWorld w(component_context(ElasticWorld::params(), nullptr, {{"solver.tangent", std::string(tangent)}}));
     w.start();
     double cpu_us = 0;
     const Stats st = time_steps(w, 1000, cpu_us);
@@ -173,7 +159,7 @@ int main() {
   }
   // The same step with quadratic tetrahedra on the default cells.
   {
-    ElasticWorld w(ctx(ElasticWorld::params(), nullptr, {{"object.element", std::string("tet10")}}));
+    ElasticWorld w(component_context(ElasticWorld::params(), nullptr, {{"object.element", std::string("tet10")}}));
     w.start();
     double cpu_us = 0;
     const Stats st = time_steps(w, 300, cpu_us);
@@ -188,7 +174,7 @@ int main() {
     w.start();
     std::vector<double> us;
     int continued = 0, substeps = 0;
-    const double c0 = cpu_now();
+    const double c0 = thread_cpu_s();
     for (int k = 1; k <= 1250; ++k) {
       Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
       T.translation().x() = 4e-5 * k;
@@ -204,32 +190,32 @@ int main() {
     std::printf(
         "compression to 50 %%, 40 um steps            wall %7.1f us median, %7.1f p99, %7.1f max; CPU %7.1f "
         "us mean; %d steps by continuation (%d sub-steps in all)\n",
-        st.median, st.p99, us.empty() ? 0.0 : *std::max_element(us.begin(), us.end()), 1e6 * (cpu_now() - c0) / 1250,
-        continued, substeps);
+        st.median, st.p99, us.empty() ? 0.0 : *std::max_element(us.begin(), us.end()),
+        1e6 * (thread_cpu_s() - c0) / 1250, continued, substeps);
     ElasticWorld j(WorldConfig{});
     j.start();
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     T.translation().x() = 0.03;
     j.body().set_grasp_motion(0, T);
     const auto a = Clock::now();
-    const double c1 = cpu_now();
+    const double c1 = thread_cpu_s();
     const SolveStats s = j.body().solve();
     std::printf(
         "30 mm push in one step (continuation)        wall %7.1f ms, CPU %7.1f ms; %s, %d sub-steps, %d "
         "Newton iterations\n",
-        std::chrono::duration<double, std::milli>(Clock::now() - a).count(), 1e3 * (cpu_now() - c1),
+        std::chrono::duration<double, std::milli>(Clock::now() - a).count(), 1e3 * (thread_cpu_s() - c1),
         s.converged ? "converged" : "FAILED", s.substeps, s.iterations);
   }
   // One render, on one thread and as two bands (the CPU column is the calling thread's share).
   for (bool color : {false, true})
     for (std::int64_t threads : {1, 2}) {
-      ElasticWorld w(
-          ctx(ElasticWorld::params(), nullptr, {{"camera.color", color}, {"camera.render_threads", threads}}));
-      SimArm arm(ctx(SimArm::params(), &w));
+      ElasticWorld w(component_context(ElasticWorld::params(), nullptr,
+                                       {{"camera.color", color}, {"camera.render_threads", threads}}));
+      SimArm arm(component_context(SimArm::params(), &w));
       w.start();
       cv::Mat img;
       std::vector<double> us;
-      const double c0 = cpu_now();
+      const double c0 = thread_cpu_s();
       for (int k = 0; k < 100; ++k) {
         const auto a = Clock::now();
         w.render(img);
@@ -238,7 +224,7 @@ int main() {
       const Stats st = stats(us);
       std::printf("render %dx%d %-4s %d thread%s                wall %7.1f us median, %7.1f p99; CPU %7.1f us mean\n",
                   img.cols, img.rows, color ? "BGR" : "grey", static_cast<int>(threads), threads > 1 ? "s" : " ",
-                  st.median, st.p99, 1e4 * (cpu_now() - c0));
+                  st.median, st.p99, 1e4 * (thread_cpu_s() - c0));
     }
   // The default task, 60 s of virtual time.
   task("task: sim.arm + sim.truth", {}, Frames::None, 15000);
