@@ -50,6 +50,20 @@ if(SOFTSERVO_TSAN)
   add_link_options(-fsanitize=thread)
 endif()
 
+# Debug information of RelWithDebInfo builds: "full" (-g, CMake's default) or
+# "lines" (-g1: line tables only, enough for backtraces and perf, and about a
+# third less compile time on the Eigen-heavy units: 20.5 s against 14.5 s of
+# CPU for tests/methods/test_more_values_than_axes.cpp). GCC's code does not
+# depend on the level (the same disassembly for the sim solver and Broyden),
+# so results, and the identity check, are the same. CI builds with "lines".
+set(SOFTSERVO_DEBUG_INFO full CACHE STRING "Debug information of RelWithDebInfo builds: full (-g) or lines (-g1)")
+set_property(CACHE SOFTSERVO_DEBUG_INFO PROPERTY STRINGS full lines)
+if(SOFTSERVO_DEBUG_INFO STREQUAL "lines")
+  add_compile_options($<$<CONFIG:RelWithDebInfo>:-g1>)
+elseif(NOT SOFTSERVO_DEBUG_INFO STREQUAL "full")
+  message(FATAL_ERROR "SOFTSERVO_DEBUG_INFO is full or lines, not '${SOFTSERVO_DEBUG_INFO}'")
+endif()
+
 # Everything lands under build/: the host in bin/, libraries in lib/, plugins
 # in lib/softservo/plugins/ — the same relative layout as an install prefix, so
 # the host finds its plugins the same way in both.
