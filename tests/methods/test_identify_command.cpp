@@ -50,6 +50,9 @@ plugin = "robust_passivity"
 plugin = "mock"
 dof = 2
 initial_x = [0.0, 0.0]
+
+[safety]
+max_velocity = 100.0   # stated, as every pipeline states its limits; the excitation stays far below
 )";
 
 std::filesystem::path write_pipeline(const std::string& name, const std::string& text) {

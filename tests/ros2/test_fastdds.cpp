@@ -162,10 +162,31 @@ TEST_CASE("a ROS 2 node on Fast DDS drives the cell and reads its telemetry") {
     MESSAGE("Fast DDS peer published " << frames << " frames");
   });
 
-  ChildProcess host({kBin + "softservo", "run", kHost, "--clock", "wall", "--out", dir + "/run", "--set",
-                     "camera.topic=\"/fd/camera/image\"", "--set", "robots[0].state_topic=\"/fd/pose\"", "--set",
-                     "robots[0].command_topic=\"/fd/cmd_twist\"", "--set", "robots[0].start_timeout=10.0", "--set",
-                     "camera.timeout=10.0", "--set", "task.duration=40.0"},
+  // The pipeline is the sim arm's, whose box is around its shoulder; this
+  // cell's robot starts at 0 in its own frame, so the run gets its box.
+  ChildProcess host({kBin + "softservo",
+                     "run",
+                     kHost,
+                     "--clock",
+                     "wall",
+                     "--out",
+                     dir + "/run",
+                     "--set",
+                     "camera.topic=\"/fd/camera/image\"",
+                     "--set",
+                     "robots[0].state_topic=\"/fd/pose\"",
+                     "--set",
+                     "robots[0].command_topic=\"/fd/cmd_twist\"",
+                     "--set",
+                     "robots[0].start_timeout=10.0",
+                     "--set",
+                     "safety.box_min=[-0.1, -0.1]",
+                     "--set",
+                     "safety.box_max=[0.1, 0.1]",
+                     "--set",
+                     "camera.timeout=10.0",
+                     "--set",
+                     "task.duration=40.0"},
                     dir + "/host.log");
   const int rc = host.wait(60.0);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the final state's linger
