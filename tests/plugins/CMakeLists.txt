@@ -15,6 +15,8 @@ softservo_add_test_plugin(good_plugin good_plugin.cpp)
 # Says when it is loaded: the host loads only the libraries a pipeline uses.
 softservo_add_test_plugin(announcing_plugin announcing_plugin.cpp)
 softservo_add_test_plugin(crashing_at_exit_plugin crashing_at_exit_plugin.cpp)
+# Hangs in a static constructor while SOFTSERVO_TEST_HANG_AT_LOAD is set (the probe's timeout).
+softservo_add_test_plugin(hanging_at_load_plugin hanging_at_load_plugin.cpp)
 softservo_add_test_plugin(wrong_abi_plugin wrong_abi_plugin.cpp)
 softservo_add_test_plugin(wrong_eigen_heap_plugin wrong_eigen_heap_plugin.cpp)
 softservo_add_test_plugin(not_a_plugin not_a_plugin.cpp)

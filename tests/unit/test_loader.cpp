@@ -250,6 +250,38 @@ TEST_CASE("the probe cache is not fooled by a library swapped in with the same s
   }
 }
 
+// A probe that runs out of time says more of the moment (a loaded machine, a
+// cold disk, a child at a low priority) than of the library: the library is
+// skipped with the reason, and probed again by the next command, not
+// remembered as hung until it is rebuilt.
+TEST_CASE("a library that hangs while loading is skipped by name, and probed again next time") {
+  const fs::path dir = fs::path(SOFTSERVO_BINARY_DIR) / "test-runs" / "probe-hang";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "plugins");
+  fs::copy_file(test_plugin("hanging_at_load_plugin"), dir / "plugins" / "hanging_at_load_plugin.so");
+  const std::string plugins =
+      "XDG_CACHE_HOME=" + (dir / "cache").string() + " SOFTSERVO_PLUGIN_PROBE=on SOFTSERVO_PLUGIN_PROBE_TIMEOUT=0.5 " +
+      softservo::testing::host_binary() + " plugins --plugin-path " + (dir / "plugins").string() + " 2>&1";
+  auto r = softservo::testing::run_command("SOFTSERVO_TEST_HANG_AT_LOAD=1 " + plugins);
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK(r.output.find("hanging_at_load_plugin.so: hung while loading (no answer within 0.5 s)") != std::string::npos);
+  CHECK(r.output.find("test_hanging_at_load") == std::string::npos);
+  r = softservo::testing::run_command(plugins);  // the library loads now
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK(r.output.find("hung") == std::string::npos);
+  CHECK(r.output.find("test_hanging_at_load") != std::string::npos);
+  // A malformed timeout is named, and the default used.
+  r = softservo::testing::run_command(
+      "SOFTSERVO_PLUGIN_PROBE_TIMEOUT=soon XDG_CACHE_HOME=" + (dir / "cache2").string() + " " +
+      softservo::testing::host_binary() + " plugins --plugin-path " + (dir / "plugins").string() + " 2>&1");
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK(r.output.find("SOFTSERVO_PLUGIN_PROBE_TIMEOUT='soon' is not a number of seconds") != std::string::npos);
+  CHECK(r.output.find("test_hanging_at_load") != std::string::npos);
+}
+
 TEST_CASE("the probe cache as a FIFO, /dev/zero or /dev/full is not used, and nothing hangs") {
   const fs::path dir = fs::path(SOFTSERVO_BINARY_DIR) / "test-runs" / "probe-special";
   for (const std::string special : {"fifo", "/dev/zero", "/dev/full"}) {

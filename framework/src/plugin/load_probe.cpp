@@ -25,12 +25,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kProbeTimeoutS = 10.0;
+constexpr double kDefaultProbeTimeoutS = 10.0;
 constexpr std::size_t kMaxChildOutput = 4096;
 constexpr std::size_t kMaxFindings = 1 << 20;
 // The first line of the cache file: a file in another format is ignored and
-// rewritten. The number counts changes of format or of what a scan tries.
-constexpr const char* kCacheHeader = "# softservo plugin-probe 5";
+// rewritten. The number counts changes of format or of what a scan tries
+// (6: a verdict that ran out of time is no longer stored, so a cache of 5
+// may hold one).
+constexpr const char* kCacheHeader = "# softservo plugin-probe 6";
 // Each line says which host judged it: a host of another SDK (whose scan may
 // judge differently) neither uses it nor drops it, so that two installed
 // versions share one cache without rescanning each other's libraries.
@@ -211,13 +213,16 @@ ProbeVerdict probe_in_child(const std::function<std::string()>& scan, double tim
   try {
     child = ChildProcess::fork(body, opt, ForkExit::normal);
   } catch (const std::exception& e) {
-    return {false, std::string("cannot probe: ") + e.what(), {}};
+    return {false, std::string("cannot probe: ") + e.what(), {}, false};
   }
   const ChildExit& e = child->wait();
   const std::string said = printable_line(child->err().substr(0, kMaxChildOutput));
   const std::string detail = said.empty() ? "" : ": " + said;
-  if (e.timed_out)
-    return {false, "hung while loading (no answer within " + std::to_string(static_cast<int>(timeout_s)) + " s)", {}};
+  if (e.timed_out) {
+    char within[32];
+    std::snprintf(within, sizeof within, "%g", timeout_s);
+    return {false, std::string("hung while loading (no answer within ") + within + " s)", {}, false};
+  }
   // Findings arrive before the child exits: with them, the crash came at exit.
   const std::string& findings = child->result();
   const std::string when = findings.empty() ? "while loading" : "at exit";
@@ -233,6 +238,19 @@ ProbeVerdict probe_in_child(const std::function<std::string()>& scan, double tim
 extern "C" int __lsan_is_turned_off() { return softservo::host::in_probe_child ? 1 : 0; }
 
 namespace softservo::host {
+
+double probe_timeout_s() {
+  const char* text = std::getenv("SOFTSERVO_PLUGIN_PROBE_TIMEOUT");
+  if (!text || !*text) return kDefaultProbeTimeoutS;
+  char* end = nullptr;
+  const double s = std::strtod(text, &end);
+  if (*end == '\0' && s > 0.0 && s <= 86400.0) return s;
+  static bool said = false;
+  if (!std::exchange(said, true))
+    print_warning(std::string("SOFTSERVO_PLUGIN_PROBE_TIMEOUT='") + printable_line(text) +
+                  "' is not a number of seconds in (0, 86400]: the plugin probe waits 10 s");
+  return kDefaultProbeTimeoutS;
+}
 
 bool probing_enabled() {
   const char* mode = std::getenv("SOFTSERVO_PLUGIN_PROBE");
@@ -264,8 +282,8 @@ ProbeVerdict probe_library(const std::string& path, const std::function<std::str
   for (const auto& l : cache)
     if (l.path == path && l.host == kHostStamp && l.lib == lib && lib.size >= 0 && (!l.safe || usable(l.findings)))
       return {l.safe, l.reason, l.findings};
-  ProbeVerdict v = probe_in_child(scan, kProbeTimeoutS);
-  if (file.empty()) return v;
+  ProbeVerdict v = probe_in_child(scan, probe_timeout_s());
+  if (file.empty() || !v.lasting) return v;
   // Read again just before writing: what other commands stored since this
   // one started is kept (the window for a lost line is one rename).
   cache = read_cache(file);

@@ -25,12 +25,22 @@ struct ProbeVerdict {
   bool safe = false;     // loading returned (successfully or with a clean failure)
   std::string reason;    // when not safe: one printable line
   std::string findings;  // when safe: what `scan` returned in the child
+  // False when the verdict may say more of the moment than of the library:
+  // a probe that ran out of time (a loaded machine, a cold disk, a child
+  // starved at a low priority) or could not start. Such a verdict is not
+  // cached; the next command probes again.
+  bool lasting = true;
 };
 
 // Runs `scan` in a child process and waits for it at most `timeout_s`. What
 // it returns comes back as the findings (at most 1 MiB); the child's stderr
 // is kept for the reason (its first line).
 ProbeVerdict probe_in_child(const std::function<std::string()>& scan, double timeout_s);
+
+// How long a probe waits for its child: SOFTSERVO_PLUGIN_PROBE_TIMEOUT
+// seconds (a positive number), else 10 s. A malformed value is named in a
+// warning, once, and the default used.
+double probe_timeout_s();
 
 // True unless SOFTSERVO_PLUGIN_PROBE=off, which skips the child (for a
 // debugger on a plugin's static constructors): the host then loads every
@@ -39,7 +49,7 @@ bool probing_enabled();
 
 // The verdict for `path`: from the cache when the file is unchanged and
 // `usable(findings)` accepts what the cache holds, else probed
-// (probe_in_child) and stored.
+// (probe_in_child, probe_timeout_s()) and, when lasting, stored.
 ProbeVerdict probe_library(const std::string& path, const std::function<std::string()>& scan,
                            const std::function<bool(const std::string&)>& usable);
 
