@@ -10,7 +10,11 @@ if(CLANG_TIDY AND NOT SOFTSERVO_SANITIZE)
   add_test(NAME tidy
     COMMAND ${CMAKE_COMMAND} -E env JOBS=2
             ${PROJECT_SOURCE_DIR}/scripts/check-tidy.sh ${PROJECT_BINARY_DIR})
-  set_tests_properties(tidy PROPERTIES LABELS lint TIMEOUT 1800)
+  # Started first (COST: ctest -j runs the costliest first when it has no
+  # timing record yet, as on CI's fresh clone): begun late, its ~10 min on
+  # two cores ran on after every other test had ended, and the tests that
+  # need both cores (PROCESSORS 2) waited for it.
+  set_tests_properties(tidy PROPERTIES LABELS lint TIMEOUT 1800 COST 1000)
 endif()
 
 # Every C++ file is formatted as .clang-format says (scripts/check-format.sh).
