@@ -146,7 +146,7 @@ TEST_CASE("a frozen wrong estimate ends in the fault 'no progress', robots held,
   CHECK(off.value("stop_reason", std::string()).find("no progress") == std::string::npos);
 }
 
-TEST_CASE("fig15a and beam_two_grippers at 2 px converge (and rls at 0.5 px, seed 2)") {
+TEST_CASE("fig15a and beam_two_grippers at 2 px, seeds 1 and 2, converge (and rls at 0.5 px, seed 2)") {
   // fig15a seed 1 and beam_two_grippers seed 1 failed on the parent commit (a marker left the view).
   CHECK(run(kConfigs + "paper/fig15a.toml", "fig15a_2px_1", "--set world.camera.noise_px=2 --set task.duration=60")
             .value("converged", false));
@@ -155,6 +155,12 @@ TEST_CASE("fig15a and beam_two_grippers at 2 px converge (and rls at 0.5 px, see
             .value("converged", false));
   CHECK(run(kConfigs + "shape/beam_two_grippers.toml", "beam_two_grippers_2px_1",
             "--set world.camera.noise_px=2 --set task.duration=60")
+            .value("converged", false));
+  // Seed 2, with 1.0 s of test moves, drove the x- end down onto its box (z₀ = 0.08 m) while the x+
+  // gripper lagged its command; with the config's 0.25 s it converges (13.6 s). Why the gripper
+  // lagged there was not found.
+  CHECK(run(kConfigs + "shape/beam_two_grippers.toml", "beam_two_grippers_2px_2",
+            "--set world.camera.noise_px=2 --set task.duration=60 --set task.seed=2")
             .value("converged", false));
   const std::string rls = variant("shape/beam_s_bend.toml", "beam_s_bend_rls", [](toml::table& t) {
     auto* e = t["estimator"].as_table();
@@ -205,9 +211,7 @@ TEST_CASE("plate_edge_lift under a camera rolled 170°, its target turned with i
 // difference at 1 px — so the law lifts z to 0.373 m, past a fold of the
 // feature map, until marker 8 leaves the view at 20.1 and 23.3 s; the
 // dither, larger test steps (±12, ±24 mm) and a weight from the measured
-// change did not save them), and beam_two_grippers at 2 px seed 2 (the x+
-// gripper follows its command at 2.4 mm/s of 60-100 mm/s, the x- end goes
-// 290 mm down, marker 0 leaves the view at 27.5 s), and sliding_window on
+// change did not save them), and sliding_window on
 // beam_s_bend at 0.5 px seed 1 (with the dither it converged in 30.8 s
 // after lifting the end above 0.37 m; with the config's box_max z = 0.37 it
 // stops on the box at 24.8 s; without the dither marker 8 left the view
