@@ -152,7 +152,7 @@ TEST_CASE("the limits reader finds a command above its limit and a position outs
 TEST_CASE("a shape robustness study stays inside every velocity limit and workspace box") {
   if (const char* dir = std::getenv("SOFTSERVO_STUDY_DIR")) {
     const int n = check_study(dir);
-    MESSAGE(n << " cases read in " << dir);
+    MESSAGE(n << " cases read in " << std::string(dir));  // (a char* would print as a pointer)
     CHECK(n > 0);
     return;
   }
