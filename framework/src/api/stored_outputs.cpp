@@ -72,7 +72,8 @@ TableColumn column_of(std::string name, std::vector<std::string> fields) {
 }  // namespace
 
 StoredRun read_run(const std::string& dir) {
-  if (!std::filesystem::is_directory(dir)) throw Error(dir + " is not a run directory");
+  std::error_code ec;  // a path the system refuses is not a run directory either
+  if (!std::filesystem::is_directory(dir, ec)) throw Error(dir + " is not a run directory");
   const host::RunData run = host::load_run(dir);
   StoredRun out;
   out.dir = dir;

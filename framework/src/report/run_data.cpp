@@ -136,7 +136,8 @@ void read_log(const std::string& path, const std::string& dir, RunData& r) {
   try {
     opened.emplace(path);
   } catch (const Error& e) {
-    if (!std::filesystem::exists(path)) throw Error("cannot read " + path + " (is " + dir + " a run directory?)");
+    std::error_code ec;  // (a path the system refuses reads as missing)
+    if (!std::filesystem::exists(path, ec)) throw Error("cannot read " + path + " (is " + dir + " a run directory?)");
     throw;
   }
   csv::Reader& in = *opened;
@@ -198,7 +199,7 @@ RunData load_run(const std::string& dir) {
   if (r.name.empty()) r.name = std::filesystem::path(dir).parent_path().filename().string();
   r.task = r.name;
   read_log(dir + "/log.csv", dir, r);
-  if (std::filesystem::exists(dir + "/summary.json")) {
+  if (std::error_code ec; std::filesystem::exists(dir + "/summary.json", ec)) {
     const RunSummary sum = load_summary(dir);
     if (!sum.task.empty()) r.name = sum.task;
     r.converged = sum.converged;

@@ -55,7 +55,8 @@ void write_results_csv(const ResultsTable& t, const std::string& path) {
 }
 
 ResultsTable read_results_csv(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw Error("cannot read " + path + " (is it a study's output directory?)");
+  std::error_code ec;  // (a path the system refuses reads as missing)
+  if (!std::filesystem::exists(path, ec)) throw Error("cannot read " + path + " (is it a study's output directory?)");
   csv::Reader in(path);
   ResultsTable t;
   if (!in.next()) throw Error(path + ":1: not a results.csv header (the file is empty)");

@@ -125,9 +125,13 @@ StudyGroup read_group(const toml::table& t, std::size_t i, const std::string& fi
   g.pipeline = string_key(t, "pipeline", what, file, true, g.where);
   const std::filesystem::path p(g.pipeline);
   g.pipeline_path = (p.is_absolute() ? p : std::filesystem::path(file).parent_path() / p).lexically_normal().string();
-  if (!std::filesystem::is_regular_file(g.pipeline_path))
-    throw LocatedError(loc_of(*t.get("pipeline"), file),
-                       what + " pipeline '" + g.pipeline + "': no such file (" + g.pipeline_path + ")");
+  // The non-throwing overload: a path the system refuses (too long, a
+  // component that is not a directory) is this key's error, not an escape.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(g.pipeline_path, ec))
+    throw LocatedError(loc_of(*t.get("pipeline"), file), what + " pipeline '" + g.pipeline +
+                                                             "': " + (ec ? ec.message() : "no such file") + " (" +
+                                                             g.pipeline_path + ")");
   if (auto* n = t.get("set")) g.set = overrides_of(*n, what + " set", file);
   if (auto* n = t.get("oracle")) {
     g.oracle = overrides_of(*n, what + " oracle", file);
