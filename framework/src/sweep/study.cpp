@@ -129,9 +129,10 @@ StudyGroup read_group(const toml::table& t, std::size_t i, const std::string& fi
   // component that is not a directory) is this key's error, not an escape.
   std::error_code ec;
   if (!std::filesystem::is_regular_file(g.pipeline_path, ec))
-    throw LocatedError(loc_of(*t.get("pipeline"), file), what + " pipeline '" + g.pipeline +
-                                                             "': " + (ec ? ec.message() : "no such file") + " (" +
-                                                             g.pipeline_path + ")");
+    throw LocatedError(loc_of(*t.get("pipeline"), file),
+                       what + " pipeline '" + g.pipeline +
+                           "': " + (ec && ec != std::errc::no_such_file_or_directory ? ec.message() : "no such file") +
+                           " (" + g.pipeline_path + ")");
   if (auto* n = t.get("set")) g.set = overrides_of(*n, what + " set", file);
   if (auto* n = t.get("oracle")) {
     g.oracle = overrides_of(*n, what + " oracle", file);
