@@ -259,10 +259,12 @@ TEST_CASE("a library that hangs while loading is skipped by name, and probed aga
   fs::remove_all(dir);
   fs::create_directories(dir / "plugins");
   fs::copy_file(test_plugin("hanging_at_load_plugin"), dir / "plugins" / "hanging_at_load_plugin.so");
-  const std::string plugins =
-      "XDG_CACHE_HOME=" + (dir / "cache").string() + " SOFTSERVO_PLUGIN_PROBE=on SOFTSERVO_PLUGIN_PROBE_TIMEOUT=0.5 " +
-      softservo::testing::host_binary() + " plugins --plugin-path " + (dir / "plugins").string() + " 2>&1";
-  auto r = softservo::testing::run_command("SOFTSERVO_TEST_HANG_AT_LOAD=1 " + plugins);
+  const std::string plugins = "XDG_CACHE_HOME=" + (dir / "cache").string() + " SOFTSERVO_PLUGIN_PROBE=on " +
+                              softservo::testing::host_binary() + " plugins --plugin-path " +
+                              (dir / "plugins").string() + " 2>&1";
+  // Half a second for the hang; the default 10 s for the probe that must pass (a loaded machine).
+  auto r =
+      softservo::testing::run_command("SOFTSERVO_TEST_HANG_AT_LOAD=1 SOFTSERVO_PLUGIN_PROBE_TIMEOUT=0.5 " + plugins);
   INFO(r.output);
   CHECK(r.exit_code == 0);
   CHECK(r.output.find("hanging_at_load_plugin.so: hung while loading (no answer within 0.5 s)") != std::string::npos);
