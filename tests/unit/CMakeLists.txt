@@ -1,5 +1,5 @@
 softservo_add_test(host_unit_tests
-  SOURCES test_convergence.cpp test_deferred_pixels.cpp test_observer.cpp test_suggest.cpp test_params.cpp test_settings.cpp test_whole_settings.cpp test_loader.cpp test_config.cpp test_loop.cpp test_cli.cpp test_report.cpp test_output_dir.cpp test_kinds.cpp test_input_files.cpp test_gnuplot.cpp
+  SOURCES test_convergence.cpp test_progress_monitor.cpp test_deferred_pixels.cpp test_observer.cpp test_suggest.cpp test_params.cpp test_settings.cpp test_whole_settings.cpp test_loader.cpp test_config.cpp test_loop.cpp test_cli.cpp test_report.cpp test_output_dir.cpp test_kinds.cpp test_input_files.cpp test_gnuplot.cpp
   LIBRARIES softservo_framework
   LABELS unit)
 target_compile_definitions(host_unit_tests PRIVATE SOFTSERVO_TEST_PLUGIN_DIR="${SOFTSERVO_TEST_PLUGIN_DIR}")

@@ -33,7 +33,7 @@ ControlCycle::ControlCycle(Pipeline& p, const PipelineConfig& cfg, CycleSignals&
     point_filter_->reset(k);
   }
   relearnable_ = dynamic_cast<Relearnable*>(p.estimator.get());
-  progress_.configure(cfg.progress, p.tolerance, dt_, relearnable_ != nullptr);
+  progress_.configure(cfg.progress, p.tolerance, p.periods, dt_, relearnable_ != nullptr);
   dither_.configure(cfg.progress, p.tolerance, p.periods, dt_, p.n);
 }
 

@@ -1,5 +1,7 @@
 #include "run/progress_monitor.hpp"
 
+#include "softservo/angles.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -7,12 +9,14 @@
 
 namespace softservo::host {
 
-void ProgressMonitor::configure(const ProgressSettings& s, const Vector& tolerance, double dt, bool can_relearn) {
+void ProgressMonitor::configure(const ProgressSettings& s, const Vector& tolerance, const Vector& periods, double dt,
+                                bool can_relearn) {
   s_ = s;
   can_relearn_ = can_relearn;
   window_cycles_ = std::max(1, static_cast<int>(std::lround(s.window / dt)));
   const auto m = tolerance.size();
   tol_ = tolerance;
+  periods_ = periods.size() == m ? periods : Vector::Zero(m);
   predicted_ = measured_ = eta_start_ = eta_prev_ = eta_prev2_ = scratch_ = sum_p_ = sum_d_ = Vector::Zero(m);
   previous_error_ = -1.0;
   events_.clear();
@@ -41,8 +45,11 @@ ProgressAction ProgressMonitor::observe(double t, MatrixCRef A, VectorCRef dx, V
   if (!s_.enabled) return ProgressAction::None;
   if (fresh) {
     if (fresh_seen_ == 0) eta_start_ = eta;
-    predicted_.noalias() += A * dx;  // P_k: the change of η Â predicts since the window began
-    measured_ = eta - eta_start_;    // D_k: the change measured
+    predicted_.noalias() += A * dx;                // P_k: the change of η Â predicts since the window began
+    for (Eigen::Index i = 0; i < eta.size(); ++i)  // D_k: the change measured; an angle's, the sum of its
+      measured_(i) = !(periods_(i) > 0.0) ? eta(i) - eta_start_(i)  // wrapped steps (0 at the window's start)
+                     : fresh_seen_ == 0   ? 0.0
+                                          : measured_(i) + wrapped_difference(eta(i), eta_prev_(i), periods_(i));
     sum_p_ += predicted_;
     sum_d_ += measured_;
     spp_ += predicted_.squaredNorm();
@@ -54,6 +61,10 @@ ProgressAction ProgressMonitor::observe(double t, MatrixCRef A, VectorCRef dx, V
     // noise, while a smooth motion adds almost nothing.
     if (fresh_seen_ >= 2) {
       scratch_ = eta - 2.0 * eta_prev_ + eta_prev2_;
+      for (Eigen::Index i = 0; i < eta.size(); ++i)
+        if (periods_(i) > 0.0)
+          scratch_(i) = wrapped_difference(eta(i), eta_prev_(i), periods_(i)) -
+                        wrapped_difference(eta_prev_(i), eta_prev2_(i), periods_(i));
       d2_sum_ += scratch_.squaredNorm();
       ++d2_count_;
     }

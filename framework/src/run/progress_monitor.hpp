@@ -42,9 +42,13 @@ enum class ProgressAction { None = 0, Relearn = 1, LowerGain = 2, RelearnLowerGa
 
 class ProgressMonitor {
  public:
-  // m feature values, n robot coordinates, the tolerance per η coordinate.
-  // Allocates everything the loop needs.
-  void configure(const ProgressSettings& s, const Vector& tolerance, double dt, bool can_relearn);
+  // The tolerance and the period of each η coordinate (0: not an angle). An
+  // angle's change is the sum of its steps, each the short way round, as the
+  // estimator and the law take it: crossing its ±π seam is a small step, not
+  // a jump of 2π that would spoil both the slope and the noise σ. Allocates
+  // everything the loop needs.
+  void configure(const ProgressSettings& s, const Vector& tolerance, const Vector& periods, double dt,
+                 bool can_relearn);
 
   // [loop] One control-phase cycle: Â, δx and δη of this cycle's estimator
   // update (zero on a cycle without a fresh measurement), η and Δη.
@@ -78,7 +82,7 @@ class ProgressMonitor {
   ProgressSettings s_;
   bool can_relearn_ = false;
   int window_cycles_ = 1;
-  Vector tol_, predicted_, measured_, eta_start_, eta_prev_, eta_prev2_, scratch_, sum_p_, sum_d_;
+  Vector tol_, periods_, predicted_, measured_, eta_start_, eta_prev_, eta_prev2_, scratch_, sum_p_, sum_d_;
   double spp_ = 0.0, spd_ = 0.0;  // Σ ‖P_k‖², Σ P_k·D_k
   double d2_sum_ = 0.0;           // Σ ‖second difference of fresh η‖² in the window
   double error_sum_ = 0.0;        // Σ ‖Δη / tolerance‖ over the window's fresh samples
