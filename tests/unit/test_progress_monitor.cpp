@@ -34,7 +34,7 @@ int actions_on_turning_angle(double a_hat) {
   int actions = 0;
   for (int k = 0; k < 1500; ++k) {
     const double t = k * dt;
-    eta << std::remainder(3.0 + speed * t, 2.0 * M_PI);  // in [−π, π]: jumps by 2π at the seam
+    eta << std::remainder(speed * t, 2.0 * M_PI);  // in [−π, π]: jumps by 2π at the seam, mid-window
     const ProgressAction a = m.observe(t, A, dx, deta, eta, err, true);
     if (a == ProgressAction::Fault) break;
     if (a != ProgressAction::None) ++actions;
@@ -45,8 +45,8 @@ int actions_on_turning_angle(double a_hat) {
 }  // namespace
 
 TEST_CASE("an angle crossing its seam: a right estimate is left alone, a wrong sign is acted on") {
-  // Differenced plainly, each window held a jump of 2π against a prediction of +2π: β far below 0, every
-  // window bad, and the right Â "relearned" after two windows.
+  // Differenced plainly, each window held a jump of −2π mid-way: the right Â got β ≈ −0.5, every window
+  // bad, 2 actions in 6 s; the wrong sign got none.
   CHECK(actions_on_turning_angle(1.0) == 0);
   CHECK(actions_on_turning_angle(-1.0) > 0);
 }
