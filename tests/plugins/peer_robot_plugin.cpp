@@ -172,12 +172,14 @@ class PeerRobot : public Robot {
 
   void stream() {
     while (!quit_) {
-      double v[kDof];
       {
+        // Sent under the lock: a velocity read before stop() zeroed it must not reach the peer after
+        // stop()'s STOP (it moved the peer, and the check "stop" failed too, now and then).
         std::lock_guard l(stream_mutex_);
+        double v[kDof];
         for (int i = 0; i < kDof; ++i) v[i] = stream_u_(i);
+        send(rp::MsgType::Velocity, v, kDof);
       }
-      send(rp::MsgType::Velocity, v, kDof);
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
