@@ -16,7 +16,12 @@
 #   * no benchmarks (SOFTSERVO_BUILD_BENCH=OFF);
 #   * -O1 -g1: ASan's recommended optimisation, and line tables only (stack
 #     traces keep function, file and line) — far less to compile and link
-#     than -O2 -g.
+#     than -O2 -g;
+#   * a unity build (CMAKE_UNITY_BUILD: each target's sources compiled in
+#     batches of 8, so Eigen, OpenCV and fmt are parsed once a batch, not once
+#     a file). The normal build stays one unit a file: it is the one whose
+#     warnings and clang-tidy findings are judged file by file, and the one
+#     that proves each file includes what it uses.
 #
 #   scripts/test-sanitized.sh [BUILD_DIR]     (default: build-asan)
 #   JOBS=2 scripts/test-sanitized.sh          (parallel build/test jobs)
@@ -26,7 +31,7 @@ build="${1:-build-asan}"
 jobs="${JOBS:-2}"
 
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_UNITY_BUILD=ON \
   -DSOFTSERVO_SANITIZE=ON -DSOFTSERVO_BUILD_BENCH=OFF -DSOFTSERVO_BUILD_LONG_TESTS=OFF \
   -DSOFTSERVO_WITH_ROS=OFF -DSOFTSERVO_WITH_ROS2=OFF \
   >/dev/null  # the ros and ros2 tests are behaviour tests (normal build); roscpp and Cyclone DDS are not instrumented

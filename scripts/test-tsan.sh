@@ -12,7 +12,7 @@
 # parts' publisher threads and receive-thread hand-overs through recording
 # links (ros2_shared_rules_test). Only those programs and what they run are
 # built: no benchmarks, no long whole-task tests, -O1 -g1 (line tables only),
-# as scripts/test-sanitized.sh does. The DDS and ROS libraries are not
+# a unity build, as scripts/test-sanitized.sh does. The DDS and ROS libraries are not
 # instrumented, so no test that starts a middleware is labelled `threads`.
 #
 # TSan writes its reports to files (log_path), one per process that has
@@ -29,7 +29,7 @@ jobs="${JOBS:-2}"
 started=$(date +%s)
 
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_UNITY_BUILD=ON \
   -DSOFTSERVO_TSAN=ON -DSOFTSERVO_BUILD_BENCH=OFF -DSOFTSERVO_BUILD_LONG_TESTS=OFF \
   -DSOFTSERVO_WITH_ROS=OFF >/dev/null  # roscpp is not instrumented; ROS 2's shared rules need no DDS peer
 

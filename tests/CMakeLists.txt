@@ -7,6 +7,11 @@
 # it gets the label `long`, and is neither built nor registered when
 # SOFTSERVO_BUILD_LONG_TESTS is OFF (the sanitized run, scripts/test-sanitized.sh).
 
+# Never a unity build (the sanitizer trees set CMAKE_UNITY_BUILD for the
+# code they test): a test file stands alone, with file-local helpers whose
+# names other test files use too (error_of, first_line, ...).
+set(CMAKE_UNITY_BUILD OFF)
+
 # doctest's main() once, not once per test program (it is the slowest
 # translation unit of the suite).
 add_library(softservo_doctest_main STATIC doctest_main.cpp)

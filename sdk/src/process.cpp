@@ -24,7 +24,7 @@ namespace softservo {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using SteadyClock = std::chrono::steady_clock;
 
 // A descriptor that closes itself.
 struct Fd {
@@ -177,8 +177,8 @@ struct ChildProcess::State {
   pid_t pid = -1;
   int pidfd = -1;
   ChildOptions opt;
-  Clock::time_point start;
-  std::optional<Clock::time_point> kill_at;  // SIGKILL then, unless it has ended
+  SteadyClock::time_point start;
+  std::optional<SteadyClock::time_point> kill_at;  // SIGKILL then, unless it has ended
   bool killed = false, done = false;
   ChildExit exit;
   struct Reading {
@@ -248,7 +248,7 @@ struct ChildProcess::State {
   void finish(int code, int sig) {
     exit.exit_code = code;
     exit.signal = sig;
-    exit.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+    exit.wall_time_s = std::chrono::duration<double>(SteadyClock::now() - start).count();
     drain();  // what the child wrote before it ended is in the pipes
     out.fd.reset();
     err.fd.reset();
@@ -258,12 +258,12 @@ struct ChildProcess::State {
   }
 
   // The timeout's signals, and a pending SIGKILL.
-  void timers(Clock::time_point now) {
+  void timers(SteadyClock::time_point now) {
     if (opt.timeout_s > 0 && !exit.timed_out && now - start >= std::chrono::duration<double>(opt.timeout_s)) {
       exit.timed_out = true;
       if (opt.grace_s > 0) {
         signal_group(SIGTERM);
-        kill_at = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt.grace_s));
+        kill_at = now + std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(opt.grace_s));
       } else {
         kill_at = now;
       }
@@ -275,22 +275,22 @@ struct ChildProcess::State {
   }
 
   // The next instant a timer fires (or `limit`).
-  Clock::time_point next_timer(Clock::time_point limit) const {
+  SteadyClock::time_point next_timer(SteadyClock::time_point limit) const {
     if (opt.timeout_s > 0 && !exit.timed_out)
-      limit = std::min(
-          limit, start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt.timeout_s)));
+      limit = std::min(limit, start + std::chrono::duration_cast<SteadyClock::duration>(
+                                          std::chrono::duration<double>(opt.timeout_s)));
     if (kill_at && !killed) limit = std::min(limit, *kill_at);
     return limit;
   }
 
   bool poll_for(double wait_s) {
     if (done) return true;
-    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                             std::chrono::duration<double>(std::max(0.0, wait_s)));
+    const auto deadline = SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
+                                                   std::chrono::duration<double>(std::max(0.0, wait_s)));
     for (;;) {
       drain();
       if (reap()) return true;
-      const auto now = Clock::now();
+      const auto now = SteadyClock::now();
       timers(now);
       if (now >= deadline) return false;
       pollfd fds[4];
@@ -372,7 +372,7 @@ ChildProcess ChildProcess::spawn(const std::vector<std::string>& argv, const Chi
   s->opt = options;
   s->exit.timeout_s = options.timeout_s;
   const pid_t parent = ::getpid();
-  s->start = Clock::now();
+  s->start = SteadyClock::now();
   const pid_t pid = ::fork();
   if (pid < 0) {
     s->done = true;
@@ -424,7 +424,7 @@ ChildProcess ChildProcess::fork(const std::function<int(int result_fd)>& body, c
   s->opt = options;
   s->exit.timeout_s = options.timeout_s;
   std::fflush(nullptr);  // nothing buffered is printed twice
-  s->start = Clock::now();
+  s->start = SteadyClock::now();
   const pid_t pid = ::fork();
   if (pid < 0) {
     s->done = true;
@@ -466,9 +466,9 @@ const ChildExit& ChildProcess::wait() {
 const ChildExit& ChildProcess::terminate(double grace_s) {
   if (s_->poll_for(0.0)) return s_->exit;
   s_->signal_group(SIGTERM);
-  const auto now = Clock::now();
+  const auto now = SteadyClock::now();
   const auto at =
-      now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::max(0.0, grace_s)));
+      now + std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(std::max(0.0, grace_s)));
   s_->kill_at = s_->kill_at ? std::min(*s_->kill_at, at) : at;
   return wait();
 }

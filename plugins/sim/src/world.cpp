@@ -1,6 +1,8 @@
 // sim.elastic: parameters, construction, the per-cycle advance, rendering and projections.
 #include "sim/world.hpp"
 
+#include "settings_vectors.hpp"
+
 #include <softservo/error.hpp>
 #include <softservo/settings.hpp>
 
@@ -12,6 +14,7 @@
 
 namespace softservo::sim {
 
+using detail::vec3;
 using softservo::ConfigError;
 using softservo::ParamSpec;
 
@@ -20,10 +23,6 @@ GraspDriver::~GraspDriver() = default;
 namespace {
 const softservo::Strings kFaces{"x-", "x+", "y-", "y+", "z-", "z+"};
 
-Eigen::Vector3d vec3(const softservo::Doubles& v, const std::string& key) {
-  if (v.size() != 3) throw ConfigError(key, key + " must have 3 elements");
-  return {v[0], v[1], v[2]};
-}
 }  // namespace
 
 namespace {

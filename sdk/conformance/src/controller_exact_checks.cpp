@@ -11,8 +11,6 @@ namespace softservo::conformance::detail {
 
 namespace {
 
-constexpr double kDt = 0.004;
-
 Params with_limit(const ParamSpec& spec, Params p, double limit, int m) {
   if (spec.type() == ParamType::Double)
     p.set(spec.name(), limit);

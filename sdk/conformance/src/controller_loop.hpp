@@ -2,13 +2,12 @@
 // η̇ = A u + d(t) with an m × n A (m ≥ n), the target η* = 0.
 #pragma once
 
+#include "kit.hpp"
 #include "softservo/controller.hpp"
 
 #include <random>
 
 namespace softservo::conformance::detail {
-
-inline constexpr double kDt = 0.004;
 
 struct LoopRun {
   Vector initial_error, final_error;

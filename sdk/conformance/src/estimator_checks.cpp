@@ -14,7 +14,6 @@ namespace softservo::conformance::detail {
 
 namespace {
 
-constexpr double kDt = 0.004;
 constexpr double kConvergedRelError = 0.05;  // ‖Â − A‖_F / ‖A‖_F
 
 struct PlantRun {

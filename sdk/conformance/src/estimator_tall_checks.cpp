@@ -12,7 +12,6 @@ namespace softservo::conformance::detail {
 
 namespace {
 
-constexpr double kDt = 0.004;
 constexpr double kConvergedRelError = 0.05;  // ‖Â − A‖_F / ‖A‖_F
 
 // The configured parameters at m, with every m × m matrix (a sampled

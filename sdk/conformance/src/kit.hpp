@@ -15,6 +15,10 @@
 
 namespace softservo::conformance::detail {
 
+// The period every check steps a component at: the paper's 4 ms control
+// cycle (Section V), the host's default.
+inline constexpr double kDt = 0.004;
+
 // Reports the results of one component.
 class Reporter {
  public:

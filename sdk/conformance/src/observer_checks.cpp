@@ -17,7 +17,6 @@ namespace softservo::conformance::detail {
 
 namespace {
 
-constexpr double kDt = 0.004;
 constexpr int kPoints = 4;
 
 // The signals of a synthetic run: Δη decaying from 10 px, Â fixed, u = −Δη.

@@ -14,8 +14,6 @@ namespace softservo::conformance::detail {
 
 namespace {
 
-constexpr double kDt = kRobotDt;
-
 std::string vec(const Vector& v) {
   std::string s = "[";
   for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v(i));

@@ -17,7 +17,6 @@ namespace softservo::conformance::detail {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kDt = kRobotDt;
 constexpr int kWarmCycles = 25;
 
 // A started driver and its peer, or a SKIP of `check` saying why not.

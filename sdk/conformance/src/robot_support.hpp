@@ -14,8 +14,6 @@
 
 namespace softservo::conformance::detail {
 
-constexpr double kRobotDt = 0.004;
-
 // A driver under test with its peer. The robot goes before the peer.
 struct RobotUnderTest {
   std::unique_ptr<Peer> peer;
