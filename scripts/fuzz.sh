@@ -27,7 +27,7 @@ if [ -z "$clangxx" ]; then
   exit 2
 fi
 cmake -S "tests/fuzz/$target" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER="$clangxx" \
-  -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_UNITY_BUILD=ON >/dev/null  # one unit per batch: 59 -> 36 s for pipeline_file
 cmake --build "$build" -j2 --target "${target}_fuzzer"
 corpus="$build/corpus"
 mkdir -p "$corpus" "$build/findings"
