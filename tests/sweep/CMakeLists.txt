@@ -22,14 +22,21 @@ foreach(part IN ITEMS "files|a group*,shards partition*,study file errors*,resul
                       "fifty|a 50-case study*" "shards|shards 1/3*" "failures|a case killed*"
                       "oracle|an oracle twin*" "invalid|an invalid study*" "owner|an output directory of another study*"
                       "cannot_write|a sweep that cannot write*" "merge_checks|merge refuses*"
-                      "strict|sweep: special files*,case ids:*,a study's size*"
+                      "strict|sweep: special files*,case ids:*,a study's size*,a study's varied values*"
                       "limits|the limits reader*,a shape robustness study stays inside*")
   string(REPLACE "|" ";" part "${part}")
   list(GET part 0 name)
   list(GET part 1 filter)
   add_test(NAME sweep_${name} COMMAND sweep_tests "--test-case=${filter}" WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
   set_tests_properties(sweep_${name} PROPERTIES TIMEOUT 1200 LABELS sweep)
+  list(APPEND sweep_filters "${filter}")
 endforeach()
+# A test case that no filter above names would never run: this entry runs
+# whatever they leave out (nothing, while the list is complete).
+list(JOIN sweep_filters "," sweep_filters)
+add_test(NAME sweep_unlisted COMMAND sweep_tests "--test-case-exclude=${sweep_filters}"
+         WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+set_tests_properties(sweep_unlisted PROPERTIES TIMEOUT 1200 LABELS sweep)
 
 # The study as a Slurm job array with a dependent merge job, under a
 # single-node Slurm the script starts on 127.0.0.1 and stops (skipped when

@@ -46,7 +46,7 @@ estimator = { plugin = "fixed", matrix = [[2.0, 0.3], [-0.4, 1.5]] }
   CHECK(s.cases[2].varied[1].value == "0.1");
   CHECK(s.cases[4].varied[0].value == "30.0");
   // Overrides: the group's set, the varied values, the seed.
-  const auto& o = s.cases[3].overrides;
+  const auto o = case_overrides(s, s.cases[3]);
   REQUIRE(o.size() == 4);
   CHECK(o[0].text() == "task.duration=20.0");
   CHECK(o[1].text() == "tracker.roll_deg=0.0");

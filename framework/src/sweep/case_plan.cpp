@@ -97,10 +97,10 @@ StudyPlan plan_study(const Study& study, const CommonOptions& common, const std:
     if (!in_shard(c.index, shard, shards)) continue;
     PlannedCase pc;
     pc.study_case = &c;
-    pc.run = planner.plan(c, c.overrides, "case " + c.id);
+    pc.run = planner.plan(c, case_overrides(study, c), "case " + c.id);
     planner.set_out(pc.run, c.id);
-    if (!c.oracle_overrides.empty()) {
-      PlannedRun twin = planner.plan(c, c.oracle_overrides, "oracle twin of case " + c.id);
+    if (const auto twin_set = twin_overrides(study, c); !twin_set.empty()) {
+      PlannedRun twin = planner.plan(c, twin_set, "oracle twin of case " + c.id);
       // Cases that differ only in what the oracle replaces (an estimator
       // gain, say) share one twin run.
       auto [it, fresh] = twin_by_hash.try_emplace(twin.config_hash, static_cast<int>(plan.twins.size()));

@@ -11,8 +11,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <map>
 #include <set>
+#include <unordered_map>
 
 namespace softservo::host {
 
@@ -180,46 +180,72 @@ std::vector<std::vector<StudyOverride>> grid_of(const StudyGroup& g) {
   }
 }
 
-// How many cases a group asks for, without making them: its grid (the
-// product of its axes' lengths) and its explicit cases, each once per seed.
-// Saturates at kMaxStudyCases + 1, so no product overflows.
-std::uint64_t cases_of(const StudyGroup& g, std::size_t study_seeds) {
-  constexpr std::uint64_t over = kMaxStudyCases + 1;
-  std::uint64_t grid = g.axes.empty() ? 0 : 1;
-  for (const auto& a : g.axes) grid = std::min(over, grid * a.values.size());
-  std::uint64_t variants = std::min(over, grid + g.cases.size());
-  if (variants == 0) variants = 1;
-  const std::uint64_t seeds = std::max<std::uint64_t>(1, g.seeds.empty() ? study_seeds : g.seeds.size());
-  return std::min(over, variants * seeds);
+// How many cases a group asks for, and how many varied values they hold,
+// without making them: its grid (the product of its axes' lengths, each
+// case one value an axis) and its explicit cases, each once per seed.
+// Saturates at kSaturated, so no product overflows (and a count below it is
+// exact, for the message).
+constexpr std::uint64_t kSaturated = std::uint64_t{1} << 62;
+
+std::uint64_t saturating_product(std::uint64_t a, std::uint64_t b) {
+  return a == 0 || b <= kSaturated / a ? std::min(kSaturated, a * b) : kSaturated;
 }
 
-// Before anything is expanded: a 1 KB file can ask for 10^7 cases.
-void check_study_size(const Study& s) {
-  std::uint64_t total = 0;
+struct GroupSize {
+  std::uint64_t cases = 0, values = 0;
+};
+
+GroupSize size_of(const StudyGroup& g, std::size_t study_seeds) {
+  std::uint64_t grid = g.axes.empty() ? 0 : 1;
+  for (const auto& a : g.axes) grid = saturating_product(grid, a.values.size());
+  std::uint64_t variants = std::min(kSaturated, grid + g.cases.size());
+  std::uint64_t values = saturating_product(grid, g.axes.size());
+  for (const auto& c : g.cases) values = std::min(kSaturated, values + c.size());
+  if (variants == 0) variants = 1;
+  const std::uint64_t seeds = std::max<std::uint64_t>(1, g.seeds.empty() ? study_seeds : g.seeds.size());
+  return {saturating_product(variants, seeds), saturating_product(values, seeds)};
+}
+
+// Before anything is expanded: a 1 KB file can ask for 10^7 cases. Returns
+// the number of cases.
+std::uint64_t check_study_size(const Study& s) {
+  GroupSize total;
   for (const auto& g : s.groups) {
-    const std::uint64_t n = cases_of(g, s.seeds.size());
-    total = std::min<std::uint64_t>(kMaxStudyCases + 1, total + n);
-    if (total > kMaxStudyCases)
-      throw LocatedError(g.where, "the study asks for more than " + std::to_string(kMaxStudyCases) + " cases (group '" +
-                                      g.name + "' alone for " + (n > kMaxStudyCases ? "more" : std::to_string(n)) +
+    const GroupSize n = size_of(g, s.seeds.size());
+    total.cases = std::min(kSaturated, total.cases + n.cases);
+    total.values = std::min(kSaturated, total.values + n.values);
+    const auto over = [&](std::uint64_t limit, std::uint64_t alone, const char* what) {
+      throw LocatedError(g.where, "the study asks for more than " + std::to_string(limit) + " " + what + " (group '" +
+                                      g.name + "' alone for " + (alone >= kSaturated ? "more" : std::to_string(alone)) +
                                       "): split it into several studies, or vary fewer values at once");
+    };
+    if (total.cases > kMaxStudyCases) over(kMaxStudyCases, n.cases, "cases");
+    if (total.values > kMaxStudyValues) over(kMaxStudyValues, n.values, "varied values");
   }
+  return total.cases;
+}
+
+// What makes a case itself: its varied values and its seed.
+std::string identity_of(const StudyCase& c) {
+  std::string identity;
+  for (const auto& o : c.varied) identity += o.text() + "\n";
+  if (c.seed) identity += "seed=" + std::to_string(*c.seed) + "\n";
+  return identity;
 }
 
 // A case's id: its group and 16 hex digits of a hash of its values and seed.
 // Two distinct cases whose hashes collide (about once in 10^10 studies of
 // 10^5 cases) are told apart by a suffix; the same values and seed twice is
-// an error.
-std::string unique_id(const StudyGroup& g, const StudyCase& c, std::map<std::string, std::string>& identity_of) {
-  std::string identity;
-  for (const auto& o : c.varied) identity += o.text() + "\n";
-  if (c.seed) identity += "seed=" + std::to_string(*c.seed) + "\n";
+// an error. `case_of` maps each id given so far to its case's index.
+std::string unique_id(const Study& s, const StudyCase& c, std::unordered_map<std::string, std::size_t>& case_of) {
+  const StudyGroup& g = s.groups[c.group];
+  const std::string identity = identity_of(c);
   const std::string base = g.name + "-" + hex64(stable_hash(identity));
   std::string id = base;
   for (int k = 2;; ++k) {
-    auto [it, fresh] = identity_of.try_emplace(id, identity);
+    auto [it, fresh] = case_of.try_emplace(id, s.cases.size());
     if (fresh) return id;
-    if (it->second == identity)
+    if (identity_of(s.cases[it->second]) == identity)
       throw LocatedError(c.where,
                          "case " + id + " of group '" + g.name + "' is listed twice (the same values and seed)");
     id = base + "-" + std::to_string(k);
@@ -239,37 +265,26 @@ std::vector<std::pair<std::vector<StudyOverride>, SourceLoc>> variants_of(const 
   return out;
 }
 
-StudyCase make_case(const Study& s, std::size_t gi, const std::pair<std::vector<StudyOverride>, SourceLoc>& variant,
-                    const std::optional<std::int64_t>& seed) {
-  const StudyGroup& g = s.groups[gi];
-  StudyCase c;
-  c.index = static_cast<int>(s.cases.size());
-  c.group = gi;
-  c.varied = variant.first;
-  c.seed = seed;
-  c.where = variant.second;
-  c.overrides = g.set;
-  c.overrides.insert(c.overrides.end(), c.varied.begin(), c.varied.end());
-  if (seed) c.overrides.push_back({"task.seed", std::to_string(*seed), c.where});
-  if (!g.oracle.empty()) {
-    c.oracle_overrides = c.overrides;
-    c.oracle_overrides.insert(c.oracle_overrides.end(), g.oracle.begin(), g.oracle.end());
-  }
-  return c;
-}
-
 // Per group, every variant once per seed.
-void expand_cases(Study& s) {
-  std::map<std::string, std::string> identity_of;
+void expand_cases(Study& s, std::uint64_t count) {
+  s.cases.reserve(count);
+  std::unordered_map<std::string, std::size_t> case_of;
+  case_of.reserve(count);
   for (std::size_t gi = 0; gi < s.groups.size(); ++gi) {
     const auto& g = s.groups[gi];
     std::vector<std::optional<std::int64_t>> seeds;
     for (auto x : g.seeds.empty() ? s.seeds : g.seeds) seeds.emplace_back(x);
     if (seeds.empty()) seeds.emplace_back();
-    for (const auto& variant : variants_of(g))
-      for (const auto& seed : seeds) {
-        StudyCase c = make_case(s, gi, variant, seed);
-        c.id = unique_id(g, c, identity_of);
+    for (auto& variant : variants_of(g))
+      for (std::size_t k = 0; k < seeds.size(); ++k) {
+        StudyCase c;
+        c.index = static_cast<int>(s.cases.size());
+        c.group = gi;
+        // The last seed takes the variant's values; the others copy them.
+        c.varied = k + 1 == seeds.size() ? std::move(variant.first) : variant.first;
+        c.seed = seeds[k];
+        c.where = variant.second;
+        c.id = unique_id(s, c, case_of);
         for (const auto& o : c.varied)
           if (std::find(s.columns.begin(), s.columns.end(), o.key) == s.columns.end()) s.columns.push_back(o.key);
         s.cases.push_back(std::move(c));
@@ -321,9 +336,24 @@ Study parse_study(const std::string& text, const std::string& path) {
       throw LocatedError(s.groups.back().where, "group name '" + s.groups.back().name + "' is used twice");
   }
 
-  check_study_size(s);
-  expand_cases(s);
+  expand_cases(s, check_study_size(s));
   return s;
+}
+
+std::vector<StudyOverride> case_overrides(const Study& s, const StudyCase& c) {
+  const StudyGroup& g = s.groups[c.group];
+  std::vector<StudyOverride> out = g.set;
+  out.insert(out.end(), c.varied.begin(), c.varied.end());
+  if (c.seed) out.push_back({"task.seed", std::to_string(*c.seed), c.where});
+  return out;
+}
+
+std::vector<StudyOverride> twin_overrides(const Study& s, const StudyCase& c) {
+  const StudyGroup& g = s.groups[c.group];
+  if (g.oracle.empty()) return {};
+  std::vector<StudyOverride> out = case_overrides(s, c);
+  out.insert(out.end(), g.oracle.begin(), g.oracle.end());
+  return out;
 }
 
 }  // namespace softservo::host

@@ -66,10 +66,6 @@ struct StudyCase {
   std::vector<StudyOverride> varied;  // the case's own values (axes or explicit)
   std::optional<std::int64_t> seed;
   SourceLoc where;  // the case's place in the study file (first varied value, or the group)
-  // Every override in order: the group's `set`, the varied values, task.seed.
-  std::vector<StudyOverride> overrides;
-  // The twin's: the same followed by the group's `oracle` overrides; empty: no twin.
-  std::vector<StudyOverride> oracle_overrides;
 };
 
 struct Study {
@@ -85,6 +81,18 @@ struct Study {
 // The most cases a study may ask for, checked before any is made (a grid
 // of a few axes multiplies fast: 10 axes of 5 values are 10^7 cases).
 inline constexpr std::uint64_t kMaxStudyCases = 1'000'000;
+// The most varied values the cases may hold together (each case keeps its
+// own: a grid of 8 axes of 5 values is 390 625 cases but 3 125 000 values,
+// a gigabyte and seconds of expansion from a 268-byte file), checked with
+// the cases. The group's `set`, seed and `oracle` are not copied per case.
+inline constexpr std::uint64_t kMaxStudyValues = 1'000'000;
+
+// Every override of a case in order, as its run takes them: its group's
+// `set`, its varied values, task.seed.
+std::vector<StudyOverride> case_overrides(const Study& s, const StudyCase& c);
+// Its oracle twin's: the same followed by the group's `oracle` overrides;
+// empty when the group has no twin.
+std::vector<StudyOverride> twin_overrides(const Study& s, const StudyCase& c);
 
 // Reads and checks the study file (a regular file of at most
 // kMaxPipelineFileBytes, util/checked_file.hpp) and expands its cases.
