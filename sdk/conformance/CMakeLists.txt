@@ -41,7 +41,3 @@ target_include_directories(softservo_conformance PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(softservo_conformance PUBLIC softservo::sdk softservo_alloc_counter
   PRIVATE fmt::fmt opencv_imgproc)
 target_link_libraries(softservo_conformance PRIVATE softservo_warnings)
-# Never compiled as a unity build (the sanitizer trees' CMAKE_UNITY_BUILD):
-# each kind's checks are file-local functions and helpers of the same names
-# (check_no_alloc, Setup, ...), one set a file by design.
-set_target_properties(softservo_conformance PROPERTIES UNITY_BUILD OFF)

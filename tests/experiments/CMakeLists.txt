@@ -20,6 +20,7 @@ function(experiment_test name)
   add_test(NAME experiments.${name} COMMAND experiments_check --test-case=${name} --no-breaks
            WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
   set_tests_properties(experiments.${name} PROPERTIES LABELS "experiments;long" TIMEOUT 240)
+  set(experiment_names ${experiment_names} ${name} PARENT_SCOPE)
   if(ARG_SETUP)
     set_tests_properties(experiments.${name} PROPERTIES FIXTURES_SETUP "${ARG_SETUP}")
   endif()
@@ -41,3 +42,10 @@ experiment_test(fig11a)
 experiment_test(fig11b)
 experiment_test(fig15a)
 experiment_test(fig15b)
+
+# A test case of experiments_check that no entry above names would never
+# run: this one runs whatever they leave out (nothing, while they name all).
+list(JOIN experiment_names "," experiment_names)
+add_test(NAME experiments.unlisted COMMAND experiments_check "--test-case-exclude=${experiment_names}" --no-breaks
+         WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+set_tests_properties(experiments.unlisted PROPERTIES LABELS "experiments;long" TIMEOUT 240)

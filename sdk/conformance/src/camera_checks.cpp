@@ -76,7 +76,7 @@ void check_frames(const ComponentInfo& info, const Shape&, const Options& opt, R
       "at least 2 frames; time strictly increasing with the index");
 }
 
-void check_heap_steady(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
+void check_camera_heap_steady(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
   if (!allocation_counter_ready(r, "heap-steady")) return;
   std::string error;
   auto cam = make_as<Camera>(info, make_context(info, configured_params(info, 0, opt), 0, 0, opt.seed), error);
@@ -190,7 +190,7 @@ std::vector<Check> camera_checks() {
       {"heap-steady",
        "grab and log_values return every heap byte they take once the frame size is stable ([acquire]: malloc "
        "level, no net growth)",
-       check_heap_steady},
+       check_camera_heap_steady},
       {"deferred-pixels",
        "a DeferredPixels camera, deferring, gives the frames it gives without: index, time, size and type at "
        "grab(), the pixels after finish_pixels()",

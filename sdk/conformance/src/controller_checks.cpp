@@ -15,7 +15,7 @@ namespace softservo::conformance::detail {
 
 namespace {
 
-struct Setup {
+struct LawSetup {
   int m = 0;
   Params defaults;
   std::unique_ptr<Controller> law;
@@ -24,10 +24,6 @@ struct Setup {
   std::mt19937_64 rng;
 };
 
-constexpr double kE0 = 10.0;  // ‖Δη(0)‖
-const char* const kModelReason =
-    "not applicable: model-based law (trait model-based) ignores Â, so an arbitrary plant is outside its model";
-
 std::unique_ptr<Controller> make_law(const ComponentInfo& info, const Params& p, int m, const Options& opt,
                                      std::string& error) {
   return make_as<Controller>(info, make_context(info, p, m, 0, opt.seed), error);
@@ -35,8 +31,8 @@ std::unique_ptr<Controller> make_law(const ComponentInfo& info, const Params& p,
 
 // The law from the configured parameters and the three random plants every
 // check uses (the same draws as before the checks were split).
-Setup setup(const ComponentInfo& info, const Shape& shape, const Options& opt) {
-  Setup s;
+LawSetup law_setup(const ComponentInfo& info, const Shape& shape, const Options& opt) {
+  LawSetup s;
   s.m = shape.task_dim;
   s.defaults = configured_params(info, s.m, opt);
   std::string error;
@@ -53,7 +49,7 @@ struct ExactRuns {
   bool converged = true, finite = true;
 };
 
-ExactRuns exact_runs(Setup& su) {
+ExactRuns exact_runs(LawSetup& su) {
   ExactRuns out;
   for (const auto& A : su.plants) {
     const LoopRun run = simulate(*su.law, A, A, random_error(su.m, kE0, su.rng), 60.0, 0.0);
@@ -73,8 +69,8 @@ ExactRuns exact_runs(Setup& su) {
   return out;
 }
 
-void check_converges(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
-  Setup su = setup(info, shape, opt);
+void check_controller_converges(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
+  LawSetup su = law_setup(info, shape, opt);
   if (su.model_based) {
     r.skip("converges", kModelReason);
     return;
@@ -88,7 +84,7 @@ void check_converges(const ComponentInfo& info, const Shape& shape, const Option
 }
 
 void check_passive(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
-  Setup su = setup(info, shape, opt);
+  LawSetup su = law_setup(info, shape, opt);
   if (su.model_based) {
     r.skip("passive", kModelReason);
     return;
@@ -105,7 +101,7 @@ void check_passive(const ComponentInfo& info, const Shape& shape, const Options&
 }
 
 void check_bounded_disturbance(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
-  Setup su = setup(info, shape, opt);
+  LawSetup su = law_setup(info, shape, opt);
   if (su.model_based) {
     r.skip("bounded-disturbance", kModelReason);
     return;
@@ -127,8 +123,8 @@ void check_bounded_disturbance(const ComponentInfo& info, const Shape& shape, co
             "finite, ≤ 10 overall and ≤ 1 in the second half");
 }
 
-void check_velocity_limit(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
-  Setup su = setup(info, shape, opt);
+void check_controller_velocity_limit(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
+  LawSetup su = law_setup(info, shape, opt);
   const int m = su.m;
   std::string error;
   // Velocity limit: set max_velocity to a quarter of what the unlimited law
@@ -180,7 +176,7 @@ std::vector<std::pair<const char*, Matrix>> singular_cases(int m, std::mt19937_6
 }
 
 void check_near_singular(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
-  Setup su = setup(info, shape, opt);
+  LawSetup su = law_setup(info, shape, opt);
   const int m = su.m;
   // Near-singular and singular Â: u, p and H stay finite. Open loop (a fixed
   // Δη): closing it through a plant the wrong Â does not describe would make
@@ -206,9 +202,9 @@ void check_near_singular(const ComponentInfo& info, const Shape& shape, const Op
             "finite output");
 }
 
-void check_no_alloc(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
+void check_controller_no_alloc(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
   if (!allocation_counter_ready(r, "no-alloc")) return;
-  Setup su = setup(info, shape, opt);
+  LawSetup su = law_setup(info, shape, opt);
   const int m = su.m;
   // The closed loop of `converges`, then the singular Â cases, all buffers
   // prepared before counting.
@@ -245,16 +241,17 @@ void check_no_alloc(const ComponentInfo& info, const Shape& shape, const Options
 std::vector<Check> controller_checks() {
   return {
       {"converges", "with an exact Â the error falls below 1e-3 of its start within 60 s on three random plants",
-       check_converges},
+       check_controller_converges},
       {"passive", "(trait passive) the energy H never increases with an exact Â", check_passive},
       {"bounded-disturbance", "a bounded disturbance keeps the error bounded", check_bounded_disturbance},
       {"velocity-limit",
        "the law's own max_velocity is never exceeded, by one ulp either, over 300 random limits and peaks",
-       check_velocity_limit},
+       check_controller_velocity_limit},
       {"near-singular", "u, p and H stay finite for singular, rank-deficient, zero and tiny Â", check_near_singular},
       {"deterministic", "bit-identical u, p and H for the same inputs after reset() and in a second instance",
        check_controller_deterministic},
-      {"no-alloc", "update and log_values make no heap call (malloc level), singular Â included", check_no_alloc},
+      {"no-alloc", "update and log_values make no heap call (malloc level), singular Â included",
+       check_controller_no_alloc},
   };
 }
 

@@ -9,6 +9,12 @@
 
 namespace softservo::conformance::detail {
 
+// The closed loops start this far from the target: ‖Δη(0)‖.
+inline constexpr double kE0 = 10.0;
+// Why the loop checks skip a law of trait model-based.
+inline constexpr const char* kModelReason =
+    "not applicable: model-based law (trait model-based) ignores Â, so an arbitrary plant is outside its model";
+
 struct LoopRun {
   Vector initial_error, final_error;
   double max_error = 0.0, max_error_late = 0.0;  // ‖Δη‖ overall / in the second half

@@ -11,10 +11,6 @@ namespace softservo::conformance::detail {
 
 namespace {
 
-constexpr double kE0 = 10.0;  // ‖Δη(0)‖
-const char* const kModelReason =
-    "not applicable: model-based law (trait model-based) ignores Â, so an arbitrary plant is outside its model";
-
 // The law at each tall shape it accepts, with two random plants there.
 struct TallSetup {
   struct Case {
@@ -88,7 +84,7 @@ TallRuns exact_tall_runs(TallSetup& s) {
   return out;
 }
 
-void check_tall_converges(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
+void check_tall_law_converges(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
   TallSetup s = tall_setup(info, opt);
   if (not_applicable(info, s, "tall-converges", r)) return;
   const TallRuns e = exact_tall_runs(s);
@@ -202,7 +198,7 @@ void check_tall_near_singular(const ComponentInfo& info, const Shape&, const Opt
 std::vector<Check> controller_tall_checks() {
   return {
       {"tall-converges", "at m > n, with an exact m × n Â a reachable error falls below 1e-3 of its start",
-       check_tall_converges},
+       check_tall_law_converges},
       {"tall-passive", "(trait passive) at m > n the energy H never increases with an exact Â", check_tall_passive},
       {"tall-velocity-limit", "at m > n the law's max_velocity has n entries and none is exceeded",
        check_tall_velocity_limit},

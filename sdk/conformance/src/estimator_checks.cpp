@@ -14,8 +14,6 @@ namespace softservo::conformance::detail {
 
 namespace {
 
-constexpr double kConvergedRelError = 0.05;  // ‖Â − A‖_F / ‖A‖_F
-
 struct PlantRun {
   double final_rel_error = 0.0;
   double time_to_tolerance = -1.0;  // s, or −1 if never
@@ -83,14 +81,14 @@ PlantRun drive(Estimator& est, const Matrix& A, double seconds, double noise, st
   return out;
 }
 
-struct Setup {
+struct PlantSetup {
   int m;
   bool is_static;
   std::vector<Matrix> plants;  // three random plants, singular values in [0.5, 2]
 };
 
-Setup setup(const ComponentInfo& info, const Shape& shape, std::mt19937_64& rng) {
-  Setup s{shape.task_dim, has_trait(info, "static"), {}};
+PlantSetup plant_setup(const ComponentInfo& info, const Shape& shape, std::mt19937_64& rng) {
+  PlantSetup s{shape.task_dim, has_trait(info, "static"), {}};
   for (int p = 0; p < 3; ++p) s.plants.push_back(random_plant(s.m, 0.5, 2.0, rng));
   return s;
 }
@@ -107,7 +105,7 @@ std::unique_ptr<Estimator> fresh(const ComponentInfo& info, int m, const Options
 
 // The largest ‖Â‖_F of noise-free runs on the plants (the scale noise is
 // compared with).
-double clean_scale(const ComponentInfo& info, const Setup& s, const Options& opt, std::mt19937_64& rng) {
+double clean_scale(const ComponentInfo& info, const PlantSetup& s, const Options& opt, std::mt19937_64& rng) {
   double scale = 0.0;
   for (const auto& A : s.plants) {
     auto est = fresh(info, s.m, opt);
@@ -116,9 +114,9 @@ double clean_scale(const ComponentInfo& info, const Setup& s, const Options& opt
   return scale;
 }
 
-void check_converges(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
+void check_estimator_converges(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
   std::mt19937_64 rng(opt.seed * 7919 + 3);
-  const Setup su = setup(info, shape, rng);
+  const PlantSetup su = plant_setup(info, shape, rng);
   const int m = su.m;
   double worst_final = 0.0, worst_time = 0.0;
   bool all_converged = true, unchanged = true;
@@ -208,7 +206,7 @@ void check_bounded_noise(const ComponentInfo& info, const Shape& shape, const Op
   // of ‖A‖, ‖Â(0)‖ and the noise-free run's own excursion — with the
   // excitation running, and with the robot standing still (noise only).
   std::mt19937_64 rng(opt.seed * 7919 + 3);
-  const Setup su = setup(info, shape, rng);
+  const PlantSetup su = plant_setup(info, shape, rng);
   const double clean = clean_scale(info, su, opt, rng);
   double worst_excited = 0.0, worst_still = 0.0, max_excited = 0.0, max_still = 0.0;
   bool finite = true;
@@ -234,7 +232,7 @@ void check_bounded_noise(const ComponentInfo& info, const Shape& shape, const Op
             "finite and ≤ 10× in both");
 }
 
-void check_finite(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
+void check_estimator_finite(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
   // Hostile input: Â finite after every update.
   const int m = shape.task_dim;
   auto est = fresh(info, m, opt);
@@ -270,7 +268,7 @@ void check_recovers(const ComponentInfo& info, const Shape& shape, const Options
   // jump), then the same excitation as `converges`: the estimator must still
   // converge — skipping or bounding the bad update, not freezing for good.
   std::mt19937_64 rng(opt.seed * 7919 + 11);
-  const Setup su = setup(info, shape, rng);
+  const PlantSetup su = plant_setup(info, shape, rng);
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   const Poison poisons[] = {{"NaN δη", 5, false, nan},          {"Inf δη", 5, false, inf},
                             {"NaN δx", 5, true, nan},           {"Inf δx", 5, true, inf},
@@ -377,7 +375,7 @@ void check_exploring_ends(const ComponentInfo& info, const Shape& shape, const O
             fmt::format("returns false within {} s of loop time, with a finite u meanwhile", num(kBound)));
 }
 
-void check_no_alloc(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
+void check_estimator_no_alloc(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
   if (!allocation_counter_ready(r, "no-alloc")) return;
   const int m = shape.task_dim;
   std::mt19937_64 rng(opt.seed * 7919 + 17);
@@ -431,16 +429,17 @@ void check_no_alloc(const ComponentInfo& info, const Shape& shape, const Options
 std::vector<Check> estimator_checks() {
   return {
       {"converges", "Â converges to A (within 5 %) on three random plants under multi-sine excitation",
-       check_converges},
+       check_estimator_converges},
       {"still-on-zero-dx", "Â does not change while δx = 0, even when δη is not 0", check_still_on_zero_dx},
       {"bounded-noise", "observation noise keeps Â bounded, with excitation and with noise only (robot still)",
        check_bounded_noise},
-      {"finite", "Â stays finite after huge, tiny, denormal, NaN and Inf inputs", check_finite},
+      {"finite", "Â stays finite after huge, tiny, denormal, NaN and Inf inputs", check_estimator_finite},
       {"recovers", "after a single NaN, Inf or spike input the estimator still converges (not poisoned for good)",
        check_recovers},
       {"exploring-ends", "exploring() returns false within 60 s of loop time for every choice parameter value",
        check_exploring_ends},
-      {"no-alloc", "update, jacobian, exploring and log_values make no heap call (malloc level)", check_no_alloc},
+      {"no-alloc", "update, jacobian, exploring and log_values make no heap call (malloc level)",
+       check_estimator_no_alloc},
   };
 }
 

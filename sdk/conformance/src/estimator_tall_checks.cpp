@@ -12,8 +12,6 @@ namespace softservo::conformance::detail {
 
 namespace {
 
-constexpr double kConvergedRelError = 0.05;  // ‖Â − A‖_F / ‖A‖_F
-
 // The configured parameters at m, with every m × m matrix (a sampled
 // `matrix` or `degrees`) made m × n: the first n columns of the identity.
 Params tall_params(const ComponentInfo& info, int m, int n, const Options& opt) {
@@ -92,7 +90,7 @@ TallRun drive_tall(Estimator& est, const Matrix& A, double seconds, std::mt19937
   return out;
 }
 
-void check_tall_converges(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
+void check_tall_estimate_converges(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
   std::string refused;
   const auto shapes = accepted_shapes(info, opt, refused);
   if (shapes.empty())
@@ -190,7 +188,7 @@ void check_tall_exploring(const ComponentInfo& info, const Shape&, const Options
 std::vector<Check> estimator_tall_checks() {
   return {
       {"tall-converges", "at m > n, Â is m × n and converges to a random m × n plant under excitation of the n axes",
-       check_tall_converges},
+       check_tall_estimate_converges},
       {"tall-finite", "at m > n, Â stays finite and m × n through NaN and Inf input", check_tall_finite},
       {"tall-exploring", "at m > n, exploring() writes the n entries of u and nothing past them", check_tall_exploring},
   };

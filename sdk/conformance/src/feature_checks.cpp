@@ -355,7 +355,7 @@ void check_dimension(const ComponentInfo& info, const Shape& shape, const Option
             "dimension() > 0, constant, and every η and ∂η/∂s entry written");
 }
 
-void check_finite(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
+void check_feature_finite(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
   const Variants vs = make_variants(info, shape, opt);
   std::mt19937_64 rng(opt.seed + 17);
   int evaluations = 0, non_finite = 0;
@@ -549,7 +549,7 @@ void check_angles(const ComponentInfo& info, const Shape& shape, const Options& 
          "a declared angle coordinate stays inside one period");
 }
 
-void check_no_alloc(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
+void check_feature_no_alloc(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
   if (!allocation_counter_ready(r, "no-alloc")) return;
   const Variants vs = make_variants(info, shape, opt);
   std::mt19937_64 rng(opt.seed + 23);
@@ -590,7 +590,7 @@ std::vector<Check> feature_checks() {
       {"finite",
        "η and ∂η/∂s are finite for random, coincident, collinear, isotropic (regular polygons) and "
        "near-degenerate (1e-6 px) points, at every n and parameter set",
-       check_finite},
+       check_feature_finite},
       {"jacobian",
        "the analytic ∂η/∂s matches central and one-sided differences in general position, at every n "
        "and parameter set",
@@ -606,7 +606,7 @@ std::vector<Check> feature_checks() {
        "of width P for period P, over every family, n and parameter set",
        check_angles},
       {"no-alloc", "eval and log_values make no heap call (malloc level), for every family, n and parameter set",
-       check_no_alloc},
+       check_feature_no_alloc},
   };
 }
 

@@ -18,6 +18,8 @@ namespace softservo::conformance::detail {
 // The period every check steps a component at: the paper's 4 ms control
 // cycle (Section V), the host's default.
 inline constexpr double kDt = 0.004;
+// An estimator has converged when ‖Â − A‖_F / ‖A‖_F is below this.
+inline constexpr double kConvergedRelError = 0.05;
 
 // Reports the results of one component.
 class Reporter {

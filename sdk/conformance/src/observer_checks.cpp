@@ -133,7 +133,7 @@ void check_images(const ComponentInfo& info, const Shape& shape, const Options& 
          "no exception, no crash");
 }
 
-void check_no_alloc(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
+void check_observer_no_alloc(const ComponentInfo& info, const Shape& shape, const Options& opt, Reporter& r) {
   if (!allocation_counter_ready(r, "no-alloc")) return;
   auto o = make_observer(info, shape, opt);
   const bool images = o->wants_frame() || o->wants_overlay();
@@ -223,7 +223,7 @@ std::vector<Check> observer_checks() {
        check_run},
       {"images", "an observer that asks for the frame or the overlay survives views that carry them", check_images},
       {"no-alloc", "on_cycle makes no heap call on the calling thread after warm-up (queue to your own thread)",
-       check_no_alloc},
+       check_observer_no_alloc},
       {"time-budget",
        "on_cycle's median and mean time stay within the declared budget (trait on-cycle-budget=S; default a tenth "
        "of the period)",

@@ -37,7 +37,7 @@ void check_dof(const ComponentInfo& info, const Shape&, const Options& opt, Repo
             "dof() ≥ 1, constant, read() fills dof() finite values");
 }
 
-void check_velocity_limit(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
+void check_robot_velocity_limit(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
   std::string error;
   const Params defaults = configured_params(info, 0, opt);
   auto robot = started(info, defaults, opt, error);
@@ -197,7 +197,7 @@ void check_non_finite(const ComponentInfo& info, const Shape&, const Options& op
   }
 }
 
-void check_no_alloc(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
+void check_robot_no_alloc(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
   if (!allocation_counter_ready(r, "no-alloc")) return;
   std::string error;
   auto robot = started(info, configured_params(info, 0, opt), opt, error);
@@ -233,11 +233,11 @@ void check_no_alloc(const ComponentInfo& info, const Shape&, const Options& opt,
 std::vector<Check> robot_checks() {
   return {
       {"dof", "dof() is positive and constant, read() fills finite coordinates", check_dof},
-      {"velocity-limit", "max_velocity() is reported and never exceeded", check_velocity_limit},
+      {"velocity-limit", "max_velocity() is reported and never exceeded", check_robot_velocity_limit},
       {"workspace", "a declared workspace holds the robot from the start and after commands", check_workspace},
       {"stop", "stop() brings the robot to rest, repeatably", check_stop},
       {"non-finite", "NaN / Inf commands are refused and the robot does not move", check_non_finite},
-      {"no-alloc", "read, command (ok path) and log_values make no heap call (malloc level)", check_no_alloc},
+      {"no-alloc", "read, command (ok path) and log_values make no heap call (malloc level)", check_robot_no_alloc},
   };
 }
 

@@ -228,7 +228,7 @@ void check_leaves_image(const ComponentInfo& info, const Shape&, const Options& 
               expected);
 }
 
-void check_heap_steady(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
+void check_tracker_heap_steady(const ComponentInfo& info, const Shape&, const Options& opt, Reporter& r) {
   if (!allocation_counter_ready(r, "heap-steady")) return;
   std::string error;
   auto tracker = make_as<Tracker>(info, make_context(info, tracker_params(info, opt), 0, 0, opt.seed), error);
@@ -298,7 +298,7 @@ std::vector<Check> tracker_checks() {
        check_leaves_image},
       {"heap-steady",
        "track and log_values return every heap byte they take once running ([acquire]: malloc level, no net growth)",
-       check_heap_steady},
+       check_tracker_heap_steady},
   };
 }
 
