@@ -198,32 +198,38 @@ pipeline = ")" + linear_pipeline() + R"("
   CHECK(ids.size() == 100000);
 }
 
-TEST_CASE("a study's size is checked before it is expanded") {
+namespace {
+
+// `sweep --dry-run` of a one-group study whose grid is `count` axes of 5
+// values: exit code 2, and the first line after the study's "file:1:1: ".
+std::string grid_study_refusal(const std::string& name, int count) {
   std::string axes;
-  for (int i = 0; i < 10; ++i)
+  for (int i = 0; i < count; ++i)
     axes += (i ? ", " : "") + std::string("\"a") + std::to_string(i) + "\" = [1, 2, 3, 4, 5]";
   const std::string study = write_study(
-      "huge", "[[groups]]\nname = \"lin\"\npipeline = \"" + linear_pipeline() + "\"\naxes = { " + axes + " }\n");
-  auto r = run_argv({host(), "sweep", study, "--out", work_dir("huge") + "/out", "--dry-run"}, 60);
+      name, "[[groups]]\nname = \"lin\"\npipeline = \"" + linear_pipeline() + "\"\naxes = { " + axes + " }\n");
+  auto r = run_argv({host(), "sweep", study, "--out", work_dir(name) + "/out", "--dry-run"}, 60);
   INFO(r.output);
   CHECK(r.exit_code == 2);
-  CHECK(first_line(r.output) == "error: " + study +
-                                    ":1:1: the study asks for more than 1000000 cases (group 'lin' alone for 9765625): "
-                                    "split it into several studies, or vary fewer values at once");
+  const std::string prefix = "error: " + study + ":1:1: ";
+  const std::string line = first_line(r.output);
+  REQUIRE(line.rfind(prefix, 0) == 0);
+  return line.substr(prefix.size());
+}
+
+}  // namespace
+
+TEST_CASE("a study's size is checked before it is expanded") {
+  CHECK(grid_study_refusal("huge", 10) ==
+        "the study asks for more than 1000000 cases (group 'lin' alone for 9765625): "
+        "split it into several studies, or vary fewer values at once");
 }
 
 TEST_CASE("a study's varied values are counted before it is expanded") {
   // 8 axes of 5 values: 390 625 cases, under the case limit, but 3 125 000
   // values; expanded, that was 1.2 GB and 10 s (a libFuzzer timeout) before
   // the first case was even checked.
-  std::string axes;
-  for (int i = 0; i < 8; ++i) axes += (i ? ", " : "") + std::string("\"a") + std::to_string(i) + "\" = [1, 2, 3, 4, 5]";
-  const std::string study = write_study(
-      "many_values", "[[groups]]\nname = \"lin\"\npipeline = \"" + linear_pipeline() + "\"\naxes = { " + axes + " }\n");
-  auto r = run_argv({host(), "sweep", study, "--out", work_dir("many_values") + "/out", "--dry-run"}, 60);
-  INFO(r.output);
-  CHECK(r.exit_code == 2);
-  CHECK(first_line(r.output) == "error: " + study +
-                                    ":1:1: the study asks for more than 1000000 varied values (group 'lin' alone for "
-                                    "3125000): split it into several studies, or vary fewer values at once");
+  CHECK(grid_study_refusal("many_values", 8) ==
+        "the study asks for more than 1000000 varied values (group 'lin' alone for 3125000): "
+        "split it into several studies, or vary fewer values at once");
 }
