@@ -4,8 +4,10 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 using namespace softservo::sim;
 
@@ -121,6 +123,62 @@ TEST_CASE("sim.arm scales joint rates to the joint speed limits") {
   REQUIRE(arm.command(Eigen::Vector2d(0.2, 0.2), 0.004).is_ok());
   CHECK(arm.saturations() == 1);
   CHECK(arm.joint_rates().cwiseAbs().maxCoeff() <= M_PI / 180 * (1 + 1e-12));
+}
+
+namespace {
+
+// Drives the arm along u until it refuses; returns the refusal's message
+// ("" if it never refused within `steps`), and the worst motion against u
+// seen before it (m: how far the tool went where nobody commanded).
+std::string drive_until_refused(SimArm& arm, const Eigen::Vector2d& u, int steps, double& against) {
+  Eigen::Vector2d x, xn;
+  against = 0.0;
+  for (int k = 0; k < steps; ++k) {
+    arm.read(x);
+    const auto st = arm.command(u, 0.004);
+    if (!st.is_ok()) return st.message();
+    arm.read(xn);
+    against = std::max(against, -(xn - x).dot(u.normalized()));
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("sim.arm stops on a fault when its tool cannot follow: out of reach, too fast for its joints") {
+  // Out of reach: +x until the elbow is straight. Without the lag check the
+  // damped pseudo-inverse kept the elbow straight and slid the tool down
+  // its reach sphere: x went back while +x was commanded, for ever.
+  const Eigen::Vector2d out(0.05, 0.0);
+  auto w = simtest::world();
+  SimArm arm(simtest::context(SimArm::params(), {}, w.get()));
+  double against = 0.0;
+  const std::string reach = drive_until_refused(arm, out, 20000, against);
+  INFO(reach);
+  REQUIRE_FALSE(reach.empty());
+  CHECK(reach.find("cannot follow") != std::string::npos);
+  CHECK(reach.find("singularity") != std::string::npos);
+  CHECK(against < 0.005);             // what the tool did before the refusal stays within max_lag
+  CHECK(arm.joint_rates().isZero());  // held
+  CHECK(arm.lag().norm() == 0.0);     // and the command is where the tool is
+  CHECK(arm.command(Eigen::Vector2d(-0.01, 0.0), 0.004).is_ok());  // back inside: it goes on
+
+  // The same with the check off: the tool goes where nobody commanded.
+  auto w_off = simtest::world();
+  SimArm off(simtest::context(SimArm::params(), {{"max_lag", 0.0}, {"max_lag_deg", 0.0}}, w_off.get()));
+  double off_against = 0.0;
+  CHECK(drive_until_refused(off, out, 20000, off_against).empty());
+  CHECK(off_against > 0.0);
+  CHECK(off.lag().norm() > 0.05);
+
+  // Too fast for its joints (1 deg/s each): the tool falls behind the command.
+  auto w_slow = simtest::world();
+  SimArm slow(
+      simtest::context(SimArm::params(), {{"joint_speed_deg", softservo::Doubles{1, 1, 1, 1, 1, 1}}}, w_slow.get()));
+  const std::string speed = drive_until_refused(slow, Eigen::Vector2d(0.05, 0.05), 2000, against);
+  INFO(speed);
+  CHECK(speed.find("joints' speed limits") != std::string::npos);
+  CHECK(slow.saturations() > 0);
 }
 
 TEST_CASE("sim.rotary: angle in rad, limits refused, grasp turns about its axis") {

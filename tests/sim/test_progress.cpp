@@ -146,7 +146,9 @@ TEST_CASE("a frozen wrong estimate ends in the fault 'no progress', robots held,
   CHECK(off.value("stop_reason", std::string()).find("no progress") == std::string::npos);
 }
 
-TEST_CASE("fig15a and beam_two_grippers at 2 px, seeds 1 and 2, converge (and rls at 0.5 px, seed 2)") {
+TEST_CASE(
+    "fig15a at 2 px, seeds 1 and 2, and beam_two_grippers at 2 px, seed 1, converge; seed 2 stops on its arm's reach "
+    "(and rls at 0.5 px, seed 2)") {
   // fig15a seed 1 and beam_two_grippers seed 1 failed on the parent commit (a marker left the view).
   CHECK(run(kConfigs + "paper/fig15a.toml", "fig15a_2px_1", "--set world.camera.noise_px=2 --set task.duration=60")
             .value("converged", false));
@@ -156,12 +158,20 @@ TEST_CASE("fig15a and beam_two_grippers at 2 px, seeds 1 and 2, converge (and rl
   CHECK(run(kConfigs + "shape/beam_two_grippers.toml", "beam_two_grippers_2px_1",
             "--set world.camera.noise_px=2 --set task.duration=60")
             .value("converged", false));
-  // Seed 2, with 1.0 s of test moves, drove the x- end down onto its box (z₀ = 0.08 m) while the x+
-  // gripper lagged its command; with the config's 0.25 s it converges (13.6 s). Why the gripper
-  // lagged there was not found.
-  CHECK(run(kConfigs + "shape/beam_two_grippers.toml", "beam_two_grippers_2px_2",
-            "--set world.camera.noise_px=2 --set task.duration=60 --set task.seed=2")
-            .value("converged", false));
+  // Seed 2 converged here (13.6 s) only because its x+ gripper could not follow: the test motions' Â
+  // sent x₁ out at 0.1 m/s, and the arm, at full stretch from ~2.8 s on, fell 358 mm behind its command
+  // until the law turned back. sim.arm now stops there (max_lag): a clean fault, robots held, the log
+  // complete. With that arm placed nearer (base x = 0.15 m) the same run drives x₁ onto its box at
+  // 0.7 m: the start-up's Â, not the arm, is what fails (listed at the end).
+  const std::string out = kOut + "/beam_two_grippers_2px_2";
+  const auto reach =
+      simtest::run_task(kConfigs + "shape/beam_two_grippers.toml", out,
+                        "--set world.camera.noise_px=2 --set task.duration=60 --set task.seed=2 --quiet", false);
+  const std::string reason = reach.value("stop_reason", std::string());
+  CHECK(reason.find("robots[1] refused the command: sim.arm: the tool point is") != std::string::npos);
+  CHECK(reason.find("cannot follow") != std::string::npos);
+  CHECK(reach.value("robots_stopped", false));
+  CHECK(read_log(out).rows == reach.value("cycles", -1L));
   const std::string rls = variant("shape/beam_s_bend.toml", "beam_s_bend_rls", [](toml::table& t) {
     auto* e = t["estimator"].as_table();
     e->insert_or_assign("plugin", "rls");
@@ -206,13 +216,18 @@ TEST_CASE("plate_edge_lift under a camera rolled 170°, its target turned with i
 
 // Not yet converging, so not asserted here (a case that could not fail
 // would only cost the suite minutes): beam_s_bend at 1 px, seeds 3 and 8 of
-// 1-10 (the test motions' Â has the wrong sign of det — at rest the
-// x column, ~[0.39, -0.15] per m, is below the noise of a ±6 mm central
-// difference at 1 px — so the law lifts z to 0.373 m, past a fold of the
-// feature map, until marker 8 leaves the view at 20.1 and 23.3 s; the
-// dither, larger test steps (±12, ±24 mm) and a weight from the measured
-// change did not save them), and sliding_window on
-// beam_s_bend at 0.5 px seed 1 (with the dither it converged in 30.8 s
-// after lifting the end above 0.37 m; with the config's box_max z = 0.37 it
-// stops on the box at 24.8 s; without the dither marker 8 left the view
-// at 23.5 s).
+// 1-10, and beam_two_grippers at 2 px, seed 2 (above). In each, the test
+// motions' Â has the wrong sign of det: at rest the beam is straight, about
+// to buckle, and the response to the push is even in it, so its column of
+// the Jacobian (beam_s_bend: ~[0.33, -0.14] per m, det 0.48) is below the
+// noise of a ±6 mm central difference at 1 px (σ ≈ 0.3 per entry over
+// seeds 1-12, so det ≈ 0.45 ± 0.76: about one start in four is
+// wrong-signed). The law then pushes the grasped end out, and sim.arm
+// stops on its reach (max_lag) ~10 s in; with the arm placed nearer
+// (base x = 0.15 m) the end reaches its box instead (seeds 3, 8, 11 and 12
+// of 1-12). The dither, larger test steps (±12, ±24 mm), a weight from the
+// measured change and a smaller dead zone (1: seeds 3 and 8 converge, 5, 7
+// and 11 fail) did not save them. sliding_window on beam_s_bend at 0.5 px
+// seed 1 (with the dither it converged in 30.8 s after lifting the end
+// above 0.37 m; with the config's box_max z = 0.37 it stops on the box at
+// 24.8 s; without the dither marker 8 left the view at 23.5 s).

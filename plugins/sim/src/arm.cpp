@@ -25,6 +25,10 @@ using softservo::Status;
 
 namespace {
 
+struct ArmSettings;
+// How the arm follows u: the pseudo-inverse's damping, the hold, the limits on speed and lag.
+void declare_following(SettingsSpec<ArmSettings>& s);
+
 struct ArmSettings {
   softservo::Strings axes;
   int grasp;
@@ -40,6 +44,8 @@ struct ArmSettings {
   double singular_threshold;
   double hold_gain;
   double max_speed;
+  double max_lag;
+  double max_lag_deg;
   bool log;
 
   static const SettingsSpec<ArmSettings>& spec() {
@@ -94,18 +100,10 @@ struct ArmSettings {
           .above(0)
           .unit("deg/s")
           .doc("joint speed limits (TX-60); faster joint rates are scaled down together");
-      s.field("ik_damping", &S::ik_damping).def(0.02).at_least(0).doc("largest damping λ of the pseudo-inverse");
-      s.field("singular_threshold", &S::singular_threshold)
-          .def(0.04)
-          .above(0)
-          .doc("smallest singular value of J below which damping starts");
-      s.field("hold_gain", &S::hold_gain)
-          .def(10.0)
-          .range(0, 200)
-          .unit("1/s")
-          .doc("feedback gain that holds the pose (held axes, orientation) and removes integration drift");
-      s.field("max_speed", &S::max_speed).def(0.25).above(0).unit("m/s").doc("largest accepted |u_i|");
-      s.field("log", &S::log).def(false).doc("add per-cycle log columns: joint angles (rad), smallest singular value");
+      declare_following(s);
+      s.field("log", &S::log)
+          .def(false)
+          .doc("add per-cycle log columns: joint angles (rad), smallest singular value, the tool's lag (m, deg)");
       // Its old name; `damping` is a control law's C everywhere else.
       s.alias("damping", "ik_damping");
       return s;
@@ -113,6 +111,33 @@ struct ArmSettings {
     return spec;
   }
 };
+
+void declare_following(SettingsSpec<ArmSettings>& s) {
+  using S = ArmSettings;
+  s.field("ik_damping", &S::ik_damping).def(0.02).at_least(0).doc("largest damping λ of the pseudo-inverse");
+  s.field("singular_threshold", &S::singular_threshold)
+      .def(0.04)
+      .above(0)
+      .doc("smallest singular value of J below which damping starts");
+  s.field("hold_gain", &S::hold_gain)
+      .def(10.0)
+      .range(0, 200)
+      .unit("1/s")
+      .doc("feedback gain that holds the pose (held axes, orientation) and removes integration drift");
+  s.field("max_speed", &S::max_speed).def(0.25).above(0).unit("m/s").doc("largest accepted |u_i|");
+  s.field("max_lag", &S::max_lag)
+      .def(0.005)
+      .at_least(0)
+      .unit("m")
+      .doc(
+          "largest distance of the tool point from where the commands put it before the arm stops on a "
+          "fault (the command left the arm's reach, met a singularity or outran the joints); 0 = no limit");
+  s.field("max_lag_deg", &S::max_lag_deg)
+      .def(2.0)
+      .at_least(0)
+      .unit("deg")
+      .doc("the same for the held orientation; 0 = no limit");
+}
 
 }  // namespace
 
@@ -138,6 +163,8 @@ SimArm::SimArm(const softservo::Context& ctx) : world_(world_of(ctx, "sim.arm"))
   damping_ = conf.ik_damping;
   singular_eps_ = conf.singular_threshold;
   hold_gain_ = conf.hold_gain;
+  max_lag_ = conf.max_lag;
+  max_lag_rad_ = conf.max_lag_deg * kDeg;
   log_ = conf.log;
 
   check_grasp_exists(world_, grasp_, "sim.arm");
@@ -220,25 +247,59 @@ Status SimArm::command(softservo::VectorCRef u, double dt) {
   q_ = q_next;
   T_ = kin_.forward(q_);
   for (std::size_t i = 0; i < axes_.size(); ++i) p_des_[axes_[i]] += u[static_cast<Eigen::Index>(i)] * dt;
-  return Status::ok();
+  return check_lag(scale > 1.0);
+}
+
+Status SimArm::check_lag(bool saturated) {
+  // Resolved rate follows u through its feed-forward, so the tool point
+  // stays within a fraction of a millimetre of the commanded pose; a lag
+  // that grows means the arm cannot do what it is told. Left alone, the
+  // tool would slide along the edge of its reach (elbow stretched) in a
+  // direction nobody commanded, and an estimator would learn from that
+  // motion as if the law had chosen it.
+  lag_ = p_des_ - T_.translation();
+  turn_lag_ = orientation_error(R_des_, T_.linear()).norm();
+  const bool far = max_lag_ > 0.0 && lag_.norm() > max_lag_;
+  const bool turned = max_lag_rad_ > 0.0 && turn_lag_ > max_lag_rad_;
+  if (!far && !turned) return Status::ok();
+  const char* why = sigma_min_ < singular_eps_ ? "near a singularity (elbow stretched: out of reach, or wrist aligned)"
+                    : saturated                ? "beyond the joints' speed limits"
+                                               : "blocked";
+  char buf[320];
+  if (far)
+    std::snprintf(buf, sizeof buf,
+                  "sim.arm: the tool point is %.1f mm from its command (x %+.1f, y %+.1f, z %+.1f mm), beyond "
+                  "max_lag = %.1f mm: the arm cannot follow, %s (smallest singular value %.2g); held",
+                  1e3 * lag_.norm(), 1e3 * lag_.x(), 1e3 * lag_.y(), 1e3 * lag_.z(), 1e3 * max_lag_, why, sigma_min_);
+  else
+    std::snprintf(buf, sizeof buf,
+                  "sim.arm: the tool is turned %.2f deg from its held orientation, beyond max_lag_deg = %.2f: the "
+                  "arm cannot follow, %s (smallest singular value %.2g); held",
+                  turn_lag_ / kDeg, max_lag_rad_ / kDeg, why, sigma_min_);
+  stop();
+  return Status::fault(buf);
 }
 
 Status SimArm::stop() {
   qd_.setZero();
   p_des_ = T_.translation();
   R_des_ = T_.linear();
+  lag_.setZero();  // held where it is: nothing commanded is outstanding
+  turn_lag_ = 0.0;
   return Status::ok();
 }
 
 std::vector<std::string> SimArm::log_columns() const {
   if (!log_) return {};
-  return {"arm_q1", "arm_q2", "arm_q3", "arm_q4", "arm_q5", "arm_q6", "arm_sigma_min"};
+  return {"arm_q1", "arm_q2", "arm_q3", "arm_q4", "arm_q5", "arm_q6", "arm_sigma_min", "arm_lag", "arm_lag_deg"};
 }
 
 void SimArm::log_values(softservo::VectorRef out) const {
   if (!log_) return;
   out.head<6>() = q_;
   out[6] = sigma_min_;
+  out[7] = lag_.norm();
+  out[8] = turn_lag_ / kDeg;
 }
 
 Eigen::Isometry3d SimArm::grasp_motion(const double* delta) const {

@@ -27,7 +27,9 @@ class SimArm final : public softservo::Robot, public softservo::Workspace, publi
   // the other position axes and the orientation are held, through the
   // damped pseudo-inverse of the 6×6 Jacobian. Joint rates above the joint
   // speed limits are scaled down together; a step that would leave a joint
-  // limit is refused (fault, arm held).
+  // limit is refused (fault, arm held), and so is one that leaves the tool
+  // more than max_lag (max_lag_deg) from where the commands put it: out of
+  // reach, at a singularity, too fast for the joints.
   softservo::Status command(softservo::VectorCRef u, double dt) override;
   softservo::Status stop() override;
   double max_velocity() const override { return max_speed_; }
@@ -48,13 +50,21 @@ class SimArm final : public softservo::Robot, public softservo::Workspace, publi
   const ArmKinematics& kinematics() const { return kin_; }
   const Eigen::Isometry3d& tool_pose() const { return T_; }
   int saturations() const { return saturations_; }
+  // The tool point's distance from its commanded position (m), and its
+  // orientation's from the held one (rad), after the last command.
+  Eigen::Vector3d lag() const { return lag_; }
+  double turn_lag() const { return turn_lag_; }
 
  private:
   ElasticWorld& world_;
   ArmKinematics kin_;
   std::vector<int> axes_;
   int grasp_;
-  double max_speed_, damping_, singular_eps_, hold_gain_;
+  // [loop] The fault when the tool lags its command (`saturated`: this
+  // step's joint rates were scaled down).
+  softservo::Status check_lag(bool saturated);
+
+  double max_speed_, damping_, singular_eps_, hold_gain_, max_lag_, max_lag_rad_;
   bool log_;
   Vector6d q_ = Vector6d::Zero(), qd_ = Vector6d::Zero();
   Eigen::Isometry3d T0_, T_;
@@ -62,6 +72,8 @@ class SimArm final : public softservo::Robot, public softservo::Workspace, publi
   Eigen::Matrix3d R_des_;
   Eigen::Vector3d reach_lo_, reach_hi_;  // workspace(), world frame
   double sigma_min_ = 0.0;
+  Eigen::Vector3d lag_ = Eigen::Vector3d::Zero();
+  double turn_lag_ = 0.0;
   double shaft_from_ = 0.0;
   int saturations_ = 0;
 };
