@@ -5,9 +5,63 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 namespace softservo::estimators {
+
+namespace {
+
+// The test motions' keys (B2): their steps and timing, and how a column the
+// noise hides is handled.
+void declare_test_motions(SettingsSpec<InitialisationSettings>& s) {
+  using S = InitialisationSettings;
+  s.field("test_step", &S::test_step)
+      .def(Doubles{0.002})
+      .above(0.0)
+      .per_robot_coordinate()
+      .unit("x unit")
+      .doc("test_motions: amplitude of the ± move along each axis, one value or one per robot coordinate");
+  s.field("test_time", &S::test_time)
+      .def(0.7)
+      .range_open_closed(0.0, 60.0)
+      .unit("s")
+      .doc(
+          "test_motions: time per axis (moves and both holds) if the axes ran one after "
+          "another; the speed is 4·test_step / (test_time − 2·test_hold). One axis's way back "
+          "overlaps the next one's way out, so m axes take m·test_time − (m − 1)·(test_time − "
+          "2·test_hold)/4");
+  s.field("test_hold", &S::test_hold)
+      .def(0.15)
+      .range(0.0, 30.0)
+      .unit("s")
+      .doc(
+          "test_motions: stop at +test_step and at −test_step for this long; η there is the mean "
+          "over the hold's second half (the object settles, the camera catches up, noise averages)");
+  s.field("min_snr", &S::min_snr)
+      .def(3.0)
+      .range(0.0, 1000.0)
+      .doc(
+          "test_motions: a column whose change η(+) − η(−), outside the span of the other columns', is below "
+          "this many times its noise (the holds' standard errors) leaves Â provisional, and the test motions run "
+          "again once the robot has moved relearn_steps test steps away; 0 = every column is taken as measured");
+  s.field("relearn_steps", &S::relearn_steps)
+      .def(0.0)
+      .range(0.0, 1000.0)
+      .unit("test steps")
+      .doc(
+          "test_motions: with a provisional Â, how far (on the farthest axis, in that axis's test_step) the "
+          "robot goes before the test motions run again (3 for a task whose rest state hides a direction, as a "
+          "straight beam about to buckle); 0 = never: the log's `provisional` only reports it");
+  s.field("max_relearns", &S::max_relearns)
+      .def(std::int64_t{3})
+      .range(0, 100)
+      .doc(
+          "test_motions: how many times a provisional Â is measured again in one run (each time it is still "
+          "provisional, the next is due relearn_steps on)");
+}
+
+}  // namespace
 
 const SettingsSpec<InitialisationSettings>& InitialisationSettings::spec() {
   using S = InitialisationSettings;
@@ -49,28 +103,7 @@ const SettingsSpec<InitialisationSettings>& InitialisationSettings::spec() {
         .above(0.0)
         .unit("s")
         .doc("the initialisation phase hands over to the control law after this, converged or not");
-    s.field("test_step", &S::test_step)
-        .def(Doubles{0.002})
-        .above(0.0)
-        .per_robot_coordinate()
-        .unit("x unit")
-        .doc("test_motions: amplitude of the ± move along each axis, one value or one per robot coordinate");
-    s.field("test_time", &S::test_time)
-        .def(0.7)
-        .range_open_closed(0.0, 60.0)
-        .unit("s")
-        .doc(
-            "test_motions: time per axis (moves and both holds) if the axes ran one after "
-            "another; the speed is 4·test_step / (test_time − 2·test_hold). One axis's way back "
-            "overlaps the next one's way out, so m axes take m·test_time − (m − 1)·(test_time − "
-            "2·test_hold)/4");
-    s.field("test_hold", &S::test_hold)
-        .def(0.15)
-        .range(0.0, 30.0)
-        .unit("s")
-        .doc(
-            "test_motions: stop at +test_step and at −test_step for this long; η there is the mean "
-            "over the hold's second half (the object settles, the camera catches up, noise averages)");
+    declare_test_motions(s);
     return s;
   }();
   return spec;
@@ -87,6 +120,9 @@ InitialisationPhase::InitialisationPhase(const InitialisationSettings& s, int m,
   explore_timeout_ = s.explore_timeout;
   test_time_ = s.test_time;
   test_hold_ = s.test_hold;
+  min_snr_ = s.min_snr;
+  relearn_steps_ = s.relearn_steps;
+  max_relearns_ = s.max_relearns;
   if (kind_ == Kind::TestMotions && !(test_time_ > 2.0 * test_hold_))
     throw ConfigError("test_time", "test_time (" + std::to_string(test_time_) + " s) must exceed 2 × test_hold (" +
                                        std::to_string(test_hold_) + " s), or no time is left to move");
@@ -97,6 +133,11 @@ InitialisationPhase::InitialisationPhase(const InitialisationSettings& s, int m,
   eta_minus_ = Vector::Zero(m);
   eta_sum_ = Vector::Zero(m);
   eta_ref_ = Vector::Zero(m);
+  sigma_ = eta_last_ = noise_plus_ = noise_minus_ = Vector::Zero(m);
+  centre_ = Vector::Zero(n_);
+  change_ = basis_ = Matrix::Zero(m, n_);
+  column_noise_ = Vector::Zero(n_);
+  residual_ = Vector::Zero(m);
 }
 
 void InitialisationPhase::reset(VectorCRef x0) {
@@ -108,6 +149,11 @@ void InitialisationPhase::reset(VectorCRef x0) {
   returning_axis_ = -1;
   start_leg(Leg::Plus, 0.0);
   x_start_ = x0;
+  centre_ = x0;
+  change_.setZero();
+  column_noise_.setZero();
+  provisional_ = false;
+  weakest_snr_ = std::numeric_limits<double>::infinity();
 }
 
 // An angle's sample is taken on the reference's side of the seam (the
@@ -123,9 +169,27 @@ void InitialisationPhase::add_held(VectorCRef eta) {
     }
     eta_sum_(i) += value;
   }
+  // A camera slower than the loop repeats its frame: the spread, and the
+  // count that divides it, are the frames', not the cycles'.
+  if (held_ == 0 || eta != eta_last_) ++fresh_held_;
+  eta_last_ = eta;
 }
 
 void InitialisationPhase::mean_held(Vector& out) const { out = eta_sum_ / held_; }
+
+void InitialisationPhase::held_noise(Vector& out) const {
+  // σ̂ per frame from the estimator's noise measurement (third differences
+  // over its whole window): a hold's own spread rests on a handful of
+  // frames (two in a 0.15 s hold's second half at 30 fps).
+  out = sigma_.cwiseAbs2() / std::max(1, fresh_held_);
+}
+
+bool InitialisationPhase::wants_relearn(VectorCRef x) const {
+  if (!provisional_ || active_ || !(relearn_steps_ > 0.0)) return false;
+  for (Eigen::Index j = 0; j < x.size() && j < test_step_.size(); ++j)
+    if (std::fabs(x(j) - centre_(j)) >= relearn_steps_ * std::fabs(test_step_(j))) return true;
+  return false;
+}
 
 bool InitialisationPhase::finish() {
   active_ = false;
@@ -140,6 +204,7 @@ bool InitialisationPhase::observe(const EstimatorInput& in, Matrix& A, double fl
     start_t_ = in.t;
     leg_start_t_ = in.t;
     x_start_ = in.x;
+    centre_ = in.x;
   }
   const bool ended = kind_ == Kind::TestMotions ? observe_test_motions(in, A)
                                                 : observe_slow_motion(in, flow_error, noise_flow, moving);
@@ -163,6 +228,7 @@ void InitialisationPhase::start_leg(Leg next, double t) {
   leg_ = next;
   leg_start_t_ = t;
   eta_sum_.setZero();
+  fresh_held_ = 0;
   x_sum_ = 0.0;
   held_ = 0;
 }
@@ -191,7 +257,12 @@ void InitialisationPhase::close_axis(const EstimatorInput& in, Matrix& A) {
   if (std::fabs(span) >= min_step_) {
     wrapped_difference(eta_plus_, eta_minus_, periods_, eta_sum_);
     A.col(axis_) = eta_sum_ / span;
+    change_.col(axis_) = eta_sum_;
+    column_noise_(axis_) = std::sqrt((noise_plus_ + noise_minus_).sum());
   }
+  noise_plus_.setZero();  // an end reached without a hold has none
+  noise_minus_.setZero();
+  if (axis_ + 1 == n_) judge_columns();
   if (axis_ + 1 < n_) {  // home while the next axis goes out
     returning_axis_ = axis_;
     ++axis_;
@@ -199,6 +270,33 @@ void InitialisationPhase::close_axis(const EstimatorInput& in, Matrix& A) {
     start_leg(Leg::Plus, in.t);
   } else {
     start_leg(Leg::Back, in.t);
+  }
+}
+
+void InitialisationPhase::judge_columns() {
+  // What sets Â's sign of det and its smallest singular value is each
+  // column's part outside the span of the others, not its length: beam_s_bend's
+  // push column is 30° from its lift column, so a third of its length in
+  // noise turns it across. Each column's change is projected off an
+  // orthonormal basis of the others' (modified Gram–Schmidt; a column not
+  // measured, zero, adds none) and that remainder is judged against the
+  // column's noise. Without a hold (or a noise-free camera) the noise is 0
+  // and the column is resolved, whatever its size.
+  for (int j = 0; j < n_; ++j) {
+    if (!(column_noise_(j) > 0.0)) continue;
+    int basis = 0;
+    for (int i = 0; i < n_; ++i) {
+      if (i == j) continue;
+      residual_ = change_.col(i);
+      for (int b = 0; b < basis; ++b) residual_ -= basis_.col(b).dot(residual_) * basis_.col(b);
+      const double norm = residual_.norm();
+      if (norm > 1e-12 * change_.col(i).norm() && norm > 0.0) basis_.col(basis++) = residual_ / norm;
+    }
+    residual_ = change_.col(j);
+    for (int b = 0; b < basis; ++b) residual_ -= basis_.col(b).dot(residual_) * basis_.col(b);
+    const double snr = residual_.norm() / column_noise_(j);
+    weakest_snr_ = std::min(weakest_snr_, snr);
+    if (snr < min_snr_) provisional_ = true;
   }
 }
 
@@ -212,6 +310,7 @@ bool InitialisationPhase::step_leg(const EstimatorInput& in, Matrix& A) {
     case Leg::HoldPlus:
       if (hold(in)) {
         mean_held(eta_plus_);
+        held_noise(noise_plus_);
         x_plus_ = x_sum_ / held_;
         start_leg(Leg::Minus, in.t);
       }
@@ -222,6 +321,7 @@ bool InitialisationPhase::step_leg(const EstimatorInput& in, Matrix& A) {
     case Leg::HoldMinus:
       if (hold(in)) {
         mean_held(eta_minus_);
+        held_noise(noise_minus_);
         x_minus_ = x_sum_ / held_;
         close_axis(in, A);
       }

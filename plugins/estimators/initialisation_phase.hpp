@@ -27,6 +27,20 @@
 //     over the second half of its hold: the object has settled, a 30 fps
 //     camera has delivered a frame of the stopped object, and the noise
 //     averages out. The estimator does not update meanwhile.
+//     Under noise a column can be below what the holds resolve: at rest a
+//     straight beam about to buckle answers a push evenly, so its column
+//     is ~0 and the central difference is the noise's, wrong-signed as
+//     often as not (beam_s_bend at 1 px: one start in four with the wrong
+//     sign of det). Each column's signal-to-noise ratio is the part of
+//     η(+) − η(−) outside the span of the other columns' (what sets the
+//     sign of det and the smallest singular value) over the noise of that
+//     difference (each hold's standard error: the noise of η the estimator
+//     measures, over √ the hold's fresh frames); one below `min_snr` makes Â
+//     *provisional*: the law takes it, and once the robot is
+//     `relearn_steps` test steps from where the motions ran (where the
+//     object has changed shape, and the weak direction may have woken up)
+//     the estimator runs them again (OnlineEstimator), at most
+//     `max_relearns` times. Without noise every column is resolved.
 //
 // Either phase gives up after `explore_timeout` s and hands over anyway; a
 // test motion that does not arrive (a blocked robot) moves on to the next axis.
@@ -35,6 +49,7 @@
 #include <softservo/estimator.hpp>
 #include <softservo/settings.hpp>
 
+#include <limits>
 #include <string>
 
 namespace softservo::estimators {
@@ -51,6 +66,9 @@ struct InitialisationSettings {
   PerCoordinate test_step;
   double test_time = 0.0;
   double test_hold = 0.0;
+  double min_snr = 0.0;
+  double relearn_steps = 0.0;
+  int max_relearns = 0;
   static const SettingsSpec<InitialisationSettings>& spec();
 };
 
@@ -83,6 +101,20 @@ class InitialisationPhase {
   // [loop] The command while the phase runs (Estimator::exploring()).
   bool command(VectorRef u) const;
 
+  // [loop] The noise of η per frame, σ̂ per coordinate (η units; zero while
+  // unknown), as the estimator measures it: the test motions judge their
+  // columns by it.
+  void note_noise(VectorCRef sigma) { sigma_ = sigma; }
+  // The last test motions left a column below min_snr (see the header).
+  bool provisional() const { return provisional_; }
+  // The weakest column's signal-to-noise ratio in the last test motions
+  // (+inf without noise, and before they have closed a column).
+  double weakest_snr() const { return weakest_snr_; }
+  // [loop] Â is provisional and x is relearn_steps test steps (on some axis)
+  // from where the test motions ran: time to run them again.
+  bool wants_relearn(VectorCRef x) const;
+  int max_relearns() const { return max_relearns_; }
+
  private:
   enum class Leg { Plus, HoldPlus, Minus, HoldMinus, Back };
   bool observe_slow_motion(const EstimatorInput& in, double flow_error, double noise_flow, bool moving);
@@ -97,16 +129,24 @@ class InitialisationPhase {
   bool hold(const EstimatorInput& in);
   // The hold at −step is over: Â(0)'s column of this axis, then the next axis.
   void close_axis(const EstimatorInput& in, Matrix& A);
+  // Every axis closed: each column's signal-to-noise ratio (see the header),
+  // weakest_snr_ and provisional_.
+  void judge_columns();
   void start_leg(Leg next, double t);
   bool finish();
   void add_held(VectorCRef eta);      // one hold sample into eta_sum_
   void mean_held(Vector& out) const;  // their mean
+  // The squared standard error of that mean, per coordinate: σ̂² over the
+  // hold's fresh frames.
+  void held_noise(Vector& out) const;
 
   int n_;  // robot axes
   double min_step_;
   Kind kind_ = Kind::None;
   Vector v_slow_, test_step_, test_speed_;
   double explore_frequency_, small_error_, explore_hold_, explore_timeout_, test_time_, test_hold_;
+  double min_snr_, relearn_steps_;
+  int max_relearns_;
   bool active_ = false;
   double start_t_ = -1.0;        // loop time of the first cycle of the phase
   double below_since_t_ = -1.0;  // since when the flow error is below the threshold
@@ -117,6 +157,15 @@ class InitialisationPhase {
   Leg leg_ = Leg::Plus;
   double leg_start_t_ = 0.0;
   Vector x_start_, eta_plus_, eta_minus_, eta_sum_;
+  Vector centre_;                    // x where the test motions started
+  Vector sigma_;                     // σ̂ of η per frame (note_noise)
+  Vector eta_last_;                  // the hold's last sample
+  Vector noise_plus_, noise_minus_;  // held_noise() of the two ends
+  int fresh_held_ = 0;               // distinct samples (camera frames) in the hold
+  Matrix change_, basis_;            // η(+) − η(−) of each axis; judge_columns()' orthonormal basis
+  Vector column_noise_, residual_;   // the noise of each change (0: none, or not measured); scratch
+  bool provisional_ = false;
+  double weakest_snr_ = std::numeric_limits<double>::infinity();
   Vector periods_, eta_ref_;  // eta_ref_: the hold's first sample, which an angle is summed about
   double x_plus_ = 0.0, x_minus_ = 0.0, x_sum_ = 0.0;
   int held_ = 0;  // cycles summed in eta_sum_

@@ -120,6 +120,7 @@ void OnlineEstimator::reset(VectorCRef /*eta0*/, VectorCRef x0) {
                                                                                    : 0.0;
   last_step_ = RuleStep::Skipped;
   last_weight_ = 0.0;
+  relearns_left_ = phase_.max_relearns();
   clear_secant();
   flow_average_.setZero();
   restart();
@@ -187,8 +188,15 @@ void OnlineEstimator::update(const EstimatorInput& in) {
     flow_average_ += beta * (flow_ / in.dt - flow_average_);
     flow_floor = 2.0 * beta / in.dt * level_noise_;
   }
+  phase_.note_noise(noise_.sigma());
   if (phase_.observe(in, A_, flow_average_.norm(), flow_floor, moving) && max_norm_given_ <= 0.0)
     max_norm_ = 10.0 * A_.norm();
+  // A provisional Â (a column the test motions did not resolve above the
+  // noise) is measured again once the robot has taken the object elsewhere.
+  if (relearns_left_ > 0 && phase_.wants_relearn(in.x)) {
+    --relearns_left_;
+    relearn(in.eta, in.x);
+  }
 }
 
 void OnlineEstimator::correct_from_secant(const Vector& deta_f, const Vector& dx_f, bool slow_motion) {
@@ -237,7 +245,7 @@ void OnlineEstimator::correct_weighted(bool slow_motion) {
 }
 
 std::vector<std::string> OnlineEstimator::log_columns() const {
-  std::vector<std::string> names{"flow_error", "exploring", "updated", "noise", "weight"};
+  std::vector<std::string> names{"flow_error", "exploring", "updated", "noise", "weight", "provisional", "snr"};
   for (auto& n : rule_log_columns()) names.push_back(n);
   return names;
 }
@@ -248,7 +256,9 @@ void OnlineEstimator::log_values(VectorRef out) const {
   out(2) = last_step_ == RuleStep::Updated ? 1.0 : last_step_ == RuleStep::Bounded ? 2.0 : 0.0;
   out(3) = noise_norm_;
   out(4) = last_weight_;
-  if (out.size() > 5) rule_log_values(out.tail(out.size() - 5));
+  out(5) = phase_.provisional() ? 1.0 : 0.0;
+  out(6) = phase_.weakest_snr();
+  if (out.size() > 7) rule_log_values(out.tail(out.size() - 7));
 }
 
 }  // namespace softservo::estimators

@@ -39,10 +39,17 @@
 //   * the flow error ‖z − η̇‖ = ‖Â δx_f − δη_f‖/δt with the Â the law used
 //     this cycle (eq. 31), which slow motion and `ensemble` judge by.
 //
+//   * a provisional Â (a column the test motions left below their noise,
+//     initialisation_phase.hpp) is measured again, by the same test motions
+//     about the current pose, once the robot has moved `relearn_steps` test
+//     steps from where they ran; at most `max_relearns` times a run.
+//
 // Log columns: flow_error (η units/s), exploring (1 while the initialisation
 // runs), updated (1 = the rule applied, 2 = applied but bounded, 0 = skipped),
-// noise (ν, η units), weight (the SNR weight of the last pair applied), then
-// the rule's own columns.
+// noise (ν, η units), weight (the SNR weight of the last pair applied),
+// provisional (1 while Â has a column the test motions did not resolve), snr
+// (the weakest column's signal-to-noise ratio in the last test motions, inf
+// without noise), then the rule's own columns.
 #pragma once
 
 #include "estimators/initial_matrix.hpp"
@@ -144,6 +151,7 @@ class OnlineEstimator : public Estimator, public Relearnable {
   double first_weight_ = 1.0;  // weight of the filter's first sample in δη_f
   RuleStep last_step_ = RuleStep::Skipped;
   double last_weight_ = 0.0;  // the weight of the last pair the rule got (logged)
+  int relearns_left_ = 0;     // of a provisional Â (the phase's max_relearns at reset)
 };
 
 }  // namespace softservo::estimators

@@ -409,3 +409,90 @@ TEST_CASE("broyden under 1 px noise keeps learning from a slow motion: a secant 
     CHECK(secant < 0.7 * start);
   }
 }
+
+namespace {
+
+// Test motions on a plant whose column 0 is ~0 (the straight beam's push)
+// (× push_scale) and column 1 clear, under `noise_px`; then a "law" that pushes x₀ at
+// 5 mm/s. Returns the log's provisional and snr after the test motions, and
+// how far x₀ had gone when the estimator asked to explore again (-1: never
+// within `push` metres).
+struct ProvisionalRun {
+  double provisional = -1.0, snr = -1.0, relearned_at = -1.0;
+};
+
+ProvisionalRun push_after_test_motions(double noise_px, std::map<std::string, Value> overrides, double push,
+                                       double push_scale = 1.0) {
+  const int m = 2;
+  Matrix A(m, m);
+  A << 0.5 * push_scale, 2000.0, -0.2 * push_scale, 1500.0;  // px/m: column 0 moves η by 0.002 px over ±2 mm
+  LinearPlant plant(A, Vector::Constant(m, 300.0));
+  overrides["explore"] = std::string("test_motions");
+  auto est = make(m, overrides);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> pixel(0.0, noise_px > 0.0 ? noise_px : 1.0);
+  Vector eta = plant.eta(), eta_prev = eta, x_prev = plant.x, u(m), logged(est.log_columns().size());
+  est.reset(eta, plant.x);
+  ProvisionalRun r;
+  const Vector push_speed = (Vector(m) << 0.005, 0.0).finished();
+  bool law = false;
+  double x_law = 0.0;
+  for (int k = 0; k < 200000; ++k) {
+    if (k % 8 == 0) {  // a 31 fps camera's fresh frame
+      eta = plant.eta();
+      if (noise_px > 0.0)
+        for (int i = 0; i < m; ++i) eta(i) += pixel(rng);
+    }
+    feed(est, k * kDt, eta, plant.x, eta - eta_prev, plant.x - x_prev);
+    eta_prev = eta;
+    x_prev = plant.x;
+    const bool exploring = est.exploring(u);
+    if (!exploring && !law) {  // hand-over
+      law = true;
+      x_law = plant.x(0);
+      est.log_values(logged);
+      r.provisional = logged(5);
+      r.snr = logged(6);
+    } else if (exploring && law) {
+      r.relearned_at = plant.x(0) - x_law;
+      break;
+    }
+    if (law && plant.x(0) - x_law > push) break;
+    plant.step(exploring ? u : push_speed, kDt);
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("test motions under noise: a column below the noise leaves Â provisional, measured again 3 test steps on") {
+  // beam_s_bend at 1 px: at rest the push column is below the noise of its central difference, and Â(0) had the
+  // wrong sign of det in 4 of 12 seeds; each such run drove its grasped end out of the arm's reach.
+  const std::map<std::string, Value> on{{"relearn_steps", 3.0}};
+  const auto noisy = push_after_test_motions(1.0, on, 0.02);
+  CHECK(noisy.provisional == 1.0);
+  CHECK(noisy.snr < 3.0);
+  // By default only reported: relearn_steps = 0.
+  const auto reported = push_after_test_motions(1.0, {}, 0.02);
+  CHECK(reported.provisional == 1.0);
+  CHECK(reported.relearned_at < 0.0);
+  // Relearned once x₀ is relearn_steps (3) × test_step (2 mm) from where the test motions ran: one cycle of
+  // 5 mm/s (20 µm) late at most.
+  CHECK(noisy.relearned_at == doctest::Approx(0.006).epsilon(0.01));
+  const auto farther = push_after_test_motions(1.0, {{"relearn_steps", 5.0}}, 0.02);
+  CHECK(farther.relearned_at == doctest::Approx(0.010).epsilon(0.01));
+  // Off: min_snr = 0 takes every column as measured; max_relearns = 0 keeps a provisional Â.
+  CHECK(push_after_test_motions(1.0, {{"min_snr", 0.0}, {"relearn_steps", 3.0}}, 0.02).provisional == 0.0);
+  CHECK(push_after_test_motions(1.0, {{"min_snr", 0.0}, {"relearn_steps", 3.0}}, 0.02).relearned_at < 0.0);
+  CHECK(push_after_test_motions(1.0, {{"max_relearns", std::int64_t{0}}, {"relearn_steps", 3.0}}, 0.02).relearned_at <
+        0.0);
+  // A push column 1000× larger (its part off the other column: 1.8 px over ±2 mm), held 1 s: resolved.
+  const auto clear =
+      push_after_test_motions(1.0, {{"test_hold", 1.0}, {"test_time", 4.0}, {"relearn_steps", 3.0}}, 0.02, 1000.0);
+  CHECK(clear.provisional == 0.0);
+  CHECK(clear.snr >= 3.0);
+  // Without noise every column is resolved, however small: a noise-free run is unchanged.
+  const auto exact = push_after_test_motions(0.0, on, 0.02);
+  CHECK(exact.provisional == 0.0);
+  CHECK(exact.relearned_at < 0.0);
+}

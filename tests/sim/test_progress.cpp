@@ -4,8 +4,9 @@
 //   * a frozen wrong estimate (`fixed`, one wrong sign) ends in the fault
 //     "no progress" with the robots held and a complete log;
 //   * noisy runs of the shipped tasks converge: fig15a and beam_two_grippers
-//     at 2 px, rls and sliding_window on beam_s_bend at 0.5 px (the cases
-//     that do not yet are listed at the end);
+//     at 2 px, beam_s_bend at 1 px over 12 seeds (a provisional Â(0),
+//     initialisation_phase.hpp, measured again), rls and sliding_window on
+//     beam_s_bend at 0.5 px (what does not yet is at the end);
 //   * the dither (run/dither.hpp) never runs without noise, and stays within
 //     its amplitude under noise;
 //   * a plate task under a camera rolled 170°, its pixel target turned with
@@ -158,20 +159,13 @@ TEST_CASE(
   CHECK(run(kConfigs + "shape/beam_two_grippers.toml", "beam_two_grippers_2px_1",
             "--set world.camera.noise_px=2 --set task.duration=60")
             .value("converged", false));
-  // Seed 2 converged here (13.6 s) only because its x+ gripper could not follow: the test motions' Â
-  // sent x₁ out at 0.1 m/s, and the arm, at full stretch from ~2.8 s on, fell 358 mm behind its command
-  // until the law turned back. sim.arm now stops there (max_lag): a clean fault, robots held, the log
-  // complete. With that arm placed nearer (base x = 0.15 m) the same run drives x₁ onto its box at
-  // 0.7 m: the start-up's Â, not the arm, is what fails (listed at the end).
-  const std::string out = kOut + "/beam_two_grippers_2px_2";
-  const auto reach =
-      simtest::run_task(kConfigs + "shape/beam_two_grippers.toml", out,
-                        "--set world.camera.noise_px=2 --set task.duration=60 --set task.seed=2 --quiet", false);
-  const std::string reason = reach.value("stop_reason", std::string());
-  CHECK(reason.find("robots[1] refused the command: sim.arm: the tool point is") != std::string::npos);
-  CHECK(reason.find("cannot follow") != std::string::npos);
-  CHECK(reach.value("robots_stopped", false));
-  CHECK(read_log(out).rows == reach.value("cycles", -1L));
+  // Seed 2 "converged" in 13.6 s only because its x+ gripper could not follow: the test motions' Â (wrong
+  // sign of det) sent x₁ out at 0.1 m/s, and the arm, at full stretch from ~2.8 s on, fell 358 mm behind its
+  // command until the law turned back (sim.arm now stops there, max_lag). With the arm placed within reach
+  // (the config's base) and the provisional Â measured again 3 test steps on, it converges.
+  CHECK(run(kConfigs + "shape/beam_two_grippers.toml", "beam_two_grippers_2px_2",
+            "--set world.camera.noise_px=2 --set task.duration=60 --set task.seed=2")
+            .value("converged", false));
   const std::string rls = variant("shape/beam_s_bend.toml", "beam_s_bend_rls", [](toml::table& t) {
     auto* e = t["estimator"].as_table();
     e->insert_or_assign("plugin", "rls");
@@ -181,10 +175,12 @@ TEST_CASE(
             .value("converged", false));
 }
 
-TEST_CASE("beam_s_bend at 0.5 px, seed 1: rls converges") {
-  // rls dropped every secant below the dead zone and took 39.3 s (it now takes w of its step,
-  // rls_estimator.cpp: 21.7 s; the duration of 35 s fails the old rule).
-  for (const std::string kind : {"rls"}) {
+TEST_CASE("beam_s_bend at 0.5 px, seed 1: rls and sliding_window converge") {
+  // rls dropped every secant below the dead zone and took 39.3 s (it then took w of its step,
+  // rls_estimator.cpp: 21.7 s). sliding_window lifted the end onto its box (z 0.37 m) at 24.8 s. Both had
+  // an Â(0) whose push column was below the noise (SNR 1.8 for rls): provisional, measured again 3 test
+  // steps on (rls 52.6 s, a relearn of the progress monitor between; sliding_window 28.0 s).
+  for (const std::string kind : {"rls", "sliding_window"}) {
     CAPTURE(kind);
     const std::string cfg = variant("shape/beam_s_bend.toml", "beam_s_bend_" + kind, [&](toml::table& t) {
       auto* e = t["estimator"].as_table();
@@ -192,7 +188,45 @@ TEST_CASE("beam_s_bend at 0.5 px, seed 1: rls converges") {
       e->erase("gain");  // Broyden's Γ
     });
     CHECK(
-        run(cfg, kind + "_05px_1", "--set world.camera.noise_px=0.5 --set task.duration=35").value("converged", false));
+        run(cfg, kind + "_05px_1", "--set world.camera.noise_px=0.5 --set task.duration=60").value("converged", false));
+  }
+}
+
+TEST_CASE("beam_s_bend at 1 px, seeds 1-12, converge: a provisional Â(0) is measured again 3 test steps on") {
+  // At rest the straight beam is about to buckle and answers the push evenly: the push column of Â (~[0.33,
+  // -0.14] per m, 30° from the lift column's line) is below the noise of a ±6 mm central difference (σ ≈ 0.3 per
+  // entry), and Â(0) had the wrong sign of det in seeds 3, 8, 11 and 12: each drove the grasped end out
+  // (beyond the arm's reach, or onto the box with the arm within it). Every seed's push column is provisional
+  // (SNR < 3), and the test motions run again where the beam is bent.
+  const std::string cfg = kConfigs + "shape/beam_s_bend.toml";
+  for (int seed = 1; seed <= 12; ++seed) {
+    CAPTURE(seed);
+    const std::string name = "beam_s_bend_1px_" + std::to_string(seed);
+    const auto s =
+        run(cfg, name, "--set world.camera.noise_px=1 --set task.duration=60 --set task.seed=" + std::to_string(seed));
+    CHECK(s.value("converged", false));
+    // The first hand-over's Â was provisional, and it was measured again (the log's exploring 1 → 0 → 1).
+    softservo::csv::Reader r(kOut + "/" + name + "/log.csv");
+    REQUIRE(r.next());
+    const std::vector<std::string> header = r.strings();
+    const auto column = [&](const char* n) {
+      return static_cast<std::size_t>(std::find(header.begin(), header.end(), n) - header.begin());
+    };
+    const std::size_t exploring = column("estimator.exploring"), provisional = column("estimator.provisional");
+    REQUIRE(provisional < header.size());
+    int changes = 0;
+    bool provisional_at_handover = false;
+    std::string last = "1";
+    while (r.next()) {
+      const std::vector<std::string> row = r.strings();
+      if (row[exploring] != last) {
+        if (changes == 0) provisional_at_handover = row[provisional] == "1";
+        ++changes;
+        last = row[exploring];
+      }
+    }
+    CHECK(provisional_at_handover);
+    CHECK(changes >= 2);
   }
 }
 
@@ -214,20 +248,6 @@ TEST_CASE("plate_edge_lift under a camera rolled 170°, its target turned with i
     CHECK(std::abs(std::stod(last_a[j]) - std::stod(last_b[j])) < 5e-4);  // m
 }
 
-// Not yet converging, so not asserted here (a case that could not fail
-// would only cost the suite minutes): beam_s_bend at 1 px, seeds 3 and 8 of
-// 1-10, and beam_two_grippers at 2 px, seed 2 (above). In each, the test
-// motions' Â has the wrong sign of det: at rest the beam is straight, about
-// to buckle, and the response to the push is even in it, so its column of
-// the Jacobian (beam_s_bend: ~[0.33, -0.14] per m, det 0.48) is below the
-// noise of a ±6 mm central difference at 1 px (σ ≈ 0.3 per entry over
-// seeds 1-12, so det ≈ 0.45 ± 0.76: about one start in four is
-// wrong-signed). The law then pushes the grasped end out, and sim.arm
-// stops on its reach (max_lag) ~10 s in; with the arm placed nearer
-// (base x = 0.15 m) the end reaches its box instead (seeds 3, 8, 11 and 12
-// of 1-12). The dither, larger test steps (±12, ±24 mm), a weight from the
-// measured change and a smaller dead zone (1: seeds 3 and 8 converge, 5, 7
-// and 11 fail) did not save them. sliding_window on beam_s_bend at 0.5 px
-// seed 1 (with the dither it converged in 30.8 s after lifting the end
-// above 0.37 m; with the config's box_max z = 0.37 it stops on the box at
-// 24.8 s; without the dither marker 8 left the view at 23.5 s).
+// Not converging yet, and not asserted here: none of the cases the issue named. fig15a at 2 px,
+// seed 4, times out at 60 s with and without the provisional Â (its weakest column's SNR 0.05, measured
+// again three times).

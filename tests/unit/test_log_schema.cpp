@@ -175,7 +175,8 @@ TEST_CASE("log schema: the writer's header is the table's, and a run's log reads
   const LogSchema writer(p, r.log.shape().k);
   // Broyden's own columns come after the host's.
   const std::vector<std::string> extras{"estimator.flow_error", "estimator.exploring", "estimator.updated",
-                                        "estimator.noise", "estimator.weight"};
+                                        "estimator.noise",      "estimator.weight",    "estimator.provisional",
+                                        "estimator.snr"};
   CHECK(writer.columns().shape().extras == extras);
   CHECK(writer.header() == LogColumns(LogShape{p.m, p.m, r.log.shape().k, extras}).names());
   CHECK(r.columns == writer.header());
