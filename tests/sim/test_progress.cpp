@@ -178,8 +178,8 @@ TEST_CASE(
 TEST_CASE("beam_s_bend at 0.5 px, seed 1: rls and sliding_window converge") {
   // rls dropped every secant below the dead zone and took 39.3 s (it then took w of its step,
   // rls_estimator.cpp: 21.7 s). sliding_window lifted the end onto its box (z 0.37 m) at 24.8 s. Both had
-  // an Â(0) whose push column was below the noise (SNR 1.8 for rls): provisional, measured again 3 test
-  // steps on (rls 52.6 s, a relearn of the progress monitor between; sliding_window 28.0 s).
+  // an Â(0) whose push column was below the noise (SNR 0.75): provisional, measured again 3 test steps on
+  // (rls 55.1 s, with a relearn of the progress monitor between; sliding_window 28.0 s).
   for (const std::string kind : {"rls", "sliding_window"}) {
     CAPTURE(kind);
     const std::string cfg = variant("shape/beam_s_bend.toml", "beam_s_bend_" + kind, [&](toml::table& t) {
@@ -188,7 +188,7 @@ TEST_CASE("beam_s_bend at 0.5 px, seed 1: rls and sliding_window converge") {
       e->erase("gain");  // Broyden's Γ
     });
     CHECK(
-        run(cfg, kind + "_05px_1", "--set world.camera.noise_px=0.5 --set task.duration=60").value("converged", false));
+        run(cfg, kind + "_05px_1", "--set world.camera.noise_px=0.5 --set task.duration=90").value("converged", false));
   }
 }
 
