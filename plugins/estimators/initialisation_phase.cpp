@@ -169,8 +169,8 @@ void InitialisationPhase::add_held(VectorCRef eta) {
     }
     eta_sum_(i) += value;
   }
-  // A camera slower than the loop repeats its frame: the spread, and the
-  // count that divides it, are the frames', not the cycles'.
+  // A camera slower than the loop repeats its frame: the mean's noise is
+  // σ̂ over √(the frames), not √(the cycles).
   if (held_ == 0 || eta != eta_last_) ++fresh_held_;
   eta_last_ = eta;
 }
