@@ -1,9 +1,15 @@
 // @NAME@ — a robot driver: x (dof() coordinates) and velocity commands.
 // As written: a simulated robot whose x integrates the accepted command.
 // Replace start/read/command/stop with calls to your hardware; keep the
-// refusals (non-finite or too fast: fault, robot held at rest).
-#include <softservo/plugin.hpp>    // describe, SOFTSERVO_PLUGIN, the kind interfaces, ParamSpec, ConfigError
-#include <softservo/settings.hpp>  // SettingsSpec, PerCoordinate: parameters declared once
+// refusals (non-finite, too fast, or leaving the workspace: fault, robot
+// held at rest) and declare what the hardware allows: max_velocity() and
+// workspace() are the limits the host's guard enforces when a pipeline
+// sets none of its own.
+#include <softservo/plugin.hpp>     // describe, SOFTSERVO_PLUGIN, the kind interfaces, ParamSpec, ConfigError
+#include <softservo/settings.hpp>   // SettingsSpec, PerCoordinate: parameters declared once
+#include <softservo/workspace.hpp>  // Workspace: the box x stays in
+
+#include <string>
 
 namespace {
 
@@ -14,6 +20,7 @@ using namespace softservo;
 struct Settings {
   int dof = 2;
   double max_velocity = 0.1;
+  Doubles workspace_min{-1.0}, workspace_max{1.0};
 
   static const SettingsSpec<Settings>& spec() {
     static const auto spec = [] {
@@ -21,16 +28,38 @@ struct Settings {
       s.field("dof", &Settings::dof).def(2).range(1, 6).doc("number of task coordinates");
       s.field("max_velocity", &Settings::max_velocity).def(0.1).above(0.0).unit("m/s")
           .doc("largest |u_i| accepted; faster commands are refused");
+      s.field("workspace_min", &Settings::workspace_min).def(Doubles{-1.0}).scalar_ok().unit("m")
+          .doc("lower corner of the box x stays in, one per coordinate (or one for all)");
+      s.field("workspace_max", &Settings::workspace_max).def(Doubles{1.0}).scalar_ok().unit("m")
+          .doc("upper corner of the box x stays in, one per coordinate (or one for all)");
       return s;
     }();
     return spec;
   }
 };
 
-class @CLASS@ final : public Robot {
+// One value per coordinate, or one for all of them.
+Vector per_coordinate(const Doubles& v, int n, const char* key) {
+  if (v.size() != 1 && static_cast<int>(v.size()) != n)
+    throw ConfigError(key, "needs 1 or " + std::to_string(n) + " values (dof), got " + std::to_string(v.size()));
+  Vector out(n);
+  for (int i = 0; i < n; ++i) out(i) = v[v.size() == 1 ? 0 : static_cast<std::size_t>(i)];
+  return out;
+}
+
+class @CLASS@ final : public Robot, public Workspace {
  public:
   explicit @CLASS@(const Context& ctx) : @CLASS@(ctx.params.as<Settings>()) {}
-  explicit @CLASS@(const Settings& s) : x_(Vector::Zero(s.dof)), max_velocity_(s.max_velocity) {}
+  explicit @CLASS@(const Settings& s)
+      : x_(Vector::Zero(s.dof)),
+        max_velocity_(s.max_velocity),
+        lo_(per_coordinate(s.workspace_min, s.dof, "workspace_min")),
+        hi_(per_coordinate(s.workspace_max, s.dof, "workspace_max")) {
+    // The box must hold the start (x = 0 here; your robot's read() on real hardware).
+    for (Eigen::Index i = 0; i < x_.size(); ++i)
+      if (!(lo_(i) <= x_(i) && x_(i) <= hi_(i)))
+        throw ConfigError("workspace_min", "the workspace must hold the start, x = 0");
+  }
   static std::vector<ParamSpec> params() { return Settings::spec().params(); }
 
   int dof() const override { return static_cast<int>(x_.size()); }
@@ -40,15 +69,23 @@ class @CLASS@ final : public Robot {
     if (u.size() != x_.size()) return Status::fault("command of the wrong size");
     if (!u.allFinite()) return Status::fault("non-finite command refused");  // x not touched: held at rest
     if (u.cwiseAbs().maxCoeff() > max_velocity_) return Status::fault("command above max_velocity refused");
+    for (Eigen::Index i = 0; i < u.size(); ++i)
+      if (x_(i) + u(i) * dt < lo_(i) || x_(i) + u(i) * dt > hi_(i))
+        return Status::fault("command leaving the workspace refused");
     x_ += u * dt;
     return Status::ok();
   }
   Status stop() override { return Status::ok(); }  // nothing moves between commands here
   double max_velocity() const override { return max_velocity_; }
+  void workspace(VectorRef lo, VectorRef hi) const noexcept override {
+    lo = lo_;
+    hi = hi_;
+  }
 
  private:
   Vector x_;
   double max_velocity_;
+  Vector lo_, hi_;  // the workspace
 };
 
 }  // namespace
