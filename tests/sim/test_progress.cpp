@@ -147,9 +147,7 @@ TEST_CASE("a frozen wrong estimate ends in the fault 'no progress', robots held,
   CHECK(off.value("stop_reason", std::string()).find("no progress") == std::string::npos);
 }
 
-TEST_CASE(
-    "fig15a at 2 px, seeds 1 and 2, and beam_two_grippers at 2 px, seed 1, converge; seed 2 stops on its arm's reach "
-    "(and rls at 0.5 px, seed 2)") {
+TEST_CASE("fig15a and beam_two_grippers at 2 px, seeds 1 and 2, converge (and rls at 0.5 px, seed 2)") {
   // fig15a seed 1 and beam_two_grippers seed 1 failed on the parent commit (a marker left the view).
   CHECK(run(kConfigs + "paper/fig15a.toml", "fig15a_2px_1", "--set world.camera.noise_px=2 --set task.duration=60")
             .value("converged", false));
@@ -249,5 +247,5 @@ TEST_CASE("plate_edge_lift under a camera rolled 170°, its target turned with i
 }
 
 // Not converging yet, and not asserted here: none of the cases the issue named. fig15a at 2 px,
-// seed 4, times out at 60 s with and without the provisional Â (its weakest column's SNR 0.05, measured
-// again three times).
+// seed 4, times out at 60 s, as it did before; with relearn_steps = 3 (off in fig15a.toml) too: each of its
+// test motions leaves a column at SNR 0.05-0.8, so a second look does not resolve it.
