@@ -9,8 +9,6 @@
 #include <softservo/settings.hpp>   // SettingsSpec, PerCoordinate: parameters declared once
 #include <softservo/workspace.hpp>  // Workspace: the box x stays in
 
-#include <string>
-
 namespace {
 
 using namespace softservo;
@@ -38,23 +36,15 @@ struct Settings {
   }
 };
 
-// One value per coordinate, or one for all of them.
-Vector per_coordinate(const Doubles& v, int n, const char* key) {
-  if (v.size() != 1 && static_cast<int>(v.size()) != n)
-    throw ConfigError(key, "needs 1 or " + std::to_string(n) + " values (dof), got " + std::to_string(v.size()));
-  Vector out(n);
-  for (int i = 0; i < n; ++i) out(i) = v[v.size() == 1 ? 0 : static_cast<std::size_t>(i)];
-  return out;
-}
-
 class @CLASS@ final : public Robot, public Workspace {
  public:
   explicit @CLASS@(const Context& ctx) : @CLASS@(ctx.params.as<Settings>()) {}
   explicit @CLASS@(const Settings& s)
       : x_(Vector::Zero(s.dof)),
         max_velocity_(s.max_velocity),
-        lo_(per_coordinate(s.workspace_min, s.dof, "workspace_min")),
-        hi_(per_coordinate(s.workspace_max, s.dof, "workspace_max")) {
+        // One value per coordinate, or one for all of them (PerCoordinate expands and checks the count).
+        lo_(PerCoordinate{s.workspace_min}.expand(s.dof, "workspace_min")),
+        hi_(PerCoordinate{s.workspace_max}.expand(s.dof, "workspace_max")) {
     // The box must hold the start (x = 0 here; your robot's read() on real hardware).
     for (Eigen::Index i = 0; i < x_.size(); ++i)
       if (!(lo_(i) <= x_(i) && x_(i) <= hi_(i)))
@@ -69,9 +59,10 @@ class @CLASS@ final : public Robot, public Workspace {
     if (u.size() != x_.size()) return Status::fault("command of the wrong size");
     if (!u.allFinite()) return Status::fault("non-finite command refused");  // x not touched: held at rest
     if (u.cwiseAbs().maxCoeff() > max_velocity_) return Status::fault("command above max_velocity refused");
-    for (Eigen::Index i = 0; i < u.size(); ++i)
-      if (x_(i) + u(i) * dt < lo_(i) || x_(i) + u(i) * dt > hi_(i))
-        return Status::fault("command leaving the workspace refused");
+    for (Eigen::Index i = 0; i < u.size(); ++i) {
+      const double next = x_(i) + u(i) * dt;
+      if (next < lo_(i) || next > hi_(i)) return Status::fault("command leaving the workspace refused");
+    }
     x_ += u * dt;
     return Status::ok();
   }
